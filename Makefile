@@ -1,0 +1,45 @@
+# Crafter Stage. `make demo` builds the example shot; `make test` runs the whole suite.
+# Both set up first; setup is idempotent and works on a fresh Debian machine.
+VENV   := .venv
+PYTHON := $(VENV)/bin/python
+STAMP  := $(VENV)/.crafter-setup
+APT_PACKAGES := libllvm19 sweethome3d-furniture blender-data
+DEMO   := stages/demo/shot.usda
+
+.PHONY: setup demo test bench schemas clean
+
+setup: $(STAMP)
+
+$(STAMP): pyproject.toml Makefile
+	@missing=$$(for p in $(APT_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  if command -v apt-get >/dev/null 2>&1; then \
+	    echo "installing Debian packages: $$missing"; \
+	    SUDO=$$( [ "$$(id -u)" = 0 ] || echo sudo ); \
+	    $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $$missing; \
+	  else echo "warning: apt-get not available; missing Debian packages: $$missing"; fi; \
+	fi
+	test -x $(PYTHON) || python3 -m venv $(VENV)
+	$(PYTHON) -m pip install -q --upgrade pip
+	# torch first, pinned: this spec takes the CPU build; any other pulls a multi-GB CUDA build.
+	$(PYTHON) -m pip install -q torch==2.13.0
+	$(PYTHON) -m pip install -q -e '.[test]'
+	touch $(STAMP)
+
+schemas: setup
+	$(PYTHON) schemas/generate.py
+
+demo: setup
+	test -f $(DEMO) || $(VENV)/bin/crafter-stage new $(DEMO) --scene living_room \
+	  --plot "Jack sits on the sofa. Amy walks in from the door and they hug." --cast "Jack:male,Amy:female"
+	$(VENV)/bin/crafter-stage build $(DEMO)
+	$(VENV)/bin/crafter-stage check $(DEMO)
+
+test: setup
+	$(PYTHON) -m pytest tests
+
+bench: setup
+	for script in bench/*.py; do $(PYTHON) $$script || exit 1; done
+
+clean:
+	rm -rf stages/*/*.layers renders/*/

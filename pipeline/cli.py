@@ -1,0 +1,234 @@
+"""``crafter-stage``: argument parsing, exit codes and progress display — no logic.
+
+Exit codes: 0 success, 1 a check or diff failed (or a bug), 2 a user error. ``--json``
+prints machine-readable results on stdout; human text goes to stderr.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from pipeline.errors import CrafterError
+
+SCENE_PRESETS = ("living_room", "bedroom", "cafe")
+
+
+def _print_json(document) -> None:
+    json.dump(document, sys.stdout, indent=2)
+    sys.stdout.write("\n")
+
+
+def _say(text: str) -> None:
+    print(text, file=sys.stderr, flush=True)
+
+
+def cmd_new(args) -> int:
+    from pipeline.shot import ShotParams, create_shot, parse_cast
+
+    plot = args.plot or ""
+    if args.plot_file:
+        try:
+            plot = Path(args.plot_file).read_text()
+        except (OSError, UnicodeDecodeError) as error:
+            raise CrafterError(f"cannot read the plot file ({error.__class__.__name__}); expected UTF-8 text",
+                               args.plot_file) from None
+    scene = args.scene
+    preset, asset = (scene, None) if scene in SCENE_PRESETS else (None, Path(scene).resolve())
+    if asset is not None and not asset.is_file():
+        raise CrafterError(f"is neither a preset ({', '.join(SCENE_PRESETS)}) nor an existing scene file "
+                           "(USD, glTF/GLB, OBJ, PLY)", f"--scene {scene}")
+    labels = Path(args.labels).resolve() if args.labels else None
+    if labels is not None and not labels.is_file():
+        raise CrafterError("label map does not exist; expected a JSON file of names to labels",
+                           f"--labels {args.labels}")
+    orders_file = Path(args.orders_file).resolve() if args.orders_file else None
+    params = ShotParams(plot=plot, seed=args.seed, cast=parse_cast(args.cast or ""),
+                        scene_preset=preset or "living_room", scene_asset=asset, scene_labels=labels,
+                        plot_backend="brackets" if orders_file else args.plot_backend,
+                        orders_file=orders_file, fps=args.fps)
+    path = create_shot(Path(args.shot), params, force=args.force)
+    _say(f"wrote {path}")
+    return 0
+
+
+class _Progress:
+    """One line per module on stderr: its name, then built/skipped and its time."""
+
+    def __init__(self, quiet: bool):
+        self.quiet = quiet
+        self.tty = sys.stderr.isatty()
+
+    def __call__(self, event, module, report) -> None:
+        if self.quiet:
+            return
+        if event == "start" and self.tty:
+            print(f"  {module.name:<10} building…", end="\r", file=sys.stderr, flush=True)
+        elif event == "done":
+            _say(f"  {module.name:<10} {report.status:<8} {report.seconds:7.2f} s  {report.path.name}")
+
+
+def cmd_build(args) -> int:
+    from pipeline.graph import build
+    from pipeline.shot import Shot
+
+    shot = Shot(args.shot)
+    only = [name.strip() for name in args.only.split(",")] if args.only else None
+    reports = build(shot, only=only, force=args.force, on_event=_Progress(args.json))
+    if args.json:
+        _print_json({"shot": str(shot.path), "modules": [r.to_json() for r in reports]})
+    return 0
+
+
+def cmd_layers(args) -> int:
+    from pipeline.graph import read_log, stack_layers
+    from pipeline.shot import Shot
+
+    shot = Shot(args.shot)
+    log = read_log(shot)
+    rows = []
+    for module, path, record in stack_layers(shot):
+        entry = log.get(module.name, {})
+        rows.append({"module": module.name, "path": str(path), "inputs_hash": record.get("inputs_hash"),
+                     "status": entry.get("status", "built"), "seconds": entry.get("seconds"),
+                     "sublayers": list(record.get("sublayers", []))})
+    if args.json:
+        _print_json({"shot": str(shot.path), "layers": rows})
+    else:
+        for row in rows:
+            seconds = "" if row["seconds"] is None else f"{row['seconds']:.2f} s"
+            print(f"{row['module']:<10} {row['status']:<8} {seconds:>9}  {row['inputs_hash'][:12]}  {row['path']}")
+    return 0
+
+
+def cmd_cat(args) -> int:
+    from pipeline.usdio.diff import flatten
+    from pipeline.usdio.open import open_layer
+
+    layer = flatten(args.layer) if args.flatten else open_layer(args.layer)
+    sys.stdout.write(layer.ExportToString())
+    return 0
+
+
+def cmd_diff(args) -> int:
+    from pipeline.usdio.diff import diff_files
+
+    differences = diff_files(args.a, args.b, tolerance=args.tolerance)
+    if args.json:
+        _print_json({"equal": not differences, "tolerance": args.tolerance,
+                     "differences": [d.to_json() for d in differences]})
+    else:
+        for difference in differences:
+            print(difference)
+        _say(f"{len(differences)} difference(s)" if differences else "no differences")
+    return 1 if differences else 0
+
+
+def cmd_check(args) -> int:
+    from pipeline.check import check_shot
+    from pipeline.shot import Shot
+
+    result = check_shot(Shot(args.shot))
+    if args.json:
+        _print_json(result.to_json())
+    else:
+        for error in result.errors:
+            print(f"error: {error}")
+        for warning in result.warnings:
+            print(f"warning: {warning}")
+        _say("check passed" if result.ok else f"check failed: {len(result.errors)} error(s)")
+    return 0 if result.ok else 1
+
+
+def cmd_objects(args) -> int:
+    from pxr import Usd
+
+    from pipeline.scene.load import describe, load_scene_grid
+    from pipeline.shot import Shot
+
+    shot = Shot(args.shot)
+    document = describe(load_scene_grid(Usd.Stage.Open(str(shot.path))))
+    if args.json:
+        _print_json(document)
+    else:
+        for obj in document["objects"]:
+            seat = f"  sits at {obj['affordance']['seat_height_m']:.2f} m" if obj["affordance"] else ""
+            print(f"{obj['label']:<14} {obj['path']}{seat}")
+        print(f"navmesh {document['navmesh']['area_m2']:.2f} m², SDF {document['sdf']['shape']} "
+              f"cells of {document['sdf']['cell_m']} m")
+    return 0
+
+
+def parser() -> argparse.ArgumentParser:
+    """Return the ``crafter-stage`` argument parser."""
+    top = argparse.ArgumentParser(
+        prog="crafter-stage",
+        description="Plot + scene -> a USD stage, one layer per pipeline step, and a rendered clip.")
+    commands = top.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    new = commands.add_parser("new", help="write a new shot root layer")
+    new.add_argument("shot", help="path of the shot to write, e.g. stages/demo/shot.usda")
+    new.add_argument("--scene", default="living_room",
+                     help=f"a preset ({', '.join(SCENE_PRESETS)}) or a scene file (USD, glTF/GLB, OBJ, PLY)")
+    plot = new.add_mutually_exclusive_group()
+    plot.add_argument("--plot", help="the plot in prose")
+    plot.add_argument("--plot-file", help="a UTF-8 text file holding the plot")
+    plot.add_argument("--orders-file", help="orders in the paper's bracket syntax, one list per character")
+    new.add_argument("--plot-backend", choices=("offline", "llm"), default="offline",
+                     help="how the plot becomes orders (default: offline)")
+    new.add_argument("--cast", help='characters, e.g. "Jack:male,Amy:female" (default: from the plot)')
+    new.add_argument("--labels", help="JSON map of object names to class labels for an imported scene")
+    new.add_argument("--seed", type=int, default=0, help="seed of every random draw (default 0)")
+    new.add_argument("--fps", type=float, default=30.0, help="frames per second (default 30)")
+    new.add_argument("--force", action="store_true", help="replace an existing shot")
+    new.set_defaults(run=cmd_new)
+
+    build = commands.add_parser("build", help="run the module graph, rebuilding what changed")
+    build.add_argument("shot")
+    build.add_argument("--only", help="comma-separated modules to run (their inputs must be built)")
+    build.add_argument("--force", action="store_true", help="rebuild even unchanged modules")
+    build.add_argument("--json", action="store_true", help="print a JSON report on stdout")
+    build.set_defaults(run=cmd_build)
+
+    layers = commands.add_parser("layers", help="list the shot's generated layers")
+    layers.add_argument("shot")
+    layers.add_argument("--json", action="store_true")
+    layers.set_defaults(run=cmd_layers)
+
+    cat = commands.add_parser("cat", help="print a layer as text")
+    cat.add_argument("layer")
+    cat.add_argument("--flatten", action="store_true", help="print the composed, flattened stage")
+    cat.set_defaults(run=cmd_cat)
+
+    diff = commands.add_parser("diff", help="compare two flattened composed stages (exit 1 if they differ)")
+    diff.add_argument("a")
+    diff.add_argument("b")
+    diff.add_argument("--tolerance", type=float, default=1e-5, help="numeric tolerance (default 1e-5)")
+    diff.add_argument("--json", action="store_true")
+    diff.set_defaults(run=cmd_diff)
+
+    check = commands.add_parser("check", help="USD validators and module checks (exit 1 on failure)")
+    check.add_argument("shot")
+    check.add_argument("--json", action="store_true")
+    check.set_defaults(run=cmd_check)
+
+    objects = commands.add_parser("objects", help="the scene's objects, affordances, navmesh and SDF")
+    objects.add_argument("shot")
+    objects.add_argument("--json", action="store_true")
+    objects.set_defaults(run=cmd_objects)
+    return top
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the CLI and return its exit code."""
+    args = parser().parse_args(argv)
+    try:
+        return args.run(args)
+    except CrafterError as error:
+        _say(f"crafter-stage {args.command}: error: {error}")
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,237 @@
+"""The module graph: registry, input hashes, incremental build, layer-stack upkeep.
+
+Each module declares the modules it reads and the shot parameters it depends on; its
+inputs hash (input layers' SHA-256 + parameters + module version + seed) is recorded in
+its layer's ``customLayerData["crafter"]`` together with the SHA-256 of every other file
+it wrote. A rebuild skips a module whose hash and files are unchanged. Files are written
+atomically, the module's own layer last, so an interrupted build leaves either the old
+complete output or none, and a rerun resumes.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+from pxr import Sdf, Usd
+
+from pipeline.errors import CrafterError
+from pipeline.shot import Shot
+from pipeline.usdio.atomic import file_sha256, save_layer, write_text
+
+BUILD_LOG = "build-log.json"
+
+
+@dataclass
+class Output:
+    """What a module's build returns.
+
+    ``layer`` is the module's own layer (saved by the graph); ``sublayers`` are further
+    layers of the module that join the shot's layer stack (relative path -> layer);
+    ``assets`` are files the module already wrote atomically under the layers folder;
+    ``end_frame`` is the last frame the module's content covers, if it animates.
+    """
+
+    layer: Sdf.Layer
+    sublayers: dict[str, Sdf.Layer] = field(default_factory=dict)
+    assets: list[Path] = field(default_factory=list)
+    end_frame: int | None = None
+
+
+@dataclass
+class BuildContext:
+    """What a module may read: its parameters, its input layers, and its own folder."""
+
+    shot: Shot
+    module: "Module"
+    params: dict
+    input_layers: dict[str, Path]
+
+    @property
+    def layers_dir(self) -> Path:
+        return self.shot.layers_dir
+
+    def rng(self, *keys: str | int) -> np.random.Generator:
+        """Return a generator seeded from (shot seed, module, *keys) (DESIGN §7)."""
+        words = [self.shot.params.seed & 0xFFFFFFFF]
+        for key in (self.module.name, *keys):
+            words.append(int.from_bytes(hashlib.sha256(str(key).encode()).digest()[:4], "little"))
+        return np.random.default_rng(np.random.SeedSequence(words))
+
+    def input_stage(self, *names: str) -> Usd.Stage:
+        """Return a stage composing the named input layers (strongest first as given)."""
+        root = Sdf.Layer.CreateAnonymous(".usda")
+        for name in names:
+            root.subLayerPaths.append(str(self.input_layers[name]))
+        return Usd.Stage.Open(root)
+
+
+@dataclass(frozen=True)
+class Module:
+    """A pipeline step that reads layers and writes one layer (plus assets)."""
+
+    name: str
+    version: str
+    layer: str
+    strength: int
+    inputs: tuple[str, ...]
+    params: Callable[[Shot], dict]
+    build: Callable[[BuildContext], Output]
+
+
+@dataclass
+class Report:
+    """One module's outcome in a build."""
+
+    module: str
+    path: Path
+    status: str
+    inputs_hash: str
+    seconds: float
+
+    def to_json(self) -> dict:
+        return {"module": self.module, "path": str(self.path), "status": self.status,
+                "inputs_hash": self.inputs_hash, "seconds": round(self.seconds, 3)}
+
+
+def registry() -> dict[str, Module]:
+    """Return every module, in dependency order."""
+    from pipeline.scene.module import SCENE
+
+    modules = [SCENE]
+    return {module.name: module for module in modules}
+
+
+def _inputs_hash(module: Module, params: dict, seed: int, inputs: dict[str, Path]) -> str:
+    record = {"module": module.name, "version": module.version, "params": params, "seed": seed,
+              "inputs": {name: file_sha256(path) for name, path in sorted(inputs.items())}}
+    return hashlib.sha256(json.dumps(record, sort_keys=True, default=str).encode()).hexdigest()
+
+
+def read_record(path: Path) -> dict | None:
+    """Return a generated layer's ``customLayerData["crafter"]``, or None if unreadable."""
+    if not path.exists():
+        return None
+    layer = Sdf.Layer.OpenAsAnonymous(str(path), metadataOnly=True)
+    if layer is None:
+        return None
+    record = dict(layer.customLayerData).get("crafter")
+    return dict(record) if record else None
+
+
+def _is_current(record: dict | None, inputs_hash: str, layers_dir: Path) -> bool:
+    if record is None or record.get("inputs_hash") != inputs_hash:
+        return False
+    for relative, digest in dict(record.get("files", {})).items():
+        path = layers_dir / relative
+        if not path.exists() or file_sha256(path) != digest:
+            return False
+    return True
+
+
+def _run(module: Module, context: BuildContext, inputs_hash: str) -> Path:
+    layers_dir = context.layers_dir
+    output = module.build(context)
+    files = {}
+    for relative, layer in output.sublayers.items():
+        files[relative] = file_sha256(save_layer(layer, layers_dir / relative))
+    for asset in output.assets:
+        files[str(Path(asset).resolve().relative_to(layers_dir))] = file_sha256(asset)
+    record = {"module": module.name, "version": module.version, "inputs_hash": inputs_hash,
+              "seed": context.shot.params.seed, "files": dict(sorted(files.items())),
+              "sublayers": list(output.sublayers)}
+    if output.end_frame is not None:
+        record["endFrame"] = int(output.end_frame)
+    data = dict(output.layer.customLayerData)
+    data["crafter"] = record
+    output.layer.customLayerData = data
+    return save_layer(output.layer, layers_dir / module.layer)
+
+
+def build(shot: Shot, only: list[str] | None = None, force: bool = False,
+          on_event: Callable[[str, Module, Report | None], None] | None = None) -> list[Report]:
+    """Run the module graph on ``shot`` and return one report per module run or skipped.
+
+    Parameters
+    ----------
+    only : list of str, optional
+        Run just these modules; their inputs must already be built.
+    force : bool
+        Rebuild even when the inputs hash is unchanged.
+    on_event : callable, optional
+        Called as ``on_event("start"|"done", module, report)`` for a progress display.
+    """
+    modules = registry()
+    unknown = sorted(set(only or ()) - set(modules))
+    if unknown:
+        raise CrafterError(f"unknown module(s) {', '.join(unknown)}; modules are {', '.join(modules)}",
+                           "--only")
+    reports = []
+    for module in modules.values():
+        if only and module.name not in only:
+            continue
+        inputs = {}
+        for name in module.inputs:
+            path = shot.layers_dir / modules[name].layer
+            if not path.exists():
+                raise CrafterError(f"module {module.name} reads {modules[name].layer}, which is not "
+                                   f"built yet; run `crafter-stage build` without --only", str(shot.path))
+            inputs[name] = path
+        params = module.params(shot)
+        inputs_hash = _inputs_hash(module, params, shot.params.seed, inputs)
+        path = shot.layers_dir / module.layer
+        if on_event:
+            on_event("start", module, None)
+        started = time.perf_counter()
+        if not force and _is_current(read_record(path), inputs_hash, shot.layers_dir):
+            status = "skipped"
+        else:
+            _run(module, BuildContext(shot, module, params, inputs), inputs_hash)
+            status = "built"
+        report = Report(module.name, path, status, inputs_hash, time.perf_counter() - started)
+        reports.append(report)
+        if on_event:
+            on_event("done", module, report)
+    _update_stack(shot, modules)
+    _write_log(shot, reports)
+    return reports
+
+
+def stack_layers(shot: Shot, modules: dict[str, Module] | None = None) -> list[tuple[Module, Path, dict]]:
+    """Return (module, layer path, record) for every built module, strongest first."""
+    found = []
+    for module in sorted((modules or registry()).values(), key=lambda m: -m.strength):
+        path = shot.layers_dir / module.layer
+        record = read_record(path)
+        if record is not None:
+            found.append((module, path, record))
+    return found
+
+
+def _update_stack(shot: Shot, modules: dict[str, Module]) -> None:
+    layers, end_frames = [], []
+    for module, path, record in stack_layers(shot, modules):
+        layers.extend(shot.layers_dir / relative for relative in record.get("sublayers", []))
+        layers.append(path)
+        if "endFrame" in record:
+            end_frames.append(record["endFrame"])
+    shot.update_stack(layers, max(end_frames) if end_frames else None)
+
+
+def _write_log(shot: Shot, reports: list[Report]) -> None:
+    # Timings live here, not in the layers, so that rebuilding gives byte-identical layers.
+    log_path = shot.layers_dir / BUILD_LOG
+    log = json.loads(log_path.read_text()) if log_path.exists() else {}
+    for report in reports:
+        log[report.module] = report.to_json()
+    write_text(log_path, json.dumps(log, indent=2, sort_keys=True) + "\n")
+
+
+def read_log(shot: Shot) -> dict:
+    """Return the last build's per-module report (module -> dict), empty if never built."""
+    log_path = shot.layers_dir / BUILD_LOG
+    return json.loads(log_path.read_text()) if log_path.exists() else {}

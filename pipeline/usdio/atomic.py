@@ -1,0 +1,78 @@
+"""Atomic writes: a temp file in the target's folder, then ``os.replace``.
+
+A reader (or a rerun after ``kill -9``) sees either the old file or the complete new one,
+never a partial file. Temp names keep the extension so USD picks the right file format.
+"""
+import hashlib
+import io
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+from pxr import Sdf
+
+
+def _temp_path(target: Path) -> Path:
+    handle, name = tempfile.mkstemp(prefix=f".{target.stem}.", suffix=target.suffix or ".tmp",
+                                    dir=target.parent)
+    os.close(handle)
+    return Path(name)
+
+
+def write_bytes(target: Path, data: bytes) -> Path:
+    """Write ``data`` to ``target`` atomically and return ``target``."""
+    target.parent.mkdir(parents=True, exist_ok=True)
+    temp = _temp_path(target)
+    try:
+        with open(temp, "wb") as handle:
+            handle.write(data)
+            handle.flush()
+            os.fsync(handle.fileno())
+        os.replace(temp, target)
+    finally:
+        temp.unlink(missing_ok=True)
+    return target
+
+
+def write_text(target: Path, text: str) -> Path:
+    """Write UTF-8 ``text`` to ``target`` atomically and return ``target``."""
+    return write_bytes(target, text.encode("utf-8"))
+
+
+def save_layer(layer: Sdf.Layer, target: Path) -> Path:
+    """Export ``layer`` to ``target`` atomically (format from the extension) and return it.
+
+    A layer already open at ``target`` in this process is reloaded so later opens see the
+    new content rather than USD's cached copy.
+    """
+    target.parent.mkdir(parents=True, exist_ok=True)
+    temp = _temp_path(target)
+    try:
+        if not layer.Export(str(temp)):
+            raise OSError(f"USD could not write {temp}")
+        with open(temp, "rb") as handle:
+            os.fsync(handle.fileno())
+        os.replace(temp, target)
+    finally:
+        temp.unlink(missing_ok=True)
+    cached = Sdf.Layer.Find(str(target))
+    if cached is not None:
+        cached.Reload(force=True)
+    return target
+
+
+def file_sha256(path: Path) -> str:
+    """Return the hex SHA-256 of a file's bytes."""
+    digest = hashlib.sha256()
+    with open(path, "rb") as handle:
+        for block in iter(lambda: handle.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
+
+
+def save_npy(array: np.ndarray, target: Path) -> Path:
+    """Write ``array`` as a ``.npy`` file atomically (byte-deterministic) and return ``target``."""
+    buffer = io.BytesIO()
+    np.save(buffer, np.ascontiguousarray(array), allow_pickle=False)
+    return write_bytes(target, buffer.getvalue())
