@@ -1,0 +1,201 @@
+"""Scene labels and grounding: phrases -> scene labels -> concrete instances.
+
+One lexicon serves the parser, the bracket reader and the validator, so a word
+means the same object whichever backend produced it.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+import numpy as np
+
+from pipeline.plot.orders import Order
+
+# Word or phrase (normalised) -> labels meaning the same thing, best first.
+SYNONYMS: dict[str, tuple[str, ...]] = {
+    "couch": ("sofa",), "settee": ("sofa",), "loveseat": ("sofa",), "love_seat": ("sofa",),
+    "divan": ("sofa",), "sofa_bed": ("sofa",),
+    "telly": ("tv",), "television": ("tv",), "tele": ("tv",), "tv_set": ("tv",), "tv_screen": ("tv",),
+    "flat_screen": ("tv",), "flatscreen": ("tv",), "screen": ("tv",), "television_set": ("tv",),
+    "bookcase": ("bookshelf",), "bookshelves": ("bookshelf",), "shelf": ("bookshelf",),
+    "shelves": ("bookshelf",), "book_shelf": ("bookshelf",),
+    "closet": ("wardrobe",), "cupboard": ("wardrobe",), "armoire": ("wardrobe",), "dresser": ("wardrobe",),
+    "bedside_table": ("nightstand",), "night_stand": ("nightstand",), "bedside": ("nightstand",),
+    "nightstand": ("nightstand",), "night_table": ("nightstand",),
+    "doorway": ("door",), "entrance": ("door",), "front_door": ("door",), "exit": ("door",),
+    "entry": ("door",), "threshold": ("door",),
+    "houseplant": ("plant",), "pot_plant": ("plant",), "potted_plant": ("plant",), "fern": ("plant",),
+    "ficus": ("plant",), "flower": ("plant",), "flowers": ("plant",),
+    "floor_lamp": ("lamp",), "light": ("lamp",), "standing_lamp": ("lamp",),
+    "recliner": ("armchair", "chair"), "easy_chair": ("armchair",), "arm_chair": ("armchair",),
+    "seat": ("chair", "armchair", "sofa", "stool", "bench"),
+    "chair": ("chair", "armchair", "stool"),
+    "stool": ("stool", "chair"),
+    "table": ("table", "coffee_table", "desk"),
+    "coffee_table": ("coffee_table", "table"),
+    "desk": ("desk", "table"),
+    "bar": ("counter",), "register": ("counter",), "till": ("counter",), "countertop": ("counter",),
+    "counter": ("counter", "countertop"),
+    "mattress": ("bed",), "bunk": ("bed",),
+    "windowsill": ("window",), "window_sill": ("window",),
+}
+
+SITTABLE = ("chair", "armchair", "sofa", "stool", "bench", "bed")
+LIEABLE = ("bed", "sofa")
+
+
+def normalise(phrase: str) -> str:
+    """Return a phrase as a label key: lower case, no article, words joined by ``_``.
+
+    Parameters
+    ----------
+    phrase : str
+        E.g. ``"the Coffee Table"``, ``"shower-stall"``.
+
+    Returns
+    -------
+    str
+        E.g. ``"coffee_table"``, ``"shower_stall"``.
+    """
+    words = re.findall(r"[a-z0-9]+", phrase.lower())
+    while words and words[0] in ("the", "a", "an", "his", "her", "their", "its"):
+        words = words[1:]
+    return "_".join(words)
+
+
+@dataclass(frozen=True)
+class SceneLabels:
+    """The scene's object labels and the instance names under each label.
+
+    Parameters
+    ----------
+    instances : dict of str to list of str
+        Label -> instance (prim) names, e.g. ``{"chair": ["Chair_01", "Chair_02"]}``.
+    """
+
+    instances: dict[str, list[str]]
+
+    @property
+    def labels(self) -> list[str]:
+        """Return the labels in the scene, as given."""
+        return list(self.instances)
+
+    def find(self, phrase: str) -> str | None:
+        """Return the label spelled like ``phrase`` (case, spaces, ``-``/``_`` ignored), or None."""
+        key = normalise(phrase)
+        for label in self.instances:
+            if normalise(label) == key:
+                return label
+        return None
+
+    def sittable(self) -> list[str]:
+        """Return the labels one can sit on, in preference order."""
+        return [label for name in SITTABLE if (label := self.find(name))]
+
+    def lieable(self) -> list[str]:
+        """Return the labels one can lie on, in preference order."""
+        return [label for name in LIEABLE if (label := self.find(name))]
+
+
+def lexicon_label(phrase: str, labels: SceneLabels) -> str | None:
+    """Return the scene label ``phrase`` names exactly or by the synonym lexicon, or None.
+
+    Parameters
+    ----------
+    phrase : str
+        A noun or noun phrase ("couch", "coffee table", "the telly").
+    labels : SceneLabels
+        The scene's labels.
+
+    Returns
+    -------
+    str or None
+        A key of ``labels.instances``.
+    """
+    key = normalise(phrase)
+    if not key:
+        return None
+    exact = labels.find(key)
+    if exact:
+        return exact
+    candidates = list(SYNONYMS.get(key, ()))
+    if key.endswith("s") and not candidates:
+        candidates = [key[:-1], *SYNONYMS.get(key[:-1], ())]
+    for candidate in candidates:
+        found = labels.find(candidate)
+        if found:
+            return found
+    return None
+
+
+def resolve_label(phrase: str, labels: SceneLabels, use_embedding: bool = True) -> tuple[str | None, str]:
+    """Return the label ``phrase`` means and how it was found.
+
+    Parameters
+    ----------
+    phrase : str
+        The target as written.
+    labels : SceneLabels
+        The scene's labels.
+    use_embedding : bool
+        Fall back on sentence-embedding similarity (loads the model on first use).
+
+    Returns
+    -------
+    label : str or None
+        A key of ``labels.instances``; None when nothing means the same.
+    how : str
+        ``"exact"``, ``"synonym"``, ``"embedding"`` or ``"none"``.
+    """
+    if labels.find(phrase):
+        return labels.find(phrase), "exact"
+    found = lexicon_label(phrase, labels)
+    if found:
+        return found, "synonym"
+    if use_embedding and labels.instances:
+        from pipeline.plot.embed import best_label
+
+        found, _ = best_label(phrase, labels.labels)
+        if found:
+            return found, "embedding"
+    return None, "none"
+
+
+def choose_instance(
+    order: Order, labels: SceneLabels, rng: np.random.Generator, previous: str | None = None
+) -> tuple[Order, str | None]:
+    """Return the order with the concrete scene instance it goes to.
+
+    A walk draws one instance of its label at random (upstream: a random instance
+    of the class); sit, lie and stand keep the instance of the walk before them.
+
+    Parameters
+    ----------
+    order : Order
+        A validated order.
+    labels : SceneLabels
+        The scene's labels and instances.
+    rng : numpy.random.Generator
+        Seeded from (shot seed, "orders", character, order index).
+    previous : str or None
+        The instance chosen for the previous order of the same character.
+
+    Returns
+    -------
+    order : Order
+        The same order.
+    instance : str or None
+        An instance name under ``order.target``; None for random points and
+        interactions.
+    """
+    if order.kind in ("sit", "lie", "stand"):
+        if previous is not None and order.target is not None and previous in labels.instances.get(order.target, ()):
+            return order, previous
+    if order.kind == "interact" or order.target is None:
+        return order, None
+    names = labels.instances.get(order.target) or []
+    if not names:
+        return order, None
+    return order, names[int(rng.integers(len(names)))]
