@@ -1,0 +1,127 @@
+"""SceneGrid (DESIGN §4): the walkable grid, the SDF and the object table of one scene."""
+import time
+from dataclasses import dataclass, field
+from typing import Sequence
+
+import numpy as np
+
+from pipeline.errors import SceneError
+from pipeline.scene.navmesh import WalkableGrid, bake_walkable
+from pipeline.scene.sdf import SdfGrid, bake_sdf
+
+# Labels whose meshes enclose the room: solid across their thickness, never filled whole.
+SHELL_LABELS = frozenset({"wall", "walls", "ceiling"})
+
+Mesh = tuple[np.ndarray, np.ndarray]
+
+
+@dataclass
+class ObjectInfo:
+    """One scene object as the modules see it.
+
+    Attributes
+    ----------
+    name : str
+        Prim name.
+    label : str
+        Semantic class ("sofa", "floor", ...).
+    prim_path : str
+        Path of the object's prim in the shot.
+    bounds : (2, 3) float64
+        World-space box, metres.
+    affordance : dict or None
+        Seat surface, height, facing where sittable/lieable.
+    """
+
+    name: str
+    label: str
+    prim_path: str
+    bounds: np.ndarray
+    affordance: dict | None = None
+
+
+@dataclass
+class SceneGrid:
+    """Everything baked from a scene's geometry.
+
+    Attributes
+    ----------
+    walkable : WalkableGrid
+    sdf : SdfGrid
+    objects : list of ObjectInfo
+    bake_seconds : dict
+        Wall time of each bake, ``{"sdf": s, "walkable": s}``.
+    """
+
+    walkable: WalkableGrid
+    sdf: SdfGrid
+    objects: list[ObjectInfo]
+    bake_seconds: dict = field(default_factory=dict)
+
+    def object(self, name: str) -> ObjectInfo:
+        """Return the object called ``name``; SceneError naming the known ones if none."""
+        for info in self.objects:
+            if info.name == name:
+                return info
+        raise SceneError(f"no object named {name!r}; known objects: "
+                         f"{', '.join(sorted(o.name for o in self.objects))}", where=name)
+
+
+def mesh_bounds(meshes: Sequence[Mesh]) -> np.ndarray:
+    """Return the box around all vertices of ``meshes``, (2, 3) float64 metres."""
+    points = np.concatenate([np.asarray(v, dtype=np.float64).reshape(-1, 3) for v, _ in meshes])
+    return np.stack([points.min(axis=0), points.max(axis=0)])
+
+
+def bake_scene_grid(objects: Sequence[tuple[str, str, str, Sequence[Mesh]]], bounds: np.ndarray,
+                    floor_labels: frozenset[str] | set[str] = frozenset({"floor"}),
+                    cell: float = 0.05, agent_radius: float = 0.15) -> SceneGrid:
+    """Return the scene's SDF, walkable grid and object table.
+
+    Floor objects feed the floor raster only (the floor is solid below z = 0 through
+    the SDF's floor slab); every other object (walls, ceiling, furniture) is solid.
+    Objects labelled as in ``SHELL_LABELS`` are baked as shells (``bake_sdf(shell=...)``).
+
+    Parameters
+    ----------
+    objects : sequence of (name, label, prim_path, meshes)
+        ``meshes`` is a list of world-space ``((v, 3) float, (f, 3) int)``, metres.
+    bounds : (2, 3) float
+        SDF grid box, metres; include room below z = 0 for the floor slab.
+    floor_labels : set of str
+        Labels of walkable floor objects.
+    cell : float
+        Cell size of both grids, metres.
+    agent_radius : float
+        Walkable erosion radius, metres.
+
+    Returns
+    -------
+    SceneGrid
+    """
+    floor_meshes, obstacle_meshes, shell, infos = [], [], [], []
+    for name, label, prim_path, meshes in objects:
+        meshes = [m for m in meshes if len(np.asarray(m[1]).reshape(-1, 3))]
+        if not meshes:
+            raise SceneError(f"object {name!r} has no triangles; give it a mesh or remove it",
+                             where=prim_path)
+        infos.append(ObjectInfo(name=name, label=label, prim_path=prim_path, bounds=mesh_bounds(meshes)))
+        if label in floor_labels:
+            floor_meshes.extend(meshes)
+            continue
+        vertices = np.concatenate([np.asarray(v, dtype=np.float64).reshape(-1, 3) for v, _ in meshes])
+        offsets = np.cumsum([0] + [len(np.asarray(v).reshape(-1, 3)) for v, _ in meshes[:-1]])
+        faces = np.concatenate([np.asarray(f, dtype=np.int64).reshape(-1, 3) + o
+                                for (_, f), o in zip(meshes, offsets)])
+        obstacle_meshes.append((vertices, faces))
+        shell.append(label in SHELL_LABELS)
+    if not floor_meshes:
+        raise SceneError(f"no object is labelled as floor ({', '.join(sorted(floor_labels))}); "
+                         f"label the floor object or pass its label in floor_labels")
+    started = time.perf_counter()
+    sdf = bake_sdf(obstacle_meshes, bounds, cell=cell, floor_solid=True, shell=shell)
+    baked_sdf = time.perf_counter()
+    walkable = bake_walkable(floor_meshes, sdf, cell=cell, agent_radius=agent_radius)
+    done = time.perf_counter()
+    return SceneGrid(walkable=walkable, sdf=sdf, objects=infos,
+                     bake_seconds={"sdf": baked_sdf - started, "walkable": done - baked_sdf})

@@ -1,0 +1,153 @@
+"""Voxelise triangle soups: surface voxels and a fill that needs no watertight mesh.
+
+Furniture meshes have open bottoms, holes, mixed winding and thin legs, so the
+interior is found from the voxelised surface alone: a cell is inside an object when
+axis rays in at least 5 of the 6 directions (±x, ±y, ±z) meet that object's surface.
+An open bottom or a small hole spoils one direction at most; the space under a table
+top sees the top (+z) and at most two legs, never five.
+"""
+import numpy as np
+
+# Upper bound on lattice points generated at once (memory ~ 24 bytes a point).
+_POINTS_PER_CHUNK = 2_000_000
+
+
+def surface_points(vertices: np.ndarray, faces: np.ndarray, spacing: float) -> np.ndarray:
+    """Return points sampled on every triangle on a barycentric lattice.
+
+    Each triangle is cut into ``n`` steps along its edges, with ``n`` the smallest
+    integer that makes every lattice step at most ``spacing``; the lattice includes the
+    corners and edges. Deterministic (no random draws).
+
+    Parameters
+    ----------
+    vertices : (v, 3) float
+        Metres, world space.
+    faces : (f, 3) int
+        Vertex indices.
+    spacing : float
+        Largest distance between neighbouring lattice points, metres.
+
+    Returns
+    -------
+    points : (p, 3) float64
+        Metres, world space.
+    """
+    vertices = np.asarray(vertices, dtype=np.float64)
+    faces = np.asarray(faces, dtype=np.int64).reshape(-1, 3)
+    if len(faces) == 0:
+        return np.zeros((0, 3))
+    corners = vertices[faces]
+    edge_a = corners[:, 1] - corners[:, 0]
+    edge_b = corners[:, 2] - corners[:, 0]
+    longest = np.max(
+        np.linalg.norm(np.stack([edge_a, edge_b, corners[:, 2] - corners[:, 1]], 1), axis=2), axis=1
+    )
+    steps = np.maximum(1, np.ceil(longest / spacing)).astype(np.int64)
+    chunks = []
+    for n in np.unique(steps):
+        i, j = np.nonzero(np.add.outer(np.arange(n + 1), np.arange(n + 1)) <= n)
+        weight_a = (i / n)[None, :, None]
+        weight_b = (j / n)[None, :, None]
+        group = np.flatnonzero(steps == n)
+        per_chunk = max(1, _POINTS_PER_CHUNK // len(i))
+        for start in range(0, len(group), per_chunk):
+            rows = group[start:start + per_chunk]
+            points = (corners[rows, 0][:, None] + weight_a * edge_a[rows][:, None]
+                      + weight_b * edge_b[rows][:, None])
+            chunks.append(points.reshape(-1, 3))
+    return np.concatenate(chunks)
+
+
+def surface_samples(vertices: np.ndarray, faces: np.ndarray, origin: np.ndarray, cell: float,
+                    shape: tuple[int, int, int]) -> tuple[np.ndarray, np.ndarray]:
+    """Return the surface sample points that fall in the grid and the cells they fall in.
+
+    The surface is sampled at ``cell / 2`` spacing (see :func:`surface_points`), so
+    thin parts (3 cm legs, 1 cm panels) still mark at least one cell.
+
+    Parameters
+    ----------
+    vertices : (v, 3) float
+        Metres, world space.
+    faces : (f, 3) int
+        Vertex indices.
+    origin : (3,) float
+        World position of cell (0, 0, 0)'s centre, metres.
+    cell : float
+        Cell size, metres.
+    shape : (3,) int
+        Grid size in cells.
+
+    Returns
+    -------
+    flat_index : (p,) int64
+        Raveled (C order) index of each sample's cell.
+    points : (p, 3) float64
+        The samples, metres; those outside the grid are dropped.
+    """
+    points = surface_points(vertices, faces, cell / 2)
+    index = np.floor((points - np.asarray(origin)) / cell + 0.5).astype(np.int64)
+    inside = np.all((index >= 0) & (index < np.asarray(shape)), axis=1)
+    return np.ravel_multi_index(tuple(index[inside].T), shape), points[inside]
+
+
+def fill_interior(surface: np.ndarray, min_hits: int = 5) -> np.ndarray:
+    """Return the solid cells of one object: its surface plus the cells it encloses.
+
+    Only the object's own bounding box of surface cells is examined, so the cost
+    follows the object's size, not the grid's.
+
+    Parameters
+    ----------
+    surface : (nx, ny, nz) bool
+        The object's surface cells.
+    min_hits : int
+        How many of the 6 axis directions must meet the surface for a cell to count
+        as inside.
+
+    Returns
+    -------
+    solid : (nx, ny, nz) bool
+    """
+    solid = surface.copy()
+    if not surface.any():
+        return solid
+    occupied = np.nonzero(surface)
+    box = tuple(slice(int(axis.min()), int(axis.max()) + 1) for axis in occupied)
+    local = surface[box]
+    hits = np.zeros(local.shape, dtype=np.uint8)
+    for axis in range(3):
+        hits += np.logical_or.accumulate(local, axis=axis)
+        hits += np.flip(np.logical_or.accumulate(np.flip(local, axis), axis=axis), axis)
+    solid[box] |= hits >= min_hits
+    return solid
+
+
+def fill_thin_gaps(surface: np.ndarray, max_gap_cells: int) -> np.ndarray:
+    """Return the surface plus every cell lying between two surface cells along an axis
+    no more than ``max_gap_cells`` apart.
+
+    This fills the thickness of walls and slabs but not the room they enclose, which a
+    six-ray vote would fill.
+
+    Parameters
+    ----------
+    surface : (nx, ny, nz) bool
+        Surface cells of walls, ceiling or similar shells.
+    max_gap_cells : int
+        Largest distance between the two bounding surface cells, in cells.
+
+    Returns
+    -------
+    solid : (nx, ny, nz) bool
+    """
+    solid = surface.copy()
+    for axis in range(3):
+        length = surface.shape[axis]
+        position = np.arange(length).reshape([-1 if k == axis else 1 for k in range(3)])
+        before = np.maximum.accumulate(np.where(surface, position, -length), axis=axis)
+        after = np.flip(np.minimum.accumulate(np.flip(np.where(surface, position, 2 * length), axis),
+                                              axis=axis), axis)
+        solid |= after - before <= max_gap_cells
+    return solid
