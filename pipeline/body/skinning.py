@@ -1,0 +1,71 @@
+"""Linear blend skinning of the body mesh, the markers, the proxy or any vertex subset (numpy)."""
+
+import numpy as np
+
+from pipeline.body.quaternion import rigid_inverse
+
+#: Frames skinned per block, so the (V, 12 * frames) blend stays around 100 MB for the full mesh.
+FRAMES_PER_BLOCK = 64
+
+
+def skinning_transforms(body, world):
+    """Return the joint skinning transforms ``world @ inv(bind)``.
+
+    Parameters
+    ----------
+    body : BodyModel
+    world : (T, J, 4, 4) float
+        World joint transforms from :func:`pipeline.body.kinematics.forward_kinematics`.
+
+    Returns
+    -------
+    (T, J, 4, 4) float32
+    """
+    return (np.asarray(world, dtype=np.float64) @ rigid_inverse(body.bind_transforms)).astype(np.float32)
+
+
+def _influences(body, which):
+    if isinstance(which, str):
+        if which == "body":
+            return body.rest_vertices, body.skin_indices, body.skin_weights
+        if which == "markers":
+            ids = body.marker_vertices
+        elif which == "proxy":
+            return body.proxy_vertices, body.proxy_skin_indices, body.proxy_skin_weights
+        else:
+            raise ValueError(f"which must be 'body', 'markers', 'proxy' or vertex ids, not {which!r}")
+    else:
+        ids = np.asarray(which, dtype=np.int64)
+    return body.rest_vertices[ids], body.skin_indices[ids], body.skin_weights[ids]
+
+
+def skin(body, world, which="body"):
+    """Return skinned vertex positions by linear blend skinning.
+
+    Parameters
+    ----------
+    body : BodyModel
+    world : (T, J, 4, 4) float
+        World joint transforms, metres.
+    which : {"body", "markers", "proxy"} or (n,) int
+        The full body mesh, the 67 markers, the 369-vertex proxy, or body vertex ids.
+
+    Returns
+    -------
+    (T, n, 3) float32
+        World positions, metres.
+    """
+    rest, indices, weights = _influences(body, which)
+    transforms = skinning_transforms(body, world)
+    frames, joints = transforms.shape[:2]
+    dense = np.zeros((len(rest), joints), dtype=np.float32)
+    np.add.at(dense, (np.arange(len(rest))[:, None], indices), weights)
+    out = np.empty((frames, len(rest), 3), dtype=np.float32)
+    for start in range(0, frames, FRAMES_PER_BLOCK):
+        block = transforms[start:start + FRAMES_PER_BLOCK, :, :3, :]  # (B, J, 3, 4)
+        count = len(block)
+        # Blend the 3x4 matrices per vertex with one BLAS product: (n, J) @ (J, B*12).
+        blended = (dense @ block.transpose(1, 0, 2, 3).reshape(joints, count * 12)).reshape(len(rest), count, 3, 4)
+        posed = np.einsum("nbij,nj->bni", blended[..., :3], rest) + blended[..., 3].transpose(1, 0, 2)
+        out[start:start + count] = posed
+    return out
