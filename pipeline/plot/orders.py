@@ -69,11 +69,14 @@ class OrderSet:
         Every change made by parsing or validation.
     plot : str
         The plot text the orders came from ("" for hand-written orders).
+    genders : dict of str to str
+        Name -> "male"/"female" where known (the parser discovers them).
     """
 
     characters: dict[str, list[Order]]
     repairs: list[Repair] = field(default_factory=list)
     plot: str = ""
+    genders: dict[str, str] = field(default_factory=dict)
 
     def to_json(self) -> dict:
         """Return the JSON shape of issue 3 (``target_path`` left None for the wiring).
