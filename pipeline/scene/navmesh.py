@@ -288,8 +288,8 @@ def navmesh_geometry(grid: WalkableGrid) -> tuple[np.ndarray, np.ndarray, np.nda
     """
     padded = np.pad(grid.walkable, ((1, 1), (0, 0))).astype(np.int8)
     change = np.diff(padded, axis=0)
-    start_i, start_j = np.nonzero(change.T == 1)
-    end_i, _ = np.nonzero(change.T == -1)
+    start_j, start_i = np.nonzero(change.T == 1)
+    _, end_i = np.nonzero(change.T == -1)
     # nonzero on the transpose lists runs row by row (j), ordered along x: starts and
     # ends pair up in order.
     corner_i = np.stack([start_i, end_i, end_i, start_i], axis=1)

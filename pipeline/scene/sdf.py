@@ -298,14 +298,18 @@ def signed_distance(solid: np.ndarray, surface: np.ndarray, surface_point: np.nd
     depth = np.minimum(boundary, distance_via(nearest_surface))
     values = np.where(solid, -depth, np.maximum(outside, 0.0))
     # A surface cell whose centre lies beyond the surface, on the free side, is outside
-    # the object; keep it solid only where the object is thinner than a cell (no solid
-    # cell behind it), so thin legs and panels stay negative.
+    # the object when solid cells lie behind it. With nothing solid behind, the object
+    # is thinner than a cell (a 3 cm leg, a panel): it is kept a full cell thick, so its
+    # zero level lies on the cell's faces and it stays negative under interpolation.
     cells = np.argwhere(surface)
     index = tuple(cells.T)
     beyond = centres[index] - surface_point[index]
     outward = nearest_free[(slice(None),) + index].T - cells
     step = np.rint(outward / np.maximum(np.abs(outward).max(axis=1, keepdims=True), 1)).astype(np.int64)
     behind = np.clip(cells - step, 0, np.array(solid.shape) - 1)
-    flip = (np.einsum("ij,ij->i", beyond, outward) > 0) & solid[tuple(behind.T)]
+    backed = solid[tuple(behind.T)]
+    flip = (np.einsum("ij,ij->i", beyond, outward) > 0) & backed
     values[tuple(cells[flip].T)] = np.linalg.norm(beyond[flip], axis=1)
+    thin = tuple(cells[~backed].T)
+    values[thin] = np.minimum(values[thin], -half)
     return values.astype(np.float32)
