@@ -39,8 +39,8 @@ def _top_cells(meshes: list[tuple[np.ndarray, np.ndarray]]) -> tuple[np.ndarray,
     keep = double_area > 1e-12
     triangles, cross, double_area = triangles[keep], cross[keep], double_area[keep]
     flat = np.abs(cross[:, 2]) / double_area > 0.9
-    # About 3 samples per cell of surface, fixed seed: same mesh, same affordance.
-    count = int(np.clip(0.5 * double_area.sum() / CELL_M ** 2 * 3, 2_000, 400_000))
+    # About 8 samples per cell of surface (an empty top cell would show what is below), fixed seed: same mesh, same affordance.
+    count = int(np.clip(0.5 * double_area.sum() / CELL_M ** 2 * 8, 2_000, 600_000))
     rng = np.random.default_rng(0)
     chosen = rng.choice(len(triangles), size=count, p=double_area / double_area.sum())
     a, b = rng.random((2, count))
@@ -170,7 +170,8 @@ def estimate_affordance(obj: SceneObject) -> Affordance | None:
     if surface is None:
         return None
     axes = _footprint_axes(cells[:, :2])
-    seat_centre = surface[:, :2].mean(axis=0)
+    seat_cells = horizontal & (np.abs(cells[:, 2] - height) <= 0.03)
+    seat_centre = cells[seat_cells, :2].mean(axis=0)
     tall = cells[cells[:, 2] > height + BACKREST_RISE_M, :2]
     if obj.label not in LIE_LABELS and len(tall) >= 4:
         away = seat_centre - tall.mean(axis=0)

@@ -112,9 +112,12 @@ def catalog_item(item_id: str, library: Path = LIBRARY_PATH) -> CatalogItem:
     return items[item_id]
 
 
-def _parse_mtl(text: str, folder: PurePosixPath, archive: zipfile.ZipFile,
-               prefix: str) -> dict[str, Material]:
-    """Return the MTL's materials by name: Kd, d/Tr, Ns -> roughness, map_Kd bytes."""
+def parse_mtl(text: str, read_texture, prefix: str) -> dict[str, Material]:
+    """Return the MTL's materials by name: Kd, d/Tr, Ns -> roughness, map_Kd bytes.
+
+    ``read_texture(file_name) -> bytes | None`` fetches a map_Kd file next to the MTL (only
+    the file name is used: some MTLs name absolute Windows paths).
+    """
     materials: dict[str, dict] = {}
     current = None
     for raw in text.splitlines():
@@ -136,17 +139,13 @@ def _parse_mtl(text: str, folder: PurePosixPath, archive: zipfile.ZipFile,
             current["Ns"] = float(rest.split()[0])
         elif key == "map_Kd":
             current["map_Kd"] = rest.split()[-1] if rest else None
-    names = set(archive.namelist())
     result = {}
     for name, values in materials.items():
         texture = texture_name = None
-        map_path = values.get("map_Kd")
-        if map_path:
-            # Some MTLs name absolute Windows paths: only files inside the zip count.
-            member = str(folder / PurePosixPath(map_path.replace("\\", "/")).name)
-            if member in names:
-                texture = archive.read(member)
-                texture_name = PurePosixPath(member).name
+        if values.get("map_Kd"):
+            texture_name = PurePosixPath(values["map_Kd"].replace("\\", "/")).name
+            texture = read_texture(texture_name)
+            texture_name = texture_name if texture is not None else None
         # Blinn-Phong exponent -> roughness: the usual sqrt(2 / (Ns + 2)) mapping.
         roughness = float(np.clip(np.sqrt(2.0 / (values["Ns"] + 2.0)), 0.05, 1.0))
         result[name] = Material(name=_safe_name(f"{prefix}_{name}"),
@@ -162,15 +161,17 @@ def _safe_name(text: str) -> str:
     return name if name and not name[0].isdigit() else f"_{name}"
 
 
-def _parse_obj(text: str) -> tuple[np.ndarray, np.ndarray, list[tuple[str, np.ndarray]], str | None]:
-    """Return OBJ positions (n, 3), texcoords (t, 2), per-material corner arrays and mtllib.
+def parse_obj(text: str) -> tuple[np.ndarray, np.ndarray, list[tuple[str, str, np.ndarray]], str | None]:
+    """Return OBJ positions (n, 3), texcoords (t, 2), corner arrays per (object, material), mtllib.
 
-    Each corner array is ``(m, 3, 2)`` int64: (position, texcoord) 0-based per triangle
-    corner, texcoord -1 where absent. Polygons are fan-triangulated.
+    Each group is ``(object name, material name, corners)``; corners are ``(m, 3, 2)``
+    int64: (position, texcoord) 0-based per triangle corner, texcoord -1 where absent.
+    Objects are named by ``o`` (or ``g``) lines. Polygons are fan-triangulated.
     """
     positions, texcoords = [], []
-    corners_by_material: dict[str, list] = {}
-    current: list = corners_by_material.setdefault("default", [])
+    corners_by_group: dict[tuple[str, str], list] = {}
+    object_name, material_name = "default", "default"
+    current: list = corners_by_group.setdefault((object_name, material_name), [])
     mtllib = None
     for line in text.splitlines():
         if line.startswith("v "):
@@ -190,15 +191,20 @@ def _parse_obj(text: str) -> tuple[np.ndarray, np.ndarray, list[tuple[str, np.nd
                 polygon.append((vertex, texture))
             for k in range(1, len(polygon) - 1):
                 current.append((polygon[0], polygon[k], polygon[k + 1]))
-        elif line.startswith("usemtl"):
-            current = corners_by_material.setdefault(line.split(maxsplit=1)[1].strip(), [])
+        elif line.startswith(("usemtl", "o ", "g ")):
+            value = line.split(maxsplit=1)[1].strip() if len(line.split()) > 1 else "default"
+            if line.startswith("usemtl"):
+                material_name = value
+            else:
+                object_name = value
+            current = corners_by_group.setdefault((object_name, material_name), [])
         elif line.startswith("mtllib"):
             mtllib = line.split(maxsplit=1)[1].strip()
     position_array = np.array(positions, dtype=np.float64).reshape(-1, 3)
     texcoord_array = np.array([t + ["0"] * (2 - len(t)) for t in texcoords],
                               dtype=np.float64).reshape(-1, 2)
-    groups = [(name, np.array(corners, dtype=np.int64).reshape(-1, 3, 2))
-              for name, corners in corners_by_material.items() if corners]
+    groups = [(obj, material, np.array(corners, dtype=np.int64).reshape(-1, 3, 2))
+              for (obj, material), corners in corners_by_group.items() if corners]
     return position_array, texcoord_array, groups, mtllib
 
 
@@ -211,41 +217,61 @@ def _unit_model(item_id: str, library: Path) -> tuple[MeshPart, ...]:
     item = catalog_item(item_id, library)
     folder = PurePosixPath(item.model).parent
     with zipfile.ZipFile(library) as archive:
-        positions, texcoords, groups, mtllib = _parse_obj(
+        positions, texcoords, by_object, mtllib = parse_obj(
             archive.read(item.model).decode("utf-8", errors="replace"))
+        members = set(archive.namelist())
+
+        def read_texture(file_name: str) -> bytes | None:
+            member = str(folder / file_name)
+            return archive.read(member) if member in members else None
+
         materials = {}
-        if mtllib and str(folder / mtllib) in archive.namelist():
-            materials = _parse_mtl(archive.read(str(folder / mtllib)).decode("utf-8", "replace"),
-                                   folder, archive, item_id)
+        if mtllib and str(folder / mtllib) in members:
+            materials = parse_mtl(archive.read(str(folder / mtllib)).decode("utf-8", "replace"),
+                                  read_texture, item_id)
+    # A catalog model is one object: merge its OBJ groups by material.
+    merged: dict[str, list] = {}
+    for _, material_name, corners in by_object:
+        merged.setdefault(material_name, []).append(corners)
+    groups = [(name, np.concatenate(chunks)) for name, chunks in merged.items()]
     if not groups:
         raise SceneError(f"model {item.model} has no faces; expected an OBJ with faces "
                          "(reinstall sweethome3d-furniture)", where=str(library))
     if item.model_rotation is not None:
         positions = positions @ np.array(item.model_rotation).T
-    used = np.unique(np.concatenate([corners[..., 0].ravel() for _, corners in groups]))
+    used = np.unique(np.concatenate([corners[..., 0].ravel() for _, _, corners in by_object]))
     low, high = positions[used].min(axis=0), positions[used].max(axis=0)
     centre = np.array([(low[0] + high[0]) / 2, low[1], (low[2] + high[2]) / 2])
     unit = (positions - centre) / np.maximum(high - low, 1e-9)
     unit = unit @ _Y_UP_TO_Z_UP.T
-    parts = []
-    for name, corners in groups:
-        material = materials.get(name) or Material(
-            name=_safe_name(f"{item_id}_{name}"), diffuse_rgb=np.full(3, 0.7))
-        has_uv = bool(len(texcoords)) and bool(np.all(corners[..., 1] >= 0))
-        keys = corners.reshape(-1, 2) if has_uv else corners[..., 0].reshape(-1, 1)
-        unique, inverse = np.unique(keys, axis=0, return_inverse=True)
-        vertices = unit[unique[:, 0]].astype(np.float32)
-        uvs = None
-        if has_uv:
-            uvs = texcoords[unique[:, 1]].astype(np.float32)
-            # This library's v runs downwards relative to USD's st (stack notes, Assets).
+    # This library's v runs downwards relative to USD's st (stack notes, Assets): flip it.
+    parts = tuple(mesh_part(unit, texcoords, corners, materials.get(name) or Material(
+        name=_safe_name(f"{item_id}_{name}"), diffuse_rgb=np.full(3, 0.7)), flip_v=True)
+        for name, corners in groups)
+    for part in parts:
+        for array in (part.vertices, part.faces, part.uvs):
+            if array is not None:
+                array.setflags(write=False)
+    return parts
+
+
+def mesh_part(positions: np.ndarray, texcoords: np.ndarray, corners: np.ndarray,
+              material: Material, flip_v: bool) -> MeshPart:
+    """Return one MeshPart from OBJ arrays (see :func:`parse_obj`), one vertex per (v, vt) pair.
+
+    ``positions`` (n, 3) are used as given (metres). UVs are kept when every corner has one;
+    ``flip_v`` maps v to 1 - v.
+    """
+    has_uv = bool(len(texcoords)) and bool(np.all(corners[..., 1] >= 0))
+    keys = corners.reshape(-1, 2) if has_uv else corners[..., 0].reshape(-1, 1)
+    unique, inverse = np.unique(keys, axis=0, return_inverse=True)
+    uvs = None
+    if has_uv:
+        uvs = texcoords[unique[:, 1]].astype(np.float32)
+        if flip_v:
             uvs[:, 1] = 1.0 - uvs[:, 1]
-            uvs.setflags(write=False)
-        faces = inverse.reshape(-1, 3).astype(np.int32)
-        vertices.setflags(write=False)
-        faces.setflags(write=False)
-        parts.append(MeshPart(vertices=vertices, faces=faces, uvs=uvs, material=material))
-    return tuple(parts)
+    return MeshPart(vertices=positions[unique[:, 0]].astype(np.float32),
+                    faces=inverse.reshape(-1, 3).astype(np.int32), uvs=uvs, material=material)
 
 
 def load_item(item_id: str, size_m: tuple[float, float, float] | None = None,

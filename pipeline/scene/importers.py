@@ -13,6 +13,7 @@ import numpy as np
 
 from pipeline.errors import SceneError
 from pipeline.scene.affordance import estimate_affordance
+from pipeline.scene.furniture import mesh_part, parse_mtl, parse_obj
 from pipeline.scene.room import Material, MeshPart, Room, SceneObject
 
 TRIMESH_SUFFIXES = frozenset({".glb", ".gltf", ".obj", ".ply"})
@@ -82,7 +83,7 @@ def _trimesh_part(mesh, rotation: np.ndarray, transform: np.ndarray, name: str) 
 
 
 def _load_trimesh(path: Path) -> list[tuple[str, str | None, list[MeshPart]]]:
-    """Return ``(object name, file label or None, parts)`` for a glTF/GLB/OBJ/PLY file.
+    """Return ``(object name, file label or None, parts)`` for a glTF/GLB/PLY file.
 
     Each top-level node (with all the geometry below it) is one object.
     """
@@ -178,6 +179,30 @@ def _usd_part(mesh_prim, to_world: np.ndarray, name: str) -> MeshPart | None:
                                       opacity=opacity, texture=texture, texture_name=texture_name))
 
 
+def _load_obj(path: Path) -> list[tuple[str, str | None, list[MeshPart]]]:
+    """Return ``(object name, None, parts)`` per ``o``/``g`` object of an OBJ file, Y-up -> Z-up.
+
+    Parsed here rather than by trimesh, which merges objects that have no material.
+    """
+    positions, texcoords, groups, mtllib = parse_obj(path.read_text(errors="replace"))
+
+    def read_texture(file_name: str) -> bytes | None:
+        candidate = path.parent / file_name
+        return candidate.read_bytes() if candidate.is_file() else None
+
+    materials = {}
+    if mtllib and (path.parent / mtllib).is_file():
+        materials = parse_mtl((path.parent / mtllib).read_text(errors="replace"), read_texture, path.stem)
+    world = positions @ _Y_UP_TO_Z_UP.T
+    objects: dict[str, list[MeshPart]] = {}
+    for object_name, material_name, corners in groups:
+        material = materials.get(material_name) or Material(
+            name=re.sub(r"\W", "_", f"{object_name}_material"), diffuse_rgb=_GREY)
+        objects.setdefault(object_name, []).append(
+            mesh_part(world, texcoords, corners, material, flip_v=False))
+    return [(name, None, parts) for name, parts in objects.items()]
+
+
 def _load_usd(path: Path) -> list[tuple[str, str | None, list[MeshPart]]]:
     """Return ``(object name, class label or None, parts)`` for each mesh-holding child of
     the default prim; meshes in world space, converted to Z-up metres."""
@@ -248,6 +273,8 @@ def load_scene_file(path: Path, label_map: dict[str, str] | None = None) -> Room
     suffix = path.suffix.lower()
     if suffix in USD_SUFFIXES:
         loaded = _load_usd(path)
+    elif suffix == ".obj":
+        loaded = _load_obj(path)
     elif suffix in TRIMESH_SUFFIXES:
         loaded = _load_trimesh(path)
     else:
@@ -278,7 +305,7 @@ def load_scene_file(path: Path, label_map: dict[str, str] | None = None) -> Room
     if abs(floor_top) > 1e-6:
         for obj in objects:
             for part in obj.parts:
-                part.vertices = part.vertices - np.float32(floor_top)
+                part.vertices = part.vertices - np.array([0, 0, floor_top], np.float32)
         notes.append(f"floor top was at z = {floor_top:.4f} m: scene shifted by {-floor_top:+.4f} m "
                      "so the floor top is at z = 0")
     for obj in objects:
