@@ -103,11 +103,26 @@ MALE_NAMES = frozenset(
     "victor mike kevin omar diego noah fred alex sam ravi james michael luke george harry".split()
 )
 _LOCATIVE = frozenset("to toward towards near by at beside next in into on onto for from behind past".split())
-# third-person forms the tagger reads as plural nouns
-_VERB_FORMS = {
-    f"{stem}s" if not stem.endswith(("s", "sh", "ch")) else f"{stem}es": stem
-    for stem in ("pace", "wave", "hug", "kiss", "nap", "dance", "wander", "walk", "push", "punch", "slap", "kick", "tap", "pat", "bow")
+_IRREGULAR = {
+    "sat": "sit", "sitting": "sit", "lying": "lie", "lain": "lie", "stood": "stand", "went": "go", "gone": "go",
+    "came": "come", "ran": "run", "running": "run", "got": "get", "getting": "get", "rose": "rise", "slept": "sleep",
+    "left": "leave", "met": "meet", "fought": "fight", "shook": "shake", "sank": "sink", "took": "take",
 }
+
+
+def _inflections(stem: str) -> dict[str, str]:
+    third = stem + ("es" if stem.endswith(("s", "sh", "ch", "x")) else "s")
+    past = stem + ("d" if stem.endswith("e") else "ed")
+    gerund = (stem[:-1] if stem.endswith("e") and stem != "be" else stem) + "ing"
+    return {stem: stem, third: stem, past: stem, gerund: stem}
+
+
+# every form of every action verb: the small tagger reads some as nouns ("Peter enters,", "they hug")
+_VERB_FORMS = {
+    form: stem
+    for stem in MOTION | ENTER | LEAVE | SIT | LIE | STAND | WAKE | MEET | set(INTERACTIONS)
+    for form, stem in _inflections(stem).items()
+} | _IRREGULAR
 _HIGH_FIVE = re.compile(r"\bhigh[- ]?fiv(e|es|ed|ing)\b", re.I)
 
 
@@ -175,11 +190,16 @@ class _Reader:
     # names and genders ------------------------------------------------------
     def _is_name(self, token) -> bool:
         text = token.text
-        return (
-            token.pos_ == "PROPN" or token.ent_type_ == "PERSON"
-        ) and text[:1].isupper() and not text.isupper() and text.isalpha() and len(text) > 1 and not lexicon_label(
-            text, self.labels
-        ) and normalise(text) not in PLACES and not token.is_stop
+        if not (text[:1].isupper() and text.isalpha() and len(text) > 1) or text.isupper() or token.is_stop:
+            return False
+        if lexicon_label(text, self.labels) or normalise(text) in PLACES or token.lower_ in _VERB_FORMS:
+            return False
+        bare_noun = (
+            token.tag_ in ("NN", "NNP")
+            and not any(c.dep_ in ("det", "poss") for c in token.children)
+            and token.dep_ in ("nsubj", "appos", "conj", "pobj", "dobj", "compound")
+        )
+        return token.pos_ == "PROPN" or token.ent_type_ == "PERSON" or bare_noun or token.lower_ in FEMALE_NAMES | MALE_NAMES
 
     def _discover(self) -> dict[str, str]:
         names: dict[str, str] = {}
@@ -193,12 +213,22 @@ class _Reader:
             name = self.names.get(token.lower_)
             if name is None or genders.get(name):
                 continue
-            near = [t.lower_ for t in self.doc[max(0, token.i - 4): token.i + 4] if t.dep_ != "poss"]
-            near += [t.lower_ for t in token.children if t.dep_ in ("appos", "compound")]
+            # relation nouns tied to the name: "Amy, his girlfriend", "her brother Sam", "a man named Diego"
+            related = [t for t in token.children if t.dep_ in ("appos", "compound")]
+            if token.dep_ in ("appos", "compound"):
+                related.append(token.head)
+            if token.head.lemma_ in ("name", "call") and token.head.dep_ == "acl":
+                related.append(token.head.head)
+            if token.i + 2 < len(self.doc) and self.doc[token.i + 1].text == ",":
+                related += [t for t in self.doc[token.i + 2: token.i + 5] if t.text != ","][:2]
+            near = [t.lower_ for t in related]
             if set(near) & (FEMALE - {"she", "her", "hers", "herself"}):
                 genders[name] = "female"
             elif set(near) & (MALE - {"he", "him", "his", "himself"}):
                 genders[name] = "male"
+        for name in genders:
+            if not genders[name] and name.lower() in FEMALE_NAMES | MALE_NAMES:
+                genders[name] = "female" if name.lower() in FEMALE_NAMES else "male"
         votes: dict[str, list[str]] = {name: [] for name in genders}
         recent: list[str] = []
         for token in self.doc:
@@ -215,12 +245,7 @@ class _Reader:
                         break
         for name in genders:
             if not genders[name]:
-                if votes[name]:
-                    genders[name] = max(set(votes[name]), key=votes[name].count)
-                elif name.lower() in FEMALE_NAMES:
-                    genders[name] = "female"
-                else:
-                    genders[name] = "male"
+                genders[name] = max(sorted(set(votes[name])), key=votes[name].count) if votes[name] else "male"
         return genders
 
     def group(self) -> list[str]:
@@ -287,6 +312,8 @@ class _Reader:
                     for conj in child.conjuncts:
                         pairs.append((prep or "", conj))
                     visit(child, prep)
+                elif child.dep_ == "conj" and child.pos_ == "ADP":
+                    visit(child, child.lower_)
                 elif child.dep_ in ("prep", "prt", "advmod", "pcomp") and child.pos_ in ("ADP", "ADV", "PART", "VERB", "NOUN"):
                     if child.dep_ == "pcomp" and child.pos_ in ("VERB",):
                         continue
@@ -389,17 +416,19 @@ class _Reader:
             return "highfive"
         if word in ("lays", "laid", "laying", "lay"):
             return "lie"
-        if token.pos_ != "VERB" and word in _VERB_FORMS:
+        if token.pos_ != "VERB" and word in _VERB_FORMS and token.lemma_.lower() not in _VERB_FORMS:
             return _VERB_FORMS[word]
         return token.lemma_.lower()
 
     def is_action(self, token) -> bool:
         lemma = self.lemma(token)
-        known = lemma in MOTION | ENTER | LEAVE | SIT | LIE | STAND | WAKE | MEET or lemma in INTERACTIONS
         if token.pos_ in ("VERB", "AUX") or (token.pos_ == "ADJ" and token.lower_ == "asleep"):
             return True
-        if token.pos_ == "NOUN" and known:
-            return token.dep_ in ("conj", "ROOT") and not any(c.dep_ == "det" for c in token.children)
+        if token.pos_ in ("NOUN", "PROPN", "ADJ", "NUM") and token.lower_ in _VERB_FORMS and not self.names.get(token.lower_):
+            previous = self.doc[token.i - 1] if token.i > token.sent.start else None
+            return not any(c.dep_ in ("det", "poss", "amod") for c in token.children) and previous is not None and (
+                bool(self.refer(previous)) or previous.pos_ in ("CCONJ", "ADV", "PUNCT")
+            ) and (previous.dep_ != "det")
         return False
 
     def read(self) -> None:
@@ -441,15 +470,23 @@ class _Reader:
             else:
                 text = INTERACTIONS[kind]
             participants = subjects + people
-            if len(subjects) == 1 and not people:
+            sentence = verb.sent
+            if len(participants) == 1 and re.search(r"\b(each other|one another)\b", sentence.text, re.I):
+                named = [n for t in sentence if t.i < verb.i and t.dep_ != "poss" for n in self.refer(t)]
+                participants = list(dict.fromkeys(named)) if len(set(named)) >= 2 else self.group()
+            elif len(subjects) == 1 and not people:
                 participants = subjects + [n for n in self.group() if n not in subjects][: 1 if len(self.characters) == 2 else 0]
+            where = next((l for p, l in labels if p in ("by", "near", "at", "beside", "next")), None)
+            if where and len(set(participants)) == 2:
+                for name in participants:
+                    self.walk(name, where)
             self.interact(participants, text, verb)
             return
         if lemma in ("stretch", "curl") and "out" in particles | {"up"} and labels:
             lemma = "lie"
         if lemma == "get" and ("up" in particles or any(p in ("out", "off", "from") for p, _ in labels)):
             lemma = "rise"
-        if lemma in ("jump", "hop", "spring", "leap") and ("up" in particles or any(p in ("out", "off") for p, _ in labels)):
+        if lemma in ("jump", "hop", "spring", "leap") and ("up" in particles or any(p in ("out", "off", "of", "from") for p, _ in labels)):
             lemma = "rise"
         if lemma in ("take", "have") and any(noun.lemma_ == "seat" for _, noun in places):
             lemma = "sit"
@@ -462,7 +499,7 @@ class _Reader:
         # seats
         if lemma in SIT | LIE or lemma in WAKE or (lemma in STATIVE and any(l in self.labels.sittable() for _, l in labels)):
             kind = "lie" if lemma in LIE or lemma in WAKE else "sit"
-            target = next((l for p, l in labels if p in ("on", "onto", "in", "into", "at", "")), None)
+            target = next((l for p, l in labels if p in ("on", "onto", "in", "into", "at", "", "of")), None)
             if lemma in WAKE and target is None:
                 return
             if lemma in STATIVE and lemma not in SIT | LIE:

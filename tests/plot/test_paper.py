@@ -1,0 +1,67 @@
+"""The paper's own examples parse as the paper shows them (§B.1, Fig. 14, Fig. 17)."""
+
+from pipeline.plot.brackets import format_orders, parse_orders
+from pipeline.plot.labels import SceneLabels
+from pipeline.plot.parser import parse_plot
+from pipeline.plot.validate import check_valid, validate_and_repair
+
+
+def kinds(orders):
+    return [(o.kind, o.target) if o.kind != "interact" else ("interact", o.partner) for o in orders]
+
+
+def test_jack_and_amy_b1(nlp, scenes):
+    plot = (
+        "The scene opens with Jack, a young artist, sitting on the sofa. He stands up and paces nervously near the "
+        "window. Amy, his girlfriend, enters the room, stretches out her arms and hugs him."
+    )
+    orders = validate_and_repair(parse_plot(plot, {}, scenes["living_room"]), scenes["living_room"])
+    assert orders.genders == {"Jack": "male", "Amy": "female"}
+    jack, amy = orders.characters["Jack"], orders.characters["Amy"]
+    assert kinds(jack) == [("walk", "sofa"), ("sit", "sofa"), ("stand", "sofa"), ("walk", "window"), ("interact", "Amy")]
+    assert kinds(amy)[-2:] == [("walk", "door"), ("interact", "Jack")]
+    assert "hug" in jack[-1].text and jack[-1].text == amy[-1].text
+    assert "Jack" not in jack[-1].text and "Amy" not in jack[-1].text
+    assert check_valid(orders, scenes["living_room"]) == []
+
+
+def test_cafe_plot_fig14(nlp):
+    labels = SceneLabels({"chair": ["Chair"], "table": ["Table"], "sofa": ["Sofa"], "stool": ["Stool"], "door": ["Door"]})
+    plot = (
+        "Jack and Amy are two friends who meet in a cafe. Jack is sitting on the chair, and Amy walks in and then "
+        "sits on the sofa. They talk to each other. After a while, they stand up and shake hands."
+    )
+    orders = validate_and_repair(parse_plot(plot, {"Amy": "female", "Jack": "male"}, labels), labels)
+    jack, amy = orders.characters["Jack"], orders.characters["Amy"]
+    assert [o.kind for o in jack][-4:] == ["walk", "sit", "stand", "interact"] and jack[-4].target == "chair"
+    assert [o.kind for o in amy][-4:] == ["walk", "sit", "stand", "interact"] and amy[-4].target == "sofa"
+    assert "shaking hands" in jack[-1].text and jack[-1].text == amy[-1].text
+    # the paper's own bracket answer for this plot reads to the same seats and interaction
+    paper = parse_orders(
+        "Amy: [None | sofa | sit | HHI: the two people greet each other by shaking hands.]\n"
+        "Jack: [chair | sit | HHI: the two people greet each other by shaking hands.]",
+        labels,
+    )
+    paper = validate_and_repair(paper, labels)
+    assert [o for o in paper.characters["Amy"] if o.kind != "walk" or o.target] == [
+        o for o in amy if o.kind != "walk" or o.target not in (None, "door")
+    ]
+
+
+def test_order_revision_fig17():
+    labels = SceneLabels({k: [k] for k in "door bin nightstand desk countertop floor rack shower-stall bottle bed".split()})
+    given = (
+        "Amy: [None | door | None | bin | None | nightstand | None | desk | None | countertop | None | "
+        "HHI: the two people exchange a few words | None | door | smile ]\n"
+        "Jack: [None | floor | rack | None | door | shower-stall | None | HHI: the two people exchange a few words | "
+        "None | bottle | drink | None | bed | sit]"
+    )
+    revised = validate_and_repair(parse_orders(given, labels), labels)
+    assert format_orders(revised) == (
+        "Amy: [None | door | None | bin | None | nightstand | None | desk | None | countertop | None | "
+        "HHI: the two people exchange a few words | None | door]\n"
+        "Jack: [None | floor | rack | None | door | shower-stall | None | HHI: the two people exchange a few words | "
+        "None | bottle | None | bed | sit]\n"
+    )
+    dropped = [r.message for r in revised.repairs if r.rule == "bracket-element"]
+    assert any("smile" in m for m in dropped) and any("drink" in m for m in dropped)
