@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Callable
 
 import numpy as np
-from pxr import Sdf, Usd
+from pxr import Sdf, Usd, Vt
 
 from pipeline.errors import CrafterError
 from pipeline.shot import Shot
@@ -143,7 +143,7 @@ def _run(module: Module, context: BuildContext, inputs_hash: str) -> Path:
         files[str(Path(asset).resolve().relative_to(layers_dir))] = file_sha256(asset)
     record = {"module": module.name, "version": module.version, "inputs_hash": inputs_hash,
               "seed": context.shot.params.seed, "files": dict(sorted(files.items())),
-              "sublayers": list(output.sublayers)}
+              "sublayers": Vt.StringArray(list(output.sublayers))}
     if output.end_frame is not None:
         record["endFrame"] = int(output.end_frame)
     data = dict(output.layer.customLayerData)

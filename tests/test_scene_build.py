@@ -44,12 +44,13 @@ def test_preset_scene(preset, built_shots, cli):
         assert UsdSemantics.LabelsAPI(prim, "class").GetLabelsAttr().Get()[0] == obj.label
     furniture = [o for o in grid.objects if o.label not in FURNITURE_EXCLUDED]
     for obj in furniture:
-        # The SDF is negative inside each item: its box centre at mid height is inside for
-        # boxy items; for open items (tables, chairs) some sample along the vertical axis is.
+        # The SDF is negative in each item's interior: a share of a lattice over its box
+        # (open items such as tables and chairs fill only part of their box).
         lo, hi = obj.bounds
-        column = np.array([[(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, z]
-                           for z in np.linspace(lo[2] + 0.02, hi[2] - 0.02, 40)])
-        assert grid.sdf.query(column).min() < 0, f"{obj.prim_path}: SDF never negative inside"
+        axes = [np.linspace(a + 0.01, b - 0.01, 12) for a, b in zip(lo, hi)]
+        lattice = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+        inside = (grid.sdf.query(lattice) < 0).mean()
+        assert inside > 0.03, f"{obj.prim_path}: SDF negative in only {inside:.1%} of its box"
         # Footprints are excluded from the walkable grid.
         centre = np.array([[(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2]])
         assert not grid.walkable.is_walkable(centre)[0], f"{obj.prim_path}: footprint walkable"
@@ -150,8 +151,11 @@ def test_scene_layer_matches_golden(built_shots, golden):
 
 def _glb(path: Path, with_floor: bool = True) -> Path:
     scene = trimesh.Scene()
-    sofa = trimesh.creation.box([2.0, 0.9, 0.8])
-    sofa.apply_translation([0, 1.5, 0.4])
+    seat = trimesh.creation.box([2.0, 0.9, 0.45])
+    seat.apply_translation([0, 1.5, 0.225])
+    back = trimesh.creation.box([2.0, 0.2, 0.45])
+    back.apply_translation([0, 1.85, 0.675])
+    sofa = trimesh.util.concatenate([seat, back])
     table = trimesh.creation.box([1.0, 0.6, 0.45])
     table.apply_translation([0, 0, 0.225])
     floor = trimesh.creation.box([6, 5, 0.1])
@@ -176,7 +180,8 @@ def test_user_glb_scene_builds_and_labels(cli, tmp_path):
     sofa = next(o for o in grid.objects if o.label == "sofa")
     assert grid.sdf.query(np.array([[0, 1.5, 0.4]]))[0] < 0
     assert not grid.walkable.is_walkable(np.array([[0.0, 1.5]]))[0]
-    assert sofa.affordance is not None and abs(sofa.affordance["seat_height_m"] - 0.8) < 0.05
+    assert sofa.affordance is not None and abs(sofa.affordance["seat_height_m"] - 0.45) < 0.03
+    assert sofa.affordance["facing"][1] < -0.9  # away from the backrest, towards -y
     assert cli("check", shot)[0] == 0
 
 

@@ -11,6 +11,7 @@ import json
 import os
 from pathlib import Path
 
+import numpy as np
 from pxr import Gf, Sdf, Usd, UsdGeom, UsdLux, UsdSemantics, Vt
 
 from pipeline.errors import SceneError
@@ -22,6 +23,9 @@ SCENE_PATH = Sdf.Path("/Shot/Scene")
 LIGHTS_PATH = Sdf.Path("/Shot/Lights")
 ASSET_DIR = "scene"
 USD_SUFFIXES = (".usd", ".usda", ".usdc", ".usdz")
+# The grids reach past the room: into the walls, and 0.25 m below the floor so that a
+# foot or body below z = 0 reads as inside the floor slab (as upstream's 0.5 m slab).
+GRID_MARGIN_M = np.array([[-0.15, -0.15, -0.25], [0.15, 0.15, 0.1]])
 
 
 def scene_params(shot: Shot) -> dict:
@@ -141,7 +145,7 @@ def build_scene(context: BuildContext) -> Output:
         reference = f"./{ASSET_DIR}/room.usdc"
     objects = [(obj.name, obj.label, str(SCENE_PATH.AppendChild(obj.name)), obj.world_meshes())
                for obj in room.objects]
-    grid = bake_scene_grid(objects, bounds=room.bounds)
+    grid = bake_scene_grid(objects, bounds=np.asarray(room.bounds) + GRID_MARGIN_M)
     assets.append(save_npy(grid.sdf.values, asset_dir / "sdf.npy"))
     assets.append(save_npy(grid.walkable.walkable, asset_dir / "walkable.npy"))
 

@@ -13,10 +13,21 @@ import numpy as np
 from pxr import Sdf
 
 
+def _umask() -> int:
+    current = os.umask(0)
+    os.umask(current)
+    return current
+
+
+_FILE_MODE = 0o666 & ~_umask()
+
+
 def _temp_path(target: Path) -> Path:
     handle, name = tempfile.mkstemp(prefix=f".{target.stem}.", suffix=target.suffix or ".tmp",
                                     dir=target.parent)
     os.close(handle)
+    # mkstemp makes 0600 files; give the final file the mode a plain open() would.
+    os.chmod(name, _FILE_MODE)
     return Path(name)
 
 

@@ -125,6 +125,11 @@ def diff_layers(a: Sdf.Layer, b: Sdf.Layer, tolerance: float = 1e-5,
                                     if s.HasInfo("apiSchemas") else [] for s in (spec_a, spec_b))
             if schemas_a != schemas_b:
                 out.append(Difference(str(path), "apiSchemas", f"{schemas_a} != {schemas_b}"))
+            references_a, references_b = ([_normalise(Sdf.AssetPath(r.assetPath), root) + (str(r.primPath),)
+                                           for r in s.referenceList.GetAddedOrExplicitItems()]
+                                          for s, root in zip((spec_a, spec_b), roots))
+            if references_a != references_b:
+                out.append(Difference(str(path), "references", f"{references_a} != {references_b}"))
         elif isinstance(spec_a, Sdf.PropertySpec) and isinstance(spec_b, Sdf.PropertySpec):
             _compare_property(str(path), spec_a, spec_b, roots, tolerance, out)
     return out

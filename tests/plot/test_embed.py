@@ -34,7 +34,6 @@ def test_vectors_normalised_and_cached(model):
 
 
 def test_resolve_prefers_lexicon(model):
-    assert resolve_label("telly", type("L", (), {})) if False else True
     from pipeline.plot.labels import SceneLabels
 
     labels = SceneLabels({label: [label] for label in LABELS})
