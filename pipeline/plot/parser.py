@@ -464,7 +464,7 @@ class _Reader:
             kind = "highfive"
         if lemma == "hold" and any(noun.lemma_ == "hand" for _, noun in places):
             kind = "holdhands"
-        if kind and (kind not in ("shake",) or any(noun.lemma_ == "hand" for _, noun in places) or kind != "shake"):
+        if kind and (kind != "shake" or any(noun.lemma_ == "hand" for _, noun in places)):
             if kind == "holdhands":
                 text = "the two people hold hands."
             else:
