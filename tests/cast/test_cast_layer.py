@@ -4,8 +4,8 @@ from pxr import Sdf, Usd, UsdGeom, UsdShade, UsdSkel, UsdValidation
 
 from pipeline.body.kinematics import forward_kinematics
 from pipeline.body.markers import MARKER_NAMES
+from pipeline.body.quaternion import axis_angle_to_quat, quat_multiply, quat_to_matrix
 from pipeline.body.regions import REGION_NAMES
-from pipeline.body.skinning import skin
 from pipeline.cast.build import DEFAULT_CAST, build_cast_layer, cast_characters
 from pipeline.cast.retarget import canonical_joint_name, retarget
 from pipeline.errors import CastError
@@ -44,8 +44,12 @@ def test_dressed_looks(cast_stage):
         assert sorted(s.GetPrim().GetName() for s in subsets) == sorted(REGION_NAMES)
         counts = {s.GetPrim().GetName(): len(s.GetIndicesAttr().Get()) for s in subsets}
         assert sum(counts.values()) == len(character.body.faces)
-        # Clothes cover most of the body; skin shows on the face and hands.
-        assert counts["shirt"] + counts["trousers"] > 0.3 * len(character.body.faces)
+        # Clothes cover most of the body's surface; skin shows on the face, neck and hands.
+        triangles = character.body.rest_vertices[character.body.faces].astype(float)
+        area = np.linalg.norm(np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0]), axis=1)
+        share = {name: area[character.body.face_regions == i].sum() / area.sum() for i, name in enumerate(REGION_NAMES)}
+        assert share["shirt"] + share["trousers"] + share["shoes"] > 0.6, share
+        assert 0.02 < share["hair"] < 0.1 and share["skin"] < 0.35, share
         for subset in subsets:
             material, _ = UsdShade.MaterialBindingAPI(subset.GetPrim()).ComputeBoundMaterial()
             shader = material.ComputeSurfaceSource()[0]
@@ -75,34 +79,31 @@ def test_bad_cast_is_a_cast_error():
         build_cast_layer({"Jack Smith": 0.0}, 0)
 
 
-def test_retarget_onto_a_renamed_t_posed_skeleton():
+def _world_rotations(parents, local):
+    world = np.empty_like(local)
+    for joint in range(local.shape[1]):
+        world[:, joint] = local[:, joint] if joint == 0 else world[:, parents[joint]] @ local[:, joint]
+    return world
+
+
+def test_retarget_onto_a_renamed_skeleton_with_other_bone_axes():
     jack, amy = (c.body for c in cast_characters(DEFAULT_CAST, 0))
     rng = np.random.default_rng(2)
-    from pipeline.body.quaternion import axis_angle_to_quat, quat_multiply
-
     rotations = quat_multiply(jack.rest_local_rotations, axis_angle_to_quat(rng.normal(0, 0.3, (3, 52, 3))))
     root = jack.bind_transforms[0, :3, 3] + rng.normal(0, 0.3, (3, 3))
-    # A target with other names ("Hips", no namespace), another body and rotated rest axes.
-    twist = axis_angle_to_quat(rng.normal(0, 0.5, (52, 3)))
-    from pipeline.body.quaternion import quat_to_matrix
-    target_rest = amy.rest_local_transforms.copy()
-    target_rest[:, :3, :3] = target_rest[:, :3, :3] @ quat_to_matrix(twist)
-    # Children keep their world offsets: undo each parent's twist on the child offsets.
-    for joint in range(1, 52):
-        parent = amy.parents[joint]
-        target_rest[joint, :3, 3] = quat_to_matrix(twist[parent]).T @ amy.rest_local_transforms[joint, :3, 3]
-        target_rest[joint, :3, :3] = quat_to_matrix(twist[parent]).T @ target_rest[joint, :3, :3]
+    # Amy's skeleton with other names (no namespace) and each bone's axes turned by its own twist.
+    twist = quat_to_matrix(axis_angle_to_quat(rng.normal(0, 0.5, (52, 3))))
+    rest_world = amy.bind_transforms.copy()
+    rest_world[:, :3, :3] = rest_world[:, :3, :3] @ twist
+    rest_local = rest_world.copy()
+    rest_local[1:] = np.linalg.inv(rest_world[amy.parents[1:]]) @ rest_world[1:]
     target_joints = ["/".join(canonical_joint_name(p) for p in path.split("/")) for path in amy.joint_paths]
-    out_rotations, out_root = retarget(jack.joint_paths, jack.rest_local_transforms, rotations, root, target_joints, target_rest)
-    # The twisted target, posed, matches Amy posed with Jack's world-space motion.
-    world = np.empty((3, 52, 3, 3))
-    for joint in range(52):
-        local = quat_to_matrix(out_rotations[:, joint])
-        world[:, joint] = local if joint == 0 else world[:, amy.parents[joint]] @ local
-    amy_pose = forward_kinematics(amy, retarget(jack.joint_paths, jack.rest_local_transforms, rotations, root, amy.joint_paths, amy.rest_local_transforms)[0], out_root)
-    twisted = world @ quat_to_matrix(twist).T
-    np.testing.assert_allclose(twisted, amy_pose[:, :, :3, :3], atol=1e-9)
-    jack_world = forward_kinematics(jack, rotations, root)
-    np.testing.assert_allclose(amy_pose[:, :, :3, :3] @ np.swapaxes(amy.bind_transforms[:, :3, :3], -1, -2),
-                               jack_world[:, :, :3, :3] @ np.swapaxes(jack.bind_transforms[:, :3, :3], -1, -2), atol=1e-9)
-    assert skin(amy, amy_pose).shape == (3, 13718, 3)
+    out_rotations, out_root = retarget(jack.joint_paths, jack.rest_local_transforms, rotations, root, target_joints, rest_local)
+
+    # Every bone turns in world space as Jack's does, relative to its own rest orientation.
+    posed = _world_rotations(amy.parents, quat_to_matrix(out_rotations))
+    jack_world = forward_kinematics(jack, rotations, root)[..., :3, :3]
+    expected = jack_world @ np.swapaxes(jack.bind_transforms[:, :3, :3], -1, -2) @ rest_world[:, :3, :3]
+    np.testing.assert_allclose(posed, expected, atol=1e-9)
+    hips_ratio = amy.bind_transforms[0, 2, 3] / jack.bind_transforms[0, 2, 3]
+    np.testing.assert_allclose(out_root - amy.bind_transforms[0, :3, 3], hips_ratio * (root - jack.bind_transforms[0, :3, 3]), atol=1e-9)
