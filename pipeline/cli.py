@@ -160,6 +160,29 @@ def cmd_objects(args) -> int:
     return 0
 
 
+def cmd_orders(args) -> int:
+    from pipeline.plot.module import orders_for_scene, read_orders
+    from pipeline.shot import Shot, parse_cast
+    from pipeline.usdio.open import open_stage
+
+    if args.shot:
+        document = read_orders(open_stage(Shot(args.shot).path))
+    elif args.scene and args.plot is not None:
+        document = orders_for_scene(args.scene, args.plot, parse_cast(args.cast or ""), args.seed)
+    else:
+        raise CrafterError("give a SHOT, or --scene and --plot to parse a plot without one", "orders")
+    if args.json:
+        _print_json(document)
+    else:
+        for name, rows in document["characters"].items():
+            steps = " -> ".join(row["kind"] + (f" {row['target']}" if row["target"] else "")
+                                + (f" ({row['text']})" if row["text"] else "") for row in rows)
+            print(f"{name} ({document['genders'].get(name)}): {steps}")
+        for repair in document["repairs"]:
+            print(f"repair: {repair['message']}")
+    return 0
+
+
 def parser() -> argparse.ArgumentParser:
     """Return the ``crafter-stage`` argument parser."""
     top = argparse.ArgumentParser(
@@ -212,6 +235,15 @@ def parser() -> argparse.ArgumentParser:
     check.add_argument("shot")
     check.add_argument("--json", action="store_true")
     check.set_defaults(run=cmd_check)
+
+    orders = commands.add_parser("orders", help="the shot's orders, or parse a plot against a scene")
+    orders.add_argument("shot", nargs="?", help="a built shot (omit to parse --plot against --scene)")
+    orders.add_argument("--scene", help=f"a preset ({', '.join(SCENE_PRESETS)}) or a scene file")
+    orders.add_argument("--plot", help="the plot in prose")
+    orders.add_argument("--cast", help='characters, e.g. "Jack:male,Amy:female"')
+    orders.add_argument("--seed", type=int, default=0)
+    orders.add_argument("--json", action="store_true")
+    orders.set_defaults(run=cmd_orders)
 
     objects = commands.add_parser("objects", help="the scene's objects, affordances, navmesh and SDF")
     objects.add_argument("shot")

@@ -20,6 +20,7 @@ import numpy as np
 from pxr import Sdf, Usd, Vt
 
 from pipeline.errors import CrafterError
+from pipeline.seeding import seeded_rng
 from pipeline.shot import Shot
 from pipeline.usdio.atomic import file_sha256, save_layer, write_text
 
@@ -57,10 +58,7 @@ class BuildContext:
 
     def rng(self, *keys: str | int) -> np.random.Generator:
         """Return a generator seeded from (shot seed, module, *keys) (DESIGN §7)."""
-        words = [self.shot.params.seed & 0xFFFFFFFF]
-        for key in (self.module.name, *keys):
-            words.append(int.from_bytes(hashlib.sha256(str(key).encode()).digest()[:4], "little"))
-        return np.random.default_rng(np.random.SeedSequence(words))
+        return seeded_rng(self.shot.params.seed, self.module.name, *keys)
 
     def input_stage(self, *names: str) -> Usd.Stage:
         """Return a stage composing the named input layers (strongest first as given)."""
@@ -100,9 +98,10 @@ class Report:
 
 def registry() -> dict[str, Module]:
     """Return every module, in dependency order."""
+    from pipeline.plot.module import ORDERS
     from pipeline.scene.module import SCENE
 
-    modules = [SCENE]
+    modules = [SCENE, ORDERS]
     return {module.name: module for module in modules}
 
 

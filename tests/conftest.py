@@ -55,6 +55,14 @@ def layer_stack(path: Path) -> Sdf.Layer:
     return UsdUtils.FlattenLayerStack(Usd.Stage.Open(str(path)))
 
 
+def subtree(layer: Sdf.Layer, path: str) -> Sdf.Layer:
+    """Return a layer holding only ``path`` and its descendants from ``layer`` (for goldens)."""
+    out = Sdf.Layer.CreateAnonymous(".usda")
+    Sdf.CreatePrimInLayer(out, path)
+    assert Sdf.CopySpec(layer, path, out, path), f"{path} not in layer"
+    return out
+
+
 def composed_without(shot_path: Path, layer_path: Path) -> Usd.Stage:
     """Return the shot's composed stage with ``layer_path`` muted, as usdview's mute does."""
     stage = Usd.Stage.Open(str(shot_path))

@@ -110,7 +110,9 @@ def diff_layers(a: Sdf.Layer, b: Sdf.Layer, tolerance: float = 1e-5,
 
     def specs(layer):
         found = {}
-        layer.Traverse(Sdf.Path.absoluteRootPath, lambda p: found.__setitem__(p, layer.GetObjectAtPath(p)))
+        # Relationship target paths are compared through their relationship.
+        layer.Traverse(Sdf.Path.absoluteRootPath,
+                       lambda p: p.IsTargetPath() or found.__setitem__(p, layer.GetObjectAtPath(p)))
         return found
 
     specs_a, specs_b = specs(a), specs(b)

@@ -1,0 +1,195 @@
+"""The orders module: plot (or bracket orders) + scene labels -> ``orders.usda``.
+
+Writes ``/Shot/Orders/<Char>/Order_<NN>`` CrafterOrder prims (kind, target rel to the
+concrete scene object, text, partner rel, index), each character's gender, the plot the
+orders came from (given or generated) and every repair made, so nothing changes silently.
+"""
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import asdict
+
+import numpy as np
+from pxr import Sdf, Usd
+
+from pipeline.errors import OrderError
+from pipeline.graph import BuildContext, Module, Output
+from pipeline.plot.labels import SceneLabels, choose_instance
+from pipeline.plot.orders import OrderSet
+from pipeline.seeding import seeded_rng
+from pipeline.shot import Shot
+from pipeline.usdio.atomic import file_sha256
+
+ORDERS_PATH = Sdf.Path("/Shot/Orders")
+CAST_PATH = Sdf.Path("/Shot/Cast")
+SCENE_PATH = Sdf.Path("/Shot/Scene")
+# Structural objects are not destinations a plot names.
+NOT_TARGETS = {"wall", "ceiling"}
+
+
+def orders_params(shot: Shot) -> dict:
+    """Return the shot parameters the orders depend on."""
+    params = shot.params
+    found = {"plot": params.plot, "cast": params.cast, "backend": params.plot_backend}
+    if params.plot_backend == "brackets":
+        if params.orders_file is None or not params.orders_file.is_file():
+            raise OrderError("plotBackend is brackets but crafter:ordersFile names no existing file; "
+                             "pass --orders-file to `crafter-stage new`", str(params.orders_file or shot.path))
+        found["orders_file_sha256"] = file_sha256(params.orders_file)
+    if params.plot_backend == "llm":
+        found["llm"] = {key: os.environ.get(key, "") for key in ("CRAFTER_LLM_URL", "CRAFTER_LLM_MODEL")}
+    return found
+
+
+def scene_labels(objects) -> SceneLabels:
+    """Return the SceneLabels (label -> instance names) of an object table."""
+    instances: dict[str, list[str]] = {}
+    for obj in objects:
+        if obj.label not in NOT_TARGETS:
+            instances.setdefault(obj.label, []).append(obj.name)
+    return SceneLabels(instances)
+
+
+def make_orders(plot: str, cast: dict[str, str], backend: str, orders_text: str | None,
+                labels: SceneLabels, rng: np.random.Generator) -> OrderSet:
+    """Return validated orders from any backend (offline parser, LLM, bracket syntax)."""
+    from pipeline.plot.validate import validate_and_repair
+
+    if backend == "brackets":
+        from pipeline.plot.brackets import parse_orders
+
+        orders = parse_orders(orders_text or "", labels, names=list(cast) or None)
+        orders.genders = {**orders.genders, **cast}
+        return validate_and_repair(orders, labels)
+    if backend == "llm":
+        from pipeline.plot.llm import llm_generate, llm_orders
+
+        return llm_orders(plot, cast, labels) if plot.strip() else llm_generate(cast, labels)
+    from pipeline.plot.parser import parse_plot
+
+    if not plot.strip():
+        from pipeline.plot.generate import generate_plot
+
+        plot = generate_plot(labels, rng, cast or None)
+    return validate_and_repair(parse_plot(plot, cast, labels), labels)
+
+
+def ground(orders: OrderSet, labels: SceneLabels, rng_for) -> dict[str, list[str | None]]:
+    """Return each order's concrete scene instance (None for random points, interactions)."""
+    chosen: dict[str, list[str | None]] = {}
+    for name, character_orders in orders.characters.items():
+        previous, picks = None, []
+        for index, order in enumerate(character_orders):
+            _, previous_pick = choose_instance(order, labels, rng_for(name, index), previous)
+            picks.append(previous_pick)
+            previous = previous_pick if previous_pick is not None else previous
+        chosen[name] = picks
+    return chosen
+
+
+def orders_json(orders: OrderSet, instances: dict[str, list[str | None]]) -> dict:
+    """Return the ``crafter-stage orders --json`` document."""
+    document = orders.to_json()
+    for name, rows in document["characters"].items():
+        for row, instance in zip(rows, instances[name]):
+            row["target_path"] = str(SCENE_PATH.AppendChild(instance)) if instance else None
+    document["plot"] = orders.plot
+    document["genders"] = dict(orders.genders)
+    return document
+
+
+def build_orders(context: BuildContext) -> Output:
+    """Build ``orders.usda`` for the shot."""
+    from pipeline.scene.load import object_table
+
+    params = context.params
+    labels = scene_labels(object_table(context.input_stage("scene")))
+    orders_text = None
+    if params["backend"] == "brackets":
+        orders_text = context.shot.params.orders_file.read_text()
+    orders = make_orders(params["plot"], params["cast"], params["backend"], orders_text, labels,
+                         context.rng("plot"))
+    instances = ground(orders, labels, lambda name, index: context.rng(name, index))
+    return Output(layer=orders_layer(orders, instances, params["backend"]))
+
+
+def orders_layer(orders: OrderSet, instances: dict[str, list[str | None]], backend: str) -> Sdf.Layer:
+    """Return the orders as an anonymous layer (DESIGN §3 namespace)."""
+    layer = Sdf.Layer.CreateAnonymous(".usda")
+    layer.pseudoRoot.SetInfo("metersPerUnit", 1.0)
+    layer.pseudoRoot.SetInfo("upAxis", "Z")
+    stage = Usd.Stage.Open(layer)
+    stage.OverridePrim("/Shot")
+    root = stage.DefinePrim(ORDERS_PATH, "Scope")
+    root.CreateAttribute("crafter:plot", Sdf.ValueTypeNames.String, custom=True).Set(orders.plot)
+    root.CreateAttribute("crafter:plotBackend", Sdf.ValueTypeNames.Token, custom=True).Set(backend)
+    root.CreateAttribute("crafter:repairs", Sdf.ValueTypeNames.StringArray, custom=True).Set(
+        [json.dumps(asdict(repair), sort_keys=True) for repair in orders.repairs])
+    for name, character_orders in orders.characters.items():
+        character = stage.DefinePrim(ORDERS_PATH.AppendChild(name), "Scope")
+        gender = orders.genders.get(name)
+        if gender not in ("male", "female"):
+            raise OrderError(f"the gender of {name} is unknown; give it with --cast \"{name}:female\"",
+                             where=name)
+        character.CreateAttribute("crafter:gender", Sdf.ValueTypeNames.Token, custom=True).Set(gender)
+        for index, (order, instance) in enumerate(zip(character_orders, instances[name])):
+            prim = stage.DefinePrim(character.GetPath().AppendChild(f"Order_{index:02d}"), "CrafterOrder")
+            prim.GetAttribute("crafter:kind").Set(order.kind)
+            prim.GetAttribute("crafter:index").Set(index)
+            if order.text:
+                prim.GetAttribute("crafter:text").Set(order.text)
+            if instance:
+                prim.GetRelationship("crafter:target").SetTargets([SCENE_PATH.AppendChild(instance)])
+            if order.partner:
+                prim.GetRelationship("crafter:partner").SetTargets([CAST_PATH.AppendChild(order.partner)])
+    return layer
+
+
+def read_orders(stage: Usd.Stage) -> dict:
+    """Return the ``crafter-stage orders --json`` document from a composed stage."""
+    root = stage.GetPrimAtPath(ORDERS_PATH)
+    if not root:
+        raise OrderError("has no /Shot/Orders; run `crafter-stage build`", stage.GetRootLayer().identifier)
+    characters, genders = {}, {}
+    for character in root.GetChildren():
+        genders[character.GetName()] = character.GetAttribute("crafter:gender").Get()
+        rows = []
+        for prim in character.GetChildren():
+            targets = prim.GetRelationship("crafter:target").GetTargets()
+            partners = prim.GetRelationship("crafter:partner").GetTargets()
+            target_prim = stage.GetPrimAtPath(targets[0]) if targets else None
+            label = None
+            if target_prim:
+                labels = target_prim.GetAttribute("semantics:labels:class").Get()
+                label = str(labels[0]) if labels else target_prim.GetName().lower()
+            rows.append({"kind": prim.GetAttribute("crafter:kind").Get(), "target": label,
+                         "target_path": str(targets[0]) if targets else None,
+                         "text": prim.GetAttribute("crafter:text").Get() or None,
+                         "partner": partners[0].name if partners else None,
+                         "startFrame": prim.GetAttribute("crafter:startFrame").Get(),
+                         "endFrame": prim.GetAttribute("crafter:endFrame").Get()})
+        characters[character.GetName()] = rows
+    return {"characters": characters,
+            "repairs": [json.loads(r) for r in root.GetAttribute("crafter:repairs").Get() or []],
+            "plot": root.GetAttribute("crafter:plot").Get(), "genders": genders}
+
+
+def orders_for_scene(scene: str, plot: str, cast: dict[str, str], seed: int = 0) -> dict:
+    """Return the orders document for a plot against a preset or scene file, without a shot.
+
+    The draws match a shot built with the same seed and scene.
+    """
+    from pathlib import Path
+
+    from pipeline.scene.importers import load_scene_file
+    from pipeline.scene.presets import PRESETS, build_preset
+
+    room = build_preset(scene) if scene in PRESETS else load_scene_file(Path(scene))
+    labels = scene_labels(room.objects)
+    orders = make_orders(plot, cast, "offline", None, labels, seeded_rng(seed, "orders", "plot"))
+    return orders_json(orders, ground(orders, labels, lambda name, index: seeded_rng(seed, "orders", name, index)))
+
+
+ORDERS = Module(name="orders", version="1", layer="orders.usda", strength=20, inputs=("scene",),
+                params=orders_params, build=build_orders)

@@ -1,0 +1,96 @@
+"""The orders module through the graph and the `crafter-stage orders` command."""
+import json
+
+import pytest
+from pxr import Usd
+
+from tests.conftest import composed_without, copy_shot, layer_stack, subtree
+
+PLOT = "Jack sits on the sofa. Amy walks in from the door and they hug."
+
+
+@pytest.fixture(scope="module")
+def jack_and_amy(built_shots, tmp_path_factory):
+    """The paper's §B.1 plot on the living room, built (scene reused from the session)."""
+    from pipeline.cli import main
+
+    shot = copy_shot(built_shots("living_room"), tmp_path_factory.mktemp("jack"))
+    assert main(["new", str(shot), "--force", "--scene", "living_room", "--plot", PLOT,
+                 "--cast", "Jack:male,Amy:female"]) == 0
+    assert main(["build", str(shot)]) == 0
+    return shot
+
+
+def _kinds(rows):
+    return [(r["kind"], r["target"]) for r in rows]
+
+
+def test_paper_plot_becomes_orders(jack_and_amy, cli):
+    code, out, _ = cli("orders", jack_and_amy, "--json")
+    document = json.loads(out)
+    assert code == 0
+    assert _kinds(document["characters"]["Jack"]) == [("walk", "sofa"), ("sit", "sofa"), ("stand", "sofa"),
+                                                      ("interact", None)]
+    assert [k for k in _kinds(document["characters"]["Amy"]) if k[1] == "door" or k[0] == "interact"] == [
+        ("walk", "door"), ("interact", None)]
+    jack_hug, amy_hug = document["characters"]["Jack"][-1], document["characters"]["Amy"][-1]
+    assert jack_hug["text"] == amy_hug["text"] and "hug" in jack_hug["text"]
+    assert jack_hug["partner"] == "Amy" and amy_hug["partner"] == "Jack"
+    assert document["characters"]["Jack"][0]["target_path"] == "/Shot/Scene/Sofa"
+    assert document["genders"] == {"Jack": "male", "Amy": "female"}
+    assert document["repairs"], "the inserted walk before Amy's hug is reported"
+
+
+def test_orders_layer_is_typed_and_targets_exist(jack_and_amy):
+    stage = Usd.Stage.Open(str(jack_and_amy))
+    order = stage.GetPrimAtPath("/Shot/Orders/Jack/Order_01")
+    assert order.GetTypeName() == "CrafterOrder" and order.GetAttribute("crafter:kind").Get() == "sit"
+    target = order.GetRelationship("crafter:target").GetTargets()[0]
+    assert stage.GetPrimAtPath(target).GetAttribute("crafter:seatHeight").Get() > 0.3
+    layers = [str(p) for p in stage.GetRootLayer().subLayerPaths]
+    assert layers == ["./shot.layers/orders.usda", "./shot.layers/scene.usda"]
+
+
+def test_orders_without_a_shot_match_the_built_shot(jack_and_amy, cli):
+    _, built, _ = cli("orders", jack_and_amy, "--json")
+    code, alone, _ = cli("orders", "--scene", "living_room", "--plot", PLOT, "--cast", "Jack:male,Amy:female",
+                         "--json")
+    assert code == 0
+    for name, rows in json.loads(alone)["characters"].items():
+        assert _kinds(rows) == _kinds(json.loads(built)["characters"][name])
+        assert [r["target_path"] for r in rows] == [r["target_path"] for r in json.loads(built)["characters"][name]]
+
+
+def test_muting_orders_shows_the_scene_alone(jack_and_amy):
+    stage = composed_without(jack_and_amy, jack_and_amy.with_name("shot.layers") / "orders.usda")
+    assert not stage.GetPrimAtPath("/Shot/Orders") and stage.GetPrimAtPath("/Shot/Scene/Sofa")
+
+
+def test_orders_layer_matches_golden(jack_and_amy, golden):
+    golden(subtree(layer_stack(jack_and_amy), "/Shot/Orders"), "orders_living_room")
+
+
+def test_bracket_orders_file(built_shots, tmp_path, cli):
+    orders = tmp_path / "orders.txt"
+    orders.write_text("Jack: [None | sofa | sit | HHI: the two people greet each other by shaking hands.]\n"
+                      "Amy: [door | None | HHI: the two people greet each other by shaking hands.]\n")
+    shot = copy_shot(built_shots("living_room"), tmp_path / "shot")
+    assert cli("new", shot, "--force", "--orders-file", orders, "--cast", "Jack:male,Amy:female")[0] == 0
+    code, _, err = cli("build", shot)
+    assert code == 0, err
+    document = json.loads(cli("orders", shot, "--json")[1])
+    jack = _kinds(document["characters"]["Jack"])
+    assert ("sit", "sofa") in jack and jack[-1] == ("interact", None)
+    assert ("stand", "sofa") in jack, "a stand is inserted between sitting and the handshake"
+
+
+@pytest.mark.parametrize("plot, fragment", [
+    ("The room is quiet. Rain falls outside.", "nobody"),
+    ("Jack sits on the grand piano.", "piano"),
+])
+def test_bad_plots_exit_2_and_leave_no_orders(built_shots, tmp_path, cli, plot, fragment):
+    shot = copy_shot(built_shots("living_room"), tmp_path)
+    assert cli("new", shot, "--force", "--plot", plot)[0] == 0
+    code, _, err = cli("build", shot)
+    assert code == 2 and fragment in err.lower() and len(err.strip().splitlines()) == 1, err
+    assert not (tmp_path / "shot.layers" / "orders.usda").exists()
