@@ -148,7 +148,14 @@ def cmd_objects(args) -> int:
     from pipeline.shot import Shot
 
     shot = Shot(args.shot)
-    document = describe(load_scene_grid(Usd.Stage.Open(str(shot.path))))
+    grid = load_scene_grid(Usd.Stage.Open(str(shot.path)))
+    document = describe(grid)
+    if args.topview:
+        from pipeline.scene.topview import plot_top_view
+
+        plot_top_view(grid, Path(args.topview), title=f"{shot.params.scene_asset.name if shot.params.scene_asset else shot.params.scene_preset}: "
+                            "walkable area and objects")
+        _say(f"wrote {args.topview}")
     if args.json:
         _print_json(document)
     else:
@@ -248,6 +255,7 @@ def parser() -> argparse.ArgumentParser:
     objects = commands.add_parser("objects", help="the scene's objects, affordances, navmesh and SDF")
     objects.add_argument("shot")
     objects.add_argument("--json", action="store_true")
+    objects.add_argument("--topview", metavar="PNG", help="also draw the navmesh and objects seen from above")
     objects.set_defaults(run=cmd_objects)
     return top
 

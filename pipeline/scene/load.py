@@ -22,13 +22,13 @@ def _scene_prim(stage: Usd.Stage) -> Usd.Prim:
     return prim
 
 
-def _load_array(prim: Usd.Prim, name: str) -> np.ndarray:
+def _asset(prim: Usd.Prim, name: str) -> Path:
     asset = prim.GetAttribute(name).Get()
     path = Path(asset.resolvedPath) if asset and asset.resolvedPath else None
     if path is None or not path.exists():
         raise SceneError(f"{name} names {asset.path if asset else 'nothing'}, which does not exist; "
                          "rebuild with `crafter-stage build --force`", str(prim.GetPath()))
-    return np.load(path, allow_pickle=False)
+    return path
 
 
 def object_table(stage: Usd.Stage) -> list[ObjectInfo]:
@@ -57,13 +57,13 @@ def object_table(stage: Usd.Stage) -> list[ObjectInfo]:
 def load_scene_grid(stage: Usd.Stage) -> SceneGrid:
     """Return the scene's walkable grid, SDF and object table from a composed stage."""
     prim = _scene_prim(stage)
-    sdf = SdfGrid(values=_load_array(prim, "crafter:sdf"),
-                  origin=np.array(prim.GetAttribute("crafter:sdfOrigin").Get(), dtype=float),
-                  cell=float(prim.GetAttribute("crafter:sdfCell").Get()))
-    walkable = WalkableGrid(walkable=_load_array(prim, "crafter:walkable"),
-                            origin=np.array(prim.GetAttribute("crafter:walkableOrigin").Get(), dtype=float),
-                            cell=float(prim.GetAttribute("crafter:walkableCell").Get()),
-                            agent_radius=float(prim.GetAttribute("crafter:agentRadius").Get()))
+    sdf = SdfGrid.load(_asset(prim, "crafter:sdf"),
+                       origin=np.array(prim.GetAttribute("crafter:sdfOrigin").Get(), dtype=float),
+                       cell=float(prim.GetAttribute("crafter:sdfCell").Get()))
+    walkable = WalkableGrid.load(_asset(prim, "crafter:walkable"),
+                                 origin=np.array(prim.GetAttribute("crafter:walkableOrigin").Get(), dtype=float),
+                                 cell=float(prim.GetAttribute("crafter:walkableCell").Get()),
+                                 agent_radius=float(prim.GetAttribute("crafter:agentRadius").Get()))
     return SceneGrid(walkable=walkable, sdf=sdf, objects=object_table(stage))
 
 

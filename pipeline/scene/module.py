@@ -17,7 +17,7 @@ from pxr import Gf, Sdf, Usd, UsdGeom, UsdLux, UsdSemantics, Vt
 from pipeline.errors import SceneError
 from pipeline.graph import BuildContext, Module, Output
 from pipeline.shot import Shot
-from pipeline.usdio.atomic import file_sha256, save_npy
+from pipeline.usdio.atomic import file_sha256
 
 SCENE_PATH = Sdf.Path("/Shot/Scene")
 LIGHTS_PATH = Sdf.Path("/Shot/Lights")
@@ -146,8 +146,9 @@ def build_scene(context: BuildContext) -> Output:
     objects = [(obj.name, obj.label, str(SCENE_PATH.AppendChild(obj.name)), obj.world_meshes())
                for obj in room.objects]
     grid = bake_scene_grid(objects, bounds=np.asarray(room.bounds) + GRID_MARGIN_M)
-    assets.append(save_npy(grid.sdf.values, asset_dir / "sdf.npy"))
-    assets.append(save_npy(grid.walkable.walkable, asset_dir / "walkable.npy"))
+    grid.sdf.save(asset_dir / "sdf.npy")
+    grid.walkable.save(asset_dir / "walkable.npy")
+    assets += [asset_dir / "sdf.npy", asset_dir / "walkable.npy"]
 
     layer = Sdf.Layer.CreateAnonymous(".usda")
     layer.pseudoRoot.SetInfo("metersPerUnit", 1.0)

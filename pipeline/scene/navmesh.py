@@ -14,7 +14,8 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 
 from pipeline.errors import SceneError
-from pipeline.scene.sdf import SdfGrid, bake_sdf, grid_shape, load_array, save_array
+from pipeline.scene.sdf import SdfGrid, bake_sdf, grid_shape, load_array
+from pipeline.usdio.atomic import save_npy
 
 NAVMESH_HEIGHT_M = 0.01
 # Triangles rasterised at once are padded to a square window; this bounds window memory.
@@ -128,7 +129,7 @@ class WalkableGrid:
 
         ``origin``, ``cell`` and ``agent_radius`` are recorded by the caller.
         """
-        save_array(path_npy, self.walkable)
+        save_npy(self.walkable, Path(path_npy))
 
     @classmethod
     def load(cls, path_npy: Path, origin: np.ndarray, cell: float = 0.05,

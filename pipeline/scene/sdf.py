@@ -3,8 +3,6 @@
 Metres, negative inside objects (and below the floor top z = 0), positive in free space.
 Used by motion generators and by the HSP metric (markers with SDF < 0).
 """
-import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Sequence
@@ -13,6 +11,7 @@ import numpy as np
 from scipy.ndimage import distance_transform_edt
 
 from pipeline.errors import SceneError
+from pipeline.usdio.atomic import save_npy
 from pipeline.scene.voxel import fill_interior, fill_thin_gaps, surface_samples
 
 MAX_CELL_M = 0.05
@@ -85,7 +84,7 @@ class SdfGrid:
         path_npy : Path
             Destination; written byte-identically for identical values.
         """
-        save_array(path_npy, self.values)
+        save_npy(self.values, Path(path_npy))
 
     @classmethod
     def load(cls, path_npy: Path, origin: np.ndarray, cell: float) -> "SdfGrid":
@@ -102,27 +101,6 @@ class SdfGrid:
         """
         values = load_array(path_npy, ndim=3, dtype=np.float32)
         return cls(values=values, origin=np.asarray(origin, dtype=np.float64).reshape(3), cell=float(cell))
-
-
-def save_array(path: Path, array: np.ndarray) -> None:
-    """Write ``array`` to ``path`` as ``.npy`` atomically (temp file in the same folder + rename).
-
-    Parameters
-    ----------
-    path : Path
-        Destination file.
-    array : ndarray
-        Any shape and dtype ``np.save`` accepts.
-    """
-    path = Path(path)
-    handle, temp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(handle, "wb") as out:
-            np.save(out, np.ascontiguousarray(array), allow_pickle=False)
-        os.replace(temp, path)
-    except BaseException:
-        Path(temp).unlink(missing_ok=True)
-        raise
 
 
 def load_array(path: Path, ndim: int, dtype: type) -> np.ndarray:

@@ -1,12 +1,12 @@
 """A top-view picture of a SceneGrid: walkable floor, obstacles, object boxes and paths."""
-import os
-import tempfile
+import io
 from pathlib import Path
 from typing import Sequence
 
 import numpy as np
 
 from pipeline.scene.grid import SceneGrid
+from pipeline.usdio.atomic import write_bytes
 
 SLICE_HEIGHT_M = 0.4
 
@@ -75,15 +75,9 @@ def plot_top_view(scene_grid: SceneGrid, out_png: Path, title: str,
     axes.set_title(f"{title}\nwalkable {walk.area_m2():.1f} m² (green), obstacles at "
                    f"{SLICE_HEIGHT_M} m (grey)", fontsize=9)
     axes.grid(alpha=0.3)
-    out_png = Path(out_png)
-    handle, temp = tempfile.mkstemp(dir=out_png.parent, prefix=f".{out_png.name}.", suffix=".png")
-    os.close(handle)
+    buffer = io.BytesIO()
     try:
-        figure.savefig(temp, format="png")
-        os.replace(temp, out_png)
-    except BaseException:
-        Path(temp).unlink(missing_ok=True)
-        raise
+        figure.savefig(buffer, format="png")
     finally:
         plt.close(figure)
-    return out_png
+    return write_bytes(Path(out_png), buffer.getvalue())
