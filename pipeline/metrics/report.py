@@ -1,0 +1,125 @@
+"""Per-character and per-shot metric reports, and threshold checks (``crafter-stage check``).
+
+Shot values add the characters' values (upstream reports A + B); ``sit_success`` and
+``goal_reached`` are fractions over all characters' seat and goal checks.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+
+from pipeline.body.kinematics import forward_kinematics
+from pipeline.body.skinning import skin
+from pipeline.metrics.physical import (foot_penetration, foot_sliding, foot_thresholds, human_penetration,
+                                       scene_penetration)
+
+#: Pelvis within this of the seat surface at the end of a sit/lie clip, metres.
+SEAT_TOLERANCE_M = 0.10
+#: Root within this of the goal at the end of a walk (upstream goal_thresh_final), metres.
+GOAL_TOLERANCE_M = 0.25
+#: Default limits, checked per character: (metric, "max"|"min", value).
+THRESHOLDS = {"FS": ("max", 1e-4), "FP": ("max", 0.005), "HSP": ("max", 0.5),
+              "sit_success": ("min", 1.0), "goal_reached": ("min", 1.0)}
+
+
+def _inside_polygon(xy, polygon) -> bool:
+    x, y = xy
+    inside = False
+    for (x0, y0), (x1, y1) in zip(polygon, np.roll(polygon, -1, axis=0)):
+        if (y0 > y) != (y1 > y) and x < x0 + (y - y0) * (x1 - x0) / (y1 - y0):
+            inside = not inside
+    return inside
+
+
+def seat_check(pelvis, check) -> bool:
+    """Return whether the pelvis (3,) is on the seat: over its surface and within 10 cm of its height."""
+    surface = np.asarray(check["surface"], dtype=np.float64)
+    over = _inside_polygon(pelvis[:2], surface[:, :2])
+    return bool(over and abs(pelvis[2] - check["height_m"]) <= SEAT_TOLERANCE_M)
+
+
+def pelvis_positions(body, world) -> np.ndarray:
+    """Return the pelvis per frame, (T, 3) metres: the midpoint of the hip joints.
+
+    This is where SMPL-X's pelvis joint sits; mixamo's ``Hips`` root is ~5 cm higher.
+    """
+    hips = [body.joint_index("LeftUpLeg"), body.joint_index("RightUpLeg")]
+    return world[:, hips][..., :3, 3].mean(axis=1)
+
+
+def character_metrics(motion, body, scene) -> dict:
+    """Return FS, FP, HSP, sit and goal checks of one character's motion.
+
+    Returns
+    -------
+    dict
+        ``FS``, ``FP``, ``HSP``, ``sit_success`` and ``goal_reached`` (fractions, None when the
+        motion has no such check), ``seats`` and ``goals`` (per check details), ``frames``.
+    """
+    world = forward_kinematics(body, motion.joint_rotations, motion.root_translation)
+    markers = skin(body, world, "markers")
+    thresholds = foot_thresholds(body)
+    pelvis = pelvis_positions(body, world)
+    seats, goals = [], []
+    for check in motion.checks:
+        frame = min(int(check["frame"]), motion.frames - 1)
+        if check["kind"] == "seat":
+            ok = seat_check(pelvis[frame], check)
+            seats.append({"frame": frame, "prim_path": check["prim_path"], "ok": ok,
+                          "pelvis_above_seat_m": round(float(pelvis[frame, 2] - check["height_m"]), 4)})
+        elif check["kind"] == "goal":
+            miss = float(np.linalg.norm(pelvis[frame, :2] - np.asarray(check["xy"])))
+            goals.append({"frame": frame, "ok": miss <= GOAL_TOLERANCE_M, "miss_m": round(miss, 4)})
+    return {
+        "FS": foot_sliding(markers, thresholds),
+        "FP": foot_penetration(markers, thresholds),
+        "HSP": scene_penetration(markers, scene.sdf),
+        "sit_success": float(np.mean([s["ok"] for s in seats])) if seats else None,
+        "goal_reached": float(np.mean([g["ok"] for g in goals])) if goals else None,
+        "frames": motion.frames, "seats": seats, "goals": goals,
+    }
+
+
+def shot_metrics(motions: dict, bodies: dict, scene) -> dict:
+    """Return ``{"metrics": {FS, FP, HSP, HHP, sit_success, goal_reached}, "per_character": {...}}``.
+
+    Parameters
+    ----------
+    motions : dict of str to Motion
+    bodies : dict of str to BodyModel
+    scene : SceneGrid
+    """
+    per_character = {name: character_metrics(motions[name], bodies[name], scene) for name in sorted(motions)}
+    proxies = {name: skin(bodies[name], motions[name].world(bodies[name]), "proxy") for name in motions}
+    hhp = 0.0
+    for a, b in itertools.combinations(sorted(motions), 2):
+        hhp += human_penetration(proxies[a], bodies[a].proxy_faces, proxies[b], bodies[b].proxy_faces)
+    seats = [s["ok"] for m in per_character.values() for s in m["seats"]]
+    goals = [g["ok"] for m in per_character.values() for g in m["goals"]]
+    metrics = {key: float(sum(m[key] for m in per_character.values())) for key in ("FS", "FP", "HSP")}
+    metrics.update(HHP=float(hhp), sit_success=float(np.mean(seats)) if seats else None,
+                   goal_reached=float(np.mean(goals)) if goals else None)
+    return {"metrics": metrics, "per_character": per_character}
+
+
+def threshold_breaches(report: dict, thresholds: dict | None = None) -> list[str]:
+    """Return one line per broken threshold, checked on every character's values.
+
+    Parameters
+    ----------
+    report : dict
+        From :func:`shot_metrics`.
+    thresholds : dict, optional
+        ``{metric: ("max"|"min", value)}``; default ``THRESHOLDS``.
+    """
+    breaches = []
+    for name, values in report["per_character"].items():
+        for metric, (sense, limit) in (thresholds or THRESHOLDS).items():
+            value = values.get(metric)
+            if value is None:
+                continue
+            if (sense == "max" and value > limit) or (sense == "min" and value < limit):
+                breaches.append(f"{name}: {metric} = {value:.6g} {'>' if sense == 'max' else '<'} {limit:g}")
+    return breaches

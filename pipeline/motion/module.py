@@ -1,0 +1,103 @@
+"""The motion module's build: every character's orders -> clip files and raw timelines.
+
+Writes ``motion/<Char>/<NN>_<generator>.usdc`` (one SkelAnimation per order segment, NN the
+order index) atomically, and returns the ``motion/<Char>.usda`` timelines for the graph
+to save and add to the layer stack.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+from pipeline.motion.generators import Task, chain, initial_state
+from pipeline.usdio.atomic import save_layer
+from pipeline.usdio.motion import clip_layer, timeline_layer
+
+MOTION_DIR = "motion"
+CAST_PATH = "/Shot/Cast"
+
+
+def animate_cast(orders: dict, bodies: dict, scene, fps: float,
+                 rng_factory: Callable[[str, int], np.random.Generator], starts: dict | None = None) -> dict:
+    """Return ``{character: (Motion, order_frames)}`` for every character, in name order.
+
+    Parameters
+    ----------
+    orders : dict of str to list of (Order, ObjectInfo or None)
+    bodies : dict of str to BodyModel
+    scene : SceneGrid
+    fps : float
+    rng_factory : callable
+        ``rng_factory(character, order_index)``; index -1 seeds the start position.
+    starts : dict of str to (xy, yaw), optional
+        Start positions; default a random walkable point per character.
+    """
+    states = {name: initial_state(bodies[name], scene, rng_factory(name, -1), name, (starts or {}).get(name))
+              for name in sorted(orders)}
+    results = {}
+    for name in sorted(orders):
+        tasks = []
+        for index, (order, target) in enumerate(orders[name]):
+            partner = getattr(order, "partner", None)
+            partner_xy = None
+            if partner in results:
+                # The partner's position when its own matching interaction order begins.
+                motion, frames = results[partner]
+                match = [i for i, (o, _) in enumerate(orders[partner]) if o.kind == "interact" and o.partner == name]
+                at = frames[match[0]][0] if match else motion.frames - 1
+                partner_xy = motion.root_translation[min(at, motion.frames - 1), :2].astype(np.float64)
+            elif partner in states:
+                partner_xy = states[partner].xy
+            tasks.append(Task(order, index, name, target, fps, partner_xy, first=index == 0))
+        results[name] = chain(tasks, bodies[name], scene, rng_factory, fps, states[name])
+    return results
+
+
+def build_motion(orders: dict, bodies: dict, scene, fps: float,
+                 rng_factory: Callable[[str, int], np.random.Generator], out_dir: Path,
+                 starts: dict | None = None):
+    """Animate every character and write its clip files.
+
+    Parameters
+    ----------
+    orders : dict of str to list of (Order, ObjectInfo or None)
+    bodies : dict of str to BodyModel
+    scene : SceneGrid
+    fps : float
+    rng_factory : callable
+        ``rng_factory(character, order_index) -> numpy.random.Generator``.
+    out_dir : Path
+        The shot's layers folder; clips go under ``out_dir / "motion" / <Char>/``.
+    starts : dict of str to (xy, yaw), optional
+
+    Returns
+    -------
+    layers : dict of str to Sdf.Layer
+        ``motion/<Char>.usda`` -> its timeline layer (not yet saved).
+    assets : list of Path
+        The clip files written.
+    order_frames : dict of str to list of (int, int)
+        Each order's ``[start, end)`` frames.
+    end_frame : int
+        The last frame of the longest timeline.
+    """
+    out_dir = Path(out_dir)
+    layers, assets, order_frames, end_frame = {}, [], {}, 0
+    for name, (motion, frames) in animate_cast(orders, bodies, scene, fps, rng_factory, starts).items():
+        clips = []
+        for segment in motion.segments:
+            relative = f"{name}/{segment.order_index:02d}_{segment.generator}.usdc"
+            layer = clip_layer(bodies[name], motion.joint_rotations[segment.start:segment.end],
+                               motion.root_translation[segment.start:segment.end], segment.start, fps)
+            assets.append(save_layer(layer, out_dir / MOTION_DIR / relative))
+            clips.append((f"./{relative}", segment.start, segment.end - 1))
+        timeline = timeline_layer(f"{CAST_PATH}/{name}/Anim", clips, fps)
+        timeline.customLayerData = {"crafter_segments": [
+            f"{s.order_index}:{s.generator}:{s.start}-{s.end}" for s in motion.segments]}
+        layers[f"{MOTION_DIR}/{name}.usda"] = timeline
+        order_frames[name] = frames
+        end_frame = max(end_frame, motion.frames - 1)
+    return layers, assets, order_frames, end_frame
+

@@ -1,0 +1,369 @@
+"""Reference sit / lie / stand (paper: DIMOS), from the seat's ``CrafterAffordanceAPI``.
+
+Sit: an approach point 1.0-1.2 m in front of the seat within ±30° (upstream rule) is
+reached by locomotion, which then steps up to the seat's front edge and turns to face
+away from it; the body sits down with its feet planted (hips back and down, trunk
+leaning forward then upright), hips on the seat, thighs on the surface, hands resting on
+the thighs, then holds with breathing and slow head motion. Lie: sit on the mattress's
+long edge, swing the legs up while turning a quarter turn and reclining, and lie along
+the long axis with the head at the pillow end (the end nearer the headboard). Stand
+plays the way down backwards. The seated height is the lowest at which no marker
+above the feet is inside the scene (SDF ≥ ``SEAT_CLEARANCE_M``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from pipeline.errors import MotionError
+from pipeline.motion.locomotion import foot_target, walk, wrap
+from pipeline.motion.pose import SIDES, X_AXIS, Z_AXIS, rig_for, slerp, smoothstep, yaw_of
+from pipeline.motion.types import Motion, Seated, State
+from pipeline.body.kinematics import forward_kinematics, two_bone_ik
+from pipeline.body.markers import FOOT_MARKER_INDICES
+from pipeline.body.skinning import skin
+
+SIT_DOWN_S = 1.7
+LIE_DOWN_S = 2.2
+HOLD_S = 1.2
+APPROACH_RANGE_M = (1.0, 1.2)
+APPROACH_HALF_ANGLE = np.pi / 6
+APPROACH_TRIES = 24
+#: How far in front of the seat's front edge the pelvis stands before sitting down, metres.
+STAND_GAP_M = 0.13
+SEAT_CLEARANCE_M = 0.008
+
+
+def _axes(facing):
+    forward = np.asarray(facing[:2], dtype=np.float64)
+    forward = forward / np.linalg.norm(forward)
+    return forward, np.array([-forward[1], forward[0]])
+
+
+def seat_layout(obj, scene, kind: str, rng: np.random.Generator) -> dict:
+    """Return where to sit or lie on ``obj``: seated pelvis xy, facing, stand spot, lying spot.
+
+    Parameters
+    ----------
+    obj : ObjectInfo
+        With an affordance listing ``kind``.
+    scene : SceneGrid
+    kind : {"sit", "lie"}
+    rng : numpy.random.Generator
+        Draws the place along a wide seat.
+
+    Returns
+    -------
+    dict
+        ``seat_xy`` (2,), ``facing`` (2,), ``stand_xy`` (2,), ``height_m``, ``surface`` (k, 3)
+        and for ``lie`` also ``head`` (2,) the unit long-axis direction towards the pillow end
+        and ``lie_xy`` (2,) the lying pelvis.
+    """
+    affordance = obj.affordance
+    surface = np.asarray(affordance["surface"], dtype=np.float64)
+    points = surface[:, :2]
+    height = float(affordance["seat_height_m"])
+    layout = {"height_m": height, "surface": surface}
+    if kind == "sit":
+        forward, lateral = _axes(affordance["facing"])
+        depth = points @ forward
+        across = points @ lateral
+        spare = max(0.0, 0.5 * (across.max() - across.min()) - 0.4)
+        along = 0.5 * (across.max() + across.min()) + rng.uniform(-spare, spare)
+        seat_depth = depth.max() - depth.min()
+        back = depth.min() + min(0.2, 0.45 * seat_depth)
+        layout.update(seat_xy=along * lateral + back * forward, facing=forward,
+                      stand_xy=along * lateral + (depth.max() + STAND_GAP_M) * forward)
+        return layout
+    centre = points.mean(axis=0)
+    _, _, vt = np.linalg.svd(points - centre)
+    long_axis = vt[0] / np.linalg.norm(vt[0])
+    extent = (points - centre) @ long_axis
+    # The pillow end is the one nearer to tall geometry (the headboard) above the mattress.
+    probe_z = height + 0.35
+    ends = [centre + sign * (np.abs(extent).max() - 0.05) * long_axis for sign in (1.0, -1.0)]
+    nearness = scene.sdf.query(np.array([[*e, probe_z] for e in ends]))
+    head = long_axis if nearness[0] <= nearness[1] else -long_axis
+    head_edge = float(np.max((points - centre) @ head))
+    body_height = 1.75
+    lie_along = head_edge - (0.5 * body_height + 0.12)
+    lie_xy = centre + lie_along * head
+    side_axis = np.array([-head[1], head[0]])
+    facing_hint = np.asarray(affordance["facing"][:2], dtype=np.float64)
+    sides = sorted((side_axis, -side_axis), key=lambda s: -float(s @ facing_hint))
+    layout.update(head=head, lie_xy=lie_xy, candidates=[])
+    for outward in sides:
+        edge = float(np.max((points - centre) @ outward))
+        seat_xy = lie_xy + (edge - 0.24) * outward
+        stand_xy = lie_xy + (edge + STAND_GAP_M) * outward
+        layout["candidates"].append({"seat_xy": seat_xy, "facing": outward, "stand_xy": stand_xy})
+    layout.update(layout["candidates"][0])
+    return layout
+
+
+def approach_point(scene, layout, rng, where):
+    """Return a walkable approach point 1.0-1.2 m in front of the seat within ±30°, (2,) metres.
+
+    Raises
+    ------
+    MotionError
+        When no draw is walkable and the nearest walkable point to the nominal one is
+        more than 0.5 m away (the seat has no free approach).
+    """
+    forward = layout["facing"]
+    for _ in range(APPROACH_TRIES):
+        radius = rng.uniform(*APPROACH_RANGE_M)
+        angle = rng.uniform(-APPROACH_HALF_ANGLE, APPROACH_HALF_ANGLE)
+        c, s = np.cos(angle), np.sin(angle)
+        direction = np.array([c * forward[0] - s * forward[1], s * forward[0] + c * forward[1]])
+        point = layout["seat_xy"] + radius * direction
+        if scene.walkable.is_walkable(point[None])[0] and _clear_line(scene, point, layout["stand_xy"]):
+            return point
+    raise MotionError(f"the seat has no free approach: no walkable point 1.0-1.2 m in front of it within "
+                      f"±30° with a clear line to its front edge ({APPROACH_TRIES} draws); move what stands "
+                      f"in front of it", where=where)
+
+
+def _clear_line(scene, a, b):
+    samples = np.linspace(0.0, 1.0, 12)[:, None]
+    line = a + samples * (b - a)
+    heights = [0.15, 0.35, 0.6]
+    points = np.concatenate([np.column_stack([line, np.full(len(line), z)]) for z in heights])
+    return bool(np.all(scene.sdf.query(points) > 0.1))
+
+
+def _arm_rest_targets(rig, rotations, root):
+    """Return rotations with both wrists resting on the thighs (for seated frames)."""
+    body = rig.body
+    world = forward_kinematics(body, rotations, root)
+    for side in SIDES:
+        hip = world[:, rig.joint(f"{side}UpLeg"), :3, 3]
+        knee = world[:, rig.joint(f"{side}Leg"), :3, 3]
+        shoulder = world[:, rig.joint(f"{side}Arm"), :3, 3]
+        target = hip + 0.55 * (knee - hip) + np.array([0.0, 0.0, 0.11])
+        outward = shoulder - world[:, rig.joint("Spine2"), :3, 3]
+        outward[:, 2] = 0
+        pole = shoulder + np.array([0, 0, -0.3]) + 0.6 * outward
+        rotations = two_bone_ik(body, rotations, root, f"{side.lower()}_arm", target, pole, keep_end_orientation=False)
+    return rotations
+
+
+def _seated_frames(rig, seat_xy, yaw, hips_z, lean, feet, arms_weight):
+    """Return (rotations, root) of seated frames: hips at ``seat_xy``/``hips_z``, feet planted.
+
+    Parameters
+    ----------
+    seat_xy : (T, 2) float
+    yaw, hips_z, lean, arms_weight : (T,) float
+        Body yaw, hips height, trunk lean (forward +, radians), hands-on-thighs weight.
+    feet : dict
+        Foot world placements as from ``Rig.foot_world``.
+    """
+    frames = len(seat_xy)
+    root = np.column_stack([seat_xy, hips_z])
+    rotations = rig.base(frames)
+    rotations[:, 0] = rig.root_rotation(yaw, pitch=0.6 * lean)
+    for name, share in (("Spine", 0.3), ("Spine1", 0.4), ("Spine2", 0.3)):
+        rig.rotate(rotations, name, X_AXIS, 0.4 * lean * share)
+    rotations = rig.solve_legs(rotations, root, feet)
+    resting = _arm_rest_targets(rig, rotations.copy(), root)
+    arms = [rig.joint(f"{s}{p}") for s in SIDES for p in ("Arm", "ForeArm", "Hand")]
+    weight = np.broadcast_to(smoothstep(arms_weight)[:, None], (frames, len(arms)))
+    rotations[:, arms] = slerp(rotations[:, arms], resting[:, arms], weight)
+    return rotations, root
+
+
+def _lowest_clear_height(rig, scene, candidates_z, pose_at, exclude):
+    """Return the lowest of ``candidates_z`` (ascending) whose pose keeps markers out of the scene."""
+    rotations, root = pose_at(candidates_z)
+    markers = skin(rig.body, forward_kinematics(rig.body, rotations, root), "markers")
+    keep = np.setdiff1d(np.arange(markers.shape[1]), exclude)
+    distance = scene.sdf.query(markers[:, keep].reshape(-1, 3)).reshape(len(candidates_z), -1)
+    clear = np.flatnonzero(distance.min(axis=1) >= SEAT_CLEARANCE_M)
+    return float(candidates_z[clear[0]] if len(clear) else candidates_z[-1])
+
+
+def _planted(rig, anchors, frames):
+    return {side: rig.foot_world(side, np.repeat(anchors[k][None], frames, axis=0), np.zeros(frames))
+            for k, side in enumerate(SIDES)}
+
+
+def sit_down(rig, scene, layout, feet_anchors, fps):
+    """Return (rotations, root) of sitting down from standing at the stand spot, feet planted."""
+    frames = int(round(SIT_DOWN_S * fps))
+    yaw = float(yaw_of(layout["facing"]))
+    feet = _planted(rig, feet_anchors, frames)
+    start_xy = np.asarray(layout["stand_xy"], dtype=np.float64)
+
+    def seated(z):
+        count = len(z)
+        return _seated_frames(rig, np.repeat(layout["seat_xy"][None], count, axis=0), np.full(count, yaw), z,
+                              np.full(count, -0.05), _planted(rig, feet_anchors, count), np.ones(count))
+
+    candidates = layout["height_m"] + np.arange(0.03, 0.20, 0.005)
+    hips_z = _lowest_clear_height(rig, scene, candidates, seated, list(FOOT_MARKER_INDICES))
+    u = np.arange(1, frames + 1) / frames
+    move = smoothstep(u / 0.85)[:, None]
+    xy = start_xy + move * (layout["seat_xy"] - start_xy)
+    stand_z = rig.hips_height - 0.012
+    z = stand_z + (hips_z - stand_z) * smoothstep((u - 0.1) / 0.85)
+    lean = 0.75 * np.sin(np.pi * np.clip(u / 0.9, 0, 1)) ** 1.5 - 0.05 * smoothstep(u)
+    rotations, root = _seated_frames(rig, xy, np.full(frames, yaw), z, lean, feet, smoothstep((u - 0.3) / 0.6))
+    return rotations, root
+
+
+def lie_down(rig, scene, layout, seated_rotations, seated_root, fps):
+    """Return (rotations, root) from sitting on the mattress edge to lying along it, head at the pillow end."""
+    frames = int(round(LIE_DOWN_S * fps))
+    u = np.arange(1, frames + 1) / frames
+    start_yaw = float(yaw_of(layout["facing"]))
+    end_yaw = start_yaw + float(wrap(yaw_of(-layout["head"]) - start_yaw))
+    legs = [rig.joint(f"{s}{p}") for s in SIDES for p in ("UpLeg", "Leg", "Foot", "ToeBase")]
+    lifted = rig.base(1)
+    straight = rig.base(1)
+    for side in SIDES:
+        rig.rotate(lifted, f"{side}UpLeg", X_AXIS, -1.35)
+        rig.rotate(lifted, f"{side}Leg", X_AXIS, 0.35)
+        rig.rotate(straight, f"{side}Leg", X_AXIS, 0.06)
+    arms = [j for j in range(rig.body.joint_count) if j not in legs and j != 0]
+
+    def lying(z):
+        count = len(z)
+        rotations = rig.base(count)
+        rotations[:, 0] = rig.root_rotation(np.full(count, end_yaw), pitch=-np.pi / 2)
+        rotations[:, legs] = straight[0, legs]
+        root = np.column_stack([np.repeat(layout["lie_xy"][None], count, axis=0), z])
+        return rotations, root
+
+    candidates = layout["height_m"] + np.arange(0.04, 0.30, 0.005)
+    lie_z = _lowest_clear_height(rig, scene, candidates, lying, [])
+    final_rotations, final_root = lying(np.array([lie_z]))
+
+    turn = smoothstep((u - 0.1) / 0.65)
+    recline = (np.pi / 2) * smoothstep((u - 0.25) / 0.75)
+    rotations = rig.base(frames)
+    rotations[:, 0] = rig.root_rotation(start_yaw + turn * (end_yaw - start_yaw), pitch=-recline)
+    first, second = u < 0.45, u >= 0.45
+    seated_legs = seated_rotations[legs]
+    w1 = smoothstep(u[first] / 0.45)
+    rotations[np.ix_(first, legs)] = slerp(np.broadcast_to(seated_legs, (first.sum(), len(legs), 4)),
+                                           np.broadcast_to(lifted[0, legs], (first.sum(), len(legs), 4)),
+                                           np.broadcast_to(w1[:, None], (first.sum(), len(legs))))
+    w2 = smoothstep((u[second] - 0.45) / 0.55)
+    rotations[np.ix_(second, legs)] = slerp(np.broadcast_to(lifted[0, legs], (second.sum(), len(legs), 4)),
+                                            np.broadcast_to(straight[0, legs], (second.sum(), len(legs), 4)),
+                                            np.broadcast_to(w2[:, None], (second.sum(), len(legs))))
+    rotations[:, arms] = slerp(np.broadcast_to(seated_rotations[arms], (frames, len(arms), 4)),
+                               np.broadcast_to(final_rotations[0, arms], (frames, len(arms), 4)),
+                               np.broadcast_to(smoothstep(u)[:, None], (frames, len(arms))))
+    slide = smoothstep((u - 0.15) / 0.85)[:, None]
+    xy = seated_root[:2] + slide * (final_root[0, :2] - seated_root[:2])
+    rise = np.sin(np.pi * np.clip((u - 0.1) / 0.6, 0, 1)) * 0.08
+    z = seated_root[2] + smoothstep(u) * (lie_z - seated_root[2]) + rise
+    return rotations, np.column_stack([xy, z])
+
+
+def idle(rig, rotations, root, seconds, fps, rng):
+    """Return a hold of a pose with breathing and slow head motion, (T, J, 4) and (T, 3)."""
+    frames = max(1, int(round(seconds * fps)))
+    t = np.arange(frames) / fps
+    held = np.repeat(np.asarray(rotations, dtype=np.float64)[None], frames, axis=0)
+    phase = rng.uniform(0, 2 * np.pi, 2)
+    ramp = smoothstep(t / 0.5)
+    rig.rotate(held, "Spine1", X_AXIS, ramp * 0.015 * np.sin(2 * np.pi * 0.25 * t + phase[0]))
+    rig.rotate(held, "Head", Z_AXIS, ramp * 0.12 * np.sin(2 * np.pi * 0.11 * t + phase[1]))
+    return held, np.repeat(np.asarray(root, dtype=np.float64)[None], frames, axis=0)
+
+
+def _feet_at(stand_xy, facing):
+    yaw = float(yaw_of(facing))
+    return np.stack([foot_target(side, np.asarray(stand_xy), yaw, 0.0) for side in SIDES])
+
+
+def seat_motion(body, scene, obj, kind, start: State, fps, rng, where, walk_path=None, seated_start=False):
+    """Return the clips of a sit or lie order: [locomotion approach, seat], or [seat] when starting seated.
+
+    Parameters
+    ----------
+    body : BodyModel
+    scene : SceneGrid
+    obj : ObjectInfo
+        The seat, its affordance listing ``kind``.
+    kind : {"sit", "lie"}
+    start : State
+    fps : float
+    rng : numpy.random.Generator
+    where : str
+        Names the order in errors.
+    walk_path : callable, optional
+        ``walk_path(start_xy, goal_xy) -> (k, 2)`` path on the walkable grid.
+    seated_start : bool
+        Start already seated (a plot's opening ``sit``): no approach, no transition shown.
+
+    Returns
+    -------
+    list of (generator name, Motion)
+    """
+    rig = rig_for(body)
+    if obj.affordance is None or kind not in obj.affordance.get("kinds", ()):
+        raise MotionError(f"{obj.prim_path} cannot be used to {kind} on (affordances: "
+                          f"{None if obj.affordance is None else obj.affordance.get('kinds')})", where=where)
+    layout = seat_layout(obj, scene, kind, rng)
+    clips = []
+    if seated_start:
+        feet = _feet_at(layout["stand_xy"], layout["facing"])
+    else:
+        options = layout.get("candidates", [layout])
+        errors = []
+        for option in options:
+            candidate = {**layout, **option}
+            try:
+                point = approach_point(scene, candidate, rng, where)
+            except MotionError as error:
+                errors.append(error)
+                continue
+            layout = candidate
+            break
+        else:
+            raise errors[0]
+        path = walk_path(start.xy, point)
+        approach = walk(body, start, np.vstack([path, layout["stand_xy"]]), fps, rng,
+                        final_yaw=float(yaw_of(layout["facing"])))
+        clips.append(("locomotion", approach))
+        feet = approach.end_state.feet
+    down_r, down_t = sit_down(rig, scene, layout, feet, fps)
+    if kind == "lie":
+        lie_r, lie_t = lie_down(rig, scene, layout, down_r[-1], down_t[-1], fps)
+        down_r, down_t = np.concatenate([down_r, lie_r]), np.concatenate([down_t, lie_t])
+    hold_r, hold_t = idle(rig, down_r[-1], down_t[-1], HOLD_S, fps, rng)
+    if seated_start:
+        rotations, root = hold_r, hold_t
+    else:
+        rotations, root = np.concatenate([down_r, hold_r]), np.concatenate([down_t, hold_t])
+    seated = Seated(kind, obj.prim_path, np.asarray(layout["stand_xy"]), np.asarray(layout["facing"]), feet,
+                    down_r.astype(np.float32), down_t.astype(np.float32))
+    end = State(rotations[-1].astype(np.float32), root[-1].astype(np.float32), np.asarray(layout["facing"]),
+                None if kind == "lie" else feet, seated)
+    check = {"kind": "seat", "frame": len(root) - 1, "prim_path": obj.prim_path, "seat": kind,
+             "height_m": layout["height_m"], "surface": layout["surface"]}
+    clips.append(("seat", Motion(fps, root, rotations, end_state=end, checks=[check])))
+    return clips
+
+
+def stand_up(body, start: State, fps, rng, where) -> Motion:
+    """Return standing up from a seat or bed: the way down played backwards, then a short hold."""
+    if start.seated is None:
+        raise MotionError("a stand order needs the character to be sitting or lying first", where=where)
+    rig = rig_for(body)
+    seated = start.seated
+    # Blend from the held pose back onto the recorded way down.
+    up_r = seated.down_rotations[::-1].astype(np.float64)
+    up_t = seated.down_translation[::-1].astype(np.float64)
+    blend = smoothstep(np.arange(1, 9) / 8)
+    up_r[:8] = slerp(np.broadcast_to(start.rotations, (8,) + up_r.shape[1:]), up_r[:8],
+                     np.broadcast_to(blend[:, None], (8, up_r.shape[1])))
+    hold_r, hold_t = idle(rig, up_r[-1], up_t[-1], 0.3, fps, rng)
+    rotations, root = np.concatenate([up_r, hold_r]), np.concatenate([up_t, hold_t])
+    end = State(rotations[-1].astype(np.float32), root[-1].astype(np.float32), np.asarray(seated.facing),
+                np.asarray(seated.feet), None)
+    return Motion(fps, root, rotations, end_state=end)
