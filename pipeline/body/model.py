@@ -161,7 +161,7 @@ def sample_phenotype(gender: float, seed: int, params: dict | None = None) -> di
         "muscle": float(np.clip(rng.normal(0.5, 0.12), 0.25, 0.8)),
         "weight": float(np.clip(rng.normal(0.5, 0.13), 0.25, 0.85)),
         "proportions": float(rng.uniform(0.3, 0.7)),
-        "stature_m": float(np.clip(rng.normal(mean, sigma), mean - 2 * sigma, mean + 2 * sigma)),
+        "stature_m": float(np.clip(rng.normal(mean, sigma), mean - 1.5 * sigma, mean + 1.5 * sigma)),
     }
     drawn.update({key: float(value) for key, value in params.items()})
     for key in PHENOTYPE_KEYS:

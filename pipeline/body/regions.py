@@ -80,7 +80,9 @@ def face_regions(vertices, faces, skin_indices, skin_weights, joint_positions, j
     neck, head = joint("Neck"), joint("Head")
     collar_z = neck[2] - 0.01
     labels[(is_neck | is_head) & (z > collar_z)] = SKIN
-    front_collar = (z > collar_z - 0.05) & (y < neck[1] - 0.03) & (np.abs(x - neck[0]) < 0.07) & ~is_hand
+    # A round neckline: up to 5 cm below the collar at the front, rising to it 8.5 cm to each side.
+    neckline = collar_z - 0.05 * np.clip(1 - ((x - neck[0]) / 0.085) ** 2, 0.0, 1.0)
+    front_collar = (z > neckline) & (y < neck[1]) & ~is_hand
     labels[front_collar & (labels == SHIRT)] = SKIN
 
     top = vertices[dominant == index["Head"], 2].max()

@@ -4,8 +4,8 @@ import numpy as np
 
 from pipeline.body.quaternion import rigid_inverse
 
-#: Frames skinned per block, so the (V, 12 * frames) blend stays around 100 MB for the full mesh.
-FRAMES_PER_BLOCK = 64
+#: Blended matrix entries per block (float32): bounds the working memory to about 100 MB.
+BLOCK_ENTRIES = 25_000_000
 
 
 def skinning_transforms(body, world):
@@ -61,11 +61,13 @@ def skin(body, world, which="body"):
     dense = np.zeros((len(rest), joints), dtype=np.float32)
     np.add.at(dense, (np.arange(len(rest))[:, None], indices), weights)
     out = np.empty((frames, len(rest), 3), dtype=np.float32)
-    for start in range(0, frames, FRAMES_PER_BLOCK):
-        block = transforms[start:start + FRAMES_PER_BLOCK, :, :3, :]  # (B, J, 3, 4)
+    block_frames = max(1, BLOCK_ENTRIES // (12 * max(len(rest), 1)))
+    rest = rest.T[:, :, None, None]  # (3, n, 1, 1)
+    for start in range(0, frames, block_frames):
+        block = transforms[start:start + block_frames, :, :3, :]  # (B, J, 3, 4)
         count = len(block)
         # Blend the 3x4 matrices per vertex with one BLAS product: (n, J) @ (J, B*12).
-        blended = (dense @ block.transpose(1, 0, 2, 3).reshape(joints, count * 12)).reshape(len(rest), count, 3, 4)
-        posed = np.einsum("nbij,nj->bni", blended[..., :3], rest) + blended[..., 3].transpose(1, 0, 2)
-        out[start:start + count] = posed
+        blended = (dense @ block.transpose(1, 0, 2, 3).reshape(joints, count * 12)).reshape(-1, count, 3, 4)
+        posed = blended[..., 3] + blended[..., 0] * rest[0] + blended[..., 1] * rest[1] + blended[..., 2] * rest[2]
+        out[start:start + count] = posed.transpose(1, 0, 2)
     return out

@@ -41,7 +41,7 @@ def plot_cast(characters, path):
     import matplotlib.pyplot as plt
     from matplotlib.collections import PolyCollection
 
-    figure, axes = plt.subplots(1, 2 * len(characters), figsize=(3.2 * len(characters) * 2, 7), dpi=110)
+    figure, axes = plt.subplots(1, 2 * len(characters), figsize=(2.6 * len(characters) * 2, 5.6), dpi=110)
     for column, character in enumerate(characters):
         for offset, view in enumerate(("front", "side")):
             axis = axes[2 * column + offset]
@@ -50,7 +50,7 @@ def plot_cast(characters, path):
             if view == "front":
                 markers = character.body.marker_rest_positions
                 axis.scatter(markers[:, 0], markers[:, 2], s=4, c="magenta", zorder=3)
-            axis.set_xlim(-0.75, 0.75) if view == "front" else axis.set_xlim(0.5, -0.5)
+            axis.set_xlim(-0.75, 0.75) if view == "front" else axis.set_xlim(0.75, -0.75)
             axis.set_ylim(-0.02, 2.0)
             axis.set_aspect("equal")
             axis.set_title(f"{character.name} ({view}, {character.body.height_m:.2f} m)", fontsize=9)

@@ -4,7 +4,7 @@ from pipeline.body.fit import fit_pose_to_markers
 from pipeline.body.kinematics import LIMBS, forward_kinematics, heading, rest_pose, two_bone_ik
 from pipeline.body.skinning import skin
 
-from conftest import random_pose
+from body_poses import random_pose
 
 
 def test_two_bone_ik_reaches_reachable_targets(male):

@@ -4,7 +4,7 @@ from pipeline.body.kinematics import forward_kinematics, foot_vertex_ids, rest_p
 from pipeline.body.markers import FOOT_MARKER_INDICES, MARKER_NAMES
 from pipeline.body.skinning import skin
 
-from conftest import random_pose
+from body_poses import random_pose
 
 # reference/upstream-sitcom-crafter.md §6, SSM2.json order.
 SSM2 = """C7 CLAV LANK LFWT LBAK LBCEP LBSH LBUM LBUST LCHEECK LELB LELBIN LFIN LFRM2 LFTHI LFTHIIN LHEE

@@ -7,7 +7,7 @@ from pipeline.body.quaternion import axis_angle_to_quat, matrix_to_quat, quat_mu
 from pipeline.body.skinning import skin
 from pipeline.errors import CastError
 
-from conftest import random_pose
+from body_poses import random_pose
 
 
 def test_mixamo_skeleton_with_hands(male):

@@ -8,7 +8,7 @@ from pipeline.body.skinning import skin
 from pipeline.cast.build import cast_characters, DEFAULT_CAST
 from pipeline.usdio.skel import read_animation, write_animation
 
-from conftest import anny_posed
+from anny_reference import anny_posed
 
 FRAMES = 24
 TOLERANCE_M = 1e-4
