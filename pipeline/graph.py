@@ -98,10 +98,11 @@ class Report:
 
 def registry() -> dict[str, Module]:
     """Return every module, in dependency order."""
+    from pipeline.cast.module import CAST
     from pipeline.plot.module import ORDERS
     from pipeline.scene.module import SCENE
 
-    modules = [SCENE, ORDERS]
+    modules = [SCENE, ORDERS, CAST]
     return {module.name: module for module in modules}
 
 

@@ -1,0 +1,94 @@
+"""The cast module: the orders' characters -> ``cast.usda`` (DESIGN §2–3).
+
+Characters and genders come from the orders layer; body parameters a user authored on
+``/Shot/Cast/<Char>`` (CrafterCharacterAPI: height, weight, muscle, age) in the shot's
+root layer override the seeded defaults.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+from pxr import Sdf
+
+from pipeline.errors import CastError
+from pipeline.graph import BuildContext, Module, Output
+from pipeline.shot import Shot
+from pipeline.usdio.atomic import save_layer
+
+BODY_PARAMETERS = ("height", "weight", "muscle", "age")
+
+
+def user_body_parameters(shot: Shot) -> dict[str, dict[str, float]]:
+    """Return ``{character: {parameter: value}}`` authored in the shot's root layer."""
+    cast = shot.layer.GetPrimAtPath("/Shot/Cast")
+    found: dict[str, dict[str, float]] = {}
+    for character in (cast.nameChildren if cast else []):
+        values = {}
+        for name in BODY_PARAMETERS:
+            attribute = character.attributes.get(f"crafter:{name}")
+            if attribute is not None and attribute.default is not None:
+                value = float(attribute.default)
+                if not 0.0 <= value <= 1.0:
+                    raise CastError(f"crafter:{name} is {value}; body parameters lie in [0, 1]",
+                                    f"{shot.path}:{character.path}")
+                values[name] = value
+        if values:
+            found[character.name] = values
+    return found
+
+
+def cast_params(shot: Shot) -> dict:
+    """Return the shot parameters the cast depends on."""
+    return {"body_parameters": user_body_parameters(shot)}
+
+
+def build_cast(context: BuildContext) -> Output:
+    """Build ``cast.usda``: one skinned, dressed UsdSkel character per character in the orders."""
+    from pipeline.cast.build import build_cast_layer
+
+    stage = context.input_stage("orders")
+    orders = stage.GetPrimAtPath("/Shot/Orders")
+    cast = {prim.GetName(): prim.GetAttribute("crafter:gender").Get() for prim in orders.GetChildren()}
+    unknown = sorted(set(context.params["body_parameters"]) - set(cast))
+    if unknown:
+        raise CastError(f"body parameters are authored for {', '.join(unknown)}, who are not in the orders "
+                        f"({', '.join(cast)}); fix the names or the plot", str(context.shot.path))
+    built = build_cast_layer(cast, context.shot.params.seed, context.params["body_parameters"])
+    return Output(layer=built, assets=[]) if not cast else split_characters(built, context.layers_dir)
+
+
+def split_characters(built: Sdf.Layer, layers_dir: Path) -> Output:
+    """Move each character's dense data into ``cast/<Char>.usdc`` and reference it.
+
+    ``cast.usda`` keeps a readable ``/Shot/Cast/<Char>`` per character (type, applied
+    schemas, body parameters) whose reference brings in the skeleton, mesh and markers.
+    """
+    layer = Sdf.Layer.CreateAnonymous(".usda")
+    layer.pseudoRoot.SetInfo("metersPerUnit", 1.0)
+    layer.pseudoRoot.SetInfo("upAxis", "Z")
+    cast_path = Sdf.Path("/Shot/Cast")
+    Sdf.CreatePrimInLayer(layer, cast_path).specifier = Sdf.SpecifierDef
+    layer.GetPrimAtPath("/Shot").specifier = Sdf.SpecifierOver
+    layer.GetPrimAtPath(cast_path).typeName = "Scope"
+    assets = []
+    for spec in built.GetPrimAtPath(cast_path).nameChildren:
+        asset = Sdf.Layer.CreateAnonymous(".usdc")
+        asset.pseudoRoot.SetInfo("metersPerUnit", 1.0)
+        asset.pseudoRoot.SetInfo("upAxis", "Z")
+        root = Sdf.Path.absoluteRootPath.AppendChild(spec.name)
+        Sdf.CopySpec(built, spec.path, asset, root)
+        asset.defaultPrim = spec.name
+        target = layers_dir / "cast" / f"{spec.name}.usdc"
+        assets.append(save_layer(asset, target))
+        summary = Sdf.PrimSpec(layer.GetPrimAtPath(cast_path), spec.name, Sdf.SpecifierDef, spec.typeName)
+        summary.SetInfo("apiSchemas", spec.GetInfo("apiSchemas"))
+        for attribute in spec.attributes:
+            if attribute.name.startswith("crafter:"):
+                copy = Sdf.AttributeSpec(summary, attribute.name, attribute.typeName)
+                copy.default = attribute.default
+        summary.referenceList.Prepend(Sdf.Reference(f"./cast/{spec.name}.usdc"))
+    return Output(layer=layer, assets=assets)
+
+
+CAST = Module(name="cast", version="2", layer="cast.usda", strength=30, inputs=("orders",),
+              params=cast_params, build=build_cast)
