@@ -24,6 +24,8 @@ $(STAMP): pyproject.toml Makefile
 	# torch first, pinned: this spec takes the CPU build; any other pulls a multi-GB CUDA build.
 	$(PYTHON) -m pip install -q torch==2.13.0
 	$(PYTHON) -m pip install -q -e '.[test]'
+	# Parse the body model's data once (minutes the first time; cached under ~/.cache).
+	$(PYTHON) -m pipeline.body.warm_cache
 	touch $(STAMP)
 
 schemas: setup

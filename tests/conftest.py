@@ -55,11 +55,12 @@ def layer_stack(path: Path) -> Sdf.Layer:
     return UsdUtils.FlattenLayerStack(Usd.Stage.Open(str(path)))
 
 
-def subtree(layer: Sdf.Layer, path: str) -> Sdf.Layer:
-    """Return a layer holding only ``path`` and its descendants from ``layer`` (for goldens)."""
+def subtree(layer: Sdf.Layer, *paths: str) -> Sdf.Layer:
+    """Return a layer holding only ``paths`` and their descendants from ``layer`` (for goldens)."""
     out = Sdf.Layer.CreateAnonymous(".usda")
-    Sdf.CreatePrimInLayer(out, path)
-    assert Sdf.CopySpec(layer, path, out, path), f"{path} not in layer"
+    for path in paths:
+        Sdf.CreatePrimInLayer(out, path)
+        assert Sdf.CopySpec(layer, path, out, path), f"{path} not in layer"
     return out
 
 
@@ -84,6 +85,19 @@ def built_shots(tmp_path_factory):
             built[preset] = path
         return built[preset]
     return get
+
+
+PAPER_PLOT = "Jack sits on the sofa. Amy walks in from the door and they hug."
+
+
+@pytest.fixture(scope="session")
+def paper_shot(built_shots, tmp_path_factory):
+    """The paper's §B.1 plot on the living room, built through every module, once."""
+    shot = copy_shot(built_shots("living_room"), tmp_path_factory.mktemp("paper"))
+    assert main(["new", str(shot), "--force", "--scene", "living_room", "--plot", PAPER_PLOT,
+                 "--cast", "Jack:male,Amy:female"]) == 0
+    assert main(["build", str(shot)]) == 0
+    return shot
 
 
 def copy_shot(src: Path, dst_dir: Path) -> Path:

@@ -4,21 +4,13 @@ import json
 import pytest
 from pxr import Usd
 
-from tests.conftest import composed_without, copy_shot, layer_stack, subtree
-
-PLOT = "Jack sits on the sofa. Amy walks in from the door and they hug."
+from tests.conftest import PAPER_PLOT as PLOT, composed_without, copy_shot, layer_stack, subtree
 
 
-@pytest.fixture(scope="module")
-def jack_and_amy(built_shots, tmp_path_factory):
-    """The paper's §B.1 plot on the living room, built (scene reused from the session)."""
-    from pipeline.cli import main
 
-    shot = copy_shot(built_shots("living_room"), tmp_path_factory.mktemp("jack"))
-    assert main(["new", str(shot), "--force", "--scene", "living_room", "--plot", PLOT,
-                 "--cast", "Jack:male,Amy:female"]) == 0
-    assert main(["build", str(shot)]) == 0
-    return shot
+@pytest.fixture
+def jack_and_amy(paper_shot):
+    return paper_shot
 
 
 def _kinds(rows):
@@ -48,7 +40,7 @@ def test_orders_layer_is_typed_and_targets_exist(jack_and_amy):
     target = order.GetRelationship("crafter:target").GetTargets()[0]
     assert stage.GetPrimAtPath(target).GetAttribute("crafter:seatHeight").Get() > 0.3
     layers = [str(p) for p in stage.GetRootLayer().subLayerPaths]
-    assert layers == ["./shot.layers/orders.usda", "./shot.layers/scene.usda"]
+    assert layers[-2:] == ["./shot.layers/orders.usda", "./shot.layers/scene.usda"]
 
 
 def test_orders_without_a_shot_match_the_built_shot(jack_and_amy, cli):

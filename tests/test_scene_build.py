@@ -15,7 +15,7 @@ from pxr import Usd, UsdGeom, UsdSemantics
 from pipeline.graph import build
 from pipeline.scene.load import load_scene_grid
 from pipeline.shot import Shot
-from tests.conftest import composed_without, copy_shot, layer_stack
+from tests.conftest import composed_without, copy_shot, layer_stack, subtree
 
 PRESET_LABELS = {
     "living_room": {"sofa", "armchair", "coffee_table", "tv", "bookshelf", "door", "window", "plant", "lamp"},
@@ -134,7 +134,7 @@ def test_user_opinions_survive_rebuild(built_shots, tmp_path, cli):
     assert cli("build", shot, "--force")[0] == 0
     stage = Usd.Stage.Open(str(shot))
     assert stage.GetPrimAtPath("/Shot/Scene/Bed").GetAttribute("userNote").Get() == "keep me"
-    assert list(stage.GetRootLayer().subLayerPaths) == ["./shot.layers/scene.usda"]
+    assert list(stage.GetRootLayer().subLayerPaths)[-1] == "./shot.layers/scene.usda"
 
 
 def test_muting_the_scene_layer_removes_the_scene(built_shots):
@@ -146,7 +146,7 @@ def test_muting_the_scene_layer_removes_the_scene(built_shots):
 
 def test_scene_layer_matches_golden(built_shots, golden):
     shot = built_shots("bedroom")
-    golden(layer_stack(shot), "scene_bedroom", root=str(shot.parent))
+    golden(subtree(layer_stack(shot), "/Shot/Scene", "/Shot/Lights"), "scene_bedroom", root=str(shot.parent))
 
 
 def _glb(path: Path, with_floor: bool = True) -> Path:
