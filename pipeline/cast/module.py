@@ -39,7 +39,7 @@ def user_body_parameters(shot: Shot) -> dict[str, dict[str, float]]:
 
 def cast_params(shot: Shot) -> dict:
     """Return the shot parameters the cast depends on."""
-    return {"body_parameters": user_body_parameters(shot)}
+    return {"body_parameters": user_body_parameters(shot), "fps": shot.params.fps}
 
 
 def build_cast(context: BuildContext) -> Output:
@@ -54,10 +54,10 @@ def build_cast(context: BuildContext) -> Output:
         raise CastError(f"body parameters are authored for {', '.join(unknown)}, who are not in the orders "
                         f"({', '.join(cast)}); fix the names or the plot", str(context.shot.path))
     built = build_cast_layer(cast, context.shot.params.seed, context.params["body_parameters"])
-    return Output(layer=built, assets=[]) if not cast else split_characters(built, context.layers_dir)
+    return split_characters(built, context.layers_dir, context.shot.params.fps)
 
 
-def split_characters(built: Sdf.Layer, layers_dir: Path) -> Output:
+def split_characters(built: Sdf.Layer, layers_dir: Path, fps: float) -> Output:
     """Move each character's dense data into ``cast/<Char>.usdc`` and reference it.
 
     ``cast.usda`` keeps a readable ``/Shot/Cast/<Char>`` per character (type, applied
@@ -75,6 +75,8 @@ def split_characters(built: Sdf.Layer, layers_dir: Path) -> Output:
         asset = Sdf.Layer.CreateAnonymous(".usdc")
         asset.pseudoRoot.SetInfo("metersPerUnit", 1.0)
         asset.pseudoRoot.SetInfo("upAxis", "Z")
+        # The shot's time rate, so referencing the asset adds no time scale.
+        asset.timeCodesPerSecond = asset.framesPerSecond = fps
         root = Sdf.Path.absoluteRootPath.AppendChild(spec.name)
         Sdf.CopySpec(built, spec.path, asset, root)
         asset.defaultPrim = spec.name
@@ -90,5 +92,5 @@ def split_characters(built: Sdf.Layer, layers_dir: Path) -> Output:
     return Output(layer=layer, assets=assets)
 
 
-CAST = Module(name="cast", version="2", layer="cast.usda", strength=30, inputs=("orders",),
+CAST = Module(name="cast", version="3", layer="cast.usda", strength=30, inputs=("orders",),
               params=cast_params, build=build_cast)
