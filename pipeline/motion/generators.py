@@ -29,6 +29,8 @@ from pipeline.scene.navmesh import find_path
 from pipeline.scene.routes import sample_route_point
 
 INTERACT_DISTANCE_M = 1.1
+#: A route point farther than this from its target's box does not reach the target, metres.
+TARGET_REACH_M = 1.5
 #: A start point this far inside geometry (SDF at knee height) is inside furniture, metres.
 INSIDE_TOLERANCE_M = 0.0
 
@@ -126,6 +128,11 @@ def locomotion(task: Task, start: State, scene, body, rng) -> Motion:
             goal = sample_route_point(scene.walkable, rng, bounds, room_bounds(scene), target_name=name)
         except SceneError as error:
             raise MotionError(f"no walkable point reaches the target: {error}", where=task.where) from None
+        if bounds is not None:
+            gap = float(np.linalg.norm(np.maximum(0.0, np.maximum(bounds[0, :2] - goal, goal - bounds[1, :2]))))
+            if gap > TARGET_REACH_M:
+                raise MotionError(f"no walkable point lies within {TARGET_REACH_M} m of {name} (nearest found "
+                                  f"{gap:.2f} m away): the target is enclosed or outside the room", where=task.where)
     path = grid_path(scene, start.xy, goal, task.where)
     return _clip(task, "locomotion", walk(body, start, path, task.fps, rng, final_yaw=final_yaw))
 

@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import Callable
 
 import numpy as np
+from pxr import Vt
 from pipeline.motion.generators import Task, chain, initial_state
 from pipeline.usdio.atomic import save_layer
 from pipeline.usdio.motion import clip_layer, timeline_layer
@@ -94,8 +95,8 @@ def build_motion(orders: dict, bodies: dict, scene, fps: float,
             assets.append(save_layer(layer, out_dir / MOTION_DIR / relative))
             clips.append((f"./{relative}", segment.start, segment.end - 1))
         timeline = timeline_layer(f"{CAST_PATH}/{name}/Anim", clips, fps)
-        timeline.customLayerData = {"crafter_segments": [
-            f"{s.order_index}:{s.generator}:{s.start}-{s.end}" for s in motion.segments]}
+        timeline.customLayerData = {"crafter_segments": Vt.StringArray(
+            [f"{s.order_index}:{s.generator}:{s.start}-{s.end}" for s in motion.segments])}
         layers[f"{MOTION_DIR}/{name}.usda"] = timeline
         order_frames[name] = frames
         end_frame = max(end_frame, motion.frames - 1)

@@ -52,6 +52,7 @@ def timeline_layer(anim_path: str, clips: list[tuple[str, int, int]], fps: float
     layer = Sdf.Layer.CreateAnonymous(".usda")
     layer.startTimeCode, layer.endTimeCode = clips[0][1], clips[-1][2]
     layer.timeCodesPerSecond = layer.framesPerSecond = fps
+    # Author through a stage whose clip paths cannot resolve yet (the layer is anonymous): mute the warnings.
     stage = Usd.Stage.Open(layer, Usd.Stage.LoadNone)
     prim = stage.OverridePrim(anim_path)
     api = Usd.ClipsAPI(prim)

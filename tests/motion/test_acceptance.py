@@ -1,0 +1,30 @@
+"""Issue 5 acceptance on hand-written walk/sit/lie plots in the three presets."""
+import numpy as np
+import pytest
+
+from pipeline.metrics.report import shot_metrics, threshold_breaches
+from pipeline.motion.module import animate_cast
+
+from .conftest import rng_factory
+from .plots import orders_for
+
+
+@pytest.mark.parametrize("preset", ["living_room", "bedroom", "cafe"])
+def test_walk_sit_lie_meet_thresholds(preset, body, grids):
+    grid = grids(preset)
+    results = animate_cast({"Jack": orders_for(grid, preset)}, {"Jack": body}, grid, 30.0, rng_factory)
+    motion, frames = results["Jack"]
+    report = shot_metrics({"Jack": motion}, {"Jack": body}, grid)
+    values = report["per_character"]["Jack"]
+    assert values["FS"] <= 1e-4
+    assert values["FP"] <= 0.005
+    assert values["HSP"] <= 0.5
+    assert values["sit_success"] == 1.0
+    assert values["goal_reached"] == 1.0
+    assert threshold_breaches(report) == []
+    # Orders tile the timeline and every segment names its order.
+    assert frames[0][0] == 0 and frames[-1][1] == motion.frames
+    assert all(a[1] == b[0] for a, b in zip(frames[:-1], frames[1:]))
+    assert {s.order_index for s in motion.segments} == set(range(len(frames)))
+    # No teleport: the root never jumps more than a walking step per frame.
+    assert np.linalg.norm(np.diff(motion.root_translation, axis=0), axis=1).max() < 0.08
