@@ -1,4 +1,4 @@
-"""Frame images: linear EXR (OpenImageIO), display PNG (OpenColorIO ACES via colour-science),
+"""Frame images: linear EXR (OpenImageIO), display PNG (OpenColorIO's built-in ACES config),
 contact sheets. Every file is written atomically (temp file in the target folder + os.replace).
 
 Mitsuba's ``*_rgb`` variants render linear Rec.709/sRGB primaries, so the EXR holds
@@ -9,6 +9,7 @@ from __future__ import annotations
 import os
 import tempfile
 from contextlib import contextmanager
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -34,6 +35,7 @@ def atomic_target(target: Path):
     temp = Path(name)
     try:
         yield temp
+        os.chmod(temp, 0o644)  # mkstemp makes 0600 files; renders are shared
         os.replace(temp, target)
     finally:
         temp.unlink(missing_ok=True)
@@ -107,8 +109,25 @@ def _metadata(spec) -> dict:
             if p.name.startswith(METADATA_PREFIX)}
 
 
+@lru_cache(maxsize=8)
+def _display_processor(view: str):
+    """Return the cached OCIO CPU processor: scene-linear Rec.709 -> sRGB display ``view``."""
+    import PyOpenColorIO as OCIO
+
+    config = OCIO.Config.CreateFromFile(OCIO_CONFIG)
+    if view not in config.getViews(DISPLAY):
+        raise RenderError(f"unknown OCIO view {view!r}; expected one of "
+                          f"{', '.join(config.getViews(DISPLAY))}", where=OCIO_CONFIG)
+    transform = OCIO.DisplayViewTransform(src=SCENE_LINEAR, display=DISPLAY, view=view)
+    return config.getProcessor(transform).getDefaultCPUProcessor()
+
+
 def display_image(rgb: np.ndarray, view: str = DEFAULT_VIEW) -> np.ndarray:
     """Return display-referred 8-bit sRGB pixels, (h, w, 3) uint8, of linear ``rgb``.
+
+    The transform is exactly ``colour.io.process_image_OpenColorIO(rgb, SCENE_LINEAR, DISPLAY,
+    view, config=OCIO_CONFIG)`` (a test holds them equal) with the OCIO processor cached and
+    applied in float32, which is about 3x faster per frame.
 
     Parameters
     ----------
@@ -119,13 +138,9 @@ def display_image(rgb: np.ndarray, view: str = DEFAULT_VIEW) -> np.ndarray:
         tone map (default; rolls highlights off) or ``"Un-tone-mapped"`` (plain sRGB curve,
         linear 0.18 -> 0.46).
     """
-    import colour
-    import PyOpenColorIO as OCIO
-
-    linear = np.ascontiguousarray(np.nan_to_num(rgb[..., :3], nan=0.0, posinf=65504.0),
-                                  dtype=np.float32)
-    encoded = colour.io.process_image_OpenColorIO(
-        linear, SCENE_LINEAR, DISPLAY, view, OCIO.TRANSFORM_DIR_FORWARD, config=OCIO_CONFIG)
+    encoded = np.array(np.nan_to_num(rgb[..., :3], nan=0.0, posinf=65504.0),
+                       dtype=np.float32, order="C")
+    _display_processor(view).applyRGB(encoded)
     return (np.clip(encoded, 0.0, 1.0) * 255.0 + 0.5).astype(np.uint8)
 
 

@@ -21,6 +21,7 @@ WIDE_MASTER = "wide_master"
 WIDE_MASTER_FOV_DEG = 75.0
 EYE_HEIGHT_M = 1.6
 CORNER_INSET_M = 0.35
+NEAR_OBJECT_M = 1.2
 # Mitsuba's camera looks along local +Z with +X to the left; USD's looks along -Z, +X right.
 _USD_TO_MITSUBA_CAMERA = np.diag([-1.0, 1.0, -1.0, 1.0])
 
@@ -100,11 +101,18 @@ def _renderable_boxes(stage: Usd.Stage, time: Usd.TimeCode) -> list[np.ndarray]:
     return boxes
 
 
+def _xy_distance(point: np.ndarray, box: np.ndarray) -> float:
+    """Return the horizontal distance (m) from ``point`` (3,) to a (2, 3) box."""
+    gap = np.maximum(np.maximum(box[0, :2] - point[:2], point[:2] - box[1, :2]), 0.0)
+    return float(np.linalg.norm(gap))
+
+
 def wide_master(stage: Usd.Stage, time: Usd.TimeCode) -> View:
     """Return an automatic wide framing of the stage's renderable bounds.
 
     A room (footprint at least 3 x 3 m and 2 m high) is seen from the inside corner, at eye
-    height, that has the most object centres in view; a smaller scene is seen from outside,
+    height, with the most object centres in view, less three per object within 1.2 m of the
+    lens; a smaller scene is seen from outside,
     from a raised corner direction at the distance that fits its bounding sphere.
 
     Raises
@@ -125,7 +133,7 @@ def wide_master(stage: Usd.Stage, time: Usd.TimeCode) -> View:
         eye_z = lo[2] + min(EYE_HEIGHT_M, 0.8 * size[2])
         target = np.array([centre[0], centre[1], lo[2] + min(1.0, 0.5 * size[2])])
         centres = np.array([(b[0] + b[1]) / 2 for b in boxes])
-        best, best_score = None, -1
+        best, best_score = None, None
         for cx in (lo[0] + CORNER_INSET_M, hi[0] - CORNER_INSET_M):
             for cy in (lo[1] + CORNER_INSET_M, hi[1] - CORNER_INSET_M):
                 eye = np.array([cx, cy, eye_z])
@@ -133,8 +141,11 @@ def wide_master(stage: Usd.Stage, time: Usd.TimeCode) -> View:
                 offsets = centres[:, :2] - eye[:2]
                 distances = np.linalg.norm(offsets, axis=1)
                 cosines = offsets @ forward / np.maximum(distances, 1e-9)
-                score = int(np.sum((cosines > math.cos(half_fov)) & (distances > 1.0)))
-                if score > best_score:
+                # Objects right by the lens would fill the frame: they cost more than they add.
+                near = np.array([_xy_distance(eye, b) < NEAR_OBJECT_M for b in boxes])
+                seen = (cosines > math.cos(half_fov)) & (distances > NEAR_OBJECT_M)
+                score = int(np.sum(seen & ~near)) - 3 * int(np.sum(near))
+                if best_score is None or score > best_score:
                     best, best_score = eye, score
         eye = best
     else:

@@ -52,7 +52,7 @@ def box(stage, path, lo, hi) -> UsdGeom.Mesh:
 
 
 def preview_material(stage, path, color, roughness=0.6, texture: str | None = None,
-                     opacity: float = 1.0) -> UsdShade.Material:
+                     opacity: float = 1.0, emission=None) -> UsdShade.Material:
     """Return a UsdPreviewSurface material, its diffuseColor read from ``texture`` if given."""
     material = UsdShade.Material.Define(stage, path)
     shader = UsdShade.Shader.Define(stage, f"{path}/Surface")
@@ -61,6 +61,8 @@ def preview_material(stage, path, color, roughness=0.6, texture: str | None = No
     diffuse.Set(Gf.Vec3f(*color))
     shader.CreateInput("roughness", Sdf.ValueTypeNames.Float).Set(roughness)
     shader.CreateInput("opacity", Sdf.ValueTypeNames.Float).Set(opacity)
+    if emission is not None:
+        shader.CreateInput("emissiveColor", Sdf.ValueTypeNames.Color3f).Set(Gf.Vec3f(*emission))
     material.CreateSurfaceOutput().ConnectToSource(shader.ConnectableAPI(), "surface")
     if texture:
         reader = UsdShade.Shader.Define(stage, f"{path}/St")
@@ -115,7 +117,8 @@ def camera(stage, path, eye, target, focal_mm=24.0, aperture_mm=36.0) -> UsdGeom
 
 
 def tiny_shot(folder: Path) -> Path:
-    """Write the reference test shot: a lit corner with a box, a textured card, a moving box.
+    """Write the reference test shot: a lit corner, a box, a textured card, a glowing panel
+    (radiance 6, so the linear EXR holds values above 1) and a moving box.
 
     Frames 0-1; the small box slides 0.3 m along +X between them. Returns the shot path.
     """
@@ -127,6 +130,8 @@ def tiny_shot(folder: Path) -> Path:
     wall = quad(stage, "/Shot/Scene/Wall", [[-2, 2, 0], [2, 2, 0], [2, 2, 2.5], [-2, 2, 2.5]])
     card = quad(stage, "/Shot/Scene/Card", [[-1.2, 1.9, 0.6], [-0.2, 1.9, 0.6], [-0.2, 1.9, 1.6],
                                            [-1.2, 1.9, 1.6]], st=[[0, 0], [1, 0], [1, 1], [0, 1]])
+    panel = quad(stage, "/Shot/Scene/Panel", [[0.4, 1.95, 1.6], [1.0, 1.95, 1.6], [1.0, 1.95, 1.9],
+                                             [0.4, 1.95, 1.9]], double_sided=False)
     table = box(stage, "/Shot/Scene/Table", [0.3, 0.6, 0], [1.1, 1.3, 0.7])
     mover = box(stage, "/Shot/Scene/Mover", [-0.6, -0.2, 0], [-0.2, 0.2, 0.4])
     translate = UsdGeom.Xformable(mover).AddTranslateOp()
@@ -137,6 +142,8 @@ def tiny_shot(folder: Path) -> Path:
     bind(wall, preview_material(stage, f"{looks}/Wall", (0.7, 0.7, 0.75), roughness=1.0))
     bind(card, preview_material(stage, f"{looks}/Card", (1, 1, 1), roughness=1.0,
                                 texture="./split.png"))
+    bind(panel, preview_material(stage, f"{looks}/Panel", (0.1, 0.1, 0.1), roughness=1.0,
+                                 emission=(6.0, 5.5, 4.5)))
     bind(table, preview_material(stage, f"{looks}/Table", (0.2, 0.3, 0.7), roughness=0.4))
     bind(mover, preview_material(stage, f"{looks}/Mover", (0.8, 0.6, 0.1), roughness=0.8))
     UsdGeom.Scope.Define(stage, "/Shot/Lights")
