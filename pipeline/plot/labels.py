@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from pipeline.errors import OrderError
 from pipeline.plot.orders import Order
 
 # Word or phrase (normalised) -> labels meaning the same thing, best first.
@@ -161,6 +162,41 @@ def resolve_label(phrase: str, labels: SceneLabels, use_embedding: bool = True) 
         if found:
             return found, "embedding"
     return None, "none"
+
+
+def require_label(phrase: str, labels: SceneLabels, where: str, use_embedding: bool = True) -> tuple[str, str]:
+    """Return the label ``phrase`` means and how it was found, or raise listing the labels.
+
+    Parameters
+    ----------
+    phrase : str
+        The target as written ("grand piano", "telly").
+    labels : SceneLabels
+        The scene's labels.
+    where : str
+        The order or plot the target comes from, for the error.
+    use_embedding : bool
+        Fall back on sentence-embedding similarity.
+
+    Returns
+    -------
+    label : str
+        A key of ``labels.instances``.
+    how : str
+        ``"exact"``, ``"synonym"`` or ``"embedding"``.
+
+    Raises
+    ------
+    OrderError
+        No label means the same as ``phrase``.
+    """
+    label, how = resolve_label(phrase, labels, use_embedding=use_embedding)
+    if label is None:
+        raise OrderError(
+            f"there is no '{phrase}' in the scene and no label means the same; use one of: {', '.join(labels.labels)}",
+            where=where,
+        )
+    return label, how
 
 
 def choose_instance(

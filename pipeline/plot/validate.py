@@ -11,7 +11,7 @@ import re
 from itertools import combinations
 
 from pipeline.errors import OrderError
-from pipeline.plot.labels import SceneLabels, normalise, resolve_label
+from pipeline.plot.labels import SceneLabels, normalise, require_label
 from pipeline.plot.orders import KINDS, Order, OrderSet, Repair
 
 SEAT_KINDS = ("sit", "lie")
@@ -66,13 +66,7 @@ def _clean_text(text: str, name: str, index: int, names: list[str], repairs: lis
 
 
 def _ground(target: str, name: str, index: int, labels: SceneLabels, repairs: list[Repair], use_embedding: bool) -> str:
-    label, how = resolve_label(target, labels, use_embedding=use_embedding)
-    if label is None:
-        raise OrderError(
-            f"there is no '{target}' in the scene and no label means the same; "
-            f"use one of: {', '.join(labels.labels)}",
-            where=_where(name, index),
-        )
+    label, how = require_label(target, labels, _where(name, index), use_embedding=use_embedding)
     if how != "exact":
         repairs.append(Repair(name, index, f"target-{how}", f"target '{target}' is not a scene label: using '{label}'"))
     return label
