@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pipeline.body.kinematics import forward_kinematics, heading
+from pipeline.body.kinematics import forward_kinematics
 from pipeline.body.skinning import skin
 from pipeline.usdio.atomic import write_bytes
 
@@ -40,6 +40,17 @@ def _obstacles(ax, scene, axis=None, around=None, radius=1.6):
         ax.add_patch(Rectangle(corner, width, height, facecolor="0.85", edgecolor="0.5", lw=0.6))
 
 
+def _view_axis(body, world):
+    """Return the horizontal direction each frame's side view runs along, (T, 2): the body's
+    facing, or its head-to-feet axis when it lies (facing up)."""
+    relative = world[:, 0, :3, :3] @ body.bind_transforms[0, :3, :3].T
+    forward = (relative @ np.array([0.0, -1.0, 0.0]))[:, :2]
+    up = (relative @ np.array([0.0, 0.0, 1.0]))[:, :2]
+    lying = np.linalg.norm(forward, axis=1) < 0.3
+    axis = np.where(lying[:, None], up, forward)
+    return axis / np.maximum(np.linalg.norm(axis, axis=1, keepdims=True), 1e-9)
+
+
 def contact_sheet(motions: dict, bodies: dict, scene, path: Path, columns: int = 8, title: str = "") -> Path:
     """Write a PNG contact sheet of every character's motion and return its path.
 
@@ -68,7 +79,7 @@ def contact_sheet(motions: dict, bodies: dict, scene, path: Path, columns: int =
     posed = {}
     for name in names:
         world = forward_kinematics(bodies[name], motions[name].joint_rotations, motions[name].root_translation)
-        posed[name] = (world[..., :3, 3], skin(bodies[name], world, "markers"), heading(bodies[name], world))
+        posed[name] = (world[..., :3, 3], skin(bodies[name], world, "markers"), _view_axis(bodies[name], world))
     frames = max(motions[n].frames for n in names)
     samples = np.linspace(0, frames - 1, columns).round().astype(int)
     figure, axes = plt.subplots(2, columns + 1, figsize=(2.3 * (columns + 1), 5.4),
