@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 
 from pipeline.errors import OrderError
-from pipeline.plot.labels import SceneLabels, lexicon_label, normalise, require_label
+from pipeline.plot.labels import SceneLabels, lexicon_label, normalise, require_label, resolve_label
 from pipeline.plot.orders import Order, OrderSet, Repair
 
 MAX_SENTENCES = 200
@@ -375,6 +375,51 @@ class _Reader:
             return ""
         return None
 
+    def is_object(self, noun) -> bool:
+        """Return whether a noun reads as a physical thing (not a person, place, time or state)."""
+        if noun.pos_ not in ("NOUN", "PROPN") or self.refer(noun) or noun.ent_type_ in ("TIME", "DATE", "PERSON"):
+            return False
+        if {normalise(noun.lemma_), normalise(noun.text)} & (PLACES | NOT_OBJECTS):
+            return False
+        return any(c.dep_ in ("det", "poss", "amod", "compound", "nummod") for c in noun.children)
+
+    def targets(self, grounded, preps, strict) -> list[str]:
+        """Return the scene labels a clause names after ``preps``, in order.
+
+        An object the lexicon does not know is matched by embedding similarity
+        (recorded as a repair); one after a ``strict`` preposition that matches no
+        label raises, so "sits on the grand piano" never becomes another seat.
+
+        Parameters
+        ----------
+        grounded : list of (str, str or None, Token)
+            (preposition, lexicon label or "" or None, noun) of the clause.
+        preps, strict : tuple of str
+            Prepositions that name a target; those where a missing object is an error.
+
+        Raises
+        ------
+        OrderError
+            A strict target exists nowhere in the scene.
+        """
+        found = []
+        for prep, label, noun in grounded:
+            if prep not in preps:
+                continue
+            if label is None and self.is_object(noun):
+                phrase = self.phrase(noun)
+                if prep in strict:
+                    label, how = require_label(phrase, self.labels, where=f"plot: '{noun.sent.text.strip()}'")
+                else:
+                    label, how = resolve_label(phrase, self.labels)
+                if label:
+                    self.repairs.append(
+                        Repair(None, None, f"target-{how}", f"'{phrase}' is not a scene label: using '{label}'")
+                    )
+            if label:
+                found.append(label)
+        return found
+
     def places(self, verb) -> list[tuple[str, object]]:
         """Return (preposition, noun) pairs of a verb: its objects and prepositional phrases."""
         pairs: list[tuple[str, object]] = []
@@ -437,15 +482,30 @@ class _Reader:
             return
         character.orders.append(Order("walk", target))
 
+    def position(self, name: str) -> str | None:
+        """Return the label a character is at: their seat, else their last walk's target."""
+        character = self.characters[name]
+        return character.seat.target if character.seat is not None else character.location
+
     def seat(self, name: str, kind: str, target: str | None) -> None:
         character = self.characters[name]
         if target is None:
-            here = character.location
             options = self.labels.sittable() if kind == "sit" else self.labels.lieable()
-            target = here if here in options else (character.seat.target if character.seat else None)
-            target = target or (options[0] if options else None)
-            if target is None:
+            here = character.location
+            at = next((s for s in (self.labels.find(n) for n in SEAT_AT) if s), None) if kind == "sit" else None
+            if here in options:
+                target, why = here, "where they are"
+            elif character.seat is not None:
+                target, why = character.seat.target, "where they were"
+            elif here is not None and at is not None:
+                target, why = at, f"the seat at the {here}"
+            elif options:
+                target, why = options[0], "the first one in the scene"
+            else:
                 return
+            self.repairs.append(
+                Repair(name, None, "parser-seat", f"the plot names nothing to {kind} on: {name} {kind}s on '{target}' ({why})")
+            )
         if character.seat == Order(kind, target):
             return
         if character.seat is not None:
@@ -498,23 +558,53 @@ class _Reader:
         return token.lemma_.lower()
 
     def is_action(self, token) -> bool:
-        lemma = self.lemma(token)
+        """Return whether a token is a verb, also where the tagger read it as a noun."""
         if token.pos_ in ("VERB", "AUX") or (token.pos_ == "ADJ" and token.lower_ == "asleep"):
             return True
-        if token.pos_ in ("NOUN", "PROPN", "ADJ", "NUM") and token.lower_ in _VERB_FORMS and not self.names.get(token.lower_):
-            previous = self.doc[token.i - 1] if token.i > token.sent.start else None
-            return not any(c.dep_ in ("det", "poss", "amod") for c in token.children) and previous is not None and (
-                bool(self.refer(previous)) or previous.pos_ in ("CCONJ", "ADV", "PUNCT")
-            ) and (previous.dep_ != "det")
-        return False
+        if token.pos_ not in ("NOUN", "PROPN", "ADJ", "NUM") or self.names.get(token.lower_):
+            return False
+        previous = self.doc[token.i - 1] if token.i > token.sent.start else None
+        following = self.doc[token.i + 1] if token.i + 1 < len(self.doc) else None
+        if previous is None or previous.dep_ == "det" or any(c.dep_ in ("det", "poss", "amod") for c in token.children):
+            return False
+        if token.lower_ in _VERB_FORMS:
+            return bool(self.refer(previous)) or previous.pos_ in ("CCONJ", "ADV", "PUNCT")
+        # "Olivia comes in, orders at the counter": a third-person verb read as a plural noun
+        return (
+            token.tag_ == "NNS"
+            and token.lemma_.lower() in english_words()["verb"]
+            and (bool(self.refer(previous)) or previous.pos_ in ("CCONJ", "PUNCT"))
+            and following is not None
+            and following.pos_ in ("ADP", "DET", "PRON", "PROPN")
+        )
 
     def read(self) -> None:
+        done: set[int] = set()
         for sentence in self.doc.sents:
             for token in sentence:
+                if token.i in done:
+                    continue
                 if self.is_action(token):
+                    for state in self.states_of_objects(token):
+                        self.clause(state)
+                        done.add(state.i)
                     self.clause(token)
                 elif self.names.get(token.lower_):
                     self.note([self.names[token.lower_]])
+
+    def states_of_objects(self, verb) -> list:
+        """Return the progressive relative clauses on a verb's objects, which hold before it.
+
+        In "waves to Anna, who is standing at the counter", Anna stands there before
+        the wave, though the clause comes after it.
+        """
+        states = []
+        for _, noun in self.places(verb):
+            for child in noun.children:
+                progressive = child.tag_ == "VBG" and any(a.dep_ == "aux" and a.lemma_ == "be" for a in child.children)
+                if child.dep_ == "relcl" and child.i > verb.i and progressive:
+                    states.append(child)
+        return states
 
     def clause(self, verb) -> None:
         lemma = self.lemma(verb)
@@ -567,6 +657,8 @@ class _Reader:
             lemma = "rise"
         if lemma in ("take", "have") and any(noun.lemma_ == "seat" for _, noun in places):
             lemma = "sit"
+        if lemma in CLIMB and any(p in ("on", "onto", "into") and l in self.labels.sittable() for p, l in labels):
+            lemma = "lie" if "down" in particles else "sit"
         if lemma == "go" and any(noun.lower_ == "bed" and not any(c.dep_ == "det" for c in noun.children) for _, noun in places):
             for name in subjects:
                 self.seat(name, "lie", self.labels.find("bed") or lexicon_label("bed", self.labels))
@@ -576,15 +668,24 @@ class _Reader:
         # seats
         if lemma in SIT | LIE or lemma in WAKE or (lemma in STATIVE and any(l in self.labels.sittable() for _, l in labels)):
             kind = "lie" if lemma in LIE or lemma in WAKE else "sit"
-            target = next((l for p, l in labels if p in ("on", "onto", "in", "into", "at", "", "of")), None)
+            strict = ("on", "onto", "in", "into", "at") if lemma in SIT | LIE else ()
+            named = self.targets(grounded, SEAT_PREPS, strict)
+            target = named[0] if named else None
             if lemma in WAKE and target is None:
                 return
             if lemma in STATIVE and lemma not in SIT | LIE:
                 target = next(l for _, l in labels if l in self.labels.sittable())
                 kind = "lie" if lemma in ("sleep", "doze", "nap") else "sit"
             if target is not None and kind == "sit" and target not in self.labels.sittable():
-                target = next((s for s in (self.labels.find(n) for n in SEAT_AT) if s), None)
+                seat = next((s for s in (self.labels.find(n) for n in SEAT_AT) if s), None)
+                self.repairs.append(
+                    Repair(subjects[0], None, "parser-seat", f"the '{target}' is no seat: sitting on the '{seat}' at it")
+                )
+                target = seat
             if target is not None and kind == "lie" and target not in self.labels.lieable():
+                self.repairs.append(
+                    Repair(subjects[0], None, "parser-skip", f"one cannot lie on the '{target}': no lie made")
+                )
                 return
             for name in subjects:
                 if lemma in LIE and target is None and self.characters[name].seat and self.characters[name].seat.kind == "lie":
@@ -618,15 +719,26 @@ class _Reader:
             for name in subjects:
                 self.walk(name, door)
             return
-        if lemma in MOTION | MEET:
-            targets = [l for p, l in labels if p in _LOCATIVE or p in ("", "between", "around", "across", "over", "up")]
+        if lemma in MOTION | MEET | FOLLOW:
+            preps = _LOCATIVE | {"", "between", "around", "across", "over", "up"}
+            targets = self.targets(grounded, preps, WALK_PREPS + ("",) if lemma in FOLLOW else WALK_PREPS)
+            # "follows her", "strolls over to him": to where that character is
+            toward = [n for p, _, noun in grounded if p in WALK_PREPS + ("",) for n in self.refer(noun) if n not in subjects]
+            if not targets and toward and (lemma in FOLLOW or lemma in MOTION):
+                targets = [t for t in [self.position(toward[0])] if t]
             for name in subjects:
                 for target in targets:
                     self.walk(name, target)
                 if not targets and (lemma in AIMLESS or "around" in particles):
                     self.walk(name, None)
             return
-        if lemma in PERCEIVE or lemma == "be" and not labels:
+        if lemma in PERCEIVE:
+            # "sees Mateo at the door": the one seen is there
+            where = next((l for p, l in labels if p in ("at", "by", "near", "beside", "next")), None)
+            for name in people if where else []:
+                self.walk(name, where)
+            return
+        if lemma == "be" and not labels:
             return
         # any other verb done at an object or by it: the character is there
         target = next((l for p, l in labels if p in ("", "by", "near", "at", "beside", "next", "from", "on")), None)
