@@ -91,9 +91,9 @@ def smooth_normals(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
     """
     a, b, c = (points[triangles[:, i]] for i in range(3))
     face_normals = np.cross(b - a, c - a)
-    normals = np.zeros_like(points, dtype=np.float64)
-    for i in range(3):
-        np.add.at(normals, triangles[:, i], face_normals)
+    corners = triangles.ravel()
+    normals = np.stack([np.bincount(corners, np.repeat(face_normals[:, k], 3), len(points))
+                        for k in range(3)], axis=1)
     length = np.linalg.norm(normals, axis=1, keepdims=True)
     return (normals / np.where(length > 0, length, 1.0)).astype(np.float32)
 

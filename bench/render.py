@@ -1,0 +1,85 @@
+"""Render benchmark on the living_room preset (with the cast when it builds), one run:
+
+1. per-frame time split: translation (amortised over the chunk) + skinning/posing + I/O
+   (display transform, EXR and PNG writes) versus ``mi.render``; goal overhead <= 5 %;
+2. 16 spp + OIDN versus 64 spp raw, error against a 1024 spp reference; goal: denoised has
+   lower error at >= 3x less time.
+
+Run: ``.venv/bin/python bench/render.py [--res 128x72] [--frames 6] [--reference-spp 1024]``.
+"""
+import argparse
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from pipeline.cli import main as cli  # noqa: E402
+from pipeline.render.denoise import denoise, split_channels  # noqa: E402
+from pipeline.render.job import render_shot  # noqa: E402
+from pipeline.render.translate import StageScene  # noqa: E402
+from pipeline.usdio.open import open_stage  # noqa: E402
+
+
+def relative_error(image: np.ndarray, reference: np.ndarray) -> float:
+    """Return the mean absolute error relative to the reference's mean (dimensionless)."""
+    return float(np.mean(np.abs(image - reference)) / np.mean(reference))
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--res", default="128x72")
+    parser.add_argument("--frames", type=int, default=6)
+    parser.add_argument("--reference-spp", type=int, default=1024)
+    args = parser.parse_args()
+    res = tuple(int(v) for v in args.res.split("x"))
+    with tempfile.TemporaryDirectory() as tmp:
+        shot = Path(tmp) / "bench" / "shot.usda"
+        if cli(["new", str(shot), "--scene", "living_room", "--cast", "Jack:male,Amy:female"]) or \
+                cli(["build", str(shot)]):
+            raise SystemExit("could not build the living_room shot")
+        summary = render_shot(shot, frames=range(args.frames), res=res, spp=16, denoise=True,
+                              out_dir=Path(tmp) / "out", movie=False)
+        t = summary["timings"]
+        frames = len(summary["rendered"])
+        overhead = t["translate_s"] + t["pose_s"] + t["display_s"] + t["write_s"]
+        print(f"living_room {res[0]}x{res[1]}, {frames} frames, 16 spp + OIDN "
+              f"(2 skinned characters, static poses until motion lands)")
+        print(f"{'per frame':<34}{'seconds':>9}{'share of mi.render':>20}")
+        for label, seconds in (("translation (once / frames)", t["translate_s"]),
+                               ("skinning + pose + params.update", t["pose_s"]),
+                               ("I/O: display, EXR, PNG", t["display_s"] + t["write_s"]),
+                               ("overhead total", overhead),
+                               ("OIDN denoise", t["denoise_s"]),
+                               ("mi.render", t["render_s"])):
+            print(f"{label:<34}{seconds / frames:>9.3f}{seconds / t['render_s']:>19.1%}")
+
+        scene = StageScene(open_stage(shot), 0, res, aovs=True)
+        scene.set_time(0)
+        scene.render(1)  # compile kernels outside the timings
+        started = time.perf_counter()
+        reference = scene.render(args.reference_spp, seed=7)[..., :3]
+        reference_s = time.perf_counter() - started
+        started = time.perf_counter()
+        raw = scene.render(64, seed=1)[..., :3]
+        raw_s = time.perf_counter() - started
+        started = time.perf_counter()
+        color, albedo, normal = split_channels(scene.render(16, seed=2))
+        cheap_render_s = time.perf_counter() - started
+        started = time.perf_counter()
+        denoised = denoise(color, albedo, normal)
+        oidn_s = time.perf_counter() - started
+        print(f"\nerror vs {args.reference_spp} spp reference ({reference_s:.1f} s), same box filter")
+        print(f"{'variant':<22}{'seconds':>9}{'rel. error':>12}")
+        print(f"{'64 spp raw':<22}{raw_s:>9.2f}{relative_error(raw, reference):>12.4f}")
+        print(f"{'16 spp raw':<22}{cheap_render_s:>9.2f}{relative_error(color, reference):>12.4f}")
+        print(f"{'16 spp + OIDN':<22}{cheap_render_s + oidn_s:>9.2f}"
+              f"{relative_error(denoised, reference):>12.4f}")
+        print(f"speed-up of 16 spp + OIDN over 64 spp raw: {raw_s / (cheap_render_s + oidn_s):.2f}x")
+
+
+if __name__ == "__main__":
+    main()
