@@ -99,10 +99,11 @@ class Report:
 def registry() -> dict[str, Module]:
     """Return every module, in dependency order."""
     from pipeline.cast.module import CAST
+    from pipeline.motion.module import MOTION
     from pipeline.plot.module import ORDERS
     from pipeline.scene.module import SCENE
 
-    modules = [SCENE, ORDERS, CAST]
+    modules = [SCENE, ORDERS, CAST, MOTION]
     return {module.name: module for module in modules}
 
 

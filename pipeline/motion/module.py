@@ -11,8 +11,11 @@ from pathlib import Path
 from typing import Callable
 
 import numpy as np
-from pxr import Vt
+from pxr import Sdf, Vt
+
+from pipeline.graph import BuildContext, Module, Output
 from pipeline.motion.generators import Task, chain, initial_state
+from pipeline.shot import Shot
 from pipeline.usdio.atomic import save_layer
 from pipeline.usdio.motion import clip_layer, timeline_layer
 
@@ -102,3 +105,58 @@ def build_motion(orders: dict, bodies: dict, scene, fps: float,
         end_frame = max(end_frame, motion.frames - 1)
     return layers, assets, order_frames, end_frame
 
+
+
+def _orders_with_targets(stage, scene) -> dict:
+    """Return ``{character: [(Order, ObjectInfo or None)]}`` from the composed orders."""
+    from pipeline.plot.module import read_orders
+    from pipeline.plot.orders import Order
+
+    document = read_orders(stage)
+    objects = {obj.prim_path: obj for obj in scene.objects}
+    return {name: [(Order(row["kind"], row["target"], row["text"], row["partner"]),
+                    objects.get(row["target_path"])) for row in rows]
+            for name, rows in document["characters"].items()}
+
+
+def _order_frames_layer(order_frames: dict) -> Sdf.Layer:
+    """Return the layer that sets every order's startFrame/endFrame (inclusive frames)."""
+    layer = Sdf.Layer.CreateAnonymous(".usda")
+    layer.pseudoRoot.SetInfo("metersPerUnit", 1.0)
+    layer.pseudoRoot.SetInfo("upAxis", "Z")
+    for name, frames in order_frames.items():
+        for index, (start, end) in enumerate(frames):
+            spec = Sdf.CreatePrimInLayer(layer, f"/Shot/Orders/{name}/Order_{index:02d}")
+            for attribute, value in (("crafter:startFrame", start), ("crafter:endFrame", end - 1)):
+                Sdf.AttributeSpec(spec, attribute, Sdf.ValueTypeNames.Int).default = int(value)
+    return layer
+
+
+def build_motion_module(context: BuildContext) -> Output:
+    """Graph entry: animate the cast from the orders in the scene (``motion.usda`` + timelines)."""
+    from pipeline.cast.build import cast_characters
+    from pipeline.cast.module import user_body_parameters
+    from pipeline.scene.load import load_scene_grid
+
+    stage = context.input_stage("cast", "orders", "scene")
+    scene = load_scene_grid(stage)
+    orders = _orders_with_targets(stage, scene)
+    genders = {prim.GetName(): prim.GetAttribute("crafter:gender").Get()
+               for prim in stage.GetPrimAtPath("/Shot/Orders").GetChildren()}
+    bodies = {c.name: c.body for c in cast_characters(genders, context.shot.params.seed,
+                                                      user_body_parameters(context.shot))}
+    layers, assets, order_frames, end_frame = build_motion(
+        orders, bodies, scene, context.shot.params.fps, lambda name, index: context.rng(name, index),
+        context.layers_dir)
+    return Output(layer=_order_frames_layer(order_frames), sublayers=layers, assets=assets, end_frame=end_frame)
+
+
+def motion_params(shot: Shot) -> dict:
+    """Return the shot parameters the motion depends on."""
+    from pipeline.cast.module import user_body_parameters
+
+    return {"fps": shot.params.fps, "body_parameters": user_body_parameters(shot)}
+
+
+MOTION = Module(name="motion", version="2", layer="motion.usda", strength=50,
+                inputs=("scene", "orders", "cast"), params=motion_params, build=build_motion_module)

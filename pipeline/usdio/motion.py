@@ -8,7 +8,7 @@ clip ``times`` mapping is the identity.
 
 from __future__ import annotations
 
-from pxr import Sdf, Usd
+from pxr import Sdf, Usd, Vt
 
 from pipeline.usdio.skel import write_animation
 
@@ -52,12 +52,13 @@ def timeline_layer(anim_path: str, clips: list[tuple[str, int, int]], fps: float
     layer = Sdf.Layer.CreateAnonymous(".usda")
     layer.startTimeCode, layer.endTimeCode = clips[0][1], clips[-1][2]
     layer.timeCodesPerSecond = layer.framesPerSecond = fps
-    # Author through a stage whose clip paths cannot resolve yet (the layer is anonymous): mute the warnings.
-    stage = Usd.Stage.Open(layer, Usd.Stage.LoadNone)
-    prim = stage.OverridePrim(anim_path)
-    api = Usd.ClipsAPI(prim)
-    api.SetClipAssetPaths([Sdf.AssetPath(path) for path, _, _ in clips])
-    api.SetClipPrimPath(CLIP_PRIM)
-    api.SetClipActive([(float(first), float(k)) for k, (_, first, _) in enumerate(clips)])
-    api.SetClipTimes([(float(clips[0][1]), float(clips[0][1])), (float(clips[-1][2]), float(clips[-1][2]))])
+    # Authored through Sdf: a stage on this anonymous layer would try, and fail, to open
+    # the clip files, whose relative paths resolve only once the layer is saved.
+    first, last = float(clips[0][1]), float(clips[-1][2])
+    Sdf.CreatePrimInLayer(layer, anim_path).SetInfo("clips", {"default": {
+        "assetPaths": Sdf.AssetPathArray([Sdf.AssetPath(path) for path, _, _ in clips]),
+        "primPath": CLIP_PRIM,
+        "active": Vt.Vec2dArray([(float(start), float(k)) for k, (_, start, _) in enumerate(clips)]),
+        "times": Vt.Vec2dArray([(first, first), (last, last)]),
+    }})
     return layer
