@@ -8,7 +8,7 @@ clip ``times`` mapping is the identity.
 
 from __future__ import annotations
 
-from pxr import Sdf, Usd, Vt
+from pxr import Sdf, Vt
 
 from pipeline.usdio.skel import write_animation
 

@@ -1,0 +1,37 @@
+"""The motion module through the graph: timelines, clips, order frame ranges."""
+import json
+
+import numpy as np
+from pxr import Usd, UsdSkel
+
+from tests.conftest import composed_without
+
+
+def test_orders_get_frame_ranges_and_the_timeline_plays(paper_shot, cli):
+    document = json.loads(cli("orders", paper_shot, "--json")[1])
+    stage = Usd.Stage.Open(str(paper_shot))
+    assert stage.GetEndTimeCode() > 60
+    for name, rows in document["characters"].items():
+        starts = [row["startFrame"] for row in rows]
+        assert starts[0] == 0 and starts == sorted(starts)
+        assert all(row["endFrame"] >= row["startFrame"] for row in rows)
+        anim = UsdSkel.Animation(stage.GetPrimAtPath(f"/Shot/Cast/{name}/Anim"))
+        roots = np.array([anim.GetTranslationsAttr().Get(t)[0] for t in range(0, rows[-1]["endFrame"], 15)])
+        assert np.linalg.norm(np.diff(roots[:, :2], axis=0), axis=1).sum() > 1.0, f"{name} does not move"
+
+
+def test_each_clip_layer_alone_is_a_skel_animation(paper_shot):
+    for clip in (paper_shot.with_name("shot.layers") / "motion").rglob("*.usdc"):
+        stage = Usd.Stage.Open(str(clip))
+        anim = UsdSkel.Animation(stage.GetDefaultPrim())
+        assert anim and len(anim.GetJointsAttr().Get()) == 52
+        assert anim.GetRotationsAttr().GetNumTimeSamples() > 0
+
+
+def test_muting_a_timeline_leaves_the_rest_pose(paper_shot):
+    layers = paper_shot.with_name("shot.layers")
+    stage = composed_without(paper_shot, layers / "motion" / "Jack.usda")
+    anim = UsdSkel.Animation(stage.GetPrimAtPath("/Shot/Cast/Jack/Anim"))
+    assert anim.GetRotationsAttr().GetNumTimeSamples() == 0
+    amy = UsdSkel.Animation(stage.GetPrimAtPath("/Shot/Cast/Amy/Anim"))
+    assert amy.GetRotationsAttr().GetNumTimeSamples() > 0 or Usd.ClipsAPI(amy.GetPrim()).GetClipAssetPaths()
