@@ -58,12 +58,12 @@ def main():
                     (Order("sit", "sofa"), grid.object("Sofa"))]}
     with tempfile.TemporaryDirectory() as folder:
         began = time.perf_counter()
-        _, assets, _, end = build_motion(shot, {"Jack": body, "Amy": other}, grid, 30.0, rng_factory, Path(folder))
+        built = build_motion(shot, {"Jack": body, "Amy": other}, grid, 30.0, rng_factory, Path(folder))
         shot_seconds = time.perf_counter() - began
     result = {"locomotion_frames_per_s": round(loco_rate), "locomotion_frames": loco_frames,
               "seat_frames_per_s": round(seat_rate), "seat_frames": seat_frames,
-              "two_character_shot": {"seconds_of_animation": round((end + 1) / 30.0, 1),
-                                     "wall_s": round(shot_seconds, 2), "clip_files": len(assets)}}
+              "two_character_shot": {"seconds_of_animation": round((built.end_frame + 1) / 30.0, 1),
+                                     "wall_s": round(shot_seconds, 2), "clip_files": len(built.assets)}}
     if args.sheets:
         result["presets"] = {}
         for preset in ("living_room", "bedroom", "cafe"):

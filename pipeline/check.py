@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 
 from pxr import Usd, UsdValidation
 
@@ -40,17 +41,65 @@ def usd_validation(stage: Usd.Stage) -> tuple[list[str], list[str]]:
     return errors, warnings
 
 
-def check_shot(shot: Shot) -> CheckResult:
-    """Validate the shot's composed stage and run the module checks."""
+def check_shot(shot: Shot, sheet: Path | None = None, thresholds: dict | None = None) -> CheckResult:
+    """Validate the shot's composed stage and run the module checks.
+
+    Parameters
+    ----------
+    sheet : Path, optional
+        Also write a contact sheet of the animation (top and side views) to this PNG.
+    thresholds : dict, optional
+        ``{metric: ("max"|"min", value)}`` overriding the physical metric limits.
+    """
     from pipeline.scene.load import check_scene
 
     stage = Usd.Stage.Open(str(shot.path))
     result = CheckResult()
     result.errors, result.warnings = usd_validation(stage)
-    if stage.GetPrimAtPath("/Shot/Scene"):
-        scene_errors, facts = check_scene(stage)
-        result.errors += scene_errors
-        result.facts["scene"] = facts
-    else:
+    if not stage.GetPrimAtPath("/Shot/Scene"):
         result.warnings.append("no /Shot/Scene yet: run `crafter-stage build`")
+        return result
+    scene_errors, facts = check_scene(stage)
+    result.errors += scene_errors
+    result.facts["scene"] = facts
+    if stage.GetPrimAtPath("/Shot/Orders"):
+        result.errors += check_orders(stage)
+    if any(prim.GetAttribute("crafter:motionChecks")
+           for prim in stage.GetPrimAtPath("/Shot/Orders").GetChildren()) if stage.GetPrimAtPath("/Shot/Orders") else False:
+        result.errors += check_motion(shot, stage, result, sheet, thresholds)
+    elif sheet is not None:
+        result.warnings.append("no motion yet: no contact sheet written")
     return result
+
+
+def check_orders(stage: Usd.Stage) -> list[str]:
+    """Return the orders' rule violations (paper Fig. 16), each naming its character."""
+    from pipeline.plot.module import read_orders
+    from pipeline.plot.orders import Order, OrderSet
+    from pipeline.plot.validate import check_valid
+
+    document = read_orders(stage)
+    orders = OrderSet({name: [Order(r["kind"], r["target"], r["text"], r["partner"]) for r in rows]
+                       for name, rows in document["characters"].items()})
+    return [f"/Shot/Orders: {problem}" for problem in check_valid(orders)]
+
+
+def check_motion(shot: Shot, stage: Usd.Stage, result: CheckResult, sheet: Path | None,
+                 thresholds: dict | None) -> list[str]:
+    """Measure FS/FP/HSP/HHP, sit success and goals on the composed animation; return breaches."""
+    from pipeline.cast.module import user_body_parameters
+    from pipeline.metrics.report import shot_metrics, threshold_breaches
+    from pipeline.metrics.stage import stage_bodies, stage_motions
+    from pipeline.scene.load import load_scene_grid
+
+    scene = load_scene_grid(stage)
+    bodies = stage_bodies(stage, shot.params.seed, user_body_parameters(shot))
+    motions = stage_motions(stage, bodies)
+    report = shot_metrics(motions, bodies, scene)
+    result.facts.update(report)
+    if sheet is not None:
+        from pipeline.motion.sheet import contact_sheet
+
+        contact_sheet(motions, bodies, scene, sheet, title=shot.name)
+        result.facts["sheet"] = str(sheet)
+    return threshold_breaches(report, thresholds)

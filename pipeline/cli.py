@@ -129,7 +129,7 @@ def cmd_check(args) -> int:
     from pipeline.check import check_shot
     from pipeline.shot import Shot
 
-    result = check_shot(Shot(args.shot))
+    result = check_shot(Shot(args.shot), sheet=Path(args.sheet) if args.sheet else None)
     if args.json:
         _print_json(result.to_json())
     else:
@@ -241,6 +241,7 @@ def parser() -> argparse.ArgumentParser:
     check = commands.add_parser("check", help="USD validators and module checks (exit 1 on failure)")
     check.add_argument("shot")
     check.add_argument("--json", action="store_true")
+    check.add_argument("--sheet", metavar="PNG", help="also write a contact sheet of the animation")
     check.set_defaults(run=cmd_check)
 
     orders = commands.add_parser("orders", help="the shot's orders, or parse a plot against a scene")

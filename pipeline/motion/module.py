@@ -7,8 +7,11 @@ to save and add to the layer stack.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
+
+import json
 
 import numpy as np
 from pxr import Sdf, Vt
@@ -59,6 +62,23 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
     return results
 
 
+@dataclass
+class MotionBuild:
+    """What :func:`build_motion` made.
+
+    ``layers``: ``motion/<Char>.usda`` -> its timeline layer (not yet saved); ``assets``:
+    the clip files written; ``order_frames``: each order's ``[start, end)`` frames per
+    character; ``checks``: what each character's clips promise (goals reached, seats
+    taken) for the metrics; ``end_frame``: the last frame of the longest timeline.
+    """
+
+    layers: dict
+    assets: list
+    order_frames: dict
+    checks: dict
+    end_frame: int
+
+
 def build_motion(orders: dict, bodies: dict, scene, fps: float,
                  rng_factory: Callable[[str, int], np.random.Generator], out_dir: Path,
                  starts: dict | None = None):
@@ -78,17 +98,10 @@ def build_motion(orders: dict, bodies: dict, scene, fps: float,
 
     Returns
     -------
-    layers : dict of str to Sdf.Layer
-        ``motion/<Char>.usda`` -> its timeline layer (not yet saved).
-    assets : list of Path
-        The clip files written.
-    order_frames : dict of str to list of (int, int)
-        Each order's ``[start, end)`` frames.
-    end_frame : int
-        The last frame of the longest timeline.
+    MotionBuild
     """
     out_dir = Path(out_dir)
-    layers, assets, order_frames, end_frame = {}, [], {}, 0
+    layers, assets, order_frames, checks, end_frame = {}, [], {}, {}, 0
     for name, (motion, frames) in animate_cast(orders, bodies, scene, fps, rng_factory, starts).items():
         clips = []
         for segment in motion.segments:
@@ -102,8 +115,9 @@ def build_motion(orders: dict, bodies: dict, scene, fps: float,
             [f"{s.order_index}:{s.generator}:{s.start}-{s.end}" for s in motion.segments])}
         layers[f"{MOTION_DIR}/{name}.usda"] = timeline
         order_frames[name] = frames
+        checks[name] = motion.checks
         end_frame = max(end_frame, motion.frames - 1)
-    return layers, assets, order_frames, end_frame
+    return MotionBuild(layers, assets, order_frames, checks, end_frame)
 
 
 
@@ -119,11 +133,16 @@ def _orders_with_targets(stage, scene) -> dict:
             for name, rows in document["characters"].items()}
 
 
-def _order_frames_layer(order_frames: dict) -> Sdf.Layer:
-    """Return the layer that sets every order's startFrame/endFrame (inclusive frames)."""
+def _order_frames_layer(order_frames: dict, checks: dict) -> Sdf.Layer:
+    """Return the layer with every order's startFrame/endFrame (inclusive) and each
+    character's motion checks (JSON lines in ``crafter:motionChecks``) for the metrics."""
     layer = Sdf.Layer.CreateAnonymous(".usda")
     layer.pseudoRoot.SetInfo("metersPerUnit", 1.0)
     layer.pseudoRoot.SetInfo("upAxis", "Z")
+    for name, character_checks in checks.items():
+        spec = Sdf.CreatePrimInLayer(layer, f"/Shot/Orders/{name}")
+        Sdf.AttributeSpec(spec, "crafter:motionChecks", Sdf.ValueTypeNames.StringArray).default = Vt.StringArray(
+            [json.dumps(check, sort_keys=True, default=_json_number) for check in character_checks])
     for name, frames in order_frames.items():
         for index, (start, end) in enumerate(frames):
             spec = Sdf.CreatePrimInLayer(layer, f"/Shot/Orders/{name}/Order_{index:02d}")
@@ -145,10 +164,14 @@ def build_motion_module(context: BuildContext) -> Output:
                for prim in stage.GetPrimAtPath("/Shot/Orders").GetChildren()}
     bodies = {c.name: c.body for c in cast_characters(genders, context.shot.params.seed,
                                                       user_body_parameters(context.shot))}
-    layers, assets, order_frames, end_frame = build_motion(
-        orders, bodies, scene, context.shot.params.fps, lambda name, index: context.rng(name, index),
-        context.layers_dir)
-    return Output(layer=_order_frames_layer(order_frames), sublayers=layers, assets=assets, end_frame=end_frame)
+    built = build_motion(orders, bodies, scene, context.shot.params.fps,
+                         lambda name, index: context.rng(name, index), context.layers_dir)
+    return Output(layer=_order_frames_layer(built.order_frames, built.checks), sublayers=built.layers,
+                  assets=built.assets, end_frame=built.end_frame)
+
+
+def _json_number(value):
+    return value.tolist() if hasattr(value, "tolist") else float(value)
 
 
 def motion_params(shot: Shot) -> dict:
@@ -158,5 +181,5 @@ def motion_params(shot: Shot) -> dict:
     return {"fps": shot.params.fps, "body_parameters": user_body_parameters(shot)}
 
 
-MOTION = Module(name="motion", version="2", layer="motion.usda", strength=50,
+MOTION = Module(name="motion", version="3", layer="motion.usda", strength=50,
                 inputs=("scene", "orders", "cast"), params=motion_params, build=build_motion_module)

@@ -19,11 +19,11 @@ def _orders(grid):
 
 
 def _build(tmp_path, body, grid):
-    layers, assets, frames, end = build_motion(_orders(grid), {"Jack": body, "Amy": body}, grid, 30.0,
+    built = build_motion(_orders(grid), {"Jack": body, "Amy": body}, grid, 30.0,
                                                rng_factory, tmp_path)
-    for relative, layer in layers.items():
+    for relative, layer in built.layers.items():
         save_layer(layer, tmp_path / relative)
-    return layers, assets, frames, end
+    return built.layers, built.assets, built.order_frames, built.end_frame
 
 
 def test_timeline_plays_the_motion(tmp_path, body, grids):

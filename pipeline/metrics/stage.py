@@ -1,0 +1,35 @@
+"""Metrics of a composed shot: read every character's animation back from USD and measure.
+
+What is measured is what a viewer sees: the composed ``/Shot/Cast/<Char>/Anim`` with
+every override layer applied, against the promises the motion module recorded
+(``crafter:motionChecks`` on ``/Shot/Orders/<Char>``).
+"""
+from __future__ import annotations
+
+import json
+
+from pxr import Usd
+
+from pipeline.motion.types import Motion
+from pipeline.usdio.skel import read_animation
+
+
+def stage_bodies(stage: Usd.Stage, seed: int, body_parameters: dict) -> dict:
+    """Return ``{character: BodyModel}`` for the characters in the composed orders."""
+    from pipeline.cast.build import cast_characters
+
+    orders = stage.GetPrimAtPath("/Shot/Orders")
+    genders = {prim.GetName(): prim.GetAttribute("crafter:gender").Get() for prim in orders.GetChildren()}
+    return {character.name: character.body for character in cast_characters(genders, seed, body_parameters)}
+
+
+def stage_motions(stage: Usd.Stage, bodies: dict) -> dict:
+    """Return ``{character: Motion}`` sampled at every authored frame of the composed stage."""
+    fps = stage.GetTimeCodesPerSecond()
+    motions = {}
+    for name in bodies:
+        rotations, root, _ = read_animation(stage, name)
+        checks_attribute = stage.GetPrimAtPath(f"/Shot/Orders/{name}").GetAttribute("crafter:motionChecks")
+        checks = [json.loads(line) for line in (checks_attribute.Get() or [])] if checks_attribute else []
+        motions[name] = Motion(fps=fps, root_translation=root, joint_rotations=rotations, checks=checks)
+    return motions
