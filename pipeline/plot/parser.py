@@ -671,6 +671,11 @@ class _Reader:
             strict = ("on", "onto", "in", "into", "at") if lemma in SIT | LIE else ()
             named = self.targets(grounded, SEAT_PREPS, strict)
             target = named[0] if named else None
+            beside = [
+                n for p, _, noun in grounded if p in ("next", "beside", "by", "with", "near", "to") for n in self.refer(noun)
+            ]
+            if target is None and beside and self.position(beside[0]) in self.labels.sittable():
+                target = self.position(beside[0])  # "sits down next to Jack": on Jack's seat
             if lemma in WAKE and target is None:
                 return
             if lemma in STATIVE and lemma not in SIT | LIE:

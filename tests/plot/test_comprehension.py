@@ -99,3 +99,8 @@ def test_progressive_relative_clause_holds_before_the_verb(nlp, scenes):
     counter = anna.index(("walk", "counter"))
     wave = next(i for i, (kind, text) in enumerate(anna) if kind == "interact" and "wave" in text)
     assert counter < wave
+
+
+def test_sitting_next_to_someone_takes_their_seat(nlp, scenes):
+    orders = orders_of("Jack sits on the sofa. Amy walks in and sits down next to him.", scenes["living_room"])
+    assert keys(orders.characters["Amy"])[-2:] == [("walk", "sofa"), ("sit", "sofa")]
