@@ -190,6 +190,77 @@ def cmd_orders(args) -> int:
     return 0
 
 
+def parse_frames(text: str | None) -> range | None:
+    """Return the frames of ``"A-B"`` (inclusive) or ``"N"``; None for the whole shot."""
+    if not text:
+        return None
+    first, _, last = text.partition("-")
+    try:
+        first_frame, last_frame = int(first), int(last or first)
+    except ValueError:
+        raise CrafterError(f"{text!r} is not a frame range like 0-47 or 12", "--frames") from None
+    if first_frame < 0 or last_frame < first_frame:
+        raise CrafterError(f"{text!r}: frames start at 0 and the range must not run backwards", "--frames")
+    return range(first_frame, last_frame + 1)
+
+
+def parse_resolution(text: str | None) -> tuple[int, int] | None:
+    """Return (width, height) from ``"WxH"``; None when not given."""
+    if not text:
+        return None
+    width, _, height = text.lower().partition("x")
+    if not (width.isdigit() and height.isdigit()) or int(width) < 2 or int(height) < 2:
+        raise CrafterError(f"{text!r} is not a resolution like 480x270", "--res")
+    return int(width), int(height)
+
+
+class _FrameProgress:
+    """A progress bar on stderr: frames done, seconds per frame, time left."""
+
+    def __init__(self, quiet: bool):
+        self.bar = None
+        self.quiet = quiet
+
+    def __call__(self, event) -> None:
+        if self.quiet:
+            return
+        from tqdm import tqdm
+
+        if self.bar is None:
+            self.bar = tqdm(total=event.total, unit="frame", file=sys.stderr, dynamic_ncols=True)
+        self.bar.set_postfix_str(f"frame {event.frame}" + (" (done before)" if event.skipped
+                                                         else f", {event.seconds:.1f} s/frame"))
+        self.bar.update(1)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+
+
+def cmd_render(args) -> int:
+    from pipeline.render.job import PRESETS, render_shot
+    from pipeline.shot import Shot
+
+    shot = Shot(args.shot)
+    preset = PRESETS[args.preset]
+    progress = _FrameProgress(args.json)
+    try:
+        summary = render_shot(shot.path, frames=parse_frames(args.frames),
+                              res=parse_resolution(args.res) or preset.resolution,
+                              spp=args.spp or preset.spp,
+                              denoise=preset.denoise if args.denoise is None else args.denoise,
+                              camera=args.camera, out_dir=Path(args.out) if args.out else None,
+                              progress=progress)
+    finally:
+        progress.close()
+    if args.json:
+        _print_json(summary)
+    else:
+        _say(f"rendered {len(summary['rendered'])} frame(s), {len(summary['skipped'])} done before, "
+             f"{summary['seconds']:.1f} s; movie: {summary['mp4']}; contact sheet: {summary['contact_sheet']}")
+    return 0
+
+
 def parser() -> argparse.ArgumentParser:
     """Return the ``crafter-stage`` argument parser."""
     top = argparse.ArgumentParser(
@@ -243,6 +314,20 @@ def parser() -> argparse.ArgumentParser:
     check.add_argument("--json", action="store_true")
     check.add_argument("--sheet", metavar="PNG", help="also write a contact sheet of the animation")
     check.set_defaults(run=cmd_check)
+
+    render = commands.add_parser("render", help="path-trace the composed stage: EXR + PNG frames, MP4, contact sheet")
+    render.add_argument("shot")
+    render.add_argument("--preset", choices=("preview", "final"), default="preview",
+                        help="preview: 480x270, 16 spp, denoised; final: 1920x1080, 256 spp (default preview)")
+    render.add_argument("--res", help="resolution WxH, e.g. 640x360 (overrides the preset)")
+    render.add_argument("--spp", type=int, help="samples per pixel (overrides the preset)")
+    render.add_argument("--frames", help="frame range A-B, inclusive (default: the whole shot)")
+    render.add_argument("--camera", help="a camera prim path, or wide_master (default: the live camera)")
+    render.add_argument("--denoise", action=argparse.BooleanOptionalAction, default=None,
+                        help="run Open Image Denoise (default: as the preset says)")
+    render.add_argument("--out", help="output folder (default: $CRAFTER_RENDERS or renders/<shot>/)")
+    render.add_argument("--json", action="store_true")
+    render.set_defaults(run=cmd_render)
 
     orders = commands.add_parser("orders", help="the shot's orders, or parse a plot against a scene")
     orders.add_argument("shot", nargs="?", help="a built shot (omit to parse --plot against --scene)")
