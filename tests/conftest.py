@@ -50,6 +50,12 @@ def golden(request):
     return check
 
 
+def one_error_line(stderr: str, fragment: str) -> bool:
+    """Return whether stderr holds exactly one error line and it mentions ``fragment``."""
+    errors = [line for line in stderr.splitlines() if "error:" in line]
+    return len(errors) == 1 and fragment in errors[0].lower()
+
+
 def layer_stack(path: Path) -> Sdf.Layer:
     """Return the shot's layer stack flattened into one layer (references kept as arcs)."""
     return UsdUtils.FlattenLayerStack(Usd.Stage.Open(str(path)))

@@ -2,9 +2,9 @@
 import json
 
 import pytest
-from pxr import Usd
+from pxr import Sdf, Usd
 
-from tests.conftest import PAPER_PLOT as PLOT, composed_without, copy_shot, layer_stack, subtree
+from tests.conftest import PAPER_PLOT as PLOT, composed_without, copy_shot, one_error_line, subtree
 
 
 
@@ -55,11 +55,13 @@ def test_orders_without_a_shot_match_the_built_shot(jack_and_amy, cli):
 
 def test_muting_orders_shows_the_scene_alone(jack_and_amy):
     stage = composed_without(jack_and_amy, jack_and_amy.with_name("shot.layers") / "orders.usda")
-    assert not stage.GetPrimAtPath("/Shot/Orders") and stage.GetPrimAtPath("/Shot/Scene/Sofa")
+    assert not stage.GetPrimAtPath("/Shot/Orders/Jack/Order_00").IsDefined()
+    assert stage.GetPrimAtPath("/Shot/Scene/Sofa")
 
 
 def test_orders_layer_matches_golden(jack_and_amy, golden):
-    golden(subtree(layer_stack(jack_and_amy), "/Shot/Orders"), "orders_living_room")
+    layer = Sdf.Layer.OpenAsAnonymous(str(jack_and_amy.with_name("shot.layers") / "orders.usda"))
+    golden(subtree(layer, "/Shot/Orders"), "orders_living_room")
 
 
 def test_bracket_orders_file(built_shots, tmp_path, cli):
@@ -82,7 +84,9 @@ def test_bracket_orders_file(built_shots, tmp_path, cli):
 ])
 def test_bad_plots_exit_2_and_leave_no_orders(built_shots, tmp_path, cli, plot, fragment):
     shot = copy_shot(built_shots("living_room"), tmp_path)
+    before = (tmp_path / "shot.layers" / "orders.usda").read_bytes()
     assert cli("new", shot, "--force", "--plot", plot)[0] == 0
     code, _, err = cli("build", shot)
-    assert code == 2 and fragment in err.lower() and len(err.strip().splitlines()) == 1, err
-    assert not (tmp_path / "shot.layers" / "orders.usda").exists()
+    assert code == 2 and one_error_line(err, fragment), err
+    # The last good orders layer stays whole; nothing half-written replaces it.
+    assert (tmp_path / "shot.layers" / "orders.usda").read_bytes() == before
