@@ -261,6 +261,22 @@ def cmd_render(args) -> int:
     return 0
 
 
+def cmd_export_anim(args) -> int:
+    from pipeline.cast.export import export_animation, read_name_map
+    from pipeline.shot import Shot
+
+    shot = Shot(args.shot)
+    rig = Path(args.to)
+    out = Path(args.out) if args.out else rig.with_name(f"{rig.stem}.{args.character}.anim.usda")
+    name_map = read_name_map(Path(args.map)) if args.map else None
+    path = export_animation(shot.path, args.character, rig, out, name_map)
+    if args.json:
+        _print_json({"character": args.character, "rig": str(rig), "out": str(path)})
+    else:
+        _say(f"wrote {path}")
+    return 0
+
+
 def parser() -> argparse.ArgumentParser:
     """Return the ``crafter-stage`` argument parser."""
     top = argparse.ArgumentParser(
@@ -328,6 +344,15 @@ def parser() -> argparse.ArgumentParser:
     render.add_argument("--out", help="output folder (default: $CRAFTER_RENDERS or renders/<shot>/)")
     render.add_argument("--json", action="store_true")
     render.set_defaults(run=cmd_render)
+
+    export = commands.add_parser("export-anim", help="retarget a character's animation onto another UsdSkel rig")
+    export.add_argument("shot")
+    export.add_argument("--character", required=True, help="a character under /Shot/Cast")
+    export.add_argument("--to", required=True, help="a USD file holding the target Skeleton")
+    export.add_argument("--map", help="JSON map of our joint names to the rig's (default: mixamo names)")
+    export.add_argument("--out", help="layer to write (default: <rig>.<character>.anim.usda beside the rig)")
+    export.add_argument("--json", action="store_true")
+    export.set_defaults(run=cmd_export_anim)
 
     orders = commands.add_parser("orders", help="the shot's orders, or parse a plot against a scene")
     orders.add_argument("shot", nargs="?", help="a built shot (omit to parse --plot against --scene)")
