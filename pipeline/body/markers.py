@@ -14,9 +14,10 @@ faces -Y, +X is the body's left):
   the other leg or on an arm.
 * **Foot rules.** HEE (heel): the foot vertex maximising ``y - z`` (lowest and
   rearmost). TOE: the foot vertex farthest forward (min ``y``), on the toe tips.
-  RSTBEEF: the lowest vertex within 3 cm (horizontally) of the toe-base joint,
-  under the ball of the foot, so the three foot markers touch the floor in a
-  flat stance as upstream's foot-contact metrics expect.
+  RSTBEEF: the lowest vertex at least ``BALL_LIFT_M`` (1 cm) above the sole within
+  3 cm (horizontally) of the toe-base joint: on the skin beside the ball of the
+  foot, near the floor in a flat stance (the contact metrics measure each foot
+  marker against its own rest height) but never on it.
 * **Hand rules.** THMB: ray along the last thumb bone from its joint. FIN: ray
   from the index knuckle along the back-of-hand normal. IWR / OWR: rays from
   the wrist joint towards the thumb / little-finger side.
@@ -39,6 +40,9 @@ MARKER_NAMES = (
     "RMT1", "RMT5", "RNWST", "ROWR", "RBWT", "RRSTBEEF", "RSHO", "RTHI", "RTHMB", "RTIB",
     "RTOE", "STRN", "T8", "LFHD", "LBHD", "RFHD", "RBHD",
 )
+#: Height of the RSTBEEF markers above the sole, metres.
+BALL_LIFT_M = 0.01
+
 #: Indices of RHEE, RTOE, RRSTBEEF, LHEE, LTOE, LRSTBEEF in ``MARKER_NAMES`` (upstream's feet markers).
 FOOT_MARKER_INDICES = (47, 60, 55, 16, 30, 25)
 
@@ -201,7 +205,10 @@ def marker_vertex_ids(vertices, skin_indices, skin_weights, joint_positions, joi
         if kind == "ball":
             horizontal = np.linalg.norm(vertices[candidates, :2] - landmark[:2], axis=1)
             near = candidates[horizontal < 0.03]
-            ids.append(near[np.argmin(vertices[near, 2])])
+            # On the skin beside the ball, 1 cm above the sole like a worn marker: a sole
+            # vertex sits exactly on the floor and would read as inside it half the time.
+            lifted = near[vertices[near, 2] >= vertices[candidates, 2].min() + BALL_LIFT_M]
+            ids.append(lifted[np.argmin(vertices[lifted, 2])])
             continue
         ray = resolve(direction)
         relative = vertices[candidates] - landmark

@@ -92,5 +92,5 @@ def split_characters(built: Sdf.Layer, layers_dir: Path, fps: float) -> Output:
     return Output(layer=layer, assets=assets)
 
 
-CAST = Module(name="cast", version="3", layer="cast.usda", strength=30, inputs=("orders",),
+CAST = Module(name="cast", version="4", layer="cast.usda", strength=30, inputs=("orders",),
               params=cast_params, build=build_cast)
