@@ -1,0 +1,147 @@
+"""The edit: which framing is live when, from the orders (cuts on action, no short shots).
+
+Coverage follows who acts. The shot opens on the wide master; every order start is a
+cut candidate, and the beat it opens goes to the two-shot of a pair whose interaction
+covers most of it, else the single of the one character who started acting, else the
+wide. Shots shorter than the minimum are merged into the neighbour with the stronger
+framing (two-shot > single > wide) and equal neighbours are joined.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+MIN_SHOT_SECONDS = 2.0
+WIDE = "Wide"
+_PRIORITY = {"wide": 0, "single": 1, "two": 2}
+
+
+@dataclass(frozen=True)
+class Framing:
+    """A camera role: ``kind`` in {"wide", "single", "two"} and the characters it frames."""
+
+    kind: str
+    subjects: tuple[str, ...]
+
+    @property
+    def name(self) -> str:
+        """Return the camera prim name under ``/Shot/Cameras``."""
+        if self.kind == "wide":
+            return WIDE
+        prefix = "Single" if self.kind == "single" else "TwoShot"
+        return "_".join((prefix,) + self.subjects)
+
+
+@dataclass(frozen=True)
+class Interaction:
+    """Two characters interacting over frames ``[start, end]`` (both in their interact order)."""
+
+    pair: tuple[str, str]
+    start: int
+    end: int
+
+
+@dataclass(frozen=True)
+class Shot:
+    """One shot of the edit: ``framing`` live over frames ``[start, end]``."""
+
+    framing: Framing
+    start: int
+    end: int
+
+    @property
+    def frames(self) -> int:
+        """Return the shot's length in frames."""
+        return self.end - self.start + 1
+
+
+def interactions(characters: dict) -> list[Interaction]:
+    """Return every pair's joint interaction windows, ordered by start frame.
+
+    Parameters
+    ----------
+    characters : dict of str to list of dict
+        ``read_orders(stage)["characters"]``: rows with kind, partner, startFrame, endFrame.
+    """
+    found = set()
+    for name, rows in characters.items():
+        for row in rows:
+            partner = row["partner"]
+            if row["kind"] != "interact" or partner not in characters:
+                continue
+            for other in characters[partner]:
+                if other["kind"] == "interact" and other["partner"] == name:
+                    start = max(row["startFrame"], other["startFrame"])
+                    end = min(row["endFrame"], other["endFrame"])
+                    if start <= end:
+                        order = tuple(n for n in characters if n in (name, partner))
+                        found.add(Interaction(order, start, end))
+    return sorted(found, key=lambda i: (i.start, i.pair))
+
+
+def _beat_framing(start: int, end: int, starters: list[str], windows: list[Interaction]) -> Framing:
+    for window in windows:
+        overlap = min(end, window.end) - max(start, window.start) + 1
+        if overlap * 2 >= end - start + 1:
+            return Framing("two", window.pair)
+    if len(starters) == 1:
+        return Framing("single", (starters[0],))
+    return Framing("wide", ())
+
+
+def _join_equal(shots: list[Shot]) -> list[Shot]:
+    joined: list[Shot] = []
+    for shot in shots:
+        if joined and joined[-1].framing == shot.framing:
+            joined[-1] = Shot(shot.framing, joined[-1].start, shot.end)
+        else:
+            joined.append(shot)
+    return joined
+
+
+def plan_edit(characters: dict, frames: int, fps: float) -> list[Shot]:
+    """Return the edit: contiguous shots covering frames ``0..frames-1``.
+
+    Parameters
+    ----------
+    characters : dict of str to list of dict
+        ``read_orders(stage)["characters"]``.
+    frames : int
+    fps : float
+
+    Returns
+    -------
+    list of Shot
+        Each at least ``MIN_SHOT_SECONDS`` long unless the whole shot is shorter.
+    """
+    windows = interactions(characters)
+    starts: dict[int, list[str]] = {}
+    for name, rows in characters.items():
+        for row in rows:
+            if 0 < row["startFrame"] < frames:
+                starts.setdefault(int(row["startFrame"]), []).append(name)
+    for window in windows:
+        starts.setdefault(window.start, [])
+    cuts = [0] + sorted(starts) + [frames]
+    shots = [Shot(Framing("wide", ()), 0, cuts[1] - 1)]
+    for start, end in zip(cuts[1:-1], cuts[2:]):
+        shots.append(Shot(_beat_framing(start, end - 1, starts[start], windows), start, end - 1))
+    shots = _join_equal(shots)
+    shortest = max(1, round(MIN_SHOT_SECONDS * fps))
+    while len(shots) > 1:
+        index = min(range(len(shots)), key=lambda i: (shots[i].frames, i))
+        if shots[index].frames >= shortest:
+            break
+        neighbours = [i for i in (index - 1, index + 1) if 0 <= i < len(shots)]
+        other = max(neighbours, key=lambda i: (_PRIORITY[shots[i].framing.kind], -i))
+        low, high = sorted((index, other))
+        keep = max((shots[index], shots[other]), key=lambda s: _PRIORITY[s.framing.kind])
+        shots[low:high + 1] = [Shot(keep.framing, shots[low].start, shots[high].end)]
+        shots = _join_equal(shots)
+    return shots
+
+
+def framings(characters: dict) -> list[Framing]:
+    """Return the camera roles to author: the wide, every character's single and the
+    two-shot of every interacting pair, whether or not the edit uses them (a user may)."""
+    roles = [Framing("wide", ())] + [Framing("single", (name,)) for name in characters]
+    return roles + sorted({Framing("two", w.pair) for w in interactions(characters)}, key=lambda f: f.subjects)

@@ -1,0 +1,266 @@
+"""Camera tracks: where each framing's camera stands, where it looks, and its focal length.
+
+Keyframes every ``KEY_STEP`` frames score candidate positions around the subjects
+(lens fit, view of the faces, eye height, clearance, sight lines, the side of the
+action line); a Viterbi pass picks a steady path through them, and the path is
+interpolated per frame, damped and pushed clear of geometry. The wide master stands
+still (the best single spot for the whole shot) and pans. Focal lengths are fitted per
+frame so that every subject point stays inside the frame, then smoothed only downward
+(a moving minimum), so smoothing never crops.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from pipeline.camera import clearance as clear
+from pipeline.camera.edit import Framing, Interaction
+from pipeline.camera.lens import fitting_focal, look_frames, project
+
+KEY_STEP = 10
+ROLE_FOCAL_MM = {"wide": 18.0, "single": 30.0, "two": 24.0}
+FRAME_MARGIN = 0.12
+AZIMUTHS = 24
+DISTANCES_M = (1.6, 2.1, 2.7, 3.4, 4.2)
+EYE_HEIGHTS_M = (1.2, 1.5)
+WIDE_SPACING_M = 0.4
+WIDE_HEIGHTS_M = (1.6, 1.9)
+#: Distance from the action line a camera keeps on its side, metres.
+SIDE_MARGIN_M = 0.3
+#: Cost per squared metre moved between keyframes: cameras pan rather than dolly.
+MOVE_COST = 2.0
+EYE_DAMPING_S = 0.35
+TARGET_DAMPING_S = 0.25
+WIDE_TARGET_DAMPING_S = 1.0
+FOCAL_WINDOW_S = 0.4
+OCCLUDER_RADIUS_M = 0.35
+# Penalties rank failures: a wrong side beats a blocked view beats a camera inside things.
+_SIDE_PENALTY, _SIGHT_PENALTY, _SPACE_PENALTY = 1e3, 1e4, 1e6
+
+
+@dataclass(frozen=True)
+class Track:
+    """A camera's animation on the frame grid.
+
+    Attributes
+    ----------
+    eyes : (T, 3) float64
+        Camera positions, metres.
+    targets : (T, 3) float64
+        Look-at points, metres.
+    focal_mm : (T,) float64
+        Focal lengths, millimetres (film back in ``lens``).
+    """
+
+    eyes: np.ndarray
+    targets: np.ndarray
+    focal_mm: np.ndarray
+
+
+def damp(signal: np.ndarray, seconds: float, fps: float) -> np.ndarray:
+    """Return ``signal`` (T, ...) smoothed by a critically damped filter run forward and back.
+
+    Two exponential stages each way: no lag, no overshoot, no jitter.
+    """
+    signal = np.array(signal, dtype=np.float64)
+    alpha = 1.0 - np.exp(-1.0 / max(seconds * fps, 1e-9))
+    for reverse in (False, True):
+        for _ in range(2):
+            order = range(len(signal) - 1, -1, -1) if reverse else range(len(signal))
+            state = None
+            for index in order:
+                state = signal[index] if state is None else state + alpha * (signal[index] - state)
+                signal[index] = state
+    return signal
+
+
+def framing_points(subjects: dict, names: tuple[str, ...]) -> np.ndarray:
+    """Return the framing points of ``names`` over time, (T, P, 3) float64."""
+    return np.concatenate([subjects[name].points for name in names], axis=1)
+
+
+def framing_centre(points: np.ndarray) -> np.ndarray:
+    """Return the centre of the points' box per frame, (T, 3) float64."""
+    return (points.min(axis=1) + points.max(axis=1)) / 2
+
+
+def action_line(subjects: dict, interaction: Interaction) -> tuple[np.ndarray, np.ndarray]:
+    """Return the line between an interacting pair: per-frame midpoints and one direction.
+
+    The direction (first to second character) is averaged over the interaction so that
+    a hug, where the two stand close, does not swing the line.
+
+    Returns
+    -------
+    origin : (T, 2) float64
+        Midpoint of the two hips, metres.
+    direction : (2,) float64
+        Unit vector.
+    """
+    first, second = (subjects[name].pelvis[:, :2] for name in interaction.pair)
+    window = slice(interaction.start, interaction.end + 1)
+    offsets = (second - first)[window]
+    offsets /= np.maximum(np.linalg.norm(offsets, axis=1, keepdims=True), 1e-9)
+    direction = offsets.mean(axis=0)
+    return (first + second) / 2, direction / max(np.linalg.norm(direction), 1e-9)
+
+
+def side_of_line(origin: np.ndarray, direction: np.ndarray, eyes: np.ndarray) -> np.ndarray:
+    """Return the signed distance (m) of eyes from the action line: > 0 on its left, (...,)."""
+    offset = np.asarray(eyes, float)[..., :2] - origin
+    return direction[0] * offset[..., 1] - direction[1] * offset[..., 0]
+
+
+def _scores(sdf, eyes, targets, points, heads, others, focal_role):
+    """Return (cost without view terms, fitted focal) of C candidate eyes at one frame.
+
+    eyes : (C, 3); targets : (C, 3) or (3,); points : (P, 3) framing points;
+    heads : (S, 3) subject heads; others : (Q, 3) other characters' heads and hips.
+    """
+    targets = np.broadcast_to(targets, eyes.shape)
+    axes = look_frames(eyes, targets)
+    slopes, depth = project(axes, eyes, np.broadcast_to(points, (len(eyes),) + points.shape))
+    focal = fitting_focal(slopes, depth, FRAME_MARGIN)
+    cost = 4.0 * np.log(np.maximum(focal, 1e-3) / focal_role) ** 2
+    space = clear.free_space(sdf, eyes)
+    cost += np.where(space > clear.CLEARANCE_M, 0.0, _SPACE_PENALTY)
+    sight = np.min([clear.sight_clearance(sdf, eyes, np.broadcast_to(h, eyes.shape)) for h in heads], axis=0)
+    cost += np.where(sight > clear.SIGHT_CLEARANCE_M, 0.0, _SIGHT_PENALTY)
+    everyone = np.concatenate([heads, others]) if len(others) else heads
+    nearest = np.linalg.norm(eyes[:, None, :2] - everyone[None, :, :2], axis=-1).min(axis=1)
+    cost += np.where(nearest > clear.CHARACTER_CLEARANCE_M, 0.0, _SPACE_PENALTY)
+    for head in heads:
+        for other in others:
+            # Another character standing in a sight line blocks the subject.
+            ray = head - eyes
+            along = np.clip(np.einsum("ij,ij->i", other - eyes, ray) / np.einsum("ij,ij->i", ray, ray), 0.0, 1.0)
+            gap = np.linalg.norm(eyes + along[:, None] * ray - other, axis=1)
+            cost += np.where((gap < OCCLUDER_RADIUS_M) & (along < 0.95), 3.0, 0.0)
+    return cost, focal
+
+
+def _view_cost(framing: Framing, subjects: dict, frame: int, eyes: np.ndarray, centre: np.ndarray) -> np.ndarray:
+    toward = eyes[:, :2] - centre[:2]
+    toward /= np.maximum(np.linalg.norm(toward, axis=1, keepdims=True), 1e-9)
+    faces = np.mean([(1.0 - toward @ subjects[name].facing[frame]) / 2 for name in framing.subjects], axis=0)
+    if framing.kind == "wide":
+        return 0.7 * faces
+    head_height = np.mean([subjects[name].head[frame, 2] for name in framing.subjects])
+    cost = 0.5 * ((eyes[:, 2] - (head_height - 0.15)) / 0.5) ** 2
+    if framing.kind == "two":
+        first, second = (subjects[name].pelvis[frame, :2] for name in framing.subjects)
+        line = (second - first) / max(np.linalg.norm(second - first), 1e-9)
+        return cost + 2.0 * (toward @ line) ** 2 + 0.7 * faces
+    return cost + 2.0 * faces
+
+
+def _keyframes(frames: int) -> np.ndarray:
+    return np.unique(np.append(np.arange(0, frames, KEY_STEP), frames - 1))
+
+
+def _others(subjects: dict, names: tuple[str, ...], frame: int) -> np.ndarray:
+    rest = [s for n, s in subjects.items() if n not in names]
+    return np.array([p for s in rest for p in (s.head[frame], s.pelvis[frame])]).reshape(-1, 3)
+
+
+def _fit_focal(eyes, targets, points, focal_role, fps) -> np.ndarray:
+    slopes, depth = project(look_frames(eyes, targets), eyes, points)
+    focal = np.minimum(fitting_focal(slopes, depth, FRAME_MARGIN), focal_role)
+    half = max(1, round(FOCAL_WINDOW_S * fps))
+    padded = np.pad(focal, half, mode="edge")
+    lowest = np.lib.stride_tricks.sliding_window_view(padded, 2 * half + 1).min(axis=1)
+    # A box of half the window over the moving minimum stays at or below every fit.
+    quarter = max(1, half // 2)
+    box = np.ones(2 * quarter + 1) / (2 * quarter + 1)
+    return np.convolve(np.pad(lowest, quarter, mode="edge"), box, mode="valid")
+
+
+def track_subjects(framing: Framing, subjects: dict, sdf, fps: float,
+                   sides: list[tuple[np.ndarray, np.ndarray, np.ndarray]]) -> Track:
+    """Return the track of a single or two-shot camera.
+
+    Parameters
+    ----------
+    framing : Framing
+        ``kind`` "single" or "two".
+    subjects : dict of str to Subject
+    sdf : SdfGrid
+    fps : float
+    sides : list of (origin (T, 2), direction (2,), wanted (T,) int)
+        Action lines and, per frame, the side the camera must keep (+1 left, -1 right,
+        0 free), from :func:`action_line`.
+    """
+    points = framing_points(subjects, framing.subjects)
+    frames = len(points)
+    centres = framing_centre(points)
+    keys = _keyframes(frames)
+    angles = np.arange(AZIMUTHS) * 2 * np.pi / AZIMUTHS
+    grid = np.array([(np.cos(a) * d, np.sin(a) * d, h) for a in angles for d in DISTANCES_M for h in EYE_HEIGHTS_M])
+    focal_role = ROLE_FOCAL_MM[framing.kind]
+    candidates, costs = [], []
+    for frame in keys:
+        eyes = grid + np.array([centres[frame, 0], centres[frame, 1], 0.0])
+        heads = np.array([subjects[name].head[frame] for name in framing.subjects])
+        cost, _ = _scores(sdf, eyes, centres[frame], points[frame], heads,
+                          _others(subjects, framing.subjects, frame), focal_role)
+        cost += _view_cost(framing, subjects, frame, eyes, centres[frame])
+        for origin, direction, wanted in sides:
+            if wanted[frame]:
+                signed = side_of_line(origin[frame], direction, eyes) * wanted[frame]
+                cost += np.where(signed > SIDE_MARGIN_M, 0.0, _SIDE_PENALTY)
+        candidates.append(eyes)
+        costs.append(cost)
+    total, back = costs[0], []
+    for index in range(1, len(keys)):
+        step = np.sum((candidates[index][:, None] - candidates[index - 1][None]) ** 2, axis=-1)
+        options = total[None, :] + MOVE_COST * step
+        back.append(np.argmin(options, axis=1))
+        total = costs[index] + options.min(axis=1)
+    choice = [int(np.argmin(total))]
+    for pointers in reversed(back):
+        choice.append(int(pointers[choice[-1]]))
+    path = np.array([candidates[i][c] for i, c in enumerate(reversed(choice))])
+    eyes = np.stack([np.interp(np.arange(frames), keys, path[:, axis]) for axis in range(3)], axis=1)
+    eyes = clear.push_clear(sdf, damp(eyes, EYE_DAMPING_S, fps), clear.CLEARANCE_M)
+    targets = damp(centres, TARGET_DAMPING_S, fps)
+    return Track(eyes, targets, _fit_focal(eyes, targets, points, focal_role, fps))
+
+
+def wide_spots(sdf) -> np.ndarray:
+    """Return the standing spots a wide master may take, (n, 3) float64 metres.
+
+    A grid over the SDF's floor plan at ``WIDE_HEIGHTS_M``, kept where the lens is clear.
+    """
+    upper = sdf.origin + (np.array(sdf.values.shape) - 1) * sdf.cell
+    xs = np.arange(sdf.origin[0] + WIDE_SPACING_M / 2, upper[0], WIDE_SPACING_M)
+    ys = np.arange(sdf.origin[1] + WIDE_SPACING_M / 2, upper[1], WIDE_SPACING_M)
+    spots = np.array([(x, y, z) for x in xs for y in ys for z in WIDE_HEIGHTS_M])
+    return spots[clear.free_space(sdf, spots) > clear.CLEARANCE_M + 0.1]
+
+
+def track_wide(subjects: dict, sdf, fps: float) -> Track:
+    """Return the wide master's track: one spot for the whole shot, panning with the cast.
+
+    The spot minimises, summed over keyframes, the lens fit of everyone at the wide
+    focal length plus blocked heads and hidden faces.
+    """
+    names = tuple(subjects)
+    points = framing_points(subjects, names)
+    frames = len(points)
+    centres = framing_centre(points)
+    spots = wide_spots(sdf)
+    focal_role = ROLE_FOCAL_MM["wide"]
+    total = np.zeros(len(spots))
+    for frame in _keyframes(frames):
+        heads = np.array([subjects[name].head[frame] for name in names])
+        cost, focal = _scores(sdf, spots, centres[frame], points[frame], heads, np.empty((0, 3)), focal_role)
+        # A wide may sit farther back than its lens needs; only a crowded lens costs.
+        cost -= 4.0 * np.log(np.maximum(focal, 1e-3) / focal_role) ** 2 * (focal > focal_role)
+        cost += 0.1 * np.maximum(focal / focal_role - 1.6, 0.0)
+        cost += _view_cost(Framing("wide", names), subjects, frame, spots, centres[frame])
+        total += cost
+    eye = spots[int(np.argmin(total))]
+    eyes = np.repeat(eye[None], frames, axis=0)
+    targets = damp(centres, WIDE_TARGET_DAMPING_S, fps)
+    return Track(eyes, targets, _fit_focal(eyes, targets, points, focal_role, fps))
