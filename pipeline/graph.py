@@ -98,12 +98,14 @@ class Report:
 
 def registry() -> dict[str, Module]:
     """Return every module, in dependency order."""
+    from pipeline.camera.module import camera_module
     from pipeline.cast.module import CAST
     from pipeline.motion.module import MOTION
     from pipeline.plot.module import ORDERS
     from pipeline.scene.module import SCENE
 
     modules = [SCENE, ORDERS, CAST, MOTION]
+    modules.append(camera_module(modules))
     return {module.name: module for module in modules}
 
 
