@@ -22,8 +22,11 @@ def _umask() -> int:
 _FILE_MODE = 0o666 & ~_umask()
 
 
+TEMP_MARK = ".crafter-tmp-"
+
+
 def _temp_path(target: Path) -> Path:
-    handle, name = tempfile.mkstemp(prefix=f".{target.stem}.", suffix=target.suffix or ".tmp",
+    handle, name = tempfile.mkstemp(prefix=f".{target.stem}{TEMP_MARK}", suffix=target.suffix or ".tmp",
                                     dir=target.parent)
     os.close(handle)
     # mkstemp makes 0600 files; give the final file the mode a plain open() would.
@@ -87,3 +90,17 @@ def save_npy(array: np.ndarray, target: Path) -> Path:
     buffer = io.BytesIO()
     np.save(buffer, np.ascontiguousarray(array), allow_pickle=False)
     return write_bytes(target, buffer.getvalue())
+
+
+def remove_stale_temps(folder: Path, stem: str = "*", recursive: bool = True) -> list[Path]:
+    """Delete temp files an interrupted writer (``kill -9``) left in ``folder``; return them.
+
+    ``stem`` limits it to the temps of one target name. Only call this where no other
+    process is writing those files (the build owns its layers folder and its shot).
+    """
+    pattern = f".{stem}{TEMP_MARK}*"
+    found = Path(folder).rglob(pattern) if recursive else Path(folder).glob(pattern)
+    stale = [path for path in found if path.is_file()]
+    for path in stale:
+        path.unlink(missing_ok=True)
+    return stale
