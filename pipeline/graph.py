@@ -22,7 +22,7 @@ from pxr import Sdf, Usd, Vt
 from pipeline.errors import CrafterError
 from pipeline.seeding import seeded_rng
 from pipeline.shot import Shot
-from pipeline.usdio.atomic import file_sha256, save_layer, write_text
+from pipeline.usdio.atomic import file_sha256, remove_stale_temps, save_layer, write_text
 
 BUILD_LOG = "build-log.json"
 
@@ -173,6 +173,9 @@ def build(shot: Shot, only: list[str] | None = None, force: bool = False,
     if unknown:
         raise CrafterError(f"unknown module(s) {', '.join(unknown)}; modules are {', '.join(modules)}",
                            "--only")
+    remove_stale_temps(shot.path.parent, stem=shot.path.stem, recursive=False)
+    if shot.layers_dir.exists():
+        remove_stale_temps(shot.layers_dir)
     reports = []
     for module in modules.values():
         if only and module.name not in only:
