@@ -277,6 +277,95 @@ def cmd_export_anim(args) -> int:
     return 0
 
 
+class _JobProgress:
+    """A progress bar on stderr while a farm job runs: frames done, tasks per state."""
+
+    def __init__(self, quiet: bool):
+        self.bar = None
+        self.quiet = quiet
+
+    def __call__(self, status: dict) -> None:
+        if self.quiet:
+            return
+        from tqdm import tqdm
+
+        frames, tasks = status["frames"], status["tasks"]
+        if self.bar is None:
+            self.bar = tqdm(unit="frame", file=sys.stderr, dynamic_ncols=True)
+        self.bar.total = frames["total"]
+        self.bar.n = frames["done"]
+        self.bar.set_postfix_str(f"tasks {tasks['done']}/{tasks['total']} done, {tasks['running']} running, "
+                                 f"{tasks['failed']} failed, {tasks['retried']} retried", refresh=False)
+        self.bar.refresh()
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+
+
+def _say_job(status: dict) -> None:
+    tasks, frames = status["tasks"], status["frames"]
+    rate = f", {status['frames_per_minute']:.1f} frames/min" if status["frames_per_minute"] else ""
+    left = f", {status['seconds_left']:.0f} s left" if status["seconds_left"] else ""
+    driver = ", its driver process is gone" if status["driver_alive"] is False else ""
+    _say(f"job {status['job']} {status['state']}{driver}: tasks {tasks['done']}/{tasks['total']} done, "
+         f"{tasks['running']} running, {tasks['failed']} failed, {tasks['blocked']} blocked, "
+         f"{tasks['retried']} retried; frames {frames['done']}/{frames['total'] or '?'}{rate}{left}")
+    for retry in status["retries"]:
+        _say(f"  retried {retry['task']}: {retry['attempts']} attempts")
+    for failure in status["failures"]:
+        _say(f"  failed {failure['task']}: {failure['error']}")
+    for shot in status["shots"]:
+        _say(f"  shot {shot['shot']} {shot['state']}: {shot['mp4'] or shot['render_dir']}")
+    _say(f"  job record: {status['folder']}")
+
+
+def cmd_farm_submit(args) -> int:
+    from pipeline.farm.job import plan_job
+    from pipeline.farm.runner import submit
+
+    job = plan_job([Path(shot) for shot in args.shots], frames=parse_frames(args.frames),
+                   preset=args.preset, res=parse_resolution(args.res), spp=args.spp,
+                   denoise=args.denoise, camera=args.camera, out=Path(args.out) if args.out else None,
+                   chunk=args.chunk, engine=args.engine or ("dask" if args.local_cluster else None),
+                   retries=args.retries, gpus=args.gpus, workers=args.local_cluster or args.workers,
+                   scheduler=args.scheduler)
+    progress = _JobProgress(args.json or args.detach)
+    try:
+        status = submit(job, wait=not args.detach, progress=progress)
+    finally:
+        progress.close()
+    if args.json:
+        _print_json(status)
+    elif args.detach:
+        _say(f"submitted job {status['job']}; follow it with `crafter-stage farm status {status['folder']}`")
+    else:
+        _say_job(status)
+    return 0 if args.detach or status["state"] == "done" else 1
+
+
+def cmd_farm_status(args) -> int:
+    from pipeline.farm.job import load_job
+    from pipeline.farm.runner import job_status
+
+    status = job_status(load_job(args.job))
+    if args.json:
+        _print_json(status)
+    else:
+        _say_job(status)
+    return 0
+
+
+def cmd_farm_export(args) -> int:
+    from pipeline.farm.job import load_job
+    from pipeline.farm.openjd import export_openjd
+
+    path = export_openjd(load_job(args.job), Path(args.openjd))
+    _say(f"wrote {path} (Open Job Description, validated); run a chunk locally with "
+         f"`openjd run {path} --step <shot>-render --task-param Frame=A-B`")
+    return 0
+
+
 def parser() -> argparse.ArgumentParser:
     """Return the ``crafter-stage`` argument parser."""
     top = argparse.ArgumentParser(
@@ -368,6 +457,42 @@ def parser() -> argparse.ArgumentParser:
     objects.add_argument("--json", action="store_true")
     objects.add_argument("--topview", metavar="PNG", help="also draw the navmesh and objects seen from above")
     objects.set_defaults(run=cmd_objects)
+
+    farm = commands.add_parser("farm", help="render many shots as build / chunk / encode tasks on a farm engine")
+    farm_commands = farm.add_subparsers(dest="farm_command", required=True, metavar="FARM_COMMAND")
+    submit = farm_commands.add_parser("submit", help="submit shots as one job and wait for it (exit 1 if it fails)")
+    submit.add_argument("shots", nargs="+", metavar="SHOT")
+    submit.add_argument("--preset", choices=("preview", "final"), default="preview",
+                        help="preview: 480x270, 16 spp, denoised; final: 1920x1080, 256 spp (default preview)")
+    submit.add_argument("--res", help="resolution WxH, e.g. 640x360 (overrides the preset)")
+    submit.add_argument("--spp", type=int, help="samples per pixel (overrides the preset)")
+    submit.add_argument("--frames", help="frame range A-B of every shot (default: each whole shot)")
+    submit.add_argument("--camera", help="a camera prim path, or wide_master (default: the live camera)")
+    submit.add_argument("--denoise", action=argparse.BooleanOptionalAction, default=None,
+                        help="run Open Image Denoise (default: as the preset says)")
+    submit.add_argument("--out", help="render root: shot S renders into OUT/S/ (default: as `render`)")
+    submit.add_argument("--chunk", type=int, default=8, help="frames per render task (default 8)")
+    submit.add_argument("--engine", choices=("local", "dask"),
+                        help="local process pool, or Dask distributed (default: local; dask with "
+                             "--scheduler or --local-cluster)")
+    cluster = submit.add_mutually_exclusive_group()
+    cluster.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="a running Dask scheduler")
+    cluster.add_argument("--local-cluster", type=int, metavar="N",
+                         help="start a Dask LocalCluster of N workers on 127.0.0.1")
+    submit.add_argument("--workers", type=int, help="worker processes of the local engine (default: CPU count)")
+    submit.add_argument("--retries", type=int, default=2, help="extra attempts per failed task (default 2)")
+    submit.add_argument("--gpus", type=int, default=0, help="GPUs per task, a Dask worker resource (default 0)")
+    submit.add_argument("--detach", action="store_true", help="run the job in the background and return")
+    submit.add_argument("--json", action="store_true")
+    submit.set_defaults(run=cmd_farm_submit)
+    status = farm_commands.add_parser("status", help="tasks done / running / failed / retried, frames per minute")
+    status.add_argument("job", help="the job folder `farm submit` printed (or its id)")
+    status.add_argument("--json", action="store_true")
+    status.set_defaults(run=cmd_farm_status)
+    export = farm_commands.add_parser("export", help="write the job as an Open Job Description template")
+    export.add_argument("job", help="the job folder `farm submit` printed (or its id)")
+    export.add_argument("--openjd", required=True, metavar="YAML", help="template file to write")
+    export.set_defaults(run=cmd_farm_export)
     return top
 
 
