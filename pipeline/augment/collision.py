@@ -1,0 +1,302 @@
+"""Collision revision (paper §C.4): speed warps, then lateral detours, against human–human
+penetration on the collision proxies.
+
+Per frame, each pair's score is the HHP measure of that single frame (proxy vertices of
+one body inside the other, winding number ≥ 0.99, add their squared distance to the
+other's nearest vertex, both ways). Frames where either character is in an interaction
+are not scored and never changed: interaction clips handle contact themselves. Runs of
+frames scoring above ``RUN_SCORE``, at least ``MIN_RUN`` frames long, are revised:
+
+1. Speed warp around the run's midpoint N with half-width m inside the stretch L the two
+   share outside interactions: one character plays [0, N) in N - m frames and the rest
+   in L - N + m, the other the reverse; total length kept, poses resampled by slerp at
+   fractional frames (never dropped or repeated). Both directions are tried; a warp is
+   kept only if the total penetration drops; after each kept warp the runs are
+   re-detected and the search restarts from the first one, until none improves.
+2. Where runs remain, a lateral detour: the walking character's locomotion clip is walked
+   again through a waypoint beside the collision (on the walkable grid) and resampled to
+   the clip's length; kept if the total drops.
+3. What is left is reported (the paper's narrow-aisle failure), not hidden.
+"""
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+
+from pipeline.augment.sync import _buffer, _state_of
+from pipeline.augment.timeline import Timeline
+from pipeline.body.kinematics import forward_kinematics, heading
+from pipeline.body.skinning import skin
+from pipeline.errors import SceneError
+from pipeline.metrics.physical import human_penetration
+from pipeline.motion.pose import slerp, yaw_of
+
+RUN_SCORE = 0.1
+MIN_RUN = 5
+#: Kept warps per shot at most (each strictly lowers the total, so the loop ends anyway).
+MAX_WARPS = 40
+#: Lateral offsets of a detour waypoint from the collision point, metres.
+DETOUR_OFFSETS_M = (0.5, 0.8)
+#: A detour walk may be played at most this much faster to fit its clip.
+MAX_DETOUR_SPEEDUP = 1.5
+
+
+def resample(rotations, root, source) -> tuple[np.ndarray, np.ndarray]:
+    """Return poses at fractional frames: rotations slerped, root lerped between neighbours.
+
+    Parameters
+    ----------
+    rotations : (T, J, 4) float
+    root : (T, 3) float
+    source : (n,) float
+        Frames to sample, in [0, T - 1].
+    """
+    source = np.clip(np.asarray(source, dtype=np.float64), 0, len(root) - 1)
+    low = np.floor(source).astype(int)
+    high = np.minimum(low + 1, len(root) - 1)
+    weight = source - low
+    joints = rotations.shape[1]
+    out = slerp(rotations[low], rotations[high], np.repeat(weight[:, None], joints, axis=1))
+    return out, root[low] + weight[:, None] * (root[high] - root[low])
+
+
+def frame_scores(proxy_a, faces_a, proxy_b, faces_b) -> np.ndarray:
+    """Return each frame's penetration score (m²) of two skinned proxies (n, P, 3), (n,)."""
+    return np.array([human_penetration(proxy_a[k:k + 1], faces_a, proxy_b[k:k + 1], faces_b, stride=1)
+                     for k in range(len(proxy_a))])
+
+
+def _runs(mask) -> list[tuple[int, int]]:
+    """Inclusive ``(s, e)`` ranges of consecutive True frames."""
+    edges = np.diff(np.concatenate([[0], mask.astype(np.int8), [0]]))
+    return list(zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1) - 1))
+
+
+class Scorer:
+    """Per-pair, per-frame penetration of a cast, updated as timelines change.
+
+    Timelines are compared over the longest one, a finished character holding its last frame.
+    """
+
+    def __init__(self, timelines: dict[str, Timeline], bodies: dict):
+        self.bodies = bodies
+        self.timelines = dict(timelines)
+        self.frames = max(t.frames for t in timelines.values())
+        self.pairs = list(itertools.combinations(sorted(timelines), 2))
+        self.proxies = {name: self._proxy(t, 0, self.frames) for name, t in timelines.items()}
+        masks = {name: t.interaction_mask(max(self.frames, t.frames))[:self.frames] for name, t in timelines.items()}
+        self.valid = {(a, b): ~(masks[a] | masks[b]) for a, b in self.pairs}
+        self.scores = {(a, b): self._scores(a, b, self.proxies, 0, self.frames) for a, b in self.pairs}
+
+    def _proxy(self, timeline: Timeline, start: int, end: int) -> np.ndarray:
+        frames = np.minimum(np.arange(start, end), timeline.frames - 1)
+        body = self.bodies[timeline.name]
+        return skin(body, forward_kinematics(body, timeline.rotations[frames], timeline.root[frames]), "proxy")
+
+    def _scores(self, a, b, proxies, start, end) -> np.ndarray:
+        scores = np.zeros(end - start)
+        frames = start + np.flatnonzero(self.valid[(a, b)][start:end])
+        scores[frames - start] = frame_scores(proxies[a][frames], self.bodies[a].proxy_faces,
+                                              proxies[b][frames], self.bodies[b].proxy_faces)
+        return scores
+
+    def total(self) -> float:
+        """Return the summed per-frame penetration over all pairs and scored frames, m²."""
+        return float(sum(scores.sum() for scores in self.scores.values()))
+
+    def trial(self, changed: dict[str, Timeline], start: int, end: int) -> tuple[float, dict, dict]:
+        """Return (total, proxies, new pair scores on the range) if ``changed`` timelines replaced the current ones on ``[start, end)``."""
+        proxies = dict(self.proxies)
+        for name, timeline in changed.items():
+            proxies[name] = self.proxies[name].copy()
+            proxies[name][start:end] = self._proxy(timeline, start, end)
+        total, updated = self.total(), {}
+        for pair in self.pairs:
+            if set(pair) & set(changed):
+                part = self._scores(*pair, proxies, start, end)
+                total += part.sum() - self.scores[pair][start:end].sum()
+                updated[pair] = part
+        return float(total), proxies, updated
+
+    def accept(self, changed: dict[str, Timeline], proxies: dict, updated: dict, start: int, end: int) -> None:
+        """Make a tried change current (``proxies`` and ``updated`` as :meth:`trial` returned them)."""
+        for name, timeline in changed.items():
+            self.timelines[name] = timeline
+            self.proxies[name] = proxies[name]
+        for pair, part in updated.items():
+            self.scores[pair] = self.scores[pair].copy()
+            self.scores[pair][start:end] = part
+
+    def runs(self) -> list[tuple[tuple[str, str], int, int]]:
+        """Return colliding runs ``(pair, s, e)`` (inclusive), in frame order, as upstream filters them."""
+        found = []
+        for pair in self.pairs:
+            for s, e in _runs(self.scores[pair] > RUN_SCORE):
+                if s > 0 and e > 0 and e - s >= MIN_RUN:
+                    found.append((pair, int(s), int(e)))
+        return sorted(found, key=lambda run: (run[1], run[0]))
+
+    def hhp(self, pair) -> float:
+        """Return the HHP metric of a pair over its scored (non-interaction) frames."""
+        a, b = pair
+        valid = self.valid[pair]
+        return human_penetration(self.proxies[a][valid], self.bodies[a].proxy_faces,
+                                 self.proxies[b][valid], self.bodies[b].proxy_faces)
+
+    def summary(self) -> dict:
+        """Return ``{"A-B": {"HHP", "penetration_m2", "colliding_frames"}}`` per pair."""
+        return {f"{a}-{b}": {"HHP": round(self.hhp((a, b)), 6),
+                             "penetration_m2": round(float(self.scores[(a, b)].sum()), 6),
+                             "colliding_frames": int((self.scores[(a, b)] > RUN_SCORE).sum())}
+                for a, b in self.pairs}
+
+
+def _section(valid, frame: int) -> tuple[int, int]:
+    """The ``[start, end)`` stretch of True frames around ``frame``."""
+    start = frame
+    while start > 0 and valid[start - 1]:
+        start -= 1
+    end = frame
+    while end < len(valid) and valid[end]:
+        end += 1
+    return start, end
+
+
+def speed_warp(timeline: Timeline, start: int, end: int, knee_old: int, knee_new: int) -> Timeline:
+    """Return the timeline re-timed on ``[start, end)``: old frame ``start + knee_old`` plays at
+    ``start + knee_new``, both ends fixed, piecewise-linear time in between."""
+    length = end - start
+    knots_old, knots_new = [0, knee_old, length - 1], [0, knee_new, length - 1]
+    source = np.arange(timeline.frames, dtype=np.float64)
+    source[start:end] = start + np.interp(np.arange(length), knots_new, knots_old)
+    rotations, root = resample(timeline.rotations, timeline.root, source)
+
+    def new_frame_of(frames):
+        frames = np.asarray(frames)
+        inside = (frames >= start) & (frames < end)
+        moved = start + np.rint(np.interp(frames - start, knots_old, knots_new)).astype(int)
+        return np.where(inside, moved, frames)
+
+    return timeline.retimed(rotations, root, new_frame_of)
+
+
+def _warps(scorer: Scorer, pair, s: int, e: int):
+    """Candidate warps of a run: ``(changed timelines, start, end, description)``."""
+    a, b = pair
+    ends = min(scorer.timelines[a].frames, scorer.timelines[b].frames)
+    if (s + e) // 2 >= ends:
+        return
+    start, end = _section(scorer.valid[pair][:ends], (s + e) // 2)
+    middle, half = (s + e) // 2 - start, (e - s) // 2
+    if middle - half < 1 or middle + half > end - start - 2:
+        return
+    for fast, slow in ((a, b), (b, a)):
+        yield ({fast: speed_warp(scorer.timelines[fast], start, end, middle, middle - half),
+                slow: speed_warp(scorer.timelines[slow], start, end, middle, middle + half)},
+               start, end, {"kind": "warp", "faster_first": fast, "slower_first": slow,
+                            "frames": [start, end], "run": [s, e]})
+
+
+def _detours(scorer: Scorer, pair, s: int, e: int, walkable, fps: float, rng_factory):
+    """Candidate detours of a run: each walking character's locomotion clip through a side waypoint."""
+    from pipeline.motion.locomotion import walk
+    from pipeline.scene.navmesh import find_path
+
+    middle = (s + e) // 2
+    for mover, other in (pair, pair[::-1]):
+        timeline = scorer.timelines[mover]
+        clip = next((c for c in timeline.segments if c.start <= middle < c.end and c.generator == "locomotion"), None)
+        if clip is None or clip.end - clip.start < 10 or scorer.valid[pair][clip.start:clip.end].sum() < clip.end - clip.start:
+            continue
+        body = scorer.bodies[mover]
+        here = timeline.root[middle, :2]
+        direction = timeline.root[min(middle + 2, clip.end - 1), :2] - timeline.root[max(middle - 2, clip.start), :2]
+        if np.linalg.norm(direction) < 1e-3:
+            continue
+        lateral = np.array([-direction[1], direction[0]]) / np.linalg.norm(direction)
+        away = -np.sign(np.dot(lateral, scorer.timelines[other].root[min(middle, scorer.timelines[other].frames - 1), :2] - here)) or 1.0
+        start_xy, goal_xy = timeline.root[clip.start, :2], timeline.root[clip.end - 1, :2]
+        world_end = forward_kinematics(body, timeline.rotations[clip.end - 1][None], timeline.root[clip.end - 1][None])
+        final_yaw = float(yaw_of(heading(body, world_end)[0]))
+        for side, offset in itertools.product((away, -away), DETOUR_OFFSETS_M):
+            waypoint = here + side * offset * lateral
+            if not walkable.is_walkable(waypoint[None])[0]:
+                continue
+            try:
+                path = np.vstack([find_path(walkable, start_xy, waypoint), find_path(walkable, waypoint, goal_xy)[1:]])
+            except SceneError:  # no route through this waypoint: try the next one
+                continue
+            start_state = _state_of(body, timeline.rotations[clip.start], timeline.root[clip.start])
+            detour = walk(body, start_state, path, fps, rng_factory(mover, clip.order_index), final_yaw=final_yaw)
+            length = clip.end - clip.start
+            if detour.frames > MAX_DETOUR_SPEEDUP * length:
+                continue
+            rotations, root = resample(detour.joint_rotations.astype(np.float64), detour.root_translation.astype(np.float64),
+                                       np.linspace(0, detour.frames - 1, length))
+            all_rotations, all_root = timeline.rotations.copy(), timeline.root.copy()
+            all_rotations[clip.start:clip.end], all_root[clip.start:clip.end] = rotations, root
+            if clip.end + 4 < timeline.frames:
+                all_rotations, all_root = _buffer(all_rotations, all_root, clip.end, 4)
+            changed = Timeline(mover, all_rotations, all_root, timeline.segments, timeline.orders,
+                               timeline.order_frames, timeline.checks)
+            yield ({mover: changed}, clip.start, min(clip.end + 4, timeline.frames),
+                   {"kind": "detour", "character": mover, "waypoint": [round(float(v), 3) for v in waypoint],
+                    "frames": [clip.start, clip.end], "run": [s, e]})
+
+
+def _improve(scorer: Scorer, candidates) -> dict | None:
+    """Apply the candidate that lowers the total most, if any lowers it; return its description."""
+    current, best = scorer.total(), None
+    for changed, start, end, description in candidates:
+        total, proxies, updated = scorer.trial(changed, start, end)
+        if total < current - 1e-9 and (best is None or total < best[0]):
+            best = (total, changed, proxies, updated, start, end, description)
+    if best is None:
+        return None
+    total, changed, proxies, updated, start, end, description = best
+    scorer.accept(changed, proxies, updated, start, end)
+    return {**description, "penetration_m2": round(total, 6)}
+
+
+def revise(timelines: dict[str, Timeline], bodies: dict, fps: float, walkable=None, rng_factory=None) -> tuple[dict, dict]:
+    """Return collision-revised timelines and the report.
+
+    Parameters
+    ----------
+    timelines : dict of str to Timeline
+    bodies : dict of str to BodyModel
+    fps : float
+    walkable : WalkableGrid, optional
+        Enables lateral detours.
+    rng_factory : callable, optional
+        ``rng_factory(character, order_index)`` for detour walks.
+
+    Returns
+    -------
+    timelines : dict of str to Timeline
+    report : dict
+        ``before``/``after`` per pair (HHP over non-interaction frames, summed penetration,
+        colliding frames), ``revisions`` kept, and ``remaining`` runs with what was tried.
+    """
+    scorer = Scorer(timelines, bodies)
+    before = scorer.summary()
+    revisions = []
+    while len(revisions) < MAX_WARPS:
+        kept = next((found for pair, s, e in scorer.runs() if (found := _improve(scorer, _warps(scorer, pair, s, e)))), None)
+        if kept is None:
+            break
+        revisions.append(kept)
+    if walkable is not None:
+        for pair, s, e in scorer.runs():
+            kept = _improve(scorer, _detours(scorer, pair, s, e, walkable, fps, rng_factory))
+            if kept is not None:
+                revisions.append(kept)
+    remaining = []
+    for pair, s, e in scorer.runs():
+        peak = float(scorer.scores[pair][s:e + 1].max())
+        remaining.append({"characters": list(pair), "frames": [s, e], "peak_m2": round(peak, 6),
+                          "tried": ["warp", "detour"] if walkable is not None else ["warp"],
+                          "note": "neither a speed warp nor a lateral detour on the walkable grid removes it"})
+    report = {"before": before, "after": scorer.summary(), "revisions": revisions, "remaining": remaining}
+    return scorer.timelines, report
