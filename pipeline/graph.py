@@ -98,13 +98,14 @@ class Report:
 
 def registry() -> dict[str, Module]:
     """Return every module, in dependency order."""
+    from pipeline.augment.module import COLLISION, HANDS, SYNC
     from pipeline.camera.module import camera_module
     from pipeline.cast.module import CAST
     from pipeline.motion.module import MOTION
     from pipeline.plot.module import ORDERS
     from pipeline.scene.module import SCENE
 
-    modules = [SCENE, ORDERS, CAST, MOTION]
+    modules = [SCENE, ORDERS, CAST, MOTION, SYNC, COLLISION, HANDS]
     modules.append(camera_module(modules))
     return {module.name: module for module in modules}
 
