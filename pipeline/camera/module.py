@@ -30,6 +30,8 @@ def composed_inputs(context: BuildContext, strengths: dict[str, int]) -> Usd.Sta
     """Return a stage of the input layers stacked as in the shot: strongest first, each
     module's sublayers (motion timelines) just above its own layer."""
     root = Sdf.Layer.CreateAnonymous(".usda")
+    # The shot's time rate: a root at USD's default 24 would rescale the 30 fps timelines.
+    root.timeCodesPerSecond = root.framesPerSecond = context.params["fps"]
     for name in sorted(context.input_layers, key=lambda n: -strengths[n]):
         path = context.input_layers[name]
         record = read_record(path) or {}

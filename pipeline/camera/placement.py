@@ -19,7 +19,9 @@ from pipeline.camera.edit import Framing, Interaction
 from pipeline.camera.lens import fitting_focal, look_frames, project
 
 KEY_STEP = 10
+#: The focal length each framing is placed for, and the longest it may zoom to, mm.
 ROLE_FOCAL_MM = {"wide": 18.0, "single": 30.0, "two": 24.0}
+LONGEST_FOCAL_MM = {"wide": 18.0, "single": 45.0, "two": 36.0}
 FRAME_MARGIN = 0.12
 AZIMUTHS = 24
 DISTANCES_M = (1.6, 2.1, 2.7, 3.4, 4.2)
@@ -61,10 +63,11 @@ class Track:
 def damp(signal: np.ndarray, seconds: float, fps: float) -> np.ndarray:
     """Return ``signal`` (T, ...) smoothed by a critically damped filter run forward and back.
 
-    Two exponential stages each way: no lag, no overshoot, no jitter.
+    Two exponential stages each way, each with a quarter of ``seconds`` as its time
+    constant: no lag, no overshoot, no jitter.
     """
     signal = np.array(signal, dtype=np.float64)
-    alpha = 1.0 - np.exp(-1.0 / max(seconds * fps, 1e-9))
+    alpha = 1.0 - np.exp(-4.0 / max(seconds * fps, 1e-9))
     for reverse in (False, True):
         for _ in range(2):
             order = range(len(signal) - 1, -1, -1) if reverse else range(len(signal))
@@ -164,9 +167,9 @@ def _others(subjects: dict, names: tuple[str, ...], frame: int) -> np.ndarray:
     return np.array([p for s in rest for p in (s.head[frame], s.pelvis[frame])]).reshape(-1, 3)
 
 
-def _fit_focal(eyes, targets, points, focal_role, fps) -> np.ndarray:
+def _fit_focal(eyes, targets, points, longest, fps) -> np.ndarray:
     slopes, depth = project(look_frames(eyes, targets), eyes, points)
-    focal = np.minimum(fitting_focal(slopes, depth, FRAME_MARGIN), focal_role)
+    focal = np.minimum(fitting_focal(slopes, depth, FRAME_MARGIN), longest)
     half = max(1, round(FOCAL_WINDOW_S * fps))
     padded = np.pad(focal, half, mode="edge")
     lowest = np.lib.stride_tricks.sliding_window_view(padded, 2 * half + 1).min(axis=1)
@@ -224,7 +227,7 @@ def track_subjects(framing: Framing, subjects: dict, sdf, fps: float,
     eyes = np.stack([np.interp(np.arange(frames), keys, path[:, axis]) for axis in range(3)], axis=1)
     eyes = clear.push_clear(sdf, damp(eyes, EYE_DAMPING_S, fps), clear.CLEARANCE_M)
     targets = damp(centres, TARGET_DAMPING_S, fps)
-    return Track(eyes, targets, _fit_focal(eyes, targets, points, focal_role, fps))
+    return Track(eyes, targets, _fit_focal(eyes, targets, points, LONGEST_FOCAL_MM[framing.kind], fps))
 
 
 def wide_spots(sdf) -> np.ndarray:
@@ -263,4 +266,4 @@ def track_wide(subjects: dict, sdf, fps: float) -> Track:
     eye = spots[int(np.argmin(total))]
     eyes = np.repeat(eye[None], frames, axis=0)
     targets = damp(centres, WIDE_TARGET_DAMPING_S, fps)
-    return Track(eyes, targets, _fit_focal(eyes, targets, points, focal_role, fps))
+    return Track(eyes, targets, _fit_focal(eyes, targets, points, LONGEST_FOCAL_MM["wide"], fps))
