@@ -52,7 +52,9 @@ def test_user_body_parameters_win(paper_shot, tmp_path, cli):
 
 def test_muting_the_cast_removes_the_characters(paper_shot):
     stage = composed_without(paper_shot, paper_shot.with_name("shot.layers") / "cast.usda")
-    assert not stage.GetPrimAtPath("/Shot/Cast/Jack")
+    # The motion layers above still hold overs on the characters' Anim prims.
+    assert not stage.GetPrimAtPath("/Shot/Cast/Jack").IsDefined()
+    assert not stage.GetPrimAtPath("/Shot/Cast/Jack/Skel")
 
 
 def test_cast_layer_matches_golden(paper_shot, golden):
