@@ -31,9 +31,9 @@ def run_job(job: Job, progress: Callable[[dict], None] | None = None) -> dict:
     """
     from pipeline.farm.engines import open_engine
 
+    engine = open_engine(job)
     job.state, job.started, job.driver_pid = "running", time.time(), os.getpid()
     job.save()
-    engine = open_engine(job)
     running: dict = {}
     try:
         while True:
