@@ -3,8 +3,9 @@
 Coverage follows who acts. The shot opens on the wide master; every order start is a
 cut candidate, and the beat it opens goes to the two-shot of a pair whose interaction
 covers most of it, else the single of the one character who started acting, else the
-wide. Shots shorter than the minimum are merged into the neighbour with the stronger
-framing (two-shot > single > wide) and equal neighbours are joined.
+wide. A shot shorter than the minimum is merged into the previous one (its cut is
+dropped), unless it is a two-shot, which then takes over the previous shot; equal
+neighbours are joined.
 """
 from __future__ import annotations
 
@@ -12,7 +13,6 @@ from dataclasses import dataclass
 
 MIN_SHOT_SECONDS = 2.0
 WIDE = "Wide"
-_PRIORITY = {"wide": 0, "single": 1, "two": 2}
 
 
 @dataclass(frozen=True)
@@ -131,10 +131,11 @@ def plan_edit(characters: dict, frames: int, fps: float) -> list[Shot]:
         index = min(range(len(shots)), key=lambda i: (shots[i].frames, i))
         if shots[index].frames >= shortest:
             break
-        neighbours = [i for i in (index - 1, index + 1) if 0 <= i < len(shots)]
-        other = max(neighbours, key=lambda i: (_PRIORITY[shots[i].framing.kind], -i))
+        # A cut that comes too soon is dropped: the previous shot runs on, unless the
+        # short shot is a two-shot, which then starts at the earlier cut.
+        other = index - 1 if index > 0 else index + 1
         low, high = sorted((index, other))
-        keep = max((shots[index], shots[other]), key=lambda s: _PRIORITY[s.framing.kind])
+        keep = shots[index] if shots[index].framing.kind == "two" != shots[other].framing.kind else shots[other]
         shots[low:high + 1] = [Shot(keep.framing, shots[low].start, shots[high].end)]
         shots = _join_equal(shots)
     return shots

@@ -1,0 +1,171 @@
+"""Camera module: coverage of the paper shot (clearance, framing, cut lengths, 180° rule,
+edit list, determinism, user overrides) and small unit checks of the edit and the lens."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from pxr import Gf, Sdf, Usd, UsdGeom
+
+from pipeline.camera import clearance
+from pipeline.camera.edit import MIN_SHOT_SECONDS, interactions, plan_edit
+from pipeline.camera.layer import CAMERAS_PATH, LIVE_CAMERA_ATTR, TRACKS_LAYER
+from pipeline.camera.lens import look_frames, xform_euler
+from pipeline.camera.placement import action_line, side_of_line
+from pipeline.camera.subjects import read_subjects
+from pipeline.cli import main
+from pipeline.metrics.stage import stage_bodies
+from pipeline.plot.module import read_orders
+from pipeline.render.sensor import camera_view, live_camera_path
+from pipeline.scene.load import load_scene_grid
+from tests.conftest import copy_shot
+
+#: Normalised image extent the subjects' points must stay within (the edge is ±1).
+IN_FRAME = 0.97
+
+
+class Shot:
+    """The built paper shot read back: stage, subjects, SDF, orders and cameras."""
+
+    def __init__(self, path):
+        self.path = path
+        self.stage = Usd.Stage.Open(str(path))
+        self.frames = int(self.stage.GetEndTimeCode()) + 1
+        self.fps = self.stage.GetTimeCodesPerSecond()
+        self.characters = read_orders(self.stage)["characters"]
+        self.subjects = read_subjects(self.stage, stage_bodies(self.stage, 0, {}), self.frames)
+        self.sdf = load_scene_grid(self.stage).sdf
+        self.cameras = [p for p in self.stage.GetPrimAtPath(CAMERAS_PATH).GetChildren() if p.IsA(UsdGeom.Camera)]
+        self.live = [live_camera_path(self.stage, Usd.TimeCode(f)) for f in range(self.frames)]
+
+    def eye(self, camera: str, frame: int) -> np.ndarray:
+        return camera_view(self.stage.GetPrimAtPath(camera), Usd.TimeCode(frame)).to_world[:3, 3]
+
+    def subjects_of(self, camera: str) -> list[str]:
+        names = list(self.stage.GetPrimAtPath(camera).GetAttribute("crafter:subjects").Get())
+        return names or list(self.subjects)
+
+
+@pytest.fixture(scope="module")
+def shot(paper_shot):
+    return Shot(paper_shot)
+
+
+def test_cameras_clear_of_furniture_and_walls_at_every_frame(shot):
+    assert {p.GetName() for p in shot.cameras} >= {"Wide", "Single_Jack", "Single_Amy", "TwoShot_Jack_Amy"}
+    for prim in shot.cameras:
+        cache = [UsdGeom.Xformable(prim).ComputeLocalToWorldTransform(Usd.TimeCode(f)) for f in range(shot.frames)]
+        eyes = np.array([m.ExtractTranslation() for m in cache])
+        space = clearance.free_space(shot.sdf, eyes)
+        assert space.min() > clearance.CLEARANCE_M - 0.01, (prim.GetName(), int(space.argmin()), space.min())
+
+
+def test_live_camera_frames_its_subjects_and_sees_their_heads(shot):
+    for frame, camera in enumerate(shot.live):
+        view = camera_view(shot.stage.GetPrimAtPath(camera), Usd.TimeCode(frame))
+        local = np.linalg.inv(view.to_world)
+        names = shot.subjects_of(camera)
+        points = np.concatenate([shot.subjects[n].points[frame] for n in names])
+        camera_space = points @ local[:3, :3].T + local[:3, 3]
+        depth = -camera_space[:, 2]
+        assert depth.min() > 0.2, (frame, camera)
+        half_x = np.tan(np.radians(view.fov_x_deg) / 2)
+        u = camera_space[:, 0] / depth / half_x
+        v = camera_space[:, 1] / depth / (half_x * 9 / 16)
+        assert np.abs(u).max() < IN_FRAME and np.abs(v).max() < IN_FRAME, (frame, camera, u, v)
+        heads = np.array([shot.subjects[n].head[frame] for n in names])
+        sight = clearance.sight_clearance(shot.sdf, np.repeat(view.to_world[None, :3, 3], len(heads), 0), heads)
+        assert sight.min() > 0.0, (frame, camera, sight)
+
+
+def test_no_shot_shorter_than_two_seconds(shot):
+    attribute = shot.stage.GetPrimAtPath(CAMERAS_PATH).GetAttribute(LIVE_CAMERA_ATTR)
+    cuts = list(attribute.GetTimeSamples())
+    assert cuts[0] == 0 and len(cuts) >= 3
+    lengths = np.diff(cuts + [shot.frames])
+    assert lengths.min() >= MIN_SHOT_SECONDS * shot.fps, lengths
+
+
+def test_edit_list_names_existing_cameras(shot):
+    attribute = shot.stage.GetPrimAtPath(CAMERAS_PATH).GetAttribute(LIVE_CAMERA_ATTR)
+    for time in attribute.GetTimeSamples():
+        name = attribute.Get(time)
+        assert shot.stage.GetPrimAtPath(CAMERAS_PATH.AppendChild(name)).IsA(UsdGeom.Camera), name
+    assert len(set(shot.live)) >= 3
+
+
+def test_cuts_around_an_interaction_keep_the_180_degree_rule(shot):
+    windows = interactions(shot.characters)
+    assert windows
+    margin = round(2 * shot.fps)
+    checked = 0
+    for window in windows:
+        origin, direction = action_line(shot.subjects, window)
+        for frame in range(max(1, window.start - margin + 1), min(shot.frames, window.end + margin + 1)):
+            before, after = shot.live[frame - 1], shot.live[frame]
+            if before == after:
+                continue
+            sides = [side_of_line(origin[frame], direction, shot.eye(before, frame - 1)),
+                     side_of_line(origin[frame], direction, shot.eye(after, frame))]
+            assert sides[0] * sides[1] > 0, (window, frame, before, after, sides)
+            checked += 1
+    assert checked, "no cut near an interaction to check"
+
+
+def test_module_is_deterministic(shot, tmp_path):
+    copy = copy_shot(shot.path, tmp_path)
+    assert main(["build", str(copy), "--only", "camera", "--force"]) == 0
+    for relative in ("camera.usda", TRACKS_LAYER):
+        original = shot.path.with_name("shot.layers") / relative
+        assert (copy.with_name("shot.layers") / relative).read_bytes() == original.read_bytes(), relative
+
+
+def test_user_override_of_the_edit_list_wins(shot, tmp_path):
+    copy = copy_shot(shot.path, tmp_path)
+    layer = Sdf.Layer.FindOrOpen(str(copy))
+    cameras = Sdf.CreatePrimInLayer(layer, CAMERAS_PATH)
+    spec = Sdf.AttributeSpec(cameras, LIVE_CAMERA_ATTR, Sdf.ValueTypeNames.String)
+    layer.SetTimeSample(spec.path, 0.0, "Single_Amy")
+    layer.SetTimeSample(spec.path, 200.0, "Wide")
+    layer.Save()
+    assert main(["build", str(copy)]) == 0
+    stage = Usd.Stage.Open(str(copy))
+    assert live_camera_path(stage, Usd.TimeCode(450)) == "/Shot/Cameras/Wide"
+    assert live_camera_path(stage, Usd.TimeCode(120)) == "/Shot/Cameras/Single_Amy"
+
+
+def test_xform_euler_matches_look_at():
+    eyes = np.array([[0.0, 0.0, 1.5], [1.0, 2.0, 1.2], [-2.0, 1.0, 1.8]])
+    targets = np.array([[1.0, 2.0, 1.0], [-1.0, 0.5, 2.0], [-2.5, -3.0, 0.4]])
+    axes = look_frames(eyes, targets)
+    stage = Usd.Stage.CreateInMemory()
+    camera = UsdGeom.Xformable(UsdGeom.Camera.Define(stage, "/Camera"))
+    translate, rotate = camera.AddTranslateOp(), camera.AddRotateXYZOp()
+    for eye, axis, angles in zip(eyes, axes, xform_euler(axes)):
+        translate.Set(Gf.Vec3d(*eye))
+        rotate.Set(Gf.Vec3f(*angles))
+        matrix = np.array(camera.ComputeLocalToWorldTransform(Usd.TimeCode.Default())).T
+        assert np.allclose(-matrix[:3, 2], axis[2], atol=1e-5) and np.allclose(matrix[:3, 1], axis[1], atol=1e-5)
+
+
+def _row(kind, start, end, partner=None):
+    return {"kind": kind, "partner": partner, "startFrame": start, "endFrame": end}
+
+
+def test_edit_merges_short_beats_and_follows_who_acts():
+    characters = {"A": [_row("walk", 0, 70), _row("sit", 71, 90), _row("interact", 91, 200, "B")],
+                  "B": [_row("walk", 0, 100), _row("interact", 101, 200, "A")]}
+    shots = plan_edit(characters, 201, 30.0)
+    # A's one-second sit is too short for a cut: the wide runs on until the hug.
+    assert [(s.framing.name, s.start, s.end) for s in shots] == [("Wide", 0, 100), ("TwoShot_A_B", 101, 200)]
+    characters["A"][1] = _row("sit", 71, 160)
+    characters["A"][2] = _row("interact", 161, 200, "B")
+    characters["B"][0] = _row("walk", 0, 160)
+    characters["B"][1] = _row("interact", 161, 200, "A")
+    # A sits alone for three seconds, then a hug too short for its own shot: the
+    # two-shot takes over A's single.
+    assert [(s.framing.name, s.start, s.end) for s in plan_edit(characters, 201, 30.0)] == [
+        ("Wide", 0, 70), ("TwoShot_A_B", 71, 200)]
+    characters["A"][2] = _row("interact", 161, 260, "B")
+    characters["B"][1] = _row("interact", 161, 260, "A")
+    assert [(s.framing.name, s.start, s.end) for s in plan_edit(characters, 261, 30.0)] == [
+        ("Wide", 0, 70), ("Single_A", 71, 160), ("TwoShot_A_B", 161, 260)]
