@@ -5,7 +5,8 @@ Per frame, each pair's score is the HHP measure of that single frame (proxy vert
 one body inside the other, winding number ≥ 0.99, add their squared distance to the
 other's nearest vertex, both ways). Frames where either character is in an interaction
 are not scored and never changed: interaction clips handle contact themselves. Runs of
-frames scoring above ``RUN_SCORE``, at least ``MIN_RUN`` frames long, are revised:
+frames scoring above ``RUN_SCORE``, at least ``MIN_RUN`` frames long (upstream skips
+runs with ``e - s < 5``, one frame more), are revised:
 
 1. Speed warp around the run's midpoint N with half-width m inside the stretch L the two
    share outside interactions: one character plays [0, N) in N - m frames and the rest
@@ -29,7 +30,7 @@ from pipeline.augment.timeline import Timeline
 from pipeline.body.kinematics import forward_kinematics, heading
 from pipeline.body.skinning import skin
 from pipeline.errors import SceneError
-from pipeline.metrics.physical import human_penetration
+from pipeline.metrics.physical import WINDING_INSIDE, human_penetration, winding_numbers
 from pipeline.motion.pose import slerp, yaw_of
 
 RUN_SCORE = 0.1
@@ -61,10 +62,23 @@ def resample(rotations, root, source) -> tuple[np.ndarray, np.ndarray]:
     return out, root[low] + weight[:, None] * (root[high] - root[low])
 
 
+def _inside_cost(points, other, faces) -> float:
+    """HHP's one-way cost (``metrics.physical``): squared distance to ``other``'s nearest vertex
+    of each point inside it. Only points in ``other``'s bounding box are tested, since a
+    point outside it has winding number 0: the same value, several times faster."""
+    near = points[np.all((points >= other.min(axis=0)) & (points <= other.max(axis=0)), axis=1)]
+    if not len(near):
+        return 0.0
+    inside = near[np.abs(winding_numbers(near, other, faces)) >= WINDING_INSIDE]
+    if not len(inside):
+        return 0.0
+    return float(np.sum(np.linalg.norm(inside[:, None] - other[None], axis=-1).min(axis=1) ** 2))
+
+
 def frame_scores(proxy_a, faces_a, proxy_b, faces_b) -> np.ndarray:
-    """Return each frame's penetration score (m²) of two skinned proxies (n, P, 3), (n,)."""
-    return np.array([human_penetration(proxy_a[k:k + 1], faces_a, proxy_b[k:k + 1], faces_b, stride=1)
-                     for k in range(len(proxy_a))])
+    """Return each frame's penetration score (m², HHP of that frame alone) of two skinned proxies (n, P, 3), (n,)."""
+    proxy_a, proxy_b = np.asarray(proxy_a, np.float64), np.asarray(proxy_b, np.float64)
+    return np.array([_inside_cost(a, b, faces_b) + _inside_cost(b, a, faces_a) for a, b in zip(proxy_a, proxy_b)])
 
 
 def _runs(mask) -> list[tuple[int, int]]:
@@ -133,7 +147,7 @@ class Scorer:
         found = []
         for pair in self.pairs:
             for s, e in _runs(self.scores[pair] > RUN_SCORE):
-                if s > 0 and e > 0 and e - s >= MIN_RUN:
+                if s > 0 and e - s + 1 >= MIN_RUN:
                     found.append((pair, int(s), int(e)))
         return sorted(found, key=lambda run: (run[1], run[0]))
 
@@ -252,6 +266,8 @@ def _improve(scorer: Scorer, candidates) -> dict | None:
         total, proxies, updated = scorer.trial(changed, start, end)
         if total < current - 1e-9 and (best is None or total < best[0]):
             best = (total, changed, proxies, updated, start, end, description)
+            if total <= 0.0:  # nothing left to gain
+                break
     if best is None:
         return None
     total, changed, proxies, updated, start, end, description = best
