@@ -169,3 +169,25 @@ def test_edit_merges_short_beats_and_follows_who_acts():
     characters["B"][1] = _row("interact", 161, 260, "A")
     assert [(s.framing.name, s.start, s.end) for s in plan_edit(characters, 261, 30.0)] == [
         ("Wide", 0, 70), ("Single_A", 71, 160), ("TwoShot_A_B", 161, 260)]
+
+
+def test_render_of_the_live_cameras_shows_the_characters(shot, tmp_path):
+    from PIL import Image
+
+    from pipeline.render.job import render_shot
+
+    starts = list(shot.stage.GetPrimAtPath(CAMERAS_PATH).GetAttribute(LIVE_CAMERA_ATTR).GetTimeSamples())
+    frames = range(int(starts[1]) + 30, int(starts[-1]) + 31, int(starts[-1] - starts[1]))
+    empty = tmp_path / "empty.usda"
+    layer = Sdf.Layer.CreateNew(str(empty))
+    layer.TransferContent(Sdf.Layer.FindOrOpen(str(shot.path)))
+    layer.subLayerPaths = [str(shot.path.parent / p) for p in layer.subLayerPaths if not p.endswith("/cast.usda")]
+    layer.Save()
+    images = []
+    for path in (shot.path, empty):
+        summary = render_shot(path, frames=frames, res=(160, 90), spp=4, denoise=False,
+                              out_dir=tmp_path / path.stem, movie=False)
+        images.append([np.asarray(Image.open(p), dtype=np.float64)[..., :3] / 255 for p in summary["png"]])
+    for frame, with_cast, without in zip(frames, *images):
+        changed = np.abs(with_cast - without).mean(axis=-1) > 0.08
+        assert changed.mean() > 0.02, (frame, changed.mean())
