@@ -63,6 +63,8 @@ class BuildContext:
     def input_stage(self, *names: str) -> Usd.Stage:
         """Return a stage composing the named input layers (strongest first as given)."""
         root = Sdf.Layer.CreateAnonymous(".usda")
+        # The shot's time rate: at USD's default (24) the inputs' 30 fps samples would be rescaled.
+        root.timeCodesPerSecond = root.framesPerSecond = self.shot.params.fps
         for name in names:
             root.subLayerPaths.append(str(self.input_layers[name]))
         return Usd.Stage.Open(root)
