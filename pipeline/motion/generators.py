@@ -7,10 +7,10 @@ itself (and any generator it called, e.g. ``seat`` walking to its approach point
 one serves each order kind, so a learned generator replaces a reference one by
 registering under the same name, without touching the graph.
 
-Interaction orders belong to a later issue. Until then an ``interact`` order makes the
-character walk to ``INTERACT_DISTANCE_M`` of the partner (where the partner is when
-this character's chain reaches the order, or the partner's start when the partner is
-animated later) and stand idle facing them.
+An ``interact`` order is shared by two partners and generated jointly by a *pair
+generator* ``generate_pair(tasks, states, scene, bodies, rng) -> (clips_a, clips_b)``
+(registered with :func:`register_pair`): both timelines are first rolled out up to the
+matching orders (``pipeline.motion.module.animate_cast``).
 """
 
 from __future__ import annotations
@@ -22,13 +22,17 @@ import numpy as np
 
 from pipeline.errors import MotionError, SceneError
 from pipeline.motion.locomotion import foot_target, walk
-from pipeline.motion.pose import SIDES, facing_of, rig_for, yaw_of
+from pipeline.motion.pose import SIDES, facing_of, rig_for, slerp, smoothstep, yaw_of
 from pipeline.motion.seat import seat_motion, stand_up
 from pipeline.motion.types import Motion, Segment, State, concatenate
 from pipeline.scene.navmesh import find_path
 from pipeline.scene.routes import sample_route_point
 
-INTERACT_DISTANCE_M = 1.1
+#: Upstream: before an interaction the second partner walks to 1.0-1.2 m in front of the first, ...
+INTERACT_DISTANCE_M = (1.0, 1.2)
+#: ... within ±90° of the first one's facing, up to 10 draws, else the nearest walkable point.
+INTERACT_HALF_ANGLE = np.pi / 2
+INTERACT_TRIES = 10
 #: A route point farther than this from its target's box does not reach the target, metres.
 TARGET_REACH_M = 1.5
 #: A start point this far inside geometry (SDF at knee height) is inside furniture, metres.
@@ -36,7 +40,8 @@ INSIDE_TOLERANCE_M = 0.0
 
 Generator = Callable[["Task", State, object, object, np.random.Generator], Motion]
 _REGISTRY: dict[str, Generator] = {}
-GENERATOR_FOR_KIND = {"walk": "locomotion", "interact": "locomotion", "sit": "seat", "lie": "seat", "stand": "seat"}
+_PAIR_REGISTRY: dict[str, Callable] = {}
+GENERATOR_FOR_KIND = {"walk": "locomotion", "interact": "interaction", "sit": "seat", "lie": "seat", "stand": "seat"}
 
 
 @dataclass
@@ -53,8 +58,6 @@ class Task:
     target : ObjectInfo or None
         The concrete scene object the order names.
     fps : float
-    partner_xy : (2,) float or None
-        Where the interaction partner stands (``interact`` only).
     first : bool
         The character's first order (a first ``sit``/``lie`` starts seated).
     """
@@ -64,7 +67,6 @@ class Task:
     character: str
     target: object
     fps: float
-    partner_xy: np.ndarray | None = None
     first: bool = False
 
     @property
@@ -86,6 +88,21 @@ def get_generator(name: str) -> Generator:
     if name not in _REGISTRY:
         raise MotionError(f"no generator named {name!r}; registered: {', '.join(sorted(_REGISTRY))}")
     return _REGISTRY[name]
+
+
+def register_pair(name: str, generator: Callable | None = None):
+    """Register a pair generator (for ``interact`` orders) under ``name``; usable as a decorator."""
+    def add(function):
+        _PAIR_REGISTRY[name] = function
+        return function
+    return add(generator) if generator is not None else add
+
+
+def get_pair_generator(name: str) -> Callable:
+    """Return the pair generator registered as ``name``."""
+    if name not in _PAIR_REGISTRY:
+        raise MotionError(f"no pair generator named {name!r}; registered: {', '.join(sorted(_PAIR_REGISTRY))}")
+    return _PAIR_REGISTRY[name]
 
 
 def room_bounds(scene) -> np.ndarray:
@@ -111,30 +128,33 @@ def _clip(task, generator, motion):
 
 @register("locomotion")
 def locomotion(task: Task, start: State, scene, body, rng) -> Motion:
-    """Return a walk to the order's route point (or to the interaction partner), ending still."""
-    final_yaw = None
-    if task.order.kind == "interact":
-        if task.partner_xy is None:
-            raise MotionError(f"partner {task.order.partner!r} is not in the cast", where=task.where)
-        partner = np.asarray(task.partner_xy, dtype=np.float64)
-        away = start.xy - partner
-        away = away / max(np.linalg.norm(away), 1e-6)
-        goal = scene.walkable.nearest_walkable((partner + INTERACT_DISTANCE_M * away)[None])[0]
-        final_yaw = float(yaw_of(partner - goal))
-    else:
-        bounds = None if task.target is None else task.target.bounds
-        name = None if task.target is None else task.target.prim_path
-        try:
-            goal = sample_route_point(scene.walkable, rng, bounds, room_bounds(scene), target_name=name)
-        except SceneError as error:
-            raise MotionError(f"no walkable point reaches the target: {error}", where=task.where) from None
-        if bounds is not None:
-            gap = float(np.linalg.norm(np.maximum(0.0, np.maximum(bounds[0, :2] - goal, goal - bounds[1, :2]))))
-            if gap > TARGET_REACH_M:
-                raise MotionError(f"no walkable point lies within {TARGET_REACH_M} m of {name} (nearest found "
-                                  f"{gap:.2f} m away): the target is enclosed or outside the room", where=task.where)
+    """Return a walk to the order's route point, ending still."""
+    bounds = None if task.target is None else task.target.bounds
+    name = None if task.target is None else task.target.prim_path
+    try:
+        goal = sample_route_point(scene.walkable, rng, bounds, room_bounds(scene), target_name=name)
+    except SceneError as error:
+        raise MotionError(f"no walkable point reaches the target: {error}", where=task.where) from None
+    if bounds is not None:
+        gap = float(np.linalg.norm(np.maximum(0.0, np.maximum(bounds[0, :2] - goal, goal - bounds[1, :2]))))
+        if gap > TARGET_REACH_M:
+            raise MotionError(f"no walkable point lies within {TARGET_REACH_M} m of {name} (nearest found "
+                              f"{gap:.2f} m away): the target is enclosed or outside the room", where=task.where)
     path = grid_path(scene, start.xy, goal, task.where)
-    return _clip(task, "locomotion", walk(body, start, path, task.fps, rng, final_yaw=final_yaw))
+    return _clip(task, "locomotion", walk(body, start, path, task.fps, rng))
+
+
+def approach_partner(scene, state_a: State, state_b: State, rng, where) -> np.ndarray:
+    """Return where B walks before an interaction: 1.0-1.2 m in front of A within ±90° (upstream), (2,) m."""
+    forward = np.asarray(state_a.facing, dtype=np.float64)
+    for _ in range(INTERACT_TRIES):
+        radius = rng.uniform(*INTERACT_DISTANCE_M)
+        angle = rng.uniform(-INTERACT_HALF_ANGLE, INTERACT_HALF_ANGLE)
+        c, s = np.cos(angle), np.sin(angle)
+        point = state_a.xy + radius * np.array([c * forward[0] - s * forward[1], s * forward[0] + c * forward[1]])
+        if scene.walkable.is_walkable(point[None])[0]:
+            return point
+    return scene.walkable.nearest_walkable((state_a.xy + 1.1 * forward)[None])[0]
 
 
 @register("seat")
@@ -219,6 +239,9 @@ def chain(tasks: list[Task], body, scene, rng_factory, fps: float, start: State)
     """
     clips, order_frames, state, frame = [], [], start, 0
     for task in tasks:
+        if task.order.kind == "interact":
+            raise MotionError("interaction orders are generated jointly for both partners: use "
+                              "pipeline.motion.module.animate_cast", where=task.where)
         generator = get_generator(GENERATOR_FOR_KIND[task.order.kind])
         clip = generator(task, state, scene, body, rng_factory(task.character, task.index))
         if clip.end_state is None or clip.frames == 0:
@@ -230,3 +253,110 @@ def chain(tasks: list[Task], body, scene, rng_factory, fps: float, start: State)
     if not clips:
         raise MotionError("the character has no orders", where=start and "chain")
     return concatenate(clips), order_frames
+
+
+def linger(body, state: State, frames: int, fps: float, rng) -> Motion | None:
+    """Return ``frames`` frames of standing on the spot with breathing and glances, or None for 0."""
+    from pipeline.motion.seat import idle
+
+    if frames <= 0:
+        return None
+    rotations, root = idle(rig_for(body), state.rotations, state.root, frames / fps, fps, rng)
+    return Motion(fps, root[:frames], rotations[:frames], end_state=state)
+
+
+def _step_to(body, scene, state: State, xy, yaw, fps, rng, where) -> Motion:
+    """Return the few steps from ``state`` to stand at ``xy`` (2,) facing body ``yaw``."""
+    try:
+        path = find_path(scene.walkable, state.xy, xy)
+    except SceneError:
+        path = np.asarray(xy, dtype=np.float64)[None]
+    path = np.vstack([path, xy])
+    return walk(body, state, path, fps, rng, final_yaw=float(yaw), speed_mps=0.8)
+
+
+def _joined(parts, task, generator) -> Motion:
+    motion = concatenate([p for p in parts if p is not None])
+    motion.segments = [Segment(task.index, generator, 0, motion.frames)]
+    return motion
+
+
+@register_pair("interaction")
+def interaction(tasks, states, frames, scene, bodies, rng, aware: bool = True):
+    """Return both partners' clips of one shared ``interact`` order.
+
+    B (the second task) walks to 1.0-1.2 m in front of A and turns to face A; the library
+    interaction nearest to the text is choreographed for the pair, placed and refined
+    against the scene (``aware``), and both step into their places. Whoever is early lingers,
+    so both interaction clips start on the same shot frame.
+
+    Parameters
+    ----------
+    tasks : (Task, Task)
+        A's and B's matching interact orders.
+    states : (State, State)
+        Their last frames.
+    frames : (int, int)
+        How many frames each timeline holds before this order.
+    scene : SceneGrid
+    bodies : (BodyModel, BodyModel)
+    rng : numpy.random.Generator
+    aware : bool
+        Optimise placement and motion against the scene (False: the scene-unaware baseline).
+
+    Returns
+    -------
+    (list of Motion, list of Motion)
+        Per partner, a ``locomotion`` clip (lingering, approach, steps into place) and an
+        ``interaction`` clip; the interaction clip's check records the matched interaction,
+        its similarity and the worst contact error.
+    """
+    from pipeline.motion.interaction import BLEND_FRAMES, choreograph, contact_errors
+    from pipeline.motion.interaction_library import match_interaction
+    from pipeline.motion.placement import place, placed
+
+    task_a, task_b = tasks
+    fps = task_a.fps
+    for task, state in zip(tasks, states):
+        if state.seated is not None:
+            raise MotionError(f"the character is still {state.seated.kind}-ing on {state.seated.prim_path}; "
+                              "add a stand order before the interaction", where=task.where)
+    match = match_interaction(task_a.order.text or task_b.order.text or "", where=task_a.where)
+    goal = approach_partner(scene, states[0], states[1], rng, task_b.where)
+    approach = walk(bodies[1], states[1], grid_path(scene, states[1].xy, goal, task_b.where), fps, rng,
+                    final_yaw=float(yaw_of(states[0].xy - goal)))
+    choreo = choreograph(match.spec, bodies, match.tempo, match.intensity, fps, rng)
+    placement = place(bodies, choreo, scene, states[0].xy, goal, aware=aware)
+    rotations, roots, xy, yaw = placed(choreo, placement, bodies)
+    before = (states[0], approach.end_state)
+    steps = [_step_to(bodies[k], scene, before[k], xy[k], yaw[k], fps, rng, tasks[k].where) for k in range(2)]
+    arrive = max(frames[0], frames[1] + approach.frames)
+    step_frames = max(s.frames for s in steps)
+    lead_in = [
+        [linger(bodies[0], states[0], arrive - frames[0] + step_frames - steps[0].frames, fps, rng), steps[0]],
+        [linger(bodies[1], states[1], arrive - frames[1] - approach.frames, fps, rng), approach,
+         linger(bodies[1], approach.end_state, step_frames - steps[1].frames, fps, rng), steps[1]],
+    ]
+    clips = ([], [])
+    for k in range(2):
+        rig, last = rig_for(bodies[k]), steps[k].end_state
+        blend = smoothstep(np.arange(1, BLEND_FRAMES + 1) / BLEND_FRAMES)
+        rotations[k][:BLEND_FRAMES] = slerp(np.broadcast_to(last.rotations, (BLEND_FRAMES,) + rotations[k].shape[1:]),
+                                            rotations[k][:BLEND_FRAMES], np.broadcast_to(
+                                                blend[:, None], (BLEND_FRAMES, rotations[k].shape[1])))
+        roots[k][:BLEND_FRAMES] = last.root + blend[:, None] * (roots[k][:BLEND_FRAMES] - last.root)
+        planted = {side: rig.foot_world(side, np.repeat(last.feet[j][None], choreo.frames, axis=0),
+                                        np.zeros(choreo.frames)) for j, side in enumerate(SIDES)}
+        rotations[k] = rig.solve_legs(rotations[k], roots[k], planted)
+    errors = contact_errors(bodies, rotations, roots, choreo.contacts)
+    for k in range(2):
+        end = State(rotations[k][-1].astype(np.float32), roots[k][-1].astype(np.float32), facing_of(yaw[k]),
+                    steps[k].end_state.feet)
+        check = {"kind": "interaction", "frame": choreo.key_frame, "order_index": tasks[k].index,
+                 "interaction": match.spec.name, "similarity": round(match.similarity, 4),
+                 "partner": tasks[1 - k].character, "role": "AB"[k], "scene_aware": aware,
+                 "contact_error_m": round(max(errors), 4) if errors else 0.0}
+        clips[k].append(_joined(lead_in[k], tasks[k], "locomotion"))
+        clips[k].append(Motion(fps, roots[k], rotations[k], [Segment(tasks[k].index, "interaction", 0, choreo.frames)],
+                               end_state=end, checks=[check]))
+    return clips

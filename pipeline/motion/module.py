@@ -17,7 +17,9 @@ import numpy as np
 from pxr import Sdf, Vt
 
 from pipeline.graph import BuildContext, Module, Output
-from pipeline.motion.generators import Task, chain, initial_state
+from pipeline.errors import MotionError
+from pipeline.motion.generators import GENERATOR_FOR_KIND, Task, get_generator, get_pair_generator, initial_state
+from pipeline.motion.types import concatenate
 from pipeline.shot import Shot
 from pipeline.usdio.atomic import save_layer
 from pipeline.usdio.motion import clip_layer, timeline_layer
@@ -27,8 +29,13 @@ CAST_PATH = "/Shot/Cast"
 
 
 def animate_cast(orders: dict, bodies: dict, scene, fps: float,
-                 rng_factory: Callable[[str, int], np.random.Generator], starts: dict | None = None) -> dict:
+                 rng_factory: Callable[[str, int], np.random.Generator], starts: dict | None = None,
+                 aware: bool = True) -> dict:
     """Return ``{character: (Motion, order_frames)}`` for every character, in name order.
+
+    Each character's orders run in turn until it reaches an ``interact`` order; when both
+    partners stand at their matching interact orders (the k-th between them), the pair
+    generator animates both at once. A is the partner first in name order; B walks to A.
 
     Parameters
     ----------
@@ -40,25 +47,71 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
         ``rng_factory(character, order_index)``; index -1 seeds the start position.
     starts : dict of str to (xy, yaw), optional
         Start positions; default a random walkable point per character.
+    aware : bool
+        Scene-aware interactions (False only for the benchmark's baseline).
     """
+    names = sorted(orders)
     states = {name: initial_state(bodies[name], scene, rng_factory(name, -1), name, (starts or {}).get(name))
-              for name in sorted(orders)}
+              for name in names}
+    tasks = {name: [Task(order, index, name, target, fps, first=index == 0)
+                    for index, (order, target) in enumerate(orders[name])] for name in names}
+    clips = {name: [] for name in names}
+    order_frames = {name: [] for name in names}
+    frame = {name: 0 for name in names}
+    cursor = {name: 0 for name in names}
+
+    def add(name, clip):
+        start = frame[name]
+        clips[name].append(clip)
+        frame[name] += clip.frames
+        states[name] = clip.end_state
+        return start
+
+    while True:
+        for name in names:
+            while cursor[name] < len(tasks[name]) and tasks[name][cursor[name]].order.kind != "interact":
+                task = tasks[name][cursor[name]]
+                clip = get_generator(GENERATOR_FOR_KIND[task.order.kind])(
+                    task, states[name], scene, bodies[name], rng_factory(name, task.index))
+                if clip.end_state is None or clip.frames == 0:
+                    raise MotionError("the generator returned no frames or no end state", where=task.where)
+                start = add(name, clip)
+                order_frames[name].append((start, frame[name]))
+                cursor[name] += 1
+        waiting = [name for name in names if cursor[name] < len(tasks[name])]
+        if not waiting:
+            break
+        pair = None
+        for name in waiting:
+            task = tasks[name][cursor[name]]
+            partner = task.order.partner
+            if partner not in tasks:
+                raise MotionError(f"partner {partner!r} is not in the cast", where=task.where)
+            other = tasks[partner][cursor[partner]] if cursor[partner] < len(tasks[partner]) else None
+            if other is not None and other.order.kind == "interact" and other.order.partner == name:
+                pair = (name, partner) if name < partner else (partner, name)
+                break
+        if pair is None:
+            task = tasks[waiting[0]][cursor[waiting[0]]]
+            raise MotionError(f"{task.order.partner} never reaches a matching interaction with "
+                              f"{task.character}; give both the same number of interactions, in the same order",
+                              where=task.where)
+        a, b = pair
+        pair_tasks = (tasks[a][cursor[a]], tasks[b][cursor[b]])
+        generated = get_pair_generator(GENERATOR_FOR_KIND["interact"])(
+            pair_tasks, (states[a], states[b]), (frame[a], frame[b]), scene, (bodies[a], bodies[b]),
+            rng_factory(a, pair_tasks[0].index), aware=aware)
+        for name, parts in zip(pair, generated):
+            start = frame[name]
+            for clip in parts:
+                add(name, clip)
+            order_frames[name].append((start, frame[name]))
+            cursor[name] += 1
     results = {}
-    for name in sorted(orders):
-        tasks = []
-        for index, (order, target) in enumerate(orders[name]):
-            partner = getattr(order, "partner", None)
-            partner_xy = None
-            if partner in results:
-                # The partner's position when its own matching interaction order begins.
-                motion, frames = results[partner]
-                match = [i for i, (o, _) in enumerate(orders[partner]) if o.kind == "interact" and o.partner == name]
-                at = frames[match[0]][0] if match else motion.frames - 1
-                partner_xy = motion.root_translation[min(at, motion.frames - 1), :2].astype(np.float64)
-            elif partner in states:
-                partner_xy = states[partner].xy
-            tasks.append(Task(order, index, name, target, fps, partner_xy, first=index == 0))
-        results[name] = chain(tasks, bodies[name], scene, rng_factory, fps, states[name])
+    for name in names:
+        if not clips[name]:
+            raise MotionError("the character has no orders", where=name)
+        results[name] = (concatenate(clips[name]), order_frames[name])
     return results
 
 
@@ -134,8 +187,10 @@ def _orders_with_targets(stage, scene) -> dict:
 
 
 def _order_frames_layer(order_frames: dict, checks: dict) -> Sdf.Layer:
-    """Return the layer with every order's startFrame/endFrame (inclusive) and each
-    character's motion checks (JSON lines in ``crafter:motionChecks``) for the metrics."""
+    """Return the layer with every order's startFrame/endFrame (inclusive), each character's
+    motion checks (JSON lines in ``crafter:motionChecks``) for the metrics, and on interact
+    orders the library interaction matched (``crafter:interaction``) with its similarity
+    (``crafter:similarity``)."""
     layer = Sdf.Layer.CreateAnonymous(".usda")
     layer.pseudoRoot.SetInfo("metersPerUnit", 1.0)
     layer.pseudoRoot.SetInfo("upAxis", "Z")
@@ -148,6 +203,13 @@ def _order_frames_layer(order_frames: dict, checks: dict) -> Sdf.Layer:
             spec = Sdf.CreatePrimInLayer(layer, f"/Shot/Orders/{name}/Order_{index:02d}")
             for attribute, value in (("crafter:startFrame", start), ("crafter:endFrame", end - 1)):
                 Sdf.AttributeSpec(spec, attribute, Sdf.ValueTypeNames.Int).default = int(value)
+    for name, character_checks in checks.items():
+        for check in character_checks:
+            if check["kind"] != "interaction":
+                continue
+            spec = Sdf.CreatePrimInLayer(layer, f"/Shot/Orders/{name}/Order_{check['order_index']:02d}")
+            Sdf.AttributeSpec(spec, "crafter:interaction", Sdf.ValueTypeNames.String).default = check["interaction"]
+            Sdf.AttributeSpec(spec, "crafter:similarity", Sdf.ValueTypeNames.Float).default = float(check["similarity"])
     return layer
 
 
@@ -181,5 +243,5 @@ def motion_params(shot: Shot) -> dict:
     return {"fps": shot.params.fps, "body_parameters": user_body_parameters(shot)}
 
 
-MOTION = Module(name="motion", version="3", layer="motion.usda", strength=50,
+MOTION = Module(name="motion", version="4", layer="motion.usda", strength=50,
                 inputs=("scene", "orders", "cast"), params=motion_params, build=build_motion_module)

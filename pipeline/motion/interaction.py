@@ -1,0 +1,582 @@
+"""Parametric two-person interactions (paper §3.2: InterGen's role) with explicit contacts.
+
+A *choreography* is written in a canonical pair frame: the first person (A) stands at the
+origin facing +X; the partner (B) stands ``distance_m`` away, facing A (layout ``face``) or on
+A's left facing +X too (``side``). Each person's motion is built in two passes:
+
+1. the trunk: hips lean, dip, sway and twist, spine, neck and head curves over time, plus
+   idle breathing and weight shifts so nobody freezes; legs are solved by two-bone IK onto
+   feet planted for the whole clip (FS = 0 by construction);
+2. the arms: per hand a target path (a gesture in the body's own frame, or a point on the
+   partner: the partner's palm, back, shoulder, cheek, chest markers) blended in and out
+   with a weight, solved by two-bone IK with elbow poles; where a *contact* holds, the palm
+   point (midway wrist - middle knuckle) is corrected onto its target within millimetres.
+
+Tempo shortens or lengthens the clip; intensity scales the gestures.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from pipeline.body.kinematics import forward_kinematics, two_bone_ik
+from pipeline.body.skinning import skin
+from pipeline.motion.locomotion import foot_target
+from pipeline.motion.pose import SIDES, X_AXIS, Y_AXIS, Z_AXIS, facing_of, rig_for, smoothstep
+
+#: Palm-to-palm distance when two hands touch (two half hand thicknesses), metres.
+PALM_GAP_M = 0.03
+#: Palm-to-skin distance when a hand rests on the partner's body (marker to palm centre), metres.
+SKIN_GAP_M = 0.02
+#: Palm centre to the partner's back in a hug: the fingers curl onto the back, metres.
+HUG_GAP_M = 0.045
+#: Frames over which the first frame blends in from the standing pose.
+BLEND_FRAMES = 8
+
+
+@dataclass
+class Contact:
+    """A contact constraint: a palm of one person on a point of the other, on some frames.
+
+    Attributes
+    ----------
+    person : int
+        0 (A) or 1 (B): whose palm.
+    side : {"Left", "Right"}
+    target : str
+        ``palm:Left`` / ``palm:Right`` (the partner's palm) or a partner marker name (``T8``).
+    gap : float
+        Distance the palm point keeps from the target, metres.
+    frames : (n,) int
+        Frames the contact holds.
+    """
+
+    person: int
+    side: str
+    target: str
+    gap: float
+    frames: np.ndarray
+
+
+@dataclass
+class Choreography:
+    """Both people's clean interaction motion in the canonical pair frame.
+
+    Attributes
+    ----------
+    name : str
+    fps : float
+    rotations : list of (T, J, 4) float64
+        Local joint rotations of A and B.
+    roots : list of (T, 3) float64
+        Hips positions, metres.
+    feet : list of (2, 3) float64
+        Planted (left, right) foot anchors ``(x, y, yaw)`` of A and B.
+    xy : (2, 2) float64
+        Standing pelvis xy of A and B.
+    yaw : (2,) float64
+        Body yaws of A and B, radians.
+    contacts : list of Contact
+    key_frame : int
+        The frame the interaction is about (hands meet, the hug closes).
+    """
+
+    name: str
+    fps: float
+    rotations: list
+    roots: list
+    feet: list
+    xy: np.ndarray
+    yaw: np.ndarray
+    contacts: list = field(default_factory=list)
+    key_frame: int = 0
+
+    @property
+    def frames(self) -> int:
+        """Return T."""
+        return len(self.roots[0])
+
+
+def window(t, start, end, ramp):
+    """Return a smooth 0 -> 1 -> 0 weight (T,): up over ``[start, start+ramp]``, down over ``[end-ramp, end]`` (s)."""
+    return smoothstep((t - start) / ramp) * smoothstep((end - t) / ramp)
+
+
+class _Person:
+    """One side of the pair: body, rig, where it stands, and its curves over T frames."""
+
+    def __init__(self, body, xy, yaw, frames, fps, rng):
+        self.body, self.rig = body, rig_for(body)
+        self.xy, self.yaw = np.asarray(xy, dtype=np.float64), float(yaw)
+        self.frames, self.fps = frames, fps
+        self.t = np.arange(frames) / fps
+        self.forward = np.array([*facing_of(self.yaw), 0.0])
+        self.left = np.array([np.cos(self.yaw), np.sin(self.yaw), 0.0])
+        zeros = lambda: np.zeros(frames)
+        self.curves = {k: zeros() for k in ("lean", "dip", "sway", "advance", "twist", "roll", "head_pitch",
+                                            "head_yaw", "head_roll")}
+        self.arms = {side: [] for side in SIDES}
+        self.feet = np.stack([foot_target(side, self.xy, self.yaw, 0.0) for side in SIDES])
+        phase = rng.uniform(0, 2 * np.pi, 3)
+        # Idle: breathing, slow weight shift and glances.
+        self.idle = {"breath": 0.014 * np.sin(2 * np.pi * 0.25 * self.t + phase[0]),
+                     "sway": 0.012 * np.sin(2 * np.pi * 0.17 * self.t + phase[1]),
+                     "glance": 0.05 * np.sin(2 * np.pi * 0.09 * self.t + phase[2])}
+
+    def reach(self, side, target, weight, pole="down", contact=None):
+        """Add a hand target: ``target(ctx) -> (T, 3)`` world wrist/palm path, blended by ``weight`` (T,)."""
+        self.arms[side].append((target, np.asarray(weight, dtype=np.float64), pole, contact))
+
+    def gesture(self, side, forward, outward, up, weight):
+        """Add a gesture: palm at the shoulder + (forward, outward, up) metres in the body frame (each (T,) or float)."""
+        sign = 1.0 if side == "Left" else -1.0
+
+        def target(ctx, person=self):
+            shoulder = ctx.joint(person, f"{side}Arm")
+            offset = (np.asarray(forward, dtype=np.float64)[..., None] * person.forward
+                      + sign * np.asarray(outward, dtype=np.float64)[..., None] * person.left
+                      + np.asarray(up, dtype=np.float64)[..., None] * Z_AXIS)
+            return shoulder + np.broadcast_to(offset, shoulder.shape)
+        self.reach(side, target, weight)
+
+    def trunk(self):
+        """Return (rotations (T, J, 4), root (T, 3)) of the trunk pass, legs on the planted feet."""
+        rig, c, frames = self.rig, self.curves, self.frames
+        sway = c["sway"] + self.idle["sway"]
+        yaw = self.yaw + 0.3 * c["twist"]
+        rotations = rig.base(frames)
+        rotations[:, 0] = rig.root_rotation(yaw, pitch=0.35 * c["lean"], roll=c["roll"] * 0.3 - 0.5 * sway)
+        for name, share in (("Spine", 0.3), ("Spine1", 0.35), ("Spine2", 0.35)):
+            rig.rotate(rotations, name, X_AXIS, 0.65 * c["lean"] * share)
+            rig.rotate(rotations, name, Z_AXIS, 0.7 * c["twist"] * share)
+            rig.rotate(rotations, name, Y_AXIS, -0.7 * c["roll"] * share)
+        rig.rotate(rotations, "Spine1", X_AXIS, self.idle["breath"])
+        rig.rotate(rotations, "Neck", X_AXIS, 0.4 * c["head_pitch"])
+        rig.rotate(rotations, "Head", X_AXIS, 0.6 * c["head_pitch"])
+        rig.rotate(rotations, "Neck", Z_AXIS, 0.4 * (c["head_yaw"] + self.idle["glance"]))
+        rig.rotate(rotations, "Head", Z_AXIS, 0.6 * (c["head_yaw"] + self.idle["glance"]))
+        rig.rotate(rotations, "Head", Y_AXIS, -c["head_roll"])
+        xy = self.xy + c["advance"][:, None] * self.forward[:2] + sway[:, None] * self.left[:2]
+        feet = {side: rig.foot_world(side, np.repeat(self.feet[k][None], frames, axis=0), np.zeros(frames))
+                for k, side in enumerate(SIDES)}
+        nominal = rig.hips_height - 0.012 - c["dip"]
+        cap = np.minimum(*(rig.max_hip_height(side, xy, rotations[:, 0], feet[side][0]) for side in SIDES))
+        root = np.column_stack([xy, np.minimum(nominal, cap - 0.004)])
+        return rig.solve_legs(rotations, root, feet), root
+
+
+class _Context:
+    """World joints and markers of both people (trunk pass, then refined), for targets."""
+
+    def __init__(self, people, poses):
+        self.people = people
+        self.update(poses)
+
+    def update(self, poses):
+        self.poses = poses
+        self.world = [forward_kinematics(p.body, r, t) for p, (r, t) in zip(self.people, poses)]
+        self.markers = [skin(p.body, w, "markers").astype(np.float64) for p, w in zip(self.people, self.world)]
+
+    def index(self, person):
+        return self.people.index(person) if isinstance(person, _Person) else int(person)
+
+    def joint(self, person, name):
+        k = self.index(person)
+        return self.world[k][:, self.people[k].body.joint_index(name), :3, 3]
+
+    def marker(self, person, name):
+        k = self.index(person)
+        return self.markers[k][:, self.people[k].body.marker_names.index(name)]
+
+    def palm(self, person, side):
+        return palm_points(self.people[self.index(person)].body, self.world[self.index(person)], side)
+
+
+def palm_points(body, world, side):
+    """Return the palm centre per frame, (T, 3) metres: midway between the wrist and the middle knuckle."""
+    return 0.5 * (world[:, body.joint_index(f"{side}Hand"), :3, 3]
+                  + world[:, body.joint_index(f"{side}HandMiddle1"), :3, 3])
+
+
+def contact_target(body_other, world_other, markers_other, target):
+    """Return the partner point a contact aims at, (T, 3): its palm (``palm:Side``) or a marker."""
+    if target.startswith("palm:"):
+        return palm_points(body_other, world_other, target.split(":")[1])
+    return np.asarray(markers_other[:, body_other.marker_names.index(target)], dtype=np.float64)
+
+
+def _pole(person, ctx, side, kind):
+    sign = 1.0 if side == "Left" else -1.0
+    shoulder = ctx.joint(person, f"{side}Arm")
+    out = sign * person.left
+    offsets = {"down": -0.35 * Z_AXIS + 0.25 * out - 0.2 * person.forward,
+               "out": -0.15 * Z_AXIS + 0.45 * out - 0.1 * person.forward,
+               "back": -0.3 * Z_AXIS + 0.1 * out - 0.4 * person.forward}
+    return shoulder + offsets[kind]
+
+
+def _solve_arms(people, ctx, trunks):
+    """Return the trunk poses with every arm on its blended targets, palm points corrected onto them.
+
+    Targets are evaluated on ``ctx`` (the latest poses of both people); arms start from ``trunks``.
+    """
+    poses = []
+    for k, person in enumerate(people):
+        rotations, root = trunks[k]
+        rotations = rotations.copy()
+        world = forward_kinematics(person.body, rotations, root)
+        for side in SIDES:
+            specs = person.arms[side]
+            if not specs:
+                continue
+            hand = world[:, person.body.joint_index(f"{side}Hand"), :3, 3]
+            rest_palm = palm_points(person.body, world, side)
+            goal, total = np.zeros_like(hand), np.zeros(len(hand))
+            pole = np.zeros_like(hand)
+            for target, weight, pole_kind, _ in specs:
+                goal += weight[:, None] * target(ctx)
+                pole += weight[:, None] * _pole(person, ctx, side, pole_kind)
+                total += weight
+            blend = np.clip(total, 0.0, 1.0)
+            goal = np.where(total[:, None] > 1e-9, goal / np.maximum(total, 1e-9)[:, None], rest_palm)
+            pole = np.where(total[:, None] > 1e-9, pole / np.maximum(total, 1e-9)[:, None],
+                            _pole(person, ctx, side, "down"))
+            # Hands travel on an arc bulging outwards, not through whoever stands in between.
+            sign = 1.0 if side == "Left" else -1.0
+            bulge = np.sin(np.pi * blend)[:, None] * (0.14 * sign * person.left + 0.05 * Z_AXIS)
+            palm_goal = rest_palm + blend[:, None] * (goal - rest_palm) + bulge
+            wrist = hand + (palm_goal - rest_palm)
+            limb = f"{side.lower()}_arm"
+            for _ in range(3):
+                rotations = two_bone_ik(person.body, rotations, root, limb, wrist, pole, keep_end_orientation=False)
+                world_now = forward_kinematics(person.body, rotations, root)
+                wrist = wrist + (palm_goal - palm_points(person.body, world_now, side))
+        poses.append((rotations, root))
+    return poses
+
+
+def contact_errors(bodies, rotations, roots, contacts) -> list[float]:
+    """Return each contact's worst error over its frames, metres: | |palm - target| - gap |.
+
+    Parameters
+    ----------
+    bodies : (BodyModel, BodyModel)
+    rotations : list of (T, J, 4) float
+    roots : list of (T, 3) float
+    contacts : list of Contact
+    """
+    world = [forward_kinematics(b, r, t) for b, r, t in zip(bodies, rotations, roots)]
+    markers = [skin(b, w, "markers") for b, w in zip(bodies, world)]
+    errors = []
+    for contact in contacts:
+        k, other = contact.person, 1 - contact.person
+        palm = palm_points(bodies[k], world[k], contact.side)[contact.frames]
+        target = contact_target(bodies[other], world[other], markers[other], contact.target)[contact.frames]
+        errors.append(float(np.max(np.abs(np.linalg.norm(palm - target, axis=1) - contact.gap))))
+    return errors
+
+
+# -- the library's choreographies ---------------------------------------------------------------
+
+def _partner_point(other, target, gap, normal=None):
+    """Return a palm goal ``gap`` off a partner marker or palm: outward along ``normal(ctx) -> (3,)`` if given."""
+    def goal(ctx):
+        if target.startswith("palm:"):
+            return ctx.palm(other, target.split(":")[1])
+        point = ctx.marker(other, target)
+        return point if normal is None else point + gap * normal(ctx)
+    return goal
+
+
+def _hug(a, b, t, duration, intensity):
+    close = window(t, 0.5, duration - 0.5, 0.9)
+    for person, other, arms in ((a, b, (("Right", "LBSH"), ("Left", "RBSH"))),
+                                (b, a, (("Right", "LBAK"), ("Left", "RBAK")))):
+        person.curves["lean"] += 0.08 * close
+        person.curves["head_yaw"] += 0.55 * close
+        person.curves["head_roll"] += 0.12 * close
+        for side, marker in arms:
+            back = lambda ctx, o=other: -o.forward
+            person.reach(side, _partner_point(other, marker, HUG_GAP_M, back), close, pole="out")
+    return 0.5 * duration
+
+
+def _palms_meet(a, b, a_side, b_side, point, weight):
+    """Both palms on a shared moving point ``point(ctx) -> (T, 3)``."""
+    half = PALM_GAP_M / 2
+
+    def goal(person, ctx):
+        other = b if person is a else a
+        p = point(ctx)
+        toward = other.xy - person.xy
+        toward = np.array([*toward / max(np.linalg.norm(toward), 1e-9), 0.0])
+        return p - half * toward
+    a.reach(a_side, lambda ctx: goal(a, ctx), weight)
+    b.reach(b_side, lambda ctx: goal(b, ctx), weight)
+
+
+def _handshake(a, b, t, duration, intensity):
+    hold = window(t, 0.6, duration - 0.6, 0.7)
+    height = 0.56 * min(a.body.height_m, b.body.height_m)
+    pump = 0.035 * intensity * np.sin(2 * np.pi * 2.2 * (t - 0.9)) * window(t, 1.0, duration - 1.0, 0.3)
+    middle = np.array([*(0.5 * (a.xy + b.xy)), 0.0])
+
+    def point(ctx):
+        return np.column_stack([np.repeat(middle[None, :2], len(t), 0), height + pump])
+    _palms_meet(a, b, "Right", "Right", point, hold)
+    for person in (a, b):
+        person.curves["lean"] += 0.08 * hold
+        person.curves["head_pitch"] += 0.08 * hold
+    return 0.5 * duration
+
+
+def _high_five(a, b, t, duration, intensity):
+    hit = 0.5 * duration
+    up = window(t, 0.4, duration - 0.5, 0.6)
+    height = 0.98 * min(a.body.height_m, b.body.height_m) + 0.08
+    middle = 0.5 * (a.xy + b.xy)
+    # Wind up beside the head, then meet in the middle at ``hit``.
+    meet = np.exp(-((t - hit) / (0.18 / max(intensity, 0.5))) ** 2)
+
+    def goal(person, ctx):
+        other = b if person is a else a
+        toward = np.array([*(other.xy - person.xy) / np.linalg.norm(other.xy - person.xy), 0.0])
+        wind = np.array([*person.xy, height + 0.05]) + 0.05 * toward - 0.15 * person.left
+        contact = np.array([*middle, height]) - 0.5 * PALM_GAP_M * toward
+        return wind + meet[:, None] * (contact - wind)
+    a.reach("Right", lambda ctx: goal(a, ctx), up, pole="out")
+    b.reach("Right", lambda ctx: goal(b, ctx), up, pole="out")
+    for person in (a, b):
+        person.curves["lean"] += 0.1 * meet * intensity
+        person.curves["head_pitch"] -= 0.15 * up
+    return int(round(hit * a.fps))
+
+
+def _wave(a, b, t, duration, intensity):
+    for person, delay in ((a, 0.0), (b, 0.5)):
+        up = window(t, 0.3 + delay, duration - 0.6 + delay * 0.5, 0.5)
+        wag = 0.09 * intensity * np.sin(2 * np.pi * 2.0 * t)
+        person.gesture("Right", 0.12, 0.22 + wag, 0.32, up)
+        person.curves["head_roll"] += 0.06 * up
+        person.curves["roll"] -= 0.04 * up
+    return int(round(1.2 * a.fps))
+
+
+def _talk(a, b, t, duration, intensity, rng):
+    turn = duration / 2
+    for person, speaking in ((a, window(t, 0.2, turn + 0.2, 0.4)), (b, window(t, turn - 0.2, duration, 0.4))):
+        listen = 1 - speaking
+        beat = np.sin(2 * np.pi * rng.uniform(0.9, 1.3) * t + rng.uniform(0, 6))
+        person.gesture("Right", 0.32 + 0.05 * beat, 0.05 + 0.06 * beat, -0.28 + 0.05 * beat,
+                       speaking * 0.9 * intensity)
+        person.gesture("Left", 0.28, 0.08 - 0.04 * beat, -0.33 - 0.03 * beat, speaking * 0.6 * intensity)
+        person.curves["head_pitch"] += 0.07 * listen * np.sin(2 * np.pi * 0.7 * t) ** 2
+        person.curves["twist"] += 0.06 * speaking * beat
+        person.curves["lean"] += 0.05 * speaking
+    return int(round(turn * a.fps))
+
+
+def _punch(a, b, t, duration, intensity):
+    hit = 0.45 * duration
+    guard = window(t, 0.2, duration - 0.4, 0.5)
+    head = 0.93 * b.body.height_m
+    strike = np.exp(-((t - hit) / (0.16 / intensity)) ** 2)
+    impact = np.array([*(b.xy + 0.36 * (a.xy - b.xy) / np.linalg.norm(a.xy - b.xy)), head - 0.05])
+    toward_b = np.array([*(b.xy - a.xy) / np.linalg.norm(b.xy - a.xy), 0.0])
+
+    def fist(ctx):
+        chamber = ctx.joint(a, "RightArm") + 0.2 * a.forward - 0.12 * Z_AXIS - 0.05 * a.left
+        return chamber + strike[:, None] * (impact - 0.5 * 0.05 * toward_b - chamber)
+
+    def block(ctx):
+        raised = ctx.joint(b, "LeftArm") + 0.22 * b.forward + 0.1 * Z_AXIS
+        up = smoothstep((t - (hit - 0.45)) / 0.3) * smoothstep((hit + 0.8 - t) / 0.4)
+        return raised + up[:, None] * (impact + 0.5 * 0.05 * toward_b - raised)
+    a.reach("Right", fist, guard)
+    a.gesture("Left", 0.22, 0.0, -0.05, guard)
+    b.reach("Left", block, guard, pole="out")
+    b.gesture("Right", 0.2, 0.05, -0.1, guard)
+    a.curves["lean"] += 0.12 * strike * intensity + 0.05 * guard
+    a.curves["twist"] += -0.25 * strike * intensity
+    recoil = smoothstep((t - hit) / 0.15) * smoothstep((hit + 0.9 - t) / 0.5)
+    b.curves["lean"] += -0.14 * recoil * intensity
+    b.curves["head_pitch"] += -0.1 * recoil
+    return int(round(hit * a.fps))
+
+
+def _slap(a, b, t, duration, intensity):
+    hit = 0.45 * duration
+    swing = window(t, 0.3, duration - 0.5, 0.4)
+    reach = np.exp(-((t - hit) / (0.2 / intensity)) ** 2)
+    cheek = _partner_point(b, "LCHEECK", SKIN_GAP_M, lambda ctx: -b.left)
+
+    def hand(ctx):
+        cocked = ctx.joint(a, "RightArm") + 0.15 * a.forward - 0.3 * a.left + 0.05 * Z_AXIS
+        return cocked + reach[:, None] * (cheek(ctx) - cocked)
+    a.reach("Right", hand, swing, pole="out")
+    a.curves["twist"] += 0.25 * swing - 0.45 * reach * intensity
+    after = smoothstep((t - hit) / 0.1) * smoothstep((hit + 1.0 - t) / 0.5)
+    b.curves["head_yaw"] += -0.5 * after * intensity
+    b.curves["lean"] += -0.06 * after
+    b.gesture("Left", 0.15, 0.02, 0.1, after * 0.8)
+    return int(round(hit * a.fps))
+
+
+def _push(a, b, t, duration, intensity):
+    hit = 0.45 * duration
+    reach = window(t, hit - 0.6, hit + 0.35, 0.45)
+    for side, marker in (("Right", "LBUST"), ("Left", "RBUSTLO")):
+        a.reach(side, _partner_point(b, marker, SKIN_GAP_M, lambda ctx: b.forward), reach)
+    shove = smoothstep((t - (hit - 0.15)) / 0.25) * smoothstep((hit + 1.1 - t) / 0.6)
+    a.curves["lean"] += 0.18 * reach * intensity
+    b.curves["lean"] += -0.2 * shove * intensity
+    b.curves["advance"] += -0.06 * shove * intensity
+    b.curves["head_pitch"] += -0.12 * shove
+    b.gesture("Left", 0.15, 0.2, -0.25, shove * 0.6)
+    b.gesture("Right", 0.15, 0.2, -0.25, shove * 0.6)
+    return int(round(hit * a.fps))
+
+
+def _dance(a, b, t, duration, intensity):
+    hold = window(t, 0.4, duration - 0.4, 0.6)
+    height = 0.55 * min(a.body.height_m, b.body.height_m)
+    sway = np.sin(2 * np.pi * 0.5 * (t - 0.4)) * hold
+    bounce = 0.5 * (1 - np.cos(2 * np.pi * 1.0 * (t - 0.4))) * hold
+    middle = 0.5 * (a.xy + b.xy)
+    lateral = np.array([*a.left[:2], 0.0])
+    for a_side, b_side, sign in (("Right", "Left", -1.0), ("Left", "Right", 1.0)):
+        def point(ctx, sign=sign):
+            base = np.array([*middle, 0.0]) + sign * 0.2 * lateral
+            shift = 0.06 * intensity * sway[:, None] * lateral
+            return base + shift + np.column_stack([np.zeros((len(t), 2)), height + 0.05 * bounce])
+        _palms_meet(a, b, a_side, b_side, point, hold)
+    for person, sign in ((a, 1.0), (b, -1.0)):
+        person.curves["sway"] += sign * 0.05 * intensity * sway
+        person.curves["dip"] += 0.03 * intensity * bounce
+        person.curves["roll"] += sign * 0.06 * sway
+        person.curves["head_roll"] += sign * 0.08 * sway
+    return int(round(0.5 * duration * a.fps))
+
+
+def _bow(a, b, t, duration, intensity):
+    for person, delay in ((a, 0.0), (b, 0.25)):
+        bend = window(t, 0.4 + delay, duration - 0.6 + delay, 0.8)
+        person.curves["lean"] += 0.75 * intensity * bend
+        person.curves["head_pitch"] += 0.25 * bend
+        person.curves["dip"] += 0.015 * bend
+        person.gesture("Right", 0.18, -0.02, -0.5, 0.6 * bend)
+        person.gesture("Left", 0.18, -0.02, -0.5, 0.6 * bend)
+    return int(round(0.5 * duration * a.fps))
+
+
+def _hold_hands(a, b, t, duration, intensity):
+    hold = window(t, 0.5, duration - 0.5, 0.7)
+    height = 0.45 * min(a.body.height_m, b.body.height_m)
+    swing = 0.12 * intensity * np.sin(2 * np.pi * 0.6 * t) * hold
+    middle = 0.5 * (a.xy + b.xy)
+
+    def point(ctx):
+        base = np.array([*middle, height]) + 0.06 * a.forward
+        return base + swing[:, None] * a.forward
+    _palms_meet(a, b, "Left", "Right", point, hold)
+    look = window(t, 1.2, duration - 1.0, 0.6)
+    a.curves["head_yaw"] += 0.35 * look
+    b.curves["head_yaw"] -= 0.35 * look
+    return int(round(0.5 * duration * a.fps))
+
+
+def _pat_shoulder(a, b, t, duration, intensity):
+    rest = window(t, 0.5, duration - 0.5, 0.7)
+    pats = 0.5 * (1 + np.cos(2 * np.pi * 1.6 * (t - 1.2))) * window(t, 1.2, duration - 1.0, 0.2)
+    shoulder = _partner_point(b, "LSHO", SKIN_GAP_M, lambda ctx: Z_AXIS)
+
+    def hand(ctx):
+        return shoulder(ctx) + (0.045 * intensity * (1 - pats) * window(t, 1.2, duration - 1.0, 0.2))[:, None] * Z_AXIS
+    a.reach("Right", hand, rest, pole="down")
+    a.curves["lean"] += 0.08 * rest
+    a.curves["head_roll"] += 0.08 * rest
+    b.curves["head_pitch"] += 0.3 * rest
+    b.curves["lean"] += 0.1 * rest
+    on = np.flatnonzero((rest > 0.999) & (pats > 0.999 - 1e-3))
+    return int(on[0]) if len(on) else int(round(0.5 * duration * a.fps))
+
+
+def _photo(a, b, t, duration, intensity):
+    pose = window(t, 0.5, duration - 0.5, 0.8)
+    a.gesture("Right", 0.5, 0.08, 0.22, pose)
+    a.reach("Left", _partner_point(b, "RBSH", SKIN_GAP_M, lambda ctx: -b.forward), pose, pole="back")
+    b.reach("Right", _partner_point(a, "LBAK", SKIN_GAP_M, lambda ctx: -a.forward), pose, pole="back")
+    b.gesture("Left", 0.25, 0.1, 0.05, pose * intensity)
+    a.curves["head_roll"] -= 0.15 * pose
+    b.curves["head_roll"] += 0.15 * pose
+    a.curves["head_yaw"] += 0.15 * pose
+    b.curves["head_yaw"] -= 0.2 * pose
+    return int(round(0.5 * duration * a.fps))
+
+
+_SCRIPTS = {"hug": _hug, "handshake": _handshake, "high_five": _high_five, "wave": _wave, "punch": _punch,
+            "slap": _slap, "push": _push, "dance": _dance, "bow": _bow, "hold_hands": _hold_hands,
+            "pat_shoulder": _pat_shoulder, "photo": _photo}
+
+#: Which palm touches what, per interaction: (person, side, target, gap, hold threshold on the reach weight).
+CONTACTS = {
+    "hug": [(0, "Right", "LBSH", HUG_GAP_M), (0, "Left", "RBSH", HUG_GAP_M),
+            (1, "Right", "LBAK", HUG_GAP_M), (1, "Left", "RBAK", HUG_GAP_M)],
+    "handshake": [(0, "Right", "palm:Right", PALM_GAP_M)],
+    "high_five": [(0, "Right", "palm:Right", PALM_GAP_M)],
+    "punch": [(0, "Right", "palm:Left", 0.05)],
+    "slap": [(0, "Right", "LCHEECK", SKIN_GAP_M)],
+    "push": [(0, "Right", "LBUST", SKIN_GAP_M), (0, "Left", "RBUSTLO", SKIN_GAP_M)],
+    "dance": [(0, "Right", "palm:Left", PALM_GAP_M), (0, "Left", "palm:Right", PALM_GAP_M)],
+    "hold_hands": [(0, "Left", "palm:Right", PALM_GAP_M)],
+    "pat_shoulder": [(0, "Right", "LSHO", SKIN_GAP_M)],
+    "photo": [(0, "Left", "RBSH", SKIN_GAP_M), (1, "Right", "LBAK", SKIN_GAP_M)],
+}
+
+
+def choreograph(spec, bodies, tempo: float, intensity: float, fps: float, rng: np.random.Generator) -> Choreography:
+    """Return both people's clean motion for a library interaction, in the canonical pair frame.
+
+    Parameters
+    ----------
+    spec : InteractionSpec
+    bodies : (BodyModel, BodyModel)
+        A (who stays) and B (who came to A).
+    tempo, intensity : float
+        From the order text (1 = neutral).
+    fps : float
+    rng : numpy.random.Generator
+        Idle phases and gesture rhythms.
+    """
+    duration = spec.duration_s / tempo
+    frames = int(round(duration * fps))
+    if spec.layout == "face":
+        xy, yaw = np.array([[0.0, 0.0], [spec.distance_m, 0.0]]), np.array([np.pi / 2, -np.pi / 2])
+    else:
+        xy, yaw = np.array([[0.0, 0.0], [0.0, spec.distance_m]]), np.array([np.pi / 2, np.pi / 2])
+    a, b = (_Person(bodies[k], xy[k], yaw[k], frames, fps, rng) for k in range(2))
+    t = a.t
+    script = _SCRIPTS.get(spec.name)
+    key = _talk(a, b, t, duration, intensity, rng) if script is None else script(a, b, t, duration, intensity)
+    key = int(np.clip(key if isinstance(key, (int, np.integer)) else round(key * fps), 0, frames - 1))
+    people = [a, b]
+    trunks = [p.trunk() for p in people]
+    ctx = _Context(people, trunks)
+    # Targets on the partner follow its arms' effect on its markers: a second pass.
+    for _ in range(2):
+        ctx.update(_solve_arms(people, ctx, trunks))
+    contacts = []
+    for person, side, target, gap in CONTACTS.get(spec.name, []):
+        weight = sum(w for _, w, _, _ in people[person].arms[side])
+        frames_on = np.flatnonzero(np.asarray(weight) >= 0.999)
+        if spec.name in ("high_five", "punch", "slap"):
+            frames_on = np.array([key])
+        elif spec.name == "pat_shoulder":
+            frames_on = frames_on[frames_on >= key][:1] if len(frames_on) else frames_on
+        if len(frames_on):
+            contacts.append(Contact(person, side, target, gap, frames_on))
+    rotations = [pose[0] for pose in ctx.poses]
+    roots = [pose[1] for pose in ctx.poses]
+    return Choreography(spec.name, fps, rotations, roots, [a.feet, b.feet], xy, yaw, contacts, key)
