@@ -311,7 +311,7 @@ def interaction(tasks, states, frames, scene, bodies, rng, aware: bool = True):
         ``interaction`` clip; the interaction clip's check records the matched interaction,
         its similarity and the worst contact error.
     """
-    from pipeline.motion.interaction import BLEND_FRAMES, choreograph, contact_errors
+    from pipeline.motion.interaction import BLEND_FRAMES, choreograph, contact_errors, enforce_contacts
     from pipeline.motion.interaction_library import match_interaction
     from pipeline.motion.placement import place, placed
 
@@ -348,6 +348,7 @@ def interaction(tasks, states, frames, scene, bodies, rng, aware: bool = True):
         planted = {side: rig.foot_world(side, np.repeat(last.feet[j][None], choreo.frames, axis=0),
                                         np.zeros(choreo.frames)) for j, side in enumerate(SIDES)}
         rotations[k] = rig.solve_legs(rotations[k], roots[k], planted)
+    rotations = enforce_contacts(bodies, rotations, roots, choreo.contacts)
     errors = contact_errors(bodies, rotations, roots, choreo.contacts)
     for k in range(2):
         end = State(rotations[k][-1].astype(np.float32), roots[k][-1].astype(np.float32), facing_of(yaw[k]),

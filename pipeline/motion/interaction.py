@@ -30,8 +30,11 @@ from pipeline.motion.pose import SIDES, X_AXIS, Y_AXIS, Z_AXIS, facing_of, rig_f
 PALM_GAP_M = 0.03
 #: Palm-to-skin distance when a hand rests on the partner's body (marker to palm centre), metres.
 SKIN_GAP_M = 0.02
-#: Palm centre to the partner's back in a hug: the fingers curl onto the back, metres.
+#: Palm centre to the partner's back or chest when the whole hand lies on it (hug, push, an arm
+#: around the shoulders): the fingers curl onto the body, metres.
 HUG_GAP_M = 0.045
+#: Palm centre to the chest in a push: the wrist stays straight, so the fingertips touch first, metres.
+PUSH_GAP_M = 0.08
 #: Frames over which the first frame blends in from the standing pose.
 BLEND_FRAMES = 8
 
@@ -245,7 +248,9 @@ def _solve_arms(people, ctx, trunks):
                             _pole(person, ctx, side, "down"))
             # Hands travel on an arc bulging outwards, not through whoever stands in between.
             sign = 1.0 if side == "Left" else -1.0
-            bulge = np.sin(np.pi * blend)[:, None] * (0.14 * sign * person.left + 0.05 * Z_AXIS)
+            behind = any(kind == "back" for _, _, kind, _ in specs)
+            away = -0.16 * person.forward if behind else 0.14 * sign * person.left
+            bulge = np.sin(np.pi * blend)[:, None] * (away + 0.05 * Z_AXIS)
             palm_goal = rest_palm + blend[:, None] * (goal - rest_palm) + bulge
             wrist = hand + (palm_goal - rest_palm)
             limb = f"{side.lower()}_arm"
@@ -428,7 +433,7 @@ def _push(a, b, t, duration, intensity):
     hit = 0.45 * duration
     reach = window(t, hit - 0.6, hit + 0.35, 0.45)
     for side, marker in (("Right", "LBUST"), ("Left", "RBUSTLO")):
-        a.reach(side, _partner_point(b, marker, SKIN_GAP_M, lambda ctx: b.forward), reach)
+        a.reach(side, _partner_point(b, marker, PUSH_GAP_M, lambda ctx: b.forward), reach)
     shove = smoothstep((t - (hit - 0.15)) / 0.25) * smoothstep((hit + 1.1 - t) / 0.6)
     a.curves["lean"] += 0.18 * reach * intensity
     b.curves["lean"] += -0.2 * shove * intensity
@@ -506,8 +511,8 @@ def _pat_shoulder(a, b, t, duration, intensity):
 def _photo(a, b, t, duration, intensity):
     pose = window(t, 0.5, duration - 0.5, 0.8)
     a.gesture("Right", 0.5, 0.08, 0.22, pose)
-    a.reach("Left", _partner_point(b, "RBSH", SKIN_GAP_M, lambda ctx: -b.forward), pose, pole="back")
-    b.reach("Right", _partner_point(a, "LBAK", SKIN_GAP_M, lambda ctx: -a.forward), pose, pole="back")
+    a.reach("Left", _partner_point(b, "RBSH", HUG_GAP_M, lambda ctx: -b.forward), pose, pole="back")
+    b.reach("Right", _partner_point(a, "LBAK", HUG_GAP_M, lambda ctx: -a.forward), pose, pole="back")
     b.gesture("Left", 0.25, 0.1, 0.05, pose * intensity)
     a.curves["head_roll"] -= 0.15 * pose
     b.curves["head_roll"] += 0.15 * pose
@@ -528,11 +533,11 @@ CONTACTS = {
     "high_five": [(0, "Right", "palm:Right", PALM_GAP_M)],
     "punch": [(0, "Right", "palm:Left", 0.05)],
     "slap": [(0, "Right", "LCHEECK", SKIN_GAP_M)],
-    "push": [(0, "Right", "LBUST", SKIN_GAP_M), (0, "Left", "RBUSTLO", SKIN_GAP_M)],
+    "push": [(0, "Right", "LBUST", PUSH_GAP_M), (0, "Left", "RBUSTLO", PUSH_GAP_M)],
     "dance": [(0, "Right", "palm:Left", PALM_GAP_M), (0, "Left", "palm:Right", PALM_GAP_M)],
     "hold_hands": [(0, "Left", "palm:Right", PALM_GAP_M)],
     "pat_shoulder": [(0, "Right", "LSHO", SKIN_GAP_M)],
-    "photo": [(0, "Left", "RBSH", SKIN_GAP_M), (1, "Right", "LBAK", SKIN_GAP_M)],
+    "photo": [(0, "Left", "RBSH", HUG_GAP_M), (1, "Right", "LBAK", HUG_GAP_M)],
 }
 
 
@@ -580,3 +585,43 @@ def choreograph(spec, bodies, tempo: float, intensity: float, fps: float, rng: n
     rotations = [pose[0] for pose in ctx.poses]
     roots = [pose[1] for pose in ctx.poses]
     return Choreography(spec.name, fps, rotations, roots, [a.feet, b.feet], xy, yaw, contacts, key)
+
+
+def enforce_contacts(bodies, rotations, roots, contacts, ramp: int = 6) -> list:
+    """Return rotations with each contact's palm moved onto its target on its frames, by arm IK.
+
+    The correction ramps in and out over ``ramp`` frames around the contact frames, so a
+    refinement that drifted a palm by a few centimetres does not leave a jump.
+
+    Parameters
+    ----------
+    bodies : (BodyModel, BodyModel)
+    rotations : list of (T, J, 4) float
+    roots : list of (T, 3) float
+    contacts : list of Contact
+    """
+    rotations = [np.array(r, dtype=np.float64) for r in rotations]
+    for contact in contacts:
+        k, other = contact.person, 1 - contact.person
+        body = bodies[k]
+        frames = len(roots[k])
+        distance = np.full(frames, np.inf)
+        for f in contact.frames:
+            distance = np.minimum(distance, np.abs(np.arange(frames) - f))
+        weight = smoothstep(1 - distance / (ramp + 1))
+        limb = f"{contact.side.lower()}_arm"
+        for _ in range(3):
+            world_other = forward_kinematics(bodies[other], rotations[other], roots[other])
+            target = contact_target(bodies[other], world_other, skin(bodies[other], world_other, "markers"),
+                                    contact.target)
+            world = forward_kinematics(body, rotations[k], roots[k])
+            palm = palm_points(body, world, contact.side)
+            if contact.target.startswith("palm:"):
+                away = palm - target
+            else:
+                # Outwards from the partner's chest (the marker's side of the body), never into it.
+                away = target - world_other[:, bodies[other].joint_index("Spine2"), :3, 3]
+            desired = target + contact.gap * away / np.maximum(np.linalg.norm(away, axis=1, keepdims=True), 1e-9)
+            wrist = world[:, body.joint_index(f"{contact.side}Hand"), :3, 3] + weight[:, None] * (desired - palm)
+            rotations[k] = two_bone_ik(body, rotations[k], roots[k], limb, wrist, keep_end_orientation=False)
+    return rotations

@@ -73,7 +73,7 @@ LIBRARY = (
                                      "one puts a hand on the other's shoulder", "one cheers the other up"),
                     0.62, "face", 4.0),
     InteractionSpec("photo", ("they take a photo together", "they take a selfie", "they pose for a picture together",
-                              "they take a picture of themselves"), 0.5, "side", 4.0),
+                              "they take a picture of themselves"), 0.6, "side", 4.0),
 )
 BY_NAME = {spec.name: spec for spec in LIBRARY}
 

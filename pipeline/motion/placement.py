@@ -27,6 +27,7 @@ import torch
 from pipeline.body.markers import FOOT_MARKER_INDICES
 from pipeline.body.quaternion import axis_angle_to_quat, quat_multiply
 from pipeline.motion.interaction import Choreography
+from pipeline.motion.pose import SIDES, rig_for
 
 #: Joints whose rotations the refinement may offset.
 REFINED_JOINTS = ("Hips", "Spine", "Spine1", "Spine2", "Neck", "Head", "LeftShoulder", "LeftArm", "LeftForeArm",
@@ -389,7 +390,7 @@ def placed(choreo: Choreography, placement: Placement, bodies) -> tuple[list, li
     """Return the choreography in the world: rotations, roots, standing xy (2, 2) and yaws (2,).
 
     Offsets are right-multiplied onto the refined joints' local rotations; the hips' world
-    rotation is turned by the heading.
+    rotation is turned by the heading; legs are solved again onto the placed, planted feet.
     """
     c, s = np.cos(placement.heading), np.sin(placement.heading)
     turn = np.array([[c, -s], [s, c]])
@@ -403,7 +404,12 @@ def placed(choreo: Choreography, placement: Placement, bodies) -> tuple[list, li
         local[:, 0] = quat_multiply(np.broadcast_to(turn_q, local[:, 0].shape), local[:, 0])
         root = np.array(choreo.roots[person], dtype=np.float64)
         root[:, :2] = root[:, :2] @ turn.T + placement.centre
-        rotations.append(local)
+        rig, feet = rig_for(bodies[person]), np.array(choreo.feet[person], dtype=np.float64)
+        feet[:, :2] = feet[:, :2] @ turn.T + placement.centre
+        feet[:, 2] += placement.heading
+        planted = {side: rig.foot_world(side, np.repeat(feet[k][None], len(root), axis=0), np.zeros(len(root)))
+                   for k, side in enumerate(SIDES)}
+        rotations.append(rig.solve_legs(local, root, planted))
         roots.append(root)
     xy = choreo.xy @ turn.T + placement.centre
     return rotations, roots, xy, choreo.yaw + placement.heading
