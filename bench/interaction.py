@@ -1,0 +1,218 @@
+"""Interaction benchmark: synthetic SDF scenes (paper Table 5), presets, speed, contact sheets.
+
+    .venv/bin/python bench/interaction.py                 # 52 synthetic scenes, w/o and w/ scene awareness
+    .venv/bin/python bench/interaction.py --scenes 13 --presets   # also every interaction in every preset
+    .venv/bin/python bench/interaction.py --sheets        # write stages/interactions/<name>.png
+
+Synthetic scenes (pipeline/motion/synthetic.py): per scene one library interaction (taking
+turns), A at the grid centre facing a random way, B 1.0-1.2 m in front; the hull of both
+standing bodies is kept free. HSP (A + B markers with SDF < 0 per frame) and HHP over the
+interaction clip, scene-unaware (natural placement, clean motion) against scene-aware
+(placement search + torch refinement + contact enforcement). Seconds per interaction are
+for the scene-aware path (choreography, placement, refinement), normalised to a 4 s clip.
+"""
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from pipeline.body.kinematics import forward_kinematics  # noqa: E402
+from pipeline.body.model import build_body  # noqa: E402
+from pipeline.body.skinning import skin  # noqa: E402
+from pipeline.metrics.physical import human_penetration, scene_penetration  # noqa: E402
+from pipeline.motion.interaction import choreograph, contact_errors, enforce_contacts  # noqa: E402
+from pipeline.motion.interaction_library import LIBRARY  # noqa: E402
+from pipeline.motion.placement import place, placed  # noqa: E402
+from pipeline.motion.synthetic import synthetic_scene  # noqa: E402
+from pipeline.motion.types import Motion  # noqa: E402
+from tests.interaction.scenarios import run_pair  # noqa: E402
+from tests.motion.conftest import preset_grid  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+
+COLOURS = ((0.2, 0.45, 0.85), (0.85, 0.3, 0.25))
+
+
+def pair_sheet(motions, bodies, path, title="", columns=6, scene=None, frames=None):
+    """Write a PNG: per sampled frame, the pair's proxy meshes from the side and from above."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.collections import PolyCollection
+
+    proxies = [skin(b, forward_kinematics(b, m.joint_rotations, m.root_translation), "proxy").astype(np.float64)
+               for m, b in zip(motions, bodies)]
+    count = min(len(p) for p in proxies)
+    samples = np.linspace(0, count - 1, columns).round().astype(int) if frames is None else np.asarray(frames)
+    pelvis = [m.root_translation[:, :2].astype(np.float64) for m in motions]
+    axis = pelvis[1][samples[len(samples) // 2]] - pelvis[0][samples[len(samples) // 2]]
+    axis = axis / max(np.linalg.norm(axis), 1e-9)
+    depth_axis = np.array([-axis[1], axis[0]])
+    centre = 0.5 * (pelvis[0][samples].mean(0) + pelvis[1][samples].mean(0))
+    figure, axes = plt.subplots(2, len(samples), figsize=(2.6 * len(samples), 6.2),
+                                gridspec_kw={"height_ratios": [1.6, 1]})
+    for column, frame in enumerate(samples):
+        side, top = axes[0, column], axes[1, column]
+        polys, colours, depths, top_polys, top_colours, heights = [], [], [], [], [], []
+        for k, (proxy, body) in enumerate(zip(proxies, bodies)):
+            tri = proxy[frame][body.proxy_faces]
+            rel = tri[..., :2] - centre
+            u, d = rel @ axis, rel @ depth_axis
+            normal = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+            normal /= np.maximum(np.linalg.norm(normal, axis=1, keepdims=True), 1e-12)
+            light = 0.45 + 0.55 * np.abs(normal @ np.array([0.3, -0.5, 0.8]) / np.linalg.norm([0.3, -0.5, 0.8]))
+            polys += list(np.stack([u, tri[..., 2]], axis=-1))
+            colours += [tuple(np.clip(np.array(COLOURS[k]) * l, 0, 1)) for l in light]
+            depths += list(d.mean(axis=1))
+            top_polys += list(np.stack([u, d], axis=-1))
+            top_colours += [tuple(np.clip(np.array(COLOURS[k]) * l, 0, 1)) for l in light]
+            heights += list(tri[..., 2].mean(axis=1))
+        order = np.argsort(-np.asarray(depths))
+        side.add_collection(PolyCollection([polys[i] for i in order], facecolors=[colours[i] for i in order],
+                                           edgecolors="none"))
+        order = np.argsort(np.asarray(heights))
+        top.add_collection(PolyCollection([top_polys[i] for i in order], facecolors=[top_colours[i] for i in order],
+                                          edgecolors="none"))
+        if scene is not None:
+            _scene_slices(side, top, scene, centre, axis, depth_axis)
+        side.set_xlim(-1.2, 1.2), side.set_ylim(-0.05, 2.1)
+        top.set_xlim(-1.2, 1.2), top.set_ylim(-0.8, 0.8)
+        for ax in (side, top):
+            ax.set_aspect("equal")
+            ax.set_xticks([]), ax.set_yticks([])
+        side.axhline(0, color="0.4", lw=0.8)
+        side.set_title(f"frame {frame}", fontsize=8)
+    figure.suptitle(title, fontsize=10)
+    figure.tight_layout()
+    figure.savefig(path, dpi=80, metadata={"Software": None})
+    plt.close(figure)
+    return path
+
+
+def _scene_slices(side, top, scene, centre, axis, depth_axis):
+    """Grey where the scene is solid: a vertical slice through the pair and a horizontal one at 0.6 m."""
+    u = np.linspace(-1.2, 1.2, 97)
+    z = np.linspace(0.02, 2.1, 84)
+    d = np.linspace(-0.8, 0.8, 65)
+    for ax, grid, extent in ((side, np.stack(np.meshgrid(u, z, indexing="xy"), -1), (-1.2, 1.2, 0.02, 2.1)),
+                             (top, np.stack(np.meshgrid(u, d, indexing="xy"), -1), (-1.2, 1.2, -0.8, 0.8))):
+        if ax is side:
+            world = np.column_stack([(centre + grid[..., 0].reshape(-1, 1) * axis), grid[..., 1].reshape(-1)])
+        else:
+            xy = centre + grid[..., 0].reshape(-1, 1) * axis + grid[..., 1].reshape(-1, 1) * depth_axis
+            world = np.column_stack([xy, np.full(len(xy), 0.6)])
+        solid = (scene.sdf.query(world) < 0).reshape(grid.shape[:2])
+        ax.imshow(np.where(solid, 0.55, 1.0), extent=extent, origin="lower", cmap="gray", vmin=0, vmax=1,
+                  zorder=-1, alpha=0.8)
+
+
+def _pair_metrics(bodies, rotations, roots, scene):
+    worlds = [forward_kinematics(b, r, t) for b, r, t in zip(bodies, rotations, roots)]
+    hsp = sum(scene_penetration(skin(b, w, "markers"), scene.sdf) for b, w in zip(bodies, worlds))
+    proxies = [skin(b, w, "proxy") for b, w in zip(bodies, worlds)]
+    return hsp, human_penetration(proxies[0], bodies[0].proxy_faces, proxies[1], bodies[1].proxy_faces)
+
+
+def synthetic_benchmark(bodies, scenes: int, seed: int = 0) -> dict:
+    """Return mean HSP/HHP without and with scene awareness over ``scenes`` synthetic scenes, and timings."""
+    rows = []
+    for index in range(scenes):
+        rng = np.random.default_rng([seed, index])
+        spec = LIBRARY[index % len(LIBRARY)]
+        choreo = choreograph(spec, bodies, 1.0, 1.0, 30.0, rng)
+        yaw = rng.uniform(-np.pi, np.pi)
+        xy_a = np.zeros(2)
+        radius, angle = rng.uniform(1.0, 1.2), yaw + rng.uniform(-np.pi / 2, np.pi / 2)
+        xy_b = xy_a + radius * np.array([np.cos(angle), np.sin(angle)])
+        # The conditioning frames: both standing where the interaction begins.
+        standing = []
+        for k, xy in enumerate((xy_a, xy_b)):
+            toward = (xy_b if k == 0 else xy_a) - xy
+            turn = np.arctan2(toward[1], toward[0]) - np.pi / 2
+            c, s = np.cos(turn), np.sin(turn)
+            world = forward_kinematics(bodies[k], choreo.rotations[k][:1], choreo.roots[k][:1])
+            markers = skin(bodies[k], world, "markers")[0].astype(np.float64) - np.r_[choreo.xy[k], 0.0]
+            markers[:, :2] = markers[:, :2] @ np.array([[c, -s], [s, c]]).T + xy
+            standing.append(markers)
+        points = np.concatenate(standing)
+        pelvis = np.r_[xy_a, choreo.roots[0][0, 2]]
+        scene, info = synthetic_scene(rng, pelvis, points, float(points[:, 2].max()))
+        result = {"interaction": spec.name, "objects": info["objects"]}
+        for aware in (False, True):
+            started = time.perf_counter()
+            placement = place(bodies, choreo, scene, xy_a, xy_b, aware=aware)
+            rotations, roots, _, _ = placed(choreo, placement, bodies)
+            if aware:
+                rotations = enforce_contacts(bodies, rotations, roots, choreo.contacts)
+            seconds = time.perf_counter() - started
+            hsp, hhp = _pair_metrics(bodies, rotations, roots, scene)
+            errors = contact_errors(bodies, rotations, roots, choreo.contacts)
+            key = "aware" if aware else "unaware"
+            result[key] = {"HSP": hsp, "HHP": hhp, "contact_error_m": max(errors) if errors else 0.0,
+                           "seconds": seconds, "seconds_per_4s": seconds * 4.0 / (choreo.frames / 30.0)}
+        rows.append(result)
+        print(json.dumps(result), file=sys.stderr, flush=True)
+    summary = {}
+    for key in ("unaware", "aware"):
+        summary[key] = {metric: float(np.mean([r[key][metric] for r in rows]))
+                        for metric in ("HSP", "HHP", "contact_error_m", "seconds_per_4s")}
+    summary["HSP_ratio"] = summary["unaware"]["HSP"] / max(summary["aware"]["HSP"], 1e-9)
+    return {"scenes": scenes, "summary": summary, "rows": rows}
+
+
+def preset_table(bodies) -> list:
+    """Return HSP/HHP/contact error of every interaction in every preset, started next to furniture."""
+    rows = []
+    for preset in ("living_room", "bedroom", "cafe"):
+        grid = preset_grid(preset)
+        for index, spec in enumerate(LIBRARY):
+            started = time.perf_counter()
+            _, check, metrics = run_pair(spec.phrasings[0], grid, bodies, seed=100 + index)
+            rows.append({"preset": preset, "interaction": spec.name, **{k: round(v, 4) for k, v in metrics.items()},
+                         "seconds": round(time.perf_counter() - started, 2)})
+            print(json.dumps(rows[-1]), file=sys.stderr, flush=True)
+    return rows
+
+
+def write_sheets(bodies, out_dir: Path) -> list:
+    """Write one contact sheet per interaction, the pair started next to living-room furniture."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    grid = preset_grid("living_room")
+    paths = []
+    for index, spec in enumerate(LIBRARY):
+        clips, check, metrics = run_pair(spec.phrasings[0], grid, bodies, seed=200 + index)
+        frames = min(c.frames for c in clips)
+        interaction_frames = min(c.segments[-1].end - c.segments[-1].start for c in clips)
+        samples = np.linspace(frames - interaction_frames, frames - 1, 7).round().astype(int)
+        title = (f"{spec.name}: \"{spec.phrasings[0]}\"  HSP {metrics['HSP']:.3f}  HHP {metrics['HHP']:.4f}  "
+                 f"contact error {100 * metrics['contact_error_m']:.1f} cm  (grey: scene slices)")
+        motions = [Motion(30.0, c.root_translation[:frames], c.joint_rotations[:frames]) for c in clips]
+        paths.append(pair_sheet(motions, bodies, out_dir / f"{spec.name}.png", title, scene=grid, frames=samples))
+    return paths
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--scenes", type=int, default=52)
+    parser.add_argument("--presets", action="store_true", help="every interaction in every preset")
+    parser.add_argument("--sheets", action="store_true", help="write stages/interactions/<name>.png")
+    args = parser.parse_args()
+    bodies = (build_body(0.0, 1), build_body(1.0, 2))
+    report = {}
+    if args.scenes:
+        report["synthetic"] = synthetic_benchmark(bodies, args.scenes)
+        report["synthetic"].pop("rows")
+    if args.presets:
+        report["presets"] = preset_table(bodies)
+    if args.sheets:
+        report["sheets"] = [str(p.relative_to(ROOT)) for p in write_sheets(bodies, ROOT / "stages" / "interactions")]
+    print(json.dumps(report, indent=1))
+
+
+if __name__ == "__main__":
+    main()
