@@ -30,7 +30,7 @@ from pipeline.augment.timeline import Timeline
 from pipeline.body.kinematics import forward_kinematics, heading
 from pipeline.body.skinning import skin
 from pipeline.errors import SceneError
-from pipeline.metrics.physical import WINDING_INSIDE, human_penetration, winding_numbers
+from pipeline.metrics.physical import HHP_STRIDE, WINDING_INSIDE, winding_numbers
 from pipeline.motion.pose import slerp, yaw_of
 
 RUN_SCORE = 0.1
@@ -41,6 +41,8 @@ MAX_WARPS = 40
 DETOUR_OFFSETS_M = (0.5, 0.8)
 #: A detour walk may be played at most this much faster to fit its clip.
 MAX_DETOUR_SPEEDUP = 1.5
+#: Candidates are screened on every this many frames before being scored on all.
+SCREEN_STRIDE = 6
 
 
 def resample(rotations, root, source) -> tuple[np.ndarray, np.ndarray]:
@@ -98,46 +100,51 @@ class Scorer:
         self.timelines = dict(timelines)
         self.frames = max(t.frames for t in timelines.values())
         self.pairs = list(itertools.combinations(sorted(timelines), 2))
-        self.proxies = {name: self._proxy(t, 0, self.frames) for name, t in timelines.items()}
+        everything = np.arange(self.frames)
+        self.proxies = {name: self._proxy(t, everything) for name, t in timelines.items()}
         masks = {name: t.interaction_mask(max(self.frames, t.frames))[:self.frames] for name, t in timelines.items()}
         self.valid = {(a, b): ~(masks[a] | masks[b]) for a, b in self.pairs}
-        self.scores = {(a, b): self._scores(a, b, self.proxies, 0, self.frames) for a, b in self.pairs}
+        self.scores = {(a, b): self._scores(a, b, self.proxies[a], self.proxies[b], everything) for a, b in self.pairs}
 
-    def _proxy(self, timeline: Timeline, start: int, end: int) -> np.ndarray:
-        frames = np.minimum(np.arange(start, end), timeline.frames - 1)
+    def _proxy(self, timeline: Timeline, frames) -> np.ndarray:
+        frames = np.minimum(frames, timeline.frames - 1)
         body = self.bodies[timeline.name]
         return skin(body, forward_kinematics(body, timeline.rotations[frames], timeline.root[frames]), "proxy")
 
-    def _scores(self, a, b, proxies, start, end) -> np.ndarray:
-        scores = np.zeros(end - start)
-        frames = start + np.flatnonzero(self.valid[(a, b)][start:end])
-        scores[frames - start] = frame_scores(proxies[a][frames], self.bodies[a].proxy_faces,
-                                              proxies[b][frames], self.bodies[b].proxy_faces)
+    def _scores(self, a, b, proxy_a, proxy_b, frames) -> np.ndarray:
+        """Scores at ``frames`` (proxies given at those frames); unscored frames are 0."""
+        scores = np.zeros(len(frames))
+        valid = np.flatnonzero(self.valid[(a, b)][frames])
+        scores[valid] = frame_scores(proxy_a[valid], self.bodies[a].proxy_faces, proxy_b[valid], self.bodies[b].proxy_faces)
         return scores
 
     def total(self) -> float:
         """Return the summed per-frame penetration over all pairs and scored frames, m²."""
         return float(sum(scores.sum() for scores in self.scores.values()))
 
-    def trial(self, changed: dict[str, Timeline], start: int, end: int) -> tuple[float, dict, dict]:
-        """Return (total, proxies, new pair scores on the range) if ``changed`` timelines replaced the current ones on ``[start, end)``."""
-        proxies = dict(self.proxies)
-        for name, timeline in changed.items():
-            proxies[name] = self.proxies[name].copy()
-            proxies[name][start:end] = self._proxy(timeline, start, end)
-        total, updated = self.total(), {}
-        for pair in self.pairs:
-            if set(pair) & set(changed):
-                part = self._scores(*pair, proxies, start, end)
-                total += part.sum() - self.scores[pair][start:end].sum()
-                updated[pair] = part
-        return float(total), proxies, updated
+    def trial(self, changed: dict[str, Timeline], start: int, end: int, stride: int = 1) -> tuple[float, dict, dict]:
+        """Return how the total would change if ``changed`` timelines replaced the current ones on ``[start, end)``.
+
+        Returns (change of the total over the frames looked at, proxies there, new pair
+        scores there). ``stride > 1`` looks at every ``stride``-th frame only: a screen.
+        """
+        frames = np.arange(start, end, stride)
+        proxies = {name: self.proxies[name][frames] for name in self.timelines}
+        proxies.update({name: self._proxy(timeline, frames) for name, timeline in changed.items()})
+        change, updated = 0.0, {}
+        for a, b in self.pairs:
+            if {a, b} & set(changed):
+                part = self._scores(a, b, proxies[a], proxies[b], frames)
+                change += part.sum() - self.scores[(a, b)][frames].sum()
+                updated[(a, b)] = part
+        return float(change), proxies, updated
 
     def accept(self, changed: dict[str, Timeline], proxies: dict, updated: dict, start: int, end: int) -> None:
-        """Make a tried change current (``proxies`` and ``updated`` as :meth:`trial` returned them)."""
+        """Make a change current (``proxies`` and ``updated`` from :meth:`trial` with stride 1)."""
         for name, timeline in changed.items():
             self.timelines[name] = timeline
-            self.proxies[name] = proxies[name]
+            self.proxies[name] = self.proxies[name].copy()
+            self.proxies[name][start:end] = proxies[name]
         for pair, part in updated.items():
             self.scores[pair] = self.scores[pair].copy()
             self.scores[pair][start:end] = part
@@ -152,11 +159,13 @@ class Scorer:
         return sorted(found, key=lambda run: (run[1], run[0]))
 
     def hhp(self, pair) -> float:
-        """Return the HHP metric of a pair over its scored (non-interaction) frames."""
-        a, b = pair
-        valid = self.valid[pair]
-        return human_penetration(self.proxies[a][valid], self.bodies[a].proxy_faces,
-                                 self.proxies[b][valid], self.bodies[b].proxy_faces)
+        """Return the HHP metric of a pair over its scored (non-interaction) frames.
+
+        ``human_penetration`` over those frames with its stride, from the per-frame scores.
+        """
+        sampled = self.scores[pair][self.valid[pair]][::HHP_STRIDE]
+        positive = sampled[sampled > 0]
+        return float(positive.mean()) if len(positive) else 0.0
 
     def summary(self) -> dict:
         """Return ``{"A-B": {"HHP", "penetration_m2", "colliding_frames"}}`` per pair."""
@@ -260,19 +269,25 @@ def _detours(scorer: Scorer, pair, s: int, e: int, walkable, fps: float, rng_fac
 
 
 def _improve(scorer: Scorer, candidates) -> dict | None:
-    """Apply the candidate that lowers the total most, if any lowers it; return its description."""
-    current, best = scorer.total(), None
+    """Apply the candidate that lowers the total most, if any lowers it; return its description.
+
+    Each candidate is first screened on every ``SCREEN_STRIDE``-th frame; only those that
+    lower the total there are scored on every frame.
+    """
+    best = None
     for changed, start, end, description in candidates:
-        total, proxies, updated = scorer.trial(changed, start, end)
-        if total < current - 1e-9 and (best is None or total < best[0]):
-            best = (total, changed, proxies, updated, start, end, description)
-            if total <= 0.0:  # nothing left to gain
+        if scorer.trial(changed, start, end, SCREEN_STRIDE)[0] >= 0.0:
+            continue
+        change, proxies, updated = scorer.trial(changed, start, end)
+        if change < -1e-9 and (best is None or change < best[0]):
+            best = (change, changed, proxies, updated, start, end, description)
+            if scorer.total() + change <= 0.0:  # nothing left to gain
                 break
     if best is None:
         return None
-    total, changed, proxies, updated, start, end, description = best
+    change, changed, proxies, updated, start, end, description = best
     scorer.accept(changed, proxies, updated, start, end)
-    return {**description, "penetration_m2": round(total, 6)}
+    return {**description, "penetration_m2": round(scorer.total(), 6)}
 
 
 def revise(timelines: dict[str, Timeline], bodies: dict, fps: float, walkable=None, rng_factory=None) -> tuple[dict, dict]:

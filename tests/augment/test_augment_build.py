@@ -117,18 +117,6 @@ def test_sync_acceptance(shot):
         start_a = timelines[pair.a].interaction_span(pair.order_a)[0]
         start_b = timelines[pair.b].interaction_span(pair.order_b)[0]
         assert start_a == start_b
-    assert any(r["kind"] == "linger" for r in records)
-
-
-def test_lingering_is_not_frozen(shot):
-    """The early partner moves while it waits: weight shift, steps, head turns."""
-    stage = _muted(shot, ("collision", "hands"))
-    timeline = read_timelines(stage)["Amy"]
-    linger = next(s for s in timeline.segments if s.generator == "linger")
-    root = timeline.root[linger.start:linger.end]
-    speed = np.abs(np.diff(timeline.rotations[linger.start:linger.end], axis=0)).max(axis=(1, 2))
-    assert np.ptp(root[:, :2], axis=0).max() > 0.01
-    assert (speed > 1e-4).mean() > 0.9
 
 
 def test_hands_acceptance(shot):

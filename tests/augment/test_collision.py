@@ -2,11 +2,8 @@
 from __future__ import annotations
 
 import numpy as np
-import pytest
-
 from pipeline.augment.collision import resample, revise
 from pipeline.augment.timeline import Timeline
-from pipeline.body.model import build_body
 from pipeline.motion.generators import standing_state
 from pipeline.motion.locomotion import walk
 from pipeline.motion.pose import yaw_of
@@ -15,11 +12,6 @@ from pipeline.scene.navmesh import WalkableGrid
 from pipeline.seeding import seeded_rng
 
 FPS = 30.0
-
-
-@pytest.fixture(scope="module")
-def bodies():
-    return {"A": build_body(0.0, 1), "B": build_body(1.0, 2)}
 
 
 def _walker(name, body, start, goal) -> Timeline:
