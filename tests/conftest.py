@@ -70,10 +70,11 @@ def subtree(layer: Sdf.Layer, *paths: str) -> Sdf.Layer:
     return out
 
 
-def composed_without(shot_path: Path, layer_path: Path) -> Usd.Stage:
-    """Return the shot's composed stage with ``layer_path`` muted, as usdview's mute does."""
+def composed_without(shot_path: Path, *layer_paths: Path) -> Usd.Stage:
+    """Return the shot's composed stage with ``layer_paths`` muted, as usdview's mute does."""
     stage = Usd.Stage.Open(str(shot_path))
-    stage.MuteLayer(str(Path(layer_path).resolve()))
+    for layer_path in layer_paths:
+        stage.MuteLayer(str(Path(layer_path).resolve()))
     return stage
 
 

@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 from pxr import Sdf, Usd, UsdGeom, UsdSkel
 
-from tests.conftest import composed_without, copy_shot, layer_stack, subtree
+from tests.conftest import composed_without, copy_shot, subtree
 
 
 def test_every_character_is_a_bound_skeleton(paper_shot):
@@ -58,7 +58,8 @@ def test_muting_the_cast_removes_the_characters(paper_shot):
 
 
 def test_cast_layer_matches_golden(paper_shot, golden):
-    golden(subtree(layer_stack(paper_shot), "/Shot/Cast"), "cast_living_room", root=str(paper_shot.parent))
+    layer = Sdf.Layer.OpenAsAnonymous(str(paper_shot.with_name("shot.layers") / "cast.usda"))
+    golden(subtree(layer, "/Shot/Cast"), "cast_living_room", root=str(paper_shot.parent))
 
 
 def test_cast_passes_check(paper_shot, cli):

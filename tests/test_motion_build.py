@@ -30,7 +30,9 @@ def test_each_clip_layer_alone_is_a_skel_animation(paper_shot):
 
 def test_muting_a_timeline_leaves_the_rest_pose(paper_shot):
     layers = paper_shot.with_name("shot.layers")
-    stage = composed_without(paper_shot, layers / "motion" / "Jack.usda")
+    # The override layers above re-author whole arrays, so they are muted too.
+    overrides = [layers / f"{name}.usda" for name in ("sync", "collision", "hands")]
+    stage = composed_without(paper_shot, layers / "motion" / "Jack.usda", *overrides)
     anim = UsdSkel.Animation(stage.GetPrimAtPath("/Shot/Cast/Jack/Anim"))
     assert anim.GetRotationsAttr().GetNumTimeSamples() == 0
     amy = UsdSkel.Animation(stage.GetPrimAtPath("/Shot/Cast/Amy/Anim"))
