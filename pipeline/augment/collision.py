@@ -239,8 +239,14 @@ def _detours(scorer: Scorer, pair, s: int, e: int, walkable, fps: float, rng_fac
             continue
         lateral = np.array([-direction[1], direction[0]]) / np.linalg.norm(direction)
         away = -np.sign(np.dot(lateral, scorer.timelines[other].root[min(middle, scorer.timelines[other].frames - 1), :2] - here)) or 1.0
-        start_xy, goal_xy = timeline.root[clip.start, :2], timeline.root[clip.end - 1, :2]
-        world_end = forward_kinematics(body, timeline.rotations[clip.end - 1][None], timeline.root[clip.end - 1][None])
+        # walk again only between the goals around the collision, so every goal check still holds
+        goals = [c["frame"] for c in timeline.checks if c["kind"] == "goal" and clip.start <= c["frame"] < clip.end]
+        first = max([clip.start] + [f + 1 for f in goals if f < middle])
+        last = min([clip.end] + [f + 1 for f in goals if f >= middle])
+        if last - first < 10:
+            continue
+        start_xy, goal_xy = timeline.root[first, :2], timeline.root[last - 1, :2]
+        world_end = forward_kinematics(body, timeline.rotations[last - 1][None], timeline.root[last - 1][None])
         final_yaw = float(yaw_of(heading(body, world_end)[0]))
         for side, offset in itertools.product((away, -away), DETOUR_OFFSETS_M):
             waypoint = here + side * offset * lateral
@@ -250,22 +256,22 @@ def _detours(scorer: Scorer, pair, s: int, e: int, walkable, fps: float, rng_fac
                 path = np.vstack([find_path(walkable, start_xy, waypoint), find_path(walkable, waypoint, goal_xy)[1:]])
             except SceneError:  # no route through this waypoint: try the next one
                 continue
-            start_state = _state_of(body, timeline.rotations[clip.start], timeline.root[clip.start])
+            start_state = _state_of(body, timeline.rotations[first], timeline.root[first])
             detour = walk(body, start_state, path, fps, rng_factory(mover, clip.order_index), final_yaw=final_yaw)
-            length = clip.end - clip.start
+            length = last - first
             if detour.frames > MAX_DETOUR_SPEEDUP * length:
                 continue
             rotations, root = resample(detour.joint_rotations.astype(np.float64), detour.root_translation.astype(np.float64),
                                        np.linspace(0, detour.frames - 1, length))
             all_rotations, all_root = timeline.rotations.copy(), timeline.root.copy()
-            all_rotations[clip.start:clip.end], all_root[clip.start:clip.end] = rotations, root
-            if clip.end + 4 < timeline.frames:
-                all_rotations, all_root = _buffer(all_rotations, all_root, clip.end, 4)
+            all_rotations[first:last], all_root[first:last] = rotations, root
+            if last + 4 < timeline.frames:
+                all_rotations, all_root = _buffer(all_rotations, all_root, last, 4)
             changed = Timeline(mover, all_rotations, all_root, timeline.segments, timeline.orders,
                                timeline.order_frames, timeline.checks)
-            yield ({mover: changed}, clip.start, min(clip.end + 4, timeline.frames),
+            yield ({mover: changed}, first, min(last + 4, timeline.frames),
                    {"kind": "detour", "character": mover, "waypoint": [round(float(v), 3) for v in waypoint],
-                    "frames": [clip.start, clip.end], "run": [s, e]})
+                    "frames": [first, last], "run": [s, e]})
 
 
 def _improve(scorer: Scorer, candidates) -> dict | None:
