@@ -51,6 +51,7 @@ def check_shot(shot: Shot, sheet: Path | None = None, thresholds: dict | None = 
     thresholds : dict, optional
         ``{metric: ("max"|"min", value)}`` overriding the physical metric limits.
     """
+    from pipeline.augment.report import check_augment
     from pipeline.scene.load import check_scene
 
     stage = Usd.Stage.Open(str(shot.path))
@@ -64,9 +65,12 @@ def check_shot(shot: Shot, sheet: Path | None = None, thresholds: dict | None = 
     result.facts["scene"] = facts
     if stage.GetPrimAtPath("/Shot/Orders"):
         result.errors += check_orders(stage)
-    if any(prim.GetAttribute("crafter:motionChecks")
-           for prim in stage.GetPrimAtPath("/Shot/Orders").GetChildren()) if stage.GetPrimAtPath("/Shot/Orders") else False:
+    orders = stage.GetPrimAtPath("/Shot/Orders")
+    if orders and any(prim.GetAttribute("crafter:motionChecks") for prim in orders.GetChildren()):
         result.errors += check_motion(shot, stage, result, sheet, thresholds)
+        facts, warnings = check_augment(stage)
+        result.facts.update(facts)
+        result.warnings += warnings
     elif sheet is not None:
         result.warnings.append("no motion yet: no contact sheet written")
     return result

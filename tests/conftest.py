@@ -11,6 +11,7 @@ from pipeline.cli import main
 from pipeline.usdio.diff import diff_layers
 
 GOLDEN_DIR = Path(__file__).parent / "golden"
+QUICK_PLOT = "Jack walks to the window."
 
 
 def pytest_addoption(parser):
@@ -80,14 +81,18 @@ def composed_without(shot_path: Path, *layer_paths: Path) -> Usd.Stage:
 
 @pytest.fixture(scope="session")
 def built_shots(tmp_path_factory):
-    """Build one shot per preset once per session; return {preset: shot path}."""
+    """Build one shot per preset once per session; return {preset: shot path}.
+
+    One character and one walk keep these builds quick; the two-character paper shot
+    (``paper_shot``) exercises interactions, sync and collision.
+    """
     root = tmp_path_factory.mktemp("shots")
     built = {}
 
     def get(preset: str) -> Path:
         if preset not in built:
             path = root / preset / "shot.usda"
-            assert main(["new", str(path), "--scene", preset, "--cast", "Jack:male,Amy:female"]) == 0
+            assert main(["new", str(path), "--scene", preset, "--plot", QUICK_PLOT, "--cast", "Jack:male"]) == 0
             assert main(["build", str(path)]) == 0
             built[preset] = path
         return built[preset]

@@ -15,7 +15,7 @@ from pxr import Usd, UsdGeom, UsdSemantics
 from pipeline.graph import build
 from pipeline.scene.load import load_scene_grid
 from pipeline.shot import Shot
-from tests.conftest import composed_without, copy_shot, layer_stack, subtree
+from tests.conftest import QUICK_PLOT, composed_without, copy_shot, layer_stack, subtree
 
 PRESET_LABELS = {
     "living_room": {"sofa", "armchair", "coffee_table", "tv", "bookshelf", "door", "window", "plant", "lamp"},
@@ -98,7 +98,7 @@ def test_rebuild_skips_and_is_fast(built_shots, tmp_path):
 
 def test_same_seed_same_bytes(cli, tmp_path, built_shots):
     shot = tmp_path / "again" / "shot.usda"
-    assert cli("new", shot, "--scene", "bedroom", "--cast", "Jack:male,Amy:female")[0] == 0
+    assert cli("new", shot, "--scene", "bedroom", "--plot", QUICK_PLOT, "--cast", "Jack:male")[0] == 0
     assert cli("build", shot)[0] == 0
     reference = built_shots("bedroom")
     assert _files(shot.with_name("shot.layers")) == _files(reference.with_name("shot.layers"))
@@ -113,7 +113,7 @@ def test_kill_during_build_then_resume_gives_same_bytes(tmp_path, built_shots):
     build_seconds = 2.0 + sum(entry["seconds"] for entry in log.values())
     command = [sys.executable, "-m", "pipeline.cli"]
     shot = tmp_path / "shot.usda"
-    subprocess.run(command + ["new", str(shot), "--scene", "bedroom", "--cast", "Jack:male,Amy:female"],
+    subprocess.run(command + ["new", str(shot), "--scene", "bedroom", "--plot", QUICK_PLOT, "--cast", "Jack:male"],
                    check=True)
     for fraction in (0.15, 0.35, 0.55, 0.75, 0.95):
         process = subprocess.Popen(command + ["build", str(shot), "--force"], stdout=subprocess.DEVNULL,
@@ -177,7 +177,8 @@ def _glb(path: Path, with_floor: bool = True) -> Path:
 
 def test_user_glb_scene_builds_and_labels(cli, tmp_path):
     shot = tmp_path / "shot.usda"
-    assert cli("new", shot, "--scene", _glb(tmp_path / "room.glb"))[0] == 0
+    assert cli("new", shot, "--scene", _glb(tmp_path / "room.glb"), "--plot", "Jack sits on the sofa.",
+               "--cast", "Jack:male")[0] == 0
     code, _, err = cli("build", shot)
     assert code == 0, err
     grid = load_scene_grid(Usd.Stage.Open(str(shot)))
