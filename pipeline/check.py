@@ -63,9 +63,9 @@ def check_shot(shot: Shot, sheet: Path | None = None, thresholds: dict | None = 
     scene_errors, facts = check_scene(stage)
     result.errors += scene_errors
     result.facts["scene"] = facts
-    if stage.GetPrimAtPath("/Shot/Orders"):
-        result.errors += check_orders(stage)
     orders = stage.GetPrimAtPath("/Shot/Orders")
+    if orders:
+        result.errors += check_orders(stage)
     if orders and any(prim.GetAttribute("crafter:motionChecks") for prim in orders.GetChildren()):
         result.errors += check_motion(shot, stage, result, sheet, thresholds)
         facts, warnings = check_augment(stage)
