@@ -146,7 +146,7 @@ def synthetic_benchmark(bodies, scenes: int, seed: int = 0) -> dict:
         for aware in (False, True):
             started = time.perf_counter()
             placement = place(bodies, choreo, scene, xy_a, xy_b, aware=aware)
-            rotations, roots, _, _ = placed(choreo, placement, bodies)
+            rotations, roots, _, _ = placed(placement, bodies)
             if aware:
                 rotations = enforce_contacts(bodies, rotations, roots, choreo.contacts)
             seconds = time.perf_counter() - started

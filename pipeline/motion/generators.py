@@ -327,7 +327,7 @@ def interaction(tasks, states, frames, scene, bodies, rng, aware: bool = True):
                     final_yaw=float(yaw_of(states[0].xy - goal)))
     choreo = choreograph(match.spec, bodies, match.tempo, match.intensity, fps, rng)
     placement = place(bodies, choreo, scene, states[0].xy, goal, aware=aware)
-    rotations, roots, xy, yaw = placed(choreo, placement, bodies)
+    rotations, roots, xy, yaw = placed(placement, bodies)
     before = (states[0], approach.end_state)
     steps = [_step_to(bodies[k], scene, before[k], xy[k], yaw[k], fps, rng, tasks[k].where) for k in range(2)]
     arrive = max(frames[0], frames[1] + approach.frames)

@@ -19,7 +19,7 @@ start, since scene penetration is far from convex in the placement.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import torch
@@ -40,6 +40,8 @@ ITERATIONS = 20
 #: Loss weights.
 WEIGHTS = {"scene": 300.0, "human": 300.0, "contact": 300.0, "feet": 100.0, "offsets": 0.05, "markers": 2.0,
            "prior": 0.3}
+#: Partner shifts tried along the pair axis when no contact ties the distance, metres.
+PARTNER_SHIFTS_M = (0.0, -0.2, -0.4)
 MARKER_CLEARANCE_M = 0.02
 PROXY_CLEARANCE_M = 0.01
 #: Capsules (from joint, to joint, start fraction, end fraction) for the human-human loss.
@@ -70,12 +72,30 @@ class Placement:
         local rotations); None when the motion was not refined.
     losses : dict
         Final loss terms (unweighted).
+    choreography : Choreography
+        What was placed (B moved closer to A when the interaction has no contacts).
     """
 
     centre: np.ndarray
     heading: float
     offsets: list | None
     losses: dict
+    choreography: Choreography
+
+
+def shift_partner(choreo: Choreography, shift: float) -> Choreography:
+    """Return the choreography with B moved ``shift`` metres along the A -> B axis (negative: closer)."""
+    if shift == 0.0:
+        return choreo
+    axis = (choreo.xy[1] - choreo.xy[0]) / np.linalg.norm(choreo.xy[1] - choreo.xy[0])
+    offset = shift * axis
+    root = np.array(choreo.roots[1], dtype=np.float64)
+    root[:, :2] += offset
+    feet = np.array(choreo.feet[1], dtype=np.float64)
+    feet[:, :2] += offset
+    xy = choreo.xy.copy()
+    xy[1] += offset
+    return replace(choreo, roots=[choreo.roots[0], root], feet=[choreo.feet[0], feet], xy=xy)
 
 
 def _skin_table(body, which):
@@ -286,7 +306,7 @@ class _Problem:
         """Return the best rigid placement of the clean motion among headings and offsets around the start."""
         headings, centres = [], []
         for turn in np.radians([0, 45, -45, 90, -90, 135, -135, 180]):
-            for radius, count in ((0.0, 1), (0.3, 6), (0.6, 8)):
+            for radius, count in ((0.0, 1), (0.3, 6), (0.6, 8), (1.0, 10)):
                 for angle in np.linspace(0, 2 * np.pi, count, endpoint=False):
                     headings.append(float(self.heading0) + turn)
                     centres.append(self.centre0.numpy() + radius * np.array([np.cos(angle), np.sin(angle)]))
@@ -307,7 +327,7 @@ class _Problem:
         blocked = ~(walkable.is_walkable(standing[0]) & walkable.is_walkable(standing[1]))
         loss = loss.numpy() + 1e3 * blocked
         best = int(np.argmin(loss))
-        return np.array(centres[best]), headings[best]
+        return np.array(centres[best]), headings[best], float(loss[best])
 
     def _standing_xy(self, centres, headings, person):
         x, y = self.choreo.xy[person]
@@ -366,9 +386,17 @@ def place(bodies, choreo: Choreography, scene, xy_a, xy_b, aware: bool = True,
     """
     centre0, heading0 = natural_placement(choreo, xy_a, xy_b)
     if not aware:
-        return Placement(centre0, heading0, None, {})
-    problem = _Problem(bodies, choreo, scene, centre0, heading0)
-    start_centre, start_heading = problem.search(scene.walkable)
+        return Placement(centre0, heading0, None, {}, choreo)
+    # Without contacts the partners' distance is free: B may also stand closer to A.
+    shifts = (0.0,) if choreo.contacts else PARTNER_SHIFTS_M
+    best = None
+    for shift in shifts:
+        shifted = shift_partner(choreo, shift)
+        problem = _Problem(bodies, shifted, scene, centre0, heading0)
+        found = problem.search(scene.walkable)
+        if best is None or found[2] < best[0][2]:
+            best = (found, problem, shifted)
+    (start_centre, start_heading, _), problem, choreo = best
     centre = _f32(start_centre).requires_grad_(True)
     heading = torch.tensor(float(start_heading), dtype=torch.float32, requires_grad=True)
     deltas = [torch.zeros((BASIS, len(REFINED_JOINTS), 3), dtype=torch.float32, requires_grad=True) for _ in range(2)]
@@ -383,15 +411,16 @@ def place(bodies, choreo: Choreography, scene, xy_a, xy_b, aware: bool = True,
     basis = temporal_basis(choreo.frames)
     offsets = [np.einsum("tk,kjc->tjc", basis, d.detach().numpy()) for d in deltas]
     return Placement(centre.detach().numpy().copy(), float(heading.detach()), offsets,
-                     {k: float(v) for k, v in terms.items()})
+                     {k: float(v) for k, v in terms.items()}, choreo)
 
 
-def placed(choreo: Choreography, placement: Placement, bodies) -> tuple[list, list, np.ndarray, np.ndarray]:
+def placed(placement: Placement, bodies) -> tuple[list, list, np.ndarray, np.ndarray]:
     """Return the choreography in the world: rotations, roots, standing xy (2, 2) and yaws (2,).
 
     Offsets are right-multiplied onto the refined joints' local rotations; the hips' world
     rotation is turned by the heading; legs are solved again onto the placed, planted feet.
     """
+    choreo = placement.choreography
     c, s = np.cos(placement.heading), np.sin(placement.heading)
     turn = np.array([[c, -s], [s, c]])
     turn_q = np.array([np.cos(placement.heading / 2), 0.0, 0.0, np.sin(placement.heading / 2)])

@@ -80,6 +80,8 @@ def synthetic_scene(rng: np.random.Generator, pelvis, keep_free_points, max_mark
     """
     pelvis = np.asarray(pelvis, dtype=np.float64)
     low = pelvis - HALF_EXTENT_M
+    # Cell boundaries fall on the floor height, so the floor's zero level is not blurred by a cell.
+    low[2] = floor_z - np.ceil((floor_z - low[2]) / STEP_M) * STEP_M
     solid = np.zeros((CELLS,) * 3, dtype=bool)
     z_centres = low[2] + STEP_M * (np.arange(CELLS) + 0.5)
     floor_index = int(np.clip((floor_z - low[2]) // STEP_M, 0, CELLS - 1))
@@ -100,8 +102,6 @@ def synthetic_scene(rng: np.random.Generator, pelvis, keep_free_points, max_mark
     solid[:, :, z_centres < floor_z - STEP_M] = True
     ceiling = float(rng.uniform(2.5, 3.5) * max_marker_z)
     solid[:, :, z_centres > ceiling + STEP_M] = True
-    # The floor slab's top sits at floor_z (as the scene SDFs): cells centred below it are solid.
-    solid[:, :, z_centres < floor_z] = True
     outside = distance_transform_edt(~solid, sampling=STEP_M)
     inside = distance_transform_edt(solid, sampling=STEP_M)
     values = np.where(solid, -(inside - STEP_M / 2), outside - STEP_M / 2).astype(np.float32)
