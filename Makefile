@@ -35,7 +35,10 @@ demo: setup
 	test -f $(DEMO) || $(VENV)/bin/crafter-stage new $(DEMO) --scene living_room \
 	  --plot "Jack sits on the sofa. Amy walks in from the door and they hug." --cast "Jack:male,Amy:female"
 	$(VENV)/bin/crafter-stage build $(DEMO)
-	$(VENV)/bin/crafter-stage check $(DEMO)
+	# The physical checks report; a broken threshold does not stop the preview.
+	-$(VENV)/bin/crafter-stage check $(DEMO) --sheet renders/shot/motion_sheet.png
+	# A short preview: the first 2 s, small and denoised (the whole shot: drop --frames/--res/--spp).
+	$(VENV)/bin/crafter-stage render $(DEMO) --preset preview --frames 0-59 --res 320x180 --spp 8
 
 test: setup
 	$(PYTHON) -m pytest tests

@@ -4,8 +4,9 @@
     .venv/bin/python bench/motion.py --sheets   # also write stages/<preset>/motion_sheet.png
 
 Reports frames of animation generated per wall second per character for locomotion and
-for seat (sit down + hold + stand up), and the time to animate a 2-character ~30 s shot
-(metrics excluded, files included).
+for seat (sit down + hold + stand up), the time to animate a 2-character ~30 s shot
+(metrics excluded, files included), and the full `crafter-stage build` of a 2-character
+shot through every module (scene bake to camera), module by module.
 """
 import argparse
 import json
@@ -41,6 +42,26 @@ def _rate(body, grid, orders, repeats=3):
     return motion.frames / best, motion.frames
 
 
+FULL_SHOT_PLOT = ("Jack walks to the window, then sits on the sofa. Amy walks to the bookshelf. "
+                  "She sits on the armchair, then gets up and walks to the door.")
+
+
+def full_build() -> dict:
+    """Return the seconds of a fresh full build of a 2-character shot, per module and in all."""
+    from pipeline.graph import build
+    from pipeline.shot import Shot, ShotParams, create_shot
+
+    with tempfile.TemporaryDirectory() as folder:
+        path = create_shot(Path(folder) / "shot.usda", ShotParams(
+            plot=FULL_SHOT_PLOT, cast={"Jack": "male", "Amy": "female"}, scene_preset="living_room"))
+        began = time.perf_counter()
+        reports = build(Shot(path))
+        total = time.perf_counter() - began
+        frames = Shot(path).layer.endTimeCode + 1
+    return {"seconds_of_animation": round(frames / 30.0, 1), "wall_s": round(total, 2),
+            "modules_s": {r.module: round(r.seconds, 2) for r in reports}}
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--sheets", action="store_true")
@@ -63,7 +84,8 @@ def main():
     result = {"locomotion_frames_per_s": round(loco_rate), "locomotion_frames": loco_frames,
               "seat_frames_per_s": round(seat_rate), "seat_frames": seat_frames,
               "two_character_shot": {"seconds_of_animation": round((built.end_frame + 1) / 30.0, 1),
-                                     "wall_s": round(shot_seconds, 2), "clip_files": len(built.assets)}}
+                                     "wall_s": round(shot_seconds, 2), "clip_files": len(built.assets)},
+              "full_build_two_characters": full_build()}
     if args.sheets:
         result["presets"] = {}
         for preset in ("living_room", "bedroom", "cafe"):

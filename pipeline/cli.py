@@ -250,14 +250,15 @@ def cmd_render(args) -> int:
                               spp=args.spp or preset.spp,
                               denoise=preset.denoise if args.denoise is None else args.denoise,
                               camera=args.camera, out_dir=Path(args.out) if args.out else None,
-                              progress=progress)
+                              progress=progress, movie=args.movie)
     finally:
         progress.close()
     if args.json:
         _print_json(summary)
     else:
+        movie = f"; movie: {summary['mp4']}; contact sheet: {summary['contact_sheet']}" if args.movie else ""
         _say(f"rendered {len(summary['rendered'])} frame(s), {len(summary['skipped'])} done before, "
-             f"{summary['seconds']:.1f} s; movie: {summary['mp4']}; contact sheet: {summary['contact_sheet']}")
+             f"{summary['seconds']:.1f} s{movie}")
     return 0
 
 
@@ -366,6 +367,18 @@ def cmd_farm_export(args) -> int:
     return 0
 
 
+def _add_quality_flags(command: argparse.ArgumentParser, frames_help: str) -> None:
+    """Add the frame and quality flags that `render` and `farm submit` share."""
+    command.add_argument("--preset", choices=("preview", "final"), default="preview",
+                         help="preview: 480x270, 16 spp, denoised; final: 1920x1080, 256 spp (default preview)")
+    command.add_argument("--res", help="resolution WxH, e.g. 640x360 (overrides the preset)")
+    command.add_argument("--spp", type=int, help="samples per pixel (overrides the preset)")
+    command.add_argument("--frames", help=frames_help)
+    command.add_argument("--camera", help="a camera prim path, or wide_master (default: the live camera)")
+    command.add_argument("--denoise", action=argparse.BooleanOptionalAction, default=None,
+                         help="run Open Image Denoise (default: as the preset says)")
+
+
 def parser() -> argparse.ArgumentParser:
     """Return the ``crafter-stage`` argument parser."""
     top = argparse.ArgumentParser(
@@ -422,15 +435,10 @@ def parser() -> argparse.ArgumentParser:
 
     render = commands.add_parser("render", help="path-trace the composed stage: EXR + PNG frames, MP4, contact sheet")
     render.add_argument("shot")
-    render.add_argument("--preset", choices=("preview", "final"), default="preview",
-                        help="preview: 480x270, 16 spp, denoised; final: 1920x1080, 256 spp (default preview)")
-    render.add_argument("--res", help="resolution WxH, e.g. 640x360 (overrides the preset)")
-    render.add_argument("--spp", type=int, help="samples per pixel (overrides the preset)")
-    render.add_argument("--frames", help="frame range A-B, inclusive (default: the whole shot)")
-    render.add_argument("--camera", help="a camera prim path, or wide_master (default: the live camera)")
-    render.add_argument("--denoise", action=argparse.BooleanOptionalAction, default=None,
-                        help="run Open Image Denoise (default: as the preset says)")
+    _add_quality_flags(render, frames_help="frame range A-B, inclusive (default: the whole shot)")
     render.add_argument("--out", help="output folder (default: $CRAFTER_RENDERS or renders/<shot>/)")
+    render.add_argument("--no-movie", dest="movie", action="store_false",
+                        help="frames only: no MP4 or contact sheet (a farm chunk)")
     render.add_argument("--json", action="store_true")
     render.set_defaults(run=cmd_render)
 
@@ -462,14 +470,7 @@ def parser() -> argparse.ArgumentParser:
     farm_commands = farm.add_subparsers(dest="farm_command", required=True, metavar="FARM_COMMAND")
     submit = farm_commands.add_parser("submit", help="submit shots as one job and wait for it (exit 1 if it fails)")
     submit.add_argument("shots", nargs="+", metavar="SHOT")
-    submit.add_argument("--preset", choices=("preview", "final"), default="preview",
-                        help="preview: 480x270, 16 spp, denoised; final: 1920x1080, 256 spp (default preview)")
-    submit.add_argument("--res", help="resolution WxH, e.g. 640x360 (overrides the preset)")
-    submit.add_argument("--spp", type=int, help="samples per pixel (overrides the preset)")
-    submit.add_argument("--frames", help="frame range A-B of every shot (default: each whole shot)")
-    submit.add_argument("--camera", help="a camera prim path, or wide_master (default: the live camera)")
-    submit.add_argument("--denoise", action=argparse.BooleanOptionalAction, default=None,
-                        help="run Open Image Denoise (default: as the preset says)")
+    _add_quality_flags(submit, frames_help="frame range A-B of every shot (default: each whole shot)")
     submit.add_argument("--out", help="render root: shot S renders into OUT/S/ (default: as `render`)")
     submit.add_argument("--chunk", type=int, default=8, help="frames per render task (default 8)")
     submit.add_argument("--engine", choices=("local", "dask"),

@@ -32,8 +32,8 @@ def test_characters_differ(paper_shot):
     assert all(1.4 < h < 2.1 for h in heights) and abs(heights[0] - heights[1]) > 0.02
 
 
-def test_user_body_parameters_win(paper_shot, tmp_path, cli):
-    shot = copy_shot(paper_shot, tmp_path)
+def test_user_body_parameters_win(built_shots, tmp_path, cli):
+    shot = copy_shot(built_shots("bedroom"), tmp_path)
     layer = Sdf.Layer.FindOrOpen(str(shot))
     spec = Sdf.CreatePrimInLayer(layer, "/Shot/Cast/Jack")
     Sdf.AttributeSpec(spec, "crafter:height", Sdf.ValueTypeNames.Float).default = 0.9

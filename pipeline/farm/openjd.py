@@ -59,7 +59,7 @@ def job_template(job: Job) -> dict:
             "parameterSpace": {"taskParameterDefinitions": [{
                 "name": "Frame", "type": "CHUNK[INT]", "range": f"{first}-{last}",
                 "chunks": {"defaultTaskCount": job.chunk, "rangeConstraint": "CONTIGUOUS"}}]},
-            "script": _action("render", shot.path, "--frames", "{{Task.Param.Frame}}",
+            "script": _action("render", shot.path, "--frames", "{{Task.Param.Frame}}", "--no-movie",
                               *quality, *out)})
         steps.append({"name": encode, "dependencies": [{"dependsOn": render}],
                       "script": _action("render", shot.path, "--frames", f"{first}-{last}",

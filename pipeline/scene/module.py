@@ -26,6 +26,7 @@ USD_SUFFIXES = (".usd", ".usda", ".usdc", ".usdz")
 # The grids reach past the room: into the walls, and 0.25 m below the floor so that a
 # foot or body below z = 0 reads as inside the floor slab (as upstream's 0.5 m slab).
 GRID_MARGIN_M = np.array([[-0.15, -0.15, -0.25], [0.15, 0.15, 0.1]])
+MIN_GRID_TOP_M = 2.6
 
 
 def scene_params(shot: Shot) -> dict:
@@ -145,7 +146,10 @@ def build_scene(context: BuildContext) -> Output:
         reference = f"./{ASSET_DIR}/room.usdc"
     objects = [(obj.name, obj.label, str(SCENE_PATH.AppendChild(obj.name)), obj.world_meshes())
                for obj in room.objects]
-    grid = bake_scene_grid(objects, bounds=np.asarray(room.bounds) + GRID_MARGIN_M)
+    bounds = np.asarray(room.bounds, dtype=float) + GRID_MARGIN_M
+    # People and cameras stand taller than an open scene's furniture: keep them in the grid.
+    bounds[1, 2] = max(bounds[1, 2], MIN_GRID_TOP_M)
+    grid = bake_scene_grid(objects, bounds=bounds)
     grid.sdf.save(asset_dir / "sdf.npy")
     grid.walkable.save(asset_dir / "walkable.npy")
     assets += [asset_dir / "sdf.npy", asset_dir / "walkable.npy"]
@@ -165,5 +169,5 @@ def build_scene(context: BuildContext) -> Output:
     return Output(layer=layer, assets=assets)
 
 
-SCENE = Module(name="scene", version="1", layer="scene.usda", strength=10, inputs=(),
+SCENE = Module(name="scene", version="2", layer="scene.usda", strength=10, inputs=(),
                params=scene_params, build=build_scene)

@@ -38,7 +38,7 @@ def flatten(path: Path | str) -> Sdf.Layer:
 def _normalise(value, root: str):
     if isinstance(value, Sdf.AssetPath):
         text = value.resolvedPath or value.path
-        return ("asset", text.replace(root, "$ROOT") if text else "")
+        return ("asset", text.replace(root, "$ROOT") if text and root else text or "")
     if isinstance(value, Sdf.AssetPathArray):
         return tuple(_normalise(v, root) for v in value)
     if isinstance(value, (str, bool, Sdf.Path)) or value is None:
