@@ -106,16 +106,20 @@ def test_same_seed_same_bytes(cli, tmp_path, built_shots):
     assert shot.read_bytes() == reference.read_bytes()
 
 
-def test_kill_during_build_then_resume_gives_same_bytes(tmp_path, built_shots):
-    reference_shot = built_shots("bedroom")
-    reference = _files(reference_shot.with_name("shot.layers"))
-    log = json.loads((reference_shot.with_name("shot.layers") / "build-log.json").read_text())
+def test_kill_during_build_then_resume_gives_same_bytes(tmp_path):
+    command = [sys.executable, "-m", "pipeline.cli"]
+    shots = {}
+    for name in ("reference", "killed"):
+        shots[name] = tmp_path / name / "shot.usda"
+        subprocess.run(command + ["new", str(shots[name]), "--scene", "bedroom", "--plot", QUICK_PLOT,
+                                  "--cast", "Jack:male"], check=True)
+    # The uninterrupted build, in a fresh process like the killed ones.
+    subprocess.run(command + ["build", str(shots["reference"])], check=True, capture_output=True)
+    reference = _files(shots["reference"].with_name("shot.layers"))
+    log = json.loads((shots["reference"].with_name("shot.layers") / "build-log.json").read_text())
     # Interpreter start-up, then every module: kill at moments spread over the whole build.
     build_seconds = 2.0 + sum(entry["seconds"] for entry in log.values())
-    command = [sys.executable, "-m", "pipeline.cli"]
-    shot = tmp_path / "shot.usda"
-    subprocess.run(command + ["new", str(shot), "--scene", "bedroom", "--plot", QUICK_PLOT, "--cast", "Jack:male"],
-                   check=True)
+    shot = shots["killed"]
     for fraction in (0.15, 0.35, 0.55, 0.75, 0.95):
         process = subprocess.Popen(command + ["build", str(shot), "--force"], stdout=subprocess.DEVNULL,
                                    stderr=subprocess.DEVNULL)
@@ -123,11 +127,11 @@ def test_kill_during_build_then_resume_gives_same_bytes(tmp_path, built_shots):
         os.kill(process.pid, signal.SIGKILL)
         process.wait()
         # Whatever was on disk is whole: every layer present parses.
-        for layer in (tmp_path / "shot.layers").rglob("*.usd[ac]"):
+        for layer in shot.with_name("shot.layers").rglob("*.usd[ac]"):
             assert Usd.Stage.Open(str(layer)), layer
     subprocess.run(command + ["build", str(shot)], check=True, capture_output=True)
-    assert _files(tmp_path / "shot.layers") == reference
-    assert shot.read_bytes() == reference_shot.read_bytes()
+    assert _files(shot.with_name("shot.layers")) == reference
+    assert shot.read_bytes() == shots["reference"].read_bytes()
 
 
 def test_user_opinions_survive_rebuild(built_shots, tmp_path, cli):
