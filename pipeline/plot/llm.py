@@ -32,16 +32,18 @@ RULES = """Order rules:
   involve no sitting or lying: only two bodies moving together, e.g.
   'the two people hug each other.' or 'one person pushes the other away.'"""
 
-EXTRACT = """You turn a plot into motion orders for the characters {names}.
-The objects in the scene are: {objects}.
-{rules}
-
-Example. Objects: chair, table, sofa, stool.
+EXAMPLE = """Example. Objects: chair, table, sofa, stool.
 Plot: Jack and Amy are two friends who meet in a cafe. Jack is sitting on the chair, and Amy walks in and then sits
 on the sofa. They talk to each other. After a while, they stand up and shake hands.
 Amy: [None | sofa | sit | HHI: the two people greet each other by shaking hands.]
 Jack: [chair | sit | HHI: the two people greet each other by shaking hands.]
+"""
 
+EXTRACT = """You turn a plot into motion orders for the characters {names}.
+The objects in the scene are: {objects}.
+{rules}
+
+{example}
 Plot: {plot}
 Answer with the order lines only."""
 
@@ -50,12 +52,7 @@ GENERATE = """You are a director writing a short scene for two actors, {cast}, i
 Write a short, interesting plot that uses the objects, then each actor's motion orders.
 {rules}
 
-Example. Objects: chair, table, sofa, stool.
-Plot: Jack and Amy are two friends who meet in a cafe. Jack is sitting on the chair, and Amy walks in and then sits
-on the sofa. They talk to each other. After a while, they stand up and shake hands.
-Amy: [None | sofa | sit | HHI: the two people greet each other by shaking hands.]
-Jack: [chair | sit | HHI: the two people greet each other by shaking hands.]
-
+{example}
 Answer with a line 'Plot: ...' and then the order lines."""
 
 REVISE = """Check these motion order lists against the rules and correct them by removing, adding or changing
@@ -167,7 +164,7 @@ def llm_orders(plot: str, cast: dict[str, str], labels: SceneLabels, timeout_s: 
         raise OrderError("the LLM backend needs the cast's names (e.g. --cast 'Amy:female,Jack:male')", where="llm")
     names = list(cast)
     prompt = EXTRACT.format(
-        names=", ".join(f"{n} ({g})" for n, g in cast.items()), objects=", ".join(labels.labels), rules=RULES, plot=plot
+        names=", ".join(f"{n} ({g})" for n, g in cast.items()), objects=", ".join(labels.labels), rules=RULES, example=EXAMPLE, plot=plot
     )
     orders = _revise(_orders(chat(prompt, timeout_s), names, labels), names, labels, timeout_s)
     orders.plot = plot
@@ -195,7 +192,8 @@ def llm_generate(cast: dict[str, str], labels: SceneLabels, timeout_s: float = 6
     names = list(cast)
     reply = chat(
         GENERATE.format(
-            cast=" and ".join(f"{n} ({g})" for n, g in cast.items()), objects=", ".join(labels.labels), rules=RULES
+            cast=" and ".join(f"{n} ({g})" for n, g in cast.items()), objects=", ".join(labels.labels), rules=RULES,
+            example=EXAMPLE,
         ),
         timeout_s,
     )
