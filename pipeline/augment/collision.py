@@ -30,7 +30,7 @@ from pipeline.augment.timeline import Timeline
 from pipeline.body.kinematics import forward_kinematics, heading
 from pipeline.body.skinning import skin
 from pipeline.errors import SceneError
-from pipeline.metrics.physical import HHP_STRIDE, WINDING_INSIDE, winding_numbers
+from pipeline.metrics.physical import HHP_STRIDE, WINDING_INSIDE, inside_mask, is_closed, winding_numbers
 from pipeline.motion.pose import slerp, yaw_of
 
 RUN_SCORE = 0.1
@@ -64,23 +64,70 @@ def resample(rotations, root, source) -> tuple[np.ndarray, np.ndarray]:
     return out, root[low] + weight[:, None] * (root[high] - root[low])
 
 
-def _inside_cost(points, other, faces) -> float:
-    """HHP's one-way cost (``metrics.physical``): squared distance to ``other``'s nearest vertex
-    of each point inside it. Only points in ``other``'s bounding box are tested, since a
-    point outside it has winding number 0: the same value, several times faster."""
-    near = points[np.all((points >= other.min(axis=0)) & (points <= other.max(axis=0)), axis=1)]
-    if not len(near):
-        return 0.0
-    inside = near[np.abs(winding_numbers(near, other, faces)) >= WINDING_INSIDE]
-    if not len(inside):
-        return 0.0
-    return float(np.sum(np.linalg.norm(inside[:, None] - other[None], axis=-1).min(axis=1) ** 2))
+#: Frames whose inside tests run as one batch, and inside points per batch of nearest-vertex
+#: distances: bound the working memory to some tens of MB.
+FRAME_BLOCK = 64
+DISTANCE_BLOCK = 2048
 
 
-def frame_scores(proxy_a, faces_a, proxy_b, faces_b) -> np.ndarray:
-    """Return each frame's penetration score (m², HHP of that frame alone) of two skinned proxies (n, P, 3), (n,)."""
+def _inside_costs(points, others, faces, closed: bool = True) -> np.ndarray:
+    """Return HHP's one-way cost per frame (``metrics.physical``), (n,) m²: over the points of
+    each frame inside the other body, the squared distance to its nearest vertex.
+
+    Only points in ``others``' bounding box of their frame are tested, since a point outside
+    it has winding number 0; on a closed mesh the tests are :func:`inside_mask`'s ray counts.
+    Each frame's sum runs over its inside points in vertex order, as the reference does.
+
+    Parameters
+    ----------
+    points, others : (n, P, 3) float64
+        Metres, per frame.
+    faces : (F, 3) int
+        ``others``' triangles.
+    closed : bool
+        Whether ``faces`` is closed (:func:`is_closed`); if not, winding numbers decide.
+    """
+    costs = np.zeros(len(points))
+    near = np.all((points >= others.min(axis=1)[:, None]) & (points <= others.max(axis=1)[:, None]), axis=-1)
+    frame, vertex = np.nonzero(near)  # frame-major, as each frame's points in vertex order
+    if not len(frame):
+        return costs
+    inside = np.zeros(len(frame), bool)
+    bounds = np.searchsorted(frame, np.unique(frame)[::FRAME_BLOCK].tolist() + [len(points)])
+    for low, high in zip(bounds[:-1], bounds[1:]):
+        tested = points[frame[low:high], vertex[low:high]]
+        if closed:
+            inside[low:high] = inside_mask(tested, others, faces, frame[low:high])
+        else:
+            for f in np.unique(frame[low:high]):
+                these = low + np.flatnonzero(frame[low:high] == f)
+                inside[these] = np.abs(winding_numbers(points[f, vertex[these]], others[f], faces)) >= WINDING_INSIDE
+    frame, vertex = frame[inside], vertex[inside]
+    if not len(frame):
+        return costs
+    squared = np.empty(len(frame))
+    for low in range(0, len(frame), DISTANCE_BLOCK):
+        f, v = frame[low:low + DISTANCE_BLOCK], vertex[low:low + DISTANCE_BLOCK]
+        squared[low:low + len(f)] = np.linalg.norm(points[f, v][:, None] - others[f], axis=-1).min(axis=1) ** 2
+    edges = np.flatnonzero(np.diff(frame)) + 1
+    for f, part in zip(frame[np.concatenate([[0], edges])], np.split(squared, edges)):
+        costs[f] = np.sum(part)
+    return costs
+
+
+def frame_scores(proxy_a, faces_a, proxy_b, faces_b, closed: tuple[bool, bool] = (True, True)) -> np.ndarray:
+    """Return each frame's penetration score (m², HHP of that frame alone) of two skinned proxies, (n,).
+
+    Parameters
+    ----------
+    proxy_a, proxy_b : (n, P, 3) float
+        Metres, per frame.
+    faces_a, faces_b : (F, 3) int
+    closed : (bool, bool)
+        Whether each proxy mesh is closed (:func:`is_closed`).
+    """
     proxy_a, proxy_b = np.asarray(proxy_a, np.float64), np.asarray(proxy_b, np.float64)
-    return np.array([_inside_cost(a, b, faces_b) + _inside_cost(b, a, faces_a) for a, b in zip(proxy_a, proxy_b)])
+    return _inside_costs(proxy_a, proxy_b, faces_b, closed[1]) + _inside_costs(proxy_b, proxy_a, faces_a, closed[0])
 
 
 def _runs(mask) -> list[tuple[int, int]]:
@@ -97,6 +144,7 @@ class Scorer:
 
     def __init__(self, timelines: dict[str, Timeline], bodies: dict):
         self.bodies = bodies
+        self.closed = {name: is_closed(body.proxy_faces) for name, body in bodies.items()}
         self.timelines = dict(timelines)
         self.frames = max(t.frames for t in timelines.values())
         self.pairs = list(itertools.combinations(sorted(timelines), 2))
@@ -115,7 +163,8 @@ class Scorer:
         """Scores at ``frames`` (proxies given at those frames); unscored frames are 0."""
         scores = np.zeros(len(frames))
         valid = np.flatnonzero(self.valid[(a, b)][frames])
-        scores[valid] = frame_scores(proxy_a[valid], self.bodies[a].proxy_faces, proxy_b[valid], self.bodies[b].proxy_faces)
+        scores[valid] = frame_scores(proxy_a[valid], self.bodies[a].proxy_faces, proxy_b[valid], self.bodies[b].proxy_faces,
+                                     (self.closed[a], self.closed[b]))
         return scores
 
     def total(self) -> float:

@@ -95,6 +95,117 @@ def winding_numbers(points, vertices, faces) -> np.ndarray:
     return 2 * np.arctan2(numerator, denominator).sum(axis=1) / (4 * np.pi)
 
 
+#: Tolerances of :func:`inside_mask`'s ray test, far above float64 rounding at body scale:
+#: twice a projected triangle's area on the point's side of an edge (m²), and six times the
+#: signed volume of the point and a triangle (m³). Points within them go to the solid angles.
+RAY_EDGE_TOLERANCE_M2 = 1e-12
+RAY_PLANE_TOLERANCE_M3 = 1e-12
+#: Cell of the grid that pairs points with triangles, and how far a triangle's box is grown, metres.
+RAY_CELL_M = 0.04
+RAY_CELL_MARGIN_M = 1e-6
+
+
+def is_closed(faces) -> bool:
+    """Return whether a triangle mesh is closed and consistently oriented: every directed edge
+    appears once and its reverse once.
+
+    Parameters
+    ----------
+    faces : (F, 3) int
+    """
+    faces = np.asarray(faces, dtype=np.int64)
+    edges = np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]])
+    forward = np.unique(edges, axis=0)
+    backward = np.unique(edges[:, ::-1], axis=0)
+    return len(forward) == len(edges) and np.array_equal(forward, backward)
+
+
+def inside_mask(points, vertices, faces, mesh_of=None) -> np.ndarray:
+    """Return whether each point is inside a closed mesh, ``|winding number| >= WINDING_INSIDE``, (n,) bool.
+
+    The decision of thresholding :func:`winding_numbers`, many times faster: on a closed,
+    consistently oriented mesh (:func:`is_closed`) the winding number of a point is the
+    signed count of the surface crossings of any ray from it, here the vertical one. Each
+    point meets only the triangles whose projected bounding box shares its cell of a
+    ``RAY_CELL_M`` grid; per pair, three edge functions and a signed volume, all linear in
+    the point. Points whose ray passes within rounding of a triangle's edge, or that lie
+    within rounding of a triangle's plane, get :func:`winding_numbers` itself.
+
+    Parameters
+    ----------
+    points : (n, 3) float
+        Metres.
+    vertices : (V, 3) or (T, V, 3) float
+        One mesh, or T poses of it (metres, the frame of ``points``).
+    faces : (F, 3) int
+        A closed, consistently oriented mesh; other meshes need :func:`winding_numbers`.
+    mesh_of : (n,) int, optional
+        With T poses: the pose each point is tested against.
+    """
+    points = np.asarray(points, dtype=np.float64)
+    meshes = np.asarray(vertices, dtype=np.float64)
+    if meshes.ndim == 2:
+        meshes, mesh_of = meshes[None], np.zeros(len(points), np.int64)
+    inside = np.zeros(len(points), bool)
+    if not len(points):
+        return inside
+    used, mesh_of = np.unique(np.asarray(mesh_of, dtype=np.int64), return_inverse=True)
+    meshes = meshes[used]
+    center = meshes.mean(axis=1, keepdims=True)  # small coordinates, small rounding
+    corners = (meshes - center)[:, np.asarray(faces)].reshape(-1, 3, 3)  # (T F, corner, xyz)
+    local = points - center[mesh_of, 0]
+    x, y, z = corners[..., 0].T, corners[..., 1].T, corners[..., 2].T  # (3, T F) each
+    xj, yj, xk, yk = x[[1, 2, 0]], y[[1, 2, 0]], x[[2, 0, 1]], y[[2, 0, 1]]
+    # E_i(p) = ex_i p_x + ey_i p_y + e1_i: twice the signed area of (v_j, v_k, p) projected on xy.
+    # sum_i E_i is twice the triangle's area A, and p's projection is inside the triangle iff
+    # every E_i has A's sign. D(p) = sum_i E_i(p) (z_i - p_z) = A times the height of the
+    # triangle's plane above p. Every triangle is flipped to A > 0, its crossing counted by A's sign.
+    area = (xj * yk - xk * yj).sum(axis=0)
+    orientation = np.where(area < 0, -1.0, 1.0)
+    ex, ey, e1 = (yj - yk) * orientation, (xk - xj) * orientation, (xj * yk - xk * yj) * orientation
+    dx, dy, d1, dz = (ex * z).sum(axis=0), (ey * z).sum(axis=0), (e1 * z).sum(axis=0), -area * orientation
+
+    # triangles into the cells their projected bounding boxes (plus rounding) touch
+    low = np.floor((np.stack([x.min(axis=0), y.min(axis=0)], axis=1) - RAY_CELL_MARGIN_M) / RAY_CELL_M).astype(np.int64)
+    high = np.floor((np.stack([x.max(axis=0), y.max(axis=0)], axis=1) + RAY_CELL_MARGIN_M) / RAY_CELL_M).astype(np.int64)
+    origin = low.min(axis=0)
+    low, high = low - origin, high - origin
+    side = int(max(high.max(), 0)) + 1
+    span = high - low + 1  # (T F, 2)
+    per_triangle = span[:, 0] * span[:, 1]
+    triangle = np.repeat(np.arange(len(per_triangle)), per_triangle)
+    step = np.arange(len(triangle)) - np.repeat(np.cumsum(per_triangle) - per_triangle, per_triangle)
+    span_y = span[triangle, 1]
+    key = (triangle // len(faces) * side + low[triangle, 0] + step // span_y) * side + low[triangle, 1] + step % span_y
+    order = np.argsort(key)
+    key, triangle = key[order], triangle[order]
+
+    point_cell = np.floor(local[:, :2] / RAY_CELL_M).astype(np.int64) - origin
+    on_grid = np.all((point_cell >= 0) & (point_cell < side), axis=1)
+    point_key = (mesh_of * side + point_cell[:, 0]) * side + point_cell[:, 1]
+    first = np.searchsorted(key, point_key, "left")
+    count = np.where(on_grid, np.searchsorted(key, point_key, "right") - first, 0)
+    pair_point = np.repeat(np.arange(len(points)), count)
+    pair_triangle = triangle[np.arange(len(pair_point)) + np.repeat(first - np.cumsum(count) + count, count)]
+
+    px, py = local[pair_point, 0], local[pair_point, 1]
+    edges = ex[:, pair_triangle] * px + ey[:, pair_triangle] * py + e1[:, pair_triangle]  # (3, pairs)
+    lowest = np.minimum(np.minimum(edges[0], edges[1]), edges[2])
+    near = np.flatnonzero(lowest > -RAY_EDGE_TOLERANCE_M2)
+    pair_point, pair_triangle, surely = pair_point[near], pair_triangle[near], lowest[near] > RAY_EDGE_TOLERANCE_M2
+    height = (dx[pair_triangle] * local[pair_point, 0] + dy[pair_triangle] * local[pair_point, 1]
+              + dz[pair_triangle] * local[pair_point, 2] + d1[pair_triangle])
+    crossing = surely & (height > RAY_PLANE_TOLERANCE_M3)
+    signed = np.bincount(pair_point[crossing], weights=orientation[pair_triangle[crossing]], minlength=len(points))
+    inside[:] = np.rint(signed) != 0
+    unsure = np.zeros(len(points), bool)
+    unsure[pair_point[~surely | (np.abs(height) <= RAY_PLANE_TOLERANCE_M3)]] = True
+    for mesh in np.unique(mesh_of[unsure]):
+        which = np.flatnonzero(unsure & (mesh_of == mesh))
+        inside[which] = np.abs(winding_numbers(points[which], meshes[mesh], faces)) >= WINDING_INSIDE
+    return inside
+
+
 def _inside_cost(points, other_vertices, faces) -> float:
     inside = np.abs(winding_numbers(points, other_vertices, faces)) >= WINDING_INSIDE
     if not inside.any():
