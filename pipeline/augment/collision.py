@@ -76,39 +76,49 @@ def _inside_costs(points, others, faces, closed: bool = True) -> np.ndarray:
 
     Only points in ``others``' bounding box of their frame are tested, since a point outside
     it has winding number 0; on a closed mesh the tests are :func:`inside_mask`'s ray counts.
-    Each frame's sum runs over its inside points in vertex order, as the reference does.
+    Each frame's sum runs over its inside points in vertex order, as the reference does, and
+    ``min`` commutes with ``sqrt``: the reference's values to the last bit.
 
     Parameters
     ----------
-    points, others : (n, P, 3) float64
-        Metres, per frame.
+    points, others : (n, 3, P) float64
+        Metres, per frame, coordinate-major (contiguous planes are many times faster to reduce).
     faces : (F, 3) int
         ``others``' triangles.
     closed : bool
         Whether ``faces`` is closed (:func:`is_closed`); if not, winding numbers decide.
     """
     costs = np.zeros(len(points))
-    near = np.all((points >= others.min(axis=1)[:, None]) & (points <= others.max(axis=1)[:, None]), axis=-1)
+    low, high = others.min(axis=2), others.max(axis=2)
+    near = np.ones(points.shape[::2], bool)
+    for axis in range(3):
+        near &= (points[:, axis] >= low[:, axis, None]) & (points[:, axis] <= high[:, axis, None])
     frame, vertex = np.nonzero(near)  # frame-major, as each frame's points in vertex order
     if not len(frame):
         return costs
+    tested = points[frame, :, vertex]
+    meshes = others.transpose(0, 2, 1)
     inside = np.zeros(len(frame), bool)
     bounds = np.searchsorted(frame, np.unique(frame)[::FRAME_BLOCK].tolist() + [len(points)])
     for low, high in zip(bounds[:-1], bounds[1:]):
-        tested = points[frame[low:high], vertex[low:high]]
         if closed:
-            inside[low:high] = inside_mask(tested, others, faces, frame[low:high])
+            inside[low:high] = inside_mask(tested[low:high], meshes, faces, frame[low:high])
         else:
             for f in np.unique(frame[low:high]):
                 these = low + np.flatnonzero(frame[low:high] == f)
-                inside[these] = np.abs(winding_numbers(points[f, vertex[these]], others[f], faces)) >= WINDING_INSIDE
-    frame, vertex = frame[inside], vertex[inside]
+                inside[these] = np.abs(winding_numbers(tested[these], meshes[f], faces)) >= WINDING_INSIDE
+    frame, tested = frame[inside], tested[inside]
     if not len(frame):
         return costs
     squared = np.empty(len(frame))
     for low in range(0, len(frame), DISTANCE_BLOCK):
-        f, v = frame[low:low + DISTANCE_BLOCK], vertex[low:low + DISTANCE_BLOCK]
-        squared[low:low + len(f)] = np.linalg.norm(points[f, v][:, None] - others[f], axis=-1).min(axis=1) ** 2
+        f, p = frame[low:low + DISTANCE_BLOCK], tested[low:low + DISTANCE_BLOCK]
+        gap = p[:, 0, None] - others[f, 0]
+        distance2 = gap * gap
+        for axis in (1, 2):
+            gap = p[:, axis, None] - others[f, axis]
+            distance2 += gap * gap
+        squared[low:low + len(f)] = np.sqrt(distance2.min(axis=1)) ** 2
     edges = np.flatnonzero(np.diff(frame)) + 1
     for f, part in zip(frame[np.concatenate([[0], edges])], np.split(squared, edges)):
         costs[f] = np.sum(part)
@@ -118,6 +128,8 @@ def _inside_costs(points, others, faces, closed: bool = True) -> np.ndarray:
 def frame_scores(proxy_a, faces_a, proxy_b, faces_b, closed: tuple[bool, bool] = (True, True)) -> np.ndarray:
     """Return each frame's penetration score (m², HHP of that frame alone) of two skinned proxies, (n,).
 
+    Only frames where the two bodies' bounding boxes overlap can score.
+
     Parameters
     ----------
     proxy_a, proxy_b : (n, P, 3) float
@@ -126,8 +138,16 @@ def frame_scores(proxy_a, faces_a, proxy_b, faces_b, closed: tuple[bool, bool] =
     closed : (bool, bool)
         Whether each proxy mesh is closed (:func:`is_closed`).
     """
-    proxy_a, proxy_b = np.asarray(proxy_a, np.float64), np.asarray(proxy_b, np.float64)
-    return _inside_costs(proxy_a, proxy_b, faces_b, closed[1]) + _inside_costs(proxy_b, proxy_a, faces_a, closed[0])
+    planes_a, planes_b = (np.ascontiguousarray(np.asarray(p).transpose(0, 2, 1), dtype=np.float64)
+                          for p in (proxy_a, proxy_b))
+    scores = np.zeros(len(planes_a))
+    overlap = np.flatnonzero(np.all(planes_a.min(axis=2) <= planes_b.max(axis=2), axis=1)
+                             & np.all(planes_b.min(axis=2) <= planes_a.max(axis=2), axis=1))
+    if len(overlap):
+        planes_a, planes_b = planes_a[overlap], planes_b[overlap]
+        scores[overlap] = (_inside_costs(planes_a, planes_b, faces_b, closed[1])
+                           + _inside_costs(planes_b, planes_a, faces_a, closed[0]))
+    return scores
 
 
 def _runs(mask) -> list[tuple[int, int]]:
