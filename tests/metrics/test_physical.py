@@ -1,9 +1,10 @@
-"""FS, FP, HSP, HHP on synthetic inputs with known answers."""
+"""FS, FP, HSP, HHP on synthetic inputs with known answers; the fast inside test against winding numbers."""
 import numpy as np
+import pytest
 
 from pipeline.body.markers import FOOT_MARKER_INDICES
-from pipeline.metrics.physical import (foot_penetration, foot_sliding, human_penetration, scene_penetration,
-                                       winding_numbers)
+from pipeline.metrics.physical import (WINDING_INSIDE, foot_penetration, foot_sliding, human_penetration,
+                                       inside_mask, is_closed, scene_penetration, winding_numbers)
 from pipeline.scene.sdf import SdfGrid
 
 CUBE_V = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], float)
@@ -56,3 +57,71 @@ def test_human_penetration_zero_apart_positive_overlapping():
     inner_v = np.vstack([CUBE_V * 0.5 + 0.25, [[0.5, 0.5, 0.5]]])
     overlap = human_penetration(a, CUBE_F, np.repeat(inner_v[None], 20, axis=0), CUBE_F)
     assert overlap > 0.0
+
+
+def test_is_closed():
+    assert is_closed(CUBE_F)
+    assert not is_closed(CUBE_F[:-1])  # a hole
+    assert not is_closed(np.vstack([CUBE_F[:-1], CUBE_F[-1, ::-1]]))  # a flipped triangle
+
+
+def _reference_inside(points, vertices, faces):
+    return np.abs(winding_numbers(points, vertices, faces)) >= WINDING_INSIDE
+
+
+def test_inside_mask_on_the_cube_surface_and_around():
+    """Points on faces, edges and corners (the rays' degenerate cases) and near them decide as winding numbers do."""
+    grid = np.array([-0.5, -1e-12, 0.0, 1e-12, 0.25, 0.5, 1 - 1e-12, 1.0, 1 + 1e-12, 1.5])
+    points = np.stack(np.meshgrid(grid, grid, grid), axis=-1).reshape(-1, 3)
+    for faces in (CUBE_F, CUBE_F[:, ::-1]):  # outward and inward oriented (on the surface, signs of zero differ)
+        expected = _reference_inside(points, CUBE_V, faces)
+        assert expected.any() and not expected.all()
+        assert np.array_equal(inside_mask(points, CUBE_V, faces), expected)
+
+
+@pytest.fixture(scope="module")
+def posed_proxies():
+    """Two real bodies' skinned collision proxies, (T, P, 3): one walks through the other, standing."""
+    from pipeline.body.kinematics import forward_kinematics
+    from pipeline.body.model import build_body
+    from pipeline.body.skinning import skin
+    from pipeline.motion.generators import standing_state
+    from pipeline.motion.locomotion import walk
+
+    bodies = build_body(0.0, 1), build_body(1.0, 2)
+    standing = standing_state(bodies[1], np.zeros(2), 0.0)
+    walker = walk(bodies[0], standing_state(bodies[0], np.array([-1.2, 0.08]), 0.0), np.array([[1.2, 0.08]]),
+                  30.0, np.random.default_rng(0), speed_mps=1.1)
+    frames = walker.frames
+    proxies = []
+    for body, rotations, root in ((bodies[0], walker.joint_rotations, walker.root_translation),
+                                  (bodies[1], np.repeat(standing.rotations[None], frames, 0),
+                                   np.repeat(standing.root[None], frames, 0))):
+        world = forward_kinematics(body, rotations.astype(np.float64), root.astype(np.float64))
+        proxies.append(skin(body, world, "proxy").astype(np.float64))
+    return bodies, proxies
+
+
+def test_inside_mask_matches_winding_numbers_on_posed_proxies(posed_proxies):
+    """The fast inside test against thresholded winding numbers, on real proxies passing through each other:
+    every vertex of one body against the other, plus points within 1e-9..1e-2 m of the other's surface;
+    per frame and batched over frames."""
+    bodies, (walker, standing) = posed_proxies
+    rng = np.random.default_rng(0)
+    faces = bodies[1].proxy_faces
+    assert is_closed(faces) and is_closed(bodies[0].proxy_faces)
+    points, meshes, expected = [], [], []
+    for frame in range(0, len(walker), 4):
+        mesh = standing[frame]
+        near_surface = mesh + rng.normal(size=mesh.shape) * 10.0 ** rng.uniform(-9, -2, size=(len(mesh), 1))
+        for tested, other, other_faces in ((walker[frame], mesh, faces), (near_surface, mesh, faces),
+                                           (standing[frame], walker[frame], bodies[0].proxy_faces)):
+            reference = _reference_inside(tested, other, other_faces)
+            assert np.array_equal(inside_mask(tested, other, other_faces), reference), frame
+        points.append(walker[frame])
+        meshes.append(frame)
+        expected.append(_reference_inside(walker[frame], mesh, faces))
+    expected = np.concatenate(expected)
+    assert 100 < expected.sum() < len(expected) / 2  # they do pass through each other
+    mesh_of = np.repeat(meshes, len(walker[0]))
+    assert np.array_equal(inside_mask(np.concatenate(points), standing, faces, mesh_of), expected)
