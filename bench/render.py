@@ -5,7 +5,8 @@
 2. 16 spp + OIDN versus 64 spp raw, error against a 1024 spp reference; goal: denoised has
    lower error at >= 3x less time.
 
-Run: ``.venv/bin/python bench/render.py [--res 128x72] [--frames 6] [--reference-spp 1024]``.
+Run: ``.venv/bin/python bench/render.py [--res 480x270] [--frames 8] [--reference-spp 512]``
+(the preview preset's size; about ten minutes on 2 cores).
 """
 import argparse
 import sys
@@ -31,9 +32,9 @@ def relative_error(image: np.ndarray, reference: np.ndarray) -> float:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--res", default="128x72")
-    parser.add_argument("--frames", type=int, default=6)
-    parser.add_argument("--reference-spp", type=int, default=1024)
+    parser.add_argument("--res", default="480x270")
+    parser.add_argument("--frames", type=int, default=8)
+    parser.add_argument("--reference-spp", type=int, default=512)
     args = parser.parse_args()
     res = tuple(int(v) for v in args.res.split("x"))
     with tempfile.TemporaryDirectory() as tmp:
@@ -46,8 +47,8 @@ def main() -> None:
         t = summary["timings"]
         frames = len(summary["rendered"])
         overhead = t["translate_s"] + t["pose_s"] + t["display_s"] + t["write_s"]
-        print(f"living_room {res[0]}x{res[1]}, {frames} frames, 16 spp + OIDN "
-              f"(2 skinned characters, static poses until motion lands)")
+        print(f"living_room {res[0]}x{res[1]}, {frames} frames, 16 spp + OIDN, "
+              f"2 skinned characters")
         print(f"{'per frame':<34}{'seconds':>9}{'share of mi.render':>20}")
         for label, seconds in (("translation (once / frames)", t["translate_s"]),
                                ("skinning + pose + params.update", t["pose_s"]),

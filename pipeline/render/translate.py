@@ -4,7 +4,10 @@ Every renderable ``UsdGeom.Mesh`` (visible, purpose default/render) becomes Mits
 world space: polygons fan-triangulated, ``leftHanded`` winding flipped, holes dropped, authored
 normals and ``primvars:st`` (vertex, varying, faceVarying, uniform, indexed) carried, one Mitsuba
 mesh per GeomSubset material binding. Deforming meshes (time-varying points or transforms, or
-UsdSkel-skinned) are re-posed per frame through ``mi.traverse(scene)`` + ``params.update()``.
+UsdSkel-skinned) are re-posed per frame through ``mi.traverse(scene)`` + ``params.update()``;
+the static, non-emissive meshes sit in one instanced ``shapegroup``, whose acceleration
+structure is built once, so a frame's update rebuilds only the top level (the deforming
+meshes, emitters and the instance) instead of the whole room.
 Not translated: subdivision (meshes render as their control cage), point instancers, curves,
 blend shapes.
 """
@@ -172,9 +175,16 @@ class StageScene:
         self._skinning = _skinning_queries(stage)
         self._looks: dict = {}
         self.deforming: list[DeformingMesh] = []
+        self._static_keys: list[str] = []
+        self.shapes: dict = {}
         self._master: View | None = None
         usd_time = Usd.TimeCode(time)
         entries, shape_count = self._meshes(usd_time)
+        static = {key: entries.pop(key) for key in self._static_keys}
+        if static:
+            entries["static"] = {"type": "shapegroup", **static}
+            entries["static_instance"] = {"type": "instance",
+                                          "shapegroup": {"type": "ref", "id": "static"}}
         if shape_count == 0:
             raise RenderError("the stage has no renderable meshes; build the scene first "
                               "(crafter-stage build SHOT)", where=stage.GetRootLayer().identifier)
@@ -289,8 +299,10 @@ class StageScene:
             shape = self._mitsuba_mesh(
                 f"{path}:{part}", points[vertex_points], local.reshape(-1, 3),
                 piece_normals, uv[used] if uv is not None else None, bsdf, emission)
-            entries[key] = shape
+            entries[key] = self.shapes[key] = shape
             pieces.append(MeshPiece(key, vertex_points))
+            if not deforming and emission is None:
+                self._static_keys.append(key)
         if deforming:
             self.deforming.append(DeformingMesh(path, pieces, smooth or normals is not None,
                                                 all_point_triangles))
@@ -335,6 +347,10 @@ class StageScene:
                                  world_matrix(skeleton, time, cache))
         return _to_world(np.asarray(points, dtype=np.float64),
                          world_matrix(mesh.GetPrim(), time, cache))
+
+    def shape_parameters(self, key: str):
+        """Return ``mi.traverse`` of one translated mesh (``mesh_00000``, ...), static or not."""
+        return self.mi.traverse(self.shapes[key])
 
     # -- per frame ---------------------------------------------------------------------------
 

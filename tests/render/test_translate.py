@@ -29,10 +29,10 @@ def test_face_varying_uvs_split_vertices_and_flip_v(tmp_path):
          st=[[0, 0], [1, 0], [1, 1], [0, 1]])
     camera(stage, "/Shot/Cameras/C", eye=[0.5, -3, 0.5], target=[0.5, 0, 0.5])
     scene = StageScene(stage, 0, (8, 8))
-    params = scene.params
-    assert len(np.array(params["mesh_00000.faces"])) == 6
-    uv = np.array(params["mesh_00000.vertex_texcoords"]).reshape(-1, 2)
-    positions = np.array(params["mesh_00000.vertex_positions"]).reshape(-1, 3)
+    params = scene.shape_parameters("mesh_00000")
+    assert len(np.array(params["faces"])) == 6
+    uv = np.array(params["vertex_texcoords"]).reshape(-1, 2)
+    positions = np.array(params["vertex_positions"]).reshape(-1, 3)
     top = positions[:, 2] > 0.5
     np.testing.assert_allclose(uv[top, 1], 0.0)  # st t = 1 (image top) -> Mitsuba v = 0
     np.testing.assert_allclose(uv[~top, 1], 1.0)
@@ -108,11 +108,10 @@ def test_geom_subsets_split_mesh_by_material(tmp_path):
     UsdShade.MaterialBindingAPI.Apply(subset.GetPrim()).Bind(red)
     camera(stage, "/Shot/Cameras/C", eye=[3, -3, 3], target=[0.5, 0.5, 0.5])
     scene = StageScene(stage, 0, (8, 8))
-    params = scene.params
-    faces = {key: len(np.array(params[f"{key}.faces"])) // 3 for key in ("mesh_00000", "mesh_00001")}
+    params = {key: scene.shape_parameters(key) for key in ("mesh_00000", "mesh_00001")}
+    faces = {key: len(np.array(params[key]["faces"])) // 3 for key in params}
     assert faces == {"mesh_00000": 2, "mesh_00001": 10}
-    colours = {key: np.array(params[f"{key}.bsdf.reflectance.value"]).ravel()
-               for key in ("mesh_00000", "mesh_00001")}
+    colours = {key: np.array(params[key]["bsdf.reflectance.value"]).ravel() for key in params}
     np.testing.assert_allclose(colours["mesh_00000"], [1, 0, 0])
     np.testing.assert_allclose(colours["mesh_00001"], [0.5, 0.5, 0.5])
 
@@ -139,10 +138,15 @@ def test_skinned_and_animated_meshes_update_in_place(tmp_path):
     binding.CreateJointIndicesPrimvar(True, 1).Set(Vt.IntArray([0]))
     binding.CreateJointWeightsPrimvar(True, 1).Set(Vt.FloatArray([1.0]))
     binding.CreateGeomBindTransformAttr(Gf.Matrix4d(1))
+    box(stage, "/Shot/Scene/Floor", [-2, -2, -0.1], [4, 2, 0])
     camera(stage, "/Shot/Cameras/C", eye=[1, -6, 1], target=[1, 0, 0.5])
     scene = StageScene(stage, 0, (8, 8))
     assert [d.path for d in scene.deforming] == ["/Shot/Cast/Bar/Body"]
     key = scene.deforming[0].pieces[0].key
+    # The static floor sits in the instanced shape group, outside the per-frame rebuild.
+    static_key = next(k for k in scene.shapes if k != key)
+    assert f"{static_key}.vertex_positions" not in scene.params.keys()
+    assert len(np.array(scene.shape_parameters(static_key)["faces"])) == 36
     before = np.array(scene.params[f"{key}.vertex_positions"]).reshape(-1, 3)
     scene.set_time(1)
     after = np.array(scene.params[f"{key}.vertex_positions"]).reshape(-1, 3)
