@@ -152,9 +152,20 @@ def inside_mask(points, vertices, faces, mesh_of=None) -> np.ndarray:
     used, mesh_of = np.unique(np.asarray(mesh_of, dtype=np.int64), return_inverse=True)
     meshes = meshes[used]
     center = meshes.mean(axis=1, keepdims=True)  # small coordinates, small rounding
-    corners = (meshes - center)[:, np.asarray(faces)].reshape(-1, 3, 3)  # (T F, corner, xyz)
     local = points - center[mesh_of, 0]
-    x, y, z = corners[..., 0].T, corners[..., 1].T, corners[..., 2].T  # (3, T F) each
+    corners = (meshes - center)[:, np.asarray(faces)].reshape(-1, 3, 3)  # (T F, corner, xyz)
+    box_low, box_high = corners.min(axis=1), corners.max(axis=1)
+    # only triangles that can meet a point's ray: over some point's xy and not wholly below them all
+    point_low, point_high = np.full((len(meshes), 3), np.inf), np.full((len(meshes), 3), -np.inf)
+    np.minimum.at(point_low, mesh_of, local)
+    np.maximum.at(point_high, mesh_of, local)
+    mesh = np.repeat(np.arange(len(meshes)), len(faces))
+    kept = np.flatnonzero(np.all(box_low[:, :2] <= point_high[mesh, :2] + RAY_CELL_MARGIN_M, axis=1)
+                          & np.all(box_high[:, :2] >= point_low[mesh, :2] - RAY_CELL_MARGIN_M, axis=1)
+                          & (box_high[:, 2] >= point_low[mesh, 2] - RAY_CELL_MARGIN_M))
+    corners, box_low, box_high, mesh = corners[kept], box_low[kept], box_high[kept], mesh[kept]
+
+    x, y, z = corners[..., 0].T, corners[..., 1].T, corners[..., 2].T  # (3, kept) each
     xj, yj, xk, yk = x[[1, 2, 0]], y[[1, 2, 0]], x[[2, 0, 1]], y[[2, 0, 1]]
     # E_i(p) = ex_i p_x + ey_i p_y + e1_i: twice the signed area of (v_j, v_k, p) projected on xy.
     # sum_i E_i is twice the triangle's area A, and p's projection is inside the triangle iff
@@ -166,17 +177,17 @@ def inside_mask(points, vertices, faces, mesh_of=None) -> np.ndarray:
     dx, dy, d1, dz = (ex * z).sum(axis=0), (ey * z).sum(axis=0), (e1 * z).sum(axis=0), -area * orientation
 
     # triangles into the cells their projected bounding boxes (plus rounding) touch
-    low = np.floor((np.stack([x.min(axis=0), y.min(axis=0)], axis=1) - RAY_CELL_MARGIN_M) / RAY_CELL_M).astype(np.int64)
-    high = np.floor((np.stack([x.max(axis=0), y.max(axis=0)], axis=1) + RAY_CELL_MARGIN_M) / RAY_CELL_M).astype(np.int64)
-    origin = low.min(axis=0)
+    low = np.floor((box_low[:, :2] - RAY_CELL_MARGIN_M) / RAY_CELL_M).astype(np.int64)
+    high = np.floor((box_high[:, :2] + RAY_CELL_MARGIN_M) / RAY_CELL_M).astype(np.int64)
+    origin = low.min(axis=0, initial=0)
     low, high = low - origin, high - origin
-    side = int(max(high.max(), 0)) + 1
-    span = high - low + 1  # (T F, 2)
+    side = int(high.max(initial=0)) + 1
+    span = high - low + 1  # (kept, 2)
     per_triangle = span[:, 0] * span[:, 1]
     triangle = np.repeat(np.arange(len(per_triangle)), per_triangle)
     step = np.arange(len(triangle)) - np.repeat(np.cumsum(per_triangle) - per_triangle, per_triangle)
     span_y = span[triangle, 1]
-    key = (triangle // len(faces) * side + low[triangle, 0] + step // span_y) * side + low[triangle, 1] + step % span_y
+    key = (mesh[triangle] * side + low[triangle, 0] + step // span_y) * side + low[triangle, 1] + step % span_y
     order = np.argsort(key)
     key, triangle = key[order], triangle[order]
 
@@ -200,9 +211,9 @@ def inside_mask(points, vertices, faces, mesh_of=None) -> np.ndarray:
     inside[:] = np.rint(signed) != 0
     unsure = np.zeros(len(points), bool)
     unsure[pair_point[~surely | (np.abs(height) <= RAY_PLANE_TOLERANCE_M3)]] = True
-    for mesh in np.unique(mesh_of[unsure]):
-        which = np.flatnonzero(unsure & (mesh_of == mesh))
-        inside[which] = np.abs(winding_numbers(points[which], meshes[mesh], faces)) >= WINDING_INSIDE
+    for index in np.unique(mesh_of[unsure]):
+        which = np.flatnonzero(unsure & (mesh_of == index))
+        inside[which] = np.abs(winding_numbers(points[which], meshes[index], faces)) >= WINDING_INSIDE
     return inside
 
 
