@@ -101,7 +101,7 @@ def winding_numbers(points, vertices, faces) -> np.ndarray:
 RAY_EDGE_TOLERANCE_M2 = 1e-12
 RAY_PLANE_TOLERANCE_M3 = 1e-12
 #: Cell of the grid that pairs points with triangles, and how far a triangle's box is grown, metres.
-RAY_CELL_M = 0.04
+RAY_CELL_M = 0.03
 RAY_CELL_MARGIN_M = 1e-6
 
 
@@ -154,7 +154,8 @@ def inside_mask(points, vertices, faces, mesh_of=None) -> np.ndarray:
     center = meshes.mean(axis=1, keepdims=True)  # small coordinates, small rounding
     local = points - center[mesh_of, 0]
     corners = (meshes - center)[:, np.asarray(faces)].reshape(-1, 3, 3)  # (T F, corner, xyz)
-    box_low, box_high = corners.min(axis=1), corners.max(axis=1)
+    box_low = np.minimum(np.minimum(corners[:, 0], corners[:, 1]), corners[:, 2])  # (T F, xyz)
+    box_high = np.maximum(np.maximum(corners[:, 0], corners[:, 1]), corners[:, 2])
     # only triangles that can meet a point's ray: over some point's xy and not wholly below them all
     point_low, point_high = np.full((len(meshes), 3), np.inf), np.full((len(meshes), 3), -np.inf)
     np.minimum.at(point_low, mesh_of, local)
