@@ -20,6 +20,8 @@ from typing import Callable
 
 import numpy as np
 
+from pipeline.body.kinematics import forward_kinematics
+from pipeline.body.skinning import skin
 from pipeline.errors import MotionError, SceneError
 from pipeline.motion.locomotion import foot_target, walk
 from pipeline.motion.pose import SIDES, facing_of, rig_for, slerp, smoothstep, yaw_of
@@ -30,9 +32,15 @@ from pipeline.scene.routes import sample_route_point
 
 #: Upstream: before an interaction the second partner walks to 1.0-1.2 m in front of the first, ...
 INTERACT_DISTANCE_M = (1.0, 1.2)
-#: ... within ±90° of the first one's facing, up to 10 draws, else the nearest walkable point.
+#: ... within ±90° of the first one's facing, up to 10 draws (else see ``approach_partner``).
 INTERACT_HALF_ANGLE = np.pi / 2
 INTERACT_TRIES = 10
+#: B's standing body keeps this horizontal gap from A's body at its approach goal, metres.
+APPROACH_CLEARANCE_M = 0.15
+#: When no upstream draw is free: rings around A searched in turn (radii, metres), every 10°.
+APPROACH_RINGS_M = ((1.0, 1.05, 1.1, 1.15, 1.2), (0.9, 1.3, 1.4, 1.5), (0.8, 1.6, 1.8, 2.0))
+#: Free ring points, nearest to A's facing first, tried for a walkable path from B.
+APPROACH_PATH_TRIES = 8
 #: A route point farther than this from its target's box does not reach the target, metres.
 TARGET_REACH_M = 1.5
 #: A start point this far inside geometry (SDF at knee height) is inside furniture, metres.
@@ -144,17 +152,68 @@ def locomotion(task: Task, start: State, scene, body, rng) -> Motion:
     return _clip(task, "locomotion", walk(body, start, path, task.fps, rng))
 
 
-def approach_partner(scene, state_a: State, state_b: State, rng, where) -> np.ndarray:
-    """Return where B walks before an interaction: 1.0-1.2 m in front of A within ±90° (upstream), (2,) m."""
+def approach_partner(scene, state_a: State, state_b: State, rng, where, bodies) -> np.ndarray:
+    """Return where B walks before an interaction, (2,) metres: upstream's 1.0-1.2 m in front of A.
+
+    Upstream draws up to ``INTERACT_TRIES`` points 1.0-1.2 m from A within ±90° of A's facing.
+    When none lands on free floor (A faces a wall or a door), the goal is the free point on
+    rings around A (``APPROACH_RINGS_M``, every 10°) nearest to A's facing that B can walk to;
+    the old fallback, the walkable point nearest to 1.1 m in front of A, could lie right
+    beside A, and both would then wait there inside each other. A goal is free when it is
+    walkable and B's standing body keeps ``APPROACH_CLEARANCE_M`` from A's body
+    (:func:`approach_clearance`).
+
+    Parameters
+    ----------
+    state_a, state_b : State
+        A's and B's last frames.
+    bodies : (BodyModel, BodyModel)
+        A's and B's bodies.
+    """
     forward = np.asarray(state_a.facing, dtype=np.float64)
+    clearance = approach_clearance(bodies, state_a)
     for _ in range(INTERACT_TRIES):
         radius = rng.uniform(*INTERACT_DISTANCE_M)
         angle = rng.uniform(-INTERACT_HALF_ANGLE, INTERACT_HALF_ANGLE)
         c, s = np.cos(angle), np.sin(angle)
         point = state_a.xy + radius * np.array([c * forward[0] - s * forward[1], s * forward[0] + c * forward[1]])
-        if scene.walkable.is_walkable(point[None])[0]:
+        if scene.walkable.is_walkable(point[None])[0] and clearance(point[None])[0] >= APPROACH_CLEARANCE_M:
             return point
+    turn = np.radians(np.arange(-180, 180, 10))
+    heading = np.arctan2(forward[1], forward[0])
+    for radii in APPROACH_RINGS_M:
+        radius, angle = (a.ravel() for a in np.meshgrid(np.asarray(radii), turn, indexing="ij"))
+        points = state_a.xy + radius[:, None] * np.column_stack([np.cos(heading + angle), np.sin(heading + angle)])
+        free = scene.walkable.is_walkable(points) & (clearance(points) >= APPROACH_CLEARANCE_M)
+        # Nearest to A's facing first, then nearest to the middle of the upstream distances.
+        cost = np.abs(angle) + np.abs(radius - np.mean(INTERACT_DISTANCE_M))
+        for index in np.flatnonzero(free)[np.argsort(cost[free], kind="stable")][:APPROACH_PATH_TRIES]:
+            try:
+                find_path(scene.walkable, state_b.xy, points[index])
+            except SceneError:
+                continue
+            return points[index]
     return scene.walkable.nearest_walkable((state_a.xy + 1.1 * forward)[None])[0]
+
+
+def approach_clearance(bodies, state_a: State):
+    """Return ``clearance(points (n, 2)) -> (n,)``: metres between B standing at each point and A's body.
+
+    A's collision proxy at its last frame against a disc around B's pelvis as wide as B's
+    standing proxy, in the horizontal plane; negative where they overlap.
+    """
+    body_a, body_b = bodies
+    world = forward_kinematics(body_a, np.asarray(state_a.rotations)[None], np.asarray(state_a.root)[None])
+    proxy_a = skin(body_a, world, "proxy")[0, :, :2].astype(np.float64)
+    rig = rig_for(body_b)
+    standing = forward_kinematics(body_b, rig.standing[None], np.array([[0.0, 0.0, rig.hips_height]]))
+    radius_b = float(np.linalg.norm(skin(body_b, standing, "proxy")[0, :, :2], axis=1).max())
+
+    def clearance(points):
+        points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+        gaps = np.linalg.norm(points[:, None] - proxy_a[None], axis=-1).min(axis=1)
+        return gaps - radius_b
+    return clearance
 
 
 @register("seat")
@@ -322,7 +381,7 @@ def interaction(tasks, states, frames, scene, bodies, rng, aware: bool = True):
             raise MotionError(f"the character is still {state.seated.kind}-ing on {state.seated.prim_path}; "
                               "add a stand order before the interaction", where=task.where)
     match = match_interaction(task_a.order.text or task_b.order.text or "", where=task_a.where)
-    goal = approach_partner(scene, states[0], states[1], rng, task_b.where)
+    goal = approach_partner(scene, states[0], states[1], rng, task_b.where, bodies)
     approach = walk(bodies[1], states[1], grid_path(scene, states[1].xy, goal, task_b.where), fps, rng,
                     final_yaw=float(yaw_of(states[0].xy - goal)))
     choreo = choreograph(match.spec, bodies, match.tempo, match.intensity, fps, rng)

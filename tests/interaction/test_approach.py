@@ -1,0 +1,88 @@
+"""Issue 7: where B walks before an interaction keeps the two bodies apart.
+
+The paper shot's A (Amy) waits at the living-room door facing it: no upstream draw 1.0-1.2 m
+in front of her is walkable, and the old fallback (the walkable point nearest to 1.1 m in
+front) lay right beside her, so Jack waited inside her. These tests put A there.
+"""
+import numpy as np
+import pytest
+
+from pipeline.body.kinematics import forward_kinematics
+from pipeline.body.model import build_body
+from pipeline.body.skinning import skin
+from pipeline.metrics.physical import human_penetration
+from pipeline.motion.generators import (APPROACH_CLEARANCE_M, INTERACT_DISTANCE_M, Task, approach_partner,
+                                        get_pair_generator, initial_state)
+from pipeline.motion.pose import facing_of, yaw_of
+from pipeline.plot.orders import Order
+from pipeline.scene.navmesh import find_path
+
+from tests.motion.conftest import preset_grid
+
+
+@pytest.fixture(scope="module")
+def bodies():
+    return build_body(0.0, 1), build_body(1.0, 2)
+
+
+def at_the_door(grid):
+    """Return (xy, body yaw) of someone standing at the living-room door, facing it."""
+    door = grid.object("Door").bounds.mean(axis=0)[:2]
+    xy = grid.walkable.nearest_walkable(door[None])[0]
+    return xy, float(yaw_of(door - xy))
+
+
+def proxy_at(body, state):
+    world = forward_kinematics(body, np.asarray(state.rotations)[None], np.asarray(state.root)[None])
+    return skin(body, world, "proxy")
+
+
+def test_the_door_leaves_no_upstream_draw_free():
+    # The situation the fallback is for: the half-ring in front of A is (all but) off the floor.
+    grid = preset_grid("living_room")
+    xy, yaw = at_the_door(grid)
+    forward = facing_of(yaw)
+    heading = np.arctan2(forward[1], forward[0])
+    angles = heading + np.linspace(-np.pi / 2, np.pi / 2, 61)[1:-1]
+    ring = [xy + r * np.column_stack([np.cos(angles), np.sin(angles)]) for r in np.linspace(*INTERACT_DISTANCE_M, 5)]
+    assert grid.walkable.is_walkable(np.concatenate(ring)).mean() < 0.05
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_approach_goal_at_the_door_keeps_clear_of_a(seed, bodies):
+    grid = preset_grid("living_room")
+    rng = np.random.default_rng(seed)
+    state_a = initial_state(bodies[0], grid, rng, "A", at_the_door(grid))
+    state_b = initial_state(bodies[1], grid, rng, "B")
+    goal = approach_partner(grid, state_a, state_b, rng, "B", bodies)
+    distance = np.linalg.norm(goal - state_a.xy)
+    assert INTERACT_DISTANCE_M[0] - 1e-9 <= distance <= INTERACT_DISTANCE_M[1] + 1e-9
+    assert grid.walkable.is_walkable(goal[None])[0]
+    find_path(grid.walkable, state_b.xy, goal)  # B can walk there
+    # B standing at the goal, facing A, does not touch A.
+    state_goal = initial_state(bodies[1], grid, rng, "B", (goal, float(yaw_of(state_a.xy - goal))))
+    proxies = [proxy_at(bodies[0], state_a), proxy_at(bodies[1], state_goal)]
+    assert human_penetration(proxies[0], bodies[0].proxy_faces, proxies[1], bodies[1].proxy_faces) == 0.0
+    gaps = np.linalg.norm(proxies[0][0, :, None, :2] - proxies[1][0, None, :, :2], axis=-1)
+    assert gaps.min() >= APPROACH_CLEARANCE_M
+
+
+def test_hug_at_the_door_lead_in_keeps_the_bodies_apart(bodies):
+    # The paper shot's situation through the pair generator: the frames before the hug.
+    grid = preset_grid("living_room")
+    rng = np.random.default_rng(7)
+    states = (initial_state(bodies[0], grid, rng, "A", at_the_door(grid)), initial_state(bodies[1], grid, rng, "B"))
+    tasks = (Task(Order("interact", None, "they hug", "B"), 0, "A", None, 30.0),
+             Task(Order("interact", None, "they hug", "A"), 0, "B", None, 30.0))
+    clips = get_pair_generator("interaction")(tasks, states, (0, 0), grid, bodies, rng)
+    lead_in = [parts[0] for parts in clips]
+    assert lead_in[0].frames == lead_in[1].frames
+    proxies = [skin(b, forward_kinematics(b, m.joint_rotations, m.root_translation), "proxy")
+               for b, m in zip(bodies, lead_in)]
+    assert human_penetration(proxies[0], bodies[0].proxy_faces, proxies[1], bodies[1].proxy_faces) <= 0.05
+    # Where B's approach ends (B still for 5 frames after walking) is 1.0-1.2 m from A.
+    speed = np.r_[0.0, np.linalg.norm(np.diff(lead_in[1].root_translation[:, :2], axis=0), axis=1)] * 30.0
+    walked = int(np.flatnonzero(speed > 0.2)[0])
+    stop = next(f for f in range(walked, len(speed) - 5) if (speed[f:f + 5] < 0.01).all())
+    gap = np.linalg.norm(lead_in[1].root_translation[stop, :2] - lead_in[0].root_translation[stop, :2])
+    assert INTERACT_DISTANCE_M[0] - 0.05 <= gap <= INTERACT_DISTANCE_M[1] + 0.05
