@@ -250,7 +250,7 @@ def cmd_render(args) -> int:
                               spp=args.spp or preset.spp,
                               denoise=preset.denoise if args.denoise is None else args.denoise,
                               camera=args.camera, out_dir=Path(args.out) if args.out else None,
-                              progress=progress, movie=args.movie)
+                              progress=progress, movie=args.movie, threads=args.threads)
     finally:
         progress.close()
     if args.json:
@@ -330,7 +330,7 @@ def cmd_farm_submit(args) -> int:
                    denoise=args.denoise, camera=args.camera, out=Path(args.out) if args.out else None,
                    chunk=args.chunk, engine=args.engine or ("dask" if args.local_cluster else None),
                    retries=args.retries, gpus=args.gpus, workers=args.local_cluster or args.workers,
-                   scheduler=args.scheduler)
+                   scheduler=args.scheduler, render_threads=args.threads)
     progress = _JobProgress(args.json or args.detach)
     try:
         status = submit(job, wait=not args.detach, progress=progress)
@@ -437,6 +437,7 @@ def parser() -> argparse.ArgumentParser:
     render.add_argument("shot")
     _add_quality_flags(render, frames_help="frame range A-B, inclusive (default: the whole shot)")
     render.add_argument("--out", help="output folder (default: $CRAFTER_RENDERS or renders/<shot>/)")
+    render.add_argument("--threads", type=int, help="Mitsuba render threads (default: all cores)")
     render.add_argument("--no-movie", dest="movie", action="store_false",
                         help="frames only: no MP4 or contact sheet (a farm chunk)")
     render.add_argument("--json", action="store_true")
@@ -481,6 +482,9 @@ def parser() -> argparse.ArgumentParser:
     cluster.add_argument("--local-cluster", type=int, metavar="N",
                          help="start a Dask LocalCluster of N workers on 127.0.0.1")
     submit.add_argument("--workers", type=int, help="worker processes of the local engine (default: CPU count)")
+    submit.add_argument("--threads", type=int,
+                        help="Mitsuba threads per task (default: local workers share this machine's "
+                             "cores; with --scheduler all cores)")
     submit.add_argument("--retries", type=int, default=2, help="extra attempts per failed task (default 2)")
     submit.add_argument("--gpus", type=int, default=0, help="GPUs per task, a Dask worker resource (default 0)")
     submit.add_argument("--detach", action="store_true", help="run the job in the background and return")

@@ -71,6 +71,7 @@ class Job:
     scheduler: str | None
     shots: list[ShotEntry]
     tasks: list[Task]
+    render_threads: int | None = None
     state: str = "queued"
     created: float = 0.0
     started: float | None = None
@@ -124,7 +125,8 @@ def plan_job(shots: list[Path], frames: range | None = None, preset: str = "prev
              res: tuple[int, int] | None = None, spp: int | None = None,
              denoise: bool | None = None, camera: str | None = None, out: Path | None = None,
              chunk: int = 8, engine: str | None = None, retries: int = 2, gpus: int = 0,
-             workers: int | None = None, scheduler: str | None = None) -> Job:
+             workers: int | None = None, scheduler: str | None = None,
+             render_threads: int | None = None) -> Job:
     """Return a new job (not yet saved) rendering ``shots`` as ``crafter-stage render`` would.
 
     Parameters
@@ -149,6 +151,10 @@ def plan_job(shots: list[Path], frames: range | None = None, preset: str = "prev
         Local worker processes (local engine, or a dask ``LocalCluster``).
     scheduler : str, optional
         ``tcp://host:port`` of a running Dask scheduler.
+    render_threads : int, optional
+        Mitsuba threads per task. Default: with local workers (local engine, ``LocalCluster``)
+        this machine's cores divided among them, so workers do not compete for cores; with a
+        remote scheduler all cores of each worker machine (one worker per machine).
     """
     from pipeline.render.job import PRESETS, default_render_dir
 
@@ -157,13 +163,16 @@ def plan_job(shots: list[Path], frames: range | None = None, preset: str = "prev
         raise FarmError("give at least one shot", "farm submit")
     if engine not in ENGINES:
         raise FarmError(f"unknown engine {engine!r}; engines are {', '.join(ENGINES)}", "--engine")
-    if chunk < 1 or retries < 0 or gpus < 0 or (workers is not None and workers < 1):
-        raise FarmError("--chunk and worker counts must be >= 1, --retries and --gpus >= 0",
-                        "farm submit")
+    if chunk < 1 or retries < 0 or gpus < 0 or (workers is not None and workers < 1) \
+            or (render_threads is not None and render_threads < 1):
+        raise FarmError("--chunk, --threads and worker counts must be >= 1, --retries and "
+                        "--gpus >= 0", "farm submit")
     if engine == "local" and (gpus or scheduler):
         raise FarmError("--gpus and --scheduler need --engine dask", "farm submit")
     if scheduler and workers:
         raise FarmError("give --scheduler or --local-cluster, not both", "farm submit")
+    if render_threads is None and not scheduler:
+        render_threads = max(1, (os.cpu_count() or 1) // (workers or os.cpu_count() or 1))
     chosen = PRESETS[preset]
     settings = {"res": list(res or chosen.resolution), "spp": int(spp or chosen.spp),
                 "denoise": chosen.denoise if denoise is None else bool(denoise), "camera": camera}
@@ -186,7 +195,7 @@ def plan_job(shots: list[Path], frames: range | None = None, preset: str = "prev
     job_id = time.strftime("%Y%m%d-%H%M%S-") + uuid.uuid4().hex[:6]
     folder = _jobs_root(Path(entries[0].render_dir)) / job_id
     job = Job(job_id, str(folder), settings, chunk, engine, retries, gpus, workers, scheduler,
-              entries, tasks, created=time.time())
+              entries, tasks, render_threads, created=time.time())
     if frames is not None:
         for entry in entries:
             add_render_tasks(job, entry.key, (frames[0], frames[-1]))

@@ -87,7 +87,7 @@ def _render(job: Job, task: Task, record, movie: bool = False) -> dict:
     summary = render_shot(Path(shot.path), frames=range(task.frames[0], task.frames[1] + 1),
                           res=tuple(settings["res"]), spp=settings["spp"],
                           denoise=settings["denoise"], camera=settings["camera"],
-                          out_dir=Path(shot.render_dir), movie=movie,
+                          out_dir=Path(shot.render_dir), movie=movie, threads=job.render_threads,
                           progress=lambda event: record(frames_done=event.done))
     print(f"rendered {summary['rendered']}, done before {summary['skipped']}, "
           f"{summary['seconds']:.2f} s")

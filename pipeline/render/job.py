@@ -23,6 +23,7 @@ from pipeline.render.denoise import split_channels
 from pipeline.render.image import (DEFAULT_VIEW, contact_sheet, display_image, exr_metadata,
                                    write_exr, write_png)
 from pipeline.render.translate import Deform, StageScene
+from pipeline.render.variant import set_render_threads
 from pipeline.render.video import write_mp4
 from pipeline.usdio.open import open_stage
 
@@ -102,7 +103,7 @@ def render_shot(shot_path: Path, frames: range | None = None, res: tuple[int, in
                 spp: int = 16, denoise: bool = True, camera: str | None = None,
                 out_dir: Path | None = None, progress: Callable[[FrameEvent], None] | None = None,
                 deform: Deform | None = None, movie: bool = True,
-                view: str = DEFAULT_VIEW) -> dict:
+                view: str = DEFAULT_VIEW, threads: int | None = None) -> dict:
     """Render frames of a shot and return a summary.
 
     Parameters
@@ -129,6 +130,8 @@ def render_shot(shot_path: Path, frames: range | None = None, res: tuple[int, in
         Also write the MP4 and contact sheet of these frames (a farm chunk passes False).
     view : str
         OCIO view for the PNGs (see ``image.display_image``).
+    threads : int, optional
+        Mitsuba render threads for this process; default all cores.
 
     Returns
     -------
@@ -167,6 +170,7 @@ def render_shot(shot_path: Path, frames: range | None = None, res: tuple[int, in
                 display_frames.append((frame, _read_png(png_path)))
         else:
             if scene is None:
+                set_render_threads(threads)
                 phase = clock.perf_counter()
                 scene = StageScene(stage, frame, res, camera=camera, aovs=denoise, deform=deform)
                 timings["translate_s"] += clock.perf_counter() - phase

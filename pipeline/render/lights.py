@@ -63,6 +63,28 @@ def _rgb(value: np.ndarray) -> dict:
     return {"type": "rgb", "value": [float(v) for v in value]}
 
 
+def _linear_rgb(path: str, where: str) -> np.ndarray:
+    """Return an HDRI's pixels as (h, w, 3) float32 linear RGB, read with OpenImageIO.
+
+    Not ``mi.Bitmap(path)``: its EXR reader waits on Dr.Jit's thread pool and deadlocks when
+    the pool has a single thread (a farm worker given one core).
+    """
+    import OpenImageIO as oiio
+
+    image = oiio.ImageInput.open(path)
+    if image is None:
+        raise RenderError(f"cannot read the dome texture ({oiio.geterror()}); expected a "
+                          "lat-long HDRI (EXR or HDR)", where=where)
+    try:
+        pixels = np.asarray(image.read_image(oiio.FLOAT), dtype=np.float32)
+    finally:
+        image.close()
+    if pixels.ndim == 2:
+        pixels = pixels[..., None]
+    channels = pixels.shape[2]
+    return np.ascontiguousarray(pixels[..., :3] if channels >= 3 else np.repeat(pixels[..., :1], 3, axis=2))
+
+
 def _dome(prim: Usd.Prim, to_world: np.ndarray, up_axis: str, mi) -> dict:
     radiance = light_radiance(prim)
     pole = prim.GetAttribute("poleAxis").Get() if prim.GetAttribute("poleAxis") else None
@@ -78,8 +100,7 @@ def _dome(prim: Usd.Prim, to_world: np.ndarray, up_axis: str, mi) -> dict:
     if texture_format not in ("automatic", "latlong"):
         raise RenderError(f"dome texture format {texture_format!r} is not supported; expected "
                           "a lat-long image (texture:format = latlong)", where=str(prim.GetPath()))
-    pixels = np.array(mi.Bitmap(texture.resolvedPath).convert(
-        mi.Bitmap.PixelFormat.RGB, mi.Struct.Type.Float32, srgb_gamma=False), dtype=np.float32)
+    pixels = _linear_rgb(texture.resolvedPath, str(prim.GetPath()))
     # envmap has one scalar scale: fold the light colour into the pixels.
     pixels *= (radiance / max(radiance.max(), 1e-12)).astype(np.float32)
     return {"type": "envmap", "bitmap": mi.Bitmap(pixels), "scale": float(radiance.max()),

@@ -31,3 +31,21 @@ def mitsuba():
                       RuntimeWarning, stacklevel=2)
         mi.set_variant(FALLBACK_VARIANT)
     return mi
+
+
+def set_render_threads(threads: int | None) -> None:
+    """Give Mitsuba's (Dr.Jit's) thread pool ``threads`` threads; ``None`` keeps all cores.
+
+    A farm machine running several workers gives each its share of the cores, so the
+    workers' renders do not compete for the same ones.
+    """
+    if threads is None:
+        return
+    if threads < 1:
+        from pipeline.errors import RenderError
+
+        raise RenderError(f"render threads must be >= 1, not {threads}", where="--threads")
+    mitsuba()
+    import drjit
+
+    drjit.set_thread_count(int(threads))

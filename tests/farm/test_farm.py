@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pipeline.farm.job import load_job, plan_job, read_task_state
+from pipeline.farm.job import FarmError, load_job, plan_job, read_task_state
 from pipeline.farm.openjd import export_openjd, job_template, validate_template
 from pipeline.farm.runner import run_job, submit
 from pipeline.render.image import exr_metadata, read_exr
@@ -142,3 +142,14 @@ def test_openjd_export_validates_and_runs_one_chunk(shots, tmp_path, cli):
     render_dir = shots[0].parent / "renders" / "shot"
     assert all(frame_paths(render_dir, "shot", f)[0].is_file() for f in (2, 3))
     assert not frame_paths(render_dir, "shot", 0)[0].exists()
+
+
+def test_local_workers_share_the_cores_and_remote_ones_use_all(shots, monkeypatch):
+    monkeypatch.setattr(os, "cpu_count", lambda: 8)
+    assert plan_job(shots, engine="dask", workers=2).render_threads == 4
+    assert plan_job(shots, workers=3).render_threads == 2
+    assert plan_job(shots).render_threads == 1  # the local engine's default: a worker per core
+    assert plan_job(shots, scheduler="tcp://127.0.0.1:8786").render_threads is None
+    assert plan_job(shots, workers=2, render_threads=3).render_threads == 3
+    with pytest.raises(FarmError, match="--threads"):
+        plan_job(shots, render_threads=0)

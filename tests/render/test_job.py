@@ -75,3 +75,27 @@ def test_denoise_reduces_error_against_high_spp_reference(tiny_shot_path):
 
     denoised = denoise(color, albedo, normal)
     assert error(denoised) < 0.6 * error(color), (error(denoised), error(color))
+
+
+def test_single_thread_render_finishes_like_the_default(tiny_shot_path, tmp_path):
+    # The thread count is process-wide, so this runs in its own process; Mitsuba's own EXR
+    # reader deadlocked on a one-thread pool, which the timeout would catch.
+    import json
+    import subprocess
+    import sys
+
+    run = subprocess.run([sys.executable, "-m", "pipeline.cli", "render", str(tiny_shot_path),
+                          "--threads", "1", "--res", "32x18", "--spp", "4", "--no-denoise",
+                          "--frames", "0-0", "--no-movie", "--out", str(tmp_path / "one"), "--json"],
+                         capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    single, _ = read_exr(json.loads(run.stdout)["exr"][0])
+    default = render_shot(tiny_shot_path, frames=range(0, 1), res=(32, 18), spp=4, denoise=False,
+                          out_dir=tmp_path / "all", movie=False)
+    pixels, _ = read_exr(default["exr"][0])
+    np.testing.assert_allclose(single, pixels, rtol=2e-3, atol=1e-4)
+
+
+def test_zero_threads_is_a_user_error(tiny_shot_path, tmp_path, cli):
+    code, _, err = cli("render", str(tiny_shot_path), "--threads", "0", "--out", str(tmp_path))
+    assert code == 2 and "--threads" in err and ">= 1" in err
