@@ -30,7 +30,7 @@ from pipeline.augment.timeline import Timeline
 from pipeline.body.kinematics import forward_kinematics, heading
 from pipeline.body.skinning import skin
 from pipeline.errors import SceneError
-from pipeline.metrics.physical import HHP_STRIDE, WINDING_INSIDE, inside_mask, is_closed, winding_numbers
+from pipeline.metrics.physical import HHP_STRIDE, frame_penetration, is_closed
 from pipeline.motion.pose import slerp, yaw_of
 
 RUN_SCORE = 0.1
@@ -62,92 +62,6 @@ def resample(rotations, root, source) -> tuple[np.ndarray, np.ndarray]:
     joints = rotations.shape[1]
     out = slerp(rotations[low], rotations[high], np.repeat(weight[:, None], joints, axis=1))
     return out, root[low] + weight[:, None] * (root[high] - root[low])
-
-
-#: Frames whose inside tests run as one batch, and inside points per batch of nearest-vertex
-#: distances: bound the working memory to some tens of MB.
-FRAME_BLOCK = 64
-DISTANCE_BLOCK = 2048
-
-
-def _inside_costs(points, others, faces, closed: bool = True) -> np.ndarray:
-    """Return HHP's one-way cost per frame (``metrics.physical``), (n,) m²: over the points of
-    each frame inside the other body, the squared distance to its nearest vertex.
-
-    Only points in ``others``' bounding box of their frame are tested, since a point outside
-    it has winding number 0; on a closed mesh the tests are :func:`inside_mask`'s ray counts.
-    Each frame's sum runs over its inside points in vertex order, as the reference does, and
-    ``min`` commutes with ``sqrt``: the reference's values to the last bit.
-
-    Parameters
-    ----------
-    points, others : (n, 3, P) float64
-        Metres, per frame, coordinate-major (contiguous planes are many times faster to reduce).
-    faces : (F, 3) int
-        ``others``' triangles.
-    closed : bool
-        Whether ``faces`` is closed (:func:`is_closed`); if not, winding numbers decide.
-    """
-    costs = np.zeros(len(points))
-    low, high = others.min(axis=2), others.max(axis=2)
-    near = np.ones(points.shape[::2], bool)
-    for axis in range(3):
-        near &= (points[:, axis] >= low[:, axis, None]) & (points[:, axis] <= high[:, axis, None])
-    frame, vertex = np.nonzero(near)  # frame-major, as each frame's points in vertex order
-    if not len(frame):
-        return costs
-    tested = points[frame, :, vertex]
-    meshes = others.transpose(0, 2, 1)
-    inside = np.zeros(len(frame), bool)
-    bounds = np.searchsorted(frame, np.unique(frame)[::FRAME_BLOCK].tolist() + [len(points)])
-    for low, high in zip(bounds[:-1], bounds[1:]):
-        if closed:
-            inside[low:high] = inside_mask(tested[low:high], meshes, faces, frame[low:high])
-        else:
-            for f in np.unique(frame[low:high]):
-                these = low + np.flatnonzero(frame[low:high] == f)
-                inside[these] = np.abs(winding_numbers(tested[these], meshes[f], faces)) >= WINDING_INSIDE
-    frame, tested = frame[inside], tested[inside]
-    if not len(frame):
-        return costs
-    squared = np.empty(len(frame))
-    for low in range(0, len(frame), DISTANCE_BLOCK):
-        f, p = frame[low:low + DISTANCE_BLOCK], tested[low:low + DISTANCE_BLOCK]
-        gap = p[:, 0, None] - others[f, 0]
-        distance2 = gap * gap
-        for axis in (1, 2):
-            gap = p[:, axis, None] - others[f, axis]
-            distance2 += gap * gap
-        squared[low:low + len(f)] = np.sqrt(distance2.min(axis=1)) ** 2
-    edges = np.flatnonzero(np.diff(frame)) + 1
-    for f, part in zip(frame[np.concatenate([[0], edges])], np.split(squared, edges)):
-        costs[f] = np.sum(part)
-    return costs
-
-
-def frame_scores(proxy_a, faces_a, proxy_b, faces_b, closed: tuple[bool, bool] = (True, True)) -> np.ndarray:
-    """Return each frame's penetration score (m², HHP of that frame alone) of two skinned proxies, (n,).
-
-    Only frames where the two bodies' bounding boxes overlap can score.
-
-    Parameters
-    ----------
-    proxy_a, proxy_b : (n, P, 3) float
-        Metres, per frame.
-    faces_a, faces_b : (F, 3) int
-    closed : (bool, bool)
-        Whether each proxy mesh is closed (:func:`is_closed`).
-    """
-    planes_a, planes_b = (np.ascontiguousarray(np.asarray(p).transpose(0, 2, 1), dtype=np.float64)
-                          for p in (proxy_a, proxy_b))
-    scores = np.zeros(len(planes_a))
-    overlap = np.flatnonzero(np.all(planes_a.min(axis=2) <= planes_b.max(axis=2), axis=1)
-                             & np.all(planes_b.min(axis=2) <= planes_a.max(axis=2), axis=1))
-    if len(overlap):
-        planes_a, planes_b = planes_a[overlap], planes_b[overlap]
-        scores[overlap] = (_inside_costs(planes_a, planes_b, faces_b, closed[1])
-                           + _inside_costs(planes_b, planes_a, faces_a, closed[0]))
-    return scores
 
 
 def _runs(mask) -> list[tuple[int, int]]:
@@ -183,8 +97,8 @@ class Scorer:
         """Scores at ``frames`` (proxies given at those frames); unscored frames are 0."""
         scores = np.zeros(len(frames))
         valid = np.flatnonzero(self.valid[(a, b)][frames])
-        scores[valid] = frame_scores(proxy_a[valid], self.bodies[a].proxy_faces, proxy_b[valid], self.bodies[b].proxy_faces,
-                                     (self.closed[a], self.closed[b]))
+        scores[valid] = frame_penetration(proxy_a[valid], self.bodies[a].proxy_faces, proxy_b[valid], self.bodies[b].proxy_faces,
+                                          (self.closed[a], self.closed[b]))
         return scores
 
     def total(self) -> float:

@@ -218,7 +218,99 @@ def inside_mask(points, vertices, faces, mesh_of=None) -> np.ndarray:
     return inside
 
 
+#: Frames whose inside tests run as one batch, and inside points per batch of nearest-vertex
+#: distances: bound the working memory to some tens of MB.
+FRAME_BLOCK = 64
+DISTANCE_BLOCK = 2048
+
+
+def _inside_costs(points, others, faces, closed: bool = True) -> np.ndarray:
+    """Return HHP's one-way cost per frame, (n,) m²: over the points of each frame inside the
+    other body, the squared distance to its nearest vertex.
+
+    Only points in ``others``' bounding box of their frame are tested, since a point outside
+    it has winding number 0; on a closed mesh the tests are :func:`inside_mask`'s ray counts.
+    Each frame's sum runs over its inside points in vertex order, as the reference does, and
+    ``min`` commutes with ``sqrt``: :func:`_inside_cost`'s values to the last bit.
+
+    Parameters
+    ----------
+    points, others : (n, 3, P) float64
+        Metres, per frame, coordinate-major (contiguous planes are many times faster to reduce).
+    faces : (F, 3) int
+        ``others``' triangles.
+    closed : bool
+        Whether ``faces`` is closed (:func:`is_closed`); if not, winding numbers decide.
+    """
+    costs = np.zeros(len(points))
+    low, high = others.min(axis=2), others.max(axis=2)
+    near = np.ones(points.shape[::2], bool)
+    for axis in range(3):
+        near &= (points[:, axis] >= low[:, axis, None]) & (points[:, axis] <= high[:, axis, None])
+    frame, vertex = np.nonzero(near)  # frame-major, as each frame's points in vertex order
+    if not len(frame):
+        return costs
+    tested = points[frame, :, vertex]
+    meshes = others.transpose(0, 2, 1)
+    inside = np.zeros(len(frame), bool)
+    bounds = np.searchsorted(frame, np.unique(frame)[::FRAME_BLOCK].tolist() + [len(points)])
+    for low, high in zip(bounds[:-1], bounds[1:]):
+        if closed:
+            inside[low:high] = inside_mask(tested[low:high], meshes, faces, frame[low:high])
+        else:
+            for f in np.unique(frame[low:high]):
+                these = low + np.flatnonzero(frame[low:high] == f)
+                inside[these] = np.abs(winding_numbers(tested[these], meshes[f], faces)) >= WINDING_INSIDE
+    frame, tested = frame[inside], tested[inside]
+    if not len(frame):
+        return costs
+    squared = np.empty(len(frame))
+    for low in range(0, len(frame), DISTANCE_BLOCK):
+        f, p = frame[low:low + DISTANCE_BLOCK], tested[low:low + DISTANCE_BLOCK]
+        gap = p[:, 0, None] - others[f, 0]
+        distance2 = gap * gap
+        for axis in (1, 2):
+            gap = p[:, axis, None] - others[f, axis]
+            distance2 += gap * gap
+        squared[low:low + len(f)] = np.sqrt(distance2.min(axis=1)) ** 2
+    edges = np.flatnonzero(np.diff(frame)) + 1
+    for f, part in zip(frame[np.concatenate([[0], edges])], np.split(squared, edges)):
+        costs[f] = np.sum(part)
+    return costs
+
+
+def frame_penetration(proxy_a, faces_a, proxy_b, faces_b, closed: tuple[bool, bool] | None = None) -> np.ndarray:
+    """Return each frame's penetration score of two skinned proxies (m², HHP of that frame alone), (n,).
+
+    Each proxy vertex of one body inside the other adds its squared distance to the other's
+    nearest vertex, both ways. Only frames where the two bodies' bounding boxes overlap can
+    score; on closed meshes the inside tests are :func:`inside_mask`'s.
+
+    Parameters
+    ----------
+    proxy_a, proxy_b : (n, P, 3) float
+        Metres, per frame.
+    faces_a, faces_b : (F, 3) int
+    closed : (bool, bool), optional
+        Whether each proxy mesh is closed (:func:`is_closed`); found from the faces if not given.
+    """
+    if closed is None:
+        closed = is_closed(faces_a), is_closed(faces_b)
+    planes_a, planes_b = (np.ascontiguousarray(np.asarray(p).transpose(0, 2, 1), dtype=np.float64)
+                          for p in (proxy_a, proxy_b))
+    scores = np.zeros(len(planes_a))
+    overlap = np.flatnonzero(np.all(planes_a.min(axis=2) <= planes_b.max(axis=2), axis=1)
+                             & np.all(planes_b.min(axis=2) <= planes_a.max(axis=2), axis=1))
+    if len(overlap):
+        planes_a, planes_b = planes_a[overlap], planes_b[overlap]
+        scores[overlap] = (_inside_costs(planes_a, planes_b, faces_b, closed[1])
+                           + _inside_costs(planes_b, planes_a, faces_a, closed[0]))
+    return scores
+
+
 def _inside_cost(points, other_vertices, faces) -> float:
+    """The reference one-way cost of one frame (winding numbers of every point), which
+    :func:`frame_penetration` reproduces to the last bit; kept for tests."""
     inside = np.abs(winding_numbers(points, other_vertices, faces)) >= WINDING_INSIDE
     if not inside.any():
         return 0.0
@@ -239,14 +331,10 @@ def human_penetration(proxy_a, faces_a, proxy_b, faces_b, stride: int = HHP_STRI
         Skinned collision proxies, metres (trimmed to the same length).
     faces_a, faces_b : (F, 3) int
     """
-    frames = min(len(proxy_a), len(proxy_b))
+    sampled = np.arange(0, min(len(proxy_a), len(proxy_b)), stride)
+    scores = frame_penetration(np.asarray(proxy_a)[sampled], faces_a, np.asarray(proxy_b)[sampled], faces_b)
     total, penetrating = 0.0, 0
-    for frame in range(0, frames, stride):
-        a, b = np.asarray(proxy_a[frame], np.float64), np.asarray(proxy_b[frame], np.float64)
-        if np.any(a.max(axis=0) < b.min(axis=0)) or np.any(b.max(axis=0) < a.min(axis=0)):
-            continue
-        score = _inside_cost(a, b, faces_b) + _inside_cost(b, a, faces_a)
-        if score > 0:
-            total += score
-            penetrating += 1
+    for score in scores[scores > 0]:  # in frame order, as :func:`_inside_cost` frame by frame would add them
+        total += float(score)
+        penetrating += 1
     return total / penetrating if penetrating else 0.0

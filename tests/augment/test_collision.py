@@ -2,9 +2,9 @@
 from __future__ import annotations
 
 import numpy as np
-from pipeline.augment.collision import frame_scores, resample, revise
+from pipeline.augment.collision import resample, revise
 from pipeline.augment.timeline import Timeline
-from pipeline.metrics.physical import WINDING_INSIDE, winding_numbers
+from pipeline.metrics.physical import WINDING_INSIDE, frame_penetration, winding_numbers
 from pipeline.motion.generators import standing_state
 from pipeline.motion.locomotion import walk
 from pipeline.motion.pose import yaw_of
@@ -100,5 +100,5 @@ def test_frame_scores_are_the_reference_hhp_of_each_frame(bodies):
     expected = np.array([_reference_cost(a, b, faces_b) + _reference_cost(b, a, faces_a)
                          for a, b in zip(proxies["A"].astype(np.float64), proxies["B"].astype(np.float64))])
     assert (expected > 0).sum() >= 5
-    assert np.array_equal(frame_scores(proxies["A"], faces_a, proxies["B"], faces_b), expected)
-    assert np.array_equal(frame_scores(proxies["A"], faces_a, proxies["B"], faces_b, closed=(False, False)), expected)
+    assert np.array_equal(frame_penetration(proxies["A"], faces_a, proxies["B"], faces_b), expected)
+    assert np.array_equal(frame_penetration(proxies["A"], faces_a, proxies["B"], faces_b, closed=(False, False)), expected)

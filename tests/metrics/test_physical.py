@@ -3,8 +3,8 @@ import numpy as np
 import pytest
 
 from pipeline.body.markers import FOOT_MARKER_INDICES
-from pipeline.metrics.physical import (WINDING_INSIDE, foot_penetration, foot_sliding, human_penetration,
-                                       inside_mask, is_closed, scene_penetration, winding_numbers)
+from pipeline.metrics.physical import (WINDING_INSIDE, _inside_cost, foot_penetration, foot_sliding, frame_penetration,
+                                       human_penetration, inside_mask, is_closed, scene_penetration, winding_numbers)
 from pipeline.scene.sdf import SdfGrid
 
 CUBE_V = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], float)
@@ -125,3 +125,27 @@ def test_inside_mask_matches_winding_numbers_on_posed_proxies(posed_proxies):
     assert 100 < expected.sum() < len(expected) / 2  # they do pass through each other
     mesh_of = np.repeat(meshes, len(walker[0]))
     assert np.array_equal(inside_mask(np.concatenate(points), standing, faces, mesh_of), expected)
+
+
+def _reference_hhp(scores) -> float:
+    """HHP from the sampled frames' scores as upstream's loop adds them."""
+    total, penetrating = 0.0, 0
+    for score in scores:
+        if score > 0:
+            total += score
+            penetrating += 1
+    return total / penetrating if penetrating else 0.0
+
+
+def test_human_penetration_is_the_reference_to_the_last_bit(posed_proxies):
+    """Per-frame scores and HHP equal upstream's frame-by-frame winding numbers of every vertex, bit for bit."""
+    bodies, (walker, standing) = posed_proxies
+    faces = bodies[0].proxy_faces, bodies[1].proxy_faces
+    frames = np.arange(0, len(walker), 5)
+    expected = [_inside_cost(walker[f], standing[f], faces[1]) + _inside_cost(standing[f], walker[f], faces[0])
+                for f in frames]
+    assert np.array_equal(frame_penetration(walker[frames], faces[0], standing[frames], faces[1]), expected)
+    for stride in (5, 10):
+        reference = _reference_hhp(expected[::stride // 5])
+        assert reference > 0
+        assert human_penetration(walker, faces[0], standing, faces[1], stride) == reference
