@@ -19,7 +19,7 @@ from pipeline.cli import main as crafter_stage
 from pipeline.farm.job import plan_job, read_task_state
 from pipeline.farm.runner import submit
 
-FRAMES, CHUNK, RES, SPP = range(0, 16), 4, (160, 90), 8
+FRAMES, CHUNK, RES, SPP = range(0, 16), 4, (240, 135), 8
 
 
 def run(shot: Path, out: Path, workers: int, threads: int | None) -> dict:
