@@ -6,6 +6,11 @@ marker's rest height minus the lowest joint's", and SMPL-X's joint set includes 
 toe landmarks on the sole, so its lowest joint lies on the floor. Our mixamo skeleton's
 lowest joint (the toe base) is 3 cm above the sole, which would push every threshold 3 cm
 below the floor and make FS and FP vacuous; we use the rest sole (z = 0) instead.
+
+HHP's inside tests on the closed collision proxies count vertical-ray crossings
+(:func:`inside_mask`), which decide as the thresholded winding numbers do and are many
+times faster; per-frame scores (:func:`frame_penetration`) serve HHP and the collision
+module alike.
 """
 
 from __future__ import annotations
@@ -254,25 +259,25 @@ def _inside_costs(points, others, faces, closed: bool = True) -> np.ndarray:
     meshes = others.transpose(0, 2, 1)
     inside = np.zeros(len(frame), bool)
     bounds = np.searchsorted(frame, np.unique(frame)[::FRAME_BLOCK].tolist() + [len(points)])
-    for low, high in zip(bounds[:-1], bounds[1:]):
+    for begin, end in zip(bounds[:-1], bounds[1:]):
         if closed:
-            inside[low:high] = inside_mask(tested[low:high], meshes, faces, frame[low:high])
+            inside[begin:end] = inside_mask(tested[begin:end], meshes, faces, frame[begin:end])
         else:
-            for f in np.unique(frame[low:high]):
-                these = low + np.flatnonzero(frame[low:high] == f)
+            for f in np.unique(frame[begin:end]):
+                these = begin + np.flatnonzero(frame[begin:end] == f)
                 inside[these] = np.abs(winding_numbers(tested[these], meshes[f], faces)) >= WINDING_INSIDE
     frame, tested = frame[inside], tested[inside]
     if not len(frame):
         return costs
     squared = np.empty(len(frame))
-    for low in range(0, len(frame), DISTANCE_BLOCK):
-        f, p = frame[low:low + DISTANCE_BLOCK], tested[low:low + DISTANCE_BLOCK]
+    for begin in range(0, len(frame), DISTANCE_BLOCK):
+        f, p = frame[begin:begin + DISTANCE_BLOCK], tested[begin:begin + DISTANCE_BLOCK]
         gap = p[:, 0, None] - others[f, 0]
-        distance2 = gap * gap
+        distance2 = gap * gap  # summed x, y, z in turn, as np.linalg.norm does
         for axis in (1, 2):
             gap = p[:, axis, None] - others[f, axis]
             distance2 += gap * gap
-        squared[low:low + len(f)] = np.sqrt(distance2.min(axis=1)) ** 2
+        squared[begin:begin + len(f)] = np.sqrt(distance2.min(axis=1)) ** 2
     edges = np.flatnonzero(np.diff(frame)) + 1
     for f, part in zip(frame[np.concatenate([[0], edges])], np.split(squared, edges)):
         costs[f] = np.sum(part)
