@@ -180,7 +180,8 @@ class _Context:
     def update(self, poses):
         self.poses = poses
         self.world = [forward_kinematics(p.body, r, t) for p, (r, t) in zip(self.people, poses)]
-        self.markers = [skin(p.body, w, "markers").astype(np.float64) for p, w in zip(self.people, self.world)]
+        # Skinned when a target first asks for one (most interactions aim at palms and shoulders only).
+        self._markers = [None] * len(self.people)
 
     def index(self, person):
         return self.people.index(person) if isinstance(person, _Person) else int(person)
@@ -191,7 +192,9 @@ class _Context:
 
     def marker(self, person, name):
         k = self.index(person)
-        return self.markers[k][:, self.people[k].body.marker_names.index(name)]
+        if self._markers[k] is None:
+            self._markers[k] = skin(self.people[k].body, self.world[k], "markers").astype(np.float64)
+        return self._markers[k][:, self.people[k].body.marker_names.index(name)]
 
     def palm(self, person, side):
         return palm_points(self.people[self.index(person)].body, self.world[self.index(person)], side)
@@ -254,10 +257,11 @@ def _solve_arms(people, ctx, trunks):
             palm_goal = rest_palm + blend[:, None] * (goal - rest_palm) + bulge
             wrist = hand + (palm_goal - rest_palm)
             limb = f"{side.lower()}_arm"
-            for _ in range(3):
+            for step in range(3):
                 rotations = two_bone_ik(person.body, rotations, root, limb, wrist, pole, keep_end_orientation=False)
-                world_now = forward_kinematics(person.body, rotations, root)
-                wrist = wrist + (palm_goal - palm_points(person.body, world_now, side))
+                if step < 2:
+                    world_now = forward_kinematics(person.body, rotations, root)
+                    wrist = wrist + (palm_goal - palm_points(person.body, world_now, side))
         poses.append((rotations, root))
     return poses
 
@@ -609,19 +613,28 @@ def enforce_contacts(bodies, rotations, roots, contacts, ramp: int = 6) -> list:
         for f in contact.frames:
             distance = np.minimum(distance, np.abs(np.arange(frames) - f))
         weight = smoothstep(1 - distance / (ramp + 1))
+        active = np.flatnonzero(weight > 0)
+        if not len(active):
+            continue
+        # Frames outside the ramp keep their pose: only the window around the contact is solved.
+        window = slice(active[0], active[-1] + 1)
+        weight = weight[window]
         limb = f"{contact.side.lower()}_arm"
+        # The partner does not move while this palm is placed.
+        world_other = forward_kinematics(bodies[other], rotations[other][window], roots[other][window])
+        markers_other = None if contact.target.startswith("palm:") else skin(bodies[other], world_other, "markers")
+        target = contact_target(bodies[other], world_other, markers_other, contact.target)
+        chest = world_other[:, bodies[other].joint_index("Spine2"), :3, 3]
         for _ in range(3):
-            world_other = forward_kinematics(bodies[other], rotations[other], roots[other])
-            target = contact_target(bodies[other], world_other, skin(bodies[other], world_other, "markers"),
-                                    contact.target)
-            world = forward_kinematics(body, rotations[k], roots[k])
+            world = forward_kinematics(body, rotations[k][window], roots[k][window])
             palm = palm_points(body, world, contact.side)
             if contact.target.startswith("palm:"):
                 away = palm - target
             else:
                 # Outwards from the partner's chest (the marker's side of the body), never into it.
-                away = target - world_other[:, bodies[other].joint_index("Spine2"), :3, 3]
+                away = target - chest
             desired = target + contact.gap * away / np.maximum(np.linalg.norm(away, axis=1, keepdims=True), 1e-9)
             wrist = world[:, body.joint_index(f"{contact.side}Hand"), :3, 3] + weight[:, None] * (desired - palm)
-            rotations[k] = two_bone_ik(body, rotations[k], roots[k], limb, wrist, keep_end_orientation=False)
+            rotations[k][window] = two_bone_ik(body, rotations[k][window], roots[k][window], limb, wrist,
+                                               keep_end_orientation=False)
     return rotations

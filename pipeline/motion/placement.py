@@ -19,11 +19,13 @@ start, since scene penetration is far from convex in the placement.
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass, replace
 
 import numpy as np
 import torch
 
+from pipeline.body.kinematics import forward_kinematics
 from pipeline.body.markers import FOOT_MARKER_INDICES
 from pipeline.body.quaternion import axis_angle_to_quat, quat_multiply
 from pipeline.motion.interaction import Choreography
@@ -34,9 +36,13 @@ REFINED_JOINTS = ("Hips", "Spine", "Spine1", "Spine2", "Neck", "Head", "LeftShou
                   "RightShoulder", "RightArm", "RightForeArm")
 #: Temporal basis functions per refined joint.
 BASIS = 6
-#: Every this many frames enter the losses (contact frames always do).
+#: Every this many frames enter the losses, ...
 FRAME_STEP = 6
+#: ... and every this many frames of a held contact (its last frame always does).
+CONTACT_STEP = 3
 ITERATIONS = 20
+#: The refinement stops early once the weighted scene, human and contact losses sum below this.
+CONVERGED_LOSS = 0.05
 #: Loss weights.
 WEIGHTS = {"scene": 300.0, "human": 300.0, "contact": 300.0, "feet": 100.0, "offsets": 0.05, "markers": 2.0,
            "prior": 0.3}
@@ -98,23 +104,12 @@ def shift_partner(choreo: Choreography, shift: float) -> Choreography:
     return replace(choreo, roots=[choreo.roots[0], root], feet=[choreo.feet[0], feet], xy=xy)
 
 
-def _skin_table(body, which):
-    """Return the dense skin weights (n, J) and rest positions (n, 3) of the markers or the proxy."""
+def _skin_influences(body, which):
+    """Return skin joint indices (n, K) int, weights (n, K) float and rest positions (n, 3) of the markers or the proxy."""
     if which == "markers":
         ids = body.marker_vertices
-        rest, index, weight = body.rest_vertices[ids], body.skin_indices[ids], body.skin_weights[ids]
-    else:
-        rest, index, weight = body.proxy_vertices, body.proxy_skin_indices, body.proxy_skin_weights
-    dense = np.zeros((len(rest), body.joint_count))
-    np.add.at(dense, (np.arange(len(rest))[:, None], index), weight)
-    return dense, np.asarray(rest, dtype=np.float64)
-
-
-def _quat_matrix(q):
-    w, x, y, z = q.unbind(-1)
-    return torch.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),
-                        2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
-                        2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1).reshape(q.shape[:-1] + (3, 3))
+        return body.skin_indices[ids], body.skin_weights[ids], np.asarray(body.rest_vertices[ids], dtype=np.float64)
+    return body.proxy_skin_indices, body.proxy_skin_weights, np.asarray(body.proxy_vertices, dtype=np.float64)
 
 
 def _rodrigues(v):
@@ -138,27 +133,56 @@ def temporal_basis(frames: int, count: int = BASIS) -> np.ndarray:
     return basis / basis.sum(axis=1, keepdims=True)
 
 
-class _PairModel:
-    """Torch forward model of both people: FK, markers, proxies, palms, capsules on chosen frames."""
+class _Field:
+    """The scene SDF as a torch grid, sampled trilinearly (built once per placement)."""
 
-    def __init__(self, bodies, choreo: Choreography, sdf, frames: np.ndarray):
-        self.bodies, self.frames = bodies, frames
-        self.sdf = torch.tensor(np.ascontiguousarray(np.transpose(sdf.values, (2, 1, 0))), dtype=torch.float32)[None, None]
+    def __init__(self, sdf):
+        # grid_sample reads a (D, H, W) volume with (x, y, z) -> (W, H, D): the (nx, ny, nz) array as it
+        # is, sampled at (z, y, x), needs no transposed copy.
+        self.values = torch.from_numpy(np.asarray(sdf.values, dtype=np.float32))[None, None]
         shape = np.array(sdf.values.shape, dtype=np.float64)
-        self.sdf_low = _f32(sdf.origin)
-        self.sdf_span = _f32((shape - 1) * sdf.cell)
+        self.low = _f32(sdf.origin[::-1].copy())
+        self.span = _f32(((shape - 1) * sdf.cell)[::-1].copy())
+
+    def at(self, points):
+        """Return the SDF at ``points`` (..., 3) metres, shape (...,); clamped to the border outside the grid."""
+        normalised = 2 * (points.flip(-1) - self.low) / self.span - 1
+        value = torch.nn.functional.grid_sample(self.values, normalised.reshape(1, 1, 1, -1, 3), mode="bilinear",
+                                                padding_mode="border", align_corners=True)
+        return value.reshape(points.shape[:-1])
+
+
+class _PairModel:
+    """Torch forward model of both people: FK, markers, proxies, palms, capsules on chosen frames.
+
+    Only the ``REFINED_JOINTS`` move against the clean motion, so every other joint is rigidly
+    attached, per frame, to its nearest refined ancestor (its *anchor*: the hands and fingers
+    to the forearms, the legs to the hips). Those per-frame attachments are worked out once in
+    numpy; the torch FK chains the 12 anchors only, and skinning blends 12 anchor transforms
+    with per-vertex points pre-transformed into each anchor's frame. This is the same linear
+    blend skinning as blending all 52 joints, in a quarter of the work.
+    """
+
+    def __init__(self, bodies, choreo: Choreography, field: "_Field", frames: np.ndarray):
+        self.bodies, self.frames, self.field = bodies, frames, field
         body = bodies[0]
-        self.parents = body.parents
         self.refined = [body.joint_index(n) for n in REFINED_JOINTS]
-        self.local = [_f32(_as_matrices(r[frames])) for r in choreo.rotations]
-        self.root = [_f32(t[frames]) for t in choreo.roots]
-        self.offsets = [_f32(b.rest_local_translations) for b in bodies]
-        self.bind = [(_f32(b.bind_transforms[:, :3, :3]), _f32(b.bind_transforms[:, :3, 3]))
-                     for b in bodies]
-        self.tables = [{w: tuple(_f32(a) for a in _skin_table(b, w)) for w in ("markers", "proxy")}
-                       for b in bodies]
-        self.palm_joints = {s: (body.joint_index(f"{s}Hand"), body.joint_index(f"{s}HandMiddle1")) for s in ("Left", "Right")}
-        self.capsules = [(body.joint_index(a), body.joint_index(b), s0, s1) for a, b, s0, s1 in CAPSULES]
+        anchor = _anchors(body.parents, self.refined)
+        slot = {j: k for k, j in enumerate(self.refined)}
+        # Joints whose positions the losses read: capsule ends and palm points.
+        palm_names = {s: (f"{s}Hand", f"{s}HandMiddle1") for s in ("Left", "Right")}
+        used = sorted({body.joint_index(n) for a, b, _, _ in CAPSULES for n in (a, b)}
+                      | {body.joint_index(n) for pair in palm_names.values() for n in pair})
+        column = {j: k for k, j in enumerate(used)}
+        self.palm_joints = {s: (column[body.joint_index(a)], column[body.joint_index(b)]) for s, (a, b) in palm_names.items()}
+        self.capsule_table = (torch.tensor([column[body.joint_index(a)] for a, _, _, _ in CAPSULES]),
+                              torch.tensor([column[body.joint_index(b)] for _, b, _, _ in CAPSULES]),
+                              _f32([[s0, s1] for _, _, s0, s1 in CAPSULES]))
+        self.used_anchor = torch.tensor([slot[anchor[j]] for j in used])
+        # Per refined joint: the slot of its parent's anchor (-1 for the root).
+        self.chain = [slot[anchor[body.parents[r]]] if body.parents[r] >= 0 else -1 for r in self.refined]
+        self.people = [_anchored(b, choreo.rotations[k][frames], choreo.roots[k][frames], self.refined, anchor, used)
+                       for k, b in enumerate(bodies)]
         self.radii = [_f32(_capsule_radii(b)) for b in bodies]
         dominant = [b.proxy_skin_indices[np.arange(len(b.proxy_vertices)), np.argmax(b.proxy_skin_weights, 1)]
                     for b in bodies]
@@ -169,64 +193,115 @@ class _PairModel:
         self.marker_foot[list(FOOT_MARKER_INDICES)] = True
 
     def pose(self, person, centre, heading, delta=None):
-        """Return world joint rotations (F, J, 3, 3) and positions (F, J, 3) of one person."""
-        local = self.local[person]
-        if delta is not None:
-            local = local.clone()
-            local[:, self.refined] = local[:, self.refined] @ _rodrigues(delta)
+        """Return world rotations (F, A, 3, 3) and positions (F, A, 3) of one person's anchors."""
+        tables = self.people[person]
         c, s = torch.cos(heading), torch.sin(heading)
         zero, one = torch.zeros_like(c), torch.ones_like(c)
         turn = torch.stack([c, -s, zero, s, c, zero, zero, zero, one]).reshape(3, 3)
-        shift = torch.cat([centre, zero[None]])
-        rotations, positions = [None] * local.shape[1], [None] * local.shape[1]
-        rotations[0] = turn @ local[:, 0]
-        positions[0] = self.root[person] @ turn.T + shift
-        for j in range(1, local.shape[1]):
-            p = self.parents[j]
-            rotations[j] = rotations[p] @ local[:, j]
-            positions[j] = positions[p] + (rotations[p] @ self.offsets[person][j][:, None])[..., 0]
+        step = tables["step_rotation"]
+        if delta is not None:
+            step = step @ _rodrigues(delta)
+        rotations, positions = [], []
+        for k, parent in enumerate(self.chain):
+            if parent < 0:
+                rotations.append(turn @ step[:, k])
+                positions.append(tables["root"] @ turn.T + torch.cat([centre, zero[None]]))
+            else:
+                rotations.append(rotations[parent] @ step[:, k])
+                positions.append(positions[parent] + (rotations[parent] @ tables["step_offset"][:, k, :, None])[..., 0])
         return torch.stack(rotations, 1), torch.stack(positions, 1)
 
     def points(self, person, rotations, positions, which):
-        """Return linear-blend-skinned points (F, n, 3): blended ``world @ inv(bind)`` applied to the rest points."""
-        dense, rest = self.tables[person][which]
-        bind_r, bind_t = self.bind[person]
-        linear = rotations @ bind_r.transpose(-1, -2)  # (F, J, 3, 3)
-        shift = positions - (linear @ bind_t[..., None])[..., 0]
-        frames, joints = linear.shape[:2]
-        blended = dense @ torch.cat([linear.reshape(frames, joints, 9), shift], -1)  # (F, n, 12)
-        return (blended[..., :9].reshape(frames, -1, 3, 3) @ rest[..., None])[..., 0] + blended[..., 9:]
+        """Return linear-blend-skinned points (F, n, 3) from the anchors' world transforms."""
+        local, weight = self.people[person][which]
+        return torch.einsum("fabc,fnac->fnb", rotations, local) + weight @ positions
+
+    def joints(self, person, rotations, positions):
+        """Return world positions (F, K, 3) of the joints the capsules and palms use."""
+        offset = self.people[person]["used_offset"]
+        return positions[:, self.used_anchor] + (rotations[:, self.used_anchor] @ offset[..., None])[..., 0]
 
     def palm(self, positions, side):
         a, b = self.palm_joints[side]
         return 0.5 * (positions[:, a] + positions[:, b])
 
     def sdf_at(self, points):
-        normalised = 2 * (points - self.sdf_low) / self.sdf_span - 1
-        grid = normalised.reshape(1, 1, 1, -1, 3)
-        value = torch.nn.functional.grid_sample(self.sdf, grid, mode="bilinear", padding_mode="border",
-                                                align_corners=True)
-        return value.reshape(points.shape[:-1])
+        return self.field.at(points)
 
     def capsule_penetration(self, points, positions, person):
-        """Return summed squared depth of ``points`` (F, n, 3) inside ``person``'s capsules."""
-        a = torch.stack([positions[:, i] + s0 * (positions[:, j] - positions[:, i]) for i, j, s0, _ in self.capsules], 1)
-        b = torch.stack([positions[:, i] + s1 * (positions[:, j] - positions[:, i]) for i, j, _, s1 in self.capsules], 1)
-        ab = b - a
-        rel = points[:, :, None] - a[:, None]
-        u = ((rel * ab[:, None]).sum(-1) / (ab * ab).sum(-1)[:, None].clamp_min(1e-9)).clamp(0, 1)
-        distance = (rel - u[..., None] * ab[:, None]).norm(dim=-1)
+        """Return summed squared depth of ``points`` (F, n, 3) inside ``person``'s capsules.
+
+        ``positions`` (F, K, 3) are ``person``'s loss joints. Distances to the segments come
+        from dot products (batched matmuls over (F, n, C)), relative to the first capsule's start
+        so float32 keeps millimetres.
+        """
+        start, end, fractions = self.capsule_table
+        bone = positions[:, end] - positions[:, start]
+        origin = positions[:, :1]
+        a = positions[:, start] - origin + fractions[:, :1] * bone
+        ab = (fractions[:, 1:] - fractions[:, :1]) * bone  # (F, C, 3)
+        points = points - origin
+        along = points @ ab.transpose(1, 2) - (a * ab).sum(-1)[:, None]  # (rel . ab), (F, n, C)
+        length2 = (ab * ab).sum(-1)[:, None].clamp_min(1e-9)
+        rel2 = (points * points).sum(-1, keepdim=True) - 2 * points @ a.transpose(1, 2) + (a * a).sum(-1)[:, None]
+        u = (along / length2).clamp(0, 1)
+        distance = (rel2 - 2 * u * along + u * u * length2).clamp_min(1e-10).sqrt()
         return (torch.relu(self.radii[person][None, None] - distance) ** 2).sum()
+
+
+def _contact_rows(frames) -> np.ndarray:
+    """Return the frames of a held contact that enter the losses: every ``CONTACT_STEP``-th and the last."""
+    frames = np.asarray(frames, dtype=int)
+    return np.unique(np.concatenate([frames[::CONTACT_STEP], frames[-1:]]))
 
 
 def _f32(array):
     return torch.tensor(np.asarray(array, dtype=np.float32))
 
 
-def _as_matrices(quaternions):
-    q = torch.tensor(np.asarray(quaternions, dtype=np.float64))
-    q = q / q.norm(dim=-1, keepdim=True)
-    return _quat_matrix(q).numpy()
+def _anchors(parents, refined) -> np.ndarray:
+    """Return each joint's nearest refined ancestor or itself, (J,) int (parents precede children)."""
+    anchor = np.empty(len(parents), dtype=int)
+    for joint, parent in enumerate(parents):
+        anchor[joint] = joint if joint in refined or parent < 0 else anchor[parent]
+    return anchor
+
+
+def _anchored(body, rotations, root, refined, anchor, used) -> dict:
+    """Return one person's clean motion relative to its anchors, as float32 torch tensors.
+
+    ``step_rotation`` (F, A, 3, 3) and ``step_offset`` (F, A, 3): each refined joint's clean
+    local rotation and offset seen from its parent's anchor; ``root`` (F, 3); ``used_offset``
+    (F, K, 3): the loss joints in their anchors' frames; ``markers`` / ``proxy``: per point
+    and anchor, the rest point carried into the anchor's frame, (F, n, A, 3), and the summed
+    skin weights of the anchor's joints, (n, A).
+    """
+    world = forward_kinematics(body, rotations, root)
+    to_anchor = np.linalg.inv(world[:, anchor]) @ world  # (F, J, 4, 4): joint in its anchor's frame
+    local = np.array(world)
+    local[:, 1:] = np.linalg.inv(world[:, body.parents[1:]]) @ world[:, 1:]
+    steps = []
+    for joint in refined:
+        parent = body.parents[joint]
+        steps.append(local[:, joint] if parent < 0 else to_anchor[:, parent] @ local[:, joint])
+    steps = np.stack(steps, 1)
+    tables = {"step_rotation": _f32(steps[..., :3, :3]), "step_offset": _f32(steps[..., :3, 3]),
+              "root": _f32(world[:, 0, :3, 3]), "used_offset": _f32(to_anchor[:, used][..., :3, 3])}
+    skinning = (to_anchor @ np.linalg.inv(body.bind_transforms))[..., :3, :]  # (F, J, 3, 4)
+    slot = np.array([refined.index(a) for a in anchor])
+    for which in ("markers", "proxy"):
+        index, weight, rest = _skin_influences(body, which)
+        rest = np.column_stack([rest, np.ones(len(rest))])
+        carried = np.zeros((len(rotations), len(rest), len(refined), 3))
+        weights = np.zeros((len(rest), len(refined)))
+        points = np.arange(len(rest))
+        for k in range(index.shape[1]):
+            # Each influence's rest point carried into its joint's anchor frame, weighted.
+            moved = np.einsum("fncd,nd->fnc", skinning[:, index[:, k]], rest) * weight[None, :, k, None]
+            np.add.at(carried, (slice(None), points, slot[index[:, k]]), moved)
+            np.add.at(weights, (points, slot[index[:, k]]), weight[:, k])
+        tables[which] = (_f32(carried), _f32(weights))
+    return tables
 
 
 def _capsule_radii(body) -> np.ndarray:
@@ -263,16 +338,16 @@ def natural_placement(choreo: Choreography, xy_a, xy_b) -> tuple[np.ndarray, flo
 class _Problem:
     """The losses of one placed, refined choreography on a set of frames."""
 
-    def __init__(self, bodies, choreo, scene, centre0, heading0):
+    def __init__(self, bodies, choreo, field: _Field, centre0, heading0):
         step = np.arange(0, choreo.frames, FRAME_STEP)
-        contact_frames = np.concatenate([c.frames for c in choreo.contacts]) if choreo.contacts else np.array([], int)
-        self.frames = np.unique(np.concatenate([step, contact_frames, [choreo.frames - 1]])).astype(int)
-        self.model = _PairModel(bodies, choreo, scene.sdf, self.frames)
+        held = [_contact_rows(c.frames) for c in choreo.contacts]
+        self.frames = np.unique(np.concatenate([step, *held, [choreo.frames - 1]])).astype(int)
+        self.model = _PairModel(bodies, choreo, field, self.frames)
         self.choreo, self.bodies = choreo, bodies
         self.centre0, self.heading0 = _f32(centre0), _f32(float(heading0))
         self.basis = _f32(temporal_basis(choreo.frames)[self.frames])
         position = {f: k for k, f in enumerate(self.frames)}
-        self.contacts = [(c, torch.tensor([position[f] for f in c.frames])) for c in choreo.contacts]
+        self.contacts = [(c, torch.tensor([position[f] for f in frames])) for c, frames in zip(choreo.contacts, held)]
         zero = torch.zeros(2)
         with torch.no_grad():
             self.clean = []
@@ -284,6 +359,17 @@ class _Problem:
                 r, p = self.model.pose(person, zero, torch.tensor(0.0, dtype=torch.float32))
                 proxies.append(self.model.points(person, r, p, "proxy"))
             self.clean_proxy = proxies
+
+    def shifted(self, choreo: Choreography, offset) -> "_Problem":
+        """Return this problem for ``choreo``: the same one with B moved by ``offset`` (2,) metres, canonical frame."""
+        moved = copy.copy(self)
+        moved.choreo = choreo
+        moved.model = copy.copy(self.model)
+        shift = _f32([offset[0], offset[1], 0.0])
+        moved.model.people = [self.model.people[0], {**self.model.people[1], "root": self.model.people[1]["root"] + shift}]
+        moved.clean = [self.clean[0], self.clean[1] + shift]
+        moved.clean_proxy = [self.clean_proxy[0], self.clean_proxy[1] + shift]
+        return moved
 
     def rigid(self, points, centre, heading):
         c, s = torch.cos(heading), torch.sin(heading)
@@ -302,16 +388,29 @@ class _Problem:
     def prior(self, centre, heading):
         return ((centre - self.centre0) ** 2).sum(-1) + (1 - torch.cos(heading - self.heading0))
 
-    def search(self, walkable) -> tuple[np.ndarray, float]:
-        """Return the best rigid placement of the clean motion among headings and offsets around the start."""
+    def search(self, walkable) -> tuple[np.ndarray, float, float]:
+        """Return the best rigid placement (centre (2,), heading, loss) of the clean motion around the start.
+
+        Headings and offsets around the start are ranked by the scene loss plus the prior; the
+        start comes first, so when it costs nothing it is the answer and the rest is not ranked.
+        """
         headings, centres = [], []
         for turn in np.radians([0, 45, -45, 90, -90, 135, -135, 180]):
             for radius, count in ((0.0, 1), (0.3, 6), (0.6, 8), (1.0, 10)):
                 for angle in np.linspace(0, 2 * np.pi, count, endpoint=False):
                     headings.append(float(self.heading0) + turn)
                     centres.append(self.centre0.numpy() + radius * np.array([np.cos(angle), np.sin(angle)]))
+        centres, headings = np.array(centres), np.array(headings)
+        for count in (1, len(headings)):
+            loss = self._rank(centres[:count], headings[:count], walkable)
+            best = int(np.argmin(loss))
+            if loss[best] == 0.0 or count == len(headings):
+                return centres[best], float(headings[best]), float(loss[best])
+
+    def _rank(self, centres, headings, walkable) -> np.ndarray:
+        """Return the search loss (n,) of rigid placements: centres (n, 2) metres, headings (n,) radians."""
         headings_t = _f32(headings)[:, None, None]
-        centres_t = _f32(np.array(centres))[:, None, None]
+        centres_t = _f32(centres)[:, None, None]
         loss = torch.zeros(len(headings), dtype=torch.float32)
         with torch.no_grad():
             for person in range(2):
@@ -323,11 +422,9 @@ class _Problem:
                 inside += 3 * torch.relu(PROXY_CLEARANCE_M - self.model.sdf_at(proxy)).pow(2).sum((1, 2))
                 loss += WEIGHTS["scene"] * inside / markers.shape[1]
             loss += WEIGHTS["prior"] * self.prior(centres_t[:, 0, 0], headings_t[:, 0, 0])
-        standing = [self._standing_xy(np.array(centres), np.array(headings), k) for k in range(2)]
+        standing = [self._standing_xy(centres, headings, k) for k in range(2)]
         blocked = ~(walkable.is_walkable(standing[0]) & walkable.is_walkable(standing[1]))
-        loss = loss.numpy() + 1e3 * blocked
-        best = int(np.argmin(loss))
-        return np.array(centres[best]), headings[best], float(loss[best])
+        return loss.numpy().astype(np.float64) + 1e3 * blocked
 
     def _standing_xy(self, centres, headings, person):
         x, y = self.choreo.xy[person]
@@ -345,7 +442,7 @@ class _Problem:
             markers = model.points(person, r, p, "markers")
             proxy = model.points(person, r, p, "proxy")
             clean = self.rigid(self.clean[person], centre, heading)
-            posed.append((r, p, markers, proxy))
+            posed.append((r, model.joints(person, r, p), markers, proxy))
             terms["scene"] = terms["scene"] + self.scene_loss(markers, proxy, person)
             feet = list(FOOT_MARKER_INDICES)
             terms["feet"] = terms["feet"] + ((markers[:, feet] - clean[:, feet]) ** 2).sum() / len(self.frames)
@@ -365,6 +462,14 @@ class _Problem:
             terms["contact"] = terms["contact"] + (((palm - target).norm(dim=-1) - contact.gap) ** 2).mean()
         total = sum(WEIGHTS[k] * v for k, v in terms.items()) + WEIGHTS["prior"] * self.prior(centre, heading)
         return total, terms
+
+
+def violation(terms: dict) -> float:
+    """Return the weighted scene, human-human and contact losses of ``terms`` (what refinement must remove).
+
+    ``terms`` holds floats (``Placement.losses``) or torch scalars (during refinement).
+    """
+    return float(sum(WEIGHTS[k] * float(torch.as_tensor(terms[k]).detach()) for k in ("scene", "human", "contact")))
 
 
 def place(bodies, choreo: Choreography, scene, xy_a, xy_b, aware: bool = True,
@@ -389,13 +494,16 @@ def place(bodies, choreo: Choreography, scene, xy_a, xy_b, aware: bool = True,
         return Placement(centre0, heading0, None, {}, choreo)
     # Without contacts the partners' distance is free: B may also stand closer to A.
     shifts = (0.0,) if choreo.contacts else PARTNER_SHIFTS_M
+    problem = _Problem(bodies, choreo, _Field(scene.sdf), centre0, heading0)
     best = None
     for shift in shifts:
         shifted = shift_partner(choreo, shift)
-        problem = _Problem(bodies, shifted, scene, centre0, heading0)
-        found = problem.search(scene.walkable)
+        candidate = problem.shifted(shifted, shifted.xy[1] - choreo.xy[1]) if shift else problem
+        found = candidate.search(scene.walkable)
         if best is None or found[2] < best[0][2]:
-            best = (found, problem, shifted)
+            best = (found, candidate, shifted)
+        if best[0][2] == 0.0:
+            break  # no other shift can cost less
     (start_centre, start_heading, _), problem, choreo = best
     centre = _f32(start_centre).requires_grad_(True)
     heading = torch.tensor(float(start_heading), dtype=torch.float32, requires_grad=True)
@@ -403,15 +511,18 @@ def place(bodies, choreo: Choreography, scene, xy_a, xy_b, aware: bool = True,
     optimiser = torch.optim.Adam([{"params": [centre, heading], "lr": 0.01}, {"params": deltas, "lr": 0.03}])
     for _ in range(iterations):
         optimiser.zero_grad()
-        total, _ = problem.losses(centre, heading, deltas)
+        total, terms = problem.losses(centre, heading, deltas)
+        if violation(terms) < CONVERGED_LOSS:
+            break  # nothing left to remove: more steps would only trade the clean motion for nothing
         total.backward()
         optimiser.step()
-    with torch.no_grad():
-        _, terms = problem.losses(centre, heading, deltas)
+    else:
+        with torch.no_grad():
+            _, terms = problem.losses(centre, heading, deltas)
     basis = temporal_basis(choreo.frames)
     offsets = [np.einsum("tk,kjc->tjc", basis, d.detach().numpy()) for d in deltas]
     return Placement(centre.detach().numpy().copy(), float(heading.detach()), offsets,
-                     {k: float(v) for k, v in terms.items()}, choreo)
+                     {k: float(v.detach()) for k, v in terms.items()}, choreo)
 
 
 def placed(placement: Placement, bodies) -> tuple[list, list, np.ndarray, np.ndarray]:
