@@ -6,8 +6,10 @@ and of collision on the paper shot.
 Builds a living-room shot whose plot keeps both characters busy for about 30 s and ends
 in a handshake, then rebuilds each augmentation module alone (``--only <module> --force``)
 and reports its wall time, the shot's frames, and what each module recorded. Then the
-same for collision on the paper's plot (the ``paper_shot`` test fixture), where the two
-bodies stay close for long stretches: the collision module's hard case.
+same for collision on the paper's plot (the ``paper_shot`` test fixture), and ``revise``
+alone on two walkers side by side, 22 cm apart, for 9 s: bodies that stay inside each
+other's bounding boxes for hundreds of frames, every candidate warp re-scoring them all
+(the collision module's hard case, whatever the interaction planner does to the shots).
 """
 import json
 import os
@@ -18,6 +20,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+import numpy as np  # noqa: E402
 from pxr import Usd  # noqa: E402
 
 from pipeline.cli import main as crafter_stage  # noqa: E402
@@ -48,6 +51,37 @@ def _collisions(stage: Usd.Stage) -> list:
     return [c for c in map(json.loads, records) if c["kind"] in ("pair", "remaining")]
 
 
+def _side_by_side() -> dict:
+    """Time collision ``revise`` on two walkers side by side; return seconds, frames and its summary."""
+    from pipeline.augment.collision import revise
+    from pipeline.augment.timeline import Timeline
+    from pipeline.body.model import build_body
+    from pipeline.motion.generators import standing_state
+    from pipeline.motion.locomotion import walk
+    from pipeline.motion.pose import yaw_of
+    from pipeline.motion.types import Segment
+    from pipeline.scene.navmesh import WalkableGrid
+    from pipeline.seeding import seeded_rng
+
+    bodies = {"A": build_body(0.0, 1), "B": build_body(1.0, 2)}
+    timelines = {}
+    for name, y, speed in (("A", 0.0, 1.0), ("B", 0.22, 0.95)):
+        state = standing_state(bodies[name], np.array([-4.0, y]), float(yaw_of(np.array([1.0, 0.0]))))
+        motion = walk(bodies[name], state, np.array([[4.0, y]]), 30.0, np.random.default_rng(0), speed_mps=speed)
+        timelines[name] = Timeline(name, motion.joint_rotations.astype(np.float64),
+                                   motion.root_translation.astype(np.float64),
+                                   [Segment(0, "locomotion", 0, motion.frames)],
+                                   [{"kind": "walk", "partner": None, "text": None}], [[0, motion.frames]], [])
+    cells = np.zeros((200, 140), bool)
+    cells[:, np.abs(-3.5 + 0.05 * np.arange(140)) <= 1.5] = True  # a 3 m wide hall along x
+    began = time.perf_counter()
+    _, report = revise(timelines, bodies, 30.0, WalkableGrid(cells, np.array([-5.0, -3.5])),
+                       lambda character, order: seeded_rng(0, "collision", character, order))
+    return {"seconds": round(time.perf_counter() - began, 2), "frames": max(t.frames for t in timelines.values()),
+            "before": report["before"], "after": report["after"], "revisions": len(report["revisions"]),
+            "remaining": len(report["remaining"])}
+
+
 def main():
     with tempfile.TemporaryDirectory() as folder:
         stage, seconds = _timed_shot(Path(folder) / "busy", PLOT, MODULES)
@@ -61,6 +95,7 @@ def main():
                           "collision": _collisions(stage), "hands": hands,
                           "paper_shot": {"frames": int(paper.GetEndTimeCode()) + 1, "seconds": paper_seconds,
                                          "collision": _collisions(paper)},
+                          "side_by_side_collision": _side_by_side(),
                           "load_average_1min": round(os.getloadavg()[0], 2)}, indent=2))
 
 
