@@ -35,8 +35,11 @@ INTERACT_DISTANCE_M = (1.0, 1.2)
 #: ... within ±90° of the first one's facing, up to 10 draws (else see ``approach_partner``).
 INTERACT_HALF_ANGLE = np.pi / 2
 INTERACT_TRIES = 10
-#: B's standing body keeps this horizontal gap from A's body at its approach goal, metres.
+#: B's standing body keeps this horizontal gap from A's body at its approach goal, metres, ...
 APPROACH_CLEARANCE_M = 0.15
+#: ... and this much from the scene (its points above ``APPROACH_ANKLE_M``: the feet stand on the floor).
+APPROACH_SCENE_CLEARANCE_M = 0.01
+APPROACH_ANKLE_M = 0.12
 #: When no upstream draw is free: rings around A searched in turn (radii, metres), every 10°.
 APPROACH_RINGS_M = ((1.0, 1.05, 1.1, 1.15, 1.2), (0.9, 1.3, 1.4, 1.5), (0.8, 1.6, 1.8, 2.0))
 #: Free ring points, nearest to A's facing first, tried for a walkable path from B.
@@ -155,13 +158,12 @@ def locomotion(task: Task, start: State, scene, body, rng) -> Motion:
 def approach_partner(scene, state_a: State, state_b: State, rng, where, bodies) -> np.ndarray:
     """Return where B walks before an interaction, (2,) metres: upstream's 1.0-1.2 m in front of A.
 
-    Upstream draws up to ``INTERACT_TRIES`` points 1.0-1.2 m from A within ±90° of A's facing.
-    When none lands on free floor (A faces a wall or a door), the goal is the free point on
-    rings around A (``APPROACH_RINGS_M``, every 10°) nearest to A's facing that B can walk to;
-    the old fallback, the walkable point nearest to 1.1 m in front of A, could lie right
-    beside A, and both would then wait there inside each other. A goal is free when it is
-    walkable and B's standing body keeps ``APPROACH_CLEARANCE_M`` from A's body
-    (:func:`approach_clearance`).
+    Upstream draws up to ``INTERACT_TRIES`` points 1.0-1.2 m from A within ±90° of A's facing
+    and keeps the first free one. When none is free (A faces a wall or a door), the goal is the
+    free point on rings around A (``APPROACH_RINGS_M``, every 10°) nearest to A's facing that
+    B can walk to; the old fallback, the walkable point nearest to 1.1 m in front of A, could
+    lie right beside A, and both would then wait there inside each other. Free is
+    :func:`approach_free`: walkable, B's standing body clear of A's and of the scene.
 
     Parameters
     ----------
@@ -171,23 +173,23 @@ def approach_partner(scene, state_a: State, state_b: State, rng, where, bodies) 
         A's and B's bodies.
     """
     forward = np.asarray(state_a.facing, dtype=np.float64)
-    clearance = approach_clearance(bodies, state_a)
+    free = approach_free(scene, bodies, state_a)
     for _ in range(INTERACT_TRIES):
         radius = rng.uniform(*INTERACT_DISTANCE_M)
         angle = rng.uniform(-INTERACT_HALF_ANGLE, INTERACT_HALF_ANGLE)
         c, s = np.cos(angle), np.sin(angle)
         point = state_a.xy + radius * np.array([c * forward[0] - s * forward[1], s * forward[0] + c * forward[1]])
-        if scene.walkable.is_walkable(point[None])[0] and clearance(point[None])[0] >= APPROACH_CLEARANCE_M:
+        if free(point[None])[0]:
             return point
     turn = np.radians(np.arange(-180, 180, 10))
     heading = np.arctan2(forward[1], forward[0])
     for radii in APPROACH_RINGS_M:
         radius, angle = (a.ravel() for a in np.meshgrid(np.asarray(radii), turn, indexing="ij"))
         points = state_a.xy + radius[:, None] * np.column_stack([np.cos(heading + angle), np.sin(heading + angle)])
-        free = scene.walkable.is_walkable(points) & (clearance(points) >= APPROACH_CLEARANCE_M)
+        ok = free(points)
         # Nearest to A's facing first, then nearest to the middle of the upstream distances.
         cost = np.abs(angle) + np.abs(radius - np.mean(INTERACT_DISTANCE_M))
-        for index in np.flatnonzero(free)[np.argsort(cost[free], kind="stable")][:APPROACH_PATH_TRIES]:
+        for index in np.flatnonzero(ok)[np.argsort(cost[ok], kind="stable")][:APPROACH_PATH_TRIES]:
             try:
                 find_path(scene.walkable, state_b.xy, points[index])
             except SceneError:
@@ -196,24 +198,38 @@ def approach_partner(scene, state_a: State, state_b: State, rng, where, bodies) 
     return scene.walkable.nearest_walkable((state_a.xy + 1.1 * forward)[None])[0]
 
 
-def approach_clearance(bodies, state_a: State):
-    """Return ``clearance(points (n, 2)) -> (n,)``: metres between B standing at each point and A's body.
+def approach_free(scene, bodies, state_a: State):
+    """Return ``free(points (n, 2)) -> (n,) bool``: may B stand at each point, facing A, before an interaction?
 
-    A's collision proxy at its last frame against a disc around B's pelvis as wide as B's
-    standing proxy, in the horizontal plane; negative where they overlap.
+    The point must be walkable; B's standing collision proxy must keep ``APPROACH_CLEARANCE_M``
+    from A's proxy at A's last frame (horizontally, B taken as a disc as wide as its proxy);
+    and B's standing markers and proxy above the ankles must be outside the scene by
+    ``APPROACH_SCENE_CLEARANCE_M`` (an arm beside a wall is the usual miss).
     """
     body_a, body_b = bodies
     world = forward_kinematics(body_a, np.asarray(state_a.rotations)[None], np.asarray(state_a.root)[None])
     proxy_a = skin(body_a, world, "proxy")[0, :, :2].astype(np.float64)
-    rig = rig_for(body_b)
-    standing = forward_kinematics(body_b, rig.standing[None], np.array([[0.0, 0.0, rig.hips_height]]))
-    radius_b = float(np.linalg.norm(skin(body_b, standing, "proxy")[0, :, :2], axis=1).max())
+    standing = standing_state(body_b, np.zeros(2), 0.0)
+    world_b = forward_kinematics(body_b, np.asarray(standing.rotations)[None], np.asarray(standing.root)[None])
+    body_points = np.concatenate([skin(body_b, world_b, "markers")[0], skin(body_b, world_b, "proxy")[0]]).astype(np.float64)
+    body_points = body_points[body_points[:, 2] > APPROACH_ANKLE_M]
+    radius_b = float(np.linalg.norm(body_points[:, :2], axis=1).max())
 
-    def clearance(points):
+    def free(points):
         points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-        gaps = np.linalg.norm(points[:, None] - proxy_a[None], axis=-1).min(axis=1)
-        return gaps - radius_b
-    return clearance
+        ok = scene.walkable.is_walkable(points)
+        ok &= np.linalg.norm(points[:, None] - proxy_a[None], axis=-1).min(axis=1) - radius_b >= APPROACH_CLEARANCE_M
+        if ok.any():
+            # B at yaw 0 faces -Y; turned by the yaw that faces A.
+            yaw = yaw_of(state_a.xy - points[ok])
+            c, s = np.cos(yaw)[:, None], np.sin(yaw)[:, None]
+            x, y = body_points[None, :, 0], body_points[None, :, 1]
+            placed = np.stack([c * x - s * y + points[ok, :1], s * x + c * y + points[ok, 1:],
+                               np.broadcast_to(body_points[None, :, 2], c.shape[:1] + body_points.shape[:1])], -1)
+            clear = scene.sdf.query(placed.reshape(-1, 3)).reshape(placed.shape[:2]).min(axis=1)
+            ok[ok] = clear >= APPROACH_SCENE_CLEARANCE_M
+        return ok
+    return free
 
 
 @register("seat")

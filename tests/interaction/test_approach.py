@@ -1,28 +1,42 @@
-"""Issue 7: where B walks before an interaction keeps the two bodies apart.
+"""Issue 7: where B walks before an interaction keeps the two bodies apart (and out of the walls).
 
 The paper shot's A (Amy) waits at the living-room door facing it: no upstream draw 1.0-1.2 m
 in front of her is walkable, and the old fallback (the walkable point nearest to 1.1 m in
-front) lay right beside her, so Jack waited inside her. These tests put A there.
+front) lay right beside her, so Jack waited inside her. These tests put A there, in the
+living room's scene grid as a shot's scene module bakes it (walls solid, unlike the cropped
+``preset_grid`` of the motion tests).
 """
 import numpy as np
 import pytest
+from pxr import Usd
 
 from pipeline.body.kinematics import forward_kinematics
 from pipeline.body.model import build_body
 from pipeline.body.skinning import skin
+from pipeline.cli import main
 from pipeline.metrics.physical import human_penetration
 from pipeline.motion.generators import (APPROACH_CLEARANCE_M, INTERACT_DISTANCE_M, Task, approach_partner,
                                         get_pair_generator, initial_state)
 from pipeline.motion.pose import facing_of, yaw_of
 from pipeline.plot.orders import Order
+from pipeline.scene.load import load_scene_grid
 from pipeline.scene.navmesh import find_path
 
-from tests.motion.conftest import preset_grid
+from tests.conftest import QUICK_PLOT
 
 
 @pytest.fixture(scope="module")
 def bodies():
     return build_body(0.0, 1), build_body(1.0, 2)
+
+
+@pytest.fixture(scope="module")
+def grid(tmp_path_factory):
+    """The living room's SceneGrid, read back from a shot's built scene layer."""
+    path = tmp_path_factory.mktemp("approach") / "shot.usda"
+    assert main(["new", str(path), "--scene", "living_room", "--plot", QUICK_PLOT, "--cast", "Jack:male"]) == 0
+    assert main(["build", str(path), "--only", "scene"]) == 0
+    return load_scene_grid(Usd.Stage.Open(str(path)))
 
 
 def at_the_door(grid):
@@ -37,9 +51,8 @@ def proxy_at(body, state):
     return skin(body, world, "proxy")
 
 
-def test_the_door_leaves_no_upstream_draw_free():
+def test_the_door_leaves_no_upstream_draw_free(grid):
     # The situation the fallback is for: the half-ring in front of A is (all but) off the floor.
-    grid = preset_grid("living_room")
     xy, yaw = at_the_door(grid)
     forward = facing_of(yaw)
     heading = np.arctan2(forward[1], forward[0])
@@ -48,11 +61,12 @@ def test_the_door_leaves_no_upstream_draw_free():
     assert grid.walkable.is_walkable(np.concatenate(ring)).mean() < 0.05
 
 
-@pytest.mark.parametrize("seed", range(4))
-def test_approach_goal_at_the_door_keeps_clear_of_a(seed, bodies):
-    grid = preset_grid("living_room")
+@pytest.mark.parametrize("turn_deg", [-20, 0, 20])
+@pytest.mark.parametrize("seed", range(2))
+def test_approach_goal_at_the_door_keeps_clear_of_a(seed, turn_deg, bodies, grid):
     rng = np.random.default_rng(seed)
-    state_a = initial_state(bodies[0], grid, rng, "A", at_the_door(grid))
+    xy, yaw = at_the_door(grid)
+    state_a = initial_state(bodies[0], grid, rng, "A", (xy, yaw + np.radians(turn_deg)))
     state_b = initial_state(bodies[1], grid, rng, "B")
     goal = approach_partner(grid, state_a, state_b, rng, "B", bodies)
     distance = np.linalg.norm(goal - state_a.xy)
@@ -65,11 +79,14 @@ def test_approach_goal_at_the_door_keeps_clear_of_a(seed, bodies):
     assert human_penetration(proxies[0], bodies[0].proxy_faces, proxies[1], bodies[1].proxy_faces) == 0.0
     gaps = np.linalg.norm(proxies[0][0, :, None, :2] - proxies[1][0, None, :, :2], axis=-1)
     assert gaps.min() >= APPROACH_CLEARANCE_M
+    # ... nor the scene (the door's wall is right there).
+    markers = skin(bodies[1], forward_kinematics(bodies[1], np.asarray(state_goal.rotations)[None],
+                                                 np.asarray(state_goal.root)[None]), "markers")[0]
+    assert grid.sdf.query(markers[markers[:, 2] > 0.12].astype(np.float64)).min() >= 0.0
 
 
-def test_hug_at_the_door_lead_in_keeps_the_bodies_apart(bodies):
+def test_hug_at_the_door_lead_in_keeps_the_bodies_apart(bodies, grid):
     # The paper shot's situation through the pair generator: the frames before the hug.
-    grid = preset_grid("living_room")
     rng = np.random.default_rng(7)
     states = (initial_state(bodies[0], grid, rng, "A", at_the_door(grid)), initial_state(bodies[1], grid, rng, "B"))
     tasks = (Task(Order("interact", None, "they hug", "B"), 0, "A", None, 30.0),
@@ -86,3 +103,6 @@ def test_hug_at_the_door_lead_in_keeps_the_bodies_apart(bodies):
     stop = next(f for f in range(walked, len(speed) - 5) if (speed[f:f + 5] < 0.01).all())
     gap = np.linalg.norm(lead_in[1].root_translation[stop, :2] - lead_in[0].root_translation[stop, :2])
     assert INTERACT_DISTANCE_M[0] - 0.05 <= gap <= INTERACT_DISTANCE_M[1] + 0.05
+    # B waits there with no marker in the scene.
+    world = forward_kinematics(bodies[1], lead_in[1].joint_rotations[stop:stop + 5], lead_in[1].root_translation[stop:stop + 5])
+    assert (grid.sdf.query(skin(bodies[1], world, "markers").reshape(-1, 3).astype(np.float64)) >= 0.0).all()
