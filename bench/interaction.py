@@ -9,10 +9,14 @@ turns), A at the grid centre facing a random way, B 1.0-1.2 m in front; the hull
 standing bodies is kept free. HSP (A + B markers with SDF < 0 per frame) and HHP over the
 interaction clip, scene-unaware (natural placement, clean motion) against scene-aware
 (placement search + torch refinement + contact enforcement). Seconds per interaction are
-for the scene-aware path (choreography, placement, refinement), normalised to a 4 s clip.
+for the scene-aware path (choreography, placement, refinement, contact enforcement),
+normalised to a 4 s clip and measured in the same run, with the load average beside them
+(``placement_seconds_per_4s`` leaves the choreography out). ``goals`` says which of issue
+#6's acceptance numbers this run meets.
 """
 import argparse
 import json
+import os
 import sys
 import time
 from pathlib import Path
@@ -124,7 +128,9 @@ def synthetic_benchmark(bodies, scenes: int, seed: int = 0) -> dict:
     for index in range(scenes):
         rng = np.random.default_rng([seed, index])
         spec = LIBRARY[index % len(LIBRARY)]
+        started = time.perf_counter()
         choreo = choreograph(spec, bodies, 1.0, 1.0, 30.0, rng)
+        choreography_seconds = time.perf_counter() - started
         yaw = rng.uniform(-np.pi, np.pi)
         xy_a = np.zeros(2)
         radius, angle = rng.uniform(1.0, 1.2), yaw + rng.uniform(-np.pi / 2, np.pi / 2)
@@ -149,18 +155,22 @@ def synthetic_benchmark(bodies, scenes: int, seed: int = 0) -> dict:
             rotations, roots, _, _ = placed(placement, bodies)
             if aware:
                 rotations = enforce_contacts(bodies, rotations, roots, choreo.contacts)
-            seconds = time.perf_counter() - started
+            placement_seconds = time.perf_counter() - started
+            seconds = choreography_seconds + placement_seconds
             hsp, hhp = _pair_metrics(bodies, rotations, roots, scene)
             errors = contact_errors(bodies, rotations, roots, choreo.contacts)
             key = "aware" if aware else "unaware"
+            per_4s = 4.0 / (choreo.frames / 30.0)
             result[key] = {"HSP": hsp, "HHP": hhp, "contact_error_m": max(errors) if errors else 0.0,
-                           "seconds": seconds, "seconds_per_4s": seconds * 4.0 / (choreo.frames / 30.0)}
+                           "seconds": seconds, "seconds_per_4s": seconds * per_4s,
+                           "placement_seconds_per_4s": placement_seconds * per_4s}
         rows.append(result)
         print(json.dumps(result), file=sys.stderr, flush=True)
     summary = {}
     for key in ("unaware", "aware"):
         summary[key] = {metric: float(np.mean([r[key][metric] for r in rows]))
-                        for metric in ("HSP", "HHP", "contact_error_m", "seconds_per_4s")}
+                        for metric in ("HSP", "HHP", "contact_error_m", "seconds_per_4s", "placement_seconds_per_4s")}
+    summary["aware"]["max_seconds_per_4s"] = float(max(r["aware"]["seconds_per_4s"] for r in rows))
     summary["HSP_ratio"] = summary["unaware"]["HSP"] / max(summary["aware"]["HSP"], 1e-9)
     return {"scenes": scenes, "summary": summary, "rows": rows}
 
@@ -196,19 +206,42 @@ def write_sheets(bodies, out_dir: Path) -> list:
     return paths
 
 
+def goals(report: dict) -> dict:
+    """Return issue #6's acceptance numbers this report meets (True/False), for what it ran."""
+    met = {}
+    if "synthetic" in report:
+        summary = report["synthetic"]["summary"]
+        met["synthetic_at_least_50_scenes"] = report["synthetic"]["scenes"] >= 50
+        met["synthetic_aware_HSP_le_1"] = summary["aware"]["HSP"] <= 1.0
+        met["synthetic_HSP_ratio_ge_5"] = summary["HSP_ratio"] >= 5.0
+        met["synthetic_aware_HHP_le_0.07"] = summary["aware"]["HHP"] <= 0.07
+        met["seconds_per_4s_le_2"] = summary["aware"]["seconds_per_4s"] <= 2.0
+    if "presets" in report:
+        rows = report["presets"]
+        met["presets_HSP_le_0.5"] = all(r["HSP"] <= 0.5 for r in rows)
+        met["presets_HHP_le_0.05"] = all(r["HHP"] <= 0.05 for r in rows)
+        met["presets_contact_error_le_3cm"] = all(r["contact_error_m"] <= 0.03 for r in rows)
+    return met
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--scenes", type=int, default=52)
     parser.add_argument("--presets", action="store_true", help="every interaction in every preset")
     parser.add_argument("--sheets", action="store_true", help="write stages/interactions/<name>.png")
     args = parser.parse_args()
+    import torch
+
     bodies = (build_body(0.0, 1), build_body(1.0, 2))
-    report = {}
+    report = {"machine": {"cpus": os.cpu_count(), "torch_threads": torch.get_num_threads(),
+                          "load_average_start": [round(v, 2) for v in os.getloadavg()]}}
     if args.scenes:
         report["synthetic"] = synthetic_benchmark(bodies, args.scenes)
         report["synthetic"].pop("rows")
     if args.presets:
         report["presets"] = preset_table(bodies)
+    report["machine"]["load_average_end"] = [round(v, 2) for v in os.getloadavg()]
+    report["goals"] = goals(report)
     if args.sheets:
         report["sheets"] = [str(p.relative_to(ROOT)) for p in write_sheets(bodies, ROOT / "stages" / "interactions")]
     print(json.dumps(report, indent=1))
