@@ -220,6 +220,21 @@ def _trimmed_skin(indices, weights):
 
 @functools.lru_cache(maxsize=32)
 def _build_body_cached(gender: float, seed: int, params_json: str) -> BodyModel:
+    """Return the body from this process's cache, else the disk cache, else built from anny."""
+    from pipeline.body.disk_cache import body_key, load_body, save_body
+
+    key = body_key(gender, seed, params_json)
+    body = load_body(key, BodyModel)
+    if body is None:
+        body = _build_body(gender, seed, params_json)
+        try:
+            save_body(key, body)
+        except OSError:
+            pass  # a read-only cache only costs the next process the build
+    return body
+
+
+def _build_body(gender: float, seed: int, params_json: str) -> BodyModel:
     from pipeline.body.markers import MARKER_NAMES, marker_vertex_ids
     from pipeline.body.regions import face_regions
 

@@ -82,3 +82,31 @@ def test_skin_subsets_match_full_mesh(male):
     np.testing.assert_allclose(skin(male, world, "markers"), full[:, male.marker_vertices], atol=1e-6)
     np.testing.assert_allclose(skin(male, world, [5, 500, 5000]), full[:, [5, 500, 5000]], atol=1e-6)
     assert skin(male, world, "proxy").shape == (3, 369, 3)
+
+
+def test_disk_cache_returns_the_same_body_and_survives_a_corrupt_entry(tmp_path, monkeypatch):
+    import dataclasses
+
+    from pipeline.body import disk_cache
+    from pipeline.body.model import _build_body_cached, build_body
+
+    monkeypatch.setattr(disk_cache, "cache_folder", lambda: tmp_path)
+    _build_body_cached.cache_clear()
+    built = build_body(1.0, 5, {"age": 0.4})
+    (entry,) = tmp_path.glob("*.npz")
+    _build_body_cached.cache_clear()
+    loaded = build_body(1.0, 5, {"age": 0.4})
+    assert loaded is not built
+    for field in dataclasses.fields(built):
+        ours, theirs = getattr(built, field.name), getattr(loaded, field.name)
+        if isinstance(ours, np.ndarray):
+            assert ours.dtype == theirs.dtype and np.array_equal(ours, theirs) and not theirs.flags.writeable
+        else:
+            assert ours == theirs, field.name
+    assert disk_cache.body_key(1.0, 5, '{"age": 0.4}') != disk_cache.body_key(1.0, 6, '{"age": 0.4}')
+    entry.write_bytes(b"not a cache entry")
+    _build_body_cached.cache_clear()
+    rebuilt = build_body(1.0, 5, {"age": 0.4})
+    assert np.array_equal(rebuilt.rest_vertices, built.rest_vertices)
+    assert disk_cache.load_body(entry.stem, type(built)) is not None  # rewritten
+    _build_body_cached.cache_clear()
