@@ -15,6 +15,11 @@ optimised with Adam against the paper's losses:
 
 A coarse search over headings and offsets (the same scene loss, no gradients) picks the
 start, since scene penetration is far from convex in the placement.
+
+Speed (issue #6, ≤ 2 s per 4 s interaction on 2 cores): the torch FK chains only the 12
+refined joints (every other joint rides on its nearest refined ancestor, worked out once per
+placement), losses see every ``FRAME_STEP``-th frame and every ``CONTACT_STEP``-th frame of a
+held contact, and search and refinement stop as soon as the start already costs nothing.
 """
 
 from __future__ import annotations
@@ -60,6 +65,8 @@ CAPSULES = (("Hips", "Spine", 0.0, 1.0), ("Spine", "Spine1", 0.0, 1.0), ("Spine1
 _HAND_WORDS = ("Hand",)
 _FOOT_WORDS = ("Foot", "ToeBase")
 
+# The tensors are small (tens of frames x hundreds of points): a second thread only adds
+# hand-off cost, and on a shared 2-core machine it made placement ~10x slower.
 torch.set_num_threads(1)
 
 
