@@ -243,5 +243,5 @@ def motion_params(shot: Shot) -> dict:
     return {"fps": shot.params.fps, "body_parameters": user_body_parameters(shot)}
 
 
-MOTION = Module(name="motion", version="4", layer="motion.usda", strength=50,
+MOTION = Module(name="motion", version="5", layer="motion.usda", strength=50,
                 inputs=("scene", "orders", "cast"), params=motion_params, build=build_motion_module)
