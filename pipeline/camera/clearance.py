@@ -12,6 +12,10 @@ SIGHT_END_SKIP_M = 0.25
 SIGHT_SAMPLES = 24
 #: Distance a camera keeps from every character's head and hips, metres.
 CHARACTER_CLEARANCE_M = 0.6
+#: Where foreground rays run across the frame, fractions of its half-width left and right.
+FOREGROUND_OFFSETS = (-0.75, 0.75)
+#: Foreground is what stands nearer than this fraction of the subjects' distance.
+FOREGROUND_DEPTH = 0.7
 
 
 def inside_grid(sdf, points: np.ndarray) -> np.ndarray:
@@ -51,6 +55,40 @@ def sight_clearance(sdf, eyes: np.ndarray, targets: np.ndarray) -> np.ndarray:
     fractions = np.linspace(0.0, 1.0, SIGHT_SAMPLES)[None, :] * end
     samples = eyes[:, None, :] + fractions[..., None] * offset[:, None, :]
     return free_space(sdf, samples.reshape(-1, 3)).reshape(len(eyes), SIGHT_SAMPLES).min(axis=1)
+
+
+def foreground_blocked(sdf, eyes: np.ndarray, targets: np.ndarray, half_width: np.ndarray,
+                       offsets=FOREGROUND_OFFSETS, depth: float = FOREGROUND_DEPTH) -> np.ndarray:
+    """Return whether geometry stands in the foreground of the frame, (n, k) bool.
+
+    From each eye, rays run toward the frame's sides at horizontal ``offsets`` (fractions of
+    the half-width, at the target's height) out to ``depth`` of the target's distance; a ray
+    passing within one SDF cell of a surface meets a foreground occluder (a wall edge, a
+    bookcase) that would fill that side of the picture in front of the subjects.
+
+    Parameters
+    ----------
+    eyes, targets : (n, 3) float
+        Metres.
+    half_width : (n,) float
+        The frame's half-width per unit of depth (half the aperture over the focal length).
+    """
+    eyes = np.asarray(eyes, float).reshape(-1, 3)
+    forward = np.asarray(targets, float).reshape(-1, 3) - eyes
+    distance = np.linalg.norm(forward, axis=1, keepdims=True)
+    forward /= np.maximum(distance, 1e-9)
+    right = np.cross(forward, [0.0, 0.0, 1.0])
+    right /= np.maximum(np.linalg.norm(right, axis=1, keepdims=True), 1e-9)
+    # Samples start past the lens's own clearance, which is checked on its own.
+    fractions = np.linspace(0.0, 1.0, SIGHT_SAMPLES)
+    reach = CLEARANCE_M + fractions[None, :] * np.maximum(depth * distance - CLEARANCE_M, 0.0)
+    blocked = []
+    for offset in offsets:
+        direction = forward + (offset * np.asarray(half_width, float))[:, None] * right
+        samples = eyes[:, None, :] + reach[..., None] * direction[:, None, :]
+        least = free_space(sdf, samples.reshape(-1, 3)).reshape(len(eyes), SIGHT_SAMPLES).min(axis=1)
+        blocked.append(least < sdf.cell)
+    return np.stack(blocked, axis=1)
 
 
 def push_clear(sdf, points: np.ndarray, clearance: float, steps: int = 8) -> np.ndarray:

@@ -73,6 +73,6 @@ def camera_module(upstream: Sequence[Module]) -> Module:
         The modules registered before the camera.
     """
     strengths = {m.name: m.strength for m in upstream if m.name in SOURCES}
-    return Module(name="camera", version="2", layer="camera.usda", strength=40,
+    return Module(name="camera", version="3", layer="camera.usda", strength=40,
                   inputs=tuple(m.name for m in upstream if m.name in SOURCES),
                   params=camera_params, build=_build(strengths))

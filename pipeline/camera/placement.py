@@ -1,10 +1,10 @@
 """Camera tracks: where each framing's camera stands, where it looks, and its focal length.
 
 Keyframes every ``KEY_STEP`` frames score candidate positions around the subjects
-(lens fit, view of the faces, eye height, clearance, sight lines, the side of the
-action line); a Viterbi pass picks a steady path through them, and the path is
-interpolated per frame, damped and pushed clear of geometry. The wide master stands
-still (the best single spot for the whole shot) and pans. Focal lengths are fitted per
+(lens fit, view of the faces, eye height, clearance, sight lines, geometry in the
+foreground, the side of the action line); a Viterbi pass picks a steady path through
+them, and the path is interpolated per frame, damped and pushed clear of geometry. The
+wide master stands still (the best single spot for the whole shot) and pans. Focal lengths are fitted per
 frame so that every subject point stays inside the frame, then smoothed only downward
 (a moving minimum), so smoothing never crops.
 """
@@ -16,7 +16,7 @@ import numpy as np
 
 from pipeline.camera import clearance as clear
 from pipeline.camera.edit import Framing, Interaction
-from pipeline.camera.lens import fitting_focal, look_frames, project
+from pipeline.camera.lens import HORIZONTAL_APERTURE_MM, fitting_focal, look_frames, project
 
 KEY_STEP = 10
 #: The focal length each framing is placed for, and the longest it may zoom to, mm.
@@ -37,6 +37,8 @@ TARGET_DAMPING_S = 0.25
 WIDE_TARGET_DAMPING_S = 1.0
 FOCAL_WINDOW_S = 0.4
 OCCLUDER_RADIUS_M = 0.35
+#: Cost of each side of a single or two-shot filled by foreground geometry.
+FOREGROUND_COST = 1.5
 # Penalties rank failures: a wrong side beats a blocked view beats a camera inside things.
 _SIDE_PENALTY, _SIGHT_PENALTY, _SPACE_PENALTY = 1e3, 1e4, 1e6
 
@@ -205,8 +207,10 @@ def track_subjects(framing: Framing, subjects: dict, sdf, fps: float,
     for frame in keys:
         eyes = grid + np.array([centres[frame, 0], centres[frame, 1], 0.0])
         heads = np.array([subjects[name].head[frame] for name in framing.subjects])
-        cost, _ = _scores(sdf, eyes, centres[frame], points[frame], heads,
-                          _others(subjects, framing.subjects, frame), focal_role)
+        cost, focal = _scores(sdf, eyes, centres[frame], points[frame], heads,
+                              _others(subjects, framing.subjects, frame), focal_role)
+        half_width = HORIZONTAL_APERTURE_MM / (2.0 * np.clip(focal, focal_role, LONGEST_FOCAL_MM[framing.kind]))
+        cost += FOREGROUND_COST * clear.foreground_blocked(sdf, eyes, centres[frame], half_width).sum(axis=1)
         cost += _view_cost(framing, subjects, frame, eyes, centres[frame])
         for origin, direction, wanted in sides:
             if wanted[frame]:

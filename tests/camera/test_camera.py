@@ -191,3 +191,25 @@ def test_render_of_the_live_cameras_shows_the_characters(shot, tmp_path):
     for frame, with_cast, without in zip(frames, *images):
         changed = np.abs(with_cast - without).mean(axis=-1) > 0.08
         assert changed.mean() > 0.02, (frame, changed.mean())
+
+
+def test_a_pillar_beside_the_lens_is_foreground_and_one_behind_the_subject_is_not():
+    from pipeline.camera.clearance import foreground_blocked
+    from pipeline.scene.sdf import SdfGrid
+
+    cell = 0.05
+    axes = [np.arange(-1.0, 6.0 + cell / 2, cell), np.arange(-3.0, 3.0 + cell / 2, cell), np.arange(0.0, 2.5 + cell / 2, cell)]
+    x, y, z = np.meshgrid(*axes, indexing="ij")
+
+    def pillar_sdf(cx, cy):  # a vertical cylinder of radius 0.2 m, metres
+        return SdfGrid(values=(np.hypot(x - cx, y - cy) - 0.2).astype(np.float32),
+                       origin=np.array([-1.0, -3.0, 0.0]), cell=cell)
+
+    eye, target = np.array([[0.0, 0.0, 1.4]]), np.array([[4.0, 0.0, 1.4]])
+    half_width = np.array([0.5])  # a 36 mm back at 36 mm: 53 degrees across
+    # Looking down +x, the frame's right is -y: a pillar 1.2 m ahead, 0.45 m to the right.
+    near = foreground_blocked(pillar_sdf(1.2, -0.45), eye, target, half_width)
+    assert near.tolist() == [[False, True]]
+    assert foreground_blocked(pillar_sdf(1.2, 0.45), eye, target, half_width).tolist() == [[True, False]]
+    # The same pillar behind the subjects' depth limit is background.
+    assert not foreground_blocked(pillar_sdf(3.5, -1.3), eye, target, half_width).any()
