@@ -388,7 +388,7 @@ def interaction(tasks, states, frames, scene, bodies, rng, aware: bool = True):
     """
     from pipeline.motion.interaction import BLEND_FRAMES, choreograph, contact_errors, enforce_contacts
     from pipeline.motion.interaction_library import match_interaction
-    from pipeline.motion.placement import place, placed
+    from pipeline.motion.placement import place, placed, placed_feet
 
     task_a, task_b = tasks
     fps = task_a.fps
@@ -420,9 +420,12 @@ def interaction(tasks, states, frames, scene, bodies, rng, aware: bool = True):
                                             rotations[k][:BLEND_FRAMES], np.broadcast_to(
                                                 blend[:, None], (BLEND_FRAMES, rotations[k].shape[1])))
         roots[k][:BLEND_FRAMES] = last.root + blend[:, None] * (roots[k][:BLEND_FRAMES] - last.root)
-        planted = {side: rig.foot_world(side, np.repeat(last.feet[j][None], choreo.frames, axis=0),
-                                        np.zeros(choreo.frames)) for j, side in enumerate(SIDES)}
-        rotations[k] = rig.solve_legs(rotations[k], roots[k], planted)
+        if choreo.foot_paths[k] is None:
+            feet = {side: rig.foot_world(side, np.repeat(last.feet[j][None], choreo.frames, axis=0),
+                                         np.zeros(choreo.frames)) for j, side in enumerate(SIDES)}
+        else:
+            feet = placed_feet(placement, bodies, k)
+        rotations[k] = rig.solve_legs(rotations[k], roots[k], feet)
     rotations = enforce_contacts(bodies, rotations, roots, choreo.contacts)
     errors = contact_errors(bodies, rotations, roots, choreo.contacts)
     for k in range(2):

@@ -76,7 +76,10 @@ class Choreography:
     roots : list of (T, 3) float64
         Hips positions, metres.
     feet : list of (2, 3) float64
-        Planted (left, right) foot anchors ``(x, y, yaw)`` of A and B.
+        Planted (left, right) foot anchors ``(x, y, yaw)`` of A and B (where they start).
+    foot_paths : list of (anchors (T, 2, 3), lift (T, 2)) or None
+        Per person, feet that step during the interaction (a twirl): per-frame anchors and
+        swing heights in metres; ``None`` keeps that person's feet planted on ``feet``.
     xy : (2, 2) float64
         Standing pelvis xy of A and B.
     yaw : (2,) float64
@@ -95,6 +98,7 @@ class Choreography:
     yaw: np.ndarray
     contacts: list = field(default_factory=list)
     key_frame: int = 0
+    foot_paths: list = field(default_factory=lambda: [None, None])
 
     @property
     def frames(self) -> int:
@@ -118,10 +122,11 @@ class _Person:
         self.forward = np.array([*facing_of(self.yaw), 0.0])
         self.left = np.array([np.cos(self.yaw), np.sin(self.yaw), 0.0])
         zeros = lambda: np.zeros(frames)
-        self.curves = {k: zeros() for k in ("lean", "dip", "sway", "advance", "twist", "roll", "head_pitch",
-                                            "head_yaw", "head_roll")}
+        self.curves = {k: zeros() for k in ("lean", "dip", "sway", "advance", "twist", "spin", "roll",
+                                            "head_pitch", "head_yaw", "head_roll")}
         self.arms = {side: [] for side in SIDES}
         self.feet = np.stack([foot_target(side, self.xy, self.yaw, 0.0) for side in SIDES])
+        self.foot_path = None
         phase = rng.uniform(0, 2 * np.pi, 3)
         # Idle: breathing, slow weight shift and glances.
         self.idle = {"breath": 0.014 * np.sin(2 * np.pi * 0.25 * self.t + phase[0]),
@@ -148,7 +153,7 @@ class _Person:
         """Return (rotations (T, J, 4), root (T, 3)) of the trunk pass, legs on the planted feet."""
         rig, c, frames = self.rig, self.curves, self.frames
         sway = c["sway"] + self.idle["sway"]
-        yaw = self.yaw + 0.3 * c["twist"]
+        yaw = self.yaw + 0.3 * c["twist"] + c["spin"]
         rotations = rig.base(frames)
         rotations[:, 0] = rig.root_rotation(yaw, pitch=0.35 * c["lean"], roll=c["roll"] * 0.3 - 0.5 * sway)
         for name, share in (("Spine", 0.3), ("Spine1", 0.35), ("Spine2", 0.35)):
@@ -162,8 +167,13 @@ class _Person:
         rig.rotate(rotations, "Head", Z_AXIS, 0.6 * (c["head_yaw"] + self.idle["glance"]))
         rig.rotate(rotations, "Head", Y_AXIS, -c["head_roll"])
         xy = self.xy + c["advance"][:, None] * self.forward[:2] + sway[:, None] * self.left[:2]
-        feet = {side: rig.foot_world(side, np.repeat(self.feet[k][None], frames, axis=0), np.zeros(frames))
-                for k, side in enumerate(SIDES)}
+        if self.foot_path is None:
+            feet = {side: rig.foot_world(side, np.repeat(self.feet[k][None], frames, axis=0), np.zeros(frames))
+                    for k, side in enumerate(SIDES)}
+        else:
+            anchors, lift = self.foot_path
+            feet = {side: rig.foot_world(side, anchors[:, k], np.zeros(frames), lift[:, k])
+                    for k, side in enumerate(SIDES)}
         nominal = rig.hips_height - 0.012 - c["dip"]
         cap = np.minimum(*(rig.max_hip_height(side, xy, rotations[:, 0], feet[side][0]) for side in SIDES))
         root = np.column_stack([xy, np.minimum(nominal, cap - 0.004)])
@@ -469,6 +479,53 @@ def _dance(a, b, t, duration, intensity):
     return int(round(0.5 * duration * a.fps))
 
 
+def stepping_feet(person, spin, step_s: float = 0.28, lift_m: float = 0.05):
+    """Return feet that step round with a turn on the spot: (anchors (T, 2, 3), lift (T, 2)).
+
+    While ``spin`` (T,) radians changes, the feet step one at a time (left first), each onto
+    where it stands for the turn reached a step later, so the feet lead the turn and both end
+    at its final angle; a swinging foot rises ``lift_m`` at mid-step.
+    """
+    anchors = np.repeat(person.feet[None], person.frames, axis=0)
+    lift = np.zeros((person.frames, 2))
+    moving = np.flatnonzero(np.abs(np.diff(spin)) > 1e-9)
+    if not len(moving):
+        return anchors, lift
+    first, last = max(int(moving[0]), 1), int(moving[-1]) + 1
+    steps = 2 * max(1, int(np.ceil((last - first) / person.fps / step_s / 2)))
+    edges = np.linspace(first, last, steps + 1).round().astype(int)
+    for step in range(steps):
+        k, start, end = step % 2, edges[step], max(edges[step + 1], edges[step] + 1)
+        goal = foot_target(SIDES[k], person.xy, person.yaw + spin[edges[min(step + 2, steps)]], 0.0)
+        previous = anchors[start - 1, k].copy()
+        u = smoothstep((np.arange(start, end) - start + 1) / (end - start))
+        anchors[start:end, k] = previous + u[:, None] * (goal - previous)
+        anchors[end:, k] = goal
+        lift[start:end, k] = lift_m * np.sin(np.pi * u)
+    return anchors, lift
+
+
+def _twirl(a, b, t, duration, intensity):
+    """A raises the joined hands (A's right, B's left) over B's head and B turns once under them."""
+    hold = window(t, 0.5, duration - 0.5, 0.6)
+    raised = window(t, 1.0, duration - 0.9, 0.5)
+    turn_start, turn_end = 1.3, duration - 1.2
+    b.curves["spin"] += 2 * np.pi * smoothstep((t - turn_start) / (turn_end - turn_start))
+    b.foot_path = stepping_feet(b, b.curves["spin"])
+    toward_a = (a.xy - b.xy) / max(np.linalg.norm(a.xy - b.xy), 1e-9)
+    low = np.array([*(0.5 * (a.xy + b.xy)), 0.55 * min(a.body.height_m, b.body.height_m)])
+    high = np.array([*(b.xy + 0.15 * toward_a), b.body.height_m + 0.06])
+
+    def point(ctx):
+        return low + raised[:, None] * (high - low)
+    _palms_meet(a, b, "Right", "Left", point, hold)
+    a.curves["head_pitch"] -= 0.1 * raised
+    a.curves["lean"] -= 0.03 * raised
+    b.curves["head_pitch"] += 0.08 * raised
+    b.curves["dip"] += 0.015 * intensity * raised
+    return int(round(0.5 * (turn_start + turn_end) * a.fps))
+
+
 def _bow(a, b, t, duration, intensity):
     for person, delay in ((a, 0.0), (b, 0.25)):
         bend = window(t, 0.4 + delay, duration - 0.6 + delay, 0.8)
@@ -526,7 +583,7 @@ def _photo(a, b, t, duration, intensity):
 
 
 _SCRIPTS = {"hug": _hug, "handshake": _handshake, "high_five": _high_five, "wave": _wave, "punch": _punch,
-            "slap": _slap, "push": _push, "dance": _dance, "bow": _bow, "hold_hands": _hold_hands,
+            "slap": _slap, "push": _push, "dance": _dance, "twirl": _twirl, "bow": _bow, "hold_hands": _hold_hands,
             "pat_shoulder": _pat_shoulder, "photo": _photo}
 
 #: Which palm touches what, per interaction: (person, side, target, gap, hold threshold on the reach weight).
@@ -539,6 +596,7 @@ CONTACTS = {
     "slap": [(0, "Right", "LCHEECK", SKIN_GAP_M)],
     "push": [(0, "Right", "LBUST", PUSH_GAP_M), (0, "Left", "RBUSTLO", PUSH_GAP_M)],
     "dance": [(0, "Right", "palm:Left", PALM_GAP_M), (0, "Left", "palm:Right", PALM_GAP_M)],
+    "twirl": [(0, "Right", "palm:Left", PALM_GAP_M)],
     "hold_hands": [(0, "Left", "palm:Right", PALM_GAP_M)],
     "pat_shoulder": [(0, "Right", "LSHO", SKIN_GAP_M)],
     "photo": [(0, "Left", "RBSH", HUG_GAP_M), (1, "Right", "LBAK", HUG_GAP_M)],
@@ -588,7 +646,8 @@ def choreograph(spec, bodies, tempo: float, intensity: float, fps: float, rng: n
             contacts.append(Contact(person, side, target, gap, frames_on))
     rotations = [pose[0] for pose in ctx.poses]
     roots = [pose[1] for pose in ctx.poses]
-    return Choreography(spec.name, fps, rotations, roots, [a.feet, b.feet], xy, yaw, contacts, key)
+    return Choreography(spec.name, fps, rotations, roots, [a.feet, b.feet], xy, yaw, contacts, key,
+                        [a.foot_path, b.foot_path])
 
 
 def enforce_contacts(bodies, rotations, roots, contacts, ramp: int = 6) -> list:

@@ -62,8 +62,8 @@ LIBRARY = (
                              "a slap in the face"), 0.72, "face", 3.0),
     InteractionSpec("push", ("one person pushes the other", "one shoves the other away", "they push each other"),
                     0.68, "face", 3.0),
-    InteractionSpec("dance", ("they dance together", "one person twirls the other", "they dance holding hands",
-                              "they spin around while dancing", "a waltz"), 0.72, "face", 5.0),
+    InteractionSpec("dance", ("they dance together", "they dance holding hands", "they sway to the music together",
+                              "a waltz"), 0.72, "face", 5.0),
     InteractionSpec("bow", ("they bow to each other", "one person bows", "they bow politely",
                             "they greet each other with a bow"), 1.3, "face", 3.5),
     InteractionSpec("hold_hands", ("they hold hands", "they stand hand in hand", "one takes the other's hand",
@@ -74,6 +74,8 @@ LIBRARY = (
                     0.62, "face", 4.0),
     InteractionSpec("photo", ("they take a photo together", "they take a selfie", "they pose for a picture together",
                               "they take a picture of themselves"), 0.6, "side", 4.0),
+    InteractionSpec("twirl", ("one person twirls the other", "one spins the other under a raised arm",
+                              "he twirls her around", "she turns once under his hand"), 0.65, "face", 4.5),
 )
 BY_NAME = {spec.name: spec for spec in LIBRARY}
 

@@ -106,9 +106,15 @@ def shift_partner(choreo: Choreography, shift: float) -> Choreography:
     root[:, :2] += offset
     feet = np.array(choreo.feet[1], dtype=np.float64)
     feet[:, :2] += offset
+    path = choreo.foot_paths[1]
+    if path is not None:
+        anchors = np.array(path[0], dtype=np.float64)
+        anchors[..., :2] += offset
+        path = (anchors, path[1])
     xy = choreo.xy.copy()
     xy[1] += offset
-    return replace(choreo, roots=[choreo.roots[0], root], feet=[choreo.feet[0], feet], xy=xy)
+    return replace(choreo, roots=[choreo.roots[0], root], feet=[choreo.feet[0], feet], xy=xy,
+                   foot_paths=[choreo.foot_paths[0], path])
 
 
 def _skin_influences(body, which):
@@ -532,11 +538,31 @@ def place(bodies, choreo: Choreography, scene, xy_a, xy_b, aware: bool = True,
                      {k: float(v.detach()) for k, v in terms.items()}, choreo)
 
 
+def placed_feet(placement: Placement, bodies, person: int) -> dict:
+    """Return a person's feet in the world for ``rig.solve_legs``: planted, or stepping (a twirl)."""
+    choreo = placement.choreography
+    c, s = np.cos(placement.heading), np.sin(placement.heading)
+    turn = np.array([[c, -s], [s, c]])
+    rig, frames = rig_for(bodies[person]), len(choreo.roots[person])
+    path = choreo.foot_paths[person]
+    if path is None:
+        feet = np.array(choreo.feet[person], dtype=np.float64)
+        feet[:, :2] = feet[:, :2] @ turn.T + placement.centre
+        feet[:, 2] += placement.heading
+        return {side: rig.foot_world(side, np.repeat(feet[k][None], frames, axis=0), np.zeros(frames))
+                for k, side in enumerate(SIDES)}
+    anchors = np.array(path[0], dtype=np.float64)
+    anchors[..., :2] = anchors[..., :2] @ turn.T + placement.centre
+    anchors[..., 2] += placement.heading
+    return {side: rig.foot_world(side, anchors[:, k], np.zeros(frames), path[1][:, k])
+            for k, side in enumerate(SIDES)}
+
+
 def placed(placement: Placement, bodies) -> tuple[list, list, np.ndarray, np.ndarray]:
     """Return the choreography in the world: rotations, roots, standing xy (2, 2) and yaws (2,).
 
     Offsets are right-multiplied onto the refined joints' local rotations; the hips' world
-    rotation is turned by the heading; legs are solved again onto the placed, planted feet.
+    rotation is turned by the heading; legs are solved again onto the placed feet.
     """
     choreo = placement.choreography
     c, s = np.cos(placement.heading), np.sin(placement.heading)
@@ -551,12 +577,7 @@ def placed(placement: Placement, bodies) -> tuple[list, list, np.ndarray, np.nda
         local[:, 0] = quat_multiply(np.broadcast_to(turn_q, local[:, 0].shape), local[:, 0])
         root = np.array(choreo.roots[person], dtype=np.float64)
         root[:, :2] = root[:, :2] @ turn.T + placement.centre
-        rig, feet = rig_for(bodies[person]), np.array(choreo.feet[person], dtype=np.float64)
-        feet[:, :2] = feet[:, :2] @ turn.T + placement.centre
-        feet[:, 2] += placement.heading
-        planted = {side: rig.foot_world(side, np.repeat(feet[k][None], len(root), axis=0), np.zeros(len(root)))
-                   for k, side in enumerate(SIDES)}
-        rotations.append(rig.solve_legs(local, root, planted))
+        rotations.append(rig_for(bodies[person]).solve_legs(local, root, placed_feet(placement, bodies, person)))
         roots.append(root)
     xy = choreo.xy @ turn.T + placement.centre
     return rotations, roots, xy, choreo.yaw + placement.heading

@@ -13,6 +13,7 @@ from pipeline.motion.interaction_library import BY_NAME, SIMILARITY_THRESHOLD, m
     ("one shoves the other away", "push"), ("they dance and one twirls the other", "dance"),
     ("they bow politely", "bow"), ("they walk hand in hand", "hold_hands"),
     ("one comforts the other with a pat on the shoulder", "pat_shoulder"), ("they take a selfie together", "photo"),
+    ("he spins her under his arm", "twirl"),
 ])
 def test_paraphrases_match(text, name):
     match = match_interaction(text)

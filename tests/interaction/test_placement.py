@@ -106,3 +106,24 @@ def test_refinement_runs_when_the_scene_is_in_the_way(bodies):
     result = placement.place(bodies, choreo, grid, xy_a, xy_b)
     assert placement.violation(result.losses) < placement.violation(before)
     assert max(np.abs(o).max() for o in result.offsets) > 0.0
+
+
+def test_twirl_turns_the_partner_once_on_stepping_feet_under_the_joined_hands():
+    from pipeline.body.kinematics import heading
+    from pipeline.motion.interaction_library import BY_NAME
+
+    bodies = (build_body(0.0, 1), build_body(1.0, 2))
+    choreo = choreograph(BY_NAME["twirl"], bodies, 1.0, 1.0, 30.0, np.random.default_rng(0))
+    assert choreo.foot_paths[0] is None  # A stands; B steps round
+    anchors, lift = choreo.foot_paths[1]
+    world = forward_kinematics(bodies[1], choreo.rotations[1], choreo.roots[1])
+    facing = heading(bodies[1], world)
+    turned = np.unwrap(np.arctan2(facing[:, 1], facing[:, 0]))
+    assert abs(turned[-1] - turned[0] - 2 * np.pi) < 0.15 and np.ptp(turned) > 1.9 * np.pi
+    moving = np.linalg.norm(np.diff(anchors[..., :2], axis=0), axis=-1) > 1e-6  # (T - 1, 2)
+    assert moving[:, 0].any() and moving[:, 1].any() and not (moving[:, 0] & moving[:, 1]).any()
+    assert lift.max() <= 0.05 and np.all(lift[1:][~moving] == 0.0)  # a foot lifts only while it steps
+    assert np.allclose(anchors[-1, :, :2], anchors[0, :, :2], atol=0.02)  # a whole turn ends where it began
+    (contact,) = choreo.contacts
+    assert (contact.person, contact.side, contact.target) == (0, "Right", "palm:Left")
+    assert contact.frames[0] < choreo.key_frame < contact.frames[-1]
