@@ -420,11 +420,8 @@ def interaction(tasks, states, frames, scene, bodies, rng, aware: bool = True):
                                             rotations[k][:BLEND_FRAMES], np.broadcast_to(
                                                 blend[:, None], (BLEND_FRAMES, rotations[k].shape[1])))
         roots[k][:BLEND_FRAMES] = last.root + blend[:, None] * (roots[k][:BLEND_FRAMES] - last.root)
-        if choreo.foot_paths[k] is None:
-            feet = {side: rig.foot_world(side, np.repeat(last.feet[j][None], choreo.frames, axis=0),
-                                         np.zeros(choreo.frames)) for j, side in enumerate(SIDES)}
-        else:
-            feet = placed_feet(placement, bodies, k)
+        feet = (rig.planted_feet(last.feet, choreo.frames) if choreo.foot_paths[k] is None
+                else placed_feet(placement, bodies, k))
         rotations[k] = rig.solve_legs(rotations[k], roots[k], feet)
     rotations = enforce_contacts(bodies, rotations, roots, choreo.contacts)
     errors = contact_errors(bodies, rotations, roots, choreo.contacts)

@@ -167,13 +167,7 @@ class _Person:
         rig.rotate(rotations, "Head", Z_AXIS, 0.6 * (c["head_yaw"] + self.idle["glance"]))
         rig.rotate(rotations, "Head", Y_AXIS, -c["head_roll"])
         xy = self.xy + c["advance"][:, None] * self.forward[:2] + sway[:, None] * self.left[:2]
-        if self.foot_path is None:
-            feet = {side: rig.foot_world(side, np.repeat(self.feet[k][None], frames, axis=0), np.zeros(frames))
-                    for k, side in enumerate(SIDES)}
-        else:
-            anchors, lift = self.foot_path
-            feet = {side: rig.foot_world(side, anchors[:, k], np.zeros(frames), lift[:, k])
-                    for k, side in enumerate(SIDES)}
+        feet = rig.planted_feet(self.feet, frames) if self.foot_path is None else rig.flat_feet(*self.foot_path)
         nominal = rig.hips_height - 0.012 - c["dip"]
         cap = np.minimum(*(rig.max_hip_height(side, xy, rotations[:, 0], feet[side][0]) for side in SIDES))
         root = np.column_stack([xy, np.minimum(nominal, cap - 0.004)])

@@ -34,7 +34,7 @@ from pipeline.body.kinematics import forward_kinematics
 from pipeline.body.markers import FOOT_MARKER_INDICES
 from pipeline.body.quaternion import axis_angle_to_quat, quat_multiply
 from pipeline.motion.interaction import Choreography
-from pipeline.motion.pose import SIDES, rig_for
+from pipeline.motion.pose import rig_for
 
 #: Joints whose rotations the refinement may offset.
 REFINED_JOINTS = ("Hips", "Spine", "Spine1", "Spine2", "Neck", "Head", "LeftShoulder", "LeftArm", "LeftForeArm",
@@ -549,13 +549,11 @@ def placed_feet(placement: Placement, bodies, person: int) -> dict:
         feet = np.array(choreo.feet[person], dtype=np.float64)
         feet[:, :2] = feet[:, :2] @ turn.T + placement.centre
         feet[:, 2] += placement.heading
-        return {side: rig.foot_world(side, np.repeat(feet[k][None], frames, axis=0), np.zeros(frames))
-                for k, side in enumerate(SIDES)}
+        return rig.planted_feet(feet, frames)
     anchors = np.array(path[0], dtype=np.float64)
     anchors[..., :2] = anchors[..., :2] @ turn.T + placement.centre
     anchors[..., 2] += placement.heading
-    return {side: rig.foot_world(side, anchors[:, k], np.zeros(frames), path[1][:, k])
-            for k, side in enumerate(SIDES)}
+    return rig.flat_feet(anchors, path[1])
 
 
 def placed(placement: Placement, bodies) -> tuple[list, list, np.ndarray, np.ndarray]:

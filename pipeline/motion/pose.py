@@ -185,6 +185,18 @@ class Rig:
         toe_rotation = yaw_matrix @ rot_axis(X_AXIS, -toe_pitch) @ bind[self.index[f"{side}ToeBase"], :3, :3]
         return ankle, foot_rotation, toe_rotation
 
+    def flat_feet(self, anchors, lift=None) -> dict:
+        """Return ``solve_legs``'s feet: flat on per-frame ``anchors`` (T, 2, 3), ``(x, y, yaw)`` of
+        the left and right foot, raised by ``lift`` (T, 2) metres where given (a swing)."""
+        anchors = np.asarray(anchors, dtype=np.float64)
+        frames = len(anchors)
+        return {side: self.foot_world(side, anchors[:, k], np.zeros(frames), None if lift is None else lift[:, k])
+                for k, side in enumerate(SIDES)}
+
+    def planted_feet(self, anchors, frames: int) -> dict:
+        """Return ``solve_legs``'s feet planted for ``frames`` frames on ``anchors`` (2, 3), ``(x, y, yaw)``."""
+        return self.flat_feet(np.repeat(np.asarray(anchors, dtype=np.float64)[None], frames, axis=0))
+
     def solve_legs(self, rotations, root, feet):
         """Return rotations with both legs reaching their feet, knees bending forward.
 

@@ -183,22 +183,17 @@ def _lowest_clear_height(rig, scene, candidates_z, pose_at, exclude):
     return float(candidates_z[clear[0]] if len(clear) else candidates_z[-1])
 
 
-def _planted(rig, anchors, frames):
-    return {side: rig.foot_world(side, np.repeat(anchors[k][None], frames, axis=0), np.zeros(frames))
-            for k, side in enumerate(SIDES)}
-
-
 def sit_down(rig, scene, layout, feet_anchors, fps):
     """Return (rotations, root) of sitting down from standing at the stand spot, feet planted."""
     frames = int(round(SIT_DOWN_S * fps))
     yaw = float(yaw_of(layout["facing"]))
-    feet = _planted(rig, feet_anchors, frames)
+    feet = rig.planted_feet(feet_anchors, frames)
     start_xy = np.asarray(layout["stand_xy"], dtype=np.float64)
 
     def seated(z):
         count = len(z)
         return _seated_frames(rig, np.repeat(layout["seat_xy"][None], count, axis=0), np.full(count, yaw), z,
-                              np.full(count, -0.05), _planted(rig, feet_anchors, count), np.ones(count))
+                              np.full(count, -0.05), rig.planted_feet(feet_anchors, count), np.ones(count))
 
     candidates = layout["height_m"] + np.arange(0.03, 0.20, 0.005)
     hips_z = _lowest_clear_height(rig, scene, candidates, seated, list(FOOT_MARKER_INDICES))
