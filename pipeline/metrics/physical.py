@@ -236,7 +236,8 @@ def _inside_costs(points, others, faces, closed: bool = True) -> np.ndarray:
     Only points in ``others``' bounding box of their frame are tested, since a point outside
     it has winding number 0; on a closed mesh the tests are :func:`inside_mask`'s ray counts.
     Each frame's sum runs over its inside points in vertex order, as the reference does, and
-    ``min`` commutes with ``sqrt``: :func:`_inside_cost`'s values to the last bit.
+    ``min`` commutes with ``sqrt``: the frame-by-frame winding-number loop's values to the last bit
+    (the reference in ``tests/metrics/hhp_reference.py``).
 
     Parameters
     ----------
@@ -313,16 +314,6 @@ def frame_penetration(proxy_a, faces_a, proxy_b, faces_b, closed: tuple[bool, bo
     return scores
 
 
-def _inside_cost(points, other_vertices, faces) -> float:
-    """The reference one-way cost of one frame (winding numbers of every point), which
-    :func:`frame_penetration` reproduces to the last bit; kept for tests."""
-    inside = np.abs(winding_numbers(points, other_vertices, faces)) >= WINDING_INSIDE
-    if not inside.any():
-        return 0.0
-    distance = np.linalg.norm(points[inside][:, None] - other_vertices[None], axis=-1).min(axis=1)
-    return float(np.sum(distance ** 2))
-
-
 def human_penetration(proxy_a, faces_a, proxy_b, faces_b, stride: int = HHP_STRIDE) -> float:
     """Return HHP of two characters: summed squared depth (m²) over sampled frames with mutual penetration.
 
@@ -339,7 +330,7 @@ def human_penetration(proxy_a, faces_a, proxy_b, faces_b, stride: int = HHP_STRI
     sampled = np.arange(0, min(len(proxy_a), len(proxy_b)), stride)
     scores = frame_penetration(np.asarray(proxy_a)[sampled], faces_a, np.asarray(proxy_b)[sampled], faces_b)
     total, penetrating = 0.0, 0
-    for score in scores[scores > 0]:  # in frame order, as :func:`_inside_cost` frame by frame would add them
+    for score in scores[scores > 0]:  # in frame order, as a frame-by-frame loop adds them
         total += float(score)
         penetrating += 1
     return total / penetrating if penetrating else 0.0

@@ -4,13 +4,14 @@ from __future__ import annotations
 import numpy as np
 from pipeline.augment.collision import resample, revise
 from pipeline.augment.timeline import Timeline
-from pipeline.metrics.physical import WINDING_INSIDE, frame_penetration, winding_numbers
+from pipeline.metrics.physical import frame_penetration
 from pipeline.motion.generators import standing_state
 from pipeline.motion.locomotion import walk
 from pipeline.motion.pose import yaw_of
 from pipeline.motion.types import Segment
 from pipeline.scene.navmesh import WalkableGrid
 from pipeline.seeding import seeded_rng
+from tests.metrics.hhp_reference import reference_inside_cost
 
 FPS = 30.0
 
@@ -77,14 +78,6 @@ def test_narrow_aisle_is_reported(bodies):
     assert report["after"]["A-B"]["penetration_m2"] <= report["before"]["A-B"]["penetration_m2"]
 
 
-def _reference_cost(points, other, faces) -> float:
-    """HHP's one-way cost of one frame as ``metrics.physical`` computes it: winding numbers of the
-    points in the other's bounding box (outside it they are 0), squared nearest-vertex distances."""
-    near = points[np.all((points >= other.min(axis=0)) & (points <= other.max(axis=0)), axis=1)]
-    inside = near[np.abs(winding_numbers(near, other, faces)) >= WINDING_INSIDE]
-    return float(np.sum(np.linalg.norm(inside[:, None] - other[None], axis=-1).min(axis=1) ** 2)) if len(inside) else 0.0
-
-
 def test_frame_scores_are_the_reference_hhp_of_each_frame(bodies):
     """Per-frame scores equal the reference one-way costs summed both ways, frame by frame, to the
     last bit; also on the winding-number path for open meshes."""
@@ -97,7 +90,7 @@ def test_frame_scores_are_the_reference_hhp_of_each_frame(bodies):
     proxies = {name: skin(bodies[name], forward_kinematics(bodies[name], t.rotations[frames], t.root[frames]), "proxy")
                for name, t in timelines.items()}
     faces_a, faces_b = bodies["A"].proxy_faces, bodies["B"].proxy_faces
-    expected = np.array([_reference_cost(a, b, faces_b) + _reference_cost(b, a, faces_a)
+    expected = np.array([reference_inside_cost(a, b, faces_b) + reference_inside_cost(b, a, faces_a)
                          for a, b in zip(proxies["A"].astype(np.float64), proxies["B"].astype(np.float64))])
     assert (expected > 0).sum() >= 5
     assert np.array_equal(frame_penetration(proxies["A"], faces_a, proxies["B"], faces_b), expected)

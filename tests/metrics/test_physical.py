@@ -3,9 +3,10 @@ import numpy as np
 import pytest
 
 from pipeline.body.markers import FOOT_MARKER_INDICES
-from pipeline.metrics.physical import (WINDING_INSIDE, _inside_cost, foot_penetration, foot_sliding, frame_penetration,
+from pipeline.metrics.physical import (WINDING_INSIDE, foot_penetration, foot_sliding, frame_penetration,
                                        human_penetration, inside_mask, is_closed, scene_penetration, winding_numbers)
 from pipeline.scene.sdf import SdfGrid
+from tests.metrics.hhp_reference import reference_inside_cost
 
 CUBE_V = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], float)
 CUBE_F = np.array([[0, 2, 3], [0, 3, 1], [4, 5, 7], [4, 7, 6], [0, 1, 5], [0, 5, 4],
@@ -142,7 +143,7 @@ def test_human_penetration_is_the_reference_to_the_last_bit(posed_proxies):
     bodies, (walker, standing) = posed_proxies
     faces = bodies[0].proxy_faces, bodies[1].proxy_faces
     frames = np.arange(0, len(walker), 5)
-    expected = [_inside_cost(walker[f], standing[f], faces[1]) + _inside_cost(standing[f], walker[f], faces[0])
+    expected = [reference_inside_cost(walker[f], standing[f], faces[1]) + reference_inside_cost(standing[f], walker[f], faces[0])
                 for f in frames]
     assert np.array_equal(frame_penetration(walker[frames], faces[0], standing[frames], faces[1]), expected)
     for stride in (5, 10):
