@@ -4,9 +4,9 @@ Keyframes every ``KEY_STEP`` frames score candidate positions around the subject
 (lens fit, view of the faces, eye height, clearance, sight lines, geometry in the
 foreground, the side of the action line); a Viterbi pass picks a steady path through
 them, and the path is interpolated per frame, damped and pushed clear of geometry. The
-wide master stands still (the best single spot for the whole shot) and pans. Focal lengths are fitted per
-frame so that every subject point stays inside the frame, then smoothed only downward
-(a moving minimum), so smoothing never crops.
+wide master stands still (the best single spot for the whole shot) and pans. Focal
+lengths are fitted per frame so that every subject point stays inside the frame, then
+smoothed only downward (a moving minimum), so smoothing never crops.
 """
 from __future__ import annotations
 

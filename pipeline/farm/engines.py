@@ -7,7 +7,6 @@ result is the task's result after its retries, ``wait(futures, timeout) -> done`
 from __future__ import annotations
 
 import logging
-import os
 import threading
 import uuid
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
@@ -15,13 +14,8 @@ from concurrent.futures.process import BrokenProcessPool
 from multiprocessing import get_context
 from pathlib import Path
 
-from pipeline.farm.job import FarmError, Job
+from pipeline.farm.job import FarmError, Job, default_workers
 from pipeline.farm.tasks import run_task
-
-
-def default_workers() -> int:
-    """Return the number of local worker processes when none is asked for: the CPU count."""
-    return os.cpu_count() or 1
 
 
 class LocalEngine:

@@ -98,6 +98,11 @@ class Job:
         return write_text(self.path, json.dumps(asdict(self), indent=2) + "\n")
 
 
+def default_workers() -> int:
+    """Return the number of local worker processes when none is asked for: the CPU count."""
+    return os.cpu_count() or 1
+
+
 def chunk_ranges(first: int, last: int, chunk: int) -> list[tuple[int, int]]:
     """Return the inclusive (first, last) frame ranges of ``chunk``-frame chunks over first..last."""
     return [(start, min(start + chunk - 1, last)) for start in range(first, last + 1, chunk)]
@@ -172,7 +177,7 @@ def plan_job(shots: list[Path], frames: range | None = None, preset: str = "prev
     if scheduler and workers:
         raise FarmError("give --scheduler or --local-cluster, not both", "farm submit")
     if render_threads is None and not scheduler:
-        render_threads = max(1, (os.cpu_count() or 1) // (workers or os.cpu_count() or 1))
+        render_threads = max(1, default_workers() // (workers or default_workers()))
     chosen = PRESETS[preset]
     settings = {"res": list(res or chosen.resolution), "spp": int(spp or chosen.spp),
                 "denoise": chosen.denoise if denoise is None else bool(denoise), "camera": camera}

@@ -73,13 +73,16 @@ def write_exr(path: Path, rgb: np.ndarray, metadata: dict) -> Path:
     return Path(path)
 
 
-def read_exr(path: Path) -> tuple[np.ndarray, dict]:
-    """Return an EXR's pixels, (h, w, c) float32, and its ``crafter:*`` metadata (prefix removed)."""
+def read_exr(path: Path, what: str = "EXR") -> tuple[np.ndarray, dict]:
+    """Return an image's pixels, (h, w, c) float32, and its ``crafter:*`` metadata (prefix removed).
+
+    Any format OpenImageIO reads (EXR, HDR, PNG, ...); ``what`` names the image in the error.
+    """
     import OpenImageIO as oiio
 
     image = oiio.ImageInput.open(str(path))
     if image is None:
-        raise RenderError(f"cannot read EXR ({oiio.geterror()})", where=str(path))
+        raise RenderError(f"cannot read {what} ({oiio.geterror()})", where=str(path))
     try:
         pixels = np.asarray(image.read_image(oiio.FLOAT), dtype=np.float32)
         metadata = _metadata(image.spec())

@@ -21,6 +21,7 @@ import numpy as np
 from pxr import Sdf, Usd, UsdGeom, UsdLux
 
 from pipeline.errors import RenderError
+from pipeline.render.image import read_exr
 
 # Mitsuba's rectangle/disk face +Z; UsdLux area lights emit along -Z: turn 180 deg about X.
 _FACE_MINUS_Z = np.diag([1.0, -1.0, -1.0, 1.0])
@@ -63,22 +64,13 @@ def _rgb(value: np.ndarray) -> dict:
     return {"type": "rgb", "value": [float(v) for v in value]}
 
 
-def _linear_rgb(path: str, where: str) -> np.ndarray:
+def _linear_rgb(path: str) -> np.ndarray:
     """Return an HDRI's pixels as (h, w, 3) float32 linear RGB, read with OpenImageIO.
 
     Not ``mi.Bitmap(path)``: its EXR reader waits on Dr.Jit's thread pool and deadlocks when
     the pool has a single thread (a farm worker given one core).
     """
-    import OpenImageIO as oiio
-
-    image = oiio.ImageInput.open(path)
-    if image is None:
-        raise RenderError(f"cannot read the dome texture ({oiio.geterror()}); expected a "
-                          "lat-long HDRI (EXR or HDR)", where=where)
-    try:
-        pixels = np.asarray(image.read_image(oiio.FLOAT), dtype=np.float32)
-    finally:
-        image.close()
+    pixels, _ = read_exr(path, "the dome texture (expected a lat-long HDRI, EXR or HDR)")
     if pixels.ndim == 2:
         pixels = pixels[..., None]
     channels = pixels.shape[2]
@@ -100,7 +92,7 @@ def _dome(prim: Usd.Prim, to_world: np.ndarray, up_axis: str, mi) -> dict:
     if texture_format not in ("automatic", "latlong"):
         raise RenderError(f"dome texture format {texture_format!r} is not supported; expected "
                           "a lat-long image (texture:format = latlong)", where=str(prim.GetPath()))
-    pixels = _linear_rgb(texture.resolvedPath, str(prim.GetPath()))
+    pixels = _linear_rgb(texture.resolvedPath)
     # envmap has one scalar scale: fold the light colour into the pixels.
     pixels *= (radiance / max(radiance.max(), 1e-12)).astype(np.float32)
     return {"type": "envmap", "bitmap": mi.Bitmap(pixels), "scale": float(radiance.max()),
