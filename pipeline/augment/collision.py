@@ -28,10 +28,11 @@ import numpy as np
 from pipeline.augment.sync import _buffer, _state_of
 from pipeline.augment.timeline import Timeline
 from pipeline.body.kinematics import forward_kinematics, heading
+from pipeline.body.quaternion import slerp
 from pipeline.body.skinning import skin
 from pipeline.errors import SceneError
 from pipeline.metrics.physical import HHP_STRIDE, frame_penetration, is_closed
-from pipeline.motion.pose import slerp, yaw_of
+from pipeline.motion.pose import yaw_of
 
 RUN_SCORE = 0.1
 MIN_RUN = 5

@@ -17,8 +17,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from pipeline.body.kinematics import forward_kinematics, hand_positions
-from pipeline.body.quaternion import axis_angle_to_quat, quat_multiply
-from pipeline.motion.pose import SIDES, slerp, smoothstep
+from pipeline.body.quaternion import axis_angle_to_quat, quat_multiply, slerp, smoothstep
+from pipeline.motion.pose import SIDES
 
 FINGERS = ("Thumb", "Index", "Middle", "Ring", "Pinky")
 BLEND_FRAMES = 4

@@ -21,7 +21,8 @@ import numpy as np
 
 from pipeline.augment.timeline import Timeline, interactions
 from pipeline.body.kinematics import forward_kinematics, heading
-from pipeline.motion.pose import SIDES, Z_AXIS, rig_for, slerp, smoothstep, yaw_of
+from pipeline.body.quaternion import slerp, smoothstep
+from pipeline.motion.pose import SIDES, Z_AXIS, rig_for, yaw_of
 
 BUFFER_FRAMES = 4
 MAX_BUFFER_FRAMES = 16

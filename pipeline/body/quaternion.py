@@ -1,4 +1,4 @@
-"""Unit quaternions (w, x, y, z) and rigid 4x4 transforms as numpy arrays.
+"""Unit quaternions (w, x, y, z), their blends, and rigid 4x4 transforms as numpy arrays.
 
 All functions broadcast over leading axes. Rotation matrices act on column
 vectors; a 4x4 transform ``M`` maps a point ``p`` to ``M[:3, :3] @ p + M[:3, 3]``.
@@ -189,3 +189,32 @@ def rigid_inverse(m):
     m = np.asarray(m)
     rotation_t = np.swapaxes(m[..., :3, :3], -1, -2)
     return rigid(rotation_t, -np.einsum("...ij,...j->...i", rotation_t, m[..., :3, 3]))
+
+
+def slerp(a, b, weight):
+    """Return the shortest-arc spherical interpolation of unit quaternions.
+
+    Parameters
+    ----------
+    a, b : (..., 4) float
+    weight : (...,) float
+        0 gives ``a``, 1 gives ``b``.
+    """
+    a = np.asarray(a, dtype=np.float64)
+    b = np.asarray(b, dtype=np.float64)
+    weight = np.asarray(weight, dtype=np.float64)[..., None]
+    dot = np.sum(a * b, axis=-1, keepdims=True)
+    b = np.where(dot < 0, -b, b)
+    dot = np.abs(dot)
+    theta = np.arccos(np.clip(dot, -1.0, 1.0))
+    small = theta < 1e-5
+    sin_theta = np.where(small, 1.0, np.sin(theta))
+    wa = np.where(small, 1 - weight, np.sin((1 - weight) * theta) / sin_theta)
+    wb = np.where(small, weight, np.sin(weight * theta) / sin_theta)
+    return quat_normalize(wa * a + wb * b)
+
+
+def smoothstep(x):
+    """Return the C1 ease ``3x² - 2x³`` of ``x`` clipped to [0, 1]."""
+    x = np.clip(np.asarray(x, dtype=np.float64), 0.0, 1.0)
+    return x * x * (3 - 2 * x)

@@ -21,10 +21,11 @@ from typing import Callable
 import numpy as np
 
 from pipeline.body.kinematics import forward_kinematics
+from pipeline.body.quaternion import slerp, smoothstep
 from pipeline.body.skinning import skin
 from pipeline.errors import MotionError, SceneError
 from pipeline.motion.locomotion import foot_target, walk
-from pipeline.motion.pose import SIDES, facing_of, rig_for, slerp, smoothstep, yaw_of
+from pipeline.motion.pose import SIDES, facing_of, rig_for, yaw_of
 from pipeline.motion.seat import seat_motion, stand_up
 from pipeline.motion.types import Motion, Segment, State, concatenate
 from pipeline.scene.navmesh import find_path

@@ -22,9 +22,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from pipeline.body.kinematics import forward_kinematics, two_bone_ik
+from pipeline.body.quaternion import smoothstep
 from pipeline.body.skinning import skin
 from pipeline.motion.locomotion import foot_target
-from pipeline.motion.pose import SIDES, X_AXIS, Y_AXIS, Z_AXIS, facing_of, rig_for, smoothstep
+from pipeline.motion.pose import SIDES, X_AXIS, Y_AXIS, Z_AXIS, facing_of, rig_for
 
 #: Palm-to-palm distance when two hands touch (two half hand thicknesses), metres.
 PALM_GAP_M = 0.03

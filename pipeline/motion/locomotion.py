@@ -16,8 +16,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.ndimage import gaussian_filter1d
 
-from pipeline.motion.pose import (STANCE_HALF_WIDTH_M, SIDES, X_AXIS, Y_AXIS, Z_AXIS, facing_of, rig_for, slerp,
-                                  smoothstep, yaw_of)
+from pipeline.body.quaternion import slerp, smoothstep
+from pipeline.motion.pose import STANCE_HALF_WIDTH_M, SIDES, X_AXIS, Y_AXIS, Z_AXIS, facing_of, rig_for, yaw_of
 from pipeline.motion.types import Motion, State
 
 #: Time between successive footfalls (left, right, left ...), seconds.

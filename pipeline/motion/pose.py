@@ -15,8 +15,8 @@ import functools
 import numpy as np
 
 from pipeline.body.kinematics import forward_kinematics, two_bone_ik
-from pipeline.body.quaternion import (axis_angle_to_quat, matrix_to_quat, quat_multiply,
-                                      quat_normalize, quat_to_matrix, rotation_between)
+from pipeline.body.quaternion import (axis_angle_to_quat, matrix_to_quat, quat_multiply, quat_to_matrix,
+                                      rotation_between)
 
 X_AXIS = np.array([1.0, 0.0, 0.0])
 Y_AXIS = np.array([0.0, 1.0, 0.0])
@@ -246,32 +246,3 @@ class Rig:
 def rig_for(body) -> Rig:
     """Return the (cached) rig of a body."""
     return Rig(body)
-
-
-def slerp(a, b, weight):
-    """Return the shortest-arc spherical interpolation of unit quaternions.
-
-    Parameters
-    ----------
-    a, b : (..., 4) float
-    weight : (...,) float
-        0 gives ``a``, 1 gives ``b``.
-    """
-    a = np.asarray(a, dtype=np.float64)
-    b = np.asarray(b, dtype=np.float64)
-    weight = np.asarray(weight, dtype=np.float64)[..., None]
-    dot = np.sum(a * b, axis=-1, keepdims=True)
-    b = np.where(dot < 0, -b, b)
-    dot = np.abs(dot)
-    theta = np.arccos(np.clip(dot, -1.0, 1.0))
-    small = theta < 1e-5
-    sin_theta = np.where(small, 1.0, np.sin(theta))
-    wa = np.where(small, 1 - weight, np.sin((1 - weight) * theta) / sin_theta)
-    wb = np.where(small, weight, np.sin(weight * theta) / sin_theta)
-    return quat_normalize(wa * a + wb * b)
-
-
-def smoothstep(x):
-    """Return the C1 ease ``3x² - 2x³`` of ``x`` clipped to [0, 1]."""
-    x = np.clip(np.asarray(x, dtype=np.float64), 0.0, 1.0)
-    return x * x * (3 - 2 * x)

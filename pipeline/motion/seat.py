@@ -17,10 +17,11 @@ import numpy as np
 
 from pipeline.errors import MotionError
 from pipeline.motion.locomotion import foot_target, walk, wrap
-from pipeline.motion.pose import SIDES, X_AXIS, Z_AXIS, rig_for, slerp, smoothstep, yaw_of
+from pipeline.motion.pose import SIDES, X_AXIS, Z_AXIS, rig_for, yaw_of
 from pipeline.motion.types import Motion, Seated, State
 from pipeline.body.kinematics import forward_kinematics, two_bone_ik
 from pipeline.body.markers import FOOT_MARKER_INDICES
+from pipeline.body.quaternion import slerp, smoothstep
 from pipeline.body.skinning import skin
 
 SIT_DOWN_S = 1.7
