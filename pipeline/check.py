@@ -83,7 +83,7 @@ def check_orders(stage: Usd.Stage) -> list[str]:
     from pipeline.plot.validate import check_valid
 
     document = read_orders(stage)
-    orders = OrderSet({name: [Order(r["kind"], r["target"], r["text"], r["partner"]) for r in rows]
+    orders = OrderSet({name: [Order.from_json(row) for row in rows]
                        for name, rows in document["characters"].items()})
     return [f"/Shot/Orders: {problem}" for problem in check_valid(orders)]
 

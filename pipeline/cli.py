@@ -11,6 +11,7 @@ import sys
 from pathlib import Path
 
 from pipeline.errors import CrafterError
+from pipeline.plot.orders import PADS
 
 SCENE_PRESETS = ("living_room", "bedroom", "cafe")
 
@@ -47,7 +48,7 @@ def cmd_new(args) -> int:
     params = ShotParams(plot=plot, seed=args.seed, cast=parse_cast(args.cast or ""),
                         scene_preset=preset or "living_room", scene_asset=asset, scene_labels=labels,
                         plot_backend="brackets" if orders_file else args.plot_backend,
-                        orders_file=orders_file, fps=args.fps)
+                        orders_file=orders_file, fps=args.fps, pad=args.pad, allow_closest=args.closest)
     path = create_shot(Path(args.shot), params, force=args.force)
     _say(f"wrote {path}")
     return 0
@@ -74,6 +75,8 @@ def cmd_build(args) -> int:
     from pipeline.shot import Shot
 
     shot = Shot(args.shot)
+    if shot.set_params(pad=args.pad, allow_closest=args.closest) and not args.json:
+        _say(f"set crafter:pad = {shot.params.pad}, crafter:allowClosest = {shot.params.allow_closest} on {shot.path}")
     only = [name.strip() for name in args.only.split(",")] if args.only else None
     reports = build(shot, only=only, force=args.force, on_event=_Progress(args.json))
     if args.json:
@@ -401,6 +404,11 @@ def parser() -> argparse.ArgumentParser:
     new.add_argument("--seed", type=int, default=0, help="seed of every random draw (default 0)")
     new.add_argument("--fps", type=float, default=30.0, help="frames per second (default 30)")
     new.add_argument("--force", action="store_true", help="replace an existing shot")
+    new.add_argument("--pad", choices=PADS, default="none",
+                     help="upstream: pad short order lists with walks to random points, as the paper's code "
+                          "does (default none: idle where the plot leaves a character)")
+    new.add_argument("--closest", action="store_true",
+                     help="play the closest known action for one the library does not have (default: idle)")
     new.set_defaults(run=cmd_new)
 
     build = commands.add_parser("build", help="run the module graph, rebuilding what changed")
@@ -408,6 +416,10 @@ def parser() -> argparse.ArgumentParser:
     build.add_argument("--only", help="comma-separated modules to run (their inputs must be built)")
     build.add_argument("--force", action="store_true", help="rebuild even unchanged modules")
     build.add_argument("--json", action="store_true", help="print a JSON report on stdout")
+    build.add_argument("--pad", choices=PADS,
+                       help="set the shot's crafter:pad before building (see `new --pad`)")
+    build.add_argument("--closest", action=argparse.BooleanOptionalAction, default=None,
+                       help="set the shot's crafter:allowClosest before building (see `new --closest`)")
     build.set_defaults(run=cmd_build)
 
     layers = commands.add_parser("layers", help="list the shot's generated layers")

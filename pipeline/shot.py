@@ -12,6 +12,7 @@ from pathlib import Path
 from pxr import Sdf, Usd
 
 from pipeline.errors import CrafterError, ShotError
+from pipeline.plot.orders import PADS
 from pipeline.usdio.atomic import save_layer
 from pipeline.usdio.open import open_layer
 
@@ -48,6 +49,8 @@ class ShotParams:
     plot_backend: str = "offline"
     orders_file: Path | None = None
     fps: float = 30.0
+    pad: str = "none"
+    allow_closest: bool = False
 
 
 class Shot:
@@ -99,6 +102,9 @@ class Shot:
         if backend not in PLOT_BACKENDS:
             raise ShotError(f"crafter:plotBackend is {backend!r}; expected one of {', '.join(PLOT_BACKENDS)}",
                             f"{self.path}:/Shot")
+        pad = value("pad", "none")
+        if pad not in PADS:
+            raise ShotError(f"crafter:pad is {pad!r}; expected one of {', '.join(PADS)}", f"{self.path}:/Shot")
         return ShotParams(
             plot=value("plot", ""),
             seed=int(value("seed", 0)),
@@ -109,7 +115,30 @@ class Shot:
             plot_backend=str(backend),
             orders_file=asset("ordersFile"),
             fps=float(self.layer.timeCodesPerSecond or 30.0),
+            pad=str(pad),
+            allow_closest=bool(value("allowClosest", False)),
         )
+
+    def set_params(self, pad: str | None = None, allow_closest: bool | None = None) -> bool:
+        """Author build-time overrides on ``/Shot`` (None leaves a parameter as it is).
+
+        Returns True when the root layer changed (and was saved atomically); ``params``
+        is re-read either way.
+        """
+        if pad is not None and pad not in PADS:
+            raise ShotError(f"pad {pad!r} is not one of {', '.join(PADS)}", "--pad")
+        stage = Usd.Stage.Open(self.layer)
+        shot = stage.GetPrimAtPath(SHOT_PATH)
+        changed = False
+        for name, wanted in (("pad", pad), ("allowClosest", allow_closest)):
+            attribute = shot.GetAttribute(f"crafter:{name}")
+            if wanted is not None and attribute.Get() != wanted:
+                attribute.Set(wanted)
+                changed = True
+        if changed:
+            save_layer(self.layer, self.path)
+            self.params = self._read_params(self.layer.GetPrimAtPath(SHOT_PATH))
+        return changed
 
     def update_stack(self, managed_layers: list[Path], end_time_code: float | None) -> bool:
         """Point ``subLayers`` at the managed layers (strongest first) and set the time range.
@@ -158,6 +187,10 @@ def create_shot(path: Path, params: ShotParams, force: bool = False) -> Path:
     shot.GetAttribute("crafter:seed").Set(params.seed)
     shot.GetAttribute("crafter:cast").Set(",".join(f"{n}:{g}" for n, g in params.cast.items()))
     shot.GetAttribute("crafter:plotBackend").Set(params.plot_backend)
+    if params.pad not in PADS:
+        raise ShotError(f"pad {params.pad!r} is not one of {', '.join(PADS)}", "--pad")
+    shot.GetAttribute("crafter:pad").Set(params.pad)
+    shot.GetAttribute("crafter:allowClosest").Set(params.allow_closest)
     relative = lambda p: Sdf.AssetPath(os.path.relpath(p, path.resolve().parent))
     if params.scene_asset is not None:
         shot.GetAttribute("crafter:sceneAsset").Set(relative(params.scene_asset))

@@ -1,8 +1,9 @@
 """The orders module: plot (or bracket orders) + scene labels -> ``orders.usda``.
 
 Writes ``/Shot/Orders/<Char>/Order_<NN>`` CrafterOrder prims (kind, target rel to the
-concrete scene object, text, partner rel, index), each character's gender, the plot the
-orders came from (given or generated) and every repair made, so nothing changes silently.
+concrete scene object, text, partner rel, role, action, pose, hold, after/together rels to
+other characters' orders, index), each character's gender, the plot the orders came from
+(given or generated) and every repair made, so nothing changes silently.
 """
 from __future__ import annotations
 
@@ -134,7 +135,7 @@ def orders_layer(orders: OrderSet, instances: dict[str, list[str | None]], backe
                              where=name)
         character.CreateAttribute("crafter:gender", Sdf.ValueTypeNames.Token, custom=True).Set(gender)
         for index, (order, instance) in enumerate(zip(character_orders, instances[name])):
-            prim = stage.DefinePrim(character.GetPath().AppendChild(f"Order_{index:02d}"), "CrafterOrder")
+            prim = stage.DefinePrim(order_path(name, index), "CrafterOrder")
             prim.GetAttribute("crafter:kind").Set(order.kind)
             prim.GetAttribute("crafter:index").Set(index)
             if order.text:
@@ -143,7 +144,26 @@ def orders_layer(orders: OrderSet, instances: dict[str, list[str | None]], backe
                 prim.GetRelationship("crafter:target").SetTargets([SCENE_PATH.AppendChild(instance)])
             if order.partner:
                 prim.GetRelationship("crafter:partner").SetTargets([CAST_PATH.AppendChild(order.partner)])
+            for attribute, value in (("role", order.role), ("action", order.action), ("pose", order.pose)):
+                if value:
+                    prim.GetAttribute(f"crafter:{attribute}").Set(value)
+            if order.hold:
+                prim.GetAttribute("crafter:hold").Set(True)
+            for relationship, pairs in (("after", order.after), ("together", order.together)):
+                if pairs:
+                    prim.GetRelationship(f"crafter:{relationship}").SetTargets(
+                        [order_path(other, other_index) for other, other_index in pairs])
     return layer
+
+
+def order_path(character: str, index: int) -> Sdf.Path:
+    """Return the path of a character's order prim, ``/Shot/Orders/<Char>/Order_<NN>``."""
+    return ORDERS_PATH.AppendChild(character).AppendChild(f"Order_{index:02d}")
+
+
+def _order_pair(path: Sdf.Path) -> list:
+    """Return ``[character, index]`` of an order prim path (inverse of ``order_path``)."""
+    return [path.GetParentPath().name, int(path.name.rpartition("_")[2])]
 
 
 def read_orders(stage: Usd.Stage) -> dict:
@@ -167,6 +187,12 @@ def read_orders(stage: Usd.Stage) -> dict:
                          "target_path": str(targets[0]) if targets else None,
                          "text": prim.GetAttribute("crafter:text").Get() or None,
                          "partner": partners[0].name if partners else None,
+                         "role": prim.GetAttribute("crafter:role").Get() or None,
+                         "action": prim.GetAttribute("crafter:action").Get() or None,
+                         "pose": prim.GetAttribute("crafter:pose").Get() or None,
+                         "hold": bool(prim.GetAttribute("crafter:hold").Get()),
+                         "after": [_order_pair(p) for p in prim.GetRelationship("crafter:after").GetTargets()],
+                         "together": [_order_pair(p) for p in prim.GetRelationship("crafter:together").GetTargets()],
                          "startFrame": prim.GetAttribute("crafter:startFrame").Get(),
                          "endFrame": prim.GetAttribute("crafter:endFrame").Get()})
         characters[character.GetName()] = rows

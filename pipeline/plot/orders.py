@@ -1,16 +1,23 @@
 """Order types shared by every plot backend: ``Order``, ``Repair``, ``OrderSet``.
 
 An order is one step of a character's timeline (paper §3.3, DESIGN §4):
+``start`` (first order only: where the character is at frame 0 and in what pose),
 ``walk`` to a scene label (or to a random point when ``target`` is None),
-``sit``/``lie`` on the label walked to just before, ``stand`` up again, or
-``interact`` with a partner through a text phrased without names.
+``sit``/``lie`` on the label walked to just before, ``stand`` up again,
+``interact`` with a partner through a text phrased without names, ``act`` out a
+single-person action, ``stay`` idling where the character is, or ``leave`` through
+the door. Roles, canonical action names and timing between characters (``after``,
+``together``) keep who does what to whom and when (issue 13).
 """
 
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field
 
-KINDS = ("walk", "sit", "lie", "stand", "interact")
+KINDS = ("start", "walk", "sit", "lie", "stand", "interact", "act", "stay", "leave")
+ROLES = ("actor", "receiver", "mutual")
+POSES = ("stand", "sit", "lie")
+PADS = ("none", "upstream")  # shot param crafter:pad: upstream pads short lists with random walks
 
 
 @dataclass(frozen=True)
@@ -20,19 +27,62 @@ class Order:
     Parameters
     ----------
     kind : str
-        One of ``walk``, ``sit``, ``lie``, ``stand``, ``interact``.
+        One of ``KINDS``.
     target : str or None
-        Scene label walked to / sat or lain on; None for a random point.
+        Scene label walked to / sat or lain on / started at / left through; None for a
+        random point (walk) or a sensible default (start: near the first target).
     text : str or None
-        Interaction description without names (``interact`` only).
+        ``interact``: description without names; ``act``: the writer's words.
     partner : str or None
         The other character of an interaction (``interact`` only).
+    role : str or None
+        ``interact`` only: ``actor`` (the subject of "Jack slaps Amy"), ``receiver``
+        (its object) or ``mutual`` ("they hug").
+    action : str or None
+        ``act``/``interact``: canonical clip name ("nod", "slap", "hug"); None when the
+        library has no such action (the writer's words stay in ``text``).
+    pose : str or None
+        ``start`` only: ``stand``, ``sit`` or ``lie`` at ``target`` on frame 0.
+    hold : bool
+        ``stay`` only: idle until the shot ends ("the whole time").
+    after : tuple of (str, int)
+        (character, order index) pairs this order starts after the END of.
+    together : tuple of (str, int)
+        (character, order index) pairs this order starts with ("while", "meanwhile").
     """
 
     kind: str
     target: str | None = None
     text: str | None = None
     partner: str | None = None
+    role: str | None = None
+    action: str | None = None
+    pose: str | None = None
+    hold: bool = False
+    after: tuple[tuple[str, int], ...] = ()
+    together: tuple[tuple[str, int], ...] = ()
+
+    def to_json(self) -> dict:
+        """Return the order's JSON row (``target_path`` left None for the wiring).
+
+        Returns
+        -------
+        dict
+            ``{kind, target, target_path, text, partner, role, action, pose, hold,
+            after, together}``; after/together as lists of ``[character, index]``.
+        """
+        return {"kind": self.kind, "target": self.target, "target_path": None, "text": self.text,
+                "partner": self.partner, "role": self.role, "action": self.action, "pose": self.pose,
+                "hold": self.hold, "after": [list(pair) for pair in self.after],
+                "together": [list(pair) for pair in self.together]}
+
+    @classmethod
+    def from_json(cls, row: dict) -> Order:
+        """Return the order of a JSON row (``to_json`` or ``read_orders``; missing keys: defaults)."""
+        return cls(row["kind"], row.get("target"), row.get("text"), row.get("partner"), row.get("role"),
+                   row.get("action"), row.get("pose"), bool(row.get("hold", False)),
+                   tuple((name, int(index)) for name, index in row.get("after", ())),
+                   tuple((name, int(index)) for name, index in row.get("together", ())))
 
 
 @dataclass(frozen=True)
@@ -84,22 +134,10 @@ class OrderSet:
         Returns
         -------
         dict
-            ``{"characters": {name: [{kind, target, target_path, text, partner}]},
+            ``{"characters": {name: [Order.to_json rows]},
             "repairs": [{character, index, rule, message}]}``
         """
         return {
-            "characters": {
-                name: [
-                    {
-                        "kind": order.kind,
-                        "target": order.target,
-                        "target_path": None,
-                        "text": order.text,
-                        "partner": order.partner,
-                    }
-                    for order in orders
-                ]
-                for name, orders in self.characters.items()
-            },
+            "characters": {name: [order.to_json() for order in orders] for name, orders in self.characters.items()},
             "repairs": [asdict(repair) for repair in self.repairs],
         }

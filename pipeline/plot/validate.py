@@ -8,13 +8,16 @@ recorded as a ``Repair``; what cannot be repaired raises ``OrderError``.
 from __future__ import annotations
 
 import re
+from dataclasses import replace
 from itertools import combinations
 
 from pipeline.errors import OrderError
 from pipeline.plot.labels import SceneLabels, normalise, require_label
-from pipeline.plot.orders import KINDS, Order, OrderSet, Repair
+from pipeline.plot.orders import KINDS, POSES, ROLES, Order, OrderSet, Repair
 
 SEAT_KINDS = ("sit", "lie")
+# kinds a character does on its feet: a seated one stands up first
+STANDING_KINDS = ("walk", "interact", "act", "leave")
 _POSTURE_WORDS = re.compile(r"\b(sit|sits|sitting|sat|seated|lie|lies|lying|lay|lays|laying|lain)\b", re.I)
 _QUOTES = re.compile(r"[\"'`\u2018\u2019\u201c\u201d]")
 
@@ -72,13 +75,20 @@ def _ground(target: str, name: str, index: int, labels: SceneLabels, repairs: li
     return label
 
 
-def _clean_orders(name, orders, names, labels, repairs, use_embedding) -> list[Order]:
-    """Return orders whose kinds, targets and texts obey the element rules."""
+def _clean_orders(name, orders, names, labels, repairs, use_embedding) -> tuple[list[Order], list[int | None]]:
+    """Return orders whose kinds, targets and texts obey the element rules, and where each
+    input order went among them (None: removed)."""
     cleaned: list[Order] = []
+    kept: list[int | None] = []
     for index, order in enumerate(orders):
+        kept.append(len(cleaned))
         if order.kind not in KINDS:
             repairs.append(Repair(name, index, "unknown-kind", f"removed '{order.kind}': only {', '.join(KINDS)} are allowed"))
+            kept[-1] = None
             continue
+        if order.kind == "start" and cleaned:
+            raise OrderError("a start order (where the character is on frame 0) can only come first",
+                             where=_where(name, index))
         target = order.target
         if target is not None and order.kind != "interact":
             target = _ground(target, name, index, labels, repairs, use_embedding)
@@ -91,32 +101,60 @@ def _clean_orders(name, orders, names, labels, repairs, use_embedding) -> list[O
                     "(e.g. 'the two people hug each other.')",
                     where=_where(name, index),
                 )
-            cleaned.append(Order("interact", None, text, order.partner))
+            if order.role is not None and order.role not in ROLES:
+                raise OrderError(f"role '{order.role}' is not one of {', '.join(ROLES)}", where=_where(name, index))
+            cleaned.append(replace(order, target=None, text=text, pose=None, hold=False))
             continue
-        if order.text is not None or order.partner is not None:
-            repairs.append(Repair(name, index, "stray-fields", f"removed text/partner from a {order.kind} order"))
-        cleaned.append(Order(order.kind, target))
-    return cleaned
+        keeps_text = order.kind == "act"
+        if (order.text is not None and not keeps_text) or order.partner is not None or order.role is not None:
+            repairs.append(Repair(name, index, "stray-fields", f"removed text/partner/role from a {order.kind} order"))
+        if order.kind == "start" and order.pose not in POSES:
+            raise OrderError(f"a start order needs a pose ({', '.join(POSES)}), not {order.pose!r}",
+                             where=_where(name, index))
+        cleaned.append(replace(order, target=target, text=order.text if keeps_text else None, partner=None,
+                               role=None, action=order.action if order.kind == "act" else None,
+                               pose=order.pose if order.kind == "start" else None,
+                               hold=order.hold and order.kind == "stay"))
+    return cleaned, kept
 
 
-def _sequence(name: str, orders: list[Order], labels: SceneLabels, repairs: list[Repair]) -> list[Order]:
-    """Return the orders with walks before seats, stands after seats, no stray stands."""
+def _walks_to(order: Order, target: str) -> bool:
+    """Return whether an order is a walk to ``target`` (whatever its timing)."""
+    return order.kind == "walk" and order.target == target
+
+
+def _sequence(name: str, orders: list[Order], labels: SceneLabels, repairs: list[Repair],
+              pad: str) -> tuple[list[Order], list[int | None]]:
+    """Return the orders with walks before seats, stands after seats, no stray stands.
+
+    Returns
+    -------
+    (list of Order, list of int or None)
+        The new list, and where each input order went in it (None: removed), so
+        timing constraints naming an index can follow it.
+    """
     out: list[Order] = []
+    moved: list[int | None] = []
     seated: Order | None = None
     for index, order in enumerate(orders):
-        if order.kind in ("walk", "interact") and seated is not None:
+        if order.kind in STANDING_KINDS and seated is not None:
             out.append(Order("stand", seated.target))
             repairs.append(Repair(name, index, "stand-after-seat", f"inserted stand: cannot {order.kind} while {seated.kind}ing"))
             seated = None
-        if order.kind in ("walk", "interact"):
-            out.append(order)
+        if order.kind == "start":
+            if order.pose in SEAT_KINDS:
+                if order.target is None:
+                    raise OrderError(f"a start {order.pose}ting needs something to {order.pose} on",
+                                     where=_where(name, index))
+                seated = Order(order.pose, order.target)
         elif order.kind == "stand":
             if seated is None:
                 repairs.append(Repair(name, index, "stand-without-seat", "removed stand: the character was not sitting or lying"))
-            else:
-                out.append(Order("stand", seated.target))
-                seated = None
-        else:
+                moved.append(None)
+                continue
+            order = replace(order, target=seated.target)
+            seated = None
+        elif order.kind in SEAT_KINDS:
             target = order.target
             if target is None and out and out[-1].kind == "walk":
                 target = out[-1].target
@@ -132,23 +170,56 @@ def _sequence(name: str, orders: list[Order], labels: SceneLabels, repairs: list
             if seated is not None:
                 if seated.kind == order.kind and seated.target == target:
                     repairs.append(Repair(name, index, "duplicate-seat", f"removed a second {order.kind} on '{target}'"))
+                    moved.append(len(out) - 1)
                     continue
                 out.append(Order("stand", seated.target))
                 repairs.append(Repair(name, index, "stand-after-seat", f"inserted stand before {order.kind}ing again"))
                 seated = None
-            if not (out and out[-1] == Order("walk", target)):
+            if not (out and _walks_to(out[-1], target)):
                 out.append(Order("walk", target))
                 repairs.append(Repair(name, index, "walk-before-seat", f"inserted walk to '{target}' before {order.kind}"))
-            seated = Order(order.kind, target)
-            out.append(seated)
-    first = next((i for i, order in enumerate(out) if order.kind == "interact"), None)
-    if first is not None and first < 2:
-        out[:0] = [Order("walk")] * (2 - first)
-        repairs.append(Repair(name, 0, "walk-before-interact", f"inserted {2 - first} walk(s) to a random point before the first interaction"))
-    if len(out) <= 1:
-        repairs.append(Repair(name, 0, "pad-short-list", f"padded a list of {len(out)} order(s) with walks to random points"))
-        out[:0] = [Order("walk")] * (3 - len(out))
-    return out
+            order = replace(order, target=target)
+            seated = order
+        moved.append(len(out))
+        out.append(order)
+    if pad == "upstream":
+        opening = 1 if out and out[0].kind == "start" else 0
+        added = 0
+        first = next((i for i, order in enumerate(out) if order.kind == "interact"), None)
+        if first is not None and first < 2:
+            added = 2 - first
+            repairs.append(Repair(name, 0, "walk-before-interact", f"inserted {added} walk(s) to a random point before the first interaction"))
+        elif len(out) <= 1:
+            added = 3 - len(out)
+            repairs.append(Repair(name, 0, "pad-short-list", f"padded a list of {len(out)} order(s) with walks to random points"))
+        out[opening:opening] = [Order("walk")] * added
+        moved = [None if i is None else i + added * (i >= opening) for i in moved]
+    elif not out:
+        out.append(Order("stay", hold=True))
+        repairs.append(Repair(name, 0, "idle", f"the plot gives {name} nothing to do: {name} idles for the whole shot"))
+    return out, moved
+
+
+def _retime(characters: dict[str, list[Order]], moved: dict[str, list[int | None]],
+            repairs: list[Repair]) -> None:
+    """Point every after/together constraint at where its order went (dropping removed ones)."""
+    for name, orders in characters.items():
+        for index, order in enumerate(orders):
+            if not (order.after or order.together):
+                continue
+            kept = {}
+            for field_name in ("after", "together"):
+                pairs = []
+                for other, other_index in getattr(order, field_name):
+                    places = moved.get(other, [])
+                    new_index = places[other_index] if 0 <= other_index < len(places) else None
+                    if new_index is None:
+                        repairs.append(Repair(name, index, "timing-dropped",
+                                              f"dropped the timing on {other}'s order {other_index}: that order was removed"))
+                    else:
+                        pairs.append((other, new_index))
+                kept[field_name] = tuple(pairs)
+            orders[index] = replace(order, **kept)
 
 
 def _interactions(orders: list[Order]) -> list[int]:
@@ -188,7 +259,7 @@ def _assign_partners(characters: dict[str, list[Order]], repairs: list[Repair]) 
                         where=_where(name, index),
                     )
                 partner = partner_candidates[0]
-            characters[name][index] = Order("interact", None, order.text, partner)
+            characters[name][index] = replace(order, partner=partner)
             repairs.append(Repair(name, index, "partner", f"interaction partner set to {partner}"))
 
 
@@ -209,7 +280,7 @@ def _match_pairs(characters: dict[str, list[Order]], repairs: list[Repair]) -> N
                 repairs.append(
                     Repair(second, b, "interaction-text", f"interaction text made the same as {first}'s: '{text}'")
                 )
-                characters[second][b] = Order("interact", None, text, first)
+                characters[second][b] = replace(characters[second][b], text=text)
 
 
 def _playable(characters: dict[str, list[Order]]) -> str | None:
@@ -233,7 +304,8 @@ def _playable(characters: dict[str, list[Order]]) -> str | None:
     return None
 
 
-def validate_and_repair(orderset: OrderSet, labels: SceneLabels, use_embedding: bool = True) -> OrderSet:
+def validate_and_repair(orderset: OrderSet, labels: SceneLabels, use_embedding: bool = True,
+                        pad: str = "upstream") -> OrderSet:
     """Return orders that obey every rule of Fig. 16, repairing what is safe.
 
     Parameters
@@ -244,6 +316,10 @@ def validate_and_repair(orderset: OrderSet, labels: SceneLabels, use_embedding: 
         The scene's labels; unknown targets map to a label meaning the same.
     use_embedding : bool
         Allow sentence-embedding similarity for targets the lexicon does not know.
+    pad : str
+        ``upstream``: pad short lists and put two walks before a first interaction, with
+        walks to random points (the paper's code); ``none``: add nothing (a character the
+        plot gives nothing to do idles for the whole shot).
 
     Returns
     -------
@@ -260,10 +336,12 @@ def validate_and_repair(orderset: OrderSet, labels: SceneLabels, use_embedding: 
         raise OrderError("no characters: the plot must name at least one character", where="orders")
     repairs = list(orderset.repairs)
     names = list(orderset.characters)
-    characters = {
-        name: _sequence(name, _clean_orders(name, orders, names, labels, repairs, use_embedding), labels, repairs)
-        for name, orders in orderset.characters.items()
-    }
+    characters, moved = {}, {}
+    for name, orders in orderset.characters.items():
+        cleaned, kept = _clean_orders(name, orders, names, labels, repairs, use_embedding)
+        characters[name], placed = _sequence(name, cleaned, labels, repairs, pad)
+        moved[name] = [None if i is None else placed[i] for i in kept]
+    _retime(characters, moved, repairs)
     if len(names) == 1 and _interactions(characters[names[0]]):
         raise OrderError(
             "an interaction needs two characters but the plot has one; add the partner to the cast",
@@ -275,13 +353,13 @@ def validate_and_repair(orderset: OrderSet, labels: SceneLabels, use_embedding: 
     if cycle:
         raise OrderError(cycle, where="orders")
     result = OrderSet(characters, repairs, orderset.plot, dict(orderset.genders))
-    problems = check_valid(result, labels)
+    problems = check_valid(result, labels, pad)
     if problems:
         raise OrderError(f"orders still break the rules after repair: {problems[0]}", where="orders")
     return result
 
 
-def check_valid(orderset: OrderSet, labels: SceneLabels | None = None) -> list[str]:
+def check_valid(orderset: OrderSet, labels: SceneLabels | None = None, pad: str = "upstream") -> list[str]:
     """Return every broken rule (empty when the orders are valid).
 
     Parameters
@@ -290,6 +368,9 @@ def check_valid(orderset: OrderSet, labels: SceneLabels | None = None) -> list[s
         Orders to check.
     labels : SceneLabels, optional
         When given, targets must be labels of this scene.
+    pad : str
+        ``upstream``: also the paper's length rules (two orders at least, two before
+        the first interaction).
 
     Returns
     -------
@@ -301,11 +382,14 @@ def check_valid(orderset: OrderSet, labels: SceneLabels | None = None) -> list[s
     if not names:
         problems.append("no characters")
     for name, orders in orderset.characters.items():
-        if len(orders) < 2:
-            problems.append(f"{name}: fewer than two orders")
+        if not orders:
+            problems.append(f"{name}: no orders")
         first = next((i for i, order in enumerate(orders) if order.kind == "interact"), None)
-        if first is not None and first < 2:
+        if pad == "upstream" and len(orders) < 2:
+            problems.append(f"{name}: fewer than two orders")
+        if pad == "upstream" and first is not None and first < 2:
             problems.append(f"{name}/{first}: an interaction needs two orders before it")
+        seated: Order | None = None
         for index, order in enumerate(orders):
             at = f"{name}/{index}"
             previous = orders[index - 1] if index else None
@@ -313,24 +397,38 @@ def check_valid(orderset: OrderSet, labels: SceneLabels | None = None) -> list[s
                 problems.append(f"{at}: unknown kind '{order.kind}'")
                 continue
             if order.kind != "interact":
-                if order.text is not None or order.partner is not None:
-                    problems.append(f"{at}: {order.kind} carries text or partner")
+                if (order.text is not None and order.kind != "act") or order.partner is not None or order.role:
+                    problems.append(f"{at}: {order.kind} carries text, partner or role")
                 if labels is not None and order.target is not None and order.target not in labels.instances:
                     problems.append(f"{at}: target '{order.target}' is not a scene label")
-            if previous is not None and previous.kind in SEAT_KINDS and order.kind != "stand":
-                problems.append(f"{at}: {order.kind} while {previous.kind}ing (stand first)")
-            if order.kind in SEAT_KINDS:
-                if order.target is None or previous is None or previous != Order("walk", order.target):
+            if seated is not None and order.kind not in ("stand", "stay"):
+                problems.append(f"{at}: {order.kind} while {seated.kind}ing (stand first)")
+            if order.kind == "start":
+                if index:
+                    problems.append(f"{at}: start is not the first order")
+                if order.pose not in POSES:
+                    problems.append(f"{at}: start has no pose (stand, sit or lie)")
+                elif order.pose in SEAT_KINDS:
+                    seated = Order(order.pose, order.target)
+            elif order.kind in SEAT_KINDS:
+                if order.target is None or previous is None or not _walks_to(previous, order.target):
                     problems.append(f"{at}: {order.kind} must follow a walk to its target")
+                seated = order
             elif order.kind == "stand":
-                if previous is None or previous.kind not in SEAT_KINDS or previous.target != order.target:
+                if seated is None or seated.target != order.target:
                     problems.append(f"{at}: stand must follow sit or lie on the same target")
+                seated = None
             elif order.kind == "interact":
                 problem = _text_problem(order.text, names, labels)
                 if problem:
                     problems.append(f"{at}: {problem}")
                 if order.partner not in orderset.characters or order.partner == name:
                     problems.append(f"{at}: partner '{order.partner}' is not another character")
+                if order.role is not None and order.role not in ROLES:
+                    problems.append(f"{at}: role '{order.role}' is not one of {', '.join(ROLES)}")
+            for other, other_index in (*order.after, *order.together):
+                if other not in orderset.characters or not 0 <= other_index < len(orderset.characters[other]):
+                    problems.append(f"{at}: timing names no order {other}/{other_index}")
     for first, second in combinations(names, 2):
         mine = [o.text for o in orderset.characters[first] if o.kind == "interact" and o.partner == second]
         theirs = [o.text for o in orderset.characters[second] if o.kind == "interact" and o.partner == first]

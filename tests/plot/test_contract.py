@@ -1,0 +1,73 @@
+"""The issue-13 orders contract: roles, actions, opening states, holds and timing survive
+validation, the orders layer and ``read_orders``; padding is the shot's choice."""
+
+from pxr import Usd
+
+from pipeline.plot.module import order_path, orders_layer, read_orders
+from pipeline.plot.orders import Order, OrderSet
+from pipeline.plot.validate import check_valid, validate_and_repair
+from pipeline.shot import Shot
+
+
+def _slap(scenes):
+    jack = [Order("start", "sofa", pose="sit"), Order("interact", None, "one person slaps the other.", "Amy",
+                                                     role="actor", action="slap")]
+    amy = [Order("start", "door", pose="stand"), Order("walk", "sofa"),
+           Order("interact", None, "one person slaps the other.", "Jack", role="receiver", action="slap",
+                 after=(("Jack", 0),)),
+           Order("act", None, "proposes", action=None, after=(("Jack", 1),)), Order("stay", hold=True)]
+    return OrderSet({"Jack": jack, "Amy": amy}, plot="Jack slaps Amy.", genders={"Jack": "male", "Amy": "female"})
+
+
+def test_json_round_trip():
+    order = Order("interact", None, "x", "Amy", "actor", "slap", after=(("Amy", 1),), together=(("Tom", 0),))
+    row = order.to_json()
+    assert set(row) == {"kind", "target", "target_path", "text", "partner", "role", "action", "pose", "hold",
+                        "after", "together"}
+    assert row["after"] == [["Amy", 1]] and Order.from_json(row) == order
+
+
+def test_validation_keeps_the_new_fields_and_retimes(scenes):
+    labels = scenes["living_room"]
+    orders = validate_and_repair(_slap(scenes), labels, pad="none")
+    jack, amy = orders.characters["Jack"], orders.characters["Amy"]
+    # a stand is inserted between sitting at the start and the slap
+    assert [o.kind for o in jack] == ["start", "stand", "interact"]
+    assert jack[2].role == "actor" and jack[2].action == "slap" and amy[2].role == "receiver"
+    # Amy's timing on Jack's slap follows it to index 2 after the inserted stand
+    assert amy[3] == Order("act", None, "proposes", after=(("Jack", 2),))
+    assert amy[4].hold and check_valid(orders, labels, pad="none") == []
+    assert not any(r.rule in ("walk-before-interact", "pad-short-list") for r in orders.repairs)
+
+
+def test_padding_only_when_upstream(scenes):
+    labels = scenes["living_room"]
+    alone = OrderSet({"Jack": [Order("walk", "sofa")], "Amy": []}, genders={"Jack": "male", "Amy": "female"})
+    none = validate_and_repair(alone, labels, pad="none")
+    assert none.characters == {"Jack": [Order("walk", "sofa")], "Amy": [Order("stay", hold=True)]}
+    upstream = validate_and_repair(alone, labels, pad="upstream")
+    assert len(upstream.characters["Jack"]) == 3 and upstream.characters["Amy"] == [Order("walk")] * 3
+
+
+def test_layer_round_trip(scenes):
+    orders = validate_and_repair(_slap(scenes), scenes["living_room"], pad="none")
+    instances = {name: [None] * len(rows) for name, rows in orders.characters.items()}
+    stage = Usd.Stage.Open(orders_layer(orders, instances, "offline"))
+    prim = stage.GetPrimAtPath(order_path("Amy", 3))
+    assert prim.GetTypeName() == "CrafterOrder" and prim.GetAttribute("crafter:kind").Get() == "act"
+    assert prim.GetRelationship("crafter:after").GetTargets() == [order_path("Jack", 2)]
+    document = read_orders(stage)
+    for name, rows in document["characters"].items():
+        for row, order in zip(rows, orders.characters[name], strict=True):
+            assert Order.from_json({**row, "target": order.target}) == order
+
+
+def test_shot_params_from_new_and_build(cli, tmp_path):
+    shot = tmp_path / "shot.usda"
+    assert cli("new", shot, "--plot", "Jack sits on the sofa.")[0] == 0
+    assert (Shot(shot).params.pad, Shot(shot).params.allow_closest) == ("none", False)
+    assert cli("new", shot, "--force", "--plot", "Jack sits.", "--pad", "upstream", "--closest")[0] == 0
+    assert (Shot(shot).params.pad, Shot(shot).params.allow_closest) == ("upstream", True)
+    # build's flags author the parameter before building (an unbuildable module list stops it after)
+    cli("build", shot, "--pad", "none", "--no-closest", "--only", "nosuchmodule")
+    assert (Shot(shot).params.pad, Shot(shot).params.allow_closest) == ("none", False)
