@@ -4,7 +4,7 @@
 The paper retrieves Inter-X hand tracks with CLIP; no such data or weights ship with us,
 so the library is authored here as finger curls and spreads (radians per joint) with
 descriptions, and the interaction text is matched to the descriptions with the
-all-MiniLM sentence embeddings (``pipeline.plot.embed``). Grip entries close on the
+all-MiniLM sentence embeddings (``pipeline.text.embed``). Grip entries close on the
 partner's hand as it comes within reach (handshake, holding hands). Outside interactions
 the hands keep a relaxed default that drifts a little over time; the retrieved pose is
 slerped in and out over ``BLEND_FRAMES`` frames at the interaction's ends.
@@ -106,7 +106,7 @@ DEFAULT = LIBRARY[0]
 
 def retrieve(text: str) -> tuple[HandPose, float]:
     """Return the library entry (other than the relaxed default) closest to ``text`` and its cosine similarity."""
-    from pipeline.plot.embed import embed
+    from pipeline.text.embed import embed
 
     candidates = [pose for pose in LIBRARY if pose is not DEFAULT]
     descriptions = [d for pose in candidates for d in pose.descriptions]

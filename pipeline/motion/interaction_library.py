@@ -131,7 +131,7 @@ def match_interaction(text: str, threshold: float = SIMILARITY_THRESHOLD, where:
     MotionError
         When no phrasing reaches ``threshold``; the message lists the supported interactions.
     """
-    from pipeline.plot.embed import embed
+    from pipeline.text.embed import embed
 
     phrasings = [p for spec in LIBRARY for p in spec.phrasings]
     owners = [spec for spec in LIBRARY for _ in spec.phrasings]

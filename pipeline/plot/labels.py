@@ -156,7 +156,7 @@ def resolve_label(phrase: str, labels: SceneLabels, use_embedding: bool = True) 
     if found:
         return found, "synonym"
     if use_embedding and labels.instances:
-        from pipeline.plot.embed import best_label
+        from pipeline.text.embed import best_label
 
         found, _ = best_label(phrase, labels.labels)
         if found:

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from pipeline.plot.embed import LABEL_THRESHOLD, best_label, embed
+from pipeline.text.embed import LABEL_THRESHOLD, best_label, embed
 from pipeline.plot.labels import resolve_label
 
 LABELS = ["sofa", "armchair", "coffee_table", "tv", "bookshelf", "door", "window", "plant", "lamp",
