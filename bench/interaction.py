@@ -4,7 +4,7 @@
     .venv/bin/python bench/interaction.py --scenes 13 --presets   # also every interaction in every preset
     .venv/bin/python bench/interaction.py --sheets        # write stages/interactions/<name>.png
 
-Synthetic scenes (pipeline/motion/synthetic.py): per scene one library interaction (taking
+Synthetic scenes (bench/scenarios/synthetic.py): per scene one library interaction (taking
 turns), A at the grid centre facing a random way, B 1.0-1.2 m in front; the hull of both
 standing bodies is kept free. HSP (A + B markers with SDF < 0 per frame) and HHP over the
 interaction clip, scene-unaware (natural placement, clean motion) against scene-aware
@@ -32,10 +32,10 @@ from pipeline.metrics.physical import human_penetration, scene_penetration  # no
 from pipeline.motion.interaction import choreograph, contact_errors, enforce_contacts  # noqa: E402
 from pipeline.motion.interaction_library import LIBRARY  # noqa: E402
 from pipeline.motion.placement import place, placed  # noqa: E402
-from pipeline.motion.synthetic import synthetic_scene  # noqa: E402
+from bench.scenarios.synthetic import synthetic_scene  # noqa: E402
 from pipeline.motion.types import Motion  # noqa: E402
-from tests.interaction.scenarios import run_pair  # noqa: E402
-from tests.motion.conftest import preset_grid  # noqa: E402
+from bench.scenarios.pairs import run_pair  # noqa: E402
+from bench.scenarios.presets import preset_grid  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -25,8 +25,8 @@ from pipeline.motion.generators import Task, chain, initial_state  # noqa: E402
 from pipeline.motion.module import animate_cast, build_motion  # noqa: E402
 from pipeline.motion.sheet import contact_sheet  # noqa: E402
 from pipeline.plot.orders import Order  # noqa: E402
-from tests.motion.conftest import preset_grid, rng_factory  # noqa: E402
-from tests.motion.plots import orders_for  # noqa: E402
+from bench.scenarios.presets import preset_grid, rng_factory  # noqa: E402
+from bench.scenarios.plots import orders_for  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -8,11 +8,11 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from pipeline.scene.grid import bake_scene_grid  # noqa: E402
 from pipeline.scene.navmesh import find_path  # noqa: E402
-from scene_grids.rooms import SDF_BOUNDS, furnished_room  # noqa: E402
+from bench.scenarios.rooms import SDF_BOUNDS, furnished_room  # noqa: E402
 
 
 def main() -> None:

@@ -12,8 +12,8 @@ from pipeline.body.skinning import skin
 from pipeline.metrics.physical import foot_sliding, foot_thresholds
 from pipeline.motion.interaction_library import LIBRARY
 
-from tests.motion.conftest import preset_grid
-from .scenarios import run_pair
+from bench.scenarios.presets import preset_grid
+from bench.scenarios.pairs import run_pair
 
 PRESETS = ("living_room", "bedroom", "cafe")
 

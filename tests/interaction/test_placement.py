@@ -16,7 +16,7 @@ from pipeline.motion import placement
 from pipeline.motion.interaction import choreograph
 from pipeline.motion.interaction_library import LIBRARY
 
-from tests.motion.conftest import preset_grid
+from bench.scenarios.presets import preset_grid
 
 
 @pytest.fixture(scope="module")

@@ -5,8 +5,8 @@ import pytest
 from pipeline.metrics.report import shot_metrics, threshold_breaches
 from pipeline.motion.module import animate_cast
 
-from .conftest import rng_factory
-from .plots import orders_for
+from bench.scenarios.presets import rng_factory
+from bench.scenarios.plots import orders_for
 
 
 @pytest.mark.parametrize("preset", ["living_room", "bedroom", "cafe"])

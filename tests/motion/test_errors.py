@@ -8,7 +8,7 @@ from pipeline.errors import MotionError
 from pipeline.motion.module import animate_cast
 from pipeline.plot.orders import Order
 
-from .conftest import rng_factory
+from bench.scenarios.presets import rng_factory
 
 
 def test_unreachable_target(body, grids):

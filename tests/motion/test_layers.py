@@ -9,7 +9,7 @@ from pipeline.plot.orders import Order
 from pipeline.usdio.atomic import save_layer
 from pipeline.usdio.skel import write_animation
 
-from .conftest import rng_factory
+from bench.scenarios.presets import rng_factory
 
 
 def _orders(grid):

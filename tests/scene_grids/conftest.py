@@ -2,7 +2,7 @@ import pytest
 
 from pipeline.scene.grid import bake_scene_grid
 
-from .rooms import SDF_BOUNDS, furnished_room
+from bench.scenarios.rooms import SDF_BOUNDS, furnished_room
 
 
 @pytest.fixture(scope="session")

@@ -7,7 +7,7 @@ from pipeline.scene.grid import bake_scene_grid
 from pipeline.scene.navmesh import find_path
 from pipeline.scene.topview import plot_top_view
 
-from .rooms import SDF_BOUNDS, as_meshes, box, furnished_room
+from bench.scenarios.rooms import SDF_BOUNDS, as_meshes, box, furnished_room
 
 
 def test_scene_grid_tables_objects_and_times_bakes(room_grid):

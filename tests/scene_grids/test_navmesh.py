@@ -7,7 +7,7 @@ from pipeline.errors import SceneError
 from pipeline.scene.navmesh import WalkableGrid, bake_walkable, find_path, navmesh_geometry
 from pipeline.scene.sdf import bake_sdf
 
-from .rooms import as_meshes, box, table
+from bench.scenarios.rooms import as_meshes, box, table
 
 FLOOR = as_meshes(box([0, 0, -0.1], [4, 3, 0]))
 

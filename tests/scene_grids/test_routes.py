@@ -5,7 +5,7 @@ from pipeline.errors import SceneError
 from pipeline.scene.navmesh import bake_walkable
 from pipeline.scene.routes import sample_route_point
 
-from .rooms import ROOM_SIZE, as_meshes, box
+from bench.scenarios.rooms import ROOM_SIZE, as_meshes, box
 
 ROOM_BOUNDS = np.array([[0, 0, 0], ROOM_SIZE])
 

@@ -5,7 +5,7 @@ import trimesh
 from pipeline.errors import SceneError
 from pipeline.scene.sdf import SdfGrid, bake_sdf
 
-from .rooms import as_meshes, box, holed_box, open_box, table
+from bench.scenarios.rooms import as_meshes, box, holed_box, open_box, table
 
 CELL = 0.05
 BOUNDS = np.array([[-1.0, -1.0, -0.2], [1.0, 1.0, 1.5]])
