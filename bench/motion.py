@@ -49,13 +49,14 @@ FULL_SHOT_PLOT = ("Jack walks to the window, then sits on the sofa. Amy walks to
 def full_build() -> dict:
     """Return the seconds of a fresh full build of a 2-character shot, per module and in all."""
     from pipeline.graph import build
+    from pipeline.modules import registry
     from pipeline.shot import Shot, ShotParams, create_shot
 
     with tempfile.TemporaryDirectory() as folder:
         path = create_shot(Path(folder) / "shot.usda", ShotParams(
             plot=FULL_SHOT_PLOT, cast={"Jack": "male", "Amy": "female"}, scene_preset="living_room"))
         began = time.perf_counter()
-        reports = build(Shot(path))
+        reports = build(Shot(path), registry())
         total = time.perf_counter() - began
         frames = Shot(path).layer.endTimeCode + 1
     return {"seconds_of_animation": round(frames / 30.0, 1), "wall_s": round(total, 2),

@@ -13,6 +13,7 @@ from pxr import Usd
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from pipeline.graph import build  # noqa: E402
+from pipeline.modules import registry  # noqa: E402
 from pipeline.scene.load import load_scene_grid  # noqa: E402
 from pipeline.shot import Shot, ShotParams, create_shot  # noqa: E402
 
@@ -26,10 +27,10 @@ def main() -> None:
         for preset in PRESETS:
             path = create_shot(Path(tmp) / preset / "shot.usda", ShotParams(scene_preset=preset))
             started = time.perf_counter()
-            build(Shot(path))
+            build(Shot(path), registry())
             built = time.perf_counter() - started
             started = time.perf_counter()
-            build(Shot(path))
+            build(Shot(path), registry())
             rebuilt = time.perf_counter() - started
             grid = load_scene_grid(Usd.Stage.Open(str(path)))
             lo = grid.sdf.origin

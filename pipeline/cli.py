@@ -72,13 +72,14 @@ class _Progress:
 
 def cmd_build(args) -> int:
     from pipeline.graph import build
+    from pipeline.modules import registry
     from pipeline.shot import Shot
 
     shot = Shot(args.shot)
     if shot.set_params(pad=args.pad, allow_closest=args.closest) and not args.json:
         _say(f"set crafter:pad = {shot.params.pad}, crafter:allowClosest = {shot.params.allow_closest} on {shot.path}")
     only = [name.strip() for name in args.only.split(",")] if args.only else None
-    reports = build(shot, only=only, force=args.force, on_event=_Progress(args.json))
+    reports = build(shot, registry(), only=only, force=args.force, on_event=_Progress(args.json))
     if args.json:
         _print_json({"shot": str(shot.path), "modules": [r.to_json() for r in reports]})
     return 0
@@ -86,12 +87,13 @@ def cmd_build(args) -> int:
 
 def cmd_layers(args) -> int:
     from pipeline.graph import read_log, stack_layers
+    from pipeline.modules import registry
     from pipeline.shot import Shot
 
     shot = Shot(args.shot)
     log = read_log(shot)
     rows = []
-    for module, path, record in stack_layers(shot):
+    for module, path, record in stack_layers(shot, registry()):
         entry = log.get(module.name, {})
         rows.append({"module": module.name, "path": str(path), "inputs_hash": record.get("inputs_hash"),
                      "status": entry.get("status", "built"), "seconds": entry.get("seconds"),

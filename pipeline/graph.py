@@ -1,4 +1,7 @@
-"""The module graph: registry, input hashes, incremental build, layer-stack upkeep.
+"""The module graph: the module interface, input hashes, incremental build, layer-stack upkeep.
+
+The graph knows the interface (:class:`Module`, :class:`BuildContext`, :class:`Output`), not
+the modules: the list of modules lives in ``pipeline.modules``, and callers pass it in.
 
 Each module declares the modules it reads and the shot parameters it depends on; its
 inputs hash (input layers' SHA-256 + parameters + module version + seed) is recorded in
@@ -45,12 +48,16 @@ class Output:
 
 @dataclass
 class BuildContext:
-    """What a module may read: its parameters, its input layers, and its own folder."""
+    """What a module may read: its parameters, its input layers, and its own folder.
+
+    ``input_strengths`` holds each input module's place in the layer stack (higher is stronger).
+    """
 
     shot: Shot
     module: "Module"
     params: dict
     input_layers: dict[str, Path]
+    input_strengths: dict[str, int]
 
     @property
     def layers_dir(self) -> Path:
@@ -67,6 +74,19 @@ class BuildContext:
         root.timeCodesPerSecond = root.framesPerSecond = self.shot.params.fps
         for name in names:
             root.subLayerPaths.append(str(self.input_layers[name]))
+        return Usd.Stage.Open(root)
+
+    def composed_inputs(self) -> Usd.Stage:
+        """Return a stage of every input layer stacked as in the shot: strongest first, each
+        module's sublayers (motion's timelines) just above its own layer."""
+        root = Sdf.Layer.CreateAnonymous(".usda")
+        # The shot's time rate: a root at USD's default 24 would rescale the 30 fps timelines.
+        root.timeCodesPerSecond = root.framesPerSecond = self.shot.params.fps
+        for name in sorted(self.input_layers, key=lambda n: -self.input_strengths[n]):
+            path = self.input_layers[name]
+            for relative in (read_record(path) or {}).get("sublayers", []):
+                root.subLayerPaths.append(str(self.layers_dir / relative))
+            root.subLayerPaths.append(str(path))
         return Usd.Stage.Open(root)
 
 
@@ -96,20 +116,6 @@ class Report:
     def to_json(self) -> dict:
         return {"module": self.module, "path": str(self.path), "status": self.status,
                 "inputs_hash": self.inputs_hash, "seconds": round(self.seconds, 3)}
-
-
-def registry() -> dict[str, Module]:
-    """Return every module, in dependency order."""
-    from pipeline.augment.module import COLLISION, HANDS, SYNC
-    from pipeline.camera.module import camera_module
-    from pipeline.cast.module import CAST
-    from pipeline.motion.module import MOTION
-    from pipeline.plot.module import ORDERS
-    from pipeline.scene.module import SCENE
-
-    modules = [SCENE, ORDERS, CAST, MOTION, SYNC, COLLISION, HANDS]
-    modules.append(camera_module(modules))
-    return {module.name: module for module in modules}
 
 
 def _inputs_hash(module: Module, params: dict, seed: int, inputs: dict[str, Path]) -> str:
@@ -158,12 +164,14 @@ def _run(module: Module, context: BuildContext, inputs_hash: str) -> Path:
     return save_layer(output.layer, layers_dir / module.layer)
 
 
-def build(shot: Shot, only: list[str] | None = None, force: bool = False,
+def build(shot: Shot, modules: dict[str, Module], only: list[str] | None = None, force: bool = False,
           on_event: Callable[[str, Module, Report | None], None] | None = None) -> list[Report]:
     """Run the module graph on ``shot`` and return one report per module run or skipped.
 
     Parameters
     ----------
+    modules : dict of str to Module
+        Every module, in dependency order (``pipeline.modules.registry()``).
     only : list of str, optional
         Run just these modules; their inputs must already be built.
     force : bool
@@ -171,7 +179,6 @@ def build(shot: Shot, only: list[str] | None = None, force: bool = False,
     on_event : callable, optional
         Called as ``on_event("start"|"done", module, report)`` for a progress display.
     """
-    modules = registry()
     unknown = sorted(set(only or ()) - set(modules))
     if unknown:
         raise CrafterError(f"unknown module(s) {', '.join(unknown)}; modules are {', '.join(modules)}",
@@ -199,7 +206,8 @@ def build(shot: Shot, only: list[str] | None = None, force: bool = False,
         if not force and _is_current(read_record(path), inputs_hash, shot.layers_dir):
             status = "skipped"
         else:
-            _run(module, BuildContext(shot, module, params, inputs), inputs_hash)
+            strengths = {name: modules[name].strength for name in inputs}
+            _run(module, BuildContext(shot, module, params, inputs, strengths), inputs_hash)
             status = "built"
         report = Report(module.name, path, status, inputs_hash, time.perf_counter() - started)
         reports.append(report)
@@ -210,10 +218,10 @@ def build(shot: Shot, only: list[str] | None = None, force: bool = False,
     return reports
 
 
-def stack_layers(shot: Shot, modules: dict[str, Module] | None = None) -> list[tuple[Module, Path, dict]]:
-    """Return (module, layer path, record) for every built module, strongest first."""
+def stack_layers(shot: Shot, modules: dict[str, Module]) -> list[tuple[Module, Path, dict]]:
+    """Return (module, layer path, record) for every built module of ``modules``, strongest first."""
     found = []
-    for module in sorted((modules or registry()).values(), key=lambda m: -m.strength):
+    for module in sorted(modules.values(), key=lambda m: -m.strength):
         path = shot.layers_dir / module.layer
         record = read_record(path)
         if record is not None:

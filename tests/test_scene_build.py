@@ -13,6 +13,7 @@ import trimesh
 from pxr import Usd, UsdGeom, UsdSemantics
 
 from pipeline.graph import build
+from pipeline.modules import registry
 from pipeline.check import usd_validation
 from pipeline.scene.load import check_scene, load_scene_grid
 from pipeline.shot import Shot
@@ -86,7 +87,7 @@ def test_rebuild_skips_and_is_fast(built_shots, tmp_path):
     shot_path = copy_shot(built_shots("bedroom"), tmp_path)
     before = _files(tmp_path / "shot.layers")
     started = time.perf_counter()
-    reports = build(Shot(shot_path))
+    reports = build(Shot(shot_path), registry())
     assert time.perf_counter() - started <= 1.0
     assert {r.status for r in reports} == {"skipped"}
     assert _files(tmp_path / "shot.layers") == before

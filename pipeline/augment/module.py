@@ -9,7 +9,7 @@ order frames, segments and motion checks plus the module's own report, as JSON l
 """
 from __future__ import annotations
 
-from pxr import Sdf, Usd
+from pxr import Sdf
 
 from pipeline.augment.timeline import ORDERS_PATH, interactions, json_lines, override_layer, read_timelines, set_attribute
 from pipeline.graph import BuildContext, Module, Output
@@ -28,19 +28,9 @@ def augment_params(shot: Shot) -> dict:
 def _read(context: BuildContext):
     """The composed stage of the module's inputs (with motion's timelines), its timelines and bodies."""
     from pipeline.cast.module import user_body_parameters
-    from pipeline.graph import read_record, registry
     from pipeline.metrics.stage import stage_bodies
 
-    strength = {name: module.strength for name, module in registry().items()}
-    root = Sdf.Layer.CreateAnonymous(".usda")
-    # the inputs' own time rate, else USD scales their samples to the anonymous layer's 24 fps
-    root.timeCodesPerSecond = root.framesPerSecond = context.shot.params.fps
-    for name in sorted(context.input_layers, key=lambda n: -strength[n]):
-        path = context.input_layers[name]
-        for relative in (read_record(path) or {}).get("sublayers", []):
-            root.subLayerPaths.append(str(context.layers_dir / relative))
-        root.subLayerPaths.append(str(path))
-    stage = Usd.Stage.Open(root)
+    stage = context.composed_inputs()
     timelines = read_timelines(stage)
     bodies = stage_bodies(stage, context.shot.params.seed, user_body_parameters(context.shot))
     return stage, timelines, bodies

@@ -9,9 +9,7 @@ from __future__ import annotations
 
 from typing import Sequence
 
-from pxr import Sdf, Usd
-
-from pipeline.graph import BuildContext, Module, Output, read_record
+from pipeline.graph import BuildContext, Module, Output
 from pipeline.shot import Shot
 
 #: Modules the camera reads when registered: the scene, the orders, the cast and every
@@ -26,42 +24,25 @@ def camera_params(shot: Shot) -> dict:
     return {"fps": shot.params.fps, "body_parameters": user_body_parameters(shot)}
 
 
-def composed_inputs(context: BuildContext, strengths: dict[str, int]) -> Usd.Stage:
-    """Return a stage of the input layers stacked as in the shot: strongest first, each
-    module's sublayers (motion timelines) just above its own layer."""
-    root = Sdf.Layer.CreateAnonymous(".usda")
-    # The shot's time rate: a root at USD's default 24 would rescale the 30 fps timelines.
-    root.timeCodesPerSecond = root.framesPerSecond = context.params["fps"]
-    for name in sorted(context.input_layers, key=lambda n: -strengths[n]):
-        path = context.input_layers[name]
-        record = read_record(path) or {}
-        for relative in list(record.get("sublayers", [])):
-            root.subLayerPaths.append(str(context.layers_dir / relative))
-        root.subLayerPaths.append(str(path))
-    return Usd.Stage.Open(root)
+def build_camera(context: BuildContext) -> Output:
+    """Graph entry: plan the coverage of the composed shot and author its cameras."""
+    from pipeline.camera.coverage import plan_coverage
+    from pipeline.camera.layer import TRACKS_LAYER, coverage_layers
+    from pipeline.camera.subjects import read_subjects
+    from pipeline.metrics.stage import stage_bodies
+    from pipeline.plot.module import read_orders
+    from pipeline.scene.load import load_scene_grid
 
-
-def _build(strengths: dict[str, int]):
-    def build_camera(context: BuildContext) -> Output:
-        """Graph entry: plan the coverage of the composed shot and author its cameras."""
-        from pipeline.camera.coverage import plan_coverage
-        from pipeline.camera.layer import TRACKS_LAYER, coverage_layers
-        from pipeline.camera.subjects import read_subjects
-        from pipeline.metrics.stage import stage_bodies
-        from pipeline.plot.module import read_orders
-        from pipeline.scene.load import load_scene_grid
-
-        stage = composed_inputs(context, strengths)
-        fps = context.params["fps"]
-        characters = read_orders(stage)["characters"]
-        last_order = max([row["endFrame"] for rows in characters.values() for row in rows] + [0])
-        bodies = stage_bodies(stage, context.shot.params.seed, context.params["body_parameters"])
-        subjects = read_subjects(stage, bodies, last_order + 1)
-        frames = max([last_order + 1] + [len(s.head) for s in subjects.values()])
-        coverage = plan_coverage(characters, subjects, load_scene_grid(stage).sdf, fps, frames)
-        layer, tracks = coverage_layers(coverage, fps)
-        return Output(layer=layer, sublayers={TRACKS_LAYER: tracks})
-    return build_camera
+    stage = context.composed_inputs()
+    fps = context.params["fps"]
+    characters = read_orders(stage)["characters"]
+    last_order = max([row["endFrame"] for rows in characters.values() for row in rows] + [0])
+    bodies = stage_bodies(stage, context.shot.params.seed, context.params["body_parameters"])
+    subjects = read_subjects(stage, bodies, last_order + 1)
+    frames = max([last_order + 1] + [len(s.head) for s in subjects.values()])
+    coverage = plan_coverage(characters, subjects, load_scene_grid(stage).sdf, fps, frames)
+    layer, tracks = coverage_layers(coverage, fps)
+    return Output(layer=layer, sublayers={TRACKS_LAYER: tracks})
 
 
 def camera_module(upstream: Sequence[Module]) -> Module:
@@ -72,7 +53,6 @@ def camera_module(upstream: Sequence[Module]) -> Module:
     upstream : sequence of Module
         The modules registered before the camera.
     """
-    strengths = {m.name: m.strength for m in upstream if m.name in SOURCES}
     return Module(name="camera", version="3", layer="camera.usda", strength=40,
                   inputs=tuple(m.name for m in upstream if m.name in SOURCES),
-                  params=camera_params, build=_build(strengths))
+                  params=camera_params, build=build_camera)

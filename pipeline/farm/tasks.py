@@ -67,12 +67,13 @@ def run_task(job_folder: str, task_id: str) -> dict:
 
 def _build(job: Job, task: Task, record) -> dict:
     from pipeline.graph import build
+    from pipeline.modules import registry
     from pipeline.render.job import stage_hash
     from pipeline.shot import Shot
     from pipeline.usdio.open import open_stage
 
     shot = Shot(job.shot(task.shot).path)
-    for report in build(shot):
+    for report in build(shot, registry()):
         print(f"{report.module:<10} {report.status:<8} {report.seconds:7.2f} s")
     stage = open_stage(shot.path)
     return {"frames": [int(stage.GetStartTimeCode()), int(stage.GetEndTimeCode())],

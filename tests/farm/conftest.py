@@ -9,6 +9,7 @@ import psutil
 import pytest
 
 from pipeline.graph import build
+from pipeline.modules import registry
 from pipeline.shot import Shot
 from tests.conftest import copy_shot
 
@@ -21,7 +22,7 @@ def farm_shots(built_shots, tmp_path_factory) -> list[Path]:
     root = tmp_path_factory.mktemp("farm")
     shots = [copy_shot(built_shots("bedroom"), root / name) for name in ("s1", "s2")]
     for shot in shots:
-        build(Shot(shot))
+        build(Shot(shot), registry())
     return shots
 
 
