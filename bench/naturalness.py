@@ -1,0 +1,303 @@
+"""Does our motion move like a person? Gait figures beside motion capture (issue 14).
+
+    .venv/bin/python bench/naturalness.py            # the table; exit 1 on any missed target
+    .venv/bin/python bench/naturalness.py --sheets   # also write stages/naturalness/*.png
+    .venv/bin/python bench/naturalness.py --json out.json
+
+Reference: the DeepMimic walk cycles in the pybullet wheel (``pipeline.motion.mocap``).
+Ours: each preset's hand-written plot (tests/motion/plots.py) animated for a male and a
+female body, measured on every walking run (pelvis faster than 0.8 m/s): knee flexion
+2nd / 98th percentile, pelvis vertical range per stride, the knee curve's RMS against the
+mocap cycle after phase alignment, stride length and period against speed. Beside them:
+FS, FP and HSP per character, sit-down / stand-up figures (peak trunk lean, duration, how
+far the stand-up is from the sit-down played backwards) and generation speed.
+Targets (issue 14): knee p2 <= 8 deg, p98 60-80 deg, pelvis <= 4.5 cm per stride,
+knee RMS <= 10 deg, FS <= 1e-4, FP <= 0.005, >= 1000 frames/s for locomotion and seat.
+"""
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from bench.motion import _rate  # noqa: E402
+from pipeline.body.model import build_body  # noqa: E402
+from pipeline.metrics.gait import (gait_figures, heel_strikes, knee_flexion, misses,  # noqa: E402
+                                   walking_runs)
+from pipeline.metrics.report import character_metrics  # noqa: E402
+from pipeline.motion.mocap import WALK_CLIPS, load_clip  # noqa: E402
+from pipeline.motion.module import animate_cast  # noqa: E402
+from pipeline.plot.orders import Order  # noqa: E402
+from tests.motion.conftest import preset_grid, rng_factory  # noqa: E402
+from tests.motion.plots import orders_for  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+PRESETS = ("living_room", "bedroom", "cafe")
+LIMITS = {"FS": 1e-4, "FP": 0.005}
+MIN_FRAMES_PER_S = 1000
+LEGS = ("UpLeg", "Leg", "Foot")
+
+
+def legs_of(body, world):
+    """Return hips, knees, ankles (T, 2, 3) and the pelvis (T, 3) of world transforms (T, J, 4, 4)."""
+    joints = [np.stack([world[:, body.joint_index(f"{side}{part}"), :3, 3] for side in ("Left", "Right")], axis=1)
+              for part in LEGS]
+    return (*joints, joints[0].mean(axis=1))
+
+
+def mocap_reference():
+    """Return ``{clip: figures}`` and the reference knee cycle (humanoid3d_walk, both legs)."""
+    figures = {}
+    for name in WALK_CLIPS:
+        clip = load_clip(name, loops=4)
+        figures[name] = gait_figures(clip.pelvis, clip.hips, clip.knees, clip.ankles, clip.fps)
+    reference = figures[WALK_CLIPS[0]]["knee_cycle"]
+    for name in WALK_CLIPS:
+        clip = load_clip(name, loops=4)
+        figures[name] = gait_figures(clip.pelvis, clip.hips, clip.knees, clip.ankles, clip.fps, reference)
+    return figures, reference
+
+
+def _trunk_lean_deg(body, world):
+    up = world[:, body.joint_index("Neck"), :3, 3] - world[:, body.joint_index("Hips"), :3, 3]
+    return np.degrees(np.arccos(np.clip(up[:, 2] / np.linalg.norm(up, axis=1), -1, 1)))
+
+
+def _transition(pelvis_z, fps):
+    """Return (first, last) frames where the pelvis is 5% .. 95% of the way between its ends, and seconds."""
+    span = pelvis_z[-1] - pelvis_z[0]
+    progress = (pelvis_z - pelvis_z[0]) / span if abs(span) > 1e-6 else np.zeros_like(pelvis_z)
+    first = int(np.argmax(progress > 0.05))
+    last = int(len(progress) - np.argmax(progress[::-1] < 0.95))
+    return first, last, (last - first) / fps
+
+
+def seat_figures(motion, body, world, order_kinds):
+    """Return per sit/lie/stand clip: kind, peak trunk lean (deg), transition seconds; and stand-vs-reversed-sit.
+
+    The stand-up is compared with the preceding sit-down played backwards, both resampled to
+    50 frames: the RMS distance of the leg and trunk joints, cm (0 when it is the reverse).
+    """
+    pelvis = legs_of(body, world)[3]
+    lean = _trunk_lean_deg(body, world)
+    joints = [body.joint_index(n) for n in ("Hips", "Spine2", "Neck", "LeftLeg", "RightLeg", "LeftArm", "RightArm")]
+    rows, last_down = [], None
+    for segment in motion.segments:
+        if segment.generator != "seat":
+            continue
+        kind = order_kinds[segment.order_index]
+        a, b = segment.start, segment.end
+        first, last, seconds = _transition(pelvis[a:b, 2], motion.fps)
+        if kind == "stand":
+            first, last, seconds = _transition(pelvis[a:b, 2][:int(0.85 * (b - a))], motion.fps)
+        row = {"kind": kind, "peak_lean_deg": round(float(lean[a + first:a + last + 1].max()), 1),
+               "seconds": round(seconds, 2)}
+        path = world[a + first:a + last + 1][:, joints][:, :, :3, 3] - pelvis[a + first:a + last + 1, None] * [1, 1, 0]
+        samples = np.linspace(0, len(path) - 1, 50)
+        resampled = np.stack([np.interp(samples, np.arange(len(path)), path[:, j, k])
+                              for j in range(len(joints)) for k in range(3)], axis=1)
+        if kind in ("sit", "lie"):
+            last_down = resampled
+        elif last_down is not None:
+            row["vs_reversed_sit_cm"] = round(100 * float(np.sqrt(np.mean((resampled - last_down[::-1]) ** 2))), 1)
+        rows.append(row)
+    return rows
+
+
+def our_gait(reference):
+    """Return per preset and character: walking-run figures, the pooled figures and FS/FP/HSP."""
+    bodies = {"Jack": build_body(0.0, 1), "Amy": build_body(1.0, 2)}
+    results = {}
+    for preset in PRESETS:
+        grid = preset_grid(preset)
+        orders = orders_for(grid, preset)
+        for name, body in bodies.items():
+            motion, _ = animate_cast({name: orders}, {name: body}, grid, 30.0, rng_factory)[name]
+            world = motion.world(body)
+            hips, knees, ankles, pelvis = legs_of(body, world)
+            runs = []
+            for a, b in walking_runs(pelvis, motion.fps):
+                figures = gait_figures(pelvis[a:b], hips[a:b], knees[a:b], ankles[a:b], motion.fps, reference)
+                figures["frames"] = (a, b)
+                runs.append(figures)
+            walking = np.concatenate([np.arange(a, b) for a, b in walking_runs(pelvis, motion.fps)])
+            flexion = knee_flexion(hips[walking], knees[walking], ankles[walking])
+            pooled = {"knee_p2_deg": float(np.percentile(flexion, 2)), "knee_p98_deg": float(np.percentile(flexion, 98)),
+                      "pelvis_range_cm": float(np.median([r["pelvis_range_cm"] for r in runs if r["strides"]])),
+                      "knee_rms_deg": float(np.mean([r["knee_rms_deg"] for r in runs if r["strides"]]))}
+            physical = character_metrics(motion, body, grid)
+            results[(preset, name)] = {"runs": runs, "pooled": pooled,
+                                       "physical": {k: physical[k] for k in ("FS", "FP", "HSP", "sit_success")},
+                                       "seat": seat_figures(motion, body, world, [o.kind for o, _ in orders]),
+                                       "motion": motion, "body": body}
+    return results
+
+
+def speeds():
+    """Return frames generated per second per character: locomotion and seat (bench/motion.py's measure)."""
+    body = build_body(0.0, 1)
+    grid = preset_grid("living_room")
+    walks = [(Order("walk", None), None) for _ in range(6)]
+    seats = [(Order("sit", "sofa"), grid.object("Sofa")), (Order("stand"), None)] * 3
+    return {"locomotion_frames_per_s": round(_rate(body, grid, walks)[0]),
+            "seat_frames_per_s": round(_rate(body, grid, seats)[0])}
+
+
+def _row(label, figures):
+    cells = [figures.get(k) for k in ("knee_p2_deg", "knee_p98_deg", "knee_at_strike_deg", "pelvis_range_cm",
+                                      "knee_rms_deg", "speed_mps", "stride_m", "period_s")]
+    text = "  ".join("     -" if v is None else f"{v:6.2f}" for v in cells)
+    return f"{label:<34} {text}  {figures.get('strides', '')}"
+
+
+def report(mocap, ours, rates) -> list[str]:
+    """Print the table; return the list of missed targets."""
+    print(f"{'':<34} {'p2°':>6}  {'p98°':>6}  {'HS°':>6}  {'pelv cm':>6}  {'RMS°':>6}  {'m/s':>6}  "
+          f"{'stride':>6}  {'period':>6}  strides")
+    for name, figures in mocap.items():
+        print(_row(f"mocap {name}", figures))
+    failed = []
+    for (preset, name), result in ours.items():
+        for k, run in enumerate(result["runs"]):
+            print(_row(f"{preset} {name} run {k} {run['frames'][0]}-{run['frames'][1]}", run))
+        pooled = result["pooled"]
+        print(_row(f"{preset} {name} (all walking)", pooled))
+        failed += [f"{preset} {name}: {line}" for line in misses(pooled)]
+        physical = result["physical"]
+        print(f"{'':<34} FS {physical['FS']:.2e}  FP {physical['FP']:.5f}  HSP {physical['HSP']:.3f}  "
+              f"sit {physical['sit_success']}")
+        for key, limit in LIMITS.items():
+            if physical[key] > limit:
+                failed.append(f"{preset} {name}: {key} = {physical[key]:.3g} > {limit:g}")
+        for row in result["seat"]:
+            print(f"{'':<34} {row}")
+    print(f"generation: {rates}")
+    failed += [f"{key} = {value} < {MIN_FRAMES_PER_S}" for key, value in rates.items() if value < MIN_FRAMES_PER_S]
+    return failed
+
+
+def knee_sheet(mocap, reference, ours, path):
+    """Write our mean knee-flexion cycle per character and preset beside the mocap cycles."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    phase = np.linspace(0, 100, len(reference), endpoint=False)
+    figure, axes = plt.subplots(1, len(PRESETS), figsize=(15, 4.2), sharey=True)
+    for axis, preset in zip(axes, PRESETS):
+        for name, figures in mocap.items():
+            axis.plot(phase, figures["knee_cycle"], color="black", lw=2.5 if name == WALK_CLIPS[0] else 1.2,
+                      ls="-" if name == WALK_CLIPS[0] else "--", label=f"mocap {name.split('/')[-1]}")
+        for (p, name), result in ours.items():
+            if p != preset:
+                continue
+            for k, run in enumerate(result["runs"]):
+                if run["knee_cycle"] is None:
+                    continue
+                shifts = [np.roll(run["knee_cycle"], s) for s in range(len(reference))]
+                best = shifts[int(np.argmin([np.mean((s - reference) ** 2) for s in shifts]))]
+                axis.plot(phase, best, color="tab:blue" if name == "Jack" else "tab:red", alpha=0.7,
+                          label=f"{name} (ours)" if k == 0 else None)
+        axis.set_title(preset)
+        axis.set_xlabel("% of stride from heel strike")
+        axis.grid(alpha=0.3)
+    axes[0].set_ylabel("knee flexion, degrees")
+    axes[0].legend(fontsize=8)
+    figure.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    figure.savefig(path, dpi=90)
+    plt.close(figure)
+
+
+def _ours_stick(body, world, frame):
+    names = {"trunk": ("Hips", "Spine2", "Neck", "Head"),
+             "Left": ("LeftUpLeg", "LeftLeg", "LeftFoot", "LeftToeBase"),
+             "Right": ("RightUpLeg", "RightLeg", "RightFoot", "RightToeBase"),
+             "LeftArm": ("LeftShoulder", "LeftArm", "LeftForeArm", "LeftHand"),
+             "RightArm": ("RightShoulder", "RightArm", "RightForeArm", "RightHand")}
+    return {k: world[frame, [body.joint_index(n) for n in v], :3, 3] for k, v in names.items()}
+
+
+def _mocap_stick(clip, frame):
+    sticks = {"trunk": np.stack([clip.pelvis[frame], clip.chest[frame], clip.neck[frame]])}
+    for k, side in enumerate(("Left", "Right")):
+        sticks[side] = np.stack([clip.hips[frame, k], clip.knees[frame, k], clip.ankles[frame, k], clip.feet[frame, k]])
+        sticks[f"{side}Arm"] = np.stack([clip.shoulders[frame, k], clip.elbows[frame, k], clip.wrists[frame, k]])
+    return sticks
+
+
+def stride_strip(ours, path, columns=10):
+    """Write a side view of one stride (heel strike to heel strike): mocap above, our male body below."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    clip = load_clip(WALK_CLIPS[0], loops=3)
+    strikes = heel_strikes(clip.ankles[:, 0], clip.pelvis, clip.fps)
+    mocap_frames = np.linspace(strikes[0], strikes[1], columns).round().astype(int)
+    result = ours[("living_room", "Jack")]
+    body, motion = result["body"], result["motion"]
+    world = motion.world(body)
+    run = max(result["runs"], key=lambda r: r["strides"])
+    a, b = run["frames"]
+    hips, knees, ankles, pelvis = legs_of(body, world)
+    ours_strikes = heel_strikes(ankles[a:b, 0], pelvis[a:b], motion.fps) + a
+    middle = ours_strikes[len(ours_strikes) // 2 - 1:len(ours_strikes) // 2 + 1]
+    our_frames = np.linspace(middle[0], middle[1], columns).round().astype(int)
+    figure, axes = plt.subplots(2, columns, figsize=(1.6 * columns, 5.2))
+    colours = {"trunk": "black", "Left": "tab:blue", "Right": "tab:red", "LeftArm": "tab:blue", "RightArm": "tab:red"}
+    for row, (frames, sticks_at, label) in enumerate(((mocap_frames, lambda f: _mocap_stick(clip, f), "mocap"),
+                                                      (our_frames, lambda f: _ours_stick(body, world, f), "ours"))):
+        for column, frame in enumerate(frames):
+            axis = axes[row, column]
+            sticks = sticks_at(frame)
+            centre = sticks["trunk"][0]
+            travel = (pelvis[our_frames[-1]] - pelvis[our_frames[0]]) if label == "ours" else np.array([1.0, 0, 0])
+            travel = travel[:2] / np.linalg.norm(travel[:2])
+            for key, points in sticks.items():
+                x = (points[:, :2] - centre[:2]) @ travel
+                axis.plot(x, points[:, 2], "-o", color=colours[key], ms=2, lw=2,
+                          alpha=1.0 if key in ("trunk", "Left", "LeftArm") else 0.55)
+            axis.axhline(0, color="grey", lw=0.8)
+            axis.set_xlim(-0.7, 0.7)
+            axis.set_ylim(-0.05, 1.75)
+            axis.set_aspect("equal")
+            axis.set_xticks([])
+            axis.set_yticks([])
+            axis.set_title(f"{label} {100 * column // (columns - 1)}%", fontsize=8)
+    figure.suptitle("one stride from left heel strike, side view (blue = left)", fontsize=10)
+    figure.tight_layout()
+    figure.savefig(path, dpi=80)
+    plt.close(figure)
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--sheets", action="store_true", help="write stages/naturalness/*.png")
+    parser.add_argument("--json", type=Path, help="also write the figures here")
+    args = parser.parse_args()
+    mocap, reference = mocap_reference()
+    ours = our_gait(reference)
+    rates = speeds()
+    failed = report(mocap, ours, rates)
+    if args.sheets:
+        knee_sheet(mocap, reference, ours, ROOT / "stages" / "naturalness" / "knee_cycle.png")
+        stride_strip(ours, ROOT / "stages" / "naturalness" / "stride_side_view.png")
+    if args.json:
+        def plain(figures):
+            return {k: (v.round(2).tolist() if isinstance(v, np.ndarray) else v) for k, v in figures.items()}
+        args.json.write_text(json.dumps({
+            "mocap": {k: plain(v) for k, v in mocap.items()}, "generation": rates,
+            "ours": {f"{p} {n}": {"pooled": r["pooled"], "physical": r["physical"], "seat": r["seat"],
+                                  "runs": [plain(run) for run in r["runs"]]} for (p, n), r in ours.items()}}, indent=1))
+    if failed:
+        print("MISSED:\n  " + "\n  ".join(failed))
+        sys.exit(1)
+    print("all targets met")
+
+
+if __name__ == "__main__":
+    main()
