@@ -11,7 +11,7 @@ import sys
 from pathlib import Path
 
 from pipeline.errors import CrafterError
-from pipeline.plot.orders import PADS
+from pipeline.shot import PADS
 
 SCENE_PRESETS = ("living_room", "bedroom", "cafe")
 

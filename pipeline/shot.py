@@ -12,13 +12,14 @@ from pathlib import Path
 from pxr import Sdf, Usd
 
 from pipeline.errors import CrafterError, ShotError
-from pipeline.plot.orders import PADS
 from pipeline.usdio.atomic import save_layer
 from pipeline.usdio.open import open_layer
 
 SHOT_PATH = Sdf.Path("/Shot")
 GENDERS = ("male", "female")
 PLOT_BACKENDS = ("offline", "llm", "brackets")
+#: Values of crafter:pad: "upstream" pads short order lists with random walks.
+PADS = ("none", "upstream")
 
 
 def parse_cast(text: str, where: str = "--cast") -> dict[str, str]:

@@ -17,7 +17,6 @@ from dataclasses import asdict, dataclass, field
 KINDS = ("start", "walk", "sit", "lie", "stand", "interact", "act", "stay", "leave")
 ROLES = ("actor", "receiver", "mutual")
 POSES = ("stand", "sit", "lie")
-PADS = ("none", "upstream")  # shot param crafter:pad: upstream pads short lists with random walks
 
 
 @dataclass(frozen=True)
