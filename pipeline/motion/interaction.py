@@ -112,7 +112,7 @@ def window(t, start, end, ramp):
     return smoothstep((t - start) / ramp) * smoothstep((end - t) / ramp)
 
 
-class _Person:
+class Person:
     """One side of the pair: body, rig, where it stands, and its curves over T frames."""
 
     def __init__(self, body, xy, yaw, frames, fps, rng):
@@ -150,13 +150,9 @@ class _Person:
             return shoulder + np.broadcast_to(offset, shoulder.shape)
         self.reach(side, target, weight)
 
-    def trunk(self):
-        """Return (rotations (T, J, 4), root (T, 3)) of the trunk pass, legs on the planted feet."""
-        rig, c, frames = self.rig, self.curves, self.frames
-        sway = c["sway"] + self.idle["sway"]
-        yaw = self.yaw + 0.3 * c["twist"] + c["spin"]
-        rotations = rig.base(frames)
-        rotations[:, 0] = rig.root_rotation(yaw, pitch=0.35 * c["lean"], roll=c["roll"] * 0.3 - 0.5 * sway)
+    def bend(self, rotations):
+        """Turn the spine, neck and head of ``rotations`` (T, J, 4) by the curves and idle motion, in place."""
+        rig, c = self.rig, self.curves
         for name, share in (("Spine", 0.3), ("Spine1", 0.35), ("Spine2", 0.35)):
             rig.rotate(rotations, name, X_AXIS, 0.65 * c["lean"] * share)
             rig.rotate(rotations, name, Z_AXIS, 0.7 * c["twist"] * share)
@@ -167,15 +163,30 @@ class _Person:
         rig.rotate(rotations, "Neck", Z_AXIS, 0.4 * (c["head_yaw"] + self.idle["glance"]))
         rig.rotate(rotations, "Head", Z_AXIS, 0.6 * (c["head_yaw"] + self.idle["glance"]))
         rig.rotate(rotations, "Head", Y_AXIS, -c["head_roll"])
+
+    def foot_placement(self) -> dict:
+        """Return ``Rig.solve_legs``'s feet: planted on ``feet``, or stepping on ``foot_path``."""
+        if self.foot_path is None:
+            return self.rig.planted_feet(self.feet, self.frames)
+        return self.rig.flat_feet(*self.foot_path)
+
+    def trunk(self):
+        """Return (rotations (T, J, 4), root (T, 3)) of the trunk pass, legs on the planted feet."""
+        rig, c, frames = self.rig, self.curves, self.frames
+        sway = c["sway"] + self.idle["sway"]
+        yaw = self.yaw + 0.3 * c["twist"] + c["spin"]
+        rotations = rig.base(frames)
+        rotations[:, 0] = rig.root_rotation(yaw, pitch=0.35 * c["lean"], roll=c["roll"] * 0.3 - 0.5 * sway)
+        self.bend(rotations)
         xy = self.xy + c["advance"][:, None] * self.forward[:2] + sway[:, None] * self.left[:2]
-        feet = rig.planted_feet(self.feet, frames) if self.foot_path is None else rig.flat_feet(*self.foot_path)
+        feet = self.foot_placement()
         nominal = rig.hips_height - 0.012 - c["dip"]
         cap = np.minimum(*(rig.max_hip_height(side, xy, rotations[:, 0], feet[side][0]) for side in SIDES))
         root = np.column_stack([xy, np.minimum(nominal, cap - 0.004)])
         return rig.solve_legs(rotations, root, feet), root
 
 
-class _Context:
+class PoseContext:
     """World joints and markers of both people (trunk pass, then refined), for targets."""
 
     def __init__(self, people, poses):
@@ -189,7 +200,7 @@ class _Context:
         self._markers = [None] * len(self.people)
 
     def index(self, person):
-        return self.people.index(person) if isinstance(person, _Person) else int(person)
+        return self.people.index(person) if isinstance(person, Person) else int(person)
 
     def joint(self, person, name):
         k = self.index(person)
@@ -228,7 +239,7 @@ def _pole(person, ctx, side, kind):
     return shoulder + offsets[kind]
 
 
-def _solve_arms(people, ctx, trunks):
+def solve_arms(people, ctx, trunks):
     """Return the trunk poses with every arm on its blended targets, palm points corrected onto them.
 
     Targets are evaluated on ``ctx`` (the latest poses of both people); arms start from ``trunks``.
@@ -368,13 +379,17 @@ def _high_five(a, b, t, duration, intensity):
     return int(round(hit * a.fps))
 
 
+def wave_hand(person, t, up, intensity):
+    """Raise the right hand beside the head and wag it, weighted by ``up`` (T,): a wave (alone or at someone)."""
+    wag = 0.09 * intensity * np.sin(2 * np.pi * 2.0 * t)
+    person.gesture("Right", 0.12, 0.22 + wag, 0.32, up)
+    person.curves["head_roll"] += 0.06 * up
+    person.curves["roll"] -= 0.04 * up
+
+
 def _wave(a, b, t, duration, intensity):
     for person, delay in ((a, 0.0), (b, 0.5)):
-        up = window(t, 0.3 + delay, duration - 0.6 + delay * 0.5, 0.5)
-        wag = 0.09 * intensity * np.sin(2 * np.pi * 2.0 * t)
-        person.gesture("Right", 0.12, 0.22 + wag, 0.32, up)
-        person.curves["head_roll"] += 0.06 * up
-        person.curves["roll"] -= 0.04 * up
+        wave_hand(person, t, window(t, 0.3 + delay, duration - 0.6 + delay * 0.5, 0.5), intensity)
     return int(round(1.2 * a.fps))
 
 
@@ -521,14 +536,18 @@ def _twirl(a, b, t, duration, intensity):
     return int(round(0.5 * (turn_start + turn_end) * a.fps))
 
 
+def bow_body(person, bend, intensity):
+    """Bend the trunk forward with the hands in front of the thighs, weighted by ``bend`` (T,): a bow."""
+    person.curves["lean"] += 0.75 * intensity * bend
+    person.curves["head_pitch"] += 0.25 * bend
+    person.curves["dip"] += 0.015 * bend
+    person.gesture("Right", 0.18, -0.02, -0.5, 0.6 * bend)
+    person.gesture("Left", 0.18, -0.02, -0.5, 0.6 * bend)
+
+
 def _bow(a, b, t, duration, intensity):
     for person, delay in ((a, 0.0), (b, 0.25)):
-        bend = window(t, 0.4 + delay, duration - 0.6 + delay, 0.8)
-        person.curves["lean"] += 0.75 * intensity * bend
-        person.curves["head_pitch"] += 0.25 * bend
-        person.curves["dip"] += 0.015 * bend
-        person.gesture("Right", 0.18, -0.02, -0.5, 0.6 * bend)
-        person.gesture("Left", 0.18, -0.02, -0.5, 0.6 * bend)
+        bow_body(person, window(t, 0.4 + delay, duration - 0.6 + delay, 0.8), intensity)
     return int(round(0.5 * duration * a.fps))
 
 
@@ -618,17 +637,17 @@ def choreograph(spec, bodies, tempo: float, intensity: float, fps: float, rng: n
         xy, yaw = np.array([[0.0, 0.0], [spec.distance_m, 0.0]]), np.array([np.pi / 2, -np.pi / 2])
     else:
         xy, yaw = np.array([[0.0, 0.0], [0.0, spec.distance_m]]), np.array([np.pi / 2, np.pi / 2])
-    a, b = (_Person(bodies[k], xy[k], yaw[k], frames, fps, rng) for k in range(2))
+    a, b = (Person(bodies[k], xy[k], yaw[k], frames, fps, rng) for k in range(2))
     t = a.t
     script = _SCRIPTS.get(spec.name)
     key = _talk(a, b, t, duration, intensity, rng) if script is None else script(a, b, t, duration, intensity)
     key = int(np.clip(key if isinstance(key, (int, np.integer)) else round(key * fps), 0, frames - 1))
     people = [a, b]
     trunks = [p.trunk() for p in people]
-    ctx = _Context(people, trunks)
+    ctx = PoseContext(people, trunks)
     # Targets on the partner follow its arms' effect on its markers: a second pass.
     for _ in range(2):
-        ctx.update(_solve_arms(people, ctx, trunks))
+        ctx.update(solve_arms(people, ctx, trunks))
     contacts = []
     for person, side, target, gap in CONTACTS.get(spec.name, []):
         weight = sum(w for _, w, _, _ in people[person].arms[side])
