@@ -13,6 +13,7 @@ import numpy as np
 
 from pipeline.errors import OrderError
 from pipeline.plot.orders import Order
+from pipeline.scene.vocabulary import same_class
 
 # Word or phrase (normalised) -> labels meaning the same thing, best first.
 SYNONYMS: dict[str, tuple[str, ...]] = {
@@ -91,13 +92,18 @@ class SceneLabels:
                 return label
         return None
 
+    def find_class(self, phrase: str) -> str | None:
+        """Return the label spelled like ``phrase``, else the first of the same class
+        (``sofa`` finds ``couch`` and back, ``chair`` finds ``dining_chair``), or None."""
+        return self.find(phrase) or next((label for label in self.instances if same_class(label, phrase)), None)
+
     def sittable(self) -> list[str]:
         """Return the labels one can sit on, in preference order."""
-        return [label for name in SITTABLE if (label := self.find(name))]
+        return list(dict.fromkeys(label for name in SITTABLE if (label := self.find_class(name))))
 
     def lieable(self) -> list[str]:
         """Return the labels one can lie on, in preference order."""
-        return [label for name in LIEABLE if (label := self.find(name))]
+        return list(dict.fromkeys(label for name in LIEABLE if (label := self.find_class(name))))
 
 
 def lexicon_label(phrase: str, labels: SceneLabels) -> str | None:
@@ -128,7 +134,7 @@ def lexicon_label(phrase: str, labels: SceneLabels) -> str | None:
         found = labels.find(candidate)
         if found:
             return found
-    return None
+    return labels.find_class(key)
 
 
 def resolve_label(phrase: str, labels: SceneLabels, use_embedding: bool = True) -> tuple[str | None, str]:

@@ -8,6 +8,7 @@ import numpy as np
 from scipy.spatial import ConvexHull, QhullError
 
 from pipeline.scene.room import Affordance, SceneObject
+from pipeline.scene.vocabulary import canonical_class
 
 SIT_LABELS = frozenset({"sofa", "couch", "chair", "armchair", "bench", "stool"})
 LIE_LABELS = frozenset({"bed"})
@@ -145,7 +146,9 @@ def _snap(direction: np.ndarray, axes: np.ndarray) -> np.ndarray:
 def estimate_affordance(obj: SceneObject) -> Affordance | None:
     """Return the sit/lie affordance measured from ``obj``'s geometry, or None.
 
-    Only labels in ``SIT_LABELS`` (sit) and ``bed`` (lie and sit) get one.
+    Only labels whose class (:func:`pipeline.scene.vocabulary.canonical_class`: a ``couch``
+    or ``settee`` is a sofa, an ``easy_chair`` an armchair) is in ``SIT_LABELS`` (sit) or is
+    ``bed`` (lie and sit) get one.
 
     - seat height: the dominant height of upward-facing surface between 0.3 and 0.75 m
       (bed: 0.3-0.8 m);
@@ -156,9 +159,10 @@ def estimate_affordance(obj: SceneObject) -> Affordance | None:
 
     Returns None when no upward-facing surface lies in the height range.
     """
-    if obj.label in LIE_LABELS:
+    kind = canonical_class(obj.label)
+    if kind in LIE_LABELS:
         kinds, z_range = ("lie", "sit"), BED_RANGE_M
-    elif obj.label in SIT_LABELS:
+    elif kind in SIT_LABELS:
         kinds, z_range = ("sit",), SEAT_RANGE_M
     else:
         return None
@@ -173,7 +177,7 @@ def estimate_affordance(obj: SceneObject) -> Affordance | None:
     seat_cells = horizontal & (np.abs(cells[:, 2] - height) <= 0.03)
     seat_centre = cells[seat_cells, :2].mean(axis=0)
     tall = cells[cells[:, 2] > height + BACKREST_RISE_M, :2]
-    if obj.label not in LIE_LABELS and len(tall) >= 4:
+    if kind not in LIE_LABELS and len(tall) >= 4:
         away = seat_centre - tall.mean(axis=0)
         if np.linalg.norm(away) > 0.05:
             return Affordance(kinds, height, surface, _snap(away, axes))

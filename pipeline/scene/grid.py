@@ -8,6 +8,7 @@ import numpy as np
 from pipeline.errors import SceneError
 from pipeline.scene.navmesh import WalkableGrid, bake_walkable
 from pipeline.scene.sdf import SdfGrid, bake_sdf
+from pipeline.scene.vocabulary import FLOOR_COVER_CLASSES, canonical_class
 
 # Labels whose meshes enclose the room: solid across their thickness, never filled whole.
 SHELL_LABELS = frozenset({"wall", "walls", "ceiling"})
@@ -79,7 +80,8 @@ def bake_scene_grid(objects: Sequence[tuple[str, str, str, Sequence[Mesh]]], bou
     """Return the scene's SDF, walkable grid and object table.
 
     Floor objects feed the floor raster only (the floor is solid below z = 0 through
-    the SDF's floor slab); every other object (walls, ceiling, furniture) is solid.
+    the SDF's floor slab); floor coverings (rugs: ``FLOOR_COVER_CLASSES``) are walked on and
+    feed neither; every other object (walls, ceiling, furniture) is solid.
     Objects labelled as in ``SHELL_LABELS`` are baked as shells (``bake_sdf(shell=...)``).
 
     Parameters
@@ -108,6 +110,8 @@ def bake_scene_grid(objects: Sequence[tuple[str, str, str, Sequence[Mesh]]], bou
         infos.append(ObjectInfo(name=name, label=label, prim_path=prim_path, bounds=mesh_bounds(meshes)))
         if label in floor_labels:
             floor_meshes.extend(meshes)
+            continue
+        if canonical_class(label) in FLOOR_COVER_CLASSES:
             continue
         vertices = np.concatenate([np.asarray(v, dtype=np.float64).reshape(-1, 3) for v, _ in meshes])
         offsets = np.cumsum([0] + [len(np.asarray(v).reshape(-1, 3)) for v, _ in meshes[:-1]])

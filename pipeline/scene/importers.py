@@ -15,22 +15,24 @@ from pipeline.errors import SceneError
 from pipeline.scene.affordance import estimate_affordance
 from pipeline.scene.furniture import mesh_part, parse_mtl, parse_obj
 from pipeline.scene.room import Material, MeshPart, Room, SceneObject
+from pipeline.scene.vocabulary import label_key
 
 TRIMESH_SUFFIXES = frozenset({".glb", ".gltf", ".obj", ".ply"})
 USD_SUFFIXES = frozenset({".usd", ".usda", ".usdc", ".usdz"})
 # glTF is Y-up by specification and most OBJ exporters write Y-up: (x, y, z) -> (x, -z, y).
 _Y_UP_TO_Z_UP = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
 _GREY = np.array([0.6, 0.6, 0.6])
+#: A file without unit metadata whose scene is taller than this many units is in centimetres
+#: (and taller than 100 times that, millimetres): no room is 20 m high.
+CENTIMETRE_HEIGHT_UNITS = 20.0
 
 
 def label_from_name(name: str) -> str:
-    """Return the lowercase class token of an object name.
+    """Return the lowercase class token of an object name (:func:`pipeline.scene.vocabulary.label_key`).
 
     ``"Sofa_01"`` -> ``"sofa"``, ``"CoffeeTable.002"`` -> ``"coffee_table"``, ``"TV"`` -> ``"tv"``.
     """
-    stem = re.sub(r"([._\-\s]*\d+)+$", "", name.strip()) or name
-    stem = re.sub(r"(?<=[a-z0-9])(?=[A-Z])|(?<=[A-Z])(?=[A-Z][a-z])", "_", stem)
-    return re.sub(r"[^a-z0-9]+", "_", stem.lower()).strip("_") or "object"
+    return label_key(name)
 
 
 def _prim_name(name: str, taken: set[str]) -> str:
@@ -242,6 +244,34 @@ def _load_usd(path: Path) -> list[tuple[str, str | None, list[MeshPart]]]:
     return objects
 
 
+def _fix_axes_and_units(objects: list[SceneObject], floors: list[SceneObject]) -> list[str]:
+    """Turn a file read with the default up axis but written Z-up, and scale centimetres or
+    millimetres to metres, in place; return the notes saying what was done.
+
+    Formats without axis or unit metadata (OBJ, PLY, and glTF files that break the spec)
+    are judged by their floor: the axis it is thinnest along is up. A scene taller than
+    ``CENTIMETRE_HEIGHT_UNITS`` is in centimetres (over 100 times that, millimetres).
+    """
+    notes = []
+    floor_points = np.concatenate([part.vertices for obj in floors for part in obj.parts])
+    extent = np.ptp(floor_points, axis=0)
+    if extent[1] < 0.2 * min(extent[0], extent[2]) and extent[2] > extent[1]:
+        # Read as Y-up, (x, y, z) -> (x, -z, y); the file was Z-up: undo it.
+        for obj in objects:
+            for part in obj.parts:
+                part.vertices = (part.vertices.astype(np.float64) @ _Y_UP_TO_Z_UP).astype(np.float32)
+        notes.append("the floor lies flat in the file's x-y plane: read the file as Z-up")
+    points = np.concatenate([part.vertices for obj in objects for part in obj.parts])
+    height = float(np.ptp(points[:, 2]))
+    if height > CENTIMETRE_HEIGHT_UNITS:
+        scale, unit = (0.001, "millimetres") if height > 100 * CENTIMETRE_HEIGHT_UNITS else (0.01, "centimetres")
+        for obj in objects:
+            for part in obj.parts:
+                part.vertices = part.vertices * np.float32(scale)
+        notes.append(f"the scene is {height:.0f} units tall: read its units as {unit}")
+    return notes
+
+
 def load_scene_file(path: Path, label_map: dict[str, str] | None = None) -> Room:
     """Return the scene in ``path`` as a Room of labelled world-space objects.
 
@@ -288,7 +318,7 @@ def load_scene_file(path: Path, label_map: dict[str, str] | None = None) -> Room
     objects = []
     for original, file_label, parts in loaded:
         name = _prim_name(original, taken)
-        label = label_map.get(original, label_map.get(name, file_label or label_from_name(original)))
+        label = label_key(label_map.get(original, label_map.get(name, file_label or original)))
         objects.append(SceneObject(name, label, parts, np.eye(4), None, path.name, "as in the source file"))
     known = {original for original, _, _ in loaded} | {obj.name for obj in objects}
     missing = sorted(set(label_map) - known)
@@ -300,8 +330,8 @@ def load_scene_file(path: Path, label_map: dict[str, str] | None = None) -> Room
     if not floors:
         raise SceneError("no floor: no object is labelled 'floor'; label a prim 'floor' or pass "
                          "--labels NAME=floor", where=str(path))
+    notes = [] if suffix in USD_SUFFIXES else _fix_axes_and_units(objects, floors)
     floor_top = max(float(part.vertices[:, 2].max()) for obj in floors for part in obj.parts)
-    notes = []
     if abs(floor_top) > 1e-6:
         for obj in objects:
             for part in obj.parts:

@@ -201,7 +201,7 @@ def opening_transform(opening: Opening, bounds: np.ndarray) -> np.ndarray:
     return pose_matrix(x, opening.centre_m, _INWARD_YAW[opening.wall])
 
 
-def _wall_segments(length_low: float, length_high: float, height: float,
+def wall_segments(length_low: float, length_high: float, height: float,
                    openings: list[Opening]) -> list[tuple[float, float, float, float]]:
     """Return ``(along_low, along_high, z_low, z_high)`` rectangles covering a wall but its openings."""
     segments = []
@@ -249,11 +249,11 @@ def room_shell(bounds: np.ndarray, openings: list[Opening]) -> list[SceneObject]
         parts = []
         if wall in ("north", "south"):
             y_low, y_high = (y1, y1 + t) if wall == "north" else (y0 - t, y0)
-            for a, b, z_low, z_high in _wall_segments(x0 - t, x1 + t, height, mine):
+            for a, b, z_low, z_high in wall_segments(x0 - t, x1 + t, height, mine):
                 parts.append(box((a, y_low, z_low), (b, y_high, z_high), WALL))
         else:
             x_low, x_high = (x1, x1 + t) if wall == "east" else (x0 - t, x0)
-            for a, b, z_low, z_high in _wall_segments(y0, y1, height, mine):
+            for a, b, z_low, z_high in wall_segments(y0, y1, height, mine):
                 parts.append(box((x_low, a, z_low), (x_high, b, z_high), WALL))
         objects.append(SceneObject(f"Wall_{wall.capitalize()}", "wall", parts, np.eye(4)))
     return objects

@@ -1,0 +1,75 @@
+"""Object classes: the one table that says which scene labels name the same kind of thing.
+
+A label written by a user's modelling tool (``couch``, ``Worktop_2``, ``easy_chair``,
+``kitchen_counter``) and a word in a plot (``sofa``, ``counter``, ``telly``) meet here:
+both are reduced to a canonical class, so ``sofa`` finds a prim labelled ``couch`` and
+``couch`` finds one labelled ``sofa``. The scene side uses the class for affordances
+(a ``settee`` is sat on like a ``sofa``); the plot side (``pipeline.plot.labels``) uses
+:func:`same_class` when no label is spelled like the phrase.
+"""
+from __future__ import annotations
+
+import re
+
+#: Canonical class -> other words for it (normalised: lower case, ``_`` between words).
+CLASS_WORDS: dict[str, tuple[str, ...]] = {
+    "sofa": ("couch", "settee", "loveseat", "love_seat", "divan", "sofa_bed", "corner_sofa",
+             "l_shaped_sofa", "sectional", "chesterfield"),
+    "armchair": ("easy_chair", "arm_chair", "recliner", "lounge_chair", "club_chair", "wing_chair"),
+    "chair": ("dining_chair", "side_chair", "kitchen_chair", "desk_chair", "office_chair"),
+    "stool": ("bar_stool", "barstool", "counter_stool", "tabouret"),
+    "bench": ("settle",),
+    "bed": ("double_bed", "single_bed", "twin_bed", "mattress", "bunk"),
+    "counter": ("worktop", "kitchen_counter", "countertop", "counter_top", "work_top", "kitchen_unit",
+                "kitchen_island", "island", "bar_counter"),
+    "tv": ("television", "telly", "tv_set", "television_set", "tele", "flat_screen", "flatscreen",
+           "led_tv", "tv_screen"),
+    "table": ("dining_table", "kitchen_table"),
+    "coffee_table": ("cocktail_table", "low_table"),
+    "door": ("front_door", "doorway", "entrance", "entry_door", "door_leaf"),
+    "plant": ("houseplant", "potted_plant", "pot_plant", "decorative_plant"),
+    "bookshelf": ("bookcase", "book_shelf", "bookshelves"),
+    "wardrobe": ("closet", "armoire"),
+    "nightstand": ("bedside_table", "night_stand", "night_table"),
+    "rug": ("carpet", "mat", "area_rug", "floor_rug"),
+    "fridge": ("refrigerator", "large_fridge"),
+}
+#: Labels that cover the floor: flat, walked on, neither floor raster nor obstacle.
+FLOOR_COVER_CLASSES = frozenset({"rug"})
+
+_WORD_TO_CLASS = {word: name for name, words in CLASS_WORDS.items() for word in words}
+_WORD_TO_CLASS.update({name: name for name in CLASS_WORDS})
+
+
+def label_key(text: str) -> str:
+    """Return ``text`` as a label key: camel case split, numeric suffixes dropped, ``_`` joined.
+
+    ``"Chair_1"`` -> ``"chair"``, ``"couch.001"`` -> ``"couch"``, ``"KitchenCounter_2"`` ->
+    ``"kitchen_counter"``, ``"TV"`` -> ``"tv"``, ``"easy chair"`` -> ``"easy_chair"``.
+    """
+    stem = re.sub(r"([._\-\s]*\d+)+$", "", text.strip()) or text
+    stem = re.sub(r"(?<=[a-z0-9])(?=[A-Z])|(?<=[A-Z])(?=[A-Z][a-z])", "_", stem)
+    return re.sub(r"[^a-z0-9]+", "_", stem.lower()).strip("_") or "object"
+
+
+def canonical_class(label: str) -> str:
+    """Return the canonical class of a label or phrase, or its key when no class is known.
+
+    A known word maps to its class (``"settee"`` -> ``"sofa"``); otherwise the last word
+    that is a known class names it (``"dining_chair"`` is a chair, ``"oak_coffee_table"`` a
+    coffee table: the longest known tail wins).
+    """
+    key = label_key(label)
+    if key in _WORD_TO_CLASS:
+        return _WORD_TO_CLASS[key]
+    words = key.split("_")
+    for start in range(1, len(words)):
+        tail = "_".join(words[start:])
+        if tail in _WORD_TO_CLASS:
+            return _WORD_TO_CLASS[tail]
+    return key
+
+
+def same_class(a: str, b: str) -> bool:
+    """Return whether labels or phrases ``a`` and ``b`` name the same class of object."""
+    return canonical_class(a) == canonical_class(b)

@@ -1,0 +1,71 @@
+"""The seeded scene corpus: real files in every axis/unit convention, read back by our importers."""
+import numpy as np
+import pytest
+
+from pipeline.plot.labels import SceneLabels, lexicon_label
+from pipeline.scene.corpus import corpus_room
+from pipeline.scene.vocabulary import canonical_class, label_key
+
+# glb Y-up m, usda Z-up m, usdc Y-up cm, obj Z-up cm
+SEEDS = (0, 1, 3, 4)
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_written_scene_reads_back_in_metres_z_up(corpus, seed):
+    path, scene, room = corpus(seed)
+    assert path.suffix == scene.suffix
+    made = {label_key(o.name): o for o in scene.room.objects}
+    assert len(room.objects) == len(scene.room.objects)
+    floor = room.object("Floor").world_bounds()
+    assert floor[1, 2] == pytest.approx(0.0, abs=1e-4)
+    # Every object comes back where it was made (1 mm), whatever the file's axes and units.
+    made_bounds = sorted(np.round(o.world_bounds(), 2).ravel().tolist() for o in scene.room.objects)
+    read_bounds = sorted(np.round(o.world_bounds(), 2).ravel().tolist() for o in room.objects)
+    assert np.allclose(made_bounds, read_bounds, atol=0.011)
+    assert made
+
+
+def test_layout_has_what_users_arrange():
+    kinds, tucked, doors, rugs = set(), 0, 0, 0
+    for seed in range(6):
+        room, facts = corpus_room(seed)
+        kinds.update(facts["kinds"])
+        tucked += len(facts["tucked"])
+        labels = {canonical_class(o.label) for o in room.objects}
+        doors += "door" in labels
+        rugs += "rug" in labels
+        assert {"floor", "wall"} <= labels
+    assert kinds == {"living", "dining", "kitchen", "bedroom"}
+    assert tucked >= 4 and doors == 6 and rugs >= 1
+
+
+def test_same_seed_same_room():
+    a, _ = corpus_room(7)
+    b, _ = corpus_room(7)
+    assert [o.name for o in a.objects] == [o.name for o in b.objects]
+    assert all(np.array_equal(x.transform, y.transform) for x, y in zip(a.objects, b.objects))
+
+
+@pytest.mark.parametrize("label, phrase", [
+    ("couch", "sofa"), ("sofa", "couch"), ("settee", "sofa"), ("sofa", "settee"),
+    ("counter", "worktop"), ("worktop", "counter"), ("kitchen_counter", "counter"), ("counter", "kitchen counter"),
+    ("tv", "television"), ("television", "tv"), ("telly", "TV"), ("tv", "telly"),
+    ("armchair", "easy chair"), ("easy_chair", "armchair"), ("dining_chair", "chair"), ("dining_table", "table"),
+])
+def test_label_synonyms_both_ways(label, phrase):
+    labels = SceneLabels({label: ["X"], "door": ["Door"]})
+    assert lexicon_label(phrase, labels) == label
+
+
+@pytest.mark.parametrize("name, label", [("Chair_1", "chair"), ("Counter_2", "counter"), ("couch.001", "couch"),
+                                         ("KitchenCounter_2", "kitchen_counter"), ("EasyChair", "easy_chair")])
+def test_numbered_and_suffixed_names(name, label):
+    assert label_key(name) == label
+
+
+def test_couch_scene_sits_on_the_couch_not_a_chair():
+    labels = SceneLabels({"couch": ["couch_001"], "chair": ["Chair_1"], "floor": ["Floor"]})
+    assert labels.sittable()[0] == "chair" and "couch" in labels.sittable()
+    assert lexicon_label("sofa", labels) == "couch"
+    assert canonical_class("armchair") != canonical_class("chair")
+    assert canonical_class("coffee_table") != canonical_class("table")
