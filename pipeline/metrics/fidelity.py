@@ -1,0 +1,284 @@
+"""Plot fidelity on a composed shot (issue 13): does what plays on screen do what the plot says?
+
+One job: read a built shot's composed stage (every override layer applied, as a viewer sees it)
+and answer the acceptance questions of issue 13 — who reaches whom in an interaction, where
+each character is at the first and last frame, whether a character stays by a place the whole
+shot, in what order places are visited, how far a character walks beyond the straight line to a
+seat, what interaction the motion matched, and whether one order starts after another ends.
+Each answer is a ``Finding``: passed or not, the measured value, and one line saying what was
+measured against what.
+
+Positions are the pelvis (midpoint of the hips, ``pipeline.metrics.report.pelvis_positions``);
+distances to a place are horizontal (xy) distances to the nearest world bounding box of any
+object with that label (0 inside it), in metres.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from pxr import Usd, UsdGeom
+
+#: "within / by / at a place": pelvis within this of the place's bounds, metres (issue 13).
+NEAR_M = 1.2
+#: "two characters who each just sit walk <= 2 m more than the straight distance" (issue 13).
+DETOUR_M = 2.0
+#: Walk paths are measured on the pelvis sampled this often, so hip sway is not counted as walking.
+PATH_SAMPLE_S = 0.5
+#: Per one-way interaction: (actor's effector joints, receiver's target joints, contact distance m).
+#: Joint positions are joint centres (wrist, head base), so contact distances allow for flesh.
+REACH = {
+    "slap": (("LeftHand", "RightHand"), ("Head",), 0.35),
+    "punch": (("LeftHand", "RightHand"), ("Head", "Spine2"), 0.40),
+    "push": (("LeftHand", "RightHand"), ("Spine2", "LeftShoulder", "RightShoulder"), 0.40),
+    "pat_shoulder": (("LeftHand", "RightHand"), ("LeftShoulder", "RightShoulder"), 0.30),
+    "tickle": (("LeftHand", "RightHand"), ("Spine", "Spine1", "Spine2"), 0.40),
+    "kick": (("LeftFoot", "RightFoot", "LeftLeg", "RightLeg"), ("Hips", "LeftLeg", "RightLeg"), 0.45),
+    "kiss": (("Head",), ("Head",), 0.30),
+    "twirl": (("LeftHand", "RightHand"), ("Head",), 0.45),
+}
+
+
+@dataclass(frozen=True)
+class Finding:
+    """One answer about a composed shot.
+
+    Attributes
+    ----------
+    passed : bool
+    measured : float or str or None
+        The value the verdict rests on (metres, a frame, a clip name); None when nothing could be measured.
+    detail : str
+        One line: what was measured, against what.
+    """
+
+    passed: bool
+    measured: float | str | None
+    detail: str
+
+
+@dataclass(frozen=True)
+class ComposedShot:
+    """What the questions need from a composed stage, read once.
+
+    Attributes
+    ----------
+    stage : Usd.Stage
+        The composed shot.
+    orders : dict
+        ``pipeline.plot.module.read_orders(stage)``: rows carry startFrame/endFrame.
+    objects : list of ObjectInfo
+        Labelled scene objects with world bounds (``pipeline.scene.load.object_table``).
+    bodies : dict of str to BodyModel
+    world : dict of str to (T, J, 4, 4) float64
+        World joint transforms per authored frame, metres.
+    frames : dict of str to (T,) float64
+        The time code of each row of ``world``.
+    """
+
+    stage: Usd.Stage
+    orders: dict
+    objects: list
+    bodies: dict
+    world: dict
+    frames: dict
+
+    def joint(self, name: str, joint: str) -> np.ndarray:
+        """Return one joint's world position per frame, (T, 3) metres."""
+        return self.world[name][:, self.bodies[name].joint_index(joint), :3, 3]
+
+    def pelvis(self, name: str) -> np.ndarray:
+        """Return the pelvis per frame, (T, 3) metres."""
+        from pipeline.metrics.report import pelvis_positions
+
+        return pelvis_positions(self.bodies[name], self.world[name])
+
+    def row(self, name: str, frame: float) -> int:
+        """Return the row of ``world[name]`` at a time code (clamped to the animation)."""
+        frames = self.frames[name]
+        return int(np.clip(np.searchsorted(frames, frame), 0, len(frames) - 1))
+
+    def order(self, name: str, index: int) -> dict:
+        """Return one order row of ``orders`` (kind, target, startFrame, endFrame, ...)."""
+        return self.orders["characters"][name][index]
+
+    def place_distance(self, name: str, label: str) -> np.ndarray:
+        """Return the pelvis's horizontal distance to the nearest object labelled ``label``, (T,) metres.
+
+        Raises
+        ------
+        KeyError
+            No object of the scene has that label.
+        """
+        boxes = [obj.bounds for obj in self.objects if obj.label == label]
+        if not boxes:
+            raise KeyError(f"no scene object labelled {label!r}")
+        xy = self.pelvis(name)[:, :2]
+        distances = []
+        for box in boxes:
+            outside = np.maximum(np.maximum(box[0, :2] - xy, xy - box[1, :2]), 0.0)
+            distances.append(np.linalg.norm(outside, axis=1))
+        return np.min(distances, axis=0)
+
+
+def read_composed(stage: Usd.Stage, seed: int, body_parameters: dict) -> ComposedShot:
+    """Return a ComposedShot of a composed stage whose orders, cast and motion are built.
+
+    Parameters
+    ----------
+    stage : Usd.Stage
+    seed : int
+        The shot's seed (bodies are rebuilt from it, as ``crafter-stage check`` does).
+    body_parameters : dict
+        ``pipeline.cast.module.user_body_parameters(shot)``.
+    """
+    from pipeline.body.kinematics import forward_kinematics
+    from pipeline.metrics.stage import stage_bodies
+    from pipeline.plot.module import read_orders
+    from pipeline.scene.load import object_table
+    from pipeline.usdio.skel import read_animation
+
+    bodies = stage_bodies(stage, seed, body_parameters)
+    world, frames = {}, {}
+    for name, body in bodies.items():
+        rotations, root, times = read_animation(stage, name)
+        world[name] = forward_kinematics(body, rotations, root)
+        frames[name] = times
+    return ComposedShot(stage, read_orders(stage), object_table(stage), bodies, world, frames)
+
+
+def read_shot(path: Path | str) -> ComposedShot:
+    """Return the ComposedShot of a built shot file (``crafter-stage build`` done)."""
+    from pipeline.cast.module import user_body_parameters
+    from pipeline.shot import Shot
+    from pipeline.usdio.open import open_stage
+
+    shot = Shot(Path(path))
+    return read_composed(open_stage(shot.path), shot.params.seed, user_body_parameters(shot))
+
+
+def starts_at(shot: ComposedShot, name: str, label: str, radius_m: float = NEAR_M) -> Finding:
+    """Return whether ``name`` is within ``radius_m`` of ``label`` at its first frame."""
+    distance = float(shot.place_distance(name, label)[0])
+    return Finding(distance <= radius_m, round(distance, 3),
+                   f"{name} at frame {shot.frames[name][0]:g}: {distance:.2f} m from {label} (<= {radius_m} m)")
+
+
+def ends_at(shot: ComposedShot, name: str, label: str, radius_m: float = NEAR_M) -> Finding:
+    """Return whether ``name`` is within ``radius_m`` of ``label``, or hidden, at its last frame."""
+    distance = float(shot.place_distance(name, label)[-1])
+    last = float(shot.frames[name][-1])
+    prim = shot.stage.GetPrimAtPath(f"/Shot/Cast/{name}")
+    hidden = bool(prim) and UsdGeom.Imageable(prim).ComputeVisibility(Usd.TimeCode(last)) == UsdGeom.Tokens.invisible
+    return Finding(distance <= radius_m or hidden, round(distance, 3),
+                   f"{name} at frame {last:g}: {distance:.2f} m from {label} (<= {radius_m} m)"
+                   + (", hidden" if hidden else ""))
+
+
+def stays_at(shot: ComposedShot, name: str, label: str, radius_m: float = NEAR_M) -> Finding:
+    """Return whether ``name`` never leaves ``radius_m`` of ``label`` over the whole shot."""
+    distances = shot.place_distance(name, label)
+    worst = int(np.argmax(distances))
+    return Finding(bool(distances[worst] <= radius_m), round(float(distances[worst]), 3),
+                   f"{name}: farthest {distances[worst]:.2f} m from {label} at frame "
+                   f"{shot.frames[name][worst]:g} (<= {radius_m} m every frame)")
+
+
+def visits_in_order(shot: ComposedShot, name: str, labels: list[str], radius_m: float = NEAR_M) -> Finding:
+    """Return whether ``name`` comes within ``radius_m`` of each label, in the order given."""
+    row, reached = 0, []
+    for label in labels:
+        near = np.flatnonzero(shot.place_distance(name, label)[row:] <= radius_m)
+        if not len(near):
+            return Finding(False, label, f"{name} never comes within {radius_m} m of {label} "
+                           f"after visiting {reached or 'nothing'}")
+        row += int(near[0])
+        reached.append(f"{label}@{shot.frames[name][row]:g}")
+    return Finding(True, None, f"{name} visits {', '.join(reached)} in order")
+
+
+def walk_detour(shot: ComposedShot, name: str, until_frame: float, limit_m: float = DETOUR_M) -> Finding:
+    """Return how much farther than the straight line ``name`` walks from frame 0 to ``until_frame``.
+
+    The pelvis path is sampled every ``PATH_SAMPLE_S`` seconds (hip sway is not walking).
+    """
+    step = max(1, int(round(PATH_SAMPLE_S * shot.stage.GetTimeCodesPerSecond())))
+    end = shot.row(name, until_frame)
+    xy = shot.pelvis(name)[: end + 1, :2]
+    samples = np.vstack([xy[::step], xy[-1:]])
+    walked = float(np.linalg.norm(np.diff(samples, axis=0), axis=1).sum())
+    straight = float(np.linalg.norm(xy[-1] - xy[0]))
+    extra = walked - straight
+    return Finding(extra <= limit_m, round(extra, 3),
+                   f"{name} walks {walked:.2f} m for a straight {straight:.2f} m by frame {until_frame:g} "
+                   f"(+{extra:.2f} m, <= {limit_m} m)")
+
+
+def partner_order(shot: ComposedShot, name: str, index: int, partner: str) -> int | None:
+    """Return the index of ``partner``'s interact order with ``name`` that overlaps ``name``/``index``."""
+    order = shot.order(name, index)
+    return next((i for i, row in enumerate(shot.orders["characters"][partner])
+                 if row["kind"] == "interact" and row["partner"] == name
+                 and row["endFrame"] >= order["startFrame"] and row["startFrame"] <= order["endFrame"]), None)
+
+
+def _interaction_rows(shot: ComposedShot, actor: str, receiver: str, index: int) -> tuple[int, int, int, int]:
+    """Return (actor first, actor last, receiver first, receiver last) rows of an interaction's overlap."""
+    order = shot.order(actor, index)
+    other = partner_order(shot, actor, index, receiver)
+    partner = order if other is None else shot.order(receiver, other)
+    first, last = max(order["startFrame"], partner["startFrame"]), min(order["endFrame"], partner["endFrame"])
+    return shot.row(actor, first), shot.row(actor, last), shot.row(receiver, first), shot.row(receiver, last)
+
+
+def closest_reach_m(shot: ComposedShot, actor: str, receiver: str, index: int, effectors: tuple[str, ...],
+                    targets: tuple[str, ...]) -> float:
+    """Return the least distance from any of the actor's effector joints to any of the receiver's
+    target joints during the actor's interact order ``index`` (overlapping the receiver's), metres."""
+    a0, a1, r0, r1 = _interaction_rows(shot, actor, receiver, index)
+    frames = min(a1 - a0, r1 - r0) + 1
+    ends = np.stack([shot.joint(actor, joint)[a0:a0 + frames] for joint in effectors], axis=1)  # (F, E, 3)
+    aims = np.stack([shot.joint(receiver, joint)[r0:r0 + frames] for joint in targets], axis=1)  # (F, A, 3)
+    return float(np.linalg.norm(ends[:, :, None] - aims[:, None], axis=-1).min())
+
+
+def reaches(shot: ComposedShot, actor: str, receiver: str, index: int, action: str) -> Finding:
+    """Return whether the actor reaches the receiver in a one-way interaction, and not the reverse.
+
+    Passes when the actor's effectors (``REACH[action]``) come within the contact distance of the
+    receiver's targets during the actor's interact order ``index``, and nearer than the receiver's
+    effectors come to the actor's targets (the reverse of "Jack slaps Amy" is "Amy slaps Jack").
+    """
+    if action not in REACH:
+        return Finding(False, None, f"no reach rule for {action!r} (known: {', '.join(sorted(REACH))})")
+    effectors, targets, contact_m = REACH[action]
+    forward = closest_reach_m(shot, actor, receiver, index, effectors, targets)
+    partner_index = partner_order(shot, actor, index, receiver)
+    backward = (closest_reach_m(shot, receiver, actor, partner_index, effectors, targets)
+                if partner_index is not None else float("inf"))
+    passed = forward <= contact_m and forward < backward
+    return Finding(passed, round(forward, 3),
+                   f"{action}: {actor}'s {'/'.join(effectors)} come {forward:.2f} m from {receiver}'s "
+                   f"{'/'.join(targets)} (<= {contact_m} m), the reverse {backward:.2f} m")
+
+
+def played_interaction(shot: ComposedShot, name: str, index: int) -> str | None:
+    """Return the library interaction the motion played for an order (``crafter:interaction``), or None."""
+    prim = shot.stage.GetPrimAtPath(f"/Shot/Orders/{name}/Order_{index:02d}")
+    attribute = prim.GetAttribute("crafter:interaction") if prim else None
+    return (attribute.Get() or None) if attribute else None
+
+
+def matched_interaction(shot: ComposedShot, name: str, index: int, action: str) -> Finding:
+    """Return whether the motion played ``action`` for an interact order."""
+    played = played_interaction(shot, name, index)
+    return Finding(played == action, played, f"{name}/Order_{index:02d} plays {played!r} (expected {action!r})")
+
+
+def starts_after(shot: ComposedShot, name: str, index: int, other: str, other_index: int) -> Finding:
+    """Return whether order ``name``/``index`` starts after ``other``/``other_index`` has ended."""
+    start, end = shot.order(name, index)["startFrame"], shot.order(other, other_index)["endFrame"]
+    return Finding(start > end, start, f"{name}/Order_{index:02d} starts at {start}, "
+                   f"{other}/Order_{other_index:02d} ends at {end}")

@@ -1,0 +1,100 @@
+"""Stage fidelity questions on hand-made joint tracks: the right motion passes, the reverse fails.
+
+No build: a ComposedShot is assembled from straight-line joint tracks (two joints per hip so the
+pelvis is their midpoint), a door and a window box, and orders rows with frames.
+"""
+
+import numpy as np
+from pxr import Usd
+
+from pipeline.metrics import fidelity
+from pipeline.scene.grid import ObjectInfo
+
+JOINTS = ("Hips", "LeftUpLeg", "RightUpLeg", "Spine2", "Head", "LeftHand", "RightHand")
+FRAMES = 60
+
+
+class Body:
+    """The one thing the questions ask of a body: where a joint is in the joint list."""
+
+    def joint_index(self, name):
+        return JOINTS.index(name)
+
+
+def track(start_xy, end_xy, hand_reach=None):
+    """Return (T, J, 4, 4) world transforms of a body walking start -> end, arms at its sides;
+    ``hand_reach`` (3,) puts its right hand there in the last 10 frames."""
+    world = np.tile(np.eye(4), (FRAMES, len(JOINTS), 1, 1))
+    xy = np.linspace(start_xy, end_xy, FRAMES)
+    heights = {"Hips": 1.0, "LeftUpLeg": 0.95, "RightUpLeg": 0.95, "Spine2": 1.3, "Head": 1.6,
+               "LeftHand": 0.8, "RightHand": 0.8}
+    for j, name in enumerate(JOINTS):
+        world[:, j, :2, 3] = xy
+        world[:, j, 2, 3] = heights[name]
+    if hand_reach is not None:
+        world[-10:, JOINTS.index("RightHand"), :3, 3] = hand_reach
+    return world
+
+
+def shot(world, orders):
+    stage = Usd.Stage.CreateInMemory()
+    stage.SetTimeCodesPerSecond(30)
+    objects = [ObjectInfo("Door", "door", "/Shot/Scene/Door", np.array([[2.9, -2.0, 0.0], [3.0, -1.1, 2.0]])),
+               ObjectInfo("Window", "window", "/Shot/Scene/Window", np.array([[-3.0, 0.0, 0.9], [-2.9, 1.2, 2.1]]))]
+    return fidelity.ComposedShot(stage, {"characters": orders}, objects, {name: Body() for name in world}, world,
+                                 {name: np.arange(FRAMES, dtype=float) for name in world})
+
+
+def interact(partner):
+    return {"kind": "interact", "partner": partner, "target": None, "startFrame": 40, "endFrame": FRAMES - 1}
+
+
+def slap_shot(slapper):
+    """Jack at x=0, Amy at x=0.8 facing each other; ``slapper``'s right hand reaches the other's head."""
+    jack_head, amy_head = np.array([0.0, 0.0, 1.6]), np.array([0.8, 0.0, 1.6])
+    world = {"Jack": track((0.0, 0.0), (0.0, 0.0), amy_head + [-0.1, 0, 0] if slapper == "Jack" else None),
+             "Amy": track((0.8, 0.0), (0.8, 0.0), jack_head + [0.1, 0, 0] if slapper == "Amy" else None)}
+    return shot(world, {"Jack": [{"kind": "start"}, interact("Amy")], "Amy": [{"kind": "start"}, interact("Jack")]})
+
+
+def test_slap_by_the_actor_passes_and_the_reverse_fails():
+    assert fidelity.reaches(slap_shot("Jack"), "Jack", "Amy", 1, "slap").passed
+    reverse = fidelity.reaches(slap_shot("Amy"), "Jack", "Amy", 1, "slap")
+    assert not reverse.passed and "the reverse 0.10 m" in reverse.detail
+
+
+def test_entrance_starts_by_the_door():
+    walks_in = shot({"Amy": track((2.4, -1.5), (0.0, 1.5))}, {"Amy": []})
+    walks_to_door = shot({"Amy": track((0.0, 1.5), (2.4, -1.5))}, {"Amy": []})
+    assert fidelity.starts_at(walks_in, "Amy", "door").passed
+    assert not fidelity.starts_at(walks_to_door, "Amy", "door").passed
+    assert fidelity.ends_at(walks_to_door, "Amy", "door").passed
+    assert fidelity.visits_in_order(walks_in, "Amy", ["door", "window"]).passed is False
+    assert fidelity.visits_in_order(walks_to_door, "Amy", ["door"]).passed
+
+
+def test_stays_by_the_window_every_frame():
+    stays = shot({"Jack": track((-2.5, 0.6), (-2.2, 0.4))}, {"Jack": []})
+    wanders = shot({"Jack": track((-2.5, 0.6), (0.0, 0.0))}, {"Jack": []})
+    assert fidelity.stays_at(stays, "Jack", "window").passed
+    finding = fidelity.stays_at(wanders, "Jack", "window")
+    assert not finding.passed and finding.measured > 1.2
+
+
+def test_detour_counts_the_walk_beyond_the_straight_line():
+    world = track((0.0, 0.0), (3.0, 0.0))
+    straight = shot({"Jack": world}, {"Jack": []})
+    assert fidelity.walk_detour(straight, "Jack", FRAMES - 1).measured < 0.05
+    there_and_back = np.concatenate([track((0.0, 0.0), (3.0, 0.0))[::2], track((3.0, 0.0), (0.0, 0.5))[::2]])
+    detour = shot({"Jack": there_and_back}, {"Jack": []})
+    finding = fidelity.walk_detour(detour, "Jack", FRAMES - 1)
+    assert not finding.passed and finding.measured > 2.0
+
+
+def test_reply_must_start_after_the_act_it_answers():
+    orders = {"Amy": [{"kind": "interact", "startFrame": 10, "endFrame": 30}],
+              "Jack": [{"kind": "interact", "startFrame": 31, "endFrame": 50},
+                       {"kind": "interact", "startFrame": 20, "endFrame": 40}]}
+    composed = shot({"Amy": track((0, 0), (0, 0)), "Jack": track((1, 0), (1, 0))}, orders)
+    assert fidelity.starts_after(composed, "Jack", 0, "Amy", 0).passed
+    assert not fidelity.starts_after(composed, "Jack", 1, "Amy", 0).passed
