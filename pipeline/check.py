@@ -91,13 +91,13 @@ def check_orders(stage: Usd.Stage) -> list[str]:
 def check_motion(shot: Shot, stage: Usd.Stage, result: CheckResult, sheet: Path | None,
                  thresholds: dict | None) -> list[str]:
     """Measure FS/FP/HSP/HHP, sit success and goals on the composed animation; return breaches."""
-    from pipeline.cast.module import user_body_parameters
     from pipeline.metrics.report import shot_metrics, threshold_breaches
-    from pipeline.metrics.stage import stage_bodies, stage_motions
+    from pipeline.metrics.stage import stage_motions
     from pipeline.scene.load import load_scene_grid
+    from pipeline.usdio.skel import read_bodies
 
     scene = load_scene_grid(stage)
-    bodies = stage_bodies(stage, shot.params.seed, user_body_parameters(shot))
+    bodies = read_bodies(stage)
     motions = stage_motions(stage, bodies)
     report = shot_metrics(motions, bodies, scene)
     result.facts.update(report)

@@ -4,7 +4,8 @@ The graph knows the interface (:class:`Module`, :class:`BuildContext`, :class:`O
 the modules: the list of modules lives in ``pipeline.modules``, and callers pass it in.
 
 Each module declares the modules it reads and the shot parameters it depends on; its
-inputs hash (input layers' SHA-256 + parameters + module version + seed) is recorded in
+inputs hash (input layers' and the user's sublayers' SHA-256 + parameters + module version
++ seed) is recorded in
 its layer's ``customLayerData["crafter"]`` together with the SHA-256 of every other file
 it wrote. A rebuild skips a module whose hash and files are unchanged. Files are written
 atomically, the module's own layer last, so an interrupted build leaves either the old
@@ -50,7 +51,8 @@ class Output:
 class BuildContext:
     """What a module may read: its parameters, its input layers, and its own folder.
 
-    ``input_strengths`` holds each input module's place in the layer stack (higher is stronger).
+    ``input_strengths`` holds each input module's place in the layer stack (higher is stronger);
+    ``user_layers`` are the shot's own sublayers (strongest first), composed over the inputs.
     """
 
     shot: Shot
@@ -58,6 +60,7 @@ class BuildContext:
     params: dict
     input_layers: dict[str, Path]
     input_strengths: dict[str, int]
+    user_layers: list[Path]
 
     @property
     def layers_dir(self) -> Path:
@@ -68,26 +71,31 @@ class BuildContext:
         return seeded_rng(self.shot.params.seed, self.module.name, *keys)
 
     def input_stage(self, *names: str) -> Usd.Stage:
-        """Return a stage composing the named input layers (strongest first as given)."""
-        root = Sdf.Layer.CreateAnonymous(".usda")
-        # The shot's time rate: at USD's default (24) the inputs' 30 fps samples would be rescaled.
-        root.timeCodesPerSecond = root.framesPerSecond = self.shot.params.fps
+        """Return a stage composing the user's sublayers over the named input layers (strongest first as given)."""
+        root = self._root()
         for name in names:
             root.subLayerPaths.append(str(self.input_layers[name]))
         return Usd.Stage.Open(root)
 
     def composed_inputs(self) -> Usd.Stage:
         """Return a stage of every input layer stacked as in the shot: strongest first, each
-        module's sublayers (motion's timelines) just above its own layer."""
-        root = Sdf.Layer.CreateAnonymous(".usda")
-        # The shot's time rate: a root at USD's default 24 would rescale the 30 fps timelines.
-        root.timeCodesPerSecond = root.framesPerSecond = self.shot.params.fps
+        module's sublayers (motion's timelines) just above its own layer, the user's sublayers
+        over them all."""
+        root = self._root()
         for name in sorted(self.input_layers, key=lambda n: -self.input_strengths[n]):
             path = self.input_layers[name]
             for relative in (read_record(path) or {}).get("sublayers", []):
                 root.subLayerPaths.append(str(self.layers_dir / relative))
             root.subLayerPaths.append(str(path))
         return Usd.Stage.Open(root)
+
+    def _root(self) -> Sdf.Layer:
+        root = Sdf.Layer.CreateAnonymous(".usda")
+        # The shot's time rate: at USD's default (24) the inputs' 30 fps samples would be rescaled.
+        root.timeCodesPerSecond = root.framesPerSecond = self.shot.params.fps
+        for path in self.user_layers:
+            root.subLayerPaths.append(str(path))
+        return root
 
 
 @dataclass(frozen=True)
@@ -118,9 +126,10 @@ class Report:
                 "inputs_hash": self.inputs_hash, "seconds": round(self.seconds, 3)}
 
 
-def _inputs_hash(module: Module, params: dict, seed: int, inputs: dict[str, Path]) -> str:
+def _inputs_hash(module: Module, params: dict, seed: int, inputs: dict[str, Path], user_layers: list[Path]) -> str:
     record = {"module": module.name, "version": module.version, "params": params, "seed": seed,
-              "inputs": {name: file_sha256(path) for name, path in sorted(inputs.items())}}
+              "inputs": {name: file_sha256(path) for name, path in sorted(inputs.items())},
+              "user_layers": [file_sha256(path) for path in user_layers]}
     return hashlib.sha256(json.dumps(record, sort_keys=True, default=str).encode()).hexdigest()
 
 
@@ -187,6 +196,7 @@ def build(shot: Shot, modules: dict[str, Module], only: list[str] | None = None,
     if shot.layers_dir.exists():
         remove_stale_temps(shot.layers_dir)
     reports = []
+    user_layers = shot.user_layers
     for module in modules.values():
         if only and module.name not in only:
             continue
@@ -198,7 +208,9 @@ def build(shot: Shot, modules: dict[str, Module], only: list[str] | None = None,
                                    f"built yet; run `crafter-stage build` without --only", str(shot.path))
             inputs[name] = path
         params = module.params(shot)
-        inputs_hash = _inputs_hash(module, params, shot.params.seed, inputs)
+        # A module that reads no layer (the scene) has nothing for the user's layers to go over.
+        users = user_layers if inputs else []
+        inputs_hash = _inputs_hash(module, params, shot.params.seed, inputs, users)
         path = shot.layers_dir / module.layer
         if on_event:
             on_event("start", module, None)
@@ -207,7 +219,7 @@ def build(shot: Shot, modules: dict[str, Module], only: list[str] | None = None,
             status = "skipped"
         else:
             strengths = {name: modules[name].strength for name in inputs}
-            _run(module, BuildContext(shot, module, params, inputs, strengths), inputs_hash)
+            _run(module, BuildContext(shot, module, params, inputs, strengths, users), inputs_hash)
             status = "built"
         report = Report(module.name, path, status, inputs_hash, time.perf_counter() - started)
         reports.append(report)

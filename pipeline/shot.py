@@ -88,6 +88,25 @@ class Shot:
         """The folder of generated layers, ``<shot>.layers/`` beside the root layer."""
         return self.path.with_name(self.path.stem + ".layers")
 
+    def _user_sublayers(self) -> list[str]:
+        layers_dir = self.layers_dir.name + "/"
+        return [p for p in self.layer.subLayerPaths if not p.lstrip("./").startswith(layers_dir)]
+
+    @property
+    def user_layers(self) -> list[Path]:
+        """The sublayers the user added (outside ``<shot>.layers/``), strongest first, as absolute paths.
+
+        Modules read them over their input layers, so an edit a user makes over the cast
+        (a rest pose, a swapped body) flows downstream.
+        """
+        found = []
+        for entry in self._user_sublayers():
+            path = (self.path.parent / entry).resolve()
+            if not path.is_file():
+                raise ShotError(f"the sublayer {entry} does not exist", str(self.path))
+            found.append(path)
+        return found
+
     def _read_params(self, spec: Sdf.PrimSpec) -> ShotParams:
         def value(name, default=None):
             attribute = spec.attributes.get(f"crafter:{name}")
@@ -147,8 +166,7 @@ class Shot:
         Sublayers the user added (outside ``<shot>.layers/``) stay first, in their order.
         Returns True when the root layer changed (and was saved atomically).
         """
-        layers_dir = self.layers_dir.name + "/"
-        user = [p for p in self.layer.subLayerPaths if not p.lstrip("./").startswith(layers_dir)]
+        user = self._user_sublayers()
         managed = ["./" + os.path.relpath(p, self.path.parent) for p in managed_layers]
         wanted = user + managed
         changed = list(self.layer.subLayerPaths) != wanted

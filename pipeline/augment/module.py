@@ -20,19 +20,16 @@ BASE_INPUTS = ("scene", "orders", "cast", "motion")
 
 def augment_params(shot: Shot) -> dict:
     """Return the shot parameters the augmentation modules depend on."""
-    from pipeline.cast.module import user_body_parameters
-
-    return {"fps": shot.params.fps, "body_parameters": user_body_parameters(shot)}
+    return {"fps": shot.params.fps}
 
 
 def _read(context: BuildContext):
     """The composed stage of the module's inputs (with motion's timelines), its timelines and bodies."""
-    from pipeline.cast.module import user_body_parameters
-    from pipeline.metrics.stage import stage_bodies
+    from pipeline.usdio.skel import read_bodies
 
     stage = context.composed_inputs()
     timelines = read_timelines(stage)
-    bodies = stage_bodies(stage, context.shot.params.seed, user_body_parameters(context.shot))
+    bodies = read_bodies(stage)
     return stage, timelines, bodies
 
 

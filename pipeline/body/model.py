@@ -26,7 +26,8 @@ def sanitize_joint_name(name: str) -> str:
     return name.replace(".", "_").replace("-", "_").replace(":", "_")
 
 
-def _frozen(array, dtype):
+def frozen_array(array, dtype):
+    """Return a C-contiguous read-only copy of ``array`` as ``dtype``."""
     array = np.ascontiguousarray(array, dtype=dtype)
     array.flags.writeable = False
     return array
@@ -276,22 +277,22 @@ def _build_body(gender: float, seed: int, params_json: str) -> BodyModel:
         lift_m=float(lift[2]),
         joint_names=names,
         joint_tokens=tuple(sanitize_joint_name(n) for n in names),
-        parents=_frozen(parents, np.int32),
-        bind_transforms=_frozen(bind, np.float64),
-        rest_local_transforms=_frozen(local, np.float64),
-        rest_local_rotations=_frozen(matrix_to_quat(local[:, :3, :3]), np.float64),
-        rest_local_translations=_frozen(local[:, :3, 3], np.float64),
-        rest_vertices=_frozen(vertices, np.float32),
-        faces=_frozen(faces, np.int32),
-        skin_indices=_frozen(skin_indices, np.int32),
-        skin_weights=_frozen(skin_weights, np.float32),
-        proxy_vertices=_frozen(proxy_out["rest_vertices"][0].numpy() + lift, np.float32),
-        proxy_faces=_frozen(proxy_faces, np.int32),
-        proxy_skin_indices=_frozen(proxy_indices, np.int32),
-        proxy_skin_weights=_frozen(proxy_weights, np.float32),
+        parents=frozen_array(parents, np.int32),
+        bind_transforms=frozen_array(bind, np.float64),
+        rest_local_transforms=frozen_array(local, np.float64),
+        rest_local_rotations=frozen_array(matrix_to_quat(local[:, :3, :3]), np.float64),
+        rest_local_translations=frozen_array(local[:, :3, 3], np.float64),
+        rest_vertices=frozen_array(vertices, np.float32),
+        faces=frozen_array(faces, np.int32),
+        skin_indices=frozen_array(skin_indices, np.int32),
+        skin_weights=frozen_array(skin_weights, np.float32),
+        proxy_vertices=frozen_array(proxy_out["rest_vertices"][0].numpy() + lift, np.float32),
+        proxy_faces=frozen_array(proxy_faces, np.int32),
+        proxy_skin_indices=frozen_array(proxy_indices, np.int32),
+        proxy_skin_weights=frozen_array(proxy_weights, np.float32),
         marker_names=tuple(MARKER_NAMES),
-        marker_vertices=_frozen(markers, np.int32),
-        face_regions=_frozen(regions, np.int8),
+        marker_vertices=frozen_array(markers, np.int32),
+        face_regions=frozen_array(regions, np.int8),
     )
 
 

@@ -19,9 +19,7 @@ SOURCES = ("scene", "orders", "cast", "motion", "sync", "collision", "hands")
 
 def camera_params(shot: Shot) -> dict:
     """Return the shot parameters the cameras depend on."""
-    from pipeline.cast.module import user_body_parameters
-
-    return {"fps": shot.params.fps, "body_parameters": user_body_parameters(shot)}
+    return {"fps": shot.params.fps}
 
 
 def build_camera(context: BuildContext) -> Output:
@@ -29,7 +27,7 @@ def build_camera(context: BuildContext) -> Output:
     from pipeline.camera.coverage import plan_coverage
     from pipeline.camera.layer import TRACKS_LAYER, coverage_layers
     from pipeline.camera.subjects import read_subjects
-    from pipeline.metrics.stage import stage_bodies
+    from pipeline.usdio.skel import read_bodies
     from pipeline.plot.module import read_orders
     from pipeline.scene.load import load_scene_grid
 
@@ -37,7 +35,7 @@ def build_camera(context: BuildContext) -> Output:
     fps = context.params["fps"]
     characters = read_orders(stage)["characters"]
     last_order = max([row["endFrame"] for rows in characters.values() for row in rows] + [0])
-    bodies = stage_bodies(stage, context.shot.params.seed, context.params["body_parameters"])
+    bodies = read_bodies(stage)
     subjects = read_subjects(stage, bodies, last_order + 1)
     frames = max([last_order + 1] + [len(s.head) for s in subjects.values()])
     coverage = plan_coverage(characters, subjects, load_scene_grid(stage).sdf, fps, frames)

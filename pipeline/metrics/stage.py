@@ -14,15 +14,6 @@ from pipeline.motion.types import Motion
 from pipeline.usdio.skel import read_animation
 
 
-def stage_bodies(stage: Usd.Stage, seed: int, body_parameters: dict) -> dict:
-    """Return ``{character: BodyModel}`` for the characters in the composed orders."""
-    from pipeline.cast.build import cast_characters
-
-    orders = stage.GetPrimAtPath("/Shot/Orders")
-    genders = {prim.GetName(): prim.GetAttribute("crafter:gender").Get() for prim in orders.GetChildren()}
-    return {character.name: character.body for character in cast_characters(genders, seed, body_parameters)}
-
-
 def stage_motions(stage: Usd.Stage, bodies: dict) -> dict:
     """Return ``{character: Motion}`` sampled at every authored frame of the composed stage."""
     fps = stage.GetTimeCodesPerSecond()

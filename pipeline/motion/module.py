@@ -215,17 +215,13 @@ def _order_frames_layer(order_frames: dict, checks: dict) -> Sdf.Layer:
 
 def build_motion_module(context: BuildContext) -> Output:
     """Graph entry: animate the cast from the orders in the scene (``motion.usda`` + timelines)."""
-    from pipeline.cast.build import cast_characters
-    from pipeline.cast.module import user_body_parameters
+    from pipeline.usdio.skel import read_bodies
     from pipeline.scene.load import load_scene_grid
 
     stage = context.input_stage("cast", "orders", "scene")
     scene = load_scene_grid(stage)
     orders = _orders_with_targets(stage, scene)
-    genders = {prim.GetName(): prim.GetAttribute("crafter:gender").Get()
-               for prim in stage.GetPrimAtPath("/Shot/Orders").GetChildren()}
-    bodies = {c.name: c.body for c in cast_characters(genders, context.shot.params.seed,
-                                                      user_body_parameters(context.shot))}
+    bodies = read_bodies(stage)
     built = build_motion(orders, bodies, scene, context.shot.params.fps,
                          lambda name, index: context.rng(name, index), context.layers_dir)
     return Output(layer=_order_frames_layer(built.order_frames, built.checks), sublayers=built.layers,
@@ -238,9 +234,7 @@ def _json_number(value):
 
 def motion_params(shot: Shot) -> dict:
     """Return the shot parameters the motion depends on."""
-    from pipeline.cast.module import user_body_parameters
-
-    return {"fps": shot.params.fps, "body_parameters": user_body_parameters(shot)}
+    return {"fps": shot.params.fps}
 
 
 MOTION = Module(name="motion", version="5", layer="motion.usda", strength=50,

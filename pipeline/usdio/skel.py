@@ -15,6 +15,8 @@ they are transposed on the way in and out. Quaternions: ours are (w, x, y, z),
 import numpy as np
 from pxr import Gf, Sdf, Usd, UsdGeom, UsdShade, UsdSkel, Vt
 
+from pipeline.body.model import BodyModel, frozen_array
+from pipeline.body.quaternion import matrix_to_quat
 from pipeline.body.regions import REGION_NAMES
 from pipeline.errors import CastError
 
@@ -243,3 +245,104 @@ def read_animation(stage, character_name):
     translations = np.stack([np.array(animation.GetTranslationsAttr().Get(code), dtype=np.float32) for code in codes])
     times = np.array(sample_times if sample_times else [np.nan], dtype=np.float64)
     return rotations[:, order], translations[:, order[0]], times
+
+
+def _array(attribute, dtype, where):
+    value = attribute.Get() if attribute else None
+    if value is None:
+        raise CastError(f"{attribute.GetName() if attribute else 'an attribute'} is not authored", where=where)
+    return np.asarray(value, dtype=dtype)
+
+
+def _read_skinning(prim):
+    binding = UsdSkel.BindingAPI(prim)
+    indices, weights = binding.GetJointIndicesPrimvar(), binding.GetJointWeightsPrimvar()
+    where = str(prim.GetPath())
+    size = indices.GetElementSize()
+    return (_array(indices.GetAttr(), np.int32, where).reshape(-1, size),
+            _array(weights.GetAttr(), np.float32, where).reshape(-1, size))
+
+
+def _read_mesh(stage, path):
+    mesh = UsdGeom.Mesh(stage.GetPrimAtPath(path))
+    if not mesh:
+        raise CastError("no Mesh here", where=path)
+    return (_array(mesh.GetPointsAttr(), np.float32, path),
+            _array(mesh.GetFaceVertexIndicesAttr(), np.int32, path).reshape(-1, 3), mesh.GetPrim())
+
+
+def read_body(stage, character_name):
+    """Return the body a character has on the composed ``stage``, as :func:`write_character` authors it.
+
+    What is read is what composes, so an edit made in or over the cast (a rest pose, a
+    swapped body) is the body the modules animate. A body written by ``write_character``
+    reads back with bit-identical arrays.
+
+    Parameters
+    ----------
+    stage : Usd.Stage
+    character_name : str
+        Name under ``/Shot/Cast``.
+
+    Returns
+    -------
+    BodyModel
+        ``phenotype`` holds the authored gender, height, weight, muscle and age; ``lift_m`` is 0
+        (the body is read in the shot's frame, its rest soles where the cast put them);
+        ``marker_vertices`` are the body vertices nearest the ``Markers`` points.
+    """
+    root_path = f"{CAST_PATH}/{character_name}"
+    prim = stage.GetPrimAtPath(root_path)
+    if not prim:
+        raise CastError("the character is not in the cast", where=root_path)
+    skeleton = UsdSkel.Skeleton(stage.GetPrimAtPath(f"{root_path}/Skel"))
+    if not skeleton:
+        raise CastError("no Skeleton here", where=f"{root_path}/Skel")
+    where = str(skeleton.GetPath())
+    joint_paths = [str(joint) for joint in skeleton.GetJointsAttr().Get()]
+    parents = np.array([joint_paths.index(path.rpartition("/")[0]) if "/" in path else -1 for path in joint_paths],
+                       dtype=np.int32)
+    bind = np.swapaxes(_array(skeleton.GetBindTransformsAttr(), np.float64, where), -1, -2)
+    local = np.swapaxes(_array(skeleton.GetRestTransformsAttr(), np.float64, where), -1, -2)
+    vertices, faces, body_prim = _read_mesh(stage, f"{root_path}/Body")
+    skin_indices, skin_weights = _read_skinning(body_prim)
+    proxy_vertices, proxy_faces, proxy_prim = _read_mesh(stage, f"{root_path}/Proxy")
+    proxy_indices, proxy_weights = _read_skinning(proxy_prim)
+    markers = UsdGeom.Points(stage.GetPrimAtPath(f"{root_path}/Markers"))
+    marker_points = _array(markers.GetPointsAttr(), np.float32, f"{root_path}/Markers")
+    marker_vertices = np.array([np.argmin(np.sum((vertices - point) ** 2, axis=1)) for point in marker_points],
+                               dtype=np.int32)
+    regions = np.zeros(len(faces), dtype=np.int8)
+    for subset in UsdGeom.Subset.GetAllGeomSubsets(UsdGeom.Imageable(body_prim)):
+        if subset.GetPrim().GetName() in REGION_NAMES:
+            regions[np.asarray(subset.GetIndicesAttr().Get(), dtype=np.int64)] = REGION_NAMES.index(subset.GetPrim().GetName())
+    gender = 1.0 if prim.GetAttribute("crafter:gender").Get() == "female" else 0.0
+    phenotype = {"gender": gender}
+    for key in ("age", "muscle", "weight", "height"):
+        attribute = prim.GetAttribute(f"crafter:{key}")
+        if attribute and attribute.Get() is not None:
+            phenotype[key] = float(attribute.Get())
+    frozen = frozen_array
+    return BodyModel(
+        gender=gender, seed=int(prim.GetAttribute("crafter:seed").Get() or 0), phenotype=phenotype,
+        height_m=float(vertices[:, 2].max()), lift_m=0.0,
+        joint_names=tuple(str(name) for name in skeleton.GetJointNamesAttr().Get()),
+        joint_tokens=tuple(path.rpartition("/")[2] for path in joint_paths),
+        parents=frozen(parents, np.int32), bind_transforms=frozen(bind, np.float64),
+        rest_local_transforms=frozen(local, np.float64),
+        rest_local_rotations=frozen(matrix_to_quat(local[:, :3, :3]), np.float64),
+        rest_local_translations=frozen(local[:, :3, 3], np.float64),
+        rest_vertices=frozen(vertices, np.float32), faces=frozen(faces, np.int32),
+        skin_indices=frozen(skin_indices, np.int32), skin_weights=frozen(skin_weights, np.float32),
+        proxy_vertices=frozen(proxy_vertices, np.float32), proxy_faces=frozen(proxy_faces, np.int32),
+        proxy_skin_indices=frozen(proxy_indices, np.int32), proxy_skin_weights=frozen(proxy_weights, np.float32),
+        marker_names=tuple(str(name) for name in markers.GetPrim().GetAttribute("crafter:markerNames").Get()),
+        marker_vertices=frozen(marker_vertices, np.int32), face_regions=frozen(regions, np.int8))
+
+
+def read_bodies(stage):
+    """Return ``{character: BodyModel}`` for the characters in the composed orders, each read
+    from the composed cast by :func:`read_body` (so edits in or over ``cast.usda`` are the
+    bodies that modules animate and metrics measure)."""
+    orders = stage.GetPrimAtPath("/Shot/Orders")
+    return {prim.GetName(): read_body(stage, prim.GetName()) for prim in orders.GetChildren()}

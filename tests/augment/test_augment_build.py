@@ -121,11 +121,11 @@ def test_sync_acceptance(shot):
 
 def test_hands_acceptance(shot):
     """Every interaction frame has retrieved, non-default fingers; the pose and similarity are recorded."""
-    from pipeline.metrics.stage import stage_bodies
+    from pipeline.usdio.skel import read_bodies
 
     stage = Usd.Stage.Open(str(shot))
     timelines = read_timelines(stage)
-    bodies = stage_bodies(stage, 0, {})
+    bodies = read_bodies(stage)
     for pair in interactions(timelines):
         for name, order in ((pair.a, pair.order_a), (pair.b, pair.order_b)):
             prim = stage.GetPrimAtPath(f"/Shot/Orders/{name}/Order_{order:02d}")

@@ -13,7 +13,7 @@ from pipeline.camera.lens import look_frames, xform_euler
 from pipeline.camera.placement import action_line, side_of_line
 from pipeline.camera.subjects import read_subjects
 from pipeline.cli import main
-from pipeline.metrics.stage import stage_bodies
+from pipeline.usdio.skel import read_bodies
 from pipeline.plot.module import read_orders
 from pipeline.render.sensor import camera_view, live_camera_path
 from pipeline.scene.load import load_scene_grid
@@ -32,7 +32,7 @@ class Shot:
         self.frames = int(self.stage.GetEndTimeCode()) + 1
         self.fps = self.stage.GetTimeCodesPerSecond()
         self.characters = read_orders(self.stage)["characters"]
-        self.subjects = read_subjects(self.stage, stage_bodies(self.stage, 0, {}), self.frames)
+        self.subjects = read_subjects(self.stage, read_bodies(self.stage), self.frames)
         self.sdf = load_scene_grid(self.stage).sdf
         self.cameras = [p for p in self.stage.GetPrimAtPath(CAMERAS_PATH).GetChildren() if p.IsA(UsdGeom.Camera)]
         self.live = [live_camera_path(self.stage, Usd.TimeCode(f)) for f in range(self.frames)]

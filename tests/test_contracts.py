@@ -1,0 +1,48 @@
+"""Layer contracts (issue #19): modules read their inputs from the layers below, nothing else."""
+import numpy as np
+from pxr import Sdf, Usd
+
+from pipeline.cast.character import Character
+from pipeline.graph import build
+from pipeline.metrics.report import shot_metrics
+from pipeline.metrics.stage import stage_motions
+from pipeline.modules import registry
+from pipeline.scene.load import load_scene_grid
+from pipeline.shot import Shot
+from pipeline.usdio.skel import read_bodies, write_character
+from tests.conftest import copy_shot
+
+
+def _metrics(shot_path):
+    stage = Usd.Stage.Open(str(shot_path))
+    bodies = read_bodies(stage)
+    return bodies, shot_metrics(stage_motions(stage, bodies), bodies, load_scene_grid(stage))
+
+
+def test_a_body_swapped_over_the_cast_is_the_body_animated(built_shots, tmp_path):
+    shot_path = copy_shot(built_shots("bedroom"), tmp_path)
+    original = read_bodies(Usd.Stage.Open(str(shot_path)))["Jack"]
+    # The user's layer over the cast: a 1.95 m Jack (longer legs), skeleton, rest pose, meshes and
+    # markers; no Anim, which would override the animation below it.
+    tall = Character.create("Jack", 0.0, original.seed, {"stature_m": 1.95})
+    layer = Sdf.Layer.CreateAnonymous(".usda")
+    write_character(layer, tall)
+    del layer.GetPrimAtPath("/Shot/Cast/Jack").nameChildren["Anim"]
+    user_path = tmp_path / "tall_jack.usda"
+    layer.Export(str(user_path))
+    shot_layer = Sdf.Layer.FindOrOpen(str(shot_path))
+    shot_layer.subLayerPaths.insert(0, "./tall_jack.usda")
+    shot_layer.Save()
+    # Before the rebuild, the new legs on the old motion: the feet go through the floor.
+    bodies, stale = _metrics(shot_path)
+    assert bodies["Jack"].height_m > original.height_m + 0.1
+    assert stale["metrics"]["FP"] > 0.005
+
+    reports = {r.module: r.status for r in build(Shot(shot_path), registry())}
+    assert reports["scene"] == "skipped"
+    assert reports["motion"] == "built"
+    _, rebuilt = _metrics(shot_path)
+    print(f"FP of the 1.95 m Jack: {stale['metrics']['FP']:.4f} on the stale motion, "
+          f"{rebuilt['metrics']['FP']:.4f} rebuilt")
+    assert rebuilt["metrics"]["FP"] <= 0.005
+    assert rebuilt["metrics"]["FS"] <= 1e-4
