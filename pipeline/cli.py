@@ -283,6 +283,55 @@ def cmd_export_anim(args) -> int:
     return 0
 
 
+def cmd_export(args) -> int:
+    from pipeline.cast.export import read_name_map
+    from pipeline.exchange.export import export_shot
+    from pipeline.shot import Shot
+
+    shot = Shot(args.shot)
+    name_map = read_name_map(Path(args.map)) if args.map else None
+    bar = None
+
+    def progress(step: str, done: int, total: int) -> None:
+        nonlocal bar
+        if args.json:
+            return
+        from tqdm import tqdm
+
+        if bar is None:
+            bar = tqdm(total=total, unit="step", file=sys.stderr, dynamic_ncols=True, desc=f"export {args.format}")
+        bar.set_postfix_str(step)
+        bar.update(done - bar.n)
+
+    try:
+        result = export_shot(shot.path, args.format, to=Path(args.to) if args.to else None, character=args.character,
+                             frames=parse_frames(args.frames), name_map=name_map, map_path=args.map or "--map",
+                             units=args.units, up=args.up, with_scene=args.with_scene, progress=progress)
+    finally:
+        if bar is not None:
+            bar.close()
+    errors = list(result.get("validation", {}).get("errors", []))
+    if args.verify:
+        from pipeline.exchange.verify import TOLERANCE_M, roundtrip
+
+        result["roundtrip"] = roundtrip(result, name_map)
+        for reader, row in result["roundtrip"].items():
+            if reader != "ok" and (row["max_error_m"] > TOLERANCE_M or not row["hierarchy_ok"]):
+                errors.append(f"re-imported by {reader}: joints off by up to {row['max_error_m'] * 1000:.3f} mm"
+                              + ("" if row["hierarchy_ok"] else ", hierarchy or names differ"))
+    if args.json:
+        _print_json(result)
+    else:
+        for error in errors:
+            print(f"error: {error}")
+        _say(f"wrote {', '.join(result['files'])} ({result['seconds']:.1f} s)")
+        for reader, row in result.get("roundtrip", {}).items():
+            if reader != "ok":
+                _say(f"  re-imported by {reader}: joints within {row['max_error_m'] * 1000:.4f} mm of the shot "
+                     f"at {len(row['frames'])} frames; hierarchy {'as exported' if row['hierarchy_ok'] else 'DIFFERS'}")
+    return 1 if errors else 0
+
+
 class _JobProgress:
     """A progress bar on stderr while a farm job runs: frames done, tasks per state."""
 
@@ -465,6 +514,28 @@ def parser() -> argparse.ArgumentParser:
     export.add_argument("--out", help="layer to write (default: <rig>.<character>.anim.usda beside the rig)")
     export.add_argument("--json", action="store_true")
     export.set_defaults(run=cmd_export_anim)
+
+    exchange = commands.add_parser("export", help="write the shot as FBX, GLB, BVH or USDZ for other tools")
+    exchange.add_argument("shot")
+    exchange.add_argument("--format", required=True, choices=("fbx", "glb", "bvh", "usdz"),
+                          help="fbx/glb: skinned characters through Blender; bvh: one skeleton file per "
+                               "character; usdz: the packaged shot")
+    exchange.add_argument("--to", "-o", help="file to write, or a folder for several BVH files "
+                                             "(default: beside the shot)")
+    exchange.add_argument("--character", help="one character under /Shot/Cast (default: the whole cast)")
+    exchange.add_argument("--frames", help="frame range A-B, inclusive (default: the whole shot)")
+    exchange.add_argument("--map", help='JSON map of our joint names to yours, e.g. {"Hips": "pelvis"} '
+                                        "(default: mixamo names)")
+    exchange.add_argument("--units", choices=("cm", "m", "mm"), help="BVH only: units of offsets and root "
+                                                                     "positions (default cm)")
+    exchange.add_argument("--up", choices=("y", "z"), help="BVH only: the up axis (default y)")
+    exchange.add_argument("--with-scene", action="store_true",
+                          help="fbx/glb/usdz: also the room and the cameras")
+    exchange.add_argument("--verify", action="store_true",
+                          help="re-import the files with third-party readers and compare every 10th frame's "
+                               "joints with the shot (exit 1 beyond 1 mm)")
+    exchange.add_argument("--json", action="store_true")
+    exchange.set_defaults(run=cmd_export)
 
     orders = commands.add_parser("orders", help="the shot's orders, or parse a plot against a scene")
     orders.add_argument("shot", nargs="?", help="a built shot (omit to parse --plot against --scene)")

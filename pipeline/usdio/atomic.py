@@ -7,6 +7,7 @@ import hashlib
 import io
 import os
 import tempfile
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -47,6 +48,25 @@ def write_bytes(target: Path, data: bytes) -> Path:
     finally:
         temp.unlink(missing_ok=True)
     return target
+
+
+@contextmanager
+def replacing(target: Path):
+    """Yield a temp path beside ``target`` for a writer that takes a file name (an exporter,
+    a packager); when the block ends without an exception, the temp file replaces ``target``.
+
+    The temp name keeps ``target``'s extension, so writers that pick a format from it work.
+    """
+    target = Path(target)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    temp = _temp_path(target)
+    try:
+        yield temp
+        with open(temp, "rb") as handle:
+            os.fsync(handle.fileno())
+        os.replace(temp, target)
+    finally:
+        temp.unlink(missing_ok=True)
 
 
 def write_text(target: Path, text: str) -> Path:

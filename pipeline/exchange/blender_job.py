@@ -1,0 +1,178 @@
+"""Runs inside Blender's Python (PyPI ``bpy``): USD in, FBX/GLB out, and re-imports for checks.
+
+Started by :mod:`pipeline.exchange.blender` as ``python blender_job.py REQUEST.json`` with
+the Python that has ``bpy`` (its own venv: bpy 5.0 needs numpy < 2, the pipeline numpy 2),
+so this file imports nothing from ``pipeline``. It prints one ``crafter-job: {json}`` line
+per step (``{"step", "done", "total"}``) and a last one holding ``{"result": ...}``;
+anything else Blender prints is noise to the caller.
+
+Requests (JSON objects):
+
+- ``{"job": "export", "usd", "format": "fbx"|"glb", "out", "fps", "first", "last",
+  "characters": {name: {token: export name}}, "with_scene"}`` imports the prepared USD
+  (:mod:`pipeline.exchange.stage`), renames each character's armature to the character and
+  its bones to the export names, and writes ``out`` through Blender's own exporter.
+- ``{"job": "joints", "path", "format": "fbx"|"glb"|"bvh"|"usd", "fps", "frames"}`` (BVH
+  adds ``first``, ``bvh_scale``, ``up``) imports an exported file into an empty scene and
+  returns, per armature, its bones' parents and world head positions (metres, Blender's
+  Z-up) at ``frames`` (the shot's time codes), and per mesh its vertex count, materials
+  and the armature that deforms it.
+"""
+import json
+import sys
+
+import bpy
+
+PREFIX = "crafter-job: "
+
+
+def _say(**message) -> None:
+    print(PREFIX + json.dumps(message), flush=True)
+
+
+def _empty_scene() -> bpy.types.Scene:
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    return bpy.context.scene
+
+
+def _set_rate(scene, fps: float) -> None:
+    # Blender keeps the rate as an integer over a base: 29.97 = 30 / 1.001.
+    scene.render.fps = max(1, round(fps))
+    scene.render.fps_base = scene.render.fps / fps
+
+
+def _character_armatures(scene, names) -> dict:
+    """Return {character: armature object} for the USD import of our cast layout."""
+    found = {}
+    for obj in scene.objects:
+        if obj.type == "ARMATURE" and obj.parent is not None and obj.parent.name in names:
+            found[obj.parent.name] = obj
+    missing = sorted(set(names) - set(found))
+    if missing:
+        raise RuntimeError(f"Blender's USD import made no armature for {', '.join(missing)}")
+    return found
+
+
+def _unparent_keep_world(obj) -> None:
+    world = obj.matrix_world.copy()
+    obj.parent = None
+    obj.matrix_world = world
+
+
+def _prepare_characters(scene, characters: dict, parent_meshes: bool) -> None:
+    """Name each armature after its character and its bones with the export names.
+
+    The USD import leaves an empty per prim above the armature (``Shot``, ``Cast``, the
+    SkelRoot); exporters would write them as extra nodes, so they go, keeping every world
+    transform. ``parent_meshes`` puts the body under its armature (FBX rigs are laid out so);
+    glTF wants skinned meshes at the root, where parent transforms cannot touch them.
+    """
+    armatures = _character_armatures(scene, list(characters))
+    empties = {obj for obj in scene.objects if obj.type == "EMPTY"}
+    for name, armature in armatures.items():
+        meshes = [obj for obj in scene.objects if obj.type == "MESH" and obj.parent is armature.parent]
+        for obj in [armature] + meshes:
+            _unparent_keep_world(obj)
+        for mesh in meshes:
+            if parent_meshes:
+                world = mesh.matrix_world.copy()
+                mesh.parent = armature
+                mesh.matrix_world = world
+            mesh.name = f"{name}_{mesh.name}"
+        for bone in armature.data.bones:
+            bone.name = characters[name].get(bone.name, bone.name)
+        armature.data.name = name
+    for empty in empties:
+        if not any(child.type != "EMPTY" for child in empty.children_recursive):
+            bpy.data.objects.remove(empty)
+    # Object names are unique in Blender: the SkelRoot empties are gone, so the names are free.
+    for name, armature in armatures.items():
+        armature.name = name
+
+
+def export(request: dict) -> dict:
+    """Import the prepared USD and write FBX or GLB; return what was written."""
+    total = 3
+    _say(step="import USD", done=0, total=total)
+    scene = _empty_scene()
+    bpy.ops.wm.usd_import(filepath=request["usd"], import_skeletons=True, import_blendshapes=False,
+                          import_guide=False, import_proxy=False, import_lights=False,
+                          import_cameras=bool(request.get("with_scene")), set_frame_range=True)
+    _set_rate(scene, request["fps"])
+    scene.frame_start, scene.frame_end = int(request["first"]), int(request["last"])
+    _say(step="name joints", done=1, total=total)
+    _prepare_characters(scene, request["characters"], parent_meshes=request["format"] == "fbx")
+    _say(step=f"write {request['format'].upper()}", done=2, total=total)
+    if request["format"] == "fbx":
+        # Lights stay out: Blender 5.0.1's FBX importer fails on files holding lights.
+        bpy.ops.export_scene.fbx(filepath=request["out"], use_selection=False,
+                                 object_types={"ARMATURE", "MESH", "CAMERA", "EMPTY"},
+                                 add_leaf_bones=False, bake_anim=True, bake_anim_use_all_bones=True,
+                                 bake_anim_use_nla_strips=False, bake_anim_use_all_actions=False,
+                                 bake_anim_force_startend_keying=True, bake_anim_step=1.0,
+                                 bake_anim_simplify_factor=0.0, axis_forward="-Z", axis_up="Y",
+                                 apply_unit_scale=True, apply_scale_options="FBX_SCALE_NONE",
+                                 path_mode="COPY", embed_textures=True)
+    else:
+        bpy.ops.export_scene.gltf(filepath=request["out"], export_format="GLB", export_yup=True,
+                                  export_animations=True, export_animation_mode="SCENE",
+                                  export_anim_scene_split_object=False,
+                                  export_force_sampling=True, export_frame_step=1,
+                                  export_optimize_animation_size=False, export_skins=True,
+                                  export_def_bones=False, export_lights=False,
+                                  export_cameras=bool(request.get("with_scene")), export_apply=False)
+    _say(step="done", done=3, total=total)
+    return {"out": request["out"], "frames": [scene.frame_start, scene.frame_end]}
+
+
+def joints(request: dict) -> dict:
+    """Import an exported file and return its armatures' bone parents and world heads.
+
+    ``frames`` are the shot's time codes; FBX and glTF keep them (FBX imported with no
+    frame offset), Blender's BVH importer starts at ``max(1, first)`` for the file's first
+    frame, and ``first`` is the time code of that frame.
+    """
+    scene = _empty_scene()
+    # The glTF importer turns seconds into frames at the scene's rate: set it first.
+    _set_rate(scene, request["fps"])
+    path, kind = request["path"], request["format"]
+    frames = [int(f) for f in request["frames"]]
+    if kind == "fbx":
+        bpy.ops.import_scene.fbx(filepath=path, use_anim=True, anim_offset=0.0, ignore_leaf_bones=False,
+                                 automatic_bone_orientation=False)
+    elif kind == "glb":
+        bpy.ops.import_scene.gltf(filepath=path)
+    elif kind == "bvh":
+        first = int(request["first"])
+        start = max(1, first)
+        axis_forward, axis_up = ("-Z", "Y") if request.get("up", "y") == "y" else ("Y", "Z")
+        bpy.ops.import_anim.bvh(filepath=path, global_scale=float(request["bvh_scale"]), frame_start=start,
+                                use_fps_scale=False, update_scene_fps=False, update_scene_duration=True,
+                                rotate_mode="NATIVE", axis_forward=axis_forward, axis_up=axis_up)
+        frames = [start + f - first for f in frames]
+    else:
+        bpy.ops.wm.usd_import(filepath=path, import_skeletons=True, import_guide=False)
+    armatures = [obj for obj in scene.objects if obj.type == "ARMATURE"]
+    out = {obj.name: {"parents": {b.name: b.parent.name if b.parent else None for b in obj.data.bones},
+                      "heads": {b.name: [] for b in obj.data.bones}} for obj in armatures}
+    for done, frame in enumerate(frames):
+        scene.frame_set(frame)
+        for obj in armatures:
+            heads = out[obj.name]["heads"]
+            for bone in obj.pose.bones:
+                heads[bone.name].append(list(obj.matrix_world @ bone.head))
+        if done % 10 == 0:
+            _say(step="sample frames", done=done, total=len(frames))
+    meshes = {obj.name: {"vertices": len(obj.data.vertices), "materials": [m.name for m in obj.data.materials if m],
+                         "armature": next((m.object.name for m in obj.modifiers if m.type == "ARMATURE" and m.object),
+                                          None)}
+              for obj in scene.objects if obj.type == "MESH"}
+    return {"armatures": out, "meshes": meshes}
+
+
+JOBS = {"export": export, "joints": joints}
+
+if __name__ == "__main__":
+    with open(sys.argv[1]) as handle:
+        job_request = json.load(handle)
+    _say(result=JOBS[job_request["job"]](job_request))
