@@ -1,5 +1,12 @@
-"""Layer contracts (issue #19): modules read their inputs from the layers below, nothing else."""
-import numpy as np
+"""Layer contracts (issue #19): modules read their inputs from the layers below, nothing else,
+and a change to a module's code rebuilds what it changes."""
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
 from pxr import Sdf, Usd
 
 from pipeline.cast.character import Character
@@ -11,6 +18,8 @@ from pipeline.scene.load import load_scene_grid
 from pipeline.shot import Shot
 from pipeline.usdio.skel import read_bodies, write_character
 from tests.conftest import copy_shot
+
+REPO = Path(__file__).resolve().parents[1]
 
 
 def _metrics(shot_path):
@@ -46,3 +55,28 @@ def test_a_body_swapped_over_the_cast_is_the_body_animated(built_shots, tmp_path
           f"{rebuilt['metrics']['FP']:.4f} rebuilt")
     assert rebuilt["metrics"]["FP"] <= 0.005
     assert rebuilt["metrics"]["FS"] <= 1e-4
+
+
+def _build_statuses(checkout, shot_path):
+    result = subprocess.run([sys.executable, "-m", "pipeline.cli", "build", str(shot_path), "--json"],
+                            cwd=checkout, env={**os.environ, "PYTHONPATH": str(checkout)},
+                            check=True, capture_output=True, text=True)
+    return {row["module"]: row["status"] for row in json.loads(result.stdout)["modules"]}
+
+
+def test_a_code_change_rebuilds_that_module_and_those_below(built_shots, tmp_path):
+    checkout = tmp_path / "checkout"
+    for folder in ("pipeline", "schemas"):
+        shutil.copytree(REPO / folder, checkout / folder, ignore=shutil.ignore_patterns("__pycache__"))
+    shot_path = copy_shot(built_shots("bedroom"), tmp_path / "shot")
+    # The same code elsewhere on disk is the same code: nothing rebuilds.
+    assert set(_build_statuses(checkout, shot_path).values()) == {"skipped"}
+    # The motion module's own file, spelt differently: its code changed, whatever its output does.
+    source = checkout / "pipeline" / "motion" / "module.py"
+    text = source.read_text()
+    assert text.count('CAST_PATH = "/Shot/Cast"') == 1
+    source.write_text(text.replace('CAST_PATH = "/Shot/Cast"', 'CAST_PATH = "/Shot/" + "Cast"'))
+    statuses = _build_statuses(checkout, shot_path)
+    assert {name for name, status in statuses.items() if status == "built"} == {
+        "motion", "sync", "collision", "hands", "camera"}
+    assert {name for name, status in statuses.items() if status == "skipped"} == {"scene", "orders", "cast"}
