@@ -37,3 +37,12 @@ def test_muting_a_timeline_leaves_the_rest_pose(paper_shot):
     assert anim.GetRotationsAttr().GetNumTimeSamples() == 0
     amy = UsdSkel.Animation(stage.GetPrimAtPath("/Shot/Cast/Amy/Anim"))
     assert amy.GetRotationsAttr().GetNumTimeSamples() > 0 or Usd.ClipsAPI(amy.GetPrim()).GetClipAssetPaths()
+
+
+def test_everyone_idles_to_the_shot_end(paper_shot):
+    stage = Usd.Stage.Open(str(paper_shot))
+    lengths = set()
+    for name in ("Jack", "Amy"):
+        anim = UsdSkel.Animation(stage.GetPrimAtPath(f"/Shot/Cast/{name}/Anim"))
+        lengths.add(len(anim.GetTranslationsAttr().GetTimeSamples()))
+    assert len(lengths) == 1 and lengths.pop() == stage.GetEndTimeCode() + 1

@@ -53,7 +53,18 @@ INSIDE_TOLERANCE_M = 0.0
 Generator = Callable[["Task", State, object, object, np.random.Generator], Motion]
 _REGISTRY: dict[str, Generator] = {}
 _PAIR_REGISTRY: dict[str, Callable] = {}
-GENERATOR_FOR_KIND = {"walk": "locomotion", "interact": "interaction", "sit": "seat", "lie": "seat", "stand": "seat"}
+GENERATOR_FOR_KIND = {"start": "start", "walk": "locomotion", "interact": "interaction", "sit": "seat", "lie": "seat",
+                      "stand": "seat", "act": "act", "stay": "idle", "leave": "leave"}
+#: A standing spot "at" an object keeps this gap (metres) from its box: clear of it, within reach.
+NEAR_GAP_M = (0.3, 0.9)
+#: Standing spots prefer this much free floor around them (metres; arms swing, a partner steps in).
+NEAR_CLEARANCE_M = 0.25
+#: How long a ``start`` standing pose holds before the next order, seconds.
+START_HOLD_S = 0.5
+#: How long a ``stay`` idles (a ``hold`` stay then idles on to the shot's end), seconds.
+STAY_S = 3.0
+#: How long an order the library cannot play idles in its place, seconds.
+UNPLAYED_S = 2.0
 
 
 @dataclass
@@ -72,6 +83,10 @@ class Task:
     fps : float
     first : bool
         The character's first order (a first ``sit``/``lie`` starts seated).
+    pad : {"none", "upstream"}
+        The shot's ``crafter:pad``: ``upstream`` walks to upstream's random route points
+        and starts at a random point; ``none`` walks to the free spot near the target
+        nearest to the character.
     """
 
     order: object
@@ -80,6 +95,7 @@ class Task:
     target: object
     fps: float
     first: bool = False
+    pad: str = "none"
 
     @property
     def where(self) -> str:
@@ -100,6 +116,11 @@ def get_generator(name: str) -> Generator:
     if name not in _REGISTRY:
         raise MotionError(f"no generator named {name!r}; registered: {', '.join(sorted(_REGISTRY))}")
     return _REGISTRY[name]
+
+
+def has_generator(name: str) -> bool:
+    """Return whether a generator is registered as ``name``."""
+    return name in _REGISTRY
 
 
 def register_pair(name: str, generator: Callable | None = None):
@@ -140,13 +161,22 @@ def _clip(task, generator, motion):
 
 @register("locomotion")
 def locomotion(task: Task, start: State, scene, body, rng) -> Motion:
-    """Return a walk to the order's route point, ending still."""
+    """Return a walk to the order's route point, ending still.
+
+    To an object: the free standing spot near it nearest to the character
+    (:func:`near_spots`), or with ``pad="upstream"`` upstream's random point in the
+    object's grown box. Without a target: a random walkable point (upstream).
+    """
     bounds = None if task.target is None else task.target.bounds
     name = None if task.target is None else task.target.prim_path
-    try:
-        goal = sample_route_point(scene.walkable, rng, bounds, room_bounds(scene), target_name=name)
-    except SceneError as error:
-        raise MotionError(f"no walkable point reaches the target: {error}", where=task.where) from None
+    spots = None if task.target is None or task.pad == "upstream" else near_spots(scene, task.target)
+    if spots is not None and len(spots):
+        goal = spots[np.argmin(np.linalg.norm(spots - start.xy, axis=1))]
+    else:
+        try:
+            goal = sample_route_point(scene.walkable, rng, bounds, room_bounds(scene), target_name=name)
+        except SceneError as error:
+            raise MotionError(f"no walkable point reaches the target: {error}", where=task.where) from None
     if bounds is not None:
         gap = float(np.linalg.norm(np.maximum(0.0, np.maximum(bounds[0, :2] - goal, goal - bounds[1, :2]))))
         if gap > TARGET_REACH_M:
@@ -154,6 +184,128 @@ def locomotion(task: Task, start: State, scene, body, rng) -> Motion:
                               f"{gap:.2f} m away): the target is enclosed or outside the room", where=task.where)
     path = grid_path(scene, start.xy, goal, task.where)
     return _clip(task, "locomotion", walk(body, start, path, task.fps, rng))
+
+
+def box_gap(xy, bounds) -> np.ndarray:
+    """Return the horizontal distance from points (n, 2) to a box (2, 3), (n,) metres (0 inside)."""
+    bounds = np.asarray(bounds, dtype=np.float64)
+    xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
+    return np.linalg.norm(np.maximum(0.0, np.maximum(bounds[0, :2] - xy, xy - bounds[1, :2])), axis=1)
+
+
+def near_spots(scene, obj) -> np.ndarray:
+    """Return the free standing spots at an object, (n, 2) metres, n possibly 0.
+
+    Walkable cell centres ``NEAR_GAP_M`` from the object's box, not inside furniture at
+    knee, hip or chest height; those with ``NEAR_CLEARANCE_M`` of free floor around them
+    when there are any; in front of a seat (its affordance's facing) when there are any.
+    """
+    grid = scene.walkable
+    cells = grid.cell_to_world(np.argwhere(grid.walkable))
+    gap = box_gap(cells, obj.bounds)
+    clearance = grid.clearance()[grid.walkable]
+    keep = (gap >= NEAR_GAP_M[0]) & (gap <= NEAR_GAP_M[1])
+    cells, clearance = cells[keep], clearance[keep]
+    if len(cells):
+        heights = np.array([0.3, 0.6, 1.0])
+        inside = scene.sdf.query(np.column_stack([np.repeat(cells, len(heights), axis=0),
+                                                  np.tile(heights, len(cells))])).reshape(len(cells), -1)
+        free = inside.min(axis=1) > INSIDE_TOLERANCE_M
+        cells, clearance = cells[free], clearance[free]
+    roomy = clearance >= NEAR_CLEARANCE_M
+    if roomy.any():
+        cells = cells[roomy]
+    if obj.affordance is not None and len(cells):
+        facing = np.asarray(obj.affordance["facing"][:2], dtype=np.float64)
+        front = (cells - np.asarray(obj.bounds)[:, :2].mean(axis=0)) @ facing > 0
+        if front.any():
+            cells = cells[front]
+    return cells
+
+
+def into_room_yaw(scene, xy) -> float:
+    """Return the body yaw (radians) at ``xy`` (2,) facing the middle of the walkable floor."""
+    grid = scene.walkable
+    middle = grid.cell_to_world(np.argwhere(grid.walkable)).mean(axis=0)
+    toward = middle - np.asarray(xy, dtype=np.float64)
+    return float(yaw_of(toward)) if np.linalg.norm(toward) > 1e-3 else 0.0
+
+
+def opening_state(body, scene, rng, tasks: list[Task]) -> State:
+    """Return where a character stands at frame 0, from its orders (DESIGN §5, issue 13).
+
+    A ``start`` order at an object: a free spot near it (:func:`near_spots`, drawn by
+    ``rng``; a seated ``start`` stands at the seat, its clip starts seated). Otherwise
+    near the first order's target object, else a random walkable point; either way
+    facing into the room. With ``pad="upstream"`` (no start order): a random point and
+    facing, as upstream.
+
+    Parameters
+    ----------
+    body : BodyModel
+    scene : SceneGrid
+    rng : numpy.random.Generator
+    tasks : list of Task
+        The character's orders.
+    """
+    character = tasks[0].character if tasks else "?"
+    opening = tasks[0] if tasks and tasks[0].order.kind == "start" else None
+    if opening is None and tasks and tasks[0].pad == "upstream":
+        return initial_state(body, scene, rng, character)
+    target = opening.target if opening is not None else None
+    if target is None:
+        target = next((task.target for task in tasks if task.target is not None), None)
+    spots = near_spots(scene, target) if target is not None else np.zeros((0, 2))
+    if len(spots):
+        xy = spots[rng.integers(len(spots))]
+    else:
+        xy = sample_route_point(scene.walkable, rng, None, room_bounds(scene))
+    check_start(scene, xy, f"{character} start")
+    return standing_state(body, xy, into_room_yaw(scene, xy))
+
+
+@register("start")
+def start_pose(task: Task, start: State, scene, body, rng) -> Motion:
+    """Return the opening clip of a ``start`` order: standing where ``start`` is, or seated/lying on the target.
+
+    The character is already in place (:func:`opening_state`): standing holds
+    ``START_HOLD_S``; ``sit``/``lie`` begins on the seat (the sit-down is not played).
+    """
+    pose = task.order.pose or "stand"
+    if pose == "stand":
+        return _clip(task, "start", linger(body, start, int(round(START_HOLD_S * task.fps)), task.fps, rng))
+    if task.target is None:
+        raise MotionError(f"a start order in pose {pose!r} needs a target object", where=task.where)
+    clips = seat_motion(body, scene, task.target, pose, start, task.fps, rng, task.where, seated_start=True)
+    return _clip(task, "start", concatenate([clip for _, clip in clips]))
+
+
+@register("idle")
+def idle_order(task: Task, start: State, scene, body, rng) -> Motion:
+    """Return idling in place: ``STAY_S`` for a ``stay``, ``UNPLAYED_S`` for an order the library cannot play."""
+    seconds = STAY_S if task.order.kind == "stay" else UNPLAYED_S
+    return _clip(task, "idle", linger(body, start, int(round(seconds * task.fps)), task.fps, rng))
+
+
+@register("leave")
+def leave(task: Task, start: State, scene, body, rng) -> Motion:
+    """Return walking out: to the free spot at the target (the door) nearest to it, facing it.
+
+    The module hides the character from the end of this clip (``visibility``).
+    """
+    if task.target is None:
+        raise MotionError("a leave order needs a target (the door or entrance)", where=task.where)
+    if start.seated is not None:
+        raise MotionError(f"the character is still {start.seated.kind}-ing on {start.seated.prim_path}; "
+                          "add a stand order first", where=task.where)
+    spots = near_spots(scene, task.target)
+    if not len(spots):
+        raise MotionError(f"no free floor within {NEAR_GAP_M[1]} m of {task.target.prim_path} to leave by",
+                          where=task.where)
+    goal = spots[np.argmin(box_gap(spots, task.target.bounds))]
+    centre = np.asarray(task.target.bounds)[:, :2].mean(axis=0)
+    path = grid_path(scene, start.xy, goal, task.where)
+    return _clip(task, "leave", walk(body, start, path, task.fps, rng, final_yaw=float(yaw_of(centre - goal))))
 
 
 def approach_partner(scene, state_a: State, state_b: State, rng, where, bodies) -> np.ndarray:
@@ -388,7 +540,7 @@ def interaction(tasks, states, frames, scene, bodies, rng, aware: bool = True):
         its similarity and the worst contact error.
     """
     from pipeline.motion.interaction import BLEND_FRAMES, choreograph, contact_errors, enforce_contacts
-    from pipeline.motion.interaction_library import match_interaction
+    from pipeline.motion.interaction_library import match_interaction, named_interaction
     from pipeline.motion.placement import place, placed, placed_feet
 
     task_a, task_b = tasks
@@ -397,7 +549,10 @@ def interaction(tasks, states, frames, scene, bodies, rng, aware: bool = True):
         if state.seated is not None:
             raise MotionError(f"the character is still {state.seated.kind}-ing on {state.seated.prim_path}; "
                               "add a stand order before the interaction", where=task.where)
-    match = match_interaction(task_a.order.text or task_b.order.text or "", where=task_a.where)
+    action = task_a.order.action or task_b.order.action
+    text = task_a.order.text or task_b.order.text or ""
+    match = (named_interaction(action, text, where=task_a.where) if action
+             else match_interaction(text, where=task_a.where))
     goal = approach_partner(scene, states[0], states[1], rng, task_b.where, bodies)
     approach = walk(bodies[1], states[1], grid_path(scene, states[1].xy, goal, task_b.where), fps, rng,
                     final_yaw=float(yaw_of(states[0].xy - goal)))

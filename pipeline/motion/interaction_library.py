@@ -114,6 +114,20 @@ def style_from_text(text: str) -> tuple[float, float]:
     return float(tempo), float(intensity)
 
 
+def rank_interactions(text: str) -> list[tuple[InteractionSpec, float]]:
+    """Return every library interaction with its best cosine similarity to ``text``, nearest first."""
+    from pipeline.text.embed import embed
+
+    phrasings = [p for spec in LIBRARY for p in spec.phrasings]
+    owners = [spec.name for spec in LIBRARY for _ in spec.phrasings]
+    cleaned = (text or "").strip().rstrip(".").lower()
+    similarities = embed(phrasings) @ embed([cleaned])[0]
+    best = {}
+    for name, score in zip(owners, similarities):
+        best[name] = max(best.get(name, -1.0), float(score))
+    return sorted(((BY_NAME[name], score) for name, score in best.items()), key=lambda pair: -pair[1])
+
+
 def match_interaction(text: str, threshold: float = SIMILARITY_THRESHOLD, where: str | None = None) -> Match:
     """Return the library interaction nearest in meaning to ``text``.
 
@@ -131,16 +145,18 @@ def match_interaction(text: str, threshold: float = SIMILARITY_THRESHOLD, where:
     MotionError
         When no phrasing reaches ``threshold``; the message lists the supported interactions.
     """
-    from pipeline.text.embed import embed
-
-    phrasings = [p for spec in LIBRARY for p in spec.phrasings]
-    owners = [spec for spec in LIBRARY for _ in spec.phrasings]
-    cleaned = (text or "").strip().rstrip(".").lower()
-    similarities = embed(phrasings) @ embed([cleaned])[0]
-    best = int(np.argmax(similarities))
-    score = float(similarities[best])
+    spec, score = rank_interactions(text)[0]
     if score < threshold:
-        raise MotionError(f"no known interaction matches {text!r} (nearest: {owners[best].name}, similarity "
+        raise MotionError(f"no known interaction matches {text!r} (nearest: {spec.name}, similarity "
                           f"{score:.2f} < {threshold}); supported: {', '.join(s.name for s in LIBRARY)}", where=where)
-    tempo, intensity = style_from_text(cleaned)
-    return Match(owners[best], score, tempo, intensity)
+    tempo, intensity = style_from_text((text or "").strip().rstrip(".").lower())
+    return Match(spec, score, tempo, intensity)
+
+
+def named_interaction(name: str, text: str | None, where: str | None = None) -> Match:
+    """Return the library interaction called ``name`` (an order's ``action``), styled by ``text``; similarity 1."""
+    if name not in BY_NAME:
+        raise MotionError(f"the interaction library has no {name!r}; supported: "
+                          f"{', '.join(s.name for s in LIBRARY)}", where=where)
+    tempo, intensity = style_from_text((text or "").strip().rstrip(".").lower())
+    return Match(BY_NAME[name], 1.0, tempo, intensity)

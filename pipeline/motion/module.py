@@ -7,19 +7,21 @@ to save and add to the layer stack.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Callable
 
 import json
+import sys
 
 import numpy as np
 from pxr import Sdf, Vt
 
 from pipeline.graph import BuildContext, Module, Output
 from pipeline.errors import MotionError
-from pipeline.motion.generators import GENERATOR_FOR_KIND, Task, get_generator, get_pair_generator, initial_state
-from pipeline.motion.types import concatenate
+from pipeline.motion.generators import (GENERATOR_FOR_KIND, UNPLAYED_S, Task, get_generator, get_pair_generator,
+                                        initial_state, linger, opening_state)
+from pipeline.motion.types import Segment, concatenate
 from pipeline.shot import Shot
 from pipeline.usdio.atomic import save_layer
 from pipeline.usdio.motion import clip_layer, timeline_layer
@@ -28,35 +30,141 @@ MOTION_DIR = "motion"
 CAST_PATH = "/Shot/Cast"
 
 
+def unplayed_line(check: dict) -> str:
+    """Return the one line the build prints for an ``unplayed`` motion check."""
+    closest = ", ".join(f"{name} ({score:.2f})" for name, score in check["closest"]) or "none"
+    what = f"the action {check['action']!r}" if check["action"] else "an action"
+    how = ("played as an idle in its place (`crafter-stage build --closest` plays the closest)"
+           if check["played"] == "idle" else f"played as the closest, {check['played']} (allowClosest)")
+    return (f"{check['character']} order {check['order_index']} ({check['order_kind']}): {check['words']!r} names "
+            f"{what} the library does not have; {how}; closest known: {closest}")
+
+
+def _unplayed(task, words: str, action, closest, played: str) -> dict:
+    """Return the ``unplayed`` motion check of an order the library cannot play as written."""
+    return {"kind": "unplayed", "frame": 0, "character": task.character, "order_index": task.index,
+            "order_kind": task.order.kind, "words": words, "action": action,
+            "closest": [[name, round(float(score), 4)] for name, score in closest], "played": played}
+
+
+def _resolve_interaction(pair_tasks, allow_closest: bool):
+    """Return (action to play or None for an idle, unplayed check or None) for a pair's interact orders.
+
+    The orders' ``action`` names the library interaction; text similarity only ranks the
+    closest ones for an action the library lacks (played only with ``allow_closest``).
+    """
+    from pipeline.motion.interaction_library import BY_NAME, rank_interactions
+
+    orders = [task.order for task in pair_tasks]
+    action = next((order.action for order in orders if order.action), None)
+    if action in BY_NAME:
+        return action, None
+    if action is None:
+        # Transitional, until the parser names every interaction it knows (issue 13, helper plot):
+        # an order without an action plays the interaction nearest to its text, as before.
+        return "", None
+    words = next((order.text for order in orders if order.text), "") or ""
+    closest = [(spec.name, score) for spec, score in rank_interactions(words or action or "")[:3]]
+    played = closest[0][0] if allow_closest and closest else "idle"
+    return (None if played == "idle" else played), _unplayed(pair_tasks[0], words, action, closest, played)
+
+
+def _resolve_act(task, allow_closest: bool):
+    """Return (task to play, generator name, unplayed check or None) for an ``act`` order."""
+    from pipeline.motion.generators import has_generator
+
+    order = task.order
+    closest = []
+    if has_generator("act"):
+        from pipeline.motion.act import ACT_ACTIONS, closest_acts
+
+        if order.action in ACT_ACTIONS:
+            return task, "act", None
+        closest = closest_acts(order.text or order.action or "")
+    played = closest[0][0] if allow_closest and closest else "idle"
+    check = _unplayed(task, order.text or "", order.action, closest, played)
+    if played == "idle":
+        return task, "idle", check
+    return replace(task, order=replace(order, action=played)), "act", check
+
+
+def _actor_first(pair, tasks, rank):
+    """Return the pair as (A, B): A the actor (role), for mutual ones the one first in plot order."""
+    first, second = pair
+    role = tasks[0].order.role
+    if role == "receiver" or (role != "actor" and tasks[1].order.role == "actor"):
+        return (second, first), (tasks[1], tasks[0])
+    if role in (None, "mutual") and tasks[1].order.role in (None, "mutual") and rank[second] < rank[first]:
+        return (second, first), (tasks[1], tasks[0])
+    return (first, second), tasks
+
+
 def animate_cast(orders: dict, bodies: dict, scene, fps: float,
                  rng_factory: Callable[[str, int], np.random.Generator], starts: dict | None = None,
-                 aware: bool = True) -> dict:
-    """Return ``{character: (Motion, order_frames)}`` for every character, in name order.
+                 aware: bool = True, pad: str = "none", allow_closest: bool = False):
+    """Return ``{character: (Motion, order_frames)}`` for every character, and the unplayed orders.
 
-    Each character's orders run in turn until it reaches an ``interact`` order; when both
-    partners stand at their matching interact orders (the k-th between them), the pair
-    generator animates both at once. A is the partner first in name order; B walks to A.
+    Characters come in ``orders``' order, which is plot order (the order the plot names
+    them); nothing depends on the order of names. Each character's orders run in turn:
+
+    - An order waits (idles in place) until the orders in its ``after`` have ended and
+      starts together with the orders in its ``together`` (the earliest of such a group
+      idles until all are reached).
+    - When both partners stand at matching ``interact`` orders (the k-th between them),
+      the pair generator animates both at once. Person A is the actor (``role``); for a
+      mutual interaction the character first in plot order. B walks to A.
+    - An ``act``/``interact`` order whose action the library lacks idles in its place
+      (or plays the closest known one with ``allow_closest``) and is reported.
+    - At the end everyone idles where the plot left them until the longest timeline ends;
+      a ``leave`` hides the character from its end (see :func:`build_motion`).
+
+    The frames an order waits before it starts (a ``wait`` segment of that order) and
+    those after a character's last order (a ``hold`` segment of it) lie outside every
+    order's ``[start, end)`` frame range, except that a last ``stay`` with ``hold`` runs
+    to the shot's end.
 
     Parameters
     ----------
     orders : dict of str to list of (Order, ObjectInfo or None)
+        In plot order.
     bodies : dict of str to BodyModel
     scene : SceneGrid
     fps : float
     rng_factory : callable
         ``rng_factory(character, order_index)``; index -1 seeds the start position.
     starts : dict of str to (xy, yaw), optional
-        Start positions; default a random walkable point per character.
+        Start positions overriding the orders' opening state.
     aware : bool
         Scene-aware interactions (False only for the benchmark's baseline).
+    pad : {"none", "upstream"}
+        The shot's ``crafter:pad``; ``upstream`` starts characters at random points and walks
+        to upstream's random route points (:class:`Task`).
+    allow_closest : bool
+        Play the closest known action for one the library lacks (shot param ``allowClosest``).
+
+    Returns
+    -------
+    dict of str to (Motion, list of (int, int))
+        Each order's ``[start, end)`` frames; an order the library cannot play carries an
+        ``unplayed`` motion check (:func:`unplayed_line`).
     """
-    names = sorted(orders)
-    states = {name: initial_state(bodies[name], scene, rng_factory(name, -1), name, (starts or {}).get(name))
-              for name in names}
-    tasks = {name: [Task(order, index, name, target, fps, first=index == 0)
+    names = list(orders)
+    rank = {name: k for k, name in enumerate(names)}
+    tasks = {name: [Task(order, index, name, target, fps, first=index == 0, pad=pad)
                     for index, (order, target) in enumerate(orders[name])] for name in names}
+    for name in names:
+        for task in tasks[name]:
+            for other, index in tuple(task.order.after) + tuple(task.order.together):
+                if other not in tasks or not 0 <= index < len(tasks[other]):
+                    raise MotionError(f"the order refers to {other} order {index}, which does not exist",
+                                      where=task.where)
+    states = {name: (initial_state(bodies[name], scene, rng_factory(name, -1), name, starts[name])
+                     if starts and name in starts else opening_state(bodies[name], scene, rng_factory(name, -1),
+                                                                     tasks[name]))
+              for name in names}
+    groups = _together_groups(tasks)
     clips = {name: [] for name in names}
-    order_frames = {name: [] for name in names}
+    order_frames = {name: [None] * len(tasks[name]) for name in names}
     frame = {name: 0 for name in names}
     cursor = {name: 0 for name in names}
 
@@ -67,52 +175,160 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
         states[name] = clip.end_state
         return start
 
-    while True:
+    def wait_until(name, task, at):
+        idle = linger(bodies[name], states[name], at - frame[name], fps, rng_factory(name, task.index))
+        if idle is not None:
+            idle.segments = [Segment(task.index, "wait", 0, idle.frames)]
+            add(name, idle)
+
+    def floor(task):
+        """The earliest frame ``task`` may start, or None while an order it waits on is not reached.
+
+        ``after``: the end of those orders. ``together``: the latest of the group's members,
+        each where it started (if it has) or the frame its character reached it at.
+        """
+        frames = [frame[task.character]]
+        for key in ((task.character, task.index),) + groups.get((task.character, task.index), ()):
+            other, index = key
+            for dependency in tasks[other][index].order.after:
+                if order_frames[dependency[0]][dependency[1]] is None:
+                    return None
+                frames.append(order_frames[dependency[0]][dependency[1]][1])
+            if key == (task.character, task.index):
+                continue
+            if order_frames[other][index] is not None:
+                frames.append(order_frames[other][index][0])
+            elif cursor[other] == index:
+                frames.append(frame[other])
+            else:
+                return None
+        return max(frames)
+
+    def run(name, task):
+        generator = GENERATOR_FOR_KIND[task.order.kind]
+        check = None
+        if task.order.kind == "act":
+            task, generator, check = _resolve_act(task, allow_closest)
+        clip = get_generator(generator)(task, states[name], scene, bodies[name], rng_factory(name, task.index))
+        if clip.end_state is None or clip.frames == 0:
+            raise MotionError("the generator returned no frames or no end state", where=task.where)
+        if check is not None:
+            clip.checks.append(check)
+        start = add(name, clip)
+        order_frames[name][task.index] = (start, frame[name])
+        cursor[name] += 1
+
+    while any(cursor[name] < len(tasks[name]) for name in names):
+        progressed = False
         for name in names:
             while cursor[name] < len(tasks[name]) and tasks[name][cursor[name]].order.kind != "interact":
                 task = tasks[name][cursor[name]]
-                clip = get_generator(GENERATOR_FOR_KIND[task.order.kind])(
-                    task, states[name], scene, bodies[name], rng_factory(name, task.index))
-                if clip.end_state is None or clip.frames == 0:
-                    raise MotionError("the generator returned no frames or no end state", where=task.where)
-                start = add(name, clip)
-                order_frames[name].append((start, frame[name]))
-                cursor[name] += 1
-        waiting = [name for name in names if cursor[name] < len(tasks[name])]
-        if not waiting:
-            break
-        pair = None
-        for name in waiting:
-            task = tasks[name][cursor[name]]
-            partner = task.order.partner
-            if partner not in tasks:
-                raise MotionError(f"partner {partner!r} is not in the cast", where=task.where)
-            other = tasks[partner][cursor[partner]] if cursor[partner] < len(tasks[partner]) else None
-            if other is not None and other.order.kind == "interact" and other.order.partner == name:
-                pair = (name, partner) if name < partner else (partner, name)
-                break
-        if pair is None:
-            task = tasks[waiting[0]][cursor[waiting[0]]]
-            raise MotionError(f"{task.order.partner} never reaches a matching interaction with "
-                              f"{task.character}; give both the same number of interactions, in the same order",
-                              where=task.where)
-        a, b = pair
-        pair_tasks = (tasks[a][cursor[a]], tasks[b][cursor[b]])
-        generated = get_pair_generator(GENERATOR_FOR_KIND["interact"])(
-            pair_tasks, (states[a], states[b]), (frame[a], frame[b]), scene, (bodies[a], bodies[b]),
-            rng_factory(a, pair_tasks[0].index), aware=aware)
-        for name, parts in zip(pair, generated):
-            start = frame[name]
-            for clip in parts:
-                add(name, clip)
-            order_frames[name].append((start, frame[name]))
-            cursor[name] += 1
+                at = floor(task)
+                if at is None:
+                    break
+                wait_until(name, task, at)
+                run(name, task)
+                progressed = True
+        pair = _ready_pair(names, tasks, cursor)
+        if pair is not None:
+            (a, b), pair_tasks = _actor_first(pair, [tasks[n][cursor[n]] for n in pair], rank)
+            floors = [floor(task) for task in pair_tasks]
+            if None not in floors:
+                for name, task, at in zip((a, b), pair_tasks, floors):
+                    wait_until(name, task, at)
+                action, check = _resolve_interaction(pair_tasks, allow_closest)
+                if action is None:
+                    generated = _idle_pair(pair_tasks, states, frame, bodies, fps, rng_factory)
+                else:
+                    pair_tasks = tuple(replace(task, order=replace(task.order, action=action or task.order.action))
+                                       for task in pair_tasks)
+                    generated = get_pair_generator(GENERATOR_FOR_KIND["interact"])(
+                        pair_tasks, (states[a], states[b]), (frame[a], frame[b]), scene, (bodies[a], bodies[b]),
+                        rng_factory(a, pair_tasks[0].index), aware=aware)
+                if check is not None:
+                    generated[0][-1].checks.append(check)
+                for name, task, parts in zip((a, b), pair_tasks, generated):
+                    start = frame[name]
+                    for clip in parts:
+                        add(name, clip)
+                    order_frames[name][task.index] = (start, frame[name])
+                    cursor[name] += 1
+                progressed = True
+        if not progressed:
+            stuck = [tasks[name][cursor[name]] for name in names if cursor[name] < len(tasks[name])]
+            raise MotionError("the orders wait on each other and none can start: "
+                              + "; ".join(_waiting_on(task) for task in stuck), where=stuck[0].where)
+    end = max(frame.values())
     results = {}
     for name in names:
         if not clips[name]:
             raise MotionError("the character has no orders", where=name)
+        last = tasks[name][-1]
+        tail = linger(bodies[name], states[name], end - frame[name], fps, rng_factory(name, last.index))
+        if tail is not None:
+            tail.segments = [Segment(last.index, "hold", 0, tail.frames)]
+            add(name, tail)
+            if last.order.kind == "stay" and last.order.hold:
+                order_frames[name][last.index] = (order_frames[name][last.index][0], frame[name])
         results[name] = (concatenate(clips[name]), order_frames[name])
     return results
+
+
+def _together_groups(tasks: dict) -> dict:
+    """Return ``{(character, index): other members}`` of each ``together`` group (edges read both ways)."""
+    parent = {}
+
+    def root(key):
+        while parent.get(key, key) != key:
+            key = parent[key]
+        return key
+
+    for name, character_tasks in tasks.items():
+        for task in character_tasks:
+            for other in task.order.together:
+                parent[root((name, task.index))] = root(tuple(other))
+    members = {}
+    for key in {key for key in parent} | {root(key) for key in parent}:
+        members.setdefault(root(key), set()).add(key)
+    return {key: tuple(sorted(group - {key}, key=str)) for group in members.values() for key in group}
+
+
+def _ready_pair(names, tasks, cursor):
+    """Return the first two characters (plot order) whose current orders are matching interactions, or None."""
+    for name in names:
+        if cursor[name] >= len(tasks[name]):
+            continue
+        task = tasks[name][cursor[name]]
+        if task.order.kind != "interact":
+            continue
+        partner = task.order.partner
+        if partner not in tasks:
+            raise MotionError(f"partner {partner!r} is not in the cast", where=task.where)
+        other = tasks[partner][cursor[partner]] if cursor[partner] < len(tasks[partner]) else None
+        if other is not None and other.order.kind == "interact" and other.order.partner == name:
+            return name, partner
+    return None
+
+
+def _waiting_on(task) -> str:
+    if task.order.kind == "interact":
+        return (f"{task.where} waits for {task.order.partner} to reach a matching interaction; give both the "
+                f"same number of interactions, in the same order")
+    waits = [f"{other} order {index}" for other, index in tuple(task.order.after) + tuple(task.order.together)]
+    return f"{task.where} waits for {', '.join(waits)}"
+
+
+def _idle_pair(pair_tasks, states, frame, bodies, fps, rng_factory):
+    """Return both partners idling in place for an interaction the library cannot play, starting together."""
+    names = [task.character for task in pair_tasks]
+    begin = max(frame[name] for name in names)
+    generated = []
+    for name, task in zip(names, pair_tasks):
+        frames = begin - frame[name] + int(round(UNPLAYED_S * fps))
+        idle = linger(bodies[name], states[name], frames, fps, rng_factory(name, task.index))
+        idle.segments = [Segment(task.index, "idle", 0, idle.frames)]
+        generated.append([idle])
+    return generated
 
 
 @dataclass
@@ -122,7 +338,9 @@ class MotionBuild:
     ``layers``: ``motion/<Char>.usda`` -> its timeline layer (not yet saved); ``assets``:
     the clip files written; ``order_frames``: each order's ``[start, end)`` frames per
     character; ``checks``: what each character's clips promise (goals reached, seats
-    taken) for the metrics; ``end_frame``: the last frame of the longest timeline.
+    taken, orders left unplayed) for the metrics; ``end_frame``: the last frame of the
+    longest timeline; ``hidden``: the frame from which a character who left is out of
+    sight (its first ``leave`` order's end; it holds at the door after it).
     """
 
     layers: dict
@@ -130,16 +348,18 @@ class MotionBuild:
     order_frames: dict
     checks: dict
     end_frame: int
+    hidden: dict
 
 
 def build_motion(orders: dict, bodies: dict, scene, fps: float,
                  rng_factory: Callable[[str, int], np.random.Generator], out_dir: Path,
-                 starts: dict | None = None):
+                 starts: dict | None = None, pad: str = "none", allow_closest: bool = False):
     """Animate every character and write its clip files.
 
     Parameters
     ----------
     orders : dict of str to list of (Order, ObjectInfo or None)
+        In plot order.
     bodies : dict of str to BodyModel
     scene : SceneGrid
     fps : float
@@ -148,14 +368,17 @@ def build_motion(orders: dict, bodies: dict, scene, fps: float,
     out_dir : Path
         The shot's layers folder; clips go under ``out_dir / "motion" / <Char>/``.
     starts : dict of str to (xy, yaw), optional
+    pad, allow_closest
+        As for :func:`animate_cast`.
 
     Returns
     -------
     MotionBuild
     """
     out_dir = Path(out_dir)
-    layers, assets, order_frames, checks, end_frame = {}, [], {}, {}, 0
-    for name, (motion, frames) in animate_cast(orders, bodies, scene, fps, rng_factory, starts).items():
+    layers, assets, order_frames, checks, end_frame, hidden = {}, [], {}, {}, 0, {}
+    animated = animate_cast(orders, bodies, scene, fps, rng_factory, starts, pad=pad, allow_closest=allow_closest)
+    for name, (motion, frames) in animated.items():
         clips = []
         for segment in motion.segments:
             relative = f"{name}/{segment.order_index:02d}_{segment.generator}.usdc"
@@ -170,30 +393,36 @@ def build_motion(orders: dict, bodies: dict, scene, fps: float,
         order_frames[name] = frames
         checks[name] = motion.checks
         end_frame = max(end_frame, motion.frames - 1)
-    return MotionBuild(layers, assets, order_frames, checks, end_frame)
-
+        leaves = [end for (order, _), (_, end) in zip(orders[name], frames) if order.kind == "leave"]
+        if leaves:
+            hidden[name] = leaves[0]
+    return MotionBuild(layers, assets, order_frames, checks, end_frame, hidden)
 
 
 def _orders_with_targets(stage, scene) -> dict:
-    """Return ``{character: [(Order, ObjectInfo or None)]}`` from the composed orders."""
+    """Return ``{character: [(Order, ObjectInfo or None)]}`` from the composed orders, in plot order."""
     from pipeline.plot.module import read_orders
     from pipeline.plot.orders import Order
 
     document = read_orders(stage)
     objects = {obj.prim_path: obj for obj in scene.objects}
-    return {name: [(Order(row["kind"], row["target"], row["text"], row["partner"]),
-                    objects.get(row["target_path"])) for row in rows]
+    return {name: [(Order.from_json(row), objects.get(row["target_path"])) for row in rows]
             for name, rows in document["characters"].items()}
 
 
-def _order_frames_layer(order_frames: dict, checks: dict) -> Sdf.Layer:
+def _order_frames_layer(order_frames: dict, checks: dict, hidden: dict | None = None) -> Sdf.Layer:
     """Return the layer with every order's startFrame/endFrame (inclusive), each character's
-    motion checks (JSON lines in ``crafter:motionChecks``) for the metrics, and on interact
+    motion checks (JSON lines in ``crafter:motionChecks``) for the metrics, on interact
     orders the library interaction matched (``crafter:interaction``) with its similarity
-    (``crafter:similarity``)."""
+    (``crafter:similarity``), and ``visibility`` invisible from the frame a character left."""
     layer = Sdf.Layer.CreateAnonymous(".usda")
     layer.pseudoRoot.SetInfo("metersPerUnit", 1.0)
     layer.pseudoRoot.SetInfo("upAxis", "Z")
+    for name, frame in (hidden or {}).items():
+        spec = Sdf.CreatePrimInLayer(layer, f"{CAST_PATH}/{name}")
+        visibility = Sdf.AttributeSpec(spec, "visibility", Sdf.ValueTypeNames.Token)
+        layer.SetTimeSample(visibility.path, 0, "inherited")
+        layer.SetTimeSample(visibility.path, int(frame), "invisible")
     for name, character_checks in checks.items():
         spec = Sdf.CreatePrimInLayer(layer, f"/Shot/Orders/{name}")
         Sdf.AttributeSpec(spec, "crafter:motionChecks", Sdf.ValueTypeNames.StringArray).default = Vt.StringArray(
@@ -222,9 +451,14 @@ def build_motion_module(context: BuildContext) -> Output:
     scene = load_scene_grid(stage)
     orders = _orders_with_targets(stage, scene)
     bodies = read_bodies(stage)
-    built = build_motion(orders, bodies, scene, context.shot.params.fps,
-                         lambda name, index: context.rng(name, index), context.layers_dir)
-    return Output(layer=_order_frames_layer(built.order_frames, built.checks), sublayers=built.layers,
+    params = context.params
+    built = build_motion(orders, bodies, scene, params["fps"], lambda name, index: context.rng(name, index),
+                         context.layers_dir, pad=params["pad"], allow_closest=params["allow_closest"])
+    for character_checks in built.checks.values():
+        for check in character_checks:
+            if check["kind"] == "unplayed":
+                print(f"warning: {unplayed_line(check)}", file=sys.stderr, flush=True)
+    return Output(layer=_order_frames_layer(built.order_frames, built.checks, built.hidden), sublayers=built.layers,
                   assets=built.assets, end_frame=built.end_frame)
 
 
@@ -234,8 +468,8 @@ def _json_number(value):
 
 def motion_params(shot: Shot) -> dict:
     """Return the shot parameters the motion depends on."""
-    return {"fps": shot.params.fps}
+    return {"fps": shot.params.fps, "pad": shot.params.pad, "allow_closest": shot.params.allow_closest}
 
 
-MOTION = Module(name="motion", version="5", layer="motion.usda", strength=50,
+MOTION = Module(name="motion", version="6", layer="motion.usda", strength=50,
                 inputs=("scene", "orders", "cast"), params=motion_params, build=build_motion_module)
