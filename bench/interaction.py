@@ -32,6 +32,7 @@ from pipeline.metrics.physical import human_penetration, scene_penetration  # no
 from pipeline.motion.interaction import choreograph, contact_errors, enforce_contacts  # noqa: E402
 from pipeline.motion.interaction_library import LIBRARY  # noqa: E402
 from pipeline.motion.placement import place, placed  # noqa: E402
+from pipeline.motion.sheet import draw_meshes  # noqa: E402
 from bench.scenarios.synthetic import synthetic_scene  # noqa: E402
 from pipeline.motion.types import Motion  # noqa: E402
 from bench.scenarios.pairs import run_pair  # noqa: E402
@@ -47,7 +48,6 @@ def pair_sheet(motions, bodies, path, title="", columns=6, scene=None, frames=No
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from matplotlib.collections import PolyCollection
 
     proxies = [skin(b, forward_kinematics(b, m.joint_rotations, m.root_translation), "proxy").astype(np.float64)
                for m, b in zip(motions, bodies)]
@@ -62,26 +62,9 @@ def pair_sheet(motions, bodies, path, title="", columns=6, scene=None, frames=No
                                 gridspec_kw={"height_ratios": [1.6, 1]})
     for column, frame in enumerate(samples):
         side, top = axes[0, column], axes[1, column]
-        polys, colours, depths, top_polys, top_colours, heights = [], [], [], [], [], []
-        for k, (proxy, body) in enumerate(zip(proxies, bodies)):
-            tri = proxy[frame][body.proxy_faces]
-            rel = tri[..., :2] - centre
-            u, d = rel @ axis, rel @ depth_axis
-            normal = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
-            normal /= np.maximum(np.linalg.norm(normal, axis=1, keepdims=True), 1e-12)
-            light = 0.45 + 0.55 * np.abs(normal @ np.array([0.3, -0.5, 0.8]) / np.linalg.norm([0.3, -0.5, 0.8]))
-            polys += list(np.stack([u, tri[..., 2]], axis=-1))
-            colours += [tuple(np.clip(np.array(COLOURS[k]) * l, 0, 1)) for l in light]
-            depths += list(d.mean(axis=1))
-            top_polys += list(np.stack([u, d], axis=-1))
-            top_colours += [tuple(np.clip(np.array(COLOURS[k]) * l, 0, 1)) for l in light]
-            heights += list(tri[..., 2].mean(axis=1))
-        order = np.argsort(-np.asarray(depths))
-        side.add_collection(PolyCollection([polys[i] for i in order], facecolors=[colours[i] for i in order],
-                                           edgecolors="none"))
-        order = np.argsort(np.asarray(heights))
-        top.add_collection(PolyCollection([top_polys[i] for i in order], facecolors=[top_colours[i] for i in order],
-                                          edgecolors="none"))
+        meshes = [(proxy[frame][body.proxy_faces], COLOURS[k]) for k, (proxy, body) in enumerate(zip(proxies, bodies))]
+        draw_meshes(side, meshes, centre, axis, "side")
+        draw_meshes(top, meshes, centre, axis, "top")
         if scene is not None:
             _scene_slices(side, top, scene, centre, axis, depth_axis)
         side.set_xlim(-1.2, 1.2), side.set_ylim(-0.05, 2.1)

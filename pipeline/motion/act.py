@@ -18,24 +18,44 @@ An action outside the vocabulary is an error naming the closest known ones
 from __future__ import annotations
 
 import difflib
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Callable
 
 import numpy as np
 
+from pipeline.body.kinematics import forward_kinematics
 from pipeline.body.quaternion import slerp, smoothstep
+from pipeline.body.skinning import skin
 from pipeline.errors import MotionError
-from pipeline.motion.generators import register
+from pipeline.motion.generators import get_generator, grid_path, register
 from pipeline.motion.interaction import (BLEND_FRAMES, PALM_GAP_M, Person, PoseContext, bow_body, palm_points,
                                          solve_arms, wave_hand, window)
-from pipeline.motion.locomotion import walk, wrap
-from pipeline.motion.pose import SIDES, Y_AXIS, Z_AXIS, yaw_of
-from pipeline.motion.types import Motion, Segment, State
+from pipeline.motion.locomotion import foot_target, walk, wrap
+from pipeline.motion.pose import SIDES, X_AXIS, Y_AXIS, Z_AXIS, facing_of, rig_for, yaw_of
+from pipeline.motion.seat import SIT_DOWN_S, seat_motion
+from pipeline.motion.types import Motion, Segment, State, concatenate
 
 #: Beyond this angle to the target (radians) the body turns on its feet before looking or pointing.
 TURN_FIRST_RAD = 1.0
 #: Eye height below the top of the body, metres (where a look is aimed from).
 EYES_BELOW_TOP_M = 0.11
+#: A kneel: how far the right foot steps back (metres), and how high the knee's skin rests above the floor.
+KNEEL_STEP_M = 0.55
+KNEE_CLEARANCE_M = 0.008
+#: Palm centre height when a hand reaches the floor, metres (the fingertips, pointing down, just touch it).
+FLOOR_PALM_M = 0.13
+#: A jump's time in the air, seconds (0.35 s: about 15 cm up).
+JUMP_FLIGHT_S = 0.35
+#: Storming off walks this fast; pacing this fast over at most ``PACE_M`` each way (m/s, metres).
+STORM_SPEED_MPS = 1.6
+PACE_SPEED_MPS = 0.9
+PACE_M = 1.8
+#: Tiptoeing: at most this far (metres), steps of this pelvis advance (metres) every this many seconds.
+TIPTOE_MAX_M = 1.6
+TIPTOE_STEP_M = 0.22
+TIPTOE_PERIOD_S = 0.7
+#: A collapse drops onto the seat in this long (a normal sit takes ``seat.SIT_DOWN_S``), seconds.
+COLLAPSE_S = 0.8
 
 
 @dataclass(frozen=True)
@@ -97,8 +117,8 @@ class Performer(Person):
         super().bend(rotations)
         # The clavicles point outwards: turning about the body's back axis lifts the left one by
         # a negative angle and the right one by a positive one.
-        self.rig.rotate(rotations, "LeftShoulder", Y_AXIS, -0.3 * self.curves["shoulders"])
-        self.rig.rotate(rotations, "RightShoulder", Y_AXIS, 0.3 * self.curves["shoulders"])
+        self.rig.rotate(rotations, "LeftShoulder", Y_AXIS, -0.45 * self.curves["shoulders"])
+        self.rig.rotate(rotations, "RightShoulder", Y_AXIS, 0.45 * self.curves["shoulders"])
 
     def trunk(self):
         """Return (rotations (T, J, 4), root (T, 3)) before the arms: standing on the feet, or seated."""
@@ -224,7 +244,7 @@ def _nod(p, aim, target):
     d = _duration(p)
     count, rate, begin = 3, 1.6, 0.4
     nods = 0.5 * (1 - np.cos(2 * np.pi * rate * (p.t - begin))) * ((p.t > begin) & (p.t < begin + count / rate))
-    p.curves["head_pitch"] += 0.32 * nods
+    p.curves["head_pitch"] += 0.42 * nods
     p.curves["lean"] += 0.03 * nods
     return begin + 0.5 / rate
 
@@ -245,7 +265,7 @@ def _shrug(p, aim, target):
     p.curves["head_pitch"] -= 0.04 * up
     for side in SIDES:
         # Elbows at the sides, forearms out and open: "I don't know".
-        p.reach(side, p.shoulder_offset(side, 0.22, 0.28, -0.36), up, pole="down")
+        p.reach(side, p.shoulder_offset(side, 0.24, 0.1, -0.36), up, pole="back")
     return 0.5 * d
 
 
@@ -287,8 +307,8 @@ def _cross_arms(p, aim, target):
     d = _duration(p)
     hold = window(p.t, 0.4, d - 0.5, 0.6)
     # Each hand under the other arm's elbow: the right forearm over, the left one under.
-    p.reach("Right", p.shoulder_offset("Right", 0.25, -0.27, -0.27), hold, pole="out")
-    p.reach("Left", p.shoulder_offset("Left", 0.19, -0.25, -0.33), hold, pole="out")
+    p.reach("Right", p.shoulder_offset("Right", 0.2, -0.3, -0.22), hold, pole="down")
+    p.reach("Left", p.shoulder_offset("Left", 0.15, -0.28, -0.27), hold, pole="down")
     p.curves["lean"] -= 0.04 * hold
     p.curves["head_pitch"] -= 0.04 * hold
     return 0.5 * d
@@ -306,6 +326,373 @@ def _bow(p, aim, target):
     d = _duration(p)
     bow_body(p, window(p.t, 0.4, d - 0.6, 0.8), 1.0)
     return 0.5 * d
+
+
+def _phone(p, aim, target):
+    d = _duration(p)
+    hold = window(p.t, 0.3, d - 0.4, 0.6)
+    talk = np.sin(2 * np.pi * 0.6 * p.t)
+    # The palm on the right ear, the phone between them.
+    p.reach("Right", p.on_head("Right", 0.02, 0.06, 0.07), hold, pole="down")
+    p.reach("Left", p.shoulder_offset("Left", 0.26 + 0.04 * talk, 0.06, -0.36), 0.7 * window(p.t, 1.2, d - 1.0, 0.5))
+    p.curves["head_roll"] += 0.12 * hold
+    p.curves["head_yaw"] += 0.15 * talk * hold
+    p.curves["head_pitch"] += 0.06 * hold
+    return 0.5 * d
+
+
+def _drink(p, aim, target):
+    d = _duration(p)
+    hold = window(p.t, 0.3, d - 0.3, 0.6)
+    sip = window(p.t, 1.1, 2.8, 0.6)
+    # A cup held at the chest, raised to the lips, the head tipping back to drink.
+    p.reach("Right", p.shoulder_offset("Right", 0.3, -0.04, -0.3), hold * (1 - sip), pole="down")
+    p.reach("Right", p.mouth(0.07, 0.03), sip, pole="down")
+    p.curves["head_pitch"] -= 0.3 * window(p.t, 1.5, 2.5, 0.4)
+    return 1.95
+
+
+def _read(p, aim, target):
+    d = _duration(p)
+    hold = window(p.t, 0.3, d - 0.4, 0.6)
+    page = window(p.t, 2.4, 3.2, 0.3)
+    # A book held open in both hands; halfway the right hand turns a page.
+    p.reach("Left", p.shoulder_offset("Left", 0.3, -0.1, -0.32), hold, pole="down")
+    p.reach("Right", p.shoulder_offset("Right", 0.3, -0.1, -0.32), hold * (1 - page), pole="down")
+    p.reach("Right", p.shoulder_offset("Right", 0.32, -0.3, -0.27), page, pole="down")
+    p.curves["head_pitch"] += 0.5 * hold
+    p.curves["lean"] += 0.04 * hold
+    return 0.5 * d
+
+
+def _desk(p, target):
+    """Return (top height, forward distance) of the desk in front of the performer, metres; None if out of reach.
+
+    A desk is the target object when its top is at desk height (sitting: any height from the
+    seat up to the chest) and its box is within reach of the hips.
+    """
+    if target is None:
+        return None
+    low, high = np.asarray(target.bounds[0], dtype=np.float64), np.asarray(target.bounds[1], dtype=np.float64)
+    top = float(high[2])
+    lowest, highest = (0.35, 1.0) if p.seated else (0.6, 1.2)
+    along = np.linspace(0.0, 1.0, 51)
+    inside = np.flatnonzero(np.all((p.xy + along[:, None] * p.forward[:2] >= low[:2] - 0.05)
+                                   & (p.xy + along[:, None] * p.forward[:2] <= high[:2] + 0.05), axis=1))
+    if not len(inside) or not lowest <= top <= highest:
+        return None
+    return top, float(along[inside[0]])
+
+
+def _desk_hands(p, desk, tap):
+    """Put both palms on the desk in front (``desk`` from :func:`_desk`), lifted by ``tap`` (T, 2) metres."""
+    top, edge = desk
+    forward = float(np.clip(edge + 0.15, 0.3, 0.55))
+    hold = window(p.t, 0.3, _duration(p) - 0.4, 0.6)
+    for k, side in enumerate(SIDES):
+        sign = 1.0 if side == "Left" else -1.0
+        point = np.array([*(p.xy + forward * p.forward[:2] + sign * 0.15 * p.left[:2]), top + 0.04])
+        p.reach(side, lambda ctx, point=point, k=k: point + tap[:, k:k + 1] * Z_AXIS, hold, pole="out")
+    shoulder_z = p.body.height_m * (0.6 if p.seated else 0.82)
+    p.curves["lean"] += float(np.clip((shoulder_z - top - 0.45) / 0.6, 0.0, 0.8)) * hold
+    p.curves["head_pitch"] += 0.35 * hold
+
+
+def _write(p, aim, target):
+    d = _duration(p)
+    desk = _desk(p, target)
+    scribble = window(p.t, 0.9, d - 0.7, 0.3)
+    strokes = np.column_stack([0.012 * np.sin(2 * np.pi * 3.0 * p.t) * scribble, np.zeros(p.frames)])
+    if desk is not None:
+        _desk_hands(p, desk, strokes)
+        return 0.5 * d
+    hold = window(p.t, 0.3, d - 0.4, 0.6)
+    # Standing: a notepad in the left hand, the right hand writing on it.
+    drift = 0.04 * np.sin(2 * np.pi * 0.4 * p.t) * scribble
+    p.reach("Left", p.shoulder_offset("Left", 0.28, -0.08, -0.38), hold, pole="down")
+    p.reach("Right", p.shoulder_offset("Right", 0.3 + 0.5 * strokes[:, 0], -0.14 + drift, -0.33 + strokes[:, 0]),
+            hold, pole="down")
+    p.curves["head_pitch"] += 0.45 * hold
+    return 0.5 * d
+
+
+def _type(p, aim, target):
+    d = _duration(p)
+    desk = _desk(p, target)
+    taps = window(p.t, 0.9, d - 0.7, 0.3)
+    tap = 0.012 * np.column_stack([np.maximum(0, np.sin(2 * np.pi * 4.0 * p.t)),
+                                   np.maximum(0, -np.sin(2 * np.pi * 4.0 * p.t + 0.7))]) * taps[:, None]
+    if desk is not None:
+        _desk_hands(p, desk, tap)
+        return 0.5 * d
+    hold = window(p.t, 0.3, d - 0.4, 0.6)
+    # Standing: typing on a tablet held in front.
+    for k, side in enumerate(SIDES):
+        p.reach(side, p.shoulder_offset(side, 0.3, -0.1, -0.36 + tap[:, k]), hold, pole="down")
+    p.curves["head_pitch"] += 0.4 * hold
+    return 0.5 * d
+
+
+def _stretch(p, aim, target):
+    d = _duration(p)
+    up = window(p.t, 0.4, 2.5, 0.6)
+    out = window(p.t, 2.3, d - 0.3, 0.6)
+    for side in SIDES:
+        p.reach(side, p.shoulder_offset(side, 0.02, 0.08, 0.6), up, pole="out")
+        p.reach(side, p.shoulder_offset(side, -0.04, 0.6, 0.06), out, pole="out")
+    p.curves["lean"] -= 0.18 * up
+    p.curves["head_pitch"] -= 0.22 * up
+    p.curves["twist"] += 0.25 * np.sin(2 * np.pi * (p.t - 2.3) / 1.8) * out
+    if not p.seated:
+        # Up onto the balls of the feet while reaching up.
+        rise = window(p.t, 0.7, 2.3, 0.5)
+        p.pitch = np.repeat((-0.35 * rise)[:, None], 2, axis=1)
+        p.curves["dip"] -= 0.05 * rise
+    return 1.5
+
+
+def _down_up(t, down, up, ramp):
+    """Return 0 -> 1 over ``[down, down + ramp]`` and back to 0 over ``[up, up + ramp]``, (T,)."""
+    return smoothstep((t - down) / ramp) * (1 - smoothstep((t - up) / ramp))
+
+
+def _crouch(p, aim, target):
+    d = _duration(p)
+    low = _down_up(p.t, 0.4, d - 1.3, 0.9)
+    p.curves["dip"] += (p.rig.hips_height - 0.55) * low
+    p.curves["advance"] -= 0.1 * low
+    p.curves["lean"] += 0.55 * low
+    p.curves["head_pitch"] -= 0.2 * low
+    for side in SIDES:
+        p.reach(side, lambda ctx, side=side: ctx.joint(p, f"{side}Leg") + 0.06 * Z_AXIS + 0.04 * p.forward, low,
+                pole="out")
+    return 0.5 * d
+
+
+def _floor_reach(p, grab, carry_before, carry_after):
+    """Squat and put the right palm on the floor in front, weighted by ``grab`` (T,); carry at the waist before/after."""
+    low = np.clip(grab * 1.6, 0.0, 1.0)
+    p.curves["dip"] += (p.rig.hips_height - 0.42) * low
+    p.curves["advance"] -= 0.12 * low
+    p.curves["lean"] += 1.5 * low
+    p.curves["head_pitch"] += 0.1 * low
+    floor = np.array([*(p.xy + 0.45 * p.forward[:2] - 0.2 * p.left[:2]), FLOOR_PALM_M])
+    p.reach("Right", lambda ctx: np.broadcast_to(floor, (p.frames, 3)), grab, pole="out")
+    carry = p.shoulder_offset("Right", 0.3, -0.05, -0.42)
+    p.reach("Right", carry, carry_before + carry_after, pole="down")
+    p.reach("Left", lambda ctx: ctx.joint(p, "LeftLeg") + 0.07 * Z_AXIS + 0.04 * p.forward, low, pole="out")
+
+
+def _pick_up(p, aim, target):
+    d = _duration(p)
+    grab = _down_up(p.t, 0.3, 1.9, 0.9)
+    after = smoothstep((p.t - 1.9) / 0.9) * (1 - smoothstep((p.t - (d - 0.6)) / 0.5))
+    _floor_reach(p, grab, np.zeros(p.frames), after)
+    return 1.55
+
+
+def _put_down(p, aim, target):
+    d = _duration(p)
+    before = window(p.t, -1.0, 1.2, 0.5)
+    grab = _down_up(p.t, 0.4, 2.0, 0.9)
+    _floor_reach(p, grab, before * (1 - grab), np.zeros(p.frames))
+    return 1.65
+
+
+def _kneel(p, aim, target):
+    d = _duration(p)
+    step_back, step_in = (0.3, 0.85), (d - 1.0, d - 0.35)
+    down = _down_up(p.t, 0.8, d - 2.2, 1.0)
+    back = smoothstep((p.t - step_back[0]) / (step_back[1] - step_back[0])) * \
+        (1 - smoothstep((p.t - step_in[0]) / (step_in[1] - step_in[0])))
+    anchors = np.repeat(p.feet[None], p.frames, axis=0)
+    anchors[:, 1, :2] -= KNEEL_STEP_M * back[:, None] * p.forward[:2]
+    swing = np.sin(np.pi * np.clip((p.t - step_back[0]) / (step_back[1] - step_back[0]), 0, 1)) + \
+        np.sin(np.pi * np.clip((p.t - step_in[0]) / (step_in[1] - step_in[0]), 0, 1))
+    p.foot_path = (anchors, np.column_stack([np.zeros(p.frames), 0.06 * swing]))
+    p.lift = p.foot_path[1]
+    p.pitch = np.column_stack([np.zeros(p.frames), -1.05 * down])
+    p.curves["advance"] -= 0.5 * KNEEL_STEP_M * back
+    p.curves["lean"] += 0.1 * down
+    for side in SIDES:
+        p.reach(side, lambda ctx, side=side: ctx.joint(p, "LeftLeg") + (0.1 if side == "Left" else 0.06) * Z_AXIS
+                + (0.04 if side == "Left" else -0.06) * p.left, (0.9 if side == "Left" else 0.6) * down, pole="out")
+    # How low the hips go: until the right knee touches the floor at the held frame.
+    held = int(round(0.5 * (0.8 + 1.0 + d - 2.2) * p.fps))
+    p.curves["dip"] += _kneel_depth(p, held) * down
+    return held / p.fps
+
+
+def _kneel_depth(p, frame):
+    """Return how far the hips drop (metres) for the right knee to rest on the floor at ``frame``."""
+    dip = p.curves["dip"].copy()
+    depth = p.rig.hips_height - 0.55
+    knee = p.body.joint_index("RightLeg")
+    for _ in range(4):
+        p.curves["dip"] = dip + depth * (p.pitch[:, 1] / p.pitch[frame, 1])
+        rotations, root = p.trunk()
+        world = forward_kinematics(p.body, rotations[frame:frame + 1], root[frame:frame + 1])
+        proxy = skin(p.body, world, "proxy")[0].astype(np.float64)
+        near = np.linalg.norm(proxy - world[0, knee, :3, 3], axis=1) < 0.12
+        depth += float(proxy[near, 2].min()) - KNEE_CLEARANCE_M
+    p.curves["dip"] = dip
+    return depth
+
+
+def _jump(p, aim, target):
+    t = p.t
+    crouch_at, push_at, land_at = 0.35, 0.75, 0.75 + JUMP_FLIGHT_S + 0.18
+    flight = np.clip((t - (push_at + 0.18)) / JUMP_FLIGHT_S, 0.0, 1.0)
+    height = 9.81 * JUMP_FLIGHT_S ** 2 / 2 * flight * (1 - flight)
+    crouch = smoothstep((t - crouch_at) / 0.35) * (1 - smoothstep((t - push_at) / 0.18))
+    landing = smoothstep((t - land_at + 0.03) / 0.22) * (1 - smoothstep((t - land_at - 0.25) / 0.5))
+    toes = smoothstep((t - (push_at - 0.02)) / 0.18) * (1 - smoothstep((t - (land_at - 0.03)) / 0.16))
+    p.lift = np.repeat(height[:, None], 2, axis=1)
+    p.pitch = np.repeat((-0.55 * toes)[:, None], 2, axis=1)
+    # Down, then up off the balls of the feet (the leg-reach cap keeps the knees soft), and absorb the landing.
+    p.curves["dip"] += 0.17 * crouch + 0.13 * landing - height - 0.12 * toes
+    p.curves["lean"] += 0.35 * crouch + 0.25 * landing
+    swing_up = smoothstep((t - push_at + 0.1) / 0.2) * (1 - smoothstep((t - land_at) / 0.4))
+    for side in SIDES:
+        p.reach(side, p.shoulder_offset(side, -0.2, 0.12, -0.5), crouch, pole="back")
+        p.reach(side, p.shoulder_offset(side, 0.3, 0.15, 0.35), swing_up, pole="out")
+    p.curves["head_pitch"] -= 0.1 * swing_up
+    return push_at + 0.18 + 0.5 * JUMP_FLIGHT_S
+
+
+def _free_run(scene, xy, direction, longest):
+    """Return how far (metres, up to ``longest``) one can walk straight from ``xy`` along ``direction`` (2,)."""
+    steps = np.arange(0.1, longest + 1e-9, 0.1)
+    ok = scene.walkable.is_walkable(xy + steps[:, None] * direction)
+    blocked = np.flatnonzero(~ok)
+    return float(longest if not len(blocked) else (steps[blocked[0]] - 0.1))
+
+
+def _route(task, start, scene, body, rng) -> np.ndarray:
+    """Return the goal (2,) a walk order to the task's target would reach: the locomotion generator's route."""
+    return np.asarray(get_generator("locomotion")(task, start, scene, body, rng).checks[-1]["xy"], dtype=np.float64)
+
+
+def _heading_to(task, start, scene, body, rng, reach):
+    """Return the walk goal (2,) of a walking action: the target's route point, else ``reach`` m ahead."""
+    if task.target is not None:
+        return _route(task, start, scene, body, rng)
+    forward = np.asarray(start.facing, dtype=np.float64)
+    free = _free_run(scene, start.xy, forward, reach)
+    return scene.walkable.nearest_walkable((start.xy + max(free - 0.3, 0.3) * forward)[None])[0]
+
+
+def _storm_off(task, start, scene, body, rng):
+    """A fast walk to the target, trunk leant forward and head down."""
+    goal = _heading_to(task, start, scene, body, rng, 3.0)
+    motion = walk(body, start, grid_path(scene, start.xy, goal, task.where), task.fps, rng, speed_mps=STORM_SPEED_MPS)
+    rig = rig_for(body)
+    rotations = motion.joint_rotations.astype(np.float64)
+    # Only the spine and head change: the legs (and so the feet) are the walk's.
+    angry = smoothstep(np.arange(motion.frames) / (0.4 * task.fps))
+    rig.rotate(rotations, "Spine1", X_AXIS, 0.08 * angry)
+    rig.rotate(rotations, "Spine2", X_AXIS, 0.06 * angry)
+    rig.rotate(rotations, "Head", X_AXIS, 0.15 * angry)
+    end = replace(motion.end_state, rotations=rotations[-1].astype(np.float32))
+    return [Motion(task.fps, motion.root_translation, rotations, end_state=end, checks=motion.checks)], motion.frames // 2
+
+
+def _pace(task, start, scene, body, rng):
+    """Walking back and forth twice across the facing (or along it, where there is more room)."""
+    facing = np.asarray(start.facing, dtype=np.float64)
+    left = np.array([-facing[1], facing[0]])
+    options = [left, -left, facing, -facing]
+    room = [_free_run(scene, start.xy, d, PACE_M + 0.4) - 0.4 for d in options]
+    best = int(np.argmax(room))
+    if room[best] < 0.6:
+        raise MotionError(f"no room to pace: at most {max(room[best], 0.0):.2f} m of straight floor around "
+                          f"({start.xy[0]:.2f}, {start.xy[1]:.2f})", where=task.where)
+    there = start.xy + room[best] * options[best] if room[best] < PACE_M else start.xy + PACE_M * options[best]
+    here = start.xy.copy()
+    legs, state = [], start
+    for goal, back in ((there, here), (here, there), (there, here), (here, there)):
+        leg = walk(body, state, goal[None], task.fps, rng, final_yaw=float(yaw_of(back - goal)), speed_mps=PACE_SPEED_MPS)
+        legs.append(leg)
+        state = leg.end_state
+    return legs, legs[0].frames
+
+
+def _tiptoe(task, start, scene, body, rng):
+    """A short creep on the balls of the feet towards the target: small slow steps, knees soft, arms out."""
+    goal = _heading_to(task, start, scene, body, rng, TIPTOE_MAX_M)
+    parts, state = [], start
+    heading = goal - state.xy
+    if np.linalg.norm(heading) > 0.05 and abs(wrap(yaw_of(heading) - yaw_of(state.facing))) > np.radians(10):
+        turning = walk(body, state, state.xy[None], task.fps, rng, final_yaw=float(yaw_of(heading)))
+        parts.append(turning)
+        state = turning.end_state
+    forward = facing_of(yaw_of(state.facing))
+    distance = min(float(np.linalg.norm(goal - state.xy)), _free_run(scene, state.xy, forward, TIPTOE_MAX_M) - 0.2,
+                   TIPTOE_MAX_M)
+    steps = 2 * max(1, int(np.ceil(max(distance, 0.0) / TIPTOE_STEP_M / 2)))
+    p = Performer(body, state, 0.5 + steps * TIPTOE_PERIOD_S + 0.8, task.fps, rng)
+    t = p.t
+    begin, end = 0.5, 0.5 + steps * TIPTOE_PERIOD_S
+    # The pelvis glides forward while the feet step one at a time, each to where it stands a step later.
+    p.curves["advance"] += max(distance, 0.0) * smoothstep((t - begin + 0.2) / (end - begin + 0.2))
+    edges = np.round((begin + TIPTOE_PERIOD_S * np.arange(steps + 1)) * p.fps).astype(int)
+    anchors = np.repeat(p.feet[None], p.frames, axis=0)
+    lift = np.zeros((p.frames, 2))
+    for step in range(steps):
+        k, a, b = step % 2, edges[step], edges[step + 1]
+        at = edges[min(step + 2, steps)]
+        goal_anchor = foot_target(SIDES[k], p.xy + p.curves["advance"][min(at, p.frames - 1)] * p.forward[:2], p.yaw, 0.0)
+        u = smoothstep((np.arange(a, b) - a + 1) / (b - a))
+        anchors[a:b, k] = anchors[a - 1, k] + u[:, None] * (goal_anchor - anchors[a - 1, k])
+        anchors[b:, k] = goal_anchor
+        lift[a:b, k] = 0.045 * np.sin(np.pi * u)
+    p.foot_path = (anchors, lift)
+    p.lift = lift
+    toes = window(t, 0.1, p.frames / p.fps - 0.1, 0.4)
+    p.pitch = np.repeat((-0.5 * toes)[:, None], 2, axis=1) - 0.25 * (lift > 0)
+    p.curves["dip"] += 0.03 * toes
+    p.curves["lean"] += 0.12 * toes
+    for side in SIDES:
+        p.reach(side, p.shoulder_offset(side, 0.18, 0.16, -0.42), 0.8 * toes, pole="out")
+    p.curves["head_yaw"] += 0.25 * np.sin(2 * np.pi * 0.3 * t) * toes
+    rotations, root = p.perform()
+    final = anchors[-1]
+    end_state = State(rotations[-1].astype(np.float32), root[-1].astype(np.float32), facing_of(p.yaw), final)
+    goal_check = {"kind": "goal", "frame": p.frames - 1, "xy": root[-1, :2].astype(np.float64)}
+    parts.append(Motion(task.fps, root, rotations, end_state=end_state, checks=[goal_check]))
+    return parts, sum(m.frames for m in parts[:-1]) + int(0.5 * (edges[0] + edges[-1]))
+
+
+def _collapse(task, start, scene, body, rng):
+    """Walk to the seat and drop onto it: a fast, heavy sit (seat.py's sit, retimed), then a slump back."""
+    if task.target is None:
+        raise MotionError("collapse needs a seat to collapse onto (a target object)", where=task.where)
+    clips = seat_motion(body, scene, task.target, "sit", start, task.fps, rng, task.where,
+                        walk_path=lambda a, b: grid_path(scene, a, b, task.where))
+    approach, seated = clips[0][1], clips[-1][1]
+    rig = rig_for(body)
+    down = int(round(SIT_DOWN_S * task.fps))
+    frames = int(round(COLLAPSE_S * task.fps))
+    # The way down played faster and faster: the legs give way at the end.
+    where = (np.arange(1, frames + 1) / frames) ** 1.6 * (down - 1)
+    low = np.floor(where).astype(int)
+    high = np.minimum(low + 1, down - 1)
+    weight = where - low
+    rotations = slerp(seated.joint_rotations[low], seated.joint_rotations[high],
+                      np.broadcast_to(weight[:, None], (frames, seated.joint_rotations.shape[1])))
+    root = (1 - weight)[:, None] * seated.root_translation[low] + weight[:, None] * seated.root_translation[high]
+    rotations = rig.solve_legs(rotations, root, rig.planted_feet(approach.end_state.feet, frames))
+    hold = seated.joint_rotations[down:].astype(np.float64)
+    slump = smoothstep(np.arange(len(hold)) / (0.5 * task.fps))
+    rig.rotate(hold, "Spine", X_AXIS, -0.12 * slump)
+    rig.rotate(hold, "Spine2", X_AXIS, -0.1 * slump)
+    rig.rotate(hold, "Head", X_AXIS, -0.2 * slump)
+    rotations = np.concatenate([rotations, hold])
+    root = np.concatenate([root, seated.root_translation[down:]])
+    end = replace(seated.end_state, rotations=rotations[-1].astype(np.float32))
+    shift = frames - down
+    checks = [{**c, "frame": c["frame"] + shift} for c in seated.checks]
+    return [approach, Motion(task.fps, root, rotations, end_state=end, checks=checks)], approach.frames + frames
 
 
 def _ahead(p, distance, height, turn=0.0):
@@ -339,14 +726,33 @@ ACTIONS = {
     "cross_arms": Action("arms folded across the chest", 4.0, _cross_arms, seated=True),
     "wave": Action("a hand raised and waving", 3.0, _wave, seated=True),
     "bow": Action("a bow from the waist", 3.0, _bow),
+    "phone": Action("a phone held to the ear, talking", 4.5, _phone, seated=True),
+    "drink": Action("a cup raised to the lips and lowered", 4.0, _drink, seated=True),
+    "read": Action("a book held in both hands, head down, a page turned", 4.5, _read, seated=True),
+    "write": Action("writing: at a desk hands on it, standing on a notepad", 4.5, _write, seated=True),
+    "type": Action("typing: at a desk hands on it, standing on a tablet", 4.5, _type, seated=True),
+    "stretch": Action("arms up overhead on the toes, then out to the sides", 4.5, _stretch, seated=True),
+    "crouch": Action("hips down into a squat, hands on the knees, and up again", 4.0, _crouch),
+    "pick_up": Action("squat, the right hand to the floor, up carrying it", 4.0, _pick_up),
+    "put_down": Action("carrying at the waist, squat, the hand to the floor, up empty-handed", 4.0, _put_down),
+    "kneel": Action("one foot back, the knee down to the floor, held, and up again", 5.0, _kneel),
+    "jump": Action("a jump on the spot: both feet leave the floor and land", 2.6, _jump),
+}
+#: Actions that move the character across the floor: ``walker(task, start, scene, body, rng) -> (clips, key frame)``.
+WALKS = {
+    "tiptoe": ("a slow creep on the balls of the feet towards the target", _tiptoe),
+    "pace": ("walking back and forth, twice", _pace),
+    "storm_off": ("a fast, angry walk to the target", _storm_off),
+    "collapse": ("a fast, heavy sit onto the target seat, slumping back", _collapse),
 }
 #: Canonical action name -> what its clip shows (the vocabulary the plot parser maps verbs to).
-ACT_ACTIONS = {name: action.description for name, action in ACTIONS.items()}
+ACT_ACTIONS = {**{name: action.description for name, action in ACTIONS.items()},
+               **{name: description for name, (description, _) in WALKS.items()}}
 
 
 def closest_actions(name: str, count: int = 3) -> list[str]:
     """Return the ``count`` canonical action names nearest to ``name`` in spelling, nearest first."""
-    names = list(ACTIONS)
+    names = list(ACT_ACTIONS)
     key = (name or "").strip().lower().replace(" ", "_").replace("-", "_")
     ratios = [difflib.SequenceMatcher(None, key, known).ratio() for known in names]
     return [names[i] for i in np.argsort(-np.asarray(ratios), kind="stable")[:count]]
@@ -373,19 +779,34 @@ def act(task, start: State, scene, body, rng) -> Motion:
         character's state (a jump while sitting, anything while lying).
     """
     name = task.order.action
-    if name not in ACTIONS:
+    if name not in ACT_ACTIONS:
         raise MotionError(f"unknown action {name!r}; closest known: {', '.join(closest_actions(name))}",
                           where=task.where)
-    action = ACTIONS[name]
-    if start.seated is not None and (start.seated.kind != "sit" or not action.seated):
+    seated_ok = name in ACTIONS and ACTIONS[name].seated
+    if start.seated is not None and (start.seated.kind != "sit" or not seated_ok):
         raise MotionError(f"{name!r} cannot be played while {start.seated.kind}-ing on {start.seated.prim_path}; "
                           "add a stand order first", where=task.where)
+    if name in WALKS:
+        parts, key = WALKS[name][1](task, start, scene, body, rng)
+    else:
+        parts, key = _in_place(task, start, scene, body, rng)
+    motion = concatenate(parts)
+    motion.segments = [Segment(task.index, "act", 0, motion.frames)]
+    motion.checks.append({"kind": "act", "action": name, "order_index": task.index,
+                          "frame": int(np.clip(key, 0, motion.frames - 1))})
+    return motion
+
+
+def _in_place(task, start, scene, body, rng):
+    """Return ([clips], key frame) of an in-place action: a turn on the feet towards a far-off target, then the clip."""
+    action = ACTIONS[task.order.action]
     aim = _aim(task, scene)
     parts = []
     if aim is not None and start.seated is None:
         turn = float(wrap(yaw_of(aim[:2] - start.xy) - yaw_of(start.facing)))
         if abs(turn) > TURN_FIRST_RAD:
             turning = walk(body, start, start.xy[None], task.fps, rng, final_yaw=float(yaw_of(aim[:2] - start.xy)))
+            turning.checks = []
             parts.append(turning)
             start = turning.end_state
     performer = Performer(body, start, action.seconds, task.fps, rng)
@@ -393,11 +814,5 @@ def act(task, start: State, scene, body, rng) -> Motion:
     rotations, root = performer.perform()
     end = State(rotations[-1].astype(np.float32), root[-1].astype(np.float32), np.asarray(start.facing),
                 np.asarray(start.feet), start.seated)
-    offset = sum(part.frames for part in parts)
-    check = {"kind": "act", "action": name, "order_index": task.index,
-             "frame": offset + int(np.clip(round(key * task.fps), 0, performer.frames - 1))}
     parts.append(Motion(task.fps, root, rotations, end_state=end))
-    motion = Motion(task.fps, np.concatenate([m.root_translation for m in parts]),
-                    np.concatenate([m.joint_rotations for m in parts]),
-                    [Segment(task.index, "act", 0, offset + performer.frames)], end_state=end, checks=[check])
-    return motion
+    return parts, sum(m.frames for m in parts[:-1]) + int(round(key * task.fps))

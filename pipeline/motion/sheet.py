@@ -128,3 +128,95 @@ def contact_sheet(motions: dict, bodies: dict, scene, path: Path, columns: int =
     figure.savefig(buffer, format="png", dpi=90, metadata={"Software": None})
     plt.close(figure)
     return write_bytes(Path(path), buffer.getvalue())
+
+
+#: Light direction of the shaded proxy meshes (world, unnormalised).
+_LIGHT = np.array([0.3, -0.5, 0.8]) / np.linalg.norm([0.3, -0.5, 0.8])
+
+
+def draw_meshes(ax, meshes, centre, axis, view: str = "side") -> None:
+    """Draw shaded triangle meshes on ``ax``, seen from the side (``axis`` left to right, z up) or from above.
+
+    Parameters
+    ----------
+    ax : matplotlib Axes
+    meshes : list of ((F, 3, 3) float, (3,) float)
+        Triangles in world metres and the mesh's RGB colour.
+    centre : (2,) float
+        World xy drawn at the panel's origin, metres.
+    axis : (2,) float
+        Unit horizontal direction drawn left to right; the viewer of a side view stands on the
+        side 90° clockwise of it (on ``-depth``), so nearer triangles are drawn last.
+    view : {"side", "top"}
+    """
+    from matplotlib.collections import PolyCollection
+
+    axis = np.asarray(axis, dtype=np.float64)
+    depth_axis = np.array([-axis[1], axis[0]])
+    polys, colours, keys = [], [], []
+    for triangles, rgb in meshes:
+        triangles = np.asarray(triangles, dtype=np.float64)
+        relative = triangles[..., :2] - centre
+        u, d = relative @ axis, relative @ depth_axis
+        normal = np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0])
+        normal /= np.maximum(np.linalg.norm(normal, axis=1, keepdims=True), 1e-12)
+        light = 0.45 + 0.55 * np.abs(normal @ _LIGHT)
+        colours += [tuple(np.clip(np.array(rgb) * value, 0, 1)) for value in light]
+        if view == "side":
+            polys += list(np.stack([u, triangles[..., 2]], axis=-1))
+            keys += list(-d.mean(axis=1))
+        else:
+            polys += list(np.stack([u, d], axis=-1))
+            keys += list(triangles[..., 2].mean(axis=1))
+    order = np.argsort(np.asarray(keys))
+    ax.add_collection(PolyCollection([polys[i] for i in order], facecolors=[colours[i] for i in order],
+                                     edgecolors="none"))
+
+
+def clip_sheet(rows, path: Path, columns: int = 6, title: str = "", dpi: int = 60) -> Path:
+    """Write a PNG with one row per single-person clip: sampled frames from the front and from the side.
+
+    Parameters
+    ----------
+    rows : list of (str, BodyModel, Motion, frames or None)
+        Row label, the body, its clip and the frames to draw (None: ``columns`` evenly spaced);
+        each row is seen along the body's facing at its last frame.
+    path : Path
+        PNG to write (atomically).
+    columns : int
+        Sampled frames per row (each drawn twice: front, then side).
+    dpi : int
+    """
+    import io
+
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    figure, axes = plt.subplots(len(rows), 2 * columns, figsize=(1.05 * 2 * columns, 1.75 * len(rows)), squeeze=False)
+    for row, (label, body, motion, frames) in enumerate(rows):
+        world = forward_kinematics(body, motion.joint_rotations, motion.root_translation)
+        proxy = skin(body, world, "proxy").astype(np.float64)
+        forward = _view_axis(body, world)[-1]
+        left = np.array([-forward[1], forward[0]])
+        samples = (np.linspace(0, motion.frames - 1, columns).round().astype(int) if frames is None
+                   else np.asarray(frames)[:columns])
+        for column, frame in enumerate(samples):
+            # Each panel follows the body (a walking clip stays in view).
+            centre = motion.root_translation[frame, :2].astype(np.float64)
+            meshes = [(proxy[frame][body.proxy_faces], (0.2, 0.45, 0.85))]
+            # Front: the body's left drawn on the right, as a camera facing it sees it; side: facing right.
+            for ax, axis in ((axes[row, 2 * column], left), (axes[row, 2 * column + 1], forward)):
+                draw_meshes(ax, meshes, centre, axis, "side")
+                ax.set_xlim(-0.75, 0.75), ax.set_ylim(-0.05, 2.0)
+                ax.axhline(0.0, color="0.4", lw=0.6)
+                ax.set_aspect("equal")
+                ax.set_xticks([]), ax.set_yticks([])
+            axes[row, 2 * column].set_title(f"{frame}", fontsize=6)
+        axes[row, 0].set_ylabel(label, fontsize=8)
+    figure.suptitle(title, fontsize=9)
+    figure.tight_layout()
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format="png", dpi=dpi, metadata={"Software": None})
+    plt.close(figure)
+    return write_bytes(Path(path), buffer.getvalue())
