@@ -23,7 +23,7 @@ FS_MAX, FP_MAX = 1e-4, 0.005
 FLOOR_MIN_M = -0.005
 START_XY, START_YAW = np.array([0.6, -0.9]), 0.4
 #: The living-room object an action aims at in these tests.
-TARGETS = {"look": "TV", "point": "TV", "storm_off": "Bookshelf", "tiptoe": "TV_Stand", "collapse": "Sofa"}
+TARGETS = {"look": "TV", "point": "TV", "storm_off": "Bookshelf", "collapse": "Sofa"}
 
 
 def play(body, grid, action, start=None, target=None, seed=1):
