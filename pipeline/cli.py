@@ -1,16 +1,20 @@
 """``crafter-stage``: argument parsing, exit codes and progress display — no logic.
 
-Exit codes: 0 success, 1 a check or diff failed (or a bug), 2 a user error. ``--json``
-prints machine-readable results on stdout; human text goes to stderr.
+Exit codes: 0 success, 1 a check or diff failed (or a bug), 2 a user error (an input over
+a limit among them), 130 interrupted, 141 stdout closed early (``--json | head``), as
+other command-line tools do. ``--json`` prints machine-readable results on stdout; human
+text goes to stderr.
 """
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
 
 from pipeline.errors import CrafterError
+from pipeline.limits import check_limit, describe_limits
 from pipeline.shot import PADS
 
 SCENE_PRESETS = ("living_room", "bedroom", "cafe")
@@ -180,6 +184,7 @@ def cmd_orders(args) -> int:
     if args.shot:
         document = read_orders(open_stage(Shot(args.shot).path))
     elif args.scene and args.plot is not None:
+        check_limit("plot_characters", len(args.plot), "--plot")
         document = orders_for_scene(args.scene, args.plot, parse_cast(args.cast or ""), args.seed)
     else:
         raise CrafterError("give a SHOT, or --scene and --plot to parse a plot without one", "orders")
@@ -216,6 +221,7 @@ def parse_resolution(text: str | None) -> tuple[int, int] | None:
     width, _, height = text.lower().partition("x")
     if not (width.isdigit() and height.isdigit()) or int(width) < 2 or int(height) < 2:
         raise CrafterError(f"{text!r} is not a resolution like 480x270", "--res")
+    check_limit("image_side", max(int(width), int(height)), "--res")
     return int(width), int(height)
 
 
@@ -436,11 +442,12 @@ def _add_quality_flags(command: argparse.ArgumentParser, frames_help: str) -> No
 def parser() -> argparse.ArgumentParser:
     """Return the ``crafter-stage`` argument parser."""
     top = argparse.ArgumentParser(
-        prog="crafter-stage",
+        prog="crafter-stage", epilog=describe_limits(), formatter_class=argparse.RawDescriptionHelpFormatter,
         description="Plot + scene -> a USD stage, one layer per pipeline step, and a rendered clip.")
     commands = top.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
-    new = commands.add_parser("new", help="write a new shot root layer")
+    limits = {"epilog": describe_limits(), "formatter_class": argparse.RawDescriptionHelpFormatter}
+    new = commands.add_parser("new", help="write a new shot root layer", **limits)
     new.add_argument("shot", help="path of the shot to write, e.g. stages/demo/shot.usda")
     new.add_argument("--scene", default="living_room",
                      help=f"a preset ({', '.join(SCENE_PRESETS)}) or a scene file (USD, glTF/GLB, OBJ, PLY)")
@@ -462,7 +469,7 @@ def parser() -> argparse.ArgumentParser:
                      help="play the closest known action for one the library does not have (default: idle)")
     new.set_defaults(run=cmd_new)
 
-    build = commands.add_parser("build", help="run the module graph, rebuilding what changed")
+    build = commands.add_parser("build", help="run the module graph, rebuilding what changed", **limits)
     build.add_argument("shot")
     build.add_argument("--only", help="comma-separated modules to run (their inputs must be built)")
     build.add_argument("--force", action="store_true", help="rebuild even unchanged modules")
@@ -496,7 +503,8 @@ def parser() -> argparse.ArgumentParser:
     check.add_argument("--sheet", metavar="PNG", help="also write a contact sheet of the animation")
     check.set_defaults(run=cmd_check)
 
-    render = commands.add_parser("render", help="path-trace the composed stage: EXR + PNG frames, MP4, contact sheet")
+    render = commands.add_parser("render", help="path-trace the composed stage: EXR + PNG frames, MP4, contact sheet",
+                                 **limits)
     render.add_argument("shot")
     _add_quality_flags(render, frames_help="frame range A-B, inclusive (default: the whole shot)")
     render.add_argument("--out", help="output folder (default: $CRAFTER_RENDERS or renders/<shot>/)")
@@ -590,10 +598,20 @@ def main(argv: list[str] | None = None) -> int:
     """Run the CLI and return its exit code."""
     args = parser().parse_args(argv)
     try:
-        return args.run(args)
+        code = args.run(args)
+        sys.stdout.flush()
+        return code
     except CrafterError as error:
         _say(f"crafter-stage {args.command}: error: {error}")
         return 2
+    except BrokenPipeError:
+        # The reader went away (`--json | head`): stop quietly, as other tools do, and point
+        # stdout at /dev/null so the interpreter's last flush has nowhere to fail.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141
+    except KeyboardInterrupt:
+        _say(f"crafter-stage {args.command}: interrupted")
+        return 130
 
 
 if __name__ == "__main__":

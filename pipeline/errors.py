@@ -42,3 +42,7 @@ class MotionError(CrafterError):
 
 class RenderError(CrafterError):
     """A stage cannot be rendered as asked."""
+
+
+class LimitError(CrafterError):
+    """An input is larger than a stated limit (``pipeline.limits``)."""

@@ -24,6 +24,7 @@ import numpy as np
 from pxr import Sdf, Usd, Vt
 
 from pipeline.errors import CrafterError
+from pipeline.limits import check_limit
 from pipeline.provenance import code_record
 from pipeline.seeding import seeded_rng
 from pipeline.shot import Shot
@@ -159,6 +160,8 @@ def _is_current(record: dict | None, inputs_hash: str, layers_dir: Path) -> bool
 def _run(module: Module, context: BuildContext, inputs_hash: str) -> Path:
     layers_dir = context.layers_dir
     output = module.build(context)
+    if output.end_frame is not None:
+        check_limit("frames", output.end_frame + 1, f"{context.shot.path} ({module.name})")
     files = {}
     for relative, layer in output.sublayers.items():
         files[relative] = file_sha256(save_layer(layer, layers_dir / relative))

@@ -12,6 +12,7 @@ from pathlib import Path
 from pxr import Sdf, Usd
 
 from pipeline.errors import CrafterError, ShotError
+from pipeline.limits import check_limit
 from pipeline.usdio.atomic import save_layer
 from pipeline.usdio.open import open_layer
 
@@ -125,6 +126,7 @@ class Shot:
         pad = value("pad", "none")
         if pad not in PADS:
             raise ShotError(f"crafter:pad is {pad!r}; expected one of {', '.join(PADS)}", f"{self.path}:/Shot")
+        check_limit("plot_characters", len(value("plot", "")), f"{self.path}:/Shot.crafter:plot")
         return ShotParams(
             plot=value("plot", ""),
             seed=int(value("seed", 0)),
@@ -191,6 +193,8 @@ def create_shot(path: Path, params: ShotParams, force: bool = False) -> Path:
         raise ShotError("a shot must be a .usda, .usdc or .usd file", str(path))
     if path.exists() and not force:
         raise ShotError("already exists; pass --force to replace it", str(path))
+    check_limit("plot_characters", len(params.plot), "the plot")
+    check_limit("characters", len(params.cast), "--cast")
     layer = Sdf.Layer.CreateAnonymous(".usda")
     layer.defaultPrim = "Shot"
     layer.pseudoRoot.SetInfo("metersPerUnit", 1.0)

@@ -16,6 +16,7 @@ from pxr import Sdf, Usd
 
 from pipeline.errors import OrderError
 from pipeline.graph import BuildContext, Module, Output
+from pipeline.limits import check_limit
 from pipeline.plot.labels import SceneLabels, choose_instance
 from pipeline.plot.orders import OrderSet
 from pipeline.seeding import seeded_rng
@@ -111,6 +112,9 @@ def build_orders(context: BuildContext) -> Output:
         orders_text = context.shot.params.orders_file.read_text()
     orders = make_orders(params["plot"], params["cast"], params["backend"], orders_text, labels,
                          context.rng("plot"))
+    check_limit("characters", len(orders.characters), "the plot")
+    for name, character_orders in orders.characters.items():
+        check_limit("orders_per_character", len(character_orders), name)
     instances = ground(orders, labels, lambda name, index: context.rng(name, index))
     return Output(layer=orders_layer(orders, instances, params["backend"]))
 

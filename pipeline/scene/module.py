@@ -16,6 +16,7 @@ from pxr import Gf, Sdf, Usd, UsdGeom, UsdLux, UsdSemantics, Vt
 
 from pipeline.errors import SceneError
 from pipeline.graph import BuildContext, Module, Output
+from pipeline.limits import check_limit
 from pipeline.shot import Shot
 from pipeline.usdio.atomic import file_sha256
 
@@ -137,6 +138,10 @@ def build_scene(context: BuildContext) -> Output:
     from pipeline.scene.room_usd import write_room_asset
 
     room = _load_room(context.params)
+    objects = [(obj.name, obj.label, str(SCENE_PATH.AppendChild(obj.name)), obj.world_meshes())
+               for obj in room.objects]
+    check_limit("scene_triangles", sum(len(faces) for *_, meshes in objects for _, faces in meshes),
+                context.params.get("asset", "the scene"))
     asset_dir = context.layers_dir / ASSET_DIR
     assets = []
     if "asset" in context.params and Path(context.params["asset"]).suffix.lower() in USD_SUFFIXES:
@@ -144,8 +149,6 @@ def build_scene(context: BuildContext) -> Output:
     else:
         assets += write_room_asset(room, asset_dir / "room.usdc")
         reference = f"./{ASSET_DIR}/room.usdc"
-    objects = [(obj.name, obj.label, str(SCENE_PATH.AppendChild(obj.name)), obj.world_meshes())
-               for obj in room.objects]
     bounds = np.asarray(room.bounds, dtype=float) + GRID_MARGIN_M
     # People and cameras stand taller than an open scene's furniture: keep them in the grid.
     bounds[1, 2] = max(bounds[1, 2], MIN_GRID_TOP_M)
