@@ -9,9 +9,10 @@ anything else Blender prints is noise to the caller.
 Requests (JSON objects):
 
 - ``{"job": "export", "usd", "format": "fbx"|"glb", "out", "fps", "first", "last",
-  "characters": {name: {token: export name}}, "with_scene"}`` imports the prepared USD
-  (:mod:`pipeline.exchange.stage`), renames each character's armature to the character and
-  its bones to the export names, and writes ``out`` through Blender's own exporter.
+  "characters": {name: {token: export name}}, "with_scene", "camera_cuts": [[frame, camera]]}``
+  imports the prepared USD (:mod:`pipeline.exchange.stage`), renames each character's
+  armature to the character and its bones to the export names, binds the camera cuts to
+  timeline markers, and writes ``out`` through Blender's own exporter.
 - ``{"job": "joints", "path", "format": "fbx"|"glb"|"bvh"|"usd", "fps", "frames"}`` (BVH
   adds ``first``, ``bvh_scale``, ``up``) imports an exported file into an empty scene and
   returns, per armature, its bones' parents and world head positions (metres, Blender's
@@ -90,6 +91,19 @@ def _prepare_characters(scene, characters: dict, parent_meshes: bool) -> None:
         armature.name = name
 
 
+def _bind_camera_cuts(scene, cuts) -> None:
+    """Mark each cut on the timeline bound to its camera (Blender's camera switching), and
+    keep the list as a scene property, which the glTF exporter writes as the scene's extras."""
+    cameras = {obj.name: obj for obj in scene.objects if obj.type == "CAMERA"}
+    for frame, name in cuts:
+        if name in cameras:
+            marker = scene.timeline_markers.new(name, frame=int(frame))
+            marker.camera = cameras[name]
+    if cuts and cuts[0][1] in cameras:
+        scene.camera = cameras[cuts[0][1]]
+        scene["crafter_camera_cuts"] = json.dumps([[int(frame), name] for frame, name in cuts])
+
+
 def export(request: dict) -> dict:
     """Import the prepared USD and write FBX or GLB; return what was written."""
     total = 3
@@ -102,6 +116,7 @@ def export(request: dict) -> dict:
     scene.frame_start, scene.frame_end = int(request["first"]), int(request["last"])
     _say(step="name joints", done=1, total=total)
     _prepare_characters(scene, request["characters"], parent_meshes=request["format"] == "fbx")
+    _bind_camera_cuts(scene, request.get("camera_cuts", []))
     _say(step=f"write {request['format'].upper()}", done=2, total=total)
     if request["format"] == "fbx":
         # Lights stay out: Blender 5.0.1's FBX importer fails on files holding lights.
@@ -118,8 +133,8 @@ def export(request: dict) -> dict:
                                   export_animations=True, export_animation_mode="SCENE",
                                   export_anim_scene_split_object=False,
                                   export_force_sampling=True, export_frame_step=1,
-                                  export_optimize_animation_size=False, export_skins=True,
-                                  export_def_bones=False, export_lights=False,
+                                  export_optimize_animation_size=True, export_skins=True,
+                                  export_def_bones=False, export_lights=False, export_extras=True,
                                   export_cameras=bool(request.get("with_scene")), export_apply=False)
     _say(step="done", done=3, total=total)
     return {"out": request["out"], "frames": [scene.frame_start, scene.frame_end]}

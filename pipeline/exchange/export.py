@@ -48,6 +48,27 @@ def output_paths(shot_path: Path, format: str, to: Path | None, characters: list
     return {name: to / f"{name}.bvh" for name in characters}
 
 
+def camera_cuts(stage, first: float, last: float) -> list:
+    """Return the live camera's cuts within ``first``-``last``: ``[[frame, camera name], ...]``.
+
+    From the ``/Shot/Cameras`` edit list (``crafter:liveCamera``), the camera live at
+    ``first`` included; empty when the shot has no cameras.
+    """
+    from pxr import Usd
+
+    from pipeline.render.sensor import CAMERAS_PATH, LIVE_CAMERA_ATTR, live_camera_path
+
+    cameras = stage.GetPrimAtPath(CAMERAS_PATH)
+    attribute = cameras.GetAttribute(LIVE_CAMERA_ATTR) if cameras else None
+    times = [first] + [t for t in (attribute.GetTimeSamples() if attribute else []) if first < t <= last]
+    cuts = []
+    for time in times:
+        path = live_camera_path(stage, Usd.TimeCode(time))
+        if path is not None and (not cuts or cuts[-1][1] != path.rsplit("/", 1)[-1]):
+            cuts.append([time, path.rsplit("/", 1)[-1]])
+    return cuts
+
+
 def _check_options(format: str, units: str | None, up: str | None, with_scene: bool, name_map: dict | None) -> None:
     if format not in FORMATS:
         raise ExportError(f"unknown format {format!r}; choose one of {', '.join(FORMATS)}", "--format")
@@ -95,7 +116,9 @@ def export_shot(shot_path: Path, format: str, to: Path | None = None, character:
     -------
     dict
         ``shot``, ``format``, ``files``, ``characters``, ``frames`` [first, last], ``fps``,
-        ``seconds``; BVH adds ``units``, ``up``, ``rotation_order``; USDZ adds
+        ``seconds``; ``with_scene`` adds ``camera_cuts`` [[frame, camera], ...] (in GLB
+        also the scene's ``extras.crafter_camera_cuts``; FBX has no camera-switch track,
+        USDZ keeps the shot's edit list); BVH adds ``units``, ``up``, ``rotation_order``; USDZ adds
         ``validation`` {errors, warnings} (UsdValidation's messages), GLB ``validation``
         (the Khronos validator's counts and messages, :func:`gltf.validate_glb`).
     """
@@ -111,6 +134,8 @@ def export_shot(shot_path: Path, format: str, to: Path | None = None, character:
     result = {"shot": str(shot_path), "format": format, "characters": names, "frames": [first, last], "fps": stage.GetTimeCodesPerSecond(),
               "joint_names": "map" if name_map else "mixamo"}
     say = progress or (lambda step, done, total: None)
+    if with_scene:
+        result["camera_cuts"] = camera_cuts(stage, first, last)
     if format == "bvh":
         units, up = units or "cm", up or "y"
         for done, selection in enumerate(selected):
@@ -139,6 +164,7 @@ def export_shot(shot_path: Path, format: str, to: Path | None = None, character:
             with replacing(paths[None]) as temp:
                 run_job({"job": "export", "usd": str(usd), "format": format, "out": str(temp),
                          "fps": result["fps"], "first": first, "last": last, "with_scene": with_scene,
+                         "camera_cuts": result.get("camera_cuts", []),
                          "characters": {c.animation.name: dict(zip((p.rsplit("/", 1)[-1] for p in c.animation.joint_paths),
                                                                    c.names)) for c in selected}},
                         progress=say)

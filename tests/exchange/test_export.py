@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import json
+import struct
 import zipfile
 from pathlib import Path
 
@@ -60,11 +61,21 @@ def test_usdz_is_packaged_valid_and_exact(small_shot, tmp_path, cli):
     assert _no_temp_files(tmp_path)
 
 
+def _glb_json(path: Path) -> dict:
+    data = path.read_bytes()
+    (length,) = struct.unpack("<I", data[12:16])
+    return json.loads(data[20:20 + length])
+
+
 def test_glb_round_trip_and_khronos_validator(small_shot, tmp_path, cli, blender, gltf_validator):
-    result = _export(cli, small_shot, "--format", "glb", "--to", tmp_path / "shot.glb")
+    result = _export(cli, small_shot, "--format", "glb", "--to", tmp_path / "shot.glb", "--with-scene")
     assert result["validation"]["errors"] == [], result["validation"]
     report = roundtrip(result)
     assert report["blender"]["max_error_m"] <= TOLERANCE_M and report["blender"]["hierarchy_ok"], report
+    document = _glb_json(tmp_path / "shot.glb")
+    assert len(document["animations"]) == 1 and document["skins"] and document["cameras"]
+    cuts = json.loads(document["scenes"][0]["extras"]["crafter_camera_cuts"])
+    assert cuts == [[int(frame), camera] for frame, camera in result["camera_cuts"]] and cuts[0][0] == 0
 
 
 def test_fbx_keeps_mixamo_names_and_hierarchy(small_shot, tmp_path, cli, blender):
