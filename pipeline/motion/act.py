@@ -750,12 +750,29 @@ ACT_ACTIONS = {**{name: action.description for name, action in ACTIONS.items()},
                **{name: description for name, (description, _) in WALKS.items()}}
 
 
-def closest_actions(name: str, count: int = 3) -> list[str]:
-    """Return the ``count`` canonical action names nearest to ``name`` in spelling, nearest first."""
+def closest_actions(words: str, count: int = 3) -> list[tuple[str, float]]:
+    """Return the ``count`` canonical actions nearest to ``words``, nearest first, as (name, similarity).
+
+    The similarity (at most 1) is the larger of the sentence-embedding cosine between the
+    words and the action's name or description (all-MiniLM-L6-v2, as the interaction
+    library), and the spelling ratio of the words to the name (a typo: "clapp").
+
+    Parameters
+    ----------
+    words : str
+        An action name or the writer's words ("kneels down and proposes").
+    count : int
+    """
+    from pipeline.text.embed import embed
+
     names = list(ACT_ACTIONS)
-    key = (name or "").strip().lower().replace(" ", "_").replace("-", "_")
-    ratios = [difflib.SequenceMatcher(None, key, known).ratio() for known in names]
-    return [names[i] for i in np.argsort(-np.asarray(ratios), kind="stable")[:count]]
+    cleaned = (words or "").strip().rstrip(".").lower()
+    phrases = [text for name in names for text in (name.replace("_", " "), ACT_ACTIONS[name])]
+    cosine = (embed(phrases) @ embed([cleaned or "nothing"])[0]).reshape(len(names), 2).max(axis=1)
+    key = cleaned.replace(" ", "_").replace("-", "_")
+    spelling = np.array([difflib.SequenceMatcher(None, key, name).ratio() for name in names])
+    score = np.minimum(np.maximum(cosine, spelling), 1.0)
+    return [(names[i], round(float(score[i]), 4)) for i in np.argsort(-score, kind="stable")[:count]]
 
 
 def _aim(task, scene) -> np.ndarray | None:
@@ -780,7 +797,8 @@ def act(task, start: State, scene, body, rng) -> Motion:
     """
     name = task.order.action
     if name not in ACT_ACTIONS:
-        raise MotionError(f"unknown action {name!r}; closest known: {', '.join(closest_actions(name))}",
+        closest = ", ".join(f"{known} ({score:.2f})" for known, score in closest_actions(name))
+        raise MotionError(f"unknown action {name!r}; closest known: {closest}",
                           where=task.where)
     seated_ok = name in ACTIONS and ACTIONS[name].seated
     if start.seated is not None and (start.seated.kind != "sit" or not seated_ok):

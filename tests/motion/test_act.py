@@ -93,7 +93,11 @@ def test_unknown_action_names_the_closest(body, living):
     with pytest.raises(MotionError) as error:
         play(body, living, "clapp")
     assert "'clapp'" in str(error.value) and "clap" in str(error.value) and "Jack order 0" in str(error.value)
-    assert closest_actions("shake head")[0] == "shake_head" and len(closest_actions("propose")) == 3
+    assert closest_actions("shake head")[0][0] == "shake_head"
+    assert closest_actions("kneels down and proposes")[0][0] == "kneel"
+    assert closest_actions("talks on the phone")[0][0] == "phone"
+    names = [name for name, _ in closest_actions("juggle")]
+    assert len(names) == 3 and all(0 <= score <= 1 for _, score in closest_actions("juggle"))
 
 
 def test_nod_pitches_the_head(clips, body):
