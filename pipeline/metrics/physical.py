@@ -23,6 +23,8 @@ from pipeline.body.markers import FOOT_MARKER_INDICES
 CONTACT_SPEED2 = 0.001
 #: ... and height below the threshold plus this, metres.
 CONTACT_HEIGHT_M = 0.005
+#: Skate speed counts a foot marker as in contact within this of its rest height, metres.
+SKATE_CONTACT_M = 0.02
 #: HHP samples every this many frames, as upstream.
 HHP_STRIDE = 10
 WINDING_INSIDE = 0.99
@@ -54,6 +56,39 @@ def foot_sliding(markers, thresholds) -> float:
     counts = contact.sum(axis=1)
     per_frame = np.where(counts > 0, np.sum(per_marker * contact, axis=1) / np.maximum(counts, 1), 0.0)
     return float(per_frame.mean())
+
+
+def skate_speeds(markers, thresholds, fps: float) -> np.ndarray:
+    """Return the horizontal speeds of feet markers in contact, (n,) float64 cm/s.
+
+    FS squares per-frame steps, so a steady 1 cm per frame of sliding (30 cm/s) scores 1e-4
+    and passes its gate; speed in physical units does not hide it. A marker is in contact
+    over a frame step when it is within ``SKATE_CONTACT_M`` of its rest height at both ends.
+
+    Parameters
+    ----------
+    markers : (T, 67, 3) float
+        Metres, world space, floor at z = 0.
+    thresholds : (6,) float
+        From :func:`foot_thresholds`.
+    fps : float
+        Frames per second.
+    """
+    feet = np.asarray(markers, dtype=np.float64)[:, list(FOOT_MARKER_INDICES)]
+    if len(feet) < 2:
+        return np.zeros(0)
+    low = feet[:, :, 2] <= thresholds + SKATE_CONTACT_M
+    contact = low[:-1] & low[1:]
+    speed = np.linalg.norm(np.diff(feet[:, :, :2], axis=0), axis=-1) * fps * 100.0
+    return speed[contact]
+
+
+def skate_summary(speeds) -> dict:
+    """Return ``{"skate_mean_cm_s", "skate_p99_cm_s"}`` of contact speeds (None when there are none)."""
+    speeds = np.asarray(speeds, dtype=np.float64)
+    if not len(speeds):
+        return {"skate_mean_cm_s": None, "skate_p99_cm_s": None}
+    return {"skate_mean_cm_s": float(speeds.mean()), "skate_p99_cm_s": float(np.percentile(speeds, 99))}
 
 
 def foot_penetration(markers, thresholds) -> float:

@@ -1,7 +1,8 @@
 """Per-character and per-shot metric reports, and threshold checks (``crafter-stage check``).
 
 Shot values add the characters' values (upstream reports A + B); ``sit_success`` and
-``goal_reached`` are fractions over all characters' seat and goal checks.
+``goal_reached`` are fractions over all characters' seat and goal checks; the skate speeds
+(cm/s of feet in contact) are the worst character's.
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ import numpy as np
 from pipeline.body.kinematics import forward_kinematics
 from pipeline.body.skinning import skin
 from pipeline.metrics.physical import (foot_penetration, foot_sliding, foot_thresholds, human_penetration,
-                                       scene_penetration)
+                                       scene_penetration, skate_speeds, skate_summary)
 
 #: Pelvis within this of the seat surface at the end of a sit/lie clip, metres.
 SEAT_TOLERANCE_M = 0.10
@@ -22,6 +23,10 @@ GOAL_TOLERANCE_M = 0.25
 #: Default limits, checked per character: (metric, "max"|"min", value).
 THRESHOLDS = {"FS": ("max", 1e-4), "FP": ("max", 0.005), "HSP": ("max", 0.5),
               "sit_success": ("min", 1.0), "goal_reached": ("min", 1.0)}
+#: Limits ``check`` reports as warnings, not failures. Issue #19's skate gate (p99 of feet
+#: markers' speed within 2 cm of their rest height) is one while the generated swing passes
+#: below 2 cm near toe-off and heel strike, which it counts as skating.
+WARNING_THRESHOLDS = {"skate_p99_cm_s": ("max", 2.0)}
 
 
 def _inside_polygon(xy, polygon) -> bool:
@@ -55,8 +60,10 @@ def character_metrics(motion, body, scene) -> dict:
     Returns
     -------
     dict
-        ``FS``, ``FP``, ``HSP``, ``sit_success`` and ``goal_reached`` (fractions, None when the
-        motion has no such check), ``seats`` and ``goals`` (per check details), ``frames``.
+        ``FS``, ``FP``, ``HSP``, ``skate_mean_cm_s`` and ``skate_p99_cm_s`` (horizontal speed of
+        feet markers in contact, None without contact), ``sit_success`` and ``goal_reached``
+        (fractions, None when the motion has no such check), ``seats`` and ``goals`` (per check
+        details), ``frames``.
     """
     world = forward_kinematics(body, motion.joint_rotations, motion.root_translation)
     markers = skin(body, world, "markers")
@@ -76,6 +83,7 @@ def character_metrics(motion, body, scene) -> dict:
         "FS": foot_sliding(markers, thresholds),
         "FP": foot_penetration(markers, thresholds),
         "HSP": scene_penetration(markers, scene.sdf),
+        **skate_summary(skate_speeds(markers, thresholds, motion.fps)),
         "sit_success": float(np.mean([s["ok"] for s in seats])) if seats else None,
         "goal_reached": float(np.mean([g["ok"] for g in goals])) if goals else None,
         "frames": motion.frames, "seats": seats, "goals": goals,
@@ -83,7 +91,8 @@ def character_metrics(motion, body, scene) -> dict:
 
 
 def shot_metrics(motions: dict, bodies: dict, scene) -> dict:
-    """Return ``{"metrics": {FS, FP, HSP, HHP, sit_success, goal_reached}, "per_character": {...}}``.
+    """Return ``{"metrics": {FS, FP, HSP, HHP, skate_mean_cm_s, skate_p99_cm_s, sit_success,
+    goal_reached}, "per_character": {...}}``.
 
     Parameters
     ----------
@@ -99,6 +108,9 @@ def shot_metrics(motions: dict, bodies: dict, scene) -> dict:
     seats = [s["ok"] for m in per_character.values() for s in m["seats"]]
     goals = [g["ok"] for m in per_character.values() for g in m["goals"]]
     metrics = {key: float(sum(m[key] for m in per_character.values())) for key in ("FS", "FP", "HSP")}
+    for key in ("skate_mean_cm_s", "skate_p99_cm_s"):
+        values = [m[key] for m in per_character.values() if m[key] is not None]
+        metrics[key] = max(values) if values else None
     metrics.update(HHP=float(hhp), sit_success=float(np.mean(seats)) if seats else None,
                    goal_reached=float(np.mean(goals)) if goals else None)
     return {"metrics": metrics, "per_character": per_character}

@@ -4,7 +4,8 @@ import pytest
 
 from pipeline.body.markers import FOOT_MARKER_INDICES
 from pipeline.metrics.physical import (WINDING_INSIDE, foot_penetration, foot_sliding, frame_penetration,
-                                       human_penetration, inside_mask, is_closed, scene_penetration, winding_numbers)
+                                       human_penetration, inside_mask, is_closed, scene_penetration, skate_speeds,
+                                       skate_summary, winding_numbers)
 from pipeline.scene.sdf import SdfGrid
 from tests.metrics.hhp_reference import reference_inside_cost
 
@@ -35,6 +36,19 @@ def test_foot_sliding_counts_only_low_slow_markers():
     lifted = sliding.copy()
     lifted[:, list(FOOT_MARKER_INDICES), 2] = 0.05  # in the air: no contact
     assert foot_sliding(lifted, thresholds) == 0.0
+
+
+def test_skate_speed_catches_the_sliding_fs_passes():
+    thresholds = np.zeros(6)
+    sliding = _feet(20)
+    sliding[:, list(FOOT_MARKER_INDICES), 0] = np.arange(20)[:, None] * 0.01  # 1 cm/frame, on the floor
+    assert foot_sliding(sliding, thresholds) <= 1e-4  # passes the FS gate ...
+    summary = skate_summary(skate_speeds(sliding, thresholds, fps=30.0))
+    assert np.isclose(summary["skate_p99_cm_s"], 30.0) and np.isclose(summary["skate_mean_cm_s"], 30.0)
+    assert skate_summary(skate_speeds(_feet(20), thresholds, fps=30.0))["skate_p99_cm_s"] == 0.0
+    # Within 2 cm of the rest height is contact; a foot 2.5 cm up swings freely.
+    assert len(skate_speeds(sliding + [0, 0, 0.019], thresholds, fps=30.0)) == 19 * 6
+    assert skate_summary(skate_speeds(sliding + [0, 0, 0.025], thresholds, fps=30.0))["skate_p99_cm_s"] is None
 
 
 def test_foot_penetration_depth():
