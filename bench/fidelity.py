@@ -1,0 +1,329 @@
+"""Plot fidelity benchmark (issue 13): key actions on the held-out and development sets, and on built shots.
+
+    .venv/bin/python bench/fidelity.py                  # both sets side by side, then the built shots
+    .venv/bin/python bench/fidelity.py --no-built       # orders only (about a second per plot set)
+    .venv/bin/python bench/fidelity.py --set dev --misses   # what the development set misses
+    .venv/bin/python bench/fidelity.py --json
+
+Orders part: every plot of ``tests/plot/heldout/plots.json`` (FROZEN) and ``tests/plot/dev/plots.json``
+goes through ``pipeline.plot.module.orders_for_scene`` (the ``crafter-stage orders --json``
+document); its key-action checks are scored by ``pipeline.plot.fidelity`` (format and check
+meanings: ``tests/plot/heldout/README.md``). Printed per set: checks passed (a check names its
+actor, so this is "key actions right with the right actor"), the pass rate per check type, the
+share of valid orders (made without error, and ``check_valid`` finds nothing), and the median and
+largest ``orders_for_scene`` time per plot after load: a first pass over the set loads the parser
+and what it loads lazily (the embedding model), the second pass is timed and scored, and each
+preset room is built once (``orders_for_scene`` rebuilds its preset on every call, about
+0.5 s, which is scene loading, not orders; the bench keeps one room per preset in memory).
+
+Built part (``--built``, on by default): a handful of plots of each set (``BUILT_IDS``: eleven
+held-out ones, and the issue's own examples from the development set) are built into real shots
+(``crafter-stage new`` + ``build`` in a temporary folder) and their checks are asked of the
+**composed stage** through ``pipeline.metrics.fidelity``: the actor's hand (foot, head) reaches
+the receiver and not the reverse, the interaction played is the one written, an entrance starts
+within 1.2 m of the door, "the whole time" never leaves 1.2 m of the place, places are visited in
+order, a leaver ends by the door or hidden, a sitter walks at most 2 m beyond the straight line,
+an unknown action is not replaced by a library clip, and a reply (an interaction ``after`` another)
+starts after what it answers. Single-person act checks are scored on the orders only.
+
+Held-out misses are never printed (nobody may tune against them); ``--misses`` lists the
+development set's. Exit status 1 unless: held-out key actions >= 95 %, valid orders 100 %, median
+orders time <= 50 ms per plot, and (with ``--built``) every built-shot check passes.
+"""
+from __future__ import annotations
+
+import argparse
+import functools
+import json
+import statistics
+import sys
+import tempfile
+import time
+from dataclasses import fields
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from pipeline.plot.fidelity import check_type, load_checks, matching_orders, score_case, summarise  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+SETS = {"heldout": ROOT / "tests" / "plot" / "heldout" / "plots.json",
+        "dev": ROOT / "tests" / "plot" / "dev" / "plots.json"}
+#: Plots built in the built part. Held-out: one-way interactions (slap, kick, kiss, punch then a
+#: push back), a symmetric hug after an entrance, an unknown action, opening poses, staying by the
+#: window the whole time, two sitters, an exit; all three presets. Development: the issue's own
+#: examples (d01 "Jack slaps Amy." has the actor second in name order; d08 is the demo plot).
+BUILT_IDS = {"heldout": ("h01", "h02", "h03", "h04", "h07", "h08", "h09", "h10", "h11", "h25", "h31"),
+             "dev": ("d01", "d03", "d04", "d05", "d06", "d07", "d08")}
+KEY_ACTIONS_MIN = 0.95
+ORDERS_MS_MAX = 50.0
+
+
+def _order_set(document: dict):
+    """Return the OrderSet of an orders document (rows keep the keys ``Order`` has)."""
+    from pipeline.plot.orders import Order, OrderSet
+
+    names = {field.name for field in fields(Order)}
+
+    def order(row: dict) -> Order:
+        values = {key: row[key] for key in names if key in row}
+        for key in ("after", "together"):
+            if key in values:
+                values[key] = tuple(tuple(link) for link in values[key] or ())
+        return Order(**values)
+
+    return OrderSet({name: [order(row) for row in rows] for name, rows in document["characters"].items()},
+                    plot=document.get("plot", ""), genders=document.get("genders", {}))
+
+
+def score_set(cases: list[dict]) -> dict:
+    """Return the orders part's numbers for one set.
+
+    Returns
+    -------
+    dict
+        ``summarise`` output plus ``plots``, ``valid`` (count), ``valid_rate``, ``ms_median``,
+        ``ms_max`` and ``misses`` (plot id, plot, check, the character's rows or the error).
+    """
+    from pipeline.plot.module import orders_for_scene, scene_labels
+    from pipeline.plot.validate import check_valid
+    from pipeline.scene import presets
+
+    if not hasattr(presets.build_preset, "cache_info"):
+        presets.build_preset = functools.lru_cache(maxsize=None)(presets.build_preset)
+    build_preset = presets.build_preset
+    labels = {scene: scene_labels(build_preset(scene).objects) for scene in {case["scene"] for case in cases}}
+    for case in cases:  # load pass: the parser, and whatever it loads lazily (embeddings)
+        try:
+            orders_for_scene(case["scene"], case["plot"], case["cast"])
+        except Exception:  # noqa: BLE001 - reported by the timed pass below
+            pass
+    results, valid, seconds, misses = [], 0, [], []
+    for case in cases:
+        start = time.perf_counter()
+        try:
+            document, failure = orders_for_scene(case["scene"], case["plot"], case["cast"]), None
+        except Exception as error:  # noqa: BLE001 - a parser crash is an invalid result, reported
+            document, failure = None, f"{type(error).__name__}: {error}"
+        seconds.append(time.perf_counter() - start)
+        if document is not None:
+            problems = check_valid(_order_set(document), labels[case["scene"]])
+            valid += not problems
+            failure = "; ".join(problems) or None
+        for result in score_case(case, document):
+            results.append(result)
+            if not result["passed"]:
+                who = result["check"]["who"]
+                misses.append({"id": case["id"], "plot": case["plot"], "check": result["check"],
+                               "orders": document["characters"].get(who) if document else None,
+                               "problem": failure})
+    summary = summarise(results)
+    summary.update(plots=len(cases), valid=valid, valid_rate=valid / len(cases),
+                   ms_median=1000 * statistics.median(seconds), ms_max=1000 * max(seconds), misses=misses)
+    return summary
+
+
+def _interact_index(shot, actor: str, receiver: str, action: str) -> int | None:
+    """Return the actor's interact order with the receiver that the stage is asked about.
+
+    The one the check matches when the orders carry roles and actions; otherwise the one whose
+    played interaction is ``action``, else the first with that partner: the motion is measured
+    even when the orders are wrong.
+    """
+    from pipeline.metrics.fidelity import played_interaction
+
+    matched = matching_orders({"who": actor, "does": action, "with": receiver}, shot.orders)
+    if matched:
+        return matched[0][1]
+    rows = shot.orders["characters"].get(actor, [])
+    candidates = [i for i, row in enumerate(rows) if row["kind"] == "interact" and row["partner"] == receiver]
+    played = [i for i in candidates if played_interaction(shot, actor, i) == action]
+    return (played or candidates or [None])[0]
+
+
+def stage_findings(case: dict, shot) -> list[tuple[str, object]]:
+    """Return ``(check type, Finding)`` for each of a plot's checks that a composed stage can answer."""
+    from pipeline.metrics import fidelity as stage
+    from pipeline.metrics.fidelity import Finding
+
+    document = shot.orders
+    found = []
+    for check in case["checks"]:
+        who = check["who"]
+        if who not in shot.bodies:
+            found.append((check_type(check), Finding(False, None, f"{who} is not in the built shot")))
+            continue
+        if "starts" in check:
+            found.append(("starts", stage.starts_at(shot, who, check["starts"])))
+        elif "stays" in check and check.get("whole_shot"):
+            found.append(("stays", stage.stays_at(shot, who, check["stays"])))
+        elif "visits" in check:
+            found.append(("visits", stage.visits_in_order(shot, who, check["visits"])))
+        elif "leaves" in check:
+            found.append(("leaves", stage.ends_at(shot, who, check["leaves"])))
+        elif "unknown" in check:
+            matched = matching_orders(check, document)
+            rows = document["characters"][who]
+            index = matched[0][1] if matched else next(
+                (i for i, row in enumerate(rows) if check["unknown"] in (row.get("text") or "").lower()), None)
+            if index is None:
+                found.append(("unknown", Finding(False, None, f"no order of {who} keeps '{check['unknown']}'")))
+            else:
+                played = stage.played_interaction(shot, who, index)
+                found.append(("unknown", Finding(played is None, played,
+                                                 f"{who}/Order_{index:02d} keeps the writer's words; plays {played!r}")))
+        elif check.get("does") in ("sit", "lie") and "on" in check:
+            matched = [i for _, i in matching_orders(check, document)]
+            if not matched:
+                found.append(("sit_detour", Finding(False, None, f"no {check['does']} order of {who} on {check['on']}")))
+            else:
+                end = document["characters"][who][matched[0]]["endFrame"]
+                found.append(("sit_detour", stage.walk_detour(shot, who, end)))
+        elif "to" in check or "with" in check:
+            other = check.get("to", check.get("with"))
+            index = _interact_index(shot, who, other, check["does"])
+            if index is None:
+                found.append(("interaction", Finding(False, None, f"{who} has no interaction with {other}")))
+                continue
+            found.append(("interaction", stage.matched_interaction(shot, who, index, check["does"])))
+            if "to" in check and check["does"] in stage.REACH:
+                found.append(("reach", stage.reaches(shot, who, other, index, check["does"])))
+            if "after" in check:
+                inner = check["after"]
+                earlier = _interact_index(shot, inner["who"], inner.get("to", inner.get("with")), inner["does"])
+                found.append(("after", Finding(False, None, f"{inner['who']} has no interaction to wait for")
+                              if earlier is None else stage.starts_after(shot, who, index, inner["who"], earlier)))
+    return found
+
+
+def built_part(cases: list[dict], workdir: Path) -> dict:
+    """Build each case into a shot and answer its checks on the composed stage.
+
+    Returns
+    -------
+    dict
+        ``{"shots", "built", "passed", "total", "rate", "by_type": {type: {passed, total, rate}},
+        "seconds", "failures": [one line per failed finding, by plot id]}``.
+    """
+    import contextlib
+    import io
+
+    from pipeline.cli import main
+    from pipeline.metrics.fidelity import Finding, read_shot
+
+    results, failures, built = [], [], 0
+    start = time.perf_counter()
+    for case in cases:
+        path = workdir / case["id"] / "shot.usda"
+        argv = ["new", str(path), "--scene", case["scene"], "--plot", case["plot"]]
+        if case["cast"]:
+            argv += ["--cast", ",".join(f"{name}:{gender}" for name, gender in case["cast"].items())]
+        log = io.StringIO()
+        with contextlib.redirect_stderr(log), contextlib.redirect_stdout(log):
+            code = main(argv) or main(["build", str(path)])
+        if code:
+            error = log.getvalue().strip().splitlines()[-1:] or ["(no message)"]
+            findings = [(check_type(check), Finding(False, None, f"build failed: {error[0]}"))
+                        for check in case["checks"]]
+        else:
+            built += 1
+            findings = stage_findings(case, read_shot(path))
+        for kind, finding in findings:
+            results.append({"type": kind, "passed": finding.passed})
+            if not finding.passed:
+                failures.append(f"{case['id']} {kind}: {finding.detail}")
+    summary = summarise(results)
+    summary.update(shots=len(cases), built=built, seconds=round(time.perf_counter() - start, 1), failures=failures)
+    return summary
+
+
+def _rate(entry: dict | None) -> str:
+    return f"{100 * entry['rate']:5.1f}% ({entry['passed']}/{entry['total']})" if entry else "-"
+
+
+def print_sets(scores: dict) -> None:
+    names = list(scores)
+    print(f"{'':22}" + "".join(f"{name:>22}" for name in names))
+    print(f"{'plots':22}" + "".join(f"{scores[n]['plots']:>22}" for n in names))
+    print(f"{'key actions (actor)':22}" + "".join(f"{_rate(scores[n]):>22}" for n in names))
+    valid = {n: {"rate": scores[n]["valid_rate"], "passed": scores[n]["valid"], "total": scores[n]["plots"]}
+             for n in names}
+    print(f"{'valid orders':22}" + "".join(f"{_rate(valid[n]):>22}" for n in names))
+    print(f"{'orders ms median/max':22}" + "".join(
+        f"{scores[n]['ms_median']:>14.1f} / {scores[n]['ms_max']:5.1f}" for n in names))
+    types = sorted({t for n in names for t in scores[n]["by_type"]})
+    for kind in types:
+        print(f"{'  ' + kind:22}" + "".join(f"{_rate(scores[n]['by_type'].get(kind)):>22}" for n in names))
+
+
+def print_built(built: dict, show_failures: bool) -> None:
+    names = list(built)
+    print("\nbuilt shots: checks on the composed stage")
+    print(f"{'':22}" + "".join(f"{name:>22}" for name in names))
+    print(f"{'shots built':22}" + "".join(f"{str(built[n]['built']) + '/' + str(built[n]['shots']):>22}"
+                                           for n in names))
+    print(f"{'stage checks':22}" + "".join(f"{_rate(built[n]):>22}" for n in names))
+    for kind in sorted({t for n in names for t in built[n]["by_type"]}):
+        print(f"{'  ' + kind:22}" + "".join(f"{_rate(built[n]['by_type'].get(kind)):>22}" for n in names))
+    print(f"{'seconds':22}" + "".join(f"{built[n]['seconds']:>22}" for n in names))
+    if show_failures:
+        for name in names:
+            for line in built[name]["failures"]:
+                print(f"  FAIL {line}")
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--set", choices=("both", *SETS), default="both", help="which plot set (default both)")
+    parser.add_argument("--built", action=argparse.BooleanOptionalAction, default=True,
+                        help="also build shots (BUILT_IDS of each set) and check the composed stages (default on; minutes)")
+    parser.add_argument("--misses", action="store_true",
+                        help="list the development set's misses and the built-shot failures (never held-out misses)")
+    parser.add_argument("--json", action="store_true", help="print one JSON document instead")
+    args = parser.parse_args(argv)
+
+    names = list(SETS) if args.set == "both" else [args.set]
+    cases = {name: load_checks(SETS[name]) for name in names}
+    scores = {name: score_set(cases[name]) for name in names}
+    held_misses = scores.get("heldout", {}).pop("misses", None)
+    built = None
+    if args.built:
+        every = {name: {case["id"]: case for case in cases.get(name) or load_checks(SETS[name])} for name in SETS}
+        with tempfile.TemporaryDirectory(prefix="crafter-fidelity-") as workdir:
+            built = {name: built_part([every[name][i] for i in BUILT_IDS[name]], Path(workdir) / name)
+                     for name in names}
+
+    problems = []
+    if "heldout" in scores:
+        held = scores["heldout"]
+        if held["rate"] < KEY_ACTIONS_MIN:
+            problems.append(f"held-out key actions {100 * held['rate']:.1f}% < {100 * KEY_ACTIONS_MIN:.0f}%")
+        if held["valid"] < held["plots"]:
+            problems.append(f"held-out valid orders {held['valid']}/{held['plots']}")
+    for name, score in scores.items():
+        if score["ms_median"] > ORDERS_MS_MAX:
+            problems.append(f"{name}: orders {score['ms_median']:.1f} ms per plot (median) > {ORDERS_MS_MAX:.0f} ms")
+    for name, part in (built or {}).items():
+        if part["passed"] < part["total"]:
+            problems.append(f"{name} built shots: {part['total'] - part['passed']} of {part['total']} stage checks fail")
+
+    if args.json:
+        for name, score in scores.items():
+            if not args.misses or name == "heldout":
+                score.pop("misses", None)
+        print(json.dumps({"sets": scores, "built": built, "problems": problems,
+                          "held_out_misses_hidden": held_misses is not None}, indent=2, default=str))
+    else:
+        print_sets(scores)
+        if args.misses and "dev" in scores:
+            for miss in scores["dev"]["misses"]:
+                print(f"  MISS {miss['id']} {json.dumps(miss['check'])}\n       {miss['plot']}\n"
+                      f"       {miss['problem'] or ''} {json.dumps(miss['orders'])}")
+        if built is not None:
+            print_built(built, args.misses)
+        print("\n" + ("OK" if not problems else "FAIL: " + "; ".join(problems)))
+    return 1 if problems else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
