@@ -66,6 +66,9 @@ def check_shot(shot: Shot, sheet: Path | None = None, thresholds: dict | None = 
     orders = stage.GetPrimAtPath("/Shot/Orders")
     if orders:
         result.errors += check_orders(stage)
+        lines, records = unplayed_orders(stage)
+        result.warnings += lines
+        result.facts["unplayed"] = records
     if orders and any(prim.GetAttribute("crafter:motionChecks") for prim in orders.GetChildren()):
         result.errors += check_motion(shot, stage, result, sheet, thresholds)
         facts, warnings = check_augment(stage)
@@ -74,6 +77,36 @@ def check_shot(shot: Shot, sheet: Path | None = None, thresholds: dict | None = 
     elif sheet is not None:
         result.warnings.append("no motion yet: no contact sheet written")
     return result
+
+
+def unplayed_orders(stage: Usd.Stage) -> tuple[list[str], list[dict]]:
+    """Return one line per ``act``/``interact`` order the library cannot play as written, and their records.
+
+    Built motion says what played instead (its ``unplayed`` motion checks: an idle, or the
+    closest action with ``allowClosest``); before motion is built, the orders whose
+    ``action`` is None are listed as unknown.
+    """
+    import json
+
+    from pipeline.motion.module import unplayed_line
+    from pipeline.plot.module import read_orders
+
+    records = []
+    for prim in stage.GetPrimAtPath("/Shot/Orders").GetChildren():
+        attribute = prim.GetAttribute("crafter:motionChecks")
+        records += [check for check in map(json.loads, (attribute.Get() or []) if attribute else [])
+                    if check["kind"] == "unplayed"]
+    if records:
+        return [f"unplayed: {unplayed_line(record)}" for record in records], records
+    lines = []
+    for name, rows in read_orders(stage)["characters"].items():
+        for index, row in enumerate(rows):
+            if row["kind"] in ("act", "interact") and row.get("action") is None and row.get("startFrame") is None:
+                lines.append(f"unknown action: {name} order {index} ({row['kind']}): {row['text']!r} "
+                             "(the build will idle in its place)")
+                records.append({"character": name, "order_index": index, "order_kind": row["kind"],
+                                "words": row["text"], "action": None, "played": None})
+    return lines, records
 
 
 def check_orders(stage: Usd.Stage) -> list[str]:

@@ -59,6 +59,8 @@ GENERATOR_FOR_KIND = {"start": "start", "walk": "locomotion", "interact": "inter
 NEAR_GAP_M = (0.3, 0.9)
 #: Standing spots prefer this much free floor around them (metres; arms swing, a partner steps in).
 NEAR_CLEARANCE_M = 0.25
+#: A walk without a target ("walks in") goes this far towards the middle of the floor, metres.
+WALK_IN_M = 2.0
 #: How long a ``start`` standing pose holds before the next order, seconds.
 START_HOLD_S = 0.5
 #: How long a ``stay`` idles (a ``hold`` stay then idles on to the shot's end), seconds.
@@ -165,13 +167,16 @@ def locomotion(task: Task, start: State, scene, body, rng) -> Motion:
 
     To an object: the free standing spot near it nearest to the character
     (:func:`near_spots`), or with ``pad="upstream"`` upstream's random point in the
-    object's grown box. Without a target: a random walkable point (upstream).
+    object's grown box. Without a target ("walks in"): ``WALK_IN_M`` towards the middle of
+    the floor (:func:`walk_in_goal`), or with ``pad="upstream"`` a random walkable point.
     """
     bounds = None if task.target is None else task.target.bounds
     name = None if task.target is None else task.target.prim_path
     spots = None if task.target is None or task.pad == "upstream" else near_spots(scene, task.target)
     if spots is not None and len(spots):
         goal = spots[np.argmin(np.linalg.norm(spots - start.xy, axis=1))]
+    elif task.target is None and task.pad != "upstream":
+        goal = walk_in_goal(scene, start.xy)
     else:
         try:
             goal = sample_route_point(scene.walkable, rng, bounds, room_bounds(scene), target_name=name)
@@ -223,11 +228,27 @@ def near_spots(scene, obj) -> np.ndarray:
     return cells
 
 
+def floor_middle(scene) -> np.ndarray:
+    """Return the centroid of the walkable floor, (2,) metres."""
+    grid = scene.walkable
+    return grid.cell_to_world(np.argwhere(grid.walkable)).mean(axis=0)
+
+
+def walk_in_goal(scene, xy) -> np.ndarray:
+    """Return where a walk without a target goes from ``xy`` (2,): ``WALK_IN_M`` towards the floor's middle.
+
+    The walkable point nearest to that (the middle itself when it is nearer), (2,) metres.
+    """
+    middle = floor_middle(scene)
+    toward = middle - np.asarray(xy, dtype=np.float64)
+    distance = float(np.linalg.norm(toward))
+    goal = middle if distance <= WALK_IN_M else xy + toward / distance * WALK_IN_M
+    return scene.walkable.nearest_walkable(goal[None])[0]
+
+
 def into_room_yaw(scene, xy) -> float:
     """Return the body yaw (radians) at ``xy`` (2,) facing the middle of the walkable floor."""
-    grid = scene.walkable
-    middle = grid.cell_to_world(np.argwhere(grid.walkable)).mean(axis=0)
-    toward = middle - np.asarray(xy, dtype=np.float64)
+    toward = floor_middle(scene) - np.asarray(xy, dtype=np.float64)
     return float(yaw_of(toward)) if np.linalg.norm(toward) > 1e-3 else 0.0
 
 

@@ -229,31 +229,32 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
                 wait_until(name, task, at)
                 run(name, task)
                 progressed = True
-        pair = _ready_pair(names, tasks, cursor)
-        if pair is not None:
+        for pair in _ready_pairs(names, tasks, cursor):
             (a, b), pair_tasks = _actor_first(pair, [tasks[n][cursor[n]] for n in pair], rank)
             floors = [floor(task) for task in pair_tasks]
-            if None not in floors:
-                for name, task, at in zip((a, b), pair_tasks, floors):
-                    wait_until(name, task, at)
-                action, check = _resolve_interaction(pair_tasks, allow_closest)
-                if action is None:
-                    generated = _idle_pair(pair_tasks, states, frame, bodies, fps, rng_factory)
-                else:
-                    pair_tasks = tuple(replace(task, order=replace(task.order, action=action or task.order.action))
-                                       for task in pair_tasks)
-                    generated = get_pair_generator(GENERATOR_FOR_KIND["interact"])(
-                        pair_tasks, (states[a], states[b]), (frame[a], frame[b]), scene, (bodies[a], bodies[b]),
-                        rng_factory(a, pair_tasks[0].index), aware=aware)
-                if check is not None:
-                    generated[0][-1].checks.append(check)
-                for name, task, parts in zip((a, b), pair_tasks, generated):
-                    start = frame[name]
-                    for clip in parts:
-                        add(name, clip)
-                    order_frames[name][task.index] = (start, frame[name])
-                    cursor[name] += 1
-                progressed = True
+            if None in floors:
+                continue
+            for name, task, at in zip((a, b), pair_tasks, floors):
+                wait_until(name, task, at)
+            action, check = _resolve_interaction(pair_tasks, allow_closest)
+            if action is None:
+                generated = _idle_pair(pair_tasks, states, frame, bodies, fps, rng_factory)
+            else:
+                pair_tasks = tuple(replace(task, order=replace(task.order, action=action or task.order.action))
+                                   for task in pair_tasks)
+                generated = get_pair_generator(GENERATOR_FOR_KIND["interact"])(
+                    pair_tasks, (states[a], states[b]), (frame[a], frame[b]), scene, (bodies[a], bodies[b]),
+                    rng_factory(a, pair_tasks[0].index), aware=aware)
+            if check is not None:
+                generated[0][-1].checks.append(check)
+            for name, task, parts in zip((a, b), pair_tasks, generated):
+                start = frame[name]
+                for clip in parts:
+                    add(name, clip)
+                order_frames[name][task.index] = (start, frame[name])
+                cursor[name] += 1
+            progressed = True
+            break
         if not progressed:
             stuck = [tasks[name][cursor[name]] for name in names if cursor[name] < len(tasks[name])]
             raise MotionError("the orders wait on each other and none can start: "
@@ -293,8 +294,8 @@ def _together_groups(tasks: dict) -> dict:
     return {key: tuple(sorted(group - {key}, key=str)) for group in members.values() for key in group}
 
 
-def _ready_pair(names, tasks, cursor):
-    """Return the first two characters (plot order) whose current orders are matching interactions, or None."""
+def _ready_pairs(names, tasks, cursor):
+    """Yield each two characters (plot order) whose current orders are matching interactions."""
     for name in names:
         if cursor[name] >= len(tasks[name]):
             continue
@@ -305,9 +306,9 @@ def _ready_pair(names, tasks, cursor):
         if partner not in tasks:
             raise MotionError(f"partner {partner!r} is not in the cast", where=task.where)
         other = tasks[partner][cursor[partner]] if cursor[partner] < len(tasks[partner]) else None
-        if other is not None and other.order.kind == "interact" and other.order.partner == name:
-            return name, partner
-    return None
+        if other is not None and other.order.kind == "interact" and other.order.partner == name \
+                and names.index(name) < names.index(partner):
+            yield name, partner
 
 
 def _waiting_on(task) -> str:
