@@ -120,11 +120,6 @@ def get_generator(name: str) -> Generator:
     return _REGISTRY[name]
 
 
-def has_generator(name: str) -> bool:
-    """Return whether a generator is registered as ``name``."""
-    return name in _REGISTRY
-
-
 def register_pair(name: str, generator: Callable | None = None):
     """Register a pair generator (for ``interact`` orders) under ``name``; usable as a decorator."""
     def add(function):

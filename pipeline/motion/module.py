@@ -19,6 +19,7 @@ from pxr import Sdf, Vt
 
 from pipeline.graph import BuildContext, Module, Output
 from pipeline.errors import MotionError
+from pipeline.motion.act import ACT_ACTIONS, closest_actions
 from pipeline.motion.generators import (GENERATOR_FOR_KIND, UNPLAYED_S, Task, get_generator, get_pair_generator,
                                         initial_state, linger, opening_state)
 from pipeline.motion.types import Segment, concatenate
@@ -71,16 +72,10 @@ def _resolve_interaction(pair_tasks, allow_closest: bool):
 
 def _resolve_act(task, allow_closest: bool):
     """Return (task to play, generator name, unplayed check or None) for an ``act`` order."""
-    from pipeline.motion.generators import has_generator
-
     order = task.order
-    closest = []
-    if has_generator("act"):
-        from pipeline.motion.act import ACT_ACTIONS, closest_acts
-
-        if order.action in ACT_ACTIONS:
-            return task, "act", None
-        closest = closest_acts(order.text or order.action or "")
+    if order.action in ACT_ACTIONS:
+        return task, "act", None
+    closest = closest_actions(order.text or order.action or "", 3)
     played = closest[0][0] if allow_closest and closest else "idle"
     check = _unplayed(task, order.text or "", order.action, closest, played)
     if played == "idle":
