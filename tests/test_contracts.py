@@ -3,21 +3,24 @@ and a change to a module's code rebuilds what it changes."""
 import json
 import os
 import shutil
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
+import numpy as np
 from pxr import Sdf, Usd
 
 from pipeline.cast.character import Character
-from pipeline.graph import build
+from pipeline.graph import BUILD_LOG, build
 from pipeline.metrics.report import shot_metrics
 from pipeline.metrics.stage import stage_motions
 from pipeline.modules import registry
 from pipeline.scene.load import load_scene_grid
 from pipeline.shot import Shot
 from pipeline.usdio.skel import read_bodies, write_character
-from tests.conftest import copy_shot
+from tests.conftest import QUICK_PLOT, copy_shot
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -80,3 +83,49 @@ def test_a_code_change_rebuilds_that_module_and_those_below(built_shots, tmp_pat
     assert {name for name, status in statuses.items() if status == "built"} == {
         "motion", "sync", "collision", "hands", "camera"}
     assert {name for name, status in statuses.items() if status == "skipped"} == {"scene", "orders", "cast"}
+
+
+def _layer_files(layers_dir: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(layers_dir)): p.read_bytes() for p in sorted(layers_dir.rglob("*"))
+            if p.is_file() and p.name != BUILD_LOG}
+
+
+def test_sigkill_at_ten_moments_then_resume_gives_the_same_bytes(tmp_path):
+    command = [sys.executable, "-m", "pipeline.cli"]
+    shots = {}
+    for name in ("reference", "killed"):
+        shots[name] = tmp_path / name / "shot.usda"
+        subprocess.run(command + ["new", str(shots[name]), "--scene", "bedroom", "--plot", QUICK_PLOT,
+                                  "--cast", "Jack:male"], check=True)
+    # The uninterrupted build, in a fresh process like the killed ones.
+    started = time.perf_counter()
+    subprocess.run(command + ["build", str(shots["reference"])], check=True, capture_output=True)
+    wall = time.perf_counter() - started
+    reference = _layer_files(shots["reference"].with_name("shot.layers"))
+    log = json.loads((shots["reference"].with_name("shot.layers") / BUILD_LOG).read_text())
+    # The build's timeline: each module's start after the interpreter's start-up.
+    names = list(registry())
+    seconds = np.array([log[name]["seconds"] for name in names])
+    starts = np.concatenate([[0.0], np.cumsum(seconds)[:-1]])
+    startup = max(wall - seconds.sum(), 0.5)
+    # Ten moments, one in each tenth of the build, so late modules are hit too.
+    moments = (np.arange(10) + np.random.default_rng(19).random(10)) / 10 * seconds.sum()
+    shot = shots["killed"]
+    resume_at, hit = 0.0, []
+    for moment in moments:
+        # A rerun skips what is already built, so it reaches `moment` sooner.
+        process = subprocess.Popen(command + ["build", str(shot)], stdout=subprocess.DEVNULL,
+                                   stderr=subprocess.DEVNULL)
+        time.sleep(startup + max(moment - resume_at, 0.0))
+        process.send_signal(signal.SIGKILL)
+        process.wait()
+        running = names[int(np.searchsorted(starts, moment, side="right")) - 1]
+        hit.append(running)
+        resume_at = starts[names.index(running)]
+        # Whatever is on disk is whole: every layer present parses.
+        for layer in shot.with_name("shot.layers").rglob("*.usd[ac]"):
+            assert Usd.Stage.Open(str(layer)), layer
+    print("killed during:", ", ".join(hit))
+    subprocess.run(command + ["build", str(shot)], check=True, capture_output=True)
+    assert _layer_files(shot.with_name("shot.layers")) == reference
+    assert shot.read_bytes() == shots["reference"].read_bytes()

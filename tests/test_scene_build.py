@@ -1,7 +1,5 @@
 """The scene module through the graph: presets, imports, incremental and atomic builds."""
 import json
-import os
-import signal
 import subprocess
 import sys
 import time
@@ -105,34 +103,6 @@ def test_same_seed_same_bytes(cli, tmp_path, built_shots):
     reference = built_shots("bedroom")
     assert _files(shot.with_name("shot.layers")) == _files(reference.with_name("shot.layers"))
     assert shot.read_bytes() == reference.read_bytes()
-
-
-def test_kill_during_build_then_resume_gives_same_bytes(tmp_path):
-    command = [sys.executable, "-m", "pipeline.cli"]
-    shots = {}
-    for name in ("reference", "killed"):
-        shots[name] = tmp_path / name / "shot.usda"
-        subprocess.run(command + ["new", str(shots[name]), "--scene", "bedroom", "--plot", QUICK_PLOT,
-                                  "--cast", "Jack:male"], check=True)
-    # The uninterrupted build, in a fresh process like the killed ones.
-    subprocess.run(command + ["build", str(shots["reference"])], check=True, capture_output=True)
-    reference = _files(shots["reference"].with_name("shot.layers"))
-    log = json.loads((shots["reference"].with_name("shot.layers") / "build-log.json").read_text())
-    # Interpreter start-up, then every module: kill at moments spread over the whole build.
-    build_seconds = 2.0 + sum(entry["seconds"] for entry in log.values())
-    shot = shots["killed"]
-    for fraction in (0.15, 0.35, 0.55, 0.75, 0.95):
-        process = subprocess.Popen(command + ["build", str(shot), "--force"], stdout=subprocess.DEVNULL,
-                                   stderr=subprocess.DEVNULL)
-        time.sleep(fraction * build_seconds)
-        os.kill(process.pid, signal.SIGKILL)
-        process.wait()
-        # Whatever was on disk is whole: every layer present parses.
-        for layer in shot.with_name("shot.layers").rglob("*.usd[ac]"):
-            assert Usd.Stage.Open(str(layer)), layer
-    subprocess.run(command + ["build", str(shot)], check=True, capture_output=True)
-    assert _files(shot.with_name("shot.layers")) == reference
-    assert shot.read_bytes() == shots["reference"].read_bytes()
 
 
 def test_user_opinions_survive_rebuild(built_shots, tmp_path, cli):

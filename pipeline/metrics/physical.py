@@ -65,14 +65,8 @@ def skate_speeds(markers, thresholds, fps: float) -> np.ndarray:
     and passes its gate; speed in physical units does not hide it. A marker is in contact
     over a frame step when it is within ``SKATE_CONTACT_M`` of its rest height at both ends.
 
-    Parameters
-    ----------
-    markers : (T, 67, 3) float
-        Metres, world space, floor at z = 0.
-    thresholds : (6,) float
-        From :func:`foot_thresholds`.
-    fps : float
-        Frames per second.
+    ``markers`` (T, 67, 3) and ``thresholds`` (6,) are as for :func:`foot_sliding`; ``fps`` is
+    frames per second.
     """
     feet = np.asarray(markers, dtype=np.float64)[:, list(FOOT_MARKER_INDICES)]
     if len(feet) < 2:
