@@ -54,8 +54,11 @@ demo: setup
 test: setup
 	$(PYTHON) -m pytest tests
 
+# Every bench runs, even after one misses a goal; make fails if any missed.
 bench: setup
-	for script in bench/*.py; do $(PYTHON) $$script || exit 1; done
+	@missed=""; for script in bench/*.py; do echo "== $$script"; \
+	  $(PYTHON) $$script || missed="$$missed $$script"; done; \
+	if [ -n "$$missed" ]; then echo "goals missed in:$$missed"; exit 1; fi; echo "every bench met its goals"
 
 clean:
 	rm -rf stages/*/*.layers renders/*/

@@ -11,13 +11,17 @@ Run: .venv/bin/python bench/farm.py  (about three minutes on 2 cores)
 from __future__ import annotations
 
 import json
+import sys
 import tempfile
 import time
 from pathlib import Path
 
-from pipeline.cli import main as crafter_stage
-from pipeline.farm.job import plan_job, read_task_state
-from pipeline.farm.runner import submit
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from bench.scenarios.goals import finish  # noqa: E402
+from pipeline.cli import main as crafter_stage  # noqa: E402
+from pipeline.farm.job import plan_job, read_task_state  # noqa: E402
+from pipeline.farm.runner import submit  # noqa: E402
 
 FRAMES, CHUNK, RES, SPP = range(0, 16), 4, (240, 135), 8
 
@@ -52,7 +56,7 @@ def empty_task_round_trip(n: int = 50) -> float:
         return (time.perf_counter() - started) / n
 
 
-def main() -> None:
+def main() -> int:
     with tempfile.TemporaryDirectory() as folder:
         shot = Path(folder) / "bench.usda"
         assert crafter_stage(["new", str(shot), "--scene", "bedroom", "--plot",
@@ -68,7 +72,8 @@ def main() -> None:
               "two_over_one_all_cores": round(two["wall_s"] / one_all_cores["wall_s"], 3),
               "dask_empty_task_round_trip_ms": round(round_trip * 1000, 2)}
     print(json.dumps(report, indent=2))
+    return finish({"two_workers_le_0.6x_one": report["two_over_one"] <= 0.6})
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

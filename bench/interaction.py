@@ -35,6 +35,7 @@ from pipeline.motion.placement import place, placed  # noqa: E402
 from pipeline.motion.sheet import draw_meshes  # noqa: E402
 from bench.scenarios.synthetic import synthetic_scene  # noqa: E402
 from pipeline.motion.types import Motion  # noqa: E402
+from bench.scenarios.goals import finish  # noqa: E402
 from bench.scenarios.pairs import run_pair  # noqa: E402
 from bench.scenarios.presets import preset_grid  # noqa: E402
 
@@ -228,7 +229,8 @@ def main():
     if args.sheets:
         report["sheets"] = [str(p.relative_to(ROOT)) for p in write_sheets(bodies, ROOT / "stages" / "interactions")]
     print(json.dumps(report, indent=1))
+    return finish(report["goals"])
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

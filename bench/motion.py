@@ -20,7 +20,8 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from pipeline.body.model import build_body  # noqa: E402
-from pipeline.metrics.report import shot_metrics  # noqa: E402
+from bench.scenarios.goals import finish  # noqa: E402
+from pipeline.metrics.report import THRESHOLDS, WARNING_THRESHOLDS, metrics_met, shot_metrics  # noqa: E402
 from pipeline.motion.generators import Task, chain, initial_state  # noqa: E402
 from pipeline.motion.module import animate_cast, build_motion  # noqa: E402
 from pipeline.motion.sheet import contact_sheet  # noqa: E402
@@ -87,18 +88,22 @@ def main():
               "two_character_shot": {"seconds_of_animation": round((built.end_frame + 1) / 30.0, 1),
                                      "wall_s": round(shot_seconds, 2), "clip_files": len(built.assets)},
               "full_build_two_characters": full_build()}
-    if args.sheets:
-        result["presets"] = {}
-        for preset in ("living_room", "bedroom", "cafe"):
-            grid = preset_grid(preset)
-            motions = {name: motion for name, (motion, _) in
-                       animate_cast({"Jack": orders_for(grid, preset)}, {"Jack": body}, grid, 30.0, rng_factory).items()}
-            report = shot_metrics(motions, {"Jack": body}, grid)
-            result["presets"][preset] = report["metrics"]
+    result["presets"], goals = {}, {}
+    for preset in ("living_room", "bedroom", "cafe"):
+        grid = preset_grid(preset)
+        motions = {name: motion for name, (motion, _) in
+                   animate_cast({"Jack": orders_for(grid, preset)}, {"Jack": body}, grid, 30.0, rng_factory).items()}
+        report = shot_metrics(motions, {"Jack": body}, grid)
+        result["presets"][preset] = report["metrics"]
+        # The check's thresholds and its warnings (skate p99 <= 2 cm/s) are all goals here.
+        for metric, met in metrics_met(report, {**THRESHOLDS, **WARNING_THRESHOLDS}).items():
+            goals[f"{preset}_{metric}"] = met
+        if args.sheets:
             contact_sheet(motions, {"Jack": body}, grid, ROOT / "stages" / preset / "motion_sheet.png", columns=10,
                           title=f"{preset}: walk / sit / lie / stand")
     print(json.dumps(result, indent=2))
+    return finish(goals)
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

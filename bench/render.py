@@ -18,6 +18,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
+from bench.scenarios.goals import finish  # noqa: E402
 from pipeline.cli import main as cli  # noqa: E402
 from pipeline.render.denoise import denoise, split_channels  # noqa: E402
 from pipeline.render.job import render_shot  # noqa: E402
@@ -30,7 +31,7 @@ def relative_error(image: np.ndarray, reference: np.ndarray) -> float:
     return float(np.mean(np.abs(image - reference)) / np.mean(reference))
 
 
-def main() -> None:
+def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--res", default="480x270")
     parser.add_argument("--frames", type=int, default=8)
@@ -80,7 +81,10 @@ def main() -> None:
         print(f"{'16 spp + OIDN':<22}{cheap_render_s + oidn_s:>9.2f}"
               f"{relative_error(denoised, reference):>12.4f}")
         print(f"speed-up of 16 spp + OIDN over 64 spp raw: {raw_s / (cheap_render_s + oidn_s):.2f}x")
+    return finish({"overhead_le_5_percent_of_render": overhead <= 0.05 * t["render_s"],
+                   "denoised_error_below_64spp": relative_error(denoised, reference) < relative_error(raw, reference),
+                   "denoised_3x_faster_than_64spp": raw_s >= 3 * (cheap_render_s + oidn_s)})
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -130,8 +130,17 @@ def threshold_breaches(report: dict, thresholds: dict | None = None) -> list[str
     for name, values in report["per_character"].items():
         for metric, (sense, limit) in (thresholds or THRESHOLDS).items():
             value = values.get(metric)
-            if value is None:
-                continue
-            if (sense == "max" and value > limit) or (sense == "min" and value < limit):
+            if not _within(value, sense, limit):
                 breaches.append(f"{name}: {metric} = {value:.6g} {'>' if sense == 'max' else '<'} {limit:g}")
     return breaches
+
+
+def metrics_met(report: dict, thresholds: dict | None = None) -> dict[str, bool]:
+    """Return, per metric of ``thresholds`` (default ``THRESHOLDS``), whether every character meets it."""
+    return {metric: all(_within(values.get(metric), sense, limit) for values in report["per_character"].values())
+            for metric, (sense, limit) in (thresholds or THRESHOLDS).items()}
+
+
+def _within(value, sense: str, limit: float) -> bool:
+    # A metric a motion has no samples for (no seat, no contact) breaks no limit.
+    return value is None or (value <= limit if sense == "max" else value >= limit)
