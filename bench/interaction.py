@@ -1,15 +1,20 @@
 """Interaction benchmark: synthetic SDF scenes (paper Table 5), presets, speed, contact sheets.
 
-    .venv/bin/python bench/interaction.py                 # 52 synthetic scenes, w/o and w/ scene awareness
+    .venv/bin/python bench/interaction.py                 # 52 synthetic scenes: natural, rigid and full placement
     .venv/bin/python bench/interaction.py --scenes 13 --presets   # also every interaction in every preset
     .venv/bin/python bench/interaction.py --sheets        # write stages/interactions/<name>.png
 
 Synthetic scenes (bench/scenarios/synthetic.py): per scene one library interaction (taking
 turns), A at the grid centre facing a random way, B 1.0-1.2 m in front; the hull of both
-standing bodies is kept free. HSP (A + B markers with SDF < 0 per frame) and HHP over the
-interaction clip, scene-unaware (natural placement, clean motion) against scene-aware
-(placement search + torch refinement + contact enforcement). Seconds per interaction are
-for the scene-aware path (choreography, placement, refinement, contact enforcement),
+standing bodies is kept free. Three placements per scene, so that the method is compared
+with a fair baseline and not only with doing nothing: ``natural`` (where they stand, clean
+motion, no search), ``rigid`` (the placement search alone: the pair moved and turned as a
+whole, no joint refinement, no contact enforcement) and ``full`` (search + torch refinement
++ contact enforcement). Each reports HSP (A + B markers with SDF < 0 per frame), HHP and
+the worst contact error over the interaction clip, ``moved_m`` (how far the farther
+partner was moved from where it stood) and ``walk_HSP`` (HSP of the steps that bring both
+partners there, summed; 0 when nobody moves). Seconds per interaction are
+for the full method (choreography, placement, refinement, contact enforcement),
 normalised to a 4 s clip and measured in the same run, with the load average beside them
 (``placement_seconds_per_4s`` leaves the choreography out). ``goals`` says which of issue
 #6's acceptance numbers this run meets.
@@ -29,9 +34,11 @@ from pipeline.body.kinematics import forward_kinematics  # noqa: E402
 from pipeline.body.model import build_body  # noqa: E402
 from pipeline.body.skinning import skin  # noqa: E402
 from pipeline.metrics.physical import human_penetration, scene_penetration  # noqa: E402
+from pipeline.motion.generators import standing_state, step_to  # noqa: E402
 from pipeline.motion.interaction import choreograph, contact_errors, enforce_contacts  # noqa: E402
 from pipeline.motion.interaction_library import LIBRARY  # noqa: E402
-from pipeline.motion.placement import place, placed  # noqa: E402
+from pipeline.motion.placement import ITERATIONS, place, placed  # noqa: E402
+from pipeline.motion.pose import yaw_of  # noqa: E402
 from pipeline.motion.sheet import draw_meshes  # noqa: E402
 from bench.scenarios.synthetic import synthetic_scene  # noqa: E402
 from pipeline.motion.types import Motion  # noqa: E402
@@ -106,8 +113,26 @@ def _pair_metrics(bodies, rotations, roots, scene):
     return hsp, human_penetration(proxies[0], bodies[0].proxy_faces, proxies[1], bodies[1].proxy_faces)
 
 
+#: The placements compared per synthetic scene: (name, scene-aware search, refinement steps, contacts enforced).
+VARIANTS = (("natural", False, 0, False), ("rigid", True, 0, False), ("full", True, ITERATIONS, True))
+METRICS = ("HSP", "HHP", "contact_error_m", "moved_m", "walk_HSP", "seconds_per_4s", "placement_seconds_per_4s")
+
+
+def _walk_hsp(bodies, scene, before, after, yaws, rng) -> float:
+    """Return the summed HSP of both partners stepping from ``before`` (2, 2) to ``after`` (2, 2)."""
+    hsp = 0.0
+    for k, body in enumerate(bodies):
+        if np.linalg.norm(after[k] - before[k]) < 0.01:
+            continue
+        start = standing_state(body, before[k], float(yaw_of(before[1 - k] - before[k])))
+        steps = step_to(body, scene, start, after[k], yaws[k], 30.0, rng, f"walk {k}")
+        world = forward_kinematics(body, steps.joint_rotations, steps.root_translation)
+        hsp += scene_penetration(skin(body, world, "markers"), scene.sdf)
+    return hsp
+
+
 def synthetic_benchmark(bodies, scenes: int, seed: int = 0) -> dict:
-    """Return mean HSP/HHP without and with scene awareness over ``scenes`` synthetic scenes, and timings."""
+    """Return per-scene and mean figures of the three placements over ``scenes`` synthetic scenes."""
     rows = []
     for index in range(scenes):
         rng = np.random.default_rng([seed, index])
@@ -133,29 +158,30 @@ def synthetic_benchmark(bodies, scenes: int, seed: int = 0) -> dict:
         pelvis = np.r_[xy_a, choreo.roots[0][0, 2]]
         scene, info = synthetic_scene(rng, pelvis, points, float(points[:, 2].max()))
         result = {"interaction": spec.name, "objects": info["objects"]}
-        for aware in (False, True):
+        before = np.stack([xy_a, xy_b])
+        for key, aware, iterations, enforce in VARIANTS:
             started = time.perf_counter()
-            placement = place(bodies, choreo, scene, xy_a, xy_b, aware=aware)
-            rotations, roots, _, _ = placed(placement, bodies)
-            if aware:
+            placement = place(bodies, choreo, scene, xy_a, xy_b, aware=aware, iterations=iterations)
+            rotations, roots, after, yaws = placed(placement, bodies)
+            if enforce:
                 rotations = enforce_contacts(bodies, rotations, roots, choreo.contacts)
             placement_seconds = time.perf_counter() - started
             seconds = choreography_seconds + placement_seconds
             hsp, hhp = _pair_metrics(bodies, rotations, roots, scene)
             errors = contact_errors(bodies, rotations, roots, choreo.contacts)
-            key = "aware" if aware else "unaware"
             per_4s = 4.0 / (choreo.frames / 30.0)
             result[key] = {"HSP": hsp, "HHP": hhp, "contact_error_m": max(errors) if errors else 0.0,
+                           "moved_m": float(np.linalg.norm(after - before, axis=1).max()),
+                           "walk_HSP": _walk_hsp(bodies, scene, before, after, yaws, np.random.default_rng([seed, index])),
                            "seconds": seconds, "seconds_per_4s": seconds * per_4s,
                            "placement_seconds_per_4s": placement_seconds * per_4s}
         rows.append(result)
         print(json.dumps(result), file=sys.stderr, flush=True)
-    summary = {}
-    for key in ("unaware", "aware"):
-        summary[key] = {metric: float(np.mean([r[key][metric] for r in rows]))
-                        for metric in ("HSP", "HHP", "contact_error_m", "seconds_per_4s", "placement_seconds_per_4s")}
-    summary["aware"]["max_seconds_per_4s"] = float(max(r["aware"]["seconds_per_4s"] for r in rows))
-    summary["HSP_ratio"] = summary["unaware"]["HSP"] / max(summary["aware"]["HSP"], 1e-9)
+    summary = {key: {metric: float(np.mean([r[key][metric] for r in rows])) for metric in METRICS}
+               for key, *_ in VARIANTS}
+    summary["full"]["max_seconds_per_4s"] = float(max(r["full"]["seconds_per_4s"] for r in rows))
+    summary["HSP_ratio"] = summary["natural"]["HSP"] / max(summary["full"]["HSP"], 1e-9)
+    summary["HSP_ratio_over_rigid"] = summary["rigid"]["HSP"] / max(summary["full"]["HSP"], 1e-9)
     return {"scenes": scenes, "summary": summary, "rows": rows}
 
 
@@ -196,10 +222,10 @@ def goals(report: dict) -> dict:
     if "synthetic" in report:
         summary = report["synthetic"]["summary"]
         met["synthetic_at_least_50_scenes"] = report["synthetic"]["scenes"] >= 50
-        met["synthetic_aware_HSP_le_1"] = summary["aware"]["HSP"] <= 1.0
-        met["synthetic_HSP_ratio_ge_5"] = summary["HSP_ratio"] >= 5.0
-        met["synthetic_aware_HHP_le_0.07"] = summary["aware"]["HHP"] <= 0.07
-        met["seconds_per_4s_le_2"] = summary["aware"]["seconds_per_4s"] <= 2.0
+        met["synthetic_full_HSP_le_1"] = summary["full"]["HSP"] <= 1.0
+        met["synthetic_HSP_ratio_natural_over_full_ge_5"] = summary["HSP_ratio"] >= 5.0
+        met["synthetic_full_HHP_le_0.07"] = summary["full"]["HHP"] <= 0.07
+        met["seconds_per_4s_le_2"] = summary["full"]["seconds_per_4s"] <= 2.0
     if "presets" in report:
         rows = report["presets"]
         met["presets_HSP_le_0.5"] = all(r["HSP"] <= 0.5 for r in rows)
@@ -221,7 +247,6 @@ def main():
                           "load_average_start": [round(v, 2) for v in os.getloadavg()]}}
     if args.scenes:
         report["synthetic"] = synthetic_benchmark(bodies, args.scenes)
-        report["synthetic"].pop("rows")
     if args.presets:
         report["presets"] = preset_table(bodies)
     report["machine"]["load_average_end"] = [round(v, 2) for v in os.getloadavg()]

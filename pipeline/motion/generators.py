@@ -509,7 +509,7 @@ def linger(body, state: State, frames: int, fps: float, rng) -> Motion | None:
     return Motion(fps, root[:frames], rotations[:frames], end_state=state)
 
 
-def _step_to(body, scene, state: State, xy, yaw, fps, rng, where) -> Motion:
+def step_to(body, scene, state: State, xy, yaw, fps, rng, where) -> Motion:
     """Return the few steps from ``state`` to stand at ``xy`` (2,) facing body ``yaw``."""
     try:
         path = find_path(scene.walkable, state.xy, xy)
@@ -576,7 +576,7 @@ def interaction(tasks, states, frames, scene, bodies, rng, aware: bool = True):
     placement = place(bodies, choreo, scene, states[0].xy, goal, aware=aware)
     rotations, roots, xy, yaw = placed(placement, bodies)
     before = (states[0], approach.end_state)
-    steps = [_step_to(bodies[k], scene, before[k], xy[k], yaw[k], fps, rng, tasks[k].where) for k in range(2)]
+    steps = [step_to(bodies[k], scene, before[k], xy[k], yaw[k], fps, rng, tasks[k].where) for k in range(2)]
     arrive = max(frames[0], frames[1] + approach.frames)
     step_frames = max(s.frames for s in steps)
     lead_in = [
