@@ -123,24 +123,17 @@ class ComposedShot:
         return np.min(distances, axis=0)
 
 
-def read_composed(stage: Usd.Stage, seed: int, body_parameters: dict) -> ComposedShot:
+def read_composed(stage: Usd.Stage) -> ComposedShot:
     """Return a ComposedShot of a composed stage whose orders, cast and motion are built.
 
-    Parameters
-    ----------
-    stage : Usd.Stage
-    seed : int
-        The shot's seed (bodies are rebuilt from it, as ``crafter-stage check`` does).
-    body_parameters : dict
-        ``pipeline.cast.module.user_body_parameters(shot)``.
+    Bodies are the composed cast's (``pipeline.usdio.skel.read_bodies``), as ``crafter-stage check`` reads them.
     """
     from pipeline.body.kinematics import forward_kinematics
-    from pipeline.metrics.stage import stage_bodies
     from pipeline.plot.module import read_orders
     from pipeline.scene.load import object_table
-    from pipeline.usdio.skel import read_animation
+    from pipeline.usdio.skel import read_animation, read_bodies
 
-    bodies = stage_bodies(stage, seed, body_parameters)
+    bodies = read_bodies(stage)
     world, frames = {}, {}
     for name, body in bodies.items():
         rotations, root, times = read_animation(stage, name)
@@ -151,12 +144,9 @@ def read_composed(stage: Usd.Stage, seed: int, body_parameters: dict) -> Compose
 
 def read_shot(path: Path | str) -> ComposedShot:
     """Return the ComposedShot of a built shot file (``crafter-stage build`` done)."""
-    from pipeline.cast.module import user_body_parameters
-    from pipeline.shot import Shot
     from pipeline.usdio.open import open_stage
 
-    shot = Shot(Path(path))
-    return read_composed(open_stage(shot.path), shot.params.seed, user_body_parameters(shot))
+    return read_composed(open_stage(Path(path)))
 
 
 def starts_at(shot: ComposedShot, name: str, label: str, radius_m: float = NEAR_M) -> Finding:
