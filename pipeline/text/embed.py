@@ -12,11 +12,10 @@ from functools import lru_cache
 
 import numpy as np
 
-# Calibrated on tests/plot/test_embed.py: true paraphrases of furniture
-# (couch/sofa 0.86, doorway/door 0.80, bedside table/nightstand 0.68,
-# entrance/door 0.65) sit above it; unrelated objects and places
-# (computer/desk 0.62, room/floor 0.61, grand piano/desk 0.37) below.
-LABEL_THRESHOLD = 0.65
+# Calibrated by bench/labels.py on bench/scenarios/label_calibration.py (32 paraphrases of
+# furniture, 28 unrelated objects and places, none of them in the tests): the middle of the
+# plateau of best accuracy, 0.620 (garden/plant) to 0.637 (night table/nightstand), 88 % right.
+LABEL_THRESHOLD = 0.63
 
 _cache: dict[str, np.ndarray] = {}
 

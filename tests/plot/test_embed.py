@@ -1,8 +1,10 @@
-"""The embedding matcher: calibrated threshold, normalised cached vectors."""
+"""The embedding matcher: clear cases on either side of the calibrated threshold, normalised cached vectors."""
 
 import numpy as np
 import pytest
 
+from bench.scenarios.label_calibration import PARAPHRASES as PARAPHRASES_CALIBRATION
+from bench.scenarios.label_calibration import UNRELATED as UNRELATED_CALIBRATION
 from pipeline.text.embed import LABEL_THRESHOLD, best_label, embed
 from pipeline.plot.labels import resolve_label
 
@@ -15,16 +17,29 @@ def model():
     embed(["warm up"])
 
 
-@pytest.mark.parametrize("phrase, label", [("doorway", "door"), ("bedside table", "nightstand"), ("bookcase", "bookshelf"),
-                                           ("entrance", "door"), ("mattress", "bed")])
+#: How far from the threshold a phrase must lie for a test to say which side it falls on.
+#: Nearer ones (entrance/door 0.654, computer/desk 0.616) are left to the calibration.
+MARGIN = 0.03
+PARAPHRASES = [("doorway", "door"), ("bedside table", "nightstand"), ("bookcase", "bookshelf"), ("mattress", "bed"),
+               ("wooden door", "door"), ("reading lamp", "lamp"), ("study desk", "desk")]
+UNRELATED = ["grand piano", "room", "fridge", "car", "guitar", "banana", "umbrella"]
+
+
+@pytest.mark.parametrize("phrase, label", PARAPHRASES)
 def test_paraphrases_clear_threshold(model, phrase, label):
-    assert best_label(phrase, LABELS)[0] == label
+    found, similarity = best_label(phrase, LABELS)
+    assert found == label and similarity >= LABEL_THRESHOLD + MARGIN
 
 
-@pytest.mark.parametrize("phrase", ["grand piano", "computer", "room", "fridge", "car", "guitar"])
+@pytest.mark.parametrize("phrase", UNRELATED)
 def test_unrelated_objects_stay_below(model, phrase):
     found, similarity = best_label(phrase, LABELS)
-    assert found is None and similarity < LABEL_THRESHOLD
+    assert found is None and similarity <= LABEL_THRESHOLD - MARGIN
+
+
+def test_tests_do_not_use_the_calibration_set():
+    tested = {phrase for phrase, _ in PARAPHRASES} | set(UNRELATED) | {"telly", "dressing table"}
+    assert not tested & (set(PARAPHRASES_CALIBRATION) | set(UNRELATED_CALIBRATION))
 
 
 def test_vectors_normalised_and_cached(model):
