@@ -57,6 +57,8 @@ GENERATOR_FOR_KIND = {"start": "start", "walk": "locomotion", "interact": "inter
                       "stand": "seat", "act": "act", "stay": "idle", "leave": "leave"}
 #: A standing spot "at" an object keeps this gap (metres) from its box: clear of it, within reach.
 NEAR_GAP_M = (0.3, 0.9)
+#: At a seat, standing spots prefer this cone in front of it (radians either side of its facing).
+NEAR_SEAT_HALF_ANGLE = np.radians(45)
 #: Standing spots prefer this much free floor around them (metres; arms swing, a partner steps in).
 NEAR_CLEARANCE_M = 0.25
 #: A walk without a target ("walks in") goes this far towards the middle of the floor, metres.
@@ -198,7 +200,9 @@ def near_spots(scene, obj) -> np.ndarray:
 
     Walkable cell centres ``NEAR_GAP_M`` from the object's box, not inside furniture at
     knee, hip or chest height; those with ``NEAR_CLEARANCE_M`` of free floor around them
-    when there are any; in front of a seat (its affordance's facing) when there are any.
+    when there are any; at a seat, those in front of it (within ``NEAR_SEAT_HALF_ANGLE`` of
+    its affordance's facing, from its middle, else in the half-plane it faces) when there
+    are any: where one walks up to sit.
     """
     grid = scene.walkable
     cells = grid.cell_to_world(np.argwhere(grid.walkable))
@@ -217,9 +221,11 @@ def near_spots(scene, obj) -> np.ndarray:
         cells = cells[roomy]
     if obj.affordance is not None and len(cells):
         facing = np.asarray(obj.affordance["facing"][:2], dtype=np.float64)
-        front = (cells - np.asarray(obj.bounds)[:, :2].mean(axis=0)) @ facing > 0
-        if front.any():
-            cells = cells[front]
+        offset = cells - np.asarray(obj.bounds)[:, :2].mean(axis=0)
+        along = offset @ facing
+        for keep in (along > np.cos(NEAR_SEAT_HALF_ANGLE) * np.linalg.norm(offset, axis=1), along > 0):
+            if keep.any():
+                return cells[keep]
     return cells
 
 

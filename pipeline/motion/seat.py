@@ -33,6 +33,8 @@ APPROACH_TRIES = 24
 #: How far in front of the seat's front edge the pelvis stands before sitting down, metres.
 STAND_GAP_M = 0.13
 SEAT_CLEARANCE_M = 0.008
+#: The seated pelvis sits at most this fraction of the thigh's length behind the seat's front edge.
+KNEE_REACH = 0.8
 
 
 def _axes(facing):
@@ -100,6 +102,24 @@ def seat_layout(obj, scene, kind: str, rng: np.random.Generator) -> dict:
         layout["candidates"].append({"seat_xy": seat_xy, "facing": outward, "stand_xy": stand_xy})
     layout.update(layout["candidates"][0])
     return layout
+
+
+def knees_past_edge(layout, rig) -> dict:
+    """Return a sit layout whose pelvis is far enough forward for the knees to clear the seat's front edge.
+
+    On a deep seat a short thigh leaves the knees over the cushion, below its top (the shins
+    are shorter than the seat is high): the pelvis moves forward to ``KNEE_REACH`` of the
+    thigh's length behind the front edge when it sits farther back.
+    """
+    body = rig.body
+    bind = body.bind_transforms
+    thigh = float(np.linalg.norm(bind[body.joint_index("LeftLeg"), :3, 3] - bind[body.joint_index("LeftUpLeg"), :3, 3]))
+    forward = np.asarray(layout["facing"], dtype=np.float64)
+    front = float(np.max(layout["surface"][:, :2] @ forward))
+    behind = front - KNEE_REACH * thigh - float(layout["seat_xy"] @ forward)
+    if behind <= 0:
+        return layout
+    return {**layout, "seat_xy": layout["seat_xy"] + behind * forward}
 
 
 def approach_point(scene, layout, rng, where):
@@ -305,6 +325,8 @@ def seat_motion(body, scene, obj, kind, start: State, fps, rng, where, walk_path
         raise MotionError(f"{obj.prim_path} cannot be used to {kind} on (affordances: "
                           f"{None if obj.affordance is None else obj.affordance.get('kinds')})", where=where)
     layout = seat_layout(obj, scene, kind, rng)
+    if kind == "sit":
+        layout = knees_past_edge(layout, rig)
     clips = []
     if seated_start:
         feet = _feet_at(layout["stand_xy"], layout["facing"])
