@@ -35,6 +35,7 @@ from __future__ import annotations
 import argparse
 import functools
 import json
+import os
 import statistics
 import sys
 import tempfile
@@ -119,7 +120,8 @@ def score_set(cases: list[dict]) -> dict:
                                "problem": failure})
     summary = summarise(results)
     summary.update(plots=len(cases), valid=valid, valid_rate=valid / len(cases),
-                   ms_median=1000 * statistics.median(seconds), ms_max=1000 * max(seconds), misses=misses)
+                   ms_median=1000 * statistics.median(seconds), ms_max=1000 * max(seconds),
+                   load_average=round(os.getloadavg()[0], 2), cpus=os.cpu_count(), misses=misses)
     return summary
 
 
@@ -251,6 +253,8 @@ def print_sets(scores: dict) -> None:
     print(f"{'valid orders':22}" + "".join(f"{_rate(valid[n]):>22}" for n in names))
     print(f"{'orders ms median/max':22}" + "".join(
         f"{scores[n]['ms_median']:>14.1f} / {scores[n]['ms_max']:5.1f}" for n in names))
+    print(f"{'  (load avg / cpus)':22}" + "".join(f"{str(scores[n]['load_average']) + ' / ' + str(scores[n]['cpus']):>22}"
+                                                  for n in names))
     types = sorted({t for n in names for t in scores[n]["by_type"]})
     for kind in types:
         print(f"{'  ' + kind:22}" + "".join(f"{_rate(scores[n]['by_type'].get(kind)):>22}" for n in names))
