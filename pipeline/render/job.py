@@ -3,11 +3,14 @@
 Layout under ``out_dir``: ``frames/<shot>.<frame:04d>.exr`` (linear, half float, metadata),
 ``frames/<shot>.<frame:04d>.png`` (display), ``<shot>.mp4``, ``<shot>.contact.png``.
 Resumable: a frame whose EXR carries the same stage hash and render settings is skipped, and
-the stage is translated only when some frame needs rendering. Frames are written atomically.
+the stage is translated only when some frame needs rendering. The settings include a digest
+of the render code and the versions of the packages it runs (Mitsuba, OpenImageIO, ...), so
+a changed renderer re-renders. Frames are written atomically.
 """
 from __future__ import annotations
 
 import hashlib
+import json
 import os
 import time as clock
 from dataclasses import dataclass
@@ -18,6 +21,7 @@ import numpy as np
 from pxr import UsdUtils
 
 from pipeline.errors import RenderError
+from pipeline.provenance import code_record
 from pipeline.render.denoise import denoise as oidn_denoise
 from pipeline.render.denoise import split_channels
 from pipeline.render.image import (DEFAULT_VIEW, contact_sheet, display_image, exr_metadata,
@@ -95,8 +99,9 @@ def frame_paths(out_dir: Path, shot_name: str, frame: int) -> tuple[Path, Path]:
 
 
 def _settings(resolution, spp, denoise, camera, view) -> str:
+    code = hashlib.sha256(json.dumps(code_record(__name__), sort_keys=True).encode()).hexdigest()[:16]
     return f"{resolution[0]}x{resolution[1]} spp={spp} denoise={int(denoise)} " \
-           f"camera={camera or 'live'} view={view}"
+           f"camera={camera or 'live'} view={view} code={code}"
 
 
 def render_shot(shot_path: Path, frames: range | None = None, res: tuple[int, int] = (480, 270),

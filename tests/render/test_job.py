@@ -46,6 +46,20 @@ def test_second_render_skips_and_changed_stage_rerenders(tiny_shot_path, tmp_pat
     assert changed["rendered"] == [0, 1]
 
 
+def test_changed_render_code_rerenders(tiny_shot_path, tmp_path, monkeypatch):
+    import pipeline.render.job as job
+
+    first = job.render_shot(tiny_shot_path, frames=range(1), res=(32, 18), spp=1, denoise=False,
+                            out_dir=tmp_path, movie=False)
+    assert first["rendered"] == [0]
+    # What a new Mitsuba (or an edit of the renderer) does to the code record.
+    upgraded = {**job.code_record(job.__name__), "packages": {"mitsuba": "99.0"}}
+    monkeypatch.setattr(job, "code_record", lambda name: upgraded)
+    again = job.render_shot(tiny_shot_path, frames=range(1), res=(32, 18), spp=1, denoise=False,
+                            out_dir=tmp_path, movie=False)
+    assert again["rendered"] == [0]
+
+
 def test_movie_has_shot_frame_rate(tiny_shot_path, tmp_path):
     import av
 
