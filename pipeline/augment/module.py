@@ -101,7 +101,7 @@ def build_hands(context: BuildContext) -> Output:
     return output
 
 
-SYNC = Module(name="sync", version="1", layer="sync.usda", strength=60, inputs=BASE_INPUTS,
+SYNC = Module(name="sync", version="2", layer="sync.usda", strength=60, inputs=BASE_INPUTS,
               params=augment_params, build=build_sync)
 COLLISION = Module(name="collision", version="1", layer="collision.usda", strength=70,
                    inputs=BASE_INPUTS + ("sync",), params=augment_params, build=build_collision)

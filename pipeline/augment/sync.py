@@ -2,7 +2,9 @@
 slerp buffers at every seam between generator clips.
 
 Alignment first: before each interaction the partner whose interaction clip starts
-earlier lingers near its goal until the other arrives, so both start on the same frame.
+earlier lingers near its goal until the other arrives, so both start on the same frame; an
+order with ``after`` links lingers until those orders end, and orders linked by ``together``
+start on the same frame (motion already schedules them so; sync keeps it so).
 The lingering frames are made here, not frozen: a weight shift held by leg IK, a small
 step to face the partner (the locomotion generator's own stepping, as upstream's
 "hovering" primitives), and the head turning to look at the partner.
@@ -239,8 +241,32 @@ def _look_at(body, rotations, root, target_xy, fps: float) -> np.ndarray:
     return rotations
 
 
+def _late_orders(timelines: dict[str, Timeline]):
+    """Yield ``(character, order index, frames, partner, partner frame)`` for every order that starts too early.
+
+    An order with ``after`` links must start no earlier than those orders end; two orders
+    linked by ``together`` start on the same frame (the earlier waits for the later).
+    ``partner``/``partner frame``: whom the waiting character looks at, and when.
+    """
+    for name in sorted(timelines):
+        timeline = timelines[name]
+        for index, row in enumerate(timeline.orders):
+            start = timeline.order_frames[index][0]
+            for other, other_index in row.get("after") or ():
+                end = timelines[other].order_frames[other_index][1]
+                if end > start:
+                    yield name, index, end - start, other, end - 1
+            for other, other_index in row.get("together") or ():
+                other_start = timelines[other].order_frames[other_index][0]
+                if other_start > start:
+                    yield name, index, other_start - start, other, other_start
+                elif start > other_start:
+                    yield other, other_index, start - other_start, name, start
+
+
 def align(timelines: dict[str, Timeline], bodies: dict, fps: float, rng_factory, walkable=None) -> tuple[dict, list[dict]]:
-    """Return timelines where both partners of every interaction start it on the same frame.
+    """Return timelines where both partners of every interaction start it on the same frame, and where
+    every order starts after the orders of its ``after`` links end and with those of its ``together`` links.
 
     Parameters
     ----------
@@ -260,7 +286,26 @@ def align(timelines: dict[str, Timeline], bodies: dict, fps: float, rng_factory,
     timelines = dict(timelines)
     lingers = []
     pairs = interactions(timelines)
-    for _ in range(2 * len(pairs) + 1):
+
+    def wait(name, order, at, frames, partner_xy, prolong):
+        # An interaction's early partner may step towards the other; a wait for an order stays put
+        # (its next clip starts where the character stands).
+        timeline = timelines[name]
+        last = max(at - 1, 0)
+        if prolong:
+            rotations, root = linger(bodies[name], timeline.rotations[last], timeline.root[last], partner_xy,
+                                     frames, rng_factory(name, order), fps, walkable)
+        else:
+            standing = timeline.root[last, 2] > SEATED_FRACTION * rig_for(bodies[name]).hips_height
+            rotations, root = _idle(bodies[name], timeline.rotations[last], timeline.root[last], frames,
+                                    rng_factory(name, order), fps, standing)
+            rotations = _look_at(bodies[name], rotations, root, partner_xy, fps)
+        timelines[name] = timeline.insert(at, rotations, root, "linger", prolong=prolong)
+        lingers.append({"character": name, "order": order, "at": at, "frames": frames})
+
+    constrained = sum(len(row.get("after") or ()) + len(row.get("together") or ())
+                      for timeline in timelines.values() for row in timeline.orders)
+    for _ in range(2 * (len(pairs) + constrained) + 1):
         changed = False
         for pair in sorted(pairs, key=lambda p: max(timelines[p.a].interaction_span(p.order_a)[0],
                                                     timelines[p.b].interaction_span(p.order_b)[0])):
@@ -270,15 +315,15 @@ def align(timelines: dict[str, Timeline], bodies: dict, fps: float, rng_factory,
                 continue
             early, order, other, other_start = ((pair.a, pair.order_a, pair.b, start_b) if start_a < start_b
                                                 else (pair.b, pair.order_b, pair.a, start_a))
-            at = min(start_a, start_b)
-            timeline = timelines[early]
-            partner_xy = timelines[other].root[other_start, :2]
-            rotations, root = linger(bodies[early], timeline.rotations[at - 1] if at else timeline.rotations[0],
-                                     timeline.root[at - 1] if at else timeline.root[0], partner_xy,
-                                     abs(start_a - start_b), rng_factory(early, order), fps, walkable)
-            timelines[early] = timeline.insert(at, rotations, root, "linger")
-            lingers.append({"character": early, "order": order, "at": at, "frames": abs(start_a - start_b)})
+            wait(early, order, min(start_a, start_b), abs(start_a - start_b),
+                 timelines[other].root[other_start, :2], True)
             changed = True
+        for name, order, frames, other, other_frame in _late_orders(timelines):
+            partner = timelines[other]
+            wait(name, order, timelines[name].order_frames[order][0], frames,
+                 partner.root[min(other_frame, partner.frames - 1), :2], False)
+            changed = True
+            break
         if not changed:
             break
     return timelines, lingers

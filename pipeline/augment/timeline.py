@@ -83,11 +83,14 @@ class Timeline:
                 mask[start:end] = True
         return mask
 
-    def insert(self, at: int, rotations, root, generator: str) -> "Timeline":
+    def insert(self, at: int, rotations, root, generator: str, prolong: bool = True) -> "Timeline":
         """Return the timeline with frames inserted before frame ``at`` as a new segment.
 
         The new segment belongs to the order that ends at ``at`` (the one the inserted
-        frames prolong), or to the order starting there if none ends there.
+        frames prolong), or to the order starting there if none ends there. With
+        ``prolong=False`` the frames are a wait before the order starting at ``at``: the
+        segment belongs to that order, which starts after it, and no order's frame range
+        covers it.
 
         Parameters
         ----------
@@ -96,14 +99,16 @@ class Timeline:
         root : (n, 3) float
         generator : str
             Name recorded for the inserted segment.
+        prolong : bool
         """
         n = len(root)
-        before = [i for i, (_, end) in enumerate(self.order_frames) if end == at]
+        before = [i for i, (_, end) in enumerate(self.order_frames) if end == at] if prolong else []
         owner = before[-1] if before else next(i for i, (start, _) in enumerate(self.order_frames) if start >= at)
         segments = [replace(s, start=s.start + n * (s.start >= at), end=s.end + n * (s.end > at)) for s in self.segments]
         segments.append(Segment(owner, generator, at, at + n))
         segments.sort(key=lambda s: (s.start, s.end))
-        order_frames = [[start + n * (start >= at and i != owner), end + n * (end >= at)]
+        order_frames = [[start + n * (start >= at and (i != owner or not prolong)),
+                         end + n * (end > at or (prolong and end == at))]
                         for i, (start, end) in enumerate(self.order_frames)]
         checks = [{**c, "frame": c["frame"] + n * (c["frame"] >= at)} for c in self.checks]
         return Timeline(self.name, np.concatenate([self.rotations[:at], rotations, self.rotations[at:]]),

@@ -43,3 +43,24 @@ def test_early_partner_lingers_and_seams_blend(bodies):
             ratio = seam_ratio(timeline.rotations, FPS, (before.start, before.end), (after.start, after.end),
                                windows[after.start])
             assert ratio <= SEAM_SPEED_RATIO, (name, after.start, ratio)
+
+
+def test_orders_wait_for_their_after_and_together_links(bodies):
+    a = _walker("A", bodies["A"], (-1.0, 0.0), (-0.6, 0.0))
+    b = _walker("B", bodies["B"], (2.5, 2.0), (0.6, 0.0))
+    # B's walk must start after A's walk ends.
+    b.orders[0] = {**b.orders[0], "after": [["A", 0]]}
+    synced, report = synchronise({"A": a, "B": b}, bodies, FPS, lambda n, i: seeded_rng(0, "sync", n, i), _grid(7.0))
+    assert synced["B"].order_frames[0][0] >= synced["A"].order_frames[0][1]
+    wait = next(s for s in synced["B"].segments if s.generator == "linger")
+    assert (wait.start, wait.end) == (0, synced["B"].order_frames[0][0])
+    # the wait stands still where the walk begins: no jump into the walk
+    assert np.linalg.norm(np.diff(synced["B"].root[:wait.end + 2, :2], axis=0), axis=1).max() < 0.05
+    assert report["lingers"] == [{"character": "B", "order": 0, "at": 0, "frames": a.order_frames[0][1]}]
+    # together: the earlier of the two waits for the later
+    late = _walker("B", bodies["B"], (2.5, 2.0), (0.6, 0.0))
+    late = late.insert(0, np.repeat(late.rotations[:1], 30, axis=0), np.repeat(late.root[:1], 30, axis=0), "idle",
+                       prolong=False)
+    a.orders[0] = {**a.orders[0], "together": [["B", 0]]}
+    synced, _ = synchronise({"A": a, "B": late}, bodies, FPS, lambda n, i: seeded_rng(0, "sync", n, i), _grid(7.0))
+    assert synced["A"].order_frames[0][0] == synced["B"].order_frames[0][0] == 30
