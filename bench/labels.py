@@ -12,12 +12,12 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from bench.scenarios.goals import finish  # noqa: E402
-from bench.scenarios.label_calibration import calibrate  # noqa: E402
+from bench.scenarios.label_calibration import LABELS, calibrate  # noqa: E402
 from pipeline.text.embed import LABEL_THRESHOLD, best_label  # noqa: E402
 
 
 def main() -> int:
-    result = calibrate(best_label)
+    result = calibrate(lambda phrase: best_label(phrase, LABELS, threshold=0.0))
     low, high = result["plateau"]
     print(json.dumps({"committed": LABEL_THRESHOLD, **result}, indent=1))
     return finish({"committed_threshold_inside_plateau": low <= LABEL_THRESHOLD <= high})

@@ -26,29 +26,34 @@ UNRELATED = ("piano", "oven", "bicycle", "painting", "ceiling", "kitchen", "bath
              "dishwasher")
 
 
-def calibrate(best_label) -> dict:
-    """Return the threshold that matches this set best and the accuracy plateau around it.
+def calibrate(best_match, paraphrases: dict = PARAPHRASES, unrelated=UNRELATED) -> dict:
+    """Return the similarity threshold that matches a calibration set best, and the plateau around it.
 
-    A paraphrase counts as right when its best label is the intended one and clears the
+    A paraphrase counts as right when its best match is the intended one and clears the
     threshold; an unrelated phrase when it does not clear it. Every similarity is a
     candidate boundary; the threshold is the middle of the widest run of best accuracy.
+    Any matcher by similarity calibrates this way (labels here; interaction texts alike).
 
     Parameters
     ----------
-    best_label : callable
-        ``best_label(phrase, labels, threshold) -> (label or None, similarity)``
-        (``pipeline.text.embed.best_label``).
+    best_match : callable
+        ``best_match(phrase) -> (match, similarity)``: the nearest candidate whatever its score,
+        e.g. ``lambda p: best_label(p, LABELS, threshold=0.0)``.
+    paraphrases : dict of str to str
+        Phrase -> the match it means (default: this module's label paraphrases).
+    unrelated : sequence of str
+        Phrases that mean none of the candidates.
 
     Returns
     -------
     dict
         ``threshold``, ``plateau`` (low, high), ``accuracy`` (fraction of the set right there),
-        and ``similarities`` (phrase -> (best label, similarity)).
+        and ``similarities`` (phrase -> (best match, similarity)).
     """
-    found = {phrase: best_label(phrase, LABELS, threshold=0.0) for phrase in (*PARAPHRASES, *UNRELATED)}
-    right_label = np.array([found[p][0] == label for p, label in PARAPHRASES.items()])
-    positive = np.array([found[p][1] for p in PARAPHRASES])
-    negative = np.array([found[p][1] for p in UNRELATED])
+    found = {phrase: best_match(phrase) for phrase in (*paraphrases, *unrelated)}
+    right_label = np.array([found[p][0] == match for p, match in paraphrases.items()])
+    positive = np.array([found[p][1] for p in paraphrases])
+    negative = np.array([found[p][1] for p in unrelated])
     edges = np.unique(np.concatenate([positive, negative, [0.0, 1.0]]))
     # Between consecutive similarities the accuracy is constant: score each gap by its middle.
     middles = 0.5 * (edges[:-1] + edges[1:])
@@ -58,5 +63,5 @@ def calibrate(best_label) -> dict:
     widest = max(runs, key=lambda run: edges[run[-1] + 1] - edges[run[0]])
     low, high = float(edges[widest[0]]), float(edges[widest[-1] + 1])
     return {"threshold": round(0.5 * (low + high), 3), "plateau": (low, high),
-            "accuracy": float(correct.max() / (len(PARAPHRASES) + len(UNRELATED))),
+            "accuracy": float(correct.max() / (len(paraphrases) + len(unrelated))),
             "similarities": {phrase: (label, round(similarity, 4)) for phrase, (label, similarity) in found.items()}}
