@@ -19,13 +19,22 @@ from pipeline.plot.validate import check_valid, validate_and_repair
 PLOTS = Path(__file__).resolve().parents[1] / "tests" / "plot" / "plots.json"
 
 
-def action_key(order) -> str:
-    """Return an order as the key-action string used in plots.json."""
+def action_keys(order) -> list[str]:
+    """Return an order as the key-action strings used in plots.json.
+
+    plots.json predates opening states (issue 13): a ``start`` at X counts as having
+    gone to X (``walk:X``), and in a seated pose as having sat or lain there too; an
+    interaction is keyed by its library name and its text.
+    """
+    if order.kind == "start":
+        return [f"walk:{order.target}"] + ([f"{order.pose}:{order.target}"] if order.pose != "stand" else [])
     if order.kind == "interact":
-        return f"interact:{order.text}"
+        return [f"interact:{order.action or ''} {order.text}"]
+    if order.kind == "act":
+        return [f"act:{order.action or 'unknown'}"]
     if order.kind == "stand":
-        return "stand"
-    return f"{order.kind}:{order.target}"
+        return ["stand"]
+    return [f"{order.kind}:{order.target}"]
 
 
 def matches(expected: str, produced: str) -> bool:
@@ -66,7 +75,7 @@ def score(cases: list[dict], scenes: dict) -> dict:
         seconds += time.perf_counter() - start
         invalid += orders is None or bool(check_valid(orders, labels))
         for name, expected in case["expected"].items():
-            produced = [action_key(o) for o in orders.characters.get(name, [])] if orders else [failure]
+            produced = [key for o in orders.characters.get(name, []) for key in action_keys(o)] if orders else [failure]
             found = matched_in_order(expected, produced)
             right += found
             total += len(expected)

@@ -192,12 +192,36 @@ def cmd_orders(args) -> int:
         _print_json(document)
     else:
         for name, rows in document["characters"].items():
-            steps = " -> ".join(row["kind"] + (f" {row['target']}" if row["target"] else "")
-                                + (f" ({row['text']})" if row["text"] else "") for row in rows)
-            print(f"{name} ({document['genders'].get(name)}): {steps}")
+            print(f"{name} ({document['genders'].get(name)})")
+            for index, row in enumerate(rows):
+                print(f"  {index:02d} {describe_order(row)}")
         for repair in document["repairs"]:
-            print(f"repair: {repair['message']}")
+            label = "unknown action" if repair["rule"] == "unknown-action" else "repair"
+            print(f"{label}: {repair['message']}")
     return 0
+
+
+def describe_order(row: dict) -> str:
+    """Return one orders-document row as a line a person reads: who does what to whom, where, when."""
+    kind, target, partner = row["kind"], row["target"], row["partner"]
+    words = f"'{row['text']}'" if row.get("text") else ""
+    if kind == "start":
+        line = f"start {row.get('pose') or 'stand'}ing " + (f"at {target}" if target else "near the first target")
+    elif kind == "interact":
+        action = row.get("action") or f"unknown {words}"
+        line = {"actor": f"{action} -> {partner} (acts)", "receiver": f"{action} <- {partner} (receives)",
+                "mutual": f"{action} with {partner} (both)"}.get(row.get("role"), f"{action} with {partner}")
+    elif kind == "act":
+        line = (row.get("action") or f"unknown action {words} (idles)") + (f" at {target}" if target else "")
+    elif kind == "stay":
+        line = "stay" + (" until the end" if row.get("hold") else "")
+    elif kind == "leave":
+        line = f"leave by the {target}" if target else "leave"
+    else:
+        line = kind + (f" {target}" if target else (" to a random point" if kind == "walk" else ""))
+    timing = [f"after {other} {index:02d}" for other, index in row.get("after") or ()]
+    timing += [f"with {other} {index:02d}" for other, index in row.get("together") or ()]
+    return line + (f"  [{', '.join(timing)}]" if timing else "")
 
 
 def parse_frames(text: str | None) -> range | None:

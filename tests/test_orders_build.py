@@ -21,16 +21,19 @@ def test_paper_plot_becomes_orders(jack_and_amy, cli):
     code, out, _ = cli("orders", jack_and_amy, "--json")
     document = json.loads(out)
     assert code == 0
-    assert _kinds(document["characters"]["Jack"]) == [("walk", "sofa"), ("sit", "sofa"), ("stand", "sofa"),
-                                                      ("interact", None)]
-    assert [k for k in _kinds(document["characters"]["Amy"]) if k[1] == "door" or k[0] == "interact"] == [
-        ("walk", "door"), ("interact", None)]
-    jack_hug, amy_hug = document["characters"]["Jack"][-1], document["characters"]["Amy"][-1]
+    jack, amy = document["characters"]["Jack"], document["characters"]["Amy"]
+    assert _kinds(jack) == [("walk", "sofa"), ("sit", "sofa"), ("stand", "sofa"), ("interact", None)]
+    # issue 13: Amy walks in FROM the door (she starts there) and meets Jack; no walk to the door
+    assert _kinds(amy) == [("start", "door"), ("interact", None)] and amy[0]["pose"] == "stand"
+    jack_hug, amy_hug = jack[-1], amy[-1]
     assert jack_hug["text"] == amy_hug["text"] and "hug" in jack_hug["text"]
     assert jack_hug["partner"] == "Amy" and amy_hug["partner"] == "Jack"
-    assert document["characters"]["Jack"][0]["target_path"] == "/Shot/Scene/Sofa"
+    assert (jack_hug["action"], jack_hug["role"], amy_hug["role"]) == ("hug", "mutual", "mutual")
+    assert jack[0]["target_path"] == "/Shot/Scene/Sofa" and amy[0]["target_path"] == "/Shot/Scene/Door"
     assert document["genders"] == {"Jack": "male", "Amy": "female"}
-    assert document["repairs"], "the inserted walk before Amy's hug is reported"
+    assert list(document["characters"]) == ["Jack", "Amy"], "plot order"
+    # no random walks padded in (pad none is the default)
+    assert not any(r["rule"] in ("walk-before-interact", "pad-short-list") for r in document["repairs"])
 
 
 def test_orders_layer_is_typed_and_targets_exist(jack_and_amy):

@@ -141,7 +141,8 @@ def _revise(orders: OrderSet, names: list[str], labels: SceneLabels, timeout_s: 
     return revised
 
 
-def llm_orders(plot: str, cast: dict[str, str], labels: SceneLabels, timeout_s: float = 60.0) -> OrderSet:
+def llm_orders(plot: str, cast: dict[str, str], labels: SceneLabels, timeout_s: float = 60.0,
+               pad: str = "none") -> OrderSet:
     """Return validated orders for a plot from the LLM (extraction, then revision).
 
     Parameters
@@ -154,6 +155,8 @@ def llm_orders(plot: str, cast: dict[str, str], labels: SceneLabels, timeout_s: 
         The scene's labels, named in the prompt and used for validation.
     timeout_s : float
         Seconds per request.
+    pad : str
+        The shot's ``crafter:pad`` (``validate_and_repair``).
 
     Returns
     -------
@@ -169,10 +172,11 @@ def llm_orders(plot: str, cast: dict[str, str], labels: SceneLabels, timeout_s: 
     orders = _revise(_orders(chat(prompt, timeout_s), names, labels), names, labels, timeout_s)
     orders.plot = plot
     orders.genders = dict(cast)
-    return validate_and_repair(orders, labels)
+    return validate_and_repair(orders, labels, pad=pad)
 
 
-def llm_generate(cast: dict[str, str], labels: SceneLabels, timeout_s: float = 60.0) -> OrderSet:
+def llm_generate(cast: dict[str, str], labels: SceneLabels, timeout_s: float = 60.0,
+                 pad: str = "none") -> OrderSet:
     """Return a plot written by the LLM for the scene (Fig. 14) with its validated orders.
 
     Parameters
@@ -183,6 +187,8 @@ def llm_generate(cast: dict[str, str], labels: SceneLabels, timeout_s: float = 6
         The scene's labels.
     timeout_s : float
         Seconds per request.
+    pad : str
+        The shot's ``crafter:pad`` (``validate_and_repair``).
 
     Returns
     -------
@@ -203,4 +209,4 @@ def llm_generate(cast: dict[str, str], labels: SceneLabels, timeout_s: float = 6
     orders = _revise(_orders(reply, names, labels), names, labels, timeout_s)
     orders.plot = plot
     orders.genders = dict(cast)
-    return validate_and_repair(orders, labels)
+    return validate_and_repair(orders, labels, pad=pad)

@@ -33,7 +33,7 @@ NOT_TARGETS = {"wall", "ceiling"}
 def orders_params(shot: Shot) -> dict:
     """Return the shot parameters the orders depend on."""
     params = shot.params
-    found = {"plot": params.plot, "cast": params.cast, "backend": params.plot_backend}
+    found = {"plot": params.plot, "cast": params.cast, "backend": params.plot_backend, "pad": params.pad}
     if params.plot_backend == "brackets":
         if params.orders_file is None or not params.orders_file.is_file():
             raise OrderError("plotBackend is brackets but crafter:ordersFile names no existing file; "
@@ -54,8 +54,12 @@ def scene_labels(objects) -> SceneLabels:
 
 
 def make_orders(plot: str, cast: dict[str, str], backend: str, orders_text: str | None,
-                labels: SceneLabels, rng: np.random.Generator) -> OrderSet:
-    """Return validated orders from any backend (offline parser, LLM, bracket syntax)."""
+                labels: SceneLabels, rng: np.random.Generator, pad: str = "none") -> OrderSet:
+    """Return validated orders from any backend (offline parser, LLM, bracket syntax).
+
+    ``pad`` is the shot's ``crafter:pad``: ``upstream`` pads short lists with walks to
+    random points as the paper's code does; ``none`` adds nothing the plot did not say.
+    """
     from pipeline.plot.validate import validate_and_repair
 
     if backend == "brackets":
@@ -63,18 +67,18 @@ def make_orders(plot: str, cast: dict[str, str], backend: str, orders_text: str 
 
         orders = parse_orders(orders_text or "", labels, names=list(cast) or None)
         orders.genders = {**orders.genders, **cast}
-        return validate_and_repair(orders, labels)
+        return validate_and_repair(orders, labels, pad=pad)
     if backend == "llm":
         from pipeline.plot.llm import llm_generate, llm_orders
 
-        return llm_orders(plot, cast, labels) if plot.strip() else llm_generate(cast, labels)
+        return llm_orders(plot, cast, labels, pad=pad) if plot.strip() else llm_generate(cast, labels, pad=pad)
     from pipeline.plot.parser import parse_plot
 
     if not plot.strip():
         from pipeline.plot.generate import generate_plot
 
         plot = generate_plot(labels, rng, cast or None)
-    return validate_and_repair(parse_plot(plot, cast, labels), labels)
+    return validate_and_repair(parse_plot(plot, cast, labels), labels, pad=pad)
 
 
 def ground(orders: OrderSet, labels: SceneLabels, rng_for) -> dict[str, list[str | None]]:
@@ -111,7 +115,7 @@ def build_orders(context: BuildContext) -> Output:
     if params["backend"] == "brackets":
         orders_text = context.shot.params.orders_file.read_text()
     orders = make_orders(params["plot"], params["cast"], params["backend"], orders_text, labels,
-                         context.rng("plot"))
+                         context.rng("plot"), params["pad"])
     check_limit("characters", len(orders.characters), "the plot")
     for name, character_orders in orders.characters.items():
         check_limit("orders_per_character", len(character_orders), name)
@@ -205,7 +209,7 @@ def read_orders(stage: Usd.Stage) -> dict:
             "plot": root.GetAttribute("crafter:plot").Get(), "genders": genders}
 
 
-def orders_for_scene(scene: str, plot: str, cast: dict[str, str], seed: int = 0) -> dict:
+def orders_for_scene(scene: str, plot: str, cast: dict[str, str], seed: int = 0, pad: str = "none") -> dict:
     """Return the orders document for a plot against a preset or scene file, without a shot.
 
     The draws match a shot built with the same seed and scene.
@@ -217,7 +221,7 @@ def orders_for_scene(scene: str, plot: str, cast: dict[str, str], seed: int = 0)
 
     room = build_preset(scene) if scene in PRESETS else load_scene_file(Path(scene))
     labels = scene_labels(room.objects)
-    orders = make_orders(plot, cast, "offline", None, labels, seeded_rng(seed, "orders", "plot"))
+    orders = make_orders(plot, cast, "offline", None, labels, seeded_rng(seed, "orders", "plot"), pad)
     return orders_json(orders, ground(orders, labels, lambda name, index: seeded_rng(seed, "orders", name, index)))
 
 

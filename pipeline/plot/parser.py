@@ -13,136 +13,22 @@ walking there.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import lru_cache
 
 from pipeline.errors import OrderError
 from pipeline.plot.labels import SceneLabels, lexicon_label, normalise, require_label, resolve_label
+from pipeline.plot.lexicon import (
+    _LOCATIVE, _VERB_FORMS, ACT_VERBS, AIMLESS, CLIMB, CONVERSATION, ENTER, FEMALE, FEMALE_NAMES, FOLLOW, GROUP_WORDS,
+    HOLD_WORDS, HUMAN_VERBS, INTERACTION_NOUNS, INTERACTION_TEXTS, INTERACTION_VERBS, KNOWN_NAMES, LEAVE, LIE, LIGHT_VERBS, MALE,
+    MALE_NAMES, MEET, MOTION, NOT_ACTIONS, NOT_OBJECTS, PERCEIVE, PLACES, SEAT_AT, SEAT_PREPS, SEATED_ACTIONS, SIT,
+    STAND, STATIVE, SYMMETRIC, WAKE, WALK_PREPS, closest_actions,
+)
 from pipeline.plot.orders import Order, OrderSet, Repair
 
 MAX_SENTENCES = 200
 MAX_CHARACTERS = 20_000
 
-# -- lexicons -----------------------------------------------------------------
-MOTION = frozenset(
-    "walk go head move stroll wander pace come approach cross run hurry rush step return march dash stride "
-    "saunter amble tiptoe wander drift make get jog sprint race storm".split()
-)
-AIMLESS = frozenset("wander pace stroll roam mill".split())  # alone, still a walk (to a random point)
-ENTER = frozenset("enter arrive".split())
-LEAVE = frozenset("leave exit".split())
-SIT = frozenset("sit seat perch settle sink flop plop plonk slump collapse".split())
-LIE = frozenset("lie lay recline nap sleep doze snooze".split())
-STAND = frozenset("stand rise".split())
-WAKE = frozenset("wake awaken".split())
-PERCEIVE = frozenset("watch look stare see gaze glance notice observe admire face point listen hear".split())
-STATIVE = frozenset("read relax rest wait work study type write lounge chill".split())
-MEET = frozenset("meet".split())
-# interaction lemma -> text without names (paper Fig. 16 examples' register)
-INTERACTIONS = {
-    "hug": "the two people hug each other.",
-    "embrace": "the two people embrace each other in a hug.",
-    "cuddle": "the two people hug each other.",
-    "kiss": "the two people kiss each other.",
-    "shake": "the two people greet each other by shaking hands.",
-    "handshake": "the two people greet each other by shaking hands.",
-    "greet": "the two people greet each other by shaking hands.",
-    "highfive": "the two people give each other a high five.",
-    "wave": "the two people wave at each other.",
-    "dance": "the two people dance together.",
-    "argue": "the two people argue with each other, gesturing with their arms.",
-    "quarrel": "the two people argue with each other, gesturing with their arms.",
-    "bicker": "the two people argue with each other, gesturing with their arms.",
-    "fight": "the two people fight with each other.",
-    "push": "one person pushes the other away.",
-    "shove": "one person pushes the other away.",
-    "punch": "one person punches the other, and the other tries to defend.",
-    "hit": "one person hits the other, and the other tries to defend.",
-    "slap": "one person slaps the other.",
-    "kick": "one person kicks the other.",
-    "tap": "one person taps the other on the shoulder.",
-    "pat": "one person pats the other on the back.",
-    "bump": "the two people bump into each other.",
-    "bow": "the two people bow to each other.",
-    "comfort": "one person comforts the other with a hug.",
-    "console": "one person comforts the other with a hug.",
-    "talk": "the two people talk to each other.",
-    "chat": "the two people talk to each other.",
-    "converse": "the two people talk to each other.",
-    "wrestle": "the two people wrestle with each other.",
-    "tickle": "one person tickles the other.",
-}
-CONVERSATION = frozenset("talk chat converse".split())  # no body motion while seated: skipped then
-LIGHT_VERBS = frozenset("give share exchange have take".split())  # "gives her a hug", "takes a seat"
-NOT_INTERACTIONS = frozenset(
-    "see watch notice look call tell ask meet join follow approach ignore hear find help leave love like miss "
-    "face invite thank wait answer text introduce let make want need know remember recognise recognize wake "
-    "surprise startle tease greet interrupt smile grin nod laugh wink".split()
-)
-PLACES = frozenset(
-    "room living_room bedroom kitchen hall hallway corridor house home apartment flat cafe café lounge office "
-    "middle center centre corner floor space area scene stage way outside inside place spot shop restaurant "
-    "around back forth side edge bathroom garden balcony street garage study".split()
-)
-# nouns after a preposition that are no object one walks to or sits on ("sits in silence")
-NOT_OBJECTS = frozenset(
-    "dark darkness silence shadow shade sun sunlight light moment while minute second time front thought peace "
-    "quiet tear shock surprise night day evening morning afternoon turn hand arm".split()
-)
-SEAT_PREPS = ("on", "onto", "in", "into", "at", "", "of")
-WALK_PREPS = ("to", "toward", "towards", "into", "onto", "up", "over")  # a missing object here is an error
-CLIMB = frozenset("hop jump spring leap climb".split())  # "hops onto the sofa": sits there
-FOLLOW = frozenset("follow join approach".split())  # "follows her": walks to where she is
-SEAT_AT = ("chair", "stool", "armchair", "sofa", "bench")  # what one sits on "at the desk/table/counter"
-FEMALE = frozenset(
-    "she her hers herself woman girl lady girlfriend wife sister mother mom mum daughter aunt niece grandmother "
-    "gran granny grandma queen bride actress waitress".split()
-)
-MALE = frozenset(
-    "he him his himself man boy guy gentleman boyfriend husband brother father dad son uncle nephew grandfather "
-    "grandpa grandad king groom actor waiter".split()
-)
-GROUP_WORDS = frozenset("they them their themselves both couple pair two friends everyone together".split())
-FEMALE_NAMES = frozenset(
-    "amy anna emma lisa sarah mia zoe lucy grace kate laura sophie hannah chloe julia claire nora olivia "
-    "isabel lena ella priya yuki clara amelia rita nina eva alice maria sara jane mary emily jessica".split()
-)
-MALE_NAMES = frozenset(
-    "jack tom mark ben david john leo oliver peter paul max henry carl ian adam ethan jake daniel ryan marcus "
-    "victor mike kevin omar diego noah fred ravi james michael luke george harry".split()
-)
-NEUTRAL_NAMES = frozenset(
-    "sam alex jordan taylor robin chris charlie jamie casey riley morgan kim pat sasha jesse avery quinn".split()
-)
-KNOWN_NAMES = FEMALE_NAMES | MALE_NAMES | NEUTRAL_NAMES
-_LOCATIVE = frozenset("to toward towards near by at beside next in into on onto for from behind past".split())
-_IRREGULAR = {
-    "sat": "sit", "sitting": "sit", "lying": "lie", "lain": "lie", "stood": "stand", "went": "go", "gone": "go",
-    "came": "come", "ran": "run", "running": "run", "got": "get", "getting": "get", "rose": "rise", "slept": "sleep",
-    "left": "leave", "met": "meet", "fought": "fight", "shook": "shake", "sank": "sink", "took": "take",
-}
-
-
-def _inflections(stem: str) -> dict[str, str]:
-    third = stem + ("es" if stem.endswith(("s", "sh", "ch", "x")) else "s")
-    past = stem + ("d" if stem.endswith("e") else "ed")
-    gerund = (stem[:-1] if stem.endswith("e") and stem != "be" else stem) + "ing"
-    return {stem: stem, third: stem, past: stem, gerund: stem}
-
-
-# every form of every action verb: the small tagger reads some as nouns ("Peter enters,", "they hug")
-_VERB_FORMS = {
-    form: stem
-    for stem in MOTION | ENTER | LEAVE | SIT | LIE | STAND | WAKE | MEET | set(INTERACTIONS)
-    for form, stem in _inflections(stem).items()
-} | _IRREGULAR
-# verbs whose subject is a person: a capitalised word doing one of these is a name
-HUMAN_VERBS = (
-    MOTION | ENTER | LEAVE | SIT | LIE | STAND | WAKE | PERCEIVE | STATIVE | MEET | set(INTERACTIONS) | NOT_INTERACTIONS
-    | LIGHT_VERBS | CLIMB | FOLLOW
-    | frozenset("say smile laugh nod sigh cry think decide feel pick grab open close turn hold order apologize "
-                "apologise stretch yawn".split())
-)
 _HIGH_FIVE = re.compile(r"\bhigh[- ]?fiv(e|es|ed|ing)\b", re.I)
 
 
@@ -178,8 +64,13 @@ def check_text(plot: str) -> None:
         raise OrderError("the plot is not English text: write it in English", where="plot")
 
 
+@lru_cache(maxsize=1)
+def _all_english_words() -> frozenset[str]:
+    return frozenset().union(*english_words().values())
+
+
 def _check_english(doc) -> None:
-    known = frozenset().union(*english_words().values())
+    known = _all_english_words()
     words = [t for t in doc if t.is_alpha]
     english = sum(t.is_stop or t.lower_ in known or t.lemma_.lower() in known for t in words)
     if len(words) >= 4 and english < 0.6 * len(words):
@@ -193,11 +84,12 @@ class _Character:
     gender: str | None
     orders: list[Order] = field(default_factory=list)
     seat: Order | None = None  # the sit/lie they are in
+    entry: int | None = None  # index of the walk into the room after an entrance, until a later order says where
 
     @property
     def location(self) -> str | None:
-        walks = [o.target for o in self.orders if o.kind == "walk"]
-        return walks[-1] if walks else None
+        places = [o.target for o in self.orders if o.kind in ("start", "walk", "leave", "sit", "lie")]
+        return places[-1] if places else None
 
 
 class _Reader:
@@ -212,9 +104,16 @@ class _Reader:
             raise OrderError("the plot names nobody: give characters names (e.g. 'Jack sits on the sofa')", where="plot")
         genders = {name: cast.get(name) for name in self.names.values()}
         genders = self._genders(genders)
-        self.characters = {name: _Character(name, genders[name]) for name in self.names.values()}
+        # plot order (first mention), which decides person A of a mutual interaction downstream
+        mentioned = [self.names[t.lower_] for t in doc if t.lower_ in self.names]
+        order = list(dict.fromkeys([*mentioned, *self.names.values()]))
+        self.characters = {name: _Character(name, genders[name]) for name in order}
         self.recent: list[str] = []  # names, most recent last
         self.subject: list[str] = []
+        self.events: dict[int, list[tuple[str, int]]] = {}  # clause verb index -> (character, order index)
+        self.clauses: list[int] = []  # clause verb indices in reading order
+        self.current: int | None = None  # the clause being read
+        self.exchanges: list[tuple[str, str, dict[str, int]]] = []  # (action, actor, {character: order index})
 
     # names and genders ------------------------------------------------------
     def _does_human_act(self, token) -> bool:
@@ -347,6 +246,8 @@ class _Reader:
             for child in token.children:
                 if child.dep_ in ("appos",):
                     found += self.refer(child)
+                elif child.dep_ == "acl" and child.lemma_ in ("name", "call"):  # "a man named Diego"
+                    found += [n for c in child.children if c.dep_ in ("oprd", "dobj", "attr") for n in self.refer(c)]
         for child in token.children:
             if child.dep_ == "conj":
                 found += [n for n in self.refer(child) if n not in found]
@@ -453,6 +354,10 @@ class _Reader:
                     return found
                 if child.lower_ in ("who", "that") and verb.dep_ == "relcl":
                     return self.refer(verb.head)
+                if child.pos_ in ("NOUN", "PROPN") and child.lower_ not in FEMALE | MALE | GROUP_WORDS \
+                        and not any(c.dep_ in ("compound", "appos") for c in child.children) \
+                        and not self.is_action(child):
+                    return []  # "the cat sleeps": someone who is not a character
         if verb.dep_ == "relcl":
             found = self.refer(verb.head)
             if found:
@@ -466,7 +371,7 @@ class _Reader:
                     return found
         sentence = verb.sent
         for token in reversed(list(self.doc[sentence.start: verb.i])):
-            if token.dep_ in ("dobj", "poss") or (token.dep_ == "pobj" and token.head.head.lemma_ in INTERACTIONS):
+            if token.dep_ in ("dobj", "poss") or (token.dep_ == "pobj" and token.head.head.lemma_ in INTERACTION_VERBS):
                 continue
             found = self.refer(token)
             if found:
@@ -474,20 +379,66 @@ class _Reader:
         return list(self.subject)
 
     # emission -------------------------------------------------------------------
+    def emit(self, name: str, order: Order) -> int:
+        """Append an order to a character's list (or settle a pending walk-in) and return its index."""
+        character = self.characters[name]
+        if character.entry is not None and order.kind in ("walk", "interact", "leave"):
+            index = character.entry  # "walks in and sits down": the walk in goes to the sofa
+            character.orders[index] = order
+        else:
+            index = len(character.orders)
+            character.orders.append(order)
+        character.entry = None
+        if self.current is not None:
+            self.events.setdefault(self.current, []).append((name, index))
+        return index
+
+    def opening(self, name: str, target: str | None, pose: str) -> bool:
+        """Start a character at ``target`` in ``pose`` if the plot has not placed them yet; return whether it did."""
+        character = self.characters[name]
+        if any(o.kind not in ("act", "stay") or o.target is not None for o in character.orders):
+            return False
+        if character.orders:
+            # "Sam knocks and comes in": actions done in place before the plot says where
+            self._insert_first(name, Order("start", target, pose=pose))
+        else:
+            self.emit(name, Order("start", target, pose=pose))
+        if pose in ("sit", "lie"):
+            character.seat = Order(pose, target)
+        return True
+
+    def _insert_first(self, name: str, order: Order) -> None:
+        """Put an order first in a character's list, moving every index that points into it."""
+        def moved(pairs):
+            return tuple((other, index + (other == name)) for other, index in pairs)
+
+        self.characters[name].orders.insert(0, order)
+        for character in self.characters.values():
+            character.orders = [replace(o, after=moved(o.after), together=moved(o.together))
+                                if o.after or o.together else o for o in character.orders]
+        for events in self.events.values():
+            events[:] = [(other, index + (other == name)) for other, index in events]
+        self.events.setdefault(self.current, []).append((name, 0))
+        self.exchanges = [(action, actor, {other: index + (other == name) for other, index in indices.items()})
+                          for action, actor, indices in self.exchanges]
+        if self.characters[name].entry is not None:
+            self.characters[name].entry += 1
+
     def walk(self, name: str, target: str | None) -> None:
         character = self.characters[name]
         if character.seat is not None:
             self.stand(name)
-        if character.orders and character.orders[-1] == Order("walk", target) and target is not None:
+        if target is not None and character.orders and character.location == target and \
+                character.orders[-1].kind in ("walk", "start"):
             return
-        character.orders.append(Order("walk", target))
+        self.emit(name, Order("walk", target))
 
     def position(self, name: str) -> str | None:
-        """Return the label a character is at: their seat, else their last walk's target."""
+        """Return the label a character is at: their seat, else where they last went."""
         character = self.characters[name]
         return character.seat.target if character.seat is not None else character.location
 
-    def seat(self, name: str, kind: str, target: str | None) -> None:
+    def seat(self, name: str, kind: str, target: str | None, opening: bool = False) -> None:
         character = self.characters[name]
         if target is None:
             options = self.labels.sittable() if kind == "sit" else self.labels.lieable()
@@ -508,21 +459,58 @@ class _Reader:
             )
         if character.seat == Order(kind, target):
             return
+        if opening and self.opening(name, target, kind):
+            return
         if character.seat is not None:
             self.stand(name)
         if not (character.orders and character.orders[-1] == Order("walk", target)):
-            character.orders.append(Order("walk", target))
+            self.emit(name, Order("walk", target))
         character.seat = Order(kind, target)
-        character.orders.append(character.seat)
+        self.emit(name, character.seat)
 
     def stand(self, name: str) -> None:
         character = self.characters[name]
         if character.seat is not None:
-            character.orders.append(Order("stand", character.seat.target))
+            target = character.seat.target
             character.seat = None
+            self.emit(name, Order("stand", target))
 
-    def interact(self, names: list[str], text: str, verb) -> None:
-        people = list(dict.fromkeys(names))
+    def stay(self, name: str, where: str | None, hold: bool, opening: bool) -> None:
+        """Idle (until the shot ends with ``hold``), at ``where`` first when the plot says where."""
+        character = self.characters[name]
+        if where is not None and character.seat is None and where != character.location:
+            if not (opening and self.opening(name, where, "stand")):
+                self.walk(name, where)
+        if not (character.orders and character.orders[-1].kind == "stay"):
+            self.emit(name, Order("stay", hold=hold))
+
+    def act(self, name: str, action: str | None, words: str, aim: str | None, where: str | None,
+            seat: str | None, opening: bool) -> None:
+        """Emit a single-person action, first going to where it is done.
+
+        ``aim`` is what it is directed at (looked at, pointed at); ``where`` a place walked
+        to first; ``seat`` a seat taken first ("reads on the sofa").
+        """
+        character = self.characters[name]
+        if seat is not None:
+            self.seat(name, "sit", seat, opening=opening)
+        elif where is not None and where != self.position(name):
+            if not (opening and self.opening(name, where, "stand")):
+                self.walk(name, where)
+        if character.seat is not None and action is not None and action not in SEATED_ACTIONS:
+            self.stand(name)
+        index = self.emit(name, Order("act", aim or where or seat, None if action else words, action=action))
+        if action is None:
+            closest = ", ".join(f"{known} ({score:.2f})" for known, score in closest_actions(words))
+            self.repairs.append(Repair(
+                name, index, "unknown-action",
+                f"{name}: no action in the library does '{words}'; the build idles there unless --closest "
+                f"allows the nearest; closest: {closest}"))
+
+    def interact(self, people: list[str], action: str, roles: tuple[str, str], verb,
+                 after: tuple[tuple[str, int], ...] = ()) -> bool:
+        """Emit one interaction for a pair (people[0] with roles[0]); return whether one was made."""
+        people = list(dict.fromkeys(people))
         if len(people) > 2:
             raise OrderError(
                 f"three or more characters ({', '.join(people)}) in one interaction '{verb.sent.text.strip()}'; "
@@ -534,16 +522,22 @@ class _Reader:
                 Repair(people[0] if people else None, None, "parser-skip",
                        f"'{verb.text}' in '{verb.sent.text.strip()}' has no partner: no interaction made")
             )
-            return
-        if verb.lemma_ in CONVERSATION and any(self.characters[n].seat for n in people):
+            return False
+        if action == "talk" and self.lemma(verb) in CONVERSATION and any(self.characters[n].seat for n in people):
             self.repairs.append(
                 Repair(people[0], None, "parser-skip",
                        f"'{verb.text}' while seated needs no motion: no interaction made")
             )
-            return
-        for name, partner in (people, people[::-1]):
+            return True
+        text = INTERACTION_TEXTS[action][roles[0] == "mutual"]
+        indices = {}
+        for name, partner, role in ((people[0], people[1], roles[0]), (people[1], people[0], roles[1])):
             self.stand(name)
-            self.characters[name].orders.append(Order("interact", None, text, partner))
+            timing = tuple(pair for pair in after if pair[0] != name)
+            indices[name] = self.emit(name, Order("interact", None, text, partner, role=role, action=action,
+                                                  after=timing))
+        self.exchanges.append((action, people[0] if roles[0] != "receiver" else people[1], indices))
+        return True
 
     # verbs ------------------------------------------------------------------------
     def lemma(self, token) -> str:
@@ -569,6 +563,9 @@ class _Reader:
             return False
         if token.lower_ in _VERB_FORMS:
             return bool(self.refer(previous)) or previous.pos_ in ("CCONJ", "ADV", "PUNCT")
+        if token.lemma_.lower() in english_words()["verb"] and any(
+                c.dep_ == "nsubj" and self.refer(c) for c in token.children):
+            return True  # "Two strangers ... bump into each other": a subject makes it a verb
         # "Olivia comes in, orders at the counter": a third-person verb read as a plural noun
         return (
             token.tag_ == "NNS"
@@ -591,6 +588,7 @@ class _Reader:
                     self.clause(token)
                 elif self.names.get(token.lower_):
                     self.note([self.names[token.lower_]])
+        self.timing()
 
     def states_of_objects(self, verb) -> list:
         """Return the progressive relative clauses on a verb's objects, which hold before it.
@@ -606,6 +604,91 @@ class _Reader:
                     states.append(child)
         return states
 
+    def own_tokens(self, verb) -> list:
+        """Return the tokens of a verb's own clause: its subtree without conjoined or subordinate clauses."""
+        cut = {c.i for c in verb.children if c.dep_ in ("conj", "cc", "advcl", "relcl", "ccomp", "parataxis", "punct")
+               or (c.dep_ in ("nsubj", "nsubjpass", "mark", "expl") and c.i < verb.i)}
+        skipped = {t.i for c in verb.children if c.i in cut for t in c.subtree}
+        return [t for t in verb.subtree if t.i not in skipped and t.dep_ != "punct"]
+
+    def words(self, verb) -> str:
+        """Return the writer's words for a verb's clause ("proposes to Amy"), without the subject."""
+        tokens = self.own_tokens(verb)
+        start = next((k for k, t in enumerate(tokens) if t.i >= verb.i), 0)
+        return " ".join(t.text for t in tokens[start:] if t.dep_ not in ("advmod",) or t.head.i != verb.i
+                        or t.lower_ not in ("then", "meanwhile", "later", "finally"))
+
+    def progressive(self, verb) -> bool:
+        """Return whether a clause states how things are ("is sitting", "was asleep") rather than what happens."""
+        if verb.lower_ == "asleep" or any(c.lower_ in ("asleep", "seated") for c in verb.children):
+            return True
+        if verb.tag_ != "VBG":
+            return False
+        # "Jack is sitting", or a participle: "opens with Jack, a young artist, sitting on the sofa"
+        return any(c.dep_ == "aux" and c.lemma_ == "be" for c in verb.children) or verb.dep_ in ("acl", "advcl")
+
+    def holds(self, verb) -> bool:
+        """Return whether a clause lasts until the shot ends ("the whole time", "keeps resting")."""
+        text = " " + " ".join(t.lower_ for t in self.own_tokens(verb)) + " "
+        if any(f" {words} " in text for words in HOLD_WORDS):
+            return True
+        return verb.dep_ == "xcomp" and self.lemma(verb.head) in ("keep", "continue")
+
+    def interaction_of(self, lemma: str, places, particles: set[str], people: list[str]) -> str | None:
+        """Return the library interaction a clause names, or None."""
+        nouns = [(prep, self.lemma(noun), noun) for prep, noun in places]
+        for prep, noun_lemma, noun in nouns:
+            if noun_lemma in INTERACTION_NOUNS and (lemma in LIGHT_VERBS or prep == "with"
+                                                    or lemma in ("greet", "comfort", "console", "pose")):
+                action = INTERACTION_NOUNS[noun_lemma]
+                side = any(n.lemma_ == "side" for _, _, n in nouns)
+                if action == "hug" and (lemma in ("comfort", "console") or side):
+                    return "side_hug"
+                return action
+        noun_lemmas = {noun_lemma for _, noun_lemma, _ in nouns}
+        if "phone" in noun_lemmas or "phone" in particles:
+            return None  # "talks on the phone": alone
+        if lemma == "shake":
+            return "handshake" if "hand" in noun_lemmas else None
+        if lemma == "hold":
+            return "hold_hands" if "hand" in noun_lemmas else None
+        if lemma in ("help", "pull") and people and ("up" in particles or noun_lemmas & {"foot", "feet"}):
+            return "help_up"
+        if lemma in ("give", "hand", "pass", "offer", "bring", "toss") and people:
+            things = [n for _, _, n in nouns if self.is_object(n) or n.pos_ == "NOUN" and not self.refer(n)]
+            if things or lemma == "hand":
+                return "hand_over"
+            return None
+        if lemma in ("hug", "embrace") and any(n.lemma_ == "side" for _, _, n in nouns):
+            return "side_hug"
+        if lemma in ("comfort", "console") and "hug" in noun_lemmas:
+            return "side_hug"
+        return INTERACTION_VERBS.get(lemma) if lemma not in ("hand", "pass") else None
+
+    def act_of(self, lemma: str, places, particles: set[str]) -> str | None:
+        """Return the single-person action a clause names, or None."""
+        nouns = {self.lemma(noun) for _, noun in places} | {noun.lemma_.lower() for _, noun in places}
+        preps = {prep for prep, _ in places} | particles
+        if lemma in ("look", "glance", "gaze", "stare", "peer", "peek", "watch"):
+            if preps & {"around", "round", "about"}:
+                return "look_around"
+            if preps & {"out", "through"} and "window" in nouns:
+                return "look_window"
+            return "look"
+        if lemma == "shake":
+            return "shake_head" if "head" in nouns else None
+        if lemma in ("cross", "fold"):
+            return "cross_arms" if "arm" in nouns else None
+        if lemma in ("pick", "scoop", "take") and "up" in particles or lemma in ("grab", "lift"):
+            return "pick_up"
+        if lemma in ("put", "set", "place", "drop"):
+            return "put_down"
+        if lemma in ("talk", "chat", "speak", "call", "answer", "ring", "dial") and "phone" in nouns:
+            return "phone"
+        if lemma == "storm":
+            return "storm_off" if preps & {"off", "away"} else None
+        return ACT_VERBS.get(lemma)
+
     def clause(self, verb) -> None:
         lemma = self.lemma(verb)
         subjects = self.subject_of(verb)
@@ -613,46 +696,25 @@ class _Reader:
             return
         self.note(subjects)
         self.subject = subjects
+        self.current = verb.i
+        self.clauses.append(verb.i)
         particles = {c.lower_ for c in verb.children if c.dep_ in ("prt", "advmod", "prep", "acomp")}
         places = self.places(verb)
         grounded = [(prep, self.ground(noun), noun) for prep, noun in places]
         labels = [(prep, label) for prep, label, _ in grounded if label]
-        has_place = any(label == "" for _, label, _ in grounded)
         people = [n for _, _, noun in grounded for n in self.refer(noun) if noun.pos_ != "NUM"]
         people = [n for n in people if n not in subjects]
-
-        # interactions, also as light-verb nouns ("gives her a hug", "greets him with a hug")
-        kind = lemma if lemma in INTERACTIONS else None
-        for prep, noun in places:
-            noun_lemma = self.lemma(noun)
-            if noun_lemma in INTERACTIONS and (lemma in LIGHT_VERBS or lemma == "greet" or prep == "with"):
-                kind = noun_lemma
-        if lemma == "five" or (lemma == "high" and any(self.lemma(c) == "five" for c in verb.children)):
-            kind = "highfive"
-        if lemma == "hold" and any(noun.lemma_ == "hand" for _, noun in places):
-            kind = "holdhands"
-        if kind and (kind != "shake" or any(noun.lemma_ == "hand" for _, noun in places)):
-            if kind == "holdhands":
-                text = "the two people hold hands."
-            else:
-                text = INTERACTIONS[kind]
-            participants = subjects + people
-            sentence = verb.sent
-            if len(participants) == 1 and re.search(r"\b(each other|one another)\b", sentence.text, re.I):
-                named = [n for t in sentence if t.i < verb.i and t.dep_ != "poss" for n in self.refer(t)]
-                participants = list(dict.fromkeys(named)) if len(set(named)) >= 2 else self.group()
-            elif len(subjects) == 1 and not people:
-                participants = subjects + [n for n in self.group() if n not in subjects][: 1 if len(self.characters) == 2 else 0]
-            where = next((l for p, l in labels if p in ("by", "near", "at", "beside", "next")), None)
-            if where and len(set(participants)) == 2:
-                for name in participants:
-                    self.walk(name, where)
-            self.interact(participants, text, verb)
+        opening = self.progressive(verb)
+        hold = self.holds(verb)
+        if lemma in ("keep", "continue") and any(c.dep_ == "xcomp" for c in verb.children):
+            return  # "keeps resting": the resting clause says what, and that it lasts
+        if self.interaction(verb, lemma, subjects, people, places, labels, particles):
             return
         if lemma in ("stretch", "curl") and "out" in particles | {"up"} and labels:
             lemma = "lie"
-        if lemma == "get" and ("up" in particles or any(p in ("out", "off", "from") for p, _ in labels)):
-            lemma = "rise"
+        if lemma == "get" and ("up" in particles or any(p in ("out", "off", "from") for p, _ in labels)
+                               or {"out", "off"} & particles and any(p == "of" for p, _ in labels)):
+            lemma = "rise"  # "gets out of bed"
         if lemma in ("jump", "hop", "spring", "leap") and ("up" in particles or any(p in ("out", "off", "of", "from") for p, _ in labels)):
             lemma = "rise"
         if lemma in ("take", "have") and any(noun.lemma_ == "seat" for _, noun in places):
@@ -665,37 +727,10 @@ class _Reader:
             return
         if verb.lower_ == "asleep" or (lemma == "be" and any(c.lower_ == "asleep" for c in verb.children)):
             lemma = "sleep"
+        where = next((l for p, l in labels if p in ("by", "near", "at", "beside", "next", "behind", "of")), None)
         # seats
         if lemma in SIT | LIE or lemma in WAKE or (lemma in STATIVE and any(l in self.labels.sittable() for _, l in labels)):
-            kind = "lie" if lemma in LIE or lemma in WAKE else "sit"
-            strict = ("on", "onto", "in", "into", "at") if lemma in SIT | LIE else ()
-            named = self.targets(grounded, SEAT_PREPS, strict)
-            target = named[0] if named else None
-            beside = [
-                n for p, _, noun in grounded if p in ("next", "beside", "by", "with", "near", "to") for n in self.refer(noun)
-            ]
-            if target is None and beside and self.position(beside[0]) in self.labels.sittable():
-                target = self.position(beside[0])  # "sits down next to Jack": on Jack's seat
-            if lemma in WAKE and target is None:
-                return
-            if lemma in STATIVE and lemma not in SIT | LIE:
-                target = next(l for _, l in labels if l in self.labels.sittable())
-                kind = "lie" if lemma in ("sleep", "doze", "nap") else "sit"
-            if target is not None and kind == "sit" and target not in self.labels.sittable():
-                seat = next((s for s in (self.labels.find(n) for n in SEAT_AT) if s), None)
-                self.repairs.append(
-                    Repair(subjects[0], None, "parser-seat", f"the '{target}' is no seat: sitting on the '{seat}' at it")
-                )
-                target = seat
-            if target is not None and kind == "lie" and target not in self.labels.lieable():
-                self.repairs.append(
-                    Repair(subjects[0], None, "parser-skip", f"one cannot lie on the '{target}': no lie made")
-                )
-                return
-            for name in subjects:
-                if lemma in LIE and target is None and self.characters[name].seat and self.characters[name].seat.kind == "lie":
-                    continue
-                self.seat(name, kind, target)
+            self.seated(verb, lemma, subjects, grounded, labels, opening, hold)
             return
         if lemma in STAND or lemma == "rise":
             source = next((l for p, l in labels if p in ("out", "off", "from", "of")), None)
@@ -703,28 +738,41 @@ class _Reader:
             for name in subjects:
                 character = self.characters[name]
                 if source and (character.seat is None or character.seat.target != source):
-                    self.seat(name, "lie" if source in self.labels.lieable() and normalise(source) == "bed" else "sit", source)
+                    self.seat(name, "lie" if source in self.labels.lieable() and normalise(source) == "bed" else "sit",
+                              source, opening=not character.orders)
                 self.stand(name)
                 if where and lemma == "stand" and not ({"up"} & particles):
-                    self.walk(name, where)
+                    if hold:
+                        self.stay(name, where, hold, opening=True)
+                    elif not self.opening(name, where, "stand"):
+                        self.walk(name, where)
+            return
+        if lemma in ("wait", "stay", "remain", "linger") or (lemma in STATIVE and hold):
+            for name in subjects:
+                self.stay(name, where, hold or lemma == "remain", opening=True)
             return
         if lemma in ENTER or (lemma in MOTION and ({"in", "inside"} & particles or any(p in ("in", "into") and l == "" for p, l, _ in grounded))) or (
             lemma == "come" and any(p == "" and noun.lower_ == "home" for p, noun in places)
         ):
-            door = lexicon_label("door", self.labels)
+            source = next((l for p, l in labels if p == "from"), None)
+            door = source or lexicon_label("door", self.labels)
+            targets = [l for p, l in labels if p not in ("through", "in", "into", "from")]
             for name in subjects:
-                self.walk(name, door)
-            targets = [l for p, l in labels if p not in ("through", "in", "into")]
-            for name in subjects:
+                character = self.characters[name]
+                self.opening(name, door, "stand")
                 for target in targets:
                     self.walk(name, target)
+                if not targets:
+                    character.entry = self.emit(name, Order("walk", None))
             return
         if lemma in LEAVE or (lemma in MOTION and {"out", "away"} & particles):
             door = lexicon_label("door", self.labels)
             for name in subjects:
-                self.walk(name, door)
+                self.stand(name)
+                self.emit(name, Order("leave", door))
             return
-        if lemma in MOTION | MEET | FOLLOW:
+        action = self.act_of(lemma, places, particles)
+        if action is None and lemma in MOTION | MEET | FOLLOW:
             preps = _LOCATIVE | {"", "between", "around", "across", "over", "up"}
             targets = self.targets(grounded, preps, WALK_PREPS + ("",) if lemma in FOLLOW else WALK_PREPS)
             # "follows her", "strolls over to him": to where that character is
@@ -737,22 +785,200 @@ class _Reader:
                 if not targets and (lemma in AIMLESS or "around" in particles):
                     self.walk(name, None)
             return
+        if action is not None:
+            self.acted(verb, action, subjects, labels, opening, hold)
+            return
         if lemma in PERCEIVE:
             # "sees Mateo at the door": the one seen is there
-            where = next((l for p, l in labels if p in ("at", "by", "near", "beside", "next")), None)
-            for name in people if where else []:
-                self.walk(name, where)
+            seen_at = next((l for p, l in labels if p in ("at", "by", "near", "beside", "next")), None)
+            for name in people if seen_at else []:
+                self.walk(name, seen_at)
             return
-        if lemma == "be" and not labels:
+        if lemma == "be":
+            # "Amy is at the door", "Jack is on the sofa": where they are
+            for prep, label in labels:
+                pose = "stand"
+                if prep in ("on", "in") and label in self.labels.lieable() and normalise(label) == "bed":
+                    pose = "lie" if prep == "in" else "sit"
+                elif prep in ("on", "in") and label in self.labels.sittable():
+                    pose = "sit"
+                for name in subjects:
+                    if pose == "stand":
+                        if not self.opening(name, label, "stand"):
+                            self.walk(name, label)
+                    else:
+                        self.seat(name, pose, label, opening=True)
+                break
+            return
+        if self.unknown(verb, lemma):
+            self.acted(verb, None, subjects, labels, opening, hold)
             return
         # any other verb done at an object or by it: the character is there
         target = next((l for p, l in labels if p in ("", "by", "near", "at", "beside", "next", "from", "on")), None)
         if target is not None:
             for name in subjects:
                 self.walk(name, target)
+
+    def unknown(self, verb, lemma: str) -> bool:
+        """Return whether a verb is a body action the library lacks (reported, never swapped)."""
+        if verb.dep_ in ("aux", "auxpass", "amod", "compound") or lemma in NOT_ACTIONS or not lemma.isalpha():
+            return False
+        if lemma in MOTION | ENTER | LEAVE | SIT | LIE | STAND | WAKE | PERCEIVE | STATIVE | LIGHT_VERBS | CLIMB:
+            return False
+        return lemma in english_words()["verb"] or verb.pos_ == "VERB"
+
+    def seated(self, verb, lemma, subjects, grounded, labels, opening, hold) -> None:
+        """Sit or lie (or start so, when the plot opens with it)."""
+        kind = "lie" if lemma in LIE or lemma in WAKE else "sit"
+        strict = ("on", "onto", "in", "into", "at") if lemma in SIT | LIE else ()
+        named = self.targets(grounded, SEAT_PREPS, strict)
+        target = named[0] if named else None
+        beside = [n for p, _, noun in grounded if p in ("next", "beside", "by", "with", "near", "to") for n in self.refer(noun)]
+        if target is None and beside and self.position(beside[0]) in self.labels.sittable():
+            target = self.position(beside[0])  # "sits down next to Jack": on Jack's seat
+        if lemma in WAKE and target is None:
             return
-        if people and lemma not in NOT_INTERACTIONS and verb.pos_ == "VERB" and verb.tag_ == "VBZ":
-            self.interact(subjects + people, f"one person {verb.lower_} the other.", verb)
+        if lemma in STATIVE and lemma not in SIT | LIE:
+            target = next(l for _, l in labels if l in self.labels.sittable())
+            kind = "lie" if lemma in ("sleep", "doze", "nap") else "sit"
+        if target is not None and kind == "sit" and target not in self.labels.sittable():
+            seat = next((s for s in (self.labels.find(n) for n in SEAT_AT) if s), None)
+            self.repairs.append(
+                Repair(subjects[0], None, "parser-seat", f"the '{target}' is no seat: sitting on the '{seat}' at it")
+            )
+            target = seat
+        if target is not None and kind == "lie" and target not in self.labels.lieable():
+            self.repairs.append(
+                Repair(subjects[0], None, "parser-skip", f"one cannot lie on the '{target}': no lie made")
+            )
+            return
+        for name in subjects:
+            seat = self.characters[name].seat
+            if lemma in LIE and target is None and seat and seat.kind == "lie":
+                continue
+            self.seat(name, kind, target, opening=opening or lemma in WAKE)
+            if hold:
+                self.stay(name, None, hold, opening=False)
+
+    def acted(self, verb, action, subjects, labels, opening, hold) -> None:
+        """Emit a single-person action (None: one the library lacks) where the clause puts it."""
+        sittable = self.labels.sittable()
+        aim = where = seat = None
+        if action in ("look", "point"):
+            aim = next((l for p, l in labels if p in ("at", "to", "toward", "towards", "")), None)
+            where = next((l for p, l in labels if p in ("by", "near", "beside", "next", "behind")), None)
+        elif action == "look_window":
+            where = aim = next((l for p, l in labels if normalise(l).startswith("window")), None)
+        elif action == "collapse":
+            where = aim = next((l for p, l in labels if l in sittable), None)
+        else:
+            seat = next((l for p, l in labels if p in ("on", "onto", "in", "into") and l in sittable
+                         and (action is None or action in SEATED_ACTIONS)), None)
+            preps = ("by", "near", "at", "beside", "next", "behind", "of", "to", "towards", "toward", "on", "in",
+                     "onto", "into", "from", "between", "")
+            where = None if seat else next((l for p, l in labels if p in preps), None)
+        # "paces between the desk and the window": to each in turn
+        between = [l for p, l in labels if p == "between"]
+        where = between[-1] if between else where
+        words = self.words(verb)
+        for name in subjects:
+            for target in between[:-1]:
+                self.walk(name, target)
+            self.act(name, action, words, aim, where, seat, opening)
+            if hold:
+                self.stay(name, None, hold, opening=False)
+
+    def interaction(self, verb, lemma, subjects, people, places, labels, particles) -> bool:
+        """Emit the interaction a clause names, with who acts on whom; return whether it named one."""
+        action = self.interaction_of(lemma, places, particles, people)
+        if action is None:
+            return False
+        text = " " + " ".join(t.lower_ for t in verb.sent) + " "
+        each_other = any(f" {w} " in text for w in ("each other", "one another", "together"))
+        reply = "back" in particles and not people
+        if action in ("wave", "bow") and not people and len(subjects) == 1 and not reply and not each_other:
+            return False  # waving or bowing alone: a single-person action
+        mutual = len(subjects) >= 2 or action in SYMMETRIC or each_other or any(
+            prep == "with" and self.refer(noun) for prep, noun in places)
+        participants = subjects + people
+        after: tuple[tuple[str, int], ...] = ()
+        if reply:
+            # "he waves back": to whoever last did it to them, after they did
+            answered = next(((actor, indices) for act, actor, indices in reversed(self.exchanges)
+                             if subjects[0] in indices and actor != subjects[0]), None)
+            if answered:
+                participants = [subjects[0], answered[0]]
+                after = ((answered[0], answered[1][answered[0]]),)
+                mutual = False
+        elif len(participants) == 1 and each_other:
+            named = [n for t in verb.sent if t.i < verb.i and t.dep_ != "poss" for n in self.refer(t)]
+            participants = list(dict.fromkeys(named)) if len(set(named)) >= 2 else self.group()
+            mutual = True
+        elif len(subjects) == 1 and not people:
+            participants = subjects + [n for n in self.group() if n not in subjects][: 1 if len(self.characters) == 2 else 0]
+        where = next((l for p, l in labels if p in ("by", "near", "at", "beside", "next")), None)
+        if where and len(set(participants)) == 2:
+            for name in participants:
+                self.walk(name, where)
+        roles = ("mutual", "mutual") if mutual else ("actor", "receiver")
+        self.interact(participants, action, roles, verb, after)
+        return True
+
+    # timing -------------------------------------------------------------------------
+    def constrain(self, target: int, reference: int, field_name: str) -> None:
+        """Make clause ``target``'s orders start after (or with) clause ``reference``'s, for other characters.
+
+        ``after``: each character's first order of the target clause waits for the end of
+        the other characters' last order of the reference clause. ``together``: the last
+        orders (the clause's action, after any walk there) start together.
+        """
+        def pick(events, last):
+            chosen: dict[str, int] = {}
+            for name, index in events:
+                if self.characters[name].orders[index].kind == "start":
+                    continue
+                if last or name not in chosen:
+                    chosen[name] = index
+            return chosen
+
+        mine = pick(self.events.get(target, []), last=field_name == "together")
+        theirs = pick(self.events.get(reference, []), last=True)
+        for name, index in mine.items():
+            # an interaction with this character is one event for both: no constraint on itself
+            pairs = tuple((other, i) for other, i in theirs.items()
+                          if other != name and self.characters[other].orders[i].partner != name)
+            if not pairs:
+                continue
+            order = self.characters[name].orders[index]
+            existing = getattr(order, field_name)
+            merged = existing + tuple(pair for pair in pairs if pair not in existing)
+            self.characters[name].orders[index] = replace(order, **{field_name: merged})
+
+    def timing(self) -> None:
+        """Turn "after", "when", "then", "while", "meanwhile" into constraints between characters' orders."""
+        for position, verb_index in enumerate(self.clauses):
+            verb = self.doc[verb_index]
+            mark = " ".join(c.lower_ for c in verb.children if c.dep_ == "mark")
+            if verb.dep_ == "advcl" and mark:
+                main = verb.head
+                while main.i not in self.events and main.dep_ == "conj" and main.head.i != main.i:
+                    main = main.head
+                if mark in ("after", "once", "when", "whenever", "as soon as", "soon as"):
+                    self.constrain(main.i, verb_index, "after")
+                elif mark == "before":
+                    self.constrain(verb_index, main.i, "after")
+                elif mark in ("while", "as", "whilst"):
+                    self.constrain(verb_index, main.i, "together")
+            adverbs = {c.lower_ for c in verb.children if c.dep_ in ("advmod", "npadvmod", "prep")}
+            if verb.i == verb.sent.start + 1 or self.doc[verb.sent.start].head.i == verb.i:
+                adverbs.add(self.doc[verb.sent.start].lower_)
+            previous = next((v for v in reversed(self.clauses[:position]) if self.events.get(v)), None)
+            if previous is None:
+                continue
+            if adverbs & {"then", "later", "afterwards", "afterward", "next", "finally", "eventually"}:
+                self.constrain(verb_index, previous, "after")
+            elif adverbs & {"meanwhile", "simultaneously"}:
+                self.constrain(verb_index, previous, "together")
 
 
 def parse_plot(plot: str, cast: dict[str, str], labels: SceneLabels) -> OrderSet:

@@ -13,11 +13,19 @@ from itertools import combinations
 
 from pipeline.errors import OrderError
 from pipeline.plot.labels import SceneLabels, normalise, require_label
+from pipeline.plot.lexicon import SEATED_ACTIONS
 from pipeline.plot.orders import KINDS, POSES, ROLES, Order, OrderSet, Repair
 
 SEAT_KINDS = ("sit", "lie")
-# kinds a character does on its feet: a seated one stands up first
+# kinds a character does on its feet: a seated one stands up first (acts: unless done in the seat)
 STANDING_KINDS = ("walk", "interact", "act", "leave")
+
+
+def _needs_feet(order: Order) -> bool:
+    """Return whether an order is done standing (a seated character stands up first)."""
+    if order.kind == "act":
+        return order.action is not None and order.action not in SEATED_ACTIONS
+    return order.kind in STANDING_KINDS
 _POSTURE_WORDS = re.compile(r"\b(sit|sits|sitting|sat|seated|lie|lies|lying|lay|lays|laying|lain)\b", re.I)
 _QUOTES = re.compile(r"[\"'`\u2018\u2019\u201c\u201d]")
 
@@ -137,7 +145,7 @@ def _sequence(name: str, orders: list[Order], labels: SceneLabels, repairs: list
     moved: list[int | None] = []
     seated: Order | None = None
     for index, order in enumerate(orders):
-        if order.kind in STANDING_KINDS and seated is not None:
+        if _needs_feet(order) and seated is not None:
             out.append(Order("stand", seated.target))
             repairs.append(Repair(name, index, "stand-after-seat", f"inserted stand: cannot {order.kind} while {seated.kind}ing"))
             seated = None
@@ -305,7 +313,7 @@ def _playable(characters: dict[str, list[Order]]) -> str | None:
 
 
 def validate_and_repair(orderset: OrderSet, labels: SceneLabels, use_embedding: bool = True,
-                        pad: str = "upstream") -> OrderSet:
+                        pad: str = "none") -> OrderSet:
     """Return orders that obey every rule of Fig. 16, repairing what is safe.
 
     Parameters
@@ -359,7 +367,7 @@ def validate_and_repair(orderset: OrderSet, labels: SceneLabels, use_embedding: 
     return result
 
 
-def check_valid(orderset: OrderSet, labels: SceneLabels | None = None, pad: str = "upstream") -> list[str]:
+def check_valid(orderset: OrderSet, labels: SceneLabels | None = None, pad: str = "none") -> list[str]:
     """Return every broken rule (empty when the orders are valid).
 
     Parameters
@@ -401,7 +409,7 @@ def check_valid(orderset: OrderSet, labels: SceneLabels | None = None, pad: str 
                     problems.append(f"{at}: {order.kind} carries text, partner or role")
                 if labels is not None and order.target is not None and order.target not in labels.instances:
                     problems.append(f"{at}: target '{order.target}' is not a scene label")
-            if seated is not None and order.kind not in ("stand", "stay"):
+            if seated is not None and (_needs_feet(order) or order.kind in SEAT_KINDS):
                 problems.append(f"{at}: {order.kind} while {seated.kind}ing (stand first)")
             if order.kind == "start":
                 if index:

@@ -90,13 +90,16 @@ def test_sitting_where_one_stands_is_recorded(nlp, scenes):
 
 def test_verb_tagged_as_noun_still_acts(nlp, scenes):
     orders = orders_of("Olivia comes in, orders at the counter and sits at the table by the window.", scenes["cafe"])
-    assert keys(orders.characters["Olivia"])[:3] == [("walk", "door"), ("walk", "counter"), ("walk", "chair")]
+    # she starts at the door (issue 13); ordering is no action we have, named as such
+    assert keys(orders.characters["Olivia"])[:4] == [("start", "door"), ("walk", "counter"), ("act", "counter"),
+                                                     ("walk", "chair")]
+    assert orders.characters["Olivia"][2].action is None and "orders" in orders.characters["Olivia"][2].text
 
 
 def test_progressive_relative_clause_holds_before_the_verb(nlp, scenes):
     orders = orders_of("Victor walks in, waves to Anna who is standing at the counter, and they hug.", scenes["cafe"])
     anna = [(o.kind, o.target or (o.text or "")[:20]) for o in orders.characters["Anna"]]
-    counter = anna.index(("walk", "counter"))
+    counter = anna.index(("start", "counter"))  # she is there from the start (issue 13)
     wave = next(i for i, (kind, text) in enumerate(anna) if kind == "interact" and "wave" in text)
     assert counter < wave
 

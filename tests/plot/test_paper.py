@@ -2,6 +2,7 @@
 
 from pipeline.plot.brackets import format_orders, parse_orders
 from pipeline.plot.labels import SceneLabels
+from pipeline.plot.orders import Order
 from pipeline.plot.parser import parse_plot
 from pipeline.plot.validate import check_valid, validate_and_repair
 
@@ -18,8 +19,14 @@ def test_jack_and_amy_b1(nlp, scenes):
     orders = validate_and_repair(parse_plot(plot, {}, scenes["living_room"]), scenes["living_room"])
     assert orders.genders == {"Jack": "male", "Amy": "female"}
     jack, amy = orders.characters["Jack"], orders.characters["Amy"]
-    assert kinds(jack) == [("walk", "sofa"), ("sit", "sofa"), ("stand", "sofa"), ("walk", "window"), ("interact", "Amy")]
-    assert kinds(amy)[-2:] == [("walk", "door"), ("interact", "Jack")]
+    # issue 13: the scene opens with Jack seated and Amy at the door; pacing and stretching are actions,
+    # and Amy is the one who hugs
+    assert kinds(jack) == [("start", "sofa"), ("stand", "sofa"), ("walk", "window"), ("act", "window"),
+                           ("interact", "Amy")]
+    assert jack[0].pose == "sit" and jack[3].action == "pace"
+    assert kinds(amy)[0] == ("start", "door") and kinds(amy)[-1] == ("interact", "Jack")
+    assert [o.action for o in amy if o.kind == "act"] == ["stretch"]
+    assert (amy[-1].role, jack[-1].role, amy[-1].action) == ("actor", "receiver", "hug")
     assert "hug" in jack[-1].text and jack[-1].text == amy[-1].text
     assert "Jack" not in jack[-1].text and "Amy" not in jack[-1].text
     assert check_valid(orders, scenes["living_room"]) == []
@@ -33,8 +40,10 @@ def test_cafe_plot_fig14(nlp):
     )
     orders = validate_and_repair(parse_plot(plot, {"Amy": "female", "Jack": "male"}, labels), labels)
     jack, amy = orders.characters["Jack"], orders.characters["Amy"]
-    assert [o.kind for o in jack][-4:] == ["walk", "sit", "stand", "interact"] and jack[-4].target == "chair"
-    assert [o.kind for o in amy][-4:] == ["walk", "sit", "stand", "interact"] and amy[-4].target == "sofa"
+    # issue 13: "Jack is sitting on the chair" is how the scene opens; Amy walks in from the door
+    assert [o.kind for o in jack] == ["start", "stand", "interact"] and jack[0] == Order("start", "chair", pose="sit")
+    assert [o.kind for o in amy] == ["start", "walk", "sit", "stand", "interact"] and amy[2].target == "sofa"
+    assert amy[0] == Order("start", "door", pose="stand") and jack[-1].role == "mutual"
     assert "shaking hands" in jack[-1].text and jack[-1].text == amy[-1].text
     # the paper's own bracket answer for this plot reads to the same seats and interaction
     paper = parse_orders(
@@ -42,9 +51,9 @@ def test_cafe_plot_fig14(nlp):
         "Jack: [chair | sit | HHI: the two people greet each other by shaking hands.]",
         labels,
     )
-    paper = validate_and_repair(paper, labels)
-    assert [o for o in paper.characters["Amy"] if o.kind != "walk" or o.target] == [
-        o for o in amy if o.kind != "walk" or o.target not in (None, "door")
+    paper = validate_and_repair(paper, labels, pad="upstream")
+    assert [(o.kind, o.target) for o in paper.characters["Amy"] if o.kind != "walk" or o.target] == [
+        (o.kind, o.target) for o in amy if o.kind not in ("start", "walk") or o.target not in (None, "door")
     ]
 
 
@@ -56,7 +65,7 @@ def test_order_revision_fig17():
         "Jack: [None | floor | rack | None | door | shower-stall | None | HHI: the two people exchange a few words | "
         "None | bottle | drink | None | bed | sit]"
     )
-    revised = validate_and_repair(parse_orders(given, labels), labels)
+    revised = validate_and_repair(parse_orders(given, labels), labels, pad="upstream")
     assert format_orders(revised) == (
         "Amy: [None | door | None | bin | None | nightstand | None | desk | None | countertop | None | "
         "HHI: the two people exchange a few words | None | door]\n"

@@ -5,6 +5,7 @@ import time
 from pathlib import Path
 
 from conftest import DATA
+from pipeline.plot.lexicon import closest_actions
 from pipeline.plot.parser import parse_plot
 
 _spec = importlib.util.spec_from_file_location("bench_orders", Path(__file__).parents[2] / "bench" / "orders.py")
@@ -20,6 +21,8 @@ def test_key_actions_at_least_95_percent(nlp, plots):
 
 
 def test_under_50_ms_per_plot(nlp, plots, scenes):
+    closest_actions("load the embedding model")  # "after load": unknown actions name their nearest ones
+    parse_plot(plots[0]["plot"], plots[0]["cast"], scenes[plots[0]["scene"]])  # and the word lists
     start = time.perf_counter()
     for case in plots:
         parse_plot(case["plot"], case["cast"], scenes[case["scene"]])

@@ -14,8 +14,9 @@ LABELS = SceneLabels({"sofa": ["Sofa"], "chair": ["Chair_01", "Chair_02"], "bed"
 HUG = "the two people hug each other."
 
 
-def repaired(text):
-    return validate_and_repair(parse_orders(text, LABELS), LABELS, use_embedding=False)
+def repaired(text, pad="upstream"):
+    """The paper's bracket lists under the paper's rules (pad upstream) unless told otherwise."""
+    return validate_and_repair(parse_orders(text, LABELS), LABELS, use_embedding=False, pad=pad)
 
 
 def test_stand_inserted_after_seat_before_walk_and_interaction():
@@ -28,6 +29,10 @@ def test_walks_inserted_before_an_opening_interaction():
     out = repaired(f"A: [HHI: {HUG}]\nB: [door | HHI: {HUG}]")
     assert out.characters["A"][:2] == [Order("walk"), Order("walk")]
     assert out.characters["B"][:2] == [Order("walk"), Order("walk", "door")]
+    # issue 13: without upstream padding nothing is added
+    plain = repaired(f"A: [HHI: {HUG}]\nB: [door | HHI: {HUG}]", pad="none")
+    assert [o.kind for o in plain.characters["A"]] == ["interact"]
+    assert [o.kind for o in plain.characters["B"]] == ["walk", "interact"]
 
 
 def test_seat_without_target_gets_one_and_stray_stand_dropped():
@@ -98,8 +103,8 @@ def test_property_random_lists_repair_to_valid_or_fail_clearly(first, second):
     except OrderError as error:
         assert "interaction" in str(error)
         return
-    assert check_valid(out, LABELS) == []
-    again = validate_and_repair(parse_orders(format_orders(out), LABELS), LABELS, use_embedding=False)
+    assert check_valid(out, LABELS, pad="upstream") == []
+    again = validate_and_repair(parse_orders(format_orders(out), LABELS), LABELS, use_embedding=False, pad="upstream")
     assert again.characters == out.characters
 
 
@@ -117,8 +122,8 @@ def test_property_random_lists_repair_to_valid_or_fail_clearly(first, second):
 )
 def test_property_single_character_orders(orders):
     try:
-        out = validate_and_repair(OrderSet({"Amy": orders}), LABELS, use_embedding=False)
+        out = validate_and_repair(OrderSet({"Amy": orders}), LABELS, use_embedding=False, pad="upstream")
     except OrderError as error:
         assert "two characters" in str(error) or "interaction" in str(error)
         return
-    assert check_valid(out, LABELS) == []
+    assert check_valid(out, LABELS, pad="upstream") == []

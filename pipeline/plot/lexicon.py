@@ -1,0 +1,226 @@
+"""Words the offline parser knows: verbs of motion, posture and action, names, places.
+
+Action verbs map to the canonical names the motion library plays (CONTRACT, issue 13):
+``ACT_ACTIONS`` for one person (``pipeline/motion/act.py``), ``INTERACTION_ACTIONS`` for
+two (``pipeline/motion/interaction_library.py``). The plot package names them here
+rather than importing motion (DESIGN §8: no module imports a sibling); a test keeps the
+two lists equal to the library's.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+
+from pipeline.plot.labels import SceneLabels, lexicon_label, normalise, require_label, resolve_label
+from pipeline.plot.orders import Order, OrderSet, Repair
+
+MAX_SENTENCES = 200
+MAX_CHARACTERS = 20_000
+
+MOTION = frozenset(
+    "walk go head move stroll wander come approach cross run hurry rush step return march dash stride "
+    "saunter amble wander drift make get jog sprint race storm wander".split()
+)
+AIMLESS = frozenset("wander stroll roam mill".split())  # alone, still a walk (to a random point)
+ENTER = frozenset("enter arrive".split())
+LEAVE = frozenset("leave exit depart".split())
+SIT = frozenset("sit seat perch settle sink flop plop plonk slump".split())
+LIE = frozenset("lie lay recline nap sleep doze snooze".split())
+STAND = frozenset("stand rise".split())
+WAKE = frozenset("wake awaken".split())
+PERCEIVE = frozenset("see notice admire face listen hear spot".split())  # no motion of their own
+STATIVE = frozenset("relax rest work study lounge chill".split())  # on a seat: sitting there
+MEET = frozenset("meet".split())
+CONVERSATION = frozenset("talk chat converse".split())  # no body motion while seated: skipped then
+LIGHT_VERBS = frozenset("give share exchange have take".split())  # "gives her a hug", "takes a seat"
+# verbs that are no body action of their own (speech, thought, perception, aspect): never "unknown"
+NOT_ACTIONS = frozenset(
+    "be have do see notice call tell ask meet join follow approach ignore hear find help leave love like miss face "
+    "invite thank answer text introduce let make want need know remember recognise recognize wake surprise startle "
+    "tease interrupt say reply whisper shout yell mutter murmur think decide realise realize wonder hope seem appear "
+    "become begin start try continue keep stay remain feel agree refuse plan mean pretend forget hate notice spot "
+    "admire listen explain mention announce promise suggest complain laugh smile grin chuckle giggle sigh cry weep "
+    "sob frown blush wink yawn gasp scream hesitate pause freeze return finish stop end close open turn name "
+    "apologize apologise greet".split()
+)
+PLACES = frozenset(
+    "room living_room bedroom kitchen hall hallway corridor house home apartment flat cafe café lounge office "
+    "middle center centre corner floor space area scene stage way outside inside place spot shop restaurant "
+    "around back forth side edge bathroom garden balcony street garage study".split()
+)
+# nouns after a preposition that are no object one walks to or sits on ("sits in silence")
+NOT_OBJECTS = frozenset(
+    "dark darkness silence shadow shade sun sunlight light moment while minute second time front thought peace "
+    "quiet tear shock surprise night day evening morning afternoon turn hand arm".split()
+)
+SEAT_PREPS = ("on", "onto", "in", "into", "at", "", "of")
+WALK_PREPS = ("to", "toward", "towards", "into", "onto", "up", "over")  # a missing object here is an error
+CLIMB = frozenset("hop jump spring leap climb".split())  # "hops onto the sofa": sits there
+FOLLOW = frozenset("follow join approach".split())  # "follows her": walks to where she is
+SEAT_AT = ("chair", "stool", "armchair", "sofa", "bench")  # what one sits on "at the desk/table/counter"
+FEMALE = frozenset(
+    "she her hers herself woman girl lady girlfriend wife sister mother mom mum daughter aunt niece grandmother "
+    "gran granny grandma queen bride actress waitress".split()
+)
+MALE = frozenset(
+    "he him his himself man boy guy gentleman boyfriend husband brother father dad son uncle nephew grandfather "
+    "grandpa grandad king groom actor waiter".split()
+)
+GROUP_WORDS = frozenset("they them their themselves both couple pair two friends everyone together".split())
+FEMALE_NAMES = frozenset(
+    "amy anna emma lisa sarah mia zoe lucy grace kate laura sophie hannah chloe julia claire nora olivia "
+    "isabel lena ella priya yuki clara amelia rita nina eva alice maria sara jane mary emily jessica".split()
+)
+MALE_NAMES = frozenset(
+    "jack tom mark ben david john leo oliver peter paul max henry carl ian adam ethan jake daniel ryan marcus "
+    "victor mike kevin omar diego noah fred ravi james michael luke george harry".split()
+)
+NEUTRAL_NAMES = frozenset(
+    "sam alex jordan taylor robin chris charlie jamie casey riley morgan kim pat sasha jesse avery quinn".split()
+)
+KNOWN_NAMES = FEMALE_NAMES | MALE_NAMES | NEUTRAL_NAMES
+_LOCATIVE = frozenset("to toward towards near by at beside next in into on onto for from behind past".split())
+_IRREGULAR = {
+    "sat": "sit", "sitting": "sit", "lying": "lie", "lain": "lie", "stood": "stand", "went": "go", "gone": "go",
+    "came": "come", "ran": "run", "running": "run", "got": "get", "getting": "get", "rose": "rise", "slept": "sleep",
+    "left": "leave", "met": "meet", "fought": "fight", "shook": "shake", "sank": "sink", "took": "take",
+}
+
+
+def _inflections(stem: str) -> dict[str, str]:
+    third = stem + ("es" if stem.endswith(("s", "sh", "ch", "x")) else "s")
+    past = stem + ("d" if stem.endswith("e") else "ed")
+    gerund = (stem[:-1] if stem.endswith("e") and stem != "be" else stem) + "ing"
+    return {stem: stem, third: stem, past: stem, gerund: stem}
+
+
+# -- actions (issue 13) --------------------------------------------------------------
+#: canonical single-person actions -> the words used to find the closest ones
+ACT_ACTIONS = {
+    "look": "look at something", "look_around": "look around", "look_window": "look out of the window",
+    "point": "point at something", "nod": "nod", "shake_head": "shake the head", "shrug": "shrug",
+    "clap": "clap hands", "cheer": "cheer with raised arms", "cross_arms": "cross the arms", "kneel": "kneel down",
+    "crouch": "crouch down", "pick_up": "pick something up", "put_down": "put something down", "jump": "jump",
+    "stretch": "stretch the arms", "phone": "talk on the phone", "drink": "drink from a cup", "read": "read a book",
+    "write": "write on paper", "type": "type on a keyboard", "tiptoe": "tiptoe quietly", "pace": "pace back and forth",
+    "collapse": "collapse onto a seat", "storm_off": "storm off angrily", "wave": "wave a hand",
+    "bow": "bow",
+}
+#: canonical two-person actions -> the words used to find the closest ones
+INTERACTION_ACTIONS = {
+    "hug": "hug each other", "handshake": "shake hands", "talk": "talk to each other", "high_five": "high five",
+    "wave": "wave at someone", "punch": "punch someone", "slap": "slap someone", "push": "push someone away",
+    "dance": "dance together", "bow": "bow to someone", "hold_hands": "hold hands",
+    "pat_shoulder": "pat someone on the shoulder", "photo": "take a photo together",
+    "twirl": "twirl someone around", "kiss": "kiss someone", "kick": "kick someone", "tickle": "tickle someone",
+    "side_hug": "comfort someone with a hug from the side", "hand_over": "hand something over",
+    "help_up": "help someone up",
+}
+#: interactions done alike by both whoever the sentence's subject is
+SYMMETRIC = frozenset("handshake high_five talk dance hold_hands photo".split())
+#: interaction -> (text when one acts on the other, text when both do it alike); no names (Fig. 16)
+INTERACTION_TEXTS = {
+    "hug": ("one person hugs the other.", "the two people hug each other."),
+    "handshake": ("the two people greet each other by shaking hands.",) * 2,
+    "talk": ("the two people talk to each other.",) * 2,
+    "high_five": ("the two people give each other a high five.",) * 2,
+    "wave": ("one person waves at the other.", "the two people wave at each other."),
+    "punch": ("one person punches the other, and the other tries to defend.", "the two people fight with each other."),
+    "slap": ("one person slaps the other.", "the two people slap each other."),
+    "push": ("one person pushes the other away.", "the two people push each other."),
+    "dance": ("the two people dance together.",) * 2,
+    "bow": ("one person bows to the other.", "the two people bow to each other."),
+    "hold_hands": ("the two people hold hands.",) * 2,
+    "pat_shoulder": ("one person pats the other on the shoulder.", "the two people pat each other on the shoulder."),
+    "photo": ("the two people take a photo together.",) * 2,
+    "twirl": ("one person twirls the other.", "the two people twirl each other."),
+    "kiss": ("one person kisses the other.", "the two people kiss each other."),
+    "kick": ("one person kicks the other.", "the two people kick each other."),
+    "tickle": ("one person tickles the other.", "the two people tickle each other."),
+    "side_hug": ("one person comforts the other with a hug from the side.",
+                 "the two people hug each other from the side."),
+    "hand_over": ("one person hands the other something.", "the two people hand each other something."),
+    "help_up": ("one person helps the other up.", "the two people help each other up."),
+}
+#: verb lemma -> interaction (the verb alone names it)
+INTERACTION_VERBS = {
+    "hug": "hug", "embrace": "hug", "cuddle": "hug", "kiss": "kiss", "smooch": "kiss", "peck": "kiss",
+    "highfive": "high_five", "dance": "dance", "waltz": "dance", "argue": "talk", "quarrel": "talk",
+    "bicker": "talk", "talk": "talk", "chat": "talk", "converse": "talk", "fight": "punch", "punch": "punch",
+    "hit": "punch", "strike": "punch", "box": "punch", "push": "push", "shove": "push", "slap": "slap",
+    "smack": "slap", "kick": "kick", "tap": "pat_shoulder", "pat": "pat_shoulder", "comfort": "pat_shoulder",
+    "console": "pat_shoulder", "tickle": "tickle", "twirl": "twirl", "spin": "twirl", "greet": "handshake",
+    "wave": "wave", "bow": "bow", "hand": "hand_over", "pass": "hand_over",
+}
+#: noun lemma -> interaction, after a light verb ("gives her a hug") or "with" ("greets him with a kiss")
+INTERACTION_NOUNS = {
+    "hug": "hug", "embrace": "hug", "cuddle": "hug", "kiss": "kiss", "peck": "kiss", "highfive": "high_five",
+    "handshake": "handshake", "dance": "dance", "punch": "punch", "push": "push", "shove": "push", "slap": "slap",
+    "kick": "kick", "pat": "pat_shoulder", "tap": "pat_shoulder", "tickle": "tickle", "twirl": "twirl",
+    "wave": "wave", "bow": "bow", "photo": "photo", "picture": "photo", "selfie": "photo", "photograph": "photo",
+}
+#: verb lemma -> single-person action (particles and objects refine some: see the parser)
+ACT_VERBS = {
+    "look": "look", "glance": "look", "gaze": "look", "stare": "look", "peer": "look", "watch": "look",
+    "peek": "look", "point": "point", "gesture": "point", "nod": "nod", "shrug": "shrug", "clap": "clap",
+    "applaud": "clap", "cheer": "cheer", "celebrate": "cheer", "kneel": "kneel", "crouch": "crouch",
+    "squat": "crouch", "jump": "jump", "hop": "jump", "leap": "jump", "stretch": "stretch", "phone": "phone",
+    "drink": "drink", "sip": "drink", "read": "read", "write": "write", "scribble": "write", "type": "type",
+    "tiptoe": "tiptoe", "sneak": "tiptoe", "creep": "tiptoe", "pace": "pace", "collapse": "collapse",
+    "grab": "pick_up", "lift": "pick_up", "drop": "put_down", "wave": "wave", "bow": "bow",
+}
+#: actions a seated character does in its seat (the rest stand up first)
+SEATED_ACTIONS = frozenset(
+    "look look_around point nod shake_head shrug clap cheer cross_arms phone drink read write type wave".split()
+)
+#: words saying a stay lasts until the shot ends
+HOLD_WORDS = ("the whole time", "the entire time", "all the time", "throughout", "all along", "the whole scene",
+              "the entire scene", "the whole shot", "all scene")
+
+
+@lru_cache(maxsize=1)
+def _action_table() -> tuple[list[str], np.ndarray]:
+    from pipeline.text.embed import embed
+
+    names = list(dict.fromkeys([*ACT_ACTIONS, *INTERACTION_ACTIONS]))
+    words = [INTERACTION_ACTIONS.get(name) if name not in ACT_ACTIONS else ACT_ACTIONS[name] for name in names]
+    return names, embed(words)
+
+
+def closest_actions(words: str, k: int = 3) -> list[tuple[str, float]]:
+    """Return the ``k`` known actions nearest in meaning to the writer's words, best first.
+
+    Parameters
+    ----------
+    words : str
+        An action as written ("proposes to her").
+    k : int
+        How many to return.
+
+    Returns
+    -------
+    list of (str, float)
+        (canonical action name, cosine similarity of all-MiniLM-L6-v2 embeddings).
+    """
+    from pipeline.text.embed import embed
+
+    names, table = _action_table()
+    similarity = table @ embed([words])[0]
+    best = np.argsort(-similarity, kind="stable")[:k]
+    return [(names[i], float(similarity[i])) for i in best]
+
+# every form of every action verb: the small tagger reads some as nouns ("Peter enters,", "they hug")
+_VERB_FORMS = {
+    form: stem
+    for stem in MOTION | ENTER | LEAVE | SIT | LIE | STAND | WAKE | MEET | set(INTERACTION_VERBS) | set(ACT_VERBS)
+    | {"wait", "stay", "remain", "linger", "storm"}
+    for form, stem in _inflections(stem).items()
+} | _IRREGULAR
+# verbs whose subject is a person: a capitalised word doing one of these is a name
+HUMAN_VERBS = (
+    MOTION | ENTER | LEAVE | SIT | LIE | STAND | WAKE | PERCEIVE | STATIVE | MEET | set(INTERACTION_VERBS)
+    | set(ACT_VERBS) | NOT_ACTIONS | LIGHT_VERBS | CLIMB | FOLLOW
+    | frozenset("pick grab hold order apologize apologise wait".split())
+)
