@@ -36,13 +36,20 @@ SKIN_GAP_M = 0.02
 HUG_GAP_M = 0.045
 #: Palm centre to the chest in a push: the wrist stays straight, so the fingertips touch first, metres.
 PUSH_GAP_M = 0.08
+#: Mouth to mouth (between the cheek markers) in a kiss on the lips, and mouth to cheek marker on the cheek, metres.
+KISS_GAP_M = 0.07
+CHEEK_KISS_GAP_M = 0.035
+#: Palm centre to the partner's waist marker in a tickle: the fingers point at it and their tips touch, metres.
+TICKLE_GAP_M = 0.13
+#: Toe marker to the partner's shin marker in a kick, metres.
+KICK_GAP_M = 0.04
 #: Frames over which the first frame blends in from the standing pose.
 BLEND_FRAMES = 8
 
 
 @dataclass
 class Contact:
-    """A contact constraint: a palm of one person on a point of the other, on some frames.
+    """A contact constraint: a palm (or the mouth, or a toe) of one person on a point of the other, on some frames.
 
     Attributes
     ----------
@@ -50,11 +57,15 @@ class Contact:
         0 (A) or 1 (B): whose palm.
     side : {"Left", "Right"}
     target : str
-        ``palm:Left`` / ``palm:Right`` (the partner's palm) or a partner marker name (``T8``).
+        ``palm:Left`` / ``palm:Right`` (the partner's palm), ``mouth`` (between the partner's
+        cheek markers) or a partner marker name (``T8``).
     gap : float
         Distance the palm point keeps from the target, metres.
     frames : (n,) int
         Frames the contact holds.
+    limb : {"palm", "mouth", "toe"}
+        What touches: the palm on ``side`` (placed by arm IK), the mouth (a kiss) or the toe
+        marker on ``side`` (a kick); mouth and toe are placed by the choreography itself.
     """
 
     person: int
@@ -62,6 +73,7 @@ class Contact:
     target: str
     gap: float
     frames: np.ndarray
+    limb: str = "palm"
 
 
 @dataclass
@@ -126,6 +138,9 @@ class Person:
         self.curves = {k: zeros() for k in ("lean", "dip", "sway", "advance", "twist", "spin", "roll",
                                             "head_pitch", "head_yaw", "head_roll")}
         self.arms = {side: [] for side in SIDES}
+        #: Weights (T,) saying when a contact holds, by limb ("mouth", "toe", or a side whose arm
+        #: also moves without touching); where absent, the side's summed reach weight.
+        self.holds = {}
         self.feet = np.stack([foot_target(side, self.xy, self.yaw, 0.0) for side in SIDES])
         self.foot_path = None
         phase = rng.uniform(0, 2 * np.pi, 3)
@@ -206,11 +221,16 @@ class PoseContext:
         k = self.index(person)
         return self.world[k][:, self.people[k].body.joint_index(name), :3, 3]
 
-    def marker(self, person, name):
+    def markers(self, person):
+        """Return a person's 67 markers per frame, (T, 67, 3) metres (skinned on first use)."""
         k = self.index(person)
         if self._markers[k] is None:
             self._markers[k] = skin(self.people[k].body, self.world[k], "markers").astype(np.float64)
-        return self._markers[k][:, self.people[k].body.marker_names.index(name)]
+        return self._markers[k]
+
+    def marker(self, person, name):
+        k = self.index(person)
+        return self.markers(k)[:, self.people[k].body.marker_names.index(name)]
 
     def palm(self, person, side):
         return palm_points(self.people[self.index(person)].body, self.world[self.index(person)], side)
@@ -222,11 +242,29 @@ def palm_points(body, world, side):
                   + world[:, body.joint_index(f"{side}HandMiddle1"), :3, 3])
 
 
+def mouth_points(body, markers):
+    """Return the mouth per frame, (T, 3) metres: midway between the cheek markers (a kiss's contact point)."""
+    names = body.marker_names
+    return 0.5 * (np.asarray(markers[:, names.index("LCHEECK")], dtype=np.float64)
+                  + np.asarray(markers[:, names.index("RCHEECK")], dtype=np.float64))
+
+
 def contact_target(body_other, world_other, markers_other, target):
-    """Return the partner point a contact aims at, (T, 3): its palm (``palm:Side``) or a marker."""
+    """Return the partner point a contact aims at, (T, 3): its palm (``palm:Side``), its mouth or a marker."""
     if target.startswith("palm:"):
         return palm_points(body_other, world_other, target.split(":")[1])
+    if target == "mouth":
+        return mouth_points(body_other, markers_other)
     return np.asarray(markers_other[:, body_other.marker_names.index(target)], dtype=np.float64)
+
+
+def contact_source(body, world, markers, contact):
+    """Return the point of ``contact.person`` that touches, (T, 3): its palm, mouth or toe marker."""
+    if contact.limb == "palm":
+        return palm_points(body, world, contact.side)
+    if contact.limb == "mouth":
+        return mouth_points(body, markers)
+    return np.asarray(markers[:, body.marker_names.index(f"{contact.side[0]}TOE")], dtype=np.float64)
 
 
 def _pole(person, ctx, side, kind):
@@ -283,7 +321,7 @@ def solve_arms(people, ctx, trunks):
 
 
 def contact_errors(bodies, rotations, roots, contacts) -> list[float]:
-    """Return each contact's worst error over its frames, metres: | |palm - target| - gap |.
+    """Return each contact's worst error over its frames, metres: | |palm (mouth, toe) - target| - gap |.
 
     Parameters
     ----------
@@ -297,7 +335,7 @@ def contact_errors(bodies, rotations, roots, contacts) -> list[float]:
     errors = []
     for contact in contacts:
         k, other = contact.person, 1 - contact.person
-        palm = palm_points(bodies[k], world[k], contact.side)[contact.frames]
+        palm = contact_source(bodies[k], world[k], markers[k], contact)[contact.frames]
         target = contact_target(bodies[other], world[other], markers[other], contact.target)[contact.frames]
         errors.append(float(np.max(np.abs(np.linalg.norm(palm - target, axis=1) - contact.gap))))
     return errors
@@ -596,11 +634,177 @@ def _photo(a, b, t, duration, intensity):
     return int(round(0.5 * duration * a.fps))
 
 
+def _close_gap(a, b, source, target, gap, weight, frame, iterations: int = 4):
+    """Move A's point ``source(ctx)`` to ``gap`` m short of B's ``target(ctx)`` (both (T, 3)) at ``frame``.
+
+    For contacts no arm reaches (a kiss's mouth): the trunk curves absorb the error, scaled by
+    ``weight`` (T,) so they ramp with the hold. Along the pair axis both step in (``advance``,
+    half each); vertically whoever's point is higher bends the knees (``dip``); across, A sways.
+    """
+    axis = (b.xy - a.xy) / max(np.linalg.norm(b.xy - a.xy), 1e-9)
+    across = np.array([-axis[1], axis[0]])
+    for _ in range(iterations):
+        ctx = PoseContext([a, b], [a.trunk(), b.trunk()])
+        error = target(ctx)[frame] - source(ctx)[frame]
+        along = float(error[:2] @ axis) - gap
+        a.curves["advance"] += 0.5 * along * weight
+        b.curves["advance"] += 0.5 * along * weight
+        (a if error[2] < 0 else b).curves["dip"] += abs(float(error[2])) * weight
+        a.curves["sway"] += float(error[:2] @ across) * float(a.left[:2] @ across) * weight
+
+
+def _kiss(a, b, t, duration, intensity, variant=""):
+    """A kisses B: on the lips (both lean in, heads tilted to their right, A's hands on B's waist, B's on A's
+    shoulders) or, with variant ``cheek``, on B's left cheek (B turns it to A, A's hand on B's arm)."""
+    close = window(t, 0.5, duration - 0.5, 0.7)
+    kiss = window(t, 0.9, duration - 0.9, 0.5)
+    key = int(np.argmax(kiss))
+    mouth = lambda person: (lambda ctx: mouth_points(person.body, ctx.markers(person)))
+    if variant == "cheek":
+        b.curves["head_yaw"] -= 0.45 * kiss
+        a.curves["head_yaw"] += 0.2 * kiss
+        a.curves["lean"] += 0.15 * kiss
+        a.reach("Right", _partner_point(b, "LSHO", SKIN_GAP_M, lambda ctx: Z_AXIS), close, pole="down")
+        _close_gap(a, b, mouth(a), lambda ctx: ctx.marker(b, "LCHEECK"), CHEEK_KISS_GAP_M, kiss, key)
+    else:
+        for person in (a, b):
+            person.curves["lean"] += 0.12 * kiss
+            person.curves["head_roll"] += 0.3 * kiss
+        a.curves["head_pitch"] += 0.1 * kiss
+        b.curves["head_pitch"] -= 0.15 * kiss
+        for side, marker in (("Right", "LBWT"), ("Left", "RBWT")):
+            a.reach(side, _partner_point(b, marker, HUG_GAP_M, lambda ctx: -b.forward), close, pole="out")
+        for side, marker in (("Right", "LSHO"), ("Left", "RSHO")):
+            b.reach(side, _partner_point(a, marker, SKIN_GAP_M, lambda ctx: Z_AXIS), close, pole="down")
+        _close_gap(a, b, mouth(a), mouth(b), KISS_GAP_M, kiss, key)
+    a.holds["mouth"] = kiss
+    return key
+
+
+def _kick(a, b, t, duration, intensity):
+    """A kicks B's left shin with the right foot (one way): chamber, strike, back down; B flinches and grabs it."""
+    hit = 0.42 * duration
+    lift = np.exp(-((t - hit) / (0.28 / max(intensity, 0.5))) ** 2)
+    chamber = np.exp(-((t - (hit - 0.35)) / 0.2) ** 2) * (1 - lift)
+    anchors = np.repeat(a.feet[None], a.frames, axis=0)
+    rise = np.zeros((a.frames, 2))
+    a.foot_path = (anchors, rise)
+    # Where the toe must be at the hit: B's shin marker, seen from A's standing foot.
+    key = int(round(hit * a.fps))
+    for _ in range(3):
+        ctx = PoseContext([a, b], [a.trunk(), b.trunk()])
+        error = (ctx.marker(b, "LTIB")[key] - KICK_GAP_M * a.forward) - ctx.marker(a, "RTOE")[key]
+        anchors[:, 1, :2] += lift[:, None] * error[:2]
+        rise[:, 1] += lift * error[2]
+    anchors[:, 1, :2] -= 0.18 * chamber[:, None] * a.forward[:2]
+    rise[:, 1] += 0.12 * chamber
+    guard = window(t, 0.3, duration - 0.4, 0.5)
+    a.curves["lean"] -= 0.12 * (lift + chamber) * intensity
+    a.curves["sway"] += 0.04 * guard
+    for side in SIDES:
+        a.gesture(side, 0.2, 0.12, -0.2, guard)
+    ouch = smoothstep((t - hit) / 0.12) * (1 - smoothstep((t - hit - 0.9) / 0.6))
+    b.curves["lean"] += 0.35 * ouch * intensity
+    b.curves["head_pitch"] += 0.25 * ouch
+    b.reach("Left", lambda ctx: ctx.joint(b, "LeftLeg") + 0.08 * Z_AXIS + 0.06 * b.forward, ouch, pole="out")
+    b.gesture("Right", 0.2, 0.25, -0.2, 0.7 * ouch)
+    a.holds["toe"] = lift
+    return key
+
+
+def _tickle(a, b, t, duration, intensity):
+    """A tickles B's waist, fingers wiggling; B laughs: squirms, twists, elbows up and out."""
+    hold = window(t, 0.6, duration - 0.6, 0.6)
+    wiggle = 0.012 * intensity * np.sin(2 * np.pi * 5.0 * t)
+    for side, marker, phase in (("Right", "LNWST", 0.0), ("Left", "RNWST", np.pi)):
+        # The fingers point at B's waist from the front, their tips on it.
+        flank = _partner_point(b, marker, TICKLE_GAP_M, lambda ctx: b.forward)
+        a.reach(side, lambda ctx, p=flank, ph=phase: p(ctx) + (wiggle * np.cos(ph))[:, None] * Z_AXIS, hold,
+                pole="down")
+    laugh = window(t, 0.9, duration - 0.4, 0.4)
+    shake = np.sin(2 * np.pi * 2.5 * t)
+    b.curves["lean"] += (0.08 + 0.06 * shake) * laugh * intensity
+    b.curves["advance"] -= 0.05 * laugh
+    b.curves["twist"] += 0.18 * np.sin(2 * np.pi * 1.2 * t) * laugh
+    b.curves["head_roll"] += 0.12 * shake * laugh
+    b.curves["head_pitch"] -= 0.1 * laugh
+    for side in SIDES:
+        # Elbows up and out of the way, as a ticklish person squirms.
+        b.gesture(side, 0.05, 0.28, -0.22, 0.8 * laugh)
+    a.curves["lean"] += 0.12 * hold
+    a.curves["head_pitch"] += 0.1 * hold
+    return int(round(0.5 * duration * a.fps))
+
+
+def _side_hug(a, b, t, duration, intensity):
+    """A comforts B from the side: A's left arm round B's shoulders, rubbing; B leans its head towards A, hands clasped."""
+    hold = window(t, 0.5, duration - 0.5, 0.8)
+    rub = 0.025 * intensity * np.sin(2 * np.pi * 0.7 * t) * window(t, 1.3, duration - 1.0, 0.4)
+    shoulder = _partner_point(b, "LSHO", SKIN_GAP_M, lambda ctx: Z_AXIS)
+    a.reach("Left", lambda ctx: shoulder(ctx) + rub[:, None] * b.forward, hold, pole="back")
+    for side in SIDES:
+        # B, the one comforted, holds its own hands in front, head on A's shoulder.
+        b.gesture(side, 0.25, -0.12, -0.45, hold)
+    a.curves["head_yaw"] += 0.35 * hold
+    b.curves["head_roll"] += 0.3 * hold
+    b.curves["roll"] -= 0.04 * hold
+    b.curves["head_pitch"] += 0.25 * hold
+    return int(round(0.5 * duration * a.fps))
+
+
+def _hand_over(a, b, t, duration, intensity):
+    """A hands B something: A's right palm (holding it) over B's open right palm in the middle, then each pulls back."""
+    holding = window(t, 0.3, 2.4, 0.5)
+    out = window(t, 0.9, 2.4, 0.6)
+    taking = window(t, 1.0, duration - 0.3, 0.6)
+    give = window(t, 1.4, 2.2, 0.3)
+    middle = np.array([*(0.5 * (a.xy + b.xy)), 0.55 * min(a.body.height_m, b.body.height_m)])
+    over = 0.5 * PALM_GAP_M + 0.01
+    a.reach("Right", lambda ctx: ctx.joint(a, "RightArm") + 0.3 * a.forward - 0.35 * Z_AXIS, holding * (1 - out),
+            pole="down")
+    a.reach("Right", lambda ctx: middle + over * Z_AXIS, out, pole="down")
+    b.reach("Right", lambda ctx: middle - over * Z_AXIS, out * (taking > 0), pole="down")
+    b.reach("Right", lambda ctx: ctx.joint(b, "RightArm") + 0.28 * b.forward - 0.38 * Z_AXIS, taking * (1 - out),
+            pole="down")
+    for person in (a, b):
+        person.curves["head_pitch"] += 0.2 * out
+        person.curves["lean"] += 0.06 * out
+    a.holds["Right"] = give
+    return int(round(1.8 * a.fps))
+
+
+def _help_up(a, b, t, duration, intensity):
+    """A helps B up: B is down in a crouch, A reaches down, takes B's right hand and pulls B up to standing."""
+    down = 1 - smoothstep((t - 1.9) / 1.3)
+    low = smoothstep(t / 0.6) * down
+    grip = window(t, 0.9, duration - 0.6, 0.5)
+    pull = smoothstep((t - 1.9) / 1.3) * window(t, 0.0, duration - 0.6, 0.5)
+    b.curves["dip"] += (b.rig.hips_height - 0.58) * low
+    b.curves["lean"] += 0.45 * low
+    b.curves["advance"] -= 0.08 * low
+    b.reach("Left", lambda ctx: ctx.joint(b, "LeftLeg") + 0.07 * Z_AXIS + 0.04 * b.forward, low * (1 - pull), pole="out")
+    rising = smoothstep((t - 1.9) / 1.3)
+    # The joined hands rise with B and come in towards A, who pulls them.
+    toward_a = (a.xy - b.xy) / max(np.linalg.norm(a.xy - b.xy), 1e-9)
+    middle = 0.5 * (a.xy + b.xy) + 0.04 * rising[:, None] * toward_a
+    height = 0.75 + (0.57 * min(a.body.height_m, b.body.height_m) - 0.75) * rising
+
+    def point(ctx):
+        return np.column_stack([middle, height])
+    _palms_meet(a, b, "Right", "Right", point, grip)
+    a.curves["lean"] += 0.6 * grip * (1 - pull) - 0.04 * pull * intensity
+    a.curves["dip"] += 0.2 * grip * (1 - pull)
+    a.curves["head_pitch"] += 0.3 * grip * (1 - pull)
+    b.curves["head_pitch"] -= 0.15 * grip
+    return int(round(2.5 * a.fps))
+
+
 _SCRIPTS = {"hug": _hug, "handshake": _handshake, "high_five": _high_five, "wave": _wave, "punch": _punch,
             "slap": _slap, "push": _push, "dance": _dance, "twirl": _twirl, "bow": _bow, "hold_hands": _hold_hands,
-            "pat_shoulder": _pat_shoulder, "photo": _photo}
+            "pat_shoulder": _pat_shoulder, "photo": _photo, "kiss": _kiss, "kick": _kick, "tickle": _tickle,
+            "side_hug": _side_hug, "hand_over": _hand_over, "help_up": _help_up}
 
-#: Which palm touches what, per interaction: (person, side, target, gap, hold threshold on the reach weight).
+#: Which palm touches what, per interaction (``name:variant`` for a variant): (person, side, target, gap[, limb]).
 CONTACTS = {
     "hug": [(0, "Right", "LBSH", HUG_GAP_M), (0, "Left", "RBSH", HUG_GAP_M),
             (1, "Right", "LBAK", HUG_GAP_M), (1, "Left", "RBAK", HUG_GAP_M)],
@@ -614,6 +818,13 @@ CONTACTS = {
     "hold_hands": [(0, "Left", "palm:Right", PALM_GAP_M)],
     "pat_shoulder": [(0, "Right", "LSHO", SKIN_GAP_M)],
     "photo": [(0, "Left", "RBSH", HUG_GAP_M), (1, "Right", "LBAK", HUG_GAP_M)],
+    "kiss": [(0, "Right", "mouth", KISS_GAP_M, "mouth")],
+    "kiss:cheek": [(0, "Right", "LCHEECK", CHEEK_KISS_GAP_M, "mouth"), (0, "Right", "LSHO", SKIN_GAP_M)],
+    "kick": [(0, "Right", "LTIB", KICK_GAP_M, "toe")],
+    "tickle": [(0, "Right", "LNWST", TICKLE_GAP_M), (0, "Left", "RNWST", TICKLE_GAP_M)],
+    "side_hug": [(0, "Left", "LSHO", SKIN_GAP_M)],
+    "hand_over": [(0, "Right", "palm:Right", PALM_GAP_M + 0.02)],
+    "help_up": [(0, "Right", "palm:Right", PALM_GAP_M)],
 }
 
 
@@ -640,7 +851,12 @@ def choreograph(spec, bodies, tempo: float, intensity: float, fps: float, rng: n
     a, b = (Person(bodies[k], xy[k], yaw[k], frames, fps, rng) for k in range(2))
     t = a.t
     script = _SCRIPTS.get(spec.name)
-    key = _talk(a, b, t, duration, intensity, rng) if script is None else script(a, b, t, duration, intensity)
+    if script is None:
+        key = _talk(a, b, t, duration, intensity, rng)
+    elif spec.variant:
+        key = script(a, b, t, duration, intensity, spec.variant)
+    else:
+        key = script(a, b, t, duration, intensity)
     key = int(np.clip(key if isinstance(key, (int, np.integer)) else round(key * fps), 0, frames - 1))
     people = [a, b]
     trunks = [p.trunk() for p in people]
@@ -649,15 +865,17 @@ def choreograph(spec, bodies, tempo: float, intensity: float, fps: float, rng: n
     for _ in range(2):
         ctx.update(solve_arms(people, ctx, trunks))
     contacts = []
-    for person, side, target, gap in CONTACTS.get(spec.name, []):
-        weight = sum(w for _, w, _, _ in people[person].arms[side])
+    for person, side, target, gap, *limb in CONTACTS.get(f"{spec.name}:{spec.variant}", CONTACTS.get(spec.name, [])):
+        limb = limb[0] if limb else "palm"
+        holds = people[person].holds
+        weight = holds.get(limb, holds.get(side, sum(w for _, w, _, _ in people[person].arms[side])))
         frames_on = np.flatnonzero(np.asarray(weight) >= 0.999)
-        if spec.name in ("high_five", "punch", "slap"):
+        if spec.name in ("high_five", "punch", "slap", "kick"):
             frames_on = np.array([key])
         elif spec.name == "pat_shoulder":
             frames_on = frames_on[frames_on >= key][:1] if len(frames_on) else frames_on
         if len(frames_on):
-            contacts.append(Contact(person, side, target, gap, frames_on))
+            contacts.append(Contact(person, side, target, gap, frames_on, limb))
     rotations = [pose[0] for pose in ctx.poses]
     roots = [pose[1] for pose in ctx.poses]
     return Choreography(spec.name, fps, rotations, roots, [a.feet, b.feet], xy, yaw, contacts, key,
@@ -665,7 +883,7 @@ def choreograph(spec, bodies, tempo: float, intensity: float, fps: float, rng: n
 
 
 def enforce_contacts(bodies, rotations, roots, contacts, ramp: int = 6) -> list:
-    """Return rotations with each contact's palm moved onto its target on its frames, by arm IK.
+    """Return rotations with each palm contact's palm moved onto its target on its frames, by arm IK.
 
     The correction ramps in and out over ``ramp`` frames around the contact frames, so a
     refinement that drifted a palm by a few centimetres does not leave a jump.
@@ -679,6 +897,8 @@ def enforce_contacts(bodies, rotations, roots, contacts, ramp: int = 6) -> list:
     """
     rotations = [np.array(r, dtype=np.float64) for r in rotations]
     for contact in contacts:
+        if contact.limb != "palm":
+            continue
         k, other = contact.person, 1 - contact.person
         body = bodies[k]
         frames = len(roots[k])

@@ -7,16 +7,17 @@ with CLIP, which ships no weights here). Tempo and intensity come from adverbs i
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from pipeline.errors import MotionError
 
 #: Below this cosine similarity an order's text names no interaction we know. Calibrated in
-#: tests/interaction/test_library.py: paraphrases ("embrace", "greet with a handshake") score
-#: >= 0.5; unrelated sentences ("the cat sleeps", "cook dinner") <= 0.3.
-SIMILARITY_THRESHOLD = 0.4
+#: tests/interaction/test_library.py: paraphrases ("embrace", "greet with a handshake", "kisses")
+#: score >= 0.5; unrelated ones ("the cat sleeps", "proposes", "they juggle", "they cook dinner")
+#: < 0.5 (0.4 let "they juggle" through as a high five).
+SIMILARITY_THRESHOLD = 0.5
 
 
 @dataclass(frozen=True)
@@ -34,6 +35,10 @@ class InteractionSpec:
         Face to face, or side by side facing the same way (the partner on the first one's left).
     duration_s : float
         Length at tempo 1, seconds.
+    variants : tuple of (str, tuple of str)
+        Named variants and the words of an order's text that pick them (``("cheek", ("cheek",))``).
+    variant : str
+        The variant a match picked ("" for the plain interaction).
     """
 
     name: str
@@ -41,11 +46,14 @@ class InteractionSpec:
     distance_m: float
     layout: str
     duration_s: float
+    variants: tuple = ()
+    variant: str = ""
 
 
 LIBRARY = (
     InteractionSpec("hug", ("the two people hug each other", "they embrace", "one person hugs the other tightly",
-                            "they give each other a warm hug", "they hold each other in their arms"), 0.42, "face", 4.0),
+                            "they give each other a warm hug", "they hold each other in their arms", "they hug", "hugs"),
+                    0.42, "face", 4.0),
     InteractionSpec("handshake", ("they shake hands", "one person shakes the other's hand",
                                   "they greet each other with a handshake", "they make a deal and shake on it"),
                     0.62, "face", 3.5),
@@ -75,7 +83,25 @@ LIBRARY = (
     InteractionSpec("photo", ("they take a photo together", "they take a selfie", "they pose for a picture together",
                               "they take a picture of themselves"), 0.6, "side", 4.0),
     InteractionSpec("twirl", ("one person twirls the other", "one spins the other under a raised arm",
-                              "he twirls her around", "she turns once under his hand"), 0.65, "face", 4.5),
+                              "one twirls the other around", "one turns once under the other's raised hand"),
+                    0.65, "face", 4.5),
+    InteractionSpec("kiss", ("they kiss", "one person kisses the other", "they kiss on the lips", "they share a kiss",
+                             "one kisses the other on the cheek", "a peck on the cheek"), 0.42, "face", 3.5,
+                    variants=(("cheek", ("cheek",)),)),
+    InteractionSpec("kick", ("one person kicks the other", "one kicks the other in the shin",
+                             "one kicks the other's leg", "a kick to the leg"), 0.78, "face", 3.0),
+    InteractionSpec("tickle", ("one person tickles the other", "one tickles the other's sides",
+                               "one tickles the other until they laugh"), 0.5, "face", 3.5),
+    InteractionSpec("side_hug", ("one puts an arm around the other's shoulders", "a hug from the side",
+                                 "one holds the other close from the side", "one wraps an arm around the other"),
+                    0.56, "side", 4.5),
+    InteractionSpec("hand_over", ("one hands the other something", "one gives the other an object",
+                                  "one passes something to the other", "one hands the other a cup",
+                                  "one hands over the keys"),
+                    0.75, "face", 3.5),
+    InteractionSpec("help_up", ("one helps the other up", "one pulls the other to their feet",
+                                "one helps the other stand up", "one gives the other a hand up",
+                                "one helps the other to their feet"), 0.6, "face", 4.5),
 )
 BY_NAME = {spec.name: spec for spec in LIBRARY}
 
@@ -114,6 +140,15 @@ def style_from_text(text: str) -> tuple[float, float]:
     return float(tempo), float(intensity)
 
 
+def with_variant(spec: InteractionSpec, text: str | None) -> InteractionSpec:
+    """Return ``spec`` with the variant the text's words pick ("on the cheek" -> a kiss's ``cheek``), else as is."""
+    words = (text or "").lower().replace(".", " ").replace(",", " ").split()
+    for variant, triggers in spec.variants:
+        if any(word.startswith(trigger) for word in words for trigger in triggers):
+            return replace(spec, variant=variant)
+    return spec
+
+
 def rank_interactions(text: str) -> list[tuple[InteractionSpec, float]]:
     """Return every library interaction with its best cosine similarity to ``text``, nearest first."""
     from pipeline.text.embed import embed
@@ -150,7 +185,7 @@ def match_interaction(text: str, threshold: float = SIMILARITY_THRESHOLD, where:
         raise MotionError(f"no known interaction matches {text!r} (nearest: {spec.name}, similarity "
                           f"{score:.2f} < {threshold}); supported: {', '.join(s.name for s in LIBRARY)}", where=where)
     tempo, intensity = style_from_text((text or "").strip().rstrip(".").lower())
-    return Match(spec, score, tempo, intensity)
+    return Match(with_variant(spec, text), score, tempo, intensity)
 
 
 def named_interaction(name: str, text: str | None, where: str | None = None) -> Match:
@@ -159,4 +194,4 @@ def named_interaction(name: str, text: str | None, where: str | None = None) -> 
         raise MotionError(f"the interaction library has no {name!r}; supported: "
                           f"{', '.join(s.name for s in LIBRARY)}", where=where)
     tempo, intensity = style_from_text((text or "").strip().rstrip(".").lower())
-    return Match(BY_NAME[name], 1.0, tempo, intensity)
+    return Match(with_variant(BY_NAME[name], text), 1.0, tempo, intensity)

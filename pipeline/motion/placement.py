@@ -9,7 +9,8 @@ optimised with Adam against the paper's losses:
   vertices by trilinear grid sampling, hinge below a small clearance;
 - human-human penetration: each body's proxy vertices inside the other's capsules;
 - foot contact / skate: feet markers kept where the clean motion plants them;
-- contact constraints: palm points onto their partner targets at the contact frames;
+- contact constraints: palm points (a kiss's mouth, a kick's toe) onto their partner targets at the
+  contact frames;
 - a regulariser to the clean motion (markers and offsets), and a prior keeping the pair
   near where the characters stand.
 
@@ -466,12 +467,22 @@ class _Problem:
             proxy = posed[person][3][:, ~model.proxy_hand[person]]
             terms["human"] = terms["human"] + model.capsule_penetration(proxy, posed[other][1], other) / len(self.frames)
         for contact, rows in self.contacts:
-            palm = model.palm(posed[contact.person][1], contact.side)[rows]
+            names = self.bodies[contact.person].marker_names
+            mine = posed[contact.person]
+            if contact.limb == "palm":
+                palm = model.palm(mine[1], contact.side)[rows]
+            elif contact.limb == "mouth":
+                palm = 0.5 * (mine[2][rows, names.index("LCHEECK")] + mine[2][rows, names.index("RCHEECK")])
+            else:
+                palm = mine[2][rows, names.index(f"{contact.side[0]}TOE")]
             other = posed[1 - contact.person]
+            others = self.bodies[1 - contact.person].marker_names
             if contact.target.startswith("palm:"):
                 target = model.palm(other[1], contact.target.split(":")[1])[rows]
+            elif contact.target == "mouth":
+                target = 0.5 * (other[2][rows, others.index("LCHEECK")] + other[2][rows, others.index("RCHEECK")])
             else:
-                target = other[2][rows, self.bodies[1 - contact.person].marker_names.index(contact.target)]
+                target = other[2][rows, others.index(contact.target)]
             terms["contact"] = terms["contact"] + (((palm - target).norm(dim=-1) - contact.gap) ** 2).mean()
         total = sum(WEIGHTS[k] * v for k, v in terms.items()) + WEIGHTS["prior"] * self.prior(centre, heading)
         return total, terms

@@ -2,7 +2,8 @@
 import pytest
 
 from pipeline.errors import MotionError
-from pipeline.motion.interaction_library import BY_NAME, SIMILARITY_THRESHOLD, match_interaction, style_from_text
+from pipeline.motion.interaction_library import (BY_NAME, SIMILARITY_THRESHOLD, match_interaction, named_interaction,
+                                               rank_interactions, style_from_text)
 
 
 @pytest.mark.parametrize("text, name", [
@@ -32,3 +33,31 @@ def test_style_from_text():
     assert style_from_text("they hug quickly")[0] > 1
     assert style_from_text("they shake hands gently")[1] < 1
     assert style_from_text("they hug") == (1.0, 1.0)
+
+
+@pytest.mark.parametrize("text, name", [
+    ("kisses", "kiss"), ("they kiss", "kiss"), ("gives her a kiss on the cheek", "kiss"), ("kicks him in the leg", "kick"),
+    ("tickles her", "tickle"), ("hugs her from the side", "side_hug"), ("hands him the keys", "hand_over"),
+    ("helps him to his feet", "help_up"), ("they hug", "hug"), ("hugs", "hug"),
+])
+def test_new_interactions_match_and_a_kiss_is_never_a_hug(text, name):
+    assert match_interaction(text).spec.name == name
+
+
+@pytest.mark.parametrize("text", ["he kneels down and proposes to her", "proposes", "they juggle", "juggle",
+                                  "they cook dinner"])
+def test_unknown_actions_match_nothing(text):
+    with pytest.raises(MotionError):
+        match_interaction(text)
+
+
+def test_kiss_variant_comes_from_the_text():
+    assert match_interaction("kisses her on the cheek").spec.variant == "cheek"
+    assert match_interaction("they kiss").spec.variant == ""
+    assert named_interaction("kiss", "a kiss on the cheek").spec.variant == "cheek"
+    assert named_interaction("kiss", None).spec == BY_NAME["kiss"]
+
+
+def test_rank_gives_the_closest_three_with_similarities():
+    ranked = rank_interactions("he kneels down and proposes to her")[:3]
+    assert len(ranked) == 3 and all(score < SIMILARITY_THRESHOLD for _, score in ranked)
