@@ -5,7 +5,7 @@
     .venv/bin/python bench/naturalness.py --json out.json
 
 Reference: the DeepMimic walk cycles in the pybullet wheel (``pipeline.motion.mocap``).
-Ours: each preset's hand-written plot (tests/motion/plots.py) animated for a male and a
+Ours: each preset's hand-written plot (bench/scenarios/plots.py) animated for a male and a
 female body, measured on every walking run (pelvis faster than 0.8 m/s): knee flexion
 2nd / 98th percentile, pelvis vertical range per stride, the knee curve's RMS against the
 mocap cycle after phase alignment, stride length and period against speed. Beside them:
@@ -31,8 +31,8 @@ from pipeline.metrics.report import character_metrics  # noqa: E402
 from pipeline.motion.mocap import WALK_CLIPS, load_clip  # noqa: E402
 from pipeline.motion.module import animate_cast  # noqa: E402
 from pipeline.plot.orders import Order  # noqa: E402
-from tests.motion.conftest import preset_grid, rng_factory  # noqa: E402
-from tests.motion.plots import orders_for  # noqa: E402
+from bench.scenarios.presets import preset_grid, rng_factory  # noqa: E402
+from bench.scenarios.plots import orders_for  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 PRESETS = ("living_room", "bedroom", "cafe")

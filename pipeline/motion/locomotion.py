@@ -1,14 +1,23 @@
-"""Reference locomotion (paper: GAMMA): a footstep-planned procedural walk along a grid path.
+"""Reference locomotion (paper: GAMMA): a footstep-planned procedural walk along a grid path,
+shaped by motion capture.
 
 The pelvis follows the path with speed ramps at start and stop; the body turns on the
 spot first when the path leaves at a sharp angle to its facing, and at the end when a
-final facing is asked for. Footfalls alternate every ``STEP_PERIOD_S``; each foot lands
-where the pelvis will be at its mid-stance, offset sideways, so stride follows speed.
-A planted foot's anchor never moves (zero sliding): it rolls over the heel after heel
-strike and over the ball before toe-off; swing feet follow a lifted arc. Legs are solved
-by two-bone IK with forward knee poles; the hips height is capped by leg reach (which
-gives the pelvis its bob), the pelvis sways over the stance foot, arms swing against the
-legs, the trunk counter-twists and leans into curves, and the head looks ahead.
+final facing is asked for. Stride length grows with speed and leg length as in human
+walking (``stride_length``: calibrated on the DeepMimic walk cycle), so cadence does too.
+Each foot lands where the pelvis will be early in its stance (``LAND_AHEAD_STEPS``), offset sideways. A planted
+foot's anchor never moves (zero sliding): it rolls over the heel after heel strike and over
+the ball before toe-off; swing feet follow the mocap cycle's ankle path (rise, progress and
+pitch over the swing, ``SWING_*``). The hips height is chosen so that the leading stance
+knee follows the mocap stance knee curve (``STANCE_KNEE_DEG``: nearly straight at heel
+strike, loading flexion, extension in mid-stance) within the legs' reach; legs are solved by
+two-bone IK with forward knee poles. The pelvis sways over the stance foot and drops on the
+swing side, arms swing against the legs, the trunk counter-twists and leans into curves,
+and the head looks ahead.
+
+The ``STANCE_*`` and ``SWING_*`` tables are sampled from ``humanoid3d_walk.txt`` (pybullet
+wheel, zlib licence; ``pipeline.motion.mocap``); ``tests/motion/test_gait.py`` checks them
+against the clip.
 """
 
 from __future__ import annotations
@@ -16,20 +25,63 @@ from __future__ import annotations
 import numpy as np
 from scipy.ndimage import gaussian_filter1d
 
-from pipeline.body.quaternion import slerp, smoothstep
-from pipeline.motion.pose import STANCE_HALF_WIDTH_M, SIDES, X_AXIS, Y_AXIS, Z_AXIS, facing_of, rig_for, yaw_of
+from pipeline.body.quaternion import quat_to_matrix, slerp, smoothstep
+from pipeline.motion.pose import (STAND_KNEE_RAD, STANCE_HALF_WIDTH_M, SIDES, X_AXIS, Y_AXIS, Z_AXIS, facing_of,
+                                  rig_for, yaw_of)
 from pipeline.motion.types import Motion, State
 
-#: Time between successive footfalls (left, right, left ...), seconds.
-STEP_PERIOD_S = 0.53
-#: Swing duration as a fraction of the step period (the rest of a stride is stance).
+#: Stride length (one foot's heel strike to its next) = gain x leg x Froude number ** exponent
+#: (Alexander's relative stride law; gain fitted to the mocap walk: 1.24 m at 0.98 m/s, leg 0.83 m).
+STRIDE_GAIN, STRIDE_EXPONENT = 2.55, 0.3
+GRAVITY = 9.81
+#: Swing duration as a fraction of the step period (the rest of a stride is stance): toe-off at 60%.
 SWING_FRACTION = 0.8
+#: The slowest speed (fraction of cruising) whose cadence the first and last steps take.
+MIN_CADENCE_SPEED_FRACTION = 0.6
+#: Mocap stance, stride phase 0 (heel strike) .. 0.6 (toe-off) every 0.05: knee flexion and
+#: foot pitch (degrees, toes up +) of the stance foot.
+STANCE_PHASE = np.linspace(0.0, 0.6, 13)
+STANCE_KNEE_DEG = np.array([3.4, 13.7, 20.5, 22.6, 20.6, 17.3, 14.4, 13.2, 12.3, 11.9, 14.4, 21.9, 38.7])
+STANCE_PITCH_DEG = np.array([19.2, 9.9, 1.9, 0.7, 0.2, -0.3, -0.8, -1.8, -3.1, -5.9, -10.7, -21.4, -40.6])
+#: Mocap swing, toe-off (0) .. heel strike (1) every 0.1: ankle rise above its flat height
+#: (fraction of leg length), progress from the old to the new footprint, foot pitch (degrees).
+SWING_PHASE = np.linspace(0.0, 1.0, 11)
+SWING_RISE = np.array([0.1238, 0.1849, 0.2291, 0.2452, 0.2309, 0.1851, 0.1203, 0.0633, 0.0321, 0.0301, 0.0278])
+SWING_PROGRESS = np.array([0.0, 0.059, 0.145, 0.238, 0.337, 0.445, 0.567, 0.701, 0.831, 0.937, 1.0])
+SWING_PITCH_DEG = np.array([-40.6, -59.6, -78.0, -79.9, -68.0, -48.3, -29.4, -15.4, -0.4, 12.9, 19.2])
+#: The mocap stride over its leg length: the stride at which the swing tables play at full size.
+MOCAP_STRIDE_PER_LEG = 1.49
+#: A foot lands where the pelvis will be this many step periods later (mocap: the ankle passes
+#: under the pelvis a quarter stride after heel strike).
+LAND_AHEAD_STEPS = 0.5
+#: ... but never further ahead of the pelvis at heel strike than this many leg lengths (mocap: 0.37).
+MAX_REACH_AHEAD_LEG = 0.36
+#: Stride phase over which the pelvis hands over from one stance leg to the next.
+HANDOVER_PHASE = 0.12
+#: Hip-ankle distance the pelvis may ask for, as a fraction of the leg (the knee never locks).
+WALK_LEG_STRETCH = 0.9995
+#: Corners of the grid path are rounded by a Gaussian of this width (seconds of walking).
+CORNER_SIGMA_S = 0.15
+#: The most a trailing foot's heel rises to keep the leg within reach, radians.
+MAX_PUSH_OFF_RAD = np.radians(60)
 #: Path direction change beyond which the body first turns on the spot, radians.
 TURN_ON_SPOT_RAD = np.radians(60)
 WALK_HALF_WIDTH_M = 0.085
 TOE_OUT_RAD = 0.08
 RAMP_UP_S, RAMP_DOWN_S = 0.9, 1.1
 BLEND_IN_FRAMES = 10
+
+
+def stride_length(speed_mps, leg_length_m):
+    """Return the stride length (m) of walking at ``speed_mps`` with legs ``leg_length_m`` long (hip to ankle)."""
+    froude = np.asarray(speed_mps, dtype=np.float64) ** 2 / (GRAVITY * leg_length_m)
+    return STRIDE_GAIN * leg_length_m * froude ** STRIDE_EXPONENT
+
+
+def step_period(speed_mps, leg_length_m):
+    """Return the time between successive footfalls (s): half a stride at ``speed_mps``."""
+    speed = np.maximum(np.asarray(speed_mps, dtype=np.float64), 1e-3)
+    return stride_length(speed, leg_length_m) / (2 * speed)
 
 
 def wrap(angle):
@@ -50,8 +102,11 @@ def _turn_duration(angle):
     return 0.45 + 1.1 * abs(float(angle)) / np.pi
 
 
-def _pelvis_plan(start_xy, start_yaw, path, fps, speed, final_yaw):
-    """Return per-frame pelvis xy (T,2), yaw (T,), speed fraction (T,), and the frame it stops."""
+def _pelvis_plan(start_xy, start_yaw, path, fps, speed, final_yaw, longest_step_s):
+    """Return per-frame pelvis xy (T,2), yaw (T,), speed fraction (T,), and the frame it stops.
+
+    ``longest_step_s`` sizes the still tail in which the last steps settle.
+    """
     dt = 1.0 / fps
     cumulative = _arc_length(path)
     length = cumulative[-1]
@@ -76,7 +131,12 @@ def _pelvis_plan(start_xy, start_yaw, path, fps, speed, final_yaw):
         profile = smoothstep(t / RAMP_UP_S) * smoothstep((duration - t) / RAMP_DOWN_S)
         s = np.cumsum(profile)
         s = s / s[-1] * length
+        # Round the path's corners a little (a person does not turn on a point mid-stride);
+        # the ends stay where they are.
         xy = _point_at(path, cumulative, s)
+        rounded = gaussian_filter1d(xy, CORNER_SIGMA_S * fps, axis=0, mode="nearest")
+        ends = smoothstep(np.minimum(t, duration - t) / (3 * CORNER_SIGMA_S))[:, None]
+        xy = xy + ends * (rounded - xy)
         look = _point_at(path, cumulative, s + 0.35) - xy
         heading = yaw_of(look)
         # Near the end the look-ahead collapses: hold the last well-defined heading.
@@ -101,7 +161,7 @@ def _pelvis_plan(start_xy, start_yaw, path, fps, speed, final_yaw):
             yaw_parts.append(yaw_now + turn * u)
             speed_parts.append(np.zeros(frames))
     stop = 1 + sum(len(p) for p in xy_parts)
-    tail = int(np.ceil((2.4 * STEP_PERIOD_S + 0.4) * fps))
+    tail = int(np.ceil((2.4 * longest_step_s + 0.4) * fps))
     last_xy = xy_parts[-1][-1] if xy_parts else start_xy
     last_yaw = yaw_parts[-1][-1] if yaw_parts else start_yaw
     xy = np.vstack([start_xy[None]] + xy_parts + [np.repeat(last_xy[None], tail, axis=0)])
@@ -125,81 +185,128 @@ def _moved(a, b):
     return np.linalg.norm(a[:2] - b[:2]) > 0.015 or abs(wrap(a[2] - b[2])) > np.radians(4)
 
 
-def plan_feet(start_feet, xy, yaw, speed_fraction, stop, fps):
-    """Return per-frame foot anchors, pitch and lift for both feet, and the clip length.
+def _stance_pitch(phase):
+    """Return the mocap stance foot pitch (radians) at stride ``phase`` since heel strike."""
+    return np.radians(np.interp(phase, STANCE_PHASE, STANCE_PITCH_DEG))
+
+
+def plan_feet(rig, start_feet, xy, yaw, speed_fraction, stop, fps, speed_mps):
+    """Return per-frame foot anchors, pitch, lift and stance phase for both feet, and the clip length.
 
     Parameters
     ----------
+    rig : Rig
     start_feet : (2, 3) float
         Left and right anchors ``(x, y, yaw)`` planted at frame 0.
     xy, yaw, speed_fraction : (T,) arrays from the pelvis plan
     stop : int
         Frame after which the pelvis no longer moves.
     fps : float
+    speed_mps : float
+        Cruising speed; sets the cadence (``step_period``), never slower than at
+        ``MIN_CADENCE_SPEED_FRACTION`` of it.
 
     Returns
     -------
     feet : dict
-        ``{side: (anchor (T', 3), pitch (T',), lift (T',), stance (T',) bool)}``.
+        ``{side: (anchor (T', 3), pitch (T',), lift (T',), stance (T',) bool, phase (T',), final (T',)
+        bool)}``; phase is the stride fraction since the foot's last heel strike (inf before its
+        first), final is set from the foot's last heel strike on (it will not lift again).
     frames : int
         T' (the plan ends once both feet stand at the final pose).
     """
     total = len(xy)
-    period = STEP_PERIOD_S * fps
-    plants = {side: [(np.asarray(start_feet[k], dtype=np.float64), -np.inf, None)] for k, side in enumerate(SIDES)}
+    leg = rig.leg_length
+
+    def period_at(frame):
+        fraction = max(float(speed_fraction[int(min(total - 1, max(0, frame)))]), MIN_CADENCE_SPEED_FRACTION)
+        return float(step_period(fraction * speed_mps, leg)) * fps
+
+    plants = {side: [(np.asarray(start_feet[k], dtype=np.float64), -np.inf, None, None)] for k, side in enumerate(SIDES)}
     finals = {side: foot_target(side, xy[-1], yaw[-1], 0.0) for side in SIDES}
 
-    def target(side, land):
-        at = int(min(total - 1, round(land + 0.6 * period)))
-        return foot_target(side, xy[at], yaw[at], speed_fraction[at])
+    def target(side, land, period):
+        at = int(min(total - 1, round(land + LAND_AHEAD_STEPS * period)))
+        anchor = foot_target(side, xy[at], yaw[at], speed_fraction[at])
+        # Never further ahead of the pelvis at heel strike than the leg reaches comfortably.
+        now = int(min(total - 1, round(land)))
+        forward = facing_of(yaw[now])
+        ahead = float((anchor[:2] - xy[now]) @ forward)
+        if ahead > MAX_REACH_AHEAD_LEG * leg:
+            anchor[:2] -= (ahead - MAX_REACH_AHEAD_LEG * leg) * forward
+        return anchor
 
-    first_land = SWING_FRACTION * period + 0.1 * fps
-    gaps = [np.linalg.norm(target(side, first_land)[:2] - plants[side][-1][0][:2]) for side in SIDES]
+    period = period_at(0)
+    land = SWING_FRACTION * period + 0.1 * fps
+    gaps = [np.linalg.norm(target(side, land, period)[:2] - plants[side][-1][0][:2]) for side in SIDES]
     order = (0, 1) if gaps[0] >= gaps[1] else (1, 0)
     step, end = 0, 0
     while True:
         side = SIDES[order[step % 2]]
-        land = first_land + step * period
         lift = land - SWING_FRACTION * period
         if land >= total - 1:
             break
-        anchor = target(side, land)
+        anchor = target(side, land, period)
         if _moved(anchor, plants[side][-1][0]):
-            plants[side].append((anchor, land, lift))
+            plants[side].append((anchor, land, lift, 2 * period))
             end = land
         step += 1
         settled = all(not _moved(plants[s][-1][0], finals[s]) for s in SIDES)
         if lift > stop and settled:
             break
+        # The cadence of the speed halfway through the coming step (it changes while speeding up).
+        period = period_at(land + 0.5 * period_at(land))
+        land += period
     frames = int(min(total, np.ceil(max(end, stop) + 0.4 * fps)))
     t = np.arange(frames, dtype=np.float64)
     feet = {}
     for side in SIDES:
         anchor = np.zeros((frames, 3))
         pitch = np.zeros(frames)
-        lift_height = np.zeros(frames)
+        rise = np.full(frames, np.nan)
+        phase = np.full(frames, np.inf)
         stance = np.ones(frames, dtype=bool)
+        final = np.zeros(frames, dtype=bool)
         chain = plants[side]
         anchor[:] = chain[0][0]
-        for (previous, _, _), (current, land, lift) in zip(chain[:-1], chain[1:]):
-            step_length = np.linalg.norm(current[:2] - previous[:2])
-            scale = min(1.0, step_length / 0.55)
-            heel_strike, toe_off = 0.28 * scale, 0.5 * scale
+        for (previous, _, _, _), (current, land, lift, stride) in zip(chain[:-1], chain[1:]):
+            # Short steps (starting, stopping, turning) play the mocap swing smaller.
+            scale = min(1.0, np.linalg.norm(current[:2] - previous[:2]) / (MOCAP_STRIDE_PER_LEG * leg))
+            scale = max(scale, 0.25)
             swing = (t >= lift) & (t < land)
             u = (t[swing] - lift) / (land - lift)
-            ease = u ** 3 * (10 - 15 * u + 6 * u ** 2)
-            anchor[swing, :2] = previous[:2] + ease[:, None] * (current[:2] - previous[:2])
-            anchor[swing, 2] = previous[2] + ease * wrap(current[2] - previous[2])
-            pitch[swing] = -toe_off + (heel_strike + toe_off) * smoothstep(1.4 * u - 0.2)
-            lift_height[swing] = (0.02 + 0.06 * scale) * np.sin(np.pi * u) ** 1.5 * (1 - 0.25 * u)
+            progress = np.interp(u, SWING_PHASE, SWING_PROGRESS)
+            anchor[swing, :2] = previous[:2] + progress[:, None] * (current[:2] - previous[:2])
+            anchor[swing, 2] = previous[2] + progress * wrap(current[2] - previous[2])
+            pitch[swing] = scale * np.radians(np.interp(u, SWING_PHASE, SWING_PITCH_DEG))
+            rise[swing] = scale * leg * np.interp(u, SWING_PHASE, SWING_RISE)
             stance[swing] = False
+            phase[swing] = np.inf
             after = t >= land
             anchor[after] = current
-            rocker = after & (t < land + 0.14 * fps)
-            pitch[rocker] = heel_strike * (1 - smoothstep((t[rocker] - land) / (0.14 * fps)))
-            before = (t >= lift - 0.24 * fps) & (t < lift)
-            pitch[before] = np.minimum(pitch[before], -toe_off * smoothstep((t[before] - (lift - 0.24 * fps)) / (0.24 * fps)))
-        feet[side] = (anchor, pitch, lift_height, stance)
+            phase[after] = (t[after] - land) / stride
+            rocker = after & (phase < 0.2)
+            pitch[rocker] = scale * np.maximum(_stance_pitch(phase[rocker]) - _stance_pitch(0.2), 0.0)
+            # Heel-off over the last 0.3 of the stride's stance, up to toe-off at the lift.
+            before = (t >= lift - 0.3 * stride) & (t < lift)
+            heel = 0.6 - (lift - t[before]) / stride
+            pitch[before] = np.minimum(pitch[before], scale * np.minimum(_stance_pitch(heel) - _stance_pitch(0.3), 0.0))
+        lift_height = np.zeros(frames)
+        swinging = ~stance
+        if swinging.any():
+            # The mocap ankle rise, less what the pitch about heel or ball already raises.
+            pivoted = rig.foot_world(side, anchor[swinging], pitch[swinging])[0][:, 2] - rig.foot[side]["ankle_height"]
+            excess = rise[swinging] - pivoted
+            lift_height[swinging] = excess
+            # Remove the mismatch at the ends of each swing so the lift starts and ends at 0.
+            edges = np.flatnonzero(np.diff(np.concatenate([[0], swinging.astype(np.int8), [0]])))
+            for a, b in zip(edges[::2], edges[1::2]):
+                u = np.linspace(0.0, 1.0, b - a)
+                lift_height[a:b] -= lift_height[a] * (1 - u) + lift_height[b - 1] * u
+            lift_height = np.maximum(lift_height, 0.0)
+        if len(chain) > 1:
+            final[t >= chain[-1][1]] = True
+        feet[side] = (anchor, pitch, lift_height, stance, phase, final)
     return feet, frames
 
 
@@ -219,6 +326,8 @@ def walk(body, start: State, path, fps: float, rng: np.random.Generator, final_y
         Draws the cruising speed (1.05-1.3 m/s) unless ``speed_mps`` is given.
     final_yaw : float, optional
         Facing at the end (turns on the spot after arriving), radians.
+    speed_mps : float, optional
+        Cruising speed, m/s; stride and cadence follow it (``stride_length``).
 
     Returns
     -------
@@ -231,16 +340,109 @@ def walk(body, start: State, path, fps: float, rng: np.random.Generator, final_y
     keep = np.concatenate([[True], np.linalg.norm(np.diff(path, axis=0), axis=1) > 1e-6])
     path = path[keep]
     start_yaw = float(yaw_of(start.facing))
-    xy, yaw, speed_fraction, stop = _pelvis_plan(start.xy, start_yaw, path, fps, speed, final_yaw)
+    longest_step = float(step_period(MIN_CADENCE_SPEED_FRACTION * speed, rig.leg_length))
+    xy, yaw, speed_fraction, stop = _pelvis_plan(start.xy, start_yaw, path, fps, speed, final_yaw, longest_step)
     start_feet = start.feet if start.feet is not None else np.stack(
         [foot_target(side, start.xy, start_yaw, 0.0) for side in SIDES])
-    plan, frames = plan_feet(start_feet, xy, yaw, speed_fraction, stop, fps)
+    plan, frames = plan_feet(rig, start_feet, xy, yaw, speed_fraction, stop, fps, speed)
     xy, yaw, speed_fraction = xy[:frames], yaw[:frames], speed_fraction[:frames]
     rotations, root = animate_body(rig, xy, yaw, speed_fraction, plan, fps, start)
     end_feet = np.stack([plan[side][0][-1] for side in SIDES])
     end = State(rotations[-1].astype(np.float32), root[-1].astype(np.float32), facing_of(yaw[-1]), end_feet)
     checks = [{"kind": "goal", "frame": frames - 1, "xy": path[-1].copy()}]
     return Motion(fps, root, rotations, end_state=end, checks=checks)
+
+
+def stance_knee(phase, final):
+    """Return the knee flexion (radians) a stance leg is given at stride ``phase`` since heel strike.
+
+    The mocap curve; a ``final`` footfall (the walk stops on it) straightens to the relaxed
+    stance over 0.3 of a stride after mid-stance. ``inf`` (never landed in this walk): the
+    relaxed stance.
+
+    Parameters
+    ----------
+    phase : (T,) float
+    final : (T,) bool
+    """
+    phase = np.asarray(phase, dtype=np.float64)
+    held = np.where(np.isfinite(phase), phase, 10.0)
+    walking = np.radians(np.interp(np.where(final, np.minimum(held, 0.45), held), STANCE_PHASE, STANCE_KNEE_DEG))
+    settle = np.where(final | ~np.isfinite(phase), smoothstep((held - 0.45) / 0.3), 0.0)
+    return walking + settle * (STAND_KNEE_RAD - walking)
+
+
+def hips_heights(rig, root_xy, hips_rotation, feet, phases, finals):
+    """Return the hips height (T,) a walk asks for and the legs' reach limit (T,), metres.
+
+    The leading stance leg (the one that struck last) sets the height so its knee follows
+    :func:`stance_knee`; for ``HANDOVER_PHASE`` of a stride after each heel strike the height
+    blends from the trailing leg's to the leading one's. Never higher than either leg reaches
+    at ``WALK_LEG_STRETCH``: that is the second value (the caller takes the lower).
+
+    Parameters
+    ----------
+    root_xy : (T, 2) float
+    hips_rotation : (T, 4) float
+    feet : dict
+        ``{side: (ankle (T, 3), foot_rotation, toe_rotation)}``.
+    phases : list of two (T,) float
+        Stride phase since each foot's last heel strike (inf before the first), left, right.
+    finals : list of two (T,) bool
+        From each foot's last heel strike on.
+    """
+    phases = np.stack(phases, axis=1)
+    wanted = np.stack([rig.hips_z_reaching(side, root_xy, hips_rotation, feet[side][0],
+                                           rig.knee_reach(stance_knee(phases[:, k], finals[k])))
+                       for k, side in enumerate(SIDES)], axis=1)
+    cap = np.min([rig.hips_z_reaching(side, root_xy, hips_rotation, feet[side][0], WALK_LEG_STRETCH * rig.leg_length)
+                  for side in SIDES], axis=0)
+    lead = np.argmin(phases, axis=1)
+    rows = np.arange(len(phases))
+    handover = smoothstep(np.where(np.isfinite(phases[rows, lead]), phases[rows, lead], 10.0) / HANDOVER_PHASE)
+    gait = handover * wanted[rows, lead] + (1 - handover) * wanted[rows, 1 - lead]
+    # Neither foot has struck yet: stand on the lower of the two.
+    gait = np.where(np.isfinite(phases).any(axis=1), gait, wanted.min(axis=1))
+    return gait, cap
+
+
+def push_off(rig, side, foot_plan, root_xy, height, hips_rotation, iterations: int = 12):
+    """Return a foot's world placement with the heel raised further where the leg cannot reach it.
+
+    A trailing foot that the hips at ``height`` would over-stretch pushes off harder: its heel
+    rises (pitch about the planted ball, up to ``MAX_PUSH_OFF_RAD``) until the ankle is within
+    ``WALK_LEG_STRETCH`` of the leg, so the pelvis need not drop for it.
+
+    Parameters
+    ----------
+    foot_plan : tuple
+        ``(anchor, pitch, lift, stance, ...)`` of the foot, from :func:`plan_feet`.
+    root_xy : (T, 2) float
+    height : (T,) float
+        Hips height the gait asks for, metres.
+    hips_rotation : (T, 4) float
+
+    Returns
+    -------
+    tuple
+        ``(ankle (T, 3), foot_rotation (T, 3, 3), toe_rotation (T, 3, 3))`` as ``Rig.foot_world``.
+    """
+    anchor, pitch, lift, stance = foot_plan[:4]
+    offset = np.einsum("tij,j->ti", quat_to_matrix(hips_rotation) @ rig.body.bind_transforms[0, :3, :3].T,
+                       rig.foot[side]["hip"])
+    hip = np.column_stack([root_xy, height]) + offset
+    reach = WALK_LEG_STRETCH * rig.leg_length
+    ankle = rig.foot_world(side, anchor, pitch, lift)[0]
+    short = stance & (pitch <= 0) & (np.linalg.norm(ankle - hip, axis=1) > reach)
+    if short.any():
+        low, high = pitch[short].copy(), np.full(short.sum(), -MAX_PUSH_OFF_RAD)
+        for _ in range(iterations):
+            middle = 0.5 * (low + high)
+            far = np.linalg.norm(rig.foot_world(side, anchor[short], middle, lift[short])[0] - hip[short], axis=1) > reach
+            low, high = np.where(far, middle, low), np.where(far, high, middle)
+        pitch = pitch.copy()
+        pitch[short] = np.minimum(pitch[short], high)
+    return rig.foot_world(side, anchor, pitch, lift)
 
 
 def animate_body(rig, xy, yaw, speed_fraction, plan, fps, start: State | None = None):
@@ -256,7 +458,7 @@ def animate_body(rig, xy, yaw, speed_fraction, plan, fps, start: State | None = 
     speed_fraction : (T,) float
         0 standing .. 1 cruising; scales lean, arm swing and sway.
     plan : dict
-        ``{side: (anchor, pitch, lift, stance)}`` from :func:`plan_feet`.
+        ``{side: (anchor, pitch, lift, stance, phase, final)}`` from :func:`plan_feet`.
     start : State, optional
         Blended in over the first ``BLEND_IN_FRAMES`` frames (upper body and hips height).
     """
@@ -278,10 +480,13 @@ def animate_body(rig, xy, yaw, speed_fraction, plan, fps, start: State | None = 
 
     yaw_rate = np.gradient(np.unwrap(yaw)) * fps
     twist = -0.16 * stride
-    hips_rotation = rig.root_rotation(yaw + twist, pitch=0.05 * walking, roll=-0.4 * sway)
-    nominal = rig.hips_height - 0.012 - 0.02 * walking
-    cap = np.minimum(*(rig.max_hip_height(side, root_xy, hips_rotation, feet[side][0]) for side in SIDES))
-    height = np.minimum(gaussian_filter1d(np.minimum(nominal, cap - 0.004), 0.05 * fps, mode="nearest"), cap)
+    # The pelvis drops on the swing side (it tilts towards the stance foot it sways over).
+    hips_rotation = rig.root_rotation(yaw + twist, pitch=0.05 * walking, roll=-1.5 * sway)
+    phases, finals = [plan[s][4] for s in SIDES], [plan[s][5] for s in SIDES]
+    wanted, _ = hips_heights(rig, root_xy, hips_rotation, feet, phases, finals)
+    feet = {side: push_off(rig, side, plan[side], root_xy, wanted, hips_rotation) for side in SIDES}
+    wanted, cap = hips_heights(rig, root_xy, hips_rotation, feet, phases, finals)
+    height = np.minimum(wanted, cap)
     root = np.column_stack([root_xy, height])
 
     rotations = rig.base(frames)

@@ -24,8 +24,10 @@ Z_AXIS = np.array([0.0, 0.0, 1.0])
 SIDES = ("Left", "Right")
 #: Ankle distance from the body's mid-line when standing, metres.
 STANCE_HALF_WIDTH_M = 0.11
-#: Fraction of full leg length the hip-ankle distance may reach (knees never lock).
+#: Fraction of full leg length the hip-ankle distance may reach in held poses (interactions).
 MAX_LEG_STRETCH = 0.975
+#: Knee flexion of a relaxed stance: nearly straight, never locked (radians).
+STAND_KNEE_RAD = np.radians(4.0)
 
 
 def yaw_of(direction) -> np.ndarray:
@@ -82,6 +84,12 @@ class Rig:
         self.standing = self._standing_pose()
         world = forward_kinematics(body, self.standing[None], bind[None, 0, :3, 3])[0]
         self.standing_world = matrix_to_quat(world[:, :3, :3])
+        hips = self.root_rotation(np.zeros(1))
+        ankles = {side: np.array([[sign * STANCE_HALF_WIDTH_M, 0.0, self.foot[side]["ankle_height"]]])
+                  for side, sign in zip(SIDES, (1.0, -1.0))}
+        #: Hips height standing still on level feet at ``STANCE_HALF_WIDTH_M``, knees at ``STAND_KNEE_RAD``.
+        self.standing_hips_z = float(min(self.hips_z_reaching(side, np.zeros((1, 2)), hips, ankles[side],
+                                                              self.knee_reach(STAND_KNEE_RAD))[0] for side in SIDES))
 
     def _standing_pose(self) -> np.ndarray:
         """Return local rotations (J, 4) of a relaxed stance: arms hanging, elbows soft."""
@@ -225,6 +233,30 @@ class Rig:
             rotations[:, self.index[f"{side}ToeBase"]] = matrix_to_quat(np.swapaxes(foot_rotation, 1, 2) @ toe_rotation)
         return rotations
 
+    def knee_reach(self, flexion):
+        """Return the hip-ankle distance (metres) of a leg whose knee flexes by ``flexion`` radians."""
+        flexion = np.asarray(flexion, dtype=np.float64)
+        a, b = self.upper_leg, self.lower_leg
+        return np.sqrt(a * a + b * b + 2 * a * b * np.cos(flexion))
+
+    def hips_z_reaching(self, side, root_xy, hips_rotation, ankle, reach) -> np.ndarray:
+        """Return the hips z (T,) at which the ``side`` hip is ``reach`` from its ankle.
+
+        Parameters
+        ----------
+        root_xy : (T, 2) float
+        hips_rotation : (T, 4) float
+        ankle : (T, 3) float
+        reach : (T,) or float
+            Hip-ankle distance, metres; a horizontal gap beyond 0.95 of it counts as 0.95.
+        """
+        offset = np.einsum("tij,j->ti", quat_to_matrix(hips_rotation) @ self.body.bind_transforms[0, :3, :3].T,
+                           self.foot[side]["hip"])
+        hip_xy = root_xy + offset[:, :2]
+        reach = np.broadcast_to(np.asarray(reach, dtype=np.float64), (len(ankle),))
+        horizontal = np.minimum(np.linalg.norm(hip_xy - ankle[:, :2], axis=1), 0.95 * reach)
+        return ankle[:, 2] + np.sqrt(reach ** 2 - horizontal ** 2) - offset[:, 2]
+
     def max_hip_height(self, side, root_xy, hips_rotation, ankle) -> np.ndarray:
         """Return the highest hips z keeping the hip-ankle distance within ``MAX_LEG_STRETCH``, (T,).
 
@@ -234,12 +266,7 @@ class Rig:
         hips_rotation : (T, 4) float
         ankle : (T, 3) float
         """
-        offset = np.einsum("tij,j->ti", quat_to_matrix(hips_rotation) @ self.body.bind_transforms[0, :3, :3].T,
-                           self.foot[side]["hip"])
-        hip_xy = root_xy + offset[:, :2]
-        reach = MAX_LEG_STRETCH * self.leg_length
-        horizontal = np.minimum(np.linalg.norm(hip_xy - ankle[:, :2], axis=1), 0.95 * reach)
-        return ankle[:, 2] + np.sqrt(reach ** 2 - horizontal ** 2) - offset[:, 2]
+        return self.hips_z_reaching(side, root_xy, hips_rotation, ankle, MAX_LEG_STRETCH * self.leg_length)
 
 
 @functools.lru_cache(maxsize=16)

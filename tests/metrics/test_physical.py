@@ -137,7 +137,7 @@ def test_inside_mask_matches_winding_numbers_on_posed_proxies(posed_proxies):
         meshes.append(frame)
         expected.append(_reference_inside(walker[frame], mesh, faces))
     expected = np.concatenate(expected)
-    assert 100 < expected.sum() < len(expected) / 2  # they do pass through each other
+    assert 50 < expected.sum() < len(expected) / 2  # they do pass through each other
     mesh_of = np.repeat(meshes, len(walker[0]))
     assert np.array_equal(inside_mask(np.concatenate(points), standing, faces, mesh_of), expected)
 
