@@ -125,7 +125,8 @@ def our_gait(reference):
                 runs.append(figures)
             walking = np.concatenate([np.arange(a, b) for a, b in walking_runs(pelvis, motion.fps)])
             flexion = knee_flexion(hips[walking], knees[walking], ankles[walking])
-            pooled = {"knee_p2_deg": float(np.percentile(flexion, 2)), "knee_p98_deg": float(np.percentile(flexion, 98)),
+            pooled = {"knee_p2_deg": float(np.percentile(flexion, 2)),
+                      "knee_p98_deg": float(np.percentile(flexion, 98)),
                       "pelvis_range_cm": float(np.median([r["pelvis_range_cm"] for r in runs if r["strides"]])),
                       "knee_rms_deg": float(np.mean([r["knee_rms_deg"] for r in runs if r["strides"]]))}
             physical = character_metrics(motion, body, grid)

@@ -137,7 +137,10 @@ class Scorer:
         """Return colliding runs ``(pair, s, e)`` (inclusive), in frame order, as upstream filters them."""
         found = []
         for pair in self.pairs:
-            for s, e in _runs(self.scores[pair] > RUN_SCORE):
+            colliding = self.scores[pair] > RUN_SCORE
+            # A contact that dips under the threshold for a single frame is still one contact.
+            colliding[1:-1] |= colliding[:-2] & colliding[2:]
+            for s, e in _runs(colliding):
                 if s > 0 and e - s + 1 >= MIN_RUN:
                     found.append((pair, int(s), int(e)))
         return sorted(found, key=lambda run: (run[1], run[0]))

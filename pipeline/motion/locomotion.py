@@ -3,17 +3,18 @@ shaped by motion capture.
 
 The pelvis follows the path with speed ramps at start and stop; the body turns on the
 spot first when the path leaves at a sharp angle to its facing, and at the end when a
-final facing is asked for. Stride length grows with speed and leg length as in human
-walking (``stride_length``: calibrated on the DeepMimic walk cycle), so cadence does too.
-Each foot lands where the pelvis will be early in its stance (``LAND_AHEAD_STEPS``), offset sideways. A planted
-foot's anchor never moves (zero sliding): it rolls over the heel after heel strike and over
-the ball before toe-off; swing feet follow the mocap cycle's ankle path (rise, progress and
-pitch over the swing, ``SWING_*``). The hips height is chosen so that the leading stance
-knee follows the mocap stance knee curve (``STANCE_KNEE_DEG``: nearly straight at heel
-strike, loading flexion, extension in mid-stance) within the legs' reach; legs are solved by
-two-bone IK with forward knee poles. The pelvis sways over the stance foot and drops on the
-swing side, arms swing against the legs, the trunk counter-twists and leans into curves,
-and the head looks ahead.
+final facing is asked for (path corners are rounded). Stride length grows with speed and
+leg length as in human walking (``stride_length``), so cadence does too. Each foot lands
+where the pelvis will be early in its stance (``LAND_AHEAD_STEPS``), offset sideways. A
+planted foot's anchor never moves (zero sliding): it rolls over the heel after heel strike
+and over the ball before toe-off (harder where the trailing leg would not reach); swing
+feet follow the mocap cycle's ankle path (rise, progress and pitch over the swing,
+``SWING_*``). The hips height is chosen so that the leading stance knee follows the mocap
+stance knee curve (``STANCE_KNEE_DEG``: nearly straight at heel strike, loading flexion,
+extension in mid-stance) within the legs' reach; legs are solved by two-bone IK with
+forward knee poles. The pelvis sways over the stance foot and drops on the swing side,
+arms swing against the legs, the trunk counter-twists and leans into curves, and the head
+looks ahead.
 
 The ``STANCE_*`` and ``SWING_*`` tables are sampled from ``humanoid3d_walk.txt`` (pybullet
 wheel, zlib licence; ``pipeline.motion.mocap``); ``tests/motion/test_gait.py`` checks them
@@ -22,17 +23,21 @@ against the clip.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 from scipy.ndimage import gaussian_filter1d
 
 from pipeline.body.quaternion import quat_to_matrix, slerp, smoothstep
-from pipeline.motion.pose import (STAND_KNEE_RAD, STANCE_HALF_WIDTH_M, SIDES, X_AXIS, Y_AXIS, Z_AXIS, facing_of,
-                                  rig_for, yaw_of)
+from pipeline.motion.pose import (MAX_LEG_STRETCH, STAND_KNEE_RAD, STANCE_HALF_WIDTH_M, SIDES, X_AXIS, Y_AXIS,
+                                  Z_AXIS, facing_of, rig_for, yaw_of)
 from pipeline.motion.types import Motion, State
 
 #: Stride length (one foot's heel strike to its next) = gain x leg x Froude number ** exponent
-#: (Alexander's relative stride law; gain fitted to the mocap walk: 1.24 m at 0.98 m/s, leg 0.83 m).
-STRIDE_GAIN, STRIDE_EXPONENT = 2.55, 0.3
+#: (Alexander's relative stride law, hip-ankle leg). 1.34 legs at Froude 0.12; the mocap walker
+#: strides 1.49 legs there, longer than adults do at 1.3 m/s (~110 steps/min), and a long stride
+#: with straight knees at heel strike makes the pelvis bob more than the 4.5 cm per stride allowed.
+STRIDE_GAIN, STRIDE_EXPONENT = 2.06, 0.2
 GRAVITY = 9.81
 #: Swing duration as a fraction of the step period (the rest of a stride is stance): toe-off at 60%.
 SWING_FRACTION = 0.8
@@ -46,11 +51,11 @@ STANCE_PITCH_DEG = np.array([19.2, 9.9, 1.9, 0.7, 0.2, -0.3, -0.8, -1.8, -3.1, -
 #: Mocap swing, toe-off (0) .. heel strike (1) every 0.1: ankle rise above its flat height
 #: (fraction of leg length), progress from the old to the new footprint, foot pitch (degrees).
 SWING_PHASE = np.linspace(0.0, 1.0, 11)
-SWING_RISE = np.array([0.1238, 0.1849, 0.2291, 0.2452, 0.2309, 0.1851, 0.1203, 0.0633, 0.0321, 0.0301, 0.0278])
+SWING_RISE = np.array([0.1245, 0.1856, 0.2298, 0.2458, 0.2316, 0.1857, 0.121, 0.064, 0.0327, 0.0308, 0.0285])
 SWING_PROGRESS = np.array([0.0, 0.059, 0.145, 0.238, 0.337, 0.445, 0.567, 0.701, 0.831, 0.937, 1.0])
 SWING_PITCH_DEG = np.array([-40.6, -59.6, -78.0, -79.9, -68.0, -48.3, -29.4, -15.4, -0.4, 12.9, 19.2])
-#: The mocap stride over its leg length: the stride at which the swing tables play at full size.
-MOCAP_STRIDE_PER_LEG = 1.49
+#: Stride over leg length at which the swing tables play at full size (ours at the mocap's Froude 0.12).
+FULL_SWING_STRIDE_PER_LEG = 1.34
 #: A foot lands where the pelvis will be this many step periods later (mocap: the ankle passes
 #: under the pelvis a quarter stride after heel strike).
 LAND_AHEAD_STEPS = 0.5
@@ -58,8 +63,6 @@ LAND_AHEAD_STEPS = 0.5
 MAX_REACH_AHEAD_LEG = 0.36
 #: Stride phase over which the pelvis hands over from one stance leg to the next.
 HANDOVER_PHASE = 0.12
-#: Hip-ankle distance the pelvis may ask for, as a fraction of the leg (the knee never locks).
-WALK_LEG_STRETCH = 0.9995
 #: Corners of the grid path are rounded by a Gaussian of this width (seconds of walking).
 CORNER_SIGMA_S = 0.15
 #: The most a trailing foot's heel rises to keep the leg within reach, radians.
@@ -185,6 +188,34 @@ def _moved(a, b):
     return np.linalg.norm(a[:2] - b[:2]) > 0.015 or abs(wrap(a[2] - b[2])) > np.radians(4)
 
 
+@dataclass
+class FootPlan:
+    """One foot's footsteps over a walk, per frame (T frames).
+
+    Attributes
+    ----------
+    anchor : (T, 3) float
+        ``(x, y, yaw)``: the ankle's xy when the foot is flat (metres) and the foot's yaw.
+    pitch : (T,) float
+        Radians; > 0 toes up on the heel, < 0 heel up on the ball (``Rig.foot_world``).
+    lift : (T,) float
+        Extra height in swing, metres.
+    stance : (T,) bool
+        On the floor.
+    phase : (T,) float
+        Stride fraction since the foot's last heel strike; inf in swing and before the first.
+    final : (T,) bool
+        From the foot's last heel strike on (it will not lift again).
+    """
+
+    anchor: np.ndarray
+    pitch: np.ndarray
+    lift: np.ndarray
+    stance: np.ndarray
+    phase: np.ndarray
+    final: np.ndarray
+
+
 def _stance_pitch(phase):
     """Return the mocap stance foot pitch (radians) at stride ``phase`` since heel strike."""
     return np.radians(np.interp(phase, STANCE_PHASE, STANCE_PITCH_DEG))
@@ -208,10 +239,7 @@ def plan_feet(rig, start_feet, xy, yaw, speed_fraction, stop, fps, speed_mps):
 
     Returns
     -------
-    feet : dict
-        ``{side: (anchor (T', 3), pitch (T',), lift (T',), stance (T',) bool, phase (T',), final (T',)
-        bool)}``; phase is the stride fraction since the foot's last heel strike (inf before its
-        first), final is set from the foot's last heel strike on (it will not lift again).
+    feet : dict of str to FootPlan
     frames : int
         T' (the plan ends once both feet stand at the final pose).
     """
@@ -222,7 +250,8 @@ def plan_feet(rig, start_feet, xy, yaw, speed_fraction, stop, fps, speed_mps):
         fraction = max(float(speed_fraction[int(min(total - 1, max(0, frame)))]), MIN_CADENCE_SPEED_FRACTION)
         return float(step_period(fraction * speed_mps, leg)) * fps
 
-    plants = {side: [(np.asarray(start_feet[k], dtype=np.float64), -np.inf, None, None)] for k, side in enumerate(SIDES)}
+    plants = {side: [(np.asarray(start_feet[k], dtype=np.float64), -np.inf, None, None)]
+              for k, side in enumerate(SIDES)}
     finals = {side: foot_target(side, xy[-1], yaw[-1], 0.0) for side in SIDES}
 
     def target(side, land, period):
@@ -271,7 +300,8 @@ def plan_feet(rig, start_feet, xy, yaw, speed_fraction, stop, fps, speed_mps):
         anchor[:] = chain[0][0]
         for (previous, _, _, _), (current, land, lift, stride) in zip(chain[:-1], chain[1:]):
             # Short steps (starting, stopping, turning) play the mocap swing smaller.
-            scale = min(1.0, np.linalg.norm(current[:2] - previous[:2]) / (MOCAP_STRIDE_PER_LEG * leg))
+            # (square root: a slower walk still lifts the foot nearly as high).
+            scale = min(1.0, np.linalg.norm(current[:2] - previous[:2]) / (FULL_SWING_STRIDE_PER_LEG * leg)) ** 0.5
             scale = max(scale, 0.25)
             swing = (t >= lift) & (t < land)
             u = (t[swing] - lift) / (land - lift)
@@ -306,7 +336,7 @@ def plan_feet(rig, start_feet, xy, yaw, speed_fraction, stop, fps, speed_mps):
             lift_height = np.maximum(lift_height, 0.0)
         if len(chain) > 1:
             final[t >= chain[-1][1]] = True
-        feet[side] = (anchor, pitch, lift_height, stance, phase, final)
+        feet[side] = FootPlan(anchor, pitch, lift_height, stance, phase, final)
     return feet, frames
 
 
@@ -347,7 +377,7 @@ def walk(body, start: State, path, fps: float, rng: np.random.Generator, final_y
     plan, frames = plan_feet(rig, start_feet, xy, yaw, speed_fraction, stop, fps, speed)
     xy, yaw, speed_fraction = xy[:frames], yaw[:frames], speed_fraction[:frames]
     rotations, root = animate_body(rig, xy, yaw, speed_fraction, plan, fps, start)
-    end_feet = np.stack([plan[side][0][-1] for side in SIDES])
+    end_feet = np.stack([plan[side].anchor[-1] for side in SIDES])
     end = State(rotations[-1].astype(np.float32), root[-1].astype(np.float32), facing_of(yaw[-1]), end_feet)
     checks = [{"kind": "goal", "frame": frames - 1, "xy": path[-1].copy()}]
     return Motion(fps, root, rotations, end_state=end, checks=checks)
@@ -372,13 +402,13 @@ def stance_knee(phase, final):
     return walking + settle * (STAND_KNEE_RAD - walking)
 
 
-def hips_heights(rig, root_xy, hips_rotation, feet, phases, finals):
+def hips_heights(rig, root_xy, hips_rotation, feet, plan):
     """Return the hips height (T,) a walk asks for and the legs' reach limit (T,), metres.
 
     The leading stance leg (the one that struck last) sets the height so its knee follows
     :func:`stance_knee`; for ``HANDOVER_PHASE`` of a stride after each heel strike the height
     blends from the trailing leg's to the leading one's. Never higher than either leg reaches
-    at ``WALK_LEG_STRETCH``: that is the second value (the caller takes the lower).
+    at ``MAX_LEG_STRETCH``: that is the second value (the caller takes the lower).
 
     Parameters
     ----------
@@ -386,17 +416,13 @@ def hips_heights(rig, root_xy, hips_rotation, feet, phases, finals):
     hips_rotation : (T, 4) float
     feet : dict
         ``{side: (ankle (T, 3), foot_rotation, toe_rotation)}``.
-    phases : list of two (T,) float
-        Stride phase since each foot's last heel strike (inf before the first), left, right.
-    finals : list of two (T,) bool
-        From each foot's last heel strike on.
+    plan : dict of str to FootPlan
     """
-    phases = np.stack(phases, axis=1)
+    phases = np.stack([plan[side].phase for side in SIDES], axis=1)
     wanted = np.stack([rig.hips_z_reaching(side, root_xy, hips_rotation, feet[side][0],
-                                           rig.knee_reach(stance_knee(phases[:, k], finals[k])))
+                                           rig.knee_reach(stance_knee(phases[:, k], plan[side].final)))
                        for k, side in enumerate(SIDES)], axis=1)
-    cap = np.min([rig.hips_z_reaching(side, root_xy, hips_rotation, feet[side][0], WALK_LEG_STRETCH * rig.leg_length)
-                  for side in SIDES], axis=0)
+    cap = np.min([rig.max_hip_height(side, root_xy, hips_rotation, feet[side][0]) for side in SIDES], axis=0)
     lead = np.argmin(phases, axis=1)
     rows = np.arange(len(phases))
     handover = smoothstep(np.where(np.isfinite(phases[rows, lead]), phases[rows, lead], 10.0) / HANDOVER_PHASE)
@@ -411,12 +437,11 @@ def push_off(rig, side, foot_plan, root_xy, height, hips_rotation, iterations: i
 
     A trailing foot that the hips at ``height`` would over-stretch pushes off harder: its heel
     rises (pitch about the planted ball, up to ``MAX_PUSH_OFF_RAD``) until the ankle is within
-    ``WALK_LEG_STRETCH`` of the leg, so the pelvis need not drop for it.
+    ``MAX_LEG_STRETCH`` of the leg, so the pelvis need not drop for it.
 
     Parameters
     ----------
-    foot_plan : tuple
-        ``(anchor, pitch, lift, stance, ...)`` of the foot, from :func:`plan_feet`.
+    foot_plan : FootPlan
     root_xy : (T, 2) float
     height : (T,) float
         Hips height the gait asks for, metres.
@@ -427,18 +452,19 @@ def push_off(rig, side, foot_plan, root_xy, height, hips_rotation, iterations: i
     tuple
         ``(ankle (T, 3), foot_rotation (T, 3, 3), toe_rotation (T, 3, 3))`` as ``Rig.foot_world``.
     """
-    anchor, pitch, lift, stance = foot_plan[:4]
+    anchor, pitch, lift, stance = foot_plan.anchor, foot_plan.pitch, foot_plan.lift, foot_plan.stance
     offset = np.einsum("tij,j->ti", quat_to_matrix(hips_rotation) @ rig.body.bind_transforms[0, :3, :3].T,
                        rig.foot[side]["hip"])
     hip = np.column_stack([root_xy, height]) + offset
-    reach = WALK_LEG_STRETCH * rig.leg_length
+    reach = MAX_LEG_STRETCH * rig.leg_length
     ankle = rig.foot_world(side, anchor, pitch, lift)[0]
     short = stance & (pitch <= 0) & (np.linalg.norm(ankle - hip, axis=1) > reach)
     if short.any():
         low, high = pitch[short].copy(), np.full(short.sum(), -MAX_PUSH_OFF_RAD)
         for _ in range(iterations):
             middle = 0.5 * (low + high)
-            far = np.linalg.norm(rig.foot_world(side, anchor[short], middle, lift[short])[0] - hip[short], axis=1) > reach
+            ankle = rig.foot_world(side, anchor[short], middle, lift[short])[0]
+            far = np.linalg.norm(ankle - hip[short], axis=1) > reach
             low, high = np.where(far, middle, low), np.where(far, high, middle)
         pitch = pitch.copy()
         pitch[short] = np.minimum(pitch[short], high)
@@ -457,13 +483,13 @@ def animate_body(rig, xy, yaw, speed_fraction, plan, fps, start: State | None = 
         Body yaw, radians.
     speed_fraction : (T,) float
         0 standing .. 1 cruising; scales lean, arm swing and sway.
-    plan : dict
-        ``{side: (anchor, pitch, lift, stance, phase, final)}`` from :func:`plan_feet`.
+    plan : dict of str to FootPlan
+        From :func:`plan_feet`.
     start : State, optional
         Blended in over the first ``BLEND_IN_FRAMES`` frames (upper body and hips height).
     """
     frames = len(xy)
-    feet = {side: rig.foot_world(side, plan[side][0], plan[side][1], plan[side][2]) for side in SIDES}
+    feet = {side: rig.foot_world(side, plan[side].anchor, plan[side].pitch, plan[side].lift) for side in SIDES}
     forward = np.column_stack([facing_of(yaw), np.zeros(frames)])
     left_vector = np.column_stack([np.cos(yaw), np.sin(yaw)])
     ankle_left, ankle_right = feet["Left"][0], feet["Right"][0]
@@ -471,7 +497,7 @@ def animate_body(rig, xy, yaw, speed_fraction, plan, fps, start: State | None = 
     walking = gaussian_filter1d(speed_fraction, 0.1 * fps, mode="nearest")
 
     # Sway the pelvis over the stance foot.
-    weights = np.column_stack([plan[s][3] for s in SIDES]).astype(np.float64)
+    weights = np.column_stack([plan[s].stance for s in SIDES]).astype(np.float64)
     weights = gaussian_filter1d(weights, 0.06 * fps, axis=0, mode="nearest") + 1e-3
     support = (weights[:, :1] * ankle_left[:, :2] + weights[:, 1:] * ankle_right[:, :2]) / weights.sum(axis=1, keepdims=True)
     lateral = np.clip(np.sum((support - xy) * left_vector, axis=1), -0.12, 0.12)
@@ -482,10 +508,9 @@ def animate_body(rig, xy, yaw, speed_fraction, plan, fps, start: State | None = 
     twist = -0.16 * stride
     # The pelvis drops on the swing side (it tilts towards the stance foot it sways over).
     hips_rotation = rig.root_rotation(yaw + twist, pitch=0.05 * walking, roll=-1.5 * sway)
-    phases, finals = [plan[s][4] for s in SIDES], [plan[s][5] for s in SIDES]
-    wanted, _ = hips_heights(rig, root_xy, hips_rotation, feet, phases, finals)
+    wanted, _ = hips_heights(rig, root_xy, hips_rotation, feet, plan)
     feet = {side: push_off(rig, side, plan[side], root_xy, wanted, hips_rotation) for side in SIDES}
-    wanted, cap = hips_heights(rig, root_xy, hips_rotation, feet, phases, finals)
+    wanted, cap = hips_heights(rig, root_xy, hips_rotation, feet, plan)
     height = np.minimum(wanted, cap)
     root = np.column_stack([root_xy, height])
 

@@ -24,8 +24,9 @@ Z_AXIS = np.array([0.0, 0.0, 1.0])
 SIDES = ("Left", "Right")
 #: Ankle distance from the body's mid-line when standing, metres.
 STANCE_HALF_WIDTH_M = 0.11
-#: Fraction of full leg length the hip-ankle distance may reach in held poses (interactions).
-MAX_LEG_STRETCH = 0.975
+#: Fraction of full leg length the hip-ankle distance may reach: a knee at ~3.6 deg, never locked
+#: (0.975, a 25.7 deg knee, kept every leg bent; motion capture straightens to ~3.4 deg at heel strike).
+MAX_LEG_STRETCH = 0.9995
 #: Knee flexion of a relaxed stance: nearly straight, never locked (radians).
 STAND_KNEE_RAD = np.radians(4.0)
 

@@ -221,7 +221,7 @@ def sit_down(rig, scene, layout, feet_anchors, fps):
     u = np.arange(1, frames + 1) / frames
     move = smoothstep(u / 0.85)[:, None]
     xy = start_xy + move * (layout["seat_xy"] - start_xy)
-    stand_z = rig.hips_height - 0.012
+    stand_z = rig.standing_hips_z
     z = stand_z + (hips_z - stand_z) * smoothstep((u - 0.1) / 0.85)
     lean = 0.75 * np.sin(np.pi * np.clip(u / 0.9, 0, 1)) ** 1.5 - 0.05 * smoothstep(u)
     rotations, root = _seated_frames(rig, xy, np.full(frames, yaw), z, lean, feet, smoothstep((u - 0.3) / 0.6))

@@ -51,3 +51,88 @@ def test_walking_runs_and_strikes_on_the_tiled_clip(mocap):
 
 def _figures_args(clip):
     return clip.pelvis, clip.hips, clip.knees, clip.ankles, clip.fps
+
+
+def _straight_walk(body, speed):
+    from pipeline.motion.generators import standing_state
+    from pipeline.motion.locomotion import walk
+
+    start = standing_state(body, np.zeros(2), 0.0)
+    return walk(body, start, np.array([[0.0, -6.0]]), 30.0, np.random.default_rng(0), speed_mps=speed)
+
+
+def _legs(body, motion):
+    world = motion.world(body)
+    joints = [np.stack([world[:, body.joint_index(f"{side}{part}"), :3, 3] for side in ("Left", "Right")], axis=1)
+              for part in ("UpLeg", "Leg", "Foot")]
+    return (joints[0].mean(axis=1), *joints)
+
+
+@pytest.fixture(scope="module")
+def female():
+    from pipeline.body.model import build_body
+
+    return build_body(1.0, 2)
+
+
+@pytest.mark.parametrize("speed", [1.0, 1.3])
+def test_straight_walk_meets_the_issue_targets_against_mocap(body, female, mocap, speed):
+    """Issue 14's acceptance figures on a 6 m walk of both bodies: knees nearly straight at heel
+    strike, 60-80 deg in swing, pelvis within 4.5 cm per stride, knee curve within 10 deg RMS of the
+    mocap cycle; the feet stay planted (FS, FP)."""
+    from pipeline.metrics.physical import foot_penetration, foot_sliding, foot_thresholds
+
+    reference = gait_figures(*_figures_args(mocap["humanoid3d_walk.txt"]))["knee_cycle"]
+    for walker in (body, female):
+        motion = _straight_walk(walker, speed)
+        pelvis, hips, knees, ankles = _legs(walker, motion)
+        (start, end), = walking_runs(pelvis, motion.fps)
+        figures = gait_figures(pelvis[start:end], hips[start:end], knees[start:end], ankles[start:end],
+                               motion.fps, reference)
+        assert figures["strides"] >= 4
+        assert misses(figures) == [], figures
+        assert figures["knee_p2_deg"] > 2.0  # straight, never locked
+        markers = motion.markers(walker)
+        assert foot_sliding(markers, foot_thresholds(walker)) <= 1e-4
+        assert foot_penetration(markers, foot_thresholds(walker)) <= 0.005
+
+
+def test_cadence_and_stride_grow_with_speed(body):
+    """Stride length and cadence both rise with speed (not a fixed step period)."""
+    periods, strides = [], []
+    for speed in (0.9, 1.3):
+        motion = _straight_walk(body, speed)
+        pelvis, hips, knees, ankles = _legs(body, motion)
+        (start, end), = walking_runs(pelvis, motion.fps)
+        figures = gait_figures(pelvis[start:end], hips[start:end], knees[start:end], ankles[start:end], motion.fps)
+        periods.append(figures["period_s"])
+        strides.append(figures["stride_m"])
+    assert strides[1] > strides[0] + 0.08
+    assert periods[1] < periods[0] - 0.06
+
+
+def test_locomotion_tables_are_the_mocap_cycle(mocap):
+    """The stance/swing tables in locomotion.py are samples of humanoid3d_walk (left foot, one stride)."""
+    from pipeline.motion import locomotion as loco
+
+    clip = mocap["humanoid3d_walk.txt"]
+    strikes = heel_strikes(clip.ankles[:, 0], clip.pelvis, clip.fps)
+    a, b = strikes[0], strikes[1]
+    phase = (np.arange(a, b + 1) - a) / (b - a)
+    flexion = knee_flexion(clip.hips, clip.knees, clip.ankles)[a:b + 1, 0]
+    ankle = clip.ankles[a:b + 1, 0]
+    leg = float(np.linalg.norm(clip.hips[0, 0] - clip.knees[0, 0]) + np.linalg.norm(clip.knees[0, 0] - clip.ankles[0, 0]))
+    flat = np.median(ankle[(phase > 0.1) & (phase < 0.3), 2])
+    assert np.allclose(np.interp(loco.STANCE_PHASE, phase, flexion), loco.STANCE_KNEE_DEG, atol=0.15)
+    swing_phase = 0.6 + 0.4 * loco.SWING_PHASE
+    assert np.allclose(np.interp(swing_phase, phase, (ankle[:, 2] - flat) / leg), loco.SWING_RISE, atol=2e-4)
+    progress = (ankle[:, 0] - ankle[0, 0]) / (ankle[-1, 0] - ankle[0, 0])
+    at_lift = np.interp(0.6, phase, progress)
+    assert np.allclose((np.interp(swing_phase, phase, progress) - at_lift) / (1 - at_lift), loco.SWING_PROGRESS,
+                       atol=2e-3)
+    # Foot pitch: the ankle -> foot-box-centre direction, toes up +, relative to its flat stance.
+    foot = clip.feet[a:b + 1, 0] - ankle
+    pitch = np.degrees(np.arctan2(foot[:, 2], foot[:, 0]))
+    pitch -= np.median(pitch[(phase > 0.15) & (phase < 0.3)])
+    assert np.allclose(np.interp(loco.STANCE_PHASE, phase, pitch), loco.STANCE_PITCH_DEG, atol=0.15)
+    assert np.allclose(np.interp(swing_phase, phase, pitch), loco.SWING_PITCH_DEG, atol=0.15)
