@@ -3,6 +3,7 @@
     .venv/bin/python bench/interaction.py                 # 52 synthetic scenes: natural, rigid and full placement
     .venv/bin/python bench/interaction.py --scenes 13 --presets   # also every interaction in every preset
     .venv/bin/python bench/interaction.py --sheets        # write stages/interactions/<name>.png
+    .venv/bin/python bench/interaction.py --scenes 0 --sheets --only kiss,kick   # only those sheets
 
 Synthetic scenes (bench/scenarios/synthetic.py): per scene one library interaction (taking
 turns), A at the grid centre facing a random way, B 1.0-1.2 m in front; the hull of both
@@ -199,20 +200,28 @@ def preset_table(bodies) -> list:
     return rows
 
 
-def write_sheets(bodies, out_dir: Path) -> list:
-    """Write one contact sheet per interaction, the pair started next to living-room furniture."""
+def write_sheets(bodies, out_dir: Path, names=None) -> list:
+    """Write one contact sheet per interaction (and per variant: ``kiss_cheek.png``), the pair started
+    next to living-room furniture; ``names`` limits them to those interactions."""
     out_dir.mkdir(parents=True, exist_ok=True)
     grid = preset_grid("living_room")
     paths = []
     for index, spec in enumerate(LIBRARY):
-        clips, check, metrics = run_pair(spec.phrasings[0], grid, bodies, seed=200 + index)
-        frames = min(c.frames for c in clips)
-        interaction_frames = min(c.segments[-1].end - c.segments[-1].start for c in clips)
-        samples = np.linspace(frames - interaction_frames, frames - 1, 7).round().astype(int)
-        title = (f"{spec.name}: \"{spec.phrasings[0]}\"  HSP {metrics['HSP']:.3f}  HHP {metrics['HHP']:.4f}  "
-                 f"contact error {100 * metrics['contact_error_m']:.1f} cm  (grey: scene slices)")
-        motions = [Motion(30.0, c.root_translation[:frames], c.joint_rotations[:frames]) for c in clips]
-        paths.append(pair_sheet(motions, bodies, out_dir / f"{spec.name}.png", title, scene=grid, frames=samples))
+        if names and spec.name not in names:
+            continue
+        # The plain interaction from its first phrasing; each variant from the first phrasing naming it.
+        texts = [("", spec.phrasings[0])] + [
+            (variant, next(p for p in spec.phrasings if any(w in p for w in words))) for variant, words in spec.variants]
+        for variant, text in texts:
+            clips, check, metrics = run_pair(text, grid, bodies, seed=200 + index)
+            frames = min(c.frames for c in clips)
+            interaction_frames = min(c.segments[-1].end - c.segments[-1].start for c in clips)
+            samples = np.linspace(frames - interaction_frames, frames - 1, 7).round().astype(int)
+            title = (f"{spec.name}{' (' + variant + ')' if variant else ''}: \"{text}\"  HSP {metrics['HSP']:.3f}  "
+                     f"HHP {metrics['HHP']:.4f}  contact error {100 * metrics['contact_error_m']:.1f} cm  (grey: scene slices)")
+            motions = [Motion(30.0, c.root_translation[:frames], c.joint_rotations[:frames]) for c in clips]
+            name = f"{spec.name}_{variant}" if variant else spec.name
+            paths.append(pair_sheet(motions, bodies, out_dir / f"{name}.png", title, scene=grid, frames=samples))
     return paths
 
 
@@ -239,6 +248,7 @@ def main():
     parser.add_argument("--scenes", type=int, default=52)
     parser.add_argument("--presets", action="store_true", help="every interaction in every preset")
     parser.add_argument("--sheets", action="store_true", help="write stages/interactions/<name>.png")
+    parser.add_argument("--only", default="", help="comma-separated interactions for --sheets (default: all)")
     args = parser.parse_args()
     import torch
 
@@ -252,7 +262,8 @@ def main():
     report["machine"]["load_average_end"] = [round(v, 2) for v in os.getloadavg()]
     report["goals"] = goals(report)
     if args.sheets:
-        report["sheets"] = [str(p.relative_to(ROOT)) for p in write_sheets(bodies, ROOT / "stages" / "interactions")]
+        names = [n for n in args.only.split(",") if n]
+        report["sheets"] = [str(p.relative_to(ROOT)) for p in write_sheets(bodies, ROOT / "stages" / "interactions", names)]
     print(json.dumps(report, indent=1))
     return finish(report["goals"])
 

@@ -333,7 +333,8 @@ def _phone(p, aim, target):
     hold = window(p.t, 0.3, d - 0.4, 0.6)
     talk = np.sin(2 * np.pi * 0.6 * p.t)
     # The palm on the right ear, the phone between them.
-    p.reach("Right", p.on_head("Right", 0.02, 0.06, 0.07), hold, pole="down")
+    # The elbow in front and down, the forearm up to the ear.
+    p.reach("Right", p.on_head("Right", 0.03, 0.06, 0.1), hold, pole="front")
     p.reach("Left", p.shoulder_offset("Left", 0.26 + 0.04 * talk, 0.06, -0.36), 0.7 * window(p.t, 1.2, d - 1.0, 0.5))
     p.curves["head_roll"] += 0.12 * hold
     p.curves["head_yaw"] += 0.15 * talk * hold
@@ -347,7 +348,7 @@ def _drink(p, aim, target):
     sip = window(p.t, 1.1, 2.8, 0.6)
     # A cup held at the chest, raised to the lips, the head tipping back to drink.
     p.reach("Right", p.shoulder_offset("Right", 0.3, -0.04, -0.3), hold * (1 - sip), pole="down")
-    p.reach("Right", p.mouth(0.07, 0.03), sip, pole="down")
+    p.reach("Right", p.mouth(0.07, 0.03), sip, pole="front")
     p.curves["head_pitch"] -= 0.3 * window(p.t, 1.5, 2.5, 0.4)
     return 1.95
 
@@ -357,9 +358,9 @@ def _read(p, aim, target):
     hold = window(p.t, 0.3, d - 0.4, 0.6)
     page = window(p.t, 2.4, 3.2, 0.3)
     # A book held open in both hands; halfway the right hand turns a page.
-    p.reach("Left", p.shoulder_offset("Left", 0.3, -0.1, -0.32), hold, pole="down")
-    p.reach("Right", p.shoulder_offset("Right", 0.3, -0.1, -0.32), hold * (1 - page), pole="down")
-    p.reach("Right", p.shoulder_offset("Right", 0.32, -0.3, -0.27), page, pole="down")
+    p.reach("Left", p.shoulder_offset("Left", 0.34, -0.1, -0.27), hold, pole="down")
+    p.reach("Right", p.shoulder_offset("Right", 0.34, -0.1, -0.27), hold * (1 - page), pole="down")
+    p.reach("Right", p.shoulder_offset("Right", 0.36, -0.3, -0.22), page, pole="down")
     p.curves["head_pitch"] += 0.5 * hold
     p.curves["lean"] += 0.04 * hold
     return 0.5 * d

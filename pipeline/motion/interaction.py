@@ -273,7 +273,8 @@ def _pole(person, ctx, side, kind):
     out = sign * person.left
     offsets = {"down": -0.35 * Z_AXIS + 0.25 * out - 0.2 * person.forward,
                "out": -0.15 * Z_AXIS + 0.45 * out - 0.1 * person.forward,
-               "back": -0.3 * Z_AXIS + 0.1 * out - 0.4 * person.forward}
+               "back": -0.3 * Z_AXIS + 0.1 * out - 0.4 * person.forward,
+               "front": -0.3 * Z_AXIS + 0.1 * out + 0.35 * person.forward}
     return shoulder + offsets[kind]
 
 
