@@ -55,14 +55,29 @@ def skin(body, world, which="body"):
     (T, n, 3) float32
         World positions, metres.
     """
-    rest, indices, weights = _influences(body, which)
+    return skin_points(body, world, *_influences(body, which))
+
+
+def skin_points(body, world, rest, indices, weights):
+    """Return any rest points skinned to ``body``'s skeleton (garments, hair), (T, n, 3) float32.
+
+    Parameters
+    ----------
+    body : BodyModel
+    world : (T, J, 4, 4) float
+        World joint transforms, metres.
+    rest : (n, 3) float
+        Rest positions, metres.
+    indices, weights : (n, K) int, (n, K) float
+        Joint influences per point (weights sum to 1).
+    """
     transforms = skinning_transforms(body, world)
     frames, joints = transforms.shape[:2]
     dense = np.zeros((len(rest), joints), dtype=np.float32)
     np.add.at(dense, (np.arange(len(rest))[:, None], indices), weights)
     out = np.empty((frames, len(rest), 3), dtype=np.float32)
     block_frames = max(1, BLOCK_ENTRIES // (12 * max(len(rest), 1)))
-    rest = rest.T[:, :, None, None]  # (3, n, 1, 1)
+    rest = np.asarray(rest, dtype=np.float32).T[:, :, None, None]  # (3, n, 1, 1)
     for start in range(0, frames, block_frames):
         block = transforms[start:start + block_frames, :, :3, :]  # (B, J, 3, 4)
         count = len(block)

@@ -1,11 +1,14 @@
-"""``Character``: a named body plus its look (per-region colours from a seeded palette)."""
+"""``Character``: a named body plus its look: a seeded palette, hair style and the garments,
+hair and eyes generated from the body (``pipeline.cast.garments``)."""
 
 import dataclasses
 
 import numpy as np
 
-from pipeline.body.model import BodyModel, build_body
+from pipeline.body.model import BodyModel, build_body, frozen_array
 from pipeline.body.regions import REGION_NAMES
+from pipeline.cast.garments import HAIR_STYLE_ODDS, HAIR_STYLES, Surface, dress
+from pipeline.errors import CastError
 
 #: Skin tones (linear-ish sRGB in [0, 1]) from light to deep, sampled per character.
 SKIN_TONES = (
@@ -26,19 +29,48 @@ TROUSER_COLOURS = (
     (0.55, 0.52, 0.46), (0.10, 0.10, 0.10),
 )
 SHOE_COLOURS = ((0.08, 0.08, 0.08), (0.35, 0.20, 0.10), (0.90, 0.90, 0.90), (0.50, 0.12, 0.10))
+IRIS_COLOURS = ((0.16, 0.08, 0.03), (0.28, 0.16, 0.06), (0.12, 0.25, 0.42), (0.20, 0.30, 0.15), (0.35, 0.26, 0.12))
+#: Colour names of a look: the body regions, then the eyes and brows.
+LOOK_COLOURS = REGION_NAMES + ("iris", "brows")
+#: UsdPreviewSurface roughness per look surface (matte cotton, denim, leather shoes, glossy hair).
+ROUGHNESS = {"hair": 0.42, "brows": 0.6, "skin": 0.5, "shirt": 0.85, "trousers": 0.9, "shoes": 0.35,
+             "sclera": 0.25, "iris": 0.3, "pupil": 0.2}
 
 
 def sample_palette(seed: int) -> dict:
     """Return {region: (r, g, b)} colours in [0, 1] for ``REGION_NAMES``, drawn from ``seed``."""
     rng = np.random.default_rng([int(seed), 7])
     pick = lambda colours: tuple(float(c) for c in colours[rng.integers(len(colours))])  # noqa: E731
-    return {
+    palette = {
         "hair": pick(HAIR_COLOURS),
         "skin": pick(SKIN_TONES),
         "shirt": pick(SHIRT_COLOURS),
         "trousers": pick(TROUSER_COLOURS),
         "shoes": pick(SHOE_COLOURS),
+        "iris": pick(IRIS_COLOURS),
     }
+    # Subtle variation around the drawn tone, so two characters of one tone still differ.
+    palette["skin"] = tuple(float(np.clip(c * f, 0.0, 1.0)) for c, f in
+                            zip(palette["skin"], 1.0 + rng.uniform(-0.04, 0.04, 3)))
+    palette["brows"] = tuple(0.55 * c for c in palette["hair"])
+    return palette
+
+
+def sample_hair_style(seed: int, gender: float) -> str:
+    """Return a hair style (one of ``HAIR_STYLES``) drawn from ``seed``, with odds by gender."""
+    rng = np.random.default_rng([int(seed), 11])
+    odds = (1 - gender) * np.array(HAIR_STYLE_ODDS[0.0]) + gender * np.array(HAIR_STYLE_ODDS[1.0])
+    return HAIR_STYLES[int(rng.choice(len(HAIR_STYLES), p=odds / odds.sum()))]
+
+
+def surfaces(palette: dict) -> dict:
+    """Return the look's ``Surface`` per name (hair, brows, eyes, clothes) from a palette."""
+    named = {name: Surface(name.capitalize(), palette[name], ROUGHNESS[name])
+             for name in ("hair", "brows", "shirt", "trousers", "shoes")}
+    named["iris"] = Surface("Iris", palette["iris"], ROUGHNESS["iris"], clearcoat=1.0)
+    named["sclera"] = Surface("Sclera", (0.82, 0.80, 0.76), ROUGHNESS["sclera"], clearcoat=1.0)
+    named["pupil"] = Surface("Pupil", (0.02, 0.02, 0.02), ROUGHNESS["pupil"], clearcoat=1.0)
+    return named
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -53,8 +85,13 @@ class Character:
         0 male .. 1 female.
     seed : int
     body : BodyModel
+        Its ``face_regions`` paint the skin under the hair cap in the hair colour.
     palette : dict[str, tuple[float, float, float]]
-        Colour per region of ``REGION_NAMES``.
+        Colour per name of ``LOOK_COLOURS``.
+    hair_style : str
+        One of ``HAIR_STYLES``.
+    garments : tuple of Garment
+        Hair, brows, eyes, top, bottom and shoes, skinned with the body.
     """
 
     name: str
@@ -62,17 +99,31 @@ class Character:
     seed: int
     body: BodyModel
     palette: dict
+    hair_style: str
+    garments: tuple
+
+    def region_surface(self, region: str) -> Surface:
+        """Return the look of a body region (one of ``REGION_NAMES``)."""
+        return Surface(region.capitalize(), self.palette[region], ROUGHNESS[region])
 
     @classmethod
     def create(cls, name: str, gender: float, seed: int, params: dict | None = None) -> "Character":
-        """Return a character whose body and palette are drawn from ``seed``.
+        """Return a character whose body, palette and hair style are drawn from ``seed``.
 
-        ``params`` may override body parameters (see ``build_body``) and colours
-        (keys ``colour_<region>`` with an (r, g, b) value in [0, 1]).
+        ``params`` may override body parameters (see ``build_body``), colours (keys
+        ``colour_<name>`` for a name of ``LOOK_COLOURS``, an (r, g, b) value in [0, 1]) and the
+        hair style (``hair_style``, one of ``HAIR_STYLES``).
         """
         params = dict(params or {})
         palette = sample_palette(seed)
-        for region in REGION_NAMES:
-            if f"colour_{region}" in params:
-                palette[region] = tuple(float(c) for c in params.pop(f"colour_{region}"))
-        return cls(name=name, gender=float(gender), seed=int(seed), body=build_body(gender, seed, params), palette=palette)
+        for colour in LOOK_COLOURS:
+            if f"colour_{colour}" in params:
+                palette[colour] = tuple(float(c) for c in params.pop(f"colour_{colour}"))
+        style = params.pop("hair_style", None) or sample_hair_style(seed, gender)
+        if style not in HAIR_STYLES:
+            raise CastError(f"hair style {style!r} is not one of {', '.join(HAIR_STYLES)}", where=name)
+        body = build_body(gender, seed, params)
+        garments, regions = dress(body, surfaces(palette), style)
+        body = dataclasses.replace(body, face_regions=frozen_array(regions, np.int8))
+        return cls(name=name, gender=float(gender), seed=int(seed), body=body, palette=palette,
+                   hair_style=style, garments=garments)

@@ -2,7 +2,9 @@
 
 Characters and genders come from the orders layer; body parameters a user authored on
 ``/Shot/Cast/<Char>`` (CrafterCharacterAPI: height, weight, muscle, age) in the shot's
-root layer override the seeded defaults.
+root layer override the seeded defaults, and so do look attributes authored there:
+``token crafter:hairStyle`` (one of ``HAIR_STYLES``) and ``color3f crafter:color:<name>``
+(linear RGB in [0, 1]; names: hair, skin, shirt, trousers, shoes, iris, brows).
 """
 from __future__ import annotations
 
@@ -10,6 +12,8 @@ from pathlib import Path
 
 from pxr import Sdf
 
+from pipeline.cast.character import LOOK_COLOURS
+from pipeline.cast.garments import HAIR_STYLES
 from pipeline.errors import CastError
 from pipeline.graph import BuildContext, Module, Output
 from pipeline.shot import Shot
@@ -37,9 +41,35 @@ def user_body_parameters(shot: Shot) -> dict[str, dict[str, float]]:
     return found
 
 
+def user_look_parameters(shot: Shot) -> dict[str, dict]:
+    """Return ``{character: {"hair_style": str, "colour_<name>": [r, g, b]}}`` authored in the
+    shot's root layer on ``/Shot/Cast/<Char>``."""
+    cast = shot.layer.GetPrimAtPath("/Shot/Cast")
+    found: dict[str, dict] = {}
+    for character in (cast.nameChildren if cast else []):
+        where = f"{shot.path}:{character.path}"
+        values = {}
+        style = character.attributes.get("crafter:hairStyle")
+        if style is not None and style.default is not None:
+            if str(style.default) not in HAIR_STYLES:
+                raise CastError(f"crafter:hairStyle is {style.default!r}; use one of {', '.join(HAIR_STYLES)}", where)
+            values["hair_style"] = str(style.default)
+        for name in LOOK_COLOURS:
+            colour = character.attributes.get(f"crafter:color:{name}")
+            if colour is not None and colour.default is not None:
+                rgb = [float(c) for c in colour.default]
+                if len(rgb) != 3 or not all(0.0 <= c <= 1.0 for c in rgb):
+                    raise CastError(f"crafter:color:{name} is {rgb}; colours are linear RGB in [0, 1]", where)
+                values[f"colour_{name}"] = rgb
+        if values:
+            found[character.name] = values
+    return found
+
+
 def cast_params(shot: Shot) -> dict:
     """Return the shot parameters the cast depends on."""
-    return {"body_parameters": user_body_parameters(shot), "fps": shot.params.fps}
+    return {"body_parameters": user_body_parameters(shot), "look_parameters": user_look_parameters(shot),
+            "fps": shot.params.fps}
 
 
 def build_cast(context: BuildContext) -> Output:
@@ -49,11 +79,14 @@ def build_cast(context: BuildContext) -> Output:
     stage = context.input_stage("orders")
     orders = stage.GetPrimAtPath("/Shot/Orders")
     cast = {prim.GetName(): prim.GetAttribute("crafter:gender").Get() for prim in orders.GetChildren()}
-    unknown = sorted(set(context.params["body_parameters"]) - set(cast))
+    authored = {name: {**context.params["body_parameters"].get(name, {}),
+                       **context.params["look_parameters"].get(name, {})}
+                for name in set(context.params["body_parameters"]) | set(context.params["look_parameters"])}
+    unknown = sorted(set(authored) - set(cast))
     if unknown:
-        raise CastError(f"body parameters are authored for {', '.join(unknown)}, who are not in the orders "
-                        f"({', '.join(cast)}); fix the names or the plot", str(context.shot.path))
-    built = build_cast_layer(cast, context.shot.params.seed, context.params["body_parameters"])
+        raise CastError(f"body or look parameters are authored for {', '.join(unknown)}, who are not in the "
+                        f"orders ({', '.join(cast)}); fix the names or the plot", str(context.shot.path))
+    built = build_cast_layer(cast, context.shot.params.seed, authored)
     return split_characters(built, context.layers_dir, context.shot.params.fps)
 
 
@@ -92,5 +125,5 @@ def split_characters(built: Sdf.Layer, layers_dir: Path, fps: float) -> Output:
     return Output(layer=layer, assets=assets)
 
 
-CAST = Module(name="cast", version="4", layer="cast.usda", strength=30, inputs=("orders",),
+CAST = Module(name="cast", version="5", layer="cast.usda", strength=30, inputs=("orders",),
               params=cast_params, build=build_cast)

@@ -20,6 +20,7 @@ from typing import Callable
 import numpy as np
 from pxr import Usd, UsdGeom, UsdShade, UsdSkel
 
+from pipeline.body.normals import vertex_normals as smooth_normals
 from pipeline.errors import RenderError
 from pipeline.render.lights import light_emitters, world_matrix
 from pipeline.render.materials import preview_surface_look, surface_shader
@@ -81,24 +82,6 @@ def fan_triangulate(face_vertex_counts: np.ndarray) -> tuple[np.ndarray, np.ndar
     within = np.arange(per_face.sum()) - np.repeat(np.cumsum(per_face) - per_face, per_face)
     triangles = np.stack([first, first + within + 1, first + within + 2], axis=1)
     return triangles, face_of_triangle
-
-
-def smooth_normals(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
-    """Return area-weighted unit vertex normals, (n, 3) float32, of a triangle mesh.
-
-    Parameters
-    ----------
-    points : (n, 3) float
-    triangles : (t, 3) int
-        Indices into ``points``.
-    """
-    a, b, c = (points[triangles[:, i]] for i in range(3))
-    face_normals = np.cross(b - a, c - a)
-    corners = triangles.ravel()
-    normals = np.stack([np.bincount(corners, np.repeat(face_normals[:, k], 3), len(points))
-                        for k in range(3)], axis=1)
-    length = np.linalg.norm(normals, axis=1, keepdims=True)
-    return (normals / np.where(length > 0, length, 1.0)).astype(np.float32)
 
 
 def _to_world(points: np.ndarray, matrix: np.ndarray) -> np.ndarray:

@@ -5,7 +5,10 @@ Layout under ``/Shot/Cast/<Char>`` (a ``SkelRoot`` with ``CrafterCharacterAPI``)
 defaults, bound as ``skel:animationSource``), ``Body`` (skinned Mesh with one
 GeomSubset and UsdPreviewSurface material per clothing region), ``Markers``
 (skinned guide Points, the 67 SSM2 markers, names in ``crafter:markerNames``),
-``Proxy`` (skinned guide Mesh, the 369-vertex collision proxy) and ``Looks``.
+``Proxy`` (skinned guide Mesh, the 369-vertex collision proxy), one skinned Mesh per garment of
+the character's look (``Hair``, ``Brows``, ``Eyes``, ``Top``, ``Bottom``, ``Shoes``; a GeomSubset
+per surface when it has several) and ``Looks``. The readers below read the body, markers and
+proxy only: garments are looks, never the body the modules animate.
 
 Matrices: our arrays are column-vector (``M @ p``); USD's are row-vector, so
 they are transposed on the way in and out. Quaternions: ours are (w, x, y, z),
@@ -22,7 +25,6 @@ from pipeline.errors import CastError
 
 CAST_PATH = "/Shot/Cast"
 MARKER_WIDTH_M = 0.02
-_ROUGHNESS = {"hair": 0.45, "skin": 0.55, "shirt": 0.8, "trousers": 0.85, "shoes": 0.4}
 
 
 def _matrices(transforms):
@@ -60,13 +62,16 @@ def _mesh(stage, path, points, faces):
     return mesh
 
 
-def _material(stage, path, colour, roughness):
+def _material(stage, path, colour, roughness, clearcoat=0.0):
     material = UsdShade.Material.Define(stage, path)
     shader = UsdShade.Shader.Define(stage, f"{path}/PreviewSurface")
     shader.CreateIdAttr("UsdPreviewSurface")
     shader.CreateInput("diffuseColor", Sdf.ValueTypeNames.Color3f).Set(Gf.Vec3f(*colour))
     shader.CreateInput("roughness", Sdf.ValueTypeNames.Float).Set(float(roughness))
     shader.CreateInput("metallic", Sdf.ValueTypeNames.Float).Set(0.0)
+    if clearcoat:
+        shader.CreateInput("clearcoat", Sdf.ValueTypeNames.Float).Set(float(clearcoat))
+        shader.CreateInput("clearcoatRoughness", Sdf.ValueTypeNames.Float).Set(0.05)
     material.CreateSurfaceOutput().ConnectToSource(shader.ConnectableAPI(), "surface")
     return material
 
@@ -102,6 +107,7 @@ def write_character(layer_or_stage, character, prim_path=None):
     prim.CreateAttribute("crafter:seed", Sdf.ValueTypeNames.Int).Set(int(character.seed))
     for key in ("height", "weight", "muscle", "age"):
         prim.CreateAttribute(f"crafter:{key}", Sdf.ValueTypeNames.Float).Set(float(body.phenotype[key]))
+    prim.CreateAttribute("crafter:hairStyle", Sdf.ValueTypeNames.Token).Set(character.hair_style)
 
     skeleton_path = f"{root_path}/Skel"
     skeleton = UsdSkel.Skeleton.Define(stage, skeleton_path)
@@ -119,7 +125,8 @@ def write_character(layer_or_stage, character, prim_path=None):
     looks = {}
     for region, name in enumerate(REGION_NAMES):
         if np.any(body.face_regions == region):
-            looks[region] = _material(stage, f"{root_path}/Looks/{name.capitalize()}", character.palette[name], _ROUGHNESS[name])
+            surface = character.region_surface(name)
+            looks[region] = _material(stage, f"{root_path}/Looks/{surface.name}", surface.colour, surface.roughness)
 
     mesh = _mesh(stage, f"{root_path}/Body", body.rest_vertices, body.faces)
     _bind_skinning(mesh.GetPrim(), skeleton_path, body.skin_indices, body.skin_weights)
@@ -141,7 +148,27 @@ def write_character(layer_or_stage, character, prim_path=None):
     proxy = _mesh(stage, f"{root_path}/Proxy", body.proxy_vertices, body.proxy_faces)
     proxy.CreatePurposeAttr().Set(UsdGeom.Tokens.guide)
     _bind_skinning(proxy.GetPrim(), skeleton_path, body.proxy_skin_indices, body.proxy_skin_weights)
+    for garment in character.garments:
+        _write_garment(stage, root_path, skeleton_path, garment)
     return root_path
+
+
+def _write_garment(stage, root_path, skeleton_path, garment):
+    """Author one garment as a skinned Mesh bound to its ``Looks`` (one subset per surface)."""
+    mesh = _mesh(stage, f"{root_path}/{garment.name}", garment.points, garment.faces)
+    # Open shells: their inside shows at hems and hairlines.
+    mesh.CreateDoubleSidedAttr().Set(True)
+    _bind_skinning(mesh.GetPrim(), skeleton_path, garment.skin_indices, garment.skin_weights)
+    binding = UsdShade.MaterialBindingAPI.Apply(mesh.GetPrim())
+    materials = [(_material(stage, f"{root_path}/Looks/{surface.name}", surface.colour, surface.roughness,
+                            surface.clearcoat), surface, faces) for surface, faces in garment.parts]
+    if len(materials) == 1:
+        binding.Bind(materials[0][0])
+        return
+    for material, surface, faces in materials:
+        subset = binding.CreateMaterialBindSubset(surface.name, Vt.IntArray.FromNumpy(np.ascontiguousarray(faces, dtype=np.int32)))
+        UsdShade.MaterialBindingAPI.Apply(subset.GetPrim()).Bind(material)
+    binding.SetMaterialBindSubsetsFamilyType(UsdGeom.Tokens.partition)
 
 
 def write_animation(layer, prim_path, joints, local_rotations, root_translation, times, rest_translations, define=False):
