@@ -535,10 +535,12 @@ def _joined(parts, task, generator) -> Motion:
 def interaction(tasks, states, frames, scene, bodies, rng, aware: bool = True):
     """Return both partners' clips of one shared ``interact`` order.
 
-    B (the second task) walks to 1.0-1.2 m in front of A and turns to face A; the library
-    interaction nearest to the text is choreographed for the pair, placed and refined
-    against the scene (``aware``), and both step into their places. Whoever is early lingers,
-    so both interaction clips start on the same shot frame.
+    A (the first task) is the actor (the module puts the order with role ``actor`` first);
+    B walks to 1.0-1.2 m in front of A and turns to face A; the library interaction the
+    orders' ``action`` names (else the one nearest to the text) is choreographed for the
+    pair, placed and refined against the scene (``aware``), and both step into their places.
+    Whoever is early lingers, A where it is and B near its goal (it walks first), so both
+    interaction clips start on the same shot frame.
 
     Parameters
     ----------
@@ -587,8 +589,8 @@ def interaction(tasks, states, frames, scene, bodies, rng, aware: bool = True):
     step_frames = max(s.frames for s in steps)
     lead_in = [
         [linger(bodies[0], states[0], arrive - frames[0] + step_frames - steps[0].frames, fps, rng), steps[0]],
-        [linger(bodies[1], states[1], arrive - frames[1] - approach.frames, fps, rng), approach,
-         linger(bodies[1], approach.end_state, step_frames - steps[1].frames, fps, rng), steps[1]],
+        [approach, linger(bodies[1], approach.end_state,
+                          arrive - frames[1] - approach.frames + step_frames - steps[1].frames, fps, rng), steps[1]],
     ]
     clips = ([], [])
     for k in range(2):
