@@ -98,7 +98,7 @@ LIBRARY = (
     InteractionSpec("hand_over", ("one hands the other something", "one gives the other an object",
                                   "one passes something to the other", "one hands the other a cup",
                                   "one hands over the keys"),
-                    0.75, "face", 3.5),
+                    0.68, "face", 3.5),
     InteractionSpec("help_up", ("one helps the other up", "one pulls the other to their feet",
                                 "one helps the other stand up", "one gives the other a hand up",
                                 "one helps the other to their feet"), 0.6, "face", 4.5),
