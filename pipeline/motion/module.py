@@ -336,7 +336,7 @@ class MotionBuild:
     character; ``checks``: what each character's clips promise (goals reached, seats
     taken, orders left unplayed) for the metrics; ``end_frame``: the last frame of the
     longest timeline; ``hidden``: the frame from which a character who left is out of
-    sight (its first ``leave`` order's end; it holds at the door after it).
+    sight (its first ``leave`` order's last frame, at the door; it holds there after it).
     """
 
     layers: dict
@@ -389,7 +389,7 @@ def build_motion(orders: dict, bodies: dict, scene, fps: float,
         order_frames[name] = frames
         checks[name] = motion.checks
         end_frame = max(end_frame, motion.frames - 1)
-        leaves = [end for (order, _), (_, end) in zip(orders[name], frames) if order.kind == "leave"]
+        leaves = [end - 1 for (order, _), (_, end) in zip(orders[name], frames) if order.kind == "leave"]
         if leaves:
             hidden[name] = leaves[0]
     return MotionBuild(layers, assets, order_frames, checks, end_frame, hidden)
@@ -406,14 +406,17 @@ def _orders_with_targets(stage, scene) -> dict:
             for name, rows in document["characters"].items()}
 
 
-def _order_frames_layer(order_frames: dict, checks: dict, hidden: dict | None = None) -> Sdf.Layer:
+def _order_frames_layer(order_frames: dict, checks: dict, hidden: dict | None = None,
+                        fps: float = 30.0) -> Sdf.Layer:
     """Return the layer with every order's startFrame/endFrame (inclusive), each character's
     motion checks (JSON lines in ``crafter:motionChecks``) for the metrics, on interact
     orders the library interaction matched (``crafter:interaction``) with its similarity
-    (``crafter:similarity``), and ``visibility`` invisible from the frame a character left."""
+    (``crafter:similarity``), and ``visibility`` invisible from the frame a character left
+    (time samples at ``fps``, the shot's rate)."""
     layer = Sdf.Layer.CreateAnonymous(".usda")
     layer.pseudoRoot.SetInfo("metersPerUnit", 1.0)
     layer.pseudoRoot.SetInfo("upAxis", "Z")
+    layer.timeCodesPerSecond = layer.framesPerSecond = fps
     for name, frame in (hidden or {}).items():
         spec = Sdf.CreatePrimInLayer(layer, f"{CAST_PATH}/{name}")
         visibility = Sdf.AttributeSpec(spec, "visibility", Sdf.ValueTypeNames.Token)
@@ -454,7 +457,8 @@ def build_motion_module(context: BuildContext) -> Output:
         for check in character_checks:
             if check["kind"] == "unplayed":
                 print(f"warning: {unplayed_line(check)}", file=sys.stderr, flush=True)
-    return Output(layer=_order_frames_layer(built.order_frames, built.checks, built.hidden), sublayers=built.layers,
+    return Output(layer=_order_frames_layer(built.order_frames, built.checks, built.hidden, params["fps"]),
+                  sublayers=built.layers,
                   assets=built.assets, end_frame=built.end_frame)
 
 
