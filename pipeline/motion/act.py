@@ -42,6 +42,11 @@ EYES_BELOW_TOP_M = 0.11
 #: A kneel: how far the right foot steps back (metres), and how high the knee's skin rests above the floor.
 KNEEL_STEP_M = 0.55
 KNEE_CLEARANCE_M = 0.008
+#: Desk tops (metres) one writes or types at sitting and standing; standing, one first steps to
+#: this far (pelvis to the desk's edge, metres) facing it.
+DESK_TOP_SEATED_M = (0.35, 1.0)
+DESK_TOP_STANDING_M = (0.6, 1.2)
+DESK_STAND_M = 0.38
 #: Palm centre height when a hand reaches the floor, metres (the fingertips, pointing down, just touch it).
 FLOOR_PALM_M = 0.13
 #: A jump's time in the air, seconds (0.35 s: about 15 cm up).
@@ -372,17 +377,46 @@ def _desk(p, target):
     A desk is the target object when its top is at desk height (sitting: any height from the
     seat up to the chest) and its box is within reach of the hips.
     """
-    if target is None:
+    if not _desk_height(target, p.seated):
         return None
     low, high = np.asarray(target.bounds[0], dtype=np.float64), np.asarray(target.bounds[1], dtype=np.float64)
     top = float(high[2])
-    lowest, highest = (0.35, 1.0) if p.seated else (0.6, 1.2)
     along = np.linspace(0.0, 1.0, 51)
     inside = np.flatnonzero(np.all((p.xy + along[:, None] * p.forward[:2] >= low[:2] - 0.05)
                                    & (p.xy + along[:, None] * p.forward[:2] <= high[:2] + 0.05), axis=1))
-    if not len(inside) or not lowest <= top <= highest:
+    if not len(inside):
         return None
     return top, float(along[inside[0]])
+
+
+def _desk_height(target, seated: bool) -> bool:
+    """Return whether ``target``'s top is at desk height for someone sitting or standing."""
+    if target is None:
+        return False
+    lowest, highest = DESK_TOP_SEATED_M if seated else DESK_TOP_STANDING_M
+    return lowest <= float(target.bounds[1][2]) <= highest
+
+
+def _step_to_desk(task, start, scene, body, rng):
+    """Return the few steps (a Motion) to stand ``DESK_STAND_M`` from the target desk's edge facing it, or None.
+
+    None when there is no need (already that close and facing it) or no walkable spot there.
+    """
+    low, high = (np.asarray(b[:2], dtype=np.float64) for b in task.target.bounds)
+    nearest = np.clip(start.xy, low, high)
+    toward = nearest - start.xy
+    distance = float(np.linalg.norm(toward))
+    if distance < 1e-6:
+        return None
+    toward /= distance
+    spot = nearest - DESK_STAND_M * toward
+    facing = float(np.asarray(start.facing) @ toward)
+    if abs(distance - DESK_STAND_M) < 0.08 and facing > np.cos(0.3) or not scene.walkable.is_walkable(spot[None])[0]:
+        return None
+    steps = walk(body, start, grid_path(scene, start.xy, spot, task.where), task.fps, rng,
+                 final_yaw=float(yaw_of(toward)), speed_mps=0.8)
+    steps.checks = []
+    return steps
 
 
 def _desk_hands(p, desk, tap):
@@ -730,8 +764,8 @@ ACTIONS = {
     "phone": Action("a phone held to the ear, talking", 4.5, _phone, seated=True),
     "drink": Action("a cup raised to the lips and lowered", 4.0, _drink, seated=True),
     "read": Action("a book held in both hands, head down, a page turned", 4.5, _read, seated=True),
-    "write": Action("writing: at a desk hands on it, standing on a notepad", 4.5, _write, seated=True),
-    "type": Action("typing: at a desk hands on it, standing on a tablet", 4.5, _type, seated=True),
+    "write": Action("writing: at a desk (stepping up to it) hands on it, else on a notepad", 4.5, _write, seated=True),
+    "type": Action("typing: at a desk (stepping up to it) hands on it, else on a tablet", 4.5, _type, seated=True),
     "stretch": Action("arms up overhead on the toes, then out to the sides", 4.5, _stretch, seated=True),
     "crouch": Action("hips down into a squat, hands on the knees, and up again", 4.0, _crouch),
     "pick_up": Action("squat, the right hand to the floor, up carrying it", 4.0, _pick_up),
@@ -821,6 +855,11 @@ def _in_place(task, start, scene, body, rng):
     action = ACTIONS[task.order.action]
     aim = _aim(task, scene)
     parts = []
+    if task.order.action in ("write", "type") and start.seated is None and _desk_height(task.target, False):
+        steps = _step_to_desk(task, start, scene, body, rng)
+        if steps is not None:
+            parts.append(steps)
+            start = steps.end_state
     if aim is not None and start.seated is None:
         turn = float(wrap(yaw_of(aim[:2] - start.xy) - yaw_of(start.facing)))
         if abs(turn) > TURN_FIRST_RAD:

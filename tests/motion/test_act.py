@@ -243,3 +243,19 @@ def test_seated_variants_move_only_the_upper_body(action, body, living):
 def test_standing_only_actions_refuse_a_seated_start(body, living):
     with pytest.raises(MotionError, match="add a stand order first"):
         play(body, living, "jump", start=seated_on_sofa(body, living))
+
+
+def test_type_at_a_desk_steps_up_and_puts_the_hands_on_it(body, grids):
+    bedroom = grids("bedroom")
+    desk = bedroom.object("Desk")
+    start = standing_state(body, bedroom.walkable.nearest_walkable(np.zeros((1, 2)))[0], 0.0)
+    motion = play(body, bedroom, "type", start=start, target=desk)
+    world, markers, _ = posed(body, motion)
+    key = motion.checks[-1]["frame"]
+    top = desk.bounds[1, 2]
+    for side in ("Left", "Right"):
+        assert 0.0 < palm_points(body, world, side)[key, 2] - top < 0.07
+    gap = np.maximum(0, np.maximum(desk.bounds[0, :2] - motion.root_translation[key, :2],
+                                   motion.root_translation[key, :2] - desk.bounds[1, :2]))
+    assert np.linalg.norm(gap) < 0.45
+    assert foot_sliding(markers, foot_thresholds(body)) <= FS_MAX
