@@ -1,13 +1,16 @@
-"""Time of `crafter-stage export` per format on the demo shot, and each export's round trip.
+"""Time of `crafter-stage export` per format on a ~30 s two-character shot, and each round trip.
 
     .venv/bin/python bench/exchange.py            # JSON on stdout
 
-Builds the demo shot (the paper's plot, two characters, ~29 s at 30 fps) in a temporary
-folder, exports the whole cast to FBX, GLB, BVH and USDZ, and re-imports each export with
-its third-party readers (:mod:`pipeline.exchange.verify`): the largest joint error over
-every 10th frame, in millimetres. The acceptance bounds are 60 s per export and 1 mm.
+Builds a living-room shot whose plot keeps Jack and Amy busy for at least 30 s (40 s
+with the motion of December 2026; ``shot_s`` says) in a temporary folder, exports the whole cast to FBX, GLB, BVH and
+USDZ (FBX, GLB and USDZ also ``--with-scene``: the room and the cameras), and re-imports
+each export with its third-party readers (:mod:`pipeline.exchange.verify`): the largest
+joint error over every 10th frame, in millimetres. The acceptance bounds are 60 s per
+export and 1 mm. The machine's load average is reported beside the times.
 """
 import json
+import os
 import sys
 import tempfile
 import time
@@ -19,8 +22,10 @@ from pipeline.cli import main as crafter_stage  # noqa: E402
 from pipeline.exchange.export import FORMATS, export_shot  # noqa: E402
 from pipeline.exchange.verify import roundtrip  # noqa: E402
 
-#: The demo shot of the Makefile.
-PLOT = "Jack sits on the sofa. Amy walks in from the door and they hug."
+#: Both characters busy for at least 30 s, ending in a handshake.
+PLOT = ("Jack walks to the bookcase. Jack sits on the sofa. Amy walks to the window. Amy walks to the armchair. "
+        "Amy sits on the armchair. Amy stands up. Amy walks to the bookcase. Amy walks to the window. "
+        "Jack stands up. Jack walks to the window. Jack walks to the bookcase. Jack and Amy shake hands.")
 
 
 def main() -> None:
@@ -30,19 +35,26 @@ def main() -> None:
                               "--cast", "Jack:male,Amy:female"]) == 0
         assert crafter_stage(["build", str(shot)]) == 0
         rows = {}
-        for format in FORMATS:
+        runs = [(format, False) for format in FORMATS] + [(format, True) for format in FORMATS if format != "bvh"]
+        for format, with_scene in runs:
+            load = os.getloadavg()[0]
             started = time.perf_counter()
-            result = export_shot(shot, format, to=Path(folder) / ("bvh" if format == "bvh" else f"shot.{format}"))
+            result = export_shot(shot, format, to=Path(folder) / ("bvh" if format == "bvh" else f"shot.{format}"),
+                                 with_scene=with_scene)
             seconds = time.perf_counter() - started
+            fps = result["fps"]
             report = roundtrip(result)
-            rows[format] = {"export_s": round(seconds, 2),
-                            "frames": result["frames"], "characters": result["characters"],
-                            "bytes": sum(Path(f).stat().st_size for f in result["files"]),
-                            "validation_errors": len(result.get("validation", {}).get("errors", [])),
-                            "roundtrip_mm": {reader: round(row["max_error_m"] * 1000, 4)
-                                             for reader, row in report.items() if reader != "ok"},
-                            "ok": report["ok"]}
-    json.dump({"shot": "demo (paper plot, living room, Jack and Amy)", "exports": rows}, sys.stdout, indent=2)
+            rows[format + (" --with-scene" if with_scene else "")] = {
+                "export_s": round(seconds, 2), "load_average_1min": round(load, 1),
+                "frames": result["frames"], "characters": result["characters"],
+                "bytes": sum(Path(f).stat().st_size for f in result["files"]),
+                "validation_errors": len(result.get("validation", {}).get("errors", [])),
+                "roundtrip_mm": {reader: round(row["max_error_m"] * 1000, 4)
+                                 for reader, row in report.items() if reader != "ok"},
+                "ok": report["ok"]}
+    first, last = rows["bvh"]["frames"]
+    json.dump({"shot": "living room, Jack and Amy", "shot_s": round((last - first + 1) / fps, 2),
+               "cores": os.cpu_count(), "exports": rows}, sys.stdout, indent=2)
     sys.stdout.write("\n")
 
 

@@ -329,9 +329,11 @@ def cmd_export(args) -> int:
         from tqdm import tqdm
 
         if bar is None:
-            bar = tqdm(total=total, unit="step", file=sys.stderr, dynamic_ncols=True, desc=f"export {args.format}")
-        bar.set_postfix_str(step)
-        bar.update(done - bar.n)
+            bar = tqdm(total=total, file=sys.stderr, dynamic_ncols=True, desc=f"export {args.format}")
+        # Steps come in several counts (files, steps, frames sampled): show the current one.
+        bar.total, bar.n = total, done
+        bar.set_postfix_str(step, refresh=False)
+        bar.refresh()
 
     try:
         result = export_shot(shot.path, args.format, to=Path(args.to) if args.to else None, character=args.character,

@@ -3,7 +3,8 @@
 Started by :mod:`pipeline.exchange.blender` as ``python blender_job.py REQUEST.json`` with
 the Python that has ``bpy`` (its own venv: bpy 5.0 needs numpy < 2, the pipeline numpy 2),
 so this file imports nothing from ``pipeline``. It prints one ``crafter-job: {json}`` line
-per step (``{"step", "done", "total"}``) and a last one holding ``{"result": ...}``;
+per step (``{"step", "done", "total"}``; while an exporter samples the animation, per 25
+frames) and a last one holding ``{"result": ...}``;
 anything else Blender prints is noise to the caller.
 
 Requests (JSON objects):
@@ -104,20 +105,42 @@ def _bind_camera_cuts(scene, cuts) -> None:
         scene["crafter_camera_cuts"] = json.dumps([[int(frame), name] for frame, name in cuts])
 
 
+def _report_frames(step: str, total: int):
+    """Return a frame-change handler reporting how far an exporter's frame sampling has got."""
+    seen = [0]
+
+    def handler(changed_scene, depsgraph=None) -> None:
+        seen[0] += 1
+        if seen[0] % 25 == 0:
+            _say(step=step, done=min(seen[0], total - 1), total=total)
+
+    return handler
+
+
 def export(request: dict) -> dict:
     """Import the prepared USD and write FBX or GLB; return what was written."""
-    total = 3
-    _say(step="import USD", done=0, total=total)
+    _say(step="import USD", done=0, total=3)
     scene = _empty_scene()
     bpy.ops.wm.usd_import(filepath=request["usd"], import_skeletons=True, import_blendshapes=False,
                           import_guide=False, import_proxy=False, import_lights=False,
                           import_cameras=bool(request.get("with_scene")), set_frame_range=True)
     _set_rate(scene, request["fps"])
     scene.frame_start, scene.frame_end = int(request["first"]), int(request["last"])
-    _say(step="name joints", done=1, total=total)
+    _say(step="name joints", done=1, total=3)
     _prepare_characters(scene, request["characters"], parent_meshes=request["format"] == "fbx")
     _bind_camera_cuts(scene, request.get("camera_cuts", []))
-    _say(step=f"write {request['format'].upper()}", done=2, total=total)
+    # Both exporters sample the animation by setting every frame, which would deform every
+    # skinned body each time; they find the skin through the Armature modifier's type and
+    # object, not its display, so switching the display off changes nothing they write.
+    for obj in scene.objects:
+        for modifier in getattr(obj, "modifiers", []):
+            if modifier.type == "ARMATURE":
+                modifier.show_viewport = modifier.show_render = False
+    frames = scene.frame_end - scene.frame_start + 1
+    step = f"write {request['format'].upper()}, sampling frames"
+    _say(step=step, done=0, total=frames)
+    handler = _report_frames(step, frames)
+    bpy.app.handlers.frame_change_post.append(handler)
     if request["format"] == "fbx":
         # Lights stay out: Blender 5.0.1's FBX importer fails on files holding lights.
         bpy.ops.export_scene.fbx(filepath=request["out"], use_selection=False,
@@ -136,7 +159,8 @@ def export(request: dict) -> dict:
                                   export_optimize_animation_size=True, export_skins=True,
                                   export_def_bones=False, export_lights=False, export_extras=True,
                                   export_cameras=bool(request.get("with_scene")), export_apply=False)
-    _say(step="done", done=3, total=total)
+    bpy.app.handlers.frame_change_post.remove(handler)
+    _say(step="done", done=frames, total=frames)
     return {"out": request["out"], "frames": [scene.frame_start, scene.frame_end]}
 
 
