@@ -21,6 +21,7 @@ Requests (JSON objects):
   and the armature that deforms it.
 """
 import json
+import re
 import sys
 
 import bpy
@@ -55,6 +56,10 @@ def _character_armatures(scene, names) -> dict:
     return found
 
 
+def _base_name(name: str) -> str:
+    return re.sub(r"\.\d{3}$", "", name)
+
+
 def _unparent_keep_world(obj) -> None:
     world = obj.matrix_world.copy()
     obj.parent = None
@@ -80,7 +85,11 @@ def _prepare_characters(scene, characters: dict, parent_meshes: bool) -> None:
                 world = mesh.matrix_world.copy()
                 mesh.parent = armature
                 mesh.matrix_world = world
-            mesh.name = f"{name}_{mesh.name}"
+            # Blender numbers clashing names (Body.001, Skin.001): name them per character.
+            mesh.name = f"{name}_{_base_name(mesh.name)}"
+            for material in mesh.data.materials:
+                if material is not None and not material.name.startswith(f"{name}_"):
+                    material.name = f"{name}_{_base_name(material.name)}"
         for bone in armature.data.bones:
             bone.name = characters[name].get(bone.name, bone.name)
         armature.data.name = name

@@ -1,4 +1,4 @@
-"""Exchange fixtures: a tiny built shot, and the real third-party readers when installed.
+"""Exchange fixtures: the session's built paper shot, and the real third-party readers when installed.
 
 Blender (``.venv-blender``, bpy 5.0.1) and the Khronos glTF validator (``.node/``) come
 with ``make setup``; where they are missing the tests that need them skip, except on CI
@@ -41,6 +41,6 @@ def gltf_validator():
 
 
 @pytest.fixture(scope="session")
-def small_shot(built_shots):
-    """The one-character living-room shot of the session (Jack walks to the window)."""
-    return built_shots("living_room")
+def shot(paper_shot):
+    """The paper's two-character shot of the session (Jack sits, Amy walks in, they hug)."""
+    return paper_shot

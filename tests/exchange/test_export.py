@@ -11,6 +11,7 @@ import pytest
 
 from pipeline.exchange import blender as blender_module
 from pipeline.exchange.verify import TOLERANCE_M, roundtrip
+from pipeline.usdio.open import open_stage
 from tests.conftest import one_error_line
 
 
@@ -24,35 +25,35 @@ def _no_temp_files(folder: Path) -> bool:
     return not [p for p in folder.rglob("*") if ".crafter-tmp-" in p.name]
 
 
-def test_bvh_reads_back_through_bvhio_and_blender(small_shot, tmp_path, cli, blender):
-    result = _export(cli, small_shot, "--format", "bvh", "--to", tmp_path / "jack.bvh")
-    assert result["files"] == [str(tmp_path / "jack.bvh")]
+def test_bvh_reads_back_through_bvhio_and_blender(shot, tmp_path, cli, blender):
+    result = _export(cli, shot, "--format", "bvh", "--to", tmp_path / "bvh")
+    assert result["files"] == [str(tmp_path / "bvh" / f"{name}.bvh") for name in ("Jack", "Amy")]
     assert (result["units"], result["up"], result["rotation_order"]) == ("cm", "y", "ZXY")
-    text = (tmp_path / "jack.bvh").read_text()
+    text = (tmp_path / "bvh" / "Amy.bvh").read_text()
     assert text.startswith("HIERARCHY\nROOT mixamorig:Hips\n")
     assert "CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation" in text
     report = roundtrip(result)
     for reader in ("bvhio", "blender"):
         assert report[reader]["max_error_m"] <= TOLERANCE_M, report[reader]
         assert report[reader]["hierarchy_ok"], reader
-    assert report["ok"] and len(report["bvhio"]["frames"]) >= 3
+    assert report["ok"] and len(report["bvhio"]["frames"]) >= 30
     assert _no_temp_files(tmp_path)
 
 
-def test_bvh_units_axes_and_joint_map(small_shot, tmp_path, cli):
+def test_bvh_units_axes_and_joint_map(shot, tmp_path, cli):
     name_map = tmp_path / "map.json"
     name_map.write_text(json.dumps({"Hips": "pelvis", "mixamorig:LeftUpLeg": "thigh_l"}))
-    result = _export(cli, small_shot, "--format", "bvh", "--to", tmp_path / "out", "--units", "m", "--up", "z",
-                     "--map", name_map, "--frames", "5-40")
-    assert result["files"] == [str(tmp_path / "out" / "Jack.bvh")] and result["frames"] == [5.0, 40.0]
+    result = _export(cli, shot, "--format", "bvh", "--to", tmp_path / "out", "--units", "m", "--up", "z",
+                     "--map", name_map, "--frames", "5-120", "--character", "Amy")
+    assert result["files"] == [str(tmp_path / "out" / "Amy.bvh")] and result["frames"] == [5.0, 120.0]
     text = Path(result["files"][0]).read_text()
-    assert "ROOT pelvis" in text and "JOINT thigh_l" in text and "Frames: 36" in text
+    assert "ROOT pelvis" in text and "JOINT thigh_l" in text and "Frames: 116\n" in text
     report = roundtrip(result, name_map=json.loads(name_map.read_text()))
     assert report["bvhio"]["max_error_m"] <= TOLERANCE_M and report["bvhio"]["hierarchy_ok"]
 
 
-def test_usdz_is_packaged_valid_and_exact(small_shot, tmp_path, cli):
-    result = _export(cli, small_shot, "--format", "usdz", "--to", tmp_path / "shot.usdz", "--with-scene")
+def test_usdz_is_packaged_valid_and_exact(shot, tmp_path, cli):
+    result = _export(cli, shot, "--format", "usdz", "--to", tmp_path / "shot.usdz", "--with-scene")
     assert result["validation"]["errors"] == []
     names = zipfile.ZipFile(tmp_path / "shot.usdz").namelist()
     assert names[0].endswith(".usdc") and not [n for n in names if n.endswith(".npy")]
@@ -67,8 +68,8 @@ def _glb_json(path: Path) -> dict:
     return json.loads(data[20:20 + length])
 
 
-def test_glb_round_trip_and_khronos_validator(small_shot, tmp_path, cli, blender, gltf_validator):
-    result = _export(cli, small_shot, "--format", "glb", "--to", tmp_path / "shot.glb", "--with-scene")
+def test_glb_round_trip_and_khronos_validator(shot, tmp_path, cli, blender, gltf_validator):
+    result = _export(cli, shot, "--format", "glb", "--to", tmp_path / "shot.glb", "--with-scene", "--frames", "0-150")
     assert result["validation"]["errors"] == [], result["validation"]
     report = roundtrip(result)
     assert report["blender"]["max_error_m"] <= TOLERANCE_M and report["blender"]["hierarchy_ok"], report
@@ -76,10 +77,12 @@ def test_glb_round_trip_and_khronos_validator(small_shot, tmp_path, cli, blender
     assert len(document["animations"]) == 1 and document["skins"] and document["cameras"]
     cuts = json.loads(document["scenes"][0]["extras"]["crafter_camera_cuts"])
     assert cuts == [[int(frame), camera] for frame, camera in result["camera_cuts"]] and cuts[0][0] == 0
+    assert sorted(node["name"] for node in document["nodes"] if "skin" in node) == ["Amy_Body", "Jack_Body"]
 
 
-def test_fbx_keeps_mixamo_names_and_hierarchy(small_shot, tmp_path, cli, blender):
-    result = _export(cli, small_shot, "--format", "fbx", "--to", tmp_path / "jack.fbx", "--character", "Jack")
+def test_fbx_keeps_mixamo_names_and_hierarchy(shot, tmp_path, cli, blender):
+    result = _export(cli, shot, "--format", "fbx", "--to", tmp_path / "jack.fbx", "--character", "Jack",
+                     "--frames", "0-150")
     report = roundtrip(result)
     # hierarchy_ok: Blender's FBX import has every exported (mixamo) name with the shot's parent.
     assert report["blender"]["hierarchy_ok"] and report["blender"]["max_error_m"] <= TOLERANCE_M, report
@@ -99,8 +102,8 @@ def test_fbx_keeps_mixamo_names_and_hierarchy(small_shot, tmp_path, cli, blender
     (("--format", "usdz", "--to", "out.zip"), ".usdz"),
     (("--format", "bvh", "--frames", "5000-5010"), "--frames"),
 ])
-def test_user_errors_exit_2_in_one_line(small_shot, cli, args, fragment):
-    code, _, err = cli("export", small_shot, *args)
+def test_user_errors_exit_2_in_one_line(shot, cli, args, fragment):
+    code, _, err = cli("export", shot, *args)
     assert code == 2 and one_error_line(err, fragment), err
 
 
@@ -112,22 +115,21 @@ def test_missing_shot_and_unknown_format(tmp_path, cli, capsys):
     assert exit_info.value.code == 2 and "invalid choice: 'obj'" in capsys.readouterr().err
 
 
-def test_without_blender_the_message_names_what_to_install(small_shot, tmp_path, cli, monkeypatch):
+def test_without_blender_the_message_names_what_to_install(shot, tmp_path, cli, monkeypatch):
     monkeypatch.delenv("CRAFTER_BLENDER_PYTHON", raising=False)
     monkeypatch.setattr(blender_module, "BLENDER_VENV", tmp_path / "no-venv")
     monkeypatch.setattr(blender_module.importlib.util, "find_spec", lambda name: None)
-    code, _, err = cli("export", small_shot, "--format", "fbx", "--to", tmp_path / "x.fbx")
+    code, _, err = cli("export", shot, "--format", "fbx", "--to", tmp_path / "x.fbx")
     assert code == 2 and one_error_line(err, "bpy==5.0.1") and "make setup" in err
     assert not (tmp_path / "x.fbx").exists()
 
 
-def test_bvh_rest_offsets_are_the_skeleton(small_shot):
+def test_bvh_rest_offsets_are_the_skeleton(shot):
     from pipeline.exchange.bvh import bvh_channels
     from pipeline.exchange.rig import select_characters
-    from pipeline.usdio.open import open_stage
 
-    stage = open_stage(small_shot)
-    (character,) = select_characters(stage, str(small_shot), "Jack", range(0, 1))
+    stage = open_stage(shot)
+    (character,) = select_characters(stage, str(shot), "Jack", range(0, 1))
     offsets, _, _ = bvh_channels(character, units="m", up="z")
     rest = character.rest_world_transforms()[:, :3, 3]
     parents = character.animation.parents
