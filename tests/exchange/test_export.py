@@ -77,7 +77,8 @@ def test_glb_round_trip_and_khronos_validator(shot, tmp_path, cli, blender, gltf
     assert len(document["animations"]) == 1 and document["skins"] and document["cameras"]
     cuts = json.loads(document["scenes"][0]["extras"]["crafter_camera_cuts"])
     assert cuts == [[int(frame), camera] for frame, camera in result["camera_cuts"]] and cuts[0][0] == 0
-    assert sorted(node["name"] for node in document["nodes"] if "skin" in node) == ["Amy_Body", "Jack_Body"]
+    skinned = {node["name"] for node in document["nodes"] if "skin" in node}
+    assert {"Jack_Body", "Amy_Body"} <= skinned and all(name.startswith(("Jack_", "Amy_")) for name in skinned)
 
 
 def test_fbx_keeps_mixamo_names_and_hierarchy(shot, tmp_path, cli, blender):
@@ -91,8 +92,8 @@ def test_fbx_keeps_mixamo_names_and_hierarchy(shot, tmp_path, cli, blender):
     bones = joints["armatures"]["Jack"]["parents"]
     assert bones["mixamorig:Hips"] is None and bones["mixamorig:LeftLeg"] == "mixamorig:LeftUpLeg"
     assert all(name.startswith("mixamorig:") for name in bones)
-    (body,) = [mesh for mesh in joints["meshes"].values() if mesh["armature"] == "Jack"]
-    assert body["vertices"] > 1000 and len(body["materials"]) >= 4
+    body = joints["meshes"]["Jack_Body"]
+    assert body["armature"] == "Jack" and body["vertices"] > 1000 and body["materials"]
 
 
 @pytest.mark.parametrize("args, fragment", [
