@@ -6,6 +6,7 @@ from pipeline.augment.module import COLLISION, HANDS, SYNC
 from pipeline.camera.module import camera_module
 from pipeline.cast.module import CAST
 from pipeline.graph import Module
+from pipeline.lighting.module import LIGHTING
 from pipeline.motion.module import MOTION
 from pipeline.plot.module import ORDERS
 from pipeline.scene.module import SCENE
@@ -13,6 +14,6 @@ from pipeline.scene.module import SCENE
 
 def registry() -> dict[str, Module]:
     """Return every module by name, in dependency order."""
-    modules = [SCENE, ORDERS, CAST, MOTION, SYNC, COLLISION, HANDS]
+    modules = [SCENE, LIGHTING, ORDERS, CAST, MOTION, SYNC, COLLISION, HANDS]
     modules.append(camera_module(modules))
     return {module.name: module for module in modules}

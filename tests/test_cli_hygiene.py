@@ -34,8 +34,8 @@ def test_build_limits_stop_the_module_that_meets_them(cli, tmp_path, monkeypatch
                "--cast", "Jack:male")[0] == 0
     for variable, value, fragment, built in (
             ("CRAFTER_MAX_SCENE_TRIANGLES", "100", "triangles in a scene", ()),
-            ("CRAFTER_MAX_ORDERS_PER_CHARACTER", "1", "orders of one character", ("scene",)),
-            ("CRAFTER_MAX_FRAMES", "10", "frames in a shot", ("scene", "orders", "cast"))):
+            ("CRAFTER_MAX_ORDERS_PER_CHARACTER", "1", "orders of one character", ("scene", "lights")),
+            ("CRAFTER_MAX_FRAMES", "10", "frames in a shot", ("scene", "lights", "orders", "cast"))):
         with monkeypatch.context() as patch:
             patch.setenv(variable, value)
             code, _, err = cli("build", shot)

@@ -82,7 +82,7 @@ def test_a_code_change_rebuilds_that_module_and_those_below(built_shots, tmp_pat
     statuses = _build_statuses(checkout, shot_path)
     assert {name for name, status in statuses.items() if status == "built"} == {
         "motion", "sync", "collision", "hands", "camera"}
-    assert {name for name, status in statuses.items() if status == "skipped"} == {"scene", "orders", "cast"}
+    assert {name for name, status in statuses.items() if status == "skipped"} == {"scene", "lighting", "orders", "cast"}
 
 
 def _layer_files(layers_dir: Path) -> dict[str, bytes]:
