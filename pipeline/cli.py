@@ -206,7 +206,8 @@ def describe_order(row: dict) -> str:
     kind, target, partner = row["kind"], row["target"], row["partner"]
     words = f"'{row['text']}'" if row.get("text") else ""
     if kind == "start":
-        line = f"start {row.get('pose') or 'stand'}ing " + (f"at {target}" if target else "near the first target")
+        pose = {"stand": "standing", "sit": "sitting", "lie": "lying"}.get(row.get("pose"), "standing")
+        line = f"start {pose} " + (f"at {target}" if target else "near the first target")
     elif kind == "interact":
         action = row.get("action") or f"unknown {words}"
         line = {"actor": f"{action} -> {partner} (acts)", "receiver": f"{action} <- {partner} (receives)",

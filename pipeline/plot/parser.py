@@ -77,6 +77,11 @@ def _check_english(doc) -> None:
         raise OrderError("the plot does not read as English (too few English words)", where="plot")
 
 
+def _looks_female(name: str) -> bool:
+    """Return whether a first name ends the way most female English first names do (a weak prior)."""
+    return name.lower().endswith(("a", "ine", "elle", "ette", "lyn", "ie"))
+
+
 # -- state --------------------------------------------------------------------
 @dataclass
 class _Character:
@@ -128,6 +133,11 @@ class _Reader:
             and following.pos_ in ("VERB", "AUX")
         )
 
+    def _done_to(self, token) -> bool:
+        """Return whether a token is the object of a verb only people do ("kneels in front of Sofia")."""
+        return token.dep_ in ("dobj", "dative", "pobj") and any(
+            self.lemma(ancestor) in HUMAN_VERBS for ancestor in token.ancestors)
+
     def _is_name(self, token) -> bool:
         """Return whether a capitalised token names a person.
 
@@ -146,7 +156,11 @@ class _Reader:
             return True
         mid_sentence = [t for t in self.doc if t.text == text and t.i != t.sent.start]
         if any(word in words for words in english_words().values()):
-            return bool(mid_sentence) and (token.ent_type_ == "PERSON" or len(mid_sentence) > 1)
+            # WordNet lists "lucas", "hugo", "lily": a proper noun doing what people do is still a name
+            return bool(mid_sentence) and (token.ent_type_ == "PERSON" or len(mid_sentence) > 1) or (
+                token.pos_ == "PROPN" and (self._does_human_act(token) or self._done_to(token)))
+        if token.pos_ == "PROPN" and token.dep_ in ("dobj", "dative", "pobj", "nsubj", "conj", "appos", "compound"):
+            return True  # no English word, no scene object: "kneels in front of Sofia"
         proper = token.pos_ == "PROPN" or token.ent_type_ == "PERSON" or (
             token.tag_ == "NN" and not any(c.dep_ in ("det", "poss") for c in token.children)
         )
@@ -208,14 +222,22 @@ class _Reader:
                 since = min(starts[max(0, starts.index(token.sent.start) - 1)], recent[-1][1].sent.start)
                 if any(genders.get(c) == gender and m.i >= since for c, m in candidates):
                     continue
-                unknown = next((c for c, _ in candidates if not genders.get(c)), None)
-                if unknown:
-                    votes[unknown].append(gender)
+                unknown = [c for c, _ in candidates if not genders.get(c)]
+                # "Zara waits. When Tim comes in, she hugs him": a name's ending breaks the tie
+                fitting = [c for c in unknown if (_looks_female(c) == (gender == "female"))]
+                if fitting or unknown:
+                    votes[(fitting or unknown)[0]].append(gender)
         for name in genders:
             if genders[name]:
                 continue
             if votes[name]:
                 genders[name] = max(sorted(set(votes[name])), key=votes[name].count)
+            elif _looks_female(name):
+                genders[name] = "female"
+                self.repairs.append(
+                    Repair(name, None, "gender-default",
+                           f"no pronoun, relation word or cast entry gives {name}'s gender: using female (the name's ending)")
+                )
             else:
                 genders[name] = "male"
                 self.repairs.append(
@@ -309,7 +331,8 @@ class _Reader:
                 continue
             if label is None and self.is_object(noun):
                 phrase = self.phrase(noun)
-                if prep in strict:
+                # "sits at the desk and types on his laptop": only the verb's own preposition is strict
+                if prep in strict and noun.head.head.i == self.current:
                     label, how = require_label(phrase, self.labels, where=f"plot: '{noun.sent.text.strip()}'")
                 else:
                     label, how = resolve_label(phrase, self.labels)
@@ -327,7 +350,8 @@ class _Reader:
 
         def visit(token, prep: str | None) -> None:
             for child in token.children:
-                if child.dep_ in ("dobj", "attr") and prep is None:
+                if child.dep_ in ("dobj", "attr", "dative") and prep is None or (
+                        child.dep_ == "npadvmod" and prep is None and self.refer(child)):  # "Jack slaps Amy"
                     pairs.append(("", child))
                     visit(child, "")
                 elif child.dep_ == "pobj":
@@ -371,7 +395,8 @@ class _Reader:
                     return found
         sentence = verb.sent
         for token in reversed(list(self.doc[sentence.start: verb.i])):
-            if token.dep_ in ("dobj", "poss") or (token.dep_ == "pobj" and token.head.head.lemma_ in INTERACTION_VERBS):
+            if token.dep_ in ("dobj", "dative", "poss", "oprd") or (
+                    token.dep_ == "pobj" and token.head.head.lemma_ in INTERACTION_VERBS):
                 continue
             found = self.refer(token)
             if found:
@@ -582,13 +607,20 @@ class _Reader:
                 if token.i in done:
                     continue
                 if self.is_action(token):
-                    for state in self.states_of_objects(token):
-                        self.clause(state)
-                        done.add(state.i)
+                    for state in self.states_of_objects(token) + self.earlier_clauses(token):
+                        if state.i not in done:
+                            self.clause(state)
+                            done.add(state.i)
                     self.clause(token)
                 elif self.names.get(token.lower_):
                     self.note([self.names[token.lower_]])
         self.timing()
+
+    def earlier_clauses(self, verb) -> list:
+        """Return the later clauses of a verb that happen before it ("storms out after Emma slaps him")."""
+        return [child for child in verb.children
+                if child.dep_ == "advcl" and child.i > verb.i and self.is_action(child)
+                and " ".join(c.lower_ for c in child.children if c.dep_ == "mark") in ("after", "once")]
 
     def states_of_objects(self, verb) -> list:
         """Return the progressive relative clauses on a verb's objects, which hold before it.
@@ -609,6 +641,10 @@ class _Reader:
         cut = {c.i for c in verb.children if c.dep_ in ("conj", "cc", "advcl", "relcl", "ccomp", "parataxis", "punct")
                or (c.dep_ in ("nsubj", "nsubjpass", "mark", "expl") and c.i < verb.i)}
         skipped = {t.i for c in verb.children if c.i in cut for t in c.subtree}
+        # "hands him a book and leaves": a verb conjoined lower down is its own clause too
+        for token in verb.subtree:
+            if token.i != verb.i and token.dep_ == "conj" and token.i not in skipped and self.is_action(token):
+                skipped |= {t.i for t in token.subtree} | {c.i for c in token.head.children if c.dep_ == "cc"}
         return [t for t in verb.subtree if t.i not in skipped and t.dep_ != "punct"]
 
     def words(self, verb) -> str:
@@ -699,7 +735,12 @@ class _Reader:
         self.current = verb.i
         self.clauses.append(verb.i)
         particles = {c.lower_ for c in verb.children if c.dep_ in ("prt", "advmod", "prep", "acomp")}
+        particles |= {g.lower_ for c in verb.children if c.dep_ in ("prt", "advmod") for g in c.children
+                      if g.dep_ == "conj"}  # "jumps up and down"
         places = self.places(verb)
+        if verb.dep_ == "conj" and verb.head.i < verb.i:
+            # "walks in and waves to Ben": the parse hangs "to Ben" on "walks"; what follows this verb is its own
+            places += [(prep, noun) for prep, noun in self.places(verb.head) if noun.i > verb.i]
         grounded = [(prep, self.ground(noun), noun) for prep, noun in places]
         labels = [(prep, label) for prep, label, _ in grounded if label]
         people = [n for _, _, noun in grounded for n in self.refer(noun) if noun.pos_ != "NUM"]
@@ -715,7 +756,10 @@ class _Reader:
         if lemma == "get" and ("up" in particles or any(p in ("out", "off", "from") for p, _ in labels)
                                or {"out", "off"} & particles and any(p == "of" for p, _ in labels)):
             lemma = "rise"  # "gets out of bed"
-        if lemma in ("jump", "hop", "spring", "leap") and ("up" in particles or any(p in ("out", "off", "of", "from") for p, _ in labels)):
+        seated = any(self.characters[name].seat for name in subjects)
+        if lemma in ("jump", "hop", "spring", "leap") and (
+                "up" in particles and "down" not in particles and seated
+                or any(p in ("out", "off", "of", "from") for p, _ in labels)):
             lemma = "rise"
         if lemma in ("take", "have") and any(noun.lemma_ == "seat" for _, noun in places):
             lemma = "sit"
@@ -737,9 +781,11 @@ class _Reader:
             where = next((l for p, l in labels if p in ("by", "near", "at", "beside", "next", "in", "behind", "to")), None)
             for name in subjects:
                 character = self.characters[name]
-                if source and (character.seat is None or character.seat.target != source):
+                # "gets out of bed" once already up (a stretch stood them up) sits nobody down again
+                if source and (character.seat.target != source if character.seat is not None
+                               else self.position(name) != source):
                     self.seat(name, "lie" if source in self.labels.lieable() and normalise(source) == "bed" else "sit",
-                              source, opening=not character.orders)
+                              source, opening=True)
                 self.stand(name)
                 if where and lemma == "stand" and not ({"up"} & particles):
                     if hold:
@@ -837,7 +883,10 @@ class _Reader:
         if target is None and beside and self.position(beside[0]) in self.labels.sittable():
             target = self.position(beside[0])  # "sits down next to Jack": on Jack's seat
         if lemma in WAKE and target is None:
-            return
+            beds = self.labels.lieable()
+            if not beds or any(self.characters[name].orders for name in subjects):
+                return
+            target = self.labels.find("bed") or beds[0]  # "Mina wakes up": in bed, as the plot opens
         if lemma in STATIVE and lemma not in SIT | LIE:
             target = next(l for _, l in labels if l in self.labels.sittable())
             kind = "lie" if lemma in ("sleep", "doze", "nap") else "sit"
