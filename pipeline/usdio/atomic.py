@@ -77,10 +77,18 @@ def write_text(target: Path, text: str) -> Path:
 def save_layer(layer: Sdf.Layer, target: Path) -> Path:
     """Export ``layer`` to ``target`` atomically (format from the extension) and return it.
 
+    A ``.usdc`` target is written from the layer's own text parsed afresh: USD's binary
+    writer lays out its tables by how the layer was built in memory, so the same content
+    built twice gave files differing in a few bytes about one run in two; a layer parsed
+    from text writes the same bytes every time (the round trip is exact).
     A layer already open at ``target`` in this process is reloaded so later opens see the
     new content rather than USD's cached copy.
     """
     target.parent.mkdir(parents=True, exist_ok=True)
+    if target.suffix == ".usdc":
+        canonical = Sdf.Layer.CreateAnonymous(".usdc")
+        canonical.ImportFromString(layer.ExportToString())
+        layer = canonical
     temp = _temp_path(target)
     try:
         if not layer.Export(str(temp)):
