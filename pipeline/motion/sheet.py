@@ -214,8 +214,9 @@ def clip_sheet(rows, path: Path, columns: int = 6, title: str = "", dpi: int = 6
                 ax.set_xticks([]), ax.set_yticks([])
             axes[row, 2 * column].set_title(f"{frame}", fontsize=6)
         axes[row, 0].set_ylabel(label, fontsize=8)
-    figure.suptitle(title, fontsize=9)
-    figure.tight_layout()
+    # The title in a 0.35 in strip at the top, whatever the number of rows.
+    figure.suptitle(title, fontsize=9, y=1.0 - 0.12 / figure.get_figheight(), va="top")
+    figure.tight_layout(rect=(0.0, 0.0, 1.0, 1.0 - 0.35 / figure.get_figheight()))
     buffer = io.BytesIO()
     figure.savefig(buffer, format="png", dpi=dpi, metadata={"Software": None})
     plt.close(figure)
