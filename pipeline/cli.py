@@ -153,17 +153,17 @@ def cmd_check(args) -> int:
 def cmd_objects(args) -> int:
     from pxr import Usd
 
-    from pipeline.scene.load import describe, load_scene_grid
+    from pipeline.scene.load import describe, load_scene_grid, scene_title
     from pipeline.shot import Shot
 
     shot = Shot(args.shot)
-    grid = load_scene_grid(Usd.Stage.Open(str(shot.path)))
+    stage = Usd.Stage.Open(str(shot.path))
+    grid = load_scene_grid(stage)
     document = describe(grid)
     if args.topview:
         from pipeline.scene.topview import plot_top_view
 
-        plot_top_view(grid, Path(args.topview), title=f"{shot.params.scene_asset.name if shot.params.scene_asset else shot.params.scene_preset}: "
-                            "walkable area and objects")
+        plot_top_view(grid, Path(args.topview), title=f"{scene_title(stage)}: walkable area and objects")
         _say(f"wrote {args.topview}")
     if args.json:
         _print_json(document)

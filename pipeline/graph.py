@@ -14,6 +14,7 @@ complete output or none, and a rerun resumes.
 from __future__ import annotations
 
 import hashlib
+import itertools
 import json
 import time
 from dataclasses import dataclass, field
@@ -200,38 +201,45 @@ def build(shot: Shot, modules: dict[str, Module], only: list[str] | None = None,
     remove_stale_temps(shot.path.parent, stem=shot.path.stem, recursive=False)
     if shot.layers_dir.exists():
         remove_stale_temps(shot.layers_dir)
-    reports = []
+    reports, running = [], None
     user_layers = shot.user_layers
-    for module in modules.values():
-        if only and module.name not in only:
-            continue
-        inputs = {}
-        for name in module.inputs:
-            path = shot.layers_dir / modules[name].layer
-            if not path.exists():
-                raise CrafterError(f"module {module.name} reads {modules[name].layer}, which is not "
-                                   f"built yet; run `crafter-stage build` without --only", str(shot.path))
-            inputs[name] = path
-        params = module.params(shot)
-        # A module that reads no layer (the scene) has nothing for the user's layers to go over.
-        users = user_layers if inputs else []
-        inputs_hash = _inputs_hash(module, params, shot.params.seed, inputs, users)
-        path = shot.layers_dir / module.layer
-        if on_event:
-            on_event("start", module, None)
-        started = time.perf_counter()
-        if not force and _is_current(read_record(path), inputs_hash, shot.layers_dir):
-            status = "skipped"
-        else:
-            strengths = {name: modules[name].strength for name in inputs}
-            _run(module, BuildContext(shot, module, params, inputs, strengths, users), inputs_hash)
-            status = "built"
-        report = Report(module.name, path, status, inputs_hash, time.perf_counter() - started)
-        reports.append(report)
-        if on_event:
-            on_event("done", module, report)
-    _update_stack(shot, modules)
-    _write_log(shot, reports)
+    try:
+        for module in modules.values():
+            if only and module.name not in only:
+                continue
+            running = module.name
+            inputs = {}
+            for name in module.inputs:
+                path = shot.layers_dir / modules[name].layer
+                if not path.exists():
+                    raise CrafterError(f"module {module.name} reads {modules[name].layer}, which is not "
+                                       f"built yet; run `crafter-stage build` without --only", str(shot.path))
+                inputs[name] = path
+            params = module.params(shot)
+            # A module that reads no layer (the scene) has nothing for the user's layers to go over.
+            users = user_layers if inputs else []
+            inputs_hash = _inputs_hash(module, params, shot.params.seed, inputs, users)
+            path = shot.layers_dir / module.layer
+            if on_event:
+                on_event("start", module, None)
+            started = time.perf_counter()
+            if not force and _is_current(read_record(path), inputs_hash, shot.layers_dir):
+                status = "skipped"
+            else:
+                strengths = {name: modules[name].strength for name in inputs}
+                _run(module, BuildContext(shot, module, params, inputs, strengths, users), inputs_hash)
+                status = "built"
+            running = None
+            report = Report(module.name, path, status, inputs_hash, time.perf_counter() - started)
+            reports.append(report)
+            if on_event:
+                on_event("done", module, report)
+    finally:
+        # A failed build still stacks the layers built before the module that failed, so they
+        # are usable (objects, check, usdview); that module's layer and those after it are not.
+        usable = dict(itertools.takewhile(lambda item: item[0] != running, modules.items()))
+        _update_stack(shot, usable)
+        _write_log(shot, reports)
     return reports
 
 

@@ -30,6 +30,7 @@ from pipeline.motion.seat import seat_motion, stand_up
 from pipeline.motion.types import Motion, Segment, State, concatenate
 from pipeline.scene.navmesh import find_path
 from pipeline.scene.routes import sample_route_point
+from pipeline.scene.targets import reachable_cells, walk_target
 
 #: Upstream: before an interaction the second partner walks to 1.0-1.2 m in front of the first, ...
 INTERACT_DISTANCE_M = (1.0, 1.2)
@@ -45,7 +46,7 @@ APPROACH_ANKLE_M = 0.12
 APPROACH_RINGS_M = ((1.0, 1.05, 1.1, 1.15, 1.2), (0.9, 1.3, 1.4, 1.5), (0.8, 1.6, 1.8, 2.0))
 #: Free ring points, nearest to A's facing first, tried for a walkable path from B.
 APPROACH_PATH_TRIES = 8
-#: A route point farther than this from its target's box does not reach the target, metres.
+#: With pad="upstream", a route point farther than this from its target's box does not reach it, metres.
 TARGET_REACH_M = 1.5
 #: A start point this far inside geometry (SDF at knee height) is inside furniture, metres.
 INSIDE_TOLERANCE_M = 0.0
@@ -163,29 +164,43 @@ def locomotion(task: Task, start: State, scene, body, rng) -> Motion:
     """Return a walk to the order's route point, ending still.
 
     To an object: the free standing spot near it nearest to the character
-    (:func:`near_spots`), or with ``pad="upstream"`` upstream's random point in the
-    object's grown box. Without a target ("walks in"): ``WALK_IN_M`` towards the middle of
-    the floor (:func:`walk_in_goal`), or with ``pad="upstream"`` a random walkable point.
+    (:func:`near_spots`, among those it can reach); when there is none, the reachable free
+    floor nearest the object (:func:`pipeline.scene.targets.walk_target`), walked to all the
+    same and reported in the ``target`` check's ``repair`` when it does not reach the object.
+    With ``pad="upstream"``, upstream's random point in the object's grown box. Without a
+    target ("walks in"): ``WALK_IN_M`` towards the middle of the floor (:func:`walk_in_goal`),
+    or with ``pad="upstream"`` a random walkable point.
     """
     bounds = None if task.target is None else task.target.bounds
     name = None if task.target is None else task.target.prim_path
-    spots = None if task.target is None or task.pad == "upstream" else near_spots(scene, task.target)
+    spots = None if task.target is None or task.pad == "upstream" else near_spots(scene, task.target, start.xy)
+    repair = None
     if spots is not None and len(spots):
         goal = spots[np.argmin(np.linalg.norm(spots - start.xy, axis=1))]
     elif task.target is None and task.pad != "upstream":
         goal = walk_in_goal(scene, start.xy)
+    elif task.target is not None and task.pad != "upstream":
+        try:
+            target = walk_target(scene.walkable, bounds, start.xy, rng, name)
+        except SceneError as error:
+            raise MotionError(str(error), where=task.where) from None
+        goal, repair = target.xy, target.repair
     else:
         try:
             goal = sample_route_point(scene.walkable, rng, bounds, room_bounds(scene), target_name=name)
         except SceneError as error:
             raise MotionError(f"no walkable point reaches the target: {error}", where=task.where) from None
-    if bounds is not None:
-        gap = float(np.linalg.norm(np.maximum(0.0, np.maximum(bounds[0, :2] - goal, goal - bounds[1, :2]))))
+        gap = float(box_gap(goal, bounds)[0]) if bounds is not None else 0.0
         if gap > TARGET_REACH_M:
             raise MotionError(f"no walkable point lies within {TARGET_REACH_M} m of {name} (nearest found "
                               f"{gap:.2f} m away): the target is enclosed or outside the room", where=task.where)
     path = grid_path(scene, start.xy, goal, task.where)
-    return _clip(task, "locomotion", walk(body, start, path, task.fps, rng))
+    motion = walk(body, start, path, task.fps, rng)
+    if bounds is not None:
+        # Before the walk's goal check, which callers read as the last one (act's routes).
+        motion.checks.insert(0, {"kind": "target", "frame": motion.frames - 1, "prim_path": name,
+                              "gap_m": round(float(box_gap(goal, bounds)[0]), 4), "repair": repair})
+    return _clip(task, "locomotion", motion)
 
 
 def box_gap(xy, bounds) -> np.ndarray:
@@ -195,8 +210,10 @@ def box_gap(xy, bounds) -> np.ndarray:
     return np.linalg.norm(np.maximum(0.0, np.maximum(bounds[0, :2] - xy, xy - bounds[1, :2])), axis=1)
 
 
-def near_spots(scene, obj) -> np.ndarray:
+def near_spots(scene, obj, start_xy=None) -> np.ndarray:
     """Return the free standing spots at an object, (n, 2) metres, n possibly 0.
+
+    With ``start_xy`` (2,), only spots reachable from it (``pipeline.scene.targets``).
 
     Walkable cell centres ``NEAR_GAP_M`` from the object's box, not inside furniture at
     knee, hip or chest height; those with ``NEAR_CLEARANCE_M`` of free floor around them
@@ -208,7 +225,7 @@ def near_spots(scene, obj) -> np.ndarray:
     cells = grid.cell_to_world(np.argwhere(grid.walkable))
     gap = box_gap(cells, obj.bounds)
     clearance = grid.clearance()[grid.walkable]
-    keep = (gap >= NEAR_GAP_M[0]) & (gap <= NEAR_GAP_M[1])
+    keep = (gap >= NEAR_GAP_M[0]) & (gap <= NEAR_GAP_M[1]) & reachable_cells(grid, start_xy)[grid.walkable]
     cells, clearance = cells[keep], clearance[keep]
     if len(cells):
         heights = np.array([0.3, 0.6, 1.0])

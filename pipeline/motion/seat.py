@@ -122,27 +122,47 @@ def knees_past_edge(layout, rig) -> dict:
     return {**layout, "seat_xy": layout["seat_xy"] + behind * forward}
 
 
-def approach_point(scene, layout, rng, where):
-    """Return a walkable approach point 1.0-1.2 m in front of the seat within ±30°, (2,) metres.
+def approach_point(scene, layout, rng, where, start_xy=None, seat_path=None):
+    """Return a walkable approach point for the seat, (2,) metres.
+
+    First upstream's rule: 1.0-1.2 m in front of the seat within ±30°. When no draw is free
+    (a chair pushed in at a table, a sofa behind a coffee table), the free floor from which
+    the stand spot is reached straight from the front, at an angle or from the side
+    (:func:`pipeline.scene.targets.seat_approach`).
+
+    Parameters
+    ----------
+    start_xy : (2,) float, optional
+        The character's position: the point must be reachable from it.
+    seat_path : str, optional
+        The seat's prim path, kept out of the "what blocks it" answer.
 
     Raises
     ------
     MotionError
-        When no draw is walkable and the nearest walkable point to the nominal one is
-        more than 0.5 m away (the seat has no free approach).
+        No walkable point reaches the stand spot in a straight line; names the object
+        nearest to the stand spot (what blocks it).
     """
+    from pipeline.scene.targets import blocking_object, clear_line, reachable_cells, seat_approach
+
     forward = layout["facing"]
+    reachable = reachable_cells(scene.walkable, start_xy)
     for _ in range(APPROACH_TRIES):
         radius = rng.uniform(*APPROACH_RANGE_M)
         angle = rng.uniform(-APPROACH_HALF_ANGLE, APPROACH_HALF_ANGLE)
         c, s = np.cos(angle), np.sin(angle)
         direction = np.array([c * forward[0] - s * forward[1], s * forward[0] + c * forward[1]])
         point = layout["seat_xy"] + radius * direction
-        if scene.walkable.is_walkable(point[None])[0] and _clear_line(scene, point, layout["stand_xy"]):
+        if scene.walkable.is_walkable(point[None])[0] and reachable[tuple(scene.walkable.world_to_cell(point[None])[0])] \
+                and _clear_line(scene, point, layout["stand_xy"]) and clear_line(scene.sdf, point, layout["stand_xy"]):
             return point
-    raise MotionError(f"the seat has no free approach: no walkable point 1.0-1.2 m in front of it within "
-                      f"±30° with a clear line to its front edge ({APPROACH_TRIES} draws); move what stands "
-                      f"in front of it", where=where)
+    point = seat_approach(scene, layout["stand_xy"], forward, start_xy, rng)
+    if point is None:
+        blocker = blocking_object(scene, layout["stand_xy"], exclude=(seat_path,) if seat_path else ())
+        raise MotionError(f"the seat {seat_path or ''} has no free approach: no reachable floor leads straight to "
+                          f"its front edge from the front, an angle or a side; {blocker} stands in the way "
+                          "(move it, or pull the seat out)", where=where)
+    return point
 
 
 def _clear_line(scene, a, b):
@@ -336,7 +356,7 @@ def seat_motion(body, scene, obj, kind, start: State, fps, rng, where, walk_path
         for option in options:
             candidate = {**layout, **option}
             try:
-                point = approach_point(scene, candidate, rng, where)
+                point = approach_point(scene, candidate, rng, where, start.xy, obj.prim_path)
             except MotionError as error:
                 errors.append(error)
                 continue

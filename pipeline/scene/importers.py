@@ -205,9 +205,10 @@ def _load_obj(path: Path) -> list[tuple[str, str | None, list[MeshPart]]]:
     return [(name, None, parts) for name, parts in objects.items()]
 
 
-def _load_usd(path: Path) -> list[tuple[str, str | None, list[MeshPart]]]:
+def _load_usd(path: Path) -> tuple[list[tuple[str, str | None, list[MeshPart]]], np.ndarray]:
     """Return ``(object name, class label or None, parts)`` for each mesh-holding child of
-    the default prim; meshes in world space, converted to Z-up metres."""
+    the default prim (meshes in world space, converted to Z-up metres) and the row-vector
+    matrix (4, 4) from the default prim's parent space to that world (before the floor shift)."""
     from pxr import Usd, UsdGeom, UsdSemantics
 
     try:
@@ -241,7 +242,7 @@ def _load_usd(path: Path) -> list[tuple[str, str | None, list[MeshPart]]]:
             labels = UsdSemantics.LabelsAPI(child, "class").GetLabelsAttr().Get()
             label = str(labels[0]).lower() if labels else None
         objects.append((child.GetName(), label, parts))
-    return objects
+    return objects, np.asarray(cache.GetLocalToWorldTransform(root), np.float64) @ convert
 
 
 def _fix_axes_and_units(objects: list[SceneObject], floors: list[SceneObject]) -> list[str]:
@@ -301,8 +302,9 @@ def load_scene_file(path: Path, label_map: dict[str, str] | None = None) -> Room
         raise SceneError("scene file not found; expected an existing .glb/.gltf/.obj/.ply/.usd* "
                          "file or a preset name", where=str(path))
     suffix = path.suffix.lower()
+    source_to_world = None
     if suffix in USD_SUFFIXES:
-        loaded = _load_usd(path)
+        loaded, source_to_world = _load_usd(path)
     elif suffix == ".obj":
         loaded = _load_obj(path)
     elif suffix in TRIMESH_SUFFIXES:
@@ -332,6 +334,9 @@ def load_scene_file(path: Path, label_map: dict[str, str] | None = None) -> Room
                          "--labels NAME=floor", where=str(path))
     notes = [] if suffix in USD_SUFFIXES else _fix_axes_and_units(objects, floors)
     floor_top = max(float(part.vertices[:, 2].max()) for obj in floors for part in obj.parts)
+    if source_to_world is not None:
+        source_to_world = source_to_world.copy()
+        source_to_world[3, 2] -= floor_top
     if abs(floor_top) > 1e-6:
         for obj in objects:
             for part in obj.parts:
@@ -343,4 +348,5 @@ def load_scene_file(path: Path, label_map: dict[str, str] | None = None) -> Room
     floor_points = np.concatenate([p.vertices for obj in floors for p in obj.parts])
     top = max(float(p.vertices[:, 2].max()) for obj in objects for p in obj.parts)
     bounds = np.array([[*floor_points[:, :2].min(axis=0), 0.0], [*floor_points[:, :2].max(axis=0), top]])
-    return Room(name=_prim_name(path.stem, set()), objects=objects, lights=[], bounds=bounds, notes=notes)
+    return Room(name=_prim_name(path.stem, set()), objects=objects, lights=[], bounds=bounds, notes=notes,
+                source_to_world=source_to_world)

@@ -31,6 +31,12 @@ def _asset(prim: Usd.Prim, name: str) -> Path:
     return path
 
 
+def scene_title(stage: Usd.Stage) -> str:
+    """Return the built scene's name: the preset's, or the imported file's stem."""
+    name = _scene_prim(stage).GetAttribute("crafter:sceneName")
+    return str(name.Get()) if name and name.Get() else "scene"
+
+
 def object_table(stage: Usd.Stage) -> list[ObjectInfo]:
     """Return every labelled object under /Shot/Scene with its world bounds and affordance."""
     bbox_cache = UsdGeom.BBoxCache(Usd.TimeCode.Default(), [UsdGeom.Tokens.default_, UsdGeom.Tokens.render])

@@ -121,6 +121,8 @@ def _author_grids(stage: Usd.Stage, grid, room, sdf_file: str, walkable_file: st
     scene.GetAttribute("crafter:walkableCell").Set(float(grid.walkable.cell))
     scene.GetAttribute("crafter:agentRadius").Set(float(grid.walkable.agent_radius))
     scene.GetAttribute("crafter:notes").Set(list(room.notes))
+    # What the scene is called (preset name or the imported file's stem), for titles.
+    scene.CreateAttribute("crafter:sceneName", Sdf.ValueTypeNames.String, custom=True).Set(room.name)
     points, counts, indices = navmesh_geometry(grid.walkable)
     navmesh = UsdGeom.Mesh.Define(stage, SCENE_PATH.AppendChild("Navmesh"))
     navmesh.CreatePurposeAttr(UsdGeom.Tokens.guide)
@@ -132,12 +134,41 @@ def _author_grids(stage: Usd.Stage, grid, room, sdf_file: str, walkable_file: st
     navmesh.CreateExtentAttr([Gf.Vec3f(*map(float, lo)), Gf.Vec3f(*map(float, hi))])
 
 
+def _author_source_transform(stage: Usd.Stage, room, asset: Path, pulls) -> None:
+    """Author, for a USD file referenced in place, the transform that puts it in the shot's
+    Z-up metre world with the floor at z = 0 (its own up axis, units and default-prim
+    transform), and the translates of the seats pulled out (``pipeline.scene.arrange``)."""
+    to_world = np.asarray(room.source_to_world, dtype=np.float64)
+    scene = stage.OverridePrim(SCENE_PATH)
+    if not np.allclose(to_world, np.eye(4), atol=1e-9):
+        xformable = UsdGeom.Xformable(scene)
+        op = xformable.MakeMatrixXform()
+        op.Set(Gf.Matrix4d(to_world.tolist()))
+    if not pulls:
+        return
+    source = Usd.Stage.Open(str(asset))
+    root = source.GetDefaultPrim() or next(iter(source.GetPseudoRoot().GetChildren()))
+    # A world offset seen from the referenced default prim's space (row vectors: v @ M^-1).
+    to_local = np.linalg.inv(to_world[:3, :3])
+    for pull in pulls:
+        order = list(UsdGeom.Xformable(root.GetChild(pull.name)).GetXformOpOrderAttr().Get() or [])
+        prim = stage.OverridePrim(SCENE_PATH.AppendChild(pull.name))
+        name = "xformOp:translate:pulledOut"
+        prim.CreateAttribute(name, Sdf.ValueTypeNames.Double3, custom=False).Set(
+            Gf.Vec3d(*map(float, np.asarray(pull.offset) @ to_local)))
+        prim.CreateAttribute("xformOpOrder", Sdf.ValueTypeNames.TokenArray, custom=False,
+                             variability=Sdf.VariabilityUniform).Set([name, *map(str, order)])
+
+
 def build_scene(context: BuildContext) -> Output:
     """Build ``scene.usda`` and its assets for the shot."""
+    from pipeline.scene.arrange import pull_out_tucked_seats
     from pipeline.scene.grid import bake_scene_grid
     from pipeline.scene.room_usd import write_room_asset
 
     room = _load_room(context.params)
+    pulls, notes = pull_out_tucked_seats(room)
+    room.notes.extend(notes)
     objects = [(obj.name, obj.label, str(SCENE_PATH.AppendChild(obj.name)), obj.world_meshes())
                for obj in room.objects]
     check_limit("scene_triangles", sum(len(faces) for *_, meshes in objects for _, faces in meshes),
@@ -165,6 +196,8 @@ def build_scene(context: BuildContext) -> Output:
     _author_grids(stage, grid, room, f"./{ASSET_DIR}/sdf.npy", f"./{ASSET_DIR}/walkable.npy")
     _author_labels(stage, room)
     _author_lights(stage, room)
+    if room.source_to_world is not None:
+        _author_source_transform(stage, room, Path(context.params["asset"]), pulls)
     del stage
     # The reference goes in last, through Sdf, so no composition is attempted from an
     # anonymous layer that cannot resolve the relative path yet.
@@ -172,5 +205,5 @@ def build_scene(context: BuildContext) -> Output:
     return Output(layer=layer, assets=assets)
 
 
-SCENE = Module(name="scene", version="2", layer="scene.usda", strength=10, inputs=(),
+SCENE = Module(name="scene", version="3", layer="scene.usda", strength=10, inputs=(),
                params=scene_params, build=build_scene)

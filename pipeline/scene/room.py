@@ -169,6 +169,11 @@ class Room:
         Interior bounds in metres: ``[[xmin, ymin, 0], [xmax, ymax, ceiling]]``.
     notes : list of str
         Fallbacks and adjustments made while building (missing packages, floor shift, ...).
+    source_to_world : (4, 4) float64 or None
+        For a USD file referenced in place: the row-vector matrix (USD's convention,
+        ``p_world = p @ M``) from its default prim's parent space to this room's world
+        (the default prim's own transform, up axis, units and floor shift); None when the
+        objects are written out by us.
     """
 
     name: str
@@ -176,6 +181,7 @@ class Room:
     lights: list[Light]
     bounds: np.ndarray
     notes: list[str] = field(default_factory=list)
+    source_to_world: np.ndarray | None = None
 
     def object(self, name: str) -> SceneObject:
         """Return the object called ``name`` (KeyError if absent)."""

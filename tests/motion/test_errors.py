@@ -11,11 +11,14 @@ from pipeline.plot.orders import Order
 from bench.scenarios.presets import rng_factory
 
 
-def test_unreachable_target(body, grids):
+def test_unreachable_target_is_walked_toward_and_reported(body, grids):
+    # Issue 15: when only a far point is reachable, go there and report a repair; don't fail.
     grid = grids("living_room")
     outside = dataclasses.replace(grid.object("Sofa"), bounds=np.array([[40.0, 40.0, 0.0], [41.0, 41.0, 1.0]]))
-    with pytest.raises(MotionError, match="Jack order 0 \\(walk\\)"):
-        animate_cast({"Jack": [(Order("walk", "sofa"), outside)]}, {"Jack": body}, grid, 30.0, rng_factory)
+    motion, _ = animate_cast({"Jack": [(Order("walk", "sofa"), outside)]}, {"Jack": body}, grid, 30.0,
+                             rng_factory)["Jack"]
+    target = [check for check in motion.checks if check["kind"] == "target"][0]
+    assert "/Shot/Scene/Sofa" in target["repair"] and target["gap_m"] > 1.5
 
 
 def test_seat_without_free_approach(body, grids):

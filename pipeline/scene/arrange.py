@@ -1,0 +1,149 @@
+"""Rearrangements that make furniture usable: chairs and stools pushed in under a table pulled out.
+
+A chair pushed in at a dining table or a desk has the table top where a person stands to
+sit down. The scene module pulls such a seat straight back (away from its facing) until
+``FREE_M`` of floor lies clear in front of its seat, as far as the floor behind it allows,
+and records the move: a translate on the seat's prim in the scene layer and a note in
+``crafter:notes``. What cannot be pulled out far enough stays where it is, noted with what
+stands behind it; the seat generator then approaches it from the side or says it cannot.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from pipeline.scene.room import Room, SceneObject
+from pipeline.scene.vocabulary import FLOOR_COVER_CLASSES, canonical_class
+from pipeline.scene.voxel import surface_points
+
+#: Classes that are pulled out when pushed in.
+MOVABLE_SEATS = frozenset({"chair", "stool"})
+#: Free floor a person needs in front of the seat's front edge to stand and sit down, metres.
+FREE_M = 0.34
+#: The most a seat is pulled, metres.
+MAX_PULL_M = 0.7
+#: What counts as in the way: geometry between these heights above the floor, metres.
+BLOCK_HEIGHTS_M = (0.08, 1.2)
+SAMPLE_SPACING_M = 0.03
+
+
+@dataclass(frozen=True)
+class Pull:
+    """One seat moved: its name and the world offset applied, (3,) metres."""
+
+    name: str
+    offset: np.ndarray
+
+
+def _points_near(objects: list[SceneObject], low: np.ndarray, high: np.ndarray) -> np.ndarray:
+    """Return surface samples (n, 3) of ``objects`` inside the box ``low``-``high`` (3,), metres."""
+    found = []
+    for obj in objects:
+        bounds = obj.world_bounds()
+        if np.any(bounds[0] > high) or np.any(bounds[1] < low):
+            continue
+        for vertices, faces in obj.world_meshes():
+            triangles = vertices[np.asarray(faces, np.int64)]
+            keep = np.all(triangles.max(axis=1) >= low, axis=1) & np.all(triangles.min(axis=1) <= high, axis=1)
+            if not keep.any():
+                continue
+            used, remap = np.unique(np.asarray(faces)[keep], return_inverse=True)
+            points = surface_points(vertices[used], remap.reshape(-1, 3), SAMPLE_SPACING_M)
+            found.append(points[np.all((points >= low) & (points <= high), axis=1)])
+    return np.concatenate(found) if found else np.zeros((0, 3))
+
+
+def _free_ahead(others: list[SceneObject], forward: np.ndarray, lateral: np.ndarray, edge: float,
+                across: tuple[float, float], reach: float, back: float = 0.0) -> float:
+    """Return how far (m) the floor ahead of ``edge`` along ``forward`` is free, capped at ``reach``.
+
+    Geometry up to ``back`` behind the edge counts too (a table top over the seat): then the
+    answer is negative, minus how far it reaches back.
+    """
+    corners = np.array([edge * forward + a * lateral + r * forward
+                        for a in across for r in (-back, reach)])
+    low = np.array([*corners.min(axis=0), BLOCK_HEIGHTS_M[0]])
+    high = np.array([*corners.max(axis=0), BLOCK_HEIGHTS_M[1]])
+    points = _points_near(others, low, high)
+    if len(points) == 0:
+        return reach
+    along = points[:, :2] @ forward - edge
+    side = points[:, :2] @ lateral
+    inside = (along >= -back) & (side >= across[0]) & (side <= across[1])
+    return float(along[inside].min()) if inside.any() else reach
+
+
+def pull_out_tucked_seats(room: Room) -> tuple[list[Pull], list[str]]:
+    """Pull every chair or stool pushed in under something out, in place; return the moves and notes.
+
+    A seat (class in ``MOVABLE_SEATS``, with a sit affordance) is pushed in when less than
+    ``FREE_M`` of its front is free of other objects' geometry between ``BLOCK_HEIGHTS_M``
+    across its seat's width. It is moved back along ``-facing`` by what is missing, at most
+    ``MAX_PULL_M`` and at most the free floor behind it; its transform and affordance
+    surface move with it.
+
+    Parameters
+    ----------
+    room : Room
+        Modified in place.
+
+    Returns
+    -------
+    pulls : list of Pull
+    notes : list of str
+        One line per seat pulled out, or left pushed in with what blocks it.
+    """
+    pulls, notes = [], []
+    solid = [obj for obj in room.objects
+             if obj.label != "floor" and canonical_class(obj.label) not in FLOOR_COVER_CLASSES]
+    for seat in room.objects:
+        affordance = seat.affordance
+        if affordance is None or "sit" not in affordance.kinds or canonical_class(seat.label) not in MOVABLE_SEATS:
+            continue
+        forward = np.asarray(affordance.facing[:2], dtype=np.float64)
+        forward = forward / np.linalg.norm(forward)
+        lateral = np.array([-forward[1], forward[0]])
+        surface = np.asarray(affordance.surface, dtype=np.float64)[:, :2]
+        edge = float((surface @ forward).max())
+        across = (float((surface @ lateral).min()) + 0.03, float((surface @ lateral).max()) - 0.03)
+        others = [obj for obj in solid if obj is not seat]
+        depth = edge - float((surface @ forward).min())
+        free = _free_ahead(others, forward, lateral, edge, across, FREE_M, back=depth)
+        if free >= FREE_M:
+            continue
+        needed = FREE_M - free
+        footprint = seat.world_bounds()
+        back = float(min(np.array([[x, y] for x in footprint[:, 0] for y in footprint[:, 1]]) @ forward))
+        seat_across = (float(min(c @ lateral for c in _corners(footprint))) + 0.02,
+                       float(max(c @ lateral for c in _corners(footprint))) - 0.02)
+        behind = _free_ahead(others, -forward, lateral, -back, seat_across, MAX_PULL_M)
+        pull = min(needed, behind - 0.02, MAX_PULL_M)
+        blocker = _nearest_name(others, seat, forward)
+        if pull < needed - 1e-6:
+            notes.append(f"{seat.name} is pushed in under {blocker} and cannot be pulled out {needed:.2f} m: "
+                         f"only {max(pull, 0.0):.2f} m of floor lies free behind it; left where it is")
+            continue
+        offset = np.array([*(-pull * forward), 0.0])
+        move = np.eye(4)
+        move[:3, 3] = offset
+        seat.transform = move @ seat.transform
+        affordance.surface = np.asarray(affordance.surface, dtype=np.float64) + offset
+        pulls.append(Pull(seat.name, offset))
+        notes.append(f"{seat.name} was pushed in under {blocker}: pulled out {pull:.2f} m so a person can "
+                     "sit down (a translate on its prim in the scene layer)")
+    return pulls, notes
+
+
+def _corners(bounds: np.ndarray) -> np.ndarray:
+    return np.array([[x, y] for x in bounds[:, 0] for y in bounds[:, 1]])
+
+
+def _nearest_name(others: list[SceneObject], seat: SceneObject, forward: np.ndarray) -> str:
+    """Return the name of the object whose box centre lies nearest in front of the seat."""
+    centre = seat.world_bounds().mean(axis=0)[:2]
+
+    def cost(obj):
+        offset = obj.world_bounds().mean(axis=0)[:2] - centre
+        return np.linalg.norm(offset) - 0.5 * float(offset @ forward)
+    return min(others, key=cost).name
