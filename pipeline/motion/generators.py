@@ -30,7 +30,7 @@ from pipeline.motion.seat import seat_motion, stand_up
 from pipeline.motion.types import Motion, Segment, State, concatenate
 from pipeline.scene.navmesh import find_path
 from pipeline.scene.routes import sample_route_point
-from pipeline.scene.targets import reachable_cells, walk_target
+from pipeline.scene.targets import NEAR_BAND_M, reachable_cells, walk_target
 
 #: Upstream: before an interaction the second partner walks to 1.0-1.2 m in front of the first, ...
 INTERACT_DISTANCE_M = (1.0, 1.2)
@@ -163,8 +163,9 @@ def _clip(task, generator, motion):
 def locomotion(task: Task, start: State, scene, body, rng) -> Motion:
     """Return a walk to the order's route point, ending still.
 
-    To an object: the free standing spot near it nearest to the character
-    (:func:`near_spots`, among those it can reach); when there is none, the reachable free
+    To an object: of the free standing spots near it that the character can reach
+    (:func:`near_spots`), those nearest the object (within ``NEAR_BAND_M`` of the nearest:
+    its accessible side, a door's front), the one nearest to the character; when there is none, the reachable free
     floor nearest the object (:func:`pipeline.scene.targets.walk_target`), walked to all the
     same and reported in the ``target`` check's ``repair`` when it does not reach the object.
     With ``pad="upstream"``, upstream's random point in the object's grown box. Without a
@@ -176,6 +177,10 @@ def locomotion(task: Task, start: State, scene, body, rng) -> Motion:
     spots = None if task.target is None or task.pad == "upstream" else near_spots(scene, task.target, start.xy)
     repair = None
     if spots is not None and len(spots):
+        # The ring of spots nearest the object (its accessible side: a door's front), then the
+        # one nearest to the walker.
+        gaps = box_gap(spots, bounds)
+        spots = spots[gaps <= gaps.min() + NEAR_BAND_M]
         goal = spots[np.argmin(np.linalg.norm(spots - start.xy, axis=1))]
     elif task.target is None and task.pad != "upstream":
         goal = walk_in_goal(scene, start.xy)

@@ -19,7 +19,7 @@ from pipeline.errors import SceneError
 from pipeline.scene.navmesh import WalkableGrid
 
 #: Goals are drawn among reachable cells at most this much farther from the object than the nearest, metres.
-NEAR_BAND_M = 0.3
+NEAR_BAND_M = 0.15
 #: A goal farther than this from the object's box does not reach it: it is reported as a repair, metres.
 REACH_M = 1.5
 #: Seat approach points lie this far from the stand spot (metres) ...

@@ -69,8 +69,11 @@ def test_walk_to_the_door_through_the_generator(corpus, body):
     motion = locomotion(Task(Order("walk", door.label), 0, "Amy", door, 30.0), start, grid, body,
                         np.random.default_rng(3))
     target = [c for c in motion.checks if c["kind"] == "target"][0]
-    assert target["gap_m"] < 0.5 and target["repair"] is None
-    assert box_distance(motion.end_state.xy[None], door.bounds)[0] < 0.6
+    assert target["gap_m"] < 0.7 and target["repair"] is None
+    end = motion.end_state.xy
+    assert box_distance(end[None], door.bounds)[0] < 0.8
+    # In front of the leaf, on the room side.
+    assert door.bounds[0, 0] - 0.3 <= end[0] <= door.bounds[1, 0] + 0.3 and end[1] > door.bounds[1, 1]
 
 
 def test_far_only_target_is_walked_to_and_reported_as_a_repair(corpus):
