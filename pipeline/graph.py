@@ -4,7 +4,8 @@ The graph knows the interface (:class:`Module`, :class:`BuildContext`, :class:`O
 the modules: the list of modules lives in ``pipeline.modules``, and callers pass it in.
 
 Each module declares the modules it reads and the shot parameters it depends on; its
-inputs hash (input layers' and the user's sublayers' SHA-256 + parameters + module version
+inputs hash (input layers' SHA-256, the user's sublayers' with all they sublayer or reference,
++ parameters + module version
 + seed + the module's own code and package versions, ``pipeline.provenance``) is recorded in
 its layer's ``customLayerData["crafter"]`` together with the SHA-256 of every other file
 it wrote. A rebuild skips a module whose hash and files are unchanged. Files are written
@@ -29,7 +30,7 @@ from pipeline.limits import check_limit
 from pipeline.provenance import code_record
 from pipeline.seeding import seeded_rng
 from pipeline.shot import Shot
-from pipeline.usdio.atomic import file_sha256, remove_stale_temps, save_layer, write_text
+from pipeline.usdio.atomic import dependencies_sha256, file_sha256, remove_stale_temps, save_layer, write_text
 
 BUILD_LOG = "build-log.json"
 
@@ -132,7 +133,7 @@ class Report:
 def _inputs_hash(module: Module, params: dict, seed: int, inputs: dict[str, Path], user_layers: list[Path]) -> str:
     record = {"module": module.name, "version": module.version, "params": params, "seed": seed,
               "inputs": {name: file_sha256(path) for name, path in sorted(inputs.items())},
-              "user_layers": [file_sha256(path) for path in user_layers],
+              "user_layers": [dependencies_sha256(path) for path in user_layers],
               "code": code_record(module.build.__module__)}
     return hashlib.sha256(json.dumps(record, sort_keys=True, default=str).encode()).hexdigest()
 

@@ -36,12 +36,15 @@ def test_a_body_swapped_over_the_cast_is_the_body_animated(built_shots, tmp_path
     original = read_bodies(Usd.Stage.Open(str(shot_path)))["Jack"]
     # The user's layer over the cast: a 1.95 m Jack (longer legs), skeleton, rest pose, meshes and
     # markers; no Anim, which would override the animation below it.
+    # The body sits in a layer that the user's own layer sublayers: edits there count too.
     tall = Character.create("Jack", 0.0, original.seed, {"stature_m": 1.95})
-    layer = Sdf.Layer.CreateAnonymous(".usda")
-    write_character(layer, tall)
-    del layer.GetPrimAtPath("/Shot/Cast/Jack").nameChildren["Anim"]
-    user_path = tmp_path / "tall_jack.usda"
-    layer.Export(str(user_path))
+    body_layer = Sdf.Layer.CreateAnonymous(".usda")
+    write_character(body_layer, tall)
+    del body_layer.GetPrimAtPath("/Shot/Cast/Jack").nameChildren["Anim"]
+    body_layer.Export(str(tmp_path / "tall_body.usda"))
+    user_layer = Sdf.Layer.CreateNew(str(tmp_path / "tall_jack.usda"))
+    user_layer.subLayerPaths.append("./tall_body.usda")
+    user_layer.Save()
     shot_layer = Sdf.Layer.FindOrOpen(str(shot_path))
     shot_layer.subLayerPaths.insert(0, "./tall_jack.usda")
     shot_layer.Save()
@@ -58,6 +61,11 @@ def test_a_body_swapped_over_the_cast_is_the_body_animated(built_shots, tmp_path
           f"{rebuilt['metrics']['FP']:.4f} rebuilt")
     assert rebuilt["metrics"]["FP"] <= 0.005
     assert rebuilt["metrics"]["FS"] <= 1e-4
+    # An edit in the sublayered body file alone (Jack's own body back) rebuilds motion again.
+    Sdf.Layer.CreateAnonymous(".usda").Export(str(tmp_path / "tall_body.usda"))
+    assert {r.module: r.status for r in build(Shot(shot_path), registry())}["motion"] == "built"
+    bodies, restored = _metrics(shot_path)
+    assert abs(bodies["Jack"].height_m - original.height_m) < 1e-6 and restored["metrics"]["FP"] <= 0.005
 
 
 def _build_statuses(checkout, shot_path):

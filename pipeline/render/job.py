@@ -18,7 +18,6 @@ from pathlib import Path
 from typing import Callable
 
 import numpy as np
-from pxr import UsdUtils
 
 from pipeline.errors import RenderError
 from pipeline.provenance import code_record
@@ -29,6 +28,7 @@ from pipeline.render.image import (DEFAULT_VIEW, contact_sheet, display_image, e
 from pipeline.render.translate import Deform, StageScene
 from pipeline.render.variant import set_render_threads
 from pipeline.render.video import write_mp4
+from pipeline.usdio.atomic import dependencies_sha256
 from pipeline.usdio.open import open_stage
 
 RENDERS_ENV = "CRAFTER_RENDERS"
@@ -58,23 +58,9 @@ class FrameEvent:
 
 
 def stage_hash(shot_path: Path) -> str:
-    """Return the SHA-256 (hex) over every file the composed shot depends on.
-
-    Covers the root layer, its sublayers, referenced and payloaded layers and asset files
-    (textures, HDRIs, ...), as ``UsdUtils.ComputeAllDependencies`` lists them; paths enter
-    relative to the shot's folder so a moved shot folder keeps its hash.
-    """
-    shot_path = Path(shot_path).resolve()
-    layers, assets, _ = UsdUtils.ComputeAllDependencies(str(shot_path))
-    files = {Path(layer.realPath) for layer in layers if layer.realPath}
-    files |= {Path(asset) for asset in assets if asset}
-    digest = hashlib.sha256()
-    for path in sorted(files):
-        if not path.is_file():
-            continue
-        content = hashlib.sha256(path.read_bytes()).hexdigest()
-        digest.update(f"{os.path.relpath(path, shot_path.parent)}\0{content}\n".encode())
-    return digest.hexdigest()
+    """Return the SHA-256 (hex) over every file the composed shot depends on
+    (``usdio.atomic.dependencies_sha256`` of the root layer)."""
+    return dependencies_sha256(shot_path)
 
 
 def default_render_dir(shot_path: Path) -> Path:

@@ -11,7 +11,7 @@ from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
-from pxr import Sdf
+from pxr import Sdf, UsdUtils
 
 
 def _umask() -> int:
@@ -110,6 +110,24 @@ def file_sha256(path: Path) -> str:
     with open(path, "rb") as handle:
         for block in iter(lambda: handle.read(1 << 20), b""):
             digest.update(block)
+    return digest.hexdigest()
+
+
+def dependencies_sha256(path: Path) -> str:
+    """Return the hex SHA-256 over a layer and every layer and asset it depends on, recursively.
+
+    Covers its sublayers, referenced and payloaded layers and asset files (textures, HDRIs, ...),
+    as ``UsdUtils.ComputeAllDependencies`` lists them; paths enter relative to the layer's
+    folder, so a moved shot folder keeps its hash.
+    """
+    path = Path(path).resolve()
+    layers, assets, _ = UsdUtils.ComputeAllDependencies(str(path))
+    files = {Path(layer.realPath) for layer in layers if layer.realPath}
+    files |= {Path(asset) for asset in assets if asset}
+    digest = hashlib.sha256()
+    for file in sorted(files):
+        if file.is_file():
+            digest.update(f"{os.path.relpath(file, path.parent)}\0{file_sha256(file)}\n".encode())
     return digest.hexdigest()
 
 
