@@ -65,6 +65,8 @@ MAX_REACH_AHEAD_LEG = 0.36
 HANDOVER_PHASE = 0.12
 #: Corners of the grid path are rounded by a Gaussian of this width (seconds of walking).
 CORNER_SIGMA_S = 0.15
+#: The fastest the hips go down or up to stay within the legs' reach, m/s.
+MAX_HIPS_DROP_MPS = 0.2
 #: The most a trailing foot's heel rises to keep the leg within reach, radians.
 MAX_PUSH_OFF_RAD = np.radians(60)
 #: Path direction change beyond which the body first turns on the spot, radians.
@@ -407,7 +409,7 @@ def hips_heights(rig, root_xy, hips_rotation, feet, plan):
 
     The leading stance leg (the one that struck last) sets the height so its knee follows
     :func:`stance_knee`; for ``HANDOVER_PHASE`` of a stride after each heel strike the height
-    blends from the trailing leg's to the leading one's. Never higher than either leg reaches
+    blends from the lower of the trailing and the leading leg's to the leading one's. Never higher than either leg reaches
     at ``MAX_LEG_STRETCH``: that is the second value (the caller takes the lower).
 
     Parameters
@@ -426,10 +428,25 @@ def hips_heights(rig, root_xy, hips_rotation, feet, plan):
     lead = np.argmin(phases, axis=1)
     rows = np.arange(len(phases))
     handover = smoothstep(np.where(np.isfinite(phases[rows, lead]), phases[rows, lead], 10.0) / HANDOVER_PHASE)
-    gait = handover * wanted[rows, lead] + (1 - handover) * wanted[rows, 1 - lead]
+    # Double support: the lower of the two legs' heights, then the new stance leg's alone.
+    gait = wanted[rows, lead] + (1 - handover) * np.minimum(wanted[rows, 1 - lead] - wanted[rows, lead], 0.0)
     # Neither foot has struck yet: stand on the lower of the two.
     gait = np.where(np.isfinite(phases).any(axis=1), gait, wanted.min(axis=1))
     return gait, cap
+
+
+def anticipated(cap, per_frame):
+    """Return the highest curve under ``cap`` (T,) that changes by at most ``per_frame`` a frame.
+
+    The hips start down before a leg's reach demands it (a foot about to land far ahead)
+    instead of dropping in a frame or two.
+    """
+    envelope = np.array(cap, dtype=np.float64)
+    for t in range(1, len(envelope)):
+        envelope[t] = min(envelope[t], envelope[t - 1] + per_frame)
+    for t in range(len(envelope) - 2, -1, -1):
+        envelope[t] = min(envelope[t], envelope[t + 1] + per_frame)
+    return envelope
 
 
 def push_off(rig, side, foot_plan, root_xy, height, hips_rotation, iterations: int = 12):
@@ -511,7 +528,7 @@ def animate_body(rig, xy, yaw, speed_fraction, plan, fps, start: State | None = 
     wanted, _ = hips_heights(rig, root_xy, hips_rotation, feet, plan)
     feet = {side: push_off(rig, side, plan[side], root_xy, wanted, hips_rotation) for side in SIDES}
     wanted, cap = hips_heights(rig, root_xy, hips_rotation, feet, plan)
-    height = np.minimum(wanted, cap)
+    height = np.minimum(wanted, anticipated(cap, MAX_HIPS_DROP_MPS / fps))
     root = np.column_stack([root_xy, height])
 
     rotations = rig.base(frames)
