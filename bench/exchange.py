@@ -7,10 +7,12 @@ with the motion of December 2026; ``shot_s`` says) in a temporary folder, export
 USDZ (FBX, GLB and USDZ also ``--with-scene``: the room and the cameras), and re-imports
 each export with its third-party readers (:mod:`pipeline.exchange.verify`): the largest
 joint error over every 10th frame, in millimetres. The acceptance bounds are 60 s per
-export and 1 mm. The machine's load average is reported beside the times.
+export and 1 mm. Beside each wall time: the CPU seconds it took (this process and its
+Blender and Node children), which a busy machine does not inflate, and the load average.
 """
 import json
 import os
+import resource
 import sys
 import tempfile
 import time
@@ -28,6 +30,12 @@ PLOT = ("Jack walks to the bookcase. Jack sits on the sofa. Amy walks to the win
         "Jack stands up. Jack walks to the window. Jack walks to the bookcase. Jack and Amy shake hands.")
 
 
+def _cpu_seconds() -> float:
+    """Return the CPU time of this process and its finished children (Blender, Node), seconds."""
+    own, children = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
+
+
 def main() -> None:
     with tempfile.TemporaryDirectory(prefix="crafter-bench-exchange-") as folder:
         shot = Path(folder) / "shot.usda"
@@ -38,14 +46,16 @@ def main() -> None:
         runs = [(format, False) for format in FORMATS] + [(format, True) for format in FORMATS if format != "bvh"]
         for format, with_scene in runs:
             load = os.getloadavg()[0]
+            cpu_before = _cpu_seconds()
             started = time.perf_counter()
             result = export_shot(shot, format, to=Path(folder) / ("bvh" if format == "bvh" else f"shot.{format}"),
                                  with_scene=with_scene)
             seconds = time.perf_counter() - started
+            cpu = _cpu_seconds() - cpu_before
             fps = result["fps"]
             report = roundtrip(result)
             rows[format + (" --with-scene" if with_scene else "")] = {
-                "export_s": round(seconds, 2), "load_average_1min": round(load, 1),
+                "export_s": round(seconds, 2), "cpu_s": round(cpu, 2), "load_average_1min": round(load, 1),
                 "frames": result["frames"], "characters": result["characters"],
                 "bytes": sum(Path(f).stat().st_size for f in result["files"]),
                 "validation_errors": len(result.get("validation", {}).get("errors", [])),
