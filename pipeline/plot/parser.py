@@ -158,7 +158,8 @@ class _Reader:
         if any(word in words for words in english_words().values()):
             # WordNet lists "lucas", "hugo", "lily": a proper noun doing what people do is still a name
             return bool(mid_sentence) and (token.ent_type_ == "PERSON" or len(mid_sentence) > 1) or (
-                token.pos_ == "PROPN" and (self._does_human_act(token) or self._done_to(token)))
+                token.pos_ == "PROPN" and (self._does_human_act(token) or self._done_to(token) or any(
+                    c.dep_ == "conj" and (c.ent_type_ == "PERSON" or c.lower_ in KNOWN_NAMES) for c in token.children)))
         if token.pos_ == "PROPN" and token.dep_ in ("dobj", "dative", "pobj", "nsubj", "conj", "appos", "compound"):
             return True  # no English word, no scene object: "kneels in front of Sofia"
         proper = token.pos_ == "PROPN" or token.ent_type_ == "PERSON" or (
@@ -258,7 +259,10 @@ class _Reader:
         elif word in ("he", "him", "himself", "she", "her", "herself") and token.dep_ != "poss":
             gender = "female" if word in FEMALE else "male"
             matches = [n for n in reversed(self.recent) if self.characters[n].gender == gender]
-            found = matches[:1] or [n for n in reversed(self.recent)][:1]
+            ahead = [self.names[t.lower_] for t in token.sent if t.i > token.i and t.lower_ in self.names
+                     and self.characters[self.names[t.lower_]].gender == gender]
+            # "Before she leaves, Amy waves": no one named yet, so the one named next
+            found = matches[:1] or ahead[:1] or [n for n in reversed(self.recent)][:1]
         elif word in GROUP_WORDS and token.dep_ != "poss" or word in ("other", "another") and token.i and (
             self.doc[token.i - 1].lower_ in ("each", "one")
         ):
@@ -597,24 +601,42 @@ class _Reader:
             and token.lemma_.lower() in english_words()["verb"]
             and (bool(self.refer(previous)) or previous.pos_ in ("CCONJ", "PUNCT"))
             and following is not None
-            and following.pos_ in ("ADP", "DET", "PRON", "PROPN")
+            and (following.pos_ in ("ADP", "DET", "PRON", "PROPN")
+                 or token.dep_ == "ROOT" and bool(self.refer(previous)))  # "Jack juggles."
         )
 
     def read(self) -> None:
         done: set[int] = set()
+        later: dict[int, list] = {}  # main verb index -> "before" clauses written ahead of it
         for sentence in self.doc.sents:
             for token in sentence:
                 if token.i in done:
                     continue
                 if self.is_action(token):
+                    main = self.main_of_before(token)
+                    if main is not None:
+                        later.setdefault(main.i, []).append(token)  # "Before she leaves, Amy waves"
+                        continue
                     for state in self.states_of_objects(token) + self.earlier_clauses(token):
                         if state.i not in done:
                             self.clause(state)
                             done.add(state.i)
                     self.clause(token)
+                    for deferred in later.pop(token.i, []):
+                        self.clause(deferred)
                 elif self.names.get(token.lower_):
                     self.note([self.names[token.lower_]])
         self.timing()
+
+    def main_of_before(self, verb):
+        """Return the action a "before" clause written ahead of it precedes in time, or None."""
+        if not any(c.dep_ == "mark" and c.lower_ == "before" for c in verb.children):
+            return None
+        if verb.dep_ == "advcl" and verb.head.i > verb.i:
+            return verb.head
+        # the small parser often makes the "before" clause the root: the first action after its comma
+        comma = next((t.i for t in verb.sent if t.i > verb.i and t.text == ","), None)
+        return next((t for t in verb.sent if comma is not None and t.i > comma and self.is_action(t)), None)
 
     def earlier_clauses(self, verb) -> list:
         """Return the later clauses of a verb that happen before it ("storms out after Emma slaps him")."""
@@ -769,8 +791,11 @@ class _Reader:
             for name in subjects:
                 self.seat(name, "lie", self.labels.find("bed") or lexicon_label("bed", self.labels))
             return
-        if verb.lower_ == "asleep" or (lemma == "be" and any(c.lower_ == "asleep" for c in verb.children)):
+        if verb.lower_ == "asleep" or (lemma in ("be", "fall") and any(c.lower_ == "asleep" for c in verb.children)):
             lemma = "sleep"
+        if lemma in ("fall", "throw", "flop") and any(p in ("onto", "into", "on") and l in self.labels.sittable()
+                                                      for p, l in labels):
+            lemma = "collapse"  # "falls onto the sofa", "throws himself onto the bed"
         where = next((l for p, l in labels if p in ("by", "near", "at", "beside", "next", "behind", "of")), None)
         # seats
         if lemma in SIT | LIE or lemma in WAKE or (lemma in STATIVE and any(l in self.labels.sittable() for _, l in labels)):
@@ -794,8 +819,11 @@ class _Reader:
                         self.walk(name, where)
             return
         if lemma in ("wait", "stay", "remain", "linger") or (lemma in STATIVE and hold):
+            seat = next((l for p, l in labels if p in ("on", "in") and l in self.labels.sittable()), None)
             for name in subjects:
-                self.stay(name, where, hold or lemma == "remain", opening=True)
+                if seat is not None:
+                    self.seat(name, "sit", seat, opening=True)  # "stays on the sofa"
+                self.stay(name, None if seat else where, hold or lemma == "remain", opening=True)
             return
         if lemma in ENTER or (lemma in MOTION and ({"in", "inside"} & particles or any(p in ("in", "into") and l == "" for p, l, _ in grounded))) or (
             lemma == "come" and any(p == "" and noun.lower_ == "home" for p, noun in places)
@@ -914,8 +942,10 @@ class _Reader:
         sittable = self.labels.sittable()
         aim = where = seat = None
         if action in ("look", "point"):
-            aim = next((l for p, l in labels if p in ("at", "to", "toward", "towards", "")), None)
-            where = next((l for p, l in labels if p in ("by", "near", "beside", "next", "behind")), None)
+            # "is watching the telly on the sofa": seated, aimed at the TV
+            seat = next((l for p, l in labels if p in ("on", "in") and l in sittable), None)
+            aim = next((l for p, l in labels if p in ("at", "to", "toward", "towards", "") and l != seat), None)
+            where = None if seat else next((l for p, l in labels if p in ("by", "near", "beside", "next", "behind")), None)
         elif action == "look_window":
             where = aim = next((l for p, l in labels if normalise(l).startswith("window")), None)
         elif action == "collapse":
@@ -945,8 +975,17 @@ class _Reader:
         text = " " + " ".join(t.lower_ for t in verb.sent) + " "
         each_other = any(f" {w} " in text for w in ("each other", "one another", "together"))
         reply = "back" in particles and not people
+        answering = "back" in particles and bool(people)  # "Omar kicked him back"
         if action in ("wave", "bow") and not people and len(subjects) == 1 and not reply and not each_other:
-            return False  # waving or bowing alone: a single-person action
+            # "spots him and waves": at whom the verb before it was done to
+            people = [n for _, noun in (self.places(verb.head) if verb.dep_ == "conj" else [])
+                      for n in self.refer(noun) if n not in subjects][:1]
+            if not people:
+                return False  # waving or bowing alone: a single-person action
+        things = [noun for prep, noun in places if prep == "" and not self.refer(noun) and noun.pos_ == "NOUN"
+                  and self.lemma(noun) not in INTERACTION_NOUNS and self.lemma(noun) != "hand"]
+        if not people and len(subjects) == 1 and not each_other and not reply and things and action != "hand_over":
+            return False  # "kicks the ball": no one is kicked
         mutual = len(subjects) >= 2 or action in SYMMETRIC or each_other or any(
             prep == "with" and self.refer(noun) for prep, noun in places)
         participants = subjects + people
@@ -959,6 +998,11 @@ class _Reader:
                 participants = [subjects[0], answered[0]]
                 after = ((answered[0], answered[1][answered[0]]),)
                 mutual = False
+        elif answering:
+            answered = next((indices for act, actor, indices in reversed(self.exchanges)
+                             if actor == people[0] and subjects[0] in indices), None)
+            if answered:
+                after = ((people[0], answered[people[0]]),)
         elif len(participants) == 1 and each_other:
             named = [n for t in verb.sent if t.i < verb.i and t.dep_ != "poss" for n in self.refer(t)]
             participants = list(dict.fromkeys(named)) if len(set(named)) >= 2 else self.group()
@@ -1018,7 +1062,7 @@ class _Reader:
                     self.constrain(verb_index, main.i, "after")
                 elif mark in ("while", "as", "whilst"):
                     self.constrain(verb_index, main.i, "together")
-            adverbs = {c.lower_ for c in verb.children if c.dep_ in ("advmod", "npadvmod", "prep")}
+            adverbs = {c.lower_ for c in verb.children if c.dep_ in ("advmod", "npadvmod")}
             if verb.i == verb.sent.start + 1 or self.doc[verb.sent.start].head.i == verb.i:
                 adverbs.add(self.doc[verb.sent.start].lower_)
             previous = next((v for v in reversed(self.clauses[:position]) if self.events.get(v)), None)
@@ -1028,6 +1072,20 @@ class _Reader:
                 self.constrain(verb_index, previous, "after")
             elif adverbs & {"meanwhile", "simultaneously"}:
                 self.constrain(verb_index, previous, "together")
+
+
+_SCREENPLAY_NAME = re.compile(r"\b[A-Z][A-Z'-]+\b")
+_SCREENPLAY_WORDS = frozenset("int ext pov vo os cont day night morning evening later continuous".split())
+
+
+def _screenplay_name(word: str, labels: SceneLabels) -> str:
+    """Return a screenplay's capitalised name as a name ("JACK enters" -> "Jack"); other capitals as written."""
+    lower = word.lower()
+    if lower in _SCREENPLAY_WORDS or lexicon_label(lower, labels) or normalise(lower) in PLACES:
+        return word
+    if lower in KNOWN_NAMES or not any(lower in words for words in english_words().values()):
+        return word.capitalize()
+    return word
 
 
 def parse_plot(plot: str, cast: dict[str, str], labels: SceneLabels) -> OrderSet:
@@ -1058,6 +1116,7 @@ def parse_plot(plot: str, cast: dict[str, str], labels: SceneLabels) -> OrderSet
     check_text(plot)
     # one token for "high-five", which the tokenizer splits and the tagger misreads
     text = _HIGH_FIVE.sub(lambda m: "highfive" + {"e": "", "es": "s", "ed": "d", "ing": "ing"}[m.group(1).lower()], plot)
+    text = _SCREENPLAY_NAME.sub(lambda m: _screenplay_name(m.group(0), labels), text)
     doc = load_nlp()(text)
     _check_english(doc)
     reader = _Reader(doc, cast, labels)

@@ -142,3 +142,31 @@ def test_orders_text_shows_roles_timing_and_unknowns(cli):
     assert "start standing at door" in out and "slap -> Jack (acts)" in out and "slap <- Amy (receives)" in out
     assert "wave -> Amy (acts)  [after Amy 01]" in out
     assert "unknown action 'proposes to her' (idles)" in out and "unknown action: Jack:" in out
+
+
+def test_screenplay_capitals_and_unlisted_names(nlp, scenes):
+    orders = orders_of("INT. LIVING ROOM - DAY. JACK sits on the couch. AMY enters and slaps him.",
+                       scenes["living_room"])
+    assert interactions(orders, "Amy") == [("slap", "Jack", "actor")]
+    orders = orders_of("Lucas punched Omar, and Omar kicked him back.", scenes["living_room"])
+    assert interactions(orders, "Omar") == [("punch", "Lucas", "receiver"), ("kick", "Lucas", "actor")]
+    assert orders.characters["Omar"][1].after == (("Lucas", 0),)
+
+
+def test_clauses_read_in_the_order_they_happen(nlp, scenes):
+    daniel = orders_of("Daniel storms out of the room after Emma slaps him.", scenes["living_room"]).characters["Daniel"]
+    assert [o.kind for o in daniel] == ["interact", "leave"]
+    amy = orders_of("Before she leaves, Amy waves at Jack.", scenes["living_room"]).characters["Amy"]
+    assert [(o.kind, o.action) for o in amy] == [("interact", "wave"), ("leave", None)]
+
+
+def test_a_thing_kicked_is_no_partner(nlp, scenes):
+    jack = orders_of("Jack kicks the ball.", scenes["living_room"]).characters["Jack"]
+    assert jack[0].kind == "act" and jack[0].action is None and "kicks the ball" in jack[0].text
+
+
+def test_seated_while_watching(nlp, scenes):
+    orders = orders_of("Jack is watching the telly on the sofa. Amy walks over and sits next to him.",
+                       scenes["living_room"])
+    assert orders.characters["Jack"] == [Order("start", "sofa", pose="sit"), Order("act", "tv", action="look")]
+    assert [(o.kind, o.target) for o in orders.characters["Amy"]] == [("walk", "sofa"), ("sit", "sofa")]
