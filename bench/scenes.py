@@ -138,16 +138,14 @@ def _targets(shot_path: Path) -> dict:
 def _top_view(shot_path: Path, png: Path, plot: str) -> Path:
     from pxr import Usd
 
-    from pipeline.cast.module import user_body_parameters
-    from pipeline.metrics.stage import stage_bodies, stage_motions
+    from pipeline.metrics.stage import stage_motions
     from pipeline.scene.load import load_scene_grid, scene_title
     from pipeline.scene.topview import plot_top_view
-    from pipeline.shot import Shot
+    from pipeline.usdio.skel import read_bodies
 
-    shot = Shot(shot_path)
     stage = Usd.Stage.Open(str(shot_path))
     grid = load_scene_grid(stage)
-    motions = stage_motions(stage, stage_bodies(stage, shot.params.seed, user_body_parameters(shot)))
+    motions = stage_motions(stage, read_bodies(stage))
     paths = [motion.root_translation[::5, :2] for motion in motions.values()]
     words = plot.split()
     wrapped = "\n".join(" ".join(words[k:k + 12]) for k in range(0, len(words), 12))

@@ -67,7 +67,8 @@ def seat_layout(obj, scene, kind: str, rng: np.random.Generator) -> dict:
     points = surface[:, :2]
     height = float(affordance["seat_height_m"])
     layout = {"height_m": height, "surface": surface}
-    if kind == "sit":
+    # A bed is sat on at its long side's edge, as it is lain on: not 0.2 m from its far side.
+    if kind == "sit" and "lie" not in affordance.get("kinds", ()):
         forward, lateral = _axes(affordance["facing"])
         depth = points @ forward
         across = points @ lateral

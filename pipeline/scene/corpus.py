@@ -15,6 +15,7 @@ through :func:`pipeline.scene.importers.load_scene_file` like any user's file.
 """
 from __future__ import annotations
 
+import os
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -624,15 +625,18 @@ def _write_usd(scene: CorpusScene, path: Path, rng: np.random.Generator) -> None
 def write_corpus_scene(seed: int, folder: Path, library: Path = furniture.LIBRARY_PATH) -> tuple[Path, CorpusScene]:
     """Write the corpus scene of ``seed`` into ``folder`` and return (its file, the scene).
 
-    The file is ``corpus_<seed><suffix>``: GLB (Y-up metres) and OBJ through trimesh's
+    The file is ``corpus_<seed><suffix>`` (written atomically): GLB (Y-up metres) and OBJ through trimesh's
     exporters, USD through pxr with ``upAxis`` and ``metersPerUnit`` authored.
     """
     scene = corpus_scene(seed, library)
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     path = folder / f"{scene.name}{scene.suffix}"
+    # Written beside and renamed, so processes writing the same seed never read half a file.
+    partial = folder / f".{scene.name}.{os.getpid()}{scene.suffix}"
     if scene.suffix in (".glb", ".obj"):
-        _write_trimesh(scene, path)
+        _write_trimesh(scene, partial)
     else:
-        _write_usd(scene, path, np.random.default_rng([seed, 16]))
+        _write_usd(scene, partial, np.random.default_rng([seed, 16]))
+    os.replace(partial, path)
     return path, scene
