@@ -4,7 +4,7 @@ import json
 import numpy as np
 from pxr import Usd, UsdSkel
 
-from tests.conftest import composed_without
+from tests.conftest import composed_without, copy_shot
 
 
 def test_orders_get_frame_ranges_and_the_timeline_plays(paper_shot, cli):
@@ -46,3 +46,23 @@ def test_everyone_idles_to_the_shot_end(paper_shot):
         anim = UsdSkel.Animation(stage.GetPrimAtPath(f"/Shot/Cast/{name}/Anim"))
         lengths.add(len(anim.GetTranslationsAttr().GetTimeSamples()))
     assert len(lengths) == 1 and lengths.pop() == stage.GetEndTimeCode() + 1
+
+
+def test_an_interaction_without_an_action_idles_and_is_reported(built_shots, tmp_path, cli):
+    # A bracket file's interaction text names no library action: idle in place, one line, `check` reports it.
+    orders = tmp_path / "orders.txt"
+    orders.write_text("Jack: [window | None | HHI: the two people greet each other by shaking hands.]\n"
+                      "Amy: [door | None | HHI: the two people greet each other by shaking hands.]\n")
+    shot = copy_shot(built_shots("living_room"), tmp_path / "shot")
+    assert cli("new", shot, "--force", "--orders-file", orders, "--cast", "Jack:male,Amy:female")[0] == 0
+    code, _, err = cli("build", shot, "--force")
+    assert code == 0, err
+    lines = [line for line in err.splitlines() if "does not have" in line]
+    assert len(lines) == 1 and "handshake" in lines[0] and "idle" in lines[0], err
+    report = json.loads(cli("check", shot, "--json")[1])
+    assert [record["played"] for record in report["unplayed"]] == ["idle"]
+    assert any(line.startswith("unplayed:") for line in report["warnings"])
+    code, _, err = cli("build", shot, "--closest")
+    assert code == 0, err
+    report = json.loads(cli("check", shot, "--json")[1])
+    assert [record["played"] for record in report["unplayed"]] == ["handshake"]

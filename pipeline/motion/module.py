@@ -60,10 +60,6 @@ def _resolve_interaction(pair_tasks, allow_closest: bool):
     action = next((order.action for order in orders if order.action), None)
     if action in BY_NAME:
         return action, None
-    if action is None:
-        # Transitional, until the parser names every interaction it knows (issue 13, helper plot):
-        # an order without an action plays the interaction nearest to its text, as before.
-        return "", None
     words = next((order.text for order in orders if order.text), "") or ""
     closest = [(spec.name, score) for spec, score in rank_interactions(words or action or "")[:3]]
     played = closest[0][0] if allow_closest and closest else "idle"
@@ -235,8 +231,7 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
             if action is None:
                 generated = _idle_pair(pair_tasks, states, frame, bodies, fps, rng_factory)
             else:
-                pair_tasks = tuple(replace(task, order=replace(task.order, action=action or task.order.action))
-                                   for task in pair_tasks)
+                pair_tasks = tuple(replace(task, order=replace(task.order, action=action)) for task in pair_tasks)
                 generated = get_pair_generator(GENERATOR_FOR_KIND["interact"])(
                     pair_tasks, (states[a], states[b]), (frame[a], frame[b]), scene, (bodies[a], bodies[b]),
                     rng_factory(a, pair_tasks[0].index), aware=aware)

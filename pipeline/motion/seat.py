@@ -30,8 +30,9 @@ HOLD_S = 1.2
 APPROACH_RANGE_M = (1.0, 1.2)
 APPROACH_HALF_ANGLE = np.pi / 6
 APPROACH_TRIES = 24
-#: How far in front of the seat's front edge the pelvis stands before sitting down, metres.
-STAND_GAP_M = 0.13
+#: How far in front of the seat's front edge the pelvis stands before sitting down, metres: far enough
+#: that the feet turning on the spot there keep out of the seat's front (0.13 let the toes in).
+STAND_GAP_M = 0.2
 SEAT_CLEARANCE_M = 0.008
 #: The seated pelvis sits at most this fraction of the thigh's length behind the seat's front edge.
 KNEE_REACH = 0.8

@@ -1,0 +1,133 @@
+"""Issue 13 acceptance on real builds of the composed stage: the clip does what the plot says.
+
+Each plot is parsed, built through every module on the living-room preset and read back as a
+viewer sees it (``pipeline.metrics.fidelity``); the physical metrics stay within their limits.
+Short plots keep the builds quick.
+"""
+import json
+
+import pytest
+
+from pipeline.cli import main
+from pipeline.metrics import fidelity
+from tests.conftest import copy_shot
+
+#: Physical limits every fidelity shot keeps (issue 13 brief).
+LIMITS = {"FS": 1e-4, "FP": 0.005, "HSP": 0.5, "HHP": 0.05}
+
+
+@pytest.fixture(scope="module")
+def build(built_shots, tmp_path_factory):
+    """Return ``build(plot, cast, *flags) -> ComposedShot`` of the plot, built once per module."""
+    done = {}
+
+    def make(plot: str, cast: str, *flags: str):
+        key = (plot, cast, flags)
+        if key not in done:
+            shot = copy_shot(built_shots("living_room"), tmp_path_factory.mktemp("fidelity"))
+            assert main(["new", str(shot), "--force", "--scene", "living_room", "--plot", plot, "--cast", cast,
+                         *flags]) == 0
+            assert main(["build", str(shot)]) == 0
+            done[key] = fidelity.read_shot(shot)
+        return done[key]
+    return make
+
+
+def _orders(shot, name):
+    return shot.orders["characters"][name]
+
+
+def _index(shot, name, kind):
+    return next(i for i, row in enumerate(_orders(shot, name)) if row["kind"] == kind)
+
+
+def _physical(shot, cli):
+    code, out, _ = cli("check", shot.stage.GetRootLayer().realPath, "--json")
+    report = json.loads(out)
+    assert code == 0 and report["ok"], report["errors"]
+    for metric, limit in LIMITS.items():
+        assert report["metrics"][metric] <= limit, (metric, report["metrics"][metric])
+    return report
+
+
+@pytest.mark.parametrize("actor, receiver", [("Jack", "Amy"), ("Amy", "Jack")])
+def test_the_slapper_slaps(build, cli, actor, receiver):
+    shot = build(f"{actor} slaps {receiver}.", "Jack:male,Amy:female")
+    index = _index(shot, actor, "interact")
+    assert _orders(shot, actor)[index]["role"] == "actor"
+    found = fidelity.reaches(shot, actor, receiver, index, "slap")
+    assert found.passed, found.detail
+    _physical(shot, cli)
+
+
+def test_walks_in_from_the_door_and_sits(build, cli):
+    shot = build("Amy walks in from the door and sits on the sofa.", "Amy:female")
+    found = fidelity.starts_at(shot, "Amy", "door")
+    assert found.passed, found.detail
+    found = fidelity.visits_in_order(shot, "Amy", ["door", "sofa"])
+    assert found.passed, found.detail
+    report = _physical(shot, cli)
+    assert report["metrics"]["sit_success"] == 1.0
+
+
+def test_stands_by_the_window_the_whole_time(build, cli):
+    shot = build("Jack stands by the window the whole time.", "Jack:male")
+    found = fidelity.stays_at(shot, "Jack", "window")
+    assert found.passed, found.detail
+    _physical(shot, cli)
+
+
+def test_two_who_just_sit_walk_straight(build, cli):
+    shot = build("Jack sits on the armchair. Amy sits on the sofa.", "Jack:male,Amy:female")
+    for name in ("Jack", "Amy"):
+        sit = _orders(shot, name)[_index(shot, name, "sit")]
+        found = fidelity.walk_detour(shot, name, sit["endFrame"])
+        assert found.passed, found.detail
+    report = _physical(shot, cli)
+    assert report["metrics"]["sit_success"] == 1.0
+
+
+def test_the_demo_plays_as_written(build, cli):
+    shot = build("Jack sits on the sofa. Amy walks in from the door and they hug.", "Jack:male,Amy:female")
+    found = fidelity.starts_at(shot, "Amy", "door")
+    assert found.passed, found.detail
+    jack = _orders(shot, "Jack")
+    hug = _index(shot, "Jack", "interact")
+    stand = _index(shot, "Jack", "stand")
+    assert _index(shot, "Jack", "sit") < stand < hug
+    found = fidelity.matched_interaction(shot, "Jack", hug, "hug")
+    assert found.passed, found.detail
+    # Jack gets up from the sofa, then they meet: Amy walks to him, not he across the room to her.
+    at_hug = shot.place_distance("Jack", "sofa")[shot.row("Jack", jack[hug]["startFrame"])]
+    assert at_hug <= fidelity.NEAR_M, at_hug
+    _physical(shot, cli)
+
+
+def test_a_kiss_is_a_kiss_or_a_clear_report(build, cli):
+    shot = build("Mia kisses Tom.", "Mia:female,Tom:male")
+    index = _index(shot, "Mia", "interact")
+    played = fidelity.played_interaction(shot, "Mia", index)
+    if played is None:
+        report = _physical(shot, cli)
+        assert any("unplayed" in line and "Mia order" in line for line in report["warnings"])
+        assert [r["played"] for r in report["unplayed"]] == ["idle"]
+    else:
+        assert played == "kiss"
+
+
+def test_then_one_leaves(build, cli):
+    shot = build("Jack walks to the window. Then Amy leaves.", "Jack:male,Amy:female")
+    leave = _index(shot, "Amy", "leave")
+    found = fidelity.starts_after(shot, "Amy", leave, "Jack", _index(shot, "Jack", "walk"))
+    assert found.passed, found.detail
+    found = fidelity.ends_at(shot, "Amy", "door")
+    assert found.passed and "hidden" in found.detail, found.detail
+    _physical(shot, cli)
+
+
+def test_while_the_two_overlap(build, cli):
+    shot = build("Jack reads on the sofa while Amy drinks by the window.", "Jack:male,Amy:female")
+    read = _orders(shot, "Jack")[_index(shot, "Jack", "act")]
+    drink = _orders(shot, "Amy")[_index(shot, "Amy", "act")]
+    assert read["startFrame"] == drink["startFrame"]
+    _physical(shot, cli)
