@@ -48,6 +48,13 @@ def output_paths(shot_path: Path, format: str, to: Path | None, characters: list
     return {name: to / f"{name}.bvh" for name in characters}
 
 
+def _bone_names(character) -> dict:
+    """Return ``{Blender bone name: export name}``: Blender's USD import names each bone
+    after the last element of its joint path (``mixamorig_Hips``)."""
+    tokens = (path.rsplit("/", 1)[-1] for path in character.animation.joint_paths)
+    return dict(zip(tokens, character.names))
+
+
 def camera_cuts(stage, first: float, last: float) -> list:
     """Return the live camera's cuts within ``first``-``last``: ``[[frame, camera name], ...]``.
 
@@ -118,9 +125,9 @@ def export_shot(shot_path: Path, format: str, to: Path | None = None, character:
         ``shot``, ``format``, ``files``, ``characters``, ``frames`` [first, last], ``fps``,
         ``seconds``; ``with_scene`` adds ``camera_cuts`` [[frame, camera], ...] (in GLB
         also the scene's ``extras.crafter_camera_cuts``; FBX has no camera-switch track,
-        USDZ keeps the shot's edit list); BVH adds ``units``, ``up``, ``rotation_order``; USDZ adds
-        ``validation`` {errors, warnings} (UsdValidation's messages), GLB ``validation``
-        (the Khronos validator's counts and messages, :func:`gltf.validate_glb`).
+        USDZ keeps the shot's edit list); BVH adds ``units``, ``up``, ``rotation_order``;
+        USDZ and GLB add ``validation`` {errors, warnings}: lists of messages from
+        UsdValidation, or from the Khronos validator (:func:`gltf.validate_glb`).
     """
     _check_options(format, units, up, with_scene, name_map)
     started = time.perf_counter()
@@ -131,8 +138,8 @@ def export_shot(shot_path: Path, format: str, to: Path | None = None, character:
     paths = output_paths(shot_path, format, to, names)
     first = min(float(c.frames[0]) for c in selected)
     last = max(float(c.frames[-1]) for c in selected)
-    result = {"shot": str(shot_path), "format": format, "characters": names, "frames": [first, last], "fps": stage.GetTimeCodesPerSecond(),
-              "joint_names": "map" if name_map else "mixamo"}
+    result = {"shot": str(shot_path), "format": format, "characters": names, "frames": [first, last],
+              "fps": stage.GetTimeCodesPerSecond(), "joint_names": "map" if name_map else "mixamo"}
     say = progress or (lambda step, done, total: None)
     if with_scene:
         result["camera_cuts"] = camera_cuts(stage, first, last)
@@ -165,8 +172,7 @@ def export_shot(shot_path: Path, format: str, to: Path | None = None, character:
                 run_job({"job": "export", "usd": str(usd), "format": format, "out": str(temp),
                          "fps": result["fps"], "first": first, "last": last, "with_scene": with_scene,
                          "camera_cuts": result.get("camera_cuts", []),
-                         "characters": {c.animation.name: dict(zip((p.rsplit("/", 1)[-1] for p in c.animation.joint_paths),
-                                                                   c.names)) for c in selected}},
+                         "characters": {c.animation.name: _bone_names(c) for c in selected}},
                         progress=say)
         if format == "glb":
             from pipeline.exchange.gltf import validate_glb

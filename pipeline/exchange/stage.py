@@ -1,10 +1,11 @@
 """The composed shot cut down to what an exchange file holds, as one flat USD layer.
 
-Exporters get the characters (skeleton, animation, skinned body, looks) and, with
+Exporters get the characters (skeleton, animation, skinned meshes, looks) and, with
 ``with_scene``, the room, its lights and the cameras — flattened, so a reader needs no
 value clips, sublayers or references, and without what only our checks use: the guides
-(markers, collision proxy, navmesh) and the scene's data files (SDF, walkable grid). The stage metadata (Z-up, metres, frame rate, the
-exported frame range) is authored on the layer itself.
+(markers, collision proxy, navmesh) and the scene's data files (SDF, walkable grid). The
+stage metadata (Z-up, metres, frame rate, the exported frame range) is authored on the
+layer itself.
 """
 from __future__ import annotations
 

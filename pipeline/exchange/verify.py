@@ -112,8 +112,9 @@ def roundtrip(result: dict, name_map: dict | None = None, every: int = 10) -> di
                 positions, parents = _bvhio_positions(result["files"][number], character, indices,
                                                       result["units"], result["up"])
             elif reader == "blender" and format == "bvh":
-                positions, parents = _blender_positions(result["files"][number], "bvh", [character], frames,
-                                                        result["fps"], result["units"], result["up"])[character.animation.name]
+                imported = _blender_positions(result["files"][number], "bvh", [character], frames,
+                                              result["fps"], result["units"], result["up"])
+                positions, parents = imported[character.animation.name]
             elif reader == "blender":
                 positions, parents = blender[character.animation.name]
             else:
