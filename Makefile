@@ -3,7 +3,8 @@
 VENV   := .venv
 PYTHON := $(VENV)/bin/python
 STAMP  := $(VENV)/.crafter-setup
-APT_PACKAGES := libllvm19 sweethome3d-furniture blender-data
+# chromium + chromium-driver: the review page's browser test (tests/review/).
+APT_PACKAGES := libllvm19 sweethome3d-furniture blender-data chromium chromium-driver
 DEMO   := stages/demo/shot.usda
 # Blender as a library for FBX/GLB export: bpy 5.0.1 needs numpy < 2, the pipeline numpy 2,
 # so it lives in its own venv (pipeline/exchange/blender.py drives it by subprocess).
@@ -12,6 +13,8 @@ BLENDER_PYTHON := $(BLENDER_VENV)/bin/python
 BLENDER_BPY    := bpy==5.0.1
 # The Khronos glTF validator (npm), for GLB exports and their tests.
 GLTF_VALIDATOR := gltf-validator@2.0.0-dev.3.10
+# three.js (npm), the WebGL viewer of `crafter-stage review`, served from .node/.
+THREE_JS       := three@0.170.0
 
 .PHONY: setup demo test bench schemas clean
 
@@ -33,8 +36,8 @@ $(STAMP): pyproject.toml Makefile
 	$(PYTHON) -m pip install -q -e '.[test]'
 	test -x $(BLENDER_PYTHON) || python3 -m venv $(BLENDER_VENV)
 	$(BLENDER_PYTHON) -m pip install -q $(BLENDER_BPY)
-	if command -v npm >/dev/null 2>&1; then npm install -s --no-audit --no-fund --prefix .node $(GLTF_VALIDATOR); \
-	else echo "warning: npm not available; GLB exports will not be validated"; fi
+	if command -v npm >/dev/null 2>&1; then npm install -s --no-audit --no-fund --prefix .node $(GLTF_VALIDATOR) $(THREE_JS); \
+	else echo "warning: npm not available; GLB exports will not be validated, review has no 3D view"; fi
 	# Parse the body model's data once (minutes the first time; cached under ~/.cache).
 	$(PYTHON) -m pipeline.body.warm_cache
 	touch $(STAMP)

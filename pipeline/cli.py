@@ -90,18 +90,12 @@ def cmd_build(args) -> int:
 
 
 def cmd_layers(args) -> int:
-    from pipeline.graph import read_log, stack_layers
+    from pipeline.graph import layer_rows
     from pipeline.modules import registry
     from pipeline.shot import Shot
 
     shot = Shot(args.shot)
-    log = read_log(shot)
-    rows = []
-    for module, path, record in stack_layers(shot, registry()):
-        entry = log.get(module.name, {})
-        rows.append({"module": module.name, "path": str(path), "inputs_hash": record.get("inputs_hash"),
-                     "status": entry.get("status", "built"), "seconds": entry.get("seconds"),
-                     "sublayers": list(record.get("sublayers", []))})
+    rows = layer_rows(shot, registry())
     if args.json:
         _print_json({"shot": str(shot.path), "layers": rows})
     else:
@@ -365,6 +359,28 @@ def cmd_export(args) -> int:
     return 1 if errors else 0
 
 
+def cmd_review(args) -> int:
+    from pipeline.review.server import make_server
+    from pipeline.shot import Shot
+
+    shot = Shot(args.shot)
+    server = make_server(shot.path, host=args.host, port=args.port, verbose=args.verbose)
+    host, port = server.server_address[:2]
+    url = f"http://{'127.0.0.1' if host in ('0.0.0.0', '') else host}:{port}/"
+    _say(f"reviewing {shot.path} at {url} (Ctrl-C stops)")
+    if args.open:
+        import webbrowser
+
+        webbrowser.open(url)
+    try:
+        server.serve_forever()
+    except KeyboardInterrupt:
+        _say("review stopped")
+    finally:
+        server.server_close()
+    return 0
+
+
 class _JobProgress:
     """A progress bar on stderr while a farm job runs: frames done, tasks per state."""
 
@@ -580,6 +596,16 @@ def parser() -> argparse.ArgumentParser:
     orders.add_argument("--seed", type=int, default=0)
     orders.add_argument("--json", action="store_true")
     orders.set_defaults(run=cmd_orders)
+
+    review = commands.add_parser("review", help="serve a web page reviewing the shot layer by layer, "
+                                                "with its orders, metrics, renders and a 3D view")
+    review.add_argument("shot")
+    review.add_argument("--host", default="127.0.0.1",
+                        help="address to bind (default 127.0.0.1: this machine only; 0.0.0.0 shares it)")
+    review.add_argument("--port", type=int, default=8765, help="port (default 8765; 0 picks a free one)")
+    review.add_argument("--open", action="store_true", help="open the page in the default browser")
+    review.add_argument("--verbose", action="store_true", help="log every request on stderr")
+    review.set_defaults(run=cmd_review)
 
     objects = commands.add_parser("objects", help="the scene's objects, affordances, navmesh and SDF")
     objects.add_argument("shot")

@@ -46,3 +46,7 @@ class RenderError(CrafterError):
 
 class LimitError(CrafterError):
     """An input is larger than a stated limit (``pipeline.limits``)."""
+
+
+class ReviewError(CrafterError):
+    """A review request names a layer the shot does not have, or the shot cannot be reviewed."""

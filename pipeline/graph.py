@@ -255,6 +255,19 @@ def stack_layers(shot: Shot, modules: dict[str, Module]) -> list[tuple[Module, P
     return found
 
 
+def layer_rows(shot: Shot, modules: dict[str, Module]) -> list[dict]:
+    """Return one row per built layer, strongest first: module, path, inputs_hash, status
+    (built/skipped in the last build), seconds (that build's time, None if unlogged), sublayers."""
+    log = read_log(shot)
+    rows = []
+    for module, path, record in stack_layers(shot, modules):
+        entry = log.get(module.name, {})
+        rows.append({"module": module.name, "path": str(path), "inputs_hash": record.get("inputs_hash"),
+                     "status": entry.get("status", "built"), "seconds": entry.get("seconds"),
+                     "sublayers": list(record.get("sublayers", []))})
+    return rows
+
+
 def _update_stack(shot: Shot, modules: dict[str, Module]) -> None:
     layers, end_frames = [], []
     for module, path, record in stack_layers(shot, modules):

@@ -12,6 +12,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from pxr import Usd
+
 from pipeline.exchange.bvh import ROTATION_ORDER, write_bvh
 from pipeline.exchange.rig import UNITS_M, UP_AXES, ExportError, select_characters
 from pipeline.exchange.stage import exchange_layer
@@ -96,7 +98,7 @@ def _check_options(format: str, units: str | None, up: str | None, with_scene: b
 def export_shot(shot_path: Path, format: str, to: Path | None = None, character: str | None = None,
                 frames: range | None = None, name_map: dict | None = None, map_path: str = "--map",
                 units: str | None = None, up: str | None = None, with_scene: bool = False,
-                progress=None) -> dict:
+                progress=None, stage: Usd.Stage | None = None) -> dict:
     """Export a built shot and return what was written.
 
     Parameters
@@ -118,6 +120,9 @@ def export_shot(shot_path: Path, format: str, to: Path | None = None, character:
         FBX/GLB/USDZ: add the room, its lights (USDZ) and the cameras.
     progress : callable, optional
         ``progress(step, done, total)`` as the export goes.
+    stage : Usd.Stage, optional
+        The composed stage to export (default: ``shot_path`` opened); ``crafter-stage review``
+        passes one with layers muted.
 
     Returns
     -------
@@ -132,7 +137,7 @@ def export_shot(shot_path: Path, format: str, to: Path | None = None, character:
     _check_options(format, units, up, with_scene, name_map)
     started = time.perf_counter()
     shot_path = Path(shot_path)
-    stage = open_stage(shot_path)
+    stage = stage or open_stage(shot_path)
     selected = select_characters(stage, str(shot_path), character, frames, name_map, map_path)
     names = [c.animation.name for c in selected]
     paths = output_paths(shot_path, format, to, names)

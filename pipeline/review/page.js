@@ -1,0 +1,209 @@
+// The review page: fetches /api/* for the current muting and draws layers, orders, metrics,
+// renders and a three.js view of /api/glb. Muting lives in the URL (?muted=a.usda,b.usda).
+import * as THREE from "three";
+import { GLTFLoader } from "three/addons/loaders/GLTFLoader.js";
+import { OrbitControls } from "three/addons/controls/OrbitControls.js";
+
+const $ = (id) => document.getElementById(id);
+const muted = new Set((new URLSearchParams(location.search).get("muted") || "").split(",").filter(Boolean));
+const view = { fps: 30, first: 0, last: 0, mixer: null, playing: false, cameras: [], camera: null };
+
+function showError(text) {
+  $("error").style.display = "block";
+  $("error").textContent = text;
+}
+
+async function api(path) {
+  const response = await fetch(path + (muted.size ? `?muted=${[...muted].join(",")}` : ""));
+  const body = await response.json();
+  if (!response.ok) throw new Error(body.error || response.statusText);
+  return body;
+}
+
+function setMuted(name, on) {
+  if (on) muted.add(name); else muted.delete(name);
+  const query = muted.size ? `?muted=${[...muted].join(",")}` : "";
+  history.replaceState(null, "", location.pathname + query);
+  loadOrders().catch((e) => showError(e.message));
+  loadModel();
+}
+
+async function loadLayers() {
+  const document_ = await api("/api/layers");
+  $("shot").innerHTML = `<b>${document_.shot}</b>`;
+  const body = $("layers").querySelector("tbody");
+  body.innerHTML = "";
+  for (const row of document_.layers) {
+    const tr = document.createElement("tr");
+    tr.innerHTML = `<td><input type="checkbox" data-layer="${row.name}" ${muted.has(row.name) ? "" : "checked"}></td>
+      <td title="${row.path}">${row.module} <code>${row.name}</code></td><td><code>${(row.inputs_hash || "").slice(0, 10)}</code></td>
+      <td>${row.status}</td><td>${row.seconds == null ? "" : row.seconds.toFixed(2)}</td>`;
+    tr.querySelector("input").addEventListener("change", (e) => setMuted(row.name, !e.target.checked));
+    body.appendChild(tr);
+  }
+}
+
+function frameText(row) {
+  return row.startFrame == null ? "not played" : `${row.startFrame}-${row.endFrame}`;
+}
+
+async function loadOrders() {
+  const doc = await api("/api/orders");
+  view.fps = doc.fps; view.first = doc.frames[0]; view.last = doc.frames[1];
+  $("scrub").min = view.first; $("scrub").max = view.last;
+  $("marks").innerHTML = doc.layer_frames.filter((r) => r.layer === "camera").map((r) =>
+    `<span title="${r.text}" style="left:${100 * (r.frame - view.first) / Math.max(1, view.last - view.first)}%;
+      width:2px;background:#c33"></span>`).join("");
+  const list = $("orders");
+  list.innerHTML = "";
+  const lines = [];
+  for (const [name, rows] of Object.entries(doc.characters)) {
+    rows.forEach((row, index) => {
+      const li = document.createElement("li");
+      li.className = "order";
+      li.id = `order-${name}-${index}`;
+      Object.assign(li.dataset, { character: name, index, start: row.startFrame ?? "", end: row.endFrame ?? "" });
+      li.innerHTML = `<span class="f">${frameText(row)}</span>${name} ${String(index).padStart(2, "0")} ${row.line}`;
+      li.addEventListener("click", () => jumpTo(li, row));
+      list.appendChild(li);
+      lines.push(`${name} ${String(index).padStart(2, "0")} ${row.kind}: ${frameText(row)}`);
+    });
+  }
+  for (const row of doc.layer_frames) {
+    lines.push(`${row.layer} ${row.frame == null ? "whole shot" : "frame " + row.frame}: ${row.text}`);
+  }
+  $("frames").textContent = lines.join("\n");
+  $("repairs").innerHTML = doc.repairs.map((r) =>
+    `<div>${r.rule === "unknown-action" ? "unknown action" : "repair"}: ${r.message}</div>`).join("");
+  $("sentences").innerHTML = "";
+  for (const sentence of doc.sentences) {
+    const div = document.createElement("div");
+    div.className = "sentence";
+    div.textContent = sentence.text;
+    for (const [name, index] of sentence.orders) {
+      const a = document.createElement("a");
+      a.href = "#"; a.textContent = `${name} ${String(index).padStart(2, "0")}`;
+      a.addEventListener("click", (e) => { e.preventDefault(); $(`order-${name}-${index}`).click(); });
+      div.appendChild(a);
+    }
+    $("sentences").appendChild(div);
+  }
+}
+
+function jumpTo(li, row) {
+  document.querySelectorAll(".order.active").forEach((e) => e.classList.remove("active"));
+  li.classList.add("active");
+  if (row.startFrame == null) return;
+  const span = Math.max(1, view.last - view.first);
+  $("marks").querySelectorAll(".range").forEach((e) => e.remove());
+  $("marks").insertAdjacentHTML("beforeend", `<span class="range" style="left:${100 * (row.startFrame - view.first) / span}%;
+    width:${Math.max(0.5, 100 * (row.endFrame - row.startFrame) / span)}%"></span>`);
+  setFrame(row.startFrame);
+}
+
+function setFrame(frame) {
+  frame = Math.min(view.last, Math.max(view.first, Math.round(frame)));
+  $("scrub").value = frame;
+  $("frame").textContent = frame;
+  if (view.mixer) view.mixer.setTime(frame / view.fps);
+}
+
+async function loadMetrics() {
+  try {
+    const doc = await (await fetch("/api/metrics")).json();
+    if (doc.error) throw new Error(doc.error);
+    const rows = [`<div>${doc.ok ? "check passed" : `check failed: ${doc.errors.length} error(s)`}</div>`];
+    for (const e of doc.errors) rows.push(`<div>error: ${e}</div>`);
+    for (const w of doc.warnings) rows.push(`<div>warning: ${w}</div>`);
+    const facts = Object.fromEntries(Object.entries(doc).filter(([k]) => !["ok", "errors", "warnings"].includes(k)));
+    rows.push(`<details><summary>facts</summary><pre>${JSON.stringify(facts, null, 1)}</pre></details>`);
+    $("metrics").innerHTML = rows.join("");
+  } catch (e) { $("metrics").textContent = `metrics unavailable: ${e.message}`; }
+}
+
+async function loadRenders() {
+  const doc = await (await fetch("/api/renders")).json();
+  const parts = [];
+  if (doc.mp4) parts.push(`<video controls width="340" src="/files/render/${doc.mp4}"></video>`);
+  if (doc.contact_sheet) parts.push(`<img width="340" src="/files/render/${doc.contact_sheet}">`);
+  $("renders").innerHTML = parts.length ? parts.join("") : `not rendered yet (<code>crafter-stage render</code> writes ${doc.root})`;
+}
+
+// three.js view
+const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+$("viewer").appendChild(renderer.domElement);
+const scene = new THREE.Scene();
+scene.background = new THREE.Color(0xdde3ea);
+scene.add(new THREE.HemisphereLight(0xffffff, 0x666666, 2.5));
+const sun = new THREE.DirectionalLight(0xffffff, 1.5); sun.position.set(3, 6, 4); scene.add(sun);
+const orbit = new THREE.PerspectiveCamera(45, 1, 0.05, 200);
+orbit.position.set(4, 3, 6);
+const controls = new OrbitControls(orbit, renderer.domElement);
+let model = null, loadToken = 0;
+
+function loadModel() {
+  const token = ++loadToken;
+  $("status3d").textContent = "3D view: exporting / loading GLB…";
+  const started = performance.now();
+  const url = "/api/glb" + (muted.size ? `?muted=${[...muted].join(",")}` : "");
+  new GLTFLoader().load(url, (gltf) => {
+    if (token !== loadToken) return;
+    if (model) scene.remove(model);
+    model = gltf.scene; scene.add(model);
+    view.mixer = new THREE.AnimationMixer(model);
+    for (const clip of gltf.animations) view.mixer.clipAction(clip).play();
+    view.cameras = gltf.cameras;
+    $("camera").innerHTML = `<option value="">orbit camera</option>` +
+      gltf.cameras.map((c, i) => `<option value="${i}">${c.name || "camera " + i}</option>`).join("");
+    const box = new THREE.Box3().setFromObject(model);
+    controls.target.copy(box.getCenter(new THREE.Vector3()));
+    setFrame(Number($("scrub").value));
+    $("status3d").textContent = `3D view: ${gltf.animations.length} clip(s), ${((performance.now() - started) / 1000).toFixed(1)} s`;
+    window.reviewModelLoaded = true;
+  }, undefined, async () => {
+    if (token !== loadToken) return;
+    let message = "could not load the GLB";
+    try { message = (await (await fetch(url)).json()).error; } catch (e) { /* keep the generic line */ }
+    $("status3d").textContent = `3D view unavailable: ${message}`;
+  });
+}
+
+$("camera").addEventListener("change", (e) => { view.camera = e.target.value === "" ? null : view.cameras[+e.target.value]; });
+$("scrub").addEventListener("input", (e) => setFrame(Number(e.target.value)));
+$("play").addEventListener("click", () => { view.playing = !view.playing; $("play").textContent = view.playing ? "pause" : "play"; });
+
+let last = performance.now();
+function tick(now) {
+  const box = $("viewer").getBoundingClientRect();
+  const camera = view.camera || orbit;
+  if (renderer.domElement.width !== Math.floor(box.width) || renderer.domElement.height !== Math.floor(box.height)) {
+    renderer.setSize(box.width, box.height, false);
+  }
+  camera.aspect = box.width / Math.max(1, box.height); camera.updateProjectionMatrix();
+  if (view.playing) {
+    const next = Number($("scrub").value) + (now - last) / 1000 * view.fps;
+    setFrame(next > view.last ? view.first : next);
+  }
+  last = now;
+  controls.update();
+  renderer.render(scene, camera);
+  requestAnimationFrame(tick);
+}
+
+async function start() {
+  try {
+    await loadLayers();
+    await loadOrders();
+  } catch (e) {
+    showError(e.message);
+    $("status3d").textContent = "3D view: nothing to show";
+    window.reviewReady = true;
+    return;
+  }
+  window.reviewReady = true;
+  requestAnimationFrame(tick);
+  loadModel();
+  loadMetrics();
+  loadRenders();
+}
+start();
