@@ -5,6 +5,8 @@ import { GLTFLoader } from "three/addons/loaders/GLTFLoader.js";
 import { OrbitControls } from "three/addons/controls/OrbitControls.js";
 
 const $ = (id) => document.getElementById(id);
+// ?view3d=off skips the GLB (its first export runs Blender for a while): for quick checks.
+const view3d = new URLSearchParams(location.search).get("view3d") !== "off";
 const muted = new Set((new URLSearchParams(location.search).get("muted") || "").split(",").filter(Boolean));
 const view = { fps: 30, first: 0, last: 0, mixer: null, playing: false, cameras: [], camera: null };
 
@@ -22,8 +24,9 @@ async function api(path) {
 
 function setMuted(name, on) {
   if (on) muted.add(name); else muted.delete(name);
-  const query = muted.size ? `?muted=${[...muted].join(",")}` : "";
-  history.replaceState(null, "", location.pathname + query);
+  const query = new URLSearchParams(location.search);
+  if (muted.size) query.set("muted", [...muted].join(",")); else query.delete("muted");
+  history.replaceState(null, "", location.pathname + (query.size ? `?${query}`.replaceAll("%2C", ",") : ""));
   loadOrders().catch((e) => showError(e.message));
   loadModel();
 }
@@ -47,8 +50,12 @@ function frameText(row) {
   return row.startFrame == null ? "not played" : `${row.startFrame}-${row.endFrame}`;
 }
 
+// Muting twice quickly starts two loads: only the latest one draws (and tells the tests).
+let ordersToken = 0;
 async function loadOrders() {
+  const token = ++ordersToken;
   const doc = await api("/api/orders");
+  if (token !== ordersToken) return;
   view.fps = doc.fps; view.first = doc.frames[0]; view.last = doc.frames[1];
   $("scrub").min = view.first; $("scrub").max = view.last;
   $("marks").innerHTML = doc.layer_frames.filter((r) => r.layer === "camera").map((r) =>
@@ -88,6 +95,7 @@ async function loadOrders() {
     }
     $("sentences").appendChild(div);
   }
+  window.reviewOrdersMuted = doc.muted.join(",");
 }
 
 function jumpTo(li, row) {
@@ -143,6 +151,7 @@ let model = null, loadToken = 0;
 
 function loadModel() {
   const token = ++loadToken;
+  if (!view3d) { $("status3d").textContent = "3D view off (view3d=off in the address)"; return; }
   $("status3d").textContent = "3D view: exporting / loading GLB…";
   const started = performance.now();
   const url = "/api/glb" + (muted.size ? `?muted=${[...muted].join(",")}` : "");

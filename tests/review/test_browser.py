@@ -34,7 +34,7 @@ def test_mute_collision_changes_frames_and_clicking_an_order_jumps_to_it(paper_s
     from selenium.webdriver.support.ui import WebDriverWait
 
     wait = WebDriverWait(browser, 60)
-    browser.get(serve(paper_shot) + "/")
+    browser.get(serve(paper_shot) + "/?view3d=off")  # no Blender export in this quick test
     wait.until(lambda d: d.execute_script("return window.reviewReady === true"))
     assert not browser.find_element(By.ID, "error").is_displayed()
     frames = browser.find_element(By.ID, "frames").text
@@ -42,7 +42,8 @@ def test_mute_collision_changes_frames_and_clicking_an_order_jumps_to_it(paper_s
 
     for name in ("collision.usda", "sync.usda"):
         browser.find_element(By.CSS_SELECTOR, f'input[data-layer="{name}"]').click()
-    wait.until(lambda d: d.find_element(By.ID, "frames").text != frames)
+    wait.until(lambda d: d.execute_script("return window.reviewOrdersMuted") == "collision.usda,sync.usda")
+    assert browser.find_element(By.ID, "frames").text != frames
     assert "muted=collision.usda,sync.usda" in browser.current_url
 
     hug = next(li for li in browser.find_elements(By.CSS_SELECTOR, "li.order[data-character=Amy]")
