@@ -3,12 +3,16 @@
 1. per-frame time split: translation (amortised over the chunk) + skinning/posing + I/O
    (display transform, EXR and PNG writes) versus ``mi.render``; goal overhead <= 5 %;
 2. 16 spp + OIDN versus 64 spp raw, error against a 1024 spp reference; goal: denoised has
-   lower error at >= 3x less time.
+   lower error at >= 3x less time;
+3. the cost of the sitcom look (issue 17): the same frames rendered, interleaved, as the shot
+   was before it (the lighting layer muted, the garments, hair and eyes deactivated) and as it
+   is; goal: mi.render + OIDN per frame grows <= 25 %.
 
 Run: ``.venv/bin/python bench/render.py [--res 480x270] [--frames 8] [--reference-spp 512]``
 (the preview preset's size; about ten minutes on 2 cores).
 """
 import argparse
+import os
 import sys
 import tempfile
 import time
@@ -31,13 +35,51 @@ def relative_error(image: np.ndarray, reference: np.ndarray) -> float:
     return float(np.mean(np.abs(image - reference)) / np.mean(reference))
 
 
+def look_cost(shot: Path, res: tuple[int, int], frames: int) -> tuple[float, float]:
+    """Return the median seconds of mi.render + OIDN per frame (16 spp) before and with the look."""
+    from pipeline.cast.garments import GARMENT_NAMES
+
+    scenes = {}
+    for look in ("before", "with"):
+        stage = open_stage(shot)
+        if look == "before":
+            stage.MuteLayer(str(shot.with_name(f"{shot.stem}.layers").resolve() / "lights.usda"))
+            for character in stage.GetPrimAtPath("/Shot/Cast").GetChildren():
+                for name in GARMENT_NAMES:
+                    if character.GetChild(name):
+                        character.GetChild(name).SetActive(False)
+        scenes[look] = StageScene(stage, 0, res, aovs=True)
+        scenes[look].set_time(0)
+        scenes[look].render(1)  # compile kernels outside the timings
+    seconds = {look: [] for look in scenes}
+    for frame in range(frames):
+        for look, scene in scenes.items():  # interleaved: both see the same machine load
+            scene.set_time(frame)
+            started = time.perf_counter()
+            denoise(*split_channels(scene.render(16, seed=frame)))
+            seconds[look].append(time.perf_counter() - started)
+    return float(np.median(seconds["before"])), float(np.median(seconds["with"]))
+
+
+def _print_look(before_s: float, with_s: float, frames: int, res: tuple[int, int]) -> None:
+    print(f"\nsitcom look, {res[0]}x{res[1]}, mi.render + OIDN per frame (median of {frames}, interleaved): "
+          f"before {before_s:.2f} s, with {with_s:.2f} s ({with_s / before_s - 1:+.1%}); "
+          f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--res", default="480x270")
     parser.add_argument("--frames", type=int, default=8)
     parser.add_argument("--reference-spp", type=int, default=512)
+    parser.add_argument("--look-only", metavar="SHOT", type=Path,
+                        help="only part 3, on this built shot (e.g. stages/demo/shot.usda)")
     args = parser.parse_args()
     res = tuple(int(v) for v in args.res.split("x"))
+    if args.look_only:
+        before_s, with_s = look_cost(args.look_only, res, args.frames)
+        _print_look(before_s, with_s, args.frames, res)
+        return finish({"look_costs_at_most_25_percent": with_s <= 1.25 * before_s})
     with tempfile.TemporaryDirectory() as tmp:
         shot = Path(tmp) / "bench" / "shot.usda"
         if cli(["new", str(shot), "--scene", "living_room", "--cast", "Jack:male,Amy:female"]) or \
@@ -81,9 +123,12 @@ def main() -> int:
         print(f"{'16 spp + OIDN':<22}{cheap_render_s + oidn_s:>9.2f}"
               f"{relative_error(denoised, reference):>12.4f}")
         print(f"speed-up of 16 spp + OIDN over 64 spp raw: {raw_s / (cheap_render_s + oidn_s):.2f}x")
+        before_s, with_s = look_cost(shot, res, args.frames)
+        _print_look(before_s, with_s, args.frames, res)
     return finish({"overhead_le_5_percent_of_render": overhead <= 0.05 * t["render_s"],
                    "denoised_error_below_64spp": relative_error(denoised, reference) < relative_error(raw, reference),
-                   "denoised_3x_faster_than_64spp": raw_s >= 3 * (cheap_render_s + oidn_s)})
+                   "denoised_3x_faster_than_64spp": raw_s >= 3 * (cheap_render_s + oidn_s),
+                   "look_costs_at_most_25_percent": with_s <= 1.25 * before_s})
 
 
 if __name__ == "__main__":

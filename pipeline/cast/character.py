@@ -21,7 +21,7 @@ HAIR_COLOURS = (
 )
 SHIRT_COLOURS = (
     (0.80, 0.15, 0.15), (0.15, 0.35, 0.70), (0.20, 0.55, 0.30), (0.95, 0.80, 0.25),
-    (0.55, 0.25, 0.60), (0.92, 0.92, 0.90), (0.95, 0.50, 0.20), (0.25, 0.60, 0.65),
+    (0.55, 0.25, 0.60), (0.84, 0.84, 0.82), (0.95, 0.50, 0.20), (0.25, 0.60, 0.65),
     (0.85, 0.45, 0.60),
 )
 TROUSER_COLOURS = (
@@ -30,11 +30,18 @@ TROUSER_COLOURS = (
 )
 SHOE_COLOURS = ((0.08, 0.08, 0.08), (0.35, 0.20, 0.10), (0.90, 0.90, 0.90), (0.50, 0.12, 0.10))
 IRIS_COLOURS = ((0.16, 0.08, 0.03), (0.28, 0.16, 0.06), (0.12, 0.25, 0.42), (0.20, 0.30, 0.15), (0.35, 0.26, 0.12))
+#: Least luminance difference between hair and skin, and between top and trousers.
+MIN_CONTRAST = 0.2
 #: Colour names of a look: the body regions, then the eyes and brows.
 LOOK_COLOURS = REGION_NAMES + ("iris", "brows")
 #: UsdPreviewSurface roughness per look surface (matte cotton, denim, leather shoes, glossy hair).
 ROUGHNESS = {"hair": 0.42, "brows": 0.6, "skin": 0.5, "shirt": 0.85, "trousers": 0.9, "shoes": 0.35,
              "sclera": 0.25, "iris": 0.3, "pupil": 0.2}
+
+
+def _lightness(colour) -> float:
+    """Return the Rec.709 luminance of a linear RGB colour."""
+    return float(np.dot(colour, (0.2126, 0.7152, 0.0722)))
 
 
 def sample_palette(seed: int) -> dict:
@@ -49,6 +56,16 @@ def sample_palette(seed: int) -> dict:
         "shoes": pick(SHOE_COLOURS),
         "iris": pick(IRIS_COLOURS),
     }
+    # A head reads as a person when hair stands off the skin, an outfit when top and trousers
+    # differ: redraw (a few times at most) what sits too close in lightness.
+    for _ in range(8):
+        if abs(_lightness(palette["hair"]) - _lightness(palette["skin"])) >= MIN_CONTRAST:
+            break
+        palette["hair"] = pick(HAIR_COLOURS)
+    for _ in range(8):
+        if abs(_lightness(palette["shirt"]) - _lightness(palette["trousers"])) >= MIN_CONTRAST:
+            break
+        palette["trousers"] = pick(TROUSER_COLOURS)
     # Subtle variation around the drawn tone, so two characters of one tone still differ.
     palette["skin"] = tuple(float(np.clip(c * f, 0.0, 1.0)) for c, f in
                             zip(palette["skin"], 1.0 + rng.uniform(-0.04, 0.04, 3)))

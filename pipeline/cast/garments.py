@@ -27,6 +27,8 @@ from pipeline.body.regions import HAIR, SHIRT, SHOES, SKIN, TROUSERS
 #: put nearly all their weight): the eyeballs sit in these pockets.
 EYE_CAVITY_VERTICES = {"left": range(13574, 13646), "right": range(13646, 13718)}
 HAIR_STYLES = ("crop", "short", "bob", "ponytail")
+#: The garments' prim names under a character's SkelRoot, in the order ``dress`` returns them.
+GARMENT_NAMES = ("Hair", "Brows", "Eyes", "Top", "Bottom", "Shoes")
 #: Chance of each style (``HAIR_STYLES`` order) for a male (gender 0) and a female (gender 1) cast member.
 HAIR_STYLE_ODDS = {0.0: (0.45, 0.4, 0.1, 0.05), 1.0: (0.0, 0.2, 0.45, 0.35)}
 IRIS_RADIUS_M = 0.0058

@@ -90,6 +90,10 @@ def test_styles_and_colours_vary_with_the_seed():
     assert len({c.hair_style for c in characters}) >= 3
     assert len({c.palette["hair"] for c in characters}) >= 3
     assert len({c.palette["iris"] for c in characters}) >= 3
+    luminance = lambda colour: float(np.dot(colour, (0.2126, 0.7152, 0.0722)))  # noqa: E731
+    # Hair stands off the skin and the top off the trousers (no all-beige mannequins).
+    assert sum(abs(luminance(c.palette["hair"]) - luminance(c.palette["skin"])) >= 0.2 for c in characters) >= 11
+    assert sum(abs(luminance(c.palette["shirt"]) - luminance(c.palette["trousers"])) >= 0.2 for c in characters) >= 11
 
 
 def test_read_body_is_the_body_under_the_look(cast_stage):
