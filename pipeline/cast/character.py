@@ -30,12 +30,13 @@ TROUSER_COLOURS = (
 )
 SHOE_COLOURS = ((0.08, 0.08, 0.08), (0.35, 0.20, 0.10), (0.90, 0.90, 0.90), (0.50, 0.12, 0.10))
 IRIS_COLOURS = ((0.16, 0.08, 0.03), (0.28, 0.16, 0.06), (0.12, 0.25, 0.42), (0.20, 0.30, 0.15), (0.35, 0.26, 0.12))
-#: Least luminance difference between hair and skin, and between top and trousers.
+#: Least luminance difference between hair and skin, and least RGB distance between top and trousers.
 MIN_CONTRAST = 0.2
+MIN_OUTFIT_DISTANCE = 0.35
 #: Colour names of a look: the body regions, then the eyes and brows.
 LOOK_COLOURS = REGION_NAMES + ("iris", "brows")
 #: UsdPreviewSurface roughness per look surface (matte cotton, denim, leather shoes, glossy hair).
-ROUGHNESS = {"hair": 0.42, "brows": 0.6, "skin": 0.5, "shirt": 0.85, "trousers": 0.9, "shoes": 0.35,
+ROUGHNESS = {"hair": 0.6, "brows": 0.6, "skin": 0.5, "shirt": 0.85, "trousers": 0.9, "shoes": 0.35,
              "sclera": 0.25, "iris": 0.3, "pupil": 0.2}
 
 
@@ -57,13 +58,13 @@ def sample_palette(seed: int) -> dict:
         "iris": pick(IRIS_COLOURS),
     }
     # A head reads as a person when hair stands off the skin, an outfit when top and trousers
-    # differ: redraw (a few times at most) what sits too close in lightness.
+    # differ: redraw (a few times at most) what sits too close.
     for _ in range(8):
         if abs(_lightness(palette["hair"]) - _lightness(palette["skin"])) >= MIN_CONTRAST:
             break
         palette["hair"] = pick(HAIR_COLOURS)
     for _ in range(8):
-        if abs(_lightness(palette["shirt"]) - _lightness(palette["trousers"])) >= MIN_CONTRAST:
+        if np.linalg.norm(np.subtract(palette["shirt"], palette["trousers"])) >= MIN_OUTFIT_DISTANCE:
             break
         palette["trousers"] = pick(TROUSER_COLOURS)
     # Subtle variation around the drawn tone, so two characters of one tone still differ.

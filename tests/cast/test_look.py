@@ -93,7 +93,8 @@ def test_styles_and_colours_vary_with_the_seed():
     luminance = lambda colour: float(np.dot(colour, (0.2126, 0.7152, 0.0722)))  # noqa: E731
     # Hair stands off the skin and the top off the trousers (no all-beige mannequins).
     assert sum(abs(luminance(c.palette["hair"]) - luminance(c.palette["skin"])) >= 0.2 for c in characters) >= 11
-    assert sum(abs(luminance(c.palette["shirt"]) - luminance(c.palette["trousers"])) >= 0.2 for c in characters) >= 11
+    assert sum(np.linalg.norm(np.subtract(c.palette["shirt"], c.palette["trousers"])) >= 0.35
+               for c in characters) >= 11
 
 
 def test_read_body_is_the_body_under_the_look(cast_stage):
