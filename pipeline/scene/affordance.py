@@ -13,6 +13,8 @@ from pipeline.scene.vocabulary import canonical_class
 SIT_LABELS = frozenset({"sofa", "couch", "chair", "armchair", "bench", "stool"})
 LIE_LABELS = frozenset({"bed"})
 SEAT_RANGE_M = (0.3, 0.75)
+#: Bar and counter stools sit higher.
+STOOL_RANGE_M = (0.3, 0.85)
 BED_RANGE_M = (0.3, 0.8)
 CELL_M = 0.02
 # A backrest is what rises this far above the seat.
@@ -151,7 +153,7 @@ def estimate_affordance(obj: SceneObject) -> Affordance | None:
     ``bed`` (lie and sit) get one.
 
     - seat height: the dominant height of upward-facing surface between 0.3 and 0.75 m
-      (bed: 0.3-0.8 m);
+      (stool: 0.3-0.85 m, bed: 0.3-0.8 m);
     - surface: the 2D hull of that surface at that height, world space;
     - facing: away from the backrest (the part rising 0.15 m above the seat), snapped to
       the footprint's rectangle axes. Beds and backless seats face perpendicular to the long
@@ -163,7 +165,7 @@ def estimate_affordance(obj: SceneObject) -> Affordance | None:
     if kind in LIE_LABELS:
         kinds, z_range = ("lie", "sit"), BED_RANGE_M
     elif kind in SIT_LABELS:
-        kinds, z_range = ("sit",), SEAT_RANGE_M
+        kinds, z_range = ("sit",), STOOL_RANGE_M if kind == "stool" else SEAT_RANGE_M
     else:
         return None
     cells, horizontal = _top_cells(obj.world_meshes())

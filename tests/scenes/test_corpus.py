@@ -69,3 +69,17 @@ def test_couch_scene_sits_on_the_couch_not_a_chair():
     assert lexicon_label("sofa", labels) == "couch"
     assert canonical_class("armchair") != canonical_class("chair")
     assert canonical_class("coffee_table") != canonical_class("table")
+
+
+def test_every_seat_in_the_corpus_can_be_sat_on():
+    from pipeline.scene.affordance import SIT_LABELS, estimate_affordance
+
+    seats = 0
+    for seed in range(6):
+        room, _ = corpus_room(seed)
+        for obj in room.objects:
+            if canonical_class(obj.label) in SIT_LABELS | {"bed"}:
+                seats += 1
+                affordance = estimate_affordance(obj)
+                assert affordance is not None and "sit" in affordance.kinds, (seed, obj.name)
+    assert seats >= 12
