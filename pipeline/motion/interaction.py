@@ -37,7 +37,7 @@ HUG_GAP_M = 0.045
 #: Palm centre to the chest in a push: the wrist stays straight, so the fingertips touch first, metres.
 PUSH_GAP_M = 0.08
 #: Mouth to mouth (between the cheek markers) in a kiss on the lips, and mouth to cheek marker on the cheek, metres.
-KISS_GAP_M = 0.07
+KISS_GAP_M = 0.085
 CHEEK_KISS_GAP_M = 0.035
 #: Palm centre to the partner's waist marker in a tickle: the fingers point at it and their tips touch, metres.
 TICKLE_GAP_M = 0.13
@@ -195,7 +195,7 @@ class Person:
         self.bend(rotations)
         xy = self.xy + c["advance"][:, None] * self.forward[:2] + sway[:, None] * self.left[:2]
         feet = self.foot_placement()
-        nominal = rig.hips_height - 0.012 - c["dip"]
+        nominal = rig.standing_hips_z - c["dip"]
         cap = np.minimum(*(rig.max_hip_height(side, xy, rotations[:, 0], feet[side][0]) for side in SIDES))
         root = np.column_stack([xy, np.minimum(nominal, cap - 0.004)])
         return rig.solve_legs(rotations, root, feet), root
