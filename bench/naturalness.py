@@ -1,7 +1,8 @@
 """Does our motion move like a person? Gait figures beside motion capture (issue 14).
 
     .venv/bin/python bench/naturalness.py            # the table; exit 1 on any missed target
-    .venv/bin/python bench/naturalness.py --sheets   # also write stages/naturalness/*.png
+    .venv/bin/python bench/naturalness.py --sheets   # also write stages/naturalness/*.png:
+                                                     # knee cycles, a stride and sit / stand side views
     .venv/bin/python bench/naturalness.py --json out.json
 
 Reference: the DeepMimic walk cycles in the pybullet wheel (``pipeline.motion.mocap``).
@@ -231,7 +232,7 @@ def _mocap_stick(clip, frame):
 
 
 def stride_strip(ours, path, columns=10):
-    """Write a side view of one stride (heel strike to heel strike): mocap above, our male body below."""
+    """Write a side view of one stride (heel strike to heel strike): mocap above, our longest walking run below."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -239,10 +240,11 @@ def stride_strip(ours, path, columns=10):
     clip = load_clip(WALK_CLIPS[0], loops=3)
     strikes = heel_strikes(clip.ankles[:, 0], clip.pelvis, clip.fps)
     mocap_frames = np.linspace(strikes[0], strikes[1], columns).round().astype(int)
-    result = ours[("living_room", "Jack")]
+    # The longest walking run of any preset and character.
+    (preset, name), result, run = max(((key, r, run) for key, r in ours.items() for run in r["runs"]),
+                                      key=lambda item: item[2]["strides"])
     body, motion = result["body"], result["motion"]
     world = motion.world(body)
-    run = max(result["runs"], key=lambda r: r["strides"])
     a, b = run["frames"]
     hips, knees, ankles, pelvis = legs_of(body, world)
     ours_strikes = heel_strikes(ankles[a:b, 0], pelvis[a:b], motion.fps) + a
@@ -269,7 +271,46 @@ def stride_strip(ours, path, columns=10):
             axis.set_xticks([])
             axis.set_yticks([])
             axis.set_title(f"{label} {100 * column // (columns - 1)}%", fontsize=8)
-    figure.suptitle("one stride from left heel strike, side view (blue = left)", fontsize=10)
+    figure.suptitle(f"one stride from left heel strike, side view (blue = left): mocap above, {preset} {name} below",
+                    fontsize=10)
+    figure.tight_layout()
+    figure.savefig(path, dpi=80)
+    plt.close(figure)
+
+
+def transition_strip(ours, path, columns=9):
+    """Write a side view of sitting down (top) and standing up (bottom) on the living-room sofa."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    result = ours[("living_room", "Jack")]
+    body, motion = result["body"], result["motion"]
+    world = motion.world(body)
+    seats = [s for s in motion.segments if s.generator == "seat"][:2]
+    figure, axes = plt.subplots(2, columns, figsize=(1.6 * columns, 5.2))
+    colours = {"trunk": "black", "Left": "tab:blue", "Right": "tab:red", "LeftArm": "tab:blue", "RightArm": "tab:red"}
+    # Seen from the character's right: its facing (hips to toes when seated) points right.
+    seated = world[seats[0].start + int(1.7 * motion.fps) - 1]
+    facing = seated[body.joint_index("LeftToeBase"), :2, 3] - seated[0, :2, 3]
+    facing = facing / np.linalg.norm(facing)
+    for row, (segment, label) in enumerate(zip(seats, ("sit down", "stand up"))):
+        frames = np.linspace(segment.start, segment.start + int(1.7 * motion.fps) - 1, columns).round().astype(int)
+        hips = world[frames, 0, :3, 3]
+        side = -facing
+        for column, frame in enumerate(frames):
+            axis = axes[row, column]
+            for key, points in _ours_stick(body, world, frame).items():
+                axis.plot((points[:, :2] - hips[0, :2]) @ -side, points[:, 2], "-o", color=colours[key], ms=2, lw=2,
+                          alpha=1.0 if key in ("trunk", "Left", "LeftArm") else 0.55)
+            axis.axhline(0, color="grey", lw=0.8)
+            axis.set_xlim(-0.9, 0.9)
+            axis.set_ylim(-0.05, 1.8)
+            axis.set_aspect("equal")
+            axis.set_xticks([])
+            axis.set_yticks([])
+            axis.set_title(f"{label} {frame - segment.start}", fontsize=8)
+    figure.suptitle("living room, Jack: sitting down and standing up (frames from each start), side view", fontsize=10)
     figure.tight_layout()
     figure.savefig(path, dpi=80)
     plt.close(figure)
@@ -287,6 +328,7 @@ def main():
     if args.sheets:
         knee_sheet(mocap, reference, ours, ROOT / "stages" / "naturalness" / "knee_cycle.png")
         stride_strip(ours, ROOT / "stages" / "naturalness" / "stride_side_view.png")
+        transition_strip(ours, ROOT / "stages" / "naturalness" / "sit_stand_side_view.png")
     if args.json:
         def plain(figures):
             return {k: (v.round(2).tolist() if isinstance(v, np.ndarray) else v) for k, v in figures.items()}

@@ -6,8 +6,9 @@ away from it; the body sits down with its feet planted (hips back and down, trun
 leaning forward then upright), hips on the seat, thighs on the surface, hands resting on
 the thighs, then holds with breathing and slow head motion. Lie: sit on the mattress's
 long edge, swing the legs up while turning a quarter turn and reclining, and lie along
-the long axis with the head at the pillow end (the end nearer the headboard). Stand
-plays the way down backwards. The seated height is the lowest at which no marker
+the long axis with the head at the pillow end (the end nearer the headboard). Standing up
+is its own motion: lean forward over the knees, hands pushing on the thighs, weight onto
+the feet, then rise (from a bed: sit up on the edge first, the lie-down backwards and quicker). The seated height is the lowest at which no marker
 above the feet is inside the scene (SDF ≥ ``SEAT_CLEARANCE_M``).
 """
 
@@ -26,6 +27,11 @@ from pipeline.body.skinning import skin
 
 SIT_DOWN_S = 1.7
 LIE_DOWN_S = 2.2
+#: Rising from a seat, and sitting up on a bed's edge before it, seconds.
+STAND_UP_S = 1.5
+SIT_UP_S = 1.8
+#: Peak forward lean of rising (radians of the lean curve ``_seated_frames`` takes; sitting down peaks at 0.75).
+STAND_UP_LEAN = 1.0
 HOLD_S = 1.2
 APPROACH_RANGE_M = (1.0, 1.2)
 APPROACH_HALF_ANGLE = np.pi / 6
@@ -34,6 +40,10 @@ APPROACH_TRIES = 24
 #: that the feet turning on the spot there keep out of the seat's front (0.13 let the toes in).
 STAND_GAP_M = 0.2
 SEAT_CLEARANCE_M = 0.008
+#: Head-to-heel length of a lying adult when no body is given, metres.
+ADULT_LENGTH_M = 1.75
+#: Spine flexion (+) lying on the back, radians per joint.
+LYING_SPINE_RAD = (("Spine", -0.05), ("Spine1", 0.05), ("Spine2", 0.05))
 #: The seated pelvis sits at most this fraction of the thigh's length behind the seat's front edge.
 KNEE_REACH = 0.8
 
@@ -44,7 +54,7 @@ def _axes(facing):
     return forward, np.array([-forward[1], forward[0]])
 
 
-def seat_layout(obj, scene, kind: str, rng: np.random.Generator) -> dict:
+def seat_layout(obj, scene, kind: str, rng: np.random.Generator, body_length_m: float = ADULT_LENGTH_M) -> dict:
     """Return where to sit or lie on ``obj``: seated pelvis xy, facing, stand spot, lying spot.
 
     Parameters
@@ -55,6 +65,8 @@ def seat_layout(obj, scene, kind: str, rng: np.random.Generator) -> dict:
     kind : {"sit", "lie"}
     rng : numpy.random.Generator
         Draws the place along a wide seat.
+    body_length_m : float
+        Head to heel, metres: where a lying body's pelvis goes (``seat_motion`` passes the body's own).
 
     Returns
     -------
@@ -90,8 +102,7 @@ def seat_layout(obj, scene, kind: str, rng: np.random.Generator) -> dict:
     nearness = scene.sdf.query(np.array([[*e, probe_z] for e in ends]))
     head = long_axis if nearness[0] <= nearness[1] else -long_axis
     head_edge = float(np.max((points - centre) @ head))
-    body_height = 1.75
-    lie_along = head_edge - (0.5 * body_height + 0.12)
+    lie_along = head_edge - (0.5 * body_length_m + 0.12)
     lie_xy = centre + lie_along * head
     side_axis = np.array([-head[1], head[0]])
     facing_hint = np.asarray(affordance["facing"][:2], dtype=np.float64)
@@ -270,6 +281,9 @@ def lie_down(rig, scene, layout, seated_rotations, seated_root, fps):
         rotations = rig.base(count)
         rotations[:, 0] = rig.root_rotation(np.full(count, end_yaw), pitch=-np.pi / 2)
         rotations[:, legs] = straight[0, legs]
+        # The back settles into the mattress: the lumbar curve flattens, the upper back rounds.
+        for name, angle in LYING_SPINE_RAD:
+            rig.rotate(rotations, name, X_AXIS, angle)
         root = np.column_stack([np.repeat(layout["lie_xy"][None], count, axis=0), z])
         return rotations, root
 
@@ -346,7 +360,7 @@ def seat_motion(body, scene, obj, kind, start: State, fps, rng, where, walk_path
     if obj.affordance is None or kind not in obj.affordance.get("kinds", ()):
         raise MotionError(f"{obj.prim_path} cannot be used to {kind} on (affordances: "
                           f"{None if obj.affordance is None else obj.affordance.get('kinds')})", where=where)
-    layout = seat_layout(obj, scene, kind, rng)
+    layout = seat_layout(obj, scene, kind, rng, float(np.ptp(body.rest_vertices[:, 2])))
     if kind == "sit":
         layout = knees_past_edge(layout, rig)
     clips = []
@@ -390,20 +404,73 @@ def seat_motion(body, scene, obj, kind, start: State, fps, rng, where, walk_path
     return clips
 
 
+def rise(rig, seated_rotations, seated_root, stand_xy, yaw, feet_anchors, fps):
+    """Return (rotations, root) of rising from a seat to standing at ``stand_xy``, feet planted.
+
+    Not the sit-down played backwards: the trunk first leans forward over the knees while
+    the hands push on the thighs, the hips slide forward over the feet (weight onto them),
+    and only then do the hips rise, the trunk straightening on the way up.
+
+    Parameters
+    ----------
+    seated_rotations : (J, 4) float
+        The seated pose it starts from (blended in over the first frames).
+    seated_root : (3,) float
+        Seated hips position, metres.
+    stand_xy : (2,) float
+    yaw : float
+    feet_anchors : (2, 3) float
+        Planted (left, right) anchors ``(x, y, yaw)``.
+    """
+    frames = int(round(STAND_UP_S * fps))
+    u = np.arange(1, frames + 1) / frames
+    seated_root = np.asarray(seated_root, dtype=np.float64)
+    lean = STAND_UP_LEAN * np.sin(np.pi * np.clip(u / 0.8, 0.0, 1.0)) ** 1.3
+    xy = seated_root[:2] + smoothstep(u / 0.6)[:, None] * (np.asarray(stand_xy, dtype=np.float64) - seated_root[:2])
+    z = seated_root[2] + smoothstep((u - 0.3) / 0.6) * (rig.standing_hips_z - seated_root[2])
+    pushing = 1.0 - smoothstep((u - 0.35) / 0.35)
+    rotations, root = _seated_frames(rig, xy, np.full(frames, yaw), z, lean, rig.planted_feet(feet_anchors, frames),
+                                     pushing)
+    blend = smoothstep(np.arange(1, 9) / 8)
+    rotations[:8] = slerp(np.broadcast_to(seated_rotations, (8,) + rotations.shape[1:]), rotations[:8],
+                          np.broadcast_to(blend[:, None], (8, rotations.shape[1])))
+    return rotations, root
+
+
 def stand_up(body, start: State, fps, rng, where) -> Motion:
-    """Return standing up from a seat or bed: the way down played backwards, then a short hold."""
+    """Return standing up from a seat or bed, then a short hold.
+
+    From a seat: :func:`rise`. From a bed: the lie-down played backwards and quicker (sitting
+    up on the mattress edge with the legs swinging down), then :func:`rise`.
+    """
     if start.seated is None:
         raise MotionError("a stand order needs the character to be sitting or lying first", where=where)
     rig = rig_for(body)
     seated = start.seated
-    # Blend from the held pose back onto the recorded way down.
-    up_r = seated.down_rotations[::-1].astype(np.float64)
-    up_t = seated.down_translation[::-1].astype(np.float64)
-    blend = smoothstep(np.arange(1, 9) / 8)
-    up_r[:8] = slerp(np.broadcast_to(start.rotations, (8,) + up_r.shape[1:]), up_r[:8],
-                     np.broadcast_to(blend[:, None], (8, up_r.shape[1])))
-    hold_r, hold_t = idle(rig, up_r[-1], up_t[-1], 0.3, fps, rng)
-    rotations, root = np.concatenate([up_r, hold_r]), np.concatenate([up_t, hold_t])
+    yaw = float(yaw_of(seated.facing))
+    parts_r, parts_t = [], []
+    sit_rotations, sit_root = np.asarray(start.rotations, dtype=np.float64), np.asarray(start.root, dtype=np.float64)
+    if seated.kind == "lie":
+        lying = int(round(LIE_DOWN_S * fps))
+        way_r = seated.down_rotations[-lying:][::-1].astype(np.float64)
+        way_t = seated.down_translation[-lying:][::-1].astype(np.float64)
+        frames = int(round(SIT_UP_S * fps))
+        at = np.linspace(0.0, 1.0, frames) ** 0.8 * (lying - 1)
+        low = np.floor(at).astype(int)
+        high = np.minimum(low + 1, lying - 1)
+        weight = at - low
+        up_r = slerp(way_r[low], way_r[high], np.broadcast_to(weight[:, None], (frames, way_r.shape[1])))
+        up_t = way_t[low] + weight[:, None] * (way_t[high] - way_t[low])
+        blend = smoothstep(np.arange(1, 9) / 8)
+        up_r[:8] = slerp(np.broadcast_to(sit_rotations, (8,) + up_r.shape[1:]), up_r[:8],
+                         np.broadcast_to(blend[:, None], (8, up_r.shape[1])))
+        parts_r.append(up_r)
+        parts_t.append(up_t)
+        sit_rotations, sit_root = up_r[-1], up_t[-1]
+    rise_r, rise_t = rise(rig, sit_rotations, sit_root, seated.stand_xy, yaw, seated.feet, fps)
+    hold_r, hold_t = idle(rig, rise_r[-1], rise_t[-1], 0.3, fps, rng)
+    rotations = np.concatenate(parts_r + [rise_r, hold_r])
+    root = np.concatenate(parts_t + [rise_t, hold_t])
     end = State(rotations[-1].astype(np.float32), root[-1].astype(np.float32), np.asarray(seated.facing),
                 np.asarray(seated.feet), None)
     return Motion(fps, root, rotations, end_state=end)

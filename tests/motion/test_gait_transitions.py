@@ -1,0 +1,75 @@
+"""Transitions of issue 14: standing up has its own motion, a lying body rests on the mattress."""
+import numpy as np
+import pytest
+
+from pipeline.body.kinematics import forward_kinematics
+from pipeline.metrics.physical import foot_penetration, foot_sliding, foot_thresholds
+from pipeline.motion.generators import grid_path, initial_state
+from pipeline.motion.seat import STAND_UP_S, seat_motion, stand_up
+
+#: Markers on the back between the shoulder blades and the buttocks (the neck rests on the pillow).
+BACK = ("T8", "LBAK", "RBAK", "LBSH", "RBSH", "LBUM", "RBUM", "LBWT", "RBWT")
+
+
+def _seated(body, grid, name, kind):
+    seat = grid.object(name)
+    start = initial_state(body, grid, np.random.default_rng(3), "X")
+    clips = seat_motion(body, grid, seat, kind, start, 30.0, np.random.default_rng(1), f"X {kind}",
+                        walk_path=lambda a, b: grid_path(grid, a, b, "X"))
+    return seat, clips[-1][1]
+
+
+def _trunk_lean(body, world):
+    up = world[:, body.joint_index("Neck"), :3, 3] - world[:, body.joint_index("Hips"), :3, 3]
+    return np.degrees(np.arccos(up[:, 2] / np.linalg.norm(up, axis=1)))
+
+
+def test_standing_up_is_not_the_sit_down_played_backwards(body, grids):
+    """Rising leans further forward than sitting down, with the hips still low (weight goes onto
+    the feet first), moves the hips over the feet before they rise, and differs from the reversed
+    sit-down by more than 5 cm RMS over the joints; the feet stay planted."""
+    grid = grids("living_room")
+    _, sat = _seated(body, grid, "Sofa", "sit")
+    down_r, down_t = sat.end_state.seated.down_rotations, sat.end_state.seated.down_translation
+    up = stand_up(body, sat.end_state, 30.0, np.random.default_rng(2), "X stand")
+    down_world = forward_kinematics(body, down_r, down_t)
+    up_world = up.world(body)
+    down_lean, up_lean = _trunk_lean(body, down_world), _trunk_lean(body, up_world)
+    assert up_lean.max() > down_lean.max() + 5.0
+    hips = up.root_translation.astype(np.float64)
+    seated_z, standing_z = hips[0, 2], hips[-1, 2]
+    peak = int(np.argmax(up_lean))
+    assert hips[peak, 2] < seated_z + 0.25 * (standing_z - seated_z)
+    travel = np.linalg.norm(hips[:, :2] - hips[0, :2], axis=1) / np.linalg.norm(hips[-1, :2] - hips[0, :2])
+    half_up = int(np.argmax(hips[:, 2] > seated_z + 0.5 * (standing_z - seated_z)))
+    assert travel[half_up] > 0.8
+    # Rising (without its hold) against the sit-down backwards, both over 40 samples of their
+    # duration: joints relative to the hips' horizontal position.
+    joints = [body.joint_index(n) for n in ("Spine2", "Neck", "LeftLeg", "RightLeg", "LeftHand", "RightHand")]
+    rising = int(round(STAND_UP_S * 30.0))
+
+    def resampled(world):
+        points = world[:, joints][:, :, :3, 3] - world[:, :1, :3, 3] * np.array([1.0, 1.0, 0.0])
+        at = np.linspace(0.0, 1.0, 40) * (len(points) - 1)
+        return np.stack([np.interp(at, np.arange(len(points)), points[:, j, k]) for j in range(len(joints))
+                         for k in range(3)], axis=1)
+
+    rms = np.sqrt(np.mean((resampled(up_world[:rising]) - resampled(down_world[::-1])) ** 2))
+    assert rms > 0.05
+    markers = up.markers(body)
+    assert foot_sliding(markers, foot_thresholds(body)) <= 1e-4
+    assert foot_penetration(markers, foot_thresholds(body)) <= 0.005
+
+
+@pytest.mark.parametrize("gender", [0.0, 1.0])
+def test_the_lying_back_rests_on_the_mattress(grids, gender):
+    """Every back marker between shoulder blades and buttocks is within 5 cm of the mattress top,
+    none more than 2 cm into it (it gives a little); the lying body is placed by its own length (head to the pillow end)."""
+    from pipeline.body.model import build_body
+
+    body = build_body(gender, 1 if gender == 0.0 else 2)
+    grid = grids("bedroom")
+    bed, lying = _seated(body, grid, "Bed", "lie")
+    markers = lying.markers(body)[-1]
+    gap = markers[[body.marker_names.index(n) for n in BACK], 2] - bed.affordance["seat_height_m"]
+    assert gap.max() <= 0.05 and gap.min() >= -0.02, dict(zip(BACK, gap.round(3)))
