@@ -4,7 +4,10 @@ import pytest
 
 from pipeline.plot.labels import SceneLabels, lexicon_label
 from pipeline.scene.corpus import corpus_room
+from pipeline.scene.furniture import library_available
 from pipeline.scene.vocabulary import canonical_class, label_key
+
+pytestmark = pytest.mark.skipif(not library_available(), reason="sweethome3d-furniture is not installed")
 
 # glb Y-up m, usda Z-up m, usdc Y-up cm, obj Z-up cm
 SEEDS = (0, 1, 3, 4)
