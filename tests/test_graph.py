@@ -2,7 +2,7 @@
 import subprocess
 import sys
 
-MODULE_PACKAGES = ("scene", "plot", "cast", "motion", "augment", "camera", "render", "farm", "metrics", "modules")
+MODULE_PACKAGES = ("scene", "lighting", "plot", "cast", "motion", "augment", "camera", "render", "farm", "metrics", "modules")
 
 
 def test_graph_imports_no_module():
