@@ -259,6 +259,9 @@ class _Reader:
         elif word in ("he", "him", "himself", "she", "her", "herself") and token.dep_ != "poss":
             gender = "female" if word in FEMALE else "male"
             matches = [n for n in reversed(self.recent) if self.characters[n].gender == gender]
+            if token.dep_ in ("dobj", "pobj", "dative") and not word.endswith("self"):
+                # "Omar kicked him back": an object pronoun is someone other than the clause's subject
+                matches = [n for n in matches if n not in self.subject] or matches
             ahead = [self.names[t.lower_] for t in token.sent if t.i > token.i and t.lower_ in self.names
                      and self.characters[self.names[t.lower_]].gender == gender]
             # "Before she leaves, Amy waves": no one named yet, so the one named next
@@ -404,6 +407,10 @@ class _Reader:
                 continue
             found = self.refer(token)
             if found:
+                k = token.i  # "while Amy and Tom dance", "Jack, Amy and Tom hug"
+                while k >= 2 and self.doc[k - 1].lower_ in ("and", ",") and self.refer(self.doc[k - 2]):
+                    found = [n for n in self.refer(self.doc[k - 2]) if n not in found] + found
+                    k -= 2
                 return found
         return list(self.subject)
 
@@ -762,21 +769,37 @@ class _Reader:
         places = self.places(verb)
         if verb.dep_ == "conj" and verb.head.i < verb.i:
             # "walks in and waves to Ben": the parse hangs "to Ben" on "walks"; what follows this verb is its own
-            places += [(prep, noun) for prep, noun in self.places(verb.head) if noun.i > verb.i]
+            above = verb.head
+            while not self.is_action(above) and above.head.i != above.i:
+                above = above.head
+            places += [(prep, noun) for prep, noun in self.places(above) if noun.i > verb.i]
         grounded = [(prep, self.ground(noun), noun) for prep, noun in places]
         labels = [(prep, label) for prep, label, _ in grounded if label]
         people = [n for _, _, noun in grounded for n in self.refer(noun) if noun.pos_ != "NUM"]
+        itself = [n for _, _, noun in grounded if noun.lower_ in ("him", "her") for n in self.refer(noun)]
+        if verb.dep_ == "conj" and itself and set(itself) <= set(subjects):
+            # "ran to Jack as soon as he walked in and hugged him": she hugged him, not he himself
+            main = verb.head
+            while main.head.i != main.i and (main.dep_ in ("conj", "advcl") or not self.is_action(main)):
+                main = main.head
+            other = self.subject_of(main)
+            if other and not set(other) & set(itself):
+                subjects = other
+                self.subject = subjects
         people = [n for n in people if n not in subjects]
         opening = self.progressive(verb)
         hold = self.holds(verb)
         if lemma in ("keep", "continue") and any(c.dep_ == "xcomp" for c in verb.children):
             return  # "keeps resting": the resting clause says what, and that it lasts
+        if verb.dep_ == "xcomp" and self.lemma(verb.head) in ("pretend", "want", "wish", "hope", "refuse", "forget",
+                                                              "need", "plan", "threaten", "mean"):
+            return  # "pretends to sleep": nobody sleeps
         if self.interaction(verb, lemma, subjects, people, places, labels, particles):
             return
         if lemma in ("stretch", "curl") and "out" in particles | {"up"} and labels:
             lemma = "lie"
         if lemma == "get" and ("up" in particles or any(p in ("out", "off", "from") for p, _ in labels)
-                               or {"out", "off"} & particles and any(p == "of" for p, _ in labels)):
+                               or {"out", "off"} & particles and bool(labels)):
             lemma = "rise"  # "gets out of bed"
         seated = any(self.characters[name].seat for name in subjects)
         if lemma in ("jump", "hop", "spring", "leap") and (
@@ -803,6 +826,8 @@ class _Reader:
             return
         if lemma in STAND or lemma == "rise":
             source = next((l for p, l in labels if p in ("out", "off", "from", "of")), None)
+            if source is None and {"out", "off"} & particles and labels:
+                source = labels[0][1]  # "gets off the sofa"
             where = next((l for p, l in labels if p in ("by", "near", "at", "beside", "next", "in", "behind", "to")), None)
             for name in subjects:
                 character = self.characters[name]
@@ -826,7 +851,7 @@ class _Reader:
                 self.stay(name, None if seat else where, hold or lemma == "remain", opening=True)
             return
         if lemma in ENTER or (lemma in MOTION and ({"in", "inside"} & particles or any(p in ("in", "into") and l == "" for p, l, _ in grounded))) or (
-            lemma == "come" and any(p == "" and noun.lower_ == "home" for p, noun in places)
+            lemma == "come" and (any(p == "" and noun.lower_ == "home" for p, noun in places) or "home" in particles)
         ):
             source = next((l for p, l in labels if p == "from"), None)
             door = source or lexicon_label("door", self.labels)

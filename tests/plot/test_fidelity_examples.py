@@ -170,3 +170,14 @@ def test_seated_while_watching(nlp, scenes):
                        scenes["living_room"])
     assert orders.characters["Jack"] == [Order("start", "sofa", pose="sit"), Order("act", "tv", action="look")]
     assert [(o.kind, o.target) for o in orders.characters["Amy"]] == [("walk", "sofa"), ("sit", "sofa")]
+
+
+def test_nested_clauses_keep_who_does_what(nlp, scenes):
+    orders = orders_of("Amy, who had been waiting by the window, ran to Jack as soon as he walked in and hugged him.",
+                       scenes["living_room"])
+    assert orders.characters["Amy"][0].target.startswith("window")
+    assert interactions(orders, "Amy") == [("hug", "Jack", "actor")]
+    orders = orders_of("Jack pushes Tom. Tom falls, and Jack helps him up.", scenes["living_room"])
+    assert interactions(orders, "Jack") == [("push", "Tom", "actor"), ("help_up", "Tom", "actor")]
+    orders = orders_of("Jack sits on the sofa while Amy and Tom dance.", scenes["living_room"])
+    assert interactions(orders, "Amy") == [("dance", "Tom", "mutual")]
