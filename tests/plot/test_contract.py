@@ -71,3 +71,15 @@ def test_shot_params_from_new_and_build(cli, tmp_path):
     # build's flags author the parameter before building (an unbuildable module list stops it after)
     cli("build", shot, "--pad", "none", "--no-closest", "--only", "nosuchmodule")
     assert (Shot(shot).params.pad, Shot(shot).params.allow_closest) == ("none", False)
+
+
+def test_parser_action_names_are_the_libraries():
+    """The plot package names the actions itself (it imports no motion module); they must stay the same."""
+    from pipeline.motion.act import ACT_ACTIONS
+    from pipeline.motion.interaction_library import LIBRARY
+    from pipeline.plot.lexicon import ACT_ACTIONS as PLOT_ACTS
+    from pipeline.plot.lexicon import INTERACTION_ACTIONS, INTERACTION_NOUNS, INTERACTION_TEXTS, INTERACTION_VERBS
+
+    assert set(PLOT_ACTS) == set(ACT_ACTIONS)
+    assert set(INTERACTION_ACTIONS) == set(INTERACTION_TEXTS) == {spec.name for spec in LIBRARY}
+    assert set(INTERACTION_VERBS.values()) | set(INTERACTION_NOUNS.values()) <= set(INTERACTION_ACTIONS)
