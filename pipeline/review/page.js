@@ -8,7 +8,8 @@ const $ = (id) => document.getElementById(id);
 // ?view3d=off skips the GLB (its first export runs Blender for a while): for quick checks.
 const view3d = new URLSearchParams(location.search).get("view3d") !== "off";
 const muted = new Set((new URLSearchParams(location.search).get("muted") || "").split(",").filter(Boolean));
-const view = { fps: 30, first: 0, last: 0, mixer: null, playing: false, cameras: [], camera: null };
+// camera: "live" follows the shot's cuts (the GLB's extras.crafter_camera_cuts), "orbit" is free.
+const view = { fps: 30, first: 0, last: 0, mixer: null, playing: false, cameras: [], camera: "live", cuts: [] };
 
 function showError(text) {
   $("error").style.display = "block";
@@ -116,6 +117,15 @@ function setFrame(frame) {
   if (view.mixer) view.mixer.setTime(frame / view.fps);
 }
 
+function currentCamera() {
+  if (view.camera === "orbit" || !view.cameras.length) return orbit;
+  if (view.camera !== "live") return view.cameras[+view.camera];
+  const frame = Number($("scrub").value);
+  let name = view.cuts.length ? view.cuts[0][1] : null;
+  for (const [start, camera] of view.cuts) if (start <= frame) name = camera;
+  return view.cameras.find((c) => c.name === name || c.parent?.name === name) || view.cameras[0];
+}
+
 async function loadMetrics() {
   try {
     const doc = await (await fetch("/api/metrics")).json();
@@ -159,16 +169,22 @@ function loadModel() {
     if (token !== loadToken) return;
     if (model) scene.remove(model);
     model = gltf.scene; scene.add(model);
+    // A skinned mesh's bounds are its bind pose's: animated away from it, three.js would cull it.
+    model.traverse((node) => { if (node.isSkinnedMesh) node.frustumCulled = false; });
     view.mixer = new THREE.AnimationMixer(model);
     for (const clip of gltf.animations) view.mixer.clipAction(clip).play();
     view.cameras = gltf.cameras;
-    $("camera").innerHTML = `<option value="">orbit camera</option>` +
-      gltf.cameras.map((c, i) => `<option value="${i}">${c.name || "camera " + i}</option>`).join("");
+    const extras = gltf.scene.userData || {};
+    view.cuts = typeof extras.crafter_camera_cuts === "string" ? JSON.parse(extras.crafter_camera_cuts)
+      : (extras.crafter_camera_cuts || []);
+    $("camera").innerHTML = `<option value="live">live camera (cuts)</option><option value="orbit">orbit camera</option>` +
+      gltf.cameras.map((c, i) => `<option value="${i}">${c.name || c.parent?.name || "camera " + i}</option>`).join("");
+    $("camera").value = view.camera;
     const box = new THREE.Box3().setFromObject(model);
     controls.target.copy(box.getCenter(new THREE.Vector3()));
     setFrame(Number($("scrub").value));
     $("status3d").textContent = `3D view: ${gltf.animations.length} clip(s), ${((performance.now() - started) / 1000).toFixed(1)} s`;
-    window.reviewModelLoaded = true;
+    window.reviewModelLoaded = performance.now();  // ms since the page was asked for
   }, undefined, async () => {
     if (token !== loadToken) return;
     let message = "could not load the GLB";
@@ -177,14 +193,14 @@ function loadModel() {
   });
 }
 
-$("camera").addEventListener("change", (e) => { view.camera = e.target.value === "" ? null : view.cameras[+e.target.value]; });
+$("camera").addEventListener("change", (e) => { view.camera = e.target.value; });
 $("scrub").addEventListener("input", (e) => setFrame(Number(e.target.value)));
 $("play").addEventListener("click", () => { view.playing = !view.playing; $("play").textContent = view.playing ? "pause" : "play"; });
 
 let last = performance.now();
 function tick(now) {
   const box = $("viewer").getBoundingClientRect();
-  const camera = view.camera || orbit;
+  const camera = currentCamera();
   if (renderer.domElement.width !== Math.floor(box.width) || renderer.domElement.height !== Math.floor(box.height)) {
     renderer.setSize(box.width, box.height, false);
   }
@@ -200,10 +216,12 @@ function tick(now) {
 }
 
 async function start() {
+  loadModel();  // in parallel with the rest: the GLB is the largest download
   try {
     await loadLayers();
     await loadOrders();
   } catch (e) {
+    loadToken++;
     showError(e.message);
     $("status3d").textContent = "3D view: nothing to show";
     window.reviewReady = true;
@@ -211,7 +229,6 @@ async function start() {
   }
   window.reviewReady = true;
   requestAnimationFrame(tick);
-  loadModel();
   loadMetrics();
   loadRenders();
 }
