@@ -105,3 +105,14 @@ def test_cli_binds_localhost_and_stops_cleanly_on_ctrl_c(paper_shot):
     finally:
         if process.poll() is None:
             process.kill()
+
+
+def test_glb_cache_key_follows_the_layer_state(paper_shot, tmp_path, monkeypatch):
+    from pipeline.review.state import ShotState, cache_root
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    state = ShotState(paper_shot)
+    full = state.state_hash([])
+    assert state.state_hash([]) == full and len(full) == 64
+    assert len({full, state.state_hash(["collision.usda"]), state.state_hash(["sync.usda"])}) == 3
+    assert cache_root() == tmp_path / "crafter-stage" / "review"
