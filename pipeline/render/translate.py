@@ -184,7 +184,9 @@ class StageScene:
                        "film": {"type": "hdrfilm", "width": self.resolution[0],
                                 "height": self.resolution[1], "pixel_format": "rgb",
                                 "rfilter": {"type": "box" if aovs else "gaussian"}}}})
-        self.scene = self.mi.load_dict(entries)
+        # optimize=False: Mitsuba's merging of identical objects (the rig's lights share one black
+        # BSDF) orders them by address, so each process drew another noise pattern (farm frames differed).
+        self.scene = self.mi.load_dict(entries, optimize=False)
         self.params = self.mi.traverse(self.scene)
         self.view = view
 
