@@ -211,6 +211,39 @@ def closest_actions(words: str, k: int = 3) -> list[tuple[str, float]]:
     best = np.argsort(-similarity, kind="stable")[:k]
     return [(names[i], float(similarity[i])) for i in best]
 
+#: a described interaction (bracket or LLM orders) names a library action from this similarity up.
+#: Descriptions in the paper's style ("one person ... the other.") share most of their words, so
+#: other actions score high too: on 18 such descriptions the right action scored 0.86-1.00, wrong
+#: nearest ones 0.48-0.76 ("juggles balls for" -> hand_over 0.52, "taps on the shoulder" -> hand_over 0.76).
+DESCRIBED_INTERACTION_THRESHOLD = 0.8
+
+
+@lru_cache(maxsize=1)
+def _interaction_table() -> tuple[list[str], np.ndarray]:
+    from pipeline.text.embed import embed
+
+    rows = [(name, words) for name, words in INTERACTION_ACTIONS.items()]
+    rows += [(name, text) for name, texts in INTERACTION_TEXTS.items() for text in set(texts)]
+    rows.sort()
+    return [name for name, _ in rows], embed([words for _, words in rows])
+
+
+def closest_interactions(text: str, k: int = 3) -> list[tuple[str, float]]:
+    """Return the ``k`` two-person actions whose descriptions are nearest to ``text``, best first.
+
+    Each action scores its best description (its short words and both phrasings of
+    ``INTERACTION_TEXTS``); similarity is the cosine of all-MiniLM-L6-v2 embeddings.
+    """
+    from pipeline.text.embed import embed
+
+    names, table = _interaction_table()
+    similarity = table @ embed([text])[0]
+    best: dict[str, float] = {}
+    for name, score in zip(names, similarity):
+        best[name] = max(best.get(name, -1.0), float(score))
+    return sorted(best.items(), key=lambda item: (-item[1], item[0]))[:k]
+
+
 # every form of every action verb: the small tagger reads some as nouns ("Peter enters,", "they hug")
 _VERB_FORMS = {
     form: stem

@@ -18,7 +18,7 @@ from pipeline.errors import OrderError
 from pipeline.graph import BuildContext, Module, Output
 from pipeline.limits import check_limit
 from pipeline.plot.labels import SceneLabels, choose_instance
-from pipeline.plot.orders import OrderSet
+from pipeline.plot.orders import OrderSet, Repair
 from pipeline.seeding import seeded_rng
 from pipeline.shot import Shot
 from pipeline.usdio.atomic import file_sha256
@@ -67,11 +67,12 @@ def make_orders(plot: str, cast: dict[str, str], backend: str, orders_text: str 
 
         orders = parse_orders(orders_text or "", labels, names=list(cast) or None)
         orders.genders = {**orders.genders, **cast}
-        return validate_and_repair(orders, labels, pad=pad)
+        return name_described_interactions(validate_and_repair(orders, labels, pad=pad))
     if backend == "llm":
         from pipeline.plot.llm import llm_generate, llm_orders
 
-        return llm_orders(plot, cast, labels, pad=pad) if plot.strip() else llm_generate(cast, labels, pad=pad)
+        orders = llm_orders(plot, cast, labels, pad=pad) if plot.strip() else llm_generate(cast, labels, pad=pad)
+        return name_described_interactions(orders)
     from pipeline.plot.parser import parse_plot
 
     if not plot.strip():
@@ -79,6 +80,38 @@ def make_orders(plot: str, cast: dict[str, str], backend: str, orders_text: str 
 
         plot = generate_plot(labels, rng, cast or None)
     return validate_and_repair(parse_plot(plot, cast, labels), labels, pad=pad)
+
+
+def name_described_interactions(orders: OrderSet) -> OrderSet:
+    """Return the orders with each described interaction named by the library action it describes.
+
+    Bracket and LLM orders describe an interaction in words ("the two people hug each other.")
+    instead of naming it. A description that matches a library action at
+    ``DESCRIBED_INTERACTION_THRESHOLD`` or more gets that action, with a repair line saying so;
+    one that does not stays unnamed (the build idles there unless ``--closest``) and its repair
+    lists the closest actions. Nothing is replaced silently.
+    """
+    from dataclasses import replace
+
+    from pipeline.plot.lexicon import DESCRIBED_INTERACTION_THRESHOLD, closest_interactions
+
+    for name, character_orders in orders.characters.items():
+        for index, order in enumerate(character_orders):
+            if order.kind != "interact" or order.action or not order.text:
+                continue
+            closest = closest_interactions(order.text)
+            listed = ", ".join(f"{known} ({score:.2f})" for known, score in closest)
+            action, score = closest[0]
+            if score >= DESCRIBED_INTERACTION_THRESHOLD:
+                character_orders[index] = replace(order, action=action)
+                orders.repairs.append(Repair(name, index, "described-interaction",
+                                             f"{name}: '{order.text}' plays the library's {action} ({score:.2f})"))
+            else:
+                orders.repairs.append(Repair(
+                    name, index, "unknown-action",
+                    f"{name}: no action in the library does '{order.text}'; the build idles there unless "
+                    f"--closest allows the nearest; closest: {listed}"))
+    return orders
 
 
 def ground(orders: OrderSet, labels: SceneLabels, rng_for) -> dict[str, list[str | None]]:

@@ -1,5 +1,6 @@
 """The validator: upstream repairs, interaction matching, errors, and a property test."""
 
+import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -127,3 +128,22 @@ def test_property_single_character_orders(orders):
         assert "two characters" in str(error) or "interaction" in str(error)
         return
     assert check_valid(out, LABELS, pad="upstream") == []
+
+
+def test_described_interactions_are_named_or_reported(scenes):
+    """Bracket orders describe interactions in words: a clear description names the library
+    action (with a repair line), an action the library lacks stays unnamed and is reported."""
+    from pipeline.plot.module import make_orders
+
+    text = ("Jack: [sofa | HHI: the two people embrace each other in a hug. | HHI: one person juggles balls for the other.]\n"
+            "Amy: [door | HHI: the two people embrace each other in a hug. | HHI: one person juggles balls for the other.]")
+    orders = make_orders("", {"Jack": "male", "Amy": "female"}, "brackets", text, scenes["living_room"],
+                         np.random.default_rng(0))
+    for name in ("Jack", "Amy"):
+        actions = [o.action for o in orders.characters[name] if o.kind == "interact"]
+        assert actions == ["hug", None], (name, actions)
+    rules = [(r.character, r.rule) for r in orders.repairs if r.rule in ("described-interaction", "unknown-action")]
+    assert sorted(rules) == [("Amy", "described-interaction"), ("Amy", "unknown-action"),
+                             ("Jack", "described-interaction"), ("Jack", "unknown-action")]
+    unknown = next(r.message for r in orders.repairs if r.rule == "unknown-action")
+    assert "juggles balls" in unknown and "closest:" in unknown
