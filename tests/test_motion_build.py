@@ -49,20 +49,22 @@ def test_everyone_idles_to_the_shot_end(paper_shot):
 
 
 def test_an_interaction_without_an_action_idles_and_is_reported(built_shots, tmp_path, cli):
-    # A bracket file's interaction text names no library action: idle in place, one line, `check` reports it.
+    # A bracket file's interaction text describes no library action: idle in place, one line, `check`
+    # reports it (a text that does describe one is named at orders time: tests/plot/test_validate.py).
     orders = tmp_path / "orders.txt"
-    orders.write_text("Jack: [window | None | HHI: the two people greet each other by shaking hands.]\n"
-                      "Amy: [door | None | HHI: the two people greet each other by shaking hands.]\n")
+    orders.write_text("Jack: [window | None | HHI: one person juggles balls for the other.]\n"
+                      "Amy: [door | None | HHI: one person juggles balls for the other.]\n")
     shot = copy_shot(built_shots("living_room"), tmp_path / "shot")
     assert cli("new", shot, "--force", "--orders-file", orders, "--cast", "Jack:male,Amy:female")[0] == 0
     code, _, err = cli("build", shot, "--force")
     assert code == 0, err
     lines = [line for line in err.splitlines() if "does not have" in line]
-    assert len(lines) == 1 and "handshake" in lines[0] and "idle" in lines[0], err
+    assert len(lines) == 1 and "juggles balls" in lines[0] and "idle" in lines[0], err
     report = json.loads(cli("check", shot, "--json")[1])
     assert [record["played"] for record in report["unplayed"]] == ["idle"]
     assert any(line.startswith("unplayed:") for line in report["warnings"])
     code, _, err = cli("build", shot, "--closest")
     assert code == 0, err
     report = json.loads(cli("check", shot, "--json")[1])
-    assert [record["played"] for record in report["unplayed"]] == ["handshake"]
+    played = [record["played"] for record in report["unplayed"]]
+    assert len(played) == 1 and played[0] != "idle" and played[0] in lines[0], (played, lines[0])
