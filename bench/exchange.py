@@ -9,6 +9,7 @@ each export with its third-party readers (:mod:`pipeline.exchange.verify`): the 
 joint error over every 10th frame, in millimetres. The acceptance bounds are 60 s per
 export and 1 mm. Beside each wall time: the CPU seconds it took (this process and its
 Blender and Node children), which a busy machine does not inflate, and the load average.
+Exits 1 when an export misses a bound.
 """
 import json
 import os
@@ -20,6 +21,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from bench.scenarios.goals import finish  # noqa: E402
 from pipeline.cli import main as crafter_stage  # noqa: E402
 from pipeline.exchange.export import FORMATS, export_shot  # noqa: E402
 from pipeline.exchange.verify import roundtrip  # noqa: E402
@@ -29,6 +31,10 @@ PLOT = ("Jack walks to the bookcase. Jack sits on the sofa. Amy walks to the win
         "Amy sits on the armchair. Amy stands up. Amy walks to the bookcase. Amy walks to the window. "
         "Jack stands up. Jack walks to the window. Jack walks to the bookcase. Jack and Amy shake hands.")
 
+#: the issue's acceptance bounds: seconds per export, joint error of a round trip
+EXPORT_LIMIT_S = 60.0
+ROUNDTRIP_LIMIT_MM = 1.0
+
 
 def _cpu_seconds() -> float:
     """Return the CPU time of this process and its finished children (Blender, Node), seconds."""
@@ -36,7 +42,7 @@ def _cpu_seconds() -> float:
     return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
 
 
-def main() -> None:
+def main() -> int:
     with tempfile.TemporaryDirectory(prefix="crafter-bench-exchange-") as folder:
         shot = Path(folder) / "shot.usda"
         assert crafter_stage(["new", str(shot), "--scene", "living_room", "--plot", PLOT,
@@ -66,7 +72,14 @@ def main() -> None:
     json.dump({"shot": "living room, Jack and Amy", "shot_s": round((last - first + 1) / fps, 2),
                "cores": os.cpu_count(), "exports": rows}, sys.stdout, indent=2)
     sys.stdout.write("\n")
+    goals = {}
+    for name, row in rows.items():
+        goals[f"{name} export <= {EXPORT_LIMIT_S:.0f} s"] = row["export_s"] <= EXPORT_LIMIT_S
+        goals[f"{name} round trip <= {ROUNDTRIP_LIMIT_MM} mm"] = row["ok"] and all(
+            error <= ROUNDTRIP_LIMIT_MM for error in row["roundtrip_mm"].values())
+        goals[f"{name} valid"] = row["validation_errors"] == 0
+    return finish(goals)
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())
