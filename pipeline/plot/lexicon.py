@@ -180,13 +180,35 @@ HOLD_WORDS = ("the whole time", "the entire time", "all the time", "throughout",
               "the entire scene", "the whole shot", "all scene")
 
 
-@lru_cache(maxsize=1)
-def _action_table() -> tuple[list[str], np.ndarray]:
+@lru_cache(maxsize=None)
+def _description_table(kind: str) -> tuple[list[str], np.ndarray]:
+    """Return (action name per row, (rows, 384) MiniLM embeddings of its descriptions) for ``kind``.
+
+    ``any``: one row per known action (its short words). ``interaction``: each two-person
+    action's short words and both phrasings of ``INTERACTION_TEXTS``, rows in name order.
+    """
     from pipeline.text.embed import embed
 
-    names = list(dict.fromkeys([*ACT_ACTIONS, *INTERACTION_ACTIONS]))
-    words = [INTERACTION_ACTIONS.get(name) if name not in ACT_ACTIONS else ACT_ACTIONS[name] for name in names]
-    return names, embed(words)
+    if kind == "any":
+        names = list(dict.fromkeys([*ACT_ACTIONS, *INTERACTION_ACTIONS]))
+        rows = [(name, ACT_ACTIONS.get(name) or INTERACTION_ACTIONS[name]) for name in names]
+    else:
+        rows = [(name, words) for name, words in INTERACTION_ACTIONS.items()]
+        rows += [(name, text) for name, texts in INTERACTION_TEXTS.items() for text in set(texts)]
+        rows.sort()
+    return [name for name, _ in rows], embed([words for _, words in rows])
+
+
+def _nearest(kind: str, words: str, k: int) -> list[tuple[str, float]]:
+    """Return the ``k`` actions of ``kind`` whose best description is nearest to ``words``, best first
+    (ties in table order), as (canonical name, cosine similarity of all-MiniLM-L6-v2 embeddings)."""
+    from pipeline.text.embed import embed
+
+    names, table = _description_table(kind)
+    best: dict[str, float] = {}
+    for name, score in zip(names, table @ embed([words])[0]):
+        best[name] = max(best.get(name, -np.inf), float(score))
+    return sorted(best.items(), key=lambda item: -item[1])[:k]
 
 
 def closest_actions(words: str, k: int = 3) -> list[tuple[str, float]]:
@@ -204,12 +226,8 @@ def closest_actions(words: str, k: int = 3) -> list[tuple[str, float]]:
     list of (str, float)
         (canonical action name, cosine similarity of all-MiniLM-L6-v2 embeddings).
     """
-    from pipeline.text.embed import embed
+    return _nearest("any", words, k)
 
-    names, table = _action_table()
-    similarity = table @ embed([words])[0]
-    best = np.argsort(-similarity, kind="stable")[:k]
-    return [(names[i], float(similarity[i])) for i in best]
 
 #: a described interaction (bracket or LLM orders) names a library action from this similarity up.
 #: Descriptions in the paper's style ("one person ... the other.") share most of their words, so
@@ -218,30 +236,13 @@ def closest_actions(words: str, k: int = 3) -> list[tuple[str, float]]:
 DESCRIBED_INTERACTION_THRESHOLD = 0.8
 
 
-@lru_cache(maxsize=1)
-def _interaction_table() -> tuple[list[str], np.ndarray]:
-    from pipeline.text.embed import embed
-
-    rows = [(name, words) for name, words in INTERACTION_ACTIONS.items()]
-    rows += [(name, text) for name, texts in INTERACTION_TEXTS.items() for text in set(texts)]
-    rows.sort()
-    return [name for name, _ in rows], embed([words for _, words in rows])
-
-
 def closest_interactions(text: str, k: int = 3) -> list[tuple[str, float]]:
     """Return the ``k`` two-person actions whose descriptions are nearest to ``text``, best first.
 
     Each action scores its best description (its short words and both phrasings of
-    ``INTERACTION_TEXTS``); similarity is the cosine of all-MiniLM-L6-v2 embeddings.
+    ``INTERACTION_TEXTS``).
     """
-    from pipeline.text.embed import embed
-
-    names, table = _interaction_table()
-    similarity = table @ embed([text])[0]
-    best: dict[str, float] = {}
-    for name, score in zip(names, similarity):
-        best[name] = max(best.get(name, -1.0), float(score))
-    return sorted(best.items(), key=lambda item: (-item[1], item[0]))[:k]
+    return _nearest("interaction", text, k)
 
 
 # every form of every action verb: the small tagger reads some as nouns ("Peter enters,", "they hug")
