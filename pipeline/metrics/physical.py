@@ -36,8 +36,9 @@ def foot_thresholds(body) -> np.ndarray:
     return rest - float(body.rest_vertices[:, 2].min())
 
 
-def foot_sliding(markers, thresholds) -> float:
-    """Return FS: mean over frames of the mean squared displacement of feet markers in contact.
+def foot_sliding_frames(markers, thresholds) -> np.ndarray:
+    """Return each frame step's foot sliding, (T-1,) m²/frame²: the mean squared displacement of
+    the feet markers in contact over that step (0 where none is in contact).
 
     Parameters
     ----------
@@ -48,32 +49,49 @@ def foot_sliding(markers, thresholds) -> float:
     """
     feet = np.asarray(markers, dtype=np.float64)[:, list(FOOT_MARKER_INDICES)]
     if len(feet) < 2:
-        return 0.0
+        return np.zeros(0)
     velocity = np.diff(feet, axis=0)
     height = feet[:-1, :, 2]
     contact = (np.sum(velocity ** 2, axis=-1) < CONTACT_SPEED2) & (height < thresholds + CONTACT_HEIGHT_M)
     per_marker = np.mean(velocity ** 2, axis=-1)
     counts = contact.sum(axis=1)
-    per_frame = np.where(counts > 0, np.sum(per_marker * contact, axis=1) / np.maximum(counts, 1), 0.0)
-    return float(per_frame.mean())
+    return np.where(counts > 0, np.sum(per_marker * contact, axis=1) / np.maximum(counts, 1), 0.0)
 
 
-def skate_speeds(markers, thresholds, fps: float) -> np.ndarray:
-    """Return the horizontal speeds of feet markers in contact, (n,) float64 cm/s.
+def foot_sliding(markers, thresholds) -> float:
+    """Return FS: the mean over frame steps of :func:`foot_sliding_frames`."""
+    per_frame = foot_sliding_frames(markers, thresholds)
+    return float(per_frame.mean()) if len(per_frame) else 0.0
 
-    FS squares per-frame steps, so a steady 1 cm per frame of sliding (30 cm/s) scores 1e-4
-    and passes its gate; speed in physical units does not hide it. A marker is in contact
-    over a frame step when it is within ``SKATE_CONTACT_M`` of its rest height at both ends.
 
-    ``markers`` (T, 67, 3) and ``thresholds`` (6,) are as for :func:`foot_sliding`; ``fps`` is
-    frames per second.
+def skate_contact(markers, thresholds, fps: float) -> tuple[np.ndarray, np.ndarray]:
+    """Return the feet markers' horizontal speeds and whether each is in contact, per frame step.
+
+    A marker is in contact over a frame step when it is within ``SKATE_CONTACT_M`` of its rest
+    height at both ends. ``markers`` (T, 67, 3) and ``thresholds`` (6,) are as for
+    :func:`foot_sliding`; ``fps`` is frames per second.
+
+    Returns
+    -------
+    speed : (T-1, 6) float64
+        cm/s.
+    contact : (T-1, 6) bool
     """
     feet = np.asarray(markers, dtype=np.float64)[:, list(FOOT_MARKER_INDICES)]
     if len(feet) < 2:
-        return np.zeros(0)
+        return np.zeros((0, feet.shape[1])), np.zeros((0, feet.shape[1]), dtype=bool)
     low = feet[:, :, 2] <= thresholds + SKATE_CONTACT_M
-    contact = low[:-1] & low[1:]
     speed = np.linalg.norm(np.diff(feet[:, :, :2], axis=0), axis=-1) * fps * 100.0
+    return speed, low[:-1] & low[1:]
+
+
+def skate_speeds(markers, thresholds, fps: float) -> np.ndarray:
+    """Return the horizontal speeds of feet markers in contact (:func:`skate_contact`), (n,) float64 cm/s.
+
+    FS squares per-frame steps, so a steady 1 cm per frame of sliding (30 cm/s) scores 1e-4
+    and passes its gate; speed in physical units does not hide it.
+    """
+    speed, contact = skate_contact(markers, thresholds, fps)
     return speed[contact]
 
 
@@ -85,18 +103,23 @@ def skate_summary(speeds) -> dict:
     return {"skate_mean_cm_s": float(speeds.mean()), "skate_p99_cm_s": float(np.percentile(speeds, 99))}
 
 
-def foot_penetration(markers, thresholds) -> float:
-    """Return FP: mean over frames of the mean depth |h - thr| of feet markers below their threshold, metres."""
+def foot_penetration_frames(markers, thresholds) -> np.ndarray:
+    """Return each frame's mean depth |h - thr| of the feet markers below their threshold, (T,) metres."""
     height = np.asarray(markers, dtype=np.float64)[:, list(FOOT_MARKER_INDICES), 2]
     below = height < thresholds
     counts = below.sum(axis=1)
     depth = np.abs(height - thresholds) * below
-    per_frame = np.where(counts > 0, depth.sum(axis=1) / np.maximum(counts, 1), 0.0)
+    return np.where(counts > 0, depth.sum(axis=1) / np.maximum(counts, 1), 0.0)
+
+
+def foot_penetration(markers, thresholds) -> float:
+    """Return FP: the mean over frames of :func:`foot_penetration_frames`, metres."""
+    per_frame = foot_penetration_frames(markers, thresholds)
     return float(per_frame.mean()) if len(per_frame) else 0.0
 
 
-def scene_penetration(markers, sdf) -> float:
-    """Return HSP: the mean over frames of the number of markers with SDF < 0.
+def scene_penetration_frames(markers, sdf) -> np.ndarray:
+    """Return each frame's number of markers with SDF < 0, (T,) int.
 
     Parameters
     ----------
@@ -104,8 +127,13 @@ def scene_penetration(markers, sdf) -> float:
     sdf : SdfGrid
     """
     markers = np.asarray(markers, dtype=np.float64)
-    inside = sdf.query(markers.reshape(-1, 3)).reshape(markers.shape[:2]) < 0
-    return float(inside.sum(axis=1).mean()) if len(markers) else 0.0
+    return (sdf.query(markers.reshape(-1, 3)).reshape(markers.shape[:2]) < 0).sum(axis=1)
+
+
+def scene_penetration(markers, sdf) -> float:
+    """Return HSP: the mean over frames of :func:`scene_penetration_frames`."""
+    per_frame = scene_penetration_frames(markers, sdf)
+    return float(per_frame.mean()) if len(per_frame) else 0.0
 
 
 def winding_numbers(points, vertices, faces) -> np.ndarray:
