@@ -57,9 +57,13 @@ demo: setup
 test: setup
 	$(PYTHON) -m pytest tests
 
-# Every bench runs, even after one misses a goal; make fails if any missed.
+# Every bench runs, even after one misses a goal; make fails if any missed. The [bench] extra
+# (FLIP) is for the benches only; bench/render_vs_cycles.py drives Blender in .venv-blender.
+# Helper modules under bench/ are imported by the benches, not run.
+BENCH_HELPERS := bench/image_error.py bench/cycles_job.py
 bench: setup
-	@missed=""; for script in bench/*.py; do echo "== $$script"; \
+	$(PYTHON) -m pip install -q -e '.[bench]'
+	@missed=""; for script in $(filter-out $(BENCH_HELPERS),$(wildcard bench/*.py)); do echo "== $$script"; \
 	  $(PYTHON) $$script || missed="$$missed $$script"; done; \
 	if [ -n "$$missed" ]; then echo "goals missed in:$$missed"; exit 1; fi; echo "every bench met its goals"
 

@@ -42,7 +42,7 @@ def blender_python() -> str:
                       f"Python with {BLENDER_REQUIREMENT}", "export")
 
 
-def run_job(request: dict, progress=None) -> dict:
+def run_job(request: dict, progress=None, script: Path = JOB_SCRIPT) -> dict:
     """Run one Blender job and return its result.
 
     Parameters
@@ -51,6 +51,9 @@ def run_job(request: dict, progress=None) -> dict:
         A :mod:`pipeline.exchange.blender_job` request (JSON-serialisable).
     progress : callable, optional
         Called as ``progress(step, done, total)`` for each step Blender reports.
+    script : Path
+        The job script Blender's Python runs as ``script REQUEST.json``; another one (e.g.
+        ``bench/cycles_job.py``) speaks the same ``crafter-job:`` lines.
 
     Returns
     -------
@@ -63,7 +66,7 @@ def run_job(request: dict, progress=None) -> dict:
         request_path.write_text(json.dumps(request))
         log_path = Path(folder) / "blender.log"
         with open(log_path, "w+") as log:
-            process = subprocess.Popen([python, str(JOB_SCRIPT), str(request_path)], stdout=subprocess.PIPE,
+            process = subprocess.Popen([python, str(script), str(request_path)], stdout=subprocess.PIPE,
                                        stderr=log, text=True, cwd=folder)
             result = None
             for line in process.stdout:

@@ -128,7 +128,9 @@ def render_shot(shot_path: Path, frames: range | None = None, res: tuple[int, in
     -------
     dict
         ``shot, out_dir, frames, rendered, skipped, exr, png, mp4, contact_sheet, stage_hash,
-        settings, fps, seconds, seconds_per_frame, timings`` (summed per phase, seconds).
+        settings, fps, seconds, seconds_per_frame, timings`` (summed per phase, seconds) and
+        ``frame_timings``: per rendered frame ``{"frame", "seconds"}`` (wall) and its phases
+        (the movie's writing is in ``timings`` only).
     """
     started = clock.perf_counter()
     shot_path = Path(shot_path)
@@ -149,7 +151,7 @@ def render_shot(shot_path: Path, frames: range | None = None, res: tuple[int, in
     timings = {"translate_s": 0.0, "pose_s": 0.0, "render_s": 0.0, "denoise_s": 0.0,
                "display_s": 0.0, "write_s": 0.0}
     scene = None
-    display_frames, rendered, skipped = [], [], []
+    display_frames, rendered, skipped, frame_timings = [], [], [], []
     for done, frame in enumerate(frames, start=1):
         frame_started = clock.perf_counter()
         exr_path, png_path = frame_paths(out_dir, name, frame)
@@ -160,6 +162,7 @@ def render_shot(shot_path: Path, frames: range | None = None, res: tuple[int, in
             if movie:
                 display_frames.append((frame, _read_png(png_path)))
         else:
+            before = dict(timings)
             if scene is None:
                 set_render_threads(threads)
                 phase = clock.perf_counter()
@@ -187,6 +190,8 @@ def render_shot(shot_path: Path, frames: range | None = None, res: tuple[int, in
                                         "settings": settings, "denoised": int(denoise)})
             timings["write_s"] += clock.perf_counter() - phase
             rendered.append(frame)
+            frame_timings.append({"frame": int(frame), "seconds": clock.perf_counter() - frame_started,
+                                  **{key: timings[key] - before[key] for key in timings}})
             if movie:
                 display_frames.append((frame, pixels))
         if progress is not None:
@@ -207,7 +212,8 @@ def render_shot(shot_path: Path, frames: range | None = None, res: tuple[int, in
             "mp4": str(mp4_path) if mp4_path else None,
             "contact_sheet": str(sheet_path) if sheet_path else None,
             "stage_hash": digest, "settings": settings, "fps": fps, "seconds": seconds,
-            "seconds_per_frame": seconds / len(frames), "timings": timings}
+            "seconds_per_frame": seconds / len(frames), "timings": timings,
+            "frame_timings": frame_timings}
 
 
 def _read_png(path: Path) -> np.ndarray:

@@ -30,6 +30,12 @@ def test_second_render_skips_and_changed_stage_rerenders(tiny_shot_path, tmp_pat
                         progress=events.append)
     assert first["rendered"] == [0, 1] and first["skipped"] == []
     assert [e.done for e in events] == [1, 2] and events[-1].total == 2
+    per_frame = first["frame_timings"]
+    assert [t["frame"] for t in per_frame] == [0, 1] and per_frame[1]["translate_s"] == 0.0
+    for phase in ("translate_s", "pose_s", "render_s", "denoise_s", "display_s"):
+        assert sum(t[phase] for t in per_frame) == pytest.approx(first["timings"][phase])
+    # The movie and contact sheet are written after the frames, into the total only.
+    assert 0.0 < sum(t["write_s"] for t in per_frame) < first["timings"]["write_s"]
     assert Path(first["mp4"]).is_file() and Path(first["contact_sheet"]).is_file()
     again = render_shot(shot, res=(32, 18), spp=2, denoise=False, out_dir=out)
     assert again["rendered"] == [] and again["skipped"] == [0, 1]
