@@ -6,6 +6,7 @@ Short plots keep the builds quick.
 """
 import json
 
+import numpy as np
 import pytest
 
 from pipeline.cli import main
@@ -14,6 +15,9 @@ from tests.conftest import copy_shot
 
 #: Physical limits every fidelity shot keeps (issue 13 brief).
 LIMITS = {"FS": 1e-4, "FP": 0.005, "HSP": 0.5, "HHP": 0.05}
+#: In a hug both wrists come within this of the partner's upper back (Spine2 joint centre), metres;
+#: arms hanging at a partner 0.4 m away keep them >= 0.4 m off.
+HUG_REACH_M = 0.3
 
 
 @pytest.fixture(scope="module")
@@ -87,19 +91,44 @@ def test_two_who_just_sit_walk_straight(build, cli):
     assert report["metrics"]["sit_success"] == 1.0
 
 
+def _hug_reach_m(shot, name, partner, first, last):
+    """Return the least over frames [first, last] of the farthest of ``name``'s two wrists from ``partner``'s
+    upper back (Spine2 joint), metres: small only while both arms are round the partner."""
+    rows = slice(shot.row(name, first), shot.row(name, last) + 1)
+    back = shot.joint(partner, "Spine2")[shot.row(partner, first):shot.row(partner, last) + 1]
+    wrists = [shot.joint(name, side)[rows] for side in ("LeftHand", "RightHand")]
+    frames = min(len(back), *(len(w) for w in wrists))
+    return float(np.max([np.linalg.norm(w[:frames] - back[:frames], axis=1) for w in wrists], axis=0).min())
+
+
 def test_the_demo_plays_as_written(build, cli):
     shot = build("Jack sits on the sofa. Amy walks in from the door and they hug.", "Jack:male,Amy:female")
     found = fidelity.starts_at(shot, "Amy", "door")
     assert found.passed, found.detail
-    jack = _orders(shot, "Jack")
-    hug = _index(shot, "Jack", "interact")
+    jack, amy = _orders(shot, "Jack"), _orders(shot, "Amy")
+    hug, amy_hug = _index(shot, "Jack", "interact"), _index(shot, "Amy", "interact")
     stand = _index(shot, "Jack", "stand")
     assert _index(shot, "Jack", "sit") < stand < hug
     found = fidelity.matched_interaction(shot, "Jack", hug, "hug")
     assert found.passed, found.detail
-    # Jack gets up from the sofa, then they meet: Amy walks to him, not he across the room to her.
-    at_hug = shot.place_distance("Jack", "sofa")[shot.row("Jack", jack[hug]["startFrame"])]
-    assert at_hug <= fidelity.NEAR_M, at_hug
+    # Jack gets up from the sofa: seated pelvis, then standing again.
+    pelvis = shot.pelvis("Jack")
+    seated = pelvis[shot.row("Jack", jack[stand]["startFrame"]), 2]
+    up = pelvis[shot.row("Jack", jack[hug]["startFrame"]), 2]
+    assert up - seated >= 0.25, (seated, up)
+    # They meet: from where each is when the hug order starts, both walk towards the other, each at
+    # least a quarter of the way (not one crossing the room to the other standing still).
+    begin, end = jack[hug]["startFrame"], min(jack[hug]["endFrame"], amy[amy_hug]["endFrame"])
+    starts = {name: shot.pelvis(name)[shot.row(name, begin), :2] for name in ("Jack", "Amy")}
+    ends = {name: shot.pelvis(name)[shot.row(name, end), :2] for name in ("Jack", "Amy")}
+    gap = float(np.linalg.norm(starts["Amy"] - starts["Jack"]))
+    for name, other in (("Jack", "Amy"), ("Amy", "Jack")):
+        toward = (starts[other] - starts[name]) / gap
+        moved = float((ends[name] - starts[name]) @ toward)
+        assert moved >= 0.25 * gap, (name, moved, gap)
+    # The hug closes: both of each one's wrists round the other's back.
+    for name, other in (("Jack", "Amy"), ("Amy", "Jack")):
+        assert _hug_reach_m(shot, name, other, begin, end) <= HUG_REACH_M, name
     _physical(shot, cli)
 
 

@@ -56,6 +56,13 @@ _REGISTRY: dict[str, Generator] = {}
 _PAIR_REGISTRY: dict[str, Callable] = {}
 GENERATOR_FOR_KIND = {"start": "start", "walk": "locomotion", "interact": "interaction", "sit": "seat", "lie": "seat",
                       "stand": "seat", "act": "act", "stay": "idle", "leave": "leave"}
+#: Stepping into place (a few steps, a turn on the spot), m/s.
+STEP_SPEED_MPS = 0.8
+#: A mutual interaction's partners meet on the walk between them, within this share of its
+#: length either side of halfway, ...
+MEET_SPAN = 0.25
+#: ... where the floor is this clear (metres to the walkable edge) if it is anywhere there.
+MEET_CLEARANCE_M = 0.4
 #: A standing spot "at" an object keeps this gap (metres) from its box: clear of it, within reach.
 NEAR_GAP_M = (0.3, 0.9)
 #: At a seat, standing spots prefer this cone in front of it (radians either side of its facing).
@@ -537,14 +544,17 @@ def linger(body, state: State, frames: int, fps: float, rng) -> Motion | None:
     return Motion(fps, root[:frames], rotations[:frames], end_state=state)
 
 
-def step_to(body, scene, state: State, xy, yaw, fps, rng, where) -> Motion:
-    """Return the few steps from ``state`` to stand at ``xy`` (2,) facing body ``yaw``."""
+def step_to(body, scene, state: State, xy, yaw, fps, rng, where, speed_mps: float | None = STEP_SPEED_MPS) -> Motion:
+    """Return the walk (a few steps, or across the floor) from ``state`` to stand at ``xy`` (2,) facing body ``yaw``.
+
+    ``speed_mps`` None: the walk's own cruising speed (``locomotion.walk``).
+    """
     try:
         path = find_path(scene.walkable, state.xy, xy)
     except SceneError:
         path = np.asarray(xy, dtype=np.float64)[None]
     path = np.vstack([path, xy])
-    return walk(body, state, path, fps, rng, final_yaw=float(yaw), speed_mps=0.8)
+    return walk(body, state, path, fps, rng, final_yaw=float(yaw), speed_mps=speed_mps)
 
 
 def _joined(parts, task, generator) -> Motion:
@@ -553,16 +563,83 @@ def _joined(parts, task, generator) -> Motion:
     return motion
 
 
+def one_way(tasks, spec) -> bool:
+    """Return whether the pair's interaction is done by one partner to the other (A, the actor, to B).
+
+    The orders' roles say so (``actor``/``receiver``: one way; ``mutual``: both); orders
+    without roles (hand-written brackets) go by the library's ``mutual`` flag.
+    """
+    roles = {task.order.role for task in tasks} - {None}
+    if roles & {"actor", "receiver"}:
+        return True
+    return not roles and not spec.mutual
+
+
+def meeting_point(scene, xy_a, xy_b, where) -> tuple[np.ndarray, np.ndarray]:
+    """Return where two partners meet halfway, (2,) metres, and the unit direction (2,) from A's side to B's.
+
+    The point lies on the walk between them (:func:`grid_path`), within ``MEET_SPAN`` of the
+    path's length either side of its middle: the place there with at least
+    ``MEET_CLEARANCE_M`` of free floor nearest the middle, else the clearest one. The
+    direction is the path's there, so both arrive along their own way in.
+
+    Parameters
+    ----------
+    scene : SceneGrid
+    xy_a, xy_b : (2,) float
+        Where A and B stand when they set off, metres.
+    where : str
+        Names the order in a no-path error.
+    """
+    path = grid_path(scene, xy_a, xy_b, where)
+    lengths = np.linalg.norm(np.diff(path, axis=0), axis=1)
+    arc = np.concatenate([[0.0], np.cumsum(lengths)])
+    total = float(arc[-1])
+    if total < 1e-6:
+        return np.asarray(xy_a, dtype=np.float64).copy(), facing_of(0.0)
+    along = np.linspace(0.0, total, max(2, int(np.ceil(total / scene.walkable.cell)) + 1))
+    points = np.column_stack([np.interp(along, arc, path[:, 0]), np.interp(along, arc, path[:, 1])])
+    grid = scene.walkable
+    index = np.clip(grid.world_to_cell(points), 0, np.array(grid.walkable.shape) - 1)
+    clearance = grid.clearance()[index[:, 0], index[:, 1]]
+    middle = np.abs(along - 0.5 * total)
+    span = middle <= MEET_SPAN * total
+    roomy = span & (clearance >= MEET_CLEARANCE_M)
+    pick = (int(np.flatnonzero(roomy)[np.argmin(middle[roomy])]) if roomy.any()
+            else int(np.flatnonzero(span)[np.argmax(clearance[span])]))
+    ahead = points[min(pick + 3, len(points) - 1)] - points[max(pick - 3, 0)]
+    direction = ahead / max(float(np.linalg.norm(ahead)), 1e-9)
+    return points[pick], direction
+
+
+def pair_anchors(scene, states, bodies, distance_m, one_way_pair, rng, where) -> np.ndarray:
+    """Return where A and B stand for the interaction before placement, (2, 2) metres.
+
+    One way: B (the receiver) stays where it is; A (the actor) comes to it, from the free
+    point in front of B that :func:`approach_partner` picks. Mutual: both meet halfway
+    (:func:`meeting_point`), ``distance_m`` apart.
+    """
+    if one_way_pair:
+        goal = approach_partner(scene, states[1], states[0], rng, where, (bodies[1], bodies[0]))
+        toward = goal - states[1].xy
+        toward = toward / max(float(np.linalg.norm(toward)), 1e-9)
+        return np.stack([states[1].xy + distance_m * toward, states[1].xy])
+    middle, direction = meeting_point(scene, states[0].xy, states[1].xy, where)
+    return np.stack([middle - 0.5 * distance_m * direction, middle + 0.5 * distance_m * direction])
+
+
 @register_pair("interaction")
 def interaction(tasks, states, frames, scene, bodies, rng, aware: bool = True):
     """Return both partners' clips of one shared ``interact`` order.
 
-    A (the first task) is the actor (the module puts the order with role ``actor`` first);
-    B walks to 1.0-1.2 m in front of A and turns to face A; the library interaction the
-    orders' ``action`` names (else the one nearest to the text) is choreographed for the
-    pair, placed and refined against the scene (``aware``), and both step into their places.
-    Whoever is early lingers, A where it is and B near its goal (it walks first), so both
-    interaction clips start on the same shot frame.
+    A (the first task) is the actor (the module puts the order with role ``actor`` first).
+    A one-way interaction (:func:`one_way`): A walks up to B, who stays and turns to face A.
+    A mutual one: both walk towards a meeting point halfway between them on free floor. The
+    library interaction the orders' ``action`` names (else the one nearest to the text) is
+    choreographed for the pair, placed and refined against the scene (``aware``) around
+    those spots, and both walk (or step) into their places. Whoever would arrive early
+    lingers where it is before setting off, so both arrive together and both interaction
+    clips start on the same shot frame.
 
     Parameters
     ----------
@@ -581,8 +658,8 @@ def interaction(tasks, states, frames, scene, bodies, rng, aware: bool = True):
     Returns
     -------
     (list of Motion, list of Motion)
-        Per partner, a ``locomotion`` clip (lingering, approach, steps into place) and an
-        ``interaction`` clip; the interaction clip's check records the matched interaction,
+        Per partner, a ``locomotion`` clip (lingering, then the walk or steps into place) and
+        an ``interaction`` clip; the interaction clip's check records the matched interaction,
         its similarity and the worst contact error.
     """
     from pipeline.motion.interaction import BLEND_FRAMES, choreograph, contact_errors, enforce_contacts
@@ -599,21 +676,19 @@ def interaction(tasks, states, frames, scene, bodies, rng, aware: bool = True):
     text = task_a.order.text or task_b.order.text or ""
     match = (named_interaction(action, text, where=task_a.where) if action
              else match_interaction(text, where=task_a.where))
-    goal = approach_partner(scene, states[0], states[1], rng, task_b.where, bodies)
-    approach = walk(bodies[1], states[1], grid_path(scene, states[1].xy, goal, task_b.where), fps, rng,
-                    final_yaw=float(yaw_of(states[0].xy - goal)))
     choreo = choreograph(match.spec, bodies, match.tempo, match.intensity, fps, rng)
-    placement = place(bodies, choreo, scene, states[0].xy, goal, aware=aware)
+    one_way_pair = one_way(tasks, match.spec)
+    anchors = pair_anchors(scene, states, bodies, float(np.linalg.norm(choreo.xy[1] - choreo.xy[0])),
+                           one_way_pair, rng, task_a.where)
+    placement = place(bodies, choreo, scene, anchors[0], anchors[1], aware=aware)
     rotations, roots, xy, yaw = placed(placement, bodies)
-    before = (states[0], approach.end_state)
-    steps = [step_to(bodies[k], scene, before[k], xy[k], yaw[k], fps, rng, tasks[k].where) for k in range(2)]
-    arrive = max(frames[0], frames[1] + approach.frames)
-    step_frames = max(s.frames for s in steps)
-    lead_in = [
-        [linger(bodies[0], states[0], arrive - frames[0] + step_frames - steps[0].frames, fps, rng), steps[0]],
-        [approach, linger(bodies[1], approach.end_state,
-                          arrive - frames[1] - approach.frames + step_frames - steps[1].frames, fps, rng), steps[1]],
-    ]
+    # Who stays (a one-way receiver) only steps round to face the partner; walkers walk at their own pace.
+    speeds = (None, STEP_SPEED_MPS) if one_way_pair else (None, None)
+    steps = [step_to(bodies[k], scene, states[k], xy[k], yaw[k], fps, rng, tasks[k].where, speed_mps=speeds[k])
+             for k in range(2)]
+    arrive = max(frames[k] + steps[k].frames for k in range(2))
+    lead_in = [[linger(bodies[k], states[k], arrive - frames[k] - steps[k].frames, fps, rng), steps[k]]
+               for k in range(2)]
     clips = ([], [])
     for k in range(2):
         rig, last = rig_for(bodies[k]), steps[k].end_state

@@ -39,6 +39,9 @@ class InteractionSpec:
         Named variants and the words of an order's text that pick them (``("cheek", ("cheek",))``).
     variant : str
         The variant a match picked ("" for the plain interaction).
+    mutual : bool
+        Both do it to each other (a hug: they meet halfway); False: one does it to the other
+        (a slap: the actor comes to the receiver). Orders' roles, when given, decide instead.
     """
 
     name: str
@@ -48,6 +51,7 @@ class InteractionSpec:
     duration_s: float
     variants: tuple = ()
     variant: str = ""
+    mutual: bool = True
 
 
 LIBRARY = (
@@ -65,11 +69,11 @@ LIBRARY = (
     InteractionSpec("wave", ("they wave at each other", "one person waves hello", "they wave goodbye",
                              "they greet each other from a distance by waving"), 1.35, "face", 3.5),
     InteractionSpec("punch", ("one person punches the other", "they fight", "one throws a punch and the other blocks it",
-                              "they box each other", "one person hits the other"), 0.88, "face", 3.5),
+                              "they box each other", "one person hits the other"), 0.88, "face", 3.5, mutual=False),
     InteractionSpec("slap", ("one person slaps the other", "one slaps the other across the face",
-                             "a slap in the face"), 0.72, "face", 3.0),
+                             "a slap in the face"), 0.72, "face", 3.0, mutual=False),
     InteractionSpec("push", ("one person pushes the other", "one shoves the other away", "they push each other"),
-                    0.68, "face", 3.0),
+                    0.68, "face", 3.0, mutual=False),
     InteractionSpec("dance", ("they dance together", "they dance holding hands", "they sway to the music together",
                               "a waltz"), 0.72, "face", 5.0),
     InteractionSpec("bow", ("they bow to each other", "one person bows", "they bow politely",
@@ -79,29 +83,29 @@ LIBRARY = (
     InteractionSpec("pat_shoulder", ("one person pats the other on the shoulder", "one comforts the other",
                                      "one consoles the other with a hand on the shoulder",
                                      "one puts a hand on the other's shoulder", "one cheers the other up"),
-                    0.62, "face", 4.0),
+                    0.62, "face", 4.0, mutual=False),
     InteractionSpec("photo", ("they take a photo together", "they take a selfie", "they pose for a picture together",
                               "they take a picture of themselves"), 0.6, "side", 4.0),
     InteractionSpec("twirl", ("one person twirls the other", "one spins the other under a raised arm",
                               "one twirls the other around", "one turns once under the other's raised hand"),
-                    0.65, "face", 4.5),
+                    0.65, "face", 4.5, mutual=False),
     InteractionSpec("kiss", ("they kiss", "one person kisses the other", "they kiss on the lips", "they share a kiss",
                              "one kisses the other on the cheek", "a peck on the cheek"), 0.42, "face", 3.5,
                     variants=(("cheek", ("cheek",)),)),
     InteractionSpec("kick", ("one person kicks the other", "one kicks the other in the shin",
-                             "one kicks the other's leg", "a kick to the leg"), 0.78, "face", 3.0),
+                             "one kicks the other's leg", "a kick to the leg"), 0.78, "face", 3.0, mutual=False),
     InteractionSpec("tickle", ("one person tickles the other", "one tickles the other's sides",
-                               "one tickles the other until they laugh"), 0.5, "face", 3.5),
+                               "one tickles the other until they laugh"), 0.5, "face", 3.5, mutual=False),
     InteractionSpec("side_hug", ("one puts an arm around the other's shoulders", "a hug from the side",
                                  "one holds the other close from the side", "one wraps an arm around the other"),
-                    0.56, "side", 4.5),
+                    0.56, "side", 4.5, mutual=False),
     InteractionSpec("hand_over", ("one hands the other something", "one gives the other an object",
                                   "one passes something to the other", "one hands the other a cup",
                                   "one hands over the keys"),
-                    0.68, "face", 3.5),
+                    0.68, "face", 3.5, mutual=False),
     InteractionSpec("help_up", ("one helps the other up", "one pulls the other to their feet",
                                 "one helps the other stand up", "one gives the other a hand up",
-                                "one helps the other to their feet"), 0.6, "face", 4.5),
+                                "one helps the other to their feet"), 0.6, "face", 4.5, mutual=False),
 )
 BY_NAME = {spec.name: spec for spec in LIBRARY}
 

@@ -85,24 +85,63 @@ def test_approach_goal_at_the_door_keeps_clear_of_a(seed, turn_deg, bodies, grid
     assert grid.sdf.query(markers[markers[:, 2] > 0.12].astype(np.float64)).min() >= 0.0
 
 
-def test_hug_at_the_door_lead_in_keeps_the_bodies_apart(bodies, grid):
-    # The paper shot's situation through the pair generator: the frames before the hug.
+def _far_state(body, grid, rng, name, xy, minimum_m=2.0):
+    """Return a random standing state at least ``minimum_m`` from ``xy`` (2,) (deterministic for ``rng``)."""
+    while True:
+        state = initial_state(body, grid, rng, name)
+        if np.linalg.norm(state.xy - xy) >= minimum_m:
+            return state
+
+
+def _pair(text, action, roles, states, bodies, grid, seed=7):
+    tasks = (Task(Order("interact", None, text, "B", role=roles[0], action=action), 0, "A", None, 30.0),
+             Task(Order("interact", None, text, "A", role=roles[1], action=action), 0, "B", None, 30.0))
+    return get_pair_generator("interaction")(tasks, states, (0, 0), grid, bodies, np.random.default_rng(seed))
+
+
+def _moved_towards(clips, states):
+    """Return how far each partner's pelvis moved towards where the other started, (2,) metres, and the gap."""
+    gap = states[1].xy - states[0].xy
+    distance = float(np.linalg.norm(gap))
+    ends = [np.concatenate([m.root_translation for m in parts])[-1, :2] for parts in clips]
+    return np.array([(ends[0] - states[0].xy) @ gap / distance, (ends[1] - states[1].xy) @ -gap / distance]), distance
+
+
+def test_a_hug_at_the_door_meets_halfway_with_the_bodies_apart(bodies, grid):
+    # The paper shot's situation through the pair generator: A at the door, B elsewhere, "they hug".
     rng = np.random.default_rng(7)
-    states = (initial_state(bodies[0], grid, rng, "A", at_the_door(grid)), initial_state(bodies[1], grid, rng, "B"))
-    tasks = (Task(Order("interact", None, "they hug", "B"), 0, "A", None, 30.0),
-             Task(Order("interact", None, "they hug", "A"), 0, "B", None, 30.0))
-    clips = get_pair_generator("interaction")(tasks, states, (0, 0), grid, bodies, rng)
+    door = initial_state(bodies[0], grid, rng, "A", at_the_door(grid))
+    states = (door, _far_state(bodies[1], grid, rng, "B", door.xy))
+    clips = _pair("they hug", "hug", ("mutual", "mutual"), states, bodies, grid)
     lead_in = [parts[0] for parts in clips]
     assert lead_in[0].frames == lead_in[1].frames
     proxies = [skin(b, forward_kinematics(b, m.joint_rotations, m.root_translation), "proxy")
                for b, m in zip(bodies, lead_in)]
     assert human_penetration(proxies[0], bodies[0].proxy_faces, proxies[1], bodies[1].proxy_faces) <= 0.05
-    # Where B's approach ends (B still for 5 frames after walking) is 1.0-1.2 m from A.
-    speed = np.r_[0.0, np.linalg.norm(np.diff(lead_in[1].root_translation[:, :2], axis=0), axis=1)] * 30.0
-    walked = int(np.flatnonzero(speed > 0.2)[0])
-    stop = next(f for f in range(walked, len(speed) - 5) if (speed[f:f + 5] < 0.01).all())
-    gap = np.linalg.norm(lead_in[1].root_translation[stop, :2] - lead_in[0].root_translation[stop, :2])
-    assert INTERACT_DISTANCE_M[0] - 0.05 <= gap <= INTERACT_DISTANCE_M[1] + 0.05
-    # B waits there with no marker in the scene.
-    world = forward_kinematics(bodies[1], lead_in[1].joint_rotations[stop:stop + 5], lead_in[1].root_translation[stop:stop + 5])
-    assert (grid.sdf.query(skin(bodies[1], world, "markers").reshape(-1, 3).astype(np.float64)) >= 0.0).all()
+    # Both walk towards the other, each at least a quarter of the way: they meet between them.
+    moved, distance = _moved_towards(clips, states)
+    assert distance > 1.5 and (moved >= 0.25 * distance).all(), (moved, distance)
+    # Both walk at the same time (not one arriving and waiting): over a second of walking together.
+    walking = [np.linalg.norm(np.diff(m.root_translation[:, :2], axis=0), axis=1) * 30.0 > 0.3 for m in lead_in]
+    assert (walking[0] & walking[1]).sum() >= 30
+    # Nobody walks into the scene; A, who starts facing the door's wall, may brush it with a forearm
+    # (3 cm) as it turns away from it (the walk's turn on the spot swings the arms).
+    for body, motion, depth_m in zip(bodies, lead_in, (0.035, 0.005)):
+        world = forward_kinematics(body, motion.joint_rotations[::5], motion.root_translation[::5])
+        assert grid.sdf.query(skin(body, world, "markers").reshape(-1, 3).astype(np.float64)).min() >= -depth_m
+
+
+@pytest.mark.parametrize("roles", [("actor", "receiver"), ("receiver", "actor")])
+def test_in_a_slap_the_actor_comes_to_the_receiver(bodies, grid, roles):
+    # The pair generator gets the actor first (the module orders them); here both ways round.
+    rng = np.random.default_rng(3)
+    first = initial_state(bodies[0], grid, rng, "A")
+    states = (first, _far_state(bodies[1], grid, rng, "B", first.xy))
+    if roles[0] == "receiver":
+        states, bodies = states[::-1], bodies[::-1]
+    clips = _pair("slaps", "slap", ("actor", "receiver"), states, bodies, grid, seed=3)
+    moved, distance = _moved_towards(clips, states)
+    ends = [np.concatenate([m.root_translation for m in parts])[-1, :2] for parts in clips]
+    assert distance > 1.5
+    assert np.linalg.norm(ends[1] - states[1].xy) <= 0.35, "the receiver only turns (and steps) to face the actor"
+    assert moved[0] >= distance - 1.2, (moved, distance)
