@@ -30,7 +30,8 @@ def _say(text: str) -> None:
 
 
 def cmd_new(args) -> int:
-    from pipeline.shot import ShotParams, create_shot, parse_cast
+    from pipeline.cast.joint_map import parse_joint_map
+    from pipeline.shot import ShotParams, create_shot, parse_cast, parse_cast_files
 
     plot = args.plot or ""
     if args.plot_file:
@@ -52,7 +53,11 @@ def cmd_new(args) -> int:
     params = ShotParams(plot=plot, seed=args.seed, cast=parse_cast(args.cast or ""),
                         scene_preset=preset or "living_room", scene_asset=asset, scene_labels=labels,
                         plot_backend="brackets" if orders_file else args.plot_backend,
-                        orders_file=orders_file, fps=args.fps, pad=args.pad, allow_closest=args.closest)
+                        orders_file=orders_file, fps=args.fps, pad=args.pad, allow_closest=args.closest,
+                        cast_files=parse_cast_files(args.cast or ""), joint_map=parse_joint_map(args.map or ""))
+    if params.joint_map and not params.cast_files:
+        raise CrafterError("a joint map is for a character's own rigged file; name one in --cast "
+                           '(e.g. "Jack:male@jack.glb")', "--map")
     path = create_shot(Path(args.shot), params, force=args.force)
     _say(f"wrote {path}")
     return 0
@@ -500,7 +505,10 @@ def parser() -> argparse.ArgumentParser:
     plot.add_argument("--orders-file", help="orders in the paper's bracket syntax, one list per character")
     new.add_argument("--plot-backend", choices=("offline", "llm"), default="offline",
                      help="how the plot becomes orders (default: offline)")
-    new.add_argument("--cast", help='characters, e.g. "Jack:male,Amy:female" (default: from the plot)')
+    new.add_argument("--cast", help='characters, e.g. "Jack:male,Amy:female" (default: from the plot); '
+                     '"Jack:male@jack.glb" brings a rigged character (.glb/.gltf/.usd/.usdc/.fbx)')
+    new.add_argument("--map", help='our joint -> rig joint names for a brought character the naming conventions '
+                     'miss: a JSON file ({"Hips": "pelvis"}) or pairs "Hips=pelvis,LeftUpLeg=thigh_l"')
     new.add_argument("--labels", help="JSON map of object names to class labels for an imported scene")
     new.add_argument("--seed", type=int, default=0, help="seed of every random draw (default 0)")
     new.add_argument("--fps", type=float, default=30.0, help="frames per second (default 30)")

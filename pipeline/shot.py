@@ -24,18 +24,32 @@ PADS = ("none", "upstream")
 
 
 def parse_cast(text: str, where: str = "--cast") -> dict[str, str]:
-    """Return ``{name: gender}`` from ``"Jack:male,Amy:female"`` (empty text: no cast)."""
+    """Return ``{name: gender}`` from ``"Jack:male,Amy:female"`` (empty text: no cast); an entry may
+    name the character's own rigged file, ``Jack:male@jack.glb`` (see :func:`parse_cast_files`)."""
     cast: dict[str, str] = {}
     for item in filter(None, (part.strip() for part in text.split(","))):
-        name, _, gender = item.partition(":")
+        name, _, gender = item.partition("@")[0].partition(":")
         name, gender = name.strip(), gender.strip().lower()
         if not name.isidentifier() or gender not in GENDERS:
-            raise ShotError(f"cast entry {item!r} is not Name:gender with gender male or female "
-                            "(example: \"Jack:male,Amy:female\")", where)
+            raise ShotError(f"cast entry {item!r} is not Name:gender[@file] with gender male or female "
+                            "(example: \"Jack:male@jack.glb,Amy:female\")", where)
         if name in cast:
             raise ShotError(f"character {name!r} is listed twice", where)
         cast[name] = gender
     return cast
+
+
+def parse_cast_files(text: str, where: str = "--cast") -> dict[str, Path]:
+    """Return ``{name: file}`` for the entries of ``"Jack:male@jack.glb,Amy:female"`` that name a file."""
+    parse_cast(text, where)
+    files = {}
+    for item in filter(None, (part.strip() for part in text.split(","))):
+        head, at, file = item.partition("@")
+        if at:
+            if not file.strip():
+                raise ShotError(f"cast entry {item!r} has an empty file after @", where)
+            files[head.partition(":")[0].strip()] = Path(file.strip()).resolve()
+    return files
 
 
 @dataclass(frozen=True)
@@ -53,6 +67,10 @@ class ShotParams:
     fps: float = 30.0
     pad: str = "none"
     allow_closest: bool = False
+    #: Characters that bring their own rigged file, and our joint -> rig joint names for them: written
+    #: by ``create_shot`` on ``/Shot/Cast/<Char>``, where the cast module reads them.
+    cast_files: dict[str, Path] = field(default_factory=dict)
+    joint_map: dict[str, str] = field(default_factory=dict)
 
 
 class Shot:
@@ -223,4 +241,12 @@ def create_shot(path: Path, params: ShotParams, force: bool = False) -> Path:
         shot.GetAttribute("crafter:sceneLabels").Set(relative(params.scene_labels))
     if params.orders_file is not None:
         shot.GetAttribute("crafter:ordersFile").Set(relative(params.orders_file))
+    for name, file in params.cast_files.items():
+        if not Path(file).is_file():
+            raise ShotError(f"the character file of {name} does not exist", str(file))
+        character = stage.OverridePrim(SHOT_PATH.AppendPath(f"Cast/{name}"))
+        character.CreateAttribute("crafter:asset", Sdf.ValueTypeNames.Asset).Set(relative(file))
+        if params.joint_map:
+            character.CreateAttribute("crafter:jointMap", Sdf.ValueTypeNames.StringArray).Set(
+                [f"{ours}={theirs}" for ours, theirs in params.joint_map.items()])
     return save_layer(layer, path)

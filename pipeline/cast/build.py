@@ -25,7 +25,7 @@ def _gender(name, value):
     return float(value)
 
 
-def cast_characters(cast: dict, seed: int, params: dict | None = None) -> list:
+def cast_characters(cast: dict, seed: int, params: dict | None = None, own: dict | None = None) -> list:
     """Return the cast's ``Character`` objects, in the order of ``cast``.
 
     Parameters
@@ -36,18 +36,28 @@ def cast_characters(cast: dict, seed: int, params: dict | None = None) -> list:
         Shot seed.
     params : dict[str, dict], optional
         Per-character overrides (see ``Character.create``).
+    own : dict[str, dict], optional
+        Characters that bring their own rigged file: ``{"asset": path, "joint_map": {ours: theirs}}``
+        (see ``Character.from_asset``); body and look overrides do not apply to them.
     """
-    params = params or {}
-    unknown = set(params) - set(cast)
+    params, own = params or {}, own or {}
+    unknown = (set(params) | set(own)) - set(cast)
     if unknown:
         raise CastError(f"parameters given for characters not in the cast: {sorted(unknown)}", where="cast")
+    both = sorted(set(params) & set(own))
+    if both:
+        raise CastError(f"{', '.join(both)} bring their own file, so body and look parameters do not apply; "
+                        "remove them from /Shot/Cast", where="cast")
     return [
+        Character.from_asset(name, _gender(name, gender), character_seed(seed, name), own[name]["asset"],
+                             own[name].get("joint_map"))
+        if name in own else
         Character.create(name, _gender(name, gender), character_seed(seed, name), params.get(name))
         for name, gender in cast.items()
     ]
 
 
-def build_cast_layer(cast: dict, seed: int, params: dict | None = None) -> Sdf.Layer:
+def build_cast_layer(cast: dict, seed: int, params: dict | None = None, own: dict | None = None) -> Sdf.Layer:
     """Return an anonymous layer holding ``/Shot/Cast/<Name>`` for every character.
 
     The layer carries the stage metadata of DESIGN §2 (Z-up, metres) so it
@@ -61,6 +71,6 @@ def build_cast_layer(cast: dict, seed: int, params: dict | None = None) -> Sdf.L
     UsdGeom.SetStageMetersPerUnit(stage, 1.0)
     stage.SetDefaultPrim(UsdGeom.Scope.Define(stage, "/Shot").GetPrim())
     UsdGeom.Scope.Define(stage, "/Shot/Cast")
-    for character in cast_characters(cast, seed, params):
+    for character in cast_characters(cast, seed, params, own):
         write_character(stage, character)
     return layer

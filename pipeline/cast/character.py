@@ -1,7 +1,10 @@
 """``Character``: a named body plus its look: a seeded palette, hair style and the garments,
-hair and eyes generated from the body (``pipeline.cast.garments``)."""
+hair and eyes generated from the body (``pipeline.cast.garments``), or a user's own rigged
+character fitted to our skeleton (``Character.from_asset``)."""
 
 import dataclasses
+import re
+from pathlib import Path
 
 import numpy as np
 
@@ -110,6 +113,9 @@ class Character:
         One of ``HAIR_STYLES``.
     garments : tuple of Garment
         Hair, brows, eyes, top, bottom and shoes, skinned with the body.
+    body_parts : tuple of (Surface, (n,) int32)
+        A brought character's own materials and the body triangles each covers; empty for our
+        bodies, whose triangles are looked up by clothing region.
     """
 
     name: str
@@ -117,8 +123,9 @@ class Character:
     seed: int
     body: BodyModel
     palette: dict
-    hair_style: str
+    hair_style: str | None
     garments: tuple
+    body_parts: tuple = ()
 
     def region_surface(self, region: str) -> Surface:
         """Return the look of a body region (one of ``REGION_NAMES``)."""
@@ -145,3 +152,37 @@ class Character:
         body = dataclasses.replace(body, face_regions=frozen_array(regions, np.int8))
         return cls(name=name, gender=float(gender), seed=int(seed), body=body, palette=palette,
                    hair_style=style, garments=garments)
+
+    @classmethod
+    def from_asset(cls, name: str, gender: float, seed: int, path: Path, joint_map: dict | None = None) -> "Character":
+        """Return a character whose body is a user's rigged file fitted to our skeleton.
+
+        Parameters
+        ----------
+        path : Path
+            A ``.glb``/``.gltf``, ``.usd(a|c)`` or ``.fbx`` skinned humanoid.
+        joint_map : dict[str, str], optional
+            Our short joint name -> the rig's joint name, for joints the naming conventions miss.
+
+        The body keeps the file's mesh and materials (no hair or garments are added); our
+        seeded body of ``gender`` and ``seed`` is the template of joints, rest orientations
+        and collision proxy (``pipeline.cast.own_body.fit_own_body``).
+        """
+        from pipeline.cast.own_body import fit_own_body
+        from pipeline.cast.rigged_asset import read_rigged_asset
+
+        asset = read_rigged_asset(Path(path))
+        body = fit_own_body(asset, build_body(gender, seed), gender, seed, joint_map)
+        parts, used = [], set()
+        for index, material in enumerate(asset.materials):
+            faces = np.flatnonzero(asset.face_materials == index).astype(np.int32)
+            if not len(faces):
+                continue
+            prim_name = re.sub(r"\W", "_", material.name) or "Material"
+            prim_name = prim_name if prim_name[0].isalpha() else f"M_{prim_name}"
+            while prim_name in used:
+                prim_name += "_"
+            used.add(prim_name)
+            parts.append((Surface(prim_name, material.colour, float(np.clip(material.roughness, 0.0, 1.0))), faces))
+        return cls(name=name, gender=float(gender), seed=int(seed), body=body, palette={}, hair_style=None,
+                   garments=(), body_parts=tuple(parts))

@@ -5,6 +5,9 @@ Characters and genders come from the orders layer; body parameters a user author
 root layer override the seeded defaults, and so do look attributes authored there:
 ``token crafter:hairStyle`` (one of ``HAIR_STYLES``) and ``color3f crafter:color:<name>``
 (linear RGB in [0, 1]; names: hair, skin, shirt, trousers, shoes, iris, brows).
+A character may be the user's own rigged file instead (``asset crafter:asset``, with
+``string[] crafter:jointMap`` pairs for joints our naming conventions miss; ``new --cast
+"Jack:male@jack.glb" --map ...`` authors them): it is fitted to our skeleton at cast time.
 """
 from __future__ import annotations
 
@@ -66,10 +69,35 @@ def user_look_parameters(shot: Shot) -> dict[str, dict]:
     return found
 
 
+def user_characters(shot: Shot) -> dict[str, dict]:
+    """Return ``{character: {"asset": path, "asset_sha256": hex, "joint_map": {ours: theirs}}}`` for the
+    characters whose ``/Shot/Cast/<Char>`` in the shot's root layer names their own rigged file
+    (``asset crafter:asset``, relative to the shot; ``string[] crafter:jointMap`` of ``ours=theirs``)."""
+    from pipeline.cast.joint_map import parse_joint_map
+    from pipeline.usdio.atomic import file_sha256
+
+    cast = shot.layer.GetPrimAtPath("/Shot/Cast")
+    found: dict[str, dict] = {}
+    for character in (cast.nameChildren if cast else []):
+        where = f"{shot.path}:{character.path}"
+        attribute = character.attributes.get("crafter:asset")
+        if attribute is None or attribute.default is None or not attribute.default.path:
+            continue
+        path = (shot.path.parent / attribute.default.path).resolve()
+        if not path.is_file():
+            raise CastError(f"crafter:asset names {attribute.default.path}, which does not exist; give a rigged "
+                            ".glb, .gltf, .usd(a|c) or .fbx file relative to the shot", where)
+        pairs = character.attributes.get("crafter:jointMap")
+        joint_map = parse_joint_map(",".join(pairs.default), f"{where}.crafter:jointMap") \
+            if pairs is not None and pairs.default else {}
+        found[character.name] = {"asset": str(path), "asset_sha256": file_sha256(path), "joint_map": joint_map}
+    return found
+
+
 def cast_params(shot: Shot) -> dict:
-    """Return the shot parameters the cast depends on."""
+    """Return the shot parameters the cast depends on (brought files by content hash)."""
     return {"body_parameters": user_body_parameters(shot), "look_parameters": user_look_parameters(shot),
-            "fps": shot.params.fps}
+            "own_characters": user_characters(shot), "fps": shot.params.fps}
 
 
 def build_cast(context: BuildContext) -> Output:
@@ -82,11 +110,12 @@ def build_cast(context: BuildContext) -> Output:
     authored = {name: {**context.params["body_parameters"].get(name, {}),
                        **context.params["look_parameters"].get(name, {})}
                 for name in set(context.params["body_parameters"]) | set(context.params["look_parameters"])}
-    unknown = sorted(set(authored) - set(cast))
+    own = context.params["own_characters"]
+    unknown = sorted((set(authored) | set(own)) - set(cast))
     if unknown:
-        raise CastError(f"body or look parameters are authored for {', '.join(unknown)}, who are not in the "
-                        f"orders ({', '.join(cast)}); fix the names or the plot", str(context.shot.path))
-    built = build_cast_layer(cast, context.shot.params.seed, authored)
+        raise CastError(f"body or look parameters or a character file are authored for {', '.join(unknown)}, who "
+                        f"are not in the orders ({', '.join(cast)}); fix the names or the plot", str(context.shot.path))
+    built = build_cast_layer(cast, context.shot.params.seed, authored, own)
     return split_characters(built, context.layers_dir, context.shot.params.fps)
 
 

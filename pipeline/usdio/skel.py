@@ -106,8 +106,10 @@ def write_character(layer_or_stage, character, prim_path=None):
     prim.CreateAttribute("crafter:gender", Sdf.ValueTypeNames.Token).Set("female" if body.gender >= 0.5 else "male")
     prim.CreateAttribute("crafter:seed", Sdf.ValueTypeNames.Int).Set(int(character.seed))
     for key in ("height", "weight", "muscle", "age"):
-        prim.CreateAttribute(f"crafter:{key}", Sdf.ValueTypeNames.Float).Set(float(body.phenotype[key]))
-    prim.CreateAttribute("crafter:hairStyle", Sdf.ValueTypeNames.Token).Set(character.hair_style)
+        if key in body.phenotype:
+            prim.CreateAttribute(f"crafter:{key}", Sdf.ValueTypeNames.Float).Set(float(body.phenotype[key]))
+    if character.hair_style:
+        prim.CreateAttribute("crafter:hairStyle", Sdf.ValueTypeNames.Token).Set(character.hair_style)
 
     skeleton_path = f"{root_path}/Skel"
     skeleton = UsdSkel.Skeleton.Define(stage, skeleton_path)
@@ -122,17 +124,18 @@ def write_character(layer_or_stage, character, prim_path=None):
                     body.rest_local_translations, define=True)
     UsdSkel.BindingAPI.Apply(skeleton.GetPrim()).CreateAnimationSourceRel().SetTargets([anim_path])
 
-    looks = {}
-    for region, name in enumerate(REGION_NAMES):
-        if np.any(body.face_regions == region):
-            surface = character.region_surface(name)
-            looks[region] = _material(stage, f"{root_path}/Looks/{surface.name}", surface.colour, surface.roughness)
-
+    # Our bodies: one subset per clothing region; a brought body: one per material of its file.
+    parts = character.body_parts or tuple(
+        (character.region_surface(name), np.flatnonzero(body.face_regions == region).astype(np.int32))
+        for region, name in enumerate(REGION_NAMES) if np.any(body.face_regions == region))
+    materials = [_material(stage, f"{root_path}/Looks/{surface.name}", surface.colour, surface.roughness)
+                 for surface, _ in parts]
     mesh = _mesh(stage, f"{root_path}/Body", body.rest_vertices, body.faces)
     _bind_skinning(mesh.GetPrim(), skeleton_path, body.skin_indices, body.skin_weights)
     binding = UsdShade.MaterialBindingAPI.Apply(mesh.GetPrim())
-    for region, material in looks.items():
-        subset = binding.CreateMaterialBindSubset(REGION_NAMES[region], Vt.IntArray.FromNumpy(np.flatnonzero(body.face_regions == region).astype(np.int32)))
+    for material, (surface, faces) in zip(materials, parts):
+        subset_name = surface.name.lower() if not character.body_parts else surface.name
+        subset = binding.CreateMaterialBindSubset(subset_name, Vt.IntArray.FromNumpy(faces))
         UsdShade.MaterialBindingAPI.Apply(subset.GetPrim()).Bind(material)
     binding.SetMaterialBindSubsetsFamilyType(UsdGeom.Tokens.partition)
 
@@ -347,7 +350,7 @@ def read_body(stage, character_name):
     phenotype = {"gender": gender}
     for key in ("age", "muscle", "weight", "height"):
         attribute = prim.GetAttribute(f"crafter:{key}")
-        if attribute and attribute.Get() is not None:
+        if attribute and attribute.HasAuthoredValue():
             phenotype[key] = float(attribute.Get())
     frozen = frozen_array
     return BodyModel(

@@ -1,0 +1,189 @@
+"""A user's own rigged character: read, mapped onto our joints, fitted, built and checked.
+
+The asset is ``stages/look/own_character.glb`` (made by ``stages/look/make_character.py``
+from anny's game-engine rig: other joint names and count, T-pose, Y-up, centimetres).
+"""
+import dataclasses
+import json
+import struct
+from pathlib import Path
+
+import numpy as np
+import pytest
+from pxr import Usd, UsdGeom
+
+from pipeline.body.markers import FOOT_MARKER_INDICES
+from pipeline.cast.build import DEFAULT_CAST, cast_characters
+from pipeline.cast.joint_map import convention_name, map_joints, parse_joint_map
+from pipeline.cast.own_body import fit_own_body
+from pipeline.cast.rigged_asset import read_rigged_asset
+from pipeline.errors import CastError
+from pipeline.usdio.skel import read_body, write_character
+
+ASSET = Path(__file__).resolve().parents[2] / "stages" / "look" / "own_character.glb"
+PLOT = "Jack sits on the sofa. Amy walks in from the door and they hug."
+
+
+def _rewrite_glb(source: Path, target: Path, edit) -> Path:
+    """Write ``target``: ``source`` with its glTF JSON passed through ``edit(document)``."""
+    data = source.read_bytes()
+    length = struct.unpack_from("<I", data, 12)[0]
+    document = json.loads(data[20:20 + length])
+    edit(document)
+    text = json.dumps(document).encode()
+    text += b" " * (-len(text) % 4)
+    rest = data[20 + length:]
+    body = struct.pack("<I4s", len(text), b"JSON") + text + rest
+    target.write_bytes(struct.pack("<4sII", b"glTF", 2, 12 + len(body)) + body)
+    return target
+
+
+@pytest.fixture(scope="module")
+def jack():
+    return cast_characters(DEFAULT_CAST, 0)[0]
+
+
+@pytest.fixture(scope="module")
+def asset():
+    return read_rigged_asset(ASSET)
+
+
+def test_the_asset_reads_in_metres_z_up(asset):
+    assert len(asset.joint_names) == 53 and asset.joint_names[0] == "Root"
+    height = np.ptp(asset.vertices[:, 2])
+    assert 1.8 < height < 2.1, "centimetres under a 0.01 armature read as metres, Y-up turned Z-up"
+    assert abs(asset.vertices[:, 2].min()) < 1e-6
+    assert len(asset.vertices) == 13718, "primitives sharing one vertex accessor share the vertices"
+    assert [m.name for m in asset.materials] == ["Skin", "Shirt", "Trousers", "Shoes", "Hair"]
+
+
+def test_conventions_name_common_rigs():
+    for name, ours in (("mixamorig:LeftUpLeg", "LeftUpLeg"), ("thigh_l", "LeftUpLeg"), ("calf_r", "RightLeg"),
+                       ("ball_l", "LeftToeBase"), ("DEF-upper_arm.L", "LeftArm"), ("DEF-f_index.01.R", "RightHandIndex1"),
+                       ("pelvis", "Hips"), ("LeftThigh", "LeftUpLeg"), ("l_forearm", "LeftForeArm"),
+                       ("index_03_l", "LeftHandIndex3"), ("mixamorig:LeftHandThumb1", "LeftHandThumb1")):
+        assert convention_name(name) == ours, name
+    for helper in ("upperarm_twist_01_l", "mixamorig:HeadTop_End", "ik_foot_l", "mixamorig:LeftHandIndex4"):
+        assert convention_name(helper) is None, helper
+
+
+def test_game_engine_rig_maps_fully(asset, jack):
+    mapping = map_joints(asset.joint_names, asset.parents)
+    named = {ours: asset.joint_names[i] for ours, i in mapping.items()}
+    assert len(mapping) == 52
+    assert named["Spine"] == "spine_01" and named["Spine1"] == "spine_02" and named["Spine2"] == "spine_03"
+    assert named["Neck"] == "neck_01" and named["LeftToeBase"] == "ball_l"
+
+
+def test_fitted_body_stands_in_our_rest_pose(asset, jack):
+    body = fit_own_body(asset, jack.body, 0.0, 7)
+    ours = jack.body
+    names = [n.split(":")[-1] for n in ours.joint_names]
+    assert body.joint_names == ours.joint_names and len(body.rest_vertices) == 13718
+    for a, b in (("LeftArm", "LeftForeArm"), ("RightForeArm", "RightHand"), ("LeftUpLeg", "LeftLeg")):
+        i, j = names.index(a), names.index(b)
+        mine = body.bind_transforms[j, :3, 3] - body.bind_transforms[i, :3, 3]
+        theirs = ours.bind_transforms[j, :3, 3] - ours.bind_transforms[i, :3, 3]
+        cosine = mine @ theirs / np.linalg.norm(mine) / np.linalg.norm(theirs)
+        assert cosine > np.cos(np.radians(3)), f"{a} bone is re-posed onto ours (T-pose -> A-pose)"
+    assert abs(body.rest_vertices[:, 2].min()) < 1e-6 and body.height_m > ours.height_m + 0.05
+    np.testing.assert_allclose(body.bind_transforms[:, :3, :3], ours.bind_transforms[:, :3, :3])
+    np.testing.assert_allclose(body.skin_weights.sum(axis=1), 1.0, atol=1e-5)
+    feet = body.rest_vertices[body.marker_vertices[list(FOOT_MARKER_INDICES)]]
+    assert np.all(feet[:, 2] < 0.12), "foot markers sit on the brought feet"
+    hands = body.rest_vertices[body.marker_vertices[[body.marker_names.index(n) for n in ("LFIN", "RFIN")]]]
+    assert np.all(np.abs(hands[:, 0]) > 0.45), "hand markers sit on the re-posed hands"
+    # The proxy follows the brought body: its extent is the body's, not ours.
+    assert abs(np.ptp(body.proxy_vertices[:, 2]) - np.ptp(body.rest_vertices[:, 2])) < 0.05
+
+
+def test_our_own_character_through_usd_round_trips(jack, tmp_path):
+    """Our mixamo-named body written as a USD asset (centimetres, Y-up) fits back onto itself."""
+    stage = Usd.Stage.CreateNew(str(tmp_path / "jack.usda"))
+    UsdGeom.SetStageUpAxis(stage, UsdGeom.Tokens.y)
+    UsdGeom.SetStageMetersPerUnit(stage, 0.01)
+    write_character(stage, dataclasses.replace(jack, garments=()), "/Rig/Jack")
+    root = UsdGeom.Xform.Define(stage, "/Rig")
+    root.AddRotateXOp().Set(-90.0)
+    root.AddScaleOp().Set((100.0, 100.0, 100.0))
+    stage.GetRootLayer().Save()
+    asset = read_rigged_asset(tmp_path / "jack.usda")
+    assert asset.joint_names[0] == "mixamorig:Hips" and len(asset.vertices) == len(jack.body.rest_vertices)
+    body = fit_own_body(asset, jack.body, 0.0, jack.seed)
+    # The fit stands the hips over the origin.
+    hips = np.array([*jack.body.bind_transforms[0, :2, 3], 0.0])
+    np.testing.assert_allclose(body.bind_transforms[:, :3, :3], jack.body.bind_transforms[:, :3, :3], atol=1e-5)
+    np.testing.assert_allclose(body.bind_transforms[:, :3, 3] + hips, jack.body.bind_transforms[:, :3, 3], atol=2e-4)
+    np.testing.assert_allclose(body.rest_vertices + hips, jack.body.rest_vertices, atol=2e-4)
+    np.testing.assert_array_equal(body.marker_vertices, jack.body.marker_vertices)
+
+
+def test_renamed_rig_needs_a_map(asset, jack, tmp_path):
+    renamed = {"thigh_l": "bone_07", "calf_l": "bone_08", "head": "bone_01"}
+
+    def rename(document):
+        for node in document["nodes"]:
+            node["name"] = renamed.get(node.get("name"), node.get("name"))
+
+    path = _rewrite_glb(ASSET, tmp_path / "renamed.glb", rename)
+    with pytest.raises(CastError) as error:
+        fit_own_body(read_rigged_asset(path), jack.body, 0.0, 1)
+    assert "Head" in str(error.value) and "LeftUpLeg" in str(error.value) and "LeftLeg" in str(error.value)
+    assert "--map" in str(error.value)
+    joint_map = parse_joint_map("Head=bone_01,LeftUpLeg=bone_07,mixamorig:LeftLeg=bone_08")
+    mapped = fit_own_body(read_rigged_asset(path), jack.body, 0.0, 1, joint_map)
+    plain = fit_own_body(asset, jack.body, 0.0, 1)
+    np.testing.assert_allclose(mapped.rest_vertices, plain.rest_vertices, atol=1e-6)
+    with pytest.raises(CastError, match="bone_99"):
+        fit_own_body(read_rigged_asset(path), jack.body, 0.0, 1, {"Head": "bone_99"})
+    json_map = tmp_path / "map.json"
+    json_map.write_text(json.dumps({"mixamorig_Head": "bone_01"}))
+    assert parse_joint_map(str(json_map)) == {"Head": "bone_01"}
+
+
+def test_bad_files_are_named(tmp_path, jack):
+    with pytest.raises(CastError, match="has no skin"):
+        read_rigged_asset(_rewrite_glb(ASSET, tmp_path / "noskin.glb", lambda d: d.pop("skins")))
+    junk = tmp_path / "junk.glb"
+    junk.write_bytes(b"not a model at all")
+    with pytest.raises(CastError, match="neither a GLB nor glTF"):
+        read_rigged_asset(junk)
+    with pytest.raises(CastError, match="does not exist"):
+        read_rigged_asset(tmp_path / "missing.glb")
+    with pytest.raises(CastError, match=".obj"):
+        (tmp_path / "a.obj").write_text("v 0 0 0\n")
+        read_rigged_asset(tmp_path / "a.obj")
+
+    def swap_legs(document):
+        for node in document["nodes"]:
+            name = node.get("name", "")
+            if name in ("thigh_l", "upperarm_l"):
+                node["name"] = {"thigh_l": "upperarm_l", "upperarm_l": "thigh_l"}[name]
+
+    with pytest.raises(CastError, match="does not hang below"):
+        fit_own_body(read_rigged_asset(_rewrite_glb(ASSET, tmp_path / "swapped.glb", swap_legs)), jack.body, 0.0, 1)
+
+
+def test_cli_rejects_a_missing_character_file(cli, tmp_path):
+    code, _, err = cli("new", str(tmp_path / "shot.usda"), "--plot", PLOT, "--cast", "Jack:male@nowhere.glb")
+    assert code == 2 and "nowhere.glb" in err
+    code, _, err = cli("new", str(tmp_path / "shot.usda"), "--plot", PLOT, "--cast", "Jack:male", "--map", "Hips=pelvis")
+    assert code == 2 and "--map" in err
+
+
+def test_own_character_builds_walks_sits_and_checks(cli, tmp_path):
+    shot = tmp_path / "own" / "shot.usda"
+    code, _, err = cli("new", str(shot), "--plot", PLOT, "--cast", f"Jack:male@{ASSET},Amy:female")
+    assert code == 0, err
+    code, _, err = cli("build", str(shot))
+    assert code == 0, err
+    stage = Usd.Stage.Open(str(shot))
+    body = read_body(stage, "Jack")
+    authored = stage.GetPrimAtPath("/Shot/Cast/Jack").GetAttribute("crafter:asset")
+    assert not authored.IsCustom() and authored.Get().resolvedPath == str(ASSET), "CrafterCharacterAPI declares it"
+    assert len(body.rest_vertices) == 13718 and body.height_m > 1.85
+    code, out, err = cli("check", str(shot), "--json")
+    assert code == 0, err
+    report = json.loads(out)
+    jack = report["per_character"]["Jack"]
+    assert report["ok"] and jack["FP"] <= 0.005 and jack["sit_success"] == 1.0
