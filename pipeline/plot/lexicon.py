@@ -23,6 +23,7 @@ MOTION = frozenset(
     "walk go head move stroll wander come approach cross run hurry rush step return march dash stride "
     "saunter amble wander drift make get jog sprint race storm wander".split()
 )
+STEALTH = frozenset("tiptoe sneak creep slip slink".split())  # "tiptoes out", "sneaks in": a quiet exit or entrance
 AIMLESS = frozenset("wander stroll roam mill".split())  # alone, still a walk (to a random point)
 ENTER = frozenset("enter arrive".split())
 LEAVE = frozenset("leave exit depart".split())
@@ -175,6 +176,10 @@ ACT_VERBS = {
 SEATED_ACTIONS = frozenset(
     "look look_around point nod shake_head shrug clap cheer cross_arms phone drink read write type wave".split()
 )
+#: interactions one person can also do alone ("Tom dances in front of the TV"): no partner is implied
+SOLO_CAPABLE = frozenset({"dance"})
+#: words saying the subject does it without a partner
+ALONE_WORDS = ("alone", "by himself", "by herself", "on his own", "on her own", "by themselves", "solo")
 #: words saying a stay lasts until the shot ends
 HOLD_WORDS = ("the whole time", "the entire time", "all the time", "throughout", "all along", "the whole scene",
               "the entire scene", "the whole shot", "all scene")
