@@ -14,13 +14,19 @@ from pipeline.motion.types import Motion
 from pipeline.usdio.skel import read_animation
 
 
-def stage_motions(stage: Usd.Stage, bodies: dict) -> dict:
-    """Return ``{character: Motion}`` sampled at every authored frame of the composed stage."""
+def stage_animations(stage: Usd.Stage, bodies: dict) -> dict:
+    """Return ``{character: (Motion, times)}``: the composed animation sampled at every authored
+    time (``times`` (T,) float64 time codes; the augment layers may author fractional ones)."""
     fps = stage.GetTimeCodesPerSecond()
-    motions = {}
+    animations = {}
     for name in bodies:
-        rotations, root, _ = read_animation(stage, name)
+        rotations, root, times = read_animation(stage, name)
         checks_attribute = stage.GetPrimAtPath(f"/Shot/Orders/{name}").GetAttribute("crafter:motionChecks")
         checks = [json.loads(line) for line in (checks_attribute.Get() or [])] if checks_attribute else []
-        motions[name] = Motion(fps=fps, root_translation=root, joint_rotations=rotations, checks=checks)
-    return motions
+        animations[name] = (Motion(fps=fps, root_translation=root, joint_rotations=rotations, checks=checks), times)
+    return animations
+
+
+def stage_motions(stage: Usd.Stage, bodies: dict) -> dict:
+    """Return ``{character: Motion}`` sampled at every authored time of the composed stage."""
+    return {name: motion for name, (motion, _) in stage_animations(stage, bodies).items()}

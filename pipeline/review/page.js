@@ -28,7 +28,8 @@ function setMuted(name, on) {
   const query = new URLSearchParams(location.search);
   if (muted.size) query.set("muted", [...muted].join(",")); else query.delete("muted");
   history.replaceState(null, "", location.pathname + (query.size ? `?${query}`.replaceAll("%2C", ",") : ""));
-  loadOrders().catch((e) => showError(e.message));
+  loadOrders().then(loadTimeline).catch((e) => showError(e.message));
+  loadChanges();
   loadModel();
 }
 
@@ -48,7 +49,80 @@ async function loadLayers() {
 }
 
 function frameText(row) {
-  return row.startFrame == null ? "not played" : `${row.startFrame}-${row.endFrame}`;
+  return row.startFrame == null || row.startFrame < 0 ? "not played" : `${row.startFrame}-${row.endFrame}`;
+}
+
+// One metric value as a reviewer reads it: FS in 1e-4 units of its gate, FP in mm, skate in cm/s.
+const METRIC_TEXT = {
+  FS: (v) => `FS ${v.toExponential(1)}`, FP: (v) => `FP ${(1000 * v).toFixed(1)} mm`,
+  HSP: (v) => `HSP ${v.toFixed(2)}`, skate_cm_s: (v) => `skate ${v.toFixed(0)} cm/s`,
+  skate_max_cm_s: (v) => `skate max ${v.toFixed(0)} cm/s`, HHP: (v) => `HHP ${v.toExponential(1)} m²`,
+  HHP_max: (v) => `HHP max ${v.toExponential(1)} m²`,
+};
+
+async function loadTimeline() {
+  let doc;
+  try { doc = await api("/api/timeline"); } catch (e) { $("worst").querySelector("tbody").innerHTML =
+    `<tr><td colspan="4">metric timeline unavailable: ${e.message}</td></tr>`; return; }
+  const span = Math.max(1, view.last - view.first);
+  $("marks").querySelectorAll(".worst").forEach((e) => e.remove());
+  const body = $("worst").querySelector("tbody");
+  body.innerHTML = "";
+  for (const [who, metrics] of Object.entries(doc.worst)) {
+    for (const [metric, found] of Object.entries(metrics)) {
+      const label = `${who} worst ${METRIC_TEXT[metric](found.value)} at frame ${found.frame}`;
+      const tr = document.createElement("tr");
+      tr.className = "worst-row";
+      tr.innerHTML = `<td>${who}</td><td>${metric}</td><td>${METRIC_TEXT[metric](found.value)}</td><td>${found.frame}</td>`;
+      tr.addEventListener("click", () => setFrame(found.frame));
+      body.appendChild(tr);
+      const mark = document.createElement("span");
+      mark.className = "worst"; mark.title = label;
+      mark.style.left = `${100 * (found.frame - view.first) / span}%`;
+      mark.addEventListener("click", () => setFrame(found.frame));
+      $("marks").appendChild(mark);
+    }
+  }
+  for (const [name, orders] of Object.entries(doc.orders)) {
+    orders.forEach((figures, index) => {
+      const li = $(`order-${name}-${index}`);
+      if (!li || !Object.keys(figures).length) return;
+      li.querySelector(".figures")?.remove();
+      const text = ["FS", "FP", "HSP", "skate_max_cm_s", "HHP_max"].filter((k) => k in figures)
+        .map((k) => METRIC_TEXT[k](figures[k])).join(" · ");
+      li.insertAdjacentHTML("beforeend", `<span class="figures">${text}</span>`);
+    });
+  }
+  window.reviewTimelineMuted = [...muted].join(",");
+}
+
+async function loadChanges() {
+  if (!muted.size) { $("changes").textContent = "nothing muted"; return; }
+  try {
+    const doc = await api("/api/changes");
+    const lines = doc.changes.length ? doc.changes.map((r) => `<div>${r.text}</div>`)
+      : ["<div>nothing in the composed shot: the layers above re-author what the muted ones wrote</div>"];
+    for (const [layer, rows] of Object.entries(doc.own)) {
+      lines.push(`<div><b>${layer} itself</b> (against the layers below it): ${rows.length ? "" : "changes nothing"}</div>`);
+      for (const r of rows) lines.push(`<div>&nbsp;&nbsp;${r.text}</div>`);
+    }
+    $("changes").innerHTML = lines.join("");
+  } catch (e) { $("changes").textContent = `unavailable: ${e.message}`; }
+}
+
+async function renderFrame() {
+  const frame = Number($("scrub").value);
+  $("renderFrame").disabled = true;
+  $("still").alt = `rendering frame ${frame}…`;
+  const query = new URLSearchParams({ frame });
+  if (muted.size) query.set("muted", [...muted].join(","));
+  try {
+    const response = await fetch(`/api/render?${query}`.replaceAll("%2C", ","));
+    if (!response.ok) throw new Error((await response.json()).error);
+    $("still").src = URL.createObjectURL(await response.blob());
+    $("still").alt = `frame ${frame}`;
+  } catch (e) { $("still").alt = ""; showError(`render of frame ${frame}: ${e.message}`); }
+  $("renderFrame").disabled = false;
 }
 
 // Muting twice quickly starts two loads: only the latest one draws (and tells the tests).
@@ -194,8 +268,21 @@ function loadModel() {
 }
 
 $("camera").addEventListener("change", (e) => { view.camera = e.target.value; });
+$("renderFrame").addEventListener("click", renderFrame);
 $("scrub").addEventListener("input", (e) => setFrame(Number(e.target.value)));
 $("play").addEventListener("click", () => { view.playing = !view.playing; $("play").textContent = view.playing ? "pause" : "play"; });
+
+// For tests and the console: pose a frame, hide a character, read back the 3D view's pixels.
+window.review = {
+  setFrame,
+  showCharacter(name, visible) {
+    model?.traverse((node) => { if (node.name.startsWith(`${name}_`)) node.visible = visible; });
+  },
+  capture() {
+    renderer.render(scene, currentCamera());
+    return renderer.domElement.toDataURL("image/png");
+  },
+};
 
 let last = performance.now();
 function tick(now) {
@@ -230,6 +317,8 @@ async function start() {
   window.reviewReady = true;
   requestAnimationFrame(tick);
   loadMetrics();
+  loadTimeline();
+  loadChanges();
   loadRenders();
 }
 start();

@@ -8,6 +8,8 @@ Routes (GET only):
 - ``/api/orders?muted=a.usda,b.usda``: orders, repairs and plot sentences of the stage with
   those layers muted.
 - ``/api/metrics``: ``crafter-stage check --json`` of the whole shot.
+- ``/api/timeline?muted=...``: the metrics frame by frame and per order, worst frames marked.
+- ``/api/changes?muted=...``: what that muting changes, and what each muted layer did.
 - ``/api/renders``: the MP4 and contact sheet of the render root, if rendered.
 - ``/api/glb?muted=...``: a GLB of that layer state (cached by the layers' hashes).
 - ``/files/shot/<path>``, ``/files/render/<path>``: files under the shot's folder or the
@@ -60,6 +62,8 @@ class ReviewHandler(BaseHTTPRequestHandler):
         api = {"/api/layers": lambda: {"shot": str(state.shot.path), "layers": state.layers()},
                "/api/orders": lambda: state.orders(muted),
                "/api/metrics": state.metrics,
+               "/api/timeline": lambda: state.timeline(muted),
+               "/api/changes": lambda: state.changes(muted),
                "/api/renders": state.renders}
         try:
             if url.path in PAGES:

@@ -1,7 +1,10 @@
 """What the review page shows, read from a shot's layers and files; nothing is written to them.
 
 Muting follows usdview: ``Usd.Stage.MuteLayer`` on a stage opened for one request and
-dropped after it, so the shot on disk never changes.
+dropped after it, so the shot on disk never changes. Muting a module's layer mutes the
+sublayers it records too (motion's per-character timelines, camera's tracks): the graph
+stacks those in the shot's root layer beside the module's own, so muting the layer alone
+would leave their animation in place.
 """
 from __future__ import annotations
 
@@ -15,8 +18,9 @@ from pathlib import Path
 from pxr import Usd
 
 from pipeline.errors import ReviewError, ShotError
-from pipeline.graph import layer_rows
+from pipeline.graph import layer_rows, read_record
 from pipeline.modules import registry
+from pipeline.review.changes import layer_changes
 from pipeline.shot import Shot
 from pipeline.usdio.atomic import file_sha256
 
@@ -40,6 +44,7 @@ class ShotState:
         self.shot = Shot(shot_path)
         self._glb_lock = threading.Lock()
         self._metrics = None
+        self._timelines: dict[str, dict] = {}
 
     def layers(self) -> list[dict]:
         """Return the layer rows of ``crafter-stage layers --json`` plus ``name`` (the file
@@ -62,11 +67,13 @@ class ShotState:
         return [by_name[name] for name in muted]
 
     def stage(self, muted: list[str]) -> Usd.Stage:
-        """Return the composed shot with ``muted`` layers muted (a fresh stage, never saved)."""
-        paths = self.muted_paths(muted)
+        """Return the composed shot with ``muted`` layers and their recorded sublayers muted
+        (a fresh stage, never saved)."""
         stage = Usd.Stage.Open(str(self.shot.path))
-        for path in paths:
-            stage.MuteLayer(str(path.resolve()))
+        for path in self.muted_paths(muted):
+            sublayers = (read_record(path) or {}).get("sublayers", [])
+            for layer in [path, *(self.shot.layers_dir / relative for relative in sublayers)]:
+                stage.MuteLayer(str(layer.resolve()))
         return stage
 
     def state_hash(self, muted: list[str]) -> str:
@@ -104,6 +111,40 @@ class ShotState:
         if self._metrics is None:
             self._metrics = check_shot(self.shot).to_json()
         return self._metrics
+
+    def timeline(self, muted: list[str]) -> dict:
+        """Return the metric timeline (:func:`pipeline.metrics.timeline.shot_timeline`) of the
+        muted stage, computed once per layer state; ``{"error": ...}`` before motion is built."""
+        from pipeline.metrics.timeline import shot_timeline
+        from pipeline.plot.module import read_orders
+
+        key = self.state_hash(muted)
+        if key not in self._timelines:
+            stage = self.stage(muted)
+            self._timelines[key] = shot_timeline(stage, read_orders(stage)["characters"])
+        return self._timelines[key]
+
+    def changes(self, muted: list[str]) -> dict:
+        """Return what the muting changes on the composed shot, and what each muted layer did.
+
+        Returns
+        -------
+        dict
+            ``changes``: :func:`layer_changes` rows of the muted stage against all layers;
+            ``own``: {layer name: rows of that layer's own contribution, i.e. the stack with
+            every stronger layer muted, with and without it}.
+        """
+        from pipeline.plot.module import read_orders
+
+        names = [row["name"] for row in self.layers()]
+        full, current = self.stage([]), self.stage(muted)
+        document = {"changes": layer_changes(full, current, read_orders(full), read_orders(current)),
+                    "own": {}}
+        for name in muted:
+            stronger = names[:names.index(name)]
+            above, without = self.stage(stronger), self.stage(stronger + [name])
+            document["own"][name] = layer_changes(above, without, read_orders(above), read_orders(without))
+        return document
 
     def renders(self) -> dict:
         """Return the render root and which of its MP4 and contact sheet exist (paths relative to it)."""

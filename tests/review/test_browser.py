@@ -55,3 +55,70 @@ def test_mute_collision_changes_frames_and_clicking_an_order_jumps_to_it(paper_s
 
     screenshot = os.environ.get("CRAFTER_REVIEW_SCREENSHOT") or str(tmp_path / "page.png")
     assert browser.save_screenshot(screenshot)
+
+
+def _pixels(browser) -> "np.ndarray":
+    import base64
+    import io
+
+    import numpy as np
+    from PIL import Image
+
+    url = browser.execute_script("return window.review.capture()")
+    return np.asarray(Image.open(io.BytesIO(base64.b64decode(url.split(",", 1)[1]))).convert("RGB"), dtype=np.int16)
+
+
+def _changed(a, b) -> int:
+    import numpy as np
+
+    return int((np.abs(a - b).max(axis=-1) > 24).sum())
+
+
+def _settled(browser, tries: int = 60):
+    """Return the 3D view's pixels once two captures 0.5 s apart agree (textures decode after load)."""
+    import time
+
+    previous = _pixels(browser)
+    for _ in range(tries):
+        time.sleep(0.5)
+        current = _pixels(browser)
+        if _changed(current, previous) < 0.0005 * current.shape[0] * current.shape[1]:
+            return current
+        previous = current
+    raise AssertionError("the 3D view kept changing")
+
+
+def test_worst_frames_and_the_3d_view_show_both_characters_at_the_hug(paper_shot, serve, browser, tmp_path):
+    """The GLB of the shot is exported (Blender) and drawn by three.js; at the hug's middle frame,
+    hiding either character changes the live camera's image: both are in view."""
+    import numpy as np
+    from selenium.webdriver.common.by import By
+    from selenium.webdriver.support.ui import WebDriverWait
+
+    browser.get(serve(paper_shot) + "/")
+    WebDriverWait(browser, 600).until(lambda d: d.execute_script("return window.reviewModelLoaded > 0"))
+    wait = WebDriverWait(browser, 120)
+    wait.until(lambda d: d.find_elements(By.CSS_SELECTOR, "#worst tr.worst-row"))
+    row = browser.find_elements(By.CSS_SELECTOR, "#worst tr.worst-row")[0]
+    frame = float(row.find_elements(By.TAG_NAME, "td")[3].text)
+    row.click()
+    assert browser.find_element(By.ID, "scrub").get_attribute("value") == str(round(frame))
+    assert browser.find_elements(By.CSS_SELECTOR, "#marks span.worst")
+    assert browser.find_elements(By.CSS_SELECTOR, "li.order .figures")
+
+    hug = next(li for li in browser.find_elements(By.CSS_SELECTOR, "li.order[data-character=Amy]")
+               if "hug" in li.text)
+    middle = (int(hug.get_attribute("data-start")) + int(hug.get_attribute("data-end"))) // 2
+    browser.execute_script(f"window.review.setFrame({middle})")
+    both = _settled(browser)
+    changed = {}
+    for name in ("Amy", "Jack"):
+        browser.execute_script(f"window.review.showCharacter('{name}', false)")
+        without = _pixels(browser)
+        browser.execute_script(f"window.review.showCharacter('{name}', true)")
+        changed[name] = _changed(both, without)
+    area = both.shape[0] * both.shape[1]
+    again = _changed(_pixels(browser), both)  # both shown again
+    assert again < 0.0005 * area < 0.002 * area < min(changed.values()), (changed, again, area)
+    screenshot = os.environ.get("CRAFTER_REVIEW_SCREENSHOT") or str(tmp_path / "page3d.png")
+    assert browser.save_screenshot(screenshot)
