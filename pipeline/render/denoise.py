@@ -1,9 +1,29 @@
 """Intel Open Image Denoise (pyoidn, CPU) on Mitsuba's RGB + albedo + normal channels."""
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 
 from pipeline.errors import RenderError
+
+
+def _pyoidn():
+    """Return the ``pyoidn`` module, imported without PyTorch unless PyTorch is already loaded.
+
+    pyoidn imports torch at import time only for its tensor inputs; we pass numpy arrays, and
+    the import costs a render process seconds of start-up (3-12 s on 2 loaded cores).
+    """
+    if "pyoidn" in sys.modules or "torch" in sys.modules:
+        import pyoidn
+
+        return pyoidn
+    sys.modules["torch"] = None  # makes `import torch` inside pyoidn raise ImportError
+    try:
+        import pyoidn
+    finally:
+        del sys.modules["torch"]
+    return pyoidn
 
 
 def denoise(color: np.ndarray, albedo: np.ndarray | None = None,
@@ -21,8 +41,7 @@ def denoise(color: np.ndarray, albedo: np.ndarray | None = None,
         First-hit shading normals in [-1, 1], world space (Mitsuba ``sh_normal`` AOV).
         Requires ``albedo``.
     """
-    import pyoidn
-
+    pyoidn = _pyoidn()
     if normal is not None and albedo is None:
         raise RenderError("OIDN needs the albedo image whenever it is given normals; render "
                           "with AOVs (albedo and normal) or pass neither")

@@ -57,6 +57,83 @@ class FrameEvent:
     skipped: bool
 
 
+@dataclass(frozen=True)
+class FrameImage:
+    """One rendered frame.
+
+    Attributes
+    ----------
+    color : (h, w, 3) float32
+        Linear Rec.709 radiance (denoised when asked).
+    pixels : (h, w, 3) uint8
+        The display image (OCIO view).
+    camera : str
+        The camera it was seen through.
+    timings : dict
+        Seconds per phase: ``pose_s, render_s, denoise_s, display_s``.
+    """
+
+    color: np.ndarray
+    pixels: np.ndarray
+    camera: str
+    timings: dict
+
+
+def render_frame(scene: StageScene, frame: int, spp: int, denoise: bool,
+                 view: str = DEFAULT_VIEW) -> FrameImage:
+    """Pose ``scene`` at ``frame``, render it (seed = frame), denoise and display-transform it."""
+    timings = {"pose_s": 0.0, "render_s": 0.0, "denoise_s": 0.0, "display_s": 0.0}
+    phase = clock.perf_counter()
+    posed = scene.set_time(frame)
+    timings["pose_s"] = clock.perf_counter() - phase
+    phase = clock.perf_counter()
+    color, albedo, normal = split_channels(scene.render(spp, seed=frame))
+    timings["render_s"] = clock.perf_counter() - phase
+    if denoise:
+        phase = clock.perf_counter()
+        color = oidn_denoise(color, albedo, normal)
+        timings["denoise_s"] = clock.perf_counter() - phase
+    phase = clock.perf_counter()
+    pixels = display_image(color, view)
+    timings["display_s"] = clock.perf_counter() - phase
+    return FrameImage(color, pixels, posed["camera"], timings)
+
+
+def render_still(stage, frame: int, res: tuple[int, int] = PRESETS["preview"].resolution,
+                 spp: int = PRESETS["preview"].spp, denoise: bool = True,
+                 camera: str | None = None, view: str = DEFAULT_VIEW,
+                 threads: int | None = None) -> tuple[np.ndarray, dict]:
+    """Render one frame of an open stage (muted layers and all) and return its display image.
+
+    Parameters
+    ----------
+    stage : Usd.Stage
+        The composed shot as the caller has it (e.g. with layers muted for review).
+    frame : int
+        Time code.
+    res, spp, denoise, camera, view, threads
+        As for ``render_shot``.
+
+    Returns
+    -------
+    pixels : (h, w, 3) uint8
+        The display image.
+    info : dict
+        ``frame``, ``camera``, ``color`` ((h, w, 3) float32 linear radiance) and ``timings``
+        (``translate_s`` and the phases of ``render_frame``, seconds).
+    """
+    if spp < 1 or min(res) < 2:
+        raise RenderError(f"spp {spp} and resolution {res[0]}x{res[1]} must be >= 1 and >= 2x2",
+                          where=stage.GetRootLayer().identifier)
+    set_render_threads(threads)
+    phase = clock.perf_counter()
+    scene = StageScene(stage, frame, res, camera=camera, aovs=denoise)
+    translate_s = clock.perf_counter() - phase
+    image = render_frame(scene, frame, spp, denoise, view)
+    return image.pixels, {"frame": int(frame), "camera": image.camera, "color": image.color,
+                          "timings": {"translate_s": translate_s, **image.timings}}
+
+
 def stage_hash(shot_path: Path) -> str:
     """Return the SHA-256 (hex) over every file the composed shot depends on
     (``usdio.atomic.dependencies_sha256`` of the root layer)."""
@@ -168,24 +245,14 @@ def render_shot(shot_path: Path, frames: range | None = None, res: tuple[int, in
                 phase = clock.perf_counter()
                 scene = StageScene(stage, frame, res, camera=camera, aovs=denoise, deform=deform)
                 timings["translate_s"] += clock.perf_counter() - phase
-            phase = clock.perf_counter()
-            posed = scene.set_time(frame)
-            timings["pose_s"] += clock.perf_counter() - phase
-            phase = clock.perf_counter()
-            image = scene.render(spp, seed=frame)
-            timings["render_s"] += clock.perf_counter() - phase
-            color, albedo, normal = split_channels(image)
-            if denoise:
-                phase = clock.perf_counter()
-                color = oidn_denoise(color, albedo, normal)
-                timings["denoise_s"] += clock.perf_counter() - phase
-            phase = clock.perf_counter()
-            pixels = display_image(color, view)
-            timings["display_s"] += clock.perf_counter() - phase
+            image = render_frame(scene, frame, spp, denoise, view)
+            for key, seconds in image.timings.items():
+                timings[key] += seconds
+            color, pixels = image.color, image.pixels
             phase = clock.perf_counter()
             write_png(png_path, pixels)
             # The EXR goes last: its presence with a matching hash is what marks a frame done.
-            write_exr(exr_path, color, {"shot": name, "frame": int(frame), "camera": posed["camera"],
+            write_exr(exr_path, color, {"shot": name, "frame": int(frame), "camera": image.camera,
                                         "spp": int(spp), "stageHash": digest,
                                         "settings": settings, "denoised": int(denoise)})
             timings["write_s"] += clock.perf_counter() - phase

@@ -28,6 +28,8 @@ from pipeline.render.sensor import WIDE_MASTER, View, camera_at, live_camera_pat
 from pipeline.render.variant import mitsuba
 
 MAX_DEPTH = 6
+# Mitsuba's default: Russian roulette from the 5th bounce on.
+RR_DEPTH = 5
 AOV_CHANNELS = "albedo:albedo,normal:sh_normal"
 Deform = Callable[[str, float], "np.ndarray | None"]
 
@@ -145,11 +147,13 @@ class StageScene:
         mesh, or ``None`` to let the translator evaluate it (UsdSkel or authored points).
     max_depth : int
         Path length limit of the ``path`` integrator.
+    rr_depth : int
+        Path length from which Russian roulette may end a path (Mitsuba's ``rr_depth``).
     """
 
     def __init__(self, stage: Usd.Stage, time: float, resolution: tuple[int, int],
                  camera: str | None = None, aovs: bool = False, deform: Deform | None = None,
-                 max_depth: int = MAX_DEPTH):
+                 max_depth: int = MAX_DEPTH, rr_depth: int = RR_DEPTH):
         self.mi = mitsuba()
         self.stage = stage
         self.camera = camera
@@ -173,11 +177,14 @@ class StageScene:
                               "(crafter-stage build SHOT)", where=stage.GetRootLayer().identifier)
         entries.update(light_emitters(stage, usd_time, self.mi))
         view = self.view_at(time)
-        integrator = {"type": "path", "max_depth": int(max_depth)}
-        if aovs:
-            integrator = {"type": "aov", "aovs": AOV_CHANNELS, "image": integrator}
+        # The AOVs are a pass of their own: Mitsuba's ``aov`` integrator wrapped around ``path``
+        # ran two megakernels per sample and cost 1.9x a plain path render (4.4-4.8 vs 2.3 CPU-s
+        # on the demo at 320x180, 16 spp); an AOV-only pass of the same samples costs ~5 %.
+        self._aov_integrator = (self.mi.load_dict({"type": "aov", "aovs": AOV_CHANNELS})
+                                if aovs else None)
         entries.update({
-            "type": "scene", "integrator": integrator,
+            "type": "scene",
+            "integrator": {"type": "path", "max_depth": int(max_depth), "rr_depth": int(rr_depth)},
             "sensor": {"type": "perspective", "fov": view.fov_x_deg, "fov_axis": "x",
                        "near_clip": view.clip[0], "far_clip": view.clip[1],
                        "to_world": self.mi.ScalarTransform4f(view.mitsuba_to_world()),
@@ -381,8 +388,29 @@ class StageScene:
                 "camera": view.name}
 
     def render(self, spp: int, seed: int = 0) -> np.ndarray:
-        """Return the rendered image, (h, w, c) float32 linear sRGB (c = 3, or 9 with AOVs)."""
-        return np.array(self.mi.render(self.scene, spp=int(spp), seed=int(seed)), dtype=np.float32)
+        """Return the rendered image, (h, w, c) float32 linear sRGB (c = 3, or 9 with AOVs).
+
+        With AOVs, channels 3:6 (albedo) and 6:9 (shading normal) come from a separate pass
+        with the same samples (``spp``, ``seed``) and pixel filter.
+        """
+        color = np.array(self.mi.render(self.scene, spp=int(spp), seed=int(seed)), dtype=np.float32)
+        if self._aov_integrator is None:
+            return color
+        return np.concatenate([color, self.render_aovs(spp, seed)], axis=2)
+
+    def render_aovs(self, spp: int, seed: int = 0) -> np.ndarray:
+        """Return the AOV pass alone, (h, w, 6) float32: albedo (0:3), shading normal (3:6).
+
+        Raises
+        ------
+        RenderError
+            The scene was translated without ``aovs``.
+        """
+        if self._aov_integrator is None:
+            raise RenderError("this scene was translated without AOVs; pass aovs=True",
+                              where=self.stage.GetRootLayer().identifier)
+        return np.array(self.mi.render(self.scene, integrator=self._aov_integrator,
+                                       spp=int(spp), seed=int(seed)), dtype=np.float32)
 
 
 def _assign(params, key: str, values: np.ndarray) -> None:
