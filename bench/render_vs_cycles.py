@@ -88,7 +88,8 @@ def dome_request(stage, first: int) -> dict | None:
     from pipeline.render.lights import light_emitters, light_radiance
     from pipeline.render.variant import mitsuba
 
-    domes = [prim for prim in stage.Traverse() if prim.IsA(UsdLux.DomeLight) or prim.GetTypeName() == "DomeLight_1"]
+    domes = [prim for prim in stage.Traverse()
+             if prim.IsA(UsdLux.DomeLight) or prim.GetTypeName() == "DomeLight_1"]
     if not domes:
         return None
     if len(domes) > 1:
@@ -97,7 +98,8 @@ def dome_request(stage, first: int) -> dict | None:
     emitters = [e for e in light_emitters(stage, Usd.TimeCode(first), mitsuba()).values()
                 if e["type"] in ("envmap", "constant")]
     texture = domes[0].GetAttribute("inputs:texture:file").Get()
-    to_world = np.array(emitters[0]["to_world"].matrix, dtype=np.float64) if "to_world" in emitters[0] else np.eye(4)
+    to_world = np.eye(4) if "to_world" not in emitters[0] else np.array(emitters[0]["to_world"].matrix,
+                                                                         dtype=np.float64)
     return {"texture": texture.resolvedPath if isinstance(texture, Sdf.AssetPath) and texture.path else None,
             "radiance": [float(v) for v in light_radiance(domes[0])], "to_world": to_world.tolist()}
 
@@ -193,6 +195,62 @@ def steady(frames: list[dict], key: str) -> float:
     return statistics.median(f[key] for f in frames[1:])
 
 
+def print_times(args, frames: range, loads: list[str], ours: dict, cycles: dict) -> dict:
+    """Print the load and both sides' times; return ``{"per_frame": (ours, Cycles) s, "chunk": ratio}``."""
+    per_frame = {"render": (steady(ours["frame_timings"], "render_s") + steady(ours["frame_timings"], "denoise_s"),
+                            steady(cycles["frames"], "render_s")),
+                 "whole frame": (steady(ours["frame_timings"], "seconds"), steady(cycles["frames"], "seconds"))}
+    print(f"\n{args.shot.name} frames {frames[0]}-{frames[-1]}, {args.camera}, {args.res}, "
+          f"{args.threads} threads; "
+          f"ours: preview preset ({ours['settings'].split(' code=')[0]}); Cycles ({cycles['blender']}): "
+          f"CPU {args.cycles_spp} spp + OIDN, max bounces {args.max_bounces}")
+    for label, load in zip(("before", "after ours", "after Cycles"), loads):
+        print(f"load {label:<13}{load}")
+    heading = f"per frame (median of frames {frames[1]}-{frames[-1]})"
+    print(f"\n{heading:<44}{'ours s':>9}{'Cycles s':>10}{'ratio':>8}")
+    for label, (mine, theirs) in per_frame.items():
+        detail = " (path tracing + denoise)" if label == "render" else ""
+        print(f"{label + detail:<44}{mine:>9.2f}{theirs:>10.2f}{mine / theirs:>8.2f}")
+    print(f"{f'first frame {frames[0]} (start-up included)':<44}{ours['frame_timings'][0]['seconds']:>9.2f}"
+          f"{cycles['frames'][0]['seconds'] + cycles['import_s']:>10.2f}")
+    chunk_ratio = ours["wall_s"] / cycles["wall_s"]
+    print(f"{f'whole command, {len(frames)} frames (from the shell)':<44}{ours['wall_s']:>9.2f}"
+          f"{cycles['wall_s']:>10.2f}{chunk_ratio:>8.2f}", flush=True)
+    return {"per_frame": per_frame["whole frame"], "chunk": chunk_ratio}
+
+
+def print_errors(args, frame: int, errors: dict) -> list[str]:
+    """Print both sides' errors against their references; return the metric names printed."""
+    metrics = ["ssim_error", "mae"] + (["flip"] if args.flip else [])
+    print(f"\nerror of frame {frame} vs its renderer's own {args.reference_spp}-spp reference "
+          f"(undenoised; cache {CACHE.relative_to(ROOT)}), on the display image:")
+    print(f"{'':<10}" + "".join(f"{m:>12}" for m in metrics))
+    for side, values in errors.items():
+        print(f"{side:<10}" + "".join(f"{values[m]:>12.4f}" for m in metrics))
+    print(f"images: {args.out}")
+    return metrics
+
+
+def read_bound(args, errors: dict, metrics: list[str], frame: int, load: str) -> dict:
+    """Return the recorded bound on our error, first recording this run's when ``--record-bound``."""
+    if args.record_bound:
+        BOUND_FILE.write_text(json.dumps({
+            "measured": args.record_bound, "reference_spp": args.reference_spp, "frame": frame,
+            "camera": args.camera, "res": args.res, "errors": {m: errors["ours"][m] for m in metrics},
+            "load": load, "command": " ".join(sys.argv[1:])}, indent=2) + "\n")
+        print(f"recorded our error as the bound in {BOUND_FILE.relative_to(ROOT)}")
+    if not BOUND_FILE.is_file():
+        raise SystemExit(f"{BOUND_FILE}: no recorded bound; measure it at the commit it stands for "
+                         "with --record-bound 'commit <sha> ...'")
+    bound = json.loads(BOUND_FILE.read_text())
+    if bound["reference_spp"] != args.reference_spp:
+        print(f"note: the bound was measured against a {bound['reference_spp']}-spp reference, this run's "
+              f"is {args.reference_spp} spp (a noisier reference raises both errors)")
+    print(f"bound (today's preview error; {bound['measured']}): "
+          + ", ".join(f"{m} {v:.4f}" for m, v in bound["errors"].items()))
+    return bound
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--shot", type=Path, default=ROOT / "stages" / "demo" / "shot.usda")
@@ -226,65 +284,28 @@ def main() -> int:
                              camera_request(stage, args.camera, frames[0]), dome_request(stage, frames[0]), Path())
     loads = [machine_load()]
     with tempfile.TemporaryDirectory(prefix="render-vs-cycles-") as folder:
-        ours_wall, ours = run_ours(args.shot, frames, res, args.camera, args.threads, Path(folder) / "ours")
+        wall_s, ours = run_ours(args.shot, frames, res, args.camera, args.threads, Path(folder) / "ours")
+        ours["wall_s"] = wall_s
         loads.append(machine_load())
-        cycles_wall, cycles = run_cycles({**request, "out_dir": str(Path(folder) / "cycles")})
+        wall_s, cycles = run_cycles({**request, "out_dir": str(Path(folder) / "cycles")})
+        cycles["wall_s"] = wall_s
         loads.append(machine_load())
-        ours_image, _ = read_exr(Path(ours["exr"][0]))
-        cycles_image, _ = read_exr(Path(cycles["frames"][0]["exr"]))
-    references = {"ours": read_exr(our_reference(args.shot, stage, frames[0], frames[0], res, args.camera,
-                                                 args.reference_spp, args.threads))[0],
-                  "cycles": read_exr(cycles_reference(args.shot, stage, frames[0], request, args.reference_spp))[0]}
-    errors = {"ours": compare(ours_image, references["ours"], flip=args.flip),
-              "cycles": compare(cycles_image, references["cycles"], flip=args.flip)}
+        images = {"ours": read_exr(Path(ours["exr"][0]))[0],
+                  "cycles": read_exr(Path(cycles["frames"][0]["exr"]))[0]}
+    times = print_times(args, frames, loads, ours, cycles)
+    references = {"ours": our_reference(args.shot, stage, frames[0], frames[0], res, args.camera,
+                                        args.reference_spp, args.threads),
+                  "cycles": cycles_reference(args.shot, stage, frames[0], request, args.reference_spp)}
+    references = {side: read_exr(path)[0] for side, path in references.items()}
+    errors = {side: compare(images[side], references[side], flip=args.flip) for side in images}
     args.out.mkdir(parents=True, exist_ok=True)
-    for name, image in (("ours", ours_image), ("ours_reference", references["ours"]),
-                        ("cycles", cycles_image), ("cycles_reference", references["cycles"])):
-        write_png(args.out / f"{name}.{frames[0]:04d}.png", display_image(image[..., :3]))
-
-    per_frame = {"render": (steady(ours["frame_timings"], "render_s") + steady(ours["frame_timings"], "denoise_s"),
-                            steady(cycles["frames"], "render_s")),
-                 "whole frame": (steady(ours["frame_timings"], "seconds"), steady(cycles["frames"], "seconds"))}
-    print(f"\n{args.shot.name} frames {frames[0]}-{frames[-1]}, {args.camera}, {res[0]}x{res[1]}, "
-          f"{args.threads} threads; ours: preview preset ({ours['settings'].split(' code=')[0]}); "
-          f"Cycles ({cycles['blender']}): CPU {args.cycles_spp} spp + OIDN, max bounces {args.max_bounces}")
-    for label, load in zip(("before", "after ours", "after Cycles"), loads):
-        print(f"load {label:<13}{load}")
-    print(f"\n{'per frame (median of frames ' + str(frames[1]) + '-' + str(frames[-1]) + ')':<44}"
-          f"{'ours s':>9}{'Cycles s':>10}{'ratio':>8}")
-    for label, (mine, theirs) in per_frame.items():
-        detail = " (path tracing + denoise)" if label == "render" else ""
-        print(f"{label + detail:<44}{mine:>9.2f}{theirs:>10.2f}{mine / theirs:>8.2f}")
-    print(f"{'first frame ' + str(frames[0]) + ' (start-up included)':<44}{ours['frame_timings'][0]['seconds']:>9.2f}"
-          f"{cycles['frames'][0]['seconds'] + cycles['import_s']:>10.2f}")
-    chunk_ratio = ours_wall / cycles_wall
-    print(f"{'whole command, ' + str(len(frames)) + ' frames (from the shell)':<44}{ours_wall:>9.2f}"
-          f"{cycles_wall:>10.2f}{chunk_ratio:>8.2f}")
-    print(f"\nerror of frame {frames[0]} vs its renderer's own {args.reference_spp}-spp reference "
-          f"(undenoised; cache {CACHE.relative_to(ROOT)}), on the display image:")
-    metrics = ["ssim_error", "mae"] + (["flip"] if args.flip else [])
-    print(f"{'':<10}" + "".join(f"{m:>12}" for m in metrics))
-    for side, values in errors.items():
-        print(f"{side:<10}" + "".join(f"{values[m]:>12.4f}" for m in metrics))
-    print(f"images: {args.out}")
-
-    if args.record_bound:
-        BOUND_FILE.write_text(json.dumps({
-            "measured": args.record_bound, "reference_spp": args.reference_spp, "frame": frames[0],
-            "camera": args.camera, "res": list(res), "errors": {m: errors["ours"][m] for m in metrics},
-            "load": loads[1], "command": " ".join(sys.argv)}, indent=2) + "\n")
-        print(f"recorded our error as the bound in {BOUND_FILE.relative_to(ROOT)}")
-    if not BOUND_FILE.is_file():
-        raise SystemExit(f"{BOUND_FILE}: no recorded bound; measure it at the commit it stands for "
-                         "with --record-bound 'commit <sha>'")
-    bound = json.loads(BOUND_FILE.read_text())
-    if bound["reference_spp"] != args.reference_spp:
-        print(f"note: the bound was measured against a {bound['reference_spp']}-spp reference, "
-              f"this run's is {args.reference_spp} spp")
-    print(f"bound (today's preview error, {bound['measured']}): "
-          + ", ".join(f"{m} {v:.4f}" for m, v in bound["errors"].items()))
-    goals = {"per_frame_ratio_le_0.4": per_frame["whole frame"][0] <= RATIO_GOAL * per_frame["whole frame"][1],
-             "chunk_ratio_le_0.4": chunk_ratio <= RATIO_GOAL}
+    for side in images:
+        write_png(args.out / f"{side}.{frames[0]:04d}.png", display_image(images[side][..., :3]))
+        write_png(args.out / f"{side}_reference.{frames[0]:04d}.png", display_image(references[side][..., :3]))
+    metrics = print_errors(args, frames[0], errors)
+    bound = read_bound(args, errors, metrics, frames[0], loads[1])
+    goals = {"per_frame_ratio_le_0.4": times["per_frame"][0] <= RATIO_GOAL * times["per_frame"][1],
+             "chunk_ratio_le_0.4": times["chunk"] <= RATIO_GOAL}
     # Mean absolute error is printed, not gated: it rewards blur (bench/image_error.py).
     for metric in ("ssim_error",) + (("flip",) if args.flip else ()):
         goals[f"{metric}_not_above_today"] = errors["ours"][metric] <= bound["errors"][metric]
