@@ -17,7 +17,6 @@ An action outside the vocabulary is an error naming the closest known ones
 
 from __future__ import annotations
 
-import difflib
 from dataclasses import dataclass, replace
 from typing import Callable
 
@@ -34,6 +33,7 @@ from pipeline.motion.locomotion import foot_target, walk, wrap
 from pipeline.motion.pose import SIDES, X_AXIS, Y_AXIS, Z_AXIS, facing_of, rig_for, yaw_of
 from pipeline.motion.seat import SIT_DOWN_S, seat_motion
 from pipeline.motion.types import Motion, Segment, State, concatenate
+from pipeline.text.actions import closest_actions
 
 #: Beyond this angle to the target (radians) the body turns on its feet before looking or pointing.
 TURN_FIRST_RAD = 1.0
@@ -783,31 +783,6 @@ WALKS = {
 #: Canonical action name -> what its clip shows (the vocabulary the plot parser maps verbs to).
 ACT_ACTIONS = {**{name: action.description for name, action in ACTIONS.items()},
                **{name: description for name, (description, _) in WALKS.items()}}
-
-
-def closest_actions(words: str, count: int = 3) -> list[tuple[str, float]]:
-    """Return the ``count`` canonical actions nearest to ``words``, nearest first, as (name, similarity).
-
-    The similarity (at most 1) is the larger of the sentence-embedding cosine between the
-    words and the action's name or description (all-MiniLM-L6-v2, as the interaction
-    library), and the spelling ratio of the words to the name (a typo: "clapp").
-
-    Parameters
-    ----------
-    words : str
-        An action name or the writer's words ("kneels down and proposes").
-    count : int
-    """
-    from pipeline.text.embed import embed
-
-    names = list(ACT_ACTIONS)
-    cleaned = (words or "").strip().rstrip(".").lower()
-    phrases = [text for name in names for text in (name.replace("_", " "), ACT_ACTIONS[name])]
-    cosine = (embed(phrases) @ embed([cleaned or "nothing"])[0]).reshape(len(names), 2).max(axis=1)
-    key = cleaned.replace(" ", "_").replace("-", "_")
-    spelling = np.array([difflib.SequenceMatcher(None, key, name).ratio() for name in names])
-    score = np.minimum(np.maximum(cosine, spelling), 1.0)
-    return [(names[i], round(float(score[i]), 4)) for i in np.argsort(-score, kind="stable")[:count]]
 
 
 def _aim(task, scene) -> np.ndarray | None:

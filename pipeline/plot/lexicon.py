@@ -1,23 +1,14 @@
 """Words the offline parser knows: verbs of motion, posture and action, names, places.
 
-Action verbs map to the canonical names the motion library plays (CONTRACT, issue 13):
-``ACT_ACTIONS`` for one person (``pipeline/motion/act.py``), ``INTERACTION_ACTIONS`` for
-two (``pipeline/motion/interaction_library.py``). The plot package names them here
-rather than importing motion (DESIGN §8: no module imports a sibling); a test keeps the
-two lists equal to the library's.
+Action verbs map to the canonical names the motion library plays (CONTRACT, issue 13), listed
+with their words in ``pipeline.text.actions`` (``ACT_WORDS`` for one person, ``INTERACTION_WORDS``
+for two), below both the plot and the motion packages (DESIGN §8); a test keeps them equal to the
+libraries'.
 """
 
 from __future__ import annotations
 
-from functools import lru_cache
-
-import numpy as np
-
-from pipeline.plot.labels import SceneLabels, lexicon_label, normalise, require_label, resolve_label
-from pipeline.plot.orders import Order, OrderSet, Repair
-
-MAX_SENTENCES = 200
-MAX_CHARACTERS = 20_000
+from pipeline.text.actions import INTERACTION_WORDS, nearest
 
 MOTION = frozenset(
     "walk go head move stroll wander come approach cross run hurry rush step return march dash stride "
@@ -98,27 +89,6 @@ def _inflections(stem: str) -> dict[str, str]:
 
 
 # -- actions (issue 13) --------------------------------------------------------------
-#: canonical single-person actions -> the words used to find the closest ones
-ACT_ACTIONS = {
-    "look": "look at something", "look_around": "look around", "look_window": "look out of the window",
-    "point": "point at something", "nod": "nod", "shake_head": "shake the head", "shrug": "shrug",
-    "clap": "clap hands", "cheer": "cheer with raised arms", "cross_arms": "cross the arms", "kneel": "kneel down",
-    "crouch": "crouch down", "pick_up": "pick something up", "put_down": "put something down", "jump": "jump",
-    "stretch": "stretch the arms", "phone": "talk on the phone", "drink": "drink from a cup", "read": "read a book",
-    "write": "write on paper", "type": "type on a keyboard", "tiptoe": "tiptoe quietly", "pace": "pace back and forth",
-    "collapse": "collapse onto a seat", "storm_off": "storm off angrily", "wave": "wave a hand",
-    "bow": "bow",
-}
-#: canonical two-person actions -> the words used to find the closest ones
-INTERACTION_ACTIONS = {
-    "hug": "hug each other", "handshake": "shake hands", "talk": "talk to each other", "high_five": "high five",
-    "wave": "wave at someone", "punch": "punch someone", "slap": "slap someone", "push": "push someone away",
-    "dance": "dance together", "bow": "bow to someone", "hold_hands": "hold hands",
-    "pat_shoulder": "pat someone on the shoulder", "photo": "take a photo together",
-    "twirl": "twirl someone around", "kiss": "kiss someone", "kick": "kick someone", "tickle": "tickle someone",
-    "side_hug": "comfort someone with a hug from the side", "hand_over": "hand something over",
-    "help_up": "help someone up",
-}
 #: interactions done alike by both whoever the sentence's subject is
 SYMMETRIC = frozenset("handshake high_five talk dance hold_hands photo".split())
 #: interaction -> (text when one acts on the other, text when both do it alike); no names (Fig. 16)
@@ -185,55 +155,6 @@ HOLD_WORDS = ("the whole time", "the entire time", "all the time", "throughout",
               "the entire scene", "the whole shot", "all scene")
 
 
-@lru_cache(maxsize=None)
-def _description_table(kind: str) -> tuple[list[str], np.ndarray]:
-    """Return (action name per row, (rows, 384) MiniLM embeddings of its descriptions) for ``kind``.
-
-    ``any``: one row per known action (its short words). ``interaction``: each two-person
-    action's short words and both phrasings of ``INTERACTION_TEXTS``, rows in name order.
-    """
-    from pipeline.text.embed import embed
-
-    if kind == "any":
-        names = list(dict.fromkeys([*ACT_ACTIONS, *INTERACTION_ACTIONS]))
-        rows = [(name, ACT_ACTIONS.get(name) or INTERACTION_ACTIONS[name]) for name in names]
-    else:
-        rows = [(name, words) for name, words in INTERACTION_ACTIONS.items()]
-        rows += [(name, text) for name, texts in INTERACTION_TEXTS.items() for text in set(texts)]
-        rows.sort()
-    return [name for name, _ in rows], embed([words for _, words in rows])
-
-
-def _nearest(kind: str, words: str, k: int) -> list[tuple[str, float]]:
-    """Return the ``k`` actions of ``kind`` whose best description is nearest to ``words``, best first
-    (ties in table order), as (canonical name, cosine similarity of all-MiniLM-L6-v2 embeddings)."""
-    from pipeline.text.embed import embed
-
-    names, table = _description_table(kind)
-    best: dict[str, float] = {}
-    for name, score in zip(names, table @ embed([words])[0]):
-        best[name] = max(best.get(name, -np.inf), float(score))
-    return sorted(best.items(), key=lambda item: -item[1])[:k]
-
-
-def closest_actions(words: str, k: int = 3) -> list[tuple[str, float]]:
-    """Return the ``k`` known actions nearest in meaning to the writer's words, best first.
-
-    Parameters
-    ----------
-    words : str
-        An action as written ("proposes to her").
-    k : int
-        How many to return.
-
-    Returns
-    -------
-    list of (str, float)
-        (canonical action name, cosine similarity of all-MiniLM-L6-v2 embeddings).
-    """
-    return _nearest("any", words, k)
-
-
 #: a described interaction (bracket or LLM orders) names a library action from this similarity up.
 #: Descriptions in the paper's style ("one person ... the other.") share most of their words, so
 #: other actions score high too: on 18 such descriptions the right action scored 0.86-1.00, wrong
@@ -245,9 +166,11 @@ def closest_interactions(text: str, k: int = 3) -> list[tuple[str, float]]:
     """Return the ``k`` two-person actions whose descriptions are nearest to ``text``, best first.
 
     Each action scores its best description (its short words and both phrasings of
-    ``INTERACTION_TEXTS``).
+    ``INTERACTION_TEXTS``), as ``pipeline.text.actions.nearest``.
     """
-    return _nearest("interaction", text, k)
+    rows = [*INTERACTION_WORDS.items()]
+    rows += sorted((name, text) for name, texts in INTERACTION_TEXTS.items() for text in set(texts))
+    return nearest(text, rows, k)
 
 
 # every form of every action verb: the small tagger reads some as nouns ("Peter enters,", "they hug")

@@ -74,12 +74,38 @@ def test_shot_params_from_new_and_build(cli, tmp_path):
 
 
 def test_parser_action_names_are_the_libraries():
-    """The plot package names the actions itself (it imports no motion module); they must stay the same."""
+    """The action words live below plot and motion (pipeline.text.actions); their names must be the libraries'."""
     from pipeline.motion.act import ACT_ACTIONS
     from pipeline.motion.interaction_library import LIBRARY
-    from pipeline.plot.lexicon import ACT_ACTIONS as PLOT_ACTS
-    from pipeline.plot.lexicon import INTERACTION_ACTIONS, INTERACTION_NOUNS, INTERACTION_TEXTS, INTERACTION_VERBS
+    from pipeline.plot.lexicon import INTERACTION_NOUNS, INTERACTION_TEXTS, INTERACTION_VERBS
+    from pipeline.text.actions import ACT_WORDS, INTERACTION_WORDS
 
-    assert set(PLOT_ACTS) == set(ACT_ACTIONS)
-    assert set(INTERACTION_ACTIONS) == set(INTERACTION_TEXTS) == {spec.name for spec in LIBRARY}
-    assert set(INTERACTION_VERBS.values()) | set(INTERACTION_NOUNS.values()) <= set(INTERACTION_ACTIONS)
+    assert set(ACT_WORDS) == set(ACT_ACTIONS)
+    assert set(INTERACTION_WORDS) == set(INTERACTION_TEXTS) == {spec.name for spec in LIBRARY}
+    assert set(INTERACTION_VERBS.values()) | set(INTERACTION_NOUNS.values()) <= set(INTERACTION_WORDS)
+
+
+def test_one_closest_action_search():
+    """The parser, the motion module and act's errors rank unknown actions with the same function."""
+    import pipeline.motion.act as act
+    import pipeline.motion.module as motion_module
+    import pipeline.plot.parser as parser
+    from pipeline.text import actions
+
+    assert act.closest_actions is actions.closest_actions
+    assert motion_module.closest_actions is actions.closest_actions
+    assert parser.closest_actions is actions.closest_actions
+
+
+def test_closest_actions_rank_meaning_and_spelling():
+    from pipeline.text.actions import ACT_WORDS, closest_actions, nearest
+
+    assert closest_actions("shakes his head")[0][0] == "shake_head"
+    assert closest_actions("talks on the phone")[0][0] == "phone"
+    assert closest_actions("clapp")[0][0] == "clap"  # a typo: the spelling ratio
+    ranked = closest_actions("juggles three oranges", 5)
+    assert len(ranked) == 5 and {name for name, _ in ranked} <= set(ACT_WORDS)
+    assert [score for _, score in ranked] == sorted((score for _, score in ranked), reverse=True)
+    # a name with several phrases scores its best one, once
+    rows = [("hug", "hug each other"), ("hug", "embrace"), ("kick", "kick someone")]
+    assert [name for name, _ in nearest("they embrace", rows, 3)] == ["hug", "kick"]

@@ -5,8 +5,8 @@ import time
 from pathlib import Path
 
 from conftest import DATA
-from pipeline.plot.lexicon import closest_actions
 from pipeline.plot.parser import parse_plot
+from pipeline.text.actions import closest_actions
 
 _spec = importlib.util.spec_from_file_location("bench_orders", Path(__file__).parents[2] / "bench" / "orders.py")
 bench = importlib.util.module_from_spec(_spec)
