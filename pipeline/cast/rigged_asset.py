@@ -141,18 +141,18 @@ def read_rigged_asset(path: Path) -> RiggedAsset:
 def read_fbx_asset(path: Path) -> RiggedAsset:
     """Return the character in an FBX file: Blender's importer reads it, its glTF exporter writes
     a GLB that :func:`pipeline.cast.gltf_reader.read_gltf_asset` reads."""
+    from pipeline.cast.blender_convert import convert
     from pipeline.cast.gltf_reader import read_gltf_asset
-    from pipeline.exchange.blender import run_job
     from pipeline.exchange.rig import ExportError
 
     with tempfile.TemporaryDirectory(prefix="crafter-fbx-") as folder:
         glb = Path(folder) / (Path(path).stem + ".glb")
         try:
-            run_job({"job": "fbx_to_glb", "fbx": str(Path(path).resolve()), "glb": str(glb)})
+            convert("fbx_to_glb", Path(path).resolve(), glb)
         except ExportError as error:
             raise CastError(f"an FBX character needs Blender's importer: {error}", str(path)) from None
-        except RuntimeError as error:
-            raise CastError(f"Blender could not import the FBX ({str(error).splitlines()[-1]})", str(path)) from None
+        except (RuntimeError, OSError) as error:
+            raise CastError(f"Blender could not import the FBX ({error})", str(path)) from None
         asset = read_gltf_asset(glb)
     return dataclasses.replace(asset, path=str(path))
 

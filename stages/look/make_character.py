@@ -1,11 +1,13 @@
-"""Write ``stages/look/own_character.glb``: a brought character whose rig is not ours.
+"""Write ``stages/look/own_character.glb`` (and ``.fbx``): a brought character whose rig is not ours.
 
 Made here, from anny's bundled ``game_engine`` rig (53 joints named the game-engine way:
 ``Root``, ``pelvis``, ``spine_01``, ``thigh_l``, ``calf_l``, ``ball_l``, ``index_01_l``, ...; its
 own skin weights), on a body of other proportions than the default cast's, posed in a
 T-pose (arms straight out, our rest pose is an A-pose), written Y-up in centimetres under a
 0.01-scaled ``Armature`` node, as a glTF exporter of an FBX rig writes it. Four materials:
-skin, shirt, trousers, shoes, and a hair colour on the scalp.
+skin, shirt, trousers, shoes, and a hair colour on the scalp. The FBX beside it is the
+same character through Blender's glTF importer and FBX exporter (Blender stamps the FBX with its
+creation time, so only the GLB is byte-for-byte deterministic).
 
     python stages/look/make_character.py [out.glb]
 
@@ -185,5 +187,8 @@ def write_glb(path: Path) -> Path:
 
 
 if __name__ == "__main__":
+    from pipeline.cast.blender_convert import convert
+
     target = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(__file__).with_name("own_character.glb")
     print(write_glb(target))
+    print(convert("glb_to_fbx", target.resolve(), target.resolve().with_suffix(".fbx")))

@@ -57,6 +57,22 @@ def test_the_asset_reads_in_metres_z_up(asset):
     assert [m.name for m in asset.materials] == ["Skin", "Shirt", "Trousers", "Shoes", "Hair"]
 
 
+def test_fbx_reads_through_blender(asset, jack):
+    from pipeline.exchange.blender import blender_python
+    from pipeline.exchange.rig import ExportError
+
+    try:
+        blender_python()
+    except ExportError:
+        pytest.skip("Blender (bpy) is not installed: `make setup`")
+    fbx = read_rigged_asset(ASSET.with_suffix(".fbx"))
+    assert fbx.joint_names[:2] == ("Root", "pelvis") and [m.name for m in fbx.materials] == \
+        [m.name for m in asset.materials]
+    from_fbx, from_glb = (fit_own_body(a, jack.body, 0.0, 1) for a in (fbx, asset))
+    np.testing.assert_allclose(from_fbx.bind_transforms, from_glb.bind_transforms, atol=1e-4)
+    assert abs(from_fbx.height_m - from_glb.height_m) < 1e-4
+
+
 def test_conventions_name_common_rigs():
     for name, ours in (("mixamorig:LeftUpLeg", "LeftUpLeg"), ("thigh_l", "LeftUpLeg"), ("calf_r", "RightLeg"),
                        ("ball_l", "LeftToeBase"), ("DEF-upper_arm.L", "LeftArm"), ("DEF-f_index.01.R", "RightHandIndex1"),
