@@ -11,8 +11,7 @@ creation time, so only the GLB is byte-for-byte deterministic).
 
     python stages/look/make_character.py [out.glb]
 
-The first run builds anny's data cache for that rig (a few minutes); the file is
-deterministic.
+The first run builds anny's data cache for that rig (a few minutes).
 """
 from __future__ import annotations
 
