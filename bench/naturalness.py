@@ -126,18 +126,55 @@ def our_gait(reference):
                 figures["frames"] = (a, b)
                 runs.append(figures)
             walking = np.concatenate([np.arange(a, b) for a, b in walking_runs(pelvis, motion.fps)])
-            flexion = knee_flexion(hips[walking], knees[walking], ankles[walking])
-            strided = [r for r in runs if r["strides"]]
-            pooled = {"knee_p2_deg": float(np.percentile(flexion, 2)),
-                      "knee_p98_deg": float(np.percentile(flexion, 98)),
-                      "pelvis_range_cm": float(np.median([r["pelvis_range_cm"] for r in strided])) if strided else None,
-                      "knee_rms_deg": float(np.mean([r["knee_rms_deg"] for r in strided])) if strided else None}
+            pooled = _pooled(runs, knee_flexion(hips[walking], knees[walking], ankles[walking]).ravel())
             physical = character_metrics(motion, body, grid)
             results[(preset, name)] = {"runs": runs, "pooled": pooled,
                                        "physical": {k: physical[k] for k in ("FS", "FP", "HSP", "sit_success")},
                                        "seat": seat_figures(motion, body, world, [o.kind for o, _ in orders]),
                                        "motion": motion, "body": body}
     return results
+
+
+#: Walks from standing that are mostly starting, turning and stopping, on open floor:
+#: (label, waypoints (k, 2) m from the origin, start facing yaw deg); each at 1.05 and 1.3 m/s.
+RAMP_WALKS = [(f"{length} m, start turn {turn}", np.array([[0.0, -length]]), turn)
+              for length in (1.5, 2.2, 3.0) for turn in (0, 90, 180)] + [
+    ("90 deg corner", np.array([[0.0, -2.0], [1.5, -2.0]]), 0),
+    ("135 deg corner", np.array([[0.0, -2.0], [1.2, -0.8]]), 0),
+    ("U turn", np.array([[0.0, -2.0], [1.0, -2.0], [1.0, 0.0]]), 0)]
+
+
+def ramp_gait(reference):
+    """Return ``{body name: figures}`` pooled over every walking run of :data:`RAMP_WALKS`."""
+    from pipeline.motion.generators import standing_state
+    from pipeline.motion.locomotion import walk
+
+    results = {}
+    for name, body in {"Jack": build_body(0.0, 1), "Amy": build_body(1.0, 2)}.items():
+        runs, flexion = [], []
+        for _, path, turn in RAMP_WALKS:
+            for speed in (1.05, 1.3):
+                start = standing_state(body, np.zeros(2), np.radians(turn))
+                motion = walk(body, start, path, 30.0, np.random.default_rng(0), speed_mps=speed)
+                hips, knees, ankles, pelvis = legs_of(body, motion.world(body))
+                for a, b in walking_runs(pelvis, motion.fps):
+                    runs.append(gait_figures(pelvis[a:b], hips[a:b], knees[a:b], ankles[a:b], motion.fps, reference))
+                    flexion.append(knee_flexion(hips[a:b], knees[a:b], ankles[a:b]).ravel())
+        results[name] = _pooled(runs, np.concatenate(flexion))
+    return results
+
+
+def _pooled(runs, flexion):
+    """Return the issue's figures over several walking runs: percentiles of all their knee
+    flexion (degrees), stride figures weighted by each run's stride count."""
+    strided = [r for r in runs if r["strides"]]
+    weights = [r["strides"] for r in strided]
+    return {"knee_p2_deg": float(np.percentile(flexion, 2)), "knee_p98_deg": float(np.percentile(flexion, 98)),
+            "pelvis_range_cm": float(np.average([r["pelvis_range_cm"] for r in strided], weights=weights))
+            if strided else None,
+            "knee_rms_deg": float(np.average([r["knee_rms_deg"] for r in strided], weights=weights))
+            if strided else None,
+            "strides": int(sum(weights))}
 
 
 def speeds(repeats=3):
@@ -167,7 +204,7 @@ def _row(label, figures):
     return f"{label:<34} {text}  {figures.get('strides', '')}"
 
 
-def report(mocap, ours, rates) -> list[str]:
+def report(mocap, ours, ramps, rates) -> list[str]:
     """Print the table; return the list of missed targets."""
     print(f"{'':<34} {'p2°':>6}  {'p98°':>6}  {'HS°':>6}  {'pelv cm':>6}  {'RMS°':>6}  {'m/s':>6}  "
           f"{'stride':>6}  {'period':>6}  strides")
@@ -188,6 +225,9 @@ def report(mocap, ours, rates) -> list[str]:
                 failed.append(f"{preset} {name}: {key} = {physical[key]:.3g} > {limit:g}")
         for row in result["seat"]:
             print(f"{'':<34} {row}")
+    for name, pooled in ramps.items():
+        print(_row(f"starts/stops/turns {name}", pooled))
+        failed += [f"starts/stops/turns {name}: {line}" for line in misses(pooled)]
     print(f"generation: {rates}")
     failed += [f"{key} = {value} < {MIN_FRAMES_PER_S}" for key, value in rates.items() if value < MIN_FRAMES_PER_S]
     return failed
@@ -335,8 +375,9 @@ def main():
     args = parser.parse_args()
     mocap, reference = mocap_reference()
     ours = our_gait(reference)
+    ramps = ramp_gait(reference)
     rates = speeds()
-    failed = report(mocap, ours, rates)
+    failed = report(mocap, ours, ramps, rates)
     if args.sheets:
         knee_sheet(mocap, reference, ours, ROOT / "stages" / "naturalness" / "knee_cycle.png")
         stride_strip(ours, ROOT / "stages" / "naturalness" / "stride_side_view.png")
@@ -345,7 +386,7 @@ def main():
         def plain(figures):
             return {k: (v.round(2).tolist() if isinstance(v, np.ndarray) else v) for k, v in figures.items()}
         args.json.write_text(json.dumps({
-            "mocap": {k: plain(v) for k, v in mocap.items()}, "generation": rates,
+            "mocap": {k: plain(v) for k, v in mocap.items()}, "generation": rates, "ramps": ramps,
             "ours": {f"{p} {n}": {"pooled": r["pooled"], "physical": r["physical"], "seat": r["seat"],
                                   "runs": [plain(run) for run in r["runs"]]} for (p, n), r in ours.items()}}, indent=1))
     if failed:

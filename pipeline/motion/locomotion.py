@@ -1,20 +1,25 @@
 """Reference locomotion (paper: GAMMA): a footstep-planned procedural walk along a grid path,
 shaped by motion capture.
 
-The pelvis follows the path with speed ramps at start and stop; the body turns on the
-spot first when the path leaves at a sharp angle to its facing, and at the end when a
-final facing is asked for (path corners are rounded). Stride length grows with speed and
-leg length as in human walking (``stride_length``), so cadence does too. Each foot lands
-where the pelvis will be early in its stance (``LAND_AHEAD_STEPS``), offset sideways. A
-planted foot's anchor never moves (zero sliding): it rolls over the heel after heel strike
-and over the ball before toe-off (harder where the trailing leg would not reach); swing
-feet follow the mocap cycle's ankle path (rise, progress and pitch over the swing,
-``SWING_*``). The hips height is chosen so that the leading stance knee follows the mocap
+The path is rounded along its length (``rounded_path``) and timed (``timed_path``): speeding
+up from standing, slowing down for sharp bends (``CURVE_ACCELERATION_MPS2``) and to stop. A
+start that leaves at a sharp angle to the facing turns its excess standing (stepping round),
+the rest over the first steps; a final facing is turned into over the last steps and then
+standing. Stride length grows with speed and leg length as in human walking
+(``stride_length``), so cadence does too. Each foot lands where the pelvis will be early in
+its stance (``LAND_AHEAD_STEPS``), offset sideways, but never further ahead than the leg
+reaches, nearer while speeding up (``ACCELERATION_PLACEMENT``), and sooner where the stance
+foot would fall too far behind (``MAX_TRAIL_BEHIND_LEG``): the first step of a start is a full
+one, and the last steps of a stop shorten until the feet stand together. A planted foot's
+anchor never moves (zero sliding): it rolls over the heel after heel strike and over the ball
+before toe-off (harder where the trailing leg would not reach); swing feet follow the mocap
+cycle's ankle path (rise, progress and pitch over the swing, ``SWING_*``). Stance phase runs
+from gait events (own heel strike, the other's, own toe-off), so irregular steps keep the
+curves in step. The hips height is chosen so that the leading stance knee follows the mocap
 stance knee curve (``STANCE_KNEE_DEG``: nearly straight at heel strike, loading flexion,
-extension in mid-stance) within the legs' reach; legs are solved by two-bone IK with
-forward knee poles. The pelvis sways over the stance foot and drops on the swing side,
-arms swing against the legs, the trunk counter-twists and leans into curves, and the head
-looks ahead.
+extension in mid-stance) within the legs' reach; legs are solved by two-bone IK with forward
+knee poles. The pelvis sways over the stance foot and drops on the swing side, arms swing
+against the legs, the trunk counter-twists and leans into curves, and the head looks ahead.
 
 The ``STANCE_*`` and ``SWING_*`` tables are sampled from ``humanoid3d_walk.txt`` (pybullet
 wheel, zlib licence; ``pipeline.motion.mocap``); ``tests/motion/test_gait.py`` checks them
@@ -59,21 +64,38 @@ FULL_SWING_STRIDE_PER_LEG = 1.34
 #: A foot lands where the pelvis will be this many step periods later (mocap: the ankle passes
 #: under the pelvis a quarter stride after heel strike).
 LAND_AHEAD_STEPS = 0.5
-#: ... but never further ahead of the pelvis at heel strike than this many leg lengths (mocap: 0.37).
+#: ... but never further ahead of the pelvis at heel strike than this many leg lengths (mocap: 0.38).
 MAX_REACH_AHEAD_LEG = 0.36
+#: Share of the pendulum offset (acceleration x leg / g) by which a foot lands nearer (speeding up)
+#: or further ahead (slowing down) than in cruising.
+ACCELERATION_PLACEMENT = 0.5
+#: ... and the stance foot never further behind it at the other's heel strike (mocap: 0.33-0.39).
+MAX_TRAIL_BEHIND_LEG = 0.36
 #: Stride phase over which the pelvis hands over from one stance leg to the next.
 HANDOVER_PHASE = 0.12
-#: Corners of the grid path are rounded by a Gaussian of this width (seconds of walking).
-CORNER_SIGMA_S = 0.15
+#: The path is rounded along its length by a Gaussian this wide, metres (no turning on a point).
+CORNER_SIGMA_M = 0.2
+#: Sideways acceleration a walker accepts in a curve, m/s^2: speed through a bend of radius r
+#: is at most sqrt(a r) (people slow down for sharp corners).
+CURVE_ACCELERATION_MPS2 = 1.2
+#: Speeding up from standing and slowing down to stop, m/s^2 (cruising within about two steps).
+START_ACCELERATION_MPS2, STOP_DECELERATION_MPS2 = 1.4, 1.2
+#: The speed profile is smoothed over this many seconds (no jerks at the ramps' ends).
+SPEED_SMOOTHING_S = 0.12
+#: The pelvis faces the rounded path this far ahead, metres.
+HEADING_AHEAD_M = 0.15
+#: Paths shorter than this are not walked (the character only turns), metres.
+MIN_WALK_M = 0.05
+#: The most of a start or final turn done while walking (over ``TURN_WHILE_WALKING_S`` of the
+#: first or last steps); the rest turns standing first / after.
+WALKING_TURN_RAD = np.radians(60)
+TURN_WHILE_WALKING_S = 0.6
 #: The fastest the hips go down or up to stay within the legs' reach, m/s.
 MAX_HIPS_DROP_MPS = 0.2
 #: The most a trailing foot's heel rises to keep the leg within reach, radians.
 MAX_PUSH_OFF_RAD = np.radians(60)
-#: Path direction change beyond which the body first turns on the spot, radians.
-TURN_ON_SPOT_RAD = np.radians(60)
 WALK_HALF_WIDTH_M = 0.085
 TOE_OUT_RAD = 0.08
-RAMP_UP_S, RAMP_DOWN_S = 0.9, 1.1
 BLEND_IN_FRAMES = 10
 
 
@@ -104,67 +126,116 @@ def _point_at(path, cumulative, s):
 
 
 def _turn_duration(angle):
-    return 0.45 + 1.1 * abs(float(angle)) / np.pi
+    """Return the seconds a standing turn of ``angle`` radians takes (a step or two)."""
+    return 0.15 + 0.9 * abs(float(angle)) / np.pi
+
+
+def _standing_turn(xy, yaw_from, turn, fps):
+    frames = int(np.ceil(_turn_duration(turn) * fps))
+    u = smoothstep(np.arange(1, frames + 1) / frames)
+    return np.repeat(np.asarray(xy, dtype=np.float64)[None], frames, axis=0), yaw_from + turn * u
+
+
+def rounded_path(path, step_m: float = 0.02):
+    """Return the path resampled every ``step_m`` and rounded at its corners, (n, 2) metres.
+
+    A Gaussian of ``CORNER_SIGMA_M`` along the path; the two ends stay where they are.
+    """
+    cumulative = _arc_length(path)
+    s = np.linspace(0.0, cumulative[-1], max(2, int(np.ceil(cumulative[-1] / step_m)) + 1))
+    xy = _point_at(path, cumulative, s)
+    rounded = gaussian_filter1d(xy, CORNER_SIGMA_M / (s[1] - s[0]), axis=0, mode="nearest")
+    ends = smoothstep(np.minimum(s, s[-1] - s) / (2 * CORNER_SIGMA_M))[:, None]
+    return xy + ends * (rounded - xy)
+
+
+def speed_along(xy, cruise_mps):
+    """Return the fastest speed (n,) m/s at each point of a rounded path (n, 2): no faster than
+    ``cruise_mps``, slow enough in curves (``CURVE_ACCELERATION_MPS2``), and able to stop at the end."""
+    step = np.linalg.norm(np.diff(xy, axis=0), axis=1)
+    s = np.concatenate([[0.0], np.cumsum(step)])
+    heading = np.unwrap(np.arctan2(*np.diff(xy, axis=0).T[::-1]))
+    heading = np.concatenate([heading[:1], heading])
+    curvature = np.abs(np.gradient(heading, s, edge_order=1)) if len(s) > 2 else np.zeros(len(s))
+    curvature = gaussian_filter1d(curvature, 0.1 / max(step.mean(), 1e-6), mode="nearest")
+    limit = np.minimum(cruise_mps, np.sqrt(CURVE_ACCELERATION_MPS2 / np.maximum(curvature, 1e-6)))
+    braking = np.array(limit)
+    braking[-1] = 0.0
+    for i in range(len(s) - 2, -1, -1):
+        braking[i] = min(braking[i], np.sqrt(braking[i + 1] ** 2 + 2 * STOP_DECELERATION_MPS2 * step[i]))
+    return s, braking
+
+
+def timed_path(xy, cruise_mps, fps):
+    """Return arc length per frame (T,) along a rounded path (n, 2): speeding up from standing at
+    ``START_ACCELERATION_MPS2``, never faster than :func:`speed_along` allows, smoothed over
+    ``SPEED_SMOOTHING_S`` (no jerk)."""
+    s_grid, allowed = speed_along(xy, cruise_mps)
+    length, dt = s_grid[-1], 1.0 / fps
+    speeds, s, v = [], 0.0, 0.0
+    while s < length - 1e-4 and len(speeds) < 600 * fps:
+        v = min(v + START_ACCELERATION_MPS2 * dt, float(np.interp(s + v * dt, s_grid, allowed)))
+        v = max(v, 0.02)
+        s = min(length, s + v * dt)
+        speeds.append(v)
+    pad = int(np.ceil(3 * SPEED_SMOOTHING_S * fps))
+    smooth = gaussian_filter1d(np.concatenate([np.zeros(pad), speeds, np.zeros(pad)]), SPEED_SMOOTHING_S * fps,
+                               mode="constant")
+    smooth = np.trim_zeros(np.where(smooth > 1e-3, smooth, 0.0))
+    arc = np.cumsum(smooth)
+    return arc / arc[-1] * length
 
 
 def _pelvis_plan(start_xy, start_yaw, path, fps, speed, final_yaw, longest_step_s):
     """Return per-frame pelvis xy (T,2), yaw (T,), speed fraction (T,), and the frame it stops.
 
-    ``longest_step_s`` sizes the still tail in which the last steps settle.
+    A start that leaves at more than ``WALKING_TURN_RAD`` to the facing turns the rest first,
+    standing (stepping round); the last ``WALKING_TURN_RAD`` of it, and as much of a final
+    turn, happen while walking (the first and last steps turn). ``longest_step_s`` sizes the
+    still tail in which the last steps settle.
     """
-    dt = 1.0 / fps
-    cumulative = _arc_length(path)
-    length = cumulative[-1]
     xy_parts, yaw_parts, speed_parts = [], [], []
     yaw_now = start_yaw
-    if length > 0.05:
-        ahead = _point_at(path, cumulative, np.array([min(0.4, length)]))[0]
-        path_yaw = yaw_of(ahead - start_xy)
-        turn = wrap(path_yaw - yaw_now)
-        if abs(turn) > TURN_ON_SPOT_RAD:
-            frames = int(np.ceil(_turn_duration(turn) * fps))
-            u = smoothstep(np.arange(1, frames + 1) / frames)
-            xy_parts.append(np.repeat(start_xy[None], frames, axis=0))
-            yaw_parts.append(yaw_now + turn * u)
-            speed_parts.append(np.zeros(frames))
-            yaw_now = yaw_now + turn
-        if length < speed * (RAMP_UP_S + RAMP_DOWN_S) / 2:
-            speed = 2 * length / (RAMP_UP_S + RAMP_DOWN_S)
-        duration = length / speed + (RAMP_UP_S + RAMP_DOWN_S) / 2
-        frames = int(np.ceil(duration * fps))
-        t = np.arange(1, frames + 1) * dt
-        profile = smoothstep(t / RAMP_UP_S) * smoothstep((duration - t) / RAMP_DOWN_S)
-        s = np.cumsum(profile)
-        s = s / s[-1] * length
-        # Round the path's corners a little (a person does not turn on a point mid-stride);
-        # the ends stay where they are.
-        xy = _point_at(path, cumulative, s)
-        rounded = gaussian_filter1d(xy, CORNER_SIGMA_S * fps, axis=0, mode="nearest")
-        ends = smoothstep(np.minimum(t, duration - t) / (3 * CORNER_SIGMA_S))[:, None]
-        xy = xy + ends * (rounded - xy)
-        look = _point_at(path, cumulative, s + 0.35) - xy
-        heading = yaw_of(look)
-        # Near the end the look-ahead collapses: hold the last well-defined heading.
-        defined = np.linalg.norm(look, axis=1) > 0.05
-        if defined.any():
-            last = np.flatnonzero(defined)[-1]
-            heading[last + 1:] = heading[last]
-        else:
-            heading[:] = yaw_now
+    cumulative = _arc_length(path)
+    if cumulative[-1] > MIN_WALK_M:
+        rounded = rounded_path(path)
+        arc = timed_path(rounded, speed, fps)
+        cumulative = _arc_length(rounded)
+        xy = _point_at(rounded, cumulative, arc)
+        velocity = np.gradient(xy, axis=0) * fps
+        heading = yaw_of(_point_at(rounded, cumulative, arc + HEADING_AHEAD_M) - xy)
+        moving = np.linalg.norm(_point_at(rounded, cumulative, arc + HEADING_AHEAD_M) - xy, axis=1) > 0.02
+        last = np.flatnonzero(moving)[-1] if moving.any() else 0
+        heading[last + 1:] = heading[last]
+        turn = wrap(heading[0] - yaw_now)
+        if abs(turn) > WALKING_TURN_RAD:
+            standing = turn - np.sign(turn) * WALKING_TURN_RAD
+            part_xy, part_yaw = _standing_turn(start_xy, yaw_now, standing, fps)
+            xy_parts.append(part_xy)
+            yaw_parts.append(part_yaw)
+            speed_parts.append(np.zeros(len(part_xy)))
+            yaw_now = part_yaw[-1]
         heading = yaw_now + np.unwrap(np.concatenate([[0.0], wrap(heading - yaw_now)]))[1:]
+        # The rest of the start turn over the first steps.
+        t = np.arange(1, len(xy) + 1) / fps
+        heading = heading + (yaw_now - heading[0]) * (1 - smoothstep(t / TURN_WHILE_WALKING_S))
+        if final_yaw is not None:
+            # The final turn begins over the last steps.
+            end_turn = wrap(final_yaw - heading[-1])
+            ahead = np.clip(end_turn, -WALKING_TURN_RAD, WALKING_TURN_RAD)
+            heading = heading + ahead * smoothstep((t - (t[-1] - TURN_WHILE_WALKING_S)) / TURN_WHILE_WALKING_S)
         xy_parts.append(xy)
         yaw_parts.append(heading)
-        speed_parts.append(profile)
+        speed_parts.append(np.linalg.norm(velocity, axis=1) / speed)
         yaw_now = heading[-1]
     if final_yaw is not None:
         turn = wrap(final_yaw - yaw_now)
         if abs(turn) > np.radians(3):
-            frames = int(np.ceil(_turn_duration(turn) * fps))
-            u = smoothstep(np.arange(1, frames + 1) / frames)
             last_xy = xy_parts[-1][-1] if xy_parts else start_xy
-            xy_parts.append(np.repeat(last_xy[None], frames, axis=0))
-            yaw_parts.append(yaw_now + turn * u)
-            speed_parts.append(np.zeros(frames))
+            part_xy, part_yaw = _standing_turn(last_xy, yaw_now, turn, fps)
+            xy_parts.append(part_xy)
+            yaw_parts.append(part_yaw)
+            speed_parts.append(np.zeros(len(part_xy)))
     stop = 1 + sum(len(p) for p in xy_parts)
     tail = int(np.ceil((2.4 * longest_step_s + 0.4) * fps))
     last_xy = xy_parts[-1][-1] if xy_parts else start_xy
@@ -172,8 +243,7 @@ def _pelvis_plan(start_xy, start_yaw, path, fps, speed, final_yaw, longest_step_
     xy = np.vstack([start_xy[None]] + xy_parts + [np.repeat(last_xy[None], tail, axis=0)])
     yaw = np.concatenate([[start_yaw]] + yaw_parts + [np.full(tail, last_yaw)])
     speed_fraction = np.concatenate([[0.0]] + speed_parts + [np.zeros(tail)])
-    sigma = 0.12 * fps
-    yaw = gaussian_filter1d(yaw, sigma, mode="nearest")
+    yaw = gaussian_filter1d(yaw, 0.08 * fps, mode="nearest")
     return xy, yaw, speed_fraction, stop
 
 
@@ -223,6 +293,26 @@ def _stance_pitch(phase):
     return np.radians(np.interp(phase, STANCE_PHASE, STANCE_PITCH_DEG))
 
 
+def _stance_phase(t, land, other_lands, next_lift, stride):
+    """Return the stride phase (k,) of a foot planted at frame ``land`` at frames ``t`` (k,).
+
+    Gait events set it, so that irregular steps (speeding up, slowing down, turning) keep the
+    stance curves in step with the legs: 0 at the foot's heel strike, 0.5 at the other foot's
+    next heel strike (``other_lands``, frames), 0.6 at its own toe-off ``next_lift``
+    (None: it stays planted); beyond them at the last rate, or one ``stride`` (frames) a stride.
+    """
+    later = other_lands[other_lands > land + 1]
+    times, phases = [land], [0.0]
+    if len(later) and (next_lift is None or later[0] < next_lift):
+        times.append(float(later[0]))
+        phases.append(0.5)
+    if next_lift is not None and next_lift > times[-1]:
+        times.append(float(next_lift))
+        phases.append(0.6)
+    rate = phases[-1] / (times[-1] - land) if len(times) > 1 else 1.0 / stride
+    return np.where(t <= times[-1], np.interp(t, times, phases), phases[-1] + (t - times[-1]) * rate)
+
+
 def plan_feet(rig, start_feet, xy, yaw, speed_fraction, stop, fps, speed_mps):
     """Return per-frame foot anchors, pitch, lift and stance phase for both feet, and the clip length.
 
@@ -252,6 +342,8 @@ def plan_feet(rig, start_feet, xy, yaw, speed_fraction, stop, fps, speed_mps):
         fraction = max(float(speed_fraction[int(min(total - 1, max(0, frame)))]), MIN_CADENCE_SPEED_FRACTION)
         return float(step_period(fraction * speed_mps, leg)) * fps
 
+    speed = np.linalg.norm(np.gradient(xy, axis=0), axis=1)
+    acceleration = np.gradient(speed) * fps * fps
     plants = {side: [(np.asarray(start_feet[k], dtype=np.float64), -np.inf, None, None)]
               for k, side in enumerate(SIDES)}
     finals = {side: foot_target(side, xy[-1], yaw[-1], 0.0) for side in SIDES}
@@ -259,16 +351,32 @@ def plan_feet(rig, start_feet, xy, yaw, speed_fraction, stop, fps, speed_mps):
     def target(side, land, period):
         at = int(min(total - 1, round(land + LAND_AHEAD_STEPS * period)))
         anchor = foot_target(side, xy[at], yaw[at], speed_fraction[at])
-        # Never further ahead of the pelvis at heel strike than the leg reaches comfortably.
+        # Never further ahead of the pelvis at heel strike than the leg reaches comfortably, nor
+        # than LAND_AHEAD_STEPS of a step at the pelvis's speed then (speeding up, the pelvis's
+        # later position would ask for an overreach).
         now = int(min(total - 1, round(land)))
         forward = facing_of(yaw[now])
         ahead = float((anchor[:2] - xy[now]) @ forward)
-        if ahead > MAX_REACH_AHEAD_LEG * leg:
-            anchor[:2] -= (ahead - MAX_REACH_AHEAD_LEG * leg) * forward
+        carried = LAND_AHEAD_STEPS * 0.5 * float(stride_length(speed[now] * fps, leg))
+        # A body speeding up lands its foot less far ahead (an inverted pendulum accelerates
+        # with the centre of mass ahead of the foot), one slowing down further.
+        carried -= ACCELERATION_PLACEMENT * float(acceleration[now]) * leg / GRAVITY
+        reach = min(MAX_REACH_AHEAD_LEG * leg, max(carried, 0.0))
+        if ahead > reach:
+            anchor[:2] -= (ahead - reach) * forward
         return anchor
 
-    period = period_at(0)
-    land = SWING_FRACTION * period + 0.1 * fps
+    # The first foot lands when the pelvis has left the trailing foot as far behind as in
+    # cruising (half a step): a full first step, not an overreach of the second; it lifts
+    # earlier where the body turns enough to need a step.
+    swing = SWING_FRACTION * period_at(0)
+    travelled = np.flatnonzero(np.linalg.norm(xy - xy[0], axis=1) >= 0.25 * stride_length(speed_mps, leg))
+    turned = np.flatnonzero(np.abs(wrap(yaw - yaw[0])) > np.radians(15))
+    candidates = [float(travelled[0]) - swing] if len(travelled) else []
+    candidates += [float(turned[0])] if len(turned) else []
+    first_lift = max(0.1 * fps, min(candidates, default=0.0))
+    period = period_at(first_lift)
+    land = first_lift + SWING_FRACTION * period
     gaps = [np.linalg.norm(target(side, land, period)[:2] - plants[side][-1][0][:2]) for side in SIDES]
     order = (0, 1) if gaps[0] >= gaps[1] else (1, 0)
     step, end = 0, 0
@@ -277,6 +385,14 @@ def plan_feet(rig, start_feet, xy, yaw, speed_fraction, stop, fps, speed_mps):
         lift = land - SWING_FRACTION * period
         if land >= total - 1:
             break
+        # Land sooner where the pelvis would otherwise leave the stance foot further behind than
+        # the leg reaches (speeding up, starting after a turn).
+        trailing = plants[SIDES[order[(step + 1) % 2]]][-1][0]
+        frames_left = np.arange(int(np.ceil(lift + 0.5 * SWING_FRACTION * period)), int(land) + 1)
+        behind = np.sum((xy[frames_left] - trailing[:2]) * facing_of(yaw[frames_left]), axis=1)
+        over = np.flatnonzero(behind > MAX_TRAIL_BEHIND_LEG * leg)
+        if len(over):
+            land = float(frames_left[over[0]])
         anchor = target(side, land, period)
         if _moved(anchor, plants[side][-1][0]):
             plants[side].append((anchor, land, lift, 2 * period))
@@ -300,11 +416,14 @@ def plan_feet(rig, start_feet, xy, yaw, speed_fraction, stop, fps, speed_mps):
         final = np.zeros(frames, dtype=bool)
         chain = plants[side]
         anchor[:] = chain[0][0]
-        for (previous, _, _, _), (current, land, lift, stride) in zip(chain[:-1], chain[1:]):
-            # Short steps (starting, stopping, turning) play the mocap swing smaller.
-            # (square root: a slower walk still lifts the foot nearly as high).
-            scale = min(1.0, np.linalg.norm(current[:2] - previous[:2]) / (FULL_SWING_STRIDE_PER_LEG * leg)) ** 0.5
-            scale = max(scale, 0.25)
+        other_lands = np.array([plant[1] for plant in plants[SIDES[1 - SIDES.index(side)]][1:]])
+        next_lifts = [plant[2] for plant in chain[2:]] + [None]
+        # Short steps (starting, stopping, turning) play the mocap swing smaller (square root: a
+        # slower walk still lifts the foot nearly as high); a foot's heel-off is its next step's.
+        scales = [max(0.25, min(1.0, np.linalg.norm(b[0][:2] - a[0][:2]) / (FULL_SWING_STRIDE_PER_LEG * leg)) ** 0.5)
+                  for a, b in zip(chain[:-1], chain[1:])] + [None]
+        for (previous, _, _, _), (current, land, lift, stride), next_lift, scale, next_scale in zip(
+                chain[:-1], chain[1:], next_lifts, scales[:-1], scales[1:]):
             swing = (t >= lift) & (t < land)
             u = (t[swing] - lift) / (land - lift)
             progress = np.interp(u, SWING_PHASE, SWING_PROGRESS)
@@ -316,13 +435,20 @@ def plan_feet(rig, start_feet, xy, yaw, speed_fraction, stop, fps, speed_mps):
             phase[swing] = np.inf
             after = t >= land
             anchor[after] = current
-            phase[after] = (t[after] - land) / stride
+            phase[after] = _stance_phase(t[after], land, other_lands, next_lift, stride)
+            pitch[after] = 0.0
             rocker = after & (phase < 0.2)
             pitch[rocker] = scale * np.maximum(_stance_pitch(phase[rocker]) - _stance_pitch(0.2), 0.0)
-            # Heel-off over the last 0.3 of the stride's stance, up to toe-off at the lift.
-            before = (t >= lift - 0.3 * stride) & (t < lift)
-            heel = 0.6 - (lift - t[before]) / stride
-            pitch[before] = np.minimum(pitch[before], scale * np.minimum(_stance_pitch(heel) - _stance_pitch(0.3), 0.0))
+            # Heel-off from stride phase 0.3 up to toe-off at the next lift; the standing foot
+            # a walk starts from over the last 0.3 of a stride before its first lift.
+            if next_lift is not None:
+                heel = after & (phase >= 0.3) & (t < next_lift)
+                pitch[heel] = next_scale * (_stance_pitch(phase[heel]) - _stance_pitch(0.3))
+            if previous is chain[0][0]:
+                before = (t >= lift - 0.3 * stride) & (t < lift)
+                heel = 0.6 - (lift - t[before]) / stride
+                pitch[before] = np.minimum(pitch[before],
+                                           scale * np.minimum(_stance_pitch(heel) - _stance_pitch(0.3), 0.0))
         lift_height = np.zeros(frames)
         swinging = ~stance
         if swinging.any():

@@ -97,6 +97,48 @@ def test_straight_walk_meets_the_issue_targets_against_mocap(body, female, mocap
         assert foot_penetration(markers, foot_thresholds(walker)) <= 0.005
 
 
+@pytest.mark.parametrize("path, turn", [([[0.0, -2.2]], 90), ([[0.0, -2.2]], 180), ([[0.0, -3.0]], 0),
+                                        ([[0.0, -2.0], [1.0, -2.0], [1.0, 0.0]], 0)])
+def test_starts_stops_and_turns_meet_the_issue_targets(body, female, mocap, path, turn):
+    """Short walks from standing that are mostly speeding up, turning and slowing down: every
+    walking run's strides meet the issue's targets (the first step is a full one, no overreach
+    dropping the pelvis)."""
+    from pipeline.motion.generators import standing_state
+    from pipeline.motion.locomotion import walk
+
+    reference = gait_figures(*_figures_args(mocap["humanoid3d_walk.txt"]))["knee_cycle"]
+    strides = 0
+    for walker in (body, female):
+        for speed in (1.05, 1.3):
+            start = standing_state(walker, np.zeros(2), np.radians(turn))
+            motion = walk(walker, start, np.array(path), 30.0, np.random.default_rng(0), speed_mps=speed)
+            pelvis, hips, knees, ankles = _legs(walker, motion)
+            for a, b in walking_runs(pelvis, motion.fps):
+                figures = gait_figures(pelvis[a:b], hips[a:b], knees[a:b], ankles[a:b], motion.fps, reference)
+                assert misses(figures) == [], figures
+                strides += figures["strides"]
+    assert strides >= 2
+
+
+def test_walkers_slow_down_for_sharp_corners(body):
+    """Round a U turn's two right angles slower than along its straight legs (no full-speed
+    whip round a point); the corners are rounded, the ends reached."""
+    from pipeline.metrics.gait import pelvis_speed
+    from pipeline.motion.generators import standing_state
+    from pipeline.motion.locomotion import walk
+
+    path = np.array([[0.0, -3.0], [1.2, -3.0], [1.2, 0.0]])
+    motion = walk(body, standing_state(body, np.zeros(2), 0.0), path, 30.0, np.random.default_rng(0), speed_mps=1.3)
+    pelvis = _legs(body, motion)[0]
+    speed = pelvis_speed(pelvis, motion.fps)
+    near = lambda corner: np.linalg.norm(pelvis[:, :2] - corner, axis=1) < 0.35  # noqa: E731
+    straight = np.linalg.norm(pelvis[:, :2] - [0.0, -1.5], axis=1) < 0.2
+    for corner in path[:2]:
+        assert speed[near(corner)].min() < 0.75 * speed[straight].max()
+    assert speed[straight].max() > 1.15
+    assert np.linalg.norm(pelvis[-1, :2] - path[-1]) < 0.05
+
+
 def test_cadence_and_stride_grow_with_speed(body):
     """Stride length and cadence both rise with speed (not a fixed step period)."""
     periods, strides = [], []
