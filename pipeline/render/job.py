@@ -29,6 +29,7 @@ from pipeline.render.translate import Deform, StageScene
 from pipeline.render.variant import set_render_threads
 from pipeline.render.video import write_mp4
 from pipeline.usdio.atomic import dependencies_sha256
+from pipeline.usdio.deform import SkinnedStage
 from pipeline.usdio.open import open_stage
 
 RENDERS_ENV = "CRAFTER_RENDERS"
@@ -193,7 +194,8 @@ def render_shot(shot_path: Path, frames: range | None = None, res: tuple[int, in
     progress : callable, optional
         Called with a FrameEvent after every frame (rendered or skipped).
     deform : callable, optional
-        ``deform(prim_path, time) -> (n, 3)`` world points of a deforming mesh, or None.
+        ``deform(prim_path, time) -> (n, 3)`` world points of a deforming mesh, or None; default
+        ``pipeline.usdio.deform.SkinnedStage`` (UsdSkel's skinning, one product per skeleton).
     movie : bool
         Also write the MP4 and contact sheet of these frames (a farm chunk passes False).
     view : str
@@ -243,7 +245,8 @@ def render_shot(shot_path: Path, frames: range | None = None, res: tuple[int, in
             if scene is None:
                 set_render_threads(threads)
                 phase = clock.perf_counter()
-                scene = StageScene(stage, frame, res, camera=camera, aovs=denoise, deform=deform)
+                scene = StageScene(stage, frame, res, camera=camera, aovs=denoise,
+                                   deform=deform if deform is not None else SkinnedStage(stage))
                 timings["translate_s"] += clock.perf_counter() - phase
             image = render_frame(scene, frame, spp, denoise, view)
             for key, seconds in image.timings.items():

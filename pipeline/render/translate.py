@@ -20,6 +20,7 @@ from typing import Callable
 import numpy as np
 from pxr import Usd, UsdGeom, UsdShade, UsdSkel
 
+from pipeline.body.normals import TopologyNormals
 from pipeline.body.normals import vertex_normals as smooth_normals
 from pipeline.errors import RenderError
 from pipeline.render.lights import light_emitters, world_matrix
@@ -57,7 +58,7 @@ class DeformingMesh:
     path: str
     pieces: list[MeshPiece]
     smooth: bool
-    triangles: np.ndarray = field(repr=False)  # (t, 3) int64 USD point indices, for normals
+    normals: TopologyNormals = field(repr=False)  # smooth normals of its USD points' triangles
 
 
 def fan_triangulate(face_vertex_counts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -297,7 +298,7 @@ class StageScene:
                 self._static_keys.append(key)
         if deforming:
             self.deforming.append(DeformingMesh(path, pieces, smooth or normals is not None,
-                                                all_point_triangles))
+                                                TopologyNormals(all_point_triangles, len(points))))
         return entries
 
     def _mitsuba_mesh(self, name, positions, faces, normals, uv, bsdf, emission):
@@ -370,7 +371,7 @@ class StageScene:
         for deforming in self.deforming:
             points = self._world_points(UsdGeom.Mesh(self.stage.GetPrimAtPath(deforming.path)),
                                         usd_time, cache)
-            normals = smooth_normals(points, deforming.triangles) if deforming.smooth else None
+            normals = deforming.normals(points) if deforming.smooth else None
             for piece in deforming.pieces:
                 _assign(self.params, f"{piece.key}.vertex_positions", points[piece.point_of_vertex])
                 if normals is not None:
