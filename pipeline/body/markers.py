@@ -27,6 +27,8 @@ segment. Indices follow upstream's ``SSM2.json`` order; the feet markers are at
 ``FOOT_MARKER_INDICES`` (RHEE, RTOE, RRSTBEEF, LHEE, LTOE, LRSTBEEF).
 """
 
+import re
+
 import numpy as np
 
 from pipeline.errors import CastError
@@ -188,8 +190,13 @@ def marker_vertex_ids(vertices, skin_indices, skin_weights, joint_positions, joi
     ids = []
     for name in MARKER_NAMES:
         kind, landmark_terms, direction, segment = _MARKER_RULES[name]
-        allowed = np.isin(dominant, [index[j] for j in segment])
-        candidates = np.flatnonzero(allowed)
+        candidates = np.flatnonzero(np.isin(dominant, [index[j] for j in segment]))
+        if not len(candidates):
+            # A mitten hand (a brought rig without finger bones): the finger segments are the hand's.
+            segment = tuple({re.sub(r"Hand(Thumb|Index|Middle|Ring|Pinky)\d$", "Hand", j) for j in segment})
+            candidates = np.flatnonzero(np.isin(dominant, [index[j] for j in segment]))
+        if not len(candidates):
+            raise CastError(f"no vertex is weighted to {', '.join(segment)}, where marker {name} goes", "markers")
         if kind == "heel":
             v = vertices[candidates]
             ids.append(candidates[np.argmax(v[:, 1] - v[:, 2])])

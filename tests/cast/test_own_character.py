@@ -157,6 +157,23 @@ def test_renamed_rig_needs_a_map(asset, jack, tmp_path):
     assert parse_joint_map(str(json_map)) == {"Head": "bone_01"}
 
 
+def test_a_rig_without_finger_bones_fits(jack, tmp_path):
+    fingers = ("thumb", "index", "middle", "ring", "pinky")
+
+    def merge_fingers(document):
+        for node in document["nodes"]:
+            if node.get("name", "").startswith(fingers):
+                node["name"] += "_twist"
+
+    body = fit_own_body(read_rigged_asset(_rewrite_glb(ASSET, tmp_path / "mitten.glb", merge_fingers)),
+                        jack.body, 0.0, 1)
+    names = [n.split(":")[-1] for n in body.joint_names]
+    hands = {names.index("LeftHand"), names.index("RightHand")}
+    dominant = body.skin_indices[np.arange(len(body.skin_indices)), np.argmax(body.skin_weights, axis=1)]
+    for marker in ("LTHMB", "RTHMB", "LFIN", "RFIN"):
+        assert dominant[body.marker_vertices[body.marker_names.index(marker)]] in hands, marker
+
+
 def test_bad_files_are_named(tmp_path, jack):
     with pytest.raises(CastError, match="has no skin"):
         read_rigged_asset(_rewrite_glb(ASSET, tmp_path / "noskin.glb", lambda d: d.pop("skins")))
