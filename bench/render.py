@@ -6,7 +6,8 @@
    lower error at >= 3x less time;
 3. the cost of the sitcom look (issue 17): the same frames rendered, interleaved, as the shot
    was before it (the lighting layer muted, the garments, hair and eyes deactivated) and as it
-   is; goal: mi.render + OIDN per frame grows <= 25 %.
+   is; goal: mi.render + OIDN per frame grows <= 25 % (``--own``: a shot with a brought character
+   against the same plot with the default cast, same goal).
 
 Run: ``.venv/bin/python bench/render.py [--res 480x270] [--frames 8] [--reference-spp 512]``
 (the preview preset's size; about ten minutes on 2 cores).
@@ -35,14 +36,15 @@ def relative_error(image: np.ndarray, reference: np.ndarray) -> float:
     return float(np.mean(np.abs(image - reference)) / np.mean(reference))
 
 
-def look_cost(shot: Path, res: tuple[int, int], frames: int) -> tuple[float, float]:
-    """Return the median seconds of mi.render + OIDN per frame (16 spp) before and with the look."""
+def look_cost(shot: Path, res: tuple[int, int], frames: int, own: Path | None = None) -> tuple[float, float]:
+    """Return the median seconds of mi.render + OIDN per frame (16 spp) before and with the look;
+    with ``own``, of ``shot`` as it is and of ``own`` (the same plot with a brought character)."""
     from pipeline.cast.garments import GARMENT_NAMES
 
     scenes = {}
     for look in ("before", "with"):
-        stage = open_stage(shot)
-        if look == "before":
+        stage = open_stage(own if own is not None and look == "with" else shot)
+        if look == "before" and own is None:
             stage.MuteLayer(str(shot.with_name(f"{shot.stem}.layers").resolve() / "lights.usda"))
             for character in stage.GetPrimAtPath("/Shot/Cast").GetChildren():
                 for name in GARMENT_NAMES:
@@ -61,8 +63,8 @@ def look_cost(shot: Path, res: tuple[int, int], frames: int) -> tuple[float, flo
     return float(np.median(seconds["before"])), float(np.median(seconds["with"]))
 
 
-def _print_look(before_s: float, with_s: float, frames: int, res: tuple[int, int]) -> None:
-    print(f"\nsitcom look, {res[0]}x{res[1]}, mi.render + OIDN per frame (median of {frames}, interleaved): "
+def _print_look(before_s: float, with_s: float, frames: int, res: tuple[int, int], what: str = "sitcom look") -> None:
+    print(f"\n{what}, {res[0]}x{res[1]}, mi.render + OIDN per frame (median of {frames}, interleaved): "
           f"before {before_s:.2f} s, with {with_s:.2f} s ({with_s / before_s - 1:+.1%}); "
           f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
 
@@ -74,11 +76,15 @@ def main() -> int:
     parser.add_argument("--reference-spp", type=int, default=512)
     parser.add_argument("--look-only", metavar="SHOT", type=Path,
                         help="only part 3, on this built shot (e.g. stages/demo/shot.usda)")
+    parser.add_argument("--own", metavar="SHOT", type=Path,
+                        help="with --look-only: compare against this built shot of the same plot with a brought "
+                             "character (e.g. stages/look/shot.usda) instead of the shot without its look")
     args = parser.parse_args()
     res = tuple(int(v) for v in args.res.split("x"))
     if args.look_only:
-        before_s, with_s = look_cost(args.look_only, res, args.frames)
-        _print_look(before_s, with_s, args.frames, res)
+        before_s, with_s = look_cost(args.look_only, res, args.frames, args.own)
+        _print_look(before_s, with_s, args.frames, res,
+                    f"brought character ({args.own} vs {args.look_only})" if args.own else "sitcom look")
         return finish({"look_costs_at_most_25_percent": with_s <= 1.25 * before_s})
     with tempfile.TemporaryDirectory() as tmp:
         shot = Path(tmp) / "bench" / "shot.usda"
