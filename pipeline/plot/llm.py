@@ -19,6 +19,7 @@ from pipeline.plot.brackets import format_orders, parse_orders
 from pipeline.plot.labels import SceneLabels
 from pipeline.plot.orders import OrderSet
 from pipeline.plot.validate import validate_and_repair
+from pipeline.text.actions import ACT_WORDS, INTERACTION_WORDS
 
 RULES = """Order rules:
 - Write one line per character: Name: [order | order | ...], orders separated by a vertical bar |.
@@ -26,17 +27,32 @@ RULES = """Order rules:
 - An order is exactly one of: None (walk to a random place); the name of an object from the scene (walk to it);
   sit or lie (on the object walked to just before); stand (get up after sit or lie); or an interaction between
   the two characters written as HHI: followed by a description.
+- These orders say more, written exactly so:
+  START stand at OBJECT, START sit on OBJECT or START lie on OBJECT, first only: where the character is as the
+  scene opens (a character who walks in from the door starts with START stand at door);
+  STAY (idle where they are), STAY hold (idle until the scene ends: "the whole time");
+  LEAVE through door (walk out of the room);
+  ACT NAME or ACT NAME at OBJECT, a one-person action, NAME one of: {acts};
+  for an action not in that list write ACT ?: followed by the plot's words (never another action in its place);
+  HHI NAME ROLE with PARTNER: description, an interaction, NAME one of: {interactions} (? if none fits),
+  ROLE actor (the one who does it), receiver (the one it is done to) or mutual (both alike).
+- An order that must wait for another character's order ends with (after Name N), N counting that character's
+  orders from 0; one that happens at the same time as another ends with (with Name N).
 - Nothing else is allowed: no 'walk to', 'look at', 'turn on', 'pick up', 'smile', 'drink'.
 - Both characters have the same HHI orders, in the same order, with exactly the same text.
 - HHI descriptions use no names (say 'one person', 'the other', 'the two people'), mention no objects, and
   involve no sitting or lying: only two bodies moving together, e.g.
-  'the two people hug each other.' or 'one person pushes the other away.'"""
+  'the two people hug each other.' or 'one person pushes the other away.'""".format(
+    acts=", ".join(ACT_WORDS), interactions=", ".join(INTERACTION_WORDS))
 
-EXAMPLE = """Example. Objects: chair, table, sofa, stool.
+EXAMPLE = """Example. Objects: chair, table, sofa, stool, door, window.
 Plot: Jack and Amy are two friends who meet in a cafe. Jack is sitting on the chair, and Amy walks in and then sits
 on the sofa. They talk to each other. After a while, they stand up and shake hands.
-Amy: [None | sofa | sit | HHI: the two people greet each other by shaking hands.]
-Jack: [chair | sit | HHI: the two people greet each other by shaking hands.]
+Amy: [START stand at door | sofa | sit | HHI handshake mutual with Jack: the two people greet each other by shaking hands.]
+Jack: [START sit on chair | HHI handshake mutual with Amy: the two people greet each other by shaking hands.]
+Plot: Tom slaps Jack, who nods and stands by the window the whole time. Then Tom juggles and leaves.
+Tom: [HHI slap actor with Jack: one person slaps the other. | ACT ?: juggles | LEAVE through door]
+Jack: [HHI slap receiver with Tom: one person slaps the other. | ACT nod | window | STAY hold]
 """
 
 EXTRACT = """You turn a plot into motion orders for the characters {names}.
@@ -129,9 +145,9 @@ def chat(prompt: str, timeout_s: float = 60.0) -> str:
 def _orders(reply: str, names: list[str], labels: SceneLabels) -> OrderSet:
     try:
         return parse_orders(reply, labels, names)
-    except OrderError:
+    except OrderError as error:
         raise OrderError(
-            f"the LLM reply is not a list of orders: {reply.strip()[:80]!r}", where="llm"
+            f"the LLM reply is not a list of orders ({error}): {reply.strip()[:80]!r}", where="llm"
         ) from None
 
 

@@ -11,6 +11,7 @@ from pipeline.errors import OrderError
 from pipeline.plot.brackets import parse_orders
 from pipeline.plot.generate import generate_plot
 from pipeline.plot.llm import llm_generate, llm_orders
+from pipeline.plot.orders import Order
 from pipeline.plot.parser import parse_plot
 from pipeline.plot.validate import check_valid, validate_and_repair
 
@@ -153,3 +154,23 @@ def test_llm_unconfigured(monkeypatch, scenes):
     monkeypatch.delenv("CRAFTER_LLM_URL", raising=False)
     with pytest.raises(OrderError, match="CRAFTER_LLM_URL"):
         llm_orders("Amy sits.", {"Amy": "female"}, scenes["living_room"])
+
+
+def test_llm_reply_says_every_kind(llm, scenes):
+    """The prompt teaches the extended syntax; a reply using it keeps roles, actions, poses, holds and timing."""
+    slap = "one person slaps the other."
+    reply = (f"Jack: [START sit on sofa | HHI slap actor: {slap} | ACT ?: juggles | LEAVE through door]\n"
+             f"Amy: [START stand at door | HHI slap receiver: {slap} | ACT nod (after Jack 3) | window | STAY hold]")
+    server = llm([reply, reply])
+    orders = llm_orders("Jack slaps Amy.", {"Jack": "male", "Amy": "female"}, scenes["living_room"])
+    prompt = server.prompts[0][2]["messages"][0]["content"]
+    assert "START stand at OBJECT" in prompt and "look_window" in prompt and "help_up" in prompt
+    jack, amy = orders.characters["Jack"], orders.characters["Amy"]
+    assert jack[0] == Order("start", "sofa", pose="sit") and amy[0] == Order("start", "door", pose="stand")
+    slaps = [o for o in jack + amy if o.kind == "interact"]
+    assert [(o.role, o.action) for o in slaps] == [("actor", "slap"), ("receiver", "slap")]
+    assert any(o.kind == "act" and o.action is None and o.text == "juggles" for o in jack)
+    assert jack[-1].kind == "leave" and amy[-1] == Order("stay", hold=True)
+    nod = next(o for o in amy if o.action == "nod")
+    assert jack[nod.after[0][1]].kind == "leave"
+    assert check_valid(orders, scenes["living_room"]) == []
