@@ -57,6 +57,14 @@ def machine_load() -> str:
     return f"{uptime}; {os.cpu_count()} cores"
 
 
+def lowest_priority() -> None:
+    """Put every thread of this process, and so what it starts next, at nice 19: the references are
+    long, untimed work on a shared machine (they render after the timings)."""
+    tasks = Path("/proc/self/task")
+    for thread in [int(t.name) for t in tasks.iterdir()] if tasks.is_dir() else [0]:
+        os.setpriority(os.PRIO_PROCESS, thread, 19)
+
+
 def _digest(record: dict) -> str:
     return hashlib.sha256(json.dumps(record, sort_keys=True).encode()).hexdigest()[:20]
 
@@ -190,6 +198,13 @@ def cycles_reference(shot: Path, stage, frame: int, request: dict, spp: int) -> 
     return path
 
 
+def reference_paths(args, stage, frame: int, res: tuple[int, int], request: dict) -> dict[str, Path]:
+    """Return ``{"ours", "cycles"}`` -> the cached reference EXRs of ``frame`` (the chunk's first)."""
+    return {"ours": our_reference(args.shot, stage, frame, frame, res, args.camera, args.reference_spp,
+                                  args.threads),
+            "cycles": cycles_reference(args.shot, stage, frame, request, args.reference_spp)}
+
+
 def steady(frames: list[dict], key: str) -> float:
     """Return the median of ``key`` over all frames but the first (which pays start-up)."""
     return statistics.median(f[key] for f in frames[1:])
@@ -265,6 +280,8 @@ def main() -> int:
                         help="samples of both references (default 1024; fewer for a quick look)")
     parser.add_argument("--as-is", action="store_true",
                         help="render the shot as it is, without `crafter-stage build` first (a frozen copy)")
+    parser.add_argument("--references-only", action="store_true",
+                        help="only render (or find) both references, at the lowest CPU priority")
     parser.add_argument("--no-flip", dest="flip", action="store_false", help="skip FLIP (needs the [bench] extra)")
     parser.add_argument("--out", type=Path, default=ROOT / "renders" / "bench" / "render_vs_cycles",
                         help="where the compared images are written")
@@ -282,6 +299,11 @@ def main() -> int:
     stage = open_stage(args.shot)
     request = cycles_request(args.shot, frames, res, args.cycles_spp, True, args.max_bounces, args.threads,
                              camera_request(stage, args.camera, frames[0]), dome_request(stage, frames[0]), Path())
+    if args.references_only:
+        lowest_priority()
+        for path in reference_paths(args, stage, frames[0], res, request).values():
+            print(path)
+        return 0
     loads = [machine_load()]
     with tempfile.TemporaryDirectory(prefix="render-vs-cycles-") as folder:
         wall_s, ours = run_ours(args.shot, frames, res, args.camera, args.threads, Path(folder) / "ours")
@@ -293,10 +315,9 @@ def main() -> int:
         images = {"ours": read_exr(Path(ours["exr"][0]))[0],
                   "cycles": read_exr(Path(cycles["frames"][0]["exr"]))[0]}
     times = print_times(args, frames, loads, ours, cycles)
-    references = {"ours": our_reference(args.shot, stage, frames[0], frames[0], res, args.camera,
-                                        args.reference_spp, args.threads),
-                  "cycles": cycles_reference(args.shot, stage, frames[0], request, args.reference_spp)}
-    references = {side: read_exr(path)[0] for side, path in references.items()}
+    lowest_priority()
+    paths = reference_paths(args, stage, frames[0], res, request)
+    references = {side: read_exr(path)[0] for side, path in paths.items()}
     errors = {side: compare(images[side], references[side], flip=args.flip) for side in images}
     args.out.mkdir(parents=True, exist_ok=True)
     for side in images:
