@@ -141,7 +141,8 @@ def run_cycles(request: dict) -> tuple[float, dict]:
     return time.perf_counter() - started, result
 
 
-def our_reference(shot: Path, stage, frame: int, first: int, res, camera: str, spp: int, threads: int) -> Path:
+def our_reference(shot: Path, stage, frame: int, first: int, res, camera: str, spp: int, threads: int,
+                  cache: Path) -> Path:
     """Return the cached EXR of our renderer's reference for ``frame``, rendering it when missing.
 
     The full-quality ``path`` integrator (StageScene's default depth) with the preview's box
@@ -160,7 +161,7 @@ def our_reference(shot: Path, stage, frame: int, first: int, res, camera: str, s
 
     key = _digest({"renderer": "mitsuba", "mitsuba": version("mitsuba"), "stage": stage_hash(shot), "frame": frame,
                    "framed_at": first, "camera": camera, "res": list(res), "spp": spp})
-    path = CACHE / f"ours.{frame:04d}.{spp}spp.{key}.exr"
+    path = cache / f"ours.{frame:04d}.{spp}spp.{key}.exr"
     if path.is_file():
         return path
     print(f"rendering our {spp}-spp reference of frame {frame} (cached as {path.name}) ...", flush=True)
@@ -178,7 +179,7 @@ def our_reference(shot: Path, stage, frame: int, first: int, res, camera: str, s
     return path
 
 
-def cycles_reference(shot: Path, stage, frame: int, request: dict, spp: int) -> Path:
+def cycles_reference(shot: Path, stage, frame: int, request: dict, spp: int, cache: Path) -> Path:
     """Return the cached EXR of Cycles' reference for ``frame`` (``spp`` samples, no denoising)."""
     from pipeline.render.job import stage_hash
 
@@ -186,7 +187,7 @@ def cycles_reference(shot: Path, stage, frame: int, request: dict, spp: int) -> 
     key = _digest({"renderer": "cycles", "bpy": BLENDER_REQUIREMENT, "stage": stage_hash(shot),
                    "job": hashlib.sha256(CYCLES_JOB.read_bytes()).hexdigest(),
                    **{k: v for k, v in reference.items() if k not in ("out_dir", "usd", "threads")}})
-    path = CACHE / f"cycles.{frame:04d}.{spp}spp.{key}.exr"
+    path = cache / f"cycles.{frame:04d}.{spp}spp.{key}.exr"
     if path.is_file():
         return path
     print(f"rendering Cycles' {spp}-spp reference of frame {frame} (cached as {path.name}) ...", flush=True)
@@ -201,8 +202,8 @@ def cycles_reference(shot: Path, stage, frame: int, request: dict, spp: int) -> 
 def reference_paths(args, stage, frame: int, res: tuple[int, int], request: dict) -> dict[str, Path]:
     """Return ``{"ours", "cycles"}`` -> the cached reference EXRs of ``frame`` (the chunk's first)."""
     return {"ours": our_reference(args.shot, stage, frame, frame, res, args.camera, args.reference_spp,
-                                  args.threads),
-            "cycles": cycles_reference(args.shot, stage, frame, request, args.reference_spp)}
+                                  args.threads, args.cache),
+            "cycles": cycles_reference(args.shot, stage, frame, request, args.reference_spp, args.cache)}
 
 
 def steady(frames: list[dict], key: str) -> float:
@@ -238,7 +239,7 @@ def print_errors(args, frame: int, errors: dict) -> list[str]:
     """Print both sides' errors against their references; return the metric names printed."""
     metrics = ["ssim_error", "mae"] + (["flip"] if args.flip else [])
     print(f"\nerror of frame {frame} vs its renderer's own {args.reference_spp}-spp reference "
-          f"(undenoised; cache {CACHE.relative_to(ROOT)}), on the display image:")
+          f"(undenoised; cache {args.cache}), on the display image:")
     print(f"{'':<10}" + "".join(f"{m:>12}" for m in metrics))
     for side, values in errors.items():
         print(f"{side:<10}" + "".join(f"{values[m]:>12.4f}" for m in metrics))
@@ -278,6 +279,7 @@ def main() -> int:
     parser.add_argument("--max-bounces", type=int, default=6)
     parser.add_argument("--reference-spp", type=int, default=1024,
                         help="samples of both references (default 1024; fewer for a quick look)")
+    parser.add_argument("--cache", type=Path, default=CACHE, help=f"reference cache (default {CACHE})")
     parser.add_argument("--as-is", action="store_true",
                         help="render the shot as it is, without `crafter-stage build` first (a frozen copy)")
     parser.add_argument("--references-only", action="store_true",
