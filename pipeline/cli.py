@@ -478,7 +478,7 @@ def cmd_farm_export(args) -> int:
 def _add_quality_flags(command: argparse.ArgumentParser, frames_help: str) -> None:
     """Add the frame and quality flags that `render` and `farm submit` share."""
     command.add_argument("--preset", choices=("preview", "final"), default="preview",
-                         help="preview: 480x270, 16 spp, denoised; final: 1920x1080, 256 spp (default preview)")
+                         help="preview: 320x180, 16 spp, denoised; final: 1920x1080, 256 spp (default preview)")
     command.add_argument("--res", help="resolution WxH, e.g. 640x360 (overrides the preset)")
     command.add_argument("--spp", type=int, help="samples per pixel (overrides the preset)")
     command.add_argument("--frames", help=frames_help)

@@ -44,7 +44,9 @@ class Preset:
     denoise: bool
 
 
-PRESETS = {"preview": Preset((480, 270), 16, True), "final": Preset((1920, 1080), 256, False)}
+# preview: 320x180 so a whole shot previews in minutes (issue 16: ~1.6 s a frame on 2 cores);
+# --res 480x270 gives the former preview size.
+PRESETS = {"preview": Preset((320, 180), 16, True), "final": Preset((1920, 1080), 256, False)}
 
 
 @dataclass(frozen=True)
@@ -168,8 +170,9 @@ def _settings(resolution, spp, denoise, camera, view) -> str:
            f"camera={camera or 'live'} view={view} code={code}"
 
 
-def render_shot(shot_path: Path, frames: range | None = None, res: tuple[int, int] = (480, 270),
-                spp: int = 16, denoise: bool = True, camera: str | None = None,
+def render_shot(shot_path: Path, frames: range | None = None,
+                res: tuple[int, int] = PRESETS["preview"].resolution, spp: int = 16,
+                denoise: bool = True, camera: str | None = None,
                 out_dir: Path | None = None, progress: Callable[[FrameEvent], None] | None = None,
                 deform: Deform | None = None, movie: bool = True,
                 view: str = DEFAULT_VIEW, threads: int | None = None) -> dict:
