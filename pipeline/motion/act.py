@@ -27,8 +27,9 @@ from pipeline.body.quaternion import slerp, smoothstep
 from pipeline.body.skinning import skin
 from pipeline.errors import MotionError
 from pipeline.motion.generators import get_generator, grid_path, register
-from pipeline.motion.interaction import (BLEND_FRAMES, PALM_GAP_M, Person, PoseContext, bow_body, palm_points,
-                                         solve_arms, wave_hand, window)
+from pipeline.motion.interaction import (BLEND_FRAMES, Person, PoseContext, bow_body, palm_points, solve_arms,
+                                         wave_hand, window)
+from pipeline.motion.interaction_library import PALM_GAP_M
 from pipeline.motion.locomotion import foot_target, walk, wrap
 from pipeline.motion.pose import SIDES, X_AXIS, Y_AXIS, Z_AXIS, facing_of, rig_for, yaw_of
 from pipeline.motion.seat import SIT_DOWN_S, seat_motion

@@ -24,32 +24,20 @@ import numpy as np
 from pipeline.body.kinematics import forward_kinematics, two_bone_ik
 from pipeline.body.quaternion import smoothstep
 from pipeline.body.skinning import skin
+from pipeline.errors import MotionError
+from pipeline.motion.interaction_library import HUG_GAP_M, SKIN_GAP_M
 from pipeline.motion.locomotion import foot_target
 from pipeline.motion.pose import SIDES, X_AXIS, Y_AXIS, Z_AXIS, facing_of, rig_for
 
-#: Palm-to-palm distance when two hands touch (two half hand thicknesses), metres.
-PALM_GAP_M = 0.03
-#: Palm-to-skin distance when a hand rests on the partner's body (marker to palm centre), metres.
-SKIN_GAP_M = 0.02
-#: Palm centre to the partner's back or chest when the whole hand lies on it (hug, push, an arm
-#: around the shoulders): the fingers curl onto the body, metres.
-HUG_GAP_M = 0.045
-#: Palm centre to the chest in a push: the wrist stays straight, so the fingertips touch first, metres.
-PUSH_GAP_M = 0.08
-#: Mouth to mouth (between the cheek markers) in a kiss on the lips, and mouth to cheek marker on the cheek, metres.
-KISS_GAP_M = 0.085
-CHEEK_KISS_GAP_M = 0.035
-#: Palm centre to the partner's waist marker in a tickle: the fingers point at it and their tips touch, metres.
-TICKLE_GAP_M = 0.13
-#: Toe marker to the partner's shin marker in a kick, metres.
-KICK_GAP_M = 0.04
+#: The other hand (or foot).
+OTHER_SIDE = {"Left": "Right", "Right": "Left"}
 #: Frames over which the first frame blends in from the standing pose.
 BLEND_FRAMES = 8
 
 
 @dataclass
 class Contact:
-    """A contact constraint: a palm (or the mouth, or a toe) of one person on a point of the other, on some frames.
+    """A declared contact (``interaction_library.ContactSpec``) on the frames it holds in one choreography.
 
     Attributes
     ----------
@@ -66,6 +54,8 @@ class Contact:
     limb : {"palm", "mouth", "toe"}
         What touches: the palm on ``side`` (placed by arm IK), the mouth (a kiss) or the toe
         marker on ``side`` (a kick); mouth and toe are placed by the choreography itself.
+    normal : {"back", "front", "up", "side"} or None
+        The declared direction of the gap off a marker target (``ContactSpec.normal``).
     """
 
     person: int
@@ -74,6 +64,7 @@ class Contact:
     gap: float
     frames: np.ndarray
     limb: str = "palm"
+    normal: str | None = None
 
 
 @dataclass
@@ -354,22 +345,95 @@ def _partner_point(other, target, gap, normal=None):
     return goal
 
 
-def _hug(a, b, t, duration, intensity):
+def contact_goal(contact, people):
+    """Return ``goal(ctx) -> (T, 3)``: where a declared contact's limb aims, on the partner.
+
+    The partner's palm or mouth, or its marker moved ``contact.gap`` off along the declared
+    normal (behind, in front of, above or to the right of the partner).
+
+    Parameters
+    ----------
+    contact : ContactSpec
+    people : (Person, Person)
+        A and B.
+    """
+    other = people[1 - contact.person]
+    if contact.target == "mouth":
+        return lambda ctx: mouth_points(other.body, ctx.markers(other))
+    if contact.normal is None:
+        return _partner_point(other, contact.target, contact.gap)
+    return _partner_point(other, contact.target, contact.gap,
+                          lambda ctx: contact_normal(contact, other.forward, other.left, ctx.marker(other, contact.target),
+                                                     ctx.joint(other, "Spine2")))
+
+
+def contact_normal(contact, forward, left, target, chest) -> np.ndarray:
+    """Return the unit direction a declared contact keeps its gap along (:class:`ContactSpec` ``normal``).
+
+    Parameters
+    ----------
+    contact : Contact or ContactSpec
+    forward, left : (..., 3) float
+        The partner's horizontal facing and left.
+    target, chest : (T, 3) float
+        The target marker and the partner's chest (Spine2 joint) per frame, metres (for ``out``).
+
+    Returns
+    -------
+    (T, 3) or (3,) float
+    """
+    if contact.normal == "out":
+        away = np.asarray(target) - np.asarray(chest)
+        return away / np.maximum(np.linalg.norm(away, axis=-1, keepdims=True), 1e-9)
+    side = 1.0 if _marker_side(contact.target) == "Left" else -1.0
+    normals = {"back": -forward, "front": forward, "up": np.broadcast_to(Z_AXIS, np.shape(forward)),
+               "side": side * left}
+    return normals[contact.normal]
+
+
+def body_axes(body, world) -> tuple[np.ndarray, np.ndarray]:
+    """Return the horizontal facing and left of the hips per frame, each (T, 3) unit vectors (z 0).
+
+    Parameters
+    ----------
+    body : BodyModel
+    world : (T, J, 4, 4) float
+        World joint transforms.
+    """
+    relative = world[:, 0, :3, :3] @ body.bind_transforms[0, :3, :3].T
+    forward = relative @ np.array([0.0, -1.0, 0.0])
+    forward[:, 2] = 0.0
+    forward /= np.maximum(np.linalg.norm(forward, axis=1, keepdims=True), 1e-9)
+    left = np.column_stack([-forward[:, 1], forward[:, 0], np.zeros(len(forward))])
+    return forward, left
+
+
+def palm_sides(contact) -> tuple[str, str]:
+    """Return (A's side, B's side) of a palm-to-palm contact (``target`` ``palm:Side``)."""
+    mine, theirs = contact.side, contact.target.split(":")[1]
+    return (mine, theirs) if contact.person == 0 else (theirs, mine)
+
+
+def _marker_side(marker: str) -> str:
+    """Return the side of the body a marker name (``LTIB``, ``RBSH``) lies on."""
+    return "Left" if marker.startswith("L") else "Right"
+
+
+def _hug(a, b, t, duration, intensity, spec, rng):
     close = window(t, 0.5, duration - 0.5, 0.9)
-    for person, other, arms in ((a, b, (("Right", "LBSH"), ("Left", "RBSH"))),
-                                (b, a, (("Right", "LBAK"), ("Left", "RBAK")))):
+    for person in (a, b):
         person.curves["lean"] += 0.08 * close
         person.curves["head_yaw"] += 0.55 * close
         person.curves["head_roll"] += 0.12 * close
-        for side, marker in arms:
-            back = lambda ctx, o=other: -o.forward
-            person.reach(side, _partner_point(other, marker, HUG_GAP_M, back), close, pole="out")
+    for contact in spec.touches:
+        (a, b)[contact.person].reach(contact.side, contact_goal(contact, (a, b)), close, pole="out")
     return 0.5 * duration
 
 
-def _palms_meet(a, b, a_side, b_side, point, weight):
-    """Both palms on a shared moving point ``point(ctx) -> (T, 3)``."""
-    half = PALM_GAP_M / 2
+def _palms_meet(a, b, contact, point, weight):
+    """Both palms of a palm-to-palm ``contact`` on a shared moving point ``point(ctx) -> (T, 3)``, its gap apart."""
+    half = contact.gap / 2
+    a_side, b_side = palm_sides(contact)
 
     def goal(person, ctx):
         other = b if person is a else a
@@ -381,7 +445,7 @@ def _palms_meet(a, b, a_side, b_side, point, weight):
     b.reach(b_side, lambda ctx: goal(b, ctx), weight)
 
 
-def _handshake(a, b, t, duration, intensity):
+def _handshake(a, b, t, duration, intensity, spec, rng):
     hold = window(t, 0.6, duration - 0.6, 0.7)
     height = 0.56 * min(a.body.height_m, b.body.height_m)
     pump = 0.035 * intensity * np.sin(2 * np.pi * 2.2 * (t - 0.9)) * window(t, 1.0, duration - 1.0, 0.3)
@@ -389,14 +453,14 @@ def _handshake(a, b, t, duration, intensity):
 
     def point(ctx):
         return np.column_stack([np.repeat(middle[None, :2], len(t), 0), height + pump])
-    _palms_meet(a, b, "Right", "Right", point, hold)
+    _palms_meet(a, b, spec.touches[0], point, hold)
     for person in (a, b):
         person.curves["lean"] += 0.08 * hold
         person.curves["head_pitch"] += 0.08 * hold
     return 0.5 * duration
 
 
-def _high_five(a, b, t, duration, intensity):
+def _high_five(a, b, t, duration, intensity, spec, rng):
     hit = 0.5 * duration
     up = window(t, 0.4, duration - 0.5, 0.6)
     height = 0.98 * min(a.body.height_m, b.body.height_m) + 0.08
@@ -408,10 +472,11 @@ def _high_five(a, b, t, duration, intensity):
         other = b if person is a else a
         toward = np.array([*(other.xy - person.xy) / np.linalg.norm(other.xy - person.xy), 0.0])
         wind = np.array([*person.xy, height + 0.05]) + 0.05 * toward - 0.15 * person.left
-        contact = np.array([*middle, height]) - 0.5 * PALM_GAP_M * toward
+        contact = np.array([*middle, height]) - 0.5 * spec.touches[0].gap * toward
         return wind + meet[:, None] * (contact - wind)
-    a.reach("Right", lambda ctx: goal(a, ctx), up, pole="out")
-    b.reach("Right", lambda ctx: goal(b, ctx), up, pole="out")
+    a_side, b_side = palm_sides(spec.touches[0])
+    a.reach(a_side, lambda ctx: goal(a, ctx), up, pole="out")
+    b.reach(b_side, lambda ctx: goal(b, ctx), up, pole="out")
     for person in (a, b):
         person.curves["lean"] += 0.1 * meet * intensity
         person.curves["head_pitch"] -= 0.15 * up
@@ -426,13 +491,13 @@ def wave_hand(person, t, up, intensity):
     person.curves["roll"] -= 0.04 * up
 
 
-def _wave(a, b, t, duration, intensity):
+def _wave(a, b, t, duration, intensity, spec, rng):
     for person, delay in ((a, 0.0), (b, 0.5)):
         wave_hand(person, t, window(t, 0.3 + delay, duration - 0.6 + delay * 0.5, 0.5), intensity)
     return int(round(1.2 * a.fps))
 
 
-def _talk(a, b, t, duration, intensity, rng):
+def _talk(a, b, t, duration, intensity, spec, rng):
     turn = duration / 2
     for person, speaking in ((a, window(t, 0.2, turn + 0.2, 0.4)), (b, window(t, turn - 0.2, duration, 0.4))):
         listen = 1 - speaking
@@ -446,7 +511,9 @@ def _talk(a, b, t, duration, intensity, rng):
     return int(round(turn * a.fps))
 
 
-def _punch(a, b, t, duration, intensity):
+def _punch(a, b, t, duration, intensity, spec, rng):
+    contact = spec.touches[0]
+    fist_side, block_side = palm_sides(contact)
     hit = 0.45 * duration
     guard = window(t, 0.2, duration - 0.4, 0.5)
     head = 0.93 * b.body.height_m
@@ -455,17 +522,17 @@ def _punch(a, b, t, duration, intensity):
     toward_b = np.array([*(b.xy - a.xy) / np.linalg.norm(b.xy - a.xy), 0.0])
 
     def fist(ctx):
-        chamber = ctx.joint(a, "RightArm") + 0.2 * a.forward - 0.12 * Z_AXIS - 0.05 * a.left
-        return chamber + strike[:, None] * (impact - 0.5 * 0.05 * toward_b - chamber)
+        chamber = ctx.joint(a, f"{fist_side}Arm") + 0.2 * a.forward - 0.12 * Z_AXIS - 0.05 * a.left
+        return chamber + strike[:, None] * (impact - 0.5 * contact.gap * toward_b - chamber)
 
     def block(ctx):
-        raised = ctx.joint(b, "LeftArm") + 0.22 * b.forward + 0.1 * Z_AXIS
+        raised = ctx.joint(b, f"{block_side}Arm") + 0.22 * b.forward + 0.1 * Z_AXIS
         up = smoothstep((t - (hit - 0.45)) / 0.3) * smoothstep((hit + 0.8 - t) / 0.4)
-        return raised + up[:, None] * (impact + 0.5 * 0.05 * toward_b - raised)
-    a.reach("Right", fist, guard)
-    a.gesture("Left", 0.22, 0.0, -0.05, guard)
-    b.reach("Left", block, guard, pole="out")
-    b.gesture("Right", 0.2, 0.05, -0.1, guard)
+        return raised + up[:, None] * (impact + 0.5 * contact.gap * toward_b - raised)
+    a.reach(fist_side, fist, guard)
+    a.gesture(OTHER_SIDE[fist_side], 0.22, 0.0, -0.05, guard)
+    b.reach(block_side, block, guard, pole="out")
+    b.gesture(OTHER_SIDE[block_side], 0.2, 0.05, -0.1, guard)
     a.curves["lean"] += 0.12 * strike * intensity + 0.05 * guard
     a.curves["twist"] += -0.25 * strike * intensity
     recoil = smoothstep((t - hit) / 0.15) * smoothstep((hit + 0.9 - t) / 0.5)
@@ -474,29 +541,31 @@ def _punch(a, b, t, duration, intensity):
     return int(round(hit * a.fps))
 
 
-def _slap(a, b, t, duration, intensity):
+def _slap(a, b, t, duration, intensity, spec, rng):
+    contact = spec.touches[0]
     hit = 0.45 * duration
     swing = window(t, 0.3, duration - 0.5, 0.4)
     reach = np.exp(-((t - hit) / (0.2 / intensity)) ** 2)
-    cheek = _partner_point(b, "LCHEECK", SKIN_GAP_M, lambda ctx: -b.left)
+    cheek = contact_goal(contact, (a, b))
+    outward = 1.0 if contact.side == "Left" else -1.0
 
     def hand(ctx):
-        cocked = ctx.joint(a, "RightArm") + 0.15 * a.forward - 0.3 * a.left + 0.05 * Z_AXIS
+        cocked = ctx.joint(a, f"{contact.side}Arm") + 0.15 * a.forward + outward * 0.3 * a.left + 0.05 * Z_AXIS
         return cocked + reach[:, None] * (cheek(ctx) - cocked)
-    a.reach("Right", hand, swing, pole="out")
+    a.reach(contact.side, hand, swing, pole="out")
     a.curves["twist"] += 0.25 * swing - 0.45 * reach * intensity
     after = smoothstep((t - hit) / 0.1) * smoothstep((hit + 1.0 - t) / 0.5)
     b.curves["head_yaw"] += -0.5 * after * intensity
     b.curves["lean"] += -0.06 * after
-    b.gesture("Left", 0.15, 0.02, 0.1, after * 0.8)
+    b.gesture(_marker_side(contact.target), 0.15, 0.02, 0.1, after * 0.8)
     return int(round(hit * a.fps))
 
 
-def _push(a, b, t, duration, intensity):
+def _push(a, b, t, duration, intensity, spec, rng):
     hit = 0.45 * duration
     reach = window(t, hit - 0.6, hit + 0.35, 0.45)
-    for side, marker in (("Right", "LBUST"), ("Left", "RBUSTLO")):
-        a.reach(side, _partner_point(b, marker, PUSH_GAP_M, lambda ctx: b.forward), reach)
+    for contact in spec.touches:
+        (a, b)[contact.person].reach(contact.side, contact_goal(contact, (a, b)), reach)
     shove = smoothstep((t - (hit - 0.15)) / 0.25) * smoothstep((hit + 1.1 - t) / 0.6)
     a.curves["lean"] += 0.18 * reach * intensity
     b.curves["lean"] += -0.2 * shove * intensity
@@ -507,19 +576,21 @@ def _push(a, b, t, duration, intensity):
     return int(round(hit * a.fps))
 
 
-def _dance(a, b, t, duration, intensity):
+def _dance(a, b, t, duration, intensity, spec, rng):
     hold = window(t, 0.4, duration - 0.4, 0.6)
     height = 0.55 * min(a.body.height_m, b.body.height_m)
     sway = np.sin(2 * np.pi * 0.5 * (t - 0.4)) * hold
     bounce = 0.5 * (1 - np.cos(2 * np.pi * 1.0 * (t - 0.4))) * hold
     middle = 0.5 * (a.xy + b.xy)
     lateral = np.array([*a.left[:2], 0.0])
-    for a_side, b_side, sign in (("Right", "Left", -1.0), ("Left", "Right", 1.0)):
+    for contact in spec.touches:
+        sign = -1.0 if palm_sides(contact)[0] == "Right" else 1.0
+
         def point(ctx, sign=sign):
             base = np.array([*middle, 0.0]) + sign * 0.2 * lateral
             shift = 0.06 * intensity * sway[:, None] * lateral
             return base + shift + np.column_stack([np.zeros((len(t), 2)), height + 0.05 * bounce])
-        _palms_meet(a, b, a_side, b_side, point, hold)
+        _palms_meet(a, b, contact, point, hold)
     for person, sign in ((a, 1.0), (b, -1.0)):
         person.curves["sway"] += sign * 0.05 * intensity * sway
         person.curves["dip"] += 0.03 * intensity * bounce
@@ -554,7 +625,7 @@ def stepping_feet(person, spin, step_s: float = 0.28, lift_m: float = 0.05):
     return anchors, lift
 
 
-def _twirl(a, b, t, duration, intensity):
+def _twirl(a, b, t, duration, intensity, spec, rng):
     """A raises the joined hands (A's right, B's left) over B's head and B turns once under them."""
     hold = window(t, 0.5, duration - 0.5, 0.6)
     raised = window(t, 1.0, duration - 0.9, 0.5)
@@ -567,7 +638,7 @@ def _twirl(a, b, t, duration, intensity):
 
     def point(ctx):
         return low + raised[:, None] * (high - low)
-    _palms_meet(a, b, "Right", "Left", point, hold)
+    _palms_meet(a, b, spec.touches[0], point, hold)
     a.curves["head_pitch"] -= 0.1 * raised
     a.curves["lean"] -= 0.03 * raised
     b.curves["head_pitch"] += 0.08 * raised
@@ -584,13 +655,13 @@ def bow_body(person, bend, intensity):
     person.gesture("Left", 0.18, -0.02, -0.5, 0.6 * bend)
 
 
-def _bow(a, b, t, duration, intensity):
+def _bow(a, b, t, duration, intensity, spec, rng):
     for person, delay in ((a, 0.0), (b, 0.25)):
         bow_body(person, window(t, 0.4 + delay, duration - 0.6 + delay, 0.8), intensity)
     return int(round(0.5 * duration * a.fps))
 
 
-def _hold_hands(a, b, t, duration, intensity):
+def _hold_hands(a, b, t, duration, intensity, spec, rng):
     hold = window(t, 0.5, duration - 0.5, 0.7)
     height = 0.45 * min(a.body.height_m, b.body.height_m)
     swing = 0.12 * intensity * np.sin(2 * np.pi * 0.6 * t) * hold
@@ -599,21 +670,22 @@ def _hold_hands(a, b, t, duration, intensity):
     def point(ctx):
         base = np.array([*middle, height]) + 0.06 * a.forward
         return base + swing[:, None] * a.forward
-    _palms_meet(a, b, "Left", "Right", point, hold)
+    _palms_meet(a, b, spec.touches[0], point, hold)
     look = window(t, 1.2, duration - 1.0, 0.6)
     a.curves["head_yaw"] += 0.35 * look
     b.curves["head_yaw"] -= 0.35 * look
     return int(round(0.5 * duration * a.fps))
 
 
-def _pat_shoulder(a, b, t, duration, intensity):
+def _pat_shoulder(a, b, t, duration, intensity, spec, rng):
+    contact = spec.touches[0]
     rest = window(t, 0.5, duration - 0.5, 0.7)
     pats = 0.5 * (1 + np.cos(2 * np.pi * 1.6 * (t - 1.2))) * window(t, 1.2, duration - 1.0, 0.2)
-    shoulder = _partner_point(b, "LSHO", SKIN_GAP_M, lambda ctx: Z_AXIS)
+    shoulder = contact_goal(contact, (a, b))
 
     def hand(ctx):
         return shoulder(ctx) + (0.045 * intensity * (1 - pats) * window(t, 1.2, duration - 1.0, 0.2))[:, None] * Z_AXIS
-    a.reach("Right", hand, rest, pole="down")
+    a.reach(contact.side, hand, rest, pole="down")
     a.curves["lean"] += 0.08 * rest
     a.curves["head_roll"] += 0.08 * rest
     b.curves["head_pitch"] += 0.3 * rest
@@ -622,12 +694,15 @@ def _pat_shoulder(a, b, t, duration, intensity):
     return int(on[0]) if len(on) else int(round(0.5 * duration * a.fps))
 
 
-def _photo(a, b, t, duration, intensity):
+def _photo(a, b, t, duration, intensity, spec, rng):
     pose = window(t, 0.5, duration - 0.5, 0.8)
-    a.gesture("Right", 0.5, 0.08, 0.22, pose)
-    a.reach("Left", _partner_point(b, "RBSH", HUG_GAP_M, lambda ctx: -b.forward), pose, pole="back")
-    b.reach("Right", _partner_point(a, "LBAK", HUG_GAP_M, lambda ctx: -a.forward), pose, pole="back")
-    b.gesture("Left", 0.25, 0.1, 0.05, pose * intensity)
+    free = {}
+    for contact in spec.touches:
+        (a, b)[contact.person].reach(contact.side, contact_goal(contact, (a, b)), pose, pole="back")
+        free[contact.person] = OTHER_SIDE[contact.side]
+    # The free hands: A holds the camera up, B waves.
+    a.gesture(free[0], 0.5, 0.08, 0.22, pose)
+    b.gesture(free[1], 0.25, 0.1, 0.05, pose * intensity)
     a.curves["head_roll"] -= 0.15 * pose
     b.curves["head_roll"] += 0.15 * pose
     a.curves["head_yaw"] += 0.15 * pose
@@ -654,19 +729,20 @@ def _close_gap(a, b, source, target, gap, weight, frame, iterations: int = 4):
         a.curves["sway"] += float(error[:2] @ across) * float(a.left[:2] @ across) * weight
 
 
-def _kiss(a, b, t, duration, intensity, variant=""):
+def _kiss(a, b, t, duration, intensity, spec, rng):
     """A kisses B: on the lips (both lean in, heads tilted to their right, A's hands on B's waist, B's on A's
     shoulders) or, with variant ``cheek``, on B's left cheek (B turns it to A, A's hand on B's arm)."""
     close = window(t, 0.5, duration - 0.5, 0.7)
     kiss = window(t, 0.9, duration - 0.9, 0.5)
     key = int(np.argmax(kiss))
     mouth = lambda person: (lambda ctx: mouth_points(person.body, ctx.markers(person)))
-    if variant == "cheek":
+    lips, *hands = spec.touches
+    if spec.variant == "cheek":
         b.curves["head_yaw"] -= 0.45 * kiss
         a.curves["head_yaw"] += 0.2 * kiss
         a.curves["lean"] += 0.15 * kiss
-        a.reach("Right", _partner_point(b, "LSHO", SKIN_GAP_M, lambda ctx: Z_AXIS), close, pole="down")
-        _close_gap(a, b, mouth(a), lambda ctx: ctx.marker(b, "LCHEECK"), CHEEK_KISS_GAP_M, kiss, key)
+        for contact in hands:
+            a.reach(contact.side, contact_goal(contact, (a, b)), close, pole="down")
     else:
         for person in (a, b):
             person.curves["lean"] += 0.12 * kiss
@@ -677,13 +753,15 @@ def _kiss(a, b, t, duration, intensity, variant=""):
             a.reach(side, _partner_point(b, marker, HUG_GAP_M, lambda ctx: -b.forward), close, pole="out")
         for side, marker in (("Right", "LSHO"), ("Left", "RSHO")):
             b.reach(side, _partner_point(a, marker, SKIN_GAP_M, lambda ctx: Z_AXIS), close, pole="down")
-        _close_gap(a, b, mouth(a), mouth(b), KISS_GAP_M, kiss, key)
+    _close_gap(a, b, mouth(a), contact_goal(lips, (a, b)), lips.gap, kiss, key)
     a.holds["mouth"] = kiss
     return key
 
 
-def _kick(a, b, t, duration, intensity):
+def _kick(a, b, t, duration, intensity, spec, rng):
     """A kicks B's left shin with the right foot (one way): chamber, strike, back down; B flinches and grabs it."""
+    contact = spec.touches[0]
+    foot = SIDES.index(contact.side)
     hit = 0.42 * duration
     lift = np.exp(-((t - hit) / (0.28 / max(intensity, 0.5))) ** 2)
     chamber = np.exp(-((t - (hit - 0.35)) / 0.2) ** 2) * (1 - lift)
@@ -694,11 +772,11 @@ def _kick(a, b, t, duration, intensity):
     key = int(round(hit * a.fps))
     for _ in range(3):
         ctx = PoseContext([a, b], [a.trunk(), b.trunk()])
-        error = (ctx.marker(b, "LTIB")[key] - KICK_GAP_M * a.forward) - ctx.marker(a, "RTOE")[key]
-        anchors[:, 1, :2] += lift[:, None] * error[:2]
-        rise[:, 1] += lift * error[2]
-    anchors[:, 1, :2] -= 0.18 * chamber[:, None] * a.forward[:2]
-    rise[:, 1] += 0.12 * chamber
+        error = (ctx.marker(b, contact.target)[key] - contact.gap * a.forward) - ctx.marker(a, f"{contact.side[0]}TOE")[key]
+        anchors[:, foot, :2] += lift[:, None] * error[:2]
+        rise[:, foot] += lift * error[2]
+    anchors[:, foot, :2] -= 0.18 * chamber[:, None] * a.forward[:2]
+    rise[:, foot] += 0.12 * chamber
     guard = window(t, 0.3, duration - 0.4, 0.5)
     a.curves["lean"] -= 0.12 * (lift + chamber) * intensity
     a.curves["sway"] += 0.04 * guard
@@ -707,20 +785,21 @@ def _kick(a, b, t, duration, intensity):
     ouch = smoothstep((t - hit) / 0.12) * (1 - smoothstep((t - hit - 0.9) / 0.6))
     b.curves["lean"] += 0.35 * ouch * intensity
     b.curves["head_pitch"] += 0.25 * ouch
-    b.reach("Left", lambda ctx: ctx.joint(b, "LeftLeg") + 0.08 * Z_AXIS + 0.06 * b.forward, ouch, pole="out")
-    b.gesture("Right", 0.2, 0.25, -0.2, 0.7 * ouch)
+    shin = _marker_side(contact.target)
+    b.reach(shin, lambda ctx: ctx.joint(b, f"{shin}Leg") + 0.08 * Z_AXIS + 0.06 * b.forward, ouch, pole="out")
+    b.gesture(OTHER_SIDE[shin], 0.2, 0.25, -0.2, 0.7 * ouch)
     a.holds["toe"] = lift
     return key
 
 
-def _tickle(a, b, t, duration, intensity):
+def _tickle(a, b, t, duration, intensity, spec, rng):
     """A tickles B's waist, fingers wiggling; B laughs: squirms, twists, elbows up and out."""
     hold = window(t, 0.6, duration - 0.6, 0.6)
     wiggle = 0.012 * intensity * np.sin(2 * np.pi * 5.0 * t)
-    for side, marker, phase in (("Right", "LNWST", 0.0), ("Left", "RNWST", np.pi)):
+    for contact, phase in zip(spec.touches, (0.0, np.pi)):
         # The fingers point at B's waist from the front, their tips on it.
-        flank = _partner_point(b, marker, TICKLE_GAP_M, lambda ctx: b.forward)
-        a.reach(side, lambda ctx, p=flank, ph=phase: p(ctx) + (wiggle * np.cos(ph))[:, None] * Z_AXIS, hold,
+        flank = contact_goal(contact, (a, b))
+        a.reach(contact.side, lambda ctx, p=flank, ph=phase: p(ctx) + (wiggle * np.cos(ph))[:, None] * Z_AXIS, hold,
                 pole="down")
     laugh = window(t, 0.9, duration - 0.4, 0.4)
     shake = np.sin(2 * np.pi * 2.5 * t)
@@ -737,12 +816,13 @@ def _tickle(a, b, t, duration, intensity):
     return int(round(0.5 * duration * a.fps))
 
 
-def _side_hug(a, b, t, duration, intensity):
+def _side_hug(a, b, t, duration, intensity, spec, rng):
     """A comforts B from the side: A's left arm round B's shoulders, rubbing; B leans its head towards A, hands clasped."""
+    contact = spec.touches[0]
     hold = window(t, 0.5, duration - 0.5, 0.8)
     rub = 0.025 * intensity * np.sin(2 * np.pi * 0.7 * t) * window(t, 1.3, duration - 1.0, 0.4)
-    shoulder = _partner_point(b, "LSHO", SKIN_GAP_M, lambda ctx: Z_AXIS)
-    a.reach("Left", lambda ctx: shoulder(ctx) + rub[:, None] * b.forward, hold, pole="back")
+    shoulder = contact_goal(contact, (a, b))
+    a.reach(contact.side, lambda ctx: shoulder(ctx) + rub[:, None] * b.forward, hold, pole="back")
     for side in SIDES:
         # B, the one comforted, holds its own hands in front, head on A's shoulder.
         b.gesture(side, 0.25, -0.12, -0.45, hold)
@@ -753,28 +833,30 @@ def _side_hug(a, b, t, duration, intensity):
     return int(round(0.5 * duration * a.fps))
 
 
-def _hand_over(a, b, t, duration, intensity):
+def _hand_over(a, b, t, duration, intensity, spec, rng):
     """A hands B something: A's right palm (holding it) over B's open right palm in the middle, then each pulls back."""
+    contact = spec.touches[0]
+    a_side, b_side = palm_sides(contact)
     holding = window(t, 0.3, 2.4, 0.5)
     out = window(t, 0.9, 2.4, 0.6)
     taking = window(t, 1.0, duration - 0.3, 0.6)
     give = window(t, 1.4, 2.2, 0.3)
     middle = np.array([*(0.5 * (a.xy + b.xy)), 0.55 * min(a.body.height_m, b.body.height_m)])
-    over = 0.5 * PALM_GAP_M + 0.01
-    a.reach("Right", lambda ctx: ctx.joint(a, "RightArm") + 0.3 * a.forward - 0.35 * Z_AXIS, holding * (1 - out),
+    over = 0.5 * contact.gap
+    a.reach(a_side, lambda ctx: ctx.joint(a, f"{a_side}Arm") + 0.3 * a.forward - 0.35 * Z_AXIS, holding * (1 - out),
             pole="down")
-    a.reach("Right", lambda ctx: middle + over * Z_AXIS, out, pole="down")
-    b.reach("Right", lambda ctx: middle - over * Z_AXIS, out * (taking > 0), pole="down")
-    b.reach("Right", lambda ctx: ctx.joint(b, "RightArm") + 0.28 * b.forward - 0.38 * Z_AXIS, taking * (1 - out),
+    a.reach(a_side, lambda ctx: middle + over * Z_AXIS, out, pole="down")
+    b.reach(b_side, lambda ctx: middle - over * Z_AXIS, out * (taking > 0), pole="down")
+    b.reach(b_side, lambda ctx: ctx.joint(b, f"{b_side}Arm") + 0.28 * b.forward - 0.38 * Z_AXIS, taking * (1 - out),
             pole="down")
     for person in (a, b):
         person.curves["head_pitch"] += 0.2 * out
         person.curves["lean"] += 0.06 * out
-    a.holds["Right"] = give
+    a.holds[a_side] = give
     return int(round(1.8 * a.fps))
 
 
-def _help_up(a, b, t, duration, intensity):
+def _help_up(a, b, t, duration, intensity, spec, rng):
     """A helps B up: B is down in a crouch, A reaches down, takes B's right hand and pulls B up to standing."""
     down = 1 - smoothstep((t - 1.9) / 1.3)
     low = smoothstep(t / 0.6) * down
@@ -783,7 +865,9 @@ def _help_up(a, b, t, duration, intensity):
     b.curves["dip"] += (b.rig.hips_height - 0.58) * low
     b.curves["lean"] += 0.45 * low
     b.curves["advance"] -= 0.08 * low
-    b.reach("Left", lambda ctx: ctx.joint(b, "LeftLeg") + 0.07 * Z_AXIS + 0.04 * b.forward, low * (1 - pull), pole="out")
+    knee = OTHER_SIDE[palm_sides(spec.touches[0])[1]]
+    b.reach(knee, lambda ctx: ctx.joint(b, f"{knee}Leg") + 0.07 * Z_AXIS + 0.04 * b.forward, low * (1 - pull),
+            pole="out")
     rising = smoothstep((t - 1.9) / 1.3)
     # The joined hands rise with B and come in towards A, who pulls them.
     toward_a = (a.xy - b.xy) / max(np.linalg.norm(a.xy - b.xy), 1e-9)
@@ -792,7 +876,7 @@ def _help_up(a, b, t, duration, intensity):
 
     def point(ctx):
         return np.column_stack([middle, height])
-    _palms_meet(a, b, "Right", "Right", point, grip)
+    _palms_meet(a, b, spec.touches[0], point, grip)
     a.curves["lean"] += 0.6 * grip * (1 - pull) - 0.04 * pull * intensity
     a.curves["dip"] += 0.2 * grip * (1 - pull)
     a.curves["head_pitch"] += 0.3 * grip * (1 - pull)
@@ -800,33 +884,21 @@ def _help_up(a, b, t, duration, intensity):
     return int(round(2.5 * a.fps))
 
 
-_SCRIPTS = {"hug": _hug, "handshake": _handshake, "high_five": _high_five, "wave": _wave, "punch": _punch,
-            "slap": _slap, "push": _push, "dance": _dance, "twirl": _twirl, "bow": _bow, "hold_hands": _hold_hands,
-            "pat_shoulder": _pat_shoulder, "photo": _photo, "kiss": _kiss, "kick": _kick, "tickle": _tickle,
-            "side_hug": _side_hug, "hand_over": _hand_over, "help_up": _help_up}
+_SCRIPTS = {"hug": _hug, "handshake": _handshake, "talk": _talk, "high_five": _high_five, "wave": _wave,
+            "punch": _punch, "slap": _slap, "push": _push, "dance": _dance, "twirl": _twirl, "bow": _bow,
+            "hold_hands": _hold_hands, "pat_shoulder": _pat_shoulder, "photo": _photo, "kiss": _kiss, "kick": _kick,
+            "tickle": _tickle, "side_hug": _side_hug, "hand_over": _hand_over, "help_up": _help_up}
 
-#: Which palm touches what, per interaction (``name:variant`` for a variant): (person, side, target, gap[, limb]).
-CONTACTS = {
-    "hug": [(0, "Right", "LBSH", HUG_GAP_M), (0, "Left", "RBSH", HUG_GAP_M),
-            (1, "Right", "LBAK", HUG_GAP_M), (1, "Left", "RBAK", HUG_GAP_M)],
-    "handshake": [(0, "Right", "palm:Right", PALM_GAP_M)],
-    "high_five": [(0, "Right", "palm:Right", PALM_GAP_M)],
-    "punch": [(0, "Right", "palm:Left", 0.05)],
-    "slap": [(0, "Right", "LCHEECK", SKIN_GAP_M)],
-    "push": [(0, "Right", "LBUST", PUSH_GAP_M), (0, "Left", "RBUSTLO", PUSH_GAP_M)],
-    "dance": [(0, "Right", "palm:Left", PALM_GAP_M), (0, "Left", "palm:Right", PALM_GAP_M)],
-    "twirl": [(0, "Right", "palm:Left", PALM_GAP_M)],
-    "hold_hands": [(0, "Left", "palm:Right", PALM_GAP_M)],
-    "pat_shoulder": [(0, "Right", "LSHO", SKIN_GAP_M)],
-    "photo": [(0, "Left", "RBSH", HUG_GAP_M), (1, "Right", "LBAK", HUG_GAP_M)],
-    "kiss": [(0, "Right", "mouth", KISS_GAP_M, "mouth")],
-    "kiss:cheek": [(0, "Right", "LCHEECK", CHEEK_KISS_GAP_M, "mouth"), (0, "Right", "LSHO", SKIN_GAP_M)],
-    "kick": [(0, "Right", "LTIB", KICK_GAP_M, "toe")],
-    "tickle": [(0, "Right", "LNWST", TICKLE_GAP_M), (0, "Left", "RNWST", TICKLE_GAP_M)],
-    "side_hug": [(0, "Left", "LSHO", SKIN_GAP_M)],
-    "hand_over": [(0, "Right", "palm:Right", PALM_GAP_M + 0.02)],
-    "help_up": [(0, "Right", "palm:Right", PALM_GAP_M)],
-}
+
+def held_frames(contact, weight, key: int) -> np.ndarray:
+    """Return the frames (n,) a declared contact holds, by its ``when``: full ``weight`` (T,), the key frame, or
+    the first full frame from ``key`` on."""
+    full = np.flatnonzero(np.asarray(weight) >= 0.999)
+    if contact.when == "key":
+        return np.array([key])
+    if contact.when == "first":
+        return full[full >= key][:1]
+    return full
 
 
 def choreograph(spec, bodies, tempo: float, intensity: float, fps: float, rng: np.random.Generator) -> Choreography:
@@ -851,13 +923,10 @@ def choreograph(spec, bodies, tempo: float, intensity: float, fps: float, rng: n
         xy, yaw = np.array([[0.0, 0.0], [0.0, spec.distance_m]]), np.array([np.pi / 2, np.pi / 2])
     a, b = (Person(bodies[k], xy[k], yaw[k], frames, fps, rng) for k in range(2))
     t = a.t
-    script = _SCRIPTS.get(spec.name)
-    if script is None:
-        key = _talk(a, b, t, duration, intensity, rng)
-    elif spec.variant:
-        key = script(a, b, t, duration, intensity, spec.variant)
-    else:
-        key = script(a, b, t, duration, intensity)
+    if spec.name not in _SCRIPTS:
+        raise MotionError(f"the interaction library's {spec.name!r} has no choreography; known: "
+                          f"{', '.join(sorted(_SCRIPTS))}")
+    key = _SCRIPTS[spec.name](a, b, t, duration, intensity, spec, rng)
     key = int(np.clip(key if isinstance(key, (int, np.integer)) else round(key * fps), 0, frames - 1))
     people = [a, b]
     trunks = [p.trunk() for p in people]
@@ -866,17 +935,14 @@ def choreograph(spec, bodies, tempo: float, intensity: float, fps: float, rng: n
     for _ in range(2):
         ctx.update(solve_arms(people, ctx, trunks))
     contacts = []
-    for person, side, target, gap, *limb in CONTACTS.get(f"{spec.name}:{spec.variant}", CONTACTS.get(spec.name, [])):
-        limb = limb[0] if limb else "palm"
-        holds = people[person].holds
-        weight = holds.get(limb, holds.get(side, sum(w for _, w, _, _ in people[person].arms[side])))
-        frames_on = np.flatnonzero(np.asarray(weight) >= 0.999)
-        if spec.name in ("high_five", "punch", "slap", "kick"):
-            frames_on = np.array([key])
-        elif spec.name == "pat_shoulder":
-            frames_on = frames_on[frames_on >= key][:1] if len(frames_on) else frames_on
+    for touch in spec.touches:
+        # When the limb holds: a mouth or toe by its own weight, a hand by its hold or its reach weights.
+        holds = people[touch.person].holds
+        weight = holds.get(touch.limb, holds.get(touch.side, sum(w for _, w, _, _ in people[touch.person].arms[touch.side])))
+        frames_on = held_frames(touch, weight, key)
         if len(frames_on):
-            contacts.append(Contact(person, side, target, gap, frames_on, limb))
+            contacts.append(Contact(touch.person, touch.side, touch.target, touch.gap, frames_on, touch.limb,
+                                    touch.normal))
     rotations = [pose[0] for pose in ctx.poses]
     roots = [pose[1] for pose in ctx.poses]
     return Choreography(spec.name, fps, rotations, roots, [a.feet, b.feet], xy, yaw, contacts, key,
@@ -895,6 +961,8 @@ def enforce_contacts(bodies, rotations, roots, contacts, ramp: int = 6) -> list:
     rotations : list of (T, J, 4) float
     roots : list of (T, 3) float
     contacts : list of Contact
+        A marker target's gap is kept along the contact's declared normal, in the partner's frame
+        (its hips' facing on each frame); a palm's along the line between the palms.
     """
     rotations = [np.array(r, dtype=np.float64) for r in rotations]
     for contact in contacts:
@@ -919,14 +987,12 @@ def enforce_contacts(bodies, rotations, roots, contacts, ramp: int = 6) -> list:
         markers_other = None if contact.target.startswith("palm:") else skin(bodies[other], world_other, "markers")
         target = contact_target(bodies[other], world_other, markers_other, contact.target)
         chest = world_other[:, bodies[other].joint_index("Spine2"), :3, 3]
+        normal = (None if contact.normal is None
+                  else contact_normal(contact, *body_axes(bodies[other], world_other), target, chest))
         for _ in range(3):
             world = forward_kinematics(body, rotations[k][window], roots[k][window])
             palm = palm_points(body, world, contact.side)
-            if contact.target.startswith("palm:"):
-                away = palm - target
-            else:
-                # Outwards from the partner's chest (the marker's side of the body), never into it.
-                away = target - chest
+            away = palm - target if normal is None else normal
             desired = target + contact.gap * away / np.maximum(np.linalg.norm(away, axis=1, keepdims=True), 1e-9)
             wrist = world[:, body.joint_index(f"{contact.side}Hand"), :3, 3] + weight[:, None] * (desired - palm)
             rotations[k][window] = two_bone_ik(body, rotations[k][window], roots[k][window], limb, wrist,

@@ -13,6 +13,73 @@ import numpy as np
 
 from pipeline.errors import MotionError
 
+#: Palm-to-palm distance when two hands touch (two half hand thicknesses), metres.
+PALM_GAP_M = 0.03
+#: Palm-to-skin distance when a hand rests on the partner's body (marker to palm centre), metres.
+SKIN_GAP_M = 0.02
+#: Palm centre to the partner's back or chest when the whole hand lies on it (hug, an arm around
+#: the shoulders): the fingers curl onto the body, metres.
+HUG_GAP_M = 0.045
+#: Palm centre to the chest in a push: the wrist stays straight, so the fingertips touch first, metres.
+PUSH_GAP_M = 0.08
+#: Mouth to mouth (between the cheek markers) in a kiss on the lips, and mouth to cheek marker on the cheek, metres.
+KISS_GAP_M = 0.085
+CHEEK_KISS_GAP_M = 0.035
+#: Palm centre to the partner's waist marker in a tickle: the fingers point at it and their tips touch, metres.
+TICKLE_GAP_M = 0.13
+#: Fist (palm centre) to the blocking palm in a punch, metres.
+FIST_GAP_M = 0.05
+#: Toe marker to the partner's shin marker in a kick, metres.
+KICK_GAP_M = 0.04
+
+
+@dataclass(frozen=True)
+class ContactSpec:
+    """One contact an interaction makes: what of one partner touches what of the other, how close, when.
+
+    The choreography aims the limb at this target and the contact enforcement, the placement
+    and the contact check hold it there: this declaration is the only one.
+
+    Attributes
+    ----------
+    person : {0, 1}
+        Whose limb touches: 0 the first partner (A, the actor), 1 the other (B).
+    side : {"Left", "Right"}
+        Which hand (or foot) of ``person``; for a mouth, the side the head turns to (unused).
+    target : str
+        The partner's point: ``palm:Left`` / ``palm:Right`` (its palm), ``mouth`` (between its
+        cheek markers) or one of its 67 marker names (``LBSH``).
+    gap : float
+        Distance the touching point keeps from the target, metres.
+    limb : {"palm", "mouth", "toe"}
+        What touches: the palm on ``side`` (placed by arm IK), the mouth (a kiss) or the toe
+        marker on ``side`` (a kick).
+    normal : {"out", "back", "front", "up", "side"} or None
+        Which way off a marker target the gap is kept, in the partner's frame: away from its
+        chest (Spine2) through the marker (round the back in a hug), behind it, in front of it,
+        above, or out to the side the marker is on (``L...`` markers to its left);
+        None for palm and mouth targets (along the line between the two points) and for a
+        mouth on a marker (a kiss on the cheek).
+    when : {"hold", "key", "first"}
+        Which frames the contact holds: every frame its hold weight is full (a hug), only the
+        interaction's key frame (a slap's hit), or the first full frame from the key frame on
+        (a pat's touch).
+    """
+
+    person: int
+    side: str
+    target: str
+    gap: float
+    limb: str = "palm"
+    normal: str | None = None
+    when: str = "hold"
+
+
+def _hands(person, pairs, target_gap, normal=None, when="hold"):
+    """Return one ContactSpec per (side, target) of ``pairs``, all with the same gap, normal and timing."""
+    return tuple(ContactSpec(person, side, target, target_gap, normal=normal, when=when) for side, target in pairs)
+
+
 #: Below this cosine similarity an order's text names no interaction we know. Calibrated in
 #: tests/interaction/test_library.py: paraphrases ("embrace", "greet with a handshake", "kisses")
 #: score >= 0.5; unrelated ones ("the cat sleeps", "proposes", "they juggle", "they cook dinner")
@@ -42,6 +109,10 @@ class InteractionSpec:
     mutual : bool
         Both do it to each other (a hug: they meet halfway); False: one does it to the other
         (a slap: the actor comes to the receiver). Orders' roles, when given, decide instead.
+    contacts : tuple of ContactSpec
+        What touches what (:class:`ContactSpec`).
+    variant_contacts : tuple of (str, tuple of ContactSpec)
+        A variant's own contacts, replacing ``contacts`` when it is picked.
     """
 
     name: str
@@ -52,60 +123,88 @@ class InteractionSpec:
     variants: tuple = ()
     variant: str = ""
     mutual: bool = True
+    contacts: tuple = ()
+    variant_contacts: tuple = ()
+
+    @property
+    def touches(self) -> tuple:
+        """Return the contacts of the picked variant (its own, if it declares any), tuple of ContactSpec."""
+        return dict(self.variant_contacts).get(self.variant, self.contacts)
 
 
 LIBRARY = (
     InteractionSpec("hug", ("the two people hug each other", "they embrace", "one person hugs the other tightly",
                             "they give each other a warm hug", "they hold each other in their arms", "they hug", "hugs"),
-                    0.42, "face", 4.0),
+                    0.42, "face", 4.0,
+                    contacts=_hands(0, (("Right", "LBSH"), ("Left", "RBSH")), HUG_GAP_M, "out")
+                    + _hands(1, (("Right", "LBAK"), ("Left", "RBAK")), HUG_GAP_M, "out")),
     InteractionSpec("handshake", ("they shake hands", "one person shakes the other's hand",
                                   "they greet each other with a handshake", "they make a deal and shake on it"),
-                    0.62, "face", 3.5),
+                    0.62, "face", 3.5,
+                    contacts=(ContactSpec(0, "Right", "palm:Right", PALM_GAP_M),)),
     InteractionSpec("talk", ("they talk to each other", "they have a conversation", "they exchange a few words",
                              "one person tells the other a story", "they chat and gesture", "they argue"),
                     1.05, "face", 4.5),
     InteractionSpec("high_five", ("they high five", "they give each other a high five", "they slap hands in the air",
-                                  "they celebrate with a high-five"), 0.8, "face", 3.0),
+                                  "they celebrate with a high-five"), 0.8, "face", 3.0,
+                    contacts=(ContactSpec(0, "Right", "palm:Right", PALM_GAP_M, when="key"),)),
     InteractionSpec("wave", ("they wave at each other", "one person waves hello", "they wave goodbye",
                              "they greet each other from a distance by waving"), 1.35, "face", 3.5),
     InteractionSpec("punch", ("one person punches the other", "they fight", "one throws a punch and the other blocks it",
-                              "they box each other", "one person hits the other"), 0.88, "face", 3.5, mutual=False),
+                              "they box each other", "one person hits the other"), 0.88, "face", 3.5, mutual=False,
+                    contacts=(ContactSpec(0, "Right", "palm:Left", FIST_GAP_M, when="key"),)),
     InteractionSpec("slap", ("one person slaps the other", "one slaps the other across the face",
-                             "a slap in the face"), 0.72, "face", 3.0, mutual=False),
+                             "a slap in the face"), 0.72, "face", 3.0, mutual=False,
+                    contacts=(ContactSpec(0, "Right", "LCHEECK", SKIN_GAP_M, normal="side", when="key"),)),
     InteractionSpec("push", ("one person pushes the other", "one shoves the other away", "they push each other"),
-                    0.68, "face", 3.0, mutual=False),
+                    0.68, "face", 3.0, mutual=False,
+                    contacts=_hands(0, (("Right", "LBUST"), ("Left", "RBUSTLO")), PUSH_GAP_M, "front")),
     InteractionSpec("dance", ("they dance together", "they dance holding hands", "they sway to the music together",
-                              "a waltz"), 0.72, "face", 5.0),
+                              "a waltz"), 0.72, "face", 5.0,
+                    contacts=_hands(0, (("Right", "palm:Left"), ("Left", "palm:Right")), PALM_GAP_M)),
     InteractionSpec("bow", ("they bow to each other", "one person bows", "they bow politely",
                             "they greet each other with a bow"), 1.3, "face", 3.5),
     InteractionSpec("hold_hands", ("they hold hands", "they stand hand in hand", "one takes the other's hand",
-                                   "they hold each other's hand"), 0.5, "side", 4.0),
+                                   "they hold each other's hand"), 0.5, "side", 4.0,
+                    contacts=(ContactSpec(0, "Left", "palm:Right", PALM_GAP_M),)),
     InteractionSpec("pat_shoulder", ("one person pats the other on the shoulder", "one comforts the other",
                                      "one consoles the other with a hand on the shoulder",
                                      "one puts a hand on the other's shoulder", "one cheers the other up"),
-                    0.62, "face", 4.0, mutual=False),
+                    0.62, "face", 4.0, mutual=False,
+                    contacts=(ContactSpec(0, "Right", "LSHO", SKIN_GAP_M, normal="up", when="first"),)),
     InteractionSpec("photo", ("they take a photo together", "they take a selfie", "they pose for a picture together",
-                              "they take a picture of themselves"), 0.6, "side", 4.0),
+                              "they take a picture of themselves"), 0.6, "side", 4.0,
+                    contacts=(ContactSpec(0, "Left", "RBSH", HUG_GAP_M, normal="back"),
+                              ContactSpec(1, "Right", "LBAK", HUG_GAP_M, normal="back"))),
     InteractionSpec("twirl", ("one person twirls the other", "one spins the other under a raised arm",
                               "one twirls the other around", "one turns once under the other's raised hand"),
-                    0.65, "face", 4.5, mutual=False),
+                    0.65, "face", 4.5, mutual=False,
+                    contacts=(ContactSpec(0, "Right", "palm:Left", PALM_GAP_M),)),
     InteractionSpec("kiss", ("they kiss", "one person kisses the other", "they kiss on the lips", "they share a kiss",
                              "one kisses the other on the cheek", "a peck on the cheek"), 0.42, "face", 3.5,
-                    variants=(("cheek", ("cheek",)),)),
+                    variants=(("cheek", ("cheek",)),),
+                    contacts=(ContactSpec(0, "Right", "mouth", KISS_GAP_M, limb="mouth"),),
+                    variant_contacts=(("cheek", (ContactSpec(0, "Right", "LCHEECK", CHEEK_KISS_GAP_M, limb="mouth"),
+                                                 ContactSpec(0, "Right", "LSHO", SKIN_GAP_M, normal="up"))),)),
     InteractionSpec("kick", ("one person kicks the other", "one kicks the other in the shin",
-                             "one kicks the other's leg", "a kick to the leg"), 0.78, "face", 3.0, mutual=False),
+                             "one kicks the other's leg", "a kick to the leg"), 0.78, "face", 3.0, mutual=False,
+                    contacts=(ContactSpec(0, "Right", "LTIB", KICK_GAP_M, limb="toe", when="key"),)),
     InteractionSpec("tickle", ("one person tickles the other", "one tickles the other's sides",
-                               "one tickles the other until they laugh"), 0.5, "face", 3.5, mutual=False),
+                               "one tickles the other until they laugh"), 0.5, "face", 3.5, mutual=False,
+                    contacts=_hands(0, (("Right", "LNWST"), ("Left", "RNWST")), TICKLE_GAP_M, "front")),
     InteractionSpec("side_hug", ("one puts an arm around the other's shoulders", "a hug from the side",
                                  "one holds the other close from the side", "one wraps an arm around the other"),
-                    0.56, "side", 4.5, mutual=False),
+                    0.56, "side", 4.5, mutual=False,
+                    contacts=(ContactSpec(0, "Left", "LSHO", SKIN_GAP_M, normal="up"),)),
     InteractionSpec("hand_over", ("one hands the other something", "one gives the other an object",
                                   "one passes something to the other", "one hands the other a cup",
                                   "one hands over the keys"),
-                    0.68, "face", 3.5, mutual=False),
+                    0.68, "face", 3.5, mutual=False,
+                    contacts=(ContactSpec(0, "Right", "palm:Right", PALM_GAP_M + 0.02),)),
     InteractionSpec("help_up", ("one helps the other up", "one pulls the other to their feet",
                                 "one helps the other stand up", "one gives the other a hand up",
-                                "one helps the other to their feet"), 0.6, "face", 4.5, mutual=False),
+                                "one helps the other to their feet"), 0.6, "face", 4.5, mutual=False,
+                    contacts=(ContactSpec(0, "Right", "palm:Right", PALM_GAP_M),)),
 )
 BY_NAME = {spec.name: spec for spec in LIBRARY}
 

@@ -93,10 +93,11 @@ def test_refinement_stops_at_once_when_nothing_penetrates(bodies):
 
 
 def test_refinement_runs_when_the_scene_is_in_the_way(bodies):
-    # Hugging next to the sofa: the search and the refinement must move arms or the pair.
+    # Hugging with A's back against the sofa's front (y 1.57): the search and the refinement must move
+    # arms or the pair.
     grid = preset_grid("living_room")
     choreo = choreograph(spec("hug"), bodies, 1.0, 1.0, 30.0, np.random.default_rng(0))
-    xy_a, xy_b = np.array([0.0, 1.1]), np.array([0.0, 0.0])
+    xy_a, xy_b = np.array([0.0, 1.7]), np.array([0.0, 0.0])
     start, heading = placement.natural_placement(choreo, xy_a, xy_b)
     problem = placement._Problem(bodies, choreo, placement._Field(grid.sdf), start, heading)
     zeros = [torch.zeros((placement.BASIS, len(placement.REFINED_JOINTS), 3)) for _ in range(2)]
