@@ -20,6 +20,7 @@ from pxr import Sdf, Vt
 from pipeline.graph import BuildContext, Module, Output
 from pipeline.errors import MotionError
 from pipeline.motion.act import ACT_ACTIONS, closest_actions
+from pipeline.motion.clip_cache import ClipCache
 from pipeline.motion.generators import (GENERATOR_FOR_KIND, UNPLAYED_S, Task, get_generator, get_pair_generator,
                                         initial_state, linger, opening_state)
 from pipeline.motion.types import Segment, concatenate
@@ -28,6 +29,8 @@ from pipeline.usdio.atomic import save_layer
 from pipeline.usdio.motion import clip_layer, timeline_layer
 
 MOTION_DIR = "motion"
+#: Generated clips kept for the next build (:class:`ClipCache`), under ``motion/``.
+CLIPS_DIR = ".clips"
 CAST_PATH = "/Shot/Cast"
 
 
@@ -92,7 +95,8 @@ def _actor_first(pair, tasks, rank):
 
 def animate_cast(orders: dict, bodies: dict, scene, fps: float,
                  rng_factory: Callable[[str, int], np.random.Generator], starts: dict | None = None,
-                 aware: bool = True, pad: str = "none", allow_closest: bool = False):
+                 aware: bool = True, pad: str = "none", allow_closest: bool = False,
+                 clips: ClipCache | None = None):
     """Return ``{character: (Motion, order_frames)}`` for every character, and the unplayed orders.
 
     Characters come in ``orders``' order, which is plot order (the order the plot names
@@ -132,6 +136,8 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
         to upstream's random route points (:class:`Task`).
     allow_closest : bool
         Play the closest known action for one the library lacks (shot param ``allowClosest``).
+    clips : ClipCache, optional
+        Clips of an earlier build to reuse where a generator's inputs are unchanged.
 
     Returns
     -------
@@ -140,6 +146,7 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
         ``unplayed`` motion check (:func:`unplayed_line`).
     """
     names = list(orders)
+    clips_cache = clips if clips is not None else ClipCache(None, "")
     rank = {name: k for k, name in enumerate(names)}
     tasks = {name: [Task(order, index, name, target, fps, first=index == 0, pad=pad)
                     for index, (order, target) in enumerate(orders[name])] for name in names}
@@ -200,7 +207,9 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
         check = None
         if task.order.kind == "act":
             task, generator, check = _resolve_act(task, allow_closest)
-        clip = get_generator(generator)(task, states[name], scene, bodies[name], rng_factory(name, task.index))
+        rng = rng_factory(name, task.index)
+        clip = clips_cache.clip(("single", generator, task, states[name], rng.bit_generator.state),
+                                lambda: get_generator(generator)(task, states[name], scene, bodies[name], rng))
         if clip.end_state is None or clip.frames == 0:
             raise MotionError("the generator returned no frames or no end state", where=task.where)
         if check is not None:
@@ -232,9 +241,11 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
                 generated = _idle_pair(pair_tasks, states, frame, bodies, fps, rng_factory)
             else:
                 pair_tasks = tuple(replace(task, order=replace(task.order, action=action)) for task in pair_tasks)
-                generated = get_pair_generator(GENERATOR_FOR_KIND["interact"])(
+                rng = rng_factory(a, pair_tasks[0].index)
+                inputs = ("pair", pair_tasks, (states[a], states[b]), (frame[a], frame[b]), rng.bit_generator.state, aware)
+                generated = clips_cache.clip(inputs, lambda: get_pair_generator(GENERATOR_FOR_KIND["interact"])(
                     pair_tasks, (states[a], states[b]), (frame[a], frame[b]), scene, (bodies[a], bodies[b]),
-                    rng_factory(a, pair_tasks[0].index), aware=aware)
+                    rng, aware=aware))
             if check is not None:
                 generated[0][-1].checks.append(check)
             for name, task, parts in zip((a, b), pair_tasks, generated):
@@ -344,7 +355,8 @@ class MotionBuild:
 
 def build_motion(orders: dict, bodies: dict, scene, fps: float,
                  rng_factory: Callable[[str, int], np.random.Generator], out_dir: Path,
-                 starts: dict | None = None, pad: str = "none", allow_closest: bool = False):
+                 starts: dict | None = None, pad: str = "none", allow_closest: bool = False,
+                 clips: ClipCache | None = None):
     """Animate every character and write its clip files.
 
     Parameters
@@ -359,7 +371,7 @@ def build_motion(orders: dict, bodies: dict, scene, fps: float,
     out_dir : Path
         The shot's layers folder; clips go under ``out_dir / "motion" / <Char>/``.
     starts : dict of str to (xy, yaw), optional
-    pad, allow_closest
+    pad, allow_closest, clips
         As for :func:`animate_cast`.
 
     Returns
@@ -368,7 +380,8 @@ def build_motion(orders: dict, bodies: dict, scene, fps: float,
     """
     out_dir = Path(out_dir)
     layers, assets, order_frames, checks, end_frame, hidden = {}, [], {}, {}, 0, {}
-    animated = animate_cast(orders, bodies, scene, fps, rng_factory, starts, pad=pad, allow_closest=allow_closest)
+    animated = animate_cast(orders, bodies, scene, fps, rng_factory, starts, pad=pad, allow_closest=allow_closest,
+                            clips=clips)
     for name, (motion, frames) in animated.items():
         clips = []
         for segment in motion.segments:
@@ -446,8 +459,14 @@ def build_motion_module(context: BuildContext) -> Output:
     orders = _orders_with_targets(stage, scene)
     bodies = read_bodies(stage)
     params = context.params
+    clips = ClipCache(context.layers_dir / MOTION_DIR / CLIPS_DIR, _clip_salt(params, bodies, scene))
     built = build_motion(orders, bodies, scene, params["fps"], lambda name, index: context.rng(name, index),
-                         context.layers_dir, pad=params["pad"], allow_closest=params["allow_closest"])
+                         context.layers_dir, pad=params["pad"], allow_closest=params["allow_closest"], clips=clips)
+    clips.prune()
+    written = {Path(path).resolve() for path in built.assets}
+    for stale in (context.layers_dir / MOTION_DIR).glob("*/[0-9][0-9]_*.usdc"):
+        if stale.resolve() not in written:  # an earlier build's clip no timeline refers to
+            stale.unlink(missing_ok=True)
     for character_checks in built.checks.values():
         for check in character_checks:
             if check["kind"] == "unplayed":
@@ -455,6 +474,20 @@ def build_motion_module(context: BuildContext) -> Output:
     return Output(layer=_order_frames_layer(built.order_frames, built.checks, built.hidden, params["fps"]),
                   sublayers=built.layers,
                   assets=built.assets, end_frame=built.end_frame)
+
+
+def _clip_salt(params: dict, bodies: dict, scene) -> str:
+    """Return what every clip of this build shares: the motion code, the parameters, and the
+    bodies and scene by value (whatever layer they were composed from)."""
+    import hashlib
+
+    from pipeline.motion.clip_cache import digest_value
+    from pipeline.provenance import code_record
+
+    digest = hashlib.sha256()
+    digest_value((sorted(bodies.items()), scene.walkable, scene.sdf, scene.objects), digest)
+    record = {"code": code_record(__name__), "params": params, "values": digest.hexdigest()}
+    return json.dumps(record, sort_keys=True, default=str)
 
 
 def _json_number(value):

@@ -1,0 +1,82 @@
+"""Motion reuses the clips whose inputs an edit left unchanged, and the result is a clean build's."""
+from __future__ import annotations
+
+import hashlib
+import shutil
+from dataclasses import dataclass
+
+import numpy as np
+import pytest
+
+from pipeline.cli import main
+from pipeline.motion import clip_cache
+from pipeline.motion.clip_cache import ClipCache, digest_value
+
+BEFORE = "Jack sits on the sofa. Amy walks in from the door and they hug. Amy waves at Jack."
+AFTER = "Jack sits on the sofa. Amy walks in from the door and they hug. Amy nods."
+ONLY = "scene,lighting,orders,cast,motion"
+
+
+@dataclass
+class _Pose:
+    root: np.ndarray
+    name: str
+
+
+def _key(value) -> str:
+    digest = hashlib.sha256()
+    digest_value(value, digest)
+    return digest.hexdigest()
+
+
+def test_digest_is_by_value_not_by_object_sharing():
+    shared = np.zeros(3)
+    assert _key((_Pose(shared, "a"), _Pose(shared, "a"))) == _key((_Pose(np.zeros(3), "a"), _Pose(np.zeros(3), "a")))
+    assert _key(_Pose(np.zeros(3), "a")) != _key(_Pose(np.zeros(3, dtype=np.float32), "a"))
+    assert _key(_Pose(np.zeros(3), "a")) != _key(_Pose(np.array([0.0, 0.0, 1e-9]), "a"))
+    assert _key({"b": 1, "a": 2}) == _key({"a": 2, "b": 1}) != _key({"a": 1, "b": 2})
+    assert _key((1,)) != _key([1]) and _key(1) != _key(1.0)
+    with pytest.raises(TypeError):
+        _key(object())
+
+
+def test_a_damaged_clip_file_is_made_again(tmp_path):
+    cache = ClipCache(tmp_path, "salt")
+    assert cache.clip(("x",), lambda: [1, 2]) == [1, 2]
+    (tmp_path / f"{cache.key(('x',))}.pkl").write_bytes(b"not a pickle")
+    assert ClipCache(tmp_path, "salt").clip(("x",), lambda: [3]) == [3]
+    assert ClipCache(tmp_path, "other salt").clip(("x",), lambda: [4]) == [4]
+
+
+def _layer_files(shot):
+    folder = shot.with_name(shot.stem + ".layers")
+    return {path.relative_to(folder): path.read_bytes() for path in sorted(folder.rglob("*"))
+            if path.is_file() and ".clips" not in path.parts and path.name != "build-log.json"}
+
+
+def test_editing_the_last_sentence_reuses_the_clips_before_it(tmp_path, monkeypatch):
+    made = []
+    real_clip = ClipCache.clip
+
+    def counting(self, inputs, make):
+        def record():
+            made.append(inputs[0])
+            return make()
+        return real_clip(self, inputs, record)
+    monkeypatch.setattr(clip_cache.ClipCache, "clip", counting)
+
+    edited = tmp_path / "edited" / "shot.usda"
+    assert main(["new", str(edited), "--scene", "living_room", "--plot", BEFORE, "--cast", "Jack:male,Amy:female"]) == 0
+    assert main(["build", str(edited), "--only", ONLY]) == 0
+    first = len(made)
+    assert main(["new", str(edited), "--force", "--scene", "living_room", "--plot", AFTER,
+                 "--cast", "Jack:male,Amy:female"]) == 0
+    made.clear()
+    assert main(["build", str(edited), "--only", ONLY]) == 0
+    assert 0 < len(made) < first and "pair" not in made  # the hug before the edit is read back
+
+    clean = tmp_path / "clean" / "shot.usda"
+    assert main(["new", str(clean), "--scene", "living_room", "--plot", AFTER, "--cast", "Jack:male,Amy:female"]) == 0
+    shutil.rmtree(clean.with_name("shot.layers"), ignore_errors=True)
+    assert main(["build", str(clean), "--only", ONLY]) == 0
+    assert _layer_files(edited) == _layer_files(clean)
