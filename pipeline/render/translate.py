@@ -13,6 +13,7 @@ blend shapes.
 """
 from __future__ import annotations
 
+import math
 import time as clock
 from dataclasses import dataclass, field
 from typing import Callable
@@ -23,12 +24,13 @@ from pxr import Usd, UsdGeom, UsdShade, UsdSkel
 from pipeline.body.normals import TopologyNormals
 from pipeline.body.normals import vertex_normals as smooth_normals
 from pipeline.errors import RenderError
-from pipeline.render.lights import light_emitters, world_matrix
+from pipeline.render.lights import light_emitters, luminance, world_matrix
 from pipeline.render.materials import preview_surface_look, surface_shader
 from pipeline.render.sensor import WIDE_MASTER, View, camera_at, live_camera_path, wide_master
 from pipeline.render.variant import mitsuba
 
 MAX_DEPTH = 6
+OPENNESS_RAYS = 4096
 # Mitsuba's default: Russian roulette from the 5th bounce on.
 RR_DEPTH = 5
 AOV_CHANNELS = "albedo:albedo,normal:sh_normal"
@@ -169,15 +171,16 @@ class StageScene:
         usd_time = Usd.TimeCode(time)
         entries, shape_count = self._meshes(usd_time)
         static = {key: entries.pop(key) for key in self._static_keys}
-        if static:
-            entries["static"] = {"type": "shapegroup", **static}
-            entries["static_instance"] = {"type": "instance",
-                                          "shapegroup": {"type": "ref", "id": "static"}}
+        self.static_group = self.mi.load_dict({"type": "shapegroup", **static}) if static else None
+        if self.static_group is not None:  # a scene builds the group it holds: an entry too
+            entries.update(static=self.static_group,
+                           static_instance={"type": "instance", "shapegroup": self.static_group})
         if shape_count == 0:
             raise RenderError("the stage has no renderable meshes; build the scene first "
                               "(crafter-stage build SHOT)", where=stage.GetRootLayer().identifier)
-        entries.update(light_emitters(stage, usd_time, self.mi))
         view = self.view_at(time)
+        entries.update(light_emitters(stage, usd_time, self.mi,
+                                      openness=lambda: self.openness(view)))
         # The AOVs are a pass of their own: Mitsuba's ``aov`` integrator wrapped around ``path``
         # ran two megakernels per sample and cost 1.9x a plain path render (4.4-4.8 vs 2.3 CPU-s
         # on the demo at 320x180, 16 spp); an AOV-only pass of the same samples costs ~5 %.
@@ -199,6 +202,27 @@ class StageScene:
         self.view = view
 
     # -- translation -------------------------------------------------------------------------
+
+    def openness(self, view: View, rays: int = OPENNESS_RAYS) -> float:
+        """Return the fraction of directions from ``view``'s eye in which no static mesh is hit.
+
+        ``rays`` directions on a Fibonacci sphere (deterministic), traced against the static
+        shapegroup alone (its acceleration structure, built once, is the one the render uses).
+        """
+        if self.static_group is None:
+            return 1.0
+        mi = self.mi
+        room = mi.load_dict({"type": "scene", "static": self.static_group,
+                             "room": {"type": "instance", "shapegroup": self.static_group}})
+        index = np.arange(rays) + 0.5
+        z = 1.0 - 2.0 * index / rays
+        phi = index * math.pi * (3.0 - math.sqrt(5.0))
+        ring = np.sqrt(1.0 - z * z)
+        directions = np.stack([ring * np.cos(phi), ring * np.sin(phi), z], axis=1)
+        origin = view.to_world[:3, 3]
+        ray = mi.Ray3f(mi.Point3f(*[mi.Float(np.full(rays, float(v))) for v in origin]),
+                       mi.Vector3f(*[mi.Float(directions[:, axis]) for axis in range(3)]))
+        return 1.0 - float(np.mean(np.array(room.ray_test(ray))))
 
     def _look(self, material: UsdShade.Material | None, double_sided: bool, display_color):
         key = (str(material.GetPath()) if material else None, double_sided, display_color)
@@ -306,8 +330,13 @@ class StageScene:
         props = mi.Properties()
         props["bsdf"] = bsdf
         if emission is not None:
+            corners = positions[faces].astype(np.float64)
+            area = 0.5 * float(np.linalg.norm(np.cross(corners[:, 1] - corners[:, 0],
+                                                       corners[:, 2] - corners[:, 0]), axis=1).sum())
+            # Its power, like the UsdLux lights' (lights.py), so light sampling weighs them alike.
             props["emitter"] = mi.load_dict({"type": "area",
-                                             "radiance": {"type": "rgb", "value": list(emission)}})
+                                             "radiance": {"type": "rgb", "value": list(emission)},
+                                             "sampling_weight": math.pi * area * luminance(emission)})
         shape = mi.Mesh(name, len(positions), len(faces), props,
                         has_vertex_normals=normals is not None,
                         has_vertex_texcoords=uv is not None)
