@@ -24,12 +24,12 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from pxr import Usd, UsdGeom, UsdSkel  # noqa: E402
+from pxr import Usd, UsdGeom  # noqa: E402
 
 from bench.scenarios.goals import finish  # noqa: E402
 from pipeline.body.normals import TopologyNormals, vertex_normals  # noqa: E402
 from pipeline.cast.build import DEFAULT_CAST, build_cast_layer, cast_characters  # noqa: E402
-from pipeline.usdio.deform import SkinnedStage  # noqa: E402
+from pipeline.usdio.deform import SkinnedStage, skel_bindings  # noqa: E402
 
 GOAL_FRAMES_PER_S = 300.0
 TOLERANCE = 1e-6
@@ -37,21 +37,14 @@ TOLERANCE = 1e-6
 
 def _rendered_meshes(stage: Usd.Stage) -> dict[str, list]:
     """Return {character: [(mesh path, SkinningQuery, SkeletonQuery, triangles)]} of rendered skinned meshes."""
-    cache = UsdSkel.Cache()
     found: dict[str, list] = {}
-    for prim in stage.Traverse():
-        if not prim.IsA(UsdSkel.Root):
-            continue
-        root = UsdSkel.Root(prim)
-        cache.Populate(root, Usd.PrimDefaultPredicate)
-        for binding in cache.ComputeSkelBindings(root, Usd.PrimDefaultPredicate):
-            skeleton_query = cache.GetSkelQuery(binding.GetSkeleton())
-            for query in binding.GetSkinningTargets():
-                mesh = UsdGeom.Mesh(query.GetPrim())
-                if not mesh or UsdGeom.Imageable(mesh).ComputePurpose() == UsdGeom.Tokens.guide:
-                    continue
-                triangles = np.asarray(mesh.GetFaceVertexIndicesAttr().Get(), dtype=np.int64).reshape(-1, 3)
-                found.setdefault(prim.GetName(), []).append((str(mesh.GetPath()), query, skeleton_query, triangles))
+    for prim, skeleton_query, skinning_queries in skel_bindings(stage):
+        for query in skinning_queries:
+            mesh = UsdGeom.Mesh(query.GetPrim())
+            if not mesh or UsdGeom.Imageable(mesh).ComputePurpose() == UsdGeom.Tokens.guide:
+                continue
+            triangles = np.asarray(mesh.GetFaceVertexIndicesAttr().Get(), dtype=np.int64).reshape(-1, 3)
+            found.setdefault(prim.GetName(), []).append((str(mesh.GetPath()), query, skeleton_query, triangles))
     return found
 
 

@@ -18,6 +18,18 @@ from pxr import Usd, UsdGeom, UsdSkel
 from scipy import sparse
 
 
+def skel_bindings(stage: Usd.Stage):
+    """Yield ``(SkelRoot prim, SkeletonQuery, [SkinningQuery, ...])`` for every skeleton binding of the stage."""
+    cache = UsdSkel.Cache()
+    for prim in stage.Traverse():
+        if not prim.IsA(UsdSkel.Root):
+            continue
+        root = UsdSkel.Root(prim)
+        cache.Populate(root, Usd.PrimDefaultPredicate)
+        for binding in cache.ComputeSkelBindings(root, Usd.PrimDefaultPredicate):
+            yield prim, cache.GetSkelQuery(binding.GetSkeleton()), list(binding.GetSkinningTargets())
+
+
 class _Skeleton:
     """One skeleton's query and the sparse weighted rest points of every mesh it skins."""
 
@@ -82,31 +94,23 @@ class SkinnedStage:
     """
 
     def __init__(self, stage: Usd.Stage):
-        cache = UsdSkel.Cache()
         self.skeletons: list[_Skeleton] = []
         self.owner: dict[str, int] = {}
         self._posed: dict[int, tuple[float, np.ndarray]] = {}
-        for prim in stage.Traverse():
-            if not prim.IsA(UsdSkel.Root):
-                continue
-            root = UsdSkel.Root(prim)
-            cache.Populate(root, Usd.PrimDefaultPredicate)
-            for binding in cache.ComputeSkelBindings(root, Usd.PrimDefaultPredicate):
-                targets = []
-                for skinning_query in binding.GetSkinningTargets():
-                    mesh_prim = skinning_query.GetPrim()
-                    points_attribute = UsdGeom.PointBased(mesh_prim).GetPointsAttr()
-                    if (not skinning_query.HasJointInfluences() or skinning_query.HasBlendShapes()
-                            or skinning_query.GetSkinningMethod() != UsdSkel.Tokens.classicLinear
-                            or points_attribute.ValueMightBeTimeVarying()):
-                        continue
-                    points = np.asarray(points_attribute.Get(), dtype=np.float64)
-                    targets.append((str(mesh_prim.GetPath()), skinning_query, points))
-                if targets:
-                    skeleton_query = cache.GetSkelQuery(binding.GetSkeleton())
-                    self.skeletons.append(_Skeleton(skeleton_query, targets))
-                    for path, _, _ in targets:
-                        self.owner[path] = len(self.skeletons) - 1
+        for _, skeleton_query, skinning_queries in skel_bindings(stage):
+            targets = []
+            for skinning_query in skinning_queries:
+                points_attribute = UsdGeom.PointBased(skinning_query.GetPrim()).GetPointsAttr()
+                if (not skinning_query.HasJointInfluences() or skinning_query.HasBlendShapes()
+                        or skinning_query.GetSkinningMethod() != UsdSkel.Tokens.classicLinear
+                        or points_attribute.ValueMightBeTimeVarying()):
+                    continue
+                points = np.asarray(points_attribute.Get(), dtype=np.float64)
+                targets.append((str(skinning_query.GetPrim().GetPath()), skinning_query, points))
+            if targets:
+                self.skeletons.append(_Skeleton(skeleton_query, targets))
+                for path, _, _ in targets:
+                    self.owner[path] = len(self.skeletons) - 1
 
     def __call__(self, prim_path: str, time: float) -> np.ndarray | None:
         """Return the mesh's posed world points (n, 3) float32, metres, or None when it is not handled here."""
