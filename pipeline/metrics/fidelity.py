@@ -39,6 +39,10 @@ REACH = {
     "kiss": (("Head",), ("Head",), 0.30),
     "twirl": (("LeftHand", "RightHand"), ("Head",), 0.45),
 }
+#: A rule whose effectors are its targets (a kiss: head to head) measures the same distance both
+#: ways, so direction is who closes it: the actor's effector must move towards the receiver's at
+#: least this much more than the receiver's moves towards the actor's (metres, horizontal).
+APPROACH_MARGIN_M = 0.02
 
 
 @dataclass(frozen=True)
@@ -234,24 +238,53 @@ def closest_reach_m(shot: ComposedShot, actor: str, receiver: str, index: int, e
     return float(np.linalg.norm(ends[:, :, None] - aims[:, None], axis=-1).min())
 
 
+def approach_m(shot: ComposedShot, actor: str, receiver: str, index: int, joint: str) -> tuple[float, float]:
+    """Return how far each side's ``joint`` moves towards the other's until they are closest.
+
+    Over the overlap of the actor's interact order ``index`` and the receiver's, from its first
+    frame to the frame where the two joints are nearest: each joint's horizontal displacement
+    along the horizontal line between them at the first frame (who leans or steps in).
+
+    Returns
+    -------
+    (float, float)
+        (actor's approach, receiver's approach) in metres; negative = moved away.
+    """
+    a0, a1, r0, r1 = _interaction_rows(shot, actor, receiver, index)
+    frames = min(a1 - a0, r1 - r0) + 1
+    mine = shot.joint(actor, joint)[a0:a0 + frames]  # (F, 3)
+    theirs = shot.joint(receiver, joint)[r0:r0 + frames]
+    closest = int(np.argmin(np.linalg.norm(mine - theirs, axis=1)))
+    line = theirs[0, :2] - mine[0, :2]
+    line = line / max(float(np.linalg.norm(line)), 1e-9)
+    return float((mine[closest, :2] - mine[0, :2]) @ line), float((theirs[0, :2] - theirs[closest, :2]) @ line)
+
+
 def reaches(shot: ComposedShot, actor: str, receiver: str, index: int, action: str) -> Finding:
     """Return whether the actor reaches the receiver in a one-way interaction, and not the reverse.
 
     Passes when the actor's effectors (``REACH[action]``) come within the contact distance of the
     receiver's targets during the actor's interact order ``index``, and nearer than the receiver's
     effectors come to the actor's targets (the reverse of "Jack slaps Amy" is "Amy slaps Jack").
+    Where the effectors are the targets (a kiss, head to head) both distances are one, so the
+    actor must instead be the one who closes it (:func:`approach_m`, ``APPROACH_MARGIN_M``).
     """
     if action not in REACH:
         return Finding(False, None, f"no reach rule for {action!r} (known: {', '.join(sorted(REACH))})")
     effectors, targets, contact_m = REACH[action]
     forward = closest_reach_m(shot, actor, receiver, index, effectors, targets)
+    reached = f"{action}: {actor}'s {'/'.join(effectors)} come {forward:.2f} m from {receiver}'s " \
+              f"{'/'.join(targets)} (<= {contact_m} m)"
+    if effectors == targets:
+        mine, theirs = approach_m(shot, actor, receiver, index, effectors[0])
+        return Finding(forward <= contact_m and mine >= theirs + APPROACH_MARGIN_M, round(forward, 3),
+                       f"{reached}; {actor}'s {effectors[0]} moves {mine:.2f} m towards {receiver}'s, "
+                       f"{receiver}'s {theirs:.2f} m towards {actor}'s (the actor's >= {APPROACH_MARGIN_M} m more)")
     partner_index = partner_order(shot, actor, index, receiver)
     backward = (closest_reach_m(shot, receiver, actor, partner_index, effectors, targets)
                 if partner_index is not None else float("inf"))
     passed = forward <= contact_m and forward < backward
-    return Finding(passed, round(forward, 3),
-                   f"{action}: {actor}'s {'/'.join(effectors)} come {forward:.2f} m from {receiver}'s "
-                   f"{'/'.join(targets)} (<= {contact_m} m), the reverse {backward:.2f} m")
+    return Finding(passed, round(forward, 3), f"{reached}, the reverse {backward:.2f} m")
 
 
 def played_interaction(shot: ComposedShot, name: str, index: int) -> str | None:

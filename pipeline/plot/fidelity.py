@@ -202,11 +202,30 @@ def _together_class(document: dict, node: Node) -> set[Node]:
     return found
 
 
+def interaction_partner(document: dict, node: Node) -> Node | None:
+    """Return the partner's side of an interact order (the k-th between the two), or None.
+
+    The two sides of one interaction are one clip: they start and end together.
+    """
+    name, index = node
+    rows = _rows(document, name)
+    row = rows[index] if 0 <= index < len(rows) else {}
+    partner = row.get("partner")
+    if row.get("kind") != "interact" or not partner:
+        return None
+    mine = [i for i, r in enumerate(rows) if r.get("kind") == "interact" and r.get("partner") == partner]
+    theirs = [i for i, r in enumerate(_rows(document, partner))
+              if r.get("kind") == "interact" and r.get("partner") == name]
+    rank = mine.index(index)
+    return (partner, theirs[rank]) if rank < len(theirs) else None
+
+
 def ends_before(document: dict, node: Node) -> set[Node]:
     """Return every order that ends before ``node`` starts, as the orders' links say.
 
     An order starts after its character's previous order and after its ``after`` links end;
-    ``together`` links share a start, so they share those predecessors. Transitive.
+    ``together`` links share a start, so they share those predecessors; an interaction's two
+    sides end together, so an order after one side is after the other. Transitive.
 
     Parameters
     ----------
@@ -235,6 +254,9 @@ def ends_before(document: dict, node: Node) -> set[Node]:
         if current not in reached:
             reached.add(current)
             frontier.extend(direct(current))
+            other_side = interaction_partner(document, current)
+            if other_side is not None:
+                frontier.append(other_side)
     return reached
 
 

@@ -51,7 +51,9 @@ SEAT_PREPS = ("on", "onto", "in", "into", "at", "", "of")
 WALK_PREPS = ("to", "toward", "towards", "into", "onto", "up", "over")  # a missing object here is an error
 CLIMB = frozenset("hop jump spring leap climb".split())  # "hops onto the sofa": sits there
 FOLLOW = frozenset("follow join approach".split())  # "follows her": walks to where she is
-SEAT_AT = ("chair", "stool", "armchair", "sofa", "bench")  # what one sits on "at the desk/table/counter"
+SEAT_AT = ("chair", "stool", "armchair", "sofa", "bench")
+SINGLE_SEATS = frozenset("chair stool armchair".split())  # one person each: "sits next to him" finds another
+CARRY = frozenset("take carry bring drag haul lug".split())  # "takes it to the sofa": walks there with it  # what one sits on "at the desk/table/counter"
 FEMALE = frozenset(
     "she her hers herself woman girl lady girlfriend wife sister mother mom mum daughter aunt niece grandmother "
     "gran granny grandma queen bride actress waitress".split()
@@ -131,6 +133,7 @@ INTERACTION_NOUNS = {
     "handshake": "handshake", "dance": "dance", "punch": "punch", "push": "push", "shove": "push", "slap": "slap",
     "kick": "kick", "pat": "pat_shoulder", "tap": "pat_shoulder", "tickle": "tickle", "twirl": "twirl",
     "wave": "wave", "bow": "bow", "photo": "photo", "picture": "photo", "selfie": "photo", "photograph": "photo",
+    "chat": "talk", "talk": "talk", "conversation": "talk", "argument": "talk", "discussion": "talk",
 }
 #: verb lemma -> single-person action (particles and objects refine some: see the parser)
 ACT_VERBS = {

@@ -19,9 +19,9 @@ from functools import lru_cache
 from pipeline.errors import OrderError
 from pipeline.plot.labels import SceneLabels, lexicon_label, normalise, require_label, resolve_label
 from pipeline.plot.lexicon import (
-    _LOCATIVE, _VERB_FORMS, ACT_VERBS, AIMLESS, ALONE_WORDS, CLIMB, CONVERSATION, ENTER, FEMALE, FEMALE_NAMES, FOLLOW, GROUP_WORDS,
+    _LOCATIVE, _VERB_FORMS, ACT_VERBS, AIMLESS, ALONE_WORDS, CARRY, CLIMB, CONVERSATION, ENTER, FEMALE, FEMALE_NAMES, FOLLOW, GROUP_WORDS,
     HOLD_WORDS, HUMAN_VERBS, INTERACTION_NOUNS, INTERACTION_TEXTS, INTERACTION_VERBS, KNOWN_NAMES, LEAVE, LIE, LIGHT_VERBS, MALE,
-    MALE_NAMES, MEET, MOTION, NOT_ACTIONS, NOT_OBJECTS, PERCEIVE, PLACES, SEAT_AT, SEAT_PREPS, SEATED_ACTIONS, SIT, SOLO_CAPABLE,
+    MALE_NAMES, MEET, MOTION, NOT_ACTIONS, NOT_OBJECTS, PERCEIVE, PLACES, SEAT_AT, SEAT_PREPS, SEATED_ACTIONS, SINGLE_SEATS, SIT, SOLO_CAPABLE,
     STAND, STATIVE, STEALTH, SYMMETRIC, WAKE, WALK_PREPS,
 )
 from pipeline.text.actions import closest_actions
@@ -30,6 +30,8 @@ from pipeline.plot.orders import Order, OrderSet, Repair
 MAX_SENTENCES = 200
 MAX_CHARACTERS = 20_000
 
+#: prepositions whose object may be a whole clause the parse misreads as a noun ("after Jack points ...")
+_TIME_PREPS = ("after", "before", "until")
 _HIGH_FIVE = re.compile(r"\bhigh[- ]?fiv(e|es|ed|ing)\b", re.I)
 
 
@@ -81,8 +83,10 @@ def _all_english_words() -> frozenset[str]:
 
 def _check_english(doc) -> None:
     known = _all_english_words()
-    words = [t for t in doc if t.is_alpha]
-    english = sum(t.is_stop or t.lower_ in known or t.lemma_.lower() in known for t in words)
+    # names ("Jack and Amy high-five") are no evidence either way; the parser's own words are English
+    words = [t for t in doc if t.is_alpha and not (t.text[:1].isupper() and t.i != t.sent.start)]
+    english = sum(t.is_stop or t.lower_ in known or t.lemma_.lower() in known or t.lower_ in _VERB_FORMS
+                  or t.lower_ in KNOWN_NAMES for t in words)
     if len(words) >= 4 and english < 0.6 * len(words):
         raise OrderError("the plot does not read as English (too few English words)", where="plot")
 
@@ -385,6 +389,8 @@ class _Reader:
                     visit(child, "")
                 elif child.dep_ == "compound" and prep == "" and self.refer(child):
                     pairs.append(("", child))  # "kisses Amy goodbye": Amy read as a modifier of "goodbye"
+                elif child.dep_ == "pobj" and prep in _TIME_PREPS and self.is_action(child):
+                    continue  # "nods after Jack points at the TV": the TV is Jack's
                 elif child.dep_ == "pobj":
                     pairs.append((prep or "", child))
                     for conj in child.conjuncts:
@@ -684,11 +690,33 @@ class _Reader:
         comma = next((t.i for t in verb.sent if t.i > verb.i and t.text == ","), None)
         return next((t for t in verb.sent if comma is not None and t.i > comma and self.is_action(t)), None)
 
+    def subordinate(self, verb) -> tuple[str, object] | None:
+        """Return (time word, the main clause's verb) of a clause saying when another happens, or None.
+
+        "After Jack sits down, ...", "When Tom comes in, ...", "Once Amy has sat down, ..."
+        (the small parser reads "once" and "when" as adverbs), and "Amy nods after Jack points
+        at the TV", where it reads the clause as the object of a preposition.
+        """
+        if verb.dep_ == "advcl":
+            mark = " ".join(c.lower_ for c in verb.children if c.dep_ == "mark" or (
+                c.dep_ == "advmod" and c.lower_ in ("once", "when", "whenever") and c.i < verb.i))
+            before = verb.i - 1
+            while before > verb.sent.start and (self.refer(self.doc[before]) or self.doc[before].lower_ == "and"):
+                before -= 1
+            if not mark and before < verb.i - 1 and self.doc[before].lower_ in _TIME_PREPS + ("once", "when"):
+                mark = self.doc[before].lower_  # "storms out after Amy slaps him": "after" read as Amy's preposition
+            return (mark, verb.head) if mark else None
+        if verb.dep_ == "pobj" and verb.head.dep_ == "prep" and verb.head.lower_ in _TIME_PREPS \
+                and self.is_action(verb):
+            return verb.head.lower_, verb.head.head
+        return None
+
     def earlier_clauses(self, verb) -> list:
         """Return the later clauses of a verb that happen before it ("storms out after Emma slaps him")."""
-        return [child for child in verb.children
-                if child.dep_ == "advcl" and child.i > verb.i and self.is_action(child)
-                and " ".join(c.lower_ for c in child.children if c.dep_ == "mark") in ("after", "once")]
+        clauses = [child for child in verb.children if child.dep_ == "advcl"] + [
+            grand for child in verb.children if child.dep_ == "prep" for grand in child.children if grand.dep_ == "pobj"]
+        return [clause for clause in clauses if clause.i > verb.i and self.is_action(clause)
+                and (self.subordinate(clause) or ("", None))[0] in ("after", "once")]
 
     def states_of_objects(self, verb) -> list:
         """Return the progressive relative clauses on a verb's objects, which hold before it.
@@ -970,8 +998,9 @@ class _Reader:
         if self.unknown(verb, lemma):
             self.acted(verb, None, subjects, labels, opening, hold)
             return
-        # any other verb done at an object or by it: the character is there
-        target = next((l for p, l in labels if p in ("", "by", "near", "at", "beside", "next", "from", "on")), None)
+        # any other verb done at an object or by it: the character is there ("takes it to the sofa": carried there)
+        preps = ("", "by", "near", "at", "beside", "next", "from", "on") + (WALK_PREPS if lemma in CARRY else ())
+        target = next((l for p, l in labels if p in preps and not (lemma in CARRY and p == "")), None)
         if target is not None:
             for name in subjects:
                 self.walk(name, target)
@@ -993,6 +1022,10 @@ class _Reader:
         beside = [n for p, _, noun in grounded if p in ("next", "beside", "by", "with", "near", "to") for n in self.refer(noun)]
         if target is None and beside and self.position(beside[0]) in self.labels.sittable():
             target = self.position(beside[0])  # "sits down next to Jack": on Jack's seat
+            if normalise(target) in SINGLE_SEATS and len(self.labels.instances.get(target, ())) == 1:
+                # Jack has the only armchair: the seat for two, else any other
+                others = [s for s in self.labels.sittable() if s != target]
+                target = next((s for s in others if normalise(s) not in SINGLE_SEATS), others[0] if others else target)
         if lemma in WAKE and target is None:
             beds = self.labels.lieable()
             if not beds or any(self.characters[name].orders for name in subjects):
@@ -1141,9 +1174,8 @@ class _Reader:
         """Turn "after", "when", "then", "while", "meanwhile" into constraints between characters' orders."""
         for position, verb_index in enumerate(self.clauses):
             verb = self.doc[verb_index]
-            mark = " ".join(c.lower_ for c in verb.children if c.dep_ == "mark")
-            if verb.dep_ == "advcl" and mark:
-                main = verb.head
+            mark, main = self.subordinate(verb) or ("", None)
+            if main is not None:
                 while main.i not in self.events and main.dep_ == "conj" and main.head.i != main.i:
                     main = main.head
                 if mark in ("after", "once", "when", "whenever", "as soon as", "soon as"):
@@ -1152,7 +1184,8 @@ class _Reader:
                     self.constrain(verb_index, main.i, "after")
                 elif mark in ("while", "as", "whilst"):
                     self.constrain(verb_index, main.i, "together")
-            adverbs = {c.lower_ for c in verb.children if c.dep_ in ("advmod", "npadvmod")}
+            adverbs = {c.lower_ for c in verb.children if c.dep_ in ("advmod", "npadvmod")
+                       and not (c.i + 1 < len(self.doc) and self.doc[c.i + 1].lower_ == "to")}  # "next to him"
             if verb.i == verb.sent.start + 1 or self.doc[verb.sent.start].head.i == verb.i:
                 adverbs.add(self.doc[verb.sent.start].lower_)
             previous = next((v for v in reversed(self.clauses[:position]) if self.events.get(v)), None)

@@ -98,3 +98,20 @@ def test_reply_must_start_after_the_act_it_answers():
     composed = shot({"Amy": track((0, 0), (0, 0)), "Jack": track((1, 0), (1, 0))}, orders)
     assert fidelity.starts_after(composed, "Jack", 0, "Amy", 0).passed
     assert not fidelity.starts_after(composed, "Jack", 1, "Amy", 0).passed
+
+
+def kiss_shot(kisser):
+    """Jack at x=0, Amy at x=0.6; ``kisser`` leans in so the heads meet 0.1 m apart, the other stays upright."""
+    world = {"Jack": track((0.0, 0.0), (0.0, 0.0)), "Amy": track((0.6, 0.0), (0.6, 0.0))}
+    lean = np.linspace(0.0, 0.5, 20)[:, None] * (1 if kisser == "Jack" else -1)
+    head = JOINTS.index("Head")
+    world[kisser][40:, head, 0, 3] += lean[:, 0]
+    return shot(world, {"Jack": [{"kind": "start"}, interact("Amy")], "Amy": [{"kind": "start"}, interact("Jack")]})
+
+
+def test_kiss_direction_is_who_leans_in():
+    """Head to head is the same distance both ways; the one whose head closes it kisses."""
+    assert fidelity.reaches(kiss_shot("Jack"), "Jack", "Amy", 1, "kiss").passed
+    swapped = fidelity.reaches(kiss_shot("Amy"), "Jack", "Amy", 1, "kiss")
+    assert not swapped.passed and "Jack's Head moves 0.00 m" in swapped.detail
+    assert fidelity.reaches(kiss_shot("Amy"), "Amy", "Jack", 1, "kiss").passed

@@ -137,12 +137,39 @@ def test_reply_after_the_act_it_answers():
     chained = waves({})
     chained["characters"]["Jack"][1]["after"] = [["Amy", 1]]
     assert check_passes(WAVE_BACK, chained)
+    # unlinked, but Jack's own order before the reply is his side of Amy's wave: one clip, one end
+    assert check_passes(WAVE_BACK, waves({}))
 
 
-@pytest.mark.parametrize("links", [{}, {"together": [["Amy", 1]]}, {"after": [["Amy", 0]]}],
+def waves_reply_first(jack_links: dict) -> dict:
+    """Jack's wave comes first in both timelines; Amy's wave (to Jack) only after it."""
+    return doc(Amy=[order("start", "door", pose="stand"),
+                    order("interact", partner="Jack", role="receiver", action="wave"),
+                    order("interact", partner="Jack", role="actor", action="wave")],
+               Jack=[order("start", "sofa", pose="stand"),
+                     order("interact", partner="Amy", role="actor", action="wave", **jack_links),
+                     order("interact", partner="Amy", role="receiver", action="wave")])
+
+
+@pytest.mark.parametrize("links", [{}, {"together": [["Amy", 2]]}, {"after": [["Amy", 0]]}],
                          ids=["unlinked", "together-not-after", "after-an-earlier-order"])
 def test_reply_not_ordered_fails(links):
-    assert not check_passes(WAVE_BACK, waves(links))
+    assert not check_passes(WAVE_BACK, waves_reply_first(links))
+
+
+def test_an_interaction_ends_for_both_sides():
+    """An order after one side of an interaction is after the other side (the pair is one clip)."""
+    from pipeline.plot.fidelity import ends_before, interaction_partner
+
+    document = slap()
+    document["characters"]["Amy"].append(order("leave", "door"))
+    assert interaction_partner(document, ("Amy", 1)) == ("Jack", 1)
+    assert ("Jack", 1) in ends_before(document, ("Amy", 2))
+    assert interaction_partner(document, ("Amy", 0)) is None
+    check = {"who": "Amy", "leaves": "door", "after": SLAP}
+    assert check_passes(check, document)
+    document["characters"]["Amy"].insert(1, document["characters"]["Amy"].pop())  # leaves before the slap
+    assert not check_passes(check, document)
 
 
 def test_while_needs_a_shared_start():
