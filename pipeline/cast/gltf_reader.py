@@ -1,6 +1,7 @@
 """Read a skinned character from glTF 2.0 (``.glb`` or ``.gltf`` with its buffers), numpy only.
 
-What is read: the first skin and every mesh node that uses it (triangle primitives,
+What is read: the skin with the most joints (the rig) and every mesh node skinned to it or to
+another skin over its joints (triangle primitives,
 ``POSITION``, ``JOINTS_n``/``WEIGHTS_n``), the joints' bind pose from the skin's
 ``inverseBindMatrices``, node scales (a centimetre rig under a 0.01-scaled armature reads in
 metres) and each primitive material's ``baseColorFactor`` and ``roughnessFactor``. glTF is
@@ -117,6 +118,18 @@ def _world_matrices(document) -> tuple[np.ndarray, np.ndarray]:
     return world, parents
 
 
+def _skin_frame(document, buffers, skin, world, where) -> tuple[np.ndarray, np.ndarray]:
+    """Return a skin's inverse bind matrices (J, 4, 4) and its mesh space -> our frame (4, 4)."""
+    joints = skin["joints"]
+    inverse_bind = (_accessor(document, buffers, skin["inverseBindMatrices"], where).reshape(-1, 4, 4)
+                    .transpose(0, 2, 1).astype(np.float64) if "inverseBindMatrices" in skin
+                    else np.repeat(np.eye(4)[None], len(joints), axis=0))
+    axes = np.eye(4)
+    axes[:3, :3] = Y_UP_TO_Z_UP
+    # Mesh space -> world, from the first joint at rest (where its rest pose is its bind pose).
+    return inverse_bind, axes @ world[joints[0]] @ inverse_bind[0]
+
+
 def _material(document, index) -> AssetMaterial:
     if index is None:
         return AssetMaterial("Default", (0.8, 0.8, 0.8), 0.6)
@@ -127,7 +140,7 @@ def _material(document, index) -> AssetMaterial:
 
 
 def read_gltf_asset(path: Path) -> RiggedAsset:
-    """Return the character of a glTF/GLB file (first skin, its meshes), Z-up, metres."""
+    """Return the character of a glTF/GLB file (its rig's skin and meshes), Z-up, metres."""
     path = Path(path)
     where = str(path)
     try:
@@ -137,19 +150,18 @@ def read_gltf_asset(path: Path) -> RiggedAsset:
     skins = document.get("skins", [])
     if not skins:
         raise CastError("has no skin: export the character with its armature and skin weights", where)
-    skin = skins[0]
-    joints = list(skin["joints"])
+    # The skin with the most joints is the rig; meshes of other skins over its joints join it.
+    main = max(range(len(skins)), key=lambda k: len(skins[k]["joints"]))
+    joints = list(skins[main]["joints"])
     world, node_parents = _world_matrices(document)
-    inverse_bind = (_accessor(document, buffers, skin["inverseBindMatrices"], where).reshape(-1, 4, 4)
-                    .transpose(0, 2, 1).astype(np.float64) if "inverseBindMatrices" in skin
-                    else np.repeat(np.eye(4)[None], len(joints), axis=0))
-    # Mesh space -> world, from the first joint at rest (where its rest pose is its bind pose).
-    mesh_to_world = world[joints[0]] @ inverse_bind[0]
-    axes = np.eye(4)
-    axes[:3, :3] = Y_UP_TO_Z_UP
-    to_ours = axes @ mesh_to_world
+    inverse_bind, to_ours = _skin_frame(document, buffers, skins[main], world, where)
     bind_world = to_ours @ np.linalg.inv(inverse_bind)
     joint_set = {node: i for i, node in enumerate(joints)}
+    frames = {}
+    for k, other in enumerate(skins):
+        if all(node in joint_set for node in other["joints"]):
+            frames[k] = (np.array([joint_set[node] for node in other["joints"]]),
+                         _skin_frame(document, buffers, other, world, where)[1])
     parents = []
     for node in joints:
         parent = node_parents[node]
@@ -161,8 +173,9 @@ def read_gltf_asset(path: Path) -> RiggedAsset:
     vertices, faces, indices, weights, face_materials, materials = [], [], [], [], [], []
     offset, shared = 0, {}
     for node in document.get("nodes", []):
-        if node.get("skin") != 0 or "mesh" not in node:
+        if node.get("skin") not in frames or "mesh" not in node:
             continue
+        remap, mesh_to_ours = frames[node["skin"]]
         for primitive in document["meshes"][node["mesh"]]["primitives"]:
             if primitive.get("mode", _TRIANGLES) != _TRIANGLES:
                 continue
@@ -175,7 +188,7 @@ def read_gltf_asset(path: Path) -> RiggedAsset:
             face_materials.append(np.full(len(triangles) if triangles is not None else 0, len(materials), np.int32))
             materials.append(_material(document, primitive.get("material")))
             # Primitives that share their vertex accessors (one per material) share the vertices.
-            key = (node.get("mesh"), tuple(sorted(attributes.items())))
+            key = (node.get("mesh"), node["skin"], tuple(sorted(attributes.items())))
             if key in shared and triangles is not None:
                 faces.append(triangles + shared[key])
                 continue
@@ -186,11 +199,11 @@ def read_gltf_asset(path: Path) -> RiggedAsset:
                 face_materials[-1] = np.full(len(triangles), len(materials) - 1, np.int32)
             shared[key] = offset
             sets = sorted(int(k.split("_")[1]) for k in attributes if k.startswith("JOINTS_"))
-            indices.append(np.concatenate([_accessor(document, buffers, attributes[f"JOINTS_{s}"], where)
-                                           for s in sets], axis=1).astype(np.int64))
+            indices.append(remap[np.concatenate([_accessor(document, buffers, attributes[f"JOINTS_{s}"], where)
+                                                 for s in sets], axis=1).astype(np.int64)])
             weights.append(np.concatenate([_accessor(document, buffers, attributes[f"WEIGHTS_{s}"], where)
                                            for s in sets], axis=1).astype(np.float64))
-            vertices.append((to_ours @ np.c_[points, np.ones(count)].T).T[:, :3])
+            vertices.append((mesh_to_ours @ np.c_[points, np.ones(count)].T).T[:, :3])
             faces.append(triangles + offset)
             offset += count
     if not vertices:

@@ -73,6 +73,18 @@ def test_fbx_reads_through_blender(asset, jack):
     assert abs(from_fbx.height_m - from_glb.height_m) < 1e-4
 
 
+def test_meshes_of_a_second_skin_over_the_rig_join_it(asset, tmp_path):
+    def second_skin(document):
+        document["skins"].append(dict(document["skins"][0], name="Clothes"))
+        document["nodes"].append({"name": "Jacket", "mesh": 0, "skin": 1})
+        document["scenes"][0]["nodes"].append(len(document["nodes"]) - 1)
+
+    both = read_rigged_asset(_rewrite_glb(ASSET, tmp_path / "two_skins.glb", second_skin))
+    assert len(both.vertices) == 2 * len(asset.vertices) and len(both.joint_names) == len(asset.joint_names)
+    np.testing.assert_allclose(both.vertices[len(asset.vertices):], asset.vertices)
+    np.testing.assert_array_equal(both.skin_indices[len(asset.vertices):], asset.skin_indices)
+
+
 def test_conventions_name_common_rigs():
     for name, ours in (("mixamorig:LeftUpLeg", "LeftUpLeg"), ("thigh_l", "LeftUpLeg"), ("calf_r", "RightLeg"),
                        ("ball_l", "LeftToeBase"), ("DEF-upper_arm.L", "LeftArm"), ("DEF-f_index.01.R", "RightHandIndex1"),

@@ -71,6 +71,13 @@ def test_topology_normals_equal_vertex_normals(cast_layer):
     normals = TopologyNormals(triangles, len(points))
     bent = points + np.random.default_rng(1).normal(0.0, 0.005, points.shape).astype(np.float32)
     for pose in (points, bent):
+        # Reference: every triangle's area-weighted normal (float32 cross products, as the points)
+        # added to its corners one by one.
+        a, b, c = (pose[triangles[:, i]] for i in range(3))
+        summed = np.zeros((len(pose), 3))
+        np.add.at(summed, triangles.ravel(), np.repeat(np.cross(b - a, c - a), 3, axis=0).astype(np.float64))
+        expected = summed / np.linalg.norm(summed, axis=1, keepdims=True)
+        np.testing.assert_allclose(normals(pose), expected, atol=1e-6)
         np.testing.assert_array_equal(normals(pose), vertex_normals(pose, triangles))
     assert np.allclose(np.linalg.norm(normals(bent), axis=1), 1.0, atol=1e-5)
     flipped = TopologyNormals(triangles[:, ::-1], len(points))(points)
