@@ -19,9 +19,10 @@ from pipeline.cast.own_body import fit_own_body
 from pipeline.cast.rigged_asset import read_rigged_asset
 from pipeline.errors import CastError
 from pipeline.usdio.skel import read_body, write_character
+from tests.conftest import PAPER_PLOT, copy_shot
 
 ASSET = Path(__file__).resolve().parents[2] / "stages" / "look" / "own_character.glb"
-PLOT = "Jack sits on the sofa. Amy walks in from the door and they hug."
+PLOT = PAPER_PLOT
 
 
 def _rewrite_glb(source: Path, target: Path, edit) -> Path:
@@ -216,12 +217,14 @@ def test_cli_rejects_a_missing_character_file(cli, tmp_path):
     assert code == 2 and "--map" in err
 
 
-def test_own_character_builds_walks_sits_and_checks(cli, tmp_path):
-    shot = tmp_path / "own" / "shot.usda"
-    code, _, err = cli("new", str(shot), "--plot", PLOT, "--cast", f"Jack:male@{ASSET},Amy:female")
+def test_own_character_builds_walks_sits_and_checks(cli, tmp_path, paper_shot):
+    # The paper shot's layers are reused: the scene and orders do not change, the cast and all after it do.
+    shot = copy_shot(paper_shot, tmp_path / "own")
+    code, _, err = cli("new", str(shot), "--force", "--plot", PLOT, "--cast", f"Jack:male@{ASSET},Amy:female")
     assert code == 0, err
     code, _, err = cli("build", str(shot))
     assert code == 0, err
+    assert "scene      skipped" in err and "cast       built" in err, err
     stage = Usd.Stage.Open(str(shot))
     body = read_body(stage, "Jack")
     authored = stage.GetPrimAtPath("/Shot/Cast/Jack").GetAttribute("crafter:asset")
