@@ -147,6 +147,13 @@ def read_gltf_asset(path: Path) -> RiggedAsset:
         document, buffers = _load(path)
     except (ValueError, struct.error) as error:
         raise CastError(f"is not a readable glTF/GLB ({error})", where) from None
+    # Extensions a file requires change how its data reads (Draco, meshopt, quantised positions):
+    # refuse them by name rather than misread the buffers. Material extensions only add looks.
+    unread = sorted(e for e in document.get("extensionsRequired", []) if not e.startswith("KHR_materials_")
+                    and e not in ("KHR_texture_transform",))
+    if unread:
+        raise CastError(f"requires glTF extensions this reader does not read ({', '.join(unread)}); re-export "
+                        "without mesh compression or quantisation", where)
     skins = document.get("skins", [])
     if not skins:
         raise CastError("has no skin: export the character with its armature and skin weights", where)

@@ -190,6 +190,9 @@ def test_a_rig_without_finger_bones_fits(jack, tmp_path):
 def test_bad_files_are_named(tmp_path, jack):
     with pytest.raises(CastError, match="has no skin"):
         read_rigged_asset(_rewrite_glb(ASSET, tmp_path / "noskin.glb", lambda d: d.pop("skins")))
+    with pytest.raises(CastError, match="KHR_draco_mesh_compression"):
+        read_rigged_asset(_rewrite_glb(ASSET, tmp_path / "draco.glb",
+                                       lambda d: d.update(extensionsRequired=["KHR_draco_mesh_compression"])))
     junk = tmp_path / "junk.glb"
     junk.write_bytes(b"not a model at all")
     with pytest.raises(CastError, match="neither a GLB nor glTF"):
