@@ -19,10 +19,11 @@ from functools import lru_cache
 from pipeline.errors import OrderError
 from pipeline.plot.labels import SceneLabels, lexicon_label, normalise, require_label, resolve_label
 from pipeline.plot.lexicon import (
-    _LOCATIVE, _VERB_FORMS, ACT_VERBS, AIMLESS, ALONE_WORDS, CARRY, CLIMB, CONVERSATION, ENTER, FEMALE, FEMALE_NAMES, FOLLOW, GROUP_WORDS,
-    HOLD_WORDS, HUMAN_VERBS, INTERACTION_NOUNS, INTERACTION_TEXTS, INTERACTION_VERBS, KNOWN_NAMES, LEAVE, LIE, LIGHT_VERBS, MALE,
-    MALE_NAMES, MEET, MOTION, NOT_ACTIONS, NOT_OBJECTS, PERCEIVE, PLACES, SEAT_AT, SEAT_PREPS, SEATED_ACTIONS, SINGLE_SEATS, SIT, SOLO_CAPABLE,
-    STAND, STATIVE, STEALTH, SYMMETRIC, WAKE, WALK_PREPS,
+    _LOCATIVE, _VERB_FORMS, ACT_VERBS, AIMLESS, ALONE_WORDS, CARRY, CLIMB, CONVERSATION, ENTER, FEMALE, FEMALE_NAMES,
+    FOLLOW, GROUP_WORDS, HOLD_WORDS, HUMAN_VERBS, INTERACTION_NOUNS, INTERACTION_TEXTS, INTERACTION_VERBS,
+    KNOWN_NAMES, LEAVE, LIE, LIGHT_VERBS, MALE, MALE_NAMES, MEET, MOTION, NOT_ACTIONS, NOT_OBJECTS, PERCEIVE, PLACES,
+    SEAT_AT, SEAT_PREPS, SEATED_ACTIONS, SINGLE_SEATS, SIT, SOLO_CAPABLE, STAND, STATIVE, STEALTH, SYMMETRIC, WAKE,
+    WALK_PREPS,
 )
 from pipeline.text.actions import closest_actions
 from pipeline.plot.orders import Order, OrderSet, Repair
@@ -455,6 +456,13 @@ class _Reader:
     def emit(self, name: str, order: Order) -> int:
         """Append an order to a character's list (or settle a pending walk-in) and return its index."""
         character = self.characters[name]
+        if self.gone(name):
+            # "leaves, slamming the door": whatever follows a leave happens out of the room
+            index = len(character.orders) - 1
+            if order.kind != "leave":
+                self.repairs.append(Repair(name, index, "parser-skip",
+                                           f"{name} has left the room: the {order.kind} after it is not played"))
+            return index
         if character.entry is not None and order.kind in ("walk", "interact", "leave"):
             index = character.entry  # "walks in and sits down": the walk in goes to the sofa
             character.orders[index] = order
@@ -465,6 +473,11 @@ class _Reader:
         if self.current is not None:
             self.events.setdefault(self.current, []).append((name, index))
         return index
+
+    def gone(self, name: str) -> bool:
+        """Return whether a character's last order is a leave (nothing more plays in the room)."""
+        orders = self.characters[name].orders
+        return bool(orders) and orders[-1].kind == "leave"
 
     def opening(self, name: str, target: str | None, pose: str) -> bool:
         """Start a character at ``target`` in ``pose`` if the plot has not placed them yet; return whether it did."""
@@ -499,7 +512,7 @@ class _Reader:
 
     def walk(self, name: str, target: str | None) -> None:
         character = self.characters[name]
-        if character.orders and character.orders[-1].kind == "leave":
+        if self.gone(name):
             return  # "leaves and closes the door behind her": gone already
         if character.seat is not None:
             self.stand(name)
@@ -592,6 +605,11 @@ class _Reader:
                 "interactions are between two people: split it",
                 where="plot",
             )
+        if any(self.gone(name) for name in people):
+            self.repairs.append(Repair(people[0], None, "parser-skip",
+                                       f"'{verb.text}' in '{verb.sent.text.strip()}': "
+                                       f"{', '.join(n for n in people if self.gone(n))} has left: no interaction made"))
+            return True
         if len(people) < 2:
             self.repairs.append(
                 Repair(people[0] if people else None, None, "parser-skip",
@@ -714,7 +732,8 @@ class _Reader:
     def earlier_clauses(self, verb) -> list:
         """Return the later clauses of a verb that happen before it ("storms out after Emma slaps him")."""
         clauses = [child for child in verb.children if child.dep_ == "advcl"] + [
-            grand for child in verb.children if child.dep_ == "prep" for grand in child.children if grand.dep_ == "pobj"]
+            grand for child in verb.children if child.dep_ == "prep"
+            for grand in child.children if grand.dep_ == "pobj"]
         return [clause for clause in clauses if clause.i > verb.i and self.is_action(clause)
                 and (self.subordinate(clause) or ("", None))[0] in ("after", "once")]
 
@@ -823,6 +842,17 @@ class _Reader:
         return ACT_VERBS.get(lemma)
 
     def clause(self, verb) -> None:
+        """Read one clause into orders; a rule that breaks on it is an error naming its sentence."""
+        try:
+            self._clause(verb)
+        except OrderError:
+            raise
+        except Exception as error:  # noqa: BLE001 - any rule failure becomes the user's one-line error
+            raise OrderError(
+                f"cannot read the sentence '{verb.sent.text.strip()}' (at '{verb.text}': {type(error).__name__}: "
+                f"{error}); rephrase it, e.g. as 'Name verb object'", where="plot") from error
+
+    def _clause(self, verb) -> None:
         lemma = self.lemma(verb)
         if verb.dep_ == "pcomp" and verb.head.lower_ in ("without", "instead"):
             return  # "walks out without looking back": nobody looks
@@ -880,8 +910,9 @@ class _Reader:
         seated = any(self.characters[name].seat for name in subjects)
         if lemma in ("jump", "hop", "spring", "leap") and (
                 "up" in particles and "down" not in particles and seated
-                or any(p in ("out", "off", "of", "from") for p, _ in labels)):
-            lemma = "rise"
+                or any(p in ("out", "off", "of", "from") for p, _ in labels)
+                or {"off", "out"} & particles and any(l in self.labels.sittable() for _, l in labels)):
+            lemma = "rise"  # "jumps up from the sofa", "jumps off the sofa"
         if lemma in ("take", "have") and any(noun.lemma_ == "seat" for _, noun in places):
             lemma = "sit"
         if lemma in CLIMB and any(p in ("on", "onto", "into") and l in self.labels.sittable() for p, l in labels):
@@ -940,8 +971,15 @@ class _Reader:
                 if not targets:
                     character.entry = self.emit(name, Order("walk", None))
             return
-        if lemma in LEAVE or (lemma in MOTION | STEALTH and {"out", "away", "outside"} & particles):
+        home = "home" in particles or any(p == "" and noun.lower_ == "home" for p, noun in places)
+        if lemma in LEAVE or (lemma in MOTION | STEALTH and (
+                {"out", "away", "outside"} & particles or home
+                or "off" in particles and not labels and lemma != "storm")):  # "storms off": storm_off
             door = lexicon_label("door", self.labels)
+            # "leaves Amy on the sofa": she is sitting there
+            seat = next((l for p, l in labels if p in ("on", "in") and l in self.labels.sittable()), None)
+            for name in people if seat and lemma in LEAVE else []:
+                self.seat(name, "sit", seat, opening=True)
             for name in subjects:
                 self.stand(name)
                 self.emit(name, Order("leave", door))

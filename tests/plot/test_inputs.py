@@ -174,3 +174,19 @@ def test_llm_reply_says_every_kind(llm, scenes):
     nod = next(o for o in amy if o.action == "nod")
     assert jack[nod.after[0][1]].kind == "leave"
     assert check_valid(orders, scenes["living_room"]) == []
+
+
+def test_a_rule_that_breaks_names_the_sentence(monkeypatch, scenes, cli):
+    """Whatever goes wrong inside a rule, the writer gets one line naming the sentence (exit 2 in the CLI)."""
+    from pipeline.plot import parser
+
+    def broken(self, *args, **kwargs):
+        raise IndexError("list index out of range")
+
+    monkeypatch.setattr(parser._Reader, "acted", broken)
+    with pytest.raises(OrderError) as error:
+        parse_plot("Amy sits on the sofa. Jack nods.", {}, scenes["living_room"])
+    message = str(error.value)
+    assert "'Jack nods.'" in message and "IndexError" in message and "\n" not in message
+    code, _, err = cli("orders", "--scene", "living_room", "--plot", "Amy sits on the sofa. Jack nods.")
+    assert code == 2 and "Jack nods." in err
