@@ -213,6 +213,18 @@ def test_bad_files_are_named(tmp_path, jack):
         fit_own_body(read_rigged_asset(_rewrite_glb(ASSET, tmp_path / "swapped.glb", swap_legs)), jack.body, 0.0, 1)
 
 
+def test_cli_authors_the_file_and_map_on_the_cast(cli, tmp_path):
+    shot = tmp_path / "shot.usda"
+    code, _, err = cli("new", str(shot), "--plot", PLOT, "--cast", f"Jack:male@{ASSET},Amy:female",
+                       "--map", "Head=head,mixamorig:LeftFoot=foot_l")
+    assert code == 0, err
+    stage = Usd.Stage.Open(str(shot))
+    jack = stage.GetPrimAtPath("/Shot/Cast/Jack")
+    assert Path(jack.GetAttribute("crafter:asset").Get().resolvedPath) == ASSET
+    assert list(jack.GetAttribute("crafter:jointMap").Get()) == ["Head=head", "LeftFoot=foot_l"]
+    assert not stage.GetPrimAtPath("/Shot/Cast/Amy")
+
+
 def test_cli_rejects_a_missing_character_file(cli, tmp_path):
     code, _, err = cli("new", str(tmp_path / "shot.usda"), "--plot", PLOT, "--cast", "Jack:male@nowhere.glb")
     assert code == 2 and "nowhere.glb" in err
