@@ -65,27 +65,31 @@ def baseline_tree(commit: str, folder: Path) -> Path:
     return folder
 
 
-def run_render(code: Path, shot: Path, out_dir: Path, options: list[str]) -> dict:
-    """Run ``crafter-stage render SHOT --json`` with the code under ``code`` (its working folder,
-    so its ``pipeline`` is the one imported); return its summary.
+def run_cli(code: Path, command: list[str]) -> dict:
+    """Run ``crafter-stage COMMAND --json`` with the code under ``code`` (its working folder, so
+    its ``pipeline`` is the one imported); return the printed JSON.
 
-    The summary gains ``wall_s`` (the whole command, from here) and ``cpu_s`` (its user + system
-    CPU seconds, all threads), and ``load`` (``uptime`` before it).
+    The result gains ``wall_s`` (the whole command, from here), ``cpu_s`` (user + system CPU
+    seconds of it and its workers, all threads) and ``load`` (``uptime`` before it).
     """
     load = machine_load()
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     started = time.perf_counter()
-    done = subprocess.run([sys.executable, "-m", "pipeline.cli", "render", str(shot.resolve()), "--out",
-                           str(out_dir.resolve()), "--json", *options], capture_output=True, text=True,
-                          cwd=code, env={**os.environ, "PYTHONPATH": str(code)})
+    done = subprocess.run([sys.executable, "-m", "pipeline.cli", *command, "--json"], capture_output=True,
+                          text=True, cwd=code, env={**os.environ, "PYTHONPATH": str(code)})
     wall_s = time.perf_counter() - started
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     if done.returncode != 0:
-        raise SystemExit(f"crafter-stage render ({code}) failed, exit {done.returncode}:\n{done.stderr[-2000:]}")
-    summary = json.loads(done.stdout)
-    summary.update(wall_s=wall_s, load=load,
-                   cpu_s=(after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime))
-    return summary
+        raise SystemExit(f"crafter-stage {command[0]} ({code}) failed, exit {done.returncode}:\n{done.stderr[-2000:]}")
+    result = json.loads(done.stdout)
+    result.update(wall_s=wall_s, load=load,
+                  cpu_s=(after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime))
+    return result
+
+
+def run_render(code: Path, shot: Path, out_dir: Path, options: list[str]) -> dict:
+    """Return ``run_cli`` of ``crafter-stage render SHOT --out OUT OPTIONS`` (the render summary)."""
+    return run_cli(code, ["render", str(shot.resolve()), "--out", str(out_dir.resolve()), *options])
 
 
 def chunk_split(summary: dict) -> dict:
@@ -188,26 +192,43 @@ def side_by_side(args, res: tuple[int, int]) -> dict[str, bool]:
 
 
 def whole_shot(args) -> dict[str, bool]:
-    """Render the shot at the preview preset (all frames, or the first ``--frames``); print the rate."""
+    """Render the shot at the preview preset (all frames, or the first ``--frames``); print the rate.
+
+    One ``crafter-stage render`` process with ``--threads``, or with ``--workers N`` a local
+    farm job (``crafter-stage farm submit``: build, chunks of ``--chunk-size``, encode) of N
+    worker processes sharing the cores.
+    """
     from pipeline.usdio.open import open_stage
 
     stage = open_stage(args.shot)
     start, end = int(stage.GetStartTimeCode()), int(stage.GetEndTimeCode())
     total = end - start + 1
     count = min(args.frames or total, total)
+    frames = f"{start}-{start + count - 1}"
     with tempfile.TemporaryDirectory(prefix="bench-whole-shot-") as folder:
-        summary = run_render(ROOT, args.shot, Path(folder), [
-            "--preset", "preview", "--threads", str(args.threads), "--frames", f"{start}-{start + count - 1}"])
-    frames = len(summary["rendered"])
-    per_frame = (summary["wall_s"] - summary["timings"]["translate_s"]) / frames
-    estimate = summary["wall_s"] + per_frame * (total - count)
-    print(f"\n{args.shot}: {frames} of {total} frames at the preview preset ({summary['settings'].split(' code=')[0]}), "
-          f"live camera, {args.threads} threads, one process")
-    print(f"load before: {summary['load']}\nload after:  {machine_load()}")
-    print(f"whole command {summary['wall_s']:.1f} s wall, {summary['cpu_s']:.1f} s CPU: "
-          f"{frames / summary['wall_s'] * 60:.1f} frames/min, {summary['wall_s'] / frames:.2f} s/frame all included")
-    for phase in PHASES:
-        print(f"  {phase:<12}{summary['timings'][phase]:8.1f} s  {summary['timings'][phase] / frames:6.3f} s/frame")
+        if args.workers > 1:
+            how = f"farm job, {args.workers} local workers, chunks of {args.chunk_size}"
+            result = run_cli(ROOT, ["farm", "submit", str(args.shot.resolve()), "--preset", "preview",
+                                    "--frames", frames, "--out", folder, "--workers", str(args.workers),
+                                    "--chunk", str(args.chunk_size)])
+            if result["state"] != "done":
+                raise SystemExit(f"the farm job failed: {result['failures']}")
+            timings = None
+        else:
+            how = f"one process, {args.threads} threads"
+            result = run_render(ROOT, args.shot, Path(folder), [
+                "--preset", "preview", "--threads", str(args.threads), "--frames", frames])
+            timings = result["timings"]
+    wall_s = result["wall_s"]
+    # The rest of the shot at this run's rate per frame; start-up counted once (in wall_s).
+    per_frame = (wall_s - (timings["translate_s"] if timings else 0.0)) / count
+    estimate = wall_s + per_frame * (total - count)
+    print(f"\n{args.shot}: {count} of {total} frames at the preview preset, live camera, {how}")
+    print(f"load before: {result['load']}\nload after:  {machine_load()}")
+    print(f"whole command {wall_s:.1f} s wall, {result['cpu_s']:.1f} s CPU: "
+          f"{count / wall_s * 60:.1f} frames/min, {wall_s / count:.2f} s/frame all included")
+    for phase in PHASES if timings else ():
+        print(f"  {phase:<12}{timings[phase]:8.1f} s  {timings[phase] / count:6.3f} s/frame")
     kind = "measured" if count == total else f"estimated from {count} frames"
     print(f"whole shot ({total} frames): {estimate / 60:.1f} min ({kind}); goal <= {WHOLE_SHOT_GOAL_S / 60:.0f} min")
     return {"whole_shot_le_20_min": estimate <= WHOLE_SHOT_GOAL_S}
@@ -265,6 +286,9 @@ def main() -> int:
     parser.add_argument("--tolerance", type=float, default=0.02,
                         help="relative slack of the error and flicker gates (noise; default 0.02)")
     parser.add_argument("--whole-shot", action="store_true", help="time the whole shot at the preview preset")
+    parser.add_argument("--workers", type=int, default=1,
+                        help="with --whole-shot: N > 1 renders as a local farm job of N workers")
+    parser.add_argument("--chunk-size", type=int, default=8, help="with --workers: frames per farm task (default 8)")
     parser.add_argument("--frames", type=int, help="with --whole-shot: time the first N frames, extrapolate; "
                                                    "with --look-only: frames to time (default 8)")
     parser.add_argument("--look-only", metavar="SHOT", type=Path,
