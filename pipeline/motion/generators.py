@@ -446,7 +446,7 @@ def seat(task: Task, start: State, scene, body, rng) -> Motion:
             motion = Motion(task.fps, np.repeat(start.root[None], frames, axis=0),
                             np.repeat(start.rotations[None], frames, axis=0), end_state=start)
             return _clip(task, "seat", motion)
-        return _clip(task, "seat", stand_up(body, start, task.fps, rng, task.where))
+        return _clip(task, "seat", stand_up(body, scene, start, task.fps, rng, task.where))
     if task.target is None:
         raise MotionError(f"a {task.order.kind} order needs a target object", where=task.where)
     if start.seated is not None:

@@ -14,24 +14,40 @@ above the feet is inside the scene (SDF ≥ ``SEAT_CLEARANCE_M``).
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from pipeline.errors import MotionError
-from pipeline.motion.locomotion import foot_target, walk, wrap
-from pipeline.motion.pose import SIDES, X_AXIS, Z_AXIS, rig_for, yaw_of
+from pipeline.metrics.report import pelvis_positions
+from pipeline.motion.locomotion import foot_target, walk
+from pipeline.motion.lying import LYING_HEAD_RAD, get_up, head_yaw, lie_down, support_height, surface_below
+from pipeline.motion.pose import SIDES, X_AXIS, Y_AXIS, Z_AXIS, facing_of, rig_for, rot_axis, rot_z, yaw_of
+from pipeline.scene.affordance import _footprint_axes as footprint_axes
 from pipeline.motion.types import Motion, Seated, State
 from pipeline.body.kinematics import forward_kinematics, two_bone_ik
 from pipeline.body.markers import FOOT_MARKER_INDICES
-from pipeline.body.quaternion import slerp, smoothstep
+from pipeline.body.quaternion import matrix_to_quat, quat_to_matrix, slerp, smoothstep
 from pipeline.body.skinning import skin
 
 SIT_DOWN_S = 1.7
-LIE_DOWN_S = 2.2
-#: Rising from a seat, and sitting up on a bed's edge before it, seconds.
-STAND_UP_S = 1.5
-SIT_UP_S = 1.8
-#: Peak forward lean of rising (radians of the lean curve ``_seated_frames`` takes; sitting down peaks at 0.75).
-STAND_UP_LEAN = 1.0
+#: Rising from a seat, seconds.
+STAND_UP_S = 1.7
+#: Rising's (feet draw-back m, peak lean rad of the curve ``_seated_frames`` takes), tried in turn
+#: until the body keeps out of the scene (sitting down peaks at 0.75).
+RISE_OPTIONS = ((0.14, 1.0), (0.1, 0.9), (0.06, 0.8), (0.0, 0.7), (0.0, 0.55))
+#: Drawn back, an ankle ends at most this far behind its knee, metres.
+ANKLE_BEHIND_KNEE_M = 0.03
+#: Each foot lifts this high stepping back under the seat, metres.
+FOOT_LIFT_M = 0.035
+#: Hands push this far beside the hips (from the mid-line, searched outwards) and ahead of them, metres.
+PUSH_REACH_M = (0.22, 0.44)
+PUSH_AHEAD_M = 0.05
+#: The wrists lift this high on their way from the thighs to the push spots, metres.
+PUSH_ARC_M = 0.06
+#: Hand markers (fingers, thumb, wrist) and their clearance above the surface they press on, metres.
+HAND_MARKERS = ("LFIN", "LTHMB", "LIWR", "LOWR", "RFIN", "RTHMB", "ROWR")
+PALM_CLEARANCE_M = 0.006
 HOLD_S = 1.2
 APPROACH_RANGE_M = (1.0, 1.2)
 APPROACH_HALF_ANGLE = np.pi / 6
@@ -40,10 +56,14 @@ APPROACH_TRIES = 24
 #: that the feet turning on the spot there keep out of the seat's front (0.13 let the toes in).
 STAND_GAP_M = 0.2
 SEAT_CLEARANCE_M = 0.008
-#: Head-to-heel length of a lying adult when no body is given, metres.
-ADULT_LENGTH_M = 1.75
-#: Spine flexion (+) lying on the back, radians per joint.
-LYING_SPINE_RAD = (("Spine", -0.05), ("Spine1", 0.05), ("Spine2", 0.05))
+#: The seated hips are searched up to this far above the seat height (a duvet on a bed), metres.
+SEAT_SEARCH_M = 0.3
+#: Hips joint to the top of the head of an adult when no body is given, metres.
+ADULT_HEAD_ABOVE_HIPS_M = 0.78
+#: Sitting on a bed's edge, the hips are this far from its middle towards the foot end, metres.
+BED_SIT_FOOTWARD_M = 0.15
+#: A lying head's top stays this far from the pillow end's edge, metres.
+HEAD_GAP_M = 0.1
 #: The seated pelvis sits at most this fraction of the thigh's length behind the seat's front edge.
 KNEE_REACH = 0.8
 
@@ -54,7 +74,8 @@ def _axes(facing):
     return forward, np.array([-forward[1], forward[0]])
 
 
-def seat_layout(obj, scene, kind: str, rng: np.random.Generator, body_length_m: float = ADULT_LENGTH_M) -> dict:
+def seat_layout(obj, scene, kind: str, rng: np.random.Generator,
+                head_above_hips_m: float = ADULT_HEAD_ABOVE_HIPS_M) -> dict:
     """Return where to sit or lie on ``obj``: seated pelvis xy, facing, stand spot, lying spot.
 
     Parameters
@@ -65,8 +86,9 @@ def seat_layout(obj, scene, kind: str, rng: np.random.Generator, body_length_m: 
     kind : {"sit", "lie"}
     rng : numpy.random.Generator
         Draws the place along a wide seat.
-    body_length_m : float
-        Head to heel, metres: where a lying body's pelvis goes (``seat_motion`` passes the body's own).
+    head_above_hips_m : float
+        Hips joint to the top of the head standing, metres: where a lying body's hips go, its
+        head ``HEAD_GAP_M`` from the pillow end (``seat_motion`` passes the body's own).
 
     Returns
     -------
@@ -93,8 +115,8 @@ def seat_layout(obj, scene, kind: str, rng: np.random.Generator, body_length_m: 
                       stand_xy=along * lateral + (depth.max() + STAND_GAP_M) * forward)
         return layout
     centre = points.mean(axis=0)
-    _, _, vt = np.linalg.svd(points - centre)
-    long_axis = vt[0] / np.linalg.norm(vt[0])
+    # The long side of the surface's minimum-area rectangle (the hull's vertices are too uneven for an SVD).
+    long_axis = footprint_axes(points)[0]
     extent = (points - centre) @ long_axis
     # The pillow end is the one nearer to tall geometry (the headboard) above the mattress.
     probe_z = height + 0.35
@@ -102,16 +124,18 @@ def seat_layout(obj, scene, kind: str, rng: np.random.Generator, body_length_m: 
     nearness = scene.sdf.query(np.array([[*e, probe_z] for e in ends]))
     head = long_axis if nearness[0] <= nearness[1] else -long_axis
     head_edge = float(np.max((points - centre) @ head))
-    lie_along = head_edge - (0.5 * body_length_m + 0.12)
+    lie_along = head_edge - HEAD_GAP_M - head_above_hips_m
     lie_xy = centre + lie_along * head
     side_axis = np.array([-head[1], head[0]])
     facing_hint = np.asarray(affordance["facing"][:2], dtype=np.float64)
     sides = sorted((side_axis, -side_axis), key=lambda s: -float(s @ facing_hint))
     layout.update(head=head, lie_xy=lie_xy, candidates=[])
+    # Sitting on a bed: beside its middle, a little towards the foot end (clear of the pillows).
+    along = lie_xy if kind == "lie" else centre - BED_SIT_FOOTWARD_M * head
     for outward in sides:
         edge = float(np.max((points - centre) @ outward))
-        seat_xy = lie_xy + (edge - 0.24) * outward
-        stand_xy = lie_xy + (edge + STAND_GAP_M) * outward
+        seat_xy = along + (edge - 0.24) * outward
+        stand_xy = along + (edge + STAND_GAP_M) * outward
         layout["candidates"].append({"seat_xy": seat_xy, "facing": outward, "stand_xy": stand_xy})
     layout.update(layout["candidates"][0])
     return layout
@@ -186,23 +210,46 @@ def _clear_line(scene, a, b):
     return bool(np.all(scene.sdf.query(points) > 0.1))
 
 
-def _arm_rest_targets(rig, rotations, root):
-    """Return rotations with both wrists resting on the thighs (for seated frames)."""
+def _arms_to(rig, rotations, root, targets, palms_down_yaw=None):
+    """Return rotations with the wrists reaching ``targets`` {side: (T, 3)} world metres, elbows out and down.
+
+    With ``palms_down_yaw`` (T,) body yaw, radians, the hands lie flat, palms down, fingers
+    pointing the body's way (pressing on a seat or an armrest).
+    """
     body = rig.body
     world = forward_kinematics(body, rotations, root)
     for side in SIDES:
-        hip = world[:, rig.joint(f"{side}UpLeg"), :3, 3]
-        knee = world[:, rig.joint(f"{side}Leg"), :3, 3]
         shoulder = world[:, rig.joint(f"{side}Arm"), :3, 3]
-        target = hip + 0.55 * (knee - hip) + np.array([0.0, 0.0, 0.11])
         outward = shoulder - world[:, rig.joint("Spine2"), :3, 3]
         outward[:, 2] = 0
         pole = shoulder + np.array([0, 0, -0.3]) + 0.6 * outward
-        rotations = two_bone_ik(body, rotations, root, f"{side.lower()}_arm", target, pole, keep_end_orientation=False)
+        rotations = two_bone_ik(body, rotations, root, f"{side.lower()}_arm", targets[side], pole,
+                                keep_end_orientation=False)
+    if palms_down_yaw is not None:
+        world = forward_kinematics(body, rotations, root)
+        for side, sign in zip(SIDES, (-1.0, 1.0)):
+            # Hanging fingers turned forward (about the lateral axis), then the palm from facing the
+            # thigh to facing down (about the forward axis).
+            flat = rot_axis(Y_AXIS, sign * np.pi / 2) @ rot_axis(X_AXIS, -np.pi / 2) \
+                @ quat_to_matrix(rig.standing_world[rig.joint(f"{side}Hand")])
+            desired = rot_z(palms_down_yaw) @ flat
+            forearm = world[:, rig.joint(f"{side}ForeArm"), :3, :3]
+            rotations[:, rig.joint(f"{side}Hand")] = matrix_to_quat(np.swapaxes(forearm, 1, 2) @ desired)
     return rotations
 
 
-def _seated_frames(rig, seat_xy, yaw, hips_z, lean, feet, arms_weight):
+def _thigh_targets(rig, rotations, root):
+    """Return {side: (T, 3)} wrist targets resting on the thighs, world metres."""
+    world = forward_kinematics(rig.body, rotations, root)
+    targets = {}
+    for side in SIDES:
+        hip = world[:, rig.joint(f"{side}UpLeg"), :3, 3]
+        knee = world[:, rig.joint(f"{side}Leg"), :3, 3]
+        targets[side] = hip + 0.55 * (knee - hip) + np.array([0.0, 0.0, 0.11])
+    return targets
+
+
+def _seated_frames(rig, seat_xy, yaw, hips_z, lean, feet, arms_weight, push=None):
     """Return (rotations, root) of seated frames: hips at ``seat_xy``/``hips_z``, feet planted.
 
     Parameters
@@ -212,6 +259,9 @@ def _seated_frames(rig, seat_xy, yaw, hips_z, lean, feet, arms_weight):
         Body yaw, hips height, trunk lean (forward +, radians), hands-on-thighs weight.
     feet : dict
         Foot world placements as from ``Rig.foot_world``.
+    push : tuple, optional
+        ``({side: (3,) wrist target}, (T,) weight)``: hands pushing on the seat or armrests,
+        blended over the hands on the thighs.
     """
     frames = len(seat_xy)
     root = np.column_stack([seat_xy, hips_z])
@@ -220,10 +270,23 @@ def _seated_frames(rig, seat_xy, yaw, hips_z, lean, feet, arms_weight):
     for name, share in (("Spine", 0.3), ("Spine1", 0.4), ("Spine2", 0.3)):
         rig.rotate(rotations, name, X_AXIS, 0.4 * lean * share)
     rotations = rig.solve_legs(rotations, root, feet)
-    resting = _arm_rest_targets(rig, rotations.copy(), root)
     arms = [rig.joint(f"{s}{p}") for s in SIDES for p in ("Arm", "ForeArm", "Hand")]
+    thighs = _thigh_targets(rig, rotations, root)
+    resting = _arms_to(rig, rotations.copy(), root, thighs)
     weight = np.broadcast_to(smoothstep(arms_weight)[:, None], (frames, len(arms)))
-    rotations[:, arms] = slerp(rotations[:, arms], resting[:, arms], weight)
+    posed = slerp(rotations[:, arms], resting[:, arms], weight)
+    if push is not None:
+        # The wrists travel from the thighs to the push spots in a low arc (never through the seat).
+        targets, push_weight = push
+        w = smoothstep(push_weight)[:, None]
+        arc = {side: thighs[side] + w * (targets[side] - thighs[side])
+               + np.array([0.0, 0.0, PUSH_ARC_M]) * np.sin(np.pi * w) for side in SIDES}
+        pushing = _arms_to(rig, rotations.copy(), root, arc, palms_down_yaw=yaw)
+        reaching = np.broadcast_to(np.minimum(1.0, 3.0 * w), weight.shape)
+        hands = [rig.joint(f"{s}Hand") for s in SIDES]
+        pushing[:, hands] = slerp(resting[:, hands], pushing[:, hands], np.broadcast_to(w, (frames, 2)))
+        posed = slerp(posed, pushing[:, arms], reaching)
+    rotations[:, arms] = posed
     return rotations, root
 
 
@@ -249,7 +312,7 @@ def sit_down(rig, scene, layout, feet_anchors, fps):
         return _seated_frames(rig, np.repeat(layout["seat_xy"][None], count, axis=0), np.full(count, yaw), z,
                               np.full(count, -0.05), rig.planted_feet(feet_anchors, count), np.ones(count))
 
-    candidates = layout["height_m"] + np.arange(0.03, 0.20, 0.005)
+    candidates = layout["height_m"] + np.arange(0.03, SEAT_SEARCH_M, 0.005)
     hips_z = _lowest_clear_height(rig, scene, candidates, seated, list(FOOT_MARKER_INDICES))
     u = np.arange(1, frames + 1) / frames
     move = smoothstep(u / 0.85)[:, None]
@@ -261,69 +324,21 @@ def sit_down(rig, scene, layout, feet_anchors, fps):
     return rotations, root
 
 
-def lie_down(rig, scene, layout, seated_rotations, seated_root, fps):
-    """Return (rotations, root) from sitting on the mattress edge to lying along it, head at the pillow end."""
-    frames = int(round(LIE_DOWN_S * fps))
-    u = np.arange(1, frames + 1) / frames
-    start_yaw = float(yaw_of(layout["facing"]))
-    end_yaw = start_yaw + float(wrap(yaw_of(-layout["head"]) - start_yaw))
-    legs = [rig.joint(f"{s}{p}") for s in SIDES for p in ("UpLeg", "Leg", "Foot", "ToeBase")]
-    lifted = rig.base(1)
-    straight = rig.base(1)
-    for side in SIDES:
-        rig.rotate(lifted, f"{side}UpLeg", X_AXIS, -1.35)
-        rig.rotate(lifted, f"{side}Leg", X_AXIS, 0.35)
-        rig.rotate(straight, f"{side}Leg", X_AXIS, 0.06)
-    arms = [j for j in range(rig.body.joint_count) if j not in legs and j != 0]
+def idle(rig, rotations, root, seconds, fps, rng, lying=False):
+    """Return a hold of a pose with breathing and slow head motion, (T, J, 4) and (T, 3).
 
-    def lying(z):
-        count = len(z)
-        rotations = rig.base(count)
-        rotations[:, 0] = rig.root_rotation(np.full(count, end_yaw), pitch=-np.pi / 2)
-        rotations[:, legs] = straight[0, legs]
-        # The back settles into the mattress: the lumbar curve flattens, the upper back rounds.
-        for name, angle in LYING_SPINE_RAD:
-            rig.rotate(rotations, name, X_AXIS, angle)
-        root = np.column_stack([np.repeat(layout["lie_xy"][None], count, axis=0), z])
-        return rotations, root
-
-    candidates = layout["height_m"] + np.arange(0.04, 0.30, 0.005)
-    lie_z = _lowest_clear_height(rig, scene, candidates, lying, [])
-    final_rotations, final_root = lying(np.array([lie_z]))
-
-    turn = smoothstep((u - 0.1) / 0.65)
-    recline = (np.pi / 2) * smoothstep((u - 0.25) / 0.75)
-    rotations = rig.base(frames)
-    rotations[:, 0] = rig.root_rotation(start_yaw + turn * (end_yaw - start_yaw), pitch=-recline)
-    first, second = u < 0.45, u >= 0.45
-    seated_legs = seated_rotations[legs]
-    w1 = smoothstep(u[first] / 0.45)
-    rotations[np.ix_(first, legs)] = slerp(np.broadcast_to(seated_legs, (first.sum(), len(legs), 4)),
-                                           np.broadcast_to(lifted[0, legs], (first.sum(), len(legs), 4)),
-                                           np.broadcast_to(w1[:, None], (first.sum(), len(legs))))
-    w2 = smoothstep((u[second] - 0.45) / 0.55)
-    rotations[np.ix_(second, legs)] = slerp(np.broadcast_to(lifted[0, legs], (second.sum(), len(legs), 4)),
-                                            np.broadcast_to(straight[0, legs], (second.sum(), len(legs), 4)),
-                                            np.broadcast_to(w2[:, None], (second.sum(), len(legs))))
-    rotations[:, arms] = slerp(np.broadcast_to(seated_rotations[arms], (frames, len(arms), 4)),
-                               np.broadcast_to(final_rotations[0, arms], (frames, len(arms), 4)),
-                               np.broadcast_to(smoothstep(u)[:, None], (frames, len(arms))))
-    slide = smoothstep((u - 0.15) / 0.85)[:, None]
-    xy = seated_root[:2] + slide * (final_root[0, :2] - seated_root[:2])
-    rise = np.sin(np.pi * np.clip((u - 0.1) / 0.6, 0, 1)) * 0.08
-    z = seated_root[2] + smoothstep(u) * (lie_z - seated_root[2]) + rise
-    return rotations, np.column_stack([xy, z])
-
-
-def idle(rig, rotations, root, seconds, fps, rng):
-    """Return a hold of a pose with breathing and slow head motion, (T, J, 4) and (T, 3)."""
+    ``lying``: on the back, breathing only lifts the chest off the surface (never into it)
+    and the head turns ``LYING_HEAD_RAD`` on the pillow instead of 0.12 rad.
+    """
     frames = max(1, int(round(seconds * fps)))
     t = np.arange(frames) / fps
     held = np.repeat(np.asarray(rotations, dtype=np.float64)[None], frames, axis=0)
     phase = rng.uniform(0, 2 * np.pi, 2)
     ramp = smoothstep(t / 0.5)
-    rig.rotate(held, "Spine1", X_AXIS, ramp * 0.015 * np.sin(2 * np.pi * 0.25 * t + phase[0]))
-    rig.rotate(held, "Head", Z_AXIS, ramp * 0.12 * np.sin(2 * np.pi * 0.11 * t + phase[1]))
+    breath = np.sin(2 * np.pi * 0.25 * t + phase[0])
+    rig.rotate(held, "Spine1", X_AXIS, ramp * 0.015 * (0.5 + 0.5 * breath if lying else breath))
+    head = LYING_HEAD_RAD if lying else 0.12
+    rig.rotate(held, "Head", Z_AXIS, ramp * head * np.sin(2 * np.pi * 0.11 * t + phase[1]))
     return held, np.repeat(np.asarray(root, dtype=np.float64)[None], frames, axis=0)
 
 
@@ -360,7 +375,7 @@ def seat_motion(body, scene, obj, kind, start: State, fps, rng, where, walk_path
     if obj.affordance is None or kind not in obj.affordance.get("kinds", ()):
         raise MotionError(f"{obj.prim_path} cannot be used to {kind} on (affordances: "
                           f"{None if obj.affordance is None else obj.affordance.get('kinds')})", where=where)
-    layout = seat_layout(obj, scene, kind, rng, float(np.ptp(body.rest_vertices[:, 2])))
+    layout = seat_layout(obj, scene, kind, rng, float(body.rest_vertices[:, 2].max() - rig.hips_height))
     if kind == "sit":
         layout = knees_past_edge(layout, rig)
     clips = []
@@ -389,7 +404,7 @@ def seat_motion(body, scene, obj, kind, start: State, fps, rng, where, walk_path
     if kind == "lie":
         lie_r, lie_t = lie_down(rig, scene, layout, down_r[-1], down_t[-1], fps)
         down_r, down_t = np.concatenate([down_r, lie_r]), np.concatenate([down_t, lie_t])
-    hold_r, hold_t = idle(rig, down_r[-1], down_t[-1], HOLD_S, fps, rng)
+    hold_r, hold_t = idle(rig, down_r[-1], down_t[-1], HOLD_S, fps, rng, lying=kind == "lie")
     if seated_start:
         rotations, root = hold_r, hold_t
     else:
@@ -398,18 +413,106 @@ def seat_motion(body, scene, obj, kind, start: State, fps, rng, where, walk_path
                     down_r.astype(np.float32), down_t.astype(np.float32))
     end = State(rotations[-1].astype(np.float32), root[-1].astype(np.float32), np.asarray(layout["facing"]),
                 None if kind == "lie" else feet, seated)
+    height = layout["height_m"]
+    if "lie" in obj.affordance.get("kinds", ()):
+        # On a bed the pelvis rests on the duvet or pillows: the check compares it with the top
+        # of what lies under it, not with the mattress.
+        end_world = forward_kinematics(body, rotations[-1:], root[-1:])
+        height = support_height(scene, pelvis_positions(body, end_world)[0])
     check = {"kind": "seat", "frame": len(root) - 1, "prim_path": obj.prim_path, "seat": kind,
-             "height_m": layout["height_m"], "surface": layout["surface"]}
+             "height_m": height, "surface": layout["surface"]}
     clips.append(("seat", Motion(fps, root, rotations, end_state=end, checks=[check])))
     return clips
 
 
-def rise(rig, seated_rotations, seated_root, stand_xy, yaw, feet_anchors, fps):
-    """Return (rotations, root) of rising from a seat to standing at ``stand_xy``, feet planted.
+def _push_targets(rig, scene, root, yaw):
+    """Return {side: (3,)} wrist targets pushing on armrests or the seat beside the hips, or None.
 
-    Not the sit-down played backwards: the trunk first leans forward over the knees while
-    the hands push on the thighs, the hips slide forward over the feet (weight onto them),
-    and only then do the hips rise, the trunk straightening on the way up.
+    Traced down on the SDF beside the seated hips (``root`` (3,), body ``yaw``): a surface
+    0.1-0.4 m above the seat top is an armrest (hands on it); one level with the seat top is
+    the seat (hands beside the thighs). None when either side has neither (a narrow stool):
+    then the hands push on the thighs.
+    """
+    forward = facing_of(yaw)
+    left = np.array([np.cos(yaw), np.sin(yaw)])
+    seat_top = surface_below(scene, root[None])[0]
+    targets = {}
+    for side, sign in zip(SIDES, (1.0, -1.0)):
+        offsets = np.arange(*PUSH_REACH_M, 0.04)
+        points = root[:2] + sign * offsets[:, None] * left + PUSH_AHEAD_M * forward
+        tops = surface_below(scene, np.column_stack([points, np.full(len(points), seat_top + 0.45)]))
+        rise_above = tops - seat_top
+        armrest = np.flatnonzero((rise_above > 0.1) & (rise_above < 0.4))
+        level = np.flatnonzero(np.abs(rise_above) < 0.05)
+        if len(armrest):
+            k = armrest[0]
+        elif len(level):
+            k = level[0]
+        else:
+            return None
+        # The hand covers the wrist's spot to the fingertips ahead and the thumb inwards.
+        cover = points[k] + np.array([[0.0, 0.0], *(0.1 * forward, 0.1 * forward - sign * 0.08 * left,
+                                                    -sign * 0.08 * left)])
+        top = surface_below(scene, np.column_stack([cover, np.full(len(cover), seat_top + 0.45)])).max()
+        targets[side] = np.array([*points[k], top + _palm_depth(rig.body) + PALM_CLEARANCE_M])
+    return targets
+
+
+@functools.lru_cache(maxsize=16)
+def _palm_depth(body) -> float:
+    """Return how far the lowest hand marker lies below the wrist joint with the hand flat, palm down, metres."""
+    rig = rig_for(body)
+    root = body.bind_transforms[None, 0, :3, 3]
+    world = forward_kinematics(body, rig.base(1), root)
+    # Hands reaching forward and down from the shoulders, well within reach.
+    targets = {side: world[:, rig.joint(f"{side}Arm"), :3, 3] + np.array([0.0, -0.25, -0.3]) for side in SIDES}
+    rotations = _arms_to(rig, rig.base(1), root, targets, palms_down_yaw=np.zeros(1))
+    world = forward_kinematics(body, rotations, root)
+    markers = skin(body, world, "markers")[0]
+    lowest = markers[[body.marker_names.index(n) for n in HAND_MARKERS], 2].min()
+    return float(world[0, [rig.joint("LeftHand"), rig.joint("RightHand")], 2, 3].mean() - lowest)
+
+
+def _swing_feet(rig, start, end, u, timing):
+    """Return ``solve_legs`` feet moving each foot from ``start`` to ``end`` anchors (2, 3) in a low arc.
+
+    ``timing`` gives (begin, finish) in ``u`` (T,) for the left and the right foot.
+    """
+    anchors = np.empty((len(u), 2, 3))
+    lift = np.empty((len(u), 2))
+    for k, (begin, finish) in enumerate(timing):
+        w = np.clip((u - begin) / (finish - begin), 0.0, 1.0)
+        anchors[:, k] = start[k] + smoothstep(w)[:, None] * (end[k] - start[k])
+        lift[:, k] = FOOT_LIFT_M * np.sin(np.pi * w)
+    return rig.flat_feet(anchors, lift)
+
+
+def _rise_frames(rig, seated_root, stand_xy, yaw, feet_anchors, draw_back, lean_peak, push, u):
+    """Return (rotations, root, end feet anchors) of one rise for a feet draw-back (m) and peak lean (rad)."""
+    forward = facing_of(yaw)
+    drawn = np.array(feet_anchors, dtype=np.float64)
+    drawn[:, :2] -= draw_back * forward
+    feet = _swing_feet(rig, np.asarray(feet_anchors, dtype=np.float64), drawn, u, ((0.0, 0.2), (0.1, 0.3)))
+    lean = lean_peak * np.sin(np.pi * np.clip((u - 0.1) / 0.8, 0.0, 1.0)) ** 1.3
+    end_xy = np.asarray(stand_xy, dtype=np.float64) - draw_back * forward
+    xy = seated_root[:2] + smoothstep((u - 0.3) / 0.45)[:, None] * (end_xy - seated_root[:2])
+    z = seated_root[2] + smoothstep((u - 0.4) / 0.5) * (rig.standing_hips_z - seated_root[2])
+    thighs = 1.0 - smoothstep((u - 0.1) / 0.25) if push is not None else 1.0 - smoothstep((u - 0.5) / 0.3)
+    push_arg = None if push is None else (push, smoothstep((u - 0.1) / 0.25) * (1.0 - smoothstep((u - 0.55) / 0.25)))
+    rotations, root = _seated_frames(rig, xy, np.full(len(u), yaw), z, lean, feet, thighs, push_arg)
+    return rotations, root, drawn
+
+
+def rise(rig, scene, seated_rotations, seated_root, stand_xy, yaw, feet_anchors, fps):
+    """Return (rotations, root, feet anchors (2, 3)) of rising from a seat to standing, feet drawn back.
+
+    Not the sit-down played backwards: the feet first step back under the seat's front one
+    after the other, the hands go to the armrests or the seat beside the hips (else the
+    thighs) and push, the trunk leans forward over the knees, the hips slide forward over the
+    feet (weight onto them), and only then do the hips rise, the trunk straightening on the
+    way up. The draw-back and the lean are the largest of ``RISE_OPTIONS`` that keep the body
+    out of the scene (no more markers inside than seated): a seat against a wall or a bed
+    facing a wardrobe gets a shorter lean.
 
     Parameters
     ----------
@@ -418,30 +521,49 @@ def rise(rig, seated_rotations, seated_root, stand_xy, yaw, feet_anchors, fps):
     seated_root : (3,) float
         Seated hips position, metres.
     stand_xy : (2,) float
+        Where the hips stood before sitting down.
     yaw : float
     feet_anchors : (2, 3) float
-        Planted (left, right) anchors ``(x, y, yaw)``.
+        Planted (left, right) anchors ``(x, y, yaw)`` while seated.
+
+    Returns
+    -------
+    rotations : (T, J, 4) float64
+    root : (T, 3) float64
+    feet : (2, 3) float64
+        The anchors the body ends standing on.
     """
     frames = int(round(STAND_UP_S * fps))
     u = np.arange(1, frames + 1) / frames
     seated_root = np.asarray(seated_root, dtype=np.float64)
-    lean = STAND_UP_LEAN * np.sin(np.pi * np.clip(u / 0.8, 0.0, 1.0)) ** 1.3
-    xy = seated_root[:2] + smoothstep(u / 0.6)[:, None] * (np.asarray(stand_xy, dtype=np.float64) - seated_root[:2])
-    z = seated_root[2] + smoothstep((u - 0.3) / 0.6) * (rig.standing_hips_z - seated_root[2])
-    pushing = 1.0 - smoothstep((u - 0.35) / 0.35)
-    rotations, root = _seated_frames(rig, xy, np.full(frames, yaw), z, lean, rig.planted_feet(feet_anchors, frames),
-                                     pushing)
+    push = _push_targets(rig, scene, seated_root, yaw)
+    seated_markers = skin(rig.body, forward_kinematics(rig.body, np.asarray(seated_rotations)[None],
+                                                       seated_root[None]), "markers")[0]
+    allowed = int(np.sum(scene.sdf.query(seated_markers) < 0))
+    # The ankles come back at most to just behind the knees.
+    seated_world = forward_kinematics(rig.body, np.asarray(seated_rotations)[None], seated_root[None])[0]
+    forward = facing_of(yaw)
+    room = min(float((seated_world[rig.joint(f"{side}Foot"), :2, 3] - seated_world[rig.joint(f"{side}Leg"), :2, 3])
+                     @ forward) for side in SIDES) + ANKLE_BEHIND_KNEE_M
+    for draw_back, lean_peak in RISE_OPTIONS:
+        draw_back = float(np.clip(room, 0.0, draw_back))
+        rotations, root, drawn = _rise_frames(rig, seated_root, stand_xy, yaw, feet_anchors, draw_back, lean_peak,
+                                              push, u)
+        markers = skin(rig.body, forward_kinematics(rig.body, rotations, root), "markers")
+        inside = (scene.sdf.query(markers.reshape(-1, 3)) < 0).reshape(markers.shape[:2]).sum(axis=1)
+        if inside.max() <= allowed:
+            break
     blend = smoothstep(np.arange(1, 9) / 8)
     rotations[:8] = slerp(np.broadcast_to(seated_rotations, (8,) + rotations.shape[1:]), rotations[:8],
                           np.broadcast_to(blend[:, None], (8, rotations.shape[1])))
-    return rotations, root
+    return rotations, root, drawn
 
 
-def stand_up(body, start: State, fps, rng, where) -> Motion:
+def stand_up(body, scene, start: State, fps, rng, where) -> Motion:
     """Return standing up from a seat or bed, then a short hold.
 
-    From a seat: :func:`rise`. From a bed: the lie-down played backwards and quicker (sitting
-    up on the mattress edge with the legs swinging down), then :func:`rise`.
+    From a seat: :func:`rise`. From a bed: sitting up and swinging the legs off the edge
+    (:func:`pipeline.motion.lying.get_up`), then :func:`rise`.
     """
     if start.seated is None:
         raise MotionError("a stand order needs the character to be sitting or lying first", where=where)
@@ -451,26 +573,17 @@ def stand_up(body, start: State, fps, rng, where) -> Motion:
     parts_r, parts_t = [], []
     sit_rotations, sit_root = np.asarray(start.rotations, dtype=np.float64), np.asarray(start.root, dtype=np.float64)
     if seated.kind == "lie":
-        lying = int(round(LIE_DOWN_S * fps))
-        way_r = seated.down_rotations[-lying:][::-1].astype(np.float64)
-        way_t = seated.down_translation[-lying:][::-1].astype(np.float64)
-        frames = int(round(SIT_UP_S * fps))
-        at = np.linspace(0.0, 1.0, frames) ** 0.8 * (lying - 1)
-        low = np.floor(at).astype(int)
-        high = np.minimum(low + 1, lying - 1)
-        weight = at - low
-        up_r = slerp(way_r[low], way_r[high], np.broadcast_to(weight[:, None], (frames, way_r.shape[1])))
-        up_t = way_t[low] + weight[:, None] * (way_t[high] - way_t[low])
-        blend = smoothstep(np.arange(1, 9) / 8)
-        up_r[:8] = slerp(np.broadcast_to(sit_rotations, (8,) + up_r.shape[1:]), up_r[:8],
-                         np.broadcast_to(blend[:, None], (8, up_r.shape[1])))
+        sat = int(round(SIT_DOWN_S * fps)) - 1
+        edge_r = seated.down_rotations[sat].astype(np.float64)
+        edge_t = seated.down_translation[sat].astype(np.float64)
+        lying_yaw = head_yaw(rig, sit_rotations, sit_root)
+        up_r, up_t = get_up(rig, scene, sit_rotations, sit_root, edge_r, edge_t, lying_yaw, yaw, fps)
         parts_r.append(up_r)
         parts_t.append(up_t)
         sit_rotations, sit_root = up_r[-1], up_t[-1]
-    rise_r, rise_t = rise(rig, sit_rotations, sit_root, seated.stand_xy, yaw, seated.feet, fps)
+    rise_r, rise_t, feet = rise(rig, scene, sit_rotations, sit_root, seated.stand_xy, yaw, seated.feet, fps)
     hold_r, hold_t = idle(rig, rise_r[-1], rise_t[-1], 0.3, fps, rng)
     rotations = np.concatenate(parts_r + [rise_r, hold_r])
     root = np.concatenate(parts_t + [rise_t, hold_t])
-    end = State(rotations[-1].astype(np.float32), root[-1].astype(np.float32), np.asarray(seated.facing),
-                np.asarray(seated.feet), None)
+    end = State(rotations[-1].astype(np.float32), root[-1].astype(np.float32), np.asarray(seated.facing), feet, None)
     return Motion(fps, root, rotations, end_state=end)

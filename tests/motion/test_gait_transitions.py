@@ -31,7 +31,7 @@ def test_standing_up_is_not_the_sit_down_played_backwards(body, grids):
     grid = grids("living_room")
     _, sat = _seated(body, grid, "Sofa", "sit")
     down_r, down_t = sat.end_state.seated.down_rotations, sat.end_state.seated.down_translation
-    up = stand_up(body, sat.end_state, 30.0, np.random.default_rng(2), "X stand")
+    up = stand_up(body, grid, sat.end_state, 30.0, np.random.default_rng(2), "X stand")
     down_world = forward_kinematics(body, down_r, down_t)
     up_world = up.world(body)
     down_lean, up_lean = _trunk_lean(body, down_world), _trunk_lean(body, up_world)
@@ -63,13 +63,25 @@ def test_standing_up_is_not_the_sit_down_played_backwards(body, grids):
 
 @pytest.mark.parametrize("gender", [0.0, 1.0])
 def test_the_lying_back_rests_on_the_mattress(grids, gender):
-    """Every back marker between shoulder blades and buttocks is within 5 cm of the mattress top,
-    none more than 2 cm into it (it gives a little); the lying body is placed by its own length (head to the pillow end)."""
+    """Every back marker between shoulder blades and buttocks is within 5 cm of the bed's mesh
+    straight below it (the pillow counts), none more than 2.5 cm into it (the body keeps out of the
+    5 cm SDF, which puts this mattress's top up to 2.5 cm lower than its mesh); the lying body is
+    placed by its own length (the top of its head within 20 cm of the pillow end, not past it)."""
     from pipeline.body.model import build_body
+    from pipeline.scene.presets import build_preset
+    from tests.motion.test_seat_corpus import _top_below
 
     body = build_body(gender, 1 if gender == 0.0 else 2)
     grid = grids("bedroom")
     bed, lying = _seated(body, grid, "Bed", "lie")
     markers = lying.markers(body)[-1]
-    gap = markers[[body.marker_names.index(n) for n in BACK], 2] - bed.affordance["seat_height_m"]
-    assert gap.max() <= 0.05 and gap.min() >= -0.02, dict(zip(BACK, gap.round(3)))
+    triangles = np.concatenate([vertices[faces] for vertices, faces in
+                                next(o for o in build_preset("bedroom").objects if o.name == "Bed").world_meshes()])
+    back = markers[[body.marker_names.index(n) for n in BACK]]
+    gap = back[:, 2] - _top_below(back, triangles)
+    assert gap.max() <= 0.05 and gap.min() >= -0.025, dict(zip(BACK, gap.round(3)))
+    head = lying.world(body)[-1, body.joint_index("Head"), :2, 3] - lying.root_translation[-1, :2]
+    along = head / np.linalg.norm(head)
+    surface = bed.affordance["surface"][:, :2]
+    top_of_head = markers[:, :2] @ along
+    assert (surface @ along).max() - 0.2 <= top_of_head.max() <= (surface @ along).max()

@@ -1,0 +1,266 @@
+"""Lying on a bed or sofa, and getting up from it: a supine pose fitted to the surface.
+
+The lying pose is not a rigid plank: the upper back flexes and the neck bends so the
+shoulders and head rest on a pillow, the pelvis tilts and the hips flex so the legs lie on
+the mattress. Each candidate pose is lowered as a whole until its first marker would touch
+the scene (the SDF, pillows and duvet included); the pose whose back and head markers end
+nearest the surface wins. Lying down: from sitting on the long edge, lean towards the
+pillow end, swing the legs up while turning a quarter turn, lie back. Getting up is its own
+motion, not that played backwards: sit up first with the legs still on the mattress, then
+pivot on the buttocks swinging the legs off the edge to the floor.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from pipeline.body.kinematics import forward_kinematics
+from pipeline.body.quaternion import slerp, smoothstep
+from pipeline.body.skinning import skin
+from pipeline.motion.locomotion import wrap
+from pipeline.motion.pose import SIDES, X_AXIS, yaw_of
+
+LIE_DOWN_S = 2.4
+#: Sitting up on the mattress, then swinging the legs off its edge, seconds.
+GET_UP_S = 2.2
+#: Markers keep at least this far out of the scene (SDF), metres.
+LIE_CLEARANCE_M = 0.005
+#: The fit's candidates, searched in turn (each stage keeps the best of the one before), radians:
+#: pelvis tilt (+ raises the trunk) with neck flexion (head up onto a pillow), then upper-back
+#: flexion (chest onto it) with lumbar flexion, then the tilt again with hip flexion (+ raises the legs).
+TILTS = ("tilt", (-0.05, 0.0, 0.08, 0.16, 0.24))
+FIT_STAGES = ((TILTS, ("neck", (0.0, 0.2, 0.4, 0.6, 0.8))),
+              (("upper", (-0.2, -0.1, 0.0, 0.1, 0.2, 0.3)), ("lumbar", (-0.1, 0.0, 0.1))),
+              (TILTS, ("hip", (0.0, 0.06, 0.12))))
+#: Weight of the buttocks' gap in the fit (the pelvis must rest on the surface, not only the back).
+BUTTOCKS_WEIGHT = 3.0
+#: How far the body may be lowered onto the surface from its start height, metres; sphere-tracing steps.
+DROP_RANGE_M = 0.6
+TRACE_STEPS = 14
+#: Markers whose distance to the surface the fit minimises: back, buttocks, back of the head.
+RESTING = ("T8", "LBAK", "RBAK", "LBSH", "RBSH", "LBUM", "RBUM", "LBWT", "RBWT", "LBHD", "RBHD")
+#: Frames on each side over which a transition's lift out of the scene is spread.
+LIFT_SPREAD = 3
+#: The head's slow turn lying on the pillow, radians (sitting: 0.12).
+LYING_HEAD_RAD = 0.03
+#: Long-sitting on the mattress while getting up: trunk reclined this far from upright, radians.
+SIT_UP_RECLINE_RAD = 0.3
+
+
+def _supine(rig, count, yaw, tilt, upper, neck, lumbar, hip):
+    """Return (T, J, 4) supine rotations for per-pose parameters (T,) radians each (see ``FIT_STAGES``)."""
+    rotations = rig.base(count)
+    rotations[:, 0] = rig.root_rotation(np.full(count, yaw), pitch=-np.pi / 2 + tilt)
+    rig.rotate(rotations, "Spine", X_AXIS, lumbar)
+    for name in ("Spine1", "Spine2"):
+        rig.rotate(rotations, name, X_AXIS, 0.5 * upper)
+    for name, share in (("Neck", 0.5), ("Head", 0.5)):
+        rig.rotate(rotations, name, X_AXIS, share * neck)
+    for side in SIDES:
+        rig.rotate(rotations, f"{side}UpLeg", X_AXIS, -(hip + tilt))
+        rig.rotate(rotations, f"{side}Leg", X_AXIS, 0.06)
+    return rotations
+
+
+def _drops(scene, markers):
+    """Return how far each marker can move straight down before touching the scene, (P, M) metres.
+
+    Sphere tracing along -z on the SDF (each step the SDF value, which never overshoots the
+    first surface below), less ``LIE_CLEARANCE_M``; 0 for a marker already inside.
+
+    Parameters
+    ----------
+    markers : (P, M, 3) float
+        Markers of P poses at their start height, metres.
+    """
+    points = markers.reshape(-1, 3).copy()
+    start = points[:, 2].copy()
+    for _ in range(TRACE_STEPS):
+        step = scene.sdf.query(points)
+        points[:, 2] -= np.clip(step - LIE_CLEARANCE_M, 0.0, None)
+    return np.clip(start - points[:, 2], 0.0, DROP_RANGE_M).reshape(markers.shape[:2])
+
+
+def surface_below(scene, points) -> np.ndarray:
+    """Return the top of the scene straight below each of ``points`` (n, 3), (n,) metres."""
+    points = np.asarray(points, dtype=np.float64)
+    return points[:, 2] - _drops(scene, points[None])[0] - LIE_CLEARANCE_M
+
+
+def support_height(scene, pelvis) -> float:
+    """Return the top of what lies under a pelvis (3,): the highest surface below it, metres.
+
+    Traced straight down on the SDF from the pelvis on a 3 x 3 grid 0.1 m apart (the buttocks'
+    extent): the mattress, or the duvet or pillow the body lies on.
+    """
+    pelvis = np.asarray(pelvis, dtype=np.float64)
+    offsets = np.array([[x, y] for x in (-0.1, 0.0, 0.1) for y in (-0.1, 0.0, 0.1)])
+    return float(surface_below(scene, np.column_stack([pelvis[:2] + offsets, np.full(len(offsets), pelvis[2])])).max())
+
+
+def lying_pose(rig, scene, lie_xy, yaw, top_z):
+    """Return the supine pose resting on the surface at ``lie_xy``: rotations (J, 4), root (3,).
+
+    Parameters
+    ----------
+    lie_xy : (2,) float
+        Hips position, metres.
+    yaw : float
+        Body yaw lying (head towards the pillow end), radians.
+    top_z : float
+        A height (m) the body starts above: the mattress top; the search starts 0.35 m higher.
+    """
+    body = rig.body
+    resting = [body.marker_names.index(n) for n in RESTING]
+    start = np.array([*lie_xy, top_z + 0.35])
+
+    weights = np.array([BUTTOCKS_WEIGHT if n in ("LBUM", "RBUM") else 1.0 for n in RESTING])
+    chosen = {"tilt": 0.0, "upper": 0.0, "neck": 0.0, "lumbar": 0.0, "hip": 0.0}
+    for stage in FIT_STAGES:
+        names = [name for name, _ in stage]
+        options = np.array(np.meshgrid(*[values for _, values in stage], indexing="ij")).reshape(len(stage), -1)
+        params = {name: np.full(options.shape[1], value) for name, value in chosen.items()}
+        params.update(zip(names, options))
+        rotations = _supine(rig, options.shape[1], yaw, **params)
+        root = np.repeat(start[None], len(rotations), axis=0)
+        drops = _drops(scene, skin(body, forward_kinematics(body, rotations, root), "markers").astype(np.float64))
+        drop = drops.min(axis=1)
+        cost = (drops[:, resting] - drop[:, None]) @ weights
+        best = int(np.argmin(cost))
+        chosen.update({name: float(options[k, best]) for k, name in enumerate(names)})
+    return rotations[best], root[best] - np.array([0.0, 0.0, drop[best]])
+
+
+def _blend(a, b, weight):
+    """Return per-frame slerps of poses ``a`` and ``b`` (J, 4) or (T, J, 4) by ``weight`` (T,)."""
+    frames = len(weight)
+    a = np.broadcast_to(a, (frames,) + np.shape(a)[-2:])
+    b = np.broadcast_to(b, (frames,) + np.shape(b)[-2:])
+    return slerp(a, b, np.broadcast_to(np.asarray(weight)[:, None], (frames, a.shape[1])))
+
+
+def _lifted_clear(rig, scene, rotations, root, weight):
+    """Return ``root`` (T, 3) raised where a marker would be inside the scene, by ``weight`` (T,) of that.
+
+    The lift per frame is how deep the deepest marker is (plus ``LIE_CLEARANCE_M``), spread over
+    the neighbouring frames (a running maximum, then a running mean over 0.2 s at 30 fps), so the
+    body eases over a mattress edge or a duvet fold instead of jumping.
+    """
+    markers = skin(rig.body, forward_kinematics(rig.body, rotations, root), "markers").astype(np.float64)
+    depth = LIE_CLEARANCE_M - scene.sdf.query(markers.reshape(-1, 3)).reshape(markers.shape[:2]).min(axis=1)
+    need = np.clip(depth, 0.0, None)
+    padded = np.pad(need, LIFT_SPREAD, mode="edge")
+    spread = np.lib.stride_tricks.sliding_window_view(padded, 2 * LIFT_SPREAD + 1).max(axis=1)
+    padded = np.pad(spread, LIFT_SPREAD, mode="edge")
+    smooth = np.lib.stride_tricks.sliding_window_view(padded, 2 * LIFT_SPREAD + 1).mean(axis=1)
+    lifted = np.array(root, dtype=np.float64)
+    lifted[:, 2] += np.maximum(smooth, need) * weight
+    return lifted
+
+
+def lie_down(rig, scene, layout, seated_rotations, seated_root, fps):
+    """Return (rotations, root) from sitting on the long edge to lying along it, head at the pillow end.
+
+    Parameters
+    ----------
+    layout : dict
+        From :func:`pipeline.motion.seat.seat_layout` with kind ``"lie"``: ``facing``, ``head``,
+        ``lie_xy``, ``height_m``.
+    seated_rotations : (J, 4) float
+    seated_root : (3,) float
+        The last frame of sitting down on the edge.
+    """
+    frames = int(round(LIE_DOWN_S * fps))
+    u = np.arange(1, frames + 1) / frames
+    start_yaw = float(yaw_of(layout["facing"]))
+    end_yaw = start_yaw + float(wrap(yaw_of(-layout["head"]) - start_yaw))
+    final_rotations, final_root = lying_pose(rig, scene, layout["lie_xy"], end_yaw, layout["height_m"])
+    legs = [rig.joint(f"{s}{p}") for s in SIDES for p in ("UpLeg", "Leg", "Foot", "ToeBase")]
+    upper = [j for j in range(rig.body.joint_count) if j not in legs and j != 0]
+    # Legs drawn up onto the mattress (hips and knees flexed) on the way from sitting to lying.
+    tucked = rig.base(1)
+    for side in SIDES:
+        rig.rotate(tucked, f"{side}UpLeg", X_AXIS, -1.6)
+        rig.rotate(tucked, f"{side}Leg", X_AXIS, 0.6)
+    turn = smoothstep((u - 0.15) / 0.5)
+    recline = smoothstep((u - 0.3) / 0.6)
+    rotations = np.empty((frames, rig.body.joint_count, 4))
+    # The trunk leans back towards the pillow end as it turns, the arm nearer it reaching behind.
+    path = rig.root_rotation(start_yaw + turn * (end_yaw - start_yaw),
+                             pitch=-0.35 * smoothstep(u / 0.35) * (1 - recline) - (np.pi / 2) * recline)
+    # Settling into the fitted pose's pelvis tilt over the last half.
+    rotations[:, 0] = slerp(path, np.broadcast_to(final_rotations[0], path.shape), smoothstep((u - 0.5) / 0.5))
+    first = u < 0.5
+    rotations[np.ix_(first, legs)] = _blend(seated_rotations[legs], tucked[0, legs], smoothstep(u[first] / 0.5))
+    rotations[np.ix_(~first, legs)] = _blend(tucked[0, legs], final_rotations[legs],
+                                             smoothstep((u[~first] - 0.5) / 0.5))
+    rotations[:, upper] = _blend(seated_rotations[upper], final_rotations[upper], smoothstep((u - 0.2) / 0.8))
+    slide = smoothstep((u - 0.2) / 0.8)[:, None]
+    xy = seated_root[:2] + slide * (final_root[:2] - seated_root[:2])
+    # The hips lift a little as the legs swing up (weight on the hands), then settle.
+    lift = 0.06 * np.sin(np.pi * np.clip((u - 0.15) / 0.6, 0.0, 1.0))
+    z = seated_root[2] + smoothstep((u - 0.3) / 0.7) * (final_root[2] - seated_root[2]) + lift
+    # Feet planted at first, the fitted pose at the end: the lift acts between.
+    weight = smoothstep((u - 0.1) / 0.15) * (1 - smoothstep((u - 0.85) / 0.15))
+    return rotations, _lifted_clear(rig, scene, rotations, np.column_stack([xy, z]), weight)
+
+
+def head_yaw(rig, rotations, root) -> float:
+    """Return the body yaw (radians) of a lying pose (J, 4) at ``root`` (3,): feet towards its facing."""
+    world = forward_kinematics(rig.body, np.asarray(rotations, dtype=np.float64)[None],
+                               np.asarray(root, dtype=np.float64)[None])[0]
+    return float(yaw_of(world[0, :2, 3] - world[rig.joint("Head"), :2, 3]))
+
+
+def get_up(rig, scene, lying_rotations, lying_root, seated_rotations, seated_root, lying_yaw, seated_yaw, fps):
+    """Return (rotations, root) from lying to sitting on the edge with the feet on the floor.
+
+    Sitting up comes first: the trunk curls up to a long sit, legs still along the mattress
+    (hips flexing as the trunk rises); then the body pivots on the buttocks a quarter turn
+    and the legs swing off the edge and down, the hips sliding to the edge.
+
+    Parameters
+    ----------
+    lying_rotations : (J, 4) float
+    lying_root : (3,) float
+    seated_rotations : (J, 4) float
+        The seated-on-the-edge pose (feet planted) it ends in.
+    seated_root : (3,) float
+    lying_yaw, seated_yaw : float
+        Body yaw lying and seated, radians.
+    """
+    frames = int(round(GET_UP_S * fps))
+    u = np.arange(1, frames + 1) / frames
+    seated_yaw = lying_yaw + float(wrap(seated_yaw - lying_yaw))
+    legs = [rig.joint(f"{s}{p}") for s in SIDES for p in ("UpLeg", "Leg", "Foot", "ToeBase")]
+    upper = [j for j in range(rig.body.joint_count) if j not in legs and j != 0]
+    # The long sit: trunk up, legs straight ahead along the mattress, slightly lifted as they swing.
+    long_sit, hanging = rig.base(1), rig.base(1)
+    for side in SIDES:
+        rig.rotate(long_sit, f"{side}UpLeg", X_AXIS, -(np.pi / 2 - SIT_UP_RECLINE_RAD) - 0.12)
+        rig.rotate(long_sit, f"{side}Leg", X_AXIS, 0.15)
+        # Over the edge, before the feet are placed: thighs forward and down, shins forward.
+        rig.rotate(hanging, f"{side}UpLeg", X_AXIS, -1.25)
+        rig.rotate(hanging, f"{side}Leg", X_AXIS, 0.5)
+    curl = smoothstep(u / 0.4)
+    swing = smoothstep((u - 0.3) / 0.45)
+    pitch = (-np.pi / 2) * (1 - curl) - SIT_UP_RECLINE_RAD * curl * (1 - swing)
+    rotations = np.empty((frames, rig.body.joint_count, 4))
+    path = rig.root_rotation(lying_yaw + swing * (seated_yaw - lying_yaw), pitch=pitch)
+    # Out of the fitted pose's pelvis tilt over the first frames.
+    rotations[:, 0] = slerp(np.broadcast_to(lying_rotations[0], path.shape), path, smoothstep(u / 0.3))
+    # The legs stay up while the body turns, swing down over the edge, then the feet are placed:
+    # (from u, to u, from pose, to pose, blend starts, blend ends).
+    for low, high, a, b, start, end in ((0.0, 0.4, lying_rotations, long_sit[0], 0.0, 0.4),
+                                        (0.4, 0.8, long_sit[0], hanging[0], 0.5, 0.8),
+                                        (0.8, 1.01, hanging[0], seated_rotations, 0.8, 1.0)):
+        span = (u >= low) & (u < high)
+        rotations[np.ix_(span, legs)] = _blend(a[legs], b[legs], smoothstep((u[span] - start) / (end - start)))
+    # The arms push on the mattress while sitting up, then settle on the thighs.
+    rotations[:, upper] = _blend(lying_rotations[upper], seated_rotations[upper], smoothstep(u / 0.9))
+    lying_root = np.asarray(lying_root, dtype=np.float64)
+    seated_root = np.asarray(seated_root, dtype=np.float64)
+    xy = lying_root[:2] + swing[:, None] * (seated_root[:2] - lying_root[:2])
+    z = lying_root[2] + smoothstep(u / 0.5) * (seated_root[2] - lying_root[2])
+    weight = smoothstep(u / 0.1) * (1 - smoothstep((u - 0.8) / 0.15))
+    return rotations, _lifted_clear(rig, scene, rotations, np.column_stack([xy, z]), weight)

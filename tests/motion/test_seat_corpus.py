@@ -1,0 +1,114 @@
+"""Seats users bring (issues 14 §3, 15): generated apartments composed by the scene module, every seat
+in them sat or lain on, the lying back measured against the composed bed mesh (pillows and duvet)."""
+import numpy as np
+import pytest
+from pxr import Usd, UsdGeom
+
+from pipeline.body.kinematics import forward_kinematics
+from pipeline.body.model import build_body
+from pipeline.graph import build
+from pipeline.metrics.report import pelvis_positions, seat_check
+from pipeline.modules import registry
+from pipeline.motion.generators import standing_state
+from pipeline.motion.lying import support_height
+from pipeline.motion.seat import seat_motion
+from pipeline.scene.corpus import write_corpus_scene
+from pipeline.scene.furniture import library_available
+from pipeline.scene.load import load_scene_grid
+from pipeline.scene.navmesh import find_path
+from pipeline.shot import Shot, ShotParams, create_shot
+
+#: An apartment with a pillowed bed and a rumpled duvet.
+BED_SEED = 105
+#: Back and buttocks markers, shoulder blades to buttocks (the head rests on the pillow above them).
+BACK = ("T8", "LBAK", "RBAK", "LBSH", "RBSH", "LBUM", "RBUM")
+_SHOTS = {}
+
+
+@pytest.fixture(scope="module")
+def composed(tmp_path_factory):
+    """Return ``composed(seed) -> (stage, SceneGrid)`` of a corpus file built through the scene module."""
+    if not library_available():
+        pytest.skip("sweethome3d-furniture is not installed")
+    folder = tmp_path_factory.mktemp("seat_corpus")
+
+    def get(seed):
+        if seed not in _SHOTS:
+            path, _ = write_corpus_scene(seed, folder / "files")
+            shot = create_shot(folder / f"shot_{seed}.usda", ShotParams(scene_asset=path.resolve()))
+            build(Shot(shot), registry(), only=["scene"])
+            stage = Usd.Stage.Open(str(shot))
+            _SHOTS[seed] = (stage, load_scene_grid(stage))
+        return _SHOTS[seed]
+    return get
+
+
+def _triangles(stage, prim_path):
+    """Return the world triangles (n, 3, 3) of every mesh under ``prim_path`` on the composed stage."""
+    cache = UsdGeom.XformCache()
+    found = []
+    for prim in Usd.PrimRange(stage.GetPrimAtPath(prim_path)):
+        if not prim.IsA(UsdGeom.Mesh):
+            continue
+        mesh = UsdGeom.Mesh(prim)
+        points = np.asarray(mesh.GetPointsAttr().Get(), dtype=np.float64)
+        matrix = np.asarray(cache.GetLocalToWorldTransform(prim), dtype=np.float64)
+        world = points @ matrix[:3, :3] + matrix[3, :3]
+        counts = np.asarray(mesh.GetFaceVertexCountsAttr().Get())
+        indices = np.asarray(mesh.GetFaceVertexIndicesAttr().Get())
+        starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
+        for start, count in zip(starts, counts):
+            for k in range(1, count - 1):
+                found.append(world[indices[[start, start + k, start + k + 1]]])
+    return np.array(found)
+
+
+def _top_below(points, triangles):
+    """Return per point (n, 3) the highest triangle surface straight below it (NaN where none), metres."""
+    a, b, c = triangles[:, 0], triangles[:, 1], triangles[:, 2]
+    tops = np.full(len(points), np.nan)
+    for i, p in enumerate(points):
+        v0, v1, v2 = b[:, :2] - a[:, :2], c[:, :2] - a[:, :2], p[:2] - a[:, :2]
+        det = v0[:, 0] * v1[:, 1] - v0[:, 1] * v1[:, 0]
+        ok = np.abs(det) > 1e-12
+        s = np.where(ok, (v2[:, 0] * v1[:, 1] - v2[:, 1] * v1[:, 0]) / np.where(ok, det, 1), -1)
+        t = np.where(ok, (v0[:, 0] * v2[:, 1] - v0[:, 1] * v2[:, 0]) / np.where(ok, det, 1), -1)
+        inside = (s >= 0) & (t >= 0) & (s + t <= 1)
+        z = a[:, 2] + s * (b[:, 2] - a[:, 2]) + t * (c[:, 2] - a[:, 2])
+        below = inside & (z <= p[2] + 0.03)
+        tops[i] = z[below].max() if below.any() else np.nan
+    return tops
+
+
+def _seat_clip(body, grid, seat, kind):
+    walkable = grid.walkable
+    cells = walkable.cell_to_world(np.argwhere(walkable.walkable))
+    distance = np.linalg.norm(cells - seat.bounds.mean(axis=0)[:2], axis=1)
+    ring = cells[(distance > 1.2) & (distance < 2.5)]
+    start = standing_state(body, ring[len(ring) // 2], 0.0)
+    clips = seat_motion(body, grid, seat, kind, start, 30.0, np.random.default_rng(1), f"X {kind} {seat.name}",
+                        walk_path=lambda a, b: find_path(walkable, a, b))
+    return clips[-1][1]
+
+
+@pytest.mark.parametrize("gender", [0.0, 1.0])
+def test_lying_back_follows_the_composed_bed_surface(composed, gender):
+    """On a bed with pillows and a rumpled duvet, every back marker lies within 10 cm of the bed's
+    composed mesh straight below it and none more than 2.5 cm into it (the duvet's folds are solid
+    lumps in the SDF the body keeps out of, not compressed: 5 cm holds on a flat mattress, see
+    test_gait_transitions); the pelvis rests on what is under it (the lie check passes) and a body
+    lifted 15 cm off it fails that check."""
+    stage, grid = composed(BED_SEED)
+    body = build_body(gender, 1 if gender == 0.0 else 2)
+    bed = next(o for o in grid.objects if o.affordance and "lie" in o.affordance["kinds"])
+    lying = _seat_clip(body, grid, bed, "lie")
+    world = lying.world(body)[-1:]
+    markers = lying.markers(body)[-1]
+    back = markers[[body.marker_names.index(n) for n in BACK]]
+    gap = back[:, 2] - _top_below(back, _triangles(stage, bed.prim_path))
+    assert np.all(np.isfinite(gap)) and gap.max() <= 0.1 and gap.min() >= -0.025, dict(zip(BACK, gap.round(3)))
+    check = lying.checks[0]
+    pelvis = pelvis_positions(body, world)[0]
+    assert seat_check(pelvis, check)
+    floating = pelvis + np.array([0.0, 0.0, 0.15])
+    assert not seat_check(floating, {**check, "height_m": support_height(grid, floating)})
