@@ -48,7 +48,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from bench.image_error import compare  # noqa: E402
-from bench.render_vs_cycles import machine_load, our_reference  # noqa: E402
+from bench.render_vs_cycles import CACHE, machine_load, our_reference  # noqa: E402
 from bench.scenarios.goals import finish  # noqa: E402
 from pipeline.cli import main as cli  # noqa: E402
 
@@ -156,7 +156,7 @@ def side_by_side(args, res: tuple[int, int]) -> dict[str, bool]:
         masks = static_masks(args.shot, range(first, last + 1), res, args.camera)
         flickers = {side: flicker(runs[side, chunk][0], masks) for side in codes}
         reference = read_exr(our_reference(args.shot, open_stage(args.shot), first, first, res, args.camera,
-                                           args.reference_spp, args.threads))[0]
+                                           args.reference_spp, args.threads, args.cache))[0]
         errors = {side: compare(read_exr(Path(runs[side, chunk][0]["exr"][0]))[0], reference)
                   for side in codes}
     print(f"\n{args.shot} frames {first}-{last}, {args.camera}, {res[0]}x{res[1]}, "
@@ -283,6 +283,8 @@ def main() -> int:
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--repeats", type=int, default=1)
     parser.add_argument("--reference-spp", type=int, default=1024)
+    parser.add_argument("--cache", type=Path, default=CACHE,
+                        help=f"reference cache, shared with render_vs_cycles (default {CACHE})")
     parser.add_argument("--tolerance", type=float, default=0.02,
                         help="relative slack of the error and flicker gates (noise; default 0.02)")
     parser.add_argument("--whole-shot", action="store_true", help="time the whole shot at the preview preset")
