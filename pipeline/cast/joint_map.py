@@ -192,9 +192,10 @@ def map_joints(names, parents, user_map: dict[str, str] | None = None, our_names
         _map_spine(parents, mapping, user_map or {})
     missing = [name for name in REQUIRED if name not in mapping]
     if missing:
+        unread = [name for i, name in enumerate(names) if i not in mapping.values()]
         raise CastError(f"the rig lacks joints we need, or names them in a way we do not read: {', '.join(missing)}; "
-                        f"its joints are {', '.join(names[:24])}{', ...' if len(names) > 24 else ''}. Pass --map "
-                        '"Hips=<rig joint>,LeftUpLeg=<rig joint>,..." (or a JSON file) naming them', where)
+                        f"its joints we did not read are {', '.join(unread[:24])}{', ...' if len(unread) > 24 else ''}. "
+                        f'Pass --map "{missing[0]}=<rig joint>,..." (or a JSON file) naming them', where)
     taken: dict[int, str] = {}
     for ours, index in mapping.items():
         if index in taken:
