@@ -160,3 +160,35 @@ def test_while_the_two_overlap(build, cli):
     drink = _orders(shot, "Amy")[_index(shot, "Amy", "act")]
     assert read["startFrame"] == drink["startFrame"]
     _physical(shot, cli)
+
+
+def test_he_stays_kneeling_while_he_proposes(build, cli):
+    # "proposes" is no library action: it idles, and the kneel holds through it.
+    shot = build("Jack kneels down and proposes to Amy.", "Jack:male,Amy:female")
+    jack = _orders(shot, "Jack")
+    kneel = _index(shot, "Jack", "act")
+    assert jack[kneel]["action"] == "kneel"
+    standing = shot.pelvis("Jack")[0, 2]
+    after = slice(shot.row("Jack", jack[kneel]["endFrame"]), shot.row("Jack", jack[-1]["endFrame"]) + 1)
+    assert (shot.pelvis("Jack")[after, 2] <= standing - 0.3).all(), shot.pelvis("Jack")[after, 2].max()
+    _physical(shot, cli)
+
+
+def test_helped_up_from_a_kneel(build, cli):
+    shot = build("Jack kneels. Amy helps him up.", "Jack:male,Amy:female")
+    help_jack = _orders(shot, "Jack")[_index(shot, "Jack", "interact")]
+    help_amy = _orders(shot, "Amy")[_index(shot, "Amy", "interact")]
+    assert help_amy["role"] == "actor" and help_amy["action"] == "help_up"
+    pelvis = shot.pelvis("Jack")
+    standing = pelvis[0, 2]
+    begin, end = help_jack["startFrame"], help_jack["endFrame"]
+    assert pelvis[shot.row("Jack", begin), 2] <= standing - 0.3  # still kneeling when she comes
+    assert pelvis[shot.row("Jack", end), 2] >= standing - 0.05  # up at the end
+    # Amy comes to him (one way: the actor approaches) and takes his hand: right wrists together.
+    amy = shot.pelvis("Amy")
+    assert np.linalg.norm(amy[shot.row("Amy", end), :2] - amy[shot.row("Amy", help_amy["startFrame"]), :2]) >= 0.5
+    assert np.linalg.norm(pelvis[shot.row("Jack", end), :2] - pelvis[shot.row("Jack", begin), :2]) <= 0.5
+    rows = slice(shot.row("Jack", begin), shot.row("Jack", end) + 1)
+    wrists = np.linalg.norm(shot.joint("Jack", "RightHand")[rows] - shot.joint("Amy", "RightHand")[rows], axis=1)
+    assert wrists.min() <= 0.15, wrists.min()
+    _physical(shot, cli)

@@ -26,20 +26,23 @@ from pipeline.body.kinematics import forward_kinematics
 from pipeline.body.quaternion import slerp, smoothstep
 from pipeline.body.skinning import skin
 from pipeline.errors import MotionError
-from pipeline.motion.generators import get_generator, grid_path, register
+from pipeline.motion.generators import HELD_POSES, get_generator, grid_path, register
 from pipeline.motion.interaction import (BLEND_FRAMES, Person, PoseContext, bow_body, palm_points, solve_arms,
                                          wave_hand, window)
 from pipeline.motion.interaction_library import PALM_GAP_M
 from pipeline.motion.locomotion import foot_target, walk, wrap
 from pipeline.motion.pose import SIDES, X_AXIS, Y_AXIS, Z_AXIS, facing_of, rig_for, yaw_of
 from pipeline.motion.seat import SIT_DOWN_S, seat_motion
-from pipeline.motion.types import Motion, Segment, State, concatenate
+from pipeline.motion.types import Motion, Seated, Segment, State, concatenate
 from pipeline.text.actions import closest_actions
 
 #: Beyond this angle to the target (radians) the body turns on its feet before looking or pointing.
 TURN_FIRST_RAD = 1.0
 #: Eye height below the top of the body, metres (where a look is aimed from).
 EYES_BELOW_TOP_M = 0.11
+#: A kneel needs free floor behind the standing spot (the back foot, the calf, the back) to this depth, metres;
+#: with less the character first steps forward by what is missing (at most ``KNEEL_ROOM_M``).
+KNEEL_ROOM_M = 0.75
 #: A kneel: how far the right foot steps back (metres), and how high the knee's skin rests above the floor.
 KNEEL_STEP_M = 0.55
 KNEE_CLEARANCE_M = 0.008
@@ -768,10 +771,11 @@ ACTIONS = {
     "write": Action("writing: at a desk (stepping up to it) hands on it, else on a notepad", 4.5, _write, seated=True),
     "type": Action("typing: at a desk (stepping up to it) hands on it, else on a tablet", 4.5, _type, seated=True),
     "stretch": Action("arms up overhead on the toes, then out to the sides", 4.5, _stretch, seated=True),
-    "crouch": Action("hips down into a squat, hands on the knees, and up again", 4.0, _crouch),
+    "crouch": Action("hips down into a squat, hands on the knees, held (up when an order needs standing)", 4.0,
+                     _crouch),
     "pick_up": Action("squat, the right hand to the floor, up carrying it", 4.0, _pick_up),
     "put_down": Action("carrying at the waist, squat, the hand to the floor, up empty-handed", 4.0, _put_down),
-    "kneel": Action("one foot back, the knee down to the floor, held, and up again", 5.0, _kneel),
+    "kneel": Action("one foot back, the knee down to the floor, held (up when an order needs standing)", 5.0, _kneel),
     "jump": Action("a jump on the spot: both feet leave the floor and land", 2.6, _jump),
 }
 #: Actions that move the character across the floor: ``walker(task, start, scene, body, rng) -> (clips, key frame)``.
@@ -812,7 +816,7 @@ def act(task, start: State, scene, body, rng) -> Motion:
         raise MotionError(f"unknown action {name!r}; closest known: {closest}",
                           where=task.where)
     seated_ok = name in ACTIONS and ACTIONS[name].seated
-    if start.seated is not None and (start.seated.kind != "sit" or not seated_ok):
+    if start.seated is not None and (start.seated.kind == "lie" or not seated_ok):
         raise MotionError(f"{name!r} cannot be played while {start.seated.kind}-ing on {start.seated.prim_path}; "
                           "add a stand order first", where=task.where)
     if name in WALKS:
@@ -826,6 +830,28 @@ def act(task, start: State, scene, body, rng) -> Motion:
     return motion
 
 
+def _room_behind_m(scene, xy, facing) -> float:
+    """Return how far behind ``xy`` (2,) the floor is free of furniture at heel, calf and back height, metres."""
+    depths = np.linspace(0.05, KNEEL_ROOM_M, 15)
+    points = np.array([[*(xy - d * facing), z] for d in depths for z in (0.1, 0.25, 0.5, 0.75)])
+    free = (scene.sdf.query(points).reshape(len(depths), -1) > 0.02).all(axis=1)
+    return float(depths[np.argmin(free)] - depths[0]) if not free.all() else KNEEL_ROOM_M
+
+
+def _room_to_kneel(task, start, scene, body, rng) -> Motion | None:
+    """Return the steps forward a kneel needs for its back foot (``KNEEL_ROOM_M`` free behind), or None."""
+    facing = np.asarray(start.facing, dtype=np.float64)
+    missing = KNEEL_ROOM_M - _room_behind_m(scene, start.xy, facing)
+    if missing <= 0.05:
+        return None
+    goal = start.xy + missing * facing
+    if not scene.walkable.is_walkable(goal[None])[0]:
+        return None
+    steps = walk(body, start, goal[None], task.fps, rng, final_yaw=float(yaw_of(facing)), speed_mps=0.8)
+    steps.checks = []
+    return steps
+
+
 def _in_place(task, start, scene, body, rng):
     """Return ([clips], key frame) of an in-place action: a turn on the feet towards a far-off target, then the clip."""
     action = ACTIONS[task.order.action]
@@ -833,6 +859,11 @@ def _in_place(task, start, scene, body, rng):
     parts = []
     if task.order.action in ("write", "type") and start.seated is None and _desk_height(task.target, False):
         steps = _step_to_desk(task, start, scene, body, rng)
+        if steps is not None:
+            parts.append(steps)
+            start = steps.end_state
+    if task.order.action == "kneel" and start.seated is None:
+        steps = _room_to_kneel(task, start, scene, body, rng)
         if steps is not None:
             parts.append(steps)
             start = steps.end_state
@@ -848,5 +879,14 @@ def _in_place(task, start, scene, body, rng):
     rotations, root = performer.perform()
     end = State(rotations[-1].astype(np.float32), root[-1].astype(np.float32), np.asarray(start.facing),
                 np.asarray(start.feet), start.seated)
+    held = int(round(key * task.fps))
+    if task.order.action in HELD_POSES and start.seated is None:
+        # Down into the pose and held there: the clip ends at its key frame; getting up is the way down
+        # backwards, played when an order needs standing (generators.held_rise).
+        rotations, root = rotations[:held + 1], root[:held + 1]
+        end = State(rotations[-1].astype(np.float32), root[-1].astype(np.float32), np.asarray(start.facing),
+                    np.asarray(start.feet), Seated(task.order.action, "", start.xy.copy(), np.asarray(start.facing),
+                                                   np.asarray(start.feet), rotations.astype(np.float32),
+                                                   root.astype(np.float32)))
     parts.append(Motion(task.fps, root, rotations, end_state=end))
-    return parts, sum(m.frames for m in parts[:-1]) + int(round(key * task.fps))
+    return parts, sum(m.frames for m in parts[:-1]) + min(held, len(root) - 1)

@@ -77,6 +77,9 @@ START_HOLD_S = 0.5
 STAY_S = 3.0
 #: How long an order the library cannot play idles in its place, seconds.
 UNPLAYED_S = 2.0
+#: Act clips that end down in their pose and hold it into the next orders (``Seated`` of that kind):
+#: idles, acts that play seated and ``stand`` keep or end it; anything else gets up first.
+HELD_POSES = ("kneel", "crouch")
 
 
 @dataclass
@@ -436,10 +439,52 @@ def approach_free(scene, bodies, state_a: State):
     return free
 
 
+def held_rise(body, state: State, fps: float) -> Motion:
+    """Return getting up from a held kneel or crouch: its way down (``state.seated``) played backwards.
+
+    Raises
+    ------
+    MotionError
+        When ``state`` holds no such pose.
+    """
+    seated = state.seated
+    if seated is None or seated.kind not in HELD_POSES:
+        raise MotionError(f"nothing to get up from: the character is not in a held pose ({', '.join(HELD_POSES)})")
+    rotations = np.asarray(seated.down_rotations, dtype=np.float32)[::-1]
+    root = np.asarray(seated.down_translation, dtype=np.float32)[::-1]
+    end = State(rotations[-1], root[-1], np.asarray(seated.facing), np.asarray(seated.feet), None)
+    return Motion(fps, root, rotations, end_state=end)
+
+
+def needs_to_rise(task: Task, state: State) -> bool:
+    """Return whether ``task`` must get up from a held kneel or crouch first (:data:`HELD_POSES`).
+
+    Idles keep the pose (a stay, an unplayed order: "kneels down and proposes"), and so do an
+    act that plays seated (upper body only), the ``stand`` order (which gets up itself) and the
+    one helped up in an interaction that lets its receiver start down (``from_down``: help_up).
+    """
+    from pipeline.motion.act import ACTIONS
+
+    from pipeline.motion.interaction_library import BY_NAME
+
+    if state.seated is None or state.seated.kind not in HELD_POSES:
+        return False
+    kind, action = task.order.kind, task.order.action
+    if kind in ("stay", "stand"):
+        return False
+    if kind == "act":
+        return not (action in ACTIONS and ACTIONS[action].seated)
+    if kind == "interact" and action in BY_NAME and BY_NAME[action].from_down:
+        return task.order.role == "actor"
+    return True
+
+
 @register("seat")
 def seat(task: Task, start: State, scene, body, rng) -> Motion:
-    """Return sitting or lying down on the target (approach included), or standing up."""
+    """Return sitting or lying down on the target (approach included), or standing up (from a kneel too)."""
     if task.order.kind == "stand":
+        if start.seated is not None and start.seated.kind in HELD_POSES:
+            return _clip(task, "seat", held_rise(body, start, task.fps))
         if start.seated is None:
             # Already standing: a documented no-op hold of half a second.
             frames = int(round(0.5 * task.fps))
@@ -668,14 +713,16 @@ def interaction(tasks, states, frames, scene, bodies, rng, aware: bool = True):
 
     task_a, task_b = tasks
     fps = task_a.fps
-    for task, state in zip(tasks, states):
-        if state.seated is not None:
-            raise MotionError(f"the character is still {state.seated.kind}-ing on {state.seated.prim_path}; "
-                              "add a stand order before the interaction", where=task.where)
     action = task_a.order.action or task_b.order.action
     text = task_a.order.text or task_b.order.text or ""
     match = (named_interaction(action, text, where=task_a.where) if action
              else match_interaction(text, where=task_a.where))
+    if match.spec.from_down and states[0].seated is None and states[1].seated is not None:
+        return helped_up(tasks, states, frames, scene, bodies, rng, match)
+    for task, state in zip(tasks, states):
+        if state.seated is not None:
+            raise MotionError(f"the character is still {state.seated.kind}-ing on {state.seated.prim_path or 'the floor'}; "
+                              "add a stand order before the interaction", where=task.where)
     choreo = choreograph(match.spec, bodies, match.tempo, match.intensity, fps, rng)
     one_way_pair = one_way(tasks, match.spec)
     anchors = pair_anchors(scene, states, bodies, float(np.linalg.norm(choreo.xy[1] - choreo.xy[0])),
@@ -712,4 +759,63 @@ def interaction(tasks, states, frames, scene, bodies, rng, aware: bool = True):
         clips[k].append(_joined(lead_in[k], tasks[k], "locomotion"))
         clips[k].append(Motion(fps, roots[k], rotations[k], [Segment(tasks[k].index, "interaction", 0, choreo.frames)],
                                end_state=end, checks=[check]))
+    return clips
+
+
+#: Helping someone up: the helper stands this far (pelvis to pelvis) in front of where the other rises, metres,
+#: turned up to this much either way when that spot is not free (radians).
+HELP_DISTANCE_M = (0.55, 0.62, 0.5, 0.7)
+HELP_TURNS = np.radians([0, 25, -25, 50, -50])
+
+
+def helped_up(tasks, states, frames, scene, bodies, rng, match):
+    """Return both partners' clips of A helping B up from sitting, lying, kneeling or crouching.
+
+    B gets up the way it went down (``seat.stand_up``, or :func:`held_rise` from a kneel or
+    crouch); A walks to the free spot in front of where B will stand, bends, takes B's hand
+    and pulls as B rises (:func:`pipeline.motion.interaction.help_up_from_seat`). B waits
+    where it is until A arrives. Arguments and return as :func:`interaction`.
+    """
+    from pipeline.motion.interaction import BLEND_FRAMES, contact_errors, enforce_contacts, help_up_from_seat
+
+    fps, down = tasks[0].fps, states[1]
+    rise = (held_rise(bodies[1], down, fps) if down.seated.kind in HELD_POSES
+            else stand_up(bodies[1], down, fps, rng, tasks[1].where))
+    risen = rise.end_state
+    facing = np.asarray(risen.facing, dtype=np.float64)
+    free = approach_free(scene, (bodies[1], bodies[0]), risen)
+    heading = float(np.arctan2(facing[1], facing[0]))
+    spots = np.array([risen.xy + d * np.array([np.cos(heading + turn), np.sin(heading + turn)])
+                      for turn in HELP_TURNS for d in HELP_DISTANCE_M])
+    ok = free(spots)
+    a_xy = spots[int(np.argmax(ok))] if ok.any() else scene.walkable.nearest_walkable(spots[:1])[0]
+    a_yaw = float(yaw_of(risen.xy - a_xy))
+    steps = step_to(bodies[0], scene, states[0], a_xy, a_yaw, fps, rng, tasks[0].where, speed_mps=None)
+    rotations, roots, contacts, key = help_up_from_seat(match.spec, bodies, a_xy, a_yaw, rise,
+                                                        float(yaw_of(facing)), fps, rng)
+    arrive = max(frames[0] + steps.frames, frames[1])
+    lead_in = [[linger(bodies[0], states[0], arrive - frames[0] - steps.frames, fps, rng), steps],
+               [linger(bodies[1], down, arrive - frames[1], fps, rng)]]
+    rig, last = rig_for(bodies[0]), steps.end_state
+    blend = smoothstep(np.arange(1, BLEND_FRAMES + 1) / BLEND_FRAMES)
+    rotations[0][:BLEND_FRAMES] = slerp(np.broadcast_to(last.rotations, (BLEND_FRAMES,) + rotations[0].shape[1:]),
+                                        rotations[0][:BLEND_FRAMES],
+                                        np.broadcast_to(blend[:, None], (BLEND_FRAMES, rotations[0].shape[1])))
+    roots[0][:BLEND_FRAMES] = last.root + blend[:, None] * (roots[0][:BLEND_FRAMES] - last.root)
+    rotations[0] = rig.solve_legs(rotations[0], roots[0], rig.planted_feet(last.feet, len(roots[0])))
+    rotations = enforce_contacts(bodies, rotations, roots, contacts)
+    errors = contact_errors(bodies, rotations, roots, contacts)
+    ends = (State(rotations[0][-1].astype(np.float32), roots[0][-1].astype(np.float32), facing_of(a_yaw), last.feet),
+            State(rotations[1][-1].astype(np.float32), roots[1][-1].astype(np.float32), facing, risen.feet))
+    clips = ([], [])
+    for k in range(2):
+        check = {"kind": "interaction", "frame": key, "order_index": tasks[k].index,
+                 "interaction": match.spec.name, "similarity": round(match.similarity, 4),
+                 "partner": tasks[1 - k].character, "role": "AB"[k], "scene_aware": True,
+                 "contact_error_m": round(max(errors), 4) if errors else 0.0}
+        parts = [part for part in lead_in[k] if part is not None]
+        if parts:
+            clips[k].append(_joined(parts, tasks[k], "locomotion"))
+        clips[k].append(Motion(fps, roots[k], rotations[k], [Segment(tasks[k].index, "interaction", 0, len(roots[k]))],
+                               end_state=ends[k], checks=[check]))
     return clips

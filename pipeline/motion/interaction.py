@@ -901,6 +901,101 @@ def held_frames(contact, weight, key: int) -> np.ndarray:
     return full
 
 
+class Following(Person):
+    """A partner whose body plays a given motion (getting up from a seat), arms and head free for the choreography.
+
+    Parameters
+    ----------
+    body : BodyModel
+    rotations : (T, J, 4) float
+    root : (T, 3) float
+        The motion, world space.
+    yaw : float
+        The body yaw it faces, radians.
+    fps : float
+    rng : numpy.random.Generator
+    """
+
+    def __init__(self, body, rotations, root, yaw, fps, rng):
+        super().__init__(body, np.asarray(root, dtype=np.float64)[-1, :2], yaw, len(root), fps, rng)
+        self.base = (np.asarray(rotations, dtype=np.float64), np.asarray(root, dtype=np.float64))
+
+    def trunk(self):
+        """Return the given motion with the head and spine curves on top, (T, J, 4) and (T, 3)."""
+        rotations = self.base[0].copy()
+        self.bend(rotations)
+        return rotations, self.base[1].copy()
+
+
+#: Helping someone up from a seat, the floor or a bed: the helper reaches and takes the hand over this
+#: long before the other rises, and lets go this long after, seconds.
+HELP_REACH_S = 1.1
+HELP_RELEASE_S = 0.8
+
+
+def help_up_from_seat(spec, bodies, a_xy, a_yaw, rise, b_yaw, fps, rng):
+    """Return A helping a seated (lying, kneeling, crouching) B up, in the world: rotations, roots, contacts, key.
+
+    B holds its pose while A bends and their hands (``spec``'s palm contact) meet between them,
+    then plays ``rise`` (its own getting-up motion) with the joined hands rising with it while A
+    leans back and pulls, then they let go.
+
+    Parameters
+    ----------
+    spec : InteractionSpec
+        ``help_up`` (its one palm-to-palm contact is the grip).
+    bodies : (BodyModel, BodyModel)
+    a_xy : (2,) float
+        Where A stands, metres; ``a_yaw`` its body yaw (facing B), radians.
+    rise : Motion
+        B's getting up, from its held pose to standing.
+    b_yaw : float
+        B's body yaw, radians.
+    fps : float
+    rng : numpy.random.Generator
+
+    Returns
+    -------
+    rotations : list of (T, J, 4) float64
+    roots : list of (T, 3) float64
+    contacts : list of Contact
+    key : int
+        The frame B starts rising.
+    """
+    reach, release = int(round(HELP_REACH_S * fps)), int(round(HELP_RELEASE_S * fps))
+    base_r = np.concatenate([np.repeat(rise.joint_rotations[:1], reach, axis=0), rise.joint_rotations,
+                             np.repeat(rise.joint_rotations[-1:], release, axis=0)]).astype(np.float64)
+    base_t = np.concatenate([np.repeat(rise.root_translation[:1], reach, axis=0), rise.root_translation,
+                             np.repeat(rise.root_translation[-1:], release, axis=0)]).astype(np.float64)
+    frames = len(base_t)
+    a = Person(bodies[0], a_xy, a_yaw, frames, fps, rng)
+    b = Following(bodies[1], base_r, base_t, b_yaw, fps, rng)
+    t, duration = a.t, frames / fps
+    up_from, up_to = reach / fps, (reach + rise.frames) / fps
+    grip = window(t, 0.25, duration - 0.3, 0.6)
+    rising = smoothstep((t - up_from) / (up_to - up_from))
+    contact = spec.touches[0]
+
+    def point(ctx):
+        # Between the two shoulders, an arm's drop below them: low while B is down, rising with it.
+        shoulders = 0.5 * (ctx.joint(a, f"{palm_sides(contact)[0]}Arm") + ctx.joint(b, f"{palm_sides(contact)[1]}Arm"))
+        return shoulders - (0.26 - 0.06 * rising)[:, None] * Z_AXIS
+    _palms_meet(a, b, contact, point, grip)
+    bent = grip * (1 - rising)
+    a.curves["lean"] += 0.45 * bent - 0.06 * rising * grip
+    a.curves["dip"] += 0.08 * bent
+    a.curves["head_pitch"] += 0.3 * bent
+    b.curves["head_pitch"] -= 0.2 * grip * (1 - rising)
+    people = [a, b]
+    trunks = [person.trunk() for person in people]
+    ctx = PoseContext(people, trunks)
+    for _ in range(2):
+        ctx.update(solve_arms(people, ctx, trunks))
+    held = np.flatnonzero(grip >= 0.999)
+    contacts = [Contact(contact.person, contact.side, contact.target, contact.gap, held, contact.limb, contact.normal)]
+    return [pose[0] for pose in ctx.poses], [pose[1] for pose in ctx.poses], contacts, reach
+
+
 def choreograph(spec, bodies, tempo: float, intensity: float, fps: float, rng: np.random.Generator) -> Choreography:
     """Return both people's clean motion for a library interaction, in the canonical pair frame.
 

@@ -113,6 +113,9 @@ class InteractionSpec:
         What touches what (:class:`ContactSpec`).
     variant_contacts : tuple of (str, tuple of ContactSpec)
         A variant's own contacts, replacing ``contacts`` when it is picked.
+    from_down : bool
+        B may be sitting, lying, kneeling or crouching: it gets up during the interaction
+        (helped up); otherwise both must stand.
     """
 
     name: str
@@ -125,6 +128,7 @@ class InteractionSpec:
     mutual: bool = True
     contacts: tuple = ()
     variant_contacts: tuple = ()
+    from_down: bool = False
 
     @property
     def touches(self) -> tuple:
@@ -203,7 +207,7 @@ LIBRARY = (
                     contacts=(ContactSpec(0, "Right", "palm:Right", PALM_GAP_M + 0.02),)),
     InteractionSpec("help_up", ("one helps the other up", "one pulls the other to their feet",
                                 "one helps the other stand up", "one gives the other a hand up",
-                                "one helps the other to their feet"), 0.6, "face", 4.5, mutual=False,
+                                "one helps the other to their feet"), 0.6, "face", 4.5, mutual=False, from_down=True,
                     contacts=(ContactSpec(0, "Right", "palm:Right", PALM_GAP_M),)),
 )
 BY_NAME = {spec.name: spec for spec in LIBRARY}

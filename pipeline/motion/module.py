@@ -22,7 +22,7 @@ from pipeline.errors import MotionError
 from pipeline.motion.act import ACT_ACTIONS, closest_actions
 from pipeline.motion.clip_cache import ClipCache
 from pipeline.motion.generators import (GENERATOR_FOR_KIND, UNPLAYED_S, Task, get_generator, get_pair_generator,
-                                        initial_state, linger, opening_state)
+                                        held_rise, initial_state, linger, needs_to_rise, opening_state)
 from pipeline.motion.types import Segment, concatenate
 from pipeline.shot import Shot
 from pipeline.usdio.atomic import save_layer
@@ -173,6 +173,13 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
         states[name] = clip.end_state
         return start
 
+    def rise_for(name, task):
+        """Get up from a held kneel or crouch when ``task`` needs standing (a ``rise`` segment of it)."""
+        if needs_to_rise(task, states[name]):
+            rise = held_rise(bodies[name], states[name], fps)
+            rise.segments = [Segment(task.index, "rise", 0, rise.frames)]
+            add(name, rise)
+
     def wait_until(name, task, at):
         idle = linger(bodies[name], states[name], at - frame[name], fps, rng_factory(name, task.index))
         if idle is not None:
@@ -207,6 +214,9 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
         check = None
         if task.order.kind == "act":
             task, generator, check = _resolve_act(task, allow_closest)
+        start = frame[name]
+        if generator != "idle":
+            rise_for(name, task)
         rng = rng_factory(name, task.index)
         clip = clips_cache.clip(("single", generator, task, states[name], rng.bit_generator.state),
                                 lambda: get_generator(generator)(task, states[name], scene, bodies[name], rng))
@@ -214,7 +224,7 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
             raise MotionError("the generator returned no frames or no end state", where=task.where)
         if check is not None:
             clip.checks.append(check)
-        start = add(name, clip)
+        add(name, clip)
         order_frames[name][task.index] = (start, frame[name])
         cursor[name] += 1
 
@@ -237,9 +247,12 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
             for name, task, at in zip((a, b), pair_tasks, floors):
                 wait_until(name, task, at)
             action, check = _resolve_interaction(pair_tasks, allow_closest)
+            began = {name: frame[name] for name in (a, b)}
             if action is None:
                 generated = _idle_pair(pair_tasks, states, frame, bodies, fps, rng_factory)
             else:
+                for name, task in zip((a, b), pair_tasks):
+                    rise_for(name, task)
                 pair_tasks = tuple(replace(task, order=replace(task.order, action=action)) for task in pair_tasks)
                 rng = rng_factory(a, pair_tasks[0].index)
                 inputs = ("pair", pair_tasks, (states[a], states[b]), (frame[a], frame[b]), rng.bit_generator.state, aware)
@@ -249,10 +262,9 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
             if check is not None:
                 generated[0][-1].checks.append(check)
             for name, task, parts in zip((a, b), pair_tasks, generated):
-                start = frame[name]
                 for clip in parts:
                     add(name, clip)
-                order_frames[name][task.index] = (start, frame[name])
+                order_frames[name][task.index] = (began[name], frame[name])
                 cursor[name] += 1
             progressed = True
             break

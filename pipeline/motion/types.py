@@ -33,13 +33,14 @@ class Segment:
 
 @dataclass
 class Seated:
-    """Where a seated or lying character is, so ``stand`` can reverse the way down.
+    """Where a seated, lying, kneeling or crouching character is, so standing up can reverse the way down.
 
     Attributes
     ----------
-    kind : {"sit", "lie"}
+    kind : {"sit", "lie", "kneel", "crouch"}
+        ``kneel`` and ``crouch``: an act clip ended down in its pose and holds it (on the floor).
     prim_path : str
-        The seat object.
+        The seat object ("" on the floor).
     stand_xy : (2,) float
         Pelvis xy standing in front of the seat before sitting down, metres.
     facing : (2,) float

@@ -13,7 +13,7 @@ from pipeline.body.skinning import skin
 from pipeline.errors import MotionError
 from pipeline.metrics.physical import foot_penetration, foot_sliding, foot_thresholds
 from pipeline.motion.act import ACT_ACTIONS, ACTIONS, FLOOR_PALM_M, WALKS, closest_actions
-from pipeline.motion.generators import Task, get_generator, standing_state
+from pipeline.motion.generators import held_rise, Task, get_generator, standing_state
 from pipeline.motion.interaction import palm_points
 from pipeline.motion.seat import SIT_DOWN_S
 from pipeline.plot.orders import Order
@@ -178,14 +178,23 @@ def test_kneel_puts_a_knee_on_the_floor(clips, body):
                       proxy[key, :, 2], np.inf).min() for s in ("Left", "Right")]
     assert min(knees) <= 0.05 and max(knees) > 0.3  # one knee down, the other up
     assert motion.root_translation[key, 2] < 0.6
-    assert np.allclose(motion.end_state.feet, standing_state(body, START_XY, START_YAW).feet, atol=1e-6)
+    # It ends down on the knee and holds it; getting up (the way down backwards) ends on the start's feet.
+    assert key == motion.frames - 1 and motion.end_state.seated.kind == "kneel"
+    up = held_rise(body, motion.end_state, 30.0)
+    assert up.root_translation[-1, 2] > 0.9 and up.end_state.seated is None
+    assert np.allclose(up.end_state.feet, standing_state(body, START_XY, START_YAW).feet, atol=1e-6)
 
 
 def test_crouch_pick_up_put_down_go_low(clips, body):
     for action in ("crouch", "pick_up", "put_down"):
         motion = clips[action]
         assert motion.root_translation[:, 2].min() < 0.6, action
-        assert motion.root_translation[-1, 2] > 0.95, action  # back up
+    for action in ("pick_up", "put_down"):
+        assert clips[action].root_translation[-1, 2] > 0.95, action  # back up
+    # A crouch holds (the next order that needs standing gets up first).
+    crouch = clips["crouch"]
+    assert crouch.root_translation[-1, 2] < 0.6 and crouch.end_state.seated.kind == "crouch"
+    assert held_rise(body, crouch.end_state, 30.0).root_translation[-1, 2] > 0.95
     for action in ("pick_up", "put_down"):
         world, _, _ = posed(body, clips[action])
         assert palm_points(body, world, "Right")[:, 2].min() < FLOOR_PALM_M + 0.01, action
