@@ -274,6 +274,7 @@ $("play").addEventListener("click", () => { view.playing = !view.playing; $("pla
 
 // For tests and the console: pose a frame, hide a character, read back the 3D view's pixels.
 window.review = {
+  view,
   setFrame,
   showCharacter(name, visible) {
     model?.traverse((node) => { if (node.name.startsWith(`${name}_`)) node.visible = visible; });

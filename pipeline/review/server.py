@@ -12,6 +12,8 @@ Routes (GET only):
 - ``/api/changes?muted=...``: what that muting changes, and what each muted layer did.
 - ``/api/renders``: the MP4 and contact sheet of the render root, if rendered.
 - ``/api/glb?muted=...``: a GLB of that layer state (cached by the layers' hashes).
+- ``/api/render?frame=N&muted=...``: a PNG of that frame at the preview preset, live camera
+  (rendered once per layer state and frame).
 - ``/files/shot/<path>``, ``/files/render/<path>``: files under the shot's folder or the
   render root; anything resolving outside them is 404.
 
@@ -28,7 +30,7 @@ from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
 from urllib.parse import parse_qs, unquote, urlsplit
 
-from pipeline.errors import CrafterError
+from pipeline.errors import CrafterError, ReviewError
 from pipeline.review.state import ShotState
 
 PAGE_DIR = Path(__file__).resolve().parent
@@ -72,6 +74,8 @@ class ReviewHandler(BaseHTTPRequestHandler):
                 self._send_json(HTTPStatus.OK, api[url.path]())
             elif url.path == "/api/glb":
                 self._send_file(state.glb(muted))
+            elif url.path == "/api/render":
+                self._send_file(state.still(muted, _frame(query)))
             else:
                 self._send_file(self._static(url.path))
         except CrafterError as error:
@@ -110,6 +114,14 @@ class ReviewHandler(BaseHTTPRequestHandler):
         self.send_header("Content-Length", str(len(body)))
         self.end_headers()
         self.wfile.write(body)
+
+
+def _frame(query: dict) -> float:
+    """Return the ``frame`` query parameter as a number, or raise ReviewError."""
+    try:
+        return float(query["frame"][0])
+    except (KeyError, IndexError, ValueError):
+        raise ReviewError("/api/render needs ?frame=N (a frame number of the shot)") from None
 
 
 def make_server(shot_path: Path, host: str = "127.0.0.1", port: int = 8765,

@@ -45,6 +45,7 @@ class ShotState:
         self._glb_lock = threading.Lock()
         self._metrics = None
         self._timelines: dict[str, dict] = {}
+        self._render_lock = threading.Lock()
 
     def layers(self) -> list[dict]:
         """Return the layer rows of ``crafter-stage layers --json`` plus ``name`` (the file
@@ -155,6 +156,24 @@ class ShotState:
                                                ("contact_sheet", f"{self.shot.name}.contact.png"))
                  if (root / name).is_file()}
         return {"root": str(root), **found}
+
+    def still(self, muted: list[str], frame: float) -> Path:
+        """Return a PNG of ``frame`` of the muted stage at the preview preset with the live camera,
+        rendered the first time this layer state and frame are asked for (cached beside the GLBs)."""
+        from pipeline.render.image import write_png
+        from pipeline.render.job import render_still
+
+        stage = self.stage(muted)
+        first, last = stage.GetStartTimeCode(), stage.GetEndTimeCode()
+        if not first <= frame <= last:
+            raise ReviewError(f"frame {frame:g} is outside the shot's frames {first:g}-{last:g}", str(self.shot.path))
+        path = cache_root() / "stills" / f"{self.state_hash(muted)}-{frame:g}.png"
+        with self._render_lock:
+            if not path.is_file():
+                pixels, _ = render_still(stage, int(round(frame)))
+                path.parent.mkdir(parents=True, exist_ok=True)
+                write_png(path, pixels)
+        return path
 
     def glb(self, muted: list[str]) -> Path:
         """Return the GLB of the muted stage (characters, room and cameras), exporting it

@@ -68,6 +68,17 @@ def _pixels(browser) -> "np.ndarray":
     return np.asarray(Image.open(io.BytesIO(base64.b64decode(url.split(",", 1)[1]))).convert("RGB"), dtype=np.int16)
 
 
+def _contact_frame(shot) -> int:
+    """Return the frame the motion module says the paper shot's hug holds its contacts."""
+    import json
+
+    from pxr import Usd
+
+    stage = Usd.Stage.Open(str(shot))
+    checks = stage.GetPrimAtPath("/Shot/Orders/Amy").GetAttribute("crafter:motionChecks").Get()
+    return next(int(check["frame"]) for check in map(json.loads, checks) if check["kind"] == "interaction")
+
+
 def _changed(a, b) -> int:
     import numpy as np
 
@@ -89,7 +100,7 @@ def _settled(browser, tries: int = 60):
 
 
 def test_worst_frames_and_the_3d_view_show_both_characters_at_the_hug(paper_shot, serve, browser, tmp_path):
-    """The GLB of the shot is exported (Blender) and drawn by three.js; at the hug's middle frame,
+    """The GLB of the shot is exported (Blender) and drawn by three.js; at the hug's contact frame,
     hiding either character changes the live camera's image: both are in view."""
     import numpy as np
     from selenium.webdriver.common.by import By
@@ -106,10 +117,7 @@ def test_worst_frames_and_the_3d_view_show_both_characters_at_the_hug(paper_shot
     assert browser.find_elements(By.CSS_SELECTOR, "#marks span.worst")
     assert browser.find_elements(By.CSS_SELECTOR, "li.order .figures")
 
-    hug = next(li for li in browser.find_elements(By.CSS_SELECTOR, "li.order[data-character=Amy]")
-               if "hug" in li.text)
-    middle = (int(hug.get_attribute("data-start")) + int(hug.get_attribute("data-end"))) // 2
-    browser.execute_script(f"window.review.setFrame({middle})")
+    browser.execute_script(f"window.review.setFrame({_contact_frame(paper_shot)})")
     both = _settled(browser)
     changed = {}
     for name in ("Amy", "Jack"):
@@ -120,5 +128,11 @@ def test_worst_frames_and_the_3d_view_show_both_characters_at_the_hug(paper_shot
     area = both.shape[0] * both.shape[1]
     again = _changed(_pixels(browser), both)  # both shown again
     assert again < 0.0005 * area < 0.002 * area < min(changed.values()), (changed, again, area)
+
+    browser.find_element(By.ID, "renderFrame").click()  # this frame at preview quality
+    WebDriverWait(browser, 600).until(lambda d: d.execute_script(
+        "const i = document.getElementById('still'); return i.complete && i.naturalWidth > 0"))
+    assert browser.execute_script("return document.getElementById('still').naturalWidth") == 320
+    assert not browser.find_element(By.ID, "error").is_displayed()
     screenshot = os.environ.get("CRAFTER_REVIEW_SCREENSHOT") or str(tmp_path / "page3d.png")
     assert browser.save_screenshot(screenshot)

@@ -76,3 +76,29 @@ def test_muting_a_module_mutes_the_sublayers_it_recorded(paper_shot):
     animation = stage.GetPrimAtPath("/Shot/Cast/Amy/Anim").GetAttribute("rotations")
     folders = {spec.layer.identifier.rsplit("/", 2)[-2] for spec in animation.GetPropertyStack()}
     assert folders and not folders & {"motion", "sync", "collision", "hands"}
+
+
+def test_render_this_frame_at_the_preview_preset_writes_nothing_into_the_shot(paper_shot, serve):
+    import io
+    import time
+    import urllib.request
+
+    from PIL import Image
+
+    base = serve(paper_shot)
+    folder = paper_shot.parent
+    before = sorted((p, p.stat().st_mtime_ns) for p in folder.rglob("*") if p.is_file())
+    started = time.perf_counter()
+    with urllib.request.urlopen(base + "/api/render?frame=600&muted=hands.usda", timeout=600) as response:
+        assert response.headers["Content-Type"] == "image/png"
+        image = np.asarray(Image.open(io.BytesIO(response.read())).convert("RGB"))
+    first = time.perf_counter() - started
+    assert image.shape == (180, 320, 3) and image.std() > 10
+    started = time.perf_counter()
+    with urllib.request.urlopen(base + "/api/render?frame=600&muted=hands.usda", timeout=60) as response:
+        assert np.array_equal(np.asarray(Image.open(io.BytesIO(response.read())).convert("RGB")), image)
+    assert time.perf_counter() - started < first  # the same layer state and frame: the cached still
+    assert sorted((p, p.stat().st_mtime_ns) for p in folder.rglob("*") if p.is_file()) == before
+    for query, words in (("frame=99999", "outside the shot's frames"), ("", "needs ?frame=N")):
+        status, document = get_json(base + "/api/render?" + query)
+        assert status == 409 and words in document["error"]
