@@ -187,6 +187,21 @@ def test_a_rig_without_finger_bones_fits(jack, tmp_path):
         assert dominant[body.marker_vertices[body.marker_names.index(marker)]] in hands, marker
 
 
+def test_a_rig_without_collarbones_and_toes_fits(jack, tmp_path):
+    def drop(document):
+        for node in document["nodes"]:
+            if node.get("name") in ("clavicle_l", "clavicle_r", "ball_l", "ball_r"):
+                node["name"] += "_twist"
+
+    body = fit_own_body(read_rigged_asset(_rewrite_glb(ASSET, tmp_path / "sparse.glb", drop)), jack.body, 0.0, 1)
+    names = [n.split(":")[-1] for n in body.joint_names]
+    at = {name: body.bind_transforms[names.index(name), :3, 3] for name in names}
+    for side, sign in (("Left", 1.0), ("Right", -1.0)):
+        assert 0.0 < sign * at[f"{side}Shoulder"][0] < sign * at[f"{side}Arm"][0], "the collarbone between chest and arm"
+        toe, foot = at[f"{side}ToeBase"], at[f"{side}Foot"]
+        assert toe[1] < foot[1] - 0.08 and toe[2] < foot[2], "the toes ahead of and below the ankle"
+
+
 def test_bad_files_are_named(tmp_path, jack):
     with pytest.raises(CastError, match="has no skin"):
         read_rigged_asset(_rewrite_glb(ASSET, tmp_path / "noskin.glb", lambda d: d.pop("skins")))
