@@ -145,6 +145,16 @@ ACT_VERBS = {
     "tiptoe": "tiptoe", "sneak": "tiptoe", "creep": "tiptoe", "pace": "pace", "collapse": "collapse",
     "grab": "pick_up", "lift": "pick_up", "drop": "put_down", "wave": "wave", "bow": "bow",
 }
+#: noun lemma -> single-person action, after a light verb ("takes a sip", "gives a nod", "makes a call")
+ACT_NOUNS = {
+    "sip": "drink", "drink": "drink", "gulp": "drink", "swig": "drink", "nod": "nod", "shrug": "shrug",
+    "bow": "bow", "look": "look", "glance": "look", "peek": "look", "stretch": "stretch", "call": "phone",
+    "jump": "jump", "leap": "jump", "wave": "wave",
+}
+#: actions whose clip itself crosses the floor to the target (no walk there first)
+TRAVEL_ACTS = frozenset({"tiptoe", "storm_off"})
+#: things one reads ("flips through a magazine")
+READING = frozenset("book magazine newspaper paper novel letter comic script notebook diary menu".split())
 #: actions a seated character does in its seat (the rest stand up first)
 SEATED_ACTIONS = frozenset(
     "look look_around point nod shake_head shrug clap cheer cross_arms phone drink read write type wave".split()

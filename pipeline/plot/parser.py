@@ -19,11 +19,11 @@ from functools import lru_cache
 from pipeline.errors import OrderError
 from pipeline.plot.labels import SceneLabels, lexicon_label, normalise, require_label, resolve_label
 from pipeline.plot.lexicon import (
-    _LOCATIVE, _VERB_FORMS, ACT_VERBS, AIMLESS, ALONE_WORDS, CARRY, CLIMB, CONVERSATION, ENTER, FEMALE, FEMALE_NAMES,
-    FOLLOW, GROUP_WORDS, HOLD_WORDS, HUMAN_VERBS, INTERACTION_NOUNS, INTERACTION_TEXTS, INTERACTION_VERBS,
-    KNOWN_NAMES, LEAVE, LIE, LIGHT_VERBS, MALE, MALE_NAMES, MEET, MOTION, NOT_ACTIONS, NOT_OBJECTS, PERCEIVE, PLACES,
-    SEAT_AT, SEAT_PREPS, SEATED_ACTIONS, SINGLE_SEATS, SIT, SOLO_CAPABLE, STAND, STATIVE, STEALTH, SYMMETRIC, WAKE,
-    WALK_PREPS,
+    _LOCATIVE, _VERB_FORMS, ACT_NOUNS, ACT_VERBS, AIMLESS, ALONE_WORDS, CARRY, CLIMB, CONVERSATION, ENTER, FEMALE,
+    FEMALE_NAMES, FOLLOW, GROUP_WORDS, HOLD_WORDS, HUMAN_VERBS, INTERACTION_NOUNS, INTERACTION_TEXTS,
+    INTERACTION_VERBS, KNOWN_NAMES, LEAVE, LIE, LIGHT_VERBS, MALE, MALE_NAMES, MEET, MOTION, NOT_ACTIONS, NOT_OBJECTS,
+    PERCEIVE, PLACES, READING, SEAT_AT, SEAT_PREPS, SEATED_ACTIONS, SINGLE_SEATS, SIT, SOLO_CAPABLE, STAND, STATIVE,
+    STEALTH, SYMMETRIC, TRAVEL_ACTS, WAKE, WALK_PREPS,
 )
 from pipeline.text.actions import closest_actions
 from pipeline.plot.orders import Order, OrderSet, Repair
@@ -806,7 +806,8 @@ class _Reader:
         if lemma in ("help", "pull") and people and ("up" in particles or noun_lemmas & {"foot", "feet"}):
             return "help_up"
         if lemma in ("give", "hand", "pass", "offer", "bring", "toss") and people:
-            things = [n for _, _, n in nouns if self.is_object(n) or n.pos_ == "NOUN" and not self.refer(n)]
+            things = [n for _, _, n in nouns if (self.is_object(n) or n.pos_ == "NOUN" and not self.refer(n))
+                      and n.lemma_.lower() not in ACT_NOUNS]  # "gives Amy a nod" hands her nothing
             if things or lemma == "hand":
                 return "hand_over"
             return None
@@ -820,6 +821,20 @@ class _Reader:
         """Return the single-person action a clause names, or None."""
         nouns = {self.lemma(noun) for _, noun in places} | {noun.lemma_.lower() for _, noun in places}
         preps = {prep for prep, _ in places} | particles
+        if lemma in LIGHT_VERBS | {"make", "do", "give"}:
+            # "takes a sip", "gives a nod", "makes a phone call", "takes a bow", "takes a look around"
+            named = next((ACT_NOUNS[noun.lemma_.lower()] for prep, noun in places
+                          if prep == "" and noun.lemma_.lower() in ACT_NOUNS), None)
+            if named is not None:
+                lemma = named
+        if lemma in ("get", "go") and "down" in particles and nouns & {"knee", "knees"}:
+            return "kneel"  # "gets down on one knee"
+        if lemma in ("bend", "stoop") and "down" in particles:
+            return "crouch"
+        if lemma in ("flip", "leaf", "thumb", "browse") and nouns & READING:
+            return "read"  # "flips through a magazine"
+        if lemma in MOTION and nouns & {"tiptoe", "tiptoes", "toe", "toes"}:
+            return "tiptoe"  # "walks on tiptoe to the door"
         if lemma in ("look", "glance", "gaze", "stare", "peer", "peek", "watch"):
             if preps & {"around", "round", "about"}:
                 return "look_around"
@@ -839,6 +854,8 @@ class _Reader:
             return "phone"
         if lemma == "storm":
             return "storm_off" if preps & {"off", "away"} else None
+        if lemma in ("phone", "call") and nouns & {"call"}:
+            return "phone"
         return ACT_VERBS.get(lemma)
 
     def clause(self, verb) -> None:
@@ -974,7 +991,7 @@ class _Reader:
         home = "home" in particles or any(p == "" and noun.lower_ == "home" for p, noun in places)
         if lemma in LEAVE or (lemma in MOTION | STEALTH and (
                 {"out", "away", "outside"} & particles or home
-                or "off" in particles and not labels and lemma != "storm")):  # "storms off": storm_off
+                or "off" in particles and not labels) and not (lemma == "storm" and {"off", "away"} & particles)):
             door = lexicon_label("door", self.labels)
             # "leaves Amy on the sofa": she is sitting there
             seat = next((l for p, l in labels if p in ("on", "in") and l in self.labels.sittable()), None)
@@ -1113,6 +1130,8 @@ class _Reader:
         # "paces between the desk and the window": to each in turn
         between = [l for p, l in labels if p == "between"]
         where = between[-1] if between else where
+        if action in TRAVEL_ACTS and where is not None:
+            aim, where = where, None  # "tiptoes to the door": the creep goes there, no walk first
         words = self.words(verb)
         for name in subjects:
             for target in between[:-1]:
