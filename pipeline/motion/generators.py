@@ -780,7 +780,7 @@ def helped_up(tasks, states, frames, scene, bodies, rng, match):
 
     fps, down = tasks[0].fps, states[1]
     rise = (held_rise(bodies[1], down, fps) if down.seated.kind in HELD_POSES
-            else stand_up(bodies[1], down, fps, rng, tasks[1].where))
+            else stand_up(bodies[1], scene, down, fps, rng, tasks[1].where))
     risen = rise.end_state
     facing = np.asarray(risen.facing, dtype=np.float64)
     free = approach_free(scene, (bodies[1], bodies[0]), risen)
