@@ -24,15 +24,18 @@ Run: ``.venv/bin/python bench/render_vs_cycles.py [--reference-spp 1024] [--firs
 from __future__ import annotations
 
 import argparse
+import fcntl
 import hashlib
 import json
 import os
+import shutil
 import statistics
 import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import Callable
 
 import numpy as np
 
@@ -141,6 +144,23 @@ def run_cycles(request: dict) -> tuple[float, dict]:
     return time.perf_counter() - started, result
 
 
+def cached(path: Path, what: str, render: Callable[[Path], None]) -> Path:
+    """Return ``path``, calling ``render(path)`` first when it is missing.
+
+    Under an exclusive lock (``path`` with ``.lock``), so two benches sharing the cache render a
+    reference once: the second waits for it.
+    """
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path.with_suffix(".lock"), "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if not path.is_file():
+            print(f"rendering {what} (cached as {path}) ...", flush=True)
+            started = time.perf_counter()
+            render(path)
+            print(f"  {time.perf_counter() - started:.0f} s", flush=True)
+    return path
+
+
 def our_reference(shot: Path, stage, frame: int, first: int, res, camera: str, spp: int, threads: int,
                   cache: Path) -> Path:
     """Return the cached EXR of our renderer's reference for ``frame``, rendering it when missing.
@@ -161,22 +181,20 @@ def our_reference(shot: Path, stage, frame: int, first: int, res, camera: str, s
 
     key = _digest({"renderer": "mitsuba", "mitsuba": version("mitsuba"), "stage": stage_hash(shot), "frame": frame,
                    "framed_at": first, "camera": camera, "res": list(res), "spp": spp})
-    path = cache / f"ours.{frame:04d}.{spp}spp.{key}.exr"
-    if path.is_file():
-        return path
-    print(f"rendering our {spp}-spp reference of frame {frame} (cached as {path.name}) ...", flush=True)
-    started = time.perf_counter()
-    set_render_threads(threads)
-    scene = StageScene(stage, first, res, camera=camera, aovs=True)
-    scene.set_time(frame)
-    passes = max(1, spp // REFERENCE_PASS_SPP)
-    total = np.zeros((res[1], res[0], 3), dtype=np.float64)
-    for index in range(passes):
-        total += scene.render(spp // passes, seed=100_000 + index)[..., :3]
-    write_exr(path, (total / passes).astype(np.float32),
-              {"renderer": "mitsuba", "frame": frame, "spp": passes * (spp // passes), "key": key})
-    print(f"  {time.perf_counter() - started:.0f} s", flush=True)
-    return path
+
+    def render(path: Path) -> None:
+        set_render_threads(threads)
+        scene = StageScene(stage, first, res, camera=camera, aovs=True)
+        scene.set_time(frame)
+        passes = max(1, spp // REFERENCE_PASS_SPP)
+        total = np.zeros((res[1], res[0], 3), dtype=np.float64)
+        for index in range(passes):
+            total += scene.render(spp // passes, seed=100_000 + index)[..., :3]
+        write_exr(path, (total / passes).astype(np.float32),
+                  {"renderer": "mitsuba", "frame": frame, "spp": passes * (spp // passes), "key": key})
+
+    return cached(cache / f"ours.{frame:04d}.{spp}spp.{key}.exr", f"our {spp}-spp reference of frame {frame}",
+                  render)
 
 
 def cycles_reference(shot: Path, stage, frame: int, request: dict, spp: int, cache: Path) -> Path:
@@ -187,16 +205,13 @@ def cycles_reference(shot: Path, stage, frame: int, request: dict, spp: int, cac
     key = _digest({"renderer": "cycles", "bpy": BLENDER_REQUIREMENT, "stage": stage_hash(shot),
                    "job": hashlib.sha256(CYCLES_JOB.read_bytes()).hexdigest(),
                    **{k: v for k, v in reference.items() if k not in ("out_dir", "usd", "threads")}})
-    path = cache / f"cycles.{frame:04d}.{spp}spp.{key}.exr"
-    if path.is_file():
-        return path
-    print(f"rendering Cycles' {spp}-spp reference of frame {frame} (cached as {path.name}) ...", flush=True)
-    with tempfile.TemporaryDirectory(prefix="cycles-reference-") as folder:
-        seconds, result = run_cycles({**reference, "out_dir": folder})
-        path.parent.mkdir(parents=True, exist_ok=True)
-        os.replace(result["frames"][0]["exr"], path)
-    print(f"  {seconds:.0f} s", flush=True)
-    return path
+
+    def render(path: Path) -> None:
+        with tempfile.TemporaryDirectory(prefix="cycles-reference-") as folder:
+            shutil.move(run_cycles({**reference, "out_dir": folder})[1]["frames"][0]["exr"], path)
+
+    return cached(cache / f"cycles.{frame:04d}.{spp}spp.{key}.exr",
+                  f"Cycles' {spp}-spp reference of frame {frame}", render)
 
 
 def reference_paths(args, stage, frame: int, res: tuple[int, int], request: dict) -> dict[str, Path]:
