@@ -23,8 +23,12 @@ from pipeline.body.markers import FOOT_MARKER_INDICES
 CONTACT_SPEED2 = 0.001
 #: ... and height below the threshold plus this, metres.
 CONTACT_HEIGHT_M = 0.005
-#: Skate speed counts a foot marker as in contact within this of its rest height, metres.
+#: Skate speed counts a foot marker as in contact within this of its rest height, metres ...
 SKATE_CONTACT_M = 0.02
+#: ... while its foot touches the floor: the foot's lowest marker within this of its rest height.
+FOOT_TOUCH_M = 0.005
+#: ``FOOT_MARKER_INDICES`` lists one foot's markers, then the other's.
+FOOT_MARKERS_PER_FOOT = 3
 #: HHP samples every this many frames, as upstream.
 HHP_STRIDE = 10
 WINDING_INSIDE = 0.99
@@ -67,9 +71,13 @@ def foot_sliding(markers, thresholds) -> float:
 def skate_contact(markers, thresholds, fps: float) -> tuple[np.ndarray, np.ndarray]:
     """Return the feet markers' horizontal speeds and whether each is in contact, per frame step.
 
-    A marker is in contact over a frame step when it is within ``SKATE_CONTACT_M`` of its rest
-    height at both ends. ``markers`` (T, 67, 3) and ``thresholds`` (6,) are as for
-    :func:`foot_sliding`; ``fps`` is frames per second.
+    A marker is in contact over a frame step when, at both ends, it is within
+    ``SKATE_CONTACT_M`` of its rest height and its foot touches the floor: the foot's lowest
+    marker is within ``FOOT_TOUCH_M`` of its rest height. A swing foot passing low (toe
+    clearance is 1-2 cm in human gait, and a heel comes down fast before it strikes) does
+    not touch; a foot sliding flat on the floor, or rolling over a heel or ball that slides,
+    does. ``markers`` (T, 67, 3) and ``thresholds`` (6,) are as for :func:`foot_sliding`;
+    ``fps`` is frames per second.
 
     Returns
     -------
@@ -80,7 +88,10 @@ def skate_contact(markers, thresholds, fps: float) -> tuple[np.ndarray, np.ndarr
     feet = np.asarray(markers, dtype=np.float64)[:, list(FOOT_MARKER_INDICES)]
     if len(feet) < 2:
         return np.zeros((0, feet.shape[1])), np.zeros((0, feet.shape[1]), dtype=bool)
-    low = feet[:, :, 2] <= thresholds + SKATE_CONTACT_M
+    above = feet[:, :, 2] - thresholds
+    per_foot = FOOT_MARKERS_PER_FOOT
+    touching = np.repeat(above.reshape(len(feet), -1, per_foot).min(axis=2) <= FOOT_TOUCH_M, per_foot, axis=1)
+    low = (above <= SKATE_CONTACT_M) & touching
     speed = np.linalg.norm(np.diff(feet[:, :, :2], axis=0), axis=-1) * fps * 100.0
     return speed, low[:-1] & low[1:]
 

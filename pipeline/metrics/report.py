@@ -23,9 +23,10 @@ GOAL_TOLERANCE_M = 0.25
 #: Default limits, checked per character: (metric, "max"|"min", value).
 THRESHOLDS = {"FS": ("max", 1e-4), "FP": ("max", 0.005), "HSP": ("max", 0.5),
               "sit_success": ("min", 1.0), "goal_reached": ("min", 1.0)}
-#: Limits ``check`` reports as warnings, not failures. Issue #19's skate gate (p99 of feet
-#: markers' speed within 2 cm of their rest height) is one while the generated swing passes
-#: below 2 cm near toe-off and heel strike, which it counts as skating.
+#: Limits ``check`` reports as warnings, not failures. Issue #19's skate gate (p99 of the speed of
+#: feet markers in contact, ``physical.skate_contact``) is one while generated walks' heels still
+#: skim the floor into heel strike, the forefoot rolls at 2-8 cm/s in heel-off and standing up
+#: slides the feet.
 WARNING_THRESHOLDS = {"skate_p99_cm_s": ("max", 2.0)}
 
 

@@ -59,6 +59,16 @@ SWING_PHASE = np.linspace(0.0, 1.0, 11)
 SWING_RISE = np.array([0.1245, 0.1856, 0.2298, 0.2458, 0.2316, 0.1857, 0.121, 0.064, 0.0327, 0.0308, 0.0285])
 SWING_PROGRESS = np.array([0.0, 0.059, 0.145, 0.238, 0.337, 0.445, 0.567, 0.701, 0.831, 0.937, 1.0])
 SWING_PITCH_DEG = np.array([-40.6, -59.6, -78.0, -79.9, -68.0, -48.3, -29.4, -15.4, -0.4, 12.9, 19.2])
+#: A swing foot that points its toes down (more than ``SWING_TOES_DOWN_RAD``: fully) keeps its toes
+#: clear of the floor by the height they would gain rising this steeply from its last footprint
+#: (height per horizontal travel), at least ``SWING_LIFT_OFF_M`` from its first swing frame and up
+#: to ``SWING_CLEARANCE_M``: it leaves the floor at toe-off and does not skim it (human toe
+#: clearance is 1-2 cm).
+SWING_CLEARANCE_SLOPE, SWING_LIFT_OFF_M, SWING_CLEARANCE_M = 2.0, 0.008, 0.02
+SWING_TOES_DOWN_RAD = np.radians(15)
+#: Swing toes pitch this share of the foot's pitch, blended in over the first ``SWING_TOE_PEEL`` of
+#: the swing (flat on the floor as the foot peels off).
+SWING_TOE_SHARE, SWING_TOE_PEEL = 0.6, 0.3
 #: Stride over leg length at which the swing tables play at full size (ours at the mocap's Froude 0.12).
 FULL_SWING_STRIDE_PER_LEG = 1.34
 #: A foot lands where the pelvis will be this many step periods later (mocap: the ankle passes
@@ -278,6 +288,8 @@ class FootPlan:
         Stride fraction since the foot's last heel strike; inf in swing and before the first.
     final : (T,) bool
         From the foot's last heel strike on (it will not lift again).
+    toe : (T,) float
+        The toes' world pitch, radians (``Rig.foot_world``'s ``toe_pitch``).
     """
 
     anchor: np.ndarray
@@ -286,6 +298,11 @@ class FootPlan:
     stance: np.ndarray
     phase: np.ndarray
     final: np.ndarray
+    toe: np.ndarray
+
+    def world(self, rig, side, pitch=None):
+        """Return ``Rig.foot_world`` of this plan (with another ``pitch`` (T,) if given)."""
+        return rig.foot_world(side, self.anchor, self.pitch if pitch is None else pitch, self.lift, self.toe)
 
 
 def _stance_pitch(phase):
@@ -411,6 +428,8 @@ def plan_feet(rig, start_feet, xy, yaw, speed_fraction, stop, fps, speed_mps):
         anchor = np.zeros((frames, 3))
         pitch = np.zeros(frames)
         rise = np.full(frames, np.nan)
+        clearance = np.zeros(frames)
+        toe = np.zeros(frames)
         phase = np.full(frames, np.inf)
         stance = np.ones(frames, dtype=bool)
         final = np.zeros(frames, dtype=bool)
@@ -428,9 +447,17 @@ def plan_feet(rig, start_feet, xy, yaw, speed_fraction, stop, fps, speed_mps):
             u = (t[swing] - lift) / (land - lift)
             progress = np.interp(u, SWING_PHASE, SWING_PROGRESS)
             anchor[swing, :2] = previous[:2] + progress[:, None] * (current[:2] - previous[:2])
-            anchor[swing, 2] = previous[2] + progress * wrap(current[2] - previous[2])
+            # The foot turns in the air, not while its ball or heel is still on the floor.
+            anchor[swing, 2] = previous[2] + smoothstep((u - 0.15) / 0.7) * wrap(current[2] - previous[2])
             pitch[swing] = scale * np.radians(np.interp(u, SWING_PHASE, SWING_PITCH_DEG))
             rise[swing] = scale * leg * np.interp(u, SWING_PHASE, SWING_RISE)
+            # The foot leaves the floor and comes down on it steeply, not skimming it; the toes
+            # stay flat as it peels off, then follow the foot.
+            step_length = np.linalg.norm(current[:2] - previous[:2])
+            off = np.maximum(SWING_CLEARANCE_SLOPE * step_length * progress, SWING_LIFT_OFF_M)
+            toes_down = np.clip(-pitch[swing] / SWING_TOES_DOWN_RAD, 0.0, 1.0)
+            clearance[swing] = np.minimum(off, SWING_CLEARANCE_M) * toes_down
+            toe[swing] = SWING_TOE_SHARE * pitch[swing] * smoothstep(u / SWING_TOE_PEEL)
             stance[swing] = False
             phase[swing] = np.inf
             after = t >= land
@@ -461,10 +488,15 @@ def plan_feet(rig, start_feet, xy, yaw, speed_fraction, stop, fps, speed_mps):
             for a, b in zip(edges[::2], edges[1::2]):
                 u = np.linspace(0.0, 1.0, b - a)
                 lift_height[a:b] -= lift_height[a] * (1 - u) + lift_height[b - 1] * u
-            lift_height = np.maximum(lift_height, 0.0)
+            # ... measured at the toes, which hang below the ball when they point down.
+            forward, up = -rig.foot[side]["toe"][1], rig.foot[side]["toe"][2]
+            toe_drop = up - (up * np.cos(toe) + forward * np.sin(toe))
+            lift_height = np.maximum(lift_height, np.where(swinging, clearance + np.maximum(toe_drop, 0.0), 0.0))
         if len(chain) > 1:
             final[t >= chain[-1][1]] = True
-        feet[side] = FootPlan(anchor, pitch, lift_height, stance, phase, final)
+        # Standing, toes follow a foot tipped back on its heel and stay flat under a raised heel.
+        toe[stance] = np.maximum(pitch[stance], 0.0)
+        feet[side] = FootPlan(anchor, pitch, lift_height, stance, phase, final, toe)
     return feet, frames
 
 
@@ -595,23 +627,24 @@ def push_off(rig, side, foot_plan, root_xy, height, hips_rotation, iterations: i
     tuple
         ``(ankle (T, 3), foot_rotation (T, 3, 3), toe_rotation (T, 3, 3))`` as ``Rig.foot_world``.
     """
-    anchor, pitch, lift, stance = foot_plan.anchor, foot_plan.pitch, foot_plan.lift, foot_plan.stance
+    anchor, pitch, lift, stance, toe = (foot_plan.anchor, foot_plan.pitch, foot_plan.lift, foot_plan.stance,
+                                        foot_plan.toe)
     offset = np.einsum("tij,j->ti", quat_to_matrix(hips_rotation) @ rig.body.bind_transforms[0, :3, :3].T,
                        rig.foot[side]["hip"])
     hip = np.column_stack([root_xy, height]) + offset
     reach = MAX_LEG_STRETCH * rig.leg_length
-    ankle = rig.foot_world(side, anchor, pitch, lift)[0]
+    ankle = rig.foot_world(side, anchor, pitch, lift, toe)[0]
     short = stance & (pitch <= 0) & (np.linalg.norm(ankle - hip, axis=1) > reach)
     if short.any():
         low, high = pitch[short].copy(), np.full(short.sum(), -MAX_PUSH_OFF_RAD)
         for _ in range(iterations):
             middle = 0.5 * (low + high)
-            ankle = rig.foot_world(side, anchor[short], middle, lift[short])[0]
+            ankle = rig.foot_world(side, anchor[short], middle, lift[short], toe[short])[0]
             far = np.linalg.norm(ankle - hip[short], axis=1) > reach
             low, high = np.where(far, middle, low), np.where(far, high, middle)
         pitch = pitch.copy()
         pitch[short] = np.minimum(pitch[short], high)
-    return rig.foot_world(side, anchor, pitch, lift)
+    return foot_plan.world(rig, side, pitch)
 
 
 def animate_body(rig, xy, yaw, speed_fraction, plan, fps, start: State | None = None):
@@ -632,7 +665,7 @@ def animate_body(rig, xy, yaw, speed_fraction, plan, fps, start: State | None = 
         Blended in over the first ``BLEND_IN_FRAMES`` frames (upper body and hips height).
     """
     frames = len(xy)
-    feet = {side: rig.foot_world(side, plan[side].anchor, plan[side].pitch, plan[side].lift) for side in SIDES}
+    feet = {side: plan[side].world(rig, side) for side in SIDES}
     forward = np.column_stack([facing_of(yaw), np.zeros(frames)])
     left_vector = np.column_stack([np.cos(yaw), np.sin(yaw)])
     ankle_left, ankle_right = feet["Left"][0], feet["Right"][0]

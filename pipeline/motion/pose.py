@@ -79,9 +79,11 @@ class Rig:
             ankle = bind[self.index[f"{side}Foot"], :3, 3]
             ball = bind[self.index[f"{side}ToeBase"], :3, 3]
             heel = markers[body.marker_names.index(f"{side[0]}HEE")]
-            # Foot geometry relative to the ankle, with the foot pointing straight at -Y.
+            toe = markers[body.marker_names.index(f"{side[0]}TOE")]
+            # Foot geometry relative to the ankle (the toe marker: to the ball), with the foot
+            # pointing straight at -Y.
             self.foot[side] = {"ankle_height": float(ankle[2]), "ball": ball - ankle, "heel": heel - ankle,
-                               "hip": bind[self.index[f"{side}UpLeg"], :3, 3] - bind[0, :3, 3]}
+                               "toe": toe - ball, "hip": bind[self.index[f"{side}UpLeg"], :3, 3] - bind[0, :3, 3]}
         self.standing = self._standing_pose()
         world = forward_kinematics(body, self.standing[None], bind[None, 0, :3, 3])[0]
         self.standing_world = matrix_to_quat(world[:, :3, :3])
@@ -156,7 +158,7 @@ class Rig:
         matrix = rot_z(yaw) @ rot_axis(X_AXIS, pitch) @ rot_axis(Y_AXIS, -roll) @ bind
         return matrix_to_quat(matrix)
 
-    def foot_world(self, side, anchor, pitch, lift=None):
+    def foot_world(self, side, anchor, pitch, lift=None, toe_pitch=None):
         """Return where a foot is: ankle position and the foot's and toes' world rotations.
 
         Parameters
@@ -168,6 +170,9 @@ class Rig:
             Radians; > 0 toes up pivoting on the heel, < 0 heel up pivoting on the ball.
         lift : (T,) float, optional
             Extra height of the whole foot, metres (swing).
+        toe_pitch : (T,) float, optional
+            The toes' world pitch, radians; by default flat under a raised heel, with the foot
+            on its heel, and 0.6 of the foot's pitch when lifted.
 
         Returns
         -------
@@ -188,9 +193,10 @@ class Rig:
             ankle[:, 2] += lift
         bind = self.body.bind_transforms
         foot_rotation = yaw_matrix @ pitch_matrix @ bind[self.index[f"{side}Foot"], :3, :3]
-        toe_pitch = np.where(pitch < 0, 0.0, pitch)
-        if lift is not None:
-            toe_pitch = np.where(lift > 0.005, 0.6 * pitch, toe_pitch)
+        if toe_pitch is None:
+            toe_pitch = np.where(pitch < 0, 0.0, pitch)
+            if lift is not None:
+                toe_pitch = np.where(lift > 0.005, 0.6 * pitch, toe_pitch)
         toe_rotation = yaw_matrix @ rot_axis(X_AXIS, -toe_pitch) @ bind[self.index[f"{side}ToeBase"], :3, :3]
         return ankle, foot_rotation, toe_rotation
 

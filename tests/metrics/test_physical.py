@@ -46,9 +46,19 @@ def test_skate_speed_catches_the_sliding_fs_passes():
     summary = skate_summary(skate_speeds(sliding, thresholds, fps=30.0))
     assert np.isclose(summary["skate_p99_cm_s"], 30.0) and np.isclose(summary["skate_mean_cm_s"], 30.0)
     assert skate_summary(skate_speeds(_feet(20), thresholds, fps=30.0))["skate_p99_cm_s"] == 0.0
-    # Within 2 cm of the rest height is contact; a foot 2.5 cm up swings freely.
-    assert len(skate_speeds(sliding + [0, 0, 0.019], thresholds, fps=30.0)) == 19 * 6
-    assert skate_summary(skate_speeds(sliding + [0, 0, 0.025], thresholds, fps=30.0))["skate_p99_cm_s"] is None
+    # A foot touches the floor when its lowest marker is within FOOT_TOUCH_M of its rest height;
+    # then its markers within 2 cm of theirs are in contact (a foot rolling over its heel drags
+    # its raised toes only if the heel slides too).
+    heels = [FOOT_MARKER_INDICES[0], FOOT_MARKER_INDICES[3]]
+    others = [i for i in FOOT_MARKER_INDICES if i not in heels]
+    rolling = sliding.copy()
+    rolling[:, others, 2] = 0.019
+    assert len(skate_speeds(rolling, thresholds, fps=30.0)) == 19 * 6
+    rolling[:, others, 2] = 0.025
+    assert len(skate_speeds(rolling, thresholds, fps=30.0)) == 19 * 2
+    # A swing foot skimming the floor at 1 cm (toe clearance of human gait) does not touch it.
+    skimming = sliding + [0, 0, 0.01]
+    assert skate_summary(skate_speeds(skimming, thresholds, fps=30.0))["skate_p99_cm_s"] is None
 
 
 def test_foot_penetration_depth():

@@ -80,7 +80,8 @@ def test_straight_walk_meets_the_issue_targets_against_mocap(body, female, mocap
     """Issue 14's acceptance figures on a 6 m walk of both bodies: knees nearly straight at heel
     strike, 60-80 deg in swing, pelvis within 4.5 cm per stride, knee curve within 10 deg RMS of the
     mocap cycle; the feet stay planted (FS, FP)."""
-    from pipeline.metrics.physical import foot_penetration, foot_sliding, foot_thresholds
+    from pipeline.metrics.physical import (foot_penetration, foot_sliding, foot_thresholds, skate_speeds,
+                                           skate_summary)
 
     reference = gait_figures(*_figures_args(mocap["humanoid3d_walk.txt"]))["knee_cycle"]
     for walker in (body, female):
@@ -95,6 +96,10 @@ def test_straight_walk_meets_the_issue_targets_against_mocap(body, female, mocap
         markers = motion.markers(walker)
         assert foot_sliding(markers, foot_thresholds(walker)) <= 1e-4
         assert foot_penetration(markers, foot_thresholds(walker)) <= 0.005
+        # Swing toes clear the floor (they used to scrape it in mid-swing); heels still skim it
+        # into heel strike (issue 19's gate, p99 <= 2 cm/s, is not met: p99 ~150-200 cm/s).
+        skate = skate_summary(skate_speeds(markers, foot_thresholds(walker), motion.fps))
+        assert skate["skate_mean_cm_s"] <= 5.0, skate
 
 
 @pytest.mark.parametrize("path, turn", [([[0.0, -2.2]], 90), ([[0.0, -2.2]], 180), ([[0.0, -3.0]], 0),
