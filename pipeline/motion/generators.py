@@ -69,6 +69,12 @@ NEAR_GAP_M = (0.3, 0.9)
 NEAR_SEAT_HALF_ANGLE = np.radians(45)
 #: Standing spots prefer this much free floor around them (metres; arms swing, a partner steps in).
 NEAR_CLEARANCE_M = 0.25
+#: A leave target at most this deep across its thin side is a doorway: the character walks through it, metres, ...
+DOORWAY_DEPTH_M = 0.3
+#: ... to this far past its far face, out of the room; it is hidden once its pelvis is this far past
+#: the far face (the whole body through), metres.
+LEAVE_BEYOND_M = 0.6
+OUT_OF_SIGHT_M = 0.35
 #: A walk without a target ("walks in") goes this far towards the middle of the floor, metres.
 WALK_IN_M = 2.0
 #: How long a ``start`` standing pose holds before the next order, seconds.
@@ -343,23 +349,59 @@ def idle_order(task: Task, start: State, scene, body, rng) -> Motion:
 
 @register("leave")
 def leave(task: Task, start: State, scene, body, rng) -> Motion:
-    """Return walking out: to the free spot at the target (the door) nearest to it, facing it.
+    """Return walking out: to the free spot in front of the target (the door), then through it and out.
 
-    The module hides the character from the end of this clip (``visibility``).
+    A thin target (a door or doorway: ``DOORWAY_DEPTH_M`` at most through its thin side) is
+    walked through, straight across its middle, to ``LEAVE_BEYOND_M`` past its far face, outside
+    the room (:func:`doorway_exit`); any other target ends at its spot, facing it. The module
+    hides the character from the end of this clip (``visibility``).
     """
     if task.target is None:
         raise MotionError("a leave order needs a target (the door or entrance)", where=task.where)
     if start.seated is not None:
         raise MotionError(f"the character is still {start.seated.kind}-ing on {start.seated.prim_path}; "
                           "add a stand order first", where=task.where)
-    spots = near_spots(scene, task.target)
+    spots = near_spots(scene, task.target, start.xy)
     if not len(spots):
         raise MotionError(f"no free floor within {NEAR_GAP_M[1]} m of {task.target.prim_path} to leave by",
                           where=task.where)
     goal = spots[np.argmin(box_gap(spots, task.target.bounds))]
     centre = np.asarray(task.target.bounds)[:, :2].mean(axis=0)
     path = grid_path(scene, start.xy, goal, task.where)
-    return _clip(task, "leave", walk(body, start, path, task.fps, rng, final_yaw=float(yaw_of(centre - goal))))
+    exit_path = doorway_exit(scene, task.target)
+    if exit_path is None:
+        return _clip(task, "leave", walk(body, start, path, task.fps, rng, final_yaw=float(yaw_of(centre - goal))))
+    motion = walk(body, start, np.vstack([path, exit_path]), task.fps, rng)
+    # Out of sight once the body is past the doorway: the clip ends there, still walking (nothing
+    # plays after a leave; the end state keeps the feet where the walk would have stopped).
+    outward = (exit_path[1] - exit_path[0]) / np.linalg.norm(exit_path[1] - exit_path[0])
+    past = (motion.root_translation[:, :2] - exit_path[0]) @ outward
+    out = np.flatnonzero(past >= float(np.linalg.norm(exit_path[1] - exit_path[0])) - LEAVE_BEYOND_M + OUT_OF_SIGHT_M)
+    if len(out):
+        last = int(out[0])
+        end = State(motion.joint_rotations[last], motion.root_translation[last], facing_of(yaw_of(outward)),
+                    motion.end_state.feet)
+        motion = Motion(task.fps, motion.root_translation[:last + 1], motion.joint_rotations[:last + 1],
+                        end_state=end, checks=[{**check, "frame": last, "xy": motion.root_translation[last, :2].copy()}
+                                               for check in motion.checks])
+    return _clip(task, "leave", motion)
+
+
+def doorway_exit(scene, door) -> np.ndarray | None:
+    """Return the way through a door and out, (2, 2) metres: its middle, then ``LEAVE_BEYOND_M`` past its far face.
+
+    The far side is the one away from the middle of the walkable floor, across the box's thin
+    horizontal side; None when the box is no doorway (thicker than ``DOORWAY_DEPTH_M`` both ways).
+    """
+    low, high = np.asarray(door.bounds, dtype=np.float64)[:, :2]
+    size = high - low
+    thin = int(np.argmin(size))
+    if size[thin] > DOORWAY_DEPTH_M:
+        return None
+    centre = 0.5 * (low + high)
+    outward = np.zeros(2)
+    outward[thin] = 1.0 if centre[thin] >= floor_middle(scene)[thin] else -1.0
+    return np.stack([centre, centre + (0.5 * size[thin] + LEAVE_BEYOND_M) * outward])
 
 
 def approach_partner(scene, state_a: State, state_b: State, rng, where, bodies) -> np.ndarray:
