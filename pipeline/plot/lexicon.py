@@ -153,6 +153,11 @@ ACT_NOUNS = {
 }
 #: actions whose clip itself crosses the floor to the target (no walk there first)
 TRAVEL_ACTS = frozenset({"tiptoe", "storm_off"})
+#: "make" + these is no action of its own ("makes her way to the door", "makes a face")
+MAKE_IDIOMS = frozenset("way sure face noise sound mistake decision point joke comment effort move exit entrance "
+                        "appearance call friend love peace room space time contact".split())
+#: what one offers without handing anything over ("offers her his hand")
+BODY_PARTS = frozenset("hand hands arm arms shoulder cheek".split())
 #: things one reads ("flips through a magazine")
 READING = frozenset("book magazine newspaper paper novel letter comic script notebook diary menu".split())
 #: actions a seated character does in its seat (the rest stand up first)

@@ -19,9 +19,9 @@ from functools import lru_cache
 from pipeline.errors import OrderError
 from pipeline.plot.labels import SceneLabels, lexicon_label, normalise, require_label, resolve_label
 from pipeline.plot.lexicon import (
-    _LOCATIVE, _VERB_FORMS, ACT_NOUNS, ACT_VERBS, AIMLESS, ALONE_WORDS, CARRY, CLIMB, CONVERSATION, ENTER, FEMALE,
+    _LOCATIVE, _VERB_FORMS, ACT_NOUNS, ACT_VERBS, AIMLESS, ALONE_WORDS, BODY_PARTS, CARRY, CLIMB, CONVERSATION, ENTER, FEMALE,
     FEMALE_NAMES, FOLLOW, GROUP_WORDS, HOLD_WORDS, HUMAN_VERBS, INTERACTION_NOUNS, INTERACTION_TEXTS,
-    INTERACTION_VERBS, KNOWN_NAMES, LEAVE, LIE, LIGHT_VERBS, MALE, MALE_NAMES, MEET, MOTION, NOT_ACTIONS, NOT_OBJECTS,
+    INTERACTION_VERBS, KNOWN_NAMES, LEAVE, LIE, LIGHT_VERBS, MAKE_IDIOMS, MALE, MALE_NAMES, MEET, MOTION, NOT_ACTIONS, NOT_OBJECTS,
     PERCEIVE, PLACES, READING, SEAT_AT, SEAT_PREPS, SEATED_ACTIONS, SINGLE_SEATS, SIT, SOLO_CAPABLE, STAND, STATIVE,
     STEALTH, SYMMETRIC, TRAVEL_ACTS, WAKE, WALK_PREPS,
 )
@@ -789,8 +789,8 @@ class _Reader:
         """Return the library interaction a clause names, or None."""
         nouns = [(prep, self.lemma(noun), noun) for prep, noun in places]
         for prep, noun_lemma, noun in nouns:
-            if noun_lemma in INTERACTION_NOUNS and (lemma in LIGHT_VERBS or prep == "with"
-                                                    or lemma in ("greet", "comfort", "console", "pose")):
+            if noun_lemma in INTERACTION_NOUNS and (lemma in LIGHT_VERBS or prep == "with" or lemma in (
+                    "greet", "comfort", "console", "pose", "throw", "land", "plant", "deliver", "blow")):
                 action = INTERACTION_NOUNS[noun_lemma]
                 side = any(n.lemma_ == "side" for _, _, n in nouns)
                 if action == "hug" and (lemma in ("comfort", "console") or side):
@@ -807,7 +807,7 @@ class _Reader:
             return "help_up"
         if lemma in ("give", "hand", "pass", "offer", "bring", "toss") and people:
             things = [n for _, _, n in nouns if (self.is_object(n) or n.pos_ == "NOUN" and not self.refer(n))
-                      and n.lemma_.lower() not in ACT_NOUNS]  # "gives Amy a nod" hands her nothing
+                      and n.lemma_.lower() not in {*ACT_NOUNS, *BODY_PARTS}]  # "gives Amy a nod", "offers his hand"
             if things or lemma == "hand":
                 return "hand_over"
             return None
@@ -1002,6 +1002,11 @@ class _Reader:
                 self.emit(name, Order("leave", door))
             return
         action = self.act_of(lemma, places, particles)
+        if action is None and lemma == "make" and any(
+                p == "" and noun.pos_ == "NOUN" and noun.lemma_.lower() not in MAKE_IDIOMS for p, noun in places):
+            # "makes the bed", "makes coffee at the counter": something done there the library lacks
+            self.acted(verb, None, subjects, labels, opening, hold)
+            return
         if action is None and lemma in MOTION | MEET | FOLLOW:
             preps = _LOCATIVE | {"", "between", "around", "across", "over", "up"}
             targets = self.targets(grounded, preps, WALK_PREPS + ("",) if lemma in FOLLOW else WALK_PREPS)
@@ -1150,6 +1155,14 @@ class _Reader:
         action = self.interaction_of(lemma, places, particles, people)
         if action is None:
             return False
+        if any(c.dep_ in ("nsubjpass", "auxpass") for c in verb.children):
+            # "Amy is slapped by Jack", "Jack gets kicked": the subject is the one it is done to
+            agents = [n for c in verb.children if c.dep_ == "agent" for g in c.children if g.dep_ == "pobj"
+                      for n in self.refer(g) if n not in subjects]
+            others = [n for n in self.group() if n not in subjects]
+            subjects, people = agents or others[:1 if len(self.characters) == 2 else 0], subjects
+            if not subjects:
+                return False
         text = " " + " ".join(t.lower_ for t in verb.sent) + " "
         each_other = any(f" {w} " in text for w in ("each other", "one another", "together"))
         reply = "back" in particles and not people
@@ -1236,7 +1249,9 @@ class _Reader:
                 while main.i not in self.events and main.dep_ == "conj" and main.head.i != main.i:
                     main = main.head
                 if mark in ("after", "once", "when", "whenever", "as soon as", "soon as"):
-                    self.constrain(main.i, verb_index, "after")
+                    # "Amy is knitting when Jack comes in": how things are as he comes, not after it
+                    if not (mark in ("when", "whenever") and self.progressive(main)):
+                        self.constrain(main.i, verb_index, "after")
                 elif mark == "before":
                     self.constrain(verb_index, main.i, "after")
                 elif mark in ("while", "as", "whilst"):
