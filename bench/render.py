@@ -231,6 +231,10 @@ def whole_shot(args) -> dict[str, bool]:
         print(f"  {phase:<12}{timings[phase]:8.1f} s  {timings[phase] / count:6.3f} s/frame")
     kind = "measured" if count == total else f"estimated from {count} frames"
     print(f"whole shot ({total} frames): {estimate / 60:.1f} min ({kind}); goal <= {WHOLE_SHOT_GOAL_S / 60:.0f} min")
+    # Not the goal: what the CPU seconds would take if every core were ours and always busy.
+    cores = args.threads if args.workers == 1 else (os.cpu_count() or 1)
+    print(f"CPU-bound floor on {cores} idle cores: {result['cpu_s'] / count * total / cores / 60:.1f} min "
+          f"({result['cpu_s'] / count:.2f} CPU-s a frame)")
     return {"whole_shot_le_20_min": estimate <= WHOLE_SHOT_GOAL_S}
 
 
