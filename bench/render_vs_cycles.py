@@ -9,17 +9,18 @@ USD stage and renders the frames with Cycles CPU at 16 spp + Open Image Denoise,
 Printed: the machine's load; per frame, the median of the chunk's steady-state frames (all but
 the first, which pays start-up) for the render alone and the whole frame, ours / Cycles; the
 whole chunk commands and their ratio; each side's first frame against a reference of its own
-renderer (1024 spp, undenoised, cached under ``renders/bench-cache/``) by SSIM and FLIP on the
-display image, and mean absolute error. Exits 1 when the per-frame or chunk ratio is above
-0.4, when our error is above today's preview error (``bench/render_vs_cycles.bound.json``,
-``--record-bound`` writes it) or above Cycles'.
+renderer (undenoised, at the samples the bound was measured with, else 1024; cached under
+``renders/bench-cache/``) by SSIM and FLIP on the display image, and mean absolute error.
+Exits 1 when the per-frame or chunk ratio is above 0.4, when our error is above today's
+preview error (``bench/render_vs_cycles.bound.json``, ``--record-bound`` writes it) or above
+Cycles'.
 
 Blender's USD import drops the UsdLux DomeLight; the Cycles scene gets it back as a world
 texture in the pipeline's orientation, so both render the same lights.
 
-Run: ``.venv/bin/python bench/render_vs_cycles.py [--reference-spp 1024] [--first 40]``
-(a first run renders both references: at 1024 spp about an hour on 2 loaded cores; try
-``--reference-spp 128`` for a quick look, the output says which was used).
+Run: ``.venv/bin/python bench/render_vs_cycles.py [--reference-spp N] [--first 40]``
+(a first run renders both references at low CPU priority: at 1024 spp more than an hour on 2
+loaded cores, 256 spp about 10 minutes; the output says which was used).
 """
 from __future__ import annotations
 
@@ -262,11 +263,15 @@ def print_errors(args, frame: int, errors: dict) -> list[str]:
     return metrics
 
 
-def read_bound(args, errors: dict, metrics: list[str], frame: int, load: str) -> dict:
-    """Return the recorded bound on our error, first recording this run's when ``--record-bound``."""
+def read_bound(args, errors: dict, metrics: list[str], frame: int, load: str, stage: str) -> dict:
+    """Return the recorded bound on our error, first recording this run's when ``--record-bound``.
+
+    ``stage`` is the stage hash of this run's shot; a bound measured on another build (or
+    against references of other samples) is used, with a note saying so.
+    """
     if args.record_bound:
         BOUND_FILE.write_text(json.dumps({
-            "measured": args.record_bound, "reference_spp": args.reference_spp, "frame": frame,
+            "measured": args.record_bound, "stage": stage, "reference_spp": args.reference_spp, "frame": frame,
             "camera": args.camera, "res": args.res, "errors": {m: errors["ours"][m] for m in metrics},
             "load": load, "command": " ".join(sys.argv[1:])}, indent=2) + "\n")
         print(f"recorded our error as the bound in {BOUND_FILE.relative_to(ROOT)}")
@@ -277,6 +282,8 @@ def read_bound(args, errors: dict, metrics: list[str], frame: int, load: str) ->
     if bound["reference_spp"] != args.reference_spp:
         print(f"note: the bound was measured against a {bound['reference_spp']}-spp reference, this run's "
               f"is {args.reference_spp} spp (a noisier reference raises both errors)")
+    if bound.get("stage") != stage:
+        print("note: the bound was measured on another build of the shot (stage hash differs)")
     print(f"bound (today's preview error; {bound['measured']}): "
           + ", ".join(f"{m} {v:.4f}" for m, v in bound["errors"].items()))
     return bound
@@ -292,8 +299,9 @@ def main() -> int:
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--cycles-spp", type=int, default=16)
     parser.add_argument("--max-bounces", type=int, default=6)
-    parser.add_argument("--reference-spp", type=int, default=1024,
-                        help="samples of both references (default 1024; fewer for a quick look)")
+    parser.add_argument("--reference-spp", type=int,
+                        help="samples of both references (default: the bound's, else 1024; fewer for a "
+                             "quick look)")
     parser.add_argument("--cache", type=Path, default=CACHE, help=f"reference cache (default {CACHE})")
     parser.add_argument("--as-is", action="store_true",
                         help="render the shot as it is, without `crafter-stage build` first (a frozen copy)")
@@ -307,8 +315,11 @@ def main() -> int:
                              "HOW saying where it was measured (e.g. 'commit f55d1cc')")
     args = parser.parse_args()
     from pipeline.render.image import display_image, read_exr, write_png
+    from pipeline.render.job import stage_hash
     from pipeline.usdio.open import open_stage
 
+    if args.reference_spp is None:
+        args.reference_spp = json.loads(BOUND_FILE.read_text())["reference_spp"] if BOUND_FILE.is_file() else 1024
     res = tuple(int(v) for v in args.res.split("x"))
     frames = range(args.first, args.first + args.frames)
     if not args.as_is and cli(["build", str(args.shot)]):
@@ -341,7 +352,7 @@ def main() -> int:
         write_png(args.out / f"{side}.{frames[0]:04d}.png", display_image(images[side][..., :3]))
         write_png(args.out / f"{side}_reference.{frames[0]:04d}.png", display_image(references[side][..., :3]))
     metrics = print_errors(args, frames[0], errors)
-    bound = read_bound(args, errors, metrics, frames[0], loads[1])
+    bound = read_bound(args, errors, metrics, frames[0], loads[1], stage_hash(args.shot))
     goals = {"per_frame_ratio_le_0.4": times["per_frame"][0] <= RATIO_GOAL * times["per_frame"][1],
              "chunk_ratio_le_0.4": times["chunk"] <= RATIO_GOAL}
     # Mean absolute error is printed, not gated: it rewards blur (bench/image_error.py).
