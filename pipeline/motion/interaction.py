@@ -423,6 +423,9 @@ def _hug(a, b, t, duration, intensity, spec, rng):
     close = window(t, 0.5, duration - 0.5, 0.9)
     for person in (a, b):
         person.curves["lean"] += 0.08 * close
+        # The weight goes into the hug: hips forward over the front of the feet, knees softening.
+        person.curves["advance"] += 0.04 * close
+        person.curves["dip"] += 0.015 * close
         person.curves["head_yaw"] += 0.55 * close
         person.curves["head_roll"] += 0.12 * close
     for contact in spec.touches:
@@ -456,6 +459,8 @@ def _handshake(a, b, t, duration, intensity, spec, rng):
     _palms_meet(a, b, spec.touches[0], point, hold)
     for person in (a, b):
         person.curves["lean"] += 0.08 * hold
+        # Leaning into the handshake: the hips shift towards the partner as the hands meet.
+        person.curves["advance"] += 0.035 * hold
         person.curves["head_pitch"] += 0.08 * hold
     return 0.5 * duration
 
@@ -511,6 +516,32 @@ def _talk(a, b, t, duration, intensity, spec, rng):
     return int(round(turn * a.fps))
 
 
+#: A hit's receiver steps back this far with its right foot and takes its weight there (push, punch, slap), metres.
+REACTION_STEP_M = {"push": 0.26, "punch": 0.16, "slap": 0.1}
+#: The step takes this long each way, and the receiver stands on it this long before stepping back in, seconds.
+REACTION_STEP_S = 0.3
+REACTION_HOLD_S = 0.7
+
+
+def reaction_step(person, at: float, back_m: float, side: str = "Right", lift_m: float = 0.05) -> None:
+    """Make ``person`` take a hit: one foot steps back ``back_m`` from ``at`` (s), the pelvis follows it, then in again.
+
+    The foot moves only while lifted (its anchor eases out and in over ``REACTION_STEP_S``), so
+    the feet do not slide; half the step's length goes into the ``advance`` curve (the weight
+    onto the stepping foot) and comes back as the foot steps in, recovering the stance.
+    """
+    t, k = person.t, SIDES.index(side)
+    back_in = at + REACTION_STEP_S + REACTION_HOLD_S
+    shift = smoothstep((t - at) / REACTION_STEP_S) * (1 - smoothstep((t - back_in) / REACTION_STEP_S))
+    anchors = np.repeat(person.feet[None], person.frames, axis=0)
+    anchors[:, k, :2] -= back_m * shift[:, None] * person.forward[:2]
+    lift = np.zeros((person.frames, 2))
+    for begin in (at, back_in):
+        lift[:, k] += lift_m * np.sin(np.pi * np.clip((t - begin) / REACTION_STEP_S, 0.0, 1.0))
+    person.foot_path = (anchors, lift)
+    person.curves["advance"] -= 0.5 * back_m * shift
+
+
 def _punch(a, b, t, duration, intensity, spec, rng):
     contact = spec.touches[0]
     fist_side, block_side = palm_sides(contact)
@@ -538,6 +569,7 @@ def _punch(a, b, t, duration, intensity, spec, rng):
     recoil = smoothstep((t - hit) / 0.15) * smoothstep((hit + 0.9 - t) / 0.5)
     b.curves["lean"] += -0.14 * recoil * intensity
     b.curves["head_pitch"] += -0.1 * recoil
+    reaction_step(b, hit, REACTION_STEP_M["punch"] * intensity)
     return int(round(hit * a.fps))
 
 
@@ -555,6 +587,7 @@ def _slap(a, b, t, duration, intensity, spec, rng):
     a.reach(contact.side, hand, swing, pole="out")
     a.curves["twist"] += 0.25 * swing - 0.45 * reach * intensity
     after = smoothstep((t - hit) / 0.1) * smoothstep((hit + 1.0 - t) / 0.5)
+    reaction_step(b, hit, REACTION_STEP_M["slap"] * intensity)
     b.curves["head_yaw"] += -0.5 * after * intensity
     b.curves["lean"] += -0.06 * after
     b.gesture(_marker_side(contact.target), 0.15, 0.02, 0.1, after * 0.8)
@@ -569,7 +602,7 @@ def _push(a, b, t, duration, intensity, spec, rng):
     shove = smoothstep((t - (hit - 0.15)) / 0.25) * smoothstep((hit + 1.1 - t) / 0.6)
     a.curves["lean"] += 0.18 * reach * intensity
     b.curves["lean"] += -0.2 * shove * intensity
-    b.curves["advance"] += -0.06 * shove * intensity
+    reaction_step(b, hit - 0.1, REACTION_STEP_M["push"] * intensity)
     b.curves["head_pitch"] += -0.12 * shove
     b.gesture("Left", 0.15, 0.2, -0.25, shove * 0.6)
     b.gesture("Right", 0.15, 0.2, -0.25, shove * 0.6)
