@@ -56,3 +56,24 @@ def test_resolve_prefers_lexicon(model):
     assert resolve_label("doorway", labels) == ("door", "synonym")
     assert resolve_label("dressing table", labels)[1] in ("embedding", "none")
     assert resolve_label("grand piano", labels) == (None, "none")
+
+
+def test_embeddings_come_back_from_disk_without_the_model(tmp_path, monkeypatch):
+    """A process whose texts are all on disk never loads the model, and gets the same vectors."""
+    import numpy as np
+
+    from pipeline.text import embed as embedding
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    embedding.disk_folder.cache_clear()
+    monkeypatch.setattr(embedding, "_cache", {})
+    texts = ["Jack sits on the sofa", "they hug"]
+    computed = embedding.embed(texts)
+    assert len(list(embedding.disk_folder().glob("*.npy"))) == 2
+    monkeypatch.setattr(embedding, "_cache", {})
+
+    def no_model():
+        raise AssertionError("the model was loaded for texts on disk")
+    monkeypatch.setattr(embedding, "_model", no_model)
+    assert np.array_equal(embedding.embed(texts[::-1]), computed[::-1])
+    embedding.disk_folder.cache_clear()
