@@ -24,6 +24,7 @@ from pipeline.motion.clip_cache import ClipCache
 from pipeline.motion.generators import (GENERATOR_FOR_KIND, UNPLAYED_S, Task, get_generator, get_pair_generator,
                                         held_rise, initial_state, linger, needs_to_rise, opening_state)
 from pipeline.motion.types import Segment, concatenate
+from pipeline.motion.upper import shoulder_girdle
 from pipeline.shot import Shot
 from pipeline.usdio.atomic import save_layer
 from pipeline.usdio.motion import clip_layer, timeline_layer
@@ -284,7 +285,11 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
             add(name, tail)
             if last.order.kind == "stay" and last.order.hold:
                 order_frames[name][last.index] = (order_frames[name][last.index][0], frame[name])
-        results[name] = (concatenate(clips[name]), order_frames[name])
+        motion = concatenate(clips[name])
+        # Clavicles take their share of raised arms (hugs, waves, high fives), wrists kept.
+        motion.joint_rotations = shoulder_girdle(bodies[name], motion.joint_rotations,
+                                                 motion.root_translation).astype(np.float32)
+        results[name] = (motion, order_frames[name])
     return results
 
 
