@@ -130,15 +130,19 @@ def foot_penetration(markers, thresholds) -> float:
 
 
 def scene_penetration_frames(markers, sdf) -> np.ndarray:
-    """Return each frame's number of markers with SDF < 0, (T,) int.
+    """Return each frame's number of markers inside the scene, (T,) int.
+
+    Inside is upstream's SDF < 0, plus the fine voxels of parts thinner than the SDF's
+    cell (:meth:`pipeline.scene.sdf.SdfGrid.inside`): a 4 cm door leaf holds no 5 cm cell
+    centre, and interpolated distances stay positive across it.
 
     Parameters
     ----------
     markers : (T, 67, 3) float
-    sdf : SdfGrid
+    sdf : SdfGrid, or anything with ``inside(points (n, 3)) -> (n,) bool``
     """
     markers = np.asarray(markers, dtype=np.float64)
-    return (sdf.query(markers.reshape(-1, 3)).reshape(markers.shape[:2]) < 0).sum(axis=1)
+    return sdf.inside(markers.reshape(-1, 3)).reshape(markers.shape[:2]).sum(axis=1)
 
 
 def scene_penetration(markers, sdf) -> float:

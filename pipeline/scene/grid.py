@@ -1,17 +1,23 @@
 """SceneGrid (DESIGN §4): the walkable grid, the SDF and the object table of one scene."""
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Sequence
 
 import numpy as np
 
 from pipeline.errors import SceneError
-from pipeline.scene.navmesh import WalkableGrid, bake_walkable
+from pipeline.scene.doors import Doorway, clear_thresholds, infer_doorway, is_door
+from pipeline.scene.navmesh import WalkableGrid, bake_walkable, floor_raster
 from pipeline.scene.sdf import SdfGrid, bake_sdf
 from pipeline.scene.vocabulary import FLOOR_COVER_CLASSES, canonical_class
 
 # Labels whose meshes enclose the room: solid across their thickness, never filled whole.
 SHELL_LABELS = frozenset({"wall", "walls", "ceiling"})
+# The grids reach past the room: into the walls, and 0.25 m below the floor so that a
+# foot or body below z = 0 reads as inside the floor slab (as upstream's 0.5 m slab).
+GRID_MARGIN_M = np.array([[-0.15, -0.15, -0.25], [0.15, 0.15, 0.1]])
+# People and cameras stand taller than an open scene's furniture: keep them in the grid.
+MIN_GRID_TOP_M = 2.6
 
 Mesh = tuple[np.ndarray, np.ndarray]
 
@@ -32,6 +38,8 @@ class ObjectInfo:
         World-space box, metres.
     affordance : dict or None
         Seat surface, height, facing where sittable/lieable.
+    doorway : Doorway or None
+        For doors: the opening, its room side and whether it is open (:mod:`pipeline.scene.doors`).
     """
 
     name: str
@@ -39,6 +47,7 @@ class ObjectInfo:
     prim_path: str
     bounds: np.ndarray
     affordance: dict | None = None
+    doorway: Doorway | None = None
 
 
 @dataclass
@@ -76,13 +85,17 @@ def mesh_bounds(meshes: Sequence[Mesh]) -> np.ndarray:
 
 def bake_scene_grid(objects: Sequence[tuple[str, str, str, Sequence[Mesh]]], bounds: np.ndarray,
                     floor_labels: frozenset[str] | set[str] = frozenset({"floor"}),
-                    cell: float = 0.05, agent_radius: float = 0.15) -> SceneGrid:
+                    cell: float = 0.05, agent_radius: float = 0.15,
+                    doorways: dict[str, Doorway] | None = None) -> SceneGrid:
     """Return the scene's SDF, walkable grid and object table.
 
     Floor objects feed the floor raster only (the floor is solid below z = 0 through
     the SDF's floor slab); floor coverings (rugs: ``FLOOR_COVER_CLASSES``) are walked on and
     feed neither; every other object (walls, ceiling, furniture) is solid.
     Objects labelled as in ``SHELL_LABELS`` are baked as shells (``bake_sdf(shell=...)``).
+    Every door gets its doorway (given, or :func:`pipeline.scene.doors.infer_doorway`), and
+    doorways to the outside are taken out of the walkable grid
+    (:func:`pipeline.scene.doors.clear_thresholds`).
 
     Parameters
     ----------
@@ -96,6 +109,8 @@ def bake_scene_grid(objects: Sequence[tuple[str, str, str, Sequence[Mesh]]], bou
         Cell size of both grids, metres.
     agent_radius : float
         Walkable erosion radius, metres.
+    doorways : dict of str to Doorway, optional
+        Known doorways by object name (the presets'); other doors' are inferred.
 
     Returns
     -------
@@ -126,6 +141,42 @@ def bake_scene_grid(objects: Sequence[tuple[str, str, str, Sequence[Mesh]]], bou
     sdf = bake_sdf(obstacle_meshes, bounds, cell=cell, floor_solid=True, shell=shell)
     baked_sdf = time.perf_counter()
     walkable = bake_walkable(floor_meshes, sdf, cell=cell, agent_radius=agent_radius)
+    floor = floor_raster(floor_meshes, cell)
+    for info in infos:
+        if is_door(info.label):
+            given = (doorways or {}).get(info.name)
+            info.doorway = (replace(given, prim_path=info.prim_path) if given is not None
+                            else infer_doorway(info.prim_path, info.bounds, sdf, walkable, floor))
+    clear_thresholds(walkable, [info.doorway for info in infos if info.doorway is not None])
     done = time.perf_counter()
     return SceneGrid(walkable=walkable, sdf=sdf, objects=infos,
                      bake_seconds={"sdf": baked_sdf - started, "walkable": done - baked_sdf})
+
+
+def room_grid_bounds(room_bounds: np.ndarray) -> np.ndarray:
+    """Return the SDF box of a room, (2, 3) metres: its interior grown by ``GRID_MARGIN_M``, at
+    least ``MIN_GRID_TOP_M`` tall."""
+    bounds = np.asarray(room_bounds, dtype=float) + GRID_MARGIN_M
+    bounds[1, 2] = max(bounds[1, 2], MIN_GRID_TOP_M)
+    return bounds
+
+
+def bake_room(room, prim_root: str = "/Shot/Scene") -> SceneGrid:
+    """Return the SceneGrid of a Room as the scene module bakes it and ``load_scene_grid`` reads it.
+
+    Parameters
+    ----------
+    room : pipeline.scene.room.Room
+    prim_root : str
+        Parent prim of the objects (their ``prim_path`` is ``<prim_root>/<name>``).
+    """
+    grid = bake_scene_grid([(o.name, o.label, f"{prim_root}/{o.name}", o.world_meshes()) for o in room.objects],
+                           bounds=room_grid_bounds(room.bounds),
+                           doorways={o.name: o.doorway for o in room.objects if o.doorway is not None})
+    for obj in room.objects:
+        if obj.affordance is not None:
+            grid.object(obj.name).affordance = {
+                "kinds": list(obj.affordance.kinds), "seat_height_m": float(obj.affordance.seat_height_m),
+                "surface": np.asarray(obj.affordance.surface, float),
+                "facing": np.asarray(obj.affordance.facing, float)}
+    return grid

@@ -7,6 +7,7 @@ import numpy as np
 from pxr import Usd, UsdGeom, UsdSemantics
 
 from pipeline.errors import SceneError
+from pipeline.scene.doors import Doorway
 from pipeline.scene.grid import ObjectInfo, SceneGrid
 from pipeline.scene.navmesh import WalkableGrid
 from pipeline.scene.sdf import SdfGrid
@@ -56,16 +57,29 @@ def object_table(stage: Usd.Stage) -> list[ObjectInfo]:
                 "facing": np.asarray(prim.GetAttribute("crafter:facing").Get(), dtype=float),
             }
         objects.append(ObjectInfo(prim.GetName(), str(labels[0]) if labels else prim.GetName().lower(),
-                                  str(prim.GetPath()), bounds, affordance))
+                                  str(prim.GetPath()), bounds, affordance, _doorway(prim)))
     return objects
+
+
+def _doorway(prim: Usd.Prim) -> Doorway | None:
+    """Return the doorway the scene module authored on a door prim, None elsewhere."""
+    centre = prim.GetAttribute("crafter:doorwayCentre")
+    if not centre or not centre.HasAuthoredValue():
+        return None
+    value = {name: prim.GetAttribute(f"crafter:doorway{name}").Get()
+             for name in ("Centre", "Inward", "Width", "Depth", "Open", "Outer")}
+    return Doorway(str(prim.GetPath()), np.array(value["Centre"], dtype=float), np.array(value["Inward"], dtype=float),
+                   float(value["Width"]), float(value["Depth"]), bool(value["Open"]), bool(value["Outer"]))
 
 
 def load_scene_grid(stage: Usd.Stage) -> SceneGrid:
     """Return the scene's walkable grid, SDF and object table from a composed stage."""
     prim = _scene_prim(stage)
+    thin = prim.GetAttribute("crafter:sdfThin")
     sdf = SdfGrid.load(_asset(prim, "crafter:sdf"),
                        origin=np.array(prim.GetAttribute("crafter:sdfOrigin").Get(), dtype=float),
-                       cell=float(prim.GetAttribute("crafter:sdfCell").Get()))
+                       cell=float(prim.GetAttribute("crafter:sdfCell").Get()),
+                       thin_npy=_asset(prim, "crafter:sdfThin") if thin and thin.HasAuthoredValue() else None)
     walkable = WalkableGrid.load(_asset(prim, "crafter:walkable"),
                                  origin=np.array(prim.GetAttribute("crafter:walkableOrigin").Get(), dtype=float),
                                  cell=float(prim.GetAttribute("crafter:walkableCell").Get()),
@@ -85,7 +99,8 @@ def describe(grid: SceneGrid) -> dict:
     return {
         "objects": [{"path": o.prim_path, "name": o.name, "label": o.label,
                      "bounds": np.round(o.bounds, 4).tolist(),
-                     "affordance": affordance_json(o.affordance)} for o in grid.objects],
+                     "affordance": affordance_json(o.affordance),
+                     **({"doorway": o.doorway.to_json()} if o.doorway is not None else {})} for o in grid.objects],
         "navmesh": {"area_m2": round(float(grid.walkable.area_m2()), 4),
                     "shape": list(grid.walkable.walkable.shape), "cell_m": grid.walkable.cell,
                     "agent_radius_m": grid.walkable.agent_radius},

@@ -24,10 +24,6 @@ SCENE_PATH = Sdf.Path("/Shot/Scene")
 LIGHTS_PATH = Sdf.Path("/Shot/Lights")
 ASSET_DIR = "scene"
 USD_SUFFIXES = (".usd", ".usda", ".usdc", ".usdz")
-# The grids reach past the room: into the walls, and 0.25 m below the floor so that a
-# foot or body below z = 0 reads as inside the floor slab (as upstream's 0.5 m slab).
-GRID_MARGIN_M = np.array([[-0.15, -0.15, -0.25], [0.15, 0.15, 0.1]])
-MIN_GRID_TOP_M = 2.6
 
 
 def scene_params(shot: Shot) -> dict:
@@ -82,6 +78,23 @@ def _author_labels(stage: Usd.Stage, room) -> None:
         prim.GetAttribute("crafter:seatSurface").Set(
             Vt.Vec3fArray.FromNumpy(affordance.surface.astype("float32")))
         prim.GetAttribute("crafter:facing").Set(Gf.Vec3f(*map(float, affordance.facing)))
+
+
+def _author_doorways(stage: Usd.Stage, grid) -> None:
+    """Author each door's doorway (``pipeline.scene.doors.Doorway``) as custom attributes on its prim."""
+    for info in grid.objects:
+        doorway = info.doorway
+        if doorway is None:
+            continue
+        prim = stage.OverridePrim(info.prim_path)
+        for name, kind, value in (
+                ("crafter:doorwayCentre", Sdf.ValueTypeNames.Double2, Gf.Vec2d(*map(float, doorway.centre))),
+                ("crafter:doorwayInward", Sdf.ValueTypeNames.Double2, Gf.Vec2d(*map(float, doorway.inward))),
+                ("crafter:doorwayWidth", Sdf.ValueTypeNames.Double, float(doorway.width_m)),
+                ("crafter:doorwayDepth", Sdf.ValueTypeNames.Double, float(doorway.depth_m)),
+                ("crafter:doorwayOpen", Sdf.ValueTypeNames.Bool, bool(doorway.open)),
+                ("crafter:doorwayOuter", Sdf.ValueTypeNames.Bool, bool(doorway.outer))):
+            prim.CreateAttribute(name, kind, custom=True).Set(value)
 
 
 def _author_lights(stage: Usd.Stage, room) -> None:
@@ -163,7 +176,7 @@ def _author_source_transform(stage: Usd.Stage, room, asset: Path, pulls) -> None
 def build_scene(context: BuildContext) -> Output:
     """Build ``scene.usda`` and its assets for the shot."""
     from pipeline.scene.arrange import pull_out_tucked_seats
-    from pipeline.scene.grid import bake_scene_grid
+    from pipeline.scene.grid import bake_scene_grid, room_grid_bounds
     from pipeline.scene.room_usd import write_room_asset
 
     room = _load_room(context.params)
@@ -180,13 +193,11 @@ def build_scene(context: BuildContext) -> Output:
     else:
         assets += write_room_asset(room, asset_dir / "room.usdc")
         reference = f"./{ASSET_DIR}/room.usdc"
-    bounds = np.asarray(room.bounds, dtype=float) + GRID_MARGIN_M
-    # People and cameras stand taller than an open scene's furniture: keep them in the grid.
-    bounds[1, 2] = max(bounds[1, 2], MIN_GRID_TOP_M)
-    grid = bake_scene_grid(objects, bounds=bounds)
-    grid.sdf.save(asset_dir / "sdf.npy")
+    grid = bake_scene_grid(objects, bounds=room_grid_bounds(room.bounds),
+                           doorways={o.name: o.doorway for o in room.objects if o.doorway is not None})
+    grid.sdf.save(asset_dir / "sdf.npy", asset_dir / "sdf_thin.npy")
     grid.walkable.save(asset_dir / "walkable.npy")
-    assets += [asset_dir / "sdf.npy", asset_dir / "walkable.npy"]
+    assets += [asset_dir / "sdf.npy", asset_dir / "sdf_thin.npy", asset_dir / "walkable.npy"]
 
     layer = Sdf.Layer.CreateAnonymous(".usda")
     layer.pseudoRoot.SetInfo("metersPerUnit", 1.0)
@@ -194,7 +205,10 @@ def build_scene(context: BuildContext) -> Output:
     stage = Usd.Stage.Open(layer)
     stage.OverridePrim("/Shot")
     _author_grids(stage, grid, room, f"./{ASSET_DIR}/sdf.npy", f"./{ASSET_DIR}/walkable.npy")
+    stage.GetPrimAtPath(SCENE_PATH).CreateAttribute("crafter:sdfThin", Sdf.ValueTypeNames.Asset, custom=True).Set(
+        Sdf.AssetPath(f"./{ASSET_DIR}/sdf_thin.npy"))
     _author_labels(stage, room)
+    _author_doorways(stage, grid)
     _author_lights(stage, room)
     if room.source_to_world is not None:
         _author_source_transform(stage, room, Path(context.params["asset"]), pulls)
@@ -205,5 +219,5 @@ def build_scene(context: BuildContext) -> Output:
     return Output(layer=layer, assets=assets)
 
 
-SCENE = Module(name="scene", version="3", layer="scene.usda", strength=10, inputs=(),
+SCENE = Module(name="scene", version="4", layer="scene.usda", strength=10, inputs=(),
                params=scene_params, build=build_scene)

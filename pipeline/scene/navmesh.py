@@ -216,6 +216,35 @@ def rasterise_triangles_xy(triangles_xy: np.ndarray, origin: np.ndarray, shape: 
     return covered
 
 
+def floor_raster(floor_meshes: Sequence[tuple[np.ndarray, np.ndarray]], cell: float = 0.05) -> WalkableGrid:
+    """Return the floor seen from above over the floor meshes' xy extent (no obstacles, no clearance).
+
+    Parameters
+    ----------
+    floor_meshes : sequence of ((v, 3) float, (f, 3) int)
+        Floor triangles, metres; a cell is floor when its centre lies inside one of them
+        seen from above.
+    cell : float
+        Cell size, metres.
+
+    Returns
+    -------
+    WalkableGrid
+        ``walkable`` holds the floor cells; ``agent_radius`` is 0.
+    """
+    triangles = [np.asarray(v, dtype=np.float64)[np.asarray(f, dtype=np.int64).reshape(-1, 3)]
+                 for v, f in floor_meshes]
+    triangles = np.concatenate(triangles) if triangles else np.zeros((0, 3, 3))
+    if len(triangles) == 0:
+        raise SceneError("expected at least one floor triangle to bake the walkable grid; "
+                         "label the floor object 'floor' or pass its label in floor_labels")
+    low = np.floor(triangles[..., :2].reshape(-1, 2).min(axis=0) / cell) * cell
+    high = np.ceil(triangles[..., :2].reshape(-1, 2).max(axis=0) / cell) * cell
+    origin, shape = grid_shape(np.stack([low, high]), cell)
+    floor = rasterise_triangles_xy(triangles[..., :2], origin, shape, cell)
+    return WalkableGrid(walkable=floor, origin=origin, cell=float(cell), agent_radius=0.0)
+
+
 def bake_walkable(floor_meshes: Sequence[tuple[np.ndarray, np.ndarray]],
                   obstacles: Sequence[tuple[np.ndarray, np.ndarray]] | SdfGrid,
                   cell: float = 0.05, agent_radius: float = 0.15,
@@ -243,21 +272,14 @@ def bake_walkable(floor_meshes: Sequence[tuple[np.ndarray, np.ndarray]],
     -------
     WalkableGrid
     """
-    triangles = [np.asarray(v, dtype=np.float64)[np.asarray(f, dtype=np.int64).reshape(-1, 3)]
-                 for v, f in floor_meshes]
-    triangles = np.concatenate(triangles) if triangles else np.zeros((0, 3, 3))
-    if len(triangles) == 0:
-        raise SceneError("expected at least one floor triangle to bake the walkable grid; "
-                         "label the floor object 'floor' or pass its label in floor_labels")
-    low = np.floor(triangles[..., :2].reshape(-1, 2).min(axis=0) / cell) * cell
-    high = np.ceil(triangles[..., :2].reshape(-1, 2).max(axis=0) / cell) * cell
-    origin, shape = grid_shape(np.stack([low, high]), cell)
-    floor = rasterise_triangles_xy(triangles[..., :2], origin, shape, cell)
+    raster = floor_raster(floor_meshes, cell)
+    floor, origin, shape = raster.walkable, raster.origin, raster.walkable.shape
+    low, high = origin - cell / 2, origin - cell / 2 + cell * np.array(shape)
     if not isinstance(obstacles, SdfGrid):
         margin = 2 * cell
         bounds = np.array([[*(low - margin), height_range[0] - margin],
                            [*(high + margin), height_range[1] + margin]])
-        obstacles = bake_sdf(list(obstacles), bounds, cell=min(cell, 0.05), floor_solid=False)
+        obstacles = bake_sdf(list(obstacles), bounds, cell=min(cell, 0.05), floor_solid=False, refine_thin=False)
     sdf_z = obstacles.origin[2] + obstacles.cell * np.arange(obstacles.values.shape[2])
     heights = sdf_z[(sdf_z >= height_range[0]) & (sdf_z <= height_range[1])]
     if len(heights) == 0:

@@ -12,6 +12,7 @@ import numpy as np
 from pipeline.errors import SceneError
 from pipeline.scene import furniture, procedural
 from pipeline.scene.affordance import seat_surface
+from pipeline.scene.doors import Doorway
 from pipeline.scene.procedural import CEILING_HEIGHT_M, Opening
 from pipeline.scene.room import Affordance, Light, Room, SceneObject, pose_matrix
 
@@ -215,12 +216,21 @@ def _preset_affordance(obj: SceneObject, placement: Placement) -> Affordance:
 
 
 def _opening_object(name: str, label: str, opening: Opening, bounds: np.ndarray) -> SceneObject:
-    """Return the door or window SceneObject sitting in ``opening``."""
-    if label == "door":
-        parts = procedural.door_parts(opening.width_m, opening.top_m)
-    else:
+    """Return the door or window SceneObject sitting in ``opening``.
+
+    The door stands open (its leaf swung outward, outside the room) and knows its doorway:
+    characters come in and go out through it.
+    """
+    transform = procedural.opening_transform(opening, bounds)
+    if label != "door":
         parts = procedural.window_parts(opening.width_m, opening.bottom_m, opening.top_m)
-    return SceneObject(name, label, parts, procedural.opening_transform(opening, bounds))
+        return SceneObject(name, label, parts, transform)
+    parts = procedural.door_parts(opening.width_m, opening.top_m, open_outward=True)
+    inward = transform[:2, :2] @ np.array([0.0, -1.0])
+    doorway = Doorway(prim_path=name, centre=transform[:2, 3].copy(), inward=inward,
+                      width_m=opening.width_m - 2 * procedural.DOOR_FRAME_M,
+                      depth_m=procedural.WALL_THICKNESS_M, open=True, outer=True)
+    return SceneObject(name, label, parts, transform, doorway=doorway)
 
 
 def _lights(layout: Layout, lamp: Placement | None, hdri: Path, notes: list[str]) -> list[Light]:

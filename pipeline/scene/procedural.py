@@ -138,16 +138,30 @@ def lamp_bulb_z(height_m: float = 1.7) -> float:
     return height_m - 0.18
 
 
-def door_parts(width_m: float, height_m: float, thickness_m: float = WALL_THICKNESS_M) -> list[MeshPart]:
-    """Return a closed door filling a ``width x height`` opening: frame and panel.
+#: Door frame (jamb and head) width, and the leaf's thickness, metres.
+DOOR_FRAME_M = 0.05
+DOOR_LEAF_M = 0.04
+
+
+def door_parts(width_m: float, height_m: float, thickness_m: float = WALL_THICKNESS_M,
+               open_outward: bool = False) -> list[MeshPart]:
+    """Return a door filling a ``width x height`` opening: frame and leaf.
 
     Local frame: origin at the opening's bottom centre, the wall along x, -Y into the room.
+    Closed, the 4 cm leaf fills the opening on the wall's mid-plane; open, it stands at
+    right angles to the wall outside the room, hinged on the +x jamb's outer edge, and the
+    opening is clear (``width_m - 2 DOOR_FRAME_M`` wide).
     """
-    hw, ht, frame = width_m / 2, thickness_m / 2 + 0.01, 0.05
-    return [box((-hw, -ht, 0.0), (-hw + frame, ht, height_m), PAINTED_WOOD),
-            box((hw - frame, -ht, 0.0), (hw, ht, height_m), PAINTED_WOOD),
-            box((-hw, -ht, height_m - frame), (hw, ht, height_m), PAINTED_WOOD),
-            box((-hw + frame, -0.02, 0.0), (hw - frame, 0.02, height_m - frame), WOOD)]
+    hw, ht, frame = width_m / 2, thickness_m / 2 + 0.01, DOOR_FRAME_M
+    parts = [box((-hw, -ht, 0.0), (-hw + frame, ht, height_m), PAINTED_WOOD),
+             box((hw - frame, -ht, 0.0), (hw, ht, height_m), PAINTED_WOOD),
+             box((-hw, -ht, height_m - frame), (hw, ht, height_m), PAINTED_WOOD)]
+    leaf = width_m - 2 * frame
+    if open_outward:
+        parts.append(box((hw - frame - DOOR_LEAF_M, ht, 0.0), (hw - frame, ht + leaf, height_m - frame), WOOD))
+    else:
+        parts.append(box((-hw + frame, -DOOR_LEAF_M / 2, 0.0), (hw - frame, DOOR_LEAF_M / 2, height_m - frame), WOOD))
+    return parts
 
 
 def window_parts(width_m: float, sill_m: float, top_m: float,

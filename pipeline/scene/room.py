@@ -8,6 +8,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from pipeline.scene.doors import Doorway
+
 
 @dataclass
 class Material:
@@ -97,6 +99,8 @@ class SceneObject:
     source : str
         Catalog id, ``"procedural"`` or the imported file's name.
     license : str
+    doorway : Doorway or None
+        For a door whose opening is known (the presets'); others are inferred at the bake.
     """
 
     name: str
@@ -106,6 +110,7 @@ class SceneObject:
     affordance: Affordance | None = None
     source: str = "procedural"
     license: str = "CC0-1.0"
+    doorway: Doorway | None = None
 
     def world_meshes(self) -> list[tuple[np.ndarray, np.ndarray]]:
         """Return each part's ``(vertices (n, 3) float64 world metres, faces (m, 3) int32)``."""

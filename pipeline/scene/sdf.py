@@ -1,20 +1,40 @@
 """The scene's signed distance field: a dense 3D grid baked from non-watertight meshes.
 
 Metres, negative inside objects (and below the floor top z = 0), positive in free space.
-Used by motion generators and by the HSP metric (markers with SDF < 0).
+Used by motion generators and by the HSP metric (markers inside, :meth:`SdfGrid.inside`).
+
+A part thinner than a cell (a 4 cm door leaf, a table top, a chair leg) may hold no cell
+centre, so trilinear interpolation of true distances stays positive across it. Where the
+solid is at most ``THIN_RUN_CELLS`` cells thick along some axis, the bake also keeps the
+occupied voxels of a grid ``THIN_SUBDIVISION`` times finer (``SdfGrid.thin``), and
+:meth:`SdfGrid.inside` consults them.
 """
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Sequence
 
 import numpy as np
-from scipy.ndimage import distance_transform_edt
+from scipy.ndimage import binary_dilation, distance_transform_edt
 
 from pipeline.errors import SceneError
 from pipeline.usdio.atomic import save_npy
-from pipeline.scene.voxel import fill_interior, fill_thin_gaps, surface_samples
+from pipeline.scene.voxel import fill_interior, fill_thin_gaps, surface_points, surface_samples
 
 MAX_CELL_M = 0.05
+#: Fine voxels per SDF cell edge in thin parts (1 cm at the 5 cm cell).
+THIN_SUBDIVISION = 5
+#: Solid cells in a run at most this long along some axis are refined.
+THIN_RUN_CELLS = 2
+#: Fine voxels are filled between two surface voxels of one object at most this far apart
+#: along an axis, in fine voxels: parts up to ``THIN_RUN_CELLS`` cells thick become solid.
+THIN_FILL_GAP = THIN_RUN_CELLS * THIN_SUBDIVISION
+#: Surface samples of thin parts are this many fine voxels apart (under 1/sqrt(2): every
+#: voxel column a face crosses gets a sample).
+THIN_SAMPLE_SPACING = 0.7
+#: A triangle crosses the lines along an axis when its normal's component there is at least this.
+CROSSING_NORMAL = 0.3
+#: Upper bound on fine surface samples generated at once.
+_FINE_SAMPLES_PER_CHUNK = 4_000_000
 # Shell objects (walls, ceiling) are solid across gaps up to this thickness.
 MAX_SHELL_THICKNESS_M = 0.5
 
@@ -31,11 +51,60 @@ class SdfGrid:
         World position of cell (0, 0, 0)'s centre, metres.
     cell : float
         Cell size, metres.
+    thin : (k,) int64 or None
+        Sorted raveled (C order) indices of the occupied voxels of thin parts in the grid
+        ``THIN_SUBDIVISION`` times finer than ``values`` (same outer box, :meth:`fine_index`);
+        None when not baked.
     """
 
     values: np.ndarray
     origin: np.ndarray
     cell: float
+    thin: np.ndarray | None = None
+
+    def fine_index(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Return each point's raveled fine-voxel index and whether it lies in the grid.
+
+        Parameters
+        ----------
+        points : (n, 3) float
+            Metres, world space.
+
+        Returns
+        -------
+        index : (n,) int64
+            Raveled index in the fine grid, shape ``values.shape * THIN_SUBDIVISION``
+            (meaningless where ``in_grid`` is False).
+        in_grid : (n,) bool
+        """
+        points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+        fine_shape = np.array(self.values.shape) * THIN_SUBDIVISION
+        corner = self.origin - self.cell / 2
+        index = np.floor((points - corner) / (self.cell / THIN_SUBDIVISION)).astype(np.int64)
+        in_grid = np.all((index >= 0) & (index < fine_shape), axis=1)
+        index = np.clip(index, 0, fine_shape - 1)
+        return np.ravel_multi_index(tuple(index.T), tuple(fine_shape)), in_grid
+
+    def inside(self, points: np.ndarray) -> np.ndarray:
+        """Return whether each point is inside the scene, (n,) bool.
+
+        Inside where the interpolated distance is negative, or where the point's fine
+        voxel is an occupied voxel of a thin part (``thin``). Points outside the grid's box
+        are outside: :meth:`query` clamps them onto the border, where a wall beside a
+        doorway would read as solid for someone who has walked out through it.
+
+        Parameters
+        ----------
+        points : (n, 3) float
+            Metres, world space.
+        """
+        points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+        index, in_grid = self.fine_index(points)
+        inside = in_grid & (self.query(points) < 0)
+        if self.thin is not None and len(self.thin):
+            slot = np.minimum(np.searchsorted(self.thin, index), len(self.thin) - 1)
+            inside |= in_grid & (self.thin[slot] == index)
+        return inside
 
     def query(self, points: np.ndarray) -> np.ndarray:
         """Return the signed distance at points, by trilinear interpolation.
@@ -74,8 +143,8 @@ class SdfGrid:
                 result += wxy * ((1 - fz) * flat[base + zs[0]] + fz * flat[base + zs[1]])
         return result
 
-    def save(self, path_npy: Path) -> None:
-        """Write ``values`` as a plain ``.npy`` file, atomically (temp file + rename).
+    def save(self, path_npy: Path, thin_npy: Path | None = None) -> None:
+        """Write ``values`` (and ``thin``) as plain ``.npy`` files, atomically (temp file + rename).
 
         ``origin`` and ``cell`` are not stored: the caller records them (USD attributes).
 
@@ -83,12 +152,16 @@ class SdfGrid:
         ----------
         path_npy : Path
             Destination; written byte-identically for identical values.
+        thin_npy : Path, optional
+            Destination of ``thin`` (an empty array when it was not baked).
         """
         save_npy(self.values, Path(path_npy))
+        if thin_npy is not None:
+            save_npy(np.zeros(0, np.int64) if self.thin is None else self.thin, Path(thin_npy))
 
     @classmethod
-    def load(cls, path_npy: Path, origin: np.ndarray, cell: float) -> "SdfGrid":
-        """Return the grid stored at ``path_npy`` by :meth:`save`.
+    def load(cls, path_npy: Path, origin: np.ndarray, cell: float, thin_npy: Path | None = None) -> "SdfGrid":
+        """Return the grid stored at ``path_npy`` (and ``thin_npy``) by :meth:`save`.
 
         Parameters
         ----------
@@ -98,9 +171,13 @@ class SdfGrid:
             World position of cell (0, 0, 0)'s centre, metres.
         cell : float
             Cell size, metres.
+        thin_npy : Path, optional
+            A ``.npy`` file holding the (k,) int64 fine voxels of thin parts.
         """
         values = load_array(path_npy, ndim=3, dtype=np.float32)
-        return cls(values=values, origin=np.asarray(origin, dtype=np.float64).reshape(3), cell=float(cell))
+        thin = None if thin_npy is None else load_array(thin_npy, ndim=1, dtype=np.int64)
+        return cls(values=values, origin=np.asarray(origin, dtype=np.float64).reshape(3), cell=float(cell),
+                   thin=thin)
 
 
 def load_array(path: Path, ndim: int, dtype: type) -> np.ndarray:
@@ -156,7 +233,7 @@ def grid_shape(bounds: np.ndarray, cell: float) -> tuple[np.ndarray, tuple[int, 
 
 def bake_sdf(object_meshes: Sequence[tuple[np.ndarray, np.ndarray]], bounds: np.ndarray,
              cell: float = 0.05, floor_solid: bool = True,
-             shell: Sequence[bool] | None = None) -> SdfGrid:
+             shell: Sequence[bool] | None = None, refine_thin: bool = True) -> SdfGrid:
     """Return the signed distance field of a set of objects (and the floor slab).
 
     Each object's surface is voxelised, then its interior filled by the six-ray vote of
@@ -180,10 +257,14 @@ def bake_sdf(object_meshes: Sequence[tuple[np.ndarray, np.ndarray]], bounds: np.
         Make every cell whose centre lies below z = 0 solid.
     shell : sequence of bool, optional
         Per object: True for walls, ceiling and other room-enclosing meshes. Default: all False.
+    refine_thin : bool
+        Bake ``SdfGrid.thin`` (else None).
 
     Returns
     -------
     SdfGrid
+        With ``thin``: the fine voxels of non-shell objects in solid runs of at most
+        ``THIN_RUN_CELLS`` cells (:func:`thin_voxels`).
     """
     bounds = np.asarray(bounds, dtype=np.float64)
     if bounds.shape != (2, 3) or np.any(bounds[1] <= bounds[0]):
@@ -214,7 +295,142 @@ def bake_sdf(object_meshes: Sequence[tuple[np.ndarray, np.ndarray]], bounds: np.
     surface = sample_count > 0
     sample_sum[surface] /= sample_count[surface, None]
     values = signed_distance(solid, surface.reshape(shape), sample_sum.reshape(shape + (3,)), origin, cell)
-    return SdfGrid(values=values, origin=origin, cell=float(cell))
+    grid = SdfGrid(values=values, origin=origin, cell=float(cell))
+    if refine_thin:
+        grid.thin = thin_voxels([mesh for mesh, is_shell in zip(object_meshes, shell) if not is_shell],
+                                grid, thin_runs(solid, THIN_RUN_CELLS))
+    return grid
+
+
+def thin_runs(solid: np.ndarray, max_run: int) -> np.ndarray:
+    """Return the solid cells lying in a run of at most ``max_run`` solid cells along some axis.
+
+    Parameters
+    ----------
+    solid : (nx, ny, nz) bool
+    max_run : int
+        Cells.
+
+    Returns
+    -------
+    thin : (nx, ny, nz) bool
+    """
+    thin = np.zeros_like(solid)
+    for axis in range(3):
+        length = solid.shape[axis]
+        position = np.arange(length).reshape([-1 if k == axis else 1 for k in range(3)])
+        # the free cell before and after each cell along the axis (-1 and length past the ends)
+        free_before = np.maximum.accumulate(np.where(solid, -1, position), axis=axis)
+        free_after = np.flip(np.minimum.accumulate(np.flip(np.where(solid, length, position), axis),
+                                                   axis=axis), axis)
+        thin |= solid & (free_after - free_before - 1 <= max_run)
+    return thin
+
+
+def thin_voxels(object_meshes: Sequence[tuple[np.ndarray, np.ndarray]], grid: SdfGrid,
+                thin_cells: np.ndarray) -> np.ndarray:
+    """Return the occupied fine voxels of the objects inside ``thin_cells``, (k,) int64 sorted.
+
+    Each object's surface is sampled ``THIN_SAMPLE_SPACING`` fine voxels apart. Along every
+    axis line of fine voxel centres, consecutive samples of one object at most
+    ``THIN_FILL_GAP`` voxels apart bound a part's thickness: the voxels whose centres lie
+    between them are occupied (:func:`_centres_between`). A voxel counts by its centre, so
+    a 4 cm leaf is 4 fine voxels thick, not grown by a voxel on each face. Only voxels inside
+    a thin cell are kept.
+
+    Parameters
+    ----------
+    object_meshes : sequence of ((v, 3) float, (f, 3) int)
+        World-space triangle meshes, metres.
+    grid : SdfGrid
+        The coarse grid (its box and cell define the fine grid, :meth:`SdfGrid.fine_index`).
+    thin_cells : (nx, ny, nz) bool
+        Coarse cells to refine.
+    """
+    if not thin_cells.any():
+        return np.zeros(0, np.int64)
+    fine = grid.cell / THIN_SUBDIVISION
+    spacing = THIN_SAMPLE_SPACING * fine
+    shape = np.array(thin_cells.shape)
+    fine_shape = np.array(shape) * THIN_SUBDIVISION
+    corner = grid.origin - grid.cell / 2
+    # a triangle no longer than a cell only reaches the cells next to its corners' cells
+    near_thin = binary_dilation(thin_cells, iterations=1)
+    kept = []
+    for vertices, faces in object_meshes:
+        vertices = np.asarray(vertices, dtype=np.float64)
+        faces = np.asarray(faces, dtype=np.int64).reshape(-1, 3)
+        corners = vertices[faces]
+        longest = np.linalg.norm(corners - np.roll(corners, 1, axis=1), axis=2).max(axis=1)
+        corner_cells = np.clip(np.floor((corners - corner) / grid.cell).astype(np.int64), 0, shape - 1)
+        touches = near_thin[tuple(np.moveaxis(corner_cells, -1, 0))].any(axis=1)
+        rows = np.flatnonzero(touches | (longest > grid.cell))
+        if not len(rows):
+            continue
+        samples = (np.ceil(longest[rows] / spacing) + 1) ** 2 / 2
+        normal = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
+        normal /= np.maximum(np.linalg.norm(normal, axis=1, keepdims=True), 1e-12)
+        points, crossing = [], []
+        for chunk in np.array_split(rows, int(samples.sum() // _FINE_SAMPLES_PER_CHUNK) + 1):
+            chunk_points, triangle = surface_points(vertices, faces[chunk], spacing, return_triangle=True)
+            voxel = np.floor((chunk_points - corner) / fine).astype(np.int64)
+            keep = np.all((voxel >= 0) & (voxel < fine_shape), axis=1)
+            keep[keep] = thin_cells[tuple((voxel[keep] // THIN_SUBDIVISION).T)]
+            points.append(chunk_points[keep])
+            crossing.append(np.abs(normal[chunk[triangle[keep]]]) >= CROSSING_NORMAL)
+        points = np.concatenate(points)
+        if len(points):
+            kept.append(_centres_between(points, np.concatenate(crossing), corner, fine, fine_shape,
+                                         THIN_FILL_GAP))
+    if not kept:
+        return np.zeros(0, np.int64)
+    voxels = np.unique(np.concatenate(kept))
+    coarse = np.stack(np.unravel_index(voxels, tuple(fine_shape))) // THIN_SUBDIVISION
+    return voxels[thin_cells[tuple(coarse)]]
+
+
+def _centres_between(points: np.ndarray, crossing: np.ndarray, corner: np.ndarray, fine: float,
+                     fine_shape: np.ndarray, max_gap: int) -> np.ndarray:
+    """Return the fine voxels whose centres lie between consecutive surface samples on an axis line.
+
+    Parameters
+    ----------
+    points : (n, 3) float64
+        Surface samples of one object, metres.
+    crossing : (n, 3) bool
+        Per sample and axis: whether its triangle crosses lines along that axis (a face
+        lying along a line would fill the whole voxel row it touches).
+    corner : (3,) float
+        World position of the fine grid's min corner, metres.
+    fine : float
+        Fine voxel size, metres.
+    fine_shape : (3,) int
+    max_gap : int
+        Consecutive samples farther apart than this many voxels bound free space, not a part.
+
+    Returns
+    -------
+    voxels : (k,) int64
+        Raveled (C order) indices, sorted, unique.
+    """
+    local = (points - corner) / fine  # voxel centres at k + 0.5
+    voxel = np.minimum(np.floor(local).astype(np.int64), fine_shape - 1)
+    found = [np.zeros(0, np.int64)]
+    for axis in range(3):
+        others = [k for k in range(3) if k != axis]
+        on_axis = np.flatnonzero(crossing[:, axis])
+        order = on_axis[np.lexsort((local[on_axis, axis], voxel[on_axis, others[1]], voxel[on_axis, others[0]]))]
+        line, position = voxel[order], local[order, axis]
+        same_line = np.all(line[1:, others] == line[:-1, others], axis=1)
+        pairs = np.flatnonzero(same_line & (position[1:] - position[:-1] <= max_gap))
+        first = np.ceil(position[pairs] - 0.5).astype(np.int64)
+        last = np.floor(position[pairs + 1] - 0.5).astype(np.int64)
+        count = np.maximum(last - first + 1, 0)
+        rows = np.repeat(line[pairs], count, axis=0)
+        rows[:, axis] = np.repeat(first, count) + np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count)
+        rows = rows[(rows[:, axis] >= 0) & (rows[:, axis] < fine_shape[axis])]
+        found.append(np.ravel_multi_index(tuple(rows.T), tuple(fine_shape)))
+    return np.unique(np.concatenate(found))
 
 
 def signed_distance(solid: np.ndarray, surface: np.ndarray, surface_point: np.ndarray,

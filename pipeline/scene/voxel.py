@@ -12,7 +12,8 @@ import numpy as np
 _POINTS_PER_CHUNK = 2_000_000
 
 
-def surface_points(vertices: np.ndarray, faces: np.ndarray, spacing: float) -> np.ndarray:
+def surface_points(vertices: np.ndarray, faces: np.ndarray, spacing: float,
+                   return_triangle: bool = False):
     """Return points sampled on every triangle on a barycentric lattice.
 
     Each triangle is cut into ``n`` steps along its edges, with ``n`` the smallest
@@ -27,16 +28,20 @@ def surface_points(vertices: np.ndarray, faces: np.ndarray, spacing: float) -> n
         Vertex indices.
     spacing : float
         Largest distance between neighbouring lattice points, metres.
+    return_triangle : bool
+        Also return each point's triangle.
 
     Returns
     -------
     points : (p, 3) float64
         Metres, world space.
+    triangle : (p,) int64
+        Row of ``faces`` each point lies on (only with ``return_triangle``).
     """
     vertices = np.asarray(vertices, dtype=np.float64)
     faces = np.asarray(faces, dtype=np.int64).reshape(-1, 3)
     if len(faces) == 0:
-        return np.zeros((0, 3))
+        return (np.zeros((0, 3)), np.zeros(0, np.int64)) if return_triangle else np.zeros((0, 3))
     corners = vertices[faces]
     edge_a = corners[:, 1] - corners[:, 0]
     edge_b = corners[:, 2] - corners[:, 0]
@@ -44,7 +49,7 @@ def surface_points(vertices: np.ndarray, faces: np.ndarray, spacing: float) -> n
         np.linalg.norm(np.stack([edge_a, edge_b, corners[:, 2] - corners[:, 1]], 1), axis=2), axis=1
     )
     steps = np.maximum(1, np.ceil(longest / spacing)).astype(np.int64)
-    chunks = []
+    chunks, owners = [], []
     for n in np.unique(steps):
         i, j = np.nonzero(np.add.outer(np.arange(n + 1), np.arange(n + 1)) <= n)
         weight_a = (i / n)[None, :, None]
@@ -56,6 +61,9 @@ def surface_points(vertices: np.ndarray, faces: np.ndarray, spacing: float) -> n
             points = (corners[rows, 0][:, None] + weight_a * edge_a[rows][:, None]
                       + weight_b * edge_b[rows][:, None])
             chunks.append(points.reshape(-1, 3))
+            owners.append(np.repeat(rows, len(i)))
+    if return_triangle:
+        return np.concatenate(chunks), np.concatenate(owners)
     return np.concatenate(chunks)
 
 
@@ -146,8 +154,10 @@ def fill_thin_gaps(surface: np.ndarray, max_gap_cells: int) -> np.ndarray:
     for axis in range(3):
         length = surface.shape[axis]
         position = np.arange(length).reshape([-1 if k == axis else 1 for k in range(3)])
-        before = np.maximum.accumulate(np.where(surface, position, -length), axis=axis)
-        after = np.flip(np.minimum.accumulate(np.flip(np.where(surface, position, 2 * length), axis),
+        # sentinels farther apart than any gap: a line with no surface on one side stays empty
+        far = length + max_gap_cells + 1
+        before = np.maximum.accumulate(np.where(surface, position, -far), axis=axis)
+        after = np.flip(np.minimum.accumulate(np.flip(np.where(surface, position, length + far), axis),
                                               axis=axis), axis)
         solid |= after - before <= max_gap_cells
     return solid

@@ -9,7 +9,6 @@ import pytest
 
 from pipeline.body.kinematics import forward_kinematics
 from pipeline.body.markers import FOOT_MARKER_INDICES
-from pipeline.body.model import build_body
 from pipeline.body.skinning import skin
 from pipeline.errors import MotionError
 from pipeline.metrics.report import pelvis_positions, seat_check
@@ -25,11 +24,6 @@ from pipeline.scene.vocabulary import canonical_class
 from .conftest import room_grid
 
 DINING_SEED = 1  # usda, Z-up metres: living room + dining room, four chairs pushed in
-
-
-@pytest.fixture(scope="module")
-def body():
-    return build_body(0.0, 1)
 
 
 def _door(grid):
