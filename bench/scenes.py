@@ -182,6 +182,7 @@ def main() -> int:
     parser.add_argument("--sheet", type=int, default=6, help="shots drawn on the contact sheet")
     parser.add_argument("--out", help="keep the scenes and shots here (default: a temporary folder)")
     parser.add_argument("--json", help="also write the rows as JSON here")
+    parser.add_argument("--rows", help="append each row as a JSON line here as it comes (a cut-off run keeps them)")
     args = parser.parse_args()
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     with tempfile.TemporaryDirectory() as tmp:
@@ -191,16 +192,22 @@ def main() -> int:
                 for n, (seed, k) in enumerate((s, k) for s in seeds for k in range(args.plots))]
         started = time.perf_counter()
         load = os.getloadavg()[0]
+        stream = open(args.rows, "a") if args.rows else None
         with multiprocessing.get_context("spawn").Pool(args.jobs) as pool:
             rows = []
             for row in pool.imap_unordered(run_shot, jobs):
                 rows.append(row)
+                if stream:
+                    stream.write(json.dumps(row, default=float) + "\n")
+                    stream.flush()
                 status = "ok " if row["built"] else "FAIL"
                 detail = (f"sit {row['sit_success']} goals {row['goal_reached']} targets "
                           f"{row['targets_reached']}/{row['targets']} HSP {row['HSP']:.3f} HHP {row['HHP']:.4f}"
                           if row["built"] else row["error"])
                 print(f"{status} {row['scene']:<11} {row['format']:<22} {row['seconds']:6.1f} s  {detail}", flush=True)
         wall = time.perf_counter() - started
+        if stream:
+            stream.close()
         built = [r for r in rows if r["built"]]
         sheets = sorted(Path(r["sheet"]) for r in built if r.get("sheet"))
         if sheets:

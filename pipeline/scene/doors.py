@@ -142,7 +142,11 @@ def infer_doorway(prim_path: str, bounds: np.ndarray, sdf, walkable, floor) -> D
 
 
 def clear_thresholds(walkable, doorways: list[Doorway]) -> None:
-    """Take the cells of outer doorways, and ``agent_radius`` around them, out of ``walkable`` (in place).
+    """Take the cells inside outer doorways (the wall's thickness across the opening) out of
+    ``walkable``, in place.
+
+    The cells in front stay: the nearest free floor to a door is then right before it, not
+    beside it along the wall.
 
     Parameters
     ----------
@@ -160,8 +164,7 @@ def clear_thresholds(walkable, doorways: list[Doorway]) -> None:
         offset = centres - doorway.centre
         across = np.abs(offset @ doorway.inward)
         along = np.abs(offset @ np.array([-doorway.inward[1], doorway.inward[0]]))
-        near = (across <= doorway.depth_m / 2 + walkable.agent_radius) & \
-               (along <= doorway.width_m / 2 + walkable.agent_radius)
+        near = (across <= doorway.depth_m / 2 + walkable.cell / 2) & (along <= doorway.width_m / 2)
         walkable.walkable[tuple(cells[near].T)] = False
 
 
