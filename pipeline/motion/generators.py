@@ -393,6 +393,9 @@ def doorway_exit(scene, door) -> np.ndarray | None:
     The far side is the one away from the middle of the walkable floor, across the box's thin
     horizontal side; None when the box is no doorway (thicker than ``DOORWAY_DEPTH_M`` both ways).
     """
+    doorway = getattr(door, "doorway", None)  # the scene's Doorway (pipeline/scene/doors.py): open ones only
+    if doorway is not None:
+        return np.stack([doorway.centre, doorway.centre - doorway.inward * (0.5 * doorway.depth_m + LEAVE_BEYOND_M)]) if doorway.open else None
     low, high = np.asarray(door.bounds, dtype=np.float64)[:, :2]
     size = high - low
     thin = int(np.argmin(size))

@@ -130,8 +130,10 @@ def test_door_walks_hsp_agrees_and_ends_in_front_of_the_door(preset, body, prese
                                       body, preset_occupancy(preset))
     assert agree(hsp, voxels), (hsp, voxels)
     (doorway,) = doorways(grid)
-    end = motion.root_translation[-1, :2]
-    assert (end - doorway.centre) @ doorway.inward > doorway.depth_m / 2 + 0.1
+    # the walk to the door ends in front of it, on the room side; leaving goes out through it
+    walk_end = motion.root_translation[max(s.end for s in motion.segments if s.order_index == 0) - 1, :2]
+    assert (walk_end - doorway.centre) @ doorway.inward > doorway.depth_m / 2 + 0.1
+    assert (motion.root_translation[-1, :2] - doorway.centre) @ doorway.inward < -doorway.depth_m / 2
 
 
 @pytest.mark.parametrize("preset", [
