@@ -85,9 +85,9 @@ def _all_english_words() -> frozenset[str]:
 def _check_english(doc) -> None:
     known = _all_english_words()
     # names ("Jack and Amy high-five") are no evidence either way; the parser's own words are English
-    words = [t for t in doc if t.is_alpha and not (t.text[:1].isupper() and t.i != t.sent.start)]
+    words = [t for t in doc if t.is_alpha and not t.text[:1].isupper()]
     english = sum(t.is_stop or t.lower_ in known or t.lemma_.lower() in known or t.lower_ in _VERB_FORMS
-                  or t.lower_ in KNOWN_NAMES for t in words)
+                  or t.lower_ in PLACES for t in words)
     if len(words) >= 4 and english < 0.6 * len(words):
         raise OrderError("the plot does not read as English (too few English words)", where="plot")
 
@@ -640,8 +640,9 @@ class _Reader:
             return "highfive"
         if word in ("lays", "laid", "laying", "lay"):
             return "lie"
-        if token.pos_ != "VERB" and word in _VERB_FORMS and token.lemma_.lower() not in _VERB_FORMS:
-            return _VERB_FORMS[word]
+        if token.pos_ != "VERB" and word in _VERB_FORMS:
+            # a noun reading keeps its noun lemma ("reading"): the verb form's stem is meant
+            return _VERB_FORMS.get(token.lemma_.lower()) or _VERB_FORMS[word]
         return token.lemma_.lower()
 
     def is_action(self, token) -> bool:
@@ -1002,9 +1003,9 @@ class _Reader:
                 self.emit(name, Order("leave", door))
             return
         action = self.act_of(lemma, places, particles)
-        if action is None and lemma == "make" and any(
+        if action is None and lemma in ("make", "do") and any(
                 p == "" and noun.pos_ == "NOUN" and noun.lemma_.lower() not in MAKE_IDIOMS for p, noun in places):
-            # "makes the bed", "makes coffee at the counter": something done there the library lacks
+            # "makes the bed", "does a handstand by the plant": something done there the library lacks
             self.acted(verb, None, subjects, labels, opening, hold)
             return
         if action is None and lemma in MOTION | MEET | FOLLOW:
@@ -1105,11 +1106,16 @@ class _Reader:
                 Repair(subjects[0], None, "parser-skip", f"one cannot lie on the '{target}': no lie made")
             )
             return
+        ups = {c.lower_ for c in verb.children if c.dep_ in ("prt", "advmod")}
+        # "Priya lies in bed", "sits on the couch, reading", "still sits there": how the scene finds them
+        state = (lemma in ("lie", "sleep") and not ups & {"down", "back"}) or bool(ups & {"still", "already"}) or any(
+            c.dep_ in ("advcl", "xcomp") and c.tag_ == "VBG" or c.lower_ in ("reading", "sleeping", "dozing")
+            for c in verb.children if c.i > verb.i)
         for name in subjects:
             seat = self.characters[name].seat
             if lemma in LIE and target is None and seat and seat.kind == "lie":
                 continue
-            self.seat(name, kind, target, opening=opening or lemma in WAKE)
+            self.seat(name, kind, target, opening=opening or lemma in WAKE or state)
             if hold:
                 self.stay(name, None, hold, opening=False)
 
