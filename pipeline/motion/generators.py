@@ -653,6 +653,14 @@ def _joined(parts, task, generator) -> Motion:
     return motion
 
 
+def blend_in(state: State, rotations: np.ndarray, root: np.ndarray, frames: int) -> None:
+    """Blend the first ``frames`` of a clip's rotations (T, J, 4) and root (T, 3) in from ``state``, in place."""
+    blend = smoothstep(np.arange(1, frames + 1) / frames)
+    rotations[:frames] = slerp(np.broadcast_to(state.rotations, (frames,) + rotations.shape[1:]), rotations[:frames],
+                               np.broadcast_to(blend[:, None], (frames, rotations.shape[1])))
+    root[:frames] = state.root + blend[:, None] * (root[:frames] - state.root)
+
+
 def one_way(tasks, spec) -> bool:
     """Return whether the pair's interaction is done by one partner to the other (A, the actor, to B).
 
@@ -784,11 +792,7 @@ def interaction(tasks, states, frames, scene, bodies, rng, aware: bool = True):
     clips = ([], [])
     for k in range(2):
         rig, last = rig_for(bodies[k]), steps[k].end_state
-        blend = smoothstep(np.arange(1, BLEND_FRAMES + 1) / BLEND_FRAMES)
-        rotations[k][:BLEND_FRAMES] = slerp(np.broadcast_to(last.rotations, (BLEND_FRAMES,) + rotations[k].shape[1:]),
-                                            rotations[k][:BLEND_FRAMES], np.broadcast_to(
-                                                blend[:, None], (BLEND_FRAMES, rotations[k].shape[1])))
-        roots[k][:BLEND_FRAMES] = last.root + blend[:, None] * (roots[k][:BLEND_FRAMES] - last.root)
+        blend_in(last, rotations[k], roots[k], BLEND_FRAMES)
         feet = (rig.planted_feet(last.feet, choreo.frames) if choreo.foot_paths[k] is None
                 else placed_feet(placement, bodies, k))
         rotations[k] = rig.solve_legs(rotations[k], roots[k], feet)
@@ -842,11 +846,7 @@ def helped_up(tasks, states, frames, scene, bodies, rng, match):
     lead_in = [[linger(bodies[0], states[0], arrive - frames[0] - steps.frames, fps, rng), steps],
                [linger(bodies[1], down, arrive - frames[1], fps, rng)]]
     rig, last = rig_for(bodies[0]), steps.end_state
-    blend = smoothstep(np.arange(1, BLEND_FRAMES + 1) / BLEND_FRAMES)
-    rotations[0][:BLEND_FRAMES] = slerp(np.broadcast_to(last.rotations, (BLEND_FRAMES,) + rotations[0].shape[1:]),
-                                        rotations[0][:BLEND_FRAMES],
-                                        np.broadcast_to(blend[:, None], (BLEND_FRAMES, rotations[0].shape[1])))
-    roots[0][:BLEND_FRAMES] = last.root + blend[:, None] * (roots[0][:BLEND_FRAMES] - last.root)
+    blend_in(last, rotations[0], roots[0], BLEND_FRAMES)
     rotations[0] = rig.solve_legs(rotations[0], roots[0], rig.planted_feet(last.feet, len(roots[0])))
     rotations = enforce_contacts(bodies, rotations, roots, contacts)
     errors = contact_errors(bodies, rotations, roots, contacts)
