@@ -86,7 +86,7 @@ class ObjectOccupancy:
 
 @dataclass
 class OccupancyGrid:
-    """Occupied voxels of the scene: one box of voxels per object, on one lattice.
+    """The scene's objects, each with its voxels and mesh, on one lattice.
 
     Attributes
     ----------
@@ -96,7 +96,7 @@ class OccupancyGrid:
     objects: list[ObjectOccupancy]
 
     def inside(self, points: np.ndarray) -> np.ndarray:
-        """Return whether each point lies in an occupied voxel of some object, (n,) bool.
+        """Return whether each point is inside some object (:meth:`ObjectOccupancy.inside`), (n,) bool.
 
         Parameters
         ----------
