@@ -24,6 +24,7 @@ from pipeline.body.kinematics import forward_kinematics
 from pipeline.body.quaternion import slerp, smoothstep
 from pipeline.body.skinning import skin
 from pipeline.errors import MotionError, SceneError
+from pipeline.motion.idle import standing_idle
 from pipeline.motion.locomotion import foot_target, walk
 from pipeline.motion.pose import SIDES, facing_of, rig_for, yaw_of
 from pipeline.motion.seat import seat_motion, stand_up
@@ -625,12 +626,16 @@ def chain(tasks: list[Task], body, scene, rng_factory, fps: float, start: State)
 
 
 def linger(body, state: State, frames: int, fps: float, rng) -> Motion | None:
-    """Return ``frames`` frames of standing on the spot with breathing and glances, or None for 0."""
+    """Return ``frames`` frames of waiting where the character is, or None for 0: standing, weight
+    shifts, breathing and glances (``idle.standing_idle``); seated or lying, breathing and glances."""
     from pipeline.motion.seat import idle
 
     if frames <= 0:
         return None
-    rotations, root = idle(rig_for(body), state.rotations, state.root, frames / fps, fps, rng)
+    if state.seated is None and state.feet is not None:
+        rotations, root = standing_idle(rig_for(body), state, frames, fps, rng)
+    else:
+        rotations, root = idle(rig_for(body), state.rotations, state.root, frames / fps, fps, rng)
     return Motion(fps, root[:frames], rotations[:frames], end_state=state)
 
 
