@@ -156,7 +156,7 @@ TRAVEL_ACTS = frozenset({"tiptoe", "storm_off"})
 #: "make"/"do" + these is no action of its own ("makes her way to the door", "makes a face", "does nothing")
 MAKE_IDIOMS = frozenset("way sure face noise sound mistake decision point joke comment effort move exit entrance "
                         "appearance call friend love peace room space time contact thing nothing something anything "
-                        "everything same best job favour favor".split())
+                        "everything same best job favour favor eye eyes mouth".split())
 #: what one offers without handing anything over ("offers her his hand")
 BODY_PARTS = frozenset("hand hands arm arms shoulder cheek".split())
 #: things one reads ("flips through a magazine")

@@ -482,9 +482,14 @@ class _Reader:
     def opening(self, name: str, target: str | None, pose: str) -> bool:
         """Start a character at ``target`` in ``pose`` if the plot has not placed them yet; return whether it did."""
         character = self.characters[name]
-        if any(o.kind not in ("act", "stay") or o.target is not None for o in character.orders):
+        orders = character.orders
+        # "opens the door and walks in": a walk to the place one then starts at was no walk
+        at_start = bool(orders) and orders[0] == Order("walk", target) and pose == "stand"
+        if any(o.kind not in ("act", "stay") for o in orders[at_start:]):
             return False
-        if character.orders:
+        if at_start:
+            orders[0] = Order("start", target, pose=pose)
+        elif orders:
             # "Sam knocks and comes in": actions done in place before the plot says where
             self._insert_first(name, Order("start", target, pose=pose))
         else:
@@ -1003,8 +1008,11 @@ class _Reader:
                 self.emit(name, Order("leave", door))
             return
         action = self.act_of(lemma, places, particles)
-        if action is None and lemma in ("make", "do") and any(
-                p == "" and noun.pos_ == "NOUN" and noun.lemma_.lower() not in MAKE_IDIOMS for p, noun in places):
+        handled = lemma in ("open", "close", "shut") or lemma in ("turn", "switch") and {"on", "off"} & particles
+        if action is None and (lemma in ("make", "do") or handled) and any(
+                (p == "" or handled and p in ("on", "off")) and noun.pos_ == "NOUN"
+                and noun.lemma_.lower() not in MAKE_IDIOMS for p, noun in places):
+            # "opens the window", "turns on the TV": a hand on a thing, which the library has no clip for
             # "makes the bed", "does a handstand by the plant": something done there the library lacks
             self.acted(verb, None, subjects, labels, opening, hold)
             return
