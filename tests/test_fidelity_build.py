@@ -153,18 +153,16 @@ def test_then_one_leaves(build, cli):
     found = fidelity.ends_at(shot, "Amy", "door")
     assert found.passed and "hidden" in found.detail, found.detail
     # She walks out through the door: seen until she is past its far face, out of the room, then hidden.
-    door = next(obj.bounds for obj in shot.objects if obj.label == "door")
-    thin = int(np.argmin(door[1, :2] - door[0, :2]))
-    walls = np.array([obj.bounds.mean(axis=0)[:2] for obj in shot.objects if obj.label == "wall"])
-    outward = np.sign(door.mean(axis=0)[thin] - walls.mean(axis=0)[thin])
-    far_face = door[1, thin] if outward > 0 else door[0, thin]
+    # (The scene's doorway: the opening's middle on the wall, the way into the room, the wall's depth.)
+    doorway = next(obj.doorway for obj in shot.objects if obj.label == "door")
+    assert doorway.open
+    far_face = doorway.centre - 0.5 * doorway.depth_m * doorway.inward
     visibility = UsdGeom.Imageable(shot.stage.GetPrimAtPath("/Shot/Cast/Amy"))
     end = _orders(shot, "Amy")[leave]["endFrame"]
     hidden = next(f for f in range(end + 2) if visibility.ComputeVisibility(f) == UsdGeom.Tokens.invisible)
-    past = (shot.pelvis("Amy")[shot.row("Amy", hidden), thin] - far_face) * outward
-    assert past >= 0.2, past
-    seen = shot.pelvis("Amy")[:shot.row("Amy", hidden), thin]
-    assert ((seen - far_face) * outward).min() < -0.5  # she was in the room before
+    outside = (far_face - shot.pelvis("Amy")[:, :2]) @ doorway.inward
+    assert outside[shot.row("Amy", hidden)] >= 0.2, outside[shot.row("Amy", hidden)]
+    assert outside[:shot.row("Amy", hidden)].min() < -0.5  # she was in the room before
     _physical(shot, cli)
 
 

@@ -391,12 +391,17 @@ def leave(task: Task, start: State, scene, body, rng) -> Motion:
 def doorway_exit(scene, door) -> np.ndarray | None:
     """Return the way through a door and out, (2, 2) metres: its middle, then ``LEAVE_BEYOND_M`` past its far face.
 
-    The far side is the one away from the middle of the walkable floor, across the box's thin
-    horizontal side; None when the box is no doorway (thicker than ``DOORWAY_DEPTH_M`` both ways).
+    A door with the scene's ``doorway`` (``pipeline.scene.doors.Doorway``) is walked through only
+    when open (its ``centre``, out against ``inward``); None for a closed one (the leave ends at
+    its front). A target without one is a doorway when its box is at most ``DOORWAY_DEPTH_M``
+    across its thin horizontal side, walked through away from the middle of the floor; None
+    otherwise.
     """
-    doorway = getattr(door, "doorway", None)  # the scene's Doorway (pipeline/scene/doors.py): open ones only
+    doorway = getattr(door, "doorway", None)
     if doorway is not None:
-        return np.stack([doorway.centre, doorway.centre - doorway.inward * (0.5 * doorway.depth_m + LEAVE_BEYOND_M)]) if doorway.open else None
+        if not doorway.open:
+            return None
+        return np.stack([doorway.centre, doorway.centre - doorway.inward * (0.5 * doorway.depth_m + LEAVE_BEYOND_M)])
     low, high = np.asarray(door.bounds, dtype=np.float64)[:, :2]
     size = high - low
     thin = int(np.argmin(size))
