@@ -227,7 +227,7 @@ def steady(frames: list[dict], key: str) -> float:
     return statistics.median(f[key] for f in frames[1:])
 
 
-def print_times(args, frames: range, loads: list[str], ours: dict, cycles: dict) -> dict:
+def print_times(args, frames: range, loads: list[tuple[str, str]], ours: dict, cycles: dict) -> dict:
     """Print the load and both sides' times; return ``{"per_frame": (ours, Cycles) s, "chunk": ratio}``."""
     per_frame = {"render": (steady(ours["frame_timings"], "render_s") + steady(ours["frame_timings"], "denoise_s"),
                             steady(cycles["frames"], "render_s")),
@@ -236,7 +236,7 @@ def print_times(args, frames: range, loads: list[str], ours: dict, cycles: dict)
           f"{args.threads} threads; "
           f"ours: preview preset ({ours['settings'].split(' code=')[0]}); Cycles ({cycles['blender']}): "
           f"CPU {args.cycles_spp} spp + OIDN, max bounces {args.max_bounces}")
-    for label, load in zip(("before", "after ours", "after Cycles"), loads):
+    for label, load in loads:
         print(f"load {label:<13}{load}")
     heading = f"per frame (median of frames {frames[1]}-{frames[-1]})"
     print(f"\n{heading:<44}{'ours s':>9}{'Cycles s':>10}{'ratio':>8}")
@@ -303,6 +303,8 @@ def main() -> int:
                         help="samples of both references (default: the bound's, else 1024; fewer for a "
                              "quick look)")
     parser.add_argument("--cache", type=Path, default=CACHE, help=f"reference cache (default {CACHE})")
+    parser.add_argument("--cycles-first", action="store_true",
+                        help="run Cycles' chunk before ours (the load drifts: swap the order to see its share)")
     parser.add_argument("--as-is", action="store_true",
                         help="render the shot as it is, without `crafter-stage build` first (a frozen copy)")
     parser.add_argument("--references-only", action="store_true",
@@ -332,14 +334,17 @@ def main() -> int:
         for path in reference_paths(args, stage, frames[0], res, request).values():
             print(path)
         return 0
-    loads = [machine_load()]
+    loads = [("before", machine_load())]
     with tempfile.TemporaryDirectory(prefix="render-vs-cycles-") as folder:
-        wall_s, ours = run_ours(args.shot, frames, res, args.camera, args.threads, Path(folder) / "ours")
-        ours["wall_s"] = wall_s
-        loads.append(machine_load())
-        wall_s, cycles = run_cycles({**request, "out_dir": str(Path(folder) / "cycles")})
-        cycles["wall_s"] = wall_s
-        loads.append(machine_load())
+        sides = {"ours": lambda: run_ours(args.shot, frames, res, args.camera, args.threads,
+                                          Path(folder) / "ours"),
+                 "Cycles": lambda: run_cycles({**request, "out_dir": str(Path(folder) / "cycles")})}
+        runs = {}
+        for side in (("Cycles", "ours") if args.cycles_first else ("ours", "Cycles")):
+            wall_s, runs[side] = sides[side]()
+            runs[side]["wall_s"] = wall_s
+            loads.append((f"after {side}", machine_load()))
+        ours, cycles = runs["ours"], runs["Cycles"]
         images = {"ours": read_exr(Path(ours["exr"][0]))[0],
                   "cycles": read_exr(Path(cycles["frames"][0]["exr"]))[0]}
     times = print_times(args, frames, loads, ours, cycles)
@@ -352,7 +357,7 @@ def main() -> int:
         write_png(args.out / f"{side}.{frames[0]:04d}.png", display_image(images[side][..., :3]))
         write_png(args.out / f"{side}_reference.{frames[0]:04d}.png", display_image(references[side][..., :3]))
     metrics = print_errors(args, frames[0], errors)
-    bound = read_bound(args, errors, metrics, frames[0], loads[1], stage_hash(args.shot))
+    bound = read_bound(args, errors, metrics, frames[0], dict(loads)["after ours"], stage_hash(args.shot))
     goals = {"per_frame_ratio_le_0.4": times["per_frame"][0] <= RATIO_GOAL * times["per_frame"][1],
              "chunk_ratio_le_0.4": times["chunk"] <= RATIO_GOAL}
     # Mean absolute error is printed, not gated: it rewards blur (bench/image_error.py).
