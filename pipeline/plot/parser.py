@@ -385,7 +385,7 @@ class _Reader:
         def visit(token, prep: str | None) -> None:
             for child in token.children:
                 if child.dep_ in ("dobj", "attr", "dative") and prep is None or (
-                        child.dep_ == "npadvmod" and prep is None and self.refer(child)):  # "Jack slaps Amy"
+                        child.dep_ in ("npadvmod", "appos") and prep is None and self.refer(child)):  # "Jack slaps Amy"
                     pairs.append(("", child))
                     visit(child, "")
                 elif child.dep_ == "compound" and prep == "" and self.refer(child):
@@ -446,7 +446,8 @@ class _Reader:
             found = self.refer(token)
             if found:
                 k = token.i  # "while Amy and Tom dance", "Jack, Amy and Tom hug"
-                while k >= 2 and self.doc[k - 1].lower_ in ("and", ",") and self.refer(self.doc[k - 2]):
+                while k >= 2 and self.doc[k - 1].lower_ in ("and", ",") and self.refer(self.doc[k - 2]) and \
+                        self.doc[k - 2].lower_ not in ("her", "him", "them", "me", "us"):  # "hugs her and Tom waves"
                     found = [n for n in self.refer(self.doc[k - 2]) if n not in found] + found
                     k -= 2
                 return found
