@@ -1071,9 +1071,12 @@ class _Reader:
         # any other verb done at an object or by it: the character is there ("takes it to the sofa": carried there)
         preps = ("", "by", "near", "at", "beside", "next", "from", "on") + (WALK_PREPS if lemma in CARRY else ())
         target = next((l for p, l in labels if p in preps and not (lemma in CARRY and p == "")), None)
-        if target is not None:
-            for name in subjects:
-                self.walk(name, target)
+        # "stops by the counter on his way to the table": the table next
+        onward = [label for p, label, noun in grounded if label and p == "to" and noun.head.head.lemma_ == "way"]
+        for name in subjects if target is not None else []:
+            self.walk(name, target)
+            for label in onward[:1]:
+                self.walk(name, label)
 
     def unknown(self, verb, lemma: str) -> bool:
         """Return whether a verb is a body action the library lacks (reported, never swapped)."""
