@@ -711,7 +711,7 @@ def meeting_point(scene, xy_a, xy_b, where) -> tuple[np.ndarray, np.ndarray]:
     index = np.clip(grid.world_to_cell(points), 0, np.array(grid.walkable.shape) - 1)
     clearance = grid.clearance()[index[:, 0], index[:, 1]]
     middle = np.abs(along - 0.5 * total)
-    span = middle <= MEET_SPAN * total
+    span = middle <= max(MEET_SPAN * total, middle.min())  # a short path may have no sample in the span
     roomy = span & (clearance >= MEET_CLEARANCE_M)
     pick = (int(np.flatnonzero(roomy)[np.argmin(middle[roomy])]) if roomy.any()
             else int(np.flatnonzero(span)[np.argmax(clearance[span])]))
