@@ -7,6 +7,7 @@ import numpy as np
 
 from pipeline.camera.edit import Framing, Interaction, Shot, framings, interactions, plan_edit
 from pipeline.camera.placement import Track, action_line, side_of_line, track_subjects, track_wide
+from pipeline.memo import Memo
 
 #: Around an interaction, cameras cut to within this long before or after keep its side.
 SIDE_SECONDS = 2.0
@@ -46,7 +47,8 @@ def _side_windows(shots, window: Interaction, fps: float) -> list[tuple[Framing,
     return found
 
 
-def plan_coverage(characters: dict, subjects: dict, sdf, fps: float, frames: int) -> Coverage:
+def plan_coverage(characters: dict, subjects: dict, sdf, fps: float, frames: int,
+                  memo: Memo | None = None) -> Coverage:
     """Return the coverage of a shot.
 
     Parameters
@@ -58,11 +60,13 @@ def plan_coverage(characters: dict, subjects: dict, sdf, fps: float, frames: int
     sdf : SdfGrid
     fps : float
     frames : int
+    memo : Memo, optional
+        Keyframe costs of an earlier build (:func:`track_subjects`).
     """
     shots = plan_edit(characters, frames, fps)
     windows = interactions(characters)
     roles = framings(characters)
-    tracks = {Framing("wide", ()).name: track_wide(subjects, sdf, fps)}
+    tracks = {Framing("wide", ()).name: track_wide(subjects, sdf, fps, memo)}
     wide_eye = tracks["Wide"].eyes[0]
     lines, sides, wanted = {}, {}, {role: [] for role in roles}
     for window in windows:
@@ -71,7 +75,7 @@ def plan_coverage(characters: dict, subjects: dict, sdf, fps: float, frames: int
         signed = float(side_of_line(origin[middle], direction, wide_eye))
         if abs(signed) < 0.3:
             # The wide sits on the line: let the two-shot pick the side with more room.
-            free = track_subjects(Framing("two", window.pair), subjects, sdf, fps, [])
+            free = track_subjects(Framing("two", window.pair), subjects, sdf, fps, [], memo)
             signed = float(side_of_line(origin[middle], direction, free.eyes[middle]))
         sides[window] = 1 if signed >= 0 else -1
         lines[window] = (origin, direction)
@@ -80,5 +84,5 @@ def plan_coverage(characters: dict, subjects: dict, sdf, fps: float, frames: int
             side[first:last + 1] = sides[window]
             wanted[framing].append((origin, direction, side))
     for role in roles[1:]:
-        tracks[role.name] = track_subjects(role, subjects, sdf, fps, wanted[role])
+        tracks[role.name] = track_subjects(role, subjects, sdf, fps, wanted[role], memo)
     return Coverage(shots, tracks, roles, windows, sides)

@@ -10,8 +10,11 @@ from __future__ import annotations
 from typing import Sequence
 
 from pipeline.graph import BuildContext, Module, Output
+from pipeline.memo import Memo, digest_value
 from pipeline.shot import Shot
 
+#: Keyframe costs kept for the next build (:class:`pipeline.memo.Memo`), under ``camera/``.
+COSTS_DIR = ".costs"
 #: Modules the camera reads when registered: the scene, the orders, the cast and every
 #: layer that shapes the composed animation.
 SOURCES = ("scene", "orders", "cast", "motion", "sync", "collision", "hands")
@@ -38,9 +41,24 @@ def build_camera(context: BuildContext) -> Output:
     bodies = read_bodies(stage)
     subjects = read_subjects(stage, bodies, last_order + 1)
     frames = max([last_order + 1] + [len(s.head) for s in subjects.values()])
-    coverage = plan_coverage(characters, subjects, load_scene_grid(stage).sdf, fps, frames)
+    sdf = load_scene_grid(stage).sdf
+    memo = Memo(context.layers_dir / "camera" / COSTS_DIR, _cost_salt(sdf, fps))
+    coverage = plan_coverage(characters, subjects, sdf, fps, frames, memo)
+    memo.prune()
     layer, tracks = coverage_layers(coverage, fps)
     return Output(layer=layer, sublayers={TRACKS_LAYER: tracks})
+
+
+def _cost_salt(sdf, fps: float) -> str:
+    """Return what every keyframe cost shares: the camera code, the frame rate and the SDF by value."""
+    import hashlib
+    import json
+
+    from pipeline.provenance import code_record
+
+    digest = hashlib.sha256()
+    digest_value(sdf, digest)
+    return json.dumps({"code": code_record(__name__), "fps": fps, "sdf": digest.hexdigest()}, sort_keys=True)
 
 
 def camera_module(upstream: Sequence[Module]) -> Module:

@@ -17,6 +17,7 @@ import numpy as np
 from pipeline.camera import clearance as clear
 from pipeline.camera.edit import Framing, Interaction
 from pipeline.camera.lens import HORIZONTAL_APERTURE_MM, fitting_focal, look_frames, project
+from pipeline.memo import Memo
 
 KEY_STEP = 10
 #: The focal length each framing is placed for, and the longest it may zoom to, mm.
@@ -160,6 +161,35 @@ def _view_cost(framing: Framing, subjects: dict, frame: int, eyes: np.ndarray, c
     return cost + 2.0 * faces
 
 
+def _candidate_costs(framing: Framing, subjects: dict, sdf, frame: int, eyes: np.ndarray, centre: np.ndarray,
+                     points: np.ndarray, sides: list) -> np.ndarray:
+    """Return the cost of each candidate eye (n, 3) for ``framing`` at one keyframe, (n,)."""
+    focal_role = ROLE_FOCAL_MM[framing.kind]
+    heads = np.array([subjects[name].head[frame] for name in framing.subjects])
+    cost, focal = _scores(sdf, eyes, centre, points, heads, _others(subjects, framing.subjects, frame), focal_role)
+    half_width = HORIZONTAL_APERTURE_MM / (2.0 * np.clip(focal, focal_role, LONGEST_FOCAL_MM[framing.kind]))
+    cost += FOREGROUND_COST * clear.foreground_blocked(sdf, eyes, centre, half_width).sum(axis=1)
+    cost += _view_cost(framing, subjects, frame, eyes, centre)
+    for origin, direction, wanted in sides:
+        if wanted[frame]:
+            signed = side_of_line(origin[frame], direction, eyes) * wanted[frame]
+            cost += np.where(signed > SIDE_MARGIN_M, 0.0, _SIDE_PENALTY)
+    return cost
+
+
+def _wide_costs(subjects: dict, sdf, frame: int, spots: np.ndarray, centre: np.ndarray,
+                points: np.ndarray) -> np.ndarray:
+    """Return the cost of each wide spot (n, 3) at one keyframe, (n,)."""
+    names = tuple(subjects)
+    focal_role = ROLE_FOCAL_MM["wide"]
+    heads = np.array([subjects[name].head[frame] for name in names])
+    cost, focal = _scores(sdf, spots, centre, points, heads, np.empty((0, 3)), focal_role)
+    # A wide may sit farther back than its lens needs; only a crowded lens costs.
+    cost -= 4.0 * np.log(np.maximum(focal, 1e-3) / focal_role) ** 2 * (focal > focal_role)
+    cost += 0.1 * np.maximum(focal / focal_role - 1.6, 0.0)
+    return cost + _view_cost(Framing("wide", names), subjects, frame, spots, centre)
+
+
 def _keyframes(frames: int) -> np.ndarray:
     return np.unique(np.append(np.arange(0, frames, KEY_STEP), frames - 1))
 
@@ -182,7 +212,7 @@ def _fit_focal(eyes, targets, points, longest, fps) -> np.ndarray:
 
 
 def track_subjects(framing: Framing, subjects: dict, sdf, fps: float,
-                   sides: list[tuple[np.ndarray, np.ndarray, np.ndarray]]) -> Track:
+                   sides: list[tuple[np.ndarray, np.ndarray, np.ndarray]], memo: Memo | None = None) -> Track:
     """Return the track of a single or two-shot camera.
 
     Parameters
@@ -195,29 +225,27 @@ def track_subjects(framing: Framing, subjects: dict, sdf, fps: float,
     sides : list of (origin (T, 2), direction (2,), wanted (T,) int)
         Action lines and, per frame, the side the camera must keep (+1 left, -1 right,
         0 free), from :func:`action_line`.
+    memo : Memo, optional
+        Candidate costs of an earlier build to reuse at keyframes whose inputs (every
+        subject there, the sides wanted there) are unchanged; its salt covers the SDF.
     """
+    memo = memo if memo is not None else Memo(None, "")
     points = framing_points(subjects, framing.subjects)
     frames = len(points)
     centres = framing_centre(points)
     keys = _keyframes(frames)
     angles = np.arange(AZIMUTHS) * 2 * np.pi / AZIMUTHS
     grid = np.array([(np.cos(a) * d, np.sin(a) * d, h) for a in angles for d in DISTANCES_M for h in EYE_HEIGHTS_M])
-    focal_role = ROLE_FOCAL_MM[framing.kind]
     candidates, costs = [], []
     for frame in keys:
         eyes = grid + np.array([centres[frame, 0], centres[frame, 1], 0.0])
-        heads = np.array([subjects[name].head[frame] for name in framing.subjects])
-        cost, focal = _scores(sdf, eyes, centres[frame], points[frame], heads,
-                              _others(subjects, framing.subjects, frame), focal_role)
-        half_width = HORIZONTAL_APERTURE_MM / (2.0 * np.clip(focal, focal_role, LONGEST_FOCAL_MM[framing.kind]))
-        cost += FOREGROUND_COST * clear.foreground_blocked(sdf, eyes, centres[frame], half_width).sum(axis=1)
-        cost += _view_cost(framing, subjects, frame, eyes, centres[frame])
-        for origin, direction, wanted in sides:
-            if wanted[frame]:
-                signed = side_of_line(origin[frame], direction, eyes) * wanted[frame]
-                cost += np.where(signed > SIDE_MARGIN_M, 0.0, _SIDE_PENALTY)
+        here = [(name, s.points[frame], s.head[frame], s.pelvis[frame], s.facing[frame])
+                for name, s in sorted(subjects.items())]
+        wanted_here = [(origin[frame], direction, int(wanted[frame])) for origin, direction, wanted in sides]
+        costs.append(memo.get(("camera cost", framing.kind, framing.subjects, here, wanted_here),
+                              lambda: _candidate_costs(framing, subjects, sdf, frame, eyes, centres[frame],
+                                                       points[frame], sides)))
         candidates.append(eyes)
-        costs.append(cost)
     total, back = costs[0], []
     for index in range(1, len(keys)):
         step = np.sum((candidates[index][:, None] - candidates[index - 1][None]) ** 2, axis=-1)
@@ -246,27 +274,24 @@ def wide_spots(sdf) -> np.ndarray:
     return spots[clear.free_space(sdf, spots) > clear.CLEARANCE_M + 0.1]
 
 
-def track_wide(subjects: dict, sdf, fps: float) -> Track:
+def track_wide(subjects: dict, sdf, fps: float, memo: Memo | None = None) -> Track:
     """Return the wide master's track: one spot for the whole shot, panning with the cast.
 
     The spot minimises, summed over keyframes, the lens fit of everyone at the wide
-    focal length plus blocked heads and hidden faces.
+    focal length plus blocked heads and hidden faces. ``memo`` as for :func:`track_subjects`.
     """
+    memo = memo if memo is not None else Memo(None, "")
     names = tuple(subjects)
     points = framing_points(subjects, names)
     frames = len(points)
     centres = framing_centre(points)
     spots = wide_spots(sdf)
-    focal_role = ROLE_FOCAL_MM["wide"]
     total = np.zeros(len(spots))
     for frame in _keyframes(frames):
-        heads = np.array([subjects[name].head[frame] for name in names])
-        cost, focal = _scores(sdf, spots, centres[frame], points[frame], heads, np.empty((0, 3)), focal_role)
-        # A wide may sit farther back than its lens needs; only a crowded lens costs.
-        cost -= 4.0 * np.log(np.maximum(focal, 1e-3) / focal_role) ** 2 * (focal > focal_role)
-        cost += 0.1 * np.maximum(focal / focal_role - 1.6, 0.0)
-        cost += _view_cost(Framing("wide", names), subjects, frame, spots, centres[frame])
-        total += cost
+        here = [(name, s.points[frame], s.head[frame], s.pelvis[frame], s.facing[frame])
+                for name, s in sorted(subjects.items())]
+        total += memo.get(("wide cost", names, here),
+                          lambda: _wide_costs(subjects, sdf, frame, spots, centres[frame], points[frame]))
     eye = spots[int(np.argmin(total))]
     eyes = np.repeat(eye[None], frames, axis=0)
     targets = damp(centres, WIDE_TARGET_DAMPING_S, fps)

@@ -18,9 +18,9 @@ import numpy as np
 from pxr import Sdf, Vt
 
 from pipeline.graph import BuildContext, Module, Output
+from pipeline.memo import Memo
 from pipeline.errors import MotionError
 from pipeline.motion.act import ACT_ACTIONS, closest_actions
-from pipeline.motion.clip_cache import ClipCache
 from pipeline.motion.generators import (GENERATOR_FOR_KIND, UNPLAYED_S, Task, get_generator, get_pair_generator,
                                         held_rise, initial_state, linger, needs_to_rise, opening_state)
 from pipeline.motion.types import Segment, concatenate
@@ -30,7 +30,7 @@ from pipeline.usdio.atomic import save_layer
 from pipeline.usdio.motion import clip_layer, timeline_layer
 
 MOTION_DIR = "motion"
-#: Generated clips kept for the next build (:class:`ClipCache`), under ``motion/``.
+#: Generated clips kept for the next build (:class:`pipeline.memo.Memo`), under ``motion/``.
 CLIPS_DIR = ".clips"
 CAST_PATH = "/Shot/Cast"
 
@@ -97,7 +97,7 @@ def _actor_first(pair, tasks, rank):
 def animate_cast(orders: dict, bodies: dict, scene, fps: float,
                  rng_factory: Callable[[str, int], np.random.Generator], starts: dict | None = None,
                  aware: bool = True, pad: str = "none", allow_closest: bool = False,
-                 clips: ClipCache | None = None):
+                 clips: Memo | None = None):
     """Return ``{character: (Motion, order_frames)}`` for every character, and the unplayed orders.
 
     Characters come in ``orders``' order, which is plot order (the order the plot names
@@ -137,7 +137,7 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
         to upstream's random route points (:class:`Task`).
     allow_closest : bool
         Play the closest known action for one the library lacks (shot param ``allowClosest``).
-    clips : ClipCache, optional
+    clips : Memo, optional
         Clips of an earlier build to reuse where a generator's inputs are unchanged.
 
     Returns
@@ -147,7 +147,7 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
         ``unplayed`` motion check (:func:`unplayed_line`).
     """
     names = list(orders)
-    clips_cache = clips if clips is not None else ClipCache(None, "")
+    clips_cache = clips if clips is not None else Memo(None, "")
     rank = {name: k for k, name in enumerate(names)}
     tasks = {name: [Task(order, index, name, target, fps, first=index == 0, pad=pad)
                     for index, (order, target) in enumerate(orders[name])] for name in names}
@@ -219,7 +219,7 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
         if generator != "idle":
             rise_for(name, task)
         rng = rng_factory(name, task.index)
-        clip = clips_cache.clip(("single", generator, task, states[name], rng.bit_generator.state),
+        clip = clips_cache.get(("single", generator, task, states[name], rng.bit_generator.state),
                                 lambda: get_generator(generator)(task, states[name], scene, bodies[name], rng))
         if clip.end_state is None or clip.frames == 0:
             raise MotionError("the generator returned no frames or no end state", where=task.where)
@@ -257,7 +257,7 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
                 pair_tasks = tuple(replace(task, order=replace(task.order, action=action)) for task in pair_tasks)
                 rng = rng_factory(a, pair_tasks[0].index)
                 inputs = ("pair", pair_tasks, (states[a], states[b]), (frame[a], frame[b]), rng.bit_generator.state, aware)
-                generated = clips_cache.clip(inputs, lambda: get_pair_generator(GENERATOR_FOR_KIND["interact"])(
+                generated = clips_cache.get(inputs, lambda: get_pair_generator(GENERATOR_FOR_KIND["interact"])(
                     pair_tasks, (states[a], states[b]), (frame[a], frame[b]), scene, (bodies[a], bodies[b]),
                     rng, aware=aware))
             if check is not None:
@@ -373,7 +373,7 @@ class MotionBuild:
 def build_motion(orders: dict, bodies: dict, scene, fps: float,
                  rng_factory: Callable[[str, int], np.random.Generator], out_dir: Path,
                  starts: dict | None = None, pad: str = "none", allow_closest: bool = False,
-                 clips: ClipCache | None = None):
+                 clips: Memo | None = None):
     """Animate every character and write its clip files.
 
     Parameters
@@ -476,7 +476,7 @@ def build_motion_module(context: BuildContext) -> Output:
     orders = _orders_with_targets(stage, scene)
     bodies = read_bodies(stage)
     params = context.params
-    clips = ClipCache(context.layers_dir / MOTION_DIR / CLIPS_DIR, _clip_salt(params, bodies, scene))
+    clips = Memo(context.layers_dir / MOTION_DIR / CLIPS_DIR, _clip_salt(params, bodies, scene))
     built = build_motion(orders, bodies, scene, params["fps"], lambda name, index: context.rng(name, index),
                          context.layers_dir, pad=params["pad"], allow_closest=params["allow_closest"], clips=clips)
     clips.prune()
@@ -498,7 +498,7 @@ def _clip_salt(params: dict, bodies: dict, scene) -> str:
     bodies and scene by value (whatever layer they were composed from)."""
     import hashlib
 
-    from pipeline.motion.clip_cache import digest_value
+    from pipeline.memo import digest_value
     from pipeline.provenance import code_record
 
     digest = hashlib.sha256()

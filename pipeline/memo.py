@@ -1,13 +1,14 @@
-"""Reuse of generated clips between builds of one shot (DESIGN §4: incremental inside a module).
+"""Results of pure computations kept between builds of one shot (DESIGN §4: incremental
+inside a module).
 
-A generator's clip is a pure function of what it is handed: the task (its order, target and
-timing), the state it starts from, the random generator's state, and the scene, bodies, code
-and frame rate every call shares. The cache keys each clip by the SHA-256 of all of them, so
-editing one sentence regenerates the clips whose inputs changed (that order's and everything
-after it that starts elsewhere or later) and reads the others back, byte for byte.
+A module hands a :class:`Memo` the inputs of a pure step (a generator's clip: its task, start
+state and random state; a camera's candidate costs at one keyframe: the subjects there) and a
+function that computes it; the memo keys the result by the SHA-256 of the inputs *by value*
+plus a salt of what every step shares (code, scene, bodies), so an edit recomputes the steps
+whose inputs changed and reads the others back, byte for byte.
 
-Clips live as pickles in ``<layers>/motion/.clips/<key>.pkl`` (written atomically); a build
-keeps the ones it used and removes the rest. A file that cannot be read is regenerated.
+Results live as pickles in ``<key>.pkl`` files of the module's folder (written atomically); a
+build keeps the ones it used and removes the rest. A file that cannot be read is recomputed.
 """
 from __future__ import annotations
 
@@ -31,7 +32,7 @@ def digest_value(value, digest) -> None:
     Raises
     ------
     TypeError
-        For a value of another kind (a clip input that cannot be keyed must not be guessed).
+        For a value of another kind (an input that cannot be keyed must not be guessed).
     """
     if dataclasses.is_dataclass(value) and not isinstance(value, type):
         digest.update(f"<{type(value).__qualname__}".encode())
@@ -53,18 +54,18 @@ def digest_value(value, digest) -> None:
     elif value is None or isinstance(value, (bool, int, float, str, bytes, np.generic)):
         digest.update(f"<{type(value).__name__} {value!r}>".encode())
     else:
-        raise TypeError(f"cannot key a clip input of type {type(value).__name__}")
+        raise TypeError(f"cannot key an input of type {type(value).__name__}")
 
 
-class ClipCache:
-    """Generated clips keyed by their inputs.
+class Memo:
+    """Results keyed by their inputs.
 
     Parameters
     ----------
     folder : Path or None
-        Where the pickles live; None keeps nothing (every clip is generated).
+        Where the pickles live; None keeps nothing (everything is computed).
     salt : str
-        What every clip shares: the code, scene, cast and frame rate's digest.
+        What every step shares (code, parameters, scene, bodies), as text.
     """
 
     def __init__(self, folder: Path | None, salt: str):
@@ -79,11 +80,11 @@ class ClipCache:
         digest_value(inputs, digest)
         return digest.hexdigest()
 
-    def clip(self, inputs, make: Callable[[], T]) -> T:
-        """Return the clip made from ``inputs``: read back if this cache has it, else ``make()``.
+    def get(self, inputs, make: Callable[[], T]) -> T:
+        """Return the result of ``inputs``: read back if this memo has it, else ``make()``.
 
-        The caller owns the returned object (it may append checks to it): the cache keeps
-        its own copy as bytes.
+        The caller owns the returned object (it may change it): the memo keeps its own copy
+        as bytes.
         """
         if self.folder is None:
             return make()
@@ -92,18 +93,18 @@ class ClipCache:
         path = self.folder / f"{key}.pkl"
         if path.is_file():
             try:
-                clip = pickle.loads(path.read_bytes())
+                result = pickle.loads(path.read_bytes())
                 self.hits += 1
-                return clip
+                return result
             except (OSError, pickle.UnpicklingError, EOFError, AttributeError, ImportError):
                 pass  # a damaged or outdated file: make it again
-        clip = make()
-        write_bytes(path, pickle.dumps(clip, protocol=5))
+        result = make()
+        write_bytes(path, pickle.dumps(result, protocol=5))
         self.misses += 1
-        return clip
+        return result
 
     def prune(self) -> None:
-        """Remove the clips this build did not use."""
+        """Remove the results this build did not use."""
         if self.folder is None or not self.folder.is_dir():
             return
         for path in self.folder.glob("*.pkl"):

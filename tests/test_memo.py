@@ -1,4 +1,5 @@
-"""Motion reuses the clips whose inputs an edit left unchanged, and the result is a clean build's."""
+"""pipeline.memo; motion's clips and the camera's keyframe costs reused where an edit left their
+inputs unchanged, with the layers of a clean build of the edited shot."""
 from __future__ import annotations
 
 import hashlib
@@ -9,12 +10,11 @@ import numpy as np
 import pytest
 
 from pipeline.cli import main
-from pipeline.motion import clip_cache
-from pipeline.motion.clip_cache import ClipCache, digest_value
+from pipeline import memo
+from pipeline.memo import Memo, digest_value
 
 BEFORE = "Jack sits on the sofa. Amy walks in from the door and they hug. Amy waves at Jack."
 AFTER = "Jack sits on the sofa. Amy walks in from the door and they hug. Amy nods."
-ONLY = "scene,lighting,orders,cast,motion"
 
 
 @dataclass
@@ -41,11 +41,11 @@ def test_digest_is_by_value_not_by_object_sharing():
 
 
 def test_a_damaged_clip_file_is_made_again(tmp_path):
-    cache = ClipCache(tmp_path, "salt")
-    assert cache.clip(("x",), lambda: [1, 2]) == [1, 2]
+    cache = Memo(tmp_path, "salt")
+    assert cache.get(("x",), lambda: [1, 2]) == [1, 2]
     (tmp_path / f"{cache.key(('x',))}.pkl").write_bytes(b"not a pickle")
-    assert ClipCache(tmp_path, "salt").clip(("x",), lambda: [3]) == [3]
-    assert ClipCache(tmp_path, "other salt").clip(("x",), lambda: [4]) == [4]
+    assert Memo(tmp_path, "salt").get(("x",), lambda: [3]) == [3]
+    assert Memo(tmp_path, "other salt").get(("x",), lambda: [4]) == [4]
 
 
 def _layer_files(shot):
@@ -56,27 +56,28 @@ def _layer_files(shot):
 
 def test_editing_the_last_sentence_reuses_the_clips_before_it(tmp_path, monkeypatch):
     made = []
-    real_clip = ClipCache.clip
+    real_clip = Memo.get
 
     def counting(self, inputs, make):
         def record():
             made.append(inputs[0])
             return make()
         return real_clip(self, inputs, record)
-    monkeypatch.setattr(clip_cache.ClipCache, "clip", counting)
+    monkeypatch.setattr(memo.Memo, "get", counting)
 
     edited = tmp_path / "edited" / "shot.usda"
     assert main(["new", str(edited), "--scene", "living_room", "--plot", BEFORE, "--cast", "Jack:male,Amy:female"]) == 0
-    assert main(["build", str(edited), "--only", ONLY]) == 0
-    first = len(made)
+    assert main(["build", str(edited)]) == 0
+    first = {kind: made.count(kind) for kind in set(made)}
     assert main(["new", str(edited), "--force", "--scene", "living_room", "--plot", AFTER,
                  "--cast", "Jack:male,Amy:female"]) == 0
     made.clear()
-    assert main(["build", str(edited), "--only", ONLY]) == 0
-    assert 0 < len(made) < first and "pair" not in made  # the hug before the edit is read back
+    assert main(["build", str(edited)]) == 0
+    assert "pair" not in made and 0 < made.count("single") < first["single"]  # the hug before the edit is read back
+    assert made.count("camera cost") < first["camera cost"]
 
     clean = tmp_path / "clean" / "shot.usda"
     assert main(["new", str(clean), "--scene", "living_room", "--plot", AFTER, "--cast", "Jack:male,Amy:female"]) == 0
     shutil.rmtree(clean.with_name("shot.layers"), ignore_errors=True)
-    assert main(["build", str(clean), "--only", ONLY]) == 0
+    assert main(["build", str(clean)]) == 0
     assert _layer_files(edited) == _layer_files(clean)
