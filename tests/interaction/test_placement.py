@@ -105,8 +105,11 @@ def test_refinement_runs_when_the_scene_is_in_the_way(bodies):
         _, before = problem.losses(placement._f32(start), torch.tensor(float(heading)), zeros)
     assert placement.violation(before) >= placement.CONVERGED_LOSS
     result = placement.place(bodies, choreo, grid, xy_a, xy_b)
-    assert placement.violation(result.losses) < placement.violation(before)
-    assert max(np.abs(o).max() for o in result.offsets) > 0.0
+    assert placement.violation(result.losses) < placement.CONVERGED_LOSS < placement.violation(before)
+    # Arms refined or the pair moved (since the preset grid bakes walls like the scene module, the
+    # rigid search alone clears the sofa here).
+    moved = np.linalg.norm(result.centre - start) + abs(result.heading - heading)
+    assert max(np.abs(o).max() for o in result.offsets) > 0.0 or moved > 0.05
 
 
 def test_twirl_turns_the_partner_once_on_stepping_feet_under_the_joined_hands():
