@@ -830,10 +830,11 @@ class _Reader:
         preps = {prep for prep, _ in places} | particles
         if lemma in LIGHT_VERBS | {"make", "do", "give"}:
             # "takes a sip", "gives a nod", "makes a phone call", "takes a bow", "takes a look around"
-            named = next((ACT_NOUNS[noun.lemma_.lower()] for prep, noun in places
-                          if prep == "" and noun.lemma_.lower() in ACT_NOUNS), None)
-            if named is not None:
-                lemma = named
+            noun = next((noun for prep, noun in places if prep == "" and noun.lemma_.lower() in ACT_NOUNS), None)
+            if noun is not None:
+                lemma = ACT_NOUNS[noun.lemma_.lower()]
+                particles = particles | {c.lower_ for c in noun.children}  # "takes a look around"
+                preps = preps | particles
         if lemma in ("get", "go") and "down" in particles and nouns & {"knee", "knees"}:
             return "kneel"  # "gets down on one knee"
         if lemma in ("bend", "stoop") and "down" in particles:
