@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 from pxr import Sdf, Usd
 
+from pipeline.camera.module import COSTS_DIR
 from pipeline.cast.character import Character
 from pipeline.graph import BUILD_LOG, build
 from pipeline.metrics.report import shot_metrics
@@ -95,9 +96,10 @@ def test_a_code_change_rebuilds_that_module_and_those_below(built_shots, tmp_pat
 
 
 def _layer_files(layers_dir: Path) -> dict[str, bytes]:
-    """Every file of the layers folder but the build log and motion's clip cache (keyed by value, not layers)."""
+    """Every file of the layers folder but the build log and the memos (motion's clips, the camera's
+    keyframe costs: keyed by value, not layers)."""
     return {str(p.relative_to(layers_dir)): p.read_bytes() for p in sorted(layers_dir.rglob("*"))
-            if p.is_file() and p.name != BUILD_LOG and CLIPS_DIR not in p.parts}
+            if p.is_file() and p.name != BUILD_LOG and not {CLIPS_DIR, COSTS_DIR} & set(p.parts)}
 
 
 def test_sigkill_at_ten_moments_then_resume_gives_the_same_bytes(tmp_path):

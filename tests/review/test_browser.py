@@ -25,6 +25,9 @@ def browser():
                  "--use-angle=swiftshader", "--enable-unsafe-swiftshader"):
         options.add_argument(flag)
     driver = webdriver.Chrome(service=webdriver.ChromeService(executable_path=CHROMEDRIVER), options=options)
+    # A loaded machine's software WebGL can keep the renderer busy past the 10 s defaults.
+    driver.set_script_timeout(120)
+    driver.set_page_load_timeout(300)
     yield driver
     driver.quit()
 
