@@ -145,3 +145,18 @@ def test_in_a_slap_the_actor_comes_to_the_receiver(bodies, grid, roles):
     assert distance > 1.5
     assert np.linalg.norm(ends[1] - states[1].xy) <= 0.35, "the receiver only turns (and steps) to face the actor"
     assert moved[0] >= distance - 1.2, (moved, distance)
+
+
+@pytest.mark.parametrize("gap_m", [0.0, 0.04, 0.3, 3.0])
+def test_the_meeting_point_lies_between_the_partners(grid, gap_m):
+    # Short paths too (two samples, none within the middle span; 7f5ff53): the point is on the way, on floor.
+    from pipeline.motion.generators import meeting_point
+
+    a = grid.walkable.nearest_walkable(np.array([[0.0, 0.0]]))[0]
+    b = grid.walkable.nearest_walkable((a + np.array([gap_m, 0.0]))[None])[0]
+    point, direction = meeting_point(grid, a, b, "A")
+    assert grid.walkable.is_walkable(point[None])[0]
+    assert np.isclose(np.linalg.norm(direction), 1.0)
+    assert np.linalg.norm(point - a) + np.linalg.norm(point - b) <= np.linalg.norm(b - a) + 0.5 * max(gap_m, 0.1)
+    if gap_m >= 0.3:
+        assert direction @ (b - a) > 0
