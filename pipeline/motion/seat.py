@@ -22,7 +22,8 @@ from pipeline.errors import MotionError
 from pipeline.metrics.report import pelvis_positions
 from pipeline.motion.locomotion import foot_target, walk
 from pipeline.motion.lying import LYING_HEAD_RAD, get_up, head_yaw, lie_down, support_height, surface_below
-from pipeline.motion.pose import SIDES, X_AXIS, Y_AXIS, Z_AXIS, facing_of, rig_for, rot_axis, rot_z, yaw_of
+from pipeline.motion.pose import (SIDES, STANCE_HALF_WIDTH_M, X_AXIS, Y_AXIS, Z_AXIS, facing_of, rig_for, rot_axis,
+                                  rot_z, yaw_of)
 from pipeline.scene.affordance import _footprint_axes as footprint_axes
 from pipeline.motion.types import Motion, Seated, State
 from pipeline.body.kinematics import forward_kinematics, two_bone_ik
@@ -56,12 +57,31 @@ APPROACH_TRIES = 24
 #: that the feet turning on the spot there keep out of the seat's front (0.13 let the toes in).
 STAND_GAP_M = 0.2
 SEAT_CLEARANCE_M = 0.008
+#: Seated buttocks rest at most this far below the seat's height (a cushion's dip), metres.
+SEAT_SAG_M = 0.04
 #: The seated hips are searched up to this far above the seat height (a duvet on a bed), metres.
 SEAT_SEARCH_M = 0.3
 #: Hips joint to the top of the head of an adult when no body is given, metres.
 ADULT_HEAD_ABOVE_HIPS_M = 0.78
+#: A backless seat at least this deep for its width is also sat on from its sides.
+SQUARE_SEAT_RATIO = 0.7
 #: Sitting on a bed's edge, the hips are this far from its middle towards the foot end, metres.
 BED_SIT_FOOTWARD_M = 0.15
+#: Perched on a high seat: hip joints above the seat top (m), the steepest thigh slope that still puts
+#: the feet on the floor (rad), a rung under the front (m behind the knee, lowest, least below the
+#: seat), hanging shins (forward of vertical) and toes (down), rad.
+PERCH_HIP_ABOVE_SEAT_M = 0.1
+PERCH_THIGH_SLOPE_RAD = np.radians(35.0)
+RUNG_BEHIND_KNEE_M = 0.08
+RUNG_MIN_M = 0.12
+RUNG_BELOW_SEAT_M = 0.15
+HANG_SHIN_RAD = np.radians(15.0)
+HANG_TOES_RAD = -0.35
+#: Hanging feet move forward in steps of this (m), at most this many, to clear a seat's base.
+HANG_FORWARD_STEP_M = 0.03
+HANG_FORWARD_STEPS = 8
+#: Perched, the stand spot is this far in front of the seat's front edge, metres.
+PERCH_GAP_M = 0.12
 #: A lying head's top stays this far from the pillow end's edge, metres.
 HEAD_GAP_M = 0.1
 #: The seated pelvis sits at most this fraction of the thigh's length behind the seat's front edge.
@@ -105,14 +125,15 @@ def seat_layout(obj, scene, kind: str, rng: np.random.Generator,
     # A bed is sat on at its long side's edge, as it is lain on: not 0.2 m from its far side.
     if kind == "sit" and "lie" not in affordance.get("kinds", ()):
         forward, lateral = _axes(affordance["facing"])
-        depth = points @ forward
-        across = points @ lateral
-        spare = max(0.0, 0.5 * (across.max() - across.min()) - 0.4)
-        along = 0.5 * (across.max() + across.min()) + rng.uniform(-spare, spare)
-        seat_depth = depth.max() - depth.min()
-        back = depth.min() + min(0.2, 0.45 * seat_depth)
-        layout.update(seat_xy=along * lateral + back * forward, facing=forward,
-                      stand_xy=along * lateral + (depth.max() + STAND_GAP_M) * forward)
+        facings = [forward]
+        if not _has_backrest(scene, points, forward, height):
+            # A stool or bench is sat on from whichever side is free: its own facing first.
+            depth = np.ptp(points @ forward)
+            square = depth >= SQUARE_SEAT_RATIO * np.ptp(points @ lateral)
+            facings += [-forward] + ([lateral, -lateral] if square else [])
+        offset = rng.uniform(-1.0, 1.0)
+        layout["candidates"] = [_sit_spot(points, facing, offset) for facing in facings]
+        layout.update(layout["candidates"][0])
         return layout
     centre = points.mean(axis=0)
     # The long side of the surface's minimum-area rectangle (the hull's vertices are too uneven for an SVD).
@@ -139,6 +160,46 @@ def seat_layout(obj, scene, kind: str, rng: np.random.Generator,
         layout["candidates"].append({"seat_xy": seat_xy, "facing": outward, "stand_xy": stand_xy})
     layout.update(layout["candidates"][0])
     return layout
+
+
+def _sit_spot(points, forward, offset) -> dict:
+    """Return ``seat_xy``, ``facing`` and ``stand_xy`` sitting on the seat top ``points`` (k, 2) facing ``forward``.
+
+    ``offset`` in [-1, 1] places the hips along a seat wider than 0.8 m (a sofa, a bench).
+    """
+    forward = np.asarray(forward, dtype=np.float64)
+    lateral = np.array([-forward[1], forward[0]])
+    depth = points @ forward
+    across = points @ lateral
+    spare = max(0.0, 0.5 * (across.max() - across.min()) - 0.4)
+    along = 0.5 * (across.max() + across.min()) + offset * spare
+    back = depth.min() + min(0.2, 0.45 * (depth.max() - depth.min()))
+    return {"seat_xy": along * lateral + back * forward, "facing": forward,
+            "stand_xy": along * lateral + (depth.max() + STAND_GAP_M) * forward}
+
+
+def _has_backrest(scene, points, forward, height) -> bool:
+    """Return whether geometry rises 0.2-0.45 m above the seat along any of its edges (a backrest,
+    arms, or a wall it stands against): then the seat is sat on only its own way."""
+    probes = []
+    for axis in (np.asarray(forward, dtype=np.float64), np.array([-forward[1], forward[0]])):
+        lateral = np.array([-axis[1], axis[0]])
+        depth, across = points @ axis, points @ lateral
+        samples = np.linspace(across.min() + 0.05, across.max() - 0.05, 5)
+        for edge in (depth.min() + 0.04, depth.max() - 0.04):
+            probes += [[*(a * lateral + edge * axis), height + z] for a in samples for z in (0.2, 0.3, 0.45)]
+    return bool(np.any(scene.sdf.query(np.array(probes)) < 0.02))
+
+
+def _sit_adjusted(layout, rig) -> dict:
+    """Return a sit layout with the knees past the seat's edge and, on a high seat, the stand spot
+    ``PERCH_GAP_M`` from its front edge (backing onto it)."""
+    layout = knees_past_edge(layout, rig)
+    if not perches(rig, layout["height_m"]):
+        return layout
+    facing = layout["facing"]
+    front = float(np.max(layout["surface"][:, :2] @ facing))
+    return {**layout, "stand_xy": layout["stand_xy"] + (front + PERCH_GAP_M - float(layout["stand_xy"] @ facing)) * facing}
 
 
 def knees_past_edge(layout, rig) -> dict:
@@ -290,13 +351,19 @@ def _seated_frames(rig, seat_xy, yaw, hips_z, lean, feet, arms_weight, push=None
     return rotations, root
 
 
-def _lowest_clear_height(rig, scene, candidates_z, pose_at, exclude):
-    """Return the lowest of ``candidates_z`` (ascending) whose pose keeps markers out of the scene."""
+def _lowest_clear_height(rig, scene, candidates_z, pose_at, exclude, seat_height):
+    """Return the lowest of ``candidates_z`` (ascending) whose pose keeps markers out of the scene
+    with the buttocks on the seat: no lower than ``SEAT_SAG_M`` under ``seat_height`` (a thin seat
+    the sparse markers could pass through is sat on, not sunk into)."""
     rotations, root = pose_at(candidates_z)
     markers = skin(rig.body, forward_kinematics(rig.body, rotations, root), "markers")
     keep = np.setdiff1d(np.arange(markers.shape[1]), exclude)
-    distance = scene.sdf.query(markers[:, keep].reshape(-1, 3)).reshape(len(candidates_z), -1)
-    clear = np.flatnonzero(distance.min(axis=1) >= SEAT_CLEARANCE_M)
+    points = markers[:, keep].reshape(-1, 3)
+    distance = scene.sdf.query(points).reshape(len(candidates_z), -1)
+    # Thin parts (a slatted bench, a stool's seat) hold no SDF cell centre: their fine voxels count too.
+    thin = scene.sdf.inside(points).reshape(len(candidates_z), -1).any(axis=1)
+    buttocks = markers[:, [rig.body.marker_names.index(n) for n in ("LBUM", "RBUM")], 2].min(axis=1)
+    clear = np.flatnonzero((distance.min(axis=1) >= SEAT_CLEARANCE_M) & ~thin & (buttocks >= seat_height - SEAT_SAG_M))
     return float(candidates_z[clear[0]] if len(clear) else candidates_z[-1])
 
 
@@ -313,7 +380,7 @@ def sit_down(rig, scene, layout, feet_anchors, fps):
                               np.full(count, -0.05), rig.planted_feet(feet_anchors, count), np.ones(count))
 
     candidates = layout["height_m"] + np.arange(0.03, SEAT_SEARCH_M, 0.005)
-    hips_z = _lowest_clear_height(rig, scene, candidates, seated, list(FOOT_MARKER_INDICES))
+    hips_z = _lowest_clear_height(rig, scene, candidates, seated, list(FOOT_MARKER_INDICES), layout["height_m"])
     u = np.arange(1, frames + 1) / frames
     move = smoothstep(u / 0.85)[:, None]
     xy = start_xy + move * (layout["seat_xy"] - start_xy)
@@ -322,6 +389,114 @@ def sit_down(rig, scene, layout, feet_anchors, fps):
     lean = 0.75 * np.sin(np.pi * np.clip(u / 0.9, 0, 1)) ** 1.5 - 0.05 * smoothstep(u)
     rotations, root = _seated_frames(rig, xy, np.full(frames, yaw), z, lean, feet, smoothstep((u - 0.3) / 0.6))
     return rotations, root
+
+
+def perches(rig, height_m) -> bool:
+    """Return whether a seat ``height_m`` (m) high is perched on: the feet cannot stay flat on the floor.
+
+    True when, seated with the hip joints ``PERCH_HIP_ABOVE_SEAT_M`` above the seat, the floor
+    lies lower below the hips than the shin plus a thigh sloping down ``PERCH_THIGH_SLOPE_RAD``
+    reach (a bar or counter stool; a chair, sofa or bed keeps the feet on the floor).
+    """
+    drop = height_m + PERCH_HIP_ABOVE_SEAT_M - rig.foot["Left"]["ankle_height"]
+    return bool(drop > rig.lower_leg + rig.upper_leg * np.sin(PERCH_THIGH_SLOPE_RAD))
+
+
+def perch_feet(rig, scene, root, yaw, rungs=True) -> dict:
+    """Return where the feet go perched on a high seat: ``{side: (anchor (3,), lift, pitch)}``.
+
+    On a rung or foot rest when ``rungs`` and one lies below the front of the seat (a surface
+    0.12 m above the floor or higher, at least 0.15 m below the seat), flat on it; else hanging
+    in front of the seat's base, shins slightly forward, toes down. ``root`` (3,) is the seated
+    hips position, metres. A bed has no rungs (its frame under the mattress is no foot rest).
+    """
+    forward = facing_of(yaw)
+    left = np.array([np.cos(yaw), np.sin(yaw)])
+    seat_top = surface_below(scene, np.asarray(root, dtype=np.float64)[None])[0]
+    placed = {}
+    for side, sign in zip(SIDES, (1.0, -1.0)):
+        knee = root[:2] + sign * STANCE_HALF_WIDTH_M * left + rig.upper_leg * forward
+        rung_xy = knee - RUNG_BEHIND_KNEE_M * forward
+        top = surface_below(scene, np.array([[*rung_xy, seat_top - 0.05]]))[0]
+        ankle_height = rig.foot[side]["ankle_height"]
+        if rungs and RUNG_MIN_M <= top <= seat_top - RUNG_BELOW_SEAT_M:
+            placed[side] = (np.array([*rung_xy, yaw + sign * 0.1]), top + 0.005, 0.0)
+            continue
+        hang = root[2] - PERCH_HIP_ABOVE_SEAT_M + 0.02 - rig.lower_leg * np.cos(HANG_SHIN_RAD)
+        ankle_xy = knee + rig.lower_leg * np.sin(HANG_SHIN_RAD) * forward
+        # In front of a seat's base that reaches down (a bed, a box stool): swung forward until clear.
+        heel = rig.foot[side]["heel"]
+        for _ in range(HANG_FORWARD_STEPS):
+            probes = np.array([[*(ankle_xy + heel[1] * -forward), hang + heel[2]], [*ankle_xy, hang],
+                               [*ankle_xy, hang + 0.12]])
+            if scene.sdf.query(probes).min() > 0.03:
+                break
+            ankle_xy = ankle_xy + HANG_FORWARD_STEP_M * forward
+        placed[side] = (np.array([*ankle_xy, yaw + sign * 0.1]), max(hang - ankle_height, 0.0), HANG_TOES_RAD)
+    return placed
+
+
+def _moving_feet(rig, start_anchors, placed, weight):
+    """Return ``solve_legs`` feet moving from flat on ``start_anchors`` (2, 3) to ``placed`` by ``weight`` (T,).
+
+    The feet lift ``FOOT_LIFT_M`` above the straight path between (a low arc).
+    """
+    feet = {}
+    for k, side in enumerate(SIDES):
+        anchor, lift, pitch = placed[side]
+        start = np.asarray(start_anchors[k], dtype=np.float64)
+        w = weight[:, None]
+        feet[side] = rig.foot_world(side, start + w * (anchor - start), weight * pitch,
+                                    weight * lift + FOOT_LIFT_M * np.sin(np.pi * weight))
+    return feet
+
+
+def perch_down(rig, scene, layout, feet_anchors, fps):
+    """Return (rotations, root) of sitting onto a high seat: back onto it, feet up onto a rung or hanging.
+
+    The hips move back and onto the seat top while the feet leave the floor and go to
+    :func:`perch_feet` (each in a low arc, a little after the hips set off); the hands rest
+    on the thighs.
+    """
+    frames = int(round(SIT_DOWN_S * fps))
+    yaw = float(yaw_of(layout["facing"]))
+    count_z = np.arange(0.03, SEAT_SEARCH_M, 0.005)
+    nominal = np.array([*layout["seat_xy"], layout["height_m"] + PERCH_HIP_ABOVE_SEAT_M])
+    placed = perch_feet(rig, scene, nominal, yaw, rungs="head" not in layout)
+
+    def seated(z):
+        count = len(z)
+        return _seated_frames(rig, np.repeat(layout["seat_xy"][None], count, axis=0), np.full(count, yaw), z,
+                              np.full(count, 0.05), _moving_feet(rig, feet_anchors, placed, np.ones(count)),
+                              np.ones(count))
+
+    hips_z = _lowest_clear_height(rig, scene, layout["height_m"] + count_z, seated, list(FOOT_MARKER_INDICES),
+                                  layout["height_m"])
+    u = np.arange(1, frames + 1) / frames
+    start_xy = np.asarray(layout["stand_xy"], dtype=np.float64)
+    move = smoothstep((u - 0.05) / 0.6)
+    xy = start_xy + move[:, None] * (layout["seat_xy"] - start_xy)
+    z = rig.standing_hips_z + move * (hips_z - rig.standing_hips_z)
+    lean = 0.3 * np.sin(np.pi * np.clip(u / 0.8, 0, 1)) + 0.05 * smoothstep(u)
+    feet = _moving_feet(rig, feet_anchors, placed, smoothstep((u - 0.15) / 0.6))
+    return _seated_frames(rig, xy, np.full(frames, yaw), z, lean, feet, smoothstep((u - 0.3) / 0.6))
+
+
+def perch_rise(rig, seated_root, stand_xy, yaw, feet_anchors, placed, fps):
+    """Return (rotations, root) of getting off a high seat: feet down to the floor first, then stand.
+
+    The feet come down from the rung to ``feet_anchors`` (2, 3) while the hips slide forward
+    off the seat over them, the trunk leaning a little, then the body straightens at ``stand_xy``.
+    """
+    frames = int(round(STAND_UP_S * fps))
+    u = np.arange(1, frames + 1) / frames
+    seated_root = np.asarray(seated_root, dtype=np.float64)
+    feet = _moving_feet(rig, feet_anchors, placed, 1.0 - smoothstep(u / 0.45))
+    move = smoothstep((u - 0.2) / 0.6)
+    xy = seated_root[:2] + move[:, None] * (np.asarray(stand_xy, dtype=np.float64) - seated_root[:2])
+    z = seated_root[2] + move * (rig.standing_hips_z - seated_root[2])
+    lean = 0.35 * np.sin(np.pi * np.clip((u - 0.1) / 0.8, 0, 1))
+    return _seated_frames(rig, xy, np.full(frames, yaw), z, lean, feet, 1.0 - smoothstep((u - 0.4) / 0.4))
 
 
 def idle(rig, rotations, root, seconds, fps, rng, lying=False):
@@ -376,16 +551,15 @@ def seat_motion(body, scene, obj, kind, start: State, fps, rng, where, walk_path
         raise MotionError(f"{obj.prim_path} cannot be used to {kind} on (affordances: "
                           f"{None if obj.affordance is None else obj.affordance.get('kinds')})", where=where)
     layout = seat_layout(obj, scene, kind, rng, float(body.rest_vertices[:, 2].max() - rig.hips_height))
-    if kind == "sit":
-        layout = knees_past_edge(layout, rig)
+    options = [_sit_adjusted({**layout, **option}, rig) if kind == "sit" else {**layout, **option}
+               for option in layout.get("candidates", [{}])]
+    layout = options[0]
     clips = []
     if seated_start:
         feet = _feet_at(layout["stand_xy"], layout["facing"])
     else:
-        options = layout.get("candidates", [layout])
         errors = []
-        for option in options:
-            candidate = {**layout, **option}
+        for candidate in options:
             try:
                 point = approach_point(scene, candidate, rng, where, start.xy, obj.prim_path)
             except MotionError as error:
@@ -400,7 +574,8 @@ def seat_motion(body, scene, obj, kind, start: State, fps, rng, where, walk_path
                         final_yaw=float(yaw_of(layout["facing"])))
         clips.append(("locomotion", approach))
         feet = approach.end_state.feet
-    down_r, down_t = sit_down(rig, scene, layout, feet, fps)
+    perched = kind == "sit" and perches(rig, layout["height_m"])
+    down_r, down_t = (perch_down if perched else sit_down)(rig, scene, layout, feet, fps)
     if kind == "lie":
         lie_r, lie_t = lie_down(rig, scene, layout, down_r[-1], down_t[-1], fps)
         down_r, down_t = np.concatenate([down_r, lie_r]), np.concatenate([down_t, lie_t])
@@ -539,7 +714,7 @@ def rise(rig, scene, seated_rotations, seated_root, stand_xy, yaw, feet_anchors,
     push = _push_targets(rig, scene, seated_root, yaw)
     seated_markers = skin(rig.body, forward_kinematics(rig.body, np.asarray(seated_rotations)[None],
                                                        seated_root[None]), "markers")[0]
-    allowed = int(np.sum(scene.sdf.query(seated_markers) < 0))
+    allowed = int(np.sum(scene.sdf.inside(seated_markers)))
     # The ankles come back at most to just behind the knees.
     seated_world = forward_kinematics(rig.body, np.asarray(seated_rotations)[None], seated_root[None])[0]
     forward = facing_of(yaw)
@@ -550,7 +725,7 @@ def rise(rig, scene, seated_rotations, seated_root, stand_xy, yaw, feet_anchors,
         rotations, root, drawn = _rise_frames(rig, seated_root, stand_xy, yaw, feet_anchors, draw_back, lean_peak,
                                               push, u)
         markers = skin(rig.body, forward_kinematics(rig.body, rotations, root), "markers")
-        inside = (scene.sdf.query(markers.reshape(-1, 3)) < 0).reshape(markers.shape[:2]).sum(axis=1)
+        inside = scene.sdf.inside(markers.reshape(-1, 3)).reshape(markers.shape[:2]).sum(axis=1)
         if inside.max() <= allowed:
             break
     blend = smoothstep(np.arange(1, 9) / 8)
@@ -581,7 +756,13 @@ def stand_up(body, scene, start: State, fps, rng, where) -> Motion:
         parts_r.append(up_r)
         parts_t.append(up_t)
         sit_rotations, sit_root = up_r[-1], up_t[-1]
-    rise_r, rise_t, feet = rise(rig, scene, sit_rotations, sit_root, seated.stand_xy, yaw, seated.feet, fps)
+    if seated.kind == "sit" and perches(rig, surface_below(scene, sit_root[None])[0]):
+        seat = next(o for o in scene.objects if o.prim_path == seated.prim_path)
+        placed = perch_feet(rig, scene, sit_root, yaw, rungs="lie" not in seat.affordance["kinds"])
+        rise_r, rise_t = perch_rise(rig, sit_root, seated.stand_xy, yaw, seated.feet, placed, fps)
+        feet = np.asarray(seated.feet)
+    else:
+        rise_r, rise_t, feet = rise(rig, scene, sit_rotations, sit_root, seated.stand_xy, yaw, seated.feet, fps)
     hold_r, hold_t = idle(rig, rise_r[-1], rise_t[-1], 0.3, fps, rng)
     rotations = np.concatenate(parts_r + [rise_r, hold_r])
     root = np.concatenate(parts_t + [rise_t, hold_t])

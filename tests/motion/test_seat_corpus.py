@@ -7,19 +7,21 @@ from pxr import Usd, UsdGeom
 from pipeline.body.kinematics import forward_kinematics
 from pipeline.body.model import build_body
 from pipeline.graph import build
-from pipeline.metrics.report import pelvis_positions, seat_check
+from pipeline.metrics.report import character_metrics, pelvis_positions, seat_check
 from pipeline.modules import registry
 from pipeline.motion.generators import standing_state
 from pipeline.motion.lying import support_height
-from pipeline.motion.seat import seat_motion
+from pipeline.motion.seat import perches, seat_motion, stand_up
+from pipeline.motion.types import concatenate
+from pipeline.motion.pose import rig_for
 from pipeline.scene.corpus import write_corpus_scene
 from pipeline.scene.furniture import library_available
 from pipeline.scene.load import load_scene_grid
 from pipeline.scene.navmesh import find_path
 from pipeline.shot import Shot, ShotParams, create_shot
 
-#: An apartment with a pillowed bed and a rumpled duvet.
-BED_SEED = 105
+#: Apartments with a pillowed bed and a rumpled duvet (105), and a 0.78 m bar stool, a couch and a bed (103).
+BED_SEED, MIXED_SEED = 105, 103
 #: Back and buttocks markers, shoulder blades to buttocks (the head rests on the pillow above them).
 BACK = ("T8", "LBAK", "RBAK", "LBSH", "RBSH", "LBUM", "RBUM")
 _SHOTS = {}
@@ -112,3 +114,25 @@ def test_lying_back_follows_the_composed_bed_surface(composed, gender):
     assert seat_check(pelvis, check)
     floating = pelvis + np.array([0.0, 0.0, 0.15])
     assert not seat_check(floating, {**check, "height_m": support_height(grid, floating)})
+
+
+def test_every_seat_of_a_generated_apartment_is_used(composed):
+    """Each seat (a 0.78 m bar stool perched on, a couch, a bed's edge): the pelvis ends on the seat,
+    the body keeps out of the scene (HSP <= 0.5) with clean feet (FS <= 1e-4, FP <= 0.005), standing
+    up included; perched, the feet are off the floor. (Lying: test_lying_back_follows_the_composed_bed_surface.)"""
+    _, grid = composed(MIXED_SEED)
+    body = build_body(1.0, 2)
+    used = []
+    for seat in grid.objects:
+        if seat.affordance is not None and "sit" in seat.affordance["kinds"]:
+            kind = "sit"
+            clip = _seat_clip(body, grid, seat, kind)
+            up = stand_up(body, grid, clip.end_state, 30.0, np.random.default_rng(2), f"X stand {seat.name}")
+            metrics = character_metrics(concatenate([clip, up]), body, grid)
+            assert metrics["sit_success"] == 1.0, (seat.name, kind, metrics["seats"])
+            assert metrics["HSP"] <= 0.5 and metrics["FS"] <= 1e-4 and metrics["FP"] <= 0.005, (seat.name, kind, metrics)
+            if kind == "sit" and perches(rig_for(body), seat.affordance["seat_height_m"]):
+                heels = clip.markers(body)[-1, [body.marker_names.index(n) for n in ("LHEE", "RHEE")], 2]
+                assert heels.min() > 0.1, (seat.name, heels)
+            used.append((seat.name, kind))
+    assert len(used) >= 3, used
