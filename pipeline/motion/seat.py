@@ -39,6 +39,8 @@ STAND_UP_S = 1.7
 RISE_OPTIONS = ((0.14, 1.0), (0.1, 0.9), (0.06, 0.8), (0.0, 0.7), (0.0, 0.55))
 #: Drawn back, an ankle ends at most this far behind its knee, metres.
 ANKLE_BEHIND_KNEE_M = 0.03
+#: Rising options are checked against the scene on every this many frames.
+RISE_CHECK_STRIDE = 3
 #: Each foot lifts this high stepping back under the seat, metres.
 FOOT_LIFT_M = 0.035
 #: Hands push this far beside the hips (from the mid-line, searched outwards) and ahead of them, metres.
@@ -720,14 +722,17 @@ def rise(rig, scene, seated_rotations, seated_root, stand_xy, yaw, feet_anchors,
     forward = facing_of(yaw)
     room = min(float((seated_world[rig.joint(f"{side}Foot"), :2, 3] - seated_world[rig.joint(f"{side}Leg"), :2, 3])
                      @ forward) for side in SIDES) + ANKLE_BEHIND_KNEE_M
+    # Options are judged on every RISE_CHECK_STRIDE-th frame; the chosen one is posed in full.
+    sampled = u[::RISE_CHECK_STRIDE]
     for draw_back, lean_peak in RISE_OPTIONS:
         draw_back = float(np.clip(room, 0.0, draw_back))
-        rotations, root, drawn = _rise_frames(rig, seated_root, stand_xy, yaw, feet_anchors, draw_back, lean_peak,
-                                              push, u)
+        rotations, root, _ = _rise_frames(rig, seated_root, stand_xy, yaw, feet_anchors, draw_back, lean_peak,
+                                          push, sampled)
         markers = skin(rig.body, forward_kinematics(rig.body, rotations, root), "markers")
         inside = scene.sdf.inside(markers.reshape(-1, 3)).reshape(markers.shape[:2]).sum(axis=1)
         if inside.max() <= allowed:
             break
+    rotations, root, drawn = _rise_frames(rig, seated_root, stand_xy, yaw, feet_anchors, draw_back, lean_peak, push, u)
     blend = smoothstep(np.arange(1, 9) / 8)
     rotations[:8] = slerp(np.broadcast_to(seated_rotations, (8,) + rotations.shape[1:]), rotations[:8],
                           np.broadcast_to(blend[:, None], (8, rotations.shape[1])))
