@@ -316,18 +316,24 @@ def stride_strip(ours, path, columns=10):
                 x = (points[:, :2] - centre[:2]) @ travel
                 axis.plot(x, points[:, 2], "-o", color=colours[key], ms=2, lw=2,
                           alpha=1.0 if key in ("trunk", "Left", "LeftArm") else 0.55)
-            axis.axhline(0, color="grey", lw=0.8)
-            axis.set_xlim(-0.7, 0.7)
-            axis.set_ylim(-0.05, 1.75)
-            axis.set_aspect("equal")
-            axis.set_xticks([])
-            axis.set_yticks([])
-            axis.set_title(f"{label} {100 * column // (columns - 1)}%", fontsize=8)
+            _side_panel(axis, 0.7, 1.75, f"{label} {100 * column // (columns - 1)}%")
     figure.suptitle(f"one stride from left heel strike, side view (blue = left): mocap above, {preset} {name} below",
                     fontsize=10)
     figure.tight_layout()
     figure.savefig(path, dpi=80)
     plt.close(figure)
+
+
+def _side_panel(axis, half_width: float, top: float, title: str) -> None:
+    """Style one side-view panel of a strip: floor line, equal axes ``[-half_width, half_width]`` x
+    ``[-0.05, top]`` metres, no ticks, a small title."""
+    axis.axhline(0, color="grey", lw=0.8)
+    axis.set_xlim(-half_width, half_width)
+    axis.set_ylim(-0.05, top)
+    axis.set_aspect("equal")
+    axis.set_xticks([])
+    axis.set_yticks([])
+    axis.set_title(title, fontsize=8)
 
 
 def transition_strip(ours, path, columns=9):
@@ -355,13 +361,7 @@ def transition_strip(ours, path, columns=9):
             for key, points in _ours_stick(body, world, frame).items():
                 axis.plot((points[:, :2] - hips[0, :2]) @ -side, points[:, 2], "-o", color=colours[key], ms=2, lw=2,
                           alpha=1.0 if key in ("trunk", "Left", "LeftArm") else 0.55)
-            axis.axhline(0, color="grey", lw=0.8)
-            axis.set_xlim(-0.9, 0.9)
-            axis.set_ylim(-0.05, 1.8)
-            axis.set_aspect("equal")
-            axis.set_xticks([])
-            axis.set_yticks([])
-            axis.set_title(f"{label} {frame - segment.start}", fontsize=8)
+            _side_panel(axis, 0.9, 1.8, f"{label} {frame - segment.start}")
     figure.suptitle("living room, Jack: sitting down and standing up (frames from each start), side view", fontsize=10)
     figure.tight_layout()
     figure.savefig(path, dpi=80)

@@ -161,6 +161,12 @@ def _view_cost(framing: Framing, subjects: dict, frame: int, eyes: np.ndarray, c
     return cost + 2.0 * faces
 
 
+def _subjects_at(subjects: dict, frame: int) -> list:
+    """Return every subject's data at one frame (name, points, head, pelvis, facing): a keyframe cost's inputs."""
+    return [(name, s.points[frame], s.head[frame], s.pelvis[frame], s.facing[frame])
+            for name, s in sorted(subjects.items())]
+
+
 def _candidate_costs(framing: Framing, subjects: dict, sdf, frame: int, eyes: np.ndarray, centre: np.ndarray,
                      points: np.ndarray, sides: list) -> np.ndarray:
     """Return the cost of each candidate eye (n, 3) for ``framing`` at one keyframe, (n,)."""
@@ -239,8 +245,7 @@ def track_subjects(framing: Framing, subjects: dict, sdf, fps: float,
     candidates, costs = [], []
     for frame in keys:
         eyes = grid + np.array([centres[frame, 0], centres[frame, 1], 0.0])
-        here = [(name, s.points[frame], s.head[frame], s.pelvis[frame], s.facing[frame])
-                for name, s in sorted(subjects.items())]
+        here = _subjects_at(subjects, frame)
         wanted_here = [(origin[frame], direction, int(wanted[frame])) for origin, direction, wanted in sides]
         costs.append(memo.get(("camera cost", framing.kind, framing.subjects, here, wanted_here),
                               lambda: _candidate_costs(framing, subjects, sdf, frame, eyes, centres[frame],
@@ -288,9 +293,7 @@ def track_wide(subjects: dict, sdf, fps: float, memo: Memo | None = None) -> Tra
     spots = wide_spots(sdf)
     total = np.zeros(len(spots))
     for frame in _keyframes(frames):
-        here = [(name, s.points[frame], s.head[frame], s.pelvis[frame], s.facing[frame])
-                for name, s in sorted(subjects.items())]
-        total += memo.get(("wide cost", names, here),
+        total += memo.get(("wide cost", names, _subjects_at(subjects, frame)),
                           lambda: _wide_costs(subjects, sdf, frame, spots, centres[frame], points[frame]))
     eye = spots[int(np.argmin(total))]
     eyes = np.repeat(eye[None], frames, axis=0)

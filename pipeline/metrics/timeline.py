@@ -23,9 +23,10 @@ from pipeline.metrics.physical import (HHP_STRIDE, foot_penetration_frames, foot
 SERIES = ("FS", "skate_cm_s", "FP", "HSP")
 
 
-def character_series(motion, body, scene) -> dict[str, np.ndarray]:
-    """Return one character's :data:`SERIES`, each (T,) float64 (frame 0's step terms are 0)."""
-    markers = skin(body, motion.world(body), "markers")
+def character_series(motion, body, world: np.ndarray, scene) -> dict[str, np.ndarray]:
+    """Return one character's :data:`SERIES`, each (T,) float64 (frame 0's step terms are 0);
+    ``world`` (T, J, 4, 4) is ``motion.world(body)``."""
+    markers = skin(body, world, "markers")
     thresholds = foot_thresholds(body)
     speed, contact = skate_contact(markers, thresholds, motion.fps)
     step_terms = {"FS": foot_sliding_frames(markers, thresholds),
@@ -36,15 +37,16 @@ def character_series(motion, body, scene) -> dict[str, np.ndarray]:
     return series
 
 
-def pair_series(motions: dict, bodies: dict, times: dict, stride: int = HHP_STRIDE // 5) -> dict:
+def pair_series(worlds: dict, bodies: dict, times: dict, stride: int = HHP_STRIDE // 5) -> dict:
     """Return HHP through the shot for every pair, ``{"A+B": (times (n,), scores (n,) m²)}``.
 
-    Scored at the time codes both characters have a sample at, every ``stride``-th of them,
+    ``worlds``: {character: (T, J, 4, 4) world joint transforms}. Scored at the time codes both
+    characters have a sample at, every ``stride``-th of them,
     and held in between (HHP itself samples every ``HHP_STRIDE`` frames).
     """
-    proxies = {name: skin(bodies[name], motions[name].world(bodies[name]), "proxy") for name in motions}
+    proxies = {name: skin(bodies[name], worlds[name], "proxy") for name in worlds}
     pairs = {}
-    for a, b in itertools.combinations(sorted(motions), 2):
+    for a, b in itertools.combinations(sorted(worlds), 2):
         common, index_a, index_b = np.intersect1d(times[a], times[b], return_indices=True)
         sampled = np.arange(0, len(common), stride)
         scores = frame_penetration(proxies[a][index_a[sampled]], bodies[a].proxy_faces,
@@ -116,8 +118,9 @@ def shot_timeline(stage: Usd.Stage, orders: dict[str, list[dict]]) -> dict:
     motions = {name: motion for name, (motion, _) in animations.items()}
     times = {name: times for name, (_, times) in animations.items()}
     scene = load_scene_grid(stage)
-    series = {name: character_series(motions[name], bodies[name], scene) for name in sorted(motions)}
-    pairs = pair_series(motions, bodies, times)
+    worlds = {name: motion.world(bodies[name]) for name, motion in motions.items()}
+    series = {name: character_series(motions[name], bodies[name], worlds[name], scene) for name in sorted(motions)}
+    pairs = pair_series(worlds, bodies, times)
     timeline = {"times": {}, "series": {}, "worst": {}, "orders": {}}
     rows = [(name, values, times[name]) for name, values in series.items()]
     rows += [(pair, {"HHP": hhp}, pair_times) for pair, (pair_times, hhp) in pairs.items()]
