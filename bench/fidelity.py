@@ -1,12 +1,18 @@
 """Plot fidelity benchmark (issue 13): key actions on the held-out and development sets, and on built shots.
 
-    .venv/bin/python bench/fidelity.py                  # both sets side by side, then the built shots
+    .venv/bin/python bench/fidelity.py                  # the three sets side by side, then the built shots
     .venv/bin/python bench/fidelity.py --no-built       # orders only (about a second per plot set)
-    .venv/bin/python bench/fidelity.py --set dev --misses   # what the development set misses
+    .venv/bin/python bench/fidelity.py --set dev --misses   # what a development set misses
     .venv/bin/python bench/fidelity.py --json
 
-Orders part: every plot of ``tests/plot/heldout/plots.json`` (FROZEN) and ``tests/plot/dev/plots.json``
-goes through ``pipeline.plot.module.orders_for_scene`` (the ``crafter-stage orders --json``
+Sets: ``heldout2`` (``tests/plot/heldout2/plots.json``, FROZEN in session 3, written before any
+parser change of that session was read) is the **held-out gate**. ``heldout`` (v1,
+``tests/plot/heldout/plots.json``, frozen in session 2) has been a **development set** since v2
+landed: its file stays frozen, but its misses may be read and tuned against. ``dev``
+(``tests/plot/dev/plots.json``) is the development set the rules were written on. Both
+development sets are reported beside the gate.
+
+Orders part: every plot of each set goes through ``pipeline.plot.module.orders_for_scene`` (the ``crafter-stage orders --json``
 document); its key-action checks are scored by ``pipeline.plot.fidelity`` (format and check
 meanings: ``tests/plot/heldout/README.md``). Printed per set: checks passed (a check names its
 actor, so this is "key actions right with the right actor"), the pass rate per check type, the
@@ -16,8 +22,8 @@ and what it loads lazily (the embedding model), the second pass is timed and sco
 preset room is built once (``orders_for_scene`` rebuilds its preset on every call, about
 0.5 s, which is scene loading, not orders; the bench keeps one room per preset in memory).
 
-Built part (``--built``, on by default): a handful of plots of each set (``BUILT_IDS``: eleven
-held-out ones, and the issue's own examples from the development set) are built into real shots
+Built part (``--built``, on by default): a handful of plots of each set (``BUILT_IDS``: thirteen
+of v2, eleven of v1, and the issue's own examples from the development set) are built into real shots
 (``crafter-stage new`` + ``build`` in a temporary folder) and their checks are asked of the
 **composed stage** through ``pipeline.metrics.fidelity``: the actor's hand (foot, head) reaches
 the receiver and not the reverse, the interaction played is the one written, an entrance starts
@@ -26,9 +32,10 @@ order, a leaver ends by the door or hidden, a sitter walks at most 2 m beyond th
 an unknown action is not replaced by a library clip, and a reply (an interaction ``after`` another)
 starts after what it answers. Single-person act checks are scored on the orders only.
 
-Held-out misses are never printed (nobody may tune against them); ``--misses`` lists the
-development set's. Exit status 1 unless: held-out key actions >= 95 %, valid orders 100 %, median
-orders time <= 50 ms per plot, and (with ``--built``) every built-shot check passes.
+The gate's misses are never printed, nor its built-shot failures (nobody may tune against them:
+only per-type totals); ``--misses`` lists the development sets'. Exit status 1 unless: held-out
+v2 key actions >= 95 %, its valid orders 100 %, median orders time <= 50 ms per plot on every
+set, and (with ``--built``) every built-shot check passes.
 """
 from __future__ import annotations
 
@@ -48,13 +55,23 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from pipeline.plot.fidelity import check_type, load_checks, matching_orders, score_case, summarise  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
-SETS = {"heldout": ROOT / "tests" / "plot" / "heldout" / "plots.json",
+SETS = {"heldout2": ROOT / "tests" / "plot" / "heldout2" / "plots.json",
+        "heldout": ROOT / "tests" / "plot" / "heldout" / "plots.json",
         "dev": ROOT / "tests" / "plot" / "dev" / "plots.json"}
-#: Plots built in the built part. Held-out: one-way interactions (slap, kick, kiss, punch then a
+#: The held-out gate; the other sets are development sets reported beside it.
+GATE = "heldout2"
+#: Column headings of the printed tables.
+LABELS = {"heldout2": "v2 held-out (gate)", "heldout": "v1 (now dev)", "dev": "dev"}
+#: Plots built in the built part. v2: one-way interactions in several wordings (a slap then a fast
+#: exit, a passive push, a kick, a kiss, a pat, a passive hand-over), an entrance and a handshake
+#: after getting up, staying by the window the whole time, two sitters, an unknown action, a
+#: rush, an opening lie, an elided visit order; all three presets. v1: one-way interactions (slap, kick, kiss, punch then a
 #: push back), a symmetric hug after an entrance, an unknown action, opening poses, staying by the
 #: window the whole time, two sitters, an exit; all three presets. Development: the issue's own
 #: examples (d01 "Jack slaps Amy." has the actor second in name order; d08 is the demo plot).
-BUILT_IDS = {"heldout": ("h01", "h02", "h03", "h04", "h07", "h08", "h09", "h10", "h11", "h25", "h31"),
+BUILT_IDS = {"heldout2": ("v02", "v03", "v04", "v05", "v11", "v16", "v35", "v40", "v52", "v55", "v68", "v74",
+                         "v95"),
+             "heldout": ("h01", "h02", "h03", "h04", "h07", "h08", "h09", "h10", "h11", "h25", "h31"),
              "dev": ("d01", "d03", "d04", "d05", "d06", "d07", "d08")}
 KEY_ACTIONS_MIN = 0.95
 ORDERS_MS_MAX = 50.0
@@ -245,7 +262,7 @@ def _rate(entry: dict | None) -> str:
 
 def print_sets(scores: dict) -> None:
     names = list(scores)
-    print(f"{'':22}" + "".join(f"{name:>22}" for name in names))
+    print(f"{'':22}" + "".join(f"{LABELS[name]:>22}" for name in names))
     print(f"{'plots':22}" + "".join(f"{scores[n]['plots']:>22}" for n in names))
     print(f"{'key actions (actor)':22}" + "".join(f"{_rate(scores[n]):>22}" for n in names))
     valid = {n: {"rate": scores[n]["valid_rate"], "passed": scores[n]["valid"], "total": scores[n]["plots"]}
@@ -263,7 +280,7 @@ def print_sets(scores: dict) -> None:
 def print_built(built: dict, show_failures: bool) -> None:
     names = list(built)
     print("\nbuilt shots: checks on the composed stage")
-    print(f"{'':22}" + "".join(f"{name:>22}" for name in names))
+    print(f"{'':22}" + "".join(f"{LABELS[name]:>22}" for name in names))
     print(f"{'shots built':22}" + "".join(f"{str(built[n]['built']) + '/' + str(built[n]['shots']):>22}"
                                            for n in names))
     print(f"{'stage checks':22}" + "".join(f"{_rate(built[n]):>22}" for n in names))
@@ -271,25 +288,25 @@ def print_built(built: dict, show_failures: bool) -> None:
         print(f"{'  ' + kind:22}" + "".join(f"{_rate(built[n]['by_type'].get(kind)):>22}" for n in names))
     print(f"{'seconds':22}" + "".join(f"{built[n]['seconds']:>22}" for n in names))
     if show_failures:
-        for name in names:
+        for name in (name for name in names if name != GATE):
             for line in built[name]["failures"]:
                 print(f"  FAIL {line}")
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--set", choices=("both", *SETS), default="both", help="which plot set (default both)")
+    parser.add_argument("--set", choices=("all", *SETS), default="all", help="which plot set (default all)")
     parser.add_argument("--built", action=argparse.BooleanOptionalAction, default=True,
                         help="also build shots (BUILT_IDS of each set) and check the composed stages (default on; minutes)")
     parser.add_argument("--misses", action="store_true",
-                        help="list the development set's misses and the built-shot failures (never held-out misses)")
+                        help="list the development sets' misses and built-shot failures (never the gate's)")
     parser.add_argument("--json", action="store_true", help="print one JSON document instead")
     args = parser.parse_args(argv)
 
-    names = list(SETS) if args.set == "both" else [args.set]
+    names = list(SETS) if args.set == "all" else [args.set]
     cases = {name: load_checks(SETS[name]) for name in names}
     scores = {name: score_set(cases[name]) for name in names}
-    held_misses = scores.get("heldout", {}).pop("misses", None)
+    held_misses = scores.get(GATE, {}).pop("misses", None)
     built = None
     if args.built:
         every = {name: {case["id"]: case for case in cases.get(name) or load_checks(SETS[name])} for name in SETS}
@@ -298,12 +315,12 @@ def main(argv: list[str] | None = None) -> int:
                      for name in names}
 
     problems = []
-    if "heldout" in scores:
-        held = scores["heldout"]
+    if GATE in scores:
+        held = scores[GATE]
         if held["rate"] < KEY_ACTIONS_MIN:
-            problems.append(f"held-out key actions {100 * held['rate']:.1f}% < {100 * KEY_ACTIONS_MIN:.0f}%")
+            problems.append(f"held-out {GATE} key actions {100 * held['rate']:.1f}% < {100 * KEY_ACTIONS_MIN:.0f}%")
         if held["valid"] < held["plots"]:
-            problems.append(f"held-out valid orders {held['valid']}/{held['plots']}")
+            problems.append(f"held-out {GATE} valid orders {held['valid']}/{held['plots']}")
     for name, score in scores.items():
         if score["ms_median"] > ORDERS_MS_MAX:
             problems.append(f"{name}: orders {score['ms_median']:.1f} ms per plot (median) > {ORDERS_MS_MAX:.0f} ms")
@@ -312,17 +329,20 @@ def main(argv: list[str] | None = None) -> int:
             problems.append(f"{name} built shots: {part['total'] - part['passed']} of {part['total']} stage checks fail")
 
     if args.json:
+        if built and GATE in built:
+            built[GATE].pop("failures")
         for name, score in scores.items():
-            if not args.misses or name == "heldout":
+            if not args.misses or name == GATE:
                 score.pop("misses", None)
         print(json.dumps({"sets": scores, "built": built, "problems": problems,
                           "held_out_misses_hidden": held_misses is not None}, indent=2, default=str))
     else:
         print_sets(scores)
-        if args.misses and "dev" in scores:
-            for miss in scores["dev"]["misses"]:
-                print(f"  MISS {miss['id']} {json.dumps(miss['check'])}\n       {miss['plot']}\n"
-                      f"       {miss['problem'] or ''} {json.dumps(miss['orders'])}")
+        if args.misses:
+            for name in (name for name in scores if name != GATE):
+                for miss in scores[name]["misses"]:
+                    print(f"  MISS {name} {miss['id']} {json.dumps(miss['check'])}\n       {miss['plot']}\n"
+                          f"       {miss['problem'] or ''} {json.dumps(miss['orders'])}")
         if built is not None:
             print_built(built, args.misses)
         print("\n" + ("OK" if not problems else "FAIL: " + "; ".join(problems)))

@@ -19,6 +19,11 @@ POSTURES = ("sit", "lie")
 # The check keys that name the kind of check; the first one present wins.
 BASE_KEYS = ("does", "starts", "stays", "visits", "goes", "leaves", "unknown")
 TIMING_KEYS = ("after", "while")
+# Walking-speed words, on a walk or leave check: the order's pace relative to an ordinary walk.
+PACES = {"fast": lambda pace: pace is not None and pace > 1.0,
+         "slow": lambda pace: pace is not None and pace < 1.0,
+         "ordinary": lambda pace: pace is None or pace == 1.0}
+KNOWN_KEYS = {"who", "to", "with", "on", "pose", "whole_shot", "pace", *BASE_KEYS, *TIMING_KEYS}
 
 Node = tuple[str, int]  # (character, order index)
 
@@ -56,11 +61,16 @@ def check_problem(check: dict, inner: bool = False) -> str | None:
     """Return why a check spec is malformed, or None when it is well formed."""
     if "who" not in check:
         return "no 'who'"
+    unknown = sorted(set(check) - KNOWN_KEYS)
+    if unknown:
+        return f"unknown key {unknown[0]!r} (known: {', '.join(sorted(KNOWN_KEYS))})"
     base = [key for key in BASE_KEYS if key in check]
     if len(base) != 1:
         return f"needs exactly one of {', '.join(BASE_KEYS)}"
     if "to" in check and "with" in check:
         return "'to' and 'with' together"
+    if "pace" in check and (base[0] not in ("goes", "leaves") or check["pace"] not in PACES):
+        return f"'pace' must be one of {', '.join(PACES)}, on a 'goes' or 'leaves' check"
     timing = [key for key in TIMING_KEYS if key in check]
     if timing and (inner or base[0] in ("starts", "visits")):
         return f"'{timing[0]}' on a check that names no single order"
@@ -72,10 +82,12 @@ def check_problem(check: dict, inner: bool = False) -> str | None:
 
 
 def check_type(check: dict) -> str:
-    """Return the name a check is reported under (``to``, ``with``, ``sit``, ``act``, ``after``, ...)."""
+    """Return the name a check is reported under (``to``, ``with``, ``sit``, ``act``, ``after``, ``pace``, ...)."""
     for key in TIMING_KEYS:
         if key in check:
             return key
+    if "pace" in check:
+        return "pace"
     base = next(key for key in BASE_KEYS if key in check)
     if base != "does":
         return base
@@ -102,6 +114,13 @@ def _last_target(rows: list[dict], index: int) -> str | None:
         if row.get("target") is not None:
             return row["target"]
     return None
+
+
+def _paced(row: dict, check: dict) -> bool:
+    """Return whether a walk/leave row has the check's pace (no ``pace`` in the check: any)."""
+    if "pace" not in check:
+        return True
+    return "pace" in row and PACES[check["pace"]](row["pace"])
 
 
 def _interacts(rows: list[dict], action: str, partner: str, role: str | None = None) -> list[int]:
@@ -174,10 +193,10 @@ def matching_orders(check: dict, document: dict) -> list[Node]:
         wanted = iter(places)
         return [(who, 0)] if all(place in wanted for place in check["visits"]) else []
     if "goes" in check:
-        return [(who, i) for i, row in enumerate(rows) if row.get("kind") == "walk" and row.get("target") == check["goes"]]
+        return [(who, i) for i, row in enumerate(rows) if row.get("kind") == "walk" and row.get("target") == check["goes"] and _paced(row, check)]
     if "leaves" in check:
         return [(who, i) for i, row in enumerate(rows)
-                if row.get("kind") == "leave" and row.get("target") == check["leaves"]
+                if row.get("kind") == "leave" and row.get("target") == check["leaves"] and _paced(row, check)
                 and all(later.get("kind") == "stay" for later in rows[i + 1:])]
     word = check["unknown"].lower()
     return [(who, i) for i, row in enumerate(rows)

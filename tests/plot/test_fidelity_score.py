@@ -199,3 +199,20 @@ def test_sets_are_well_formed_and_disjoint():
     dev = load_checks(HERE / "dev" / "plots.json")
     assert len(heldout) >= 64 and len(dev) >= 40
     assert not {case["plot"] for case in heldout} & {case["plot"] for case in dev}
+
+
+@pytest.mark.parametrize("pace, fast, slow, ordinary", [
+    (1.5, True, False, False), (0.5, False, True, False), (None, False, False, True), (1.0, False, False, True)])
+def test_walking_speed_words(pace, fast, slow, ordinary):
+    walked = doc(Tom=[order("start", "door", pose="stand"), order("walk", "window", pace=pace)])
+    for word, expected in (("fast", fast), ("slow", slow), ("ordinary", ordinary)):
+        assert check_passes({"who": "Tom", "goes": "window", "pace": word}, walked) is expected
+    unpaced = doc(Tom=[order("walk", "window")])  # a row without the pace key fails any pace check
+    assert not check_passes({"who": "Tom", "goes": "window", "pace": "ordinary"}, unpaced)
+
+
+def test_pace_and_unknown_keys_are_checked():
+    assert check_problem({"who": "Tom", "goes": "window", "pace": "quick"})
+    assert check_problem({"who": "Tom", "does": "nod", "pace": "fast"})
+    assert check_problem({"who": "Tom", "goes": "window", "speed": "fast"})
+    assert not check_problem({"who": "Tom", "leaves": "door", "pace": "fast"})
