@@ -219,9 +219,12 @@ def describe_order(row: dict) -> str:
         line = f"leave by the {target}" if target else "leave"
     else:
         line = kind + (f" {target}" if target else (" to a random point" if kind == "walk" else ""))
+    if row.get("pace") is not None:
+        line += f" at pace {row['pace']:g}"
     timing = [f"after {other} {index:02d}" for other, index in row.get("after") or ()]
     timing += [f"with {other} {index:02d}" for other, index in row.get("together") or ()]
-    return line + (f"  [{', '.join(timing)}]" if timing else "")
+    line += f"  [{', '.join(timing)}]" if timing else ""
+    return line + (f"  (sentence {row['sentence']})" if row.get("sentence") is not None else "")
 
 
 def parse_frames(text: str | None) -> range | None:

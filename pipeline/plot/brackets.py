@@ -22,7 +22,9 @@ Issue 13's kinds and fields are keyword elements, ``KEYWORD words[: text]``:
 
 Any element may end with timing: ``(after Amy 2)`` starts it after the end of Amy's order 2,
 ``(with Amy 2)`` together with it (indices into the final lists, as ``crafter-stage orders`` prints
-them); several pairs are separated by commas (``(after Amy 2, Tom 0)``).
+them); several pairs are separated by commas (``(after Amy 2, Tom 0)``). A walk or leave may
+end with its pace, the walking speed relative to an ordinary walk: ``door (pace 2)`` runs there,
+``LEAVE (pace 0.5)`` creeps out. The plot sentence an order came from is not part of the syntax.
 """
 
 from __future__ import annotations
@@ -50,7 +52,7 @@ _MOVE = re.compile(
 _SEAT = re.compile(r"^(sit|lie|lay)(?:\s+(?:down|back))?(?:\s+(?:on|in|at|onto)\s+(.+))?$", re.I)
 _STAND = re.compile(r"^(stand|stand up|get up|rise)(?:\s+from\s+(.+))?$", re.I)
 _KEYWORD = re.compile(r"^(START|STAY|LEAVE|ACT|HHI)\b([^:]*)(?::\s*(.*))?$", re.I)
-_TIMING = re.compile(r"\s*\((after|with)\s+([^()]+)\)\s*$", re.I)
+_TIMING = re.compile(r"\s*\((after|with|pace)\s+([^()]+)\)\s*$", re.I)
 _PAIR = re.compile(r"^([A-Za-z][\w' -]*?)\s+(\d+)$")
 #: which words each keyword element takes before its colon
 _FIELDS = {"start": ("pose", "target"), "stay": ("hold", "target"), "leave": ("target",),
@@ -69,13 +71,22 @@ _ACTION_WORDS = frozenset(
 
 
 def _timing(element: str, where: str) -> tuple[str, dict]:
-    """Split trailing ``(after Name N)`` / ``(with Name N)`` groups off an element.
+    """Split trailing ``(after Name N)`` / ``(with Name N)`` / ``(pace F)`` groups off an element.
 
-    Returns the element without them and ``{"after": pairs, "together": pairs}`` (only the
-    fields given), pairs as tuples of (character, order index).
+    Returns the element without them and ``{"after": pairs, "together": pairs, "pace": F}``
+    (only the fields given), pairs as tuples of (character, order index).
     """
-    fields: dict[str, tuple] = {}
+    fields: dict = {}
     while match := _TIMING.search(element):
+        if match.group(1).lower() == "pace":
+            try:
+                fields["pace"] = float(match.group(2))
+            except ValueError:
+                raise OrderError(f"cannot read the pace '({match.group(1)} {match.group(2)})': write '(pace F)', "
+                                 "F the walking speed relative to an ordinary walk (0.5 creeps, 2 runs)",
+                                 where=where) from None
+            element = element[:match.start()].rstrip()
+            continue
         pairs = []
         for part in match.group(2).split(","):
             pair = _PAIR.match(part.strip())
@@ -265,6 +276,8 @@ def _format_order(order: Order, previous_target: str | None, pair: bool) -> str:
         partner = None if pair else order.partner
         words = " ".join(w for w in (order.action or "?", order.role, partner and f"with {partner}") if w)
         core = f"HHI {words}: {order.text}"
+    if order.pace is not None:
+        core += f" (pace {order.pace:g})"
     for word, pairs in (("after", order.after), ("with", order.together)):
         if pairs:
             core += f" ({word} {', '.join(f'{name} {index}' for name, index in pairs)})"

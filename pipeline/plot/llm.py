@@ -38,6 +38,8 @@ RULES = """Order rules:
   ROLE actor (the one who does it), receiver (the one it is done to) or mutual (both alike).
 - An order that must wait for another character's order ends with (after Name N), N counting that character's
   orders from 0; one that happens at the same time as another ends with (with Name N).
+- A walk (an object's name) or LEAVE done at another speed than an ordinary walk ends with (pace F), F that speed
+  relative to an ordinary walk: 0.5 tiptoes or creeps, 0.75 strolls, 1.5 hurries, 2 runs.
 - Nothing else is allowed: no 'walk to', 'look at', 'turn on', 'pick up', 'smile', 'drink'.
 - Both characters have the same HHI orders, in the same order, with exactly the same text.
 - HHI descriptions use no names (say 'one person', 'the other', 'the two people'), mention no objects, and

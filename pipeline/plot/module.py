@@ -2,7 +2,7 @@
 
 Writes ``/Shot/Orders/<Char>/Order_<NN>`` CrafterOrder prims (kind, target rel to the
 concrete scene object, text, partner rel, role, action, pose, hold, after/together rels to
-other characters' orders, index), each character's gender, the plot the orders came from
+other characters' orders, pace, sentence, index), each character's gender, the plot the orders came from
 (given or generated) and every repair made, so nothing changes silently.
 """
 from __future__ import annotations
@@ -190,6 +190,10 @@ def orders_layer(orders: OrderSet, instances: dict[str, list[str | None]], backe
                     prim.GetAttribute(f"crafter:{attribute}").Set(value)
             if order.hold:
                 prim.GetAttribute("crafter:hold").Set(True)
+            if order.pace is not None:
+                prim.GetAttribute("crafter:pace").Set(float(order.pace))
+            if order.sentence is not None:
+                prim.GetAttribute("crafter:sentence").Set(int(order.sentence))
             for relationship, pairs in (("after", order.after), ("together", order.together)):
                 if pairs:
                     prim.GetRelationship(f"crafter:{relationship}").SetTargets(
@@ -205,6 +209,18 @@ def order_path(character: str, index: int) -> Sdf.Path:
 def _order_pair(path: Sdf.Path) -> list:
     """Return ``[character, index]`` of an order prim path (inverse of ``order_path``)."""
     return [path.GetParentPath().name, int(path.name.rpartition("_")[2])]
+
+
+def _authored(prim: Usd.Prim, name: str):
+    """Return an attribute's authored value, or None where it has none (no schema fallback)."""
+    attribute = prim.GetAttribute(name)
+    return attribute.Get() if attribute and attribute.HasAuthoredValue() else None
+
+
+def _pace(prim: Usd.Prim) -> float | None:
+    """Return an order's pace as written (USD keeps it as a 32-bit float), or None."""
+    pace = _authored(prim, "crafter:pace")
+    return None if pace is None else round(float(pace), 4)
 
 
 def read_orders(stage: Usd.Stage) -> dict:
@@ -234,6 +250,7 @@ def read_orders(stage: Usd.Stage) -> dict:
                          "hold": bool(prim.GetAttribute("crafter:hold").Get()),
                          "after": [_order_pair(p) for p in prim.GetRelationship("crafter:after").GetTargets()],
                          "together": [_order_pair(p) for p in prim.GetRelationship("crafter:together").GetTargets()],
+                         "pace": _pace(prim), "sentence": _authored(prim, "crafter:sentence"),
                          "startFrame": prim.GetAttribute("crafter:startFrame").Get(),
                          "endFrame": prim.GetAttribute("crafter:endFrame").Get()})
         characters[character.GetName()] = rows
@@ -258,5 +275,5 @@ def orders_for_scene(scene: str, plot: str, cast: dict[str, str], seed: int = 0,
     return orders_json(orders, ground(orders, labels, lambda name, index: seeded_rng(seed, "orders", name, index)))
 
 
-ORDERS = Module(name="orders", version="1", layer="orders.usda", strength=20, inputs=("scene",),
+ORDERS = Module(name="orders", version="2", layer="orders.usda", strength=20, inputs=("scene",),
                 params=orders_params, build=build_orders)

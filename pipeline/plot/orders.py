@@ -7,7 +7,8 @@ An order is one step of a character's timeline (paper §3.3, DESIGN §4):
 ``interact`` with a partner through a text phrased without names, ``act`` out a
 single-person action, ``stay`` idling where the character is, or ``leave`` through
 the door. Roles, canonical action names and timing between characters (``after``,
-``together``) keep who does what to whom and when (issue 13).
+``together``) keep who does what to whom and when (issue 13); ``pace`` how fast a walk
+goes and ``sentence`` which plot sentence an order came from (session-3 contract).
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ from dataclasses import asdict, dataclass, field
 KINDS = ("start", "walk", "sit", "lie", "stand", "interact", "act", "stay", "leave")
 ROLES = ("actor", "receiver", "mutual")
 POSES = ("stand", "sit", "lie")
+PACED_KINDS = ("walk", "leave")  # the kinds that walk, so the kinds a pace applies to
 
 
 @dataclass(frozen=True)
@@ -48,6 +50,12 @@ class Order:
         (character, order index) pairs this order starts after the END of.
     together : tuple of (str, int)
         (character, order index) pairs this order starts with ("while", "meanwhile").
+    pace : float or None
+        ``walk``/``leave`` only (an entrance's walk in included): walking speed relative to the
+        character's ordinary walk (1.0; "strolls" 0.75, "runs" 2.0); None for an ordinary walk.
+    sentence : int or None
+        0-based index of the plot sentence the order came from; None for orders no sentence
+        gave (bracket or LLM orders, and the validator's repairs on them).
     """
 
     kind: str
@@ -60,6 +68,8 @@ class Order:
     hold: bool = False
     after: tuple[tuple[str, int], ...] = ()
     together: tuple[tuple[str, int], ...] = ()
+    pace: float | None = None
+    sentence: int | None = None
 
     def to_json(self) -> dict:
         """Return the order's JSON row (``target_path`` left None for the wiring).
@@ -68,12 +78,13 @@ class Order:
         -------
         dict
             ``{kind, target, target_path, text, partner, role, action, pose, hold,
-            after, together}``; after/together as lists of ``[character, index]``.
+            after, together, pace, sentence}``; after/together as lists of ``[character, index]``.
         """
         return {"kind": self.kind, "target": self.target, "target_path": None, "text": self.text,
                 "partner": self.partner, "role": self.role, "action": self.action, "pose": self.pose,
                 "hold": self.hold, "after": [list(pair) for pair in self.after],
-                "together": [list(pair) for pair in self.together]}
+                "together": [list(pair) for pair in self.together], "pace": self.pace,
+                "sentence": self.sentence}
 
     @classmethod
     def from_json(cls, row: dict) -> Order:
@@ -81,7 +92,9 @@ class Order:
         return cls(row["kind"], row.get("target"), row.get("text"), row.get("partner"), row.get("role"),
                    row.get("action"), row.get("pose"), bool(row.get("hold", False)),
                    tuple((name, int(index)) for name, index in row.get("after", ())),
-                   tuple((name, int(index)) for name, index in row.get("together", ())))
+                   tuple((name, int(index)) for name, index in row.get("together", ())),
+                   None if row.get("pace") is None else float(row["pace"]),
+                   None if row.get("sentence") is None else int(row["sentence"]))
 
 
 @dataclass(frozen=True)

@@ -13,6 +13,7 @@ walking there.
 from __future__ import annotations
 
 import re
+from bisect import bisect_right
 from dataclasses import dataclass, field, replace
 from functools import lru_cache
 
@@ -22,11 +23,11 @@ from pipeline.plot.lexicon import (
     _LOCATIVE, _VERB_FORMS, ACT_NOUNS, ACT_VERBS, AIMLESS, ALONE_WORDS, BODY_PARTS, CARRY, CLIMB, CONVERSATION, ENTER, FEMALE,
     FEMALE_NAMES, FOLLOW, GROUP_WORDS, HOLD_WORDS, HUMAN_VERBS, INTERACTION_NOUNS, INTERACTION_TEXTS,
     INTERACTION_VERBS, KNOWN_NAMES, LEAVE, LIE, LIGHT_VERBS, MAKE_IDIOMS, MALE, MALE_NAMES, MEET, MOTION, NOT_ACTIONS, NOT_OBJECTS,
-    PERCEIVE, PLACES, READING, SEAT_AT, SEAT_PREPS, SEATED_ACTIONS, SINGLE_SEATS, SIT, SOLO_CAPABLE, STAND, STATIVE,
+    PACE_ADVERBS, PACE_INTENSIFIERS, PACE_VERBS, PERCEIVE, PLACES, READING, SEAT_AT, SEAT_PREPS, SEATED_ACTIONS, SINGLE_SEATS, SIT, SOLO_CAPABLE, STAND, STATIVE,
     STEALTH, SYMMETRIC, TRAVEL_ACTS, WAKE, WALK_PREPS,
 )
 from pipeline.text.actions import closest_actions
-from pipeline.plot.orders import Order, OrderSet, Repair
+from pipeline.plot.orders import PACED_KINDS, Order, OrderSet, Repair
 
 MAX_SENTENCES = 200
 MAX_CHARACTERS = 20_000
@@ -134,6 +135,9 @@ class _Reader:
         self.events: dict[int, list[tuple[str, int]]] = {}  # clause verb index -> (character, order index)
         self.clauses: list[int] = []  # clause verb indices in reading order
         self.current: int | None = None  # the clause being read
+        self.pace: float | None = None  # the walking pace the clause being read says (Order.pace)
+        self.sentence: int | None = None  # the 0-based plot sentence of the clause being read (Order.sentence)
+        self.starts = [sentence.start for sentence in doc.sents]
         self.exchanges: list[tuple[str, str, dict[str, int]]] = []  # (action, actor, {character: order index})
 
     # names and genders ------------------------------------------------------
@@ -464,9 +468,15 @@ class _Reader:
                 self.repairs.append(Repair(name, index, "parser-skip",
                                            f"{name} has left the room: the {order.kind} after it is not played"))
             return index
+        if order.kind in PACED_KINDS and order.pace is None:
+            order = replace(order, pace=self.pace)
+        order = replace(order, sentence=self.sentence)
         if character.entry is not None and order.kind in ("walk", "interact", "leave"):
             index = character.entry  # "walks in and sits down": the walk in goes to the sofa
-            character.orders[index] = order
+            entry = character.orders[index]
+            # "rushes in and sits down": the walk in keeps the pace of the entrance
+            character.orders[index] = replace(order, pace=order.pace or entry.pace) \
+                if order.kind in PACED_KINDS else order
         else:
             index = len(character.orders)
             character.orders.append(order)
@@ -485,14 +495,14 @@ class _Reader:
         character = self.characters[name]
         orders = character.orders
         # "opens the door and walks in": a walk to the place one then starts at was no walk
-        at_start = bool(orders) and orders[0] == Order("walk", target) and pose == "stand"
+        at_start = bool(orders) and _walks_to(orders[0], target) and pose == "stand"
         if any(o.kind not in ("act", "stay") for o in orders[at_start:]):
             return False
         if at_start:
-            orders[0] = Order("start", target, pose=pose)
+            orders[0] = Order("start", target, pose=pose, sentence=orders[0].sentence)
         elif orders:
             # "Sam knocks and comes in": actions done in place before the plot says where
-            self._insert_first(name, Order("start", target, pose=pose))
+            self._insert_first(name, Order("start", target, pose=pose, sentence=self.sentence))
         else:
             self.emit(name, Order("start", target, pose=pose))
         if pose in ("sit", "lie"):
@@ -557,7 +567,7 @@ class _Reader:
             return
         if character.seat is not None:
             self.stand(name)
-        if not (character.orders and character.orders[-1] == Order("walk", target)):
+        if not (character.orders and _walks_to(character.orders[-1], target)):
             self.emit(name, Order("walk", target))
         character.seat = Order(kind, target)
         self.emit(name, character.seat)
@@ -785,6 +795,24 @@ class _Reader:
         # "Jack is sitting", or a participle: "opens with Jack, a young artist, sitting on the sofa"
         return any(c.dep_ == "aux" and c.lemma_ == "be" for c in verb.children) or verb.dep_ in ("acl", "advcl")
 
+    def pace_of(self, verb, lemma: str) -> float | None:
+        """Return the walking pace a clause says ("runs" 2.0, "walks slowly" 0.7), or None for an ordinary walk.
+
+        The verb's own pace (``PACE_VERBS``) times each pace adverb of its clause
+        (``PACE_ADVERBS``, "in a hurry" too); "very" before an adverb strengthens it.
+        """
+        pace = PACE_VERBS.get(lemma, 1.0)
+        for token in self.own_tokens(verb):
+            factor = PACE_ADVERBS.get(token.lower_) if token.pos_ in ("ADV", "ADJ") or token.dep_ == "advmod" else None
+            if factor is None and token.dep_ == "pobj" and token.head.lower_ == "in" and token.lower_ in ("hurry", "rush"):
+                factor = PACE_ADVERBS[token.lower_]
+            if factor is None:
+                continue
+            if any(c.lower_ in PACE_INTENSIFIERS for c in token.children):
+                factor **= 1.5
+            pace *= factor
+        return None if pace == 1.0 else round(pace, 2)
+
     def holds(self, verb) -> bool:
         """Return whether a clause lasts until the shot ends ("the whole time", "keeps resting")."""
         text = " " + " ".join(t.lower_ for t in self.own_tokens(verb)) + " "
@@ -888,6 +916,8 @@ class _Reader:
         self.subject = subjects
         self.current = verb.i
         self.clauses.append(verb.i)
+        self.pace = self.pace_of(verb, lemma)
+        self.sentence = bisect_right(self.starts, verb.i) - 1
         particles = {c.lower_ for c in verb.children if c.dep_ in ("prt", "advmod", "prep", "acomp")}
         particles |= {g.lower_ for c in verb.children if c.dep_ in ("prt", "advmod") for g in c.children
                       if g.dep_ == "conj"}  # "jumps up and down"
@@ -1286,6 +1316,11 @@ class _Reader:
                 self.constrain(verb_index, previous, "after")
             elif adverbs & {"meanwhile", "simultaneously"}:
                 self.constrain(verb_index, previous, "together")
+
+
+def _walks_to(order: Order, target: str | None) -> bool:
+    """Return whether an order is a walk to ``target`` (at whatever pace)."""
+    return order.kind == "walk" and order.target == target
 
 
 _SCREENPLAY_NAME = re.compile(r"\b[A-Z][A-Z'-]+\b")

@@ -14,7 +14,7 @@ from itertools import combinations
 from pipeline.errors import OrderError
 from pipeline.plot.labels import SceneLabels, normalise, require_label
 from pipeline.plot.lexicon import SEATED_ACTIONS
-from pipeline.plot.orders import KINDS, POSES, ROLES, Order, OrderSet, Repair
+from pipeline.plot.orders import KINDS, PACED_KINDS, POSES, ROLES, Order, OrderSet, Repair
 
 SEAT_KINDS = ("sit", "lie")
 # kinds a character does on its feet: a seated one stands up first (acts: unless done in the seat)
@@ -97,6 +97,14 @@ def _clean_orders(name, orders, names, labels, repairs, use_embedding) -> tuple[
         if order.kind == "start" and cleaned:
             raise OrderError("a start order (where the character is on frame 0) can only come first",
                              where=_where(name, index))
+        if order.pace is not None and order.kind in PACED_KINDS and not (
+                isinstance(order.pace, (int, float)) and 0 < order.pace < float("inf")):
+            raise OrderError(f"pace {order.pace!r} is no walking speed: give a positive factor of the ordinary "
+                             "walk (0.5 creeps, 2.0 runs), or none", where=_where(name, index))
+        if order.pace is not None and order.kind not in PACED_KINDS:
+            repairs.append(Repair(name, index, "stray-pace", f"removed the pace of a {order.kind} order: "
+                                  f"only {' and '.join(PACED_KINDS)} orders walk"))
+            order = replace(order, pace=None)
         target = order.target
         if target is not None and order.kind != "interact":
             target = _ground(target, name, index, labels, repairs, use_embedding)
@@ -146,7 +154,7 @@ def _sequence(name: str, orders: list[Order], labels: SceneLabels, repairs: list
     seated: Order | None = None
     for index, order in enumerate(orders):
         if _needs_feet(order) and seated is not None:
-            out.append(Order("stand", seated.target))
+            out.append(Order("stand", seated.target, sentence=order.sentence))
             repairs.append(Repair(name, index, "stand-after-seat", f"inserted stand: cannot {order.kind} while {seated.kind}ing"))
             seated = None
         if order.kind == "start":
@@ -180,11 +188,11 @@ def _sequence(name: str, orders: list[Order], labels: SceneLabels, repairs: list
                     repairs.append(Repair(name, index, "duplicate-seat", f"removed a second {order.kind} on '{target}'"))
                     moved.append(len(out) - 1)
                     continue
-                out.append(Order("stand", seated.target))
+                out.append(Order("stand", seated.target, sentence=order.sentence))
                 repairs.append(Repair(name, index, "stand-after-seat", f"inserted stand before {order.kind}ing again"))
                 seated = None
             if not (out and _walks_to(out[-1], target)):
-                out.append(Order("walk", target))
+                out.append(Order("walk", target, sentence=order.sentence))
                 repairs.append(Repair(name, index, "walk-before-seat", f"inserted walk to '{target}' before {order.kind}"))
             order = replace(order, target=target)
             seated = order
@@ -404,6 +412,8 @@ def check_valid(orderset: OrderSet, labels: SceneLabels | None = None, pad: str 
             if order.kind not in KINDS:
                 problems.append(f"{at}: unknown kind '{order.kind}'")
                 continue
+            if order.pace is not None and (order.kind not in PACED_KINDS or not 0 < order.pace < float("inf")):
+                problems.append(f"{at}: pace {order.pace!r} on a {order.kind} order (positive, walk or leave only)")
             if order.kind != "interact":
                 if (order.text is not None and order.kind != "act") or order.partner is not None or order.role:
                     problems.append(f"{at}: {order.kind} carries text, partner or role")

@@ -1,5 +1,7 @@
 """The bracket syntax (and so the LLM backend's replies) can say every order kind of the contract."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -51,6 +53,7 @@ def test_paper_syntax_unchanged():
     "Jack juggles in front of the TV while Amy claps.",
     "Jack is asleep on the bed. Amy stands by the window the whole time, then she leaves.",
     "Tom slaps Jack. Jack slaps him back and storms out.",
+    "Amy rushes in and sits on the sofa. Jack strolls to the window, then he tiptoes out.",
 ])
 def test_parser_orders_round_trip(plot, scenes):
     """Validated parser orders written in brackets read back (and validate) to the same orders."""
@@ -58,7 +61,9 @@ def test_parser_orders_round_trip(plot, scenes):
     orders = make_orders(plot, {}, "offline", None, labels, np.random.default_rng(0))
     text = format_orders(orders)
     again = validate_and_repair(parse_orders(text, labels), labels)
-    assert again.characters == orders.characters, text
+    # the plot sentence an order came from is the parser's note, not part of the bracket syntax
+    assert again.characters == {name: [replace(o, sentence=None) for o in rows]
+                                for name, rows in orders.characters.items()}, text
     kinds = {order.kind for rows in orders.characters.values() for order in rows}
     assert kinds - {"walk", "sit", "lie", "stand", "interact"}, "the plot should need the extended syntax"
 
@@ -70,6 +75,7 @@ def test_parser_orders_round_trip(plot, scenes):
     ("ACT ?", "needs the writer's words"),
     ("HHI hug mutual", "needs its text"),
     ("ACT nod (after Jack)", "cannot read the timing"),
+    ("door (pace fast)", "cannot read the pace"),
     ("STAY forever", "'forever' is not expected"),
 ])
 def test_unreadable_elements_name_the_element(element, words):

@@ -12,7 +12,7 @@ from pipeline.shot import Shot
 def _slap(scenes):
     jack = [Order("start", "sofa", pose="sit"), Order("interact", None, "one person slaps the other.", "Amy",
                                                      role="actor", action="slap")]
-    amy = [Order("start", "door", pose="stand"), Order("walk", "sofa"),
+    amy = [Order("start", "door", pose="stand", sentence=0), Order("walk", "sofa", pace=1.5, sentence=0),
            Order("interact", None, "one person slaps the other.", "Jack", role="receiver", action="slap",
                  after=(("Jack", 0),)),
            Order("act", None, "proposes", action=None, after=(("Jack", 1),)), Order("stay", hold=True)]
@@ -23,8 +23,10 @@ def test_json_round_trip():
     order = Order("interact", None, "x", "Amy", "actor", "slap", after=(("Amy", 1),), together=(("Tom", 0),))
     row = order.to_json()
     assert set(row) == {"kind", "target", "target_path", "text", "partner", "role", "action", "pose", "hold",
-                        "after", "together"}
+                        "after", "together", "pace", "sentence"}
     assert row["after"] == [["Amy", 1]] and Order.from_json(row) == order
+    walk = Order("walk", "door", pace=2.0, sentence=3)
+    assert Order.from_json(walk.to_json()) == walk and walk.to_json()["pace"] == 2.0
 
 
 def test_validation_keeps_the_new_fields_and_retimes(scenes):
@@ -56,7 +58,11 @@ def test_layer_round_trip(scenes):
     prim = stage.GetPrimAtPath(order_path("Amy", 3))
     assert prim.GetTypeName() == "CrafterOrder" and prim.GetAttribute("crafter:kind").Get() == "act"
     assert prim.GetRelationship("crafter:after").GetTargets() == [order_path("Jack", 2)]
+    assert prim.GetAttribute("crafter:sentence").Get() is None  # no sentence gave it: unauthored
+    walk = stage.GetPrimAtPath(order_path("Amy", 1))
+    assert walk.GetAttribute("crafter:pace").Get() == 1.5 and walk.GetAttribute("crafter:sentence").Get() == 0
     document = read_orders(stage)
+    assert document["characters"]["Amy"][1]["pace"] == 1.5 and document["characters"]["Amy"][3]["pace"] is None
     for name, rows in document["characters"].items():
         for row, order in zip(rows, orders.characters[name], strict=True):
             assert Order.from_json({**row, "target": order.target}) == order

@@ -1,6 +1,8 @@
 """Issue 13's examples, parsed for real (spaCy) and validated with the default pad ("none"):
 who does what to whom, where each starts, stays and leaves, and which order waits for which."""
 
+from dataclasses import replace
+
 import pytest
 
 from pipeline.plot.orders import Order
@@ -9,8 +11,10 @@ from pipeline.plot.validate import check_valid, validate_and_repair
 
 
 def orders_of(plot, labels, cast=None):
+    """Return the validated orders of a plot, without the sentence notes (test_pace_sentence checks those)."""
     orders = validate_and_repair(parse_plot(plot, cast or {}, labels), labels)
     assert check_valid(orders, labels) == []
+    orders.characters = {name: [replace(o, sentence=None) for o in rows] for name, rows in orders.characters.items()}
     return orders
 
 
@@ -94,7 +98,8 @@ def test_two_who_just_sit_get_no_random_walks(nlp, scenes):
                                  "Amy": [Order("walk", "sofa"), Order("sit", "sofa")]}
     upstream = validate_and_repair(parse_plot("Jack sits on the armchair. Amy sits on the sofa.", {},
                                               scenes["living_room"]), scenes["living_room"], pad="upstream")
-    assert upstream.characters == orders.characters, "two orders each: upstream pads nothing either"
+    assert {name: [replace(o, sentence=None) for o in rows] for name, rows in upstream.characters.items()} \
+        == orders.characters, "two orders each: upstream pads nothing either"
 
 
 def test_unknown_actions_are_named_never_swapped(nlp, scenes):

@@ -41,9 +41,9 @@ def test_cafe_plot_fig14(nlp):
     orders = validate_and_repair(parse_plot(plot, {"Amy": "female", "Jack": "male"}, labels), labels)
     jack, amy = orders.characters["Jack"], orders.characters["Amy"]
     # issue 13: "Jack is sitting on the chair" is how the scene opens; Amy walks in from the door
-    assert [o.kind for o in jack] == ["start", "stand", "interact"] and jack[0] == Order("start", "chair", pose="sit")
+    assert [o.kind for o in jack] == ["start", "stand", "interact"] and jack[0] == Order("start", "chair", pose="sit", sentence=1)
     assert [o.kind for o in amy] == ["start", "walk", "sit", "stand", "interact"] and amy[2].target == "sofa"
-    assert amy[0] == Order("start", "door", pose="stand") and jack[-1].role == "mutual"
+    assert amy[0] == Order("start", "door", pose="stand", sentence=1) and jack[-1].role == "mutual"
     assert "shaking hands" in jack[-1].text and jack[-1].text == amy[-1].text
     # the paper's own bracket answer for this plot reads to the same seats and interaction
     paper = parse_orders(
