@@ -117,16 +117,24 @@ def test_the_demo_plays_as_written(build, cli):
     seated = pelvis[shot.row("Jack", jack[stand]["startFrame"]), 2]
     up = pelvis[shot.row("Jack", jack[hug]["startFrame"]), 2]
     assert up - seated >= 0.25, (seated, up)
-    # They meet: from where each is when the hug order starts, both walk towards the other, each at
-    # least a quarter of the way (not one crossing the room to the other standing still).
-    begin, end = jack[hug]["startFrame"], min(jack[hug]["endFrame"], amy[amy_hug]["endFrame"])
-    starts = {name: shot.pelvis(name)[shot.row(name, begin), :2] for name in ("Jack", "Amy")}
+    # Amy walks in while Jack gets up: she stays at the door until he begins to rise, sets off before
+    # he is up (not only once he stands), and has not yet arrived when he is.
+    rise, begin = jack[stand]["startFrame"], jack[hug]["startFrame"]
+    end = min(jack[hug]["endFrame"], amy[amy_hug]["endFrame"])
+    amy_path = shot.pelvis("Amy")[:, :2]
+    at_door = np.linalg.norm(amy_path[:shot.row("Amy", rise)] - amy_path[0], axis=1)
+    assert at_door.max() <= 0.3, at_door.max()
+    assert np.linalg.norm(amy_path[shot.row("Amy", begin)] - amy_path[0]) >= 0.5
+    # They meet: from where each is when he starts to rise, Amy comes most of the way and Jack, once up,
+    # steps towards her (not one crossing the room to the other standing still).
+    starts = {name: shot.pelvis(name)[shot.row(name, rise), :2] for name in ("Jack", "Amy")}
     ends = {name: shot.pelvis(name)[shot.row(name, end), :2] for name in ("Jack", "Amy")}
     gap = float(np.linalg.norm(starts["Amy"] - starts["Jack"]))
-    for name, other in (("Jack", "Amy"), ("Amy", "Jack")):
-        toward = (starts[other] - starts[name]) / gap
-        moved = float((ends[name] - starts[name]) @ toward)
-        assert moved >= 0.25 * gap, (name, moved, gap)
+    toward = (starts["Jack"] - starts["Amy"]) / gap
+    assert (ends["Amy"] - starts["Amy"]) @ toward >= 0.5 * gap
+    up = shot.pelvis("Jack")[shot.row("Jack", begin), :2]
+    assert np.linalg.norm(amy_path[shot.row("Amy", begin)] - up) >= 1.0  # she is still on her way
+    assert (ends["Jack"] - up) @ -toward >= 0.25, (ends["Jack"] - up) @ -toward
     # The hug closes: both of each one's wrists round the other's back.
     for name, other in (("Jack", "Amy"), ("Amy", "Jack")):
         assert _hug_reach_m(shot, name, other, begin, end) <= HUG_REACH_M, name

@@ -64,6 +64,11 @@ STEP_SPEED_MPS = 0.8
 MEET_SPAN = 0.25
 #: ... where the floor is this clear (metres to the walkable edge) if it is anywhere there.
 MEET_CLEARANCE_M = 0.4
+#: A partner ready earlier (waiting while the other finishes, e.g. gets up) sets off sooner and walks
+#: the longer share, timed at this walking speed (``locomotion.walk`` cruises at 1.05-1.3 m/s), m/s; ...
+MEET_WALK_MPS = 1.15
+#: ... the later one still walks at least this share of the way to meet it.
+MEET_LATE_SHARE = 0.25
 #: A standing spot "at" an object keeps this gap (metres) from its box: clear of it, within reach.
 NEAR_GAP_M = (0.3, 0.9)
 #: At a seat, standing spots prefer this cone in front of it (radians either side of its facing).
@@ -683,13 +688,16 @@ def one_way(tasks, spec) -> bool:
     return not roles and not spec.mutual
 
 
-def meeting_point(scene, xy_a, xy_b, where) -> tuple[np.ndarray, np.ndarray]:
-    """Return where two partners meet halfway, (2,) metres, and the unit direction (2,) from A's side to B's.
+def meeting_point(scene, xy_a, xy_b, where, lead_s: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """Return where two partners meet, (2,) metres, and the unit direction (2,) from A's side to B's.
 
-    The point lies on the walk between them (:func:`grid_path`), within ``MEET_SPAN`` of the
-    path's length either side of its middle: the place there with at least
-    ``MEET_CLEARANCE_M`` of free floor nearest the middle, else the clearest one. The
-    direction is the path's there, so both arrive along their own way in.
+    The point lies on the walk between them (:func:`grid_path`), near its aim: halfway when
+    both set off together; when A is ready ``lead_s`` seconds before B (negative: B before
+    A), the earlier one covers that head start at ``MEET_WALK_MPS`` first, and the later one
+    still walks at least ``MEET_LATE_SHARE`` of the way. Of the places within ``MEET_SPAN``
+    of the path's length either side of the aim (narrower the nearer the aim is to an end),
+    the one with at least ``MEET_CLEARANCE_M`` of free floor nearest the aim, else the
+    clearest one. The direction is the path's there, so both arrive along their own way in.
 
     Parameters
     ----------
@@ -698,6 +706,8 @@ def meeting_point(scene, xy_a, xy_b, where) -> tuple[np.ndarray, np.ndarray]:
         Where A and B stand when they set off, metres.
     where : str
         Names the order in a no-path error.
+    lead_s : float
+        How long before B A is ready to set off, seconds.
     """
     path = grid_path(scene, xy_a, xy_b, where)
     lengths = np.linalg.norm(np.diff(path, axis=0), axis=1)
@@ -705,34 +715,37 @@ def meeting_point(scene, xy_a, xy_b, where) -> tuple[np.ndarray, np.ndarray]:
     total = float(arc[-1])
     if total < 1e-6:
         return np.asarray(xy_a, dtype=np.float64).copy(), facing_of(0.0)
+    uneven = float(np.clip(MEET_WALK_MPS * lead_s / (2 * total), MEET_LATE_SHARE - 0.5, 0.5 - MEET_LATE_SHARE))
+    aim = (0.5 + uneven) * total
     along = np.linspace(0.0, total, max(2, int(np.ceil(total / scene.walkable.cell)) + 1))
     points = np.column_stack([np.interp(along, arc, path[:, 0]), np.interp(along, arc, path[:, 1])])
     grid = scene.walkable
     index = np.clip(grid.world_to_cell(points), 0, np.array(grid.walkable.shape) - 1)
     clearance = grid.clearance()[index[:, 0], index[:, 1]]
-    middle = np.abs(along - 0.5 * total)
-    span = middle <= max(MEET_SPAN * total, middle.min())  # a short path may have no sample in the span
+    off_aim = np.abs(along - aim)
+    half_width = 2 * MEET_SPAN * min(aim, total - aim)
+    span = off_aim <= max(half_width, off_aim.min())  # a short path may have no sample in the span
     roomy = span & (clearance >= MEET_CLEARANCE_M)
-    pick = (int(np.flatnonzero(roomy)[np.argmin(middle[roomy])]) if roomy.any()
+    pick = (int(np.flatnonzero(roomy)[np.argmin(off_aim[roomy])]) if roomy.any()
             else int(np.flatnonzero(span)[np.argmax(clearance[span])]))
     ahead = points[min(pick + 3, len(points) - 1)] - points[max(pick - 3, 0)]
     direction = ahead / max(float(np.linalg.norm(ahead)), 1e-9)
     return points[pick], direction
 
 
-def pair_anchors(scene, states, bodies, distance_m, one_way_pair, rng, where) -> np.ndarray:
+def pair_anchors(scene, states, bodies, distance_m, one_way_pair, rng, where, lead_s: float = 0.0) -> np.ndarray:
     """Return where A and B stand for the interaction before placement, (2, 2) metres.
 
     One way: B (the receiver) stays where it is; A (the actor) comes to it, from the free
-    point in front of B that :func:`approach_partner` picks. Mutual: both meet halfway
-    (:func:`meeting_point`), ``distance_m`` apart.
+    point in front of B that :func:`approach_partner` picks. Mutual: both meet on the way
+    between them (:func:`meeting_point`, A ready ``lead_s`` seconds before B), ``distance_m`` apart.
     """
     if one_way_pair:
         goal = approach_partner(scene, states[1], states[0], rng, where, (bodies[1], bodies[0]))
         toward = goal - states[1].xy
         toward = toward / max(float(np.linalg.norm(toward)), 1e-9)
         return np.stack([states[1].xy + distance_m * toward, states[1].xy])
-    middle, direction = meeting_point(scene, states[0].xy, states[1].xy, where)
+    middle, direction = meeting_point(scene, states[0].xy, states[1].xy, where, lead_s)
     return np.stack([middle - 0.5 * distance_m * direction, middle + 0.5 * distance_m * direction])
 
 
@@ -742,7 +755,8 @@ def interaction(tasks, states, frames, scene, bodies, rng, aware: bool = True):
 
     A (the first task) is the actor (the module puts the order with role ``actor`` first).
     A one-way interaction (:func:`one_way`): A walks up to B, who stays and turns to face A.
-    A mutual one: both walk towards a meeting point halfway between them on free floor. The
+    A mutual one: both walk towards a meeting point between them on free floor, halfway, or
+    farther along for the one ready earlier, who sets off sooner (:func:`meeting_point`). The
     library interaction the orders' ``action`` names (else the one nearest to the text) is
     choreographed for the pair, placed and refined against the scene (``aware``) around
     those spots, and both walk (or step) into their places. Whoever would arrive early
@@ -789,7 +803,7 @@ def interaction(tasks, states, frames, scene, bodies, rng, aware: bool = True):
     choreo = choreograph(match.spec, bodies, match.tempo, match.intensity, fps, rng)
     one_way_pair = one_way(tasks, match.spec)
     anchors = pair_anchors(scene, states, bodies, float(np.linalg.norm(choreo.xy[1] - choreo.xy[0])),
-                           one_way_pair, rng, task_a.where)
+                           one_way_pair, rng, task_a.where, (frames[1] - frames[0]) / fps)
     placement = place(bodies, choreo, scene, anchors[0], anchors[1], aware=aware)
     rotations, roots, xy, yaw = placed(placement, bodies)
     # Who stays (a one-way receiver) only steps round to face the partner; walkers walk at their own pace.
