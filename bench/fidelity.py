@@ -26,11 +26,15 @@ Built part (``--built``, on by default): a handful of plots of each set (``BUILT
 of v2, eleven of v1, and the issue's own examples from the development set) are built into real shots
 (``crafter-stage new`` + ``build`` in a temporary folder) and their checks are asked of the
 **composed stage** through ``pipeline.metrics.fidelity``: the actor's hand (foot, head) reaches
-the receiver and not the reverse, the interaction played is the one written, an entrance starts
-within 1.2 m of the door, "the whole time" never leaves 1.2 m of the place, places are visited in
-order, a leaver ends by the door or hidden, a sitter walks at most 2 m beyond the straight line,
-an unknown action is not replaced by a library clip, and a reply (an interaction ``after`` another)
-starts after what it answers. Single-person act checks are scored on the orders only.
+the receiver and not the reverse, or (wave, bow, help up) the actor makes the gesture and not the
+receiver; the interaction played is the one written; an entrance starts within 1.2 m of the door,
+an opening pose is held at frame 0 on its place; "the whole time" never leaves 1.2 m of the place,
+nor a stay order while it lasts; a walk ends by its place, at its pace (rushes: faster than the
+ordinary walk, tiptoes: slower); places are visited in order; a leaver ends by the door or
+hidden; a sitter (lier) sits (lies) on the place and walks at most 2 m beyond the straight line,
+one who gets up stands; an unknown action is not replaced by a library clip; a reply (an
+interaction ``after`` another) starts after what it answers. Single-person act checks are scored
+on the orders only.
 
 The gate's misses are never printed, nor its built-shot failures (nobody may tune against them:
 only per-type totals); ``--misses`` lists the development sets'. Exit status 1 unless: held-out
@@ -142,22 +146,53 @@ def score_set(cases: list[dict]) -> dict:
     return summary
 
 
-def _interact_index(shot, actor: str, receiver: str, action: str) -> int | None:
+def _interact_index(shot, actor: str, receiver: str, action: str, one_way: bool) -> int | None:
     """Return the actor's interact order with the receiver that the stage is asked about.
 
-    The one the check matches when the orders carry roles and actions; otherwise the one whose
-    played interaction is ``action``, else the first with that partner: the motion is measured
-    even when the orders are wrong.
+    The one the check matches when the orders carry roles and actions (``one_way``: the actor's
+    side, role ``actor``, as in "Greta waves back at Felipe" after his wave to her); otherwise
+    the one whose played interaction is ``action``, else the first with that partner: the motion
+    is measured even when the orders are wrong.
     """
     from pipeline.metrics.fidelity import played_interaction
 
-    matched = matching_orders({"who": actor, "does": action, "with": receiver}, shot.orders)
+    matched = matching_orders({"who": actor, "does": action, "to" if one_way else "with": receiver}, shot.orders)
     if matched:
         return matched[0][1]
     rows = shot.orders["characters"].get(actor, [])
-    candidates = [i for i, row in enumerate(rows) if row["kind"] == "interact" and row["partner"] == receiver]
+    candidates = [i for i, row in enumerate(rows) if row["kind"] == "interact" and row["partner"] == receiver
+                  and not (one_way and row.get("role") == "receiver")]
     played = [i for i in candidates if played_interaction(shot, actor, i) == action]
     return (played or candidates or [None])[0]
+
+
+def _order_index(check: dict, document: dict, kind: str, place: str | None) -> int | None:
+    """Return the order a walk/leave/stay check is asked of on the stage: the one the check matches,
+    else the character's first ``kind`` order to ``place`` (any pace; ``place`` None: any), else None."""
+    matched = matching_orders(check, document)
+    if matched:
+        return matched[0][1]
+    rows = document["characters"].get(check["who"], [])
+    return next((i for i, row in enumerate(rows) if row["kind"] == kind and place in (None, row.get("target"))), None)
+
+
+def _reply_finding(shot, check: dict, index: int) -> list[tuple[str, object]]:
+    """Return the ``after`` finding of a check whose own order is ``index``: it starts on the stage
+    after the order its inner check names has ended (none without ``after``)."""
+    from pipeline.metrics import fidelity as stage
+    from pipeline.metrics.fidelity import Finding
+
+    if "after" not in check:
+        return []
+    inner = check["after"]
+    if "to" in inner or "with" in inner:
+        earlier = _interact_index(shot, inner["who"], inner.get("to", inner.get("with")), inner["does"], "to" in inner)
+    else:
+        matched = matching_orders(inner, shot.orders)
+        earlier = matched[0][1] if matched else None
+    if earlier is None:
+        return [("after", Finding(False, None, f"no order of {inner['who']} for {json.dumps(inner)} to wait for"))]
+    return [("after", stage.starts_after(shot, check["who"], index, inner["who"], earlier))]
 
 
 def stage_findings(case: dict, shot) -> list[tuple[str, object]]:
@@ -174,12 +209,31 @@ def stage_findings(case: dict, shot) -> list[tuple[str, object]]:
             continue
         if "starts" in check:
             found.append(("starts", stage.starts_at(shot, who, check["starts"])))
+            if check.get("pose"):
+                found.append(("posture", stage.in_pose(shot, who, float(shot.frames[who][0]), check["pose"],
+                                                       check["starts"])))
         elif "stays" in check and check.get("whole_shot"):
             found.append(("stays", stage.stays_at(shot, who, check["stays"])))
+        elif "stays" in check:
+            index = _order_index(check, document, "stay", None)
+            if index is None:
+                found.append(("stays", Finding(False, None, f"{who} has no stay order")))
+                continue
+            found.append(("stays", stage.stays_during(shot, who, index, check["stays"])))
+            found.extend(_reply_finding(shot, check, index))
         elif "visits" in check:
             found.append(("visits", stage.visits_in_order(shot, who, check["visits"])))
-        elif "leaves" in check:
-            found.append(("leaves", stage.ends_at(shot, who, check["leaves"])))
+        elif "goes" in check or "leaves" in check:
+            kind, place = ("walk", check["goes"]) if "goes" in check else ("leave", check["leaves"])
+            index = _order_index(check, document, kind, place)
+            if index is None:
+                found.append((check_type(check), Finding(False, None, f"{who} has no {kind} order to {place}")))
+                continue
+            found.append(("goes", stage.arrives_at(shot, who, index, place)) if kind == "walk"
+                         else ("leaves", stage.ends_at(shot, who, place)))
+            if "pace" in check:
+                found.append(("pace", stage.paced(shot, who, index, check["pace"])))
+            found.extend(_reply_finding(shot, check, index))
         elif "unknown" in check:
             matched = matching_orders(check, document)
             rows = document["characters"][who]
@@ -197,21 +251,25 @@ def stage_findings(case: dict, shot) -> list[tuple[str, object]]:
                 found.append(("sit_detour", Finding(False, None, f"no {check['does']} order of {who} on {check['on']}")))
             else:
                 end = document["characters"][who][matched[0]]["endFrame"]
+                found.append(("posture", stage.in_pose(shot, who, end, check["does"], check["on"])))
                 found.append(("sit_detour", stage.walk_detour(shot, who, end)))
+                found.extend(_reply_finding(shot, check, matched[0]))
+        elif check.get("does") == "stand":
+            matched = [i for _, i in matching_orders(check, document)]
+            found.append(("posture", Finding(False, None, f"no stand order of {who}") if not matched else
+                          stage.in_pose(shot, who, document["characters"][who][matched[0]]["endFrame"], "stand")))
         elif "to" in check or "with" in check:
             other = check.get("to", check.get("with"))
-            index = _interact_index(shot, who, other, check["does"])
+            index = _interact_index(shot, who, other, check["does"], "to" in check)
             if index is None:
                 found.append(("interaction", Finding(False, None, f"{who} has no interaction with {other}")))
                 continue
             found.append(("interaction", stage.matched_interaction(shot, who, index, check["does"])))
             if "to" in check and check["does"] in stage.REACH:
                 found.append(("reach", stage.reaches(shot, who, other, index, check["does"])))
-            if "after" in check:
-                inner = check["after"]
-                earlier = _interact_index(shot, inner["who"], inner.get("to", inner.get("with")), inner["does"])
-                found.append(("after", Finding(False, None, f"{inner['who']} has no interaction to wait for")
-                              if earlier is None else stage.starts_after(shot, who, index, inner["who"], earlier)))
+            elif "to" in check and check["does"] in stage.GESTURES:
+                found.append(("gesture", stage.gestures(shot, who, other, index, check["does"])))
+            found.extend(_reply_finding(shot, check, index))
     return found
 
 

@@ -1,10 +1,13 @@
 """Plot fidelity on a composed shot (issue 13): does what plays on screen do what the plot says?
 
 One job: read a built shot's composed stage (every override layer applied, as a viewer sees it)
-and answer the acceptance questions of issue 13 — who reaches whom in an interaction, where
-each character is at the first and last frame, whether a character stays by a place the whole
-shot, in what order places are visited, how far a character walks beyond the straight line to a
-seat, what interaction the motion matched, and whether one order starts after another ends.
+and answer the acceptance questions of issue 13 — who reaches whom in an interaction (or, where
+nothing touches, who makes the gesture: a wave, a bow, being helped up), where each character is
+at the first and last frame and at the end of a walk, whether a character stays by a place (the
+whole shot or one order), in what order places are visited, whether a character sits or lies on
+the place it was told to (and stands when told to get up), how far a character walks beyond the
+straight line to a seat, how fast a walk goes against the ordinary walk ("rushes", "tiptoes"),
+what interaction the motion matched, and whether one order starts after another ends.
 Each answer is a ``Finding``: passed or not, the measured value, and one line saying what was
 measured against what.
 
@@ -39,10 +42,38 @@ REACH = {
     "kiss": (("Head",), ("Head",), 0.30),
     "twirl": (("LeftHand", "RightHand"), ("Head",), 0.45),
 }
+#: Side hug: the actor's arm goes round the receiver's shoulders (the receiver's arms stay down).
+REACH["side_hug"] = (("LeftHand", "RightHand"), ("LeftShoulder", "RightShoulder"), 0.30)
 #: A rule whose effectors are its targets (a kiss: head to head) measures the same distance both
 #: ways, so direction is who closes it: the actor's effector must move towards the receiver's at
 #: least this much more than the receiver's moves towards the actor's (metres, horizontal).
 APPROACH_MARGIN_M = 0.02
+
+
+#: One-way interactions without a contact that decides them: the direction is who moves more.
+#: Per action: (what is measured, the least it must be, metres, and who must move: the actor, or
+#: for being helped up the receiver). ``hand_lift``: the higher hand's height over the chest
+#: (Spine2) at its highest (arms down about -0.5 m, a wave about +0.2 m); ``head_drop``: how far
+#: the head sinks towards the pelvis from the first frame (a bow); ``rise``: how far the pelvis
+#: rises from its lowest (helped up from the floor or a seat). The mover's must exceed the other's
+#: by ``GESTURE_MARGIN_M``.
+GESTURES = {"wave": ("hand_lift", 0.0, "actor"), "bow": ("head_drop", 0.10, "actor"),
+            "help_up": ("rise", 0.20, "receiver")}
+GESTURE_MARGIN_M = 0.05
+#: Pelvis height over the floor, as a share of body height, below which a character is not
+#: standing (standing about 0.53, seated on a 0.45 m seat about 0.30).
+LOW_PELVIS_FRACTION = 0.42
+#: Trunk (pelvis to head) tilt from the vertical beyond which a character lies, degrees.
+LYING_TILT_DEG = 60.0
+#: "sits / lies on" a place: the pelvis over the place's bounds, within this horizontally, metres
+#: (a character squatting in front of a sofa is farther).
+ON_PLACE_M = 0.15
+#: The ordinary walk's cruising speeds, m/s (``pipeline.motion.locomotion.walk`` draws one in this
+#: range when no speed is given). A "fast" walk (rushes, runs) must peak above the top of it by
+#: ``PACE_MARGIN``, a "slow" one (tiptoes, strolls) stay below its bottom by as much, an
+#: ordinary one peak inside it widened by as much.
+ORDINARY_WALK_MPS = (1.05, 1.3)
+PACE_MARGIN = 0.05
 
 
 @dataclass(frozen=True)
@@ -305,3 +336,137 @@ def starts_after(shot: ComposedShot, name: str, index: int, other: str, other_in
     start, end = shot.order(name, index)["startFrame"], shot.order(other, other_index)["endFrame"]
     return Finding(start > end, start, f"{name}/Order_{index:02d} starts at {start}, "
                    f"{other}/Order_{other_index:02d} ends at {end}")
+
+
+def arrives_at(shot: ComposedShot, name: str, index: int, label: str, radius_m: float = NEAR_M) -> Finding:
+    """Return whether ``name`` is within ``radius_m`` of ``label`` when its order ``index`` (a walk) ends."""
+    end = shot.order(name, index)["endFrame"]
+    distance = float(shot.place_distance(name, label)[shot.row(name, end)])
+    return Finding(distance <= radius_m, round(distance, 3),
+                   f"{name} at the end of Order_{index:02d} (frame {end:g}): {distance:.2f} m from {label} "
+                   f"(<= {radius_m} m)")
+
+
+def stays_during(shot: ComposedShot, name: str, index: int, label: str, radius_m: float = NEAR_M) -> Finding:
+    """Return whether ``name`` stays within ``radius_m`` of ``label`` for all of its order ``index``."""
+    order = shot.order(name, index)
+    first, last = shot.row(name, order["startFrame"]), shot.row(name, order["endFrame"])
+    distances = shot.place_distance(name, label)[first:last + 1]
+    worst = int(np.argmax(distances))
+    return Finding(bool(distances[worst] <= radius_m), round(float(distances[worst]), 3),
+                   f"{name} during Order_{index:02d}: farthest {distances[worst]:.2f} m from {label} at frame "
+                   f"{shot.frames[name][first + worst]:g} (<= {radius_m} m every frame)")
+
+
+def _floor_height(shot: ComposedShot) -> float:
+    """Return the top of the floor (objects labelled ``floor``; 0 when there is none), metres."""
+    tops = [float(obj.bounds[1, 2]) for obj in shot.objects if obj.label == "floor"]
+    return max(tops) if tops else 0.0
+
+
+def posture_at(shot: ComposedShot, name: str, frame: float) -> tuple[str, float, float]:
+    """Return how ``name`` holds itself at a time code: ``"stand"``, ``"sit"`` or ``"lie"``.
+
+    Lying: the trunk (pelvis to head) tilts more than ``LYING_TILT_DEG`` from the vertical; sitting
+    (or any low pose): the pelvis is lower than ``LOW_PELVIS_FRACTION`` of the body's height
+    over the floor; standing otherwise.
+
+    Returns
+    -------
+    (str, float, float)
+        The posture, the pelvis height over the floor as a share of body height, the trunk tilt (degrees).
+    """
+    row = shot.row(name, frame)
+    pelvis, head = shot.pelvis(name)[row], shot.joint(name, "Head")[row]
+    height = float(pelvis[2] - _floor_height(shot)) / shot.bodies[name].height_m
+    trunk = head - pelvis
+    tilt = float(np.degrees(np.arccos(np.clip(trunk[2] / max(float(np.linalg.norm(trunk)), 1e-9), -1.0, 1.0))))
+    posture = "lie" if tilt > LYING_TILT_DEG else "sit" if height < LOW_PELVIS_FRACTION else "stand"
+    return posture, round(height, 3), round(tilt, 1)
+
+
+def in_pose(shot: ComposedShot, name: str, frame: float, pose: str, label: str | None = None) -> Finding:
+    """Return whether ``name`` is in ``pose`` at a time code, and (sit, lie) on ``label``.
+
+    On a place: the pelvis within ``ON_PLACE_M`` of the place's bounds, horizontally.
+    """
+    posture, height, tilt = posture_at(shot, name, frame)
+    detail = f"{name} at frame {frame:g}: {posture} (pelvis {height:.2f} of height, trunk {tilt:.0f} deg)"
+    passed = posture == pose
+    if label is not None and pose in ("sit", "lie"):
+        distance = float(shot.place_distance(name, label)[shot.row(name, frame)])
+        passed = passed and distance <= ON_PLACE_M
+        detail += f", pelvis {distance:.2f} m from {label} (<= {ON_PLACE_M} m)"
+    on = f" on {label}" if label and pose != "stand" else ""
+    return Finding(passed, posture, f"{detail}; expected {pose}{on}")
+
+
+def walk_speed_mps(shot: ComposedShot, name: str, index: int) -> tuple[float, float]:
+    """Return the peak horizontal pelvis speed during order ``index`` and the distance it covers.
+
+    The pelvis is sampled every ``PATH_SAMPLE_S`` seconds (hip sway is not walking) and the speed
+    is the fastest sampled step.
+
+    Returns
+    -------
+    (float, float)
+        Peak speed, m/s; path length over the order, metres.
+    """
+    step = max(1, int(round(PATH_SAMPLE_S * shot.stage.GetTimeCodesPerSecond())))
+    order = shot.order(name, index)
+    first, last = shot.row(name, order["startFrame"]), shot.row(name, order["endFrame"])
+    xy = shot.pelvis(name)[first:last + 1, :2][::step]
+    if len(xy) < 2:
+        return 0.0, 0.0
+    steps = np.linalg.norm(np.diff(xy, axis=0), axis=1)
+    return float(steps.max() / (step / shot.stage.GetTimeCodesPerSecond())), float(steps.sum())
+
+
+def paced(shot: ComposedShot, name: str, index: int, pace: str) -> Finding:
+    """Return whether a walk (or leave) order goes at ``pace`` (``fast``/``slow``/``ordinary``) on screen.
+
+    Against the ordinary walk's cruising speeds ``ORDINARY_WALK_MPS`` widened or narrowed by
+    ``PACE_MARGIN`` (:func:`walk_speed_mps`).
+    """
+    low, high = ORDINARY_WALK_MPS
+    bands = {"fast": (high * (1 + PACE_MARGIN), np.inf), "slow": (0.0, low * (1 - PACE_MARGIN)),
+             "ordinary": (low * (1 - PACE_MARGIN), high * (1 + PACE_MARGIN))}
+    if pace not in bands:
+        return Finding(False, None, f"unknown pace {pace!r} (known: {', '.join(bands)})")
+    speed, length = walk_speed_mps(shot, name, index)
+    lower, upper = bands[pace]
+    return Finding(bool(lower <= speed <= upper and length > 0.0), round(speed, 3),
+                   f"{name}/Order_{index:02d} peaks at {speed:.2f} m/s over {length:.2f} m "
+                   f"({pace}: {lower:.2f}-{upper:.2f} m/s; ordinary walk {low}-{high} m/s)")
+
+
+def _gesture_m(shot: ComposedShot, name: str, rows: tuple[int, int], measure: str) -> float:
+    """Return one side's gesture size over rows ``first..last`` of its animation, metres (``GESTURES``)."""
+    first, last = rows
+    if measure == "hand_lift":
+        hands = np.maximum(shot.joint(name, "LeftHand")[:, 2], shot.joint(name, "RightHand")[:, 2])
+        return float((hands - shot.joint(name, "Spine2")[:, 2])[first:last + 1].max())
+    if measure == "head_drop":
+        over = shot.joint(name, "Head")[first:last + 1, 2] - shot.pelvis(name)[first:last + 1, 2]
+        return float(over[0] - over.min())
+    pelvis = shot.pelvis(name)[first:last + 1, 2]
+    return float(pelvis[int(np.argmin(pelvis)):].max() - pelvis.min())
+
+
+def gestures(shot: ComposedShot, actor: str, receiver: str, index: int, action: str) -> Finding:
+    """Return whether a one-way interaction that touches nothing decisive goes the written way.
+
+    ``GESTURES[action]``: over the overlap of the two sides' orders, the side that must move (the
+    actor who waves or bows; the receiver who is helped up) moves at least the rule's least and
+    more than the other by ``GESTURE_MARGIN_M``: "Zoe waves at Ben" played as Ben waving, or as
+    nobody waving, fails; so does "David helps Anna up" played as David getting up.
+    """
+    if action not in GESTURES:
+        return Finding(False, None, f"no gesture rule for {action!r} (known: {', '.join(sorted(GESTURES))})")
+    measure, least, mover = GESTURES[action]
+    a0, a1, r0, r1 = _interaction_rows(shot, actor, receiver, index)
+    sizes = {actor: _gesture_m(shot, actor, (a0, a1), measure), receiver: _gesture_m(shot, receiver, (r0, r1), measure)}
+    moves, other = (actor, receiver) if mover == "actor" else (receiver, actor)
+    return Finding(sizes[moves] >= least and sizes[moves] >= sizes[other] + GESTURE_MARGIN_M, round(sizes[moves], 3),
+                   f"{action}: {actor}'s {measure} {sizes[actor]:.2f} m, {receiver}'s {sizes[receiver]:.2f} m "
+                   f"(the {mover}'s >= {least} m and >= {GESTURE_MARGIN_M} m more)")

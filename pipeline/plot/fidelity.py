@@ -193,7 +193,8 @@ def matching_orders(check: dict, document: dict) -> list[Node]:
         wanted = iter(places)
         return [(who, 0)] if all(place in wanted for place in check["visits"]) else []
     if "goes" in check:
-        return [(who, i) for i, row in enumerate(rows) if row.get("kind") == "walk" and row.get("target") == check["goes"] and _paced(row, check)]
+        return [(who, i) for i, row in enumerate(rows)
+                if row.get("kind") == "walk" and row.get("target") == check["goes"] and _paced(row, check)]
     if "leaves" in check:
         return [(who, i) for i, row in enumerate(rows)
                 if row.get("kind") == "leave" and row.get("target") == check["leaves"] and _paced(row, check)

@@ -15,7 +15,9 @@ FRAMES = 60
 
 
 class Body:
-    """The one thing the questions ask of a body: where a joint is in the joint list."""
+    """What the questions ask of a body: where a joint is in the joint list, and its height."""
+
+    height_m = 1.75
 
     def joint_index(self, name):
         return JOINTS.index(name)
@@ -40,7 +42,8 @@ def shot(world, orders):
     stage = Usd.Stage.CreateInMemory()
     stage.SetTimeCodesPerSecond(30)
     objects = [ObjectInfo("Door", "door", "/Shot/Scene/Door", np.array([[2.9, -2.0, 0.0], [3.0, -1.1, 2.0]])),
-               ObjectInfo("Window", "window", "/Shot/Scene/Window", np.array([[-3.0, 0.0, 0.9], [-2.9, 1.2, 2.1]]))]
+               ObjectInfo("Window", "window", "/Shot/Scene/Window", np.array([[-3.0, 0.0, 0.9], [-2.9, 1.2, 2.1]])),
+               ObjectInfo("Sofa", "sofa", "/Shot/Scene/Sofa", np.array([[-1.0, 2.0, 0.0], [1.0, 3.0, 0.9]]))]
     return fidelity.ComposedShot(stage, {"characters": orders}, objects, {name: Body() for name in world}, world,
                                  {name: np.arange(FRAMES, dtype=float) for name in world})
 
@@ -115,3 +118,80 @@ def test_kiss_direction_is_who_leans_in():
     swapped = fidelity.reaches(kiss_shot("Amy"), "Jack", "Amy", 1, "kiss")
     assert not swapped.passed and "Jack's Head moves 0.00 m" in swapped.detail
     assert fidelity.reaches(kiss_shot("Amy"), "Amy", "Jack", 1, "kiss").passed
+
+
+def posed(xy, drop_m=0.0, lying=False):
+    """Return a still body at ``xy``: standing, lowered by ``drop_m`` (seated), or lying along x."""
+    world = track(xy, xy)
+    world[:, :, 2, 3] -= drop_m
+    if lying:
+        head = JOINTS.index("Head")
+        world[:, head, 0, 3] += 0.7
+        world[:, head, 2, 3] = world[:, JOINTS.index("Hips"), 2, 3]
+    return world
+
+
+def test_sits_on_the_sofa_not_beside_it_nor_standing():
+    seated = shot({"Amy": posed((0.0, 2.5), drop_m=0.45)}, {"Amy": []})
+    assert fidelity.in_pose(seated, "Amy", 0, "sit", "sofa").passed
+    assert not fidelity.in_pose(seated, "Amy", 0, "stand").passed
+    squats_in_front = shot({"Amy": posed((0.0, 1.5), drop_m=0.45)}, {"Amy": []})
+    assert not fidelity.in_pose(squats_in_front, "Amy", 0, "sit", "sofa").passed
+    stands_on_it = shot({"Amy": posed((0.0, 2.5))}, {"Amy": []})
+    finding = fidelity.in_pose(stands_on_it, "Amy", 0, "sit", "sofa")
+    assert not finding.passed and finding.measured == "stand"
+    lying = shot({"Amy": posed((0.0, 2.5), drop_m=0.4, lying=True)}, {"Amy": []})
+    assert fidelity.in_pose(lying, "Amy", 0, "lie", "sofa").passed
+    assert not fidelity.in_pose(lying, "Amy", 0, "sit", "sofa").passed
+
+
+def walk_order(start=0, end=FRAMES - 1):
+    return {"kind": "walk", "target": "window", "startFrame": start, "endFrame": end}
+
+
+def test_pace_words_are_measured_against_the_ordinary_walk():
+    """60 frames at 30 fps: 3.2 m is 1.6 m/s (a rush), 1.2 m is 0.6 m/s (a tiptoe), 2.3 m ordinary."""
+    def walked(metres):
+        return shot({"Tom": track((0.0, 0.0), (-metres, 0.0))}, {"Tom": [walk_order()]})
+
+    for metres, pace in ((3.2, "fast"), (1.2, "slow"), (2.3, "ordinary")):
+        for word in ("fast", "slow", "ordinary"):
+            assert fidelity.paced(walked(metres), "Tom", 0, word).passed is (word == pace), (metres, word)
+    assert not fidelity.paced(walked(0.0), "Tom", 0, "slow").passed  # standing still is no walk
+
+
+def test_a_walk_ends_by_its_place_and_a_stay_keeps_to_it():
+    to_window = shot({"Tom": track((0.0, 0.0), (-2.6, 0.5))}, {"Tom": [walk_order(0, 59)]})
+    assert fidelity.arrives_at(to_window, "Tom", 0, "window").passed
+    assert not fidelity.arrives_at(to_window, "Tom", 0, "door").passed
+    halfway = shot({"Tom": track((0.0, 0.0), (-2.6, 0.5))}, {"Tom": [walk_order(0, 20)]})
+    assert not fidelity.arrives_at(halfway, "Tom", 0, "window").passed
+    stay = {"kind": "stay", "startFrame": 50, "endFrame": FRAMES - 1}
+    stays = shot({"Tom": track((0.0, 0.0), (-2.6, 0.5))}, {"Tom": [stay]})
+    assert fidelity.stays_during(stays, "Tom", 0, "window").passed
+    assert not fidelity.stays_during(shot({"Tom": track((-2.6, 0.5), (0.0, 0.0))}, {"Tom": [stay]}),
+                                     "Tom", 0, "window").passed
+
+
+def wave_shot(waver):
+    """Zoe at x=0, Ben at x=2; ``waver`` (or nobody) raises a hand over the head from frame 40."""
+    world = {"Zoe": track((0.0, 0.0), (0.0, 0.0)), "Ben": track((2.0, 0.0), (2.0, 0.0))}
+    if waver:
+        world[waver][40:, JOINTS.index("RightHand"), 2, 3] = 1.55
+    return shot(world, {"Zoe": [{"kind": "start"}, interact("Ben")], "Ben": [{"kind": "start"}, interact("Zoe")]})
+
+
+def test_wave_is_made_by_the_actor():
+    assert fidelity.gestures(wave_shot("Zoe"), "Zoe", "Ben", 1, "wave").passed
+    assert not fidelity.gestures(wave_shot("Ben"), "Zoe", "Ben", 1, "wave").passed
+    assert not fidelity.gestures(wave_shot(None), "Zoe", "Ben", 1, "wave").passed
+    assert not fidelity.gestures(wave_shot("Zoe"), "Zoe", "Ben", 1, "juggle").passed
+
+
+def test_helped_up_is_the_receiver_rising():
+    world = {"David": track((0.0, 0.0), (0.0, 0.0)), "Anna": posed((0.8, 0.0), drop_m=0.6)}
+    world["Anna"][50:, :, 2, 3] += 0.6  # Anna is pulled to her feet
+    helped = shot(world, {"David": [{"kind": "start"}, interact("Anna")],
+                          "Anna": [{"kind": "start"}, interact("David")]})
+    assert fidelity.gestures(helped, "David", "Anna", 1, "help_up").passed
+    assert not fidelity.gestures(helped, "Anna", "David", 1, "help_up").passed
