@@ -178,6 +178,7 @@ def main() -> int:
     parser.add_argument("--scenes", type=int, default=50)
     parser.add_argument("--plots", type=int, default=2)
     parser.add_argument("--first-seed", type=int, default=100)
+    parser.add_argument("--seeds", type=int, nargs="+", help="these scene seeds instead of a range")
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--sheet", type=int, default=6, help="shots drawn on the contact sheet")
     parser.add_argument("--out", help="keep the scenes and shots here (default: a temporary folder)")
@@ -187,7 +188,7 @@ def main() -> int:
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(args.out or tmp)
-        seeds = range(args.first_seed, args.first_seed + args.scenes)
+        seeds = args.seeds or range(args.first_seed, args.first_seed + args.scenes)
         jobs = [(seed, k, str(folder), n < args.sheet)
                 for n, (seed, k) in enumerate((s, k) for s in seeds for k in range(args.plots))]
         started = time.perf_counter()

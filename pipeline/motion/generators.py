@@ -75,6 +75,9 @@ NEAR_GAP_M = (0.3, 0.9)
 NEAR_SEAT_HALF_ANGLE = np.radians(45)
 #: Standing spots prefer this much free floor around them (metres; arms swing, a partner steps in).
 NEAR_CLEARANCE_M = 0.25
+#: Two characters' opening spots lie at least this far apart (body to body with room to turn), metres.
+START_APART_M = 0.8
+
 #: A leave target at most this deep across its thin side is a doorway: the character walks through it, metres, ...
 DOORWAY_DEPTH_M = 0.3
 #: ... to this far past its far face, out of the room; it is hidden once its pelvis is this far past
@@ -297,7 +300,7 @@ def into_room_yaw(scene, xy) -> float:
     return float(yaw_of(toward)) if np.linalg.norm(toward) > 1e-3 else 0.0
 
 
-def opening_state(body, scene, rng, tasks: list[Task]) -> State:
+def opening_state(body, scene, rng, tasks: list[Task], taken: tuple = ()) -> State:
     """Return where a character stands at frame 0, from its orders (DESIGN §5, issue 13).
 
     A ``start`` order at an object: a free spot near it (:func:`near_spots`, drawn by
@@ -313,6 +316,9 @@ def opening_state(body, scene, rng, tasks: list[Task]) -> State:
     rng : numpy.random.Generator
     tasks : list of Task
         The character's orders.
+    taken : tuple of (2,) float
+        Where characters placed before this one stand; a spot within ``START_APART_M`` of
+        one is drawn again among the spots clear of them (two people never start in one place).
     """
     character = tasks[0].character if tasks else "?"
     opening = tasks[0] if tasks and tasks[0].order.kind == "start" else None
@@ -324,10 +330,25 @@ def opening_state(body, scene, rng, tasks: list[Task]) -> State:
     spots = near_spots(scene, target) if target is not None else np.zeros((0, 2))
     if len(spots):
         xy = spots[rng.integers(len(spots))]
+        clear = spots[_clear_of(spots, taken)]
+        if not _clear_of(xy[None], taken)[0] and len(clear):
+            xy = clear[rng.integers(len(clear))]
     else:
         xy = sample_route_point(scene.walkable, rng, None, room_bounds(scene))
+        for _ in range(20):
+            if _clear_of(xy[None], taken)[0]:
+                break
+            xy = sample_route_point(scene.walkable, rng, None, room_bounds(scene))
     check_start(scene, xy, f"{character} start")
     return standing_state(body, xy, into_room_yaw(scene, xy))
+
+
+def _clear_of(points: np.ndarray, taken: tuple) -> np.ndarray:
+    """Return which ``points`` (n, 2) lie at least ``START_APART_M`` from every ``taken`` (2,) point, (n,) bool."""
+    if not len(taken):
+        return np.ones(len(points), dtype=bool)
+    gaps = np.linalg.norm(points[:, None, :] - np.asarray(taken, dtype=np.float64)[None, :, :2], axis=2)
+    return gaps.min(axis=1) >= START_APART_M
 
 
 @register("start")

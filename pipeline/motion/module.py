@@ -157,10 +157,13 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
                 if other not in tasks or not 0 <= index < len(tasks[other]):
                     raise MotionError(f"the order refers to {other} order {index}, which does not exist",
                                       where=task.where)
-    states = {name: (initial_state(bodies[name], scene, rng_factory(name, -1), name, starts[name])
-                     if starts and name in starts else opening_state(bodies[name], scene, rng_factory(name, -1),
-                                                                     tasks[name]))
-              for name in names}
+    states = {}
+    for name in names:
+        taken = tuple(state.xy for state in states.values())
+        states[name] = (initial_state(bodies[name], scene, rng_factory(name, -1), name, starts[name])
+                        if starts and name in starts else opening_state(bodies[name], scene, rng_factory(name, -1),
+                                                                        tasks[name], taken))
+
     groups = _together_groups(tasks)
     clips = {name: [] for name in names}
     order_frames = {name: [None] * len(tasks[name]) for name in names}

@@ -533,20 +533,23 @@ def place(bodies, choreo: Choreography, scene, xy_a, xy_b, aware: bool = True,
     heading = torch.tensor(float(start_heading), dtype=torch.float32, requires_grad=True)
     deltas = [torch.zeros((BASIS, len(REFINED_JOINTS), 3), dtype=torch.float32, requires_grad=True) for _ in range(2)]
     optimiser = torch.optim.Adam([{"params": [centre, heading], "lr": 0.01}, {"params": deltas, "lr": 0.03}])
-    for _ in range(iterations):
+    best_state = None
+    for step in range(iterations + 1):
         optimiser.zero_grad()
         total, terms = problem.losses(centre, heading, deltas)
-        if violation(terms) < CONVERGED_LOSS:
+        # Adam's steps can overshoot a near-converged contact into a worse one: the state with
+        # the least violation seen is the answer, not the last.
+        if best_state is None or violation(terms) < best_state[0]:
+            best_state = (violation(terms), centre.detach().clone(), heading.detach().clone(),
+                          [d.detach().clone() for d in deltas], {k: float(v.detach()) for k, v in terms.items()})
+        if violation(terms) < CONVERGED_LOSS or step == iterations:
             break  # nothing left to remove: more steps would only trade the clean motion for nothing
         total.backward()
         optimiser.step()
-    else:
-        with torch.no_grad():
-            _, terms = problem.losses(centre, heading, deltas)
+    _, centre, heading, deltas, terms = best_state
     basis = temporal_basis(choreo.frames)
-    offsets = [np.einsum("tk,kjc->tjc", basis, d.detach().numpy()) for d in deltas]
-    return Placement(centre.detach().numpy().copy(), float(heading.detach()), offsets,
-                     {k: float(v.detach()) for k, v in terms.items()}, choreo)
+    offsets = [np.einsum("tk,kjc->tjc", basis, d.numpy()) for d in deltas]
+    return Placement(centre.numpy().copy(), float(heading), offsets, terms, choreo)
 
 
 def placed_feet(placement: Placement, bodies, person: int) -> dict:
