@@ -184,6 +184,9 @@ READING = frozenset("book magazine newspaper paper novel letter comic script not
 SEATED_ACTIONS = frozenset(
     "look look_around point nod shake_head shrug clap cheer cross_arms phone drink read write type wave".split()
 )
+#: interactions whose receiver may start sitting, lying, kneeling or crouching and is got up by them
+#: (the library's ``from_down`` specs; a test keeps them equal): no stand before, standing after
+RISING_RECEIVER = frozenset({"help_up"})
 #: interactions one person can also do alone ("Tom dances in front of the TV"): no partner is implied
 SOLO_CAPABLE = frozenset({"dance"})
 #: words saying the subject does it without a partner
