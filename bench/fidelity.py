@@ -251,13 +251,14 @@ def stage_findings(case: dict, shot) -> list[tuple[str, object]]:
                 found.append(("sit_detour", Finding(False, None, f"no {check['does']} order of {who} on {check['on']}")))
             else:
                 end = document["characters"][who][matched[0]]["endFrame"]
-                found.append(("posture", stage.in_pose(shot, who, end, check["does"], check["on"])))
+                found.append(("posture", stage.in_pose(shot, who, end, check["does"], check["on"], -stage.POSE_HOLD_S)))
                 found.append(("sit_detour", stage.walk_detour(shot, who, end)))
                 found.extend(_reply_finding(shot, check, matched[0]))
         elif check.get("does") == "stand":
             matched = [i for _, i in matching_orders(check, document)]
             found.append(("posture", Finding(False, None, f"no stand order of {who}") if not matched else
-                          stage.in_pose(shot, who, document["characters"][who][matched[0]]["endFrame"], "stand")))
+                          stage.in_pose(shot, who, document["characters"][who][matched[0]]["endFrame"], "stand",
+                                        hold_s=-stage.POSE_HOLD_S)))
         elif "to" in check or "with" in check:
             other = check.get("to", check.get("with"))
             index = _interact_index(shot, who, other, check["does"], "to" in check)
@@ -270,6 +271,7 @@ def stage_findings(case: dict, shot) -> list[tuple[str, object]]:
             elif "to" in check and check["does"] in stage.GESTURES:
                 found.append(("gesture", stage.gestures(shot, who, other, index, check["does"])))
             found.extend(_reply_finding(shot, check, index))
+    found.extend(("continuity", stage.largest_step(shot, name)) for name in shot.bodies)
     return found
 
 
