@@ -268,18 +268,14 @@ class _Reader:
                 continue
             if votes[name]:
                 genders[name] = max(sorted(set(votes[name])), key=votes[name].count)
-            elif _looks_female(name):
-                genders[name] = "female"
-                self.repairs.append(
-                    Repair(name, None, "gender-default",
-                           f"no pronoun, relation word or cast entry gives {name}'s gender: using female (the name's ending)")
-                )
             else:
-                genders[name] = "male"
-                self.repairs.append(
-                    Repair(name, None, "gender-default",
-                           f"no pronoun, relation word or cast entry gives {name}'s gender: using male")
-                )
+                genders[name] = "female" if _looks_female(name) else "male"
+                other = "male" if genders[name] == "female" else "female"
+                self.repairs.append(Repair(
+                    name, None, "gender-default",
+                    f"no cast entry, pronoun, relation word or known first name gives {name}'s gender: using "
+                    f"{genders[name]} (a guess from the name's ending); if {name} is {other}, pass "
+                    f"--cast \"{name}:{other}\""))
         return genders
 
     def group(self) -> list[str]:

@@ -66,3 +66,16 @@ def test_does_a_thing_is_an_unknown_action_there(nlp, scenes):
     assert amy[0] == Order("walk", "window", sentence=0)
     assert amy[1].kind == "act" and amy[1].action is None and "push-ups" in amy[1].text
     assert any(r.rule == "unknown-action" for r in orders_of("Amy does push-ups.", scenes["living_room"]).repairs)
+
+
+def test_gender_from_names_list_pronouns_else_a_warning_with_the_fix(nlp, scenes):
+    labels = scenes["living_room"]
+    assert parse_plot("Ingrid walks to the window.", {}, labels).genders == {"Ingrid": "female"}
+    assert parse_plot("Kwame nods.", {}, labels).genders == {"Kwame": "male"}
+    # a name no list has: the plot's pronoun says it
+    assert parse_plot("Xochitl walks in. Tom waves at her.", {}, labels).genders["Xochitl"] == "female"
+    unknown = parse_plot("Zorblax nods.", {}, labels)
+    (warning,) = [r.message for r in unknown.repairs if r.rule == "gender-default"]
+    assert "Zorblax" in warning and '--cast "Zorblax:female"' in warning
+    # the cast always wins
+    assert parse_plot("Ingrid walks to the window.", {"Ingrid": "male"}, labels).genders == {"Ingrid": "male"}
