@@ -591,11 +591,12 @@ class _Reader:
             self.emit(name, Order("stay", hold=hold))
 
     def act(self, name: str, action: str | None, words: str, aim: str | None, where: str | None,
-            seat: str | None, opening: bool) -> None:
+            seat: str | None, opening: bool, toward: str | None = None) -> None:
         """Emit a single-person action, first going to where it is done.
 
         ``aim`` is what it is directed at (looked at, pointed at); ``where`` a place walked
-        to first; ``seat`` a seat taken first ("reads on the sofa").
+        to first; ``seat`` a seat taken first ("reads on the sofa"); ``toward`` the character
+        it is done to or for (``Order.partner``: "nods at Nina", "kneels ... proposes to Amy").
         """
         character = self.characters[name]
         if seat is not None:
@@ -605,7 +606,8 @@ class _Reader:
                 self.walk(name, where)
         if character.seat is not None and action is not None and action not in SEATED_ACTIONS:
             self.stand(name)
-        index = self.emit(name, Order("act", aim or where or seat, None if action else words, action=action))
+        index = self.emit(name, Order("act", aim or where or seat, None if action else words,
+                                      toward if toward != name else None, action=action))
         if action is None:
             closest = ", ".join(f"{known} ({score:.2f})" for known, score in closest_actions(words))
             self.repairs.append(Repair(
@@ -1201,12 +1203,28 @@ class _Reader:
         if action in TRAVEL_ACTS and where is not None:
             aim, where = where, None  # "tiptoes to the door": the creep goes there, no walk first
         words = self.words(verb)
+        toward = self.toward(verb, subjects, action)
         for name in subjects:
             for target in between[:-1]:
                 self.walk(name, target)
-            self.act(name, action, words, aim, where, seat, opening)
+            self.act(name, action, words, aim, where, seat, opening, toward)
             if hold:
                 self.stay(name, None, hold, opening=False)
+
+    def toward(self, verb, subjects: list[str], action: str | None) -> str | None:
+        """Return the character a single-person action is done to or for, or None.
+
+        Its own object ("nods at Nina", "smiles at him", "kneels in front of Amy"); a kneel or
+        crouch with none is done for whom the next action of the sentence is ("kneels down and
+        proposes to Amy").
+        """
+        clauses = [verb] + ([c for c in verb.conjuncts if c.i > verb.i] if action in ("kneel", "crouch") else [])
+        for clause in clauses:
+            found = [n for _, noun in self.places(clause) if noun.pos_ != "NUM" and noun.i > clause.i
+                     for n in self.refer(noun) if n not in subjects]
+            if found:
+                return found[0]
+        return None
 
     def alone(self, verb) -> bool:
         """Return whether a clause says its subject does it alone ("alone", "by herself", "on his own")."""

@@ -128,12 +128,17 @@ def _clean_orders(name, orders, names, labels, repairs, use_embedding) -> tuple[
             cleaned.append(replace(order, target=None, text=text, pose=None, hold=False))
             continue
         keeps_text = order.kind == "act"
-        if (order.text is not None and not keeps_text) or order.partner is not None or order.role is not None:
+        if order.kind == "act" and order.partner is not None and (order.partner not in names or order.partner == name):
+            raise OrderError(f"the act's partner '{order.partner}' is not another character; characters: "
+                             f"{', '.join(names)}", where=_where(name, index))
+        if (order.text is not None and not keeps_text) or (order.partner is not None and order.kind != "act") \
+                or order.role is not None:
             repairs.append(Repair(name, index, "stray-fields", f"removed text/partner/role from a {order.kind} order"))
         if order.kind == "start" and order.pose not in POSES:
             raise OrderError(f"a start order needs a pose ({', '.join(POSES)}), not {order.pose!r}",
                              where=_where(name, index))
-        cleaned.append(replace(order, target=target, text=order.text if keeps_text else None, partner=None,
+        cleaned.append(replace(order, target=target, text=order.text if keeps_text else None,
+                               partner=order.partner if order.kind == "act" else None,
                                role=None, action=order.action if order.kind == "act" else None,
                                pose=order.pose if order.kind == "start" else None,
                                hold=order.hold and order.kind == "stay"))
@@ -423,7 +428,8 @@ def check_valid(orderset: OrderSet, labels: SceneLabels | None = None, pad: str 
             if order.pace is not None and (order.kind not in PACED_KINDS or not 0 < order.pace < float("inf")):
                 problems.append(f"{at}: pace {order.pace!r} on a {order.kind} order (positive, walk or leave only)")
             if order.kind != "interact":
-                if (order.text is not None and order.kind != "act") or order.partner is not None or order.role:
+                if (order.text is not None and order.kind != "act") or order.role or order.partner is not None and (
+                        order.kind != "act" or order.partner not in orderset.characters or order.partner == name):
                     problems.append(f"{at}: {order.kind} carries text, partner or role")
                 if labels is not None and order.target is not None and order.target not in labels.instances:
                     problems.append(f"{at}: target '{order.target}' is not a scene label")

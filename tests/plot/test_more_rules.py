@@ -79,3 +79,33 @@ def test_gender_from_names_list_pronouns_else_a_warning_with_the_fix(nlp, scenes
     assert "Zorblax" in warning and '--cast "Zorblax:female"' in warning
     # the cast always wins
     assert parse_plot("Ingrid walks to the window.", {"Ingrid": "male"}, labels).genders == {"Ingrid": "male"}
+
+
+def test_an_act_names_whom_it_is_done_to(nlp, scenes):
+    labels = scenes["living_room"]
+    jack = orders_of("Jack kneels down and proposes to Amy.", labels).characters["Jack"]
+    assert (jack[0].action, jack[0].partner) == ("kneel", "Amy")
+    paul = orders_of("Paul nods at Nina. She smiles and waves at him.", labels).characters["Paul"]
+    assert (paul[0].action, paul[0].partner) == ("nod", "Nina")
+    alone = orders_of("Tom kneels by the window.", labels).characters["Tom"]
+    assert alone[-1].action == "kneel" and alone[-1].partner is None
+
+
+def test_act_partner_in_brackets_and_validation(scenes):
+    from pipeline.errors import OrderError
+    from pipeline.plot.brackets import format_orders, parse_orders
+
+    labels = scenes["living_room"]
+    orders = parse_orders("Jack: [ACT kneel with Amy | ACT look with Amy at tv]\nAmy: [STAY]", labels)
+    assert orders.characters["Jack"] == [Order("act", None, None, "Amy", action="kneel"),
+                                         Order("act", "tv", None, "Amy", action="look")]
+    assert format_orders(orders).splitlines()[0] == "Jack: [ACT kneel with Amy | ACT look with Amy at tv]"
+    assert check_valid(validate_and_repair(orders, labels), labels) == []
+    try:
+        validate_and_repair(parse_orders("Jack: [ACT nod with Zed]\nAmy: [STAY]", labels), labels)
+    except OrderError as error:
+        assert "Zed" in str(error) and "not another character" in str(error)
+    else:
+        raise AssertionError("an act partner who is no character must be an error")
+    wrong = OrderSet({"Jack": [Order("stay", partner="Amy")], "Amy": [Order("stay")]})
+    assert any("partner" in problem for problem in check_valid(wrong, labels))
