@@ -27,7 +27,8 @@ of v2, eleven of v1, and the issue's own examples from the development set) are 
 (``crafter-stage new`` + ``build`` in a temporary folder) and their checks are asked of the
 **composed stage** through ``pipeline.metrics.fidelity``: the actor's hand (foot, head) reaches
 the receiver and not the reverse, or (wave, bow, help up) the actor makes the gesture and not the
-receiver; the interaction played is the one written; an entrance starts within 1.2 m of the door,
+receiver; both sides of a hug, handshake, high five, held hands or mutual kiss reach each other;
+the interaction played is the one written; an entrance starts within 1.2 m of the door,
 an opening pose is held at frame 0 on its place; "the whole time" never leaves 1.2 m of the place,
 nor a stay order while it lasts; a walk ends by its place, at its pace (rushes: faster than the
 ordinary walk, tiptoes: slower); places are visited in order; a leaver ends by the door or
@@ -270,6 +271,8 @@ def stage_findings(case: dict, shot) -> list[tuple[str, object]]:
                 found.append(("reach", stage.reaches(shot, who, other, index, check["does"])))
             elif "to" in check and check["does"] in stage.GESTURES:
                 found.append(("gesture", stage.gestures(shot, who, other, index, check["does"])))
+            elif "with" in check and check["does"] in stage.MEET:
+                found.append(("meet", stage.meets(shot, who, other, index, check["does"])))
             found.extend(_reply_finding(shot, check, index))
     found.extend(("continuity", stage.largest_step(shot, name)) for name in shot.bodies)
     return found

@@ -50,6 +50,16 @@ REACH["side_hug"] = (("LeftHand", "RightHand"), ("LeftShoulder", "RightShoulder"
 APPROACH_MARGIN_M = 0.02
 
 
+#: Symmetric interactions: (each side's effector joints, the other's target joints, contact
+#: distance m): both sides must reach. A hug's hands go round the other's back (the spine joints
+#: lie near the back), a handshake's right hands and a high five's or held hands' palms meet.
+MEET = {
+    "hug": (("LeftHand", "RightHand"), ("Spine1", "Spine2"), 0.35),
+    "handshake": (("RightHand",), ("RightHand",), 0.15),
+    "high_five": (("LeftHand", "RightHand"), ("LeftHand", "RightHand"), 0.20),
+    "hold_hands": (("LeftHand", "RightHand"), ("LeftHand", "RightHand"), 0.15),
+    "kiss": (("Head",), ("Head",), 0.30),
+}
 #: One-way interactions without a contact that decides them: the direction is who moves more.
 #: Per action: (what is measured, the least it must be, metres, and who must move: the actor, or
 #: for being helped up the receiver). ``hand_lift``: the higher hand's height over the chest
@@ -509,3 +519,23 @@ def gestures(shot: ComposedShot, actor: str, receiver: str, index: int, action: 
     return Finding(sizes[moves] >= least and sizes[moves] >= sizes[other] + GESTURE_MARGIN_M, round(sizes[moves], 3),
                    f"{action}: {actor}'s {measure} {sizes[actor]:.2f} m, {receiver}'s {sizes[receiver]:.2f} m "
                    f"(the {mover}'s >= {least} m and >= {GESTURE_MARGIN_M} m more)")
+
+
+def meets(shot: ComposedShot, name: str, partner: str, index: int, action: str) -> Finding:
+    """Return whether both sides of a symmetric interaction reach each other (``MEET[action]``).
+
+    Over the overlap of ``name``'s interact order ``index`` and the partner's: each side's
+    effectors come within the contact distance of the other's targets ("they hug" played at
+    arm's length, or with one side's arms hanging, fails).
+    """
+    if action not in MEET:
+        return Finding(False, None, f"no contact rule for {action!r} (known: {', '.join(sorted(MEET))})")
+    effectors, targets, contact_m = MEET[action]
+    other = partner_order(shot, name, index, partner)
+    if other is None:
+        return Finding(False, None, f"{partner} has no interact order with {name} overlapping {name}/Order_{index:02d}")
+    mine = closest_reach_m(shot, name, partner, index, effectors, targets)
+    theirs = closest_reach_m(shot, partner, name, other, effectors, targets)
+    return Finding(max(mine, theirs) <= contact_m, round(max(mine, theirs), 3),
+                   f"{action}: {name}'s {'/'.join(effectors)} come {mine:.2f} m from {partner}'s "
+                   f"{'/'.join(targets)}, {partner}'s {theirs:.2f} m from {name}'s (both <= {contact_m} m)")
