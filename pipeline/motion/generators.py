@@ -225,7 +225,7 @@ def locomotion(task: Task, start: State, scene, body, rng) -> Motion:
             raise MotionError(f"no walkable point lies within {TARGET_REACH_M} m of {name} (nearest found "
                               f"{gap:.2f} m away): the target is enclosed or outside the room", where=task.where)
     path = grid_path(scene, start.xy, goal, task.where)
-    motion = walk(body, start, path, task.fps, rng)
+    motion = walk(body, start, path, task.fps, rng, pace=task.order.pace)
     if bounds is not None:
         # Before the walk's goal check, which callers read as the last one (act's routes).
         motion.checks.insert(0, {"kind": "target", "frame": motion.frames - 1, "prim_path": name,
@@ -384,8 +384,7 @@ def leave(task: Task, start: State, scene, body, rng) -> Motion:
     hides the character from the end of this clip (``visibility``).
     """
     if task.target is None:
-        raise MotionError("a leave order needs a door or entrance to leave by and the scene has none; label one "
-                          "'door' (`--labels NAME=door`) or let the character walk to a place instead", where=task.where)
+        raise MotionError("a leave order needs a target (the door or entrance)", where=task.where)
     if start.seated is not None:
         raise MotionError(f"the character is still {start.seated.kind}-ing on {start.seated.prim_path}; "
                           "add a stand order first", where=task.where)
@@ -398,8 +397,9 @@ def leave(task: Task, start: State, scene, body, rng) -> Motion:
     path = grid_path(scene, start.xy, goal, task.where)
     exit_path = doorway_exit(scene, task.target)
     if exit_path is None:
-        return _clip(task, "leave", walk(body, start, path, task.fps, rng, final_yaw=float(yaw_of(centre - goal))))
-    motion = walk(body, start, np.vstack([path, exit_path]), task.fps, rng)
+        return _clip(task, "leave", walk(body, start, path, task.fps, rng, final_yaw=float(yaw_of(centre - goal)),
+                                          pace=task.order.pace))
+    motion = walk(body, start, np.vstack([path, exit_path]), task.fps, rng, pace=task.order.pace)
     # Out of sight once the body is past the doorway: the clip ends there, still walking (nothing
     # plays after a leave; the end state keeps the feet where the walk would have stopped).
     outward = (exit_path[1] - exit_path[0]) / np.linalg.norm(exit_path[1] - exit_path[0])

@@ -5,8 +5,10 @@ The path is rounded along its length (``rounded_path``) and timed (``timed_path`
 up from standing, slowing down for sharp bends (``CURVE_ACCELERATION_MPS2``) and to stop. A
 start that leaves at a sharp angle to the facing turns its excess standing (stepping round),
 the rest over the first steps; a final facing is turned into over the last steps and then
-standing. Stride length grows with speed and leg length as in human walking
-(``stride_length``), so cadence does too. Each foot lands where the pelvis will be early in
+standing. The plot's pace scales the character's ordinary speed (``pace_speed``, clamped to
+what a walk can do); stride length grows with speed and leg length as in human walking
+(``stride_length``), so cadence does too, and the slower the walk the longer each foot stays
+on the floor (``SWING_FRACTION``). Each foot lands where the pelvis will be early in
 its stance (``LAND_AHEAD_STEPS``), offset sideways, but never further ahead than the leg
 reaches, nearer while speeding up (``ACCELERATION_PLACEMENT``), and sooner where the stance
 foot would fall too far behind (``MAX_TRAIL_BEHIND_LEG``): the first step of a start is a full
@@ -19,7 +21,8 @@ curves in step. The hips height is chosen so that the leading stance knee follow
 stance knee curve (``STANCE_KNEE_DEG``: nearly straight at heel strike, loading flexion,
 extension in mid-stance) within the legs' reach; legs are solved by two-bone IK with forward
 knee poles. The pelvis sways over the stance foot and drops on the swing side, arms swing
-against the legs, the trunk counter-twists and leans into curves, and the head looks ahead.
+against the legs, the trunk counter-twists and leans into curves, more so the faster the walk
+(``STYLE_SPEED_MPS``); where the head looks is ``pipeline.motion.gaze``'s.
 
 The ``STANCE_*`` and ``SWING_*`` tables are sampled from ``humanoid3d_walk.txt`` (pybullet
 wheel, zlib licence; ``pipeline.motion.mocap``); ``tests/motion/test_gait.py`` checks them
@@ -44,8 +47,31 @@ from pipeline.motion.types import Motion, State
 #: with straight knees at heel strike makes the pelvis bob more than the 4.5 cm per stride allowed.
 STRIDE_GAIN, STRIDE_EXPONENT = 2.06, 0.2
 GRAVITY = 9.81
-#: Swing duration as a fraction of the step period (the rest of a stride is stance): toe-off at 60%.
-SWING_FRACTION = 0.8
+#: Swing duration as a fraction of the step period (the rest of a stride is stance) at walking
+#: speeds (m/s): toe-off at 60% of the stride in an ordinary walk (the mocap's), people stay on
+#: the floor longer the slower they walk (stance ~65% of the stride at 0.5 m/s, ~55% at 2 m/s).
+SWING_SPEED_MPS, SWING_FRACTION = np.array([0.5, 1.05, 1.3, 2.0]), np.array([0.7, 0.8, 0.8, 0.9])
+#: Cruising speeds drawn for an ordinary walk (pace 1), m/s.
+ORDINARY_SPEED_MPS = (1.05, 1.3)
+#: The fastest walk as a Froude number (speed^2 / (g x leg)): people break into a run near 0.5;
+#: this walker keeps a foot on the floor (no flight phase: no running gait), so a faster pace
+#: ("runs", "sprints") is clamped to a brisk walk here (1.77-1.88 m/s for the preset bodies' legs,
+#: where the gait figures were checked to meet the issue's targets).
+MAX_WALK_FROUDE = 0.4
+#: The slowest walk played, m/s.
+MIN_WALK_MPS = 0.3
+#: A pace whose speed is clamped by more than this share of the asked speed is reported (``pace`` check).
+PACE_REPORT_SHARE = 0.1
+#: The upper body's walking style by cruising speed (m/s): arm swing amplitude at the shoulder,
+#: pelvis rotation amplitude (the thorax turns against it, ``THORAX_COUNTER``), elbow flexion and
+#: forward lean, radians. The faster people walk, the more they swing their arms, rotate the trunk,
+#: bend the elbows and lean into it.
+STYLE_SPEED_MPS = np.array([0.5, 1.2, 2.0])
+ARM_SWING_RAD = np.array([0.15, 0.35, 0.55])
+PELVIS_TWIST_RAD = np.array([0.05, 0.096, 0.13])
+ELBOW_FLEXION_RAD = np.array([0.10, 0.12, 0.50])
+LEAN_RAD = np.array([0.03, 0.05, 0.09])
+THORAX_COUNTER = 1.6
 #: The slowest speed (fraction of cruising) whose cadence the first and last steps take.
 MIN_CADENCE_SPEED_FRACTION = 0.6
 #: Mocap stance, stride phase 0 (heel strike) .. 0.6 (toe-off) every 0.05: knee flexion and
@@ -74,8 +100,11 @@ FULL_SWING_STRIDE_PER_LEG = 1.34
 #: A foot lands where the pelvis will be this many step periods later (mocap: the ankle passes
 #: under the pelvis a quarter stride after heel strike).
 LAND_AHEAD_STEPS = 0.5
-#: ... but never further ahead of the pelvis at heel strike than this many leg lengths (mocap: 0.38).
+#: ... but never further ahead of the pelvis at heel strike than this many leg lengths (mocap: 0.38)
+#: up to ``REACH_SPEED_MPS``; faster, by the stride's growth to the power ``REACH_EXPONENT`` (a brisk
+#: walker reaches further; in full proportion, straight knees at heel strike bob the pelvis 4.9 cm).
 MAX_REACH_AHEAD_LEG = 0.36
+REACH_SPEED_MPS, REACH_EXPONENT = 1.3, 0.7
 #: Share of the pendulum offset (acceleration x leg / g) by which a foot lands nearer (speeding up)
 #: or further ahead (slowing down) than in cruising.
 ACCELERATION_PLACEMENT = 0.5
@@ -113,6 +142,42 @@ def stride_length(speed_mps, leg_length_m):
     """Return the stride length (m) of walking at ``speed_mps`` with legs ``leg_length_m`` long (hip to ankle)."""
     froude = np.asarray(speed_mps, dtype=np.float64) ** 2 / (GRAVITY * leg_length_m)
     return STRIDE_GAIN * leg_length_m * froude ** STRIDE_EXPONENT
+
+
+def swing_fraction(speed_mps):
+    """Return the swing's share of a step period (``SWING_FRACTION``) at cruising speed ``speed_mps``."""
+    return float(np.interp(speed_mps, SWING_SPEED_MPS, SWING_FRACTION))
+
+
+def reach_scale(speed_mps, leg_length_m):
+    """Return the factor (>= 1) on the reach limits ahead and behind at cruising speed ``speed_mps``."""
+    ratio = float(stride_length(speed_mps, leg_length_m) / stride_length(REACH_SPEED_MPS, leg_length_m))
+    return max(1.0, ratio) ** REACH_EXPONENT
+
+
+def pace_speed(pace, ordinary_mps, leg_length_m):
+    """Return the cruising speed (m/s) of a walk at ``pace`` times an ordinary one, and whether it was clamped.
+
+    Parameters
+    ----------
+    pace : float or None
+        Factor on the ordinary walk (None: 1).
+    ordinary_mps : float
+        The character's ordinary cruising speed, m/s.
+    leg_length_m : float
+        Hip to ankle, metres; the fastest walk is at ``MAX_WALK_FROUDE``.
+
+    Returns
+    -------
+    speed : float
+        Within ``MIN_WALK_MPS`` .. the fastest walk.
+    clamped : bool
+        Clamped by more than ``PACE_REPORT_SHARE`` of the asked speed.
+    """
+    wanted = ordinary_mps * (1.0 if pace is None else float(pace))
+    fastest = float(np.sqrt(MAX_WALK_FROUDE * GRAVITY * leg_length_m))
+    speed = min(max(wanted, MIN_WALK_MPS), fastest)
+    return speed, abs(speed - wanted) > PACE_REPORT_SHARE * wanted
 
 
 def step_period(speed_mps, leg_length_m):
@@ -344,7 +409,8 @@ def plan_feet(rig, start_feet, xy, yaw, speed_fraction, stop, fps, speed_mps):
     fps : float
     speed_mps : float
         Cruising speed; sets the cadence (``step_period``), never slower than at
-        ``MIN_CADENCE_SPEED_FRACTION`` of it.
+        ``MIN_CADENCE_SPEED_FRACTION`` of it, the swing's share of a step (``swing_fraction``)
+        and how far the feet reach (``reach_scale``).
 
     Returns
     -------
@@ -354,6 +420,9 @@ def plan_feet(rig, start_feet, xy, yaw, speed_fraction, stop, fps, speed_mps):
     """
     total = len(xy)
     leg = rig.leg_length
+    swing_share = swing_fraction(speed_mps)
+    reach_ahead, trail_behind = (limit * reach_scale(speed_mps, leg) * leg
+                                 for limit in (MAX_REACH_AHEAD_LEG, MAX_TRAIL_BEHIND_LEG))
 
     def period_at(frame):
         fraction = max(float(speed_fraction[int(min(total - 1, max(0, frame)))]), MIN_CADENCE_SPEED_FRACTION)
@@ -378,7 +447,7 @@ def plan_feet(rig, start_feet, xy, yaw, speed_fraction, stop, fps, speed_mps):
         # A body speeding up lands its foot less far ahead (an inverted pendulum accelerates
         # with the centre of mass ahead of the foot), one slowing down further.
         carried -= ACCELERATION_PLACEMENT * float(acceleration[now]) * leg / GRAVITY
-        reach = min(MAX_REACH_AHEAD_LEG * leg, max(carried, 0.0))
+        reach = min(reach_ahead, max(carried, 0.0))
         if ahead > reach:
             anchor[:2] -= (ahead - reach) * forward
         return anchor
@@ -386,28 +455,28 @@ def plan_feet(rig, start_feet, xy, yaw, speed_fraction, stop, fps, speed_mps):
     # The first foot lands when the pelvis has left the trailing foot as far behind as in
     # cruising (half a step): a full first step, not an overreach of the second; it lifts
     # earlier where the body turns enough to need a step.
-    swing = SWING_FRACTION * period_at(0)
+    swing = swing_share * period_at(0)
     travelled = np.flatnonzero(np.linalg.norm(xy - xy[0], axis=1) >= 0.25 * stride_length(speed_mps, leg))
     turned = np.flatnonzero(np.abs(wrap(yaw - yaw[0])) > np.radians(15))
     candidates = [float(travelled[0]) - swing] if len(travelled) else []
     candidates += [float(turned[0])] if len(turned) else []
     first_lift = max(0.1 * fps, min(candidates, default=0.0))
     period = period_at(first_lift)
-    land = first_lift + SWING_FRACTION * period
+    land = first_lift + swing_share * period
     gaps = [np.linalg.norm(target(side, land, period)[:2] - plants[side][-1][0][:2]) for side in SIDES]
     order = (0, 1) if gaps[0] >= gaps[1] else (1, 0)
     step, end = 0, 0
     while True:
         side = SIDES[order[step % 2]]
-        lift = land - SWING_FRACTION * period
+        lift = land - swing_share * period
         if land >= total - 1:
             break
         # Land sooner where the pelvis would otherwise leave the stance foot further behind than
         # the leg reaches (speeding up, starting after a turn).
         trailing = plants[SIDES[order[(step + 1) % 2]]][-1][0]
-        frames_left = np.arange(int(np.ceil(lift + 0.5 * SWING_FRACTION * period)), int(land) + 1)
+        frames_left = np.arange(int(np.ceil(lift + 0.5 * swing_share * period)), int(land) + 1)
         behind = np.sum((xy[frames_left] - trailing[:2]) * facing_of(yaw[frames_left]), axis=1)
-        over = np.flatnonzero(behind > MAX_TRAIL_BEHIND_LEG * leg)
+        over = np.flatnonzero(behind > trail_behind)
         if len(over):
             land = float(frames_left[over[0]])
         anchor = target(side, land, period)
@@ -501,7 +570,7 @@ def plan_feet(rig, start_feet, xy, yaw, speed_fraction, stop, fps, speed_mps):
 
 
 def walk(body, start: State, path, fps: float, rng: np.random.Generator, final_yaw: float | None = None,
-         speed_mps: float | None = None) -> Motion:
+         speed_mps: float | None = None, pace: float | None = None) -> Motion:
     """Return a walk along ``path`` from ``start``, ending standing still.
 
     Parameters
@@ -513,19 +582,24 @@ def walk(body, start: State, path, fps: float, rng: np.random.Generator, final_y
         Waypoints, metres; the first should be at the start.
     fps : float
     rng : numpy.random.Generator
-        Draws the cruising speed (1.05-1.3 m/s) unless ``speed_mps`` is given.
+        Draws the ordinary cruising speed (``ORDINARY_SPEED_MPS``) unless ``speed_mps`` is given.
     final_yaw : float, optional
         Facing at the end (turns on the spot after arriving), radians.
     speed_mps : float, optional
         Cruising speed, m/s; stride and cadence follow it (``stride_length``).
+    pace : float, optional
+        The plot's walking speed relative to an ordinary walk (``Order.pace``; None: 1), applied
+        to the drawn speed (:func:`pace_speed`).
 
     Returns
     -------
     Motion
-        ``end_state`` set; no segments (the caller records them).
+        ``end_state`` set; no segments (the caller records them). A pace faster or slower than
+        this walker can walk adds a ``pace`` check (asked and played speeds) at frame 0.
     """
     rig = rig_for(body)
-    speed = float(speed_mps if speed_mps is not None else rng.uniform(1.05, 1.3))
+    ordinary = float(speed_mps if speed_mps is not None else rng.uniform(*ORDINARY_SPEED_MPS))
+    speed, clamped = pace_speed(pace, ordinary, rig.leg_length)
     path = np.vstack([start.xy[None], np.asarray(path, dtype=np.float64).reshape(-1, 2)])
     keep = np.concatenate([[True], np.linalg.norm(np.diff(path, axis=0), axis=1) > 1e-6])
     path = path[keep]
@@ -536,10 +610,14 @@ def walk(body, start: State, path, fps: float, rng: np.random.Generator, final_y
         [foot_target(side, start.xy, start_yaw, 0.0) for side in SIDES])
     plan, frames = plan_feet(rig, start_feet, xy, yaw, speed_fraction, stop, fps, speed)
     xy, yaw, speed_fraction = xy[:frames], yaw[:frames], speed_fraction[:frames]
-    rotations, root = animate_body(rig, xy, yaw, speed_fraction, plan, fps, start)
+    rotations, root = animate_body(rig, xy, yaw, speed_fraction, plan, fps, start, speed)
     end_feet = np.stack([plan[side].anchor[-1] for side in SIDES])
     end = State(rotations[-1].astype(np.float32), root[-1].astype(np.float32), facing_of(yaw[-1]), end_feet)
     checks = [{"kind": "goal", "frame": frames - 1, "xy": path[-1].copy()}]
+    if clamped:
+        checks.insert(0, {"kind": "pace", "frame": 0, "pace": 1.0 if pace is None else float(pace),
+                          "asked_mps": round(ordinary * (1.0 if pace is None else pace), 3),
+                          "played_mps": round(speed, 3)})
     return Motion(fps, root, rotations, end_state=end, checks=checks)
 
 
@@ -647,7 +725,7 @@ def push_off(rig, side, foot_plan, root_xy, height, hips_rotation, iterations: i
     return foot_plan.world(rig, side, pitch)
 
 
-def animate_body(rig, xy, yaw, speed_fraction, plan, fps, start: State | None = None):
+def animate_body(rig, xy, yaw, speed_fraction, plan, fps, start: State | None = None, cruise_mps: float = 1.2):
     """Return (rotations (T, J, 4), root (T, 3)) of a body following a pelvis and foot plan.
 
     Parameters
@@ -663,6 +741,8 @@ def animate_body(rig, xy, yaw, speed_fraction, plan, fps, start: State | None = 
         From :func:`plan_feet`.
     start : State, optional
         Blended in over the first ``BLEND_IN_FRAMES`` frames (upper body and hips height).
+    cruise_mps : float
+        Cruising speed, m/s: sets arm swing, trunk rotation, elbow flexion and lean (``STYLE_SPEED_MPS``).
     """
     frames = len(xy)
     feet = {side: plan[side].world(rig, side) for side in SIDES}
@@ -671,6 +751,10 @@ def animate_body(rig, xy, yaw, speed_fraction, plan, fps, start: State | None = 
     ankle_left, ankle_right = feet["Left"][0], feet["Right"][0]
     stride = np.sum((ankle_left - ankle_right) * forward, axis=1)
     walking = gaussian_filter1d(speed_fraction, 0.1 * fps, mode="nearest")
+    # The feet's separation over a cruising step: -1..1 over a stride, the beat arms and trunk follow.
+    beat = stride / (0.5 * float(stride_length(cruise_mps, rig.leg_length)))
+    arm_swing, pelvis_twist, elbow, lean = (float(np.interp(cruise_mps, STYLE_SPEED_MPS, table))
+                                            for table in (ARM_SWING_RAD, PELVIS_TWIST_RAD, ELBOW_FLEXION_RAD, LEAN_RAD))
 
     # Sway the pelvis over the stance foot.
     weights = np.column_stack([plan[s].stance for s in SIDES]).astype(np.float64)
@@ -681,9 +765,9 @@ def animate_body(rig, xy, yaw, speed_fraction, plan, fps, start: State | None = 
     root_xy = xy + sway[:, None] * left_vector
 
     yaw_rate = np.gradient(np.unwrap(yaw)) * fps
-    twist = -0.16 * stride
+    twist = -pelvis_twist * beat
     # The pelvis drops on the swing side (it tilts towards the stance foot it sways over).
-    hips_rotation = rig.root_rotation(yaw + twist, pitch=0.05 * walking, roll=-1.5 * sway)
+    hips_rotation = rig.root_rotation(yaw + twist, pitch=lean * walking, roll=-1.5 * sway)
     wanted, _ = hips_heights(rig, root_xy, hips_rotation, feet, plan)
     feet = {side: push_off(rig, side, plan[side], root_xy, wanted, hips_rotation) for side in SIDES}
     wanted, cap = hips_heights(rig, root_xy, hips_rotation, feet, plan)
@@ -693,19 +777,16 @@ def animate_body(rig, xy, yaw, speed_fraction, plan, fps, start: State | None = 
     rotations = rig.base(frames)
     rotations[:, 0] = hips_rotation
     for name, share in (("Spine", 0.3), ("Spine1", 0.35), ("Spine2", 0.35)):
-        rig.rotate(rotations, name, Z_AXIS, -1.6 * twist * share)
+        rig.rotate(rotations, name, Z_AXIS, -THORAX_COUNTER * twist * share)
         rig.rotate(rotations, name, Y_AXIS, np.clip(0.05 * yaw_rate * walking, -0.08, 0.08) * share)
         rig.rotate(rotations, name, X_AXIS, -0.02 * walking * share)
     breathing = 0.012 * np.sin(2 * np.pi * 0.25 * np.arange(frames) / fps)
     rig.rotate(rotations, "Spine1", X_AXIS, breathing)
-    ahead = np.clip(wrap(np.concatenate([yaw[int(0.5 * fps):], np.full(int(0.5 * fps), yaw[-1])])[:frames] - yaw), -0.5, 0.5)
-    rig.rotate(rotations, "Neck", Z_AXIS, 0.4 * ahead)
-    rig.rotate(rotations, "Head", Z_AXIS, 0.6 * ahead)
     rig.rotate(rotations, "Head", X_AXIS, 0.06 * walking)
     for side, sign in (("Left", -1.0), ("Right", 1.0)):
-        swing = np.clip(sign * 0.65 * stride, -0.35, 0.35)
+        swing = arm_swing * np.clip(sign * beat / 0.86, -1.0, 1.0)
         rig.rotate(rotations, f"{side}Arm", X_AXIS, -swing)
-        rig.rotate(rotations, f"{side}ForeArm", X_AXIS, -(0.12 * walking + 0.35 * np.maximum(swing, 0)))
+        rig.rotate(rotations, f"{side}ForeArm", X_AXIS, -(elbow * walking + np.maximum(swing, 0)))
 
     if start is not None:
         blend = smoothstep(np.arange(1, min(BLEND_IN_FRAMES, frames) + 1) / BLEND_IN_FRAMES)

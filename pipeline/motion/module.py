@@ -24,6 +24,7 @@ from pipeline.motion.act import ACT_ACTIONS, closest_actions
 from pipeline.motion.generators import (GENERATOR_FOR_KIND, UNPLAYED_S, Task, get_generator, get_pair_generator,
                                         held_rise, initial_state, linger, needs_to_rise, opening_state)
 from pipeline.motion.types import Segment, concatenate
+from pipeline.motion.gaze import head_frames, look
 from pipeline.motion.upper import shoulder_girdle
 from pipeline.shot import Shot
 from pipeline.usdio.atomic import save_layer
@@ -43,6 +44,14 @@ def unplayed_line(check: dict) -> str:
            if check["played"] == "idle" else f"played as the closest, {check['played']} (allowClosest)")
     return (f"{check['character']} order {check['order_index']} ({check['order_kind']}): {check['words']!r} names "
             f"{what} the library does not have; {how}; closest known: {closest}")
+
+
+def pace_line(check: dict) -> str:
+    """Return the one line the build prints for a ``pace`` motion check (a walk clamped to what it can do)."""
+    why = ("the fastest this character walks (no running gait)" if check["played_mps"] < check["asked_mps"]
+           else "the slowest walk played")
+    return (f"{check['character']} order {check['order_index']}: pace {check['pace']:g} asks for "
+            f"{check['asked_mps']:.2f} m/s; walked at {check['played_mps']:.2f} m/s, {why}")
 
 
 def _unplayed(task, words: str, action, closest, played: str) -> dict:
@@ -228,6 +237,8 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
             raise MotionError("the generator returned no frames or no end state", where=task.where)
         if check is not None:
             clip.checks.append(check)
+        for clamped in (c for c in clip.checks if c["kind"] == "pace"):
+            clamped.update(character=name, order_index=task.index)
         add(name, clip)
         order_frames[name][task.index] = (start, frame[name])
         cursor[name] += 1
@@ -293,6 +304,13 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
         motion.joint_rotations = shoulder_girdle(bodies[name], motion.joint_rotations,
                                                  motion.root_translation).astype(np.float32)
         results[name] = (motion, order_frames[name])
+    # Heads look ahead along the path, at the object walked to, at the partner (all from the
+    # timelines before any head turns).
+    eyes = {name: head_frames(bodies[name], motion.world(bodies[name]))[0] for name, (motion, _) in results.items()}
+    for name, (motion, _) in results.items():
+        others = {other: points for other, points in eyes.items() if other != name}
+        motion.joint_rotations = look(bodies[name], motion, [task.order for task in tasks[name]],
+                                      [task.target for task in tasks[name]], others).astype(np.float32)
     return results
 
 
@@ -491,6 +509,8 @@ def build_motion_module(context: BuildContext) -> Output:
         for check in character_checks:
             if check["kind"] == "unplayed":
                 print(f"warning: {unplayed_line(check)}", file=sys.stderr, flush=True)
+            elif check["kind"] == "pace":
+                print(f"warning: {pace_line(check)}", file=sys.stderr, flush=True)
     return Output(layer=_order_frames_layer(built.order_frames, built.checks, built.hidden, params["fps"]),
                   sublayers=built.layers,
                   assets=built.assets, end_frame=built.end_frame)

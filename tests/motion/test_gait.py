@@ -183,3 +183,85 @@ def test_locomotion_tables_are_the_mocap_cycle(mocap):
     pitch -= np.median(pitch[(phase > 0.15) & (phase < 0.3)])
     assert np.allclose(np.interp(loco.STANCE_PHASE, phase, pitch), loco.STANCE_PITCH_DEG, atol=0.15)
     assert np.allclose(np.interp(swing_phase, phase, pitch), loco.SWING_PITCH_DEG, atol=0.15)
+
+
+def _paced_walk(body, pace, seed=0):
+    from pipeline.motion.generators import standing_state
+    from pipeline.motion.locomotion import walk
+
+    start = standing_state(body, np.zeros(2), 0.0)
+    return walk(body, start, np.array([[0.0, -7.0]]), 30.0, np.random.default_rng(seed), pace=pace)
+
+
+def _stance_share(body, motion):
+    """Share of a stride the left foot stands (its ball slower than 0.3 m/s), over the strides
+    between the walk's second and last-but-one footfall (not the start and stop)."""
+    world = motion.world(body)
+    ball = world[:, body.joint_index("LeftToeBase"), :3, 3]
+    standing = np.linalg.norm(np.diff(ball[:, :2], axis=0), axis=1) * motion.fps < 0.3
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], standing.astype(np.int8), [0]])))
+    starts, ends = edges[::2][2:-2], edges[1::2][2:-2]
+    return float(np.mean(ends[:-1] - starts[:-1]) / np.mean(np.diff(starts)))
+
+
+def test_pace_sets_speed_stride_cadence_and_stance(body, female, mocap):
+    """The plot's pace: a slow walk (0.5) takes shorter, slower steps and stands longer on each
+    foot; a stroll (0.75), an ordinary walk and a brisk one (1.5) are ever faster, with longer
+    strides and a higher cadence, and meet the issue's gait targets (walking runs: > 0.8 m/s)."""
+    reference = gait_figures(*_figures_args(mocap["humanoid3d_walk.txt"]))["knee_cycle"]
+    for walker in (body, female):
+        durations, strides, periods, stances = [], [], [], []
+        for pace in (0.5, 0.75, 1.0, 1.5):
+            motion = _paced_walk(walker, pace)
+            pelvis, hips, knees, ankles = _legs(walker, motion)
+            figures = gait_figures(pelvis, hips, knees, ankles, motion.fps)
+            durations.append(motion.frames / motion.fps)
+            strides.append(figures["stride_m"])
+            periods.append(figures["period_s"])
+            stances.append(_stance_share(walker, motion))
+            for a, b in walking_runs(pelvis, motion.fps):
+                run = gait_figures(pelvis[a:b], hips[a:b], knees[a:b], ankles[a:b], motion.fps, reference)
+                assert misses(run) == [], (pace, run)
+            assert [c for c in motion.checks if c["kind"] == "pace"] == []
+        assert np.all(np.diff(durations) < -0.3), durations
+        assert np.all(np.diff(strides) > 0.03), strides
+        assert np.all(np.diff(periods) < -0.03), periods
+        assert stances[0] > stances[2] + 0.03 and stances[3] < stances[2], stances
+
+
+def test_a_pace_beyond_walking_is_clamped_and_reported(body):
+    """Pace 2 ("runs") asks for more than a walk can do: walked at Froude MAX_WALK_FROUDE, with a
+    ``pace`` check naming both speeds (the build prints it); pace 1.5 plays as asked."""
+    from pipeline.motion.locomotion import MAX_WALK_FROUDE, GRAVITY
+    from pipeline.motion.module import pace_line
+    from pipeline.motion.pose import rig_for
+
+    fastest = np.sqrt(MAX_WALK_FROUDE * GRAVITY * rig_for(body).leg_length)
+    (check,) = [c for c in _paced_walk(body, 2.0).checks if c["kind"] == "pace"]
+    assert check["played_mps"] == pytest.approx(fastest, abs=1e-3) and check["asked_mps"] > 2.0
+    assert "walked at" in pace_line({**check, "character": "Jack", "order_index": 0})
+    motion = _paced_walk(body, 1.5)
+    assert [c for c in motion.checks if c["kind"] == "pace"] == []
+    pelvis = _legs(body, motion)[0]
+    from pipeline.metrics.gait import pelvis_speed
+
+    assert pelvis_speed(pelvis, motion.fps).max() > 1.5
+
+
+def test_arm_swing_and_trunk_rotation_grow_with_speed(body):
+    """The wrist's fore-aft swing about the pelvis and the chest's rotation against the pelvis
+    are larger in a brisk walk than in an ordinary one, and smaller in a slow one."""
+    from pipeline.motion.pose import facing_of
+
+    swings, twists = [], []
+    for pace in (0.5, 1.0, 1.5):
+        motion = _paced_walk(body, pace)
+        world = motion.world(body)
+        pelvis = world[:, 0, :3, 3]
+        middle = (pelvis[:, 1] < -2.0) & (pelvis[:, 1] > -5.0)
+        wrist = world[middle, body.joint_index("LeftHand"), :3, 3] - pelvis[middle]
+        swings.append(np.ptp(wrist[:, 1]))
+        yaw = lambda joint: np.unwrap(np.arctan2(*(world[middle, body.joint_index(joint), :2, 1].T)))  # noqa: E731
+        twists.append(np.ptp(yaw("Spine2") - yaw("Hips")))
+    assert swings[0] < swings[1] - 0.03 and swings[2] > swings[1] + 0.03, swings
+    assert twists[0] < twists[1] and twists[2] > twists[1], twists

@@ -1,0 +1,100 @@
+"""Gaze (pipeline.motion.gaze): the head leads a turn along the path, rests on the partner of an
+interaction and on the object walked to, within the neck's range and without snapping."""
+import numpy as np
+import pytest
+
+from pipeline.motion.gaze import MAX_YAW_RAD, head_frames, look
+from pipeline.plot.orders import Order
+
+
+def _angle_deg(a, b):
+    a = a / np.linalg.norm(a, axis=-1, keepdims=True)
+    b = b / np.linalg.norm(b, axis=-1, keepdims=True)
+    return np.degrees(np.arccos(np.clip(np.sum(a * b, axis=-1), -1.0, 1.0)))
+
+
+def _yaw(vectors):
+    return np.unwrap(np.arctan2(vectors[:, 1], vectors[:, 0]))
+
+
+def _facing(body, world, joint):
+    """Forward axis (T, 3) of ``joint`` (its rest pose faces -Y)."""
+    index = body.joint_index(joint)
+    return (world[:, index] @ np.linalg.inv(body.bind_transforms[index]))[:, :3, :3] @ [0.0, -1.0, 0.0]
+
+
+def test_the_head_turns_into_a_corner_before_the_body(body):
+    """Walking round a right angle, the head is 45 deg into the turn >= 0.25 s before the pelvis;
+    the walk alone (no gaze pass) turns them together."""
+    from pipeline.motion.generators import standing_state
+    from pipeline.motion.locomotion import walk
+    from pipeline.motion.types import Motion, Segment
+
+    motion = walk(body, standing_state(body, np.zeros(2), 0.0), np.array([[0.0, -3.0], [3.0, -3.0]]), 30.0,
+                  np.random.default_rng(0), speed_mps=1.2)
+    motion.segments = [Segment(0, "locomotion", 0, motion.frames)]
+    looking = Motion(motion.fps, motion.root_translation, look(body, motion, [Order("walk")], [None], {}),
+                     motion.segments)
+
+    def turned(forward):
+        yaw = _yaw(forward)
+        return int(np.argmax(np.abs(yaw - yaw[:10].mean()) > np.radians(45)))
+
+    world = motion.world(body)
+    hips = turned(_facing(body, world, "Hips"))
+    assert abs(turned(head_frames(body, world)[1]) - hips) <= 3
+    ahead = head_frames(body, looking.world(body))[1]
+    assert hips - turned(ahead) >= 0.25 * motion.fps
+    # Smooth: no frame turns the head faster than 200 deg/s.
+    assert np.degrees(np.abs(np.diff(_yaw(ahead)))).max() * motion.fps < 200.0
+
+
+@pytest.fixture(scope="module")
+def cast_motion(body):
+    """Jack walks to the bookshelf, Amy to the window; they meet and shake hands; Jack then sits
+    on the sofa (living room, the motion module's chain)."""
+    from bench.scenarios.presets import preset_grid, rng_factory
+    from pipeline.body.model import build_body
+    from pipeline.motion.module import animate_cast
+
+    grid = preset_grid("living_room")
+    shake = lambda partner: Order("interact", text="they shake hands", partner=partner, role="mutual",  # noqa: E731
+                                  action="handshake")
+    orders = {"Jack": [(Order("walk", "bookshelf"), grid.object("Bookshelf")), (shake("Amy"), None),
+                       (Order("sit", "sofa"), grid.object("Sofa"))],
+              "Amy": [(Order("walk", "window"), grid.object("Window")), (shake("Jack"), None)]}
+    bodies = {"Jack": body, "Amy": build_body(1.0, 2)}
+    results = animate_cast(orders, bodies, grid, 30.0, rng_factory)
+    return {name: (motion, motion.world(bodies[name])) for name, (motion, _) in results.items()}, bodies, orders
+
+
+def test_heads_look_at_the_partner_and_at_the_object_walked_to(cast_motion):
+    """Over the handshake and the second before it each head points within 15 deg of the partner's
+    eyes; over the last second of each walk to an object (until the gaze moves on to the partner,
+    0.25 s before its end), within 20 deg of the object's middle (the walk alone looks along the
+    floor ahead: the object's middle is 25+ deg below that)."""
+    motions, bodies, orders = cast_motion
+    heads = {name: head_frames(bodies[name], world) for name, (_, world) in motions.items()}
+    for name, partner in (("Jack", "Amy"), ("Amy", "Jack")):
+        motion, world = motions[name]
+        eyes, forward = heads[name]
+        fps = motion.fps
+        interaction = next(s for s in motion.segments if s.generator == "interaction")
+        frames = np.arange(int(interaction.start - fps), interaction.end)
+        assert np.percentile(_angle_deg(forward[frames], heads[partner][0][frames] - eyes[frames]), 95) < 15.0
+        walk = next(s for s in motion.segments if s.generator == "locomotion" and s.order_index == 0)
+        target = orders[name][0][1].bounds.mean(axis=0)
+        frames = np.arange(walk.end - int(1.0 * fps), walk.end - int(0.25 * fps))
+        assert _angle_deg(forward[frames], target - eyes[frames]).max() < 20.0
+
+
+def test_the_neck_stays_within_its_range_and_never_snaps(cast_motion):
+    """The head turns at most ``MAX_YAW_RAD`` (+10 deg of the joints' tilt) from the chest, and
+    relative to the chest never faster than 150 deg/s (the body's own standing turns are faster)."""
+    motions, bodies, _ = cast_motion
+    for name, (motion, world) in motions.items():
+        forward = head_frames(bodies[name], world)[1]
+        chest = _facing(bodies[name], world, "Spine2")
+        twist = (_yaw(forward) - _yaw(chest) + np.pi) % (2 * np.pi) - np.pi
+        assert np.degrees(np.abs(twist)).max() < np.degrees(MAX_YAW_RAD) + 10.0
+        assert np.degrees(np.abs(np.diff(twist))).max() * motion.fps < 150.0
