@@ -27,7 +27,8 @@ of v2, eleven of v1, and the issue's own examples from the development set) are 
 (``crafter-stage new`` + ``build`` in a temporary folder) and their checks are asked of the
 **composed stage** through ``pipeline.metrics.fidelity``: the actor's hand (foot, head) reaches
 the receiver and not the reverse, or (wave, bow, help up) the actor makes the gesture and not the
-receiver; the interaction played is the one written; an entrance starts within 1.2 m of the door,
+receiver; both sides of a hug, handshake, high five, held hands or mutual kiss reach each other;
+the interaction played is the one written; an entrance starts within 1.2 m of the door,
 an opening pose is held at frame 0 on its place; "the whole time" never leaves 1.2 m of the place,
 nor a stay order while it lasts; a walk ends by its place, at its pace (rushes: faster than the
 ordinary walk, tiptoes: slower); places are visited in order; a leaver ends by the door or
@@ -251,13 +252,14 @@ def stage_findings(case: dict, shot) -> list[tuple[str, object]]:
                 found.append(("sit_detour", Finding(False, None, f"no {check['does']} order of {who} on {check['on']}")))
             else:
                 end = document["characters"][who][matched[0]]["endFrame"]
-                found.append(("posture", stage.in_pose(shot, who, end, check["does"], check["on"])))
+                found.append(("posture", stage.in_pose(shot, who, end, check["does"], check["on"], -stage.POSE_HOLD_S)))
                 found.append(("sit_detour", stage.walk_detour(shot, who, end)))
                 found.extend(_reply_finding(shot, check, matched[0]))
         elif check.get("does") == "stand":
             matched = [i for _, i in matching_orders(check, document)]
             found.append(("posture", Finding(False, None, f"no stand order of {who}") if not matched else
-                          stage.in_pose(shot, who, document["characters"][who][matched[0]]["endFrame"], "stand")))
+                          stage.in_pose(shot, who, document["characters"][who][matched[0]]["endFrame"], "stand",
+                                        hold_s=-stage.POSE_HOLD_S)))
         elif "to" in check or "with" in check:
             other = check.get("to", check.get("with"))
             index = _interact_index(shot, who, other, check["does"], "to" in check)
@@ -269,7 +271,10 @@ def stage_findings(case: dict, shot) -> list[tuple[str, object]]:
                 found.append(("reach", stage.reaches(shot, who, other, index, check["does"])))
             elif "to" in check and check["does"] in stage.GESTURES:
                 found.append(("gesture", stage.gestures(shot, who, other, index, check["does"])))
+            elif "with" in check and check["does"] in stage.MEET:
+                found.append(("meet", stage.meets(shot, who, other, index, check["does"])))
             found.extend(_reply_finding(shot, check, index))
+    found.extend(("continuity", stage.largest_step(shot, name)) for name in shot.bodies)
     return found
 
 

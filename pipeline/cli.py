@@ -213,6 +213,7 @@ def describe_order(row: dict) -> str:
                 "mutual": f"{action} with {partner} (both)"}.get(row.get("role"), f"{action} with {partner}")
     elif kind == "act":
         line = (row.get("action") or f"unknown action {words} (idles)") + (f" at {target}" if target else "")
+        line += f" -> {partner}" if partner else ""
     elif kind == "stay":
         line = "stay" + (" until the end" if row.get("hold") else "")
     elif kind == "leave":

@@ -50,6 +50,16 @@ REACH["side_hug"] = (("LeftHand", "RightHand"), ("LeftShoulder", "RightShoulder"
 APPROACH_MARGIN_M = 0.02
 
 
+#: Symmetric interactions: (each side's effector joints, the other's target joints, contact
+#: distance m): both sides must reach. A hug's hands go round the other's back (the spine joints
+#: lie near the back), a handshake's right hands and a high five's or held hands' palms meet.
+MEET = {
+    "hug": (("LeftHand", "RightHand"), ("Spine1", "Spine2"), 0.35),
+    "handshake": (("RightHand",), ("RightHand",), 0.15),
+    "high_five": (("LeftHand", "RightHand"), ("LeftHand", "RightHand"), 0.20),
+    "hold_hands": (("LeftHand", "RightHand"), ("LeftHand", "RightHand"), 0.15),
+    "kiss": (("Head",), ("Head",), 0.30),
+}
 #: One-way interactions without a contact that decides them: the direction is who moves more.
 #: Per action: (what is measured, the least it must be, metres, and who must move: the actor, or
 #: for being helped up the receiver). ``hand_lift``: the higher hand's height over the chest
@@ -68,6 +78,11 @@ LYING_TILT_DEG = 60.0
 #: "sits / lies on" a place: the pelvis over the place's bounds, within this horizontally, metres
 #: (a character squatting in front of a sofa is farther).
 ON_PLACE_M = 0.15
+#: A pose is one a viewer sees when it is held this long, seconds.
+POSE_HOLD_S = 0.5
+#: No pelvis moves farther than this between two frames (a sprint at 3 m/s moves 0.1 m per frame
+#: at 30 fps): more is a jump cut in the motion, metres.
+JUMP_M = 0.2
 #: The ordinary walk's cruising speeds, m/s (``pipeline.motion.locomotion.walk`` draws one in this
 #: range when no speed is given). A "fast" walk (rushes, runs) must peak above the top of it by
 #: ``PACE_MARGIN``, a "slow" one (tiptoes, strolls) stay below its bottom by as much, an
@@ -385,20 +400,54 @@ def posture_at(shot: ComposedShot, name: str, frame: float) -> tuple[str, float,
     return posture, round(height, 3), round(tilt, 1)
 
 
-def in_pose(shot: ComposedShot, name: str, frame: float, pose: str, label: str | None = None) -> Finding:
-    """Return whether ``name`` is in ``pose`` at a time code, and (sit, lie) on ``label``.
+def in_pose(shot: ComposedShot, name: str, frame: float, pose: str, label: str | None = None,
+            hold_s: float = POSE_HOLD_S) -> Finding:
+    """Return whether ``name`` holds ``pose`` (and, sitting or lying, stays on ``label``) for ``hold_s``.
 
-    On a place: the pelvis within ``ON_PLACE_M`` of the place's bounds, horizontally.
+    The pose is asked of every authored frame from ``frame`` for ``hold_s`` seconds (negative:
+    the ``-hold_s`` seconds that end at ``frame``), so a pose snapped into on a shot's last frame,
+    or left at once, is not a pose a viewer sees. On a place: the pelvis within ``ON_PLACE_M``
+    of the place's bounds, horizontally. The verdict names the first frame that breaks it.
     """
-    posture, height, tilt = posture_at(shot, name, frame)
-    detail = f"{name} at frame {frame:g}: {posture} (pelvis {height:.2f} of height, trunk {tilt:.0f} deg)"
-    passed = posture == pose
-    if label is not None and pose in ("sit", "lie"):
-        distance = float(shot.place_distance(name, label)[shot.row(name, frame)])
-        passed = passed and distance <= ON_PLACE_M
-        detail += f", pelvis {distance:.2f} m from {label} (<= {ON_PLACE_M} m)"
-    on = f" on {label}" if label and pose != "stand" else ""
-    return Finding(passed, posture, f"{detail}; expected {pose}{on}")
+    span = hold_s * shot.stage.GetTimeCodesPerSecond()
+    first, last = shot.row(name, min(frame, frame + span)), shot.row(name, max(frame, frame + span))
+    distances = shot.place_distance(name, label) if label is not None and pose in ("sit", "lie") else None
+    on = f" on {label}" if distances is not None else ""
+    for row in range(first, last + 1):
+        at = float(shot.frames[name][row])
+        posture, height, tilt = posture_at(shot, name, at)
+        away = float(distances[row]) if distances is not None else 0.0
+        if posture != pose or away > ON_PLACE_M:
+            where = f", pelvis {away:.2f} m from {label} (<= {ON_PLACE_M} m)" if distances is not None else ""
+            return Finding(False, posture, f"{name} at frame {at:g}: {posture} (pelvis {height:.2f} of height, "
+                           f"trunk {tilt:.0f} deg){where}; expected {pose}{on} over frames "
+                           f"{shot.frames[name][first]:g}-{shot.frames[name][last]:g}")
+    return Finding(True, pose, f"{name} holds {pose}{on} over frames {shot.frames[name][first]:g}-"
+                   f"{shot.frames[name][last]:g}")
+
+
+def _visible(shot: ComposedShot, name: str, frame: float) -> bool:
+    prim = shot.stage.GetPrimAtPath(f"/Shot/Cast/{name}")
+    return not prim or UsdGeom.Imageable(prim).ComputeVisibility(Usd.TimeCode(frame)) != UsdGeom.Tokens.invisible
+
+
+def largest_step(shot: ComposedShot, name: str, limit_m: float = JUMP_M) -> Finding:
+    """Return the largest pelvis move between two authored frames while the character is visible.
+
+    Above ``limit_m`` it is a jump cut a viewer sees (a pose snapped into, a teleport); moves
+    while hidden (after leaving the room) do not count. Metres.
+    """
+    steps = np.linalg.norm(np.diff(shot.pelvis(name), axis=0), axis=1)
+    frames = shot.frames[name]
+    for row in np.flatnonzero(steps > limit_m):
+        if not (_visible(shot, name, frames[row]) and _visible(shot, name, frames[row + 1])):
+            steps[row] = 0.0
+    if not len(steps):
+        return Finding(True, 0.0, f"{name} has one frame")
+    worst = int(np.argmax(steps))
+    return Finding(bool(steps[worst] <= limit_m), round(float(steps[worst]), 3),
+                   f"{name}'s pelvis moves {steps[worst]:.2f} m from frame {shot.frames[name][worst]:g} to "
+                   f"{shot.frames[name][worst + 1]:g} (<= {limit_m} m per frame)")
 
 
 def walk_speed_mps(shot: ComposedShot, name: str, index: int) -> tuple[float, float]:
@@ -470,3 +519,23 @@ def gestures(shot: ComposedShot, actor: str, receiver: str, index: int, action: 
     return Finding(sizes[moves] >= least and sizes[moves] >= sizes[other] + GESTURE_MARGIN_M, round(sizes[moves], 3),
                    f"{action}: {actor}'s {measure} {sizes[actor]:.2f} m, {receiver}'s {sizes[receiver]:.2f} m "
                    f"(the {mover}'s >= {least} m and >= {GESTURE_MARGIN_M} m more)")
+
+
+def meets(shot: ComposedShot, name: str, partner: str, index: int, action: str) -> Finding:
+    """Return whether both sides of a symmetric interaction reach each other (``MEET[action]``).
+
+    Over the overlap of ``name``'s interact order ``index`` and the partner's: each side's
+    effectors come within the contact distance of the other's targets ("they hug" played at
+    arm's length, or with one side's arms hanging, fails).
+    """
+    if action not in MEET:
+        return Finding(False, None, f"no contact rule for {action!r} (known: {', '.join(sorted(MEET))})")
+    effectors, targets, contact_m = MEET[action]
+    other = partner_order(shot, name, index, partner)
+    if other is None:
+        return Finding(False, None, f"{partner} has no interact order with {name} overlapping {name}/Order_{index:02d}")
+    mine = closest_reach_m(shot, name, partner, index, effectors, targets)
+    theirs = closest_reach_m(shot, partner, name, other, effectors, targets)
+    return Finding(max(mine, theirs) <= contact_m, round(max(mine, theirs), 3),
+                   f"{action}: {name}'s {'/'.join(effectors)} come {mine:.2f} m from {partner}'s "
+                   f"{'/'.join(targets)}, {partner}'s {theirs:.2f} m from {name}'s (both <= {contact_m} m)")

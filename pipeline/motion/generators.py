@@ -384,7 +384,8 @@ def leave(task: Task, start: State, scene, body, rng) -> Motion:
     hides the character from the end of this clip (``visibility``).
     """
     if task.target is None:
-        raise MotionError("a leave order needs a target (the door or entrance)", where=task.where)
+        raise MotionError("a leave order needs a door or entrance to leave by and the scene has none; label one "
+                          "'door' (`--labels NAME=door`) or let the character walk to a place instead", where=task.where)
     if start.seated is not None:
         raise MotionError(f"the character is still {start.seated.kind}-ing on {start.seated.prim_path}; "
                           "add a stand order first", where=task.where)

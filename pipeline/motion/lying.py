@@ -43,6 +43,10 @@ RESTING = ("T8", "LBAK", "RBAK", "LBSH", "RBSH", "LBUM", "RBUM", "LBWT", "RBWT",
 LIFT_SPREAD = 3
 #: The head's slow turn lying on the pillow, radians (sitting: 0.12).
 LYING_HEAD_RAD = 0.03
+#: Feet leaving or reaching the floor move straight up or down this far, metres, over this share of
+#: lying down (and the last ``FEET_OFF_U`` of getting up), so that no foot slides on the floor.
+FEET_LIFT_M = 0.04
+FEET_OFF_U = 0.12
 #: Long-sitting on the mattress while getting up: trunk reclined this far from upright, radians.
 SIT_UP_RECLINE_RAD = 0.3
 
@@ -158,8 +162,10 @@ def _lifted_clear(rig, scene, rotations, root, weight):
     return lifted
 
 
-def lie_down(rig, scene, layout, seated_rotations, seated_root, fps):
+def lie_down(rig, scene, layout, seated_rotations, seated_root, feet_anchors, fps):
     """Return (rotations, root) from sitting on the long edge to lying along it, head at the pillow end.
+
+    Feet on the floor first lift straight off it (``FEET_LIFT_M``), then the legs draw up.
 
     Parameters
     ----------
@@ -169,6 +175,9 @@ def lie_down(rig, scene, layout, seated_rotations, seated_root, fps):
     seated_rotations : (J, 4) float
     seated_root : (3,) float
         The last frame of sitting down on the edge.
+    feet_anchors : (2, 3) float or None
+        Where the feet stand seated, ``(x, y, yaw)`` (left, right); None when they hang (perched
+        on a high bed).
     """
     frames = int(round(LIE_DOWN_S * fps))
     u = np.arange(1, frames + 1) / frames
@@ -190,16 +199,26 @@ def lie_down(rig, scene, layout, seated_rotations, seated_root, fps):
                              pitch=-0.35 * smoothstep(u / 0.35) * (1 - recline) - (np.pi / 2) * recline)
     # Settling into the fitted pose's pelvis tilt over the last half.
     rotations[:, 0] = slerp(path, np.broadcast_to(final_rotations[0], path.shape), smoothstep((u - 0.5) / 0.5))
-    first = u < 0.5
-    rotations[np.ix_(first, legs)] = _blend(seated_rotations[legs], tucked[0, legs], smoothstep(u[first] / 0.5))
-    rotations[np.ix_(~first, legs)] = _blend(tucked[0, legs], final_rotations[legs],
-                                             smoothstep((u[~first] - 0.5) / 0.5))
     rotations[:, upper] = _blend(seated_rotations[upper], final_rotations[upper], smoothstep((u - 0.2) / 0.8))
     slide = smoothstep((u - 0.2) / 0.8)[:, None]
     xy = seated_root[:2] + slide * (final_root[:2] - seated_root[:2])
     # The hips lift a little as the legs swing up (weight on the hands), then settle.
     lift = 0.06 * np.sin(np.pi * np.clip((u - 0.15) / 0.6, 0.0, 1.0))
     z = seated_root[2] + smoothstep((u - 0.3) / 0.7) * (final_root[2] - seated_root[2]) + lift
+    # Feet on the floor lift straight up off it first; from there the legs draw up, then stretch out.
+    off = u < (0.0 if feet_anchors is None else FEET_OFF_U)
+    rotations[np.ix_(off, legs)] = seated_rotations[legs]
+    lifted = seated_rotations[legs]
+    if off.any():
+        rotations[off] = rig.solve_legs(rotations[off], np.column_stack([xy, z])[off], rig.flat_feet(
+            np.repeat(np.asarray(feet_anchors, dtype=np.float64)[None], int(off.sum()), axis=0),
+            np.repeat(FEET_LIFT_M * smoothstep(u[off] / FEET_OFF_U)[:, None], 2, axis=1)))
+        lifted = rotations[np.flatnonzero(off)[-1], legs]
+    drawing = ~off & (u < 0.5)
+    begin = u[off].max(initial=0.0)
+    rotations[np.ix_(drawing, legs)] = _blend(lifted, tucked[0, legs], smoothstep((u[drawing] - begin) / (0.5 - begin)))
+    late = u >= 0.5
+    rotations[np.ix_(late, legs)] = _blend(tucked[0, legs], final_rotations[legs], smoothstep((u[late] - 0.5) / 0.5))
     # Feet planted at first, the fitted pose at the end: the lift acts between.
     weight = smoothstep((u - 0.1) / 0.15) * (1 - smoothstep((u - 0.85) / 0.15))
     return rotations, _lifted_clear(rig, scene, rotations, np.column_stack([xy, z]), weight)
@@ -212,12 +231,14 @@ def head_yaw(rig, rotations, root) -> float:
     return float(yaw_of(world[0, :2, 3] - world[rig.joint("Head"), :2, 3]))
 
 
-def get_up(rig, scene, lying_rotations, lying_root, seated_rotations, seated_root, lying_yaw, seated_yaw, fps):
+def get_up(rig, scene, lying_rotations, lying_root, seated_rotations, seated_root, lying_yaw, seated_yaw,
+           feet_anchors, fps):
     """Return (rotations, root) from lying to sitting on the edge with the feet on the floor.
 
     Sitting up comes first: the trunk curls up to a long sit, legs still along the mattress
     (hips flexing as the trunk rises); then the body pivots on the buttocks a quarter turn
-    and the legs swing off the edge and down, the hips sliding to the edge.
+    and the legs swing off the edge and down, the hips sliding to the edge, to ``FEET_LIFT_M``
+    above where they will stand; last they come straight down onto the floor.
 
     Parameters
     ----------
@@ -228,6 +249,9 @@ def get_up(rig, scene, lying_rotations, lying_root, seated_rotations, seated_roo
     seated_root : (3,) float
     lying_yaw, seated_yaw : float
         Body yaw lying and seated, radians.
+    feet_anchors : (2, 3) float or None
+        Where the feet stand seated, ``(x, y, yaw)`` (left, right); None when they hang (perched
+        on a high bed): the legs then end in the seated pose.
     """
     frames = int(round(GET_UP_S * fps))
     u = np.arange(1, frames + 1) / frames
@@ -251,16 +275,28 @@ def get_up(rig, scene, lying_rotations, lying_root, seated_rotations, seated_roo
     rotations[:, 0] = slerp(np.broadcast_to(lying_rotations[0], path.shape), path, smoothstep(u / 0.3))
     # The legs stay up while the body turns, swing down over the edge, then the feet are placed:
     # (from u, to u, from pose, to pose, blend starts, blend ends).
+    seated_rotations = np.asarray(seated_rotations, dtype=np.float64)
+    seated_root = np.asarray(seated_root, dtype=np.float64)
+    down = 1.01 if feet_anchors is None else 1.0 - FEET_OFF_U
+    hover = seated_rotations if feet_anchors is None else rig.solve_legs(
+        seated_rotations[None].copy(), seated_root[None],
+        rig.flat_feet(np.asarray(feet_anchors, dtype=np.float64)[None], np.full((1, 2), FEET_LIFT_M)))[0]
     for low, high, a, b, start, end in ((0.0, 0.4, lying_rotations, long_sit[0], 0.0, 0.4),
                                         (0.4, 0.8, long_sit[0], hanging[0], 0.5, 0.8),
-                                        (0.8, 1.01, hanging[0], seated_rotations, 0.8, 1.0)):
+                                        (0.8, 1.01, hanging[0], hover, 0.8, down)):
         span = (u >= low) & (u < high)
         rotations[np.ix_(span, legs)] = _blend(a[legs], b[legs], smoothstep((u[span] - start) / (end - start)))
     # The arms push on the mattress while sitting up, then settle on the thighs.
     rotations[:, upper] = _blend(lying_rotations[upper], seated_rotations[upper], smoothstep(u / 0.9))
     lying_root = np.asarray(lying_root, dtype=np.float64)
-    seated_root = np.asarray(seated_root, dtype=np.float64)
     xy = lying_root[:2] + swing[:, None] * (seated_root[:2] - lying_root[:2])
     z = lying_root[2] + smoothstep(u / 0.5) * (seated_root[2] - lying_root[2])
     weight = smoothstep(u / 0.1) * (1 - smoothstep((u - 0.8) / 0.15))
-    return rotations, _lifted_clear(rig, scene, rotations, np.column_stack([xy, z]), weight)
+    root = _lifted_clear(rig, scene, rotations, np.column_stack([xy, z]), weight)
+    placing = u >= down
+    if not placing.any():
+        return rotations, root
+    rotations[placing] = rig.solve_legs(rotations[placing], root[placing], rig.flat_feet(
+        np.repeat(np.asarray(feet_anchors, dtype=np.float64)[None], int(placing.sum()), axis=0),
+        np.repeat(FEET_LIFT_M * (1.0 - smoothstep((u[placing] - down) / FEET_OFF_U))[:, None], 2, axis=1)))
+    return rotations, root

@@ -39,10 +39,19 @@ STAND_UP_S = 1.7
 RISE_OPTIONS = ((0.14, 1.0), (0.1, 0.9), (0.06, 0.8), (0.0, 0.7), (0.0, 0.55))
 #: Drawn back, an ankle ends at most this far behind its knee, metres.
 ANKLE_BEHIND_KNEE_M = 0.03
+#: Rising, (begin, end) of each foot's step back in the rise's time (0-1), left then right.
+RISE_STEPS = ((0.0, 0.24), (0.1, 0.34))
+#: Rising blends from the seated pose over this many frames.
+RISE_BLEND_FRAMES = 8
 #: Rising options are checked against the scene on every this many frames.
 RISE_CHECK_STRIDE = 3
-#: Each foot lifts this high stepping back under the seat, metres.
-FOOT_LIFT_M = 0.035
+#: A stepping foot lifts this high, metres; it travels only while 0.74 of that up or more
+#: (:func:`step_profile`), clear of the 2 cm a foot in floor contact may rise.
+FOOT_LIFT_M = 0.04
+#: Of a step's time, the share the lift-off (and the set-down) takes, and the share the foot
+#: travels: lift-off and travel overlap by ``STEP_LIFT_SHARE - (1 - STEP_TRAVEL_SHARE) / 2``.
+STEP_LIFT_SHARE = 0.3
+STEP_TRAVEL_SHARE = 0.6
 #: Hands push this far beside the hips (from the mid-line, searched outwards) and ahead of them, metres.
 PUSH_REACH_M = (0.22, 0.44)
 PUSH_AHEAD_M = 0.05
@@ -404,6 +413,15 @@ def perches(rig, height_m) -> bool:
     return bool(drop > rig.lower_leg + rig.upper_leg * np.sin(PERCH_THIGH_SLOPE_RAD))
 
 
+def feet_off_floor(rig, rotations, root) -> bool:
+    """Return whether both ankles of a pose (J, 4) at ``root`` (3,) are more than ``FOOT_LIFT_M / 2``
+    above their standing height: the feet hang or rest on a rung (perched), not on the floor."""
+    world = forward_kinematics(rig.body, np.asarray(rotations, dtype=np.float64)[None],
+                               np.asarray(root, dtype=np.float64)[None])[0]
+    return all(world[rig.joint(f"{side}Foot"), 2, 3] > rig.foot[side]["ankle_height"] + FOOT_LIFT_M / 2
+               for side in SIDES)
+
+
 def perch_feet(rig, scene, root, yaw, rungs=True) -> dict:
     """Return where the feet go perched on a high seat: ``{side: (anchor (3,), lift, pitch)}``.
 
@@ -438,18 +456,33 @@ def perch_feet(rig, scene, root, yaw, rungs=True) -> dict:
     return placed
 
 
+def step_profile(progress):
+    """Return (travel, lift) fractions of a foot's step at ``progress`` (T,) in [0, 1], each (T,).
+
+    The foot rises first, travels, and comes straight down at the end: it travels only
+    while its lift is above ``smoothstep(1 - (1 - STEP_TRAVEL_SHARE) / 2 / STEP_LIFT_SHARE)``
+    (0.74 of the full lift), so a moving foot never grazes the floor and a foot on the
+    floor never moves.
+    """
+    progress = np.asarray(progress, dtype=np.float64)
+    lift = smoothstep(progress / STEP_LIFT_SHARE) * (1.0 - smoothstep((progress - 1.0 + STEP_LIFT_SHARE) / STEP_LIFT_SHARE))
+    travel = smoothstep((progress - (1.0 - STEP_TRAVEL_SHARE) / 2) / STEP_TRAVEL_SHARE)
+    return travel, lift
+
+
 def _moving_feet(rig, start_anchors, placed, weight):
     """Return ``solve_legs`` feet moving from flat on ``start_anchors`` (2, 3) to ``placed`` by ``weight`` (T,).
 
-    The feet lift ``FOOT_LIFT_M`` above the straight path between (a low arc).
+    Each foot lifts ``FOOT_LIFT_M`` off its start before it travels (:func:`step_profile`), so
+    it leaves and reaches the floor vertically.
     """
+    travel, clear = step_profile(weight)
     feet = {}
     for k, side in enumerate(SIDES):
         anchor, lift, pitch = placed[side]
         start = np.asarray(start_anchors[k], dtype=np.float64)
-        w = weight[:, None]
-        feet[side] = rig.foot_world(side, start + w * (anchor - start), weight * pitch,
-                                    weight * lift + FOOT_LIFT_M * np.sin(np.pi * weight))
+        feet[side] = rig.foot_world(side, start + travel[:, None] * (anchor - start), travel * pitch,
+                                    travel * lift + FOOT_LIFT_M * clear)
     return feet
 
 
@@ -576,10 +609,10 @@ def seat_motion(body, scene, obj, kind, start: State, fps, rng, where, walk_path
                         final_yaw=float(yaw_of(layout["facing"])))
         clips.append(("locomotion", approach))
         feet = approach.end_state.feet
-    perched = kind == "sit" and perches(rig, layout["height_m"])
+    perched = perches(rig, layout["height_m"])
     down_r, down_t = (perch_down if perched else sit_down)(rig, scene, layout, feet, fps)
     if kind == "lie":
-        lie_r, lie_t = lie_down(rig, scene, layout, down_r[-1], down_t[-1], fps)
+        lie_r, lie_t = lie_down(rig, scene, layout, down_r[-1], down_t[-1], None if perched else feet, fps)
         down_r, down_t = np.concatenate([down_r, lie_r]), np.concatenate([down_t, lie_t])
     hold_r, hold_t = idle(rig, down_r[-1], down_t[-1], HOLD_S, fps, rng, lying=kind == "lie")
     if seated_start:
@@ -651,25 +684,26 @@ def _palm_depth(body) -> float:
 
 
 def _swing_feet(rig, start, end, u, timing):
-    """Return ``solve_legs`` feet moving each foot from ``start`` to ``end`` anchors (2, 3) in a low arc.
+    """Return ``solve_legs`` feet stepping each foot from ``start`` to ``end`` anchors (2, 3) (:func:`step_profile`).
 
     ``timing`` gives (begin, finish) in ``u`` (T,) for the left and the right foot.
     """
     anchors = np.empty((len(u), 2, 3))
     lift = np.empty((len(u), 2))
     for k, (begin, finish) in enumerate(timing):
-        w = np.clip((u - begin) / (finish - begin), 0.0, 1.0)
-        anchors[:, k] = start[k] + smoothstep(w)[:, None] * (end[k] - start[k])
-        lift[:, k] = FOOT_LIFT_M * np.sin(np.pi * w)
+        travel, clear = step_profile(np.clip((u - begin) / (finish - begin), 0.0, 1.0))
+        anchors[:, k] = start[k] + travel[:, None] * (end[k] - start[k])
+        lift[:, k] = FOOT_LIFT_M * clear
     return rig.flat_feet(anchors, lift)
 
 
 def _rise_frames(rig, seated_root, stand_xy, yaw, feet_anchors, draw_back, lean_peak, push, u):
-    """Return (rotations, root, end feet anchors) of one rise for a feet draw-back (m) and peak lean (rad)."""
+    """Return (rotations, root, end feet anchors, ``solve_legs`` feet) of one rise for a feet draw-back (m)
+    and peak lean (rad)."""
     forward = facing_of(yaw)
     drawn = np.array(feet_anchors, dtype=np.float64)
     drawn[:, :2] -= draw_back * forward
-    feet = _swing_feet(rig, np.asarray(feet_anchors, dtype=np.float64), drawn, u, ((0.0, 0.2), (0.1, 0.3)))
+    feet = _swing_feet(rig, np.asarray(feet_anchors, dtype=np.float64), drawn, u, RISE_STEPS)
     lean = lean_peak * np.sin(np.pi * np.clip((u - 0.1) / 0.8, 0.0, 1.0)) ** 1.3
     end_xy = np.asarray(stand_xy, dtype=np.float64) - draw_back * forward
     xy = seated_root[:2] + smoothstep((u - 0.3) / 0.45)[:, None] * (end_xy - seated_root[:2])
@@ -677,7 +711,7 @@ def _rise_frames(rig, seated_root, stand_xy, yaw, feet_anchors, draw_back, lean_
     thighs = 1.0 - smoothstep((u - 0.1) / 0.25) if push is not None else 1.0 - smoothstep((u - 0.5) / 0.3)
     push_arg = None if push is None else (push, smoothstep((u - 0.1) / 0.25) * (1.0 - smoothstep((u - 0.55) / 0.25)))
     rotations, root = _seated_frames(rig, xy, np.full(len(u), yaw), z, lean, feet, thighs, push_arg)
-    return rotations, root, drawn
+    return rotations, root, drawn, feet
 
 
 def rise(rig, scene, seated_rotations, seated_root, stand_xy, yaw, feet_anchors, fps):
@@ -726,16 +760,21 @@ def rise(rig, scene, seated_rotations, seated_root, stand_xy, yaw, feet_anchors,
     sampled = u[::RISE_CHECK_STRIDE]
     for draw_back, lean_peak in RISE_OPTIONS:
         draw_back = float(np.clip(room, 0.0, draw_back))
-        rotations, root, _ = _rise_frames(rig, seated_root, stand_xy, yaw, feet_anchors, draw_back, lean_peak,
-                                          push, sampled)
+        rotations, root, _, _ = _rise_frames(rig, seated_root, stand_xy, yaw, feet_anchors, draw_back, lean_peak,
+                                             push, sampled)
         markers = skin(rig.body, forward_kinematics(rig.body, rotations, root), "markers")
         inside = scene.sdf.inside(markers.reshape(-1, 3)).reshape(markers.shape[:2]).sum(axis=1)
         if inside.max() <= allowed:
             break
-    rotations, root, drawn = _rise_frames(rig, seated_root, stand_xy, yaw, feet_anchors, draw_back, lean_peak, push, u)
-    blend = smoothstep(np.arange(1, 9) / 8)
-    rotations[:8] = slerp(np.broadcast_to(seated_rotations, (8,) + rotations.shape[1:]), rotations[:8],
-                          np.broadcast_to(blend[:, None], (8, rotations.shape[1])))
+    rotations, root, drawn, feet = _rise_frames(rig, seated_root, stand_xy, yaw, feet_anchors, draw_back, lean_peak,
+                                                push, u)
+    blend = smoothstep(np.arange(1, RISE_BLEND_FRAMES + 1) / RISE_BLEND_FRAMES)
+    first = slice(0, RISE_BLEND_FRAMES)
+    rotations[first] = slerp(np.broadcast_to(seated_rotations, (RISE_BLEND_FRAMES,) + rotations.shape[1:]),
+                             rotations[first], np.broadcast_to(blend[:, None], (RISE_BLEND_FRAMES, rotations.shape[1])))
+    # The legs reach the feet again under the blended hips: a blend of two leg poses leaves them off their spots.
+    rotations[first] = rig.solve_legs(rotations[first], root[first], {side: tuple(part[first] for part in feet[side])
+                                                                      for side in SIDES})
     return rotations, root, drawn
 
 
@@ -756,12 +795,16 @@ def stand_up(body, scene, start: State, fps, rng, where) -> Motion:
         sat = int(round(SIT_DOWN_S * fps)) - 1
         edge_r = seated.down_rotations[sat].astype(np.float64)
         edge_t = seated.down_translation[sat].astype(np.float64)
+        perched = feet_off_floor(rig, edge_r, edge_t)
         lying_yaw = head_yaw(rig, sit_rotations, sit_root)
-        up_r, up_t = get_up(rig, scene, sit_rotations, sit_root, edge_r, edge_t, lying_yaw, yaw, fps)
+        up_r, up_t = get_up(rig, scene, sit_rotations, sit_root, edge_r, edge_t, lying_yaw, yaw,
+                            None if perched else seated.feet, fps)
         parts_r.append(up_r)
         parts_t.append(up_t)
         sit_rotations, sit_root = up_r[-1], up_t[-1]
-    if seated.kind == "sit" and perches(rig, surface_below(scene, sit_root[None])[0]):
+    else:
+        perched = feet_off_floor(rig, sit_rotations, sit_root)
+    if perched:
         seat = next(o for o in scene.objects if o.prim_path == seated.prim_path)
         placed = perch_feet(rig, scene, sit_root, yaw, rungs="lie" not in seat.affordance["kinds"])
         rise_r, rise_t = perch_rise(rig, sit_root, seated.stand_xy, yaw, seated.feet, placed, fps)

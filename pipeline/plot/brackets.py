@@ -15,7 +15,8 @@ Issue 13's kinds and fields are keyword elements, ``KEYWORD words[: text]``:
 - ``START pose [at|on|in label]``: the opening state (``START sit on sofa``, ``START stand at door``);
 - ``STAY [hold] [at label]``: idle there (``hold``: until the shot ends);
 - ``LEAVE [through label]``: walk out (``LEAVE`` alone: through the door);
-- ``ACT action [at label][: words]``: a single-person action (``ACT nod``, ``ACT point at tv``);
+- ``ACT action [with Name] [at label][: words]``: a single-person action (``ACT nod``, ``ACT point at tv``),
+  ``with Name`` the character it is done to or for (``ACT kneel with Amy``);
   ``ACT ?: juggles three balls`` is an action the library lacks, the writer's words kept;
 - ``HHI action role [with Name]: text``: an interaction with its library name (``?`` for none),
   the role (actor, receiver, mutual) and partner (``HHI slap actor with Amy: one person slaps the other.``).
@@ -56,7 +57,7 @@ _TIMING = re.compile(r"\s*\((after|with|pace)\s+([^()]+)\)\s*$", re.I)
 _PAIR = re.compile(r"^([A-Za-z][\w' -]*?)\s+(\d+)$")
 #: which words each keyword element takes before its colon
 _FIELDS = {"start": ("pose", "target"), "stay": ("hold", "target"), "leave": ("target",),
-           "act": ("action", "target"), "hhi": ("action", "role", "partner")}
+           "act": ("action", "partner", "target"), "hhi": ("action", "role", "partner")}
 _PLACE_WORDS = ("at", "on", "in", "through", "to")
 # First words that make an element an action rather than an object (Fig. 16
 # prohibits them outside 'HHI:'); the element is dropped, not guessed at.
@@ -108,7 +109,7 @@ def _keyword(kind: str, words: str, text: str | None, labels: SceneLabels | None
 
     def problem(detail: str) -> OrderError:
         expected = {"start": "START pose [at label]", "stay": "STAY [hold] [at label]",
-                    "leave": "LEAVE [through label]", "act": "ACT action [at label][: words]",
+                    "leave": "LEAVE [through label]", "act": "ACT action [with Name] [at label][: words]",
                     "hhi": "HHI action role [with Name]: text"}[kind]
         return OrderError(f"cannot read '{kind.upper()}{(' ' + words.strip()) if words.strip() else ''}': {detail}; "
                           f"expected {expected}", where=where)
@@ -120,7 +121,7 @@ def _keyword(kind: str, words: str, text: str | None, labels: SceneLabels | None
             target = " ".join(tokens)
             values["target"] = (labels.find(target) if labels is not None else None) or target
             tokens = []
-        elif lowered == "with" and "partner" in allowed and len(tokens) == 1:
+        elif lowered == "with" and "partner" in allowed and tokens and "partner" not in values:
             values["partner"] = tokens.pop(0)
         elif lowered == "hold" and "hold" in allowed:
             values["hold"] = True
@@ -269,7 +270,8 @@ def _format_order(order: Order, previous_target: str | None, pair: bool) -> str:
     elif order.kind == "leave":
         core = f"LEAVE{f' through {order.target}' if order.target else ''}"
     elif order.kind == "act":
-        core = f"ACT {order.action or '?'}{at}{f': {order.text}' if order.text else ''}"
+        toward = f" with {order.partner}" if order.partner else ""
+        core = f"ACT {order.action or '?'}{toward}{at}{f': {order.text}' if order.text else ''}"
     elif order.action is None and order.role is None and (order.partner is None or pair):
         core = f"HHI: {order.text}"
     else:

@@ -8,6 +8,7 @@ libraries'.
 
 from __future__ import annotations
 
+from pipeline.plot.names import FEMALE_NAMES, MALE_NAMES, NEUTRAL_NAMES, WORD_NAMES
 from pipeline.text.actions import INTERACTION_WORDS, nearest
 
 MOTION = frozenset(
@@ -82,18 +83,7 @@ MALE = frozenset(
     "grandpa grandad king groom actor waiter".split()
 )
 GROUP_WORDS = frozenset("they them their themselves both couple pair two friends everyone together".split())
-FEMALE_NAMES = frozenset(
-    "amy anna emma lisa sarah mia zoe lucy grace kate laura sophie hannah chloe julia claire nora olivia "
-    "isabel lena ella priya yuki clara amelia rita nina eva alice maria sara jane mary emily jessica".split()
-)
-MALE_NAMES = frozenset(
-    "jack tom mark ben david john leo oliver peter paul max henry carl ian adam ethan jake daniel ryan marcus "
-    "victor mike kevin omar diego noah fred ravi james michael luke george harry".split()
-)
-NEUTRAL_NAMES = frozenset(
-    "sam alex jordan taylor robin chris charlie jamie casey riley morgan kim pat sasha jesse avery quinn".split()
-)
-KNOWN_NAMES = FEMALE_NAMES | MALE_NAMES | NEUTRAL_NAMES
+KNOWN_NAMES = (FEMALE_NAMES | MALE_NAMES | NEUTRAL_NAMES) - WORD_NAMES  # always a name when capitalised
 _LOCATIVE = frozenset("to toward towards near by at beside next in into on onto for from behind past".split())
 _IRREGULAR = {
     "sat": "sit", "sitting": "sit", "lying": "lie", "lain": "lie", "stood": "stand", "went": "go", "gone": "go",
@@ -184,6 +174,9 @@ READING = frozenset("book magazine newspaper paper novel letter comic script not
 SEATED_ACTIONS = frozenset(
     "look look_around point nod shake_head shrug clap cheer cross_arms phone drink read write type wave".split()
 )
+#: interactions whose receiver may start sitting, lying, kneeling or crouching and is got up by them
+#: (the library's ``from_down`` specs; a test keeps them equal): no stand before, standing after
+RISING_RECEIVER = frozenset({"help_up"})
 #: interactions one person can also do alone ("Tom dances in front of the TV"): no partner is implied
 SOLO_CAPABLE = frozenset({"dance"})
 #: words saying the subject does it without a partner

@@ -32,7 +32,8 @@ RULES = """Order rules:
   scene opens (a character who walks in from the door starts with START stand at door);
   STAY (idle where they are), STAY hold (idle until the scene ends: "the whole time");
   LEAVE through door (walk out of the room);
-  ACT NAME or ACT NAME at OBJECT, a one-person action, NAME one of: {acts};
+  ACT NAME or ACT NAME at OBJECT, a one-person action, NAME one of: {acts}; ACT NAME with PARTNER when it is
+  done to or for the other character (ACT nod with Amy, ACT kneel with Amy before a proposal);
   for an action not in that list write ACT ?: followed by the plot's words (never another action in its place);
   HHI NAME ROLE with PARTNER: description, an interaction, NAME one of: {interactions} (? if none fits),
   ROLE actor (the one who does it), receiver (the one it is done to) or mutual (both alike).

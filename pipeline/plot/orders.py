@@ -35,7 +35,8 @@ class Order:
     text : str or None
         ``interact``: description without names; ``act``: the writer's words.
     partner : str or None
-        The other character of an interaction (``interact`` only).
+        ``interact``: the other character; ``act``: the character it is done to or for
+        ("nods at Nina", the kneel of "kneels down and proposes to Amy"), None if nobody.
     role : str or None
         ``interact`` only: ``actor`` (the subject of "Jack slaps Amy"), ``receiver``
         (its object) or ``mutual`` ("they hug").

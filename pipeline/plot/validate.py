@@ -13,10 +13,11 @@ from itertools import combinations
 
 from pipeline.errors import OrderError
 from pipeline.plot.labels import SceneLabels, normalise, require_label
-from pipeline.plot.lexicon import SEATED_ACTIONS
+from pipeline.plot.lexicon import RISING_RECEIVER, SEATED_ACTIONS
 from pipeline.plot.orders import KINDS, PACED_KINDS, POSES, ROLES, Order, OrderSet, Repair
 
 SEAT_KINDS = ("sit", "lie")
+_ING = {"sit": "sitting", "lie": "lying"}
 # kinds a character does on its feet: a seated one stands up first (acts: unless done in the seat)
 STANDING_KINDS = ("walk", "interact", "act", "leave")
 
@@ -25,7 +26,12 @@ def _needs_feet(order: Order) -> bool:
     """Return whether an order is done standing (a seated character stands up first)."""
     if order.kind == "act":
         return order.action is not None and order.action not in SEATED_ACTIONS
-    return order.kind in STANDING_KINDS
+    return order.kind in STANDING_KINDS and not _gets_up(order)
+
+
+def _gets_up(order: Order) -> bool:
+    """Return whether an order itself gets a seated character up (the receiver of "helps Amy up")."""
+    return order.kind == "interact" and order.action in RISING_RECEIVER and order.role == "receiver"
 _POSTURE_WORDS = re.compile(r"\b(sit|sits|sitting|sat|seated|lie|lies|lying|lay|lays|laying|lain)\b", re.I)
 _QUOTES = re.compile(r"[\"'`\u2018\u2019\u201c\u201d]")
 
@@ -122,12 +128,17 @@ def _clean_orders(name, orders, names, labels, repairs, use_embedding) -> tuple[
             cleaned.append(replace(order, target=None, text=text, pose=None, hold=False))
             continue
         keeps_text = order.kind == "act"
-        if (order.text is not None and not keeps_text) or order.partner is not None or order.role is not None:
+        if order.kind == "act" and order.partner is not None and (order.partner not in names or order.partner == name):
+            raise OrderError(f"the act's partner '{order.partner}' is not another character; characters: "
+                             f"{', '.join(names)}", where=_where(name, index))
+        if (order.text is not None and not keeps_text) or (order.partner is not None and order.kind != "act") \
+                or order.role is not None:
             repairs.append(Repair(name, index, "stray-fields", f"removed text/partner/role from a {order.kind} order"))
         if order.kind == "start" and order.pose not in POSES:
             raise OrderError(f"a start order needs a pose ({', '.join(POSES)}), not {order.pose!r}",
                              where=_where(name, index))
-        cleaned.append(replace(order, target=target, text=order.text if keeps_text else None, partner=None,
+        cleaned.append(replace(order, target=target, text=order.text if keeps_text else None,
+                               partner=order.partner if order.kind == "act" else None,
                                role=None, action=order.action if order.kind == "act" else None,
                                pose=order.pose if order.kind == "start" else None,
                                hold=order.hold and order.kind == "stay"))
@@ -155,7 +166,7 @@ def _sequence(name: str, orders: list[Order], labels: SceneLabels, repairs: list
     for index, order in enumerate(orders):
         if _needs_feet(order) and seated is not None:
             out.append(Order("stand", seated.target, sentence=order.sentence))
-            repairs.append(Repair(name, index, "stand-after-seat", f"inserted stand: cannot {order.kind} while {seated.kind}ing"))
+            repairs.append(Repair(name, index, "stand-after-seat", f"inserted stand: cannot {order.kind} while {_ING[seated.kind]}"))
             seated = None
         if order.kind == "start":
             if order.pose in SEAT_KINDS:
@@ -170,6 +181,8 @@ def _sequence(name: str, orders: list[Order], labels: SceneLabels, repairs: list
                 continue
             order = replace(order, target=seated.target)
             seated = None
+        elif _gets_up(order):
+            seated = None  # "helps Amy up": the interaction stands her
         elif order.kind in SEAT_KINDS:
             target = order.target
             if target is None and out and out[-1].kind == "walk":
@@ -189,7 +202,7 @@ def _sequence(name: str, orders: list[Order], labels: SceneLabels, repairs: list
                     moved.append(len(out) - 1)
                     continue
                 out.append(Order("stand", seated.target, sentence=order.sentence))
-                repairs.append(Repair(name, index, "stand-after-seat", f"inserted stand before {order.kind}ing again"))
+                repairs.append(Repair(name, index, "stand-after-seat", f"inserted stand before {_ING[order.kind]} again"))
                 seated = None
             if not (out and _walks_to(out[-1], target)):
                 out.append(Order("walk", target, sentence=order.sentence))
@@ -415,12 +428,13 @@ def check_valid(orderset: OrderSet, labels: SceneLabels | None = None, pad: str 
             if order.pace is not None and (order.kind not in PACED_KINDS or not 0 < order.pace < float("inf")):
                 problems.append(f"{at}: pace {order.pace!r} on a {order.kind} order (positive, walk or leave only)")
             if order.kind != "interact":
-                if (order.text is not None and order.kind != "act") or order.partner is not None or order.role:
+                if (order.text is not None and order.kind != "act") or order.role or order.partner is not None and (
+                        order.kind != "act" or order.partner not in orderset.characters or order.partner == name):
                     problems.append(f"{at}: {order.kind} carries text, partner or role")
                 if labels is not None and order.target is not None and order.target not in labels.instances:
                     problems.append(f"{at}: target '{order.target}' is not a scene label")
             if seated is not None and (_needs_feet(order) or order.kind in SEAT_KINDS):
-                problems.append(f"{at}: {order.kind} while {seated.kind}ing (stand first)")
+                problems.append(f"{at}: {order.kind} while {_ING[seated.kind]} (stand first)")
             if order.kind == "start":
                 if index:
                     problems.append(f"{at}: start is not the first order")
@@ -437,6 +451,7 @@ def check_valid(orderset: OrderSet, labels: SceneLabels | None = None, pad: str 
                     problems.append(f"{at}: stand must follow sit or lie on the same target")
                 seated = None
             elif order.kind == "interact":
+                seated = None if _gets_up(order) else seated
                 problem = _text_problem(order.text, names, labels)
                 if problem:
                     problems.append(f"{at}: {problem}")

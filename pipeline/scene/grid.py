@@ -10,6 +10,7 @@ from pipeline.scene.doors import Doorway, clear_thresholds, infer_doorway, is_do
 from pipeline.scene.navmesh import WalkableGrid, bake_walkable, floor_raster
 from pipeline.scene.sdf import SdfGrid, bake_sdf
 from pipeline.scene.vocabulary import FLOOR_COVER_CLASSES, canonical_class
+from pipeline.scene.voxel import crop_to_box
 
 # Labels whose meshes enclose the room: solid across their thickness, never filled whole.
 SHELL_LABELS = frozenset({"wall", "walls", "ceiling"})
@@ -18,6 +19,9 @@ SHELL_LABELS = frozenset({"wall", "walls", "ceiling"})
 GRID_MARGIN_M = np.array([[-0.15, -0.15, -0.25], [0.15, 0.15, 0.1]])
 # People and cameras stand taller than an open scene's furniture: keep them in the grid.
 MIN_GRID_TOP_M = 2.6
+# Triangles reaching past the grid box are cut to at most this long (their sampling cost stays near the box's).
+CROP_EDGE_M = 0.5
+
 
 Mesh = tuple[np.ndarray, np.ndarray]
 
@@ -117,12 +121,18 @@ def bake_scene_grid(objects: Sequence[tuple[str, str, str, Sequence[Mesh]]], bou
     SceneGrid
     """
     floor_meshes, obstacle_meshes, shell, infos = [], [], [], []
+    bounds = np.asarray(bounds, dtype=np.float64)
     for name, label, prim_path, meshes in objects:
         meshes = [m for m in meshes if len(np.asarray(m[1]).reshape(-1, 3))]
         if not meshes:
             raise SceneError(f"object {name!r} has no triangles; give it a mesh or remove it",
                              where=prim_path)
         infos.append(ObjectInfo(name=name, label=label, prim_path=prim_path, bounds=mesh_bounds(meshes)))
+        # What lies far outside the grids (a ground plane round the building) is never sampled.
+        meshes = [crop_to_box(v, f, bounds[0] - cell, bounds[1] + cell, CROP_EDGE_M) for v, f in meshes]
+        meshes = [m for m in meshes if len(m[1])]
+        if not meshes:
+            continue
         if label in floor_labels:
             floor_meshes.extend(meshes)
             continue

@@ -161,3 +161,55 @@ def fill_thin_gaps(surface: np.ndarray, max_gap_cells: int) -> np.ndarray:
                                               axis=axis), axis)
         solid |= after - before <= max_gap_cells
     return solid
+
+
+def crop_to_box(vertices: np.ndarray, faces: np.ndarray, low: np.ndarray, high: np.ndarray,
+                max_edge: float) -> tuple[np.ndarray, np.ndarray]:
+    """Return the part of a mesh near a box: triangles that miss it dropped, large ones split.
+
+    A ground plane hundreds of metres wide under an imported apartment would otherwise be
+    sampled whole at centimetre spacing. Triangles whose box misses ``low``-``high`` are
+    dropped; one longer than ``max_edge`` that meets the box is cut into four (edge
+    midpoints) until its pieces are short or miss the box. Small meshes come back unchanged
+    (same arrays) when every triangle is short and meets the box.
+
+    Parameters
+    ----------
+    vertices : (v, 3) float
+        Metres, world space.
+    faces : (f, 3) int
+    low, high : (3,) float
+        The box, metres.
+    max_edge : float
+        Longest edge a kept triangle may have when it reaches past the box, metres.
+
+    Returns
+    -------
+    vertices : (v', 3) float64
+    faces : (f', 3) int64
+    """
+    vertices = np.asarray(vertices, dtype=np.float64)
+    faces = np.asarray(faces, dtype=np.int64).reshape(-1, 3)
+    low, high = np.asarray(low, dtype=np.float64), np.asarray(high, dtype=np.float64)
+
+    def meets(tri):
+        return np.all(tri.max(axis=1) >= low, axis=1) & np.all(tri.min(axis=1) <= high, axis=1)
+
+    def long(tri):
+        return np.linalg.norm(tri - np.roll(tri, 1, axis=1), axis=2).max(axis=1) > max_edge
+
+    triangles = vertices[faces]
+    keep = meets(triangles)
+    past = ~np.all((triangles.min(axis=1) >= low) & (triangles.max(axis=1) <= high), axis=1)
+    if keep.all() and not (long(triangles) & past).any():
+        return vertices, faces
+    triangles, done = triangles[keep], []
+    while len(triangles):
+        split = long(triangles) & ~np.all((triangles.min(axis=1) >= low) & (triangles.max(axis=1) <= high), axis=1)
+        done.append(triangles[~split])
+        a, b, c = (triangles[split, k] for k in range(3))
+        ab, bc, ca = (a + b) / 2, (b + c) / 2, (c + a) / 2
+        pieces = np.concatenate([np.stack(t, axis=1) for t in ((a, ab, ca), (ab, b, bc), (ca, bc, c), (ab, bc, ca))])
+        triangles = pieces[meets(pieces)]
+    kept = np.concatenate(done) if done else np.zeros((0, 3, 3))
+    return kept.reshape(-1, 3), np.arange(3 * len(kept), dtype=np.int64).reshape(-1, 3)

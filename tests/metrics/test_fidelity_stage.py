@@ -195,3 +195,30 @@ def test_helped_up_is_the_receiver_rising():
                           "Anna": [{"kind": "start"}, interact("David")]})
     assert fidelity.gestures(helped, "David", "Anna", 1, "help_up").passed
     assert not fidelity.gestures(helped, "Anna", "David", 1, "help_up").passed
+
+
+def test_a_pose_snapped_into_on_the_last_frame_is_not_held():
+    snapped = posed((0.0, 1.4))
+    snapped[-1] = posed((0.0, 2.5), drop_m=0.45)[-1]  # stands in front of the sofa, seated on the last frame
+    composed = shot({"Amy": snapped}, {"Amy": []})
+    assert fidelity.in_pose(composed, "Amy", FRAMES - 1, "sit", "sofa", hold_s=0.0).passed
+    held = fidelity.in_pose(composed, "Amy", FRAMES - 1, "sit", "sofa", hold_s=-fidelity.POSE_HOLD_S)
+    assert not held.passed and "frame 44" in held.detail
+    jump = fidelity.largest_step(composed, "Amy")
+    assert not jump.passed and jump.measured > 1.0
+    assert fidelity.largest_step(shot({"Amy": track((0.0, 0.0), (3.0, 0.0))}, {"Amy": []}), "Amy").passed
+
+
+def test_a_handshake_needs_the_hands_to_meet():
+    def handshake(meet):
+        world = {"Paul": track((0.0, 0.0), (0.0, 0.0)), "Kate": track((0.9, 0.0), (0.9, 0.0))}
+        if meet:
+            for name in world:
+                world[name][40:, JOINTS.index("RightHand"), :3, 3] = (0.45, 0.0, 1.0)
+        return shot(world, {"Paul": [{"kind": "start"}, interact("Kate")],
+                            "Kate": [{"kind": "start"}, interact("Paul")]})
+
+    assert fidelity.meets(handshake(True), "Paul", "Kate", 1, "handshake").passed
+    apart = fidelity.meets(handshake(False), "Paul", "Kate", 1, "handshake")
+    assert not apart.passed and apart.measured > 0.8
+    assert not fidelity.meets(handshake(True), "Paul", "Kate", 1, "juggle").passed

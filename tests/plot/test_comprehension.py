@@ -48,10 +48,10 @@ def test_real_names_and_pronoun_genders(nlp, scenes, plot, genders):
 
 
 def test_name_without_pronoun_falls_back_and_says_so(nlp, scenes):
-    first = parse_plot("Mateo walks to the window.", {}, scenes["living_room"])
-    assert first.genders == {"Mateo": "male"}
-    assert [r.rule for r in first.repairs if r.character == "Mateo"] == ["gender-default"]
-    assert parse_plot("Mateo walks to the window.", {}, scenes["living_room"]) == first
+    first = parse_plot("Oisin walks to the window.", {}, scenes["living_room"])
+    assert first.genders == {"Oisin": "male"}
+    assert [r.rule for r in first.repairs if r.character == "Oisin"] == ["gender-default"]
+    assert parse_plot("Oisin walks to the window.", {}, scenes["living_room"]) == first
 
 
 @pytest.mark.parametrize("plot, missing", [

@@ -105,7 +105,7 @@ def test_two_who_just_sit_get_no_random_walks(nlp, scenes):
 def test_unknown_actions_are_named_never_swapped(nlp, scenes):
     orders = orders_of("Jack kneels down and proposes to Amy.", scenes["living_room"])
     jack = orders.characters["Jack"]
-    assert jack[0] == Order("act", action="kneel")
+    assert jack[0] == Order("act", partner="Amy", action="kneel"), "the kneel is for Amy"
     assert jack[1].kind == "act" and jack[1].action is None and "proposes" in jack[1].text
     line = next(r.message for r in orders.repairs if r.rule == "unknown-action")
     assert "proposes" in line and line.count("(0.") == 3, "names the three closest known actions"

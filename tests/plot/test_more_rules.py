@@ -1,0 +1,111 @@
+"""Parser rules of session 3: helped up from a seat, hyphenated verbs, "does" + a thing, and the
+other gaps of session 2's notes, parsed for real and validated."""
+
+from pipeline.motion.interaction_library import LIBRARY
+from pipeline.plot.lexicon import RISING_RECEIVER
+from pipeline.plot.orders import Order, OrderSet
+from pipeline.plot.parser import parse_plot
+from pipeline.plot.validate import check_valid, validate_and_repair
+
+HELP = "one person helps the other up."
+
+
+def orders_of(plot, labels, cast=None):
+    orders = validate_and_repair(parse_plot(plot, cast or {}, labels), labels)
+    assert check_valid(orders, labels) == []
+    return orders
+
+
+def kinds(rows):
+    return [(o.kind, o.action or o.target) for o in rows]
+
+
+def test_rising_receivers_are_the_librarys_from_down():
+    assert RISING_RECEIVER == {spec.name for spec in LIBRARY if spec.from_down}
+
+
+def test_helped_up_from_a_seat_gets_no_stand_first(nlp, scenes):
+    orders = orders_of("Amy sits on the sofa. Tom sits on the armchair. Tom helps Amy up. Then she walks to the "
+                       "window.", scenes["living_room"])
+    amy, tom = orders.characters["Amy"], orders.characters["Tom"]
+    assert kinds(amy) == [("walk", "sofa"), ("sit", "sofa"), ("interact", "help_up"), ("walk", "window")]
+    # the helper still stands up first
+    assert kinds(tom)[-2:] == [("stand", "armchair"), ("interact", "help_up")]
+
+
+def test_validator_keeps_a_seated_receiver_and_stands_an_actor(scenes):
+    labels = scenes["living_room"]
+    orders = OrderSet({
+        "Amy": [Order("start", "sofa", pose="sit"), Order("interact", None, HELP, "Tom", "receiver", "help_up"),
+                Order("walk", "door")],
+        "Tom": [Order("start", "armchair", pose="sit"), Order("interact", None, HELP, "Amy", "actor", "help_up")],
+    }, genders={"Amy": "female", "Tom": "male"})
+    repaired = validate_and_repair(orders, labels)
+    assert [o.kind for o in repaired.characters["Amy"]] == ["start", "interact", "walk"]
+    assert [o.kind for o in repaired.characters["Tom"]] == ["start", "stand", "interact"]
+    assert check_valid(repaired, labels) == []
+    # the same orders with a slap: the seated receiver must stand first, and check_valid says so
+    slap = OrderSet({"Amy": [Order("start", "sofa", pose="sit"),
+                             Order("interact", None, "one person slaps the other.", "Tom", "receiver", "slap")],
+                     "Tom": [Order("interact", None, "one person slaps the other.", "Amy", "actor", "slap")]})
+    assert any("while sitting" in problem for problem in check_valid(slap, labels))
+
+
+def test_hyphenated_verbs_are_one_word(nlp, scenes):
+    orders = orders_of("Mia fist-bumps Leo and then sits on the sofa.", scenes["living_room"])
+    mia = orders.characters["Mia"]
+    assert mia[0].kind == "act" and mia[0].action is None and "fist-bumps" in mia[0].text
+    assert kinds(mia)[1:] == [("walk", "sofa"), ("sit", "sofa")]
+    both = orders_of("Jack and Tom arm-wrestle at the coffee table.", scenes["living_room"])
+    for name in ("Jack", "Tom"):
+        assert [o.text for o in both.characters[name] if o.kind == "act"] == ["arm-wrestle"]
+
+
+def test_does_a_thing_is_an_unknown_action_there(nlp, scenes):
+    amy = orders_of("Amy does push-ups by the window.", scenes["living_room"]).characters["Amy"]
+    assert amy[0] == Order("walk", "window", sentence=0)
+    assert amy[1].kind == "act" and amy[1].action is None and "push-ups" in amy[1].text
+    assert any(r.rule == "unknown-action" for r in orders_of("Amy does push-ups.", scenes["living_room"]).repairs)
+
+
+def test_gender_from_names_list_pronouns_else_a_warning_with_the_fix(nlp, scenes):
+    labels = scenes["living_room"]
+    assert parse_plot("Ingrid walks to the window.", {}, labels).genders == {"Ingrid": "female"}
+    assert parse_plot("Kwame nods.", {}, labels).genders == {"Kwame": "male"}
+    # a name no list has: the plot's pronoun says it
+    assert parse_plot("Xochitl walks in. Tom waves at her.", {}, labels).genders["Xochitl"] == "female"
+    unknown = parse_plot("Zorblax nods.", {}, labels)
+    (warning,) = [r.message for r in unknown.repairs if r.rule == "gender-default"]
+    assert "Zorblax" in warning and '--cast "Zorblax:female"' in warning
+    # the cast always wins
+    assert parse_plot("Ingrid walks to the window.", {"Ingrid": "male"}, labels).genders == {"Ingrid": "male"}
+
+
+def test_an_act_names_whom_it_is_done_to(nlp, scenes):
+    labels = scenes["living_room"]
+    jack = orders_of("Jack kneels down and proposes to Amy.", labels).characters["Jack"]
+    assert (jack[0].action, jack[0].partner) == ("kneel", "Amy")
+    paul = orders_of("Paul nods at Nina. She smiles and waves at him.", labels).characters["Paul"]
+    assert (paul[0].action, paul[0].partner) == ("nod", "Nina")
+    alone = orders_of("Tom kneels by the window.", labels).characters["Tom"]
+    assert alone[-1].action == "kneel" and alone[-1].partner is None
+
+
+def test_act_partner_in_brackets_and_validation(scenes):
+    from pipeline.errors import OrderError
+    from pipeline.plot.brackets import format_orders, parse_orders
+
+    labels = scenes["living_room"]
+    orders = parse_orders("Jack: [ACT kneel with Amy | ACT look with Amy at tv]\nAmy: [STAY]", labels)
+    assert orders.characters["Jack"] == [Order("act", None, None, "Amy", action="kneel"),
+                                         Order("act", "tv", None, "Amy", action="look")]
+    assert format_orders(orders).splitlines()[0] == "Jack: [ACT kneel with Amy | ACT look with Amy at tv]"
+    assert check_valid(validate_and_repair(orders, labels), labels) == []
+    try:
+        validate_and_repair(parse_orders("Jack: [ACT nod with Zed]\nAmy: [STAY]", labels), labels)
+    except OrderError as error:
+        assert "Zed" in str(error) and "not another character" in str(error)
+    else:
+        raise AssertionError("an act partner who is no character must be an error")
+    wrong = OrderSet({"Jack": [Order("stay", partner="Amy")], "Amy": [Order("stay")]})
+    assert any("partner" in problem for problem in check_valid(wrong, labels))
