@@ -34,8 +34,9 @@ nor a stay order while it lasts; a walk ends by its place, at its pace (rushes: 
 ordinary walk, tiptoes: slower); places are visited in order; a leaver ends by the door or
 hidden; a sitter (lier) sits (lies) on the place and walks at most 2 m beyond the straight line,
 one who gets up stands; an unknown action is not replaced by a library clip; a reply (an
-interaction ``after`` another) starts after what it answers. Single-person act checks are scored
-on the orders only.
+interaction ``after`` another) starts after what it answers, in the orders and on the bodies
+(its contact or gesture is made only after the answered one's is over). Single-person act
+checks are scored on the orders only; every character's motion must also be free of jump cuts.
 
 The gate's misses are never printed, nor its built-shot failures (nobody may tune against them:
 only per-type totals); ``--misses`` lists the development sets'. Exit status 1 unless: held-out
@@ -193,7 +194,12 @@ def _reply_finding(shot, check: dict, index: int) -> list[tuple[str, object]]:
         earlier = matched[0][1] if matched else None
     if earlier is None:
         return [("after", Finding(False, None, f"no order of {inner['who']} for {json.dumps(inner)} to wait for"))]
-    return [("after", stage.starts_after(shot, check["who"], index, inner["who"], earlier))]
+    found = [("after", stage.starts_after(shot, check["who"], index, inner["who"], earlier))]
+    replies = ("to" in check or "with" in check) and ("to" in inner or "with" in inner)
+    if replies and stage.measures_acting(check["does"]) and stage.measures_acting(inner["does"]):
+        found.append(("after_on_screen", stage.answers_on_screen(shot, check["who"], index, check["does"],
+                                                                 inner["who"], earlier, inner["does"])))
+    return found
 
 
 def stage_findings(case: dict, shot) -> list[tuple[str, object]]:

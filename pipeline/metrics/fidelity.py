@@ -273,15 +273,29 @@ def _interaction_rows(shot: ComposedShot, actor: str, receiver: str, index: int)
     return shot.row(actor, first), shot.row(actor, last), shot.row(receiver, first), shot.row(receiver, last)
 
 
-def closest_reach_m(shot: ComposedShot, actor: str, receiver: str, index: int, effectors: tuple[str, ...],
-                    targets: tuple[str, ...]) -> float:
-    """Return the least distance from any of the actor's effector joints to any of the receiver's
-    target joints during the actor's interact order ``index`` (overlapping the receiver's), metres."""
+def reach_series(shot: ComposedShot, actor: str, receiver: str, index: int, effectors: tuple[str, ...],
+                 targets: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray]:
+    """Return, per frame of the actor's interact order ``index`` (overlapping the receiver's), the
+    least distance from any of the actor's effector joints to any of the receiver's target joints.
+
+    Returns
+    -------
+    (ndarray, ndarray)
+        Time codes (F,) and distances (F,) in metres.
+    """
     a0, a1, r0, r1 = _interaction_rows(shot, actor, receiver, index)
     frames = min(a1 - a0, r1 - r0) + 1
     ends = np.stack([shot.joint(actor, joint)[a0:a0 + frames] for joint in effectors], axis=1)  # (F, E, 3)
     aims = np.stack([shot.joint(receiver, joint)[r0:r0 + frames] for joint in targets], axis=1)  # (F, A, 3)
-    return float(np.linalg.norm(ends[:, :, None] - aims[:, None], axis=-1).min())
+    distances = np.linalg.norm(ends[:, :, None] - aims[:, None], axis=-1).min(axis=(1, 2))
+    return shot.frames[actor][a0:a0 + frames], distances
+
+
+def closest_reach_m(shot: ComposedShot, actor: str, receiver: str, index: int, effectors: tuple[str, ...],
+                    targets: tuple[str, ...]) -> float:
+    """Return the least distance from any of the actor's effector joints to any of the receiver's
+    target joints during the actor's interact order ``index`` (overlapping the receiver's), metres."""
+    return float(reach_series(shot, actor, receiver, index, effectors, targets)[1].min())
 
 
 def approach_m(shot: ComposedShot, actor: str, receiver: str, index: int, joint: str) -> tuple[float, float]:
@@ -489,17 +503,26 @@ def paced(shot: ComposedShot, name: str, index: int, pace: str) -> Finding:
                    f"({pace}: {lower:.2f}-{upper:.2f} m/s; ordinary walk {low}-{high} m/s)")
 
 
-def _gesture_m(shot: ComposedShot, name: str, rows: tuple[int, int], measure: str) -> float:
-    """Return one side's gesture size over rows ``first..last`` of its animation, metres (``GESTURES``)."""
+def _gesture_series(shot: ComposedShot, name: str, rows: tuple[int, int], measure: str) -> np.ndarray:
+    """Return one side's gesture size per row ``first..last`` of its animation, (F,) metres (``GESTURES``).
+
+    ``hand_lift``: the higher hand over the chest; ``head_drop``: how far the head has sunk towards
+    the pelvis since the first row; ``rise``: how far the pelvis is above its lowest so far.
+    """
     first, last = rows
     if measure == "hand_lift":
         hands = np.maximum(shot.joint(name, "LeftHand")[:, 2], shot.joint(name, "RightHand")[:, 2])
-        return float((hands - shot.joint(name, "Spine2")[:, 2])[first:last + 1].max())
+        return (hands - shot.joint(name, "Spine2")[:, 2])[first:last + 1]
     if measure == "head_drop":
         over = shot.joint(name, "Head")[first:last + 1, 2] - shot.pelvis(name)[first:last + 1, 2]
-        return float(over[0] - over.min())
+        return over[0] - over
     pelvis = shot.pelvis(name)[first:last + 1, 2]
-    return float(pelvis[int(np.argmin(pelvis)):].max() - pelvis.min())
+    return pelvis - np.minimum.accumulate(pelvis)
+
+
+def _gesture_m(shot: ComposedShot, name: str, rows: tuple[int, int], measure: str) -> float:
+    """Return one side's gesture size over rows ``first..last`` of its animation: its largest, metres."""
+    return float(_gesture_series(shot, name, rows, measure).max())
 
 
 def gestures(shot: ComposedShot, actor: str, receiver: str, index: int, action: str) -> Finding:
@@ -539,3 +562,54 @@ def meets(shot: ComposedShot, name: str, partner: str, index: int, action: str) 
     return Finding(max(mine, theirs) <= contact_m, round(max(mine, theirs), 3),
                    f"{action}: {name}'s {'/'.join(effectors)} come {mine:.2f} m from {partner}'s "
                    f"{'/'.join(targets)}, {partner}'s {theirs:.2f} m from {name}'s (both <= {contact_m} m)")
+
+
+def measures_acting(action: str) -> bool:
+    """Return whether :func:`answers_on_screen` can tell when ``action`` is being done."""
+    return action in REACH or action in MEET or (action in GESTURES and GESTURES[action][2] == "actor")
+
+
+def _acting_frames(shot: ComposedShot, name: str, index: int, action: str) -> np.ndarray | None:
+    """Return the time codes of ``name``'s interact order ``index`` at which ``action`` is being done.
+
+    A contact (``REACH``, ``MEET``): the side's effectors within the contact distance of the
+    partner's targets (both sides for ``MEET``); a gesture (``GESTURES``, the actor's side): its
+    size at least the rule's least. None when no rule knows the action.
+    """
+    partner = shot.order(name, index)["partner"]
+    if action in REACH or action in MEET:
+        effectors, targets, contact_m = REACH.get(action) or MEET[action]
+        frames, distances = reach_series(shot, name, partner, index, effectors, targets)
+        if action in MEET and action not in REACH:
+            other = partner_order(shot, name, index, partner)
+            if other is None:
+                return frames[:0]
+            theirs = reach_series(shot, partner, name, other, effectors, targets)[1]
+            distances = np.maximum(distances[:len(theirs)], theirs[:len(distances)])
+            frames = frames[:len(distances)]
+        return frames[distances <= contact_m]
+    if action in GESTURES and GESTURES[action][2] == "actor":
+        measure, least, _ = GESTURES[action]
+        a0, a1, _, _ = _interaction_rows(shot, name, partner, index)
+        return shot.frames[name][a0:a1 + 1][_gesture_series(shot, name, (a0, a1), measure) >= least]
+    return None
+
+
+def answers_on_screen(shot: ComposedShot, name: str, index: int, action: str, other: str, other_index: int,
+                      other_action: str) -> Finding:
+    """Return whether ``name`` starts doing ``action`` (its order ``index``) only after ``other`` has
+    finished doing ``other_action`` (order ``other_index``), as the motion plays it.
+
+    A reply ("waves back", "slaps her back") measured on the bodies, not on the orders' frames:
+    the first frame the reply's contact or gesture is made (:func:`_acting_frames`) must come after
+    the last frame the answered one is made. Actions no rule knows are not measured (fails, saying so).
+    """
+    reply, answered = _acting_frames(shot, name, index, action), _acting_frames(shot, other, other_index, other_action)
+    for who, act, frames in ((name, action, reply), (other, other_action, answered)):
+        if frames is None:
+            return Finding(False, None, f"no contact or gesture rule measures {act!r} ({who})")
+        if not len(frames):
+            return Finding(False, None, f"{who} never does {act!r} on screen")
+    return Finding(bool(reply[0] > answered[-1]), float(reply[0]),
+                   f"{name}'s {action} is made from frame {reply[0]:g}, {other}'s {other_action} until frame "
+                   f"{answered[-1]:g}")

@@ -222,3 +222,22 @@ def test_a_handshake_needs_the_hands_to_meet():
     apart = fidelity.meets(handshake(False), "Paul", "Kate", 1, "handshake")
     assert not apart.passed and apart.measured > 0.8
     assert not fidelity.meets(handshake(True), "Paul", "Kate", 1, "juggle").passed
+
+
+def test_a_reply_is_made_after_the_act_it_answers():
+    """Zoe waves (frames 40-49) and Ben waves back after it; his hand up while hers is fails."""
+    def waves(ben_from):
+        world = {"Zoe": track((0.0, 0.0), (0.0, 0.0)), "Ben": track((2.0, 0.0), (2.0, 0.0))}
+        world["Zoe"][40:50, JOINTS.index("RightHand"), 2, 3] = 1.55
+        world["Ben"][ben_from:, JOINTS.index("RightHand"), 2, 3] = 1.55
+        first = {"kind": "interact", "partner": "Ben", "startFrame": 30, "endFrame": 49}
+        back = {"kind": "interact", "partner": "Zoe", "startFrame": 30, "endFrame": FRAMES - 1}
+        return shot(world, {"Zoe": [dict(first), dict(back, partner="Ben", startFrame=50)],
+                            "Ben": [dict(first, partner="Zoe"), dict(back, startFrame=50)]})
+
+    assert fidelity.answers_on_screen(waves(52), "Ben", 1, "wave", "Zoe", 0, "wave").passed
+    overlapping = waves(42)  # the reply order's frames say 40 on: Ben's hand is up while Zoe's is
+    overlapping.orders["characters"]["Ben"][1]["startFrame"] = 40
+    overlapping.orders["characters"]["Zoe"][1]["startFrame"] = 40
+    assert not fidelity.answers_on_screen(overlapping, "Ben", 1, "wave", "Zoe", 0, "wave").passed
+    assert not fidelity.answers_on_screen(waves(52), "Ben", 1, "juggle", "Zoe", 0, "wave").passed
