@@ -26,6 +26,7 @@ from pipeline.motion.generators import (GENERATOR_FOR_KIND, UNPLAYED_S, Task, ge
 from pipeline.motion.types import Segment, concatenate
 from pipeline.motion.gaze import head_frames, look
 from pipeline.motion.upper import shoulder_girdle
+from pipeline.scene.seat_sharing import HIPS_APART_M, free_part, split_part
 from pipeline.shot import Shot
 from pipeline.usdio.atomic import save_layer
 from pipeline.usdio.motion import clip_layer, timeline_layer
@@ -160,6 +161,7 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
     rank = {name: k for k, name in enumerate(names)}
     tasks = {name: [Task(order, index, name, target, fps, first=index == 0, pad=pad)
                     for index, (order, target) in enumerate(orders[name])] for name in names}
+    tasks = _share_seats(tasks)
     for name in names:
         for task in tasks[name]:
             for other, index in tuple(task.order.after) + tuple(task.order.together):
@@ -227,6 +229,9 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
         check = None
         if task.order.kind == "act":
             task, generator, check = _resolve_act(task, allow_closest)
+        if _sits_on_shared_seat(task):
+            task, check = _shared_seat(task, scene, states[name].xy,
+                                       {other: clips[other] for other in names if other != name}, frame[name])
         start = frame[name]
         if generator != "idle":
             rise_for(name, task)
@@ -314,7 +319,72 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
     return results
 
 
+def _sits_on_shared_seat(task) -> bool:
+    """Return whether ``task`` sits on a seat others may share (a sofa, bench or chair; not a bed)."""
+    sits = task.order.kind == "sit" or task.order.kind == "start" and task.order.pose == "sit"
+    return (sits and task.target is not None and task.target.affordance is not None
+            and "lie" not in task.target.affordance["kinds"])
+
+
+def _share_seats(tasks: dict) -> dict:
+    """Return the tasks with each seat that several characters sit on cut into one part per character
+    (:func:`pipeline.scene.seat_sharing.split_part`, in the characters' order)."""
+    sitters = {}
+    for name, own in tasks.items():
+        for task in own:
+            if _sits_on_shared_seat(task) and name not in sitters.setdefault(task.target.prim_path, []):
+                sitters[task.target.prim_path].append(name)
+    return {name: [replace(task, target=split_part(task.target, sitters[task.target.prim_path].index(name),
+                                                   len(sitters[task.target.prim_path])))
+                   if _sits_on_shared_seat(task) else task for task in own]
+            for name, own in tasks.items()}
+
+
+def _seated_hips(clips: dict, prim_path: str, from_frame: int) -> list[np.ndarray]:
+    """Return the hip xy (2,) of everyone in ``clips`` ({character: [Motion]}) seated on ``prim_path``
+    at or after ``from_frame`` (seated from the clip that sits down until the clip that gets up ends)."""
+    hips = []
+    for parts in clips.values():
+        start, seat = 0, None
+        for clip in parts:
+            seated = clip.end_state.seated
+            if seated is not None and seated.prim_path == prim_path:
+                seat = clip.end_state.xy
+            elif seat is not None:
+                if start + clip.frames > from_frame:
+                    hips.append(seat)
+                seat = None
+            start += clip.frames
+        if seat is not None:
+            hips.append(seat)
+    return hips
+
+
+def _shared_seat(task, scene, xy, others: dict, frame: int):
+    """Return the sit task on the free part of its seat beside whoever sits there (and a repair
+    check), another free seat of the same label when it is full, or the task as it is."""
+    hips = _seated_hips(others, task.target.prim_path, frame)
+    if not hips:
+        return task, None
+    part = free_part(task.target, hips)
+    if part is not None:
+        return replace(task, target=part), None
+    free = [info for info in scene.objects
+            if info.label == task.target.label and info.prim_path != task.target.prim_path
+            and info.affordance is not None and "sit" in info.affordance["kinds"]
+            and not _seated_hips(others, info.prim_path, frame)]
+    if not free:
+        raise MotionError(f"{task.target.prim_path} is taken: no place on it lies {HIPS_APART_M} m from the hips "
+                          f"of the people sitting there, and no other {task.target.label} is free; let one "
+                          "stand up first or sit the character elsewhere", where=task.where)
+    nearest = min(free, key=lambda info: float(np.linalg.norm(np.asarray(info.bounds)[:, :2].mean(axis=0) - xy)))
+    return replace(task, target=nearest), {
+        "kind": "repair", "frame": 0, "prim_path": nearest.prim_path,
+        "repair": f"{task.target.prim_path} is taken: sat on {nearest.prim_path}, the nearest free {task.target.label}"}
+
+
 def _together_groups(tasks: dict) -> dict:
+
     """Return ``{(character, index): other members}`` of each ``together`` group (edges read both ways)."""
     parent = {}
 

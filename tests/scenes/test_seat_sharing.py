@@ -1,0 +1,96 @@
+"""Two people told to sit on one seat: side by side on a sofa, another chair when it is a chair."""
+import numpy as np
+import pytest
+
+from pipeline.errors import MotionError
+from pipeline.motion.module import _seated_hips, _shared_seat
+from pipeline.motion.types import Motion, Seated, State
+from pipeline.scene.grid import ObjectInfo
+from pipeline.scene.seat_sharing import HALF_PLACE_M, HIPS_APART_M, free_part
+
+
+def _seat(name, x0, x1, y0=0.0, y1=0.6, label="sofa"):
+    """A seat facing -y whose top spans x0..x1, y0..y1 at 0.45 m."""
+    surface = np.array([[x0, y0, 0.45], [x1, y0, 0.45], [x1, y1, 0.45], [x0, y1, 0.45]])
+    return ObjectInfo(name, label, f"/Shot/Scene/{name}", np.array([[x0, y0, 0.0], [x1, y1, 0.9]]),
+                      {"kinds": ["sit"], "seat_height_m": 0.45, "surface": surface, "facing": np.array([0.0, -1.0, 0.0])})
+
+
+def _across(info):
+    return np.asarray(info.affordance["surface"])[:, 0]
+
+
+def test_the_second_person_on_a_sofa_sits_beside_the_first():
+    sofa = _seat("Sofa", -1.0, 1.0)
+    part = free_part(sofa, [np.array([0.0, 0.35])])
+    x = _across(part)
+    assert np.ptp(x) == pytest.approx(2 * HALF_PLACE_M)
+    assert abs(x.mean()) >= HIPS_APART_M and -1.0 <= x.min() and x.max() <= 1.0
+    # Both ends taken: the middle is left.
+    middle = free_part(sofa, [np.array([-0.75, 0.3]), np.array([0.75, 0.3])])
+    assert abs(_across(middle).mean()) < 1e-9
+    # A seat for one is full once somebody sits on it.
+    assert free_part(_seat("Chair", 0.0, 0.5, label="chair"), [np.array([0.25, 0.3])]) is None
+    # The seat's depth and height are kept.
+    assert np.ptp(np.asarray(part.affordance["surface"])[:, 1]) == pytest.approx(0.6)
+    assert np.allclose(np.asarray(part.affordance["surface"])[:, 2], 0.45)
+
+
+class _Scene:
+    def __init__(self, objects):
+        self.objects = objects
+
+
+def _clip(frames, seated_on=None, xy=(0.0, 0.0)):
+    state = State(np.zeros((1, 4)), np.array([*xy, 0.5]), np.array([0.0, -1.0]), None,
+                  Seated("sit", seated_on, np.zeros(2), np.array([0.0, -1.0]), np.zeros((2, 3)),
+                         np.zeros((1, 1, 4), np.float32), np.zeros((1, 3), np.float32)) if seated_on else None)
+    return Motion(30.0, np.zeros((frames, 3)), np.tile([1.0, 0, 0, 0], (frames, 1, 1)), end_state=state)
+
+
+def _task(target):
+    from pipeline.motion.generators import Task
+    from pipeline.plot.orders import Order
+
+    return Task(Order("sit", "chair"), 2, "Amy", target, 30.0)
+
+
+def test_seated_hips_follow_who_sits_when():
+    jack = [_clip(40), _clip(60, "/Shot/Scene/Chair_1", (1.0, 2.0)), _clip(30)]
+    assert [list(h) for h in _seated_hips({"Jack": jack}, "/Shot/Scene/Chair_1", 100)] == [[1.0, 2.0]]
+    assert _seated_hips({"Jack": jack}, "/Shot/Scene/Chair_1", 131) == []  # he is up and gone by then
+    assert _seated_hips({"Jack": jack}, "/Shot/Scene/Chair_2", 0) == []
+
+
+def test_a_taken_chair_sends_the_next_person_to_the_nearest_free_one():
+    chairs = [_seat(f"Chair_{k}", x, x + 0.45, label="chair") for k, x in ((1, 0.0), (2, 3.0), (3, 1.0))]
+    scene = _Scene(chairs)
+    jack = {"Jack": [_clip(40), _clip(60, "/Shot/Scene/Chair_1", (0.22, 0.3))]}
+    task, repair = _shared_seat(_task(chairs[0]), scene, np.array([0.0, -1.0]), jack, 50)
+    assert task.target.name == "Chair_3" and "Chair_1 is taken" in repair["repair"]
+    # Nobody on it: the task is left as it is.
+    same, none = _shared_seat(_task(chairs[1]), scene, np.array([0.0, -1.0]), jack, 50)
+    assert same.target is chairs[1] and none is None
+    # Every chair taken: one line saying so.
+    everyone = {name: [_clip(60, chair.prim_path, (0.22, 0.3))] for name, chair in zip("ABC", chairs)}
+    with pytest.raises(MotionError) as error:
+        _shared_seat(_task(chairs[0]), scene, np.array([0.0, -1.0]), everyone, 10)
+    assert "\n" not in str(error.value) and "Chair_1 is taken" in str(error.value)
+
+
+def test_a_sofa_two_characters_sit_on_is_split_between_them():
+    from pipeline.motion.module import _share_seats
+    from pipeline.motion.generators import Task
+    from pipeline.plot.orders import Order
+
+    sofa, chair = _seat("Sofa", -1.0, 1.0), _seat("Chair", 2.0, 2.45, label="chair")
+    tasks = {"Jack": [Task(Order("walk", "sofa"), 0, "Jack", sofa, 30.0), Task(Order("sit", "sofa"), 1, "Jack", sofa, 30.0)],
+             "Amy": [Task(Order("start", "sofa", pose="sit"), 0, "Amy", sofa, 30.0),
+                     Task(Order("sit", "chair"), 1, "Amy", chair, 30.0)]}
+    shared = _share_seats(tasks)
+    jack, amy = _across(shared["Jack"][1].target), _across(shared["Amy"][0].target)
+    assert (jack.min(), jack.max()) == pytest.approx((-1.0, 0.0)) and (amy.min(), amy.max()) == pytest.approx((0.0, 1.0))
+    assert shared["Jack"][0].target is sofa and shared["Amy"][1].target is chair  # walks and lone seats untouched
+    # A chair is too narrow to split: who sits when decides (see above).
+    both = {"Jack": [Task(Order("sit", "chair"), 0, "Jack", chair, 30.0)], "Amy": [Task(Order("sit", "chair"), 0, "Amy", chair, 30.0)]}
+    assert all(t[0].target is chair for t in _share_seats(both).values())
