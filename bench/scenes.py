@@ -13,7 +13,8 @@ sheet of a sample (top views with the characters' paths) to ``stages/scenes/``. 
 an acceptance target is missed: >= 98 % build, sit 100 %, goals 100 %, HSP <= 0.5, HHP <= 0.05,
 every failure a one-line exit-2 (CrafterError) message.
 
-Run: ``.venv/bin/python bench/scenes.py [--scenes 50] [--jobs 2] [--sheet 6]``.
+Run: ``.venv/bin/python bench/scenes.py [--scenes 50] [--jobs 2] [--sheet 6] [--rows rows.jsonl]``;
+``--from-rows rows.jsonl`` prints the totals of a run that was cut off.
 """
 from __future__ import annotations
 
@@ -173,6 +174,53 @@ def _mean(rows, key):
     return float(np.mean(values)) if values else None
 
 
+def summarise(rows: list[dict], wall_s: float | None, jobs: int, load: float | None) -> tuple[dict, list[str]]:
+    """Return the totals of result rows and the acceptance targets they miss (one line each)."""
+    built = [r for r in rows if r["built"]]
+    build_rate = len(built) / len(rows)
+    sits = [r["sit_success"] for r in built if r.get("sit_success") is not None]
+    goals = [r["goal_reached"] for r in built if r.get("goal_reached") is not None]
+    targets = sum(r["targets_reached"] for r in built), sum(r["targets"] for r in built)
+    summary = {"shots": len(rows), "scenes": len({r["scene"] for r in rows}), "build": build_rate,
+               "sit_success": float(np.mean(sits)) if sits else None,
+               "shots_every_sit_ok": f"{sum(s == 1.0 for s in sits)}/{len(sits)}",
+               "goal_reached": float(np.mean(goals)) if goals else None,
+               "targets_reached": f"{targets[0]}/{targets[1]}",
+               "FS": _mean(built, "FS"), "FP": _mean(built, "FP"), "HSP": _mean(built, "HSP"),
+               "HSP_max": max((r["HSP"] for r in built), default=None),
+               "shots_HSP_over": sum(r["HSP"] > TARGETS["HSP"] for r in built), "HHP": _mean(built, "HHP"),
+               "HHP_max": max((r["HHP"] for r in built), default=None),
+               "shots_HHP_over": sum(r["HHP"] > TARGETS["HHP"] for r in built),
+               "seconds_per_shot": float(np.mean([r["seconds"] for r in rows])),
+               "wall_s": wall_s, "jobs": jobs, "load_at_start": load}
+    failures = [r for r in rows if not r["built"]]
+    missed = []
+    if build_rate < TARGETS["build"]:
+        missed.append(f"build {build_rate:.3f} < {TARGETS['build']}")
+    if sits and min(sits) < TARGETS["sit_success"]:
+        missed.append(f"sit success {summary['sit_success']:.3f} < 1")
+    if goals and min(goals) < TARGETS["goal_reached"] or targets[0] < targets[1]:
+        missed.append(f"goals reached {summary['goal_reached']} (targets {summary['targets_reached']}) < 1")
+    if built and summary["HSP_max"] > TARGETS["HSP"]:
+        missed.append(f"HSP max {summary['HSP_max']:.3f} > {TARGETS['HSP']}")
+    if built and summary["HHP_max"] > TARGETS["HHP"]:
+        missed.append(f"HHP max {summary['HHP_max']:.4f} > {TARGETS['HHP']}")
+    if any(not r.get("one_line", True) for r in failures):
+        missed.append("a failure is not a one-line exit-2 message")
+    return summary, missed
+
+
+def _report(rows: list[dict], summary: dict, missed: list[str]) -> int:
+    """Print the totals, the failures and the missed targets; return the exit status (1: a target missed)."""
+    print(json.dumps(summary, indent=1))
+    for row in rows:
+        if not row["built"]:
+            print(f"failed: {row['scene']} ({row['plot']}): {row['error']}")
+    for line in missed:
+        print(f"missed: {line}")
+    return 1 if missed else 0
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--scenes", type=int, default=50)
@@ -184,7 +232,11 @@ def main() -> int:
     parser.add_argument("--out", help="keep the scenes and shots here (default: a temporary folder)")
     parser.add_argument("--json", help="also write the rows as JSON here")
     parser.add_argument("--rows", help="append each row as a JSON line here as it comes (a cut-off run keeps them)")
+    parser.add_argument("--from-rows", help="build nothing: print the totals of the rows of an earlier --rows file")
     args = parser.parse_args()
+    if args.from_rows:
+        rows = [json.loads(line) for line in Path(args.from_rows).read_text().splitlines() if line.strip()]
+        return _report(rows, *summarise(rows, None, args.jobs, None))
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(args.out or tmp)
@@ -209,45 +261,12 @@ def main() -> int:
         wall = time.perf_counter() - started
         if stream:
             stream.close()
-        built = [r for r in rows if r["built"]]
-        sheets = sorted(Path(r["sheet"]) for r in built if r.get("sheet"))
+        sheets = sorted(Path(r["sheet"]) for r in rows if r["built"] and r.get("sheet"))
         if sheets:
             print(f"contact sheet: {_contact_sheet(sheets, SHEET_DIR / 'contact_sheet.png')}")
     if args.json:
         Path(args.json).write_text(json.dumps(rows, indent=1, default=float) + "\n")
-    build_rate = len(built) / len(rows)
-    sits = [r["sit_success"] for r in built if r.get("sit_success") is not None]
-    goals = [r["goal_reached"] for r in built if r.get("goal_reached") is not None]
-    targets = sum(r["targets_reached"] for r in built), sum(r["targets"] for r in built)
-    summary = {"shots": len(rows), "build": build_rate,
-               "sit_success": float(np.mean(sits)) if sits else None,
-               "goal_reached": float(np.mean(goals)) if goals else None,
-               "targets_reached": f"{targets[0]}/{targets[1]}",
-               "FS": _mean(built, "FS"), "FP": _mean(built, "FP"), "HSP": _mean(built, "HSP"),
-               "HSP_max": max((r["HSP"] for r in built), default=None), "HHP": _mean(built, "HHP"),
-               "HHP_max": max((r["HHP"] for r in built), default=None),
-               "seconds_per_shot": float(np.mean([r["seconds"] for r in rows])),
-               "wall_s": wall, "jobs": args.jobs, "load_at_start": load}
-    print(json.dumps(summary, indent=1))
-    failures = [r for r in rows if not r["built"]]
-    for row in failures:
-        print(f"failed: {row['scene']} ({row['plot']}): {row['error']}")
-    missed = []
-    if build_rate < TARGETS["build"]:
-        missed.append(f"build {build_rate:.3f} < {TARGETS['build']}")
-    if sits and min(sits) < TARGETS["sit_success"]:
-        missed.append(f"sit success {summary['sit_success']:.3f} < 1")
-    if goals and min(goals) < TARGETS["goal_reached"] or targets[0] < targets[1]:
-        missed.append(f"goals reached {summary['goal_reached']} (targets {summary['targets_reached']}) < 1")
-    if built and max(r["HSP"] for r in built) > TARGETS["HSP"]:
-        missed.append(f"HSP max {summary['HSP_max']:.3f} > {TARGETS['HSP']}")
-    if built and max(r["HHP"] for r in built) > TARGETS["HHP"]:
-        missed.append(f"HHP max {summary['HHP_max']:.4f} > {TARGETS['HHP']}")
-    if any(not r.get("one_line", True) for r in failures):
-        missed.append("a failure is not a one-line exit-2 message")
-    for line in missed:
-        print(f"missed: {line}")
-    return 1 if missed else 0
+    return _report(rows, *summarise(rows, wall, args.jobs, load))
 
 
 if __name__ == "__main__":
