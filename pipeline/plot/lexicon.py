@@ -53,10 +53,18 @@ NOT_ACTIONS = frozenset(
     "invite thank answer text introduce let make want need know remember recognise recognize wake surprise startle "
     "tease interrupt say reply whisper shout yell mutter murmur think decide realise realize wonder hope seem appear "
     "become begin start try continue keep stay remain feel agree refuse plan mean pretend forget hate notice spot "
-    "admire listen explain mention announce promise suggest complain laugh smile grin chuckle giggle sigh cry weep "
-    "sob frown blush wink yawn gasp scream hesitate pause freeze return finish stop end close open turn name "
-    "apologize apologise greet".split()
+    "admire listen explain mention announce promise suggest complain scream hesitate pause freeze return finish "
+    "stop end close open turn name apologize apologise greet".split()
 )
+#: what a face and shoulders do ("smiles", "laughs", "sighs"): the library has no clip, so each is an
+#: unknown action the orders report, never dropped silently
+EXPRESSIONS = frozenset("laugh smile grin chuckle giggle sigh cry weep sob frown blush wink yawn gasp smirk "
+                        "pout scowl beam".split())
+#: speech to someone that is a conversation ("tells her a story", "whispers to him")
+SPEECH = frozenset("tell whisper explain confide".split())
+#: what one drinks ("finishes his coffee", "has a beer at the counter")
+DRINKS = frozenset("drink coffee tea beer wine water juice cup glass mug soda whisky whiskey lemonade cocoa "
+                   "espresso latte cappuccino champagne cocktail pint milk".split())
 PLACES = frozenset(
     "room living_room bedroom kitchen hall hallway corridor house home apartment flat cafe café lounge office "
     "middle center centre corner floor space area scene stage way outside inside place spot shop restaurant "
@@ -208,12 +216,12 @@ def closest_interactions(text: str, k: int = 3) -> list[tuple[str, float]]:
 _VERB_FORMS = {
     form: stem
     for stem in MOTION | ENTER | LEAVE | SIT | LIE | STAND | WAKE | MEET | set(INTERACTION_VERBS) | set(ACT_VERBS)
-    | {"wait", "stay", "remain", "linger", "storm"}
+    | EXPRESSIONS | {"wait", "stay", "remain", "linger", "storm"}
     for form, stem in _inflections(stem).items()
 } | _IRREGULAR
 # verbs whose subject is a person: a capitalised word doing one of these is a name
 HUMAN_VERBS = (
     MOTION | ENTER | LEAVE | SIT | LIE | STAND | WAKE | PERCEIVE | STATIVE | MEET | set(INTERACTION_VERBS)
-    | set(ACT_VERBS) | NOT_ACTIONS | LIGHT_VERBS | CLIMB | FOLLOW
+    | set(ACT_VERBS) | NOT_ACTIONS | EXPRESSIONS | LIGHT_VERBS | CLIMB | FOLLOW
     | frozenset("pick grab hold order apologize apologise wait".split())
 )

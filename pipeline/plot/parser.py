@@ -20,7 +20,8 @@ from functools import lru_cache
 from pipeline.errors import OrderError
 from pipeline.plot.labels import SceneLabels, lexicon_label, normalise, require_label, resolve_label
 from pipeline.plot.lexicon import (
-    _LOCATIVE, _VERB_FORMS, ACT_NOUNS, ACT_VERBS, AIMLESS, ALONE_WORDS, BODY_PARTS, CARRY, CLIMB, CONVERSATION, ENTER, FEMALE,
+    _LOCATIVE, _VERB_FORMS, ACT_NOUNS, ACT_VERBS, AIMLESS, ALONE_WORDS, BODY_PARTS, CARRY, CLIMB, CONVERSATION, DRINKS, ENTER,
+    FEMALE, SPEECH,
     FEMALE_NAMES, FOLLOW, GROUP_WORDS, HOLD_WORDS, HUMAN_VERBS, INTERACTION_NOUNS, INTERACTION_TEXTS,
     INTERACTION_VERBS, KNOWN_NAMES, LEAVE, LIE, LIGHT_VERBS, MAKE_IDIOMS, MALE, MALE_NAMES, MEET, MOTION, NOT_ACTIONS, NOT_OBJECTS,
     PACE_ADVERBS, PACE_INTENSIFIERS, PACE_VERBS, PERCEIVE, PLACES, READING, RISING_RECEIVER, SEAT_AT, SEAT_PREPS, SEATED_ACTIONS, SINGLE_SEATS, SIT, SOLO_CAPABLE, STAND, STATIVE,
@@ -642,6 +643,10 @@ class _Reader:
                        f"'{verb.text}' while seated needs no motion: no interaction made")
             )
             return True
+        said = [self.characters[name].orders[-1] if self.characters[name].orders else None for name in people]
+        if all(o is not None and o.kind == "interact" and o.action == action and o.sentence == self.sentence
+               and o.partner == other and o.role == role for o, other, role in zip(said, people[::-1], roles)):
+            return True  # "puts an arm around Julia and gives her a side hug": one side hug
         text = INTERACTION_TEXTS[action][roles[0] == "mutual"]
         indices = {}
         for name, partner, role in ((people[0], people[1], roles[0]), (people[1], people[0], roles[1])):
@@ -750,7 +755,7 @@ class _Reader:
             if not mark and before < verb.i - 1 and self.doc[before].lower_ in _TIME_PREPS + ("once", "when"):
                 mark = self.doc[before].lower_  # "storms out after Amy slaps him": "after" read as Amy's preposition
             return (mark, verb.head) if mark else None
-        if verb.dep_ == "pobj" and verb.head.dep_ == "prep" and verb.head.lower_ in _TIME_PREPS \
+        if verb.dep_ in ("pobj", "pcomp") and verb.head.dep_ == "prep" and verb.head.lower_ in _TIME_PREPS \
                 and self.is_action(verb):
             return verb.head.lower_, verb.head.head
         return None
@@ -759,7 +764,7 @@ class _Reader:
         """Return the later clauses of a verb that happen before it ("storms out after Emma slaps him")."""
         clauses = [child for child in verb.children if child.dep_ == "advcl"] + [
             grand for child in verb.children if child.dep_ == "prep"
-            for grand in child.children if grand.dep_ == "pobj"]
+            for grand in child.children if grand.dep_ in ("pobj", "pcomp")]
         return [clause for clause in clauses if clause.i > verb.i and self.is_action(clause)
                 and (self.subordinate(clause) or ("", None))[0] in ("after", "once")]
 
@@ -836,7 +841,7 @@ class _Reader:
             if noun_lemma in INTERACTION_NOUNS and (lemma in LIGHT_VERBS or prep == "with" or lemma in (
                     "greet", "comfort", "console", "pose", "throw", "land", "plant", "deliver", "blow")):
                 action = INTERACTION_NOUNS[noun_lemma]
-                side = any(n.lemma_ == "side" for _, _, n in nouns)
+                side = any(n.lemma_ == "side" for _, _, n in nouns) or any(c.lemma_ == "side" for c in noun.children)
                 if action == "hug" and (lemma in ("comfort", "console") or side):
                     return "side_hug"
                 return action
@@ -849,6 +854,11 @@ class _Reader:
             return "hold_hands" if "hand" in noun_lemmas else None
         if lemma in ("help", "pull") and people and ("up" in particles or noun_lemmas & {"foot", "feet"}):
             return "help_up"
+        if lemma in ("put", "wrap", "drape", "throw", "sling") and noun_lemmas & {"arm"} and any(
+                prep == "around" and self.refer(noun) for prep, _, noun in nouns):
+            return "side_hug"  # "puts an arm around Julia"
+        if lemma in SPEECH and people:
+            return "talk"  # "tells her a story", "whispers to him"
         if lemma in ("give", "hand", "pass", "offer", "bring", "toss") and people:
             things = [n for _, _, n in nouns if (self.is_object(n) or n.pos_ == "NOUN" and not self.refer(n))
                       and n.lemma_.lower() not in {*ACT_NOUNS, *BODY_PARTS}]  # "gives Amy a nod", "offers his hand"
@@ -876,6 +886,9 @@ class _Reader:
             return "kneel"  # "gets down on one knee"
         if lemma in ("bend", "stoop") and "down" in particles:
             return "crouch"
+        if lemma in ("finish", "drain", "down", "have", "enjoy", "nurse", "swallow", "gulp", "sip", "drink") \
+                and nouns & DRINKS:
+            return "drink"  # "finishes his drink", "has a coffee"
         if lemma in ("flip", "leaf", "thumb", "browse") and nouns & READING:
             return "read"  # "flips through a magazine"
         if lemma in MOTION and nouns & {"tiptoe", "tiptoes", "toe", "toes"}:
@@ -883,8 +896,8 @@ class _Reader:
         if lemma in ("look", "glance", "gaze", "stare", "peer", "peek", "watch"):
             if preps & {"around", "round", "about"}:
                 return "look_around"
-            if preps & {"out", "through"} and "window" in nouns or (
-                    "out" in particles and not places and self.labels.find("window")):
+            if preps & {"out", "through", "outside"} and "window" in nouns or (
+                    {"out", "outside"} & particles and not places and self.labels.find("window")):
                 return "look_window"  # "runs to the window and looks out"
             return "look"
         if lemma == "shake":
@@ -1033,25 +1046,37 @@ class _Reader:
             source = next((l for p, l in labels if p == "from"), None)
             door = source or lexicon_label("door", self.labels)
             targets = [l for p, l in labels if p not in ("through", "in", "into", "from")]
+            creeps = ACT_VERBS.get(lemma) == "tiptoe"  # "tiptoes in": the tiptoe clip, towards where they go
             for name in subjects:
                 character = self.characters[name]
                 self.opening(name, door, "stand")
-                for target in targets:
+                if door is None:
+                    self.repairs.append(Repair(name, None, "no-door", f"the scene has no door: {name} starts near "
+                                               "the first place the plot sends them instead of entering"))
+                if creeps:
+                    self.act(name, "tiptoe", self.words(verb), targets[0] if targets else None, None, None, False)
+                for target in targets[creeps:]:
                     self.walk(name, target)
-                if not targets:
+                if not targets and not creeps:
                     character.entry = self.emit(name, Order("walk", None))
             return
         home = "home" in particles or any(p == "" and noun.lower_ == "home" for p, noun in places)
+        door = lexicon_label("door", self.labels)
+        through_door = door is not None and any(l == door for p, l in labels if p in ("through", "out", "to", "of"))
         if lemma in LEAVE or (lemma in MOTION | STEALTH and (
                 {"out", "away", "outside"} & particles or home
-                or "off" in particles and not labels) and not (lemma == "storm" and {"off", "away"} & particles)):
-            door = lexicon_label("door", self.labels)
+                or "off" in particles and not labels) and not (lemma == "storm" and {"off", "away"} & particles)) or (
+                lemma == "storm" and {"off", "away"} & particles and through_door):
             # "leaves Amy on the sofa": she is sitting there
             seat = next((l for p, l in labels if p in ("on", "in") and l in self.labels.sittable()), None)
             for name in people if seat and lemma in LEAVE else []:
                 self.seat(name, "sit", seat, opening=True)
+            # "storms out", "tiptoes out": the clip that says how, to the door, then out
+            manner = "storm_off" if lemma == "storm" else "tiptoe" if ACT_VERBS.get(lemma) == "tiptoe" else None
             for name in subjects:
                 self.stand(name)
+                if manner is not None and not self.gone(name):
+                    self.act(name, manner, self.words(verb), door, None, None, False)
                 self.emit(name, Order("leave", door))
             return
         action = self.act_of(lemma, places, particles)
@@ -1287,6 +1312,10 @@ class _Reader:
         if where and len(set(participants)) == 2:
             for name in participants:
                 self.walk(name, where)
+        origin = next((l for p, l in labels if p == "from"), None)
+        for name in subjects if origin and not where and not reply else []:
+            if self.position(name) != origin:
+                self.walk(name, origin)  # "waves at Ben from the window": she is at the window
         roles = ("mutual", "mutual") if mutual else ("actor", "receiver")
         self.interact(participants, action, roles, verb, after)
         return True

@@ -160,7 +160,7 @@ def test_screenplay_capitals_and_unlisted_names(nlp, scenes):
 
 def test_clauses_read_in_the_order_they_happen(nlp, scenes):
     daniel = orders_of("Daniel storms out of the room after Emma slaps him.", scenes["living_room"]).characters["Daniel"]
-    assert [o.kind for o in daniel] == ["interact", "leave"]
+    assert [(o.kind, o.action) for o in daniel] == [("interact", "slap"), ("act", "storm_off"), ("leave", None)]
     amy = orders_of("Before she leaves, Amy waves at Jack.", scenes["living_room"]).characters["Amy"]
     assert [(o.kind, o.action) for o in amy] == [("interact", "wave"), ("leave", None)]
 

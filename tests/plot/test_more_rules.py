@@ -109,3 +109,38 @@ def test_act_partner_in_brackets_and_validation(scenes):
         raise AssertionError("an act partner who is no character must be an error")
     wrong = OrderSet({"Jack": [Order("stay", partner="Amy")], "Amy": [Order("stay")]})
     assert any("partner" in problem for problem in check_valid(wrong, labels))
+
+
+def _summary(rows):
+    return [(o.kind, o.action, o.target, o.partner) for o in rows]
+
+
+def test_rules_from_v1s_misses(nlp, scenes):
+    """v1 became a development set this session: each of its misses' causes, in a sentence of my own."""
+    living, cafe, bedroom = scenes["living_room"], scenes["cafe"], scenes["bedroom"]
+    # an interaction done from a place: the actor is there
+    zoe = orders_of("Mia waves at Tom from the window.", living).characters["Mia"]
+    assert _summary(zoe)[:2] == [("walk", None, "window", None), ("interact", "wave", None, "Tom")]
+    # storming off through the door leaves, with the storm clip first; tiptoeing in plays the tiptoe clip
+    paul = orders_of("Leo stormed off through the door.", living).characters["Leo"]
+    assert [(o.kind, o.action) for o in paul] == [("act", "storm_off"), ("leave", None)]
+    cormac = orders_of("Ravi tiptoes in and stands by the window.", bedroom).characters["Ravi"]
+    assert [(o.kind, o.action, o.target) for o in cormac] == [("start", None, "door"), ("act", "tiptoe", None),
+                                                              ("walk", None, "window")]
+    # drinks named by what is drunk; an arm around someone is a side hug, said once
+    assert ("act", "drink", "counter", None) in _summary(
+        orders_of("Tom finishes his coffee at the counter.", cafe).characters["Tom"])
+    hug = orders_of("Sam puts his arm around Lucy and gives her a side hug.", living, {"Sam": "male"})
+    assert [o.action for o in hug.characters["Sam"]] == ["side_hug"]
+    # looking outside from the window; paying before leaving happens first, at the counter
+    assert [o.action for o in orders_of("Zoe walks to the window and looks outside.", living).characters["Zoe"]
+            if o.kind == "act"] == ["look_window"]
+    sara = orders_of("Nina leaves after paying at the counter.", cafe).characters["Nina"]
+    assert [o.kind for o in sara] == ["walk", "act", "leave"] and sara[0].target == "counter"
+    # telling someone a story is a conversation; a laugh or a sigh is an action the library lacks, reported
+    talk = orders_of("Tom tells Amy a story and she laughs.", living)
+    assert [o.action for o in talk.characters["Tom"]] == ["talk"]
+    amy = talk.characters["Amy"]
+    assert amy[-1].kind == "act" and amy[-1].action is None and "laughs" in amy[-1].text
+    assert any(r.rule == "unknown-action" and "sighs" in r.message
+               for r in orders_of("Dmitri sits on the bed and sighs.", bedroom).repairs)
