@@ -68,6 +68,8 @@ APPROACH_TRIES = 24
 #: that the feet turning on the spot there keep out of the seat's front (0.13 let the toes in).
 STAND_GAP_M = 0.2
 SEAT_CLEARANCE_M = 0.008
+#: The seated height search poses every this many candidates first, then the ones just below.
+CLEAR_SEARCH_STRIDE = 4
 #: Seated buttocks rest at most this far below the seat's height (a cushion's dip), metres.
 SEAT_SAG_M = 0.04
 #: The seated hips are searched up to this far above the seat height (a duvet on a bed), metres.
@@ -365,17 +367,32 @@ def _seated_frames(rig, seat_xy, yaw, hips_z, lean, feet, arms_weight, push=None
 def _lowest_clear_height(rig, scene, candidates_z, pose_at, exclude, seat_height):
     """Return the lowest of ``candidates_z`` (ascending) whose pose keeps markers out of the scene
     with the buttocks on the seat: no lower than ``SEAT_SAG_M`` under ``seat_height`` (a thin seat
-    the sparse markers could pass through is sat on, not sunk into)."""
-    rotations, root = pose_at(candidates_z)
+    the sparse markers could pass through is sat on, not sunk into).
+
+    Every ``CLEAR_SEARCH_STRIDE``-th candidate is posed first; then those just below the lowest
+    clear one (clearance only grows with height but for a notch narrower than the stride).
+    """
+    coarse = np.arange(0, len(candidates_z), CLEAR_SEARCH_STRIDE)
+    clear = coarse[_clear(rig, scene, candidates_z[coarse], pose_at, exclude, seat_height)]
+    if not len(clear):
+        return float(candidates_z[-1])
+    below = np.arange(max(0, clear[0] - CLEAR_SEARCH_STRIDE + 1), clear[0])
+    fine = below[_clear(rig, scene, candidates_z[below], pose_at, exclude, seat_height)] if len(below) else below
+    return float(candidates_z[fine[0] if len(fine) else clear[0]])
+
+
+def _clear(rig, scene, heights, pose_at, exclude, seat_height) -> np.ndarray:
+    """Return whether the pose at each of ``heights`` (n,) keeps its markers (less ``exclude``) out of
+    the scene with the buttocks no lower than ``SEAT_SAG_M`` under ``seat_height``, (n,) bool."""
+    rotations, root = pose_at(heights)
     markers = skin(rig.body, forward_kinematics(rig.body, rotations, root), "markers")
     keep = np.setdiff1d(np.arange(markers.shape[1]), exclude)
     points = markers[:, keep].reshape(-1, 3)
-    distance = scene.sdf.query(points).reshape(len(candidates_z), -1)
+    distance = scene.sdf.query(points).reshape(len(heights), -1)
     # Thin parts (a slatted bench, a stool's seat) hold no SDF cell centre: their fine voxels count too.
-    thin = scene.sdf.inside(points).reshape(len(candidates_z), -1).any(axis=1)
+    thin = scene.sdf.inside(points).reshape(len(heights), -1).any(axis=1)
     buttocks = markers[:, [rig.body.marker_names.index(n) for n in ("LBUM", "RBUM")], 2].min(axis=1)
-    clear = np.flatnonzero((distance.min(axis=1) >= SEAT_CLEARANCE_M) & ~thin & (buttocks >= seat_height - SEAT_SAG_M))
-    return float(candidates_z[clear[0]] if len(clear) else candidates_z[-1])
+    return (distance.min(axis=1) >= SEAT_CLEARANCE_M) & ~thin & (buttocks >= seat_height - SEAT_SAG_M)
 
 
 def sit_down(rig, scene, layout, feet_anchors, fps):
@@ -756,18 +773,21 @@ def rise(rig, scene, seated_rotations, seated_root, stand_xy, yaw, feet_anchors,
     forward = facing_of(yaw)
     room = min(float((seated_world[rig.joint(f"{side}Foot"), :2, 3] - seated_world[rig.joint(f"{side}Leg"), :2, 3])
                      @ forward) for side in SIDES) + ANKLE_BEHIND_KNEE_M
-    # Options are judged on every RISE_CHECK_STRIDE-th frame; the chosen one is posed in full.
+    # Options are judged on every RISE_CHECK_STRIDE-th frame. The first (which most seats allow) is
+    # posed in full at once; a later one only once it is chosen.
     sampled = u[::RISE_CHECK_STRIDE]
-    for draw_back, lean_peak in RISE_OPTIONS:
+    for k, (draw_back, lean_peak) in enumerate(RISE_OPTIONS):
         draw_back = float(np.clip(room, 0.0, draw_back))
-        rotations, root, _, _ = _rise_frames(rig, seated_root, stand_xy, yaw, feet_anchors, draw_back, lean_peak,
-                                             push, sampled)
-        markers = skin(rig.body, forward_kinematics(rig.body, rotations, root), "markers")
+        posed = _rise_frames(rig, seated_root, stand_xy, yaw, feet_anchors, draw_back, lean_peak, push,
+                             u if k == 0 else sampled)
+        stride = slice(None, None, RISE_CHECK_STRIDE) if k == 0 else slice(None)
+        markers = skin(rig.body, forward_kinematics(rig.body, posed[0][stride], posed[1][stride]), "markers")
         inside = scene.sdf.inside(markers.reshape(-1, 3)).reshape(markers.shape[:2]).sum(axis=1)
         if inside.max() <= allowed:
             break
-    rotations, root, drawn, feet = _rise_frames(rig, seated_root, stand_xy, yaw, feet_anchors, draw_back, lean_peak,
-                                                push, u)
+    if k > 0:
+        posed = _rise_frames(rig, seated_root, stand_xy, yaw, feet_anchors, draw_back, lean_peak, push, u)
+    rotations, root, drawn, feet = posed
     blend = smoothstep(np.arange(1, RISE_BLEND_FRAMES + 1) / RISE_BLEND_FRAMES)
     first = slice(0, RISE_BLEND_FRAMES)
     rotations[first] = slerp(np.broadcast_to(seated_rotations, (RISE_BLEND_FRAMES,) + rotations.shape[1:]),
