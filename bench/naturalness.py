@@ -2,7 +2,8 @@
 
     .venv/bin/python bench/naturalness.py            # the table; exit 1 on any missed target
     .venv/bin/python bench/naturalness.py --sheets   # also write stages/naturalness/*.png:
-                                                     # knee cycles, a stride and sit / stand side views
+                                                     # knee cycles, a stride and sit / stand side views,
+                                                     # a stride at each pace, head directions (gaze)
     .venv/bin/python bench/naturalness.py --json out.json
 
 Reference: the DeepMimic walk cycles in the pybullet wheel (``pipeline.motion.mocap``).
@@ -11,7 +12,8 @@ female body, measured on every walking run (pelvis faster than 0.8 m/s): knee fl
 2nd / 98th percentile, pelvis vertical range per stride, the knee curve's RMS against the
 mocap cycle after phase alignment, stride length and period against speed. Beside them:
 FS, FP and HSP per character, sit-down / stand-up figures (peak trunk lean, duration, how
-far the stand-up is from the sit-down played backwards) and generation speed.
+far the stand-up is from the sit-down played backwards), a straight walk at each plot pace
+(``Order.pace`` 0.5-2: its figures, and the speed it was clamped to) and generation speed.
 Targets (issue 14): knee p2 <= 8 deg, p98 60-80 deg, pelvis <= 4.5 cm per stride,
 knee RMS <= 10 deg, FS <= 1e-4, FP <= 0.005, >= 1000 frames/s for locomotion and seat.
 """
@@ -177,6 +179,31 @@ def _pooled(runs, flexion):
             "strides": int(sum(weights))}
 
 
+#: Paces measured on a straight 7 m walk from standing (``Order.pace``: tiptoe, stroll, ordinary, rush, run).
+PACES = (0.5, 0.75, 1.0, 1.5, 2.0)
+
+
+def pace_gait(reference):
+    """Return per (pace, character): the walk's figures (speed, stride, period over the whole walk;
+    gait targets on its walking runs), seconds, and the clamped speed if the pace asked too much."""
+    from pipeline.motion.generators import standing_state
+    from pipeline.motion.locomotion import walk
+
+    results = {}
+    for name, body in (("Jack", build_body(0.0, 1)), ("Amy", build_body(1.0, 2))):
+        for pace in PACES:
+            motion = walk(body, standing_state(body, np.zeros(2), 0.0), np.array([[0.0, -7.0]]), 30.0,
+                          np.random.default_rng(0), pace=pace)
+            hips, knees, ankles, pelvis = legs_of(body, motion.world(body))
+            figures = gait_figures(pelvis, hips, knees, ankles, motion.fps)
+            runs = [gait_figures(pelvis[a:b], hips[a:b], knees[a:b], ankles[a:b], motion.fps, reference)
+                    for a, b in walking_runs(pelvis, motion.fps)]
+            clamped = [c["played_mps"] for c in motion.checks if c["kind"] == "pace"]
+            results[(pace, name)] = {"figures": figures, "runs": runs, "seconds": motion.frames / motion.fps,
+                                     "clamped_mps": clamped[0] if clamped else None, "motion": motion, "body": body}
+    return results
+
+
 def speeds(repeats=3):
     """Return frames generated per second per character: a 9 m walk with two turns, and seat
     (bench/motion.py's sit / stand chain on the sofa)."""
@@ -204,7 +231,7 @@ def _row(label, figures):
     return f"{label:<34} {text}  {figures.get('strides', '')}"
 
 
-def report(mocap, ours, ramps, rates) -> list[str]:
+def report(mocap, ours, ramps, paces, rates) -> list[str]:
     """Print the table; return the list of missed targets."""
     print(f"{'':<34} {'p2°':>6}  {'p98°':>6}  {'HS°':>6}  {'pelv cm':>6}  {'RMS°':>6}  {'m/s':>6}  "
           f"{'stride':>6}  {'period':>6}  strides")
@@ -228,6 +255,11 @@ def report(mocap, ours, ramps, rates) -> list[str]:
     for name, pooled in ramps.items():
         print(_row(f"starts/stops/turns {name}", pooled))
         failed += [f"starts/stops/turns {name}: {line}" for line in misses(pooled)]
+    for (pace, name), result in paces.items():
+        clamped = "" if result["clamped_mps"] is None else f"  clamped to {result['clamped_mps']:.2f} m/s"
+        print(_row(f"pace {pace:g} {name}, 7 m in {result['seconds']:.1f} s", result["figures"]) + clamped)
+        for run in result["runs"]:
+            failed += [f"pace {pace:g} {name}: {line}" for line in misses(run)]
     print(f"generation: {rates}")
     failed += [f"{key} = {value} < {MIN_FRAMES_PER_S}" for key, value in rates.items() if value < MIN_FRAMES_PER_S]
     return failed
@@ -303,7 +335,6 @@ def stride_strip(ours, path, columns=10):
     middle = ours_strikes[len(ours_strikes) // 2 - 1:len(ours_strikes) // 2 + 1]
     our_frames = np.linspace(middle[0], middle[1], columns).round().astype(int)
     figure, axes = plt.subplots(2, columns, figsize=(1.6 * columns, 5.2))
-    colours = {"trunk": "black", "Left": "tab:blue", "Right": "tab:red", "LeftArm": "tab:blue", "RightArm": "tab:red"}
     for row, (frames, sticks_at, label) in enumerate(((mocap_frames, lambda f: _mocap_stick(clip, f), "mocap"),
                                                       (our_frames, lambda f: _ours_stick(body, world, f), "ours"))):
         for column, frame in enumerate(frames):
@@ -312,13 +343,107 @@ def stride_strip(ours, path, columns=10):
             centre = sticks["trunk"][0]
             travel = (pelvis[our_frames[-1]] - pelvis[our_frames[0]]) if label == "ours" else np.array([1.0, 0, 0])
             travel = travel[:2] / np.linalg.norm(travel[:2])
-            for key, points in sticks.items():
-                x = (points[:, :2] - centre[:2]) @ travel
-                axis.plot(x, points[:, 2], "-o", color=colours[key], ms=2, lw=2,
-                          alpha=1.0 if key in ("trunk", "Left", "LeftArm") else 0.55)
+            _draw_sticks(axis, sticks, centre, travel)
             _side_panel(axis, 0.7, 1.75, f"{label} {100 * column // (columns - 1)}%")
     figure.suptitle(f"one stride from left heel strike, side view (blue = left): mocap above, {preset} {name} below",
                     fontsize=10)
+    figure.tight_layout()
+    figure.savefig(path, dpi=80)
+    plt.close(figure)
+
+
+STICK_COLOURS = {"trunk": "black", "Left": "tab:blue", "Right": "tab:red", "LeftArm": "tab:blue", "RightArm": "tab:red"}
+
+
+def _draw_sticks(axis, sticks, centre, across):
+    """Draw a stick figure ``{limb: (k, 3) points}`` seen from the side: horizontal offsets from
+    ``centre`` (3,) along unit ``across`` (2,), height up; the left side solid, the right faded."""
+    for key, points in sticks.items():
+        axis.plot((points[:, :2] - centre[:2]) @ across, points[:, 2], "-o", color=STICK_COLOURS[key], ms=2, lw=2,
+                  alpha=1.0 if key in ("trunk", "Left", "LeftArm") else 0.55)
+
+
+def pace_strip(paces, path, columns=8):
+    """Write one stride (left heel strike to the next) of Jack's straight walk at each pace, side view."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    shown = [pace for pace in PACES if pace <= 1.5]
+    figure, axes = plt.subplots(len(shown), columns, figsize=(1.6 * columns, 2.6 * len(shown)))
+    for row, pace in enumerate(shown):
+        result = paces[(pace, "Jack")]
+        body, motion = result["body"], result["motion"]
+        world = motion.world(body)
+        hips, knees, ankles, pelvis = legs_of(body, world)
+        strikes = heel_strikes(ankles[:, 0], pelvis, motion.fps)
+        middle = strikes[len(strikes) // 2 - 1:len(strikes) // 2 + 1]
+        frames = np.linspace(middle[0], middle[1], columns).round().astype(int)
+        travel = (pelvis[frames[-1]] - pelvis[frames[0]])[:2]
+        for column, frame in enumerate(frames):
+            axis = axes[row, column]
+            _draw_sticks(axis, _ours_stick(body, world, frame), pelvis[frame], travel / np.linalg.norm(travel))
+            _side_panel(axis, 0.7, 1.85, f"pace {pace:g}: {(frame - frames[0]) / motion.fps:.2f} s")
+    figure.suptitle("Jack, one stride at each pace (side view, blue = left): slow 0.5, stroll 0.75, ordinary 1, "
+                    "brisk 1.5", fontsize=10)
+    figure.tight_layout()
+    figure.savefig(path, dpi=80)
+    plt.close(figure)
+
+
+def _head_arrows(axis, body, motion, colour, label):
+    """Draw a character's pelvis path and, every 8 frames, its hips' facing (grey) and head's (black)."""
+    from pipeline.motion.gaze import head_frames
+
+    world = motion.world(body)
+    eyes, forward = head_frames(body, world)
+    hips_forward = (world[:, 0] @ np.linalg.inv(body.bind_transforms[0]))[:, :3, :3] @ [0.0, -1.0, 0.0]
+    axis.plot(world[:, 0, 0, 3], world[:, 0, 1, 3], color=colour, lw=1, label=label)
+    for frame in range(0, motion.frames, 8):
+        for vector, shade, length in ((hips_forward[frame], "grey", 0.25), (forward[frame], "black", 0.4)):
+            flat = vector[:2] / max(np.linalg.norm(vector[:2]), 1e-6)
+            axis.arrow(eyes[frame, 0], eyes[frame, 1], length * flat[0], length * flat[1], color=shade,
+                       width=0.004, head_width=0.03, alpha=0.6)
+
+
+def gaze_sheet(path):
+    """Write top views of where the head points: a walk round a corner (the head turns first) and
+    the living-room handshake (each looks at the object walked to, then at the other)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from pipeline.motion.gaze import look
+    from pipeline.motion.generators import standing_state
+    from pipeline.motion.locomotion import walk
+    from pipeline.motion.types import Motion, Segment
+
+    bodies = {"Jack": build_body(0.0, 1), "Amy": build_body(1.0, 2)}
+    figure, axes = plt.subplots(1, 2, figsize=(13, 6))
+    body = bodies["Jack"]
+    motion = walk(body, standing_state(body, np.zeros(2), 0.0), np.array([[0.0, -3.0], [3.0, -3.0]]), 30.0,
+                  np.random.default_rng(0), speed_mps=1.2)
+    motion.segments = [Segment(0, "locomotion", 0, motion.frames)]
+    looking = Motion(motion.fps, motion.root_translation, look(body, motion, [Order("walk")], [None], {}),
+                     motion.segments)
+    _head_arrows(axes[0], body, looking, "tab:blue", "Jack")
+    axes[0].set_title("a walk round a corner: the head (black) turns before the hips (grey)", fontsize=9)
+    grid = preset_grid("living_room")
+    shake = [Order("interact", text="they shake hands", partner=p, role="mutual", action="handshake")
+             for p in ("Amy", "Jack")]
+    meeting = {"Jack": [(Order("walk", "bookshelf"), grid.object("Bookshelf")), (shake[0], None)],
+               "Amy": [(Order("walk", "window"), grid.object("Window")), (shake[1], None)]}
+    for name, (motion, _) in animate_cast(meeting, bodies, grid, 30.0, rng_factory).items():
+        _head_arrows(axes[1], bodies[name], motion, "tab:blue" if name == "Jack" else "tab:red", name)
+    for obj in grid.objects:
+        if obj.label not in ("floor", "ceiling"):
+            (x0, y0, _), (x1, y1, _) = obj.bounds
+            axes[1].add_patch(plt.Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, color="tan", lw=1))
+            axes[1].text((x0 + x1) / 2, (y0 + y1) / 2, obj.name, fontsize=6, ha="center", color="saddlebrown")
+    axes[1].set_title("living room: Jack to the bookshelf, Amy to the window, then a handshake", fontsize=9)
+    for axis in axes:
+        axis.set_aspect("equal")
+        axis.legend(fontsize=8)
     figure.tight_layout()
     figure.savefig(path, dpi=80)
     plt.close(figure)
@@ -347,7 +472,6 @@ def transition_strip(ours, path, columns=9):
     world = motion.world(body)
     seats = [s for s in motion.segments if s.generator == "seat"][:2]
     figure, axes = plt.subplots(2, columns, figsize=(1.6 * columns, 5.2))
-    colours = {"trunk": "black", "Left": "tab:blue", "Right": "tab:red", "LeftArm": "tab:blue", "RightArm": "tab:red"}
     # Seen from the character's right: its facing (hips to toes when seated) points right.
     seated = world[seats[0].start + int(1.7 * motion.fps) - 1]
     facing = seated[body.joint_index("LeftToeBase"), :2, 3] - seated[0, :2, 3]
@@ -358,9 +482,7 @@ def transition_strip(ours, path, columns=9):
         side = -facing
         for column, frame in enumerate(frames):
             axis = axes[row, column]
-            for key, points in _ours_stick(body, world, frame).items():
-                axis.plot((points[:, :2] - hips[0, :2]) @ -side, points[:, 2], "-o", color=colours[key], ms=2, lw=2,
-                          alpha=1.0 if key in ("trunk", "Left", "LeftArm") else 0.55)
+            _draw_sticks(axis, _ours_stick(body, world, frame), hips[0], -side)
             _side_panel(axis, 0.9, 1.8, f"{label} {frame - segment.start}")
     figure.suptitle("living room, Jack: sitting down and standing up (frames from each start), side view", fontsize=10)
     figure.tight_layout()
@@ -376,12 +498,15 @@ def main():
     mocap, reference = mocap_reference()
     ours = our_gait(reference)
     ramps = ramp_gait(reference)
+    paces = pace_gait(reference)
     rates = speeds()
-    failed = report(mocap, ours, ramps, rates)
+    failed = report(mocap, ours, ramps, paces, rates)
     if args.sheets:
         knee_sheet(mocap, reference, ours, ROOT / "stages" / "naturalness" / "knee_cycle.png")
         stride_strip(ours, ROOT / "stages" / "naturalness" / "stride_side_view.png")
         transition_strip(ours, ROOT / "stages" / "naturalness" / "sit_stand_side_view.png")
+        pace_strip(paces, ROOT / "stages" / "naturalness" / "pace_side_view.png")
+        gaze_sheet(ROOT / "stages" / "naturalness" / "gaze_top_view.png")
     if args.json:
         def plain(figures):
             return {k: (v.round(2).tolist() if isinstance(v, np.ndarray) else v) for k, v in figures.items()}
