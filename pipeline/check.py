@@ -74,8 +74,12 @@ def check_shot(shot: Shot, sheet: Path | None = None, thresholds: dict | None = 
         facts, warnings = check_augment(stage)
         result.facts.update(facts)
         result.warnings += warnings
-    elif sheet is not None:
-        result.warnings.append("no motion yet: no contact sheet written")
+    else:
+        if orders:  # a build that stopped before the motion module: say so instead of passing quietly
+            result.warnings.append("no motion yet: the orders are not animated (run `crafter-stage build`; "
+                                   "a failed build names the order it stopped at)")
+        if sheet is not None:
+            result.warnings.append("no motion yet: no contact sheet written")
     return result
 
 

@@ -70,3 +70,9 @@ def test_failed_build_leaves_scene_orders_and_cast_usable(tmp_path):
     assert load_scene_grid(stage).objects and scene_title(stage) == "living_room"
     assert stage.GetPrimAtPath("/Shot/Orders/Amy")
     assert not (Shot(shot).layers_dir / "motion.usda").exists()
+    # `check` reads the layers that were built and says what is missing rather than passing quietly.
+    from pipeline.check import check_shot
+
+    result = check_shot(Shot(shot))
+    assert not result.errors and any("no motion yet" in line for line in result.warnings)
+    assert result.facts["scene"]
