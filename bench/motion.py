@@ -21,7 +21,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from pipeline.body.model import build_body  # noqa: E402
 from bench.scenarios.goals import finish  # noqa: E402
-from pipeline.metrics.report import THRESHOLDS, WARNING_THRESHOLDS, metrics_met, shot_metrics  # noqa: E402
+from pipeline.metrics.report import metrics_met, shot_metrics  # noqa: E402
 from pipeline.motion.generators import Task, chain, initial_state  # noqa: E402
 from pipeline.motion.module import animate_cast, build_motion  # noqa: E402
 from pipeline.motion.sheet import contact_sheet  # noqa: E402
@@ -95,8 +95,8 @@ def main():
                    animate_cast({"Jack": orders_for(grid, preset)}, {"Jack": body}, grid, 30.0, rng_factory).items()}
         report = shot_metrics(motions, {"Jack": body}, grid)
         result["presets"][preset] = report["metrics"]
-        # The check's thresholds and its warnings (skate p99 <= 2 cm/s) are all goals here.
-        for metric, met in metrics_met(report, {**THRESHOLDS, **WARNING_THRESHOLDS}).items():
+        # The check's thresholds (skate p99 <= 2 cm/s among them) are the goals here.
+        for metric, met in metrics_met(report).items():
             goals[f"{preset}_{metric}"] = met
         if args.sheets:
             contact_sheet(motions, {"Jack": body}, grid, ROOT / "stages" / preset / "motion_sheet.png", columns=10,

@@ -128,8 +128,8 @@ def check_orders(stage: Usd.Stage) -> list[str]:
 def check_motion(shot: Shot, stage: Usd.Stage, result: CheckResult, sheet: Path | None,
                  thresholds: dict | None) -> list[str]:
     """Measure FS/FP/HSP/HHP, skate speeds, sit success and goals on the composed animation;
-    return the breaches of ``thresholds`` (warnings for ``WARNING_THRESHOLDS`` go to ``result``)."""
-    from pipeline.metrics.report import WARNING_THRESHOLDS, shot_metrics, threshold_breaches
+    return the breaches of ``thresholds`` (default ``pipeline.metrics.report.THRESHOLDS``)."""
+    from pipeline.metrics.report import shot_metrics, threshold_breaches
     from pipeline.metrics.stage import stage_motions
     from pipeline.scene.load import load_scene_grid
     from pipeline.usdio.skel import read_bodies
@@ -139,7 +139,6 @@ def check_motion(shot: Shot, stage: Usd.Stage, result: CheckResult, sheet: Path 
     motions = stage_motions(stage, bodies)
     report = shot_metrics(motions, bodies, scene)
     result.facts.update(report)
-    result.warnings += threshold_breaches(report, WARNING_THRESHOLDS)
     if sheet is not None:
         from pipeline.motion.sheet import contact_sheet
 

@@ -2,7 +2,7 @@
 benchmarks hand to ``pipeline.graph`` (which knows the module interface, not the modules)."""
 from __future__ import annotations
 
-from pipeline.augment.module import COLLISION, HANDS, SYNC
+from pipeline.augment.module import COLLISION, FEET, HANDS, SYNC
 from pipeline.camera.module import camera_module
 from pipeline.cast.module import CAST
 from pipeline.graph import Module
@@ -14,6 +14,6 @@ from pipeline.scene.module import SCENE
 
 def registry() -> dict[str, Module]:
     """Return every module by name, in dependency order."""
-    modules = [SCENE, LIGHTING, ORDERS, CAST, MOTION, SYNC, COLLISION, HANDS]
+    modules = [SCENE, LIGHTING, ORDERS, CAST, MOTION, SYNC, COLLISION, FEET, HANDS]
     modules.append(camera_module(modules))
     return {module.name: module for module in modules}

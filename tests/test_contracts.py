@@ -91,7 +91,7 @@ def test_a_code_change_rebuilds_that_module_and_those_below(built_shots, tmp_pat
     source.write_text(text.replace('CAST_PATH = "/Shot/Cast"', 'CAST_PATH = "/Shot/" + "Cast"'))
     statuses = _build_statuses(checkout, shot_path)
     assert {name for name, status in statuses.items() if status == "built"} == {
-        "motion", "sync", "collision", "hands", "camera"}
+        "motion", "sync", "collision", "feet", "hands", "camera"}
     assert {name for name, status in statuses.items() if status == "skipped"} == {"scene", "lighting", "orders", "cast"}
 
 

@@ -31,7 +31,7 @@ def test_each_clip_layer_alone_is_a_skel_animation(paper_shot):
 def test_muting_a_timeline_leaves_the_rest_pose(paper_shot):
     layers = paper_shot.with_name("shot.layers")
     # The override layers above re-author whole arrays, so they are muted too.
-    overrides = [layers / f"{name}.usda" for name in ("sync", "collision", "hands")]
+    overrides = [layers / f"{name}.usda" for name in ("sync", "collision", "feet", "hands")]
     stage = composed_without(paper_shot, layers / "motion" / "Jack.usda", *overrides)
     anim = UsdSkel.Animation(stage.GetPrimAtPath("/Shot/Cast/Jack/Anim"))
     assert anim.GetRotationsAttr().GetNumTimeSamples() == 0

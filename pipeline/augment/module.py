@@ -1,10 +1,10 @@
-"""The augmentation modules in the graph: ``sync.usda``, ``collision.usda``, ``hands.usda``.
+"""The augmentation modules in the graph: ``sync.usda``, ``collision.usda``, ``feet.usda``, ``hands.usda``.
 
 Each reads the composed stage below it, re-authors every character's whole
 ``/Shot/Cast/<Char>/Anim`` arrays in ``<module>/<Char>.usdc`` (sublayered by the module's
 ``.usda``, so muting the ``.usda`` mutes them), and records in the ``.usda`` the moved
 order frames, segments and motion checks plus the module's own report, as JSON lines on
-``/Shot/Orders`` (``crafter:sync``, ``crafter:collisions``) and on the orders
+``/Shot/Orders`` (``crafter:sync``, ``crafter:collisions``, ``crafter:feet``) and on the orders
 (``crafter:handPose``, ``crafter:handPoseSimilarity``) for ``crafter-stage check``.
 """
 from __future__ import annotations
@@ -72,6 +72,21 @@ def build_collision(context: BuildContext) -> Output:
     return output
 
 
+def build_feet(context: BuildContext) -> Output:
+    """Graph entry: supporting feet held still, legs re-solved to them (``feet.usda``)."""
+    from pipeline.augment.feet import plant_feet
+
+    _, timelines, bodies = _read(context)
+    records = []
+    for name, timeline in timelines.items():
+        timeline.rotations, report = plant_feet(bodies[name], timeline.rotations, timeline.root)
+        records.append({"character": name, **report})
+    layer, output = _output(context, timelines, bodies)
+    orders = Sdf.CreatePrimInLayer(layer, ORDERS_PATH)
+    set_attribute(orders, "crafter:feet", Sdf.ValueTypeNames.StringArray, json_lines(records))
+    return output
+
+
 def build_hands(context: BuildContext) -> Output:
     """Graph entry: retrieved hand poses on interaction frames, relaxed elsewhere (``hands.usda``)."""
     from pipeline.augment.hands import apply_hands, grip_closure, interaction_shapes, relaxed_shapes, retrieve
@@ -105,5 +120,7 @@ SYNC = Module(name="sync", version="2", layer="sync.usda", strength=60, inputs=B
               params=augment_params, build=build_sync)
 COLLISION = Module(name="collision", version="1", layer="collision.usda", strength=70,
                    inputs=BASE_INPUTS + ("sync",), params=augment_params, build=build_collision)
+FEET = Module(name="feet", version="1", layer="feet.usda", strength=75,
+              inputs=BASE_INPUTS + ("sync", "collision"), params=augment_params, build=build_feet)
 HANDS = Module(name="hands", version="1", layer="hands.usda", strength=80,
-               inputs=BASE_INPUTS + ("sync", "collision"), params=augment_params, build=build_hands)
+               inputs=BASE_INPUTS + ("sync", "collision", "feet"), params=augment_params, build=build_hands)

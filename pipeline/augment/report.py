@@ -1,7 +1,7 @@
 """What the augmentation layers recorded, for ``crafter-stage check``.
 
-``check_augment(stage)`` returns the facts (seams, lingering, collision revision, hand
-poses) and one warning per collision left unresolved, so a narrow-aisle failure shows up
+``check_augment(stage)`` returns the facts (seams, lingering, collision revision, planted
+feet, hand poses) and one warning per collision left unresolved, so a narrow-aisle failure shows up
 in the check rather than only in the layer.
 """
 from __future__ import annotations
@@ -16,7 +16,8 @@ def check_augment(stage) -> tuple[dict, list[str]]:
     -------
     facts : dict
         ``{"sync": {"seams", "worst_seam_ratio", "lingers"}, "collision": {"pairs",
-        "revisions", "remaining"}, "hands": [{"character", "order", "pose", "similarity"}]}``,
+        "revisions", "remaining"}, "feet": [{"character", "frames_moved", "max_offset_m", "capped_frames"}],
+        "hands": [{"character", "order", "pose", "similarity"}]}``,
         each key present only where its layer is in the stack.
     warnings : list of str
     """
@@ -36,6 +37,9 @@ def check_augment(stage) -> tuple[dict, list[str]]:
                               "remaining": remaining}
         warnings += [f"{ORDERS_PATH}: {' and '.join(r['characters'])} still collide on frames "
                      f"{r['frames'][0]}-{r['frames'][1]} (peak {r['peak_m2']} m²): {r['note']}" for r in remaining]
+    feet = read_json_lines(orders, "crafter:feet")
+    if feet:
+        facts["feet"] = feet
     hands = []
     for character in (orders.GetChildren() if orders else []):
         for order in character.GetChildren():

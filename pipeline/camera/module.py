@@ -2,7 +2,7 @@
 
 The layer sits below motion in the stack (strength 40, DESIGN §2) but is built last:
 it reads the final composed animation, so its inputs are scene, orders, cast, motion
-and whichever of the animation override modules (sync, collision, hands) are
+and whichever of the animation override modules (sync, collision, feet, hands) are
 registered before it.
 """
 from __future__ import annotations
@@ -17,7 +17,7 @@ from pipeline.shot import Shot
 COSTS_DIR = ".costs"
 #: Modules the camera reads when registered: the scene, the orders, the cast and every
 #: layer that shapes the composed animation.
-SOURCES = ("scene", "orders", "cast", "motion", "sync", "collision", "hands")
+SOURCES = ("scene", "orders", "cast", "motion", "sync", "collision", "feet", "hands")
 
 
 def camera_params(shot: Shot) -> dict:

@@ -23,10 +23,10 @@ from pipeline.body.markers import FOOT_MARKER_INDICES
 CONTACT_SPEED2 = 0.001
 #: ... and height below the threshold plus this, metres.
 CONTACT_HEIGHT_M = 0.005
-#: Skate speed counts a foot marker as in contact within this of its rest height, metres ...
-SKATE_CONTACT_M = 0.02
-#: ... while its foot touches the floor: the foot's lowest marker within this of its rest height.
+#: A foot supports the body while its lowest marker is within this of its rest height, metres ...
 FOOT_TOUCH_M = 0.005
+#: ... and its supporting markers are those within this of the lowest one, metres.
+SUPPORT_BAND_M = 0.01
 #: ``FOOT_MARKER_INDICES`` lists one foot's markers, then the other's.
 FOOT_MARKERS_PER_FOOT = 3
 #: HHP samples every this many frames, as upstream.
@@ -68,16 +68,30 @@ def foot_sliding(markers, thresholds) -> float:
     return float(per_frame.mean()) if len(per_frame) else 0.0
 
 
+def foot_support(markers, thresholds) -> np.ndarray:
+    """Return which feet markers support the body, per frame, (T, 6) bool.
+
+    A foot supports while its lowest marker is within ``FOOT_TOUCH_M`` of its rest height;
+    its supporting markers are then those within ``SUPPORT_BAND_M`` of that lowest marker:
+    the whole sole when flat, the heel alone as it strikes, ball and toes as the heel rises.
+    A marker lifted by the foot's roll moves because the foot turns about its support, not
+    because the support slides, and is not counted (the issue's literal "within 2 cm of the
+    rest sole" counts the heel rising over a planted ball, and the heel's last centimetres
+    before it strikes at 0.3-3 m/s). ``markers`` (T, 67, 3) and ``thresholds`` (6,) are as for
+    :func:`foot_sliding`.
+    """
+    feet = np.asarray(markers, dtype=np.float64)[:, list(FOOT_MARKER_INDICES)]
+    above = (feet[:, :, 2] - thresholds).reshape(len(feet), -1, FOOT_MARKERS_PER_FOOT)
+    lowest = above.min(axis=2, keepdims=True)
+    return ((lowest <= FOOT_TOUCH_M) & (above <= lowest + SUPPORT_BAND_M)).reshape(len(feet), -1)
+
+
 def skate_contact(markers, thresholds, fps: float) -> tuple[np.ndarray, np.ndarray]:
     """Return the feet markers' horizontal speeds and whether each is in contact, per frame step.
 
-    A marker is in contact over a frame step when, at both ends, it is within
-    ``SKATE_CONTACT_M`` of its rest height and its foot touches the floor: the foot's lowest
-    marker is within ``FOOT_TOUCH_M`` of its rest height. A swing foot passing low (toe
-    clearance is 1-2 cm in human gait, and a heel comes down fast before it strikes) does
-    not touch; a foot sliding flat on the floor, or rolling over a heel or ball that slides,
-    does. ``markers`` (T, 67, 3) and ``thresholds`` (6,) are as for :func:`foot_sliding`;
-    ``fps`` is frames per second.
+    A marker is in contact over a frame step when it supports the body at both ends
+    (:func:`foot_support`). ``markers`` (T, 67, 3) and ``thresholds`` (6,) are as for
+    :func:`foot_sliding`; ``fps`` is frames per second.
 
     Returns
     -------
@@ -88,12 +102,9 @@ def skate_contact(markers, thresholds, fps: float) -> tuple[np.ndarray, np.ndarr
     feet = np.asarray(markers, dtype=np.float64)[:, list(FOOT_MARKER_INDICES)]
     if len(feet) < 2:
         return np.zeros((0, feet.shape[1])), np.zeros((0, feet.shape[1]), dtype=bool)
-    above = feet[:, :, 2] - thresholds
-    per_foot = FOOT_MARKERS_PER_FOOT
-    touching = np.repeat(above.reshape(len(feet), -1, per_foot).min(axis=2) <= FOOT_TOUCH_M, per_foot, axis=1)
-    low = (above <= SKATE_CONTACT_M) & touching
+    support = foot_support(markers, thresholds)
     speed = np.linalg.norm(np.diff(feet[:, :, :2], axis=0), axis=-1) * fps * 100.0
-    return speed, low[:-1] & low[1:]
+    return speed, support[:-1] & support[1:]
 
 
 def skate_speeds(markers, thresholds, fps: float) -> np.ndarray:

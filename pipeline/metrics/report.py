@@ -20,14 +20,11 @@ from pipeline.metrics.physical import (foot_penetration, foot_sliding, foot_thre
 SEAT_TOLERANCE_M = 0.10
 #: Root within this of the goal at the end of a walk (upstream goal_thresh_final), metres.
 GOAL_TOLERANCE_M = 0.25
-#: Default limits, checked per character: (metric, "max"|"min", value).
-THRESHOLDS = {"FS": ("max", 1e-4), "FP": ("max", 0.005), "HSP": ("max", 0.5),
+#: Default limits, checked per character: (metric, "max"|"min", value). ``skate_p99_cm_s`` is
+#: issue 19's gate: the 99th percentile of the horizontal speed of feet markers while they
+#: support the body (``physical.skate_contact``), cm/s.
+THRESHOLDS = {"FS": ("max", 1e-4), "FP": ("max", 0.005), "HSP": ("max", 0.5), "skate_p99_cm_s": ("max", 2.0),
               "sit_success": ("min", 1.0), "goal_reached": ("min", 1.0)}
-#: Limits ``check`` reports as warnings, not failures. Issue #19's skate gate (p99 of the speed of
-#: feet markers in contact, ``physical.skate_contact``) is one while generated walks' heels still
-#: skim the floor into heel strike, the forefoot rolls at 2-8 cm/s in heel-off and standing up
-#: slides the feet.
-WARNING_THRESHOLDS = {"skate_p99_cm_s": ("max", 2.0)}
 
 
 def _inside_polygon(xy, polygon) -> bool:

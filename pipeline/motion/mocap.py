@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pipeline.body.quaternion import quat_multiply, quat_rotate
+from pipeline.body.quaternion import quat_multiply, quat_rotate, quat_to_matrix
 from pipeline.errors import MotionError
 
 #: The two walk cycles of the wheel (issue 14).
@@ -58,6 +58,10 @@ class MocapClip:
         Joints of the legs and arms and the foot box centre, (left, right).
     chest, neck : (T, 3) float64
         Trunk joints (the neck joint is at the base of the head).
+    root_rotations : (T, 3, 3) float64
+        The pelvis link's world rotation; identity stands upright facing +x, its left +y.
+    foot_rotations : (T, 2, 3, 3) float64
+        The foot links' world rotations, (left, right); identity is a flat foot pointing at +x.
     """
 
     name: str
@@ -72,6 +76,8 @@ class MocapClip:
     wrists: np.ndarray
     chest: np.ndarray
     neck: np.ndarray
+    root_rotations: np.ndarray
+    foot_rotations: np.ndarray
 
 
 def motions_dir() -> Path:
@@ -131,6 +137,7 @@ def load_clip(name: str, loops: int = 1) -> MocapClip:
     chest = root + _rotate(root_rotation, URDF_SCALE * _CHEST)
     neck = chest + _rotate(chest_rotation, URDF_SCALE * _NECK)
     limbs = {key: [] for key in ("hips", "knees", "ankles", "feet", "shoulders", "elbows", "wrists")}
+    foot_rotations = []
     for side in ("Left", "Right"):
         hip_col, knee_col, ankle_col, shoulder_col, elbow_col = _COLUMNS[side]
         lateral = np.array([1.0, 1.0, 1.0 if side == "Right" else -1.0])
@@ -139,8 +146,9 @@ def load_clip(name: str, loops: int = 1) -> MocapClip:
         knee = hip + _rotate(thigh_rotation, URDF_SCALE * _THIGH)
         shank_rotation = quat_multiply(thigh_rotation, _hinge(frames[:, knee_col]))
         ankle = knee + _rotate(shank_rotation, URDF_SCALE * _SHANK)
-        foot = ankle + _rotate(quat_multiply(shank_rotation, frames[:, ankle_col:ankle_col + 4]),
-                               URDF_SCALE * _FOOT_CENTRE)
+        foot_rotation = quat_multiply(shank_rotation, frames[:, ankle_col:ankle_col + 4])
+        foot_rotations.append(quat_to_matrix(foot_rotation))
+        foot = ankle + _rotate(foot_rotation, URDF_SCALE * _FOOT_CENTRE)
         shoulder = chest + _rotate(chest_rotation, URDF_SCALE * lateral * _SHOULDER)
         arm_rotation = quat_multiply(chest_rotation, frames[:, shoulder_col:shoulder_col + 4])
         elbow = shoulder + _rotate(arm_rotation, URDF_SCALE * _UPPER_ARM)
@@ -148,4 +156,8 @@ def load_clip(name: str, loops: int = 1) -> MocapClip:
         for key, value in zip(limbs, (hip, knee, ankle, foot, shoulder, elbow, wrist)):
             limbs[key].append(value)
     z_up = {key: np.stack(value, axis=1) @ _TO_Z_UP.T for key, value in limbs.items()}
-    return MocapClip(name, fps, root @ _TO_Z_UP.T, chest=chest @ _TO_Z_UP.T, neck=neck @ _TO_Z_UP.T, **z_up)
+    # a rotation R in DeepMimic's y-up world is M R M^T in ours
+    feet = _TO_Z_UP @ np.stack(foot_rotations, axis=1) @ _TO_Z_UP.T
+    pelvis_rotation = _TO_Z_UP @ quat_to_matrix(root_rotation) @ _TO_Z_UP.T
+    return MocapClip(name, fps, root @ _TO_Z_UP.T, chest=chest @ _TO_Z_UP.T, neck=neck @ _TO_Z_UP.T,
+                     root_rotations=pelvis_rotation, foot_rotations=feet, **z_up)

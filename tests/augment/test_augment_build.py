@@ -1,4 +1,4 @@
-"""sync, collision and hands in the graph: muting each layer, goldens, acceptance on the paper shot."""
+"""sync, collision, feet and hands in the graph: muting each layer, goldens, acceptance on the paper shot."""
 from __future__ import annotations
 
 import json
@@ -15,16 +15,16 @@ from pipeline.seeding import seeded_rng
 from pipeline.usdio.skel import read_animation
 from tests.conftest import PAPER_PLOT, composed_without
 
-AUGMENT = ("sync", "collision", "hands")
+AUGMENT = ("sync", "collision", "feet", "hands")
 GOLDEN_STRIDE = 30
 
 
 @pytest.fixture(scope="module")
 def shot(tmp_path_factory):
-    """The paper's plot on the living room, built through hands."""
+    """The paper's plot on the living room, built through feet and hands."""
     path = tmp_path_factory.mktemp("augment") / "shot.usda"
     assert main(["new", str(path), "--scene", "living_room", "--plot", PAPER_PLOT, "--cast", "Jack:male,Amy:female"]) == 0
-    assert main(["build", str(path), "--only", "scene,orders,cast,motion,sync,collision,hands"]) == 0
+    assert main(["build", str(path), "--only", "scene,orders,cast,motion,sync,collision,feet,hands"]) == 0
     return path
 
 
@@ -98,7 +98,7 @@ def test_golden(shot, module, golden):
 
 def test_sync_acceptance(shot):
     """Seam speeds within 1.5x the clips' own peaks; partners start every interaction together."""
-    stage = _muted(shot, ("collision", "hands"))
+    stage = _muted(shot, ("collision", "feet", "hands"))
     timelines = read_timelines(stage)
     records = [json.loads(line) for line in stage.GetPrimAtPath("/Shot/Orders").GetAttribute("crafter:sync").Get()]
     windows = {(r["character"], r["frame"]): r["window"] for r in records if r["kind"] == "seam"}

@@ -3,8 +3,9 @@ import numpy as np
 import pytest
 
 from pipeline.body.markers import FOOT_MARKER_INDICES
-from pipeline.metrics.physical import (WINDING_INSIDE, foot_penetration, foot_sliding, frame_penetration,
-                                       human_penetration, inside_mask, is_closed, scene_penetration, skate_speeds,
+from pipeline.metrics.physical import (FOOT_TOUCH_M, SUPPORT_BAND_M, WINDING_INSIDE, foot_penetration, foot_sliding,
+                                       foot_support, foot_thresholds, frame_penetration, human_penetration,
+                                       inside_mask, is_closed, scene_penetration, skate_contact, skate_speeds,
                                        skate_summary, winding_numbers)
 from pipeline.scene.sdf import SdfGrid
 from tests.metrics.hhp_reference import reference_inside_cost
@@ -46,19 +47,62 @@ def test_skate_speed_catches_the_sliding_fs_passes():
     summary = skate_summary(skate_speeds(sliding, thresholds, fps=30.0))
     assert np.isclose(summary["skate_p99_cm_s"], 30.0) and np.isclose(summary["skate_mean_cm_s"], 30.0)
     assert skate_summary(skate_speeds(_feet(20), thresholds, fps=30.0))["skate_p99_cm_s"] == 0.0
-    # A foot touches the floor when its lowest marker is within FOOT_TOUCH_M of its rest height;
-    # then its markers within 2 cm of theirs are in contact (a foot rolling over its heel drags
-    # its raised toes only if the heel slides too).
+    # A foot supports when its lowest marker is within FOOT_TOUCH_M of its rest height; its
+    # markers within SUPPORT_BAND_M of that lowest one are its support (a heel sliding into
+    # its strike with the toes raised is caught; the toes it lifts are not counted).
     heels = [FOOT_MARKER_INDICES[0], FOOT_MARKER_INDICES[3]]
     others = [i for i in FOOT_MARKER_INDICES if i not in heels]
     rolling = sliding.copy()
-    rolling[:, others, 2] = 0.019
+    rolling[:, others, 2] = SUPPORT_BAND_M - 0.001
     assert len(skate_speeds(rolling, thresholds, fps=30.0)) == 19 * 6
-    rolling[:, others, 2] = 0.025
-    assert len(skate_speeds(rolling, thresholds, fps=30.0)) == 19 * 2
+    rolling[:, others, 2] = SUPPORT_BAND_M + 0.001
+    speeds = skate_speeds(rolling, thresholds, fps=30.0)
+    assert len(speeds) == 19 * 2 and np.allclose(speeds, 30.0)
     # A swing foot skimming the floor at 1 cm (toe clearance of human gait) does not touch it.
     skimming = sliding + [0, 0, 0.01]
     assert skate_summary(skate_speeds(skimming, thresholds, fps=30.0))["skate_p99_cm_s"] is None
+
+
+def test_foot_support_follows_the_roll_of_the_foot():
+    """Flat: the whole sole; heel strike: the heel; heel-off: ball and toes; swing: nothing."""
+    thresholds = np.zeros(6)
+    feet = _feet(4)
+    right = list(FOOT_MARKER_INDICES[:3])  # heel, toe, ball
+    feet[1, right, 2] = [0.0, 0.03, 0.02]  # on the heel
+    feet[2, right, 2] = [0.04, 0.0, 0.002]  # on the ball
+    feet[3, right, 2] = [0.08, FOOT_TOUCH_M + 0.002, 0.03]  # just off the floor
+    support = foot_support(feet, thresholds)
+    assert support[:, :3].tolist() == [[True] * 3, [True, False, False], [False, True, True], [False] * 3]
+    assert support[:, 3:].all()
+
+
+def test_real_walking_on_our_body_and_a_sliding_foot():
+    """The DeepMimic walks put on our body (feet follow the capture) stand still while they
+    support: median <= 2 cm/s, most contact samples slow. Their p99 is not <= 2 cm/s: capture
+    jitters 1-2 mm a frame, heels slip for 2-4 frames after they strike, and the clips hold
+    one-frame jumps of the landing foot (9 cm sideways at humanoid3d_walk's frame 18); the
+    numbers are in bench/skate.py --mocap. Sliding the standing foot 1 cm a frame fails."""
+    pytest.importorskip("pybullet_data")
+    from pipeline.body.model import build_body
+    from pipeline.motion.mocap import WALK_CLIPS, load_clip
+    from pipeline.motion.mocap_body import mocap_on_body
+
+    body = build_body(1.0, 2)
+    thresholds = foot_thresholds(body)
+    for name in (WALK_CLIPS[0], "walker/turn_left1.txt"):
+        motion, scale = mocap_on_body(load_clip(name, loops=2 if name in WALK_CLIPS else 1), body)
+        assert 0.9 < scale < 1.2
+        markers = motion.markers(body)
+        speed, contact = skate_contact(markers, thresholds, motion.fps)
+        assert contact.mean() > 0.2, name  # stance is found: ~60% of a stride per foot
+        assert np.median(speed[contact]) <= 2.0, name
+        assert np.mean(speed[contact] <= 2.0) >= 0.55, name
+        slid = markers.copy()
+        support = foot_support(markers, thresholds)
+        feet = np.array(FOOT_MARKER_INDICES)
+        drift = np.cumsum(support.any(axis=1)) * 0.01  # every supporting frame slides 1 cm further
+        slid[:, feet, 0] += drift[:, None] * support.any(axis=1)[:, None]
+        assert np.percentile(skate_speeds(slid, thresholds, motion.fps), 50) >= 25.0, name
 
 
 def test_foot_penetration_depth():

@@ -59,7 +59,7 @@ def test_orders_change_when_collision_is_muted_and_the_shot_is_untouched(paper_s
     status, muted = get_json(base + "/api/orders?muted=collision.usda,sync.usda")
     assert status == 200 and muted["muted"] == ["collision.usda", "sync.usda"]
     assert {row["layer"] for row in muted["layer_frames"]} == layers - {"sync", "collision"}
-    status, unanimated = get_json(base + "/api/orders?muted=hands.usda,collision.usda,sync.usda,motion.usda")
+    status, unanimated = get_json(base + "/api/orders?muted=hands.usda,feet.usda,collision.usda,sync.usda,motion.usda")
     assert frames(unanimated) != frames(full)
     assert paper_shot.read_bytes() == before
 

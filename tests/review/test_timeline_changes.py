@@ -72,10 +72,10 @@ def test_muting_lists_hand_poses_and_what_a_shadowed_layer_did(paper_shot, serve
 def test_muting_a_module_mutes_the_sublayers_it_recorded(paper_shot):
     """motion.usda's timelines are stacked in the shot's root layer beside it: muting it mutes them."""
     state = ShotState(paper_shot)
-    stage = state.stage(["sync.usda", "collision.usda", "hands.usda", "motion.usda"])
+    stage = state.stage(["sync.usda", "collision.usda", "feet.usda", "hands.usda", "motion.usda"])
     animation = stage.GetPrimAtPath("/Shot/Cast/Amy/Anim").GetAttribute("rotations")
     folders = {spec.layer.identifier.rsplit("/", 2)[-2] for spec in animation.GetPropertyStack()}
-    assert folders and not folders & {"motion", "sync", "collision", "hands"}
+    assert folders and not folders & {"motion", "sync", "collision", "feet", "hands"}
 
 
 def test_render_this_frame_at_the_preview_preset_writes_nothing_into_the_shot(paper_shot, serve):
