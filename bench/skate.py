@@ -15,7 +15,7 @@ the yardstick, not a goal.
 Ours: each preset's plot (bench/scenarios/plots.py) animated per body, as bench/naturalness.py
 does, measured as generated ("before") and after ``pipeline.augment.feet.plant_feet``
 ("after"), beside the gait figures both ways; and the demo plot built through every module,
-measured with the feet layer muted and not. Goals: after the feet layer, skate p99 <= 2 cm/s
+measured with the feet layer muted (and hands above it, which re-authors whole arrays) and not. Goals: after the feet layer, skate p99 <= 2 cm/s
 on every character; the gait figures stay within bench/naturalness.py's targets; FP <= 0.005.
 """
 import argparse
@@ -170,8 +170,9 @@ def demo_rows() -> dict:
         build(Shot(path), registry())
         for label, muted in (("before", True), ("after", False)):
             stage = Usd.Stage.Open(str(path))
-            if muted:
-                stage.MuteLayer(str((Path(folder) / "shot.layers" / "feet.usda").resolve()))
+            if muted:  # hands re-authors the whole arrays over feet: mute both (hands moves fingers only)
+                for layer in ("feet.usda", "hands.usda"):
+                    stage.MuteLayer(str((Path(folder) / "shot.layers" / layer).resolve()))
             bodies = read_bodies(stage)
             for name, timeline in read_timelines(stage).items():
                 body = bodies[name]

@@ -112,7 +112,7 @@ def test_the_paper_shot_meets_the_skate_gate_and_a_sliding_foot_fails_check(pape
     from pipeline.scene.load import load_scene_grid
     from pipeline.usdio.skel import read_bodies
 
-    stage = composed_without(paper_shot, layers / "feet.usda")
+    stage = composed_without(paper_shot, layers / "feet.usda", layers / "hands.usda")  # hands re-authors all arrays
     bodies = read_bodies(stage)
     unplanted = shot_metrics(stage_motions(stage, bodies), bodies, load_scene_grid(stage))["per_character"]
     assert max(values["skate_p99_cm_s"] for values in unplanted.values()) > 2.0
