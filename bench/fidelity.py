@@ -35,8 +35,10 @@ ordinary walk, tiptoes: slower); places are visited in order; a leaver ends by t
 hidden; a sitter (lier) sits (lies) on the place and walks at most 2 m beyond the straight line,
 one who gets up stands; an unknown action is not replaced by a library clip; a reply (an
 interaction ``after`` another) starts after what it answers, in the orders and on the bodies
-(its contact or gesture is made only after the answered one's is over). Single-person act
-checks are scored on the orders only; every character's motion must also be free of jump cuts.
+(its contact or gesture is made only after the answered one's is over); a single-person act
+shows its sign (a clap's hands meet more than once, a kneel's knee reaches the floor, a cup is
+put down on the table it was told; acts without a sign, such as nod, are scored on the orders
+only); every character's motion is free of jump cuts.
 
 The gate's misses are never printed, nor its built-shot failures (nobody may tune against them:
 only per-type totals); ``--misses`` lists the development sets'. Exit status 1 unless: held-out
@@ -266,6 +268,13 @@ def stage_findings(case: dict, shot) -> list[tuple[str, object]]:
             found.append(("posture", Finding(False, None, f"no stand order of {who}") if not matched else
                           stage.in_pose(shot, who, document["characters"][who][matched[0]]["endFrame"], "stand",
                                         hold_s=-stage.POSE_HOLD_S)))
+        elif "to" not in check and "with" not in check and check.get("does") in stage.ACT_SIGNS:
+            matched = [i for _, i in matching_orders(check, document)]
+            if not matched:
+                found.append(("act", Finding(False, None, f"no {check['does']} act order of {who}")))
+                continue
+            found.append(("act", stage.acts_out(shot, who, matched[0], check["does"])))
+            found.extend(_reply_finding(shot, check, matched[0]))
         elif "to" in check or "with" in check:
             other = check.get("to", check.get("with"))
             index = _interact_index(shot, who, other, check["does"], "to" in check)

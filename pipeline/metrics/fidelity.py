@@ -78,6 +78,43 @@ LYING_TILT_DEG = 60.0
 #: "sits / lies on" a place: the pelvis over the place's bounds, within this horizontally, metres
 #: (a character squatting in front of a sofa is farther).
 ON_PLACE_M = 0.15
+#: Single-person actions a viewer can tell apart by one measure of the body over the act order
+#: (metres unless said): (measure, "<=" or ">=", threshold). ``hand_meetings``: how many separate
+#: times the wrists come within ``HANDS_MEET_M`` (a clap claps more than once; crossed arms bring
+#: them together once); ``hands_over_head``: the lower hand's height over the head at its
+#: highest (cheer, stretch); ``jump_height``: the pelvis's highest over both where it took off
+#: and where it lands;
+#: ``pelvis_share``: the lowest pelvis as a share of body height (crouch); ``knee_floor``: the
+#: lower knee's height over the floor (kneel); ``hand_to_surface``: the lowest hand over the top
+#: of the act's place when it has one higher than ``SURFACE_MIN_M`` (a table), else over the
+#: floor (pick up, put down); ``hand_at_head_s``: seconds a hand is within ``HAND_AT_HEAD_M`` of the
+#: head (phone, drink); ``arm_out``: a hand's horizontal reach from its shoulder as a share of the
+#: arm's length (pointing: the arm held out level); ``hands_on_forearms``: the farther hand from
+#: the opposite forearm at their closest (cross arms); ``hand_lift``/``head_drop`` as in
+#: ``GESTURES`` (waving, bowing alone). Thresholds sit between what the library's clips measure
+#: and what the other clips do (a built shot of each, 2026-12-17).
+ACT_SIGNS = {
+    "clap": ("hand_meetings", ">=", 2),
+    "cheer": ("hands_over_head", ">=", 0.10),
+    "stretch": ("hands_over_head", ">=", 0.10),
+    "jump": ("jump_height", ">=", 0.10),
+    "crouch": ("pelvis_share", "<=", 0.38),
+    "kneel": ("knee_floor", "<=", 0.12),
+    "pick_up": ("hand_to_surface", "<=", 0.30),
+    "put_down": ("hand_to_surface", "<=", 0.30),
+    "phone": ("hand_at_head_s", ">=", 1.0),
+    "drink": ("hand_at_head_s", ">=", 0.2),
+    "point": ("arm_out", ">=", 0.80),
+    "cross_arms": ("hands_on_forearms", "<=", 0.25),
+    "wave": ("hand_lift", ">=", 0.0),
+    "bow": ("head_drop", ">=", 0.10),
+}
+#: Wrists this near each other are together (a clap's contact), metres.
+HANDS_MEET_M = 0.15
+#: A place whose top is higher than this is a surface things are put on or picked up from, metres.
+SURFACE_MIN_M = 0.3
+#: A hand this near the head is at the ear or mouth, metres (wrist joint to head joint).
+HAND_AT_HEAD_M = 0.2
 #: A pose is one a viewer sees when it is held this long, seconds.
 POSE_HOLD_S = 0.5
 #: No pelvis moves farther than this between two frames (a sprint at 3 m/s moves 0.1 m per frame
@@ -613,3 +650,62 @@ def answers_on_screen(shot: ComposedShot, name: str, index: int, action: str, ot
     return Finding(bool(reply[0] > answered[-1]), float(reply[0]),
                    f"{name}'s {action} is made from frame {reply[0]:g}, {other}'s {other_action} until frame "
                    f"{answered[-1]:g}")
+
+
+def _act_measure(shot: ComposedShot, name: str, index: int, measure: str) -> float:
+    """Return one ``ACT_SIGNS`` measure of ``name`` over its order ``index`` (metres, a share or seconds)."""
+    order = shot.order(name, index)
+    first, last = shot.row(name, order["startFrame"]), shot.row(name, order["endFrame"])
+    if measure in ("hand_lift", "head_drop"):
+        return _gesture_m(shot, name, (first, last), measure)
+    span = slice(first, last + 1)
+    left, right = shot.joint(name, "LeftHand")[span], shot.joint(name, "RightHand")[span]
+    pelvis, head = shot.pelvis(name)[span], shot.joint(name, "Head")[span]
+    floor = _floor_height(shot)
+    if measure == "hand_meetings":
+        together = (np.linalg.norm(left - right, axis=1) <= HANDS_MEET_M).astype(int)
+        return float(together[0] + np.count_nonzero(np.diff(together) == 1))
+    if measure == "hands_over_head":
+        return float((np.minimum(left[:, 2], right[:, 2]) - head[:, 2]).max())
+    if measure == "jump_height":
+        return float(pelvis[:, 2].max() - max(pelvis[0, 2], pelvis[-1, 2]))
+    if measure == "pelvis_share":
+        return float((pelvis[:, 2] - floor).min() / shot.bodies[name].height_m)
+    if measure == "knee_floor":
+        knees = np.minimum(shot.joint(name, "LeftLeg")[span, 2], shot.joint(name, "RightLeg")[span, 2])
+        return float(knees.min() - floor)
+    if measure == "hand_to_surface":
+        tops = [float(obj.bounds[1, 2]) for obj in shot.objects if obj.label == order.get("target")]
+        surface = min(tops) if tops and min(tops) > SURFACE_MIN_M else floor
+        return float(abs(np.minimum(left[:, 2], right[:, 2]).min() - surface))
+    if measure == "hand_at_head_s":
+        near = np.minimum(np.linalg.norm(left - head, axis=1), np.linalg.norm(right - head, axis=1)) <= HAND_AT_HEAD_M
+        return float(near.sum() / shot.stage.GetTimeCodesPerSecond())
+    if measure == "arm_out":
+        shares = []
+        for side, hand in (("Left", left), ("Right", right)):
+            shoulder, elbow = shot.joint(name, f"{side}Arm")[span], shot.joint(name, f"{side}ForeArm")[span]
+            length = np.linalg.norm(elbow - shoulder, axis=1) + np.linalg.norm(hand - elbow, axis=1)
+            shares.append(np.linalg.norm((hand - shoulder)[:, :2], axis=1) / np.maximum(length, 1e-9))
+        return float(np.max(shares))
+    if measure == "hands_on_forearms":
+        crossed = np.maximum(np.linalg.norm(left - shot.joint(name, "RightForeArm")[span], axis=1),
+                             np.linalg.norm(right - shot.joint(name, "LeftForeArm")[span], axis=1))
+        return float(crossed.min())
+    raise KeyError(f"unknown act measure {measure!r}")
+
+
+def acts_out(shot: ComposedShot, name: str, index: int, action: str) -> Finding:
+    """Return whether ``name``'s act order ``index`` plays ``action`` as a viewer would tell it (``ACT_SIGNS``).
+
+    A clap whose hands never meet, a kneel whose knee stays off the floor, a cup put down on
+    the floor when told "on the table", or a relabelled walk fails. Actions without a sign
+    (nod, shrug, look...) are not measured: the finding fails, saying so.
+    """
+    if action not in ACT_SIGNS:
+        return Finding(False, None, f"no sign measures {action!r} (known: {', '.join(sorted(ACT_SIGNS))})")
+    measure, sense, threshold = ACT_SIGNS[action]
+    value = _act_measure(shot, name, index, measure)
+    passed = value <= threshold if sense == "<=" else value >= threshold
+    return Finding(bool(passed), round(value, 3),
+                   f"{name}/Order_{index:02d} {action}: {measure} {value:.2f} ({sense} {threshold})")

@@ -241,3 +241,31 @@ def test_a_reply_is_made_after_the_act_it_answers():
     overlapping.orders["characters"]["Zoe"][1]["startFrame"] = 40
     assert not fidelity.answers_on_screen(overlapping, "Ben", 1, "wave", "Zoe", 0, "wave").passed
     assert not fidelity.answers_on_screen(waves(52), "Ben", 1, "juggle", "Zoe", 0, "wave").passed
+
+
+def test_a_clap_claps_and_a_put_down_reaches_its_surface():
+    def act(action, target=None):
+        return {"kind": "act", "action": action, "target": target, "startFrame": 0, "endFrame": FRAMES - 1}
+
+    clapping = track((0.0, 0.0), (0.0, 0.0))
+    clapping[:, JOINTS.index("LeftHand"), 1, 3] -= 0.2  # arms at the sides
+    clapping[:, JOINTS.index("RightHand"), 1, 3] += 0.2
+    for start in (10, 30):  # wrists meet twice in front of the chest
+        clapping[start:start + 5, JOINTS.index("LeftHand"), :3, 3] = (0.3, 0.0, 1.2)
+        clapping[start:start + 5, JOINTS.index("RightHand"), :3, 3] = (0.3, 0.05, 1.2)
+    once = clapping.copy()
+    once[30:35, JOINTS.index("LeftHand"), :3, 3] = (0.0, 0.2, 0.8)
+    assert fidelity.acts_out(shot({"Leo": clapping}, {"Leo": [act("clap")]}), "Leo", 0, "clap").passed
+    assert not fidelity.acts_out(shot({"Leo": once}, {"Leo": [act("clap")]}), "Leo", 0, "clap").passed
+    still = clapping.copy()
+    still[10:35] = clapping[0]
+    assert not fidelity.acts_out(shot({"Leo": still}, {"Leo": [act("clap")]}), "Leo", 0, "clap").passed
+
+    on_top, on_floor = track((0.0, 1.8), (0.0, 1.8)), track((0.0, 1.8), (0.0, 1.8))
+    on_top[20:30, JOINTS.index("RightHand"), :3, 3] = (0.0, 2.1, 0.95)  # the sofa's top is 0.9 m
+    on_floor[20:30, JOINTS.index("RightHand"), :3, 3] = (0.0, 1.9, 0.1)
+    orders = {"Ida": [act("put_down", "sofa")]}
+    assert fidelity.acts_out(shot({"Ida": on_top}, orders), "Ida", 0, "put_down").passed
+    assert not fidelity.acts_out(shot({"Ida": on_floor}, orders), "Ida", 0, "put_down").passed
+    assert fidelity.acts_out(shot({"Ida": on_floor}, {"Ida": [act("put_down")]}), "Ida", 0, "put_down").passed
+    assert not fidelity.acts_out(shot({"Ida": on_floor}, orders), "Ida", 0, "nod").passed
