@@ -22,7 +22,7 @@ and what it loads lazily (the embedding model), the second pass is timed and sco
 preset room is built once (``orders_for_scene`` rebuilds its preset on every call, about
 0.5 s, which is scene loading, not orders; the bench keeps one room per preset in memory).
 
-Built part (``--built``, on by default): a handful of plots of each set (``BUILT_IDS``: thirteen
+Built part (``--built``, on by default): a handful of plots of each set (``BUILT_IDS``: fifteen
 of v2, eleven of v1, and the issue's own examples from the development set) are built into real shots
 (``crafter-stage new`` + ``build`` in a temporary folder) and their checks are asked of the
 **composed stage** through ``pipeline.metrics.fidelity``: the actor's hand (foot, head) reaches
@@ -73,12 +73,12 @@ LABELS = {"heldout2": "v2 held-out (gate)", "heldout": "v1 (now dev)", "dev": "d
 #: Plots built in the built part. v2: one-way interactions in several wordings (a slap then a fast
 #: exit, a passive push, a kick, a kiss, a pat, a passive hand-over), an entrance and a handshake
 #: after getting up, staying by the window the whole time, two sitters, an unknown action, a
-#: rush, an opening lie, an elided visit order; all three presets. v1: one-way interactions (slap, kick, kiss, punch then a
-#: push back), a symmetric hug after an entrance, an unknown action, opening poses, staying by the
+#: rush, an opening lie, an elided visit order, two pairs of single-person acts; all three
+#: presets. v1: one-way interactions (slap, kick, kiss, punch then a push back), a symmetric hug after an entrance, an unknown action, opening poses, staying by the
 #: window the whole time, two sitters, an exit; all three presets. Development: the issue's own
 #: examples (d01 "Jack slaps Amy." has the actor second in name order; d08 is the demo plot).
 BUILT_IDS = {"heldout2": ("v02", "v03", "v04", "v05", "v11", "v16", "v35", "v40", "v52", "v55", "v68", "v74",
-                         "v95"),
+                         "v84", "v88", "v95"),
              "heldout": ("h01", "h02", "h03", "h04", "h07", "h08", "h09", "h10", "h11", "h25", "h31"),
              "dev": ("d01", "d03", "d04", "d05", "d06", "d07", "d08")}
 KEY_ACTIONS_MIN = 0.95
