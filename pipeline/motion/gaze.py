@@ -5,7 +5,8 @@ A walker looks where it will be ``AHEAD_S`` later, so the head turns towards the
 direction of the path before the body does (anticipation); over the last ``TARGET_LEAD_S``
 of a walk to an object (a seat, a door, a window) the gaze moves onto that object; before and
 during an interaction (the walk up, the wait, the interaction itself) it rests on the
-partner's eyes, except where the two heads are closer than ``CLOSE_M`` (a hug, a kiss: the
+partner's eyes (in an act done at someone, "nods at Nina", the head turns to them and keeps the
+act's own nodding), except where the two heads are closer than ``CLOSE_M`` (a hug, a kiss: the
 interaction's own head pose rules there). Acts, idles and seated clips keep the head their
 generator gave them. The neck and head turn together (``NECK_SHARE``) within the neck's range
 (``MAX_YAW_RAD`` either side of the chest, ``PITCH_RANGE_RAD``; a point further round is let
@@ -21,6 +22,7 @@ from scipy.ndimage import gaussian_filter1d
 
 from pipeline.body.kinematics import forward_kinematics
 from pipeline.body.quaternion import smoothstep
+from pipeline.motion.locomotion import wrap
 from pipeline.motion.pose import X_AXIS, Z_AXIS, rig_for
 
 #: A walker looks at where its pelvis will be this far ahead, seconds ...
@@ -78,14 +80,15 @@ def _yaw_pitch(direction):
     return yaw, pitch
 
 
-def _wrap(angle):
-    return (np.asarray(angle) + np.pi) % (2 * np.pi) - np.pi
-
-
 def _ramp(t, start, end, fps):
     """Return 0 before frame ``start``, rising to 1 over ``RAMP_S``, held to ``end``, (T,) over frames ``t``."""
     rise = smoothstep((t - start) / max(RAMP_S * fps, 1.0))
     return np.where(t < end, rise, 0.0)
+
+
+def _held(points, start, end):
+    """Return ``points`` (T', 3) over frames ``start..end``, held at their last frame beyond T'."""
+    return points[np.minimum(np.arange(start, end), len(points) - 1)]
 
 
 def gaze_plan(body, world, segments, orders, targets, partner_eyes, fps):
@@ -113,6 +116,9 @@ def gaze_plan(body, world, segments, orders, targets, partner_eyes, fps):
         World point looked at where ``weight`` > 0, metres.
     weight : (T,) float
         0..1; over ``ahead``.
+    pitch_weight : (T,) float
+        0..1: how much of ``weight`` holds for the head's pitch (0 in an act done at someone: a nod
+        keeps its own nodding, only its heading turns to the partner).
     """
     frames = len(world)
     t = np.arange(frames, dtype=np.float64)
@@ -121,6 +127,7 @@ def gaze_plan(body, world, segments, orders, targets, partner_eyes, fps):
     ahead = np.zeros(frames)
     point = np.repeat(eyes[-1:], frames, axis=0)
     weight = np.zeros(frames)
+    pitch_weight = np.ones(frames)
     later = np.minimum(np.arange(frames) + int(round(AHEAD_S * fps)), frames - 1)
     travel = np.linalg.norm(pelvis[later, :2] - pelvis[:, :2], axis=1)
     for segment in segments:
@@ -130,22 +137,25 @@ def gaze_plan(body, world, segments, orders, targets, partner_eyes, fps):
             ahead[span] = smoothstep(travel[span] / AHEAD_FULL_M)
         if order.kind == "interact" and order.partner in partner_eyes and segment.generator in (
                 "locomotion", "wait", "interaction"):
-            partner = partner_eyes[order.partner]
-            at = partner[np.minimum(np.arange(segment.start, segment.end), len(partner) - 1)]
+            at = _held(partner_eyes[order.partner], segment.start, segment.end)
             begin = segment.start if segment.generator != "locomotion" else segment.end - PARTNER_LEAD_S * fps
             share = _ramp(t[span], begin, segment.end, fps)
             if segment.generator == "interaction":
                 apart = np.linalg.norm(at - eyes[span], axis=1)
                 share = share * smoothstep((apart - CLOSE_M[0]) / (CLOSE_M[1] - CLOSE_M[0]))
             point[span], weight[span] = at, share
+        elif segment.generator == "act" and order.partner in partner_eyes:
+            point[span] = _held(partner_eyes[order.partner], segment.start, segment.end)
+            weight[span] = _ramp(t[span], segment.start, segment.end, fps)
+            pitch_weight[span] = 0.0
         elif segment.generator in WALKING and targets[segment.order_index] is not None:
             bounds = np.asarray(targets[segment.order_index].bounds, dtype=np.float64)
             point[span] = bounds.mean(axis=0)
             weight[span] = _ramp(t[span], segment.end - TARGET_LEAD_S * fps, segment.end, fps)
-    return ahead, point, weight
+    return ahead, point, weight, pitch_weight
 
 
-def aim_head(body, rotations, root, ahead, point, weight, fps) -> np.ndarray:
+def aim_head(body, rotations, root, ahead, point, weight, pitch_weight, fps) -> np.ndarray:
     """Return local rotations (T, J, 4) with neck and head turned towards the gaze.
 
     The wanted direction is the head's own, turned by ``ahead`` towards the path ahead
@@ -160,7 +170,7 @@ def aim_head(body, rotations, root, ahead, point, weight, fps) -> np.ndarray:
         Local joint rotations.
     root : (T, 3) float
         Hips translation, metres.
-    ahead, weight : (T,) float
+    ahead, weight, pitch_weight : (T,) float
         0..1 (``gaze_plan``).
     point : (T, 3) float
         Metres.
@@ -181,16 +191,16 @@ def aim_head(body, rotations, root, ahead, point, weight, fps) -> np.ndarray:
     chest_yaw, _ = _yaw_pitch(chest_forward)
     # A point the body turns away from (sitting down after walking up to the seat) is let go of
     # as it leaves the neck's range, not followed round to the other shoulder.
-    beyond = np.abs(_wrap(point_yaw - chest_yaw)) - MAX_YAW_RAD
+    beyond = np.abs(wrap(point_yaw - chest_yaw)) - MAX_YAW_RAD
     weight = weight * (1.0 - smoothstep(beyond / LET_GO_RAD))
-    wanted_yaw = yaw + ahead * _wrap(path_yaw - yaw)
+    wanted_yaw = yaw + ahead * wrap(path_yaw - yaw)
     wanted_pitch = pitch + ahead * (AHEAD_PITCH_RAD - pitch)
-    wanted_yaw = wanted_yaw + weight * _wrap(point_yaw - wanted_yaw)
-    wanted_pitch = wanted_pitch + weight * (point_pitch - wanted_pitch)
+    wanted_yaw = wanted_yaw + weight * wrap(point_yaw - wanted_yaw)
+    wanted_pitch = wanted_pitch + weight * pitch_weight * (point_pitch - wanted_pitch)
     # Within the neck's range of the chest's facing.
-    wanted_yaw = chest_yaw + np.clip(_wrap(wanted_yaw - chest_yaw), -MAX_YAW_RAD, MAX_YAW_RAD)
+    wanted_yaw = chest_yaw + np.clip(wrap(wanted_yaw - chest_yaw), -MAX_YAW_RAD, MAX_YAW_RAD)
     wanted_pitch = np.clip(wanted_pitch, *PITCH_RANGE_RAD)
-    turn_yaw = gaussian_filter1d(np.unwrap(_wrap(wanted_yaw - yaw)), SMOOTHING_S * fps, mode="nearest")
+    turn_yaw = gaussian_filter1d(np.unwrap(wrap(wanted_yaw - yaw)), SMOOTHING_S * fps, mode="nearest")
     turn_pitch = gaussian_filter1d(wanted_pitch - pitch, SMOOTHING_S * fps, mode="nearest")
     smooth_yaw, smooth_pitch = yaw + turn_yaw, pitch + turn_pitch
     for _ in range(2):
@@ -204,7 +214,7 @@ def aim_head(body, rotations, root, ahead, point, weight, fps) -> np.ndarray:
         rotations[active] = part
         _, forward = head_frames(body, forward_kinematics(body, rotations, root))
         yaw, pitch = _yaw_pitch(forward)
-        turn_yaw, turn_pitch = _wrap(smooth_yaw - yaw), smooth_pitch - pitch
+        turn_yaw, turn_pitch = wrap(smooth_yaw - yaw), smooth_pitch - pitch
     return rotations
 
 
@@ -220,5 +230,7 @@ def look(body, motion, orders, targets, partner_eyes) -> np.ndarray:
         As :func:`gaze_plan`.
     """
     world = motion.world(body)
-    ahead, point, weight = gaze_plan(body, world, motion.segments, orders, targets, partner_eyes, motion.fps)
-    return aim_head(body, motion.joint_rotations, motion.root_translation, ahead, point, weight, motion.fps)
+    ahead, point, weight, pitch_weight = gaze_plan(body, world, motion.segments, orders, targets, partner_eyes,
+                                                   motion.fps)
+    return aim_head(body, motion.joint_rotations, motion.root_translation, ahead, point, weight, pitch_weight,
+                    motion.fps)

@@ -98,3 +98,29 @@ def test_the_neck_stays_within_its_range_and_never_snaps(cast_motion):
         twist = (_yaw(forward) - _yaw(chest) + np.pi) % (2 * np.pi) - np.pi
         assert np.degrees(np.abs(twist)).max() < np.degrees(MAX_YAW_RAD) + 10.0
         assert np.degrees(np.abs(np.diff(twist))).max() * motion.fps < 150.0
+
+
+def test_an_act_done_at_someone_turns_the_head_to_them_and_keeps_its_own_motion(body):
+    """"Jack nods at Amy" (act nod, partner Amy) while Amy stands 45 deg to his left: over the nod
+    Jack's head heading points within 15 deg of Amy's eyes and the nod still nods (pitch range as
+    without the partner); without the partner the heading stays with the body (> 30 deg off)."""
+    from bench.scenarios.presets import preset_grid, rng_factory
+    from pipeline.body.model import build_body
+    from pipeline.motion.module import animate_cast
+
+    grid = preset_grid("living_room")
+    bodies = {"Jack": body, "Amy": build_body(1.0, 2)}
+    starts = {"Jack": (np.array([0.0, -0.5]), 0.0), "Amy": (np.array([1.2, -1.7]), np.pi / 2)}
+    results = {}
+    for partner in ("Amy", None):
+        orders = {"Jack": [(Order("act", action="nod", partner=partner), None)], "Amy": [(Order("stay"), None)]}
+        animated = animate_cast(orders, bodies, grid, 30.0, rng_factory, starts)
+        heads = {name: head_frames(bodies[name], motion.world(bodies[name])) for name, (motion, _) in animated.items()}
+        nod = next(s for s in animated["Jack"][0].segments if s.generator == "act")
+        frames = np.arange(nod.start + 15, nod.end - 15)
+        eyes, forward = heads["Jack"]
+        off = _angle_deg(forward[frames, :2], heads["Amy"][0][frames, :2] - eyes[frames, :2])
+        results[partner] = (off, np.ptp(np.arcsin(np.clip(forward[frames, 2], -1.0, 1.0))))
+    assert np.percentile(results["Amy"][0], 95) < 15.0
+    assert results[None][0].min() > 30.0
+    assert results["Amy"][1] == pytest.approx(results[None][1], rel=0.25)
