@@ -29,6 +29,7 @@ from pipeline.motion.locomotion import foot_target, walk
 from pipeline.motion.pose import SIDES, facing_of, rig_for, yaw_of
 from pipeline.motion.seat import seat_motion, stand_up
 from pipeline.motion.types import Motion, Segment, State, concatenate
+from pipeline.motion.upper import shoulder_girdle
 from pipeline.scene.navmesh import find_path
 from pipeline.scene.routes import sample_route_point
 from pipeline.scene.targets import NEAR_BAND_M, reachable_cells, walk_target
@@ -807,7 +808,7 @@ def interaction(tasks, states, frames, scene, bodies, rng, aware: bool = True):
         an ``interaction`` clip; the interaction clip's check records the matched interaction,
         its similarity and the worst contact error.
     """
-    from pipeline.motion.interaction import BLEND_FRAMES, choreograph, contact_errors, enforce_contacts
+    from pipeline.motion.interaction import BLEND_FRAMES, choreograph, contact_errors, enforce_contacts, palm_angles
     from pipeline.motion.interaction_library import match_interaction, named_interaction
     from pipeline.motion.placement import place, placed, placed_feet
 
@@ -842,16 +843,19 @@ def interaction(tasks, states, frames, scene, bodies, rng, aware: bool = True):
         blend_in(last, rotations[k], roots[k], BLEND_FRAMES)
         feet = (rig.planted_feet(last.feet, choreo.frames) if choreo.foot_paths[k] is None
                 else placed_feet(placement, bodies, k))
-        rotations[k] = rig.solve_legs(rotations[k], roots[k], feet)
+        # Clavicles up with raised arms before the contacts are placed: they move the partner's targets.
+        rotations[k] = shoulder_girdle(bodies[k], rig.solve_legs(rotations[k], roots[k], feet), roots[k])
     rotations = enforce_contacts(bodies, rotations, roots, choreo.contacts)
     errors = contact_errors(bodies, rotations, roots, choreo.contacts)
+    angles = palm_angles(bodies, rotations, roots, choreo.contacts)
     for k in range(2):
         end = State(rotations[k][-1].astype(np.float32), roots[k][-1].astype(np.float32), facing_of(yaw[k]),
                     steps[k].end_state.feet)
         check = {"kind": "interaction", "frame": choreo.key_frame, "order_index": tasks[k].index,
                  "interaction": match.spec.name, "similarity": round(match.similarity, 4),
                  "partner": tasks[1 - k].character, "role": "AB"[k], "scene_aware": aware,
-                 "contact_error_m": round(max(errors), 4) if errors else 0.0}
+                 "contact_error_m": round(max(errors), 4) if errors else 0.0,
+                 "palm_angle_deg": round(max(angles), 1) if angles else 0.0}
         clips[k].append(_joined(lead_in[k], tasks[k], "locomotion"))
         clips[k].append(Motion(fps, roots[k], rotations[k], [Segment(tasks[k].index, "interaction", 0, choreo.frames)],
                                end_state=end, checks=[check]))
@@ -872,7 +876,8 @@ def helped_up(tasks, states, frames, scene, bodies, rng, match):
     and pulls as B rises (:func:`pipeline.motion.interaction.help_up_from_seat`). B waits
     where it is until A arrives. Arguments and return as :func:`interaction`.
     """
-    from pipeline.motion.interaction import BLEND_FRAMES, contact_errors, enforce_contacts, help_up_from_seat
+    from pipeline.motion.interaction import (BLEND_FRAMES, contact_errors, enforce_contacts, help_up_from_seat,
+                                             palm_angles)
 
     fps, down = tasks[0].fps, states[1]
     rise = (held_rise(bodies[1], down, fps) if down.seated.kind in HELD_POSES
@@ -895,8 +900,10 @@ def helped_up(tasks, states, frames, scene, bodies, rng, match):
     rig, last = rig_for(bodies[0]), steps.end_state
     blend_in(last, rotations[0], roots[0], BLEND_FRAMES)
     rotations[0] = rig.solve_legs(rotations[0], roots[0], rig.planted_feet(last.feet, len(roots[0])))
+    rotations = [shoulder_girdle(body, r, t) for body, r, t in zip(bodies, rotations, roots)]
     rotations = enforce_contacts(bodies, rotations, roots, contacts)
     errors = contact_errors(bodies, rotations, roots, contacts)
+    angles = palm_angles(bodies, rotations, roots, contacts)
     ends = (State(rotations[0][-1].astype(np.float32), roots[0][-1].astype(np.float32), facing_of(a_yaw), last.feet),
             State(rotations[1][-1].astype(np.float32), roots[1][-1].astype(np.float32), facing, risen.feet))
     clips = ([], [])
@@ -904,7 +911,8 @@ def helped_up(tasks, states, frames, scene, bodies, rng, match):
         check = {"kind": "interaction", "frame": key, "order_index": tasks[k].index,
                  "interaction": match.spec.name, "similarity": round(match.similarity, 4),
                  "partner": tasks[1 - k].character, "role": "AB"[k], "scene_aware": True,
-                 "contact_error_m": round(max(errors), 4) if errors else 0.0}
+                 "contact_error_m": round(max(errors), 4) if errors else 0.0,
+                 "palm_angle_deg": round(max(angles), 1) if angles else 0.0}
         parts = [part for part in lead_in[k] if part is not None]
         if parts:
             clips[k].append(_joined(parts, tasks[k], "locomotion"))

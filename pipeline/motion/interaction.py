@@ -56,6 +56,8 @@ class Contact:
         marker on ``side`` (a kick); mouth and toe are placed by the choreography itself.
     normal : {"back", "front", "up", "side"} or None
         The declared direction of the gap off a marker target (``ContactSpec.normal``).
+    facing : {"both", "target", "none"}
+        Which palms turn to face what they touch (``ContactSpec.facing``).
     """
 
     person: int
@@ -65,6 +67,7 @@ class Contact:
     frames: np.ndarray
     limb: str = "palm"
     normal: str | None = None
+    facing: str = "both"
 
 
 @dataclass
@@ -269,11 +272,17 @@ def _pole(person, ctx, side, kind):
     return shoulder + offsets[kind]
 
 
-def solve_arms(people, ctx, trunks):
+def solve_arms(people, ctx, trunks, faces=None):
     """Return the trunk poses with every arm on its blended targets, palm points corrected onto them.
 
     Targets are evaluated on ``ctx`` (the latest poses of both people); arms start from ``trunks``.
+    ``faces`` maps ``(person index, side)`` to ``(point(ctx) -> (T, 3), flat)``: that palm turns to
+    face the point as far as the arm reaches out (its blended weight), its thumb laid beside it
+    when ``flat`` (a palm on the partner's body), and is placed turned.
     """
+    from pipeline.motion.palms import flatten_thumb, turn_palm
+
+    faces = faces or {}
     poses = []
     for k, person in enumerate(people):
         rotations, root = trunks[k]
@@ -303,13 +312,48 @@ def solve_arms(people, ctx, trunks):
             palm_goal = rest_palm + blend[:, None] * (goal - rest_palm) + bulge
             wrist = hand + (palm_goal - rest_palm)
             limb = f"{side.lower()}_arm"
+            facing = faces.get((k, side))
             for step in range(3):
-                rotations = two_bone_ik(person.body, rotations, root, limb, wrist, pole, keep_end_orientation=False)
-                if step < 2:
+                rotations = two_bone_ik(person.body, rotations, root, limb, wrist, pole,
+                                        keep_end_orientation=facing is not None and step > 0)
+                if step == 2:
+                    break
+                world_now = forward_kinematics(person.body, rotations, root)
+                if step == 0 and facing is not None:
+                    point, flat = facing
+                    rotations = turn_palm(person.body, rotations, root, side,
+                                          point(ctx) - palm_points(person.body, world_now, side), blend)
+                    if flat:
+                        rotations = flatten_thumb(person.body, rotations, root, side, blend)
                     world_now = forward_kinematics(person.body, rotations, root)
-                    wrist = wrist + (palm_goal - palm_points(person.body, world_now, side))
+                wrist = wrist + (palm_goal - palm_points(person.body, world_now, side))
         poses.append((rotations, root))
     return poses
+
+
+def palm_faces(touches, people) -> dict:
+    """Return ``{(person index, side): (point(ctx) -> (T, 3), flat)}``: what each touching palm faces.
+
+    A palm faces its target (``ContactSpec.facing``): a marker (``flat``: it lies on the
+    partner's body) or a partner's palm, which faces the touching palm back.
+
+    Parameters
+    ----------
+    touches : tuple of ContactSpec
+    people : (Person, Person)
+    """
+    faces = {}
+    for touch in touches:
+        if touch.limb != "palm" or touch.facing == "none":
+            continue
+        k, other = touch.person, 1 - touch.person
+        on_palm = touch.target.startswith("palm:")
+        if touch.facing == "both":
+            faces[(k, touch.side)] = (_partner_point(people[other], touch.target, 0.0), not on_palm)
+        if on_palm:
+            faces[(other, touch.target.split(":")[1])] = (lambda ctx, person=people[k], side=touch.side:
+                                                           ctx.palm(person, side), False)
+    return faces
 
 
 def contact_errors(bodies, rotations, roots, contacts) -> list[float]:
@@ -429,34 +473,46 @@ def _hug(a, b, t, duration, intensity, spec, rng):
         person.curves["head_yaw"] += 0.55 * close
         person.curves["head_roll"] += 0.12 * close
     for contact in spec.touches:
-        (a, b)[contact.person].reach(contact.side, contact_goal(contact, (a, b)), close, pole="out")
+        (a, b)[contact.person].reach(contact.side, contact_goal(contact, (a, b)), close, pole=("out", "down")[contact.person])
     return 0.5 * duration
 
 
-def _palms_meet(a, b, contact, point, weight):
-    """Both palms of a palm-to-palm ``contact`` on a shared moving point ``point(ctx) -> (T, 3)``, its gap apart."""
+def _palms_meet(a, b, contact, point, weight, across: bool = False):
+    """Both palms of a palm-to-palm ``contact`` on a shared moving point ``point(ctx) -> (T, 3)``, its gap apart.
+
+    The palms lie either side of the point along the line between the partners (a high five),
+    or with ``across`` side by side across it, each on its own hand's side (a grip: two right
+    hands clasp thumbs up, palms facing across).
+    """
     half = contact.gap / 2
     a_side, b_side = palm_sides(contact)
 
-    def goal(person, ctx):
+    def goal(person, side, ctx):
         other = b if person is a else a
         p = point(ctx)
+        if across:
+            return p + (half if side == "Left" else -half) * person.left
         toward = other.xy - person.xy
         toward = np.array([*toward / max(np.linalg.norm(toward), 1e-9), 0.0])
         return p - half * toward
-    a.reach(a_side, lambda ctx: goal(a, ctx), weight)
-    b.reach(b_side, lambda ctx: goal(b, ctx), weight)
+    a.reach(a_side, lambda ctx: goal(a, a_side, ctx), weight)
+    b.reach(b_side, lambda ctx: goal(b, b_side, ctx), weight)
+
+
+#: Hands clasped in front (a handshake, dancing hands, a hand-over) at this share of the partners' mean
+#: height: lower, the taller one's arm would have to stretch straight down and out to meet.
+GRIP_HEIGHT = 0.6
 
 
 def _handshake(a, b, t, duration, intensity, spec, rng):
     hold = window(t, 0.6, duration - 0.6, 0.7)
-    height = 0.56 * min(a.body.height_m, b.body.height_m)
+    height = GRIP_HEIGHT * 0.5 * (a.body.height_m + b.body.height_m)
     pump = 0.035 * intensity * np.sin(2 * np.pi * 2.2 * (t - 0.9)) * window(t, 1.0, duration - 1.0, 0.3)
     middle = np.array([*(0.5 * (a.xy + b.xy)), 0.0])
 
     def point(ctx):
         return np.column_stack([np.repeat(middle[None, :2], len(t), 0), height + pump])
-    _palms_meet(a, b, spec.touches[0], point, hold)
+    _palms_meet(a, b, spec.touches[0], point, hold, across=True)
     for person in (a, b):
         person.curves["lean"] += 0.08 * hold
         # Leaning into the handshake: the hips shift towards the partner as the hands meet.
@@ -611,7 +667,7 @@ def _push(a, b, t, duration, intensity, spec, rng):
 
 def _dance(a, b, t, duration, intensity, spec, rng):
     hold = window(t, 0.4, duration - 0.4, 0.6)
-    height = 0.55 * min(a.body.height_m, b.body.height_m)
+    height = GRIP_HEIGHT * 0.5 * (a.body.height_m + b.body.height_m)
     sway = np.sin(2 * np.pi * 0.5 * (t - 0.4)) * hold
     bounce = 0.5 * (1 - np.cos(2 * np.pi * 1.0 * (t - 0.4))) * hold
     middle = 0.5 * (a.xy + b.xy)
@@ -667,7 +723,7 @@ def _twirl(a, b, t, duration, intensity, spec, rng):
     b.foot_path = stepping_feet(b, b.curves["spin"])
     toward_a = (a.xy - b.xy) / max(np.linalg.norm(a.xy - b.xy), 1e-9)
     low = np.array([*(0.5 * (a.xy + b.xy)), 0.55 * min(a.body.height_m, b.body.height_m)])
-    high = np.array([*(b.xy + 0.15 * toward_a), b.body.height_m + 0.06])
+    high = np.array([*(b.xy + 0.2 * toward_a), b.body.height_m + 0.06])
 
     def point(ctx):
         return low + raised[:, None] * (high - low)
@@ -696,7 +752,8 @@ def _bow(a, b, t, duration, intensity, spec, rng):
 
 def _hold_hands(a, b, t, duration, intensity, spec, rng):
     hold = window(t, 0.5, duration - 0.5, 0.7)
-    height = 0.45 * min(a.body.height_m, b.body.height_m)
+    # Arms hanging nearly straight: the palms a little above half the partners' mean height.
+    height = 0.52 * 0.5 * (a.body.height_m + b.body.height_m)
     swing = 0.12 * intensity * np.sin(2 * np.pi * 0.6 * t) * hold
     middle = 0.5 * (a.xy + b.xy)
 
@@ -874,7 +931,7 @@ def _hand_over(a, b, t, duration, intensity, spec, rng):
     out = window(t, 0.9, 2.4, 0.6)
     taking = window(t, 1.0, duration - 0.3, 0.6)
     give = window(t, 1.4, 2.2, 0.3)
-    middle = np.array([*(0.5 * (a.xy + b.xy)), 0.55 * min(a.body.height_m, b.body.height_m)])
+    middle = np.array([*(0.5 * (a.xy + b.xy)), GRIP_HEIGHT * 0.5 * (a.body.height_m + b.body.height_m)])
     over = 0.5 * contact.gap
     a.reach(a_side, lambda ctx: ctx.joint(a, f"{a_side}Arm") + 0.3 * a.forward - 0.35 * Z_AXIS, holding * (1 - out),
             pole="down")
@@ -1022,10 +1079,12 @@ def help_up_from_seat(spec, bodies, a_xy, a_yaw, rise, b_yaw, fps, rng):
     people = [a, b]
     trunks = [person.trunk() for person in people]
     ctx = PoseContext(people, trunks)
+    faces = palm_faces((contact,), people)
     for _ in range(2):
-        ctx.update(solve_arms(people, ctx, trunks))
+        ctx.update(solve_arms(people, ctx, trunks, faces))
     held = np.flatnonzero(grip >= 0.999)
-    contacts = [Contact(contact.person, contact.side, contact.target, contact.gap, held, contact.limb, contact.normal)]
+    contacts = [Contact(contact.person, contact.side, contact.target, contact.gap, held, contact.limb, contact.normal,
+                        contact.facing)]
     return [pose[0] for pose in ctx.poses], [pose[1] for pose in ctx.poses], contacts, reach
 
 
@@ -1059,9 +1118,10 @@ def choreograph(spec, bodies, tempo: float, intensity: float, fps: float, rng: n
     people = [a, b]
     trunks = [p.trunk() for p in people]
     ctx = PoseContext(people, trunks)
+    faces = palm_faces(spec.touches, people)
     # Targets on the partner follow its arms' effect on its markers: a second pass.
     for _ in range(2):
-        ctx.update(solve_arms(people, ctx, trunks))
+        ctx.update(solve_arms(people, ctx, trunks, faces))
     contacts = []
     for touch in spec.touches:
         # When the limb holds: a mouth or toe by its own weight, a hand by its hold or its reach weights.
@@ -1070,17 +1130,24 @@ def choreograph(spec, bodies, tempo: float, intensity: float, fps: float, rng: n
         frames_on = held_frames(touch, weight, key)
         if len(frames_on):
             contacts.append(Contact(touch.person, touch.side, touch.target, touch.gap, frames_on, touch.limb,
-                                    touch.normal))
+                                    touch.normal, touch.facing))
     rotations = [pose[0] for pose in ctx.poses]
     roots = [pose[1] for pose in ctx.poses]
     return Choreography(spec.name, fps, rotations, roots, [a.feet, b.feet], xy, yaw, contacts, key,
                         [a.foot_path, b.foot_path])
 
 
-def enforce_contacts(bodies, rotations, roots, contacts, ramp: int = 6) -> list:
-    """Return rotations with each palm contact's palm moved onto its target on its frames, by arm IK.
+#: A palm turns to face what it touches over this many frames before and after its contact's frames.
+PALM_TURN_FRAMES = 10
 
-    The correction ramps in and out over ``ramp`` frames around the contact frames, so a
+
+def enforce_contacts(bodies, rotations, roots, contacts, ramp: int = 6) -> list:
+    """Return rotations with each palm contact's palm facing its target and moved onto it on its frames.
+
+    The palm turns to face what it touches (``Contact.facing``; :func:`pipeline.motion.palms.turn_palm`:
+    a partner's palm target turns to face it back first) over ``PALM_TURN_FRAMES`` either side
+    of the contact frames; then arm IK, keeping the hand's turn, moves it onto the target. The
+    correction ramps in and out over ``ramp`` frames around the contact frames, so a
     refinement that drifted a palm by a few centimetres does not leave a jump.
 
     Parameters
@@ -1092,6 +1159,8 @@ def enforce_contacts(bodies, rotations, roots, contacts, ramp: int = 6) -> list:
         A marker target's gap is kept along the contact's declared normal, in the partner's frame
         (its hips' facing on each frame); a palm's along the line between the palms.
     """
+    from pipeline.motion.palms import flatten_thumb, palm_normals, turn_palm
+
     rotations = [np.array(r, dtype=np.float64) for r in rotations]
     for contact in contacts:
         if contact.limb != "palm":
@@ -1103,26 +1172,90 @@ def enforce_contacts(bodies, rotations, roots, contacts, ramp: int = 6) -> list:
         for f in contact.frames:
             distance = np.minimum(distance, np.abs(np.arange(frames) - f))
         weight = smoothstep(1 - distance / (ramp + 1))
-        active = np.flatnonzero(weight > 0)
+        turning = smoothstep(1 - distance / (PALM_TURN_FRAMES + 1)) * (contact.facing != "none")
+        active = np.flatnonzero(np.maximum(weight, turning) > 0)
         if not len(active):
             continue
-        # Frames outside the ramp keep their pose: only the window around the contact is solved.
+        # Frames outside the ramps keep their pose: only the window around the contact is solved.
         window = slice(active[0], active[-1] + 1)
-        weight = weight[window]
+        weight, turning = weight[window], turning[window]
         limb = f"{contact.side.lower()}_arm"
-        # The partner does not move while this palm is placed.
-        world_other = forward_kinematics(bodies[other], rotations[other][window], roots[other][window])
-        markers_other = None if contact.target.startswith("palm:") else skin(bodies[other], world_other, "markers")
-        target = contact_target(bodies[other], world_other, markers_other, contact.target)
+
+        def partner_target():
+            # The partner does not move while this palm is placed.
+            world_other = forward_kinematics(bodies[other], rotations[other][window], roots[other][window])
+            markers_other = None if contact.target.startswith("palm:") else skin(bodies[other], world_other, "markers")
+            return world_other, contact_target(bodies[other], world_other, markers_other, contact.target)
+
+        world_other, target = partner_target()
+        palm_target = contact.target.startswith("palm:")
+        if palm_target and contact.facing in ("both", "target"):
+            palm = palm_points(body, forward_kinematics(body, rotations[k][window], roots[k][window]), contact.side)
+            rotations[other][window] = turn_palm(bodies[other], rotations[other][window], roots[other][window],
+                                                 contact.target.split(":")[1], palm - target, turning)
+            world_other, target = partner_target()
         chest = world_other[:, bodies[other].joint_index("Spine2"), :3, 3]
-        normal = (None if contact.normal is None
-                  else contact_normal(contact, *body_axes(bodies[other], world_other), target, chest))
-        for _ in range(3):
-            world = forward_kinematics(body, rotations[k][window], roots[k][window])
-            palm = palm_points(body, world, contact.side)
-            away = palm - target if normal is None else normal
-            desired = target + contact.gap * away / np.maximum(np.linalg.norm(away, axis=1, keepdims=True), 1e-9)
-            wrist = world[:, body.joint_index(f"{contact.side}Hand"), :3, 3] + weight[:, None] * (desired - palm)
-            rotations[k][window] = two_bone_ik(body, rotations[k][window], roots[k][window], limb, wrist,
-                                               keep_end_orientation=False)
+        if palm_target:
+            # Palm to palm: the touching palm lies off the target palm's face, across the gap.
+            facing_other = palm_normals(bodies[other], world_other, contact.target.split(":")[1])
+            normal = facing_other if contact.facing in ("both", "target") else None
+        else:
+            normal = (None if contact.normal is None
+                      else contact_normal(contact, *body_axes(bodies[other], world_other), target, chest))
+
+        def place(turned: bool):
+            # Before the palm turns its hand rides on the forearm; after, the arm keeps the turn.
+            for _ in range(3):
+                world = forward_kinematics(body, rotations[k][window], roots[k][window])
+                palm = palm_points(body, world, contact.side)
+                away = palm - target if normal is None else normal
+                desired = target + contact.gap * away / np.maximum(np.linalg.norm(away, axis=1, keepdims=True), 1e-9)
+                wrist = world[:, body.joint_index(f"{contact.side}Hand"), :3, 3] + weight[:, None] * (desired - palm)
+                rotations[k][window] = two_bone_ik(body, rotations[k][window], roots[k][window], limb, wrist,
+                                                   keep_end_orientation=turned)
+
+        place(False)
+        if contact.facing == "both":
+            palm = palm_points(body, forward_kinematics(body, rotations[k][window], roots[k][window]), contact.side)
+            toward = -normal if palm_target else target - palm
+            rotations[k][window] = turn_palm(body, rotations[k][window], roots[k][window], contact.side, toward,
+                                             turning)
+            if not palm_target:  # flat on the partner's body: the thumb beside the palm
+                rotations[k][window] = flatten_thumb(body, rotations[k][window], roots[k][window], contact.side,
+                                                     turning)
+            place(True)
     return rotations
+
+
+def palm_angles(bodies, rotations, roots, contacts) -> list[float]:
+    """Return, for each palm that should face what it touches, its worst angle over its contact's frames, degrees.
+
+    The angle between the palm's normal (:func:`pipeline.motion.palms.palm_normals`) and the
+    way from its centre to the contact point: the target marker or palm, and for a partner's
+    palm target (``facing`` ``both``/``target``) also that palm to the touching one. In
+    contacts' order, source palm before target palm; 0 degrees is a palm flat on it.
+
+    Parameters
+    ----------
+    bodies : (BodyModel, BodyModel)
+    rotations : list of (T, J, 4) float
+    roots : list of (T, 3) float
+    contacts : list of Contact
+    """
+    from pipeline.motion.palms import facing_angles, palm_normals
+
+    world = [forward_kinematics(b, r, t) for b, r, t in zip(bodies, rotations, roots)]
+    markers = [skin(b, w, "markers") for b, w in zip(bodies, world)]
+    angles = []
+    for contact in contacts:
+        if contact.limb != "palm" or contact.facing == "none":
+            continue
+        k, other, rows = contact.person, 1 - contact.person, contact.frames
+        palm = palm_points(bodies[k], world[k], contact.side)[rows]
+        target = contact_target(bodies[other], world[other], markers[other], contact.target)[rows]
+        if contact.facing == "both":
+            angles.append(float(facing_angles(palm_normals(bodies[k], world[k], contact.side)[rows], palm, target).max()))
+        if contact.target.startswith("palm:"):
+            normals = palm_normals(bodies[other], world[other], contact.target.split(":")[1])[rows]
+            angles.append(float(facing_angles(normals, target, palm).max()))
+    return angles

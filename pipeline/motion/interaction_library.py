@@ -64,6 +64,10 @@ class ContactSpec:
         Which frames the contact holds: every frame its hold weight is full (a hug), only the
         interaction's key frame (a slap's hit), or the first full frame from the key frame on
         (a pat's touch).
+    facing : {"both", "target", "none"}
+        Which palms turn to face what they touch: ``both`` (the palm faces its target; a
+        partner's palm target faces it back), ``target`` (only the partner's palm: a block
+        facing a fist) or ``none`` (fingertips touch: a tickle).
     """
 
     person: int
@@ -73,11 +77,13 @@ class ContactSpec:
     limb: str = "palm"
     normal: str | None = None
     when: str = "hold"
+    facing: str = "both"
 
 
-def _hands(person, pairs, target_gap, normal=None, when="hold"):
-    """Return one ContactSpec per (side, target) of ``pairs``, all with the same gap, normal and timing."""
-    return tuple(ContactSpec(person, side, target, target_gap, normal=normal, when=when) for side, target in pairs)
+def _hands(person, pairs, target_gap, normal=None, when="hold", facing="both"):
+    """Return one ContactSpec per (side, target) of ``pairs``, all with the same gap, normal, timing and facing."""
+    return tuple(ContactSpec(person, side, target, target_gap, normal=normal, when=when, facing=facing)
+                 for side, target in pairs)
 
 
 #: Below this cosine similarity an order's text names no interaction we know. Calibrated in
@@ -156,9 +162,9 @@ LIBRARY = (
                              "they greet each other from a distance by waving"), 1.35, "face", 3.5),
     InteractionSpec("punch", ("one person punches the other", "they fight", "one throws a punch and the other blocks it",
                               "they box each other", "one person hits the other"), 0.88, "face", 3.5, mutual=False,
-                    contacts=(ContactSpec(0, "Right", "palm:Left", FIST_GAP_M, when="key"),)),
+                    contacts=(ContactSpec(0, "Right", "palm:Left", FIST_GAP_M, when="key", facing="target"),)),
     InteractionSpec("slap", ("one person slaps the other", "one slaps the other across the face",
-                             "a slap in the face"), 0.72, "face", 3.0, mutual=False,
+                             "a slap in the face"), 0.62, "face", 3.0, mutual=False,
                     contacts=(ContactSpec(0, "Right", "LCHEECK", SKIN_GAP_M, normal="side", when="key"),)),
     InteractionSpec("push", ("one person pushes the other", "one shoves the other away", "they push each other"),
                     0.68, "face", 3.0, mutual=False,
@@ -195,7 +201,7 @@ LIBRARY = (
                     contacts=(ContactSpec(0, "Right", "LTIB", KICK_GAP_M, limb="toe", when="key"),)),
     InteractionSpec("tickle", ("one person tickles the other", "one tickles the other's sides",
                                "one tickles the other until they laugh"), 0.5, "face", 3.5, mutual=False,
-                    contacts=_hands(0, (("Right", "LNWST"), ("Left", "RNWST")), TICKLE_GAP_M, "front")),
+                    contacts=_hands(0, (("Right", "LNWST"), ("Left", "RNWST")), TICKLE_GAP_M, "front", facing="none")),
     InteractionSpec("side_hug", ("one puts an arm around the other's shoulders", "a hug from the side",
                                  "one holds the other close from the side", "one wraps an arm around the other"),
                     0.56, "side", 4.5, mutual=False,

@@ -305,9 +305,13 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
             if last.order.kind == "stay" and last.order.hold:
                 order_frames[name][last.index] = (order_frames[name][last.index][0], frame[name])
         motion = concatenate(clips[name])
-        # Clavicles take their share of raised arms (hugs, waves, high fives), wrists kept.
-        motion.joint_rotations = shoulder_girdle(bodies[name], motion.joint_rotations,
-                                                 motion.root_translation).astype(np.float32)
+        # Clavicles take their share of raised arms (waves, acts), wrists kept; interaction clips
+        # raised theirs before their contacts were placed (a partner's shoulder moves with them).
+        girdled = shoulder_girdle(bodies[name], motion.joint_rotations, motion.root_translation)
+        for segment in motion.segments:
+            if segment.generator == "interaction":
+                girdled[segment.start:segment.end] = motion.joint_rotations[segment.start:segment.end]
+        motion.joint_rotations = girdled.astype(np.float32)
         results[name] = (motion, order_frames[name])
     # Heads look ahead along the path, at the object walked to, at the partner (all from the
     # timelines before any head turns).
