@@ -541,7 +541,8 @@ def needs_to_rise(task: Task, state: State) -> bool:
 
     Idles keep the pose (a stay, an unplayed order: "kneels down and proposes"), and so do an
     act that plays seated (upper body only), the ``stand`` order (which gets up itself) and the
-    one helped up in an interaction that lets its receiver start down (``from_down``: help_up).
+    one helped up in an interaction that lets its receiver start down (``from_down``: help_up),
+    and either partner of one played down (``seated_ok``: talking while kneeling).
     """
     from pipeline.motion.act import ACTIONS
 
@@ -556,7 +557,7 @@ def needs_to_rise(task: Task, state: State) -> bool:
         return not (action in ACTIONS and ACTIONS[action].seated)
     if kind == "interact" and action in BY_NAME and BY_NAME[action].from_down:
         return task.order.role == "actor"
-    return True
+    return not (kind == "interact" and action in BY_NAME and BY_NAME[action].seated_ok)
 
 
 @register("seat")
@@ -820,6 +821,10 @@ def interaction(tasks, states, frames, scene, bodies, rng, aware: bool = True):
              else match_interaction(text, where=task_a.where))
     if match.spec.from_down and states[0].seated is None and states[1].seated is not None:
         return helped_up(tasks, states, frames, scene, bodies, rng, match)
+    if match.spec.seated_ok and any(state.seated is not None for state in states):
+        from pipeline.motion.seated_pair import seated_interaction
+
+        return seated_interaction(tasks, states, frames, scene, bodies, rng, match)
     for task, state in zip(tasks, states):
         if state.seated is not None:
             raise MotionError(f"the character is still {state.seated.kind}-ing on {state.seated.prim_path or 'the floor'}; "

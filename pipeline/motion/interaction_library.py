@@ -121,7 +121,10 @@ class InteractionSpec:
         A variant's own contacts, replacing ``contacts`` when it is picked.
     from_down : bool
         B may be sitting, lying, kneeling or crouching: it gets up during the interaction
-        (helped up); otherwise both must stand.
+        (helped up); otherwise both must stand, unless ``seated_ok``.
+    seated_ok : bool
+        Either partner may do it sitting, lying, kneeling or crouching, and stays so (talking):
+        ``pipeline.motion.seated_pair``.
     """
 
     name: str
@@ -135,6 +138,7 @@ class InteractionSpec:
     contacts: tuple = ()
     variant_contacts: tuple = ()
     from_down: bool = False
+    seated_ok: bool = False
 
     @property
     def touches(self) -> tuple:
@@ -154,7 +158,7 @@ LIBRARY = (
                     contacts=(ContactSpec(0, "Right", "palm:Right", PALM_GAP_M),)),
     InteractionSpec("talk", ("they talk to each other", "they have a conversation", "they exchange a few words",
                              "one person tells the other a story", "they chat and gesture", "they argue"),
-                    1.05, "face", 4.5),
+                    1.05, "face", 4.5, seated_ok=True),
     InteractionSpec("high_five", ("they high five", "they give each other a high five", "they slap hands in the air",
                                   "they celebrate with a high-five"), 0.8, "face", 3.0,
                     contacts=(ContactSpec(0, "Right", "palm:Right", PALM_GAP_M, when="key"),)),
