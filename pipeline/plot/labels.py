@@ -7,6 +7,7 @@ means the same object whichever backend produced it.
 from __future__ import annotations
 
 import re
+import unicodedata
 from dataclasses import dataclass
 
 import numpy as np
@@ -61,7 +62,9 @@ def normalise(phrase: str) -> str:
     str
         E.g. ``"coffee_table"``, ``"shower_stall"``.
     """
-    words = re.findall(r"[a-z0-9]+", phrase.lower())
+    # "café" is "cafe": accents folded away before the letters are kept
+    folded = "".join(c for c in unicodedata.normalize("NFKD", phrase.lower()) if not unicodedata.combining(c))
+    words = re.findall(r"[a-z0-9]+", folded)
     while words and words[0] in ("the", "a", "an", "his", "her", "their", "its"):
         words = words[1:]
     return "_".join(words)

@@ -14,7 +14,7 @@ from pipeline.text.actions import INTERACTION_WORDS, nearest
 MOTION = frozenset(
     "walk go head move stroll wander come approach cross run hurry rush step return march dash stride "
     "saunter amble wander drift make get jog sprint race storm wander shuffle trudge plod limp stagger "
-    "mosey meander scurry hasten bolt stomp hobble dawdle sidle".split()
+    "mosey meander scurry hasten bolt stomp hobble dawdle sidle burst barge stumble pop".split()
 )
 #: walking speed a verb of motion says, relative to an ordinary walk (1.0; Order.pace); other verbs: 1.0
 PACE_VERBS = {
@@ -23,7 +23,7 @@ PACE_VERBS = {
     "stroll": 0.75, "amble": 0.75, "wander": 0.75, "saunter": 0.75, "mosey": 0.75, "meander": 0.75,
     "drift": 0.75, "dawdle": 0.75,
     "march": 1.2, "stride": 1.2, "stomp": 1.2,
-    "hurry": 1.5, "rush": 1.5, "dash": 1.5, "storm": 1.5, "hasten": 1.5, "scurry": 1.5,
+    "hurry": 1.5, "rush": 1.5, "dash": 1.5, "storm": 1.5, "hasten": 1.5, "scurry": 1.5, "burst": 1.5, "barge": 1.5,
     "jog": 1.8, "run": 2.0, "race": 2.0, "bolt": 2.0, "sprint": 2.5,
 }
 #: adverbs (and "in a hurry") that scale the pace of the clause's walk; "very" etc. strengthen them
@@ -39,7 +39,7 @@ AIMLESS = frozenset("wander stroll roam mill".split())  # alone, still a walk (t
 ENTER = frozenset("enter arrive".split())
 LEAVE = frozenset("leave exit depart".split())
 SIT = frozenset("sit seat perch settle sink flop plop plonk slump".split())
-LIE = frozenset("lie lay recline nap sleep doze snooze".split())
+LIE = frozenset("lie lay recline nap sleep doze snooze sprawl".split())
 STAND = frozenset("stand rise".split())
 WAKE = frozenset("wake awaken".split())
 PERCEIVE = frozenset("see notice admire face listen hear spot".split())  # no motion of their own
@@ -189,6 +189,15 @@ RISING_RECEIVER = frozenset({"help_up"})
 SOLO_CAPABLE = frozenset({"dance"})
 #: words saying the subject does it without a partner
 ALONE_WORDS = ("alone", "by himself", "by herself", "on his own", "on her own", "by themselves", "solo")
+#: words saying a clause is how the scene opens ("sits on the sofa as the scene opens")
+OPENING_WORDS = ("as the scene opens", "as the scene begins", "as the scene starts", "the scene opens with",
+                 "the scene begins with", "at the start", "at the beginning", "as the shot opens", "we open on",
+                 "as the curtain rises")
+#: phrases before a clause saying it happens after the one before ("a moment later", "in response")
+THEN_PHRASES = ("a moment later", "moments later", "a second later", "seconds later", "minutes later", "soon after",
+                "shortly after", "shortly afterwards", "after a moment", "after a while", "after a pause",
+                "after that", "after this", "in response", "in reply", "at once", "right away", "a beat later",
+                "with that", "only then", "just then")
 #: words saying a stay lasts until the shot ends
 HOLD_WORDS = ("the whole time", "the entire time", "all the time", "throughout", "all along", "the whole scene",
               "the entire scene", "the whole shot", "all scene")

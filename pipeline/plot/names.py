@@ -21,7 +21,7 @@ eleanor elif elin elisa elisabeth eliza elizabeth ella ellen eloise elsa emilia 
 eva evelyn fatima fatma felicity fiona flora frances francesca freya frida gabriela gabrielle gemma
 georgia gina giulia gloria grace greta gretchen gudrun hana hanna hannah harriet hazel heather heidi
 helen helena helga hilda hina hiroko holly ida ilse imogen ines ingrid irene iris isabel isabella isla
-ivana jacqueline jana jane janet janice jasmine jennifer jenny jessica jill joan joanna johanna josephine
+ivana jacqueline jana jane janet janice jasmine jen jennifer jenny jess beth meg liz sue pam abby becky jessica jill joan joanna johanna josephine
 joy judith julia julie juliet kamala karen karin karina kate katharina katherine kathleen katie katja
 keiko kerstin kirsten klara krisztina laila lara laura lauren layla leah leila lena leonie
 liesl lila lily linda lisa liv liz lois lola lorena lotte louise lucia lucy luisa lydia mabel madeleine

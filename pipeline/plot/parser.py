@@ -21,7 +21,7 @@ from pipeline.errors import OrderError
 from pipeline.plot.labels import SceneLabels, lexicon_label, normalise, require_label, resolve_label
 from pipeline.plot.lexicon import (
     _LOCATIVE, _VERB_FORMS, ACT_NOUNS, ACT_VERBS, AIMLESS, ALONE_WORDS, BODY_PARTS, CARRY, CLIMB, CONVERSATION, DRINKS, ENTER,
-    FEMALE, SPEECH,
+    FEMALE, OPENING_WORDS, SPEECH, THEN_PHRASES,
     FEMALE_NAMES, FOLLOW, GROUP_WORDS, HOLD_WORDS, HUMAN_VERBS, INTERACTION_NOUNS, INTERACTION_TEXTS,
     INTERACTION_VERBS, KNOWN_NAMES, LEAVE, LIE, LIGHT_VERBS, MAKE_IDIOMS, MALE, MALE_NAMES, MEET, MOTION, NOT_ACTIONS, NOT_OBJECTS,
     PACE_ADVERBS, PACE_INTENSIFIERS, PACE_VERBS, PERCEIVE, PLACES, READING, RISING_RECEIVER, SEAT_AT, SEAT_PREPS, SEATED_ACTIONS, SINGLE_SEATS, SIT, SOLO_CAPABLE, STAND, STATIVE,
@@ -427,18 +427,21 @@ class _Reader:
                         and not any(c.dep_ in ("compound", "appos") for c in child.children) \
                         and not self.is_action(child):
                     return []  # "the cat sleeps": someone who is not a character
-        if verb.dep_ == "relcl":
+        # "... and Amy strolls to the window": the small parser reads Amy as a modifier; the names before it say who
+        named = self.is_action(verb) and any(c.dep_ == "compound" and c.i < verb.i and self.refer(c)
+                                             for c in verb.children)
+        if verb.dep_ == "relcl" and not named:
             found = self.refer(verb.head)
             if found:
                 return found
-        if verb.dep_ == "conj" and verb.head.pos_ in ("NOUN", "PROPN", "PRON") and verb.head.dep_ == "pobj":
+        if verb.dep_ == "conj" and verb.head.pos_ in ("NOUN", "PROPN", "PRON") and verb.head.dep_ == "pobj" and not named:
             # "says goodbye to Amy and leaves": the parse joins "leaves" to Amy; Jack leaves
             above = next((a for a in verb.ancestors if a.i < verb.i and self.is_action(a)), None)
             if above is not None:
                 found = self.subject_of(above)
                 if found:
                     return found
-        if verb.dep_ in ("conj", "xcomp", "advcl", "acl", "pcomp", "ccomp") and verb.head.i != verb.i:
+        if verb.dep_ in ("conj", "xcomp", "advcl", "acl", "pcomp", "ccomp") and verb.head.i != verb.i and not named:
             if verb.dep_ in ("acl", "advcl") and self.refer(verb.head):
                 return self.refer(verb.head)
             if verb.dep_ in ("conj", "xcomp") and verb.head.pos_ in ("VERB", "AUX", "NOUN", "ADJ"):
@@ -458,6 +461,8 @@ class _Reader:
                     found = [n for n in self.refer(self.doc[k - 2]) if n not in found] + found
                     k -= 2
                 return found
+        if verb.dep_ == "advcl" and verb.head.i > verb.i and self.is_action(verb.head):
+            return self.subject_of(verb.head)  # "Sitting on the sofa, Jack reads a book"
         return list(self.subject)
 
     # emission -------------------------------------------------------------------
@@ -804,6 +809,12 @@ class _Reader:
         """Return whether a clause states how things are ("is sitting", "was asleep") rather than what happens."""
         if verb.lower_ == "asleep" or any(c.lower_ in ("asleep", "seated") for c in verb.children):
             return True
+        text = " " + " ".join(t.lower_ for t in verb.sent) + " "
+        if any(f" {words} " in text for words in OPENING_WORDS):
+            return True  # "Amy sits on the sofa as the scene opens"
+        if verb.tag_ == "VBN" and self.lemma(verb) in SIT | LIE | {"curl", "stretch"} and any(
+                c.dep_ in ("aux", "auxpass") and c.lemma_ == "be" for c in verb.children):
+            return True  # "Omar is seated in the armchair", "Nina is sprawled on the bed"
         if verb.tag_ != "VBG":
             return False
         # "Jack is sitting", or a participle: "opens with Jack, a young artist, sitting on the sofa"
@@ -944,6 +955,9 @@ class _Reader:
         particles |= {g.lower_ for c in verb.children if c.dep_ in ("prt", "advmod") for g in c.children
                       if g.dep_ == "conj"}  # "jumps up and down"
         places = self.places(verb)
+        if verb.dep_ in ("nsubj", "compound") and verb.head.i > verb.i and self.refer(verb.head) \
+                and not self.is_action(verb.head):
+            places.append(("", verb.head))  # "After Jack slaps Amy, ...": the parse makes Amy the head of "slaps"
         if verb.dep_ == "conj" and verb.head.i < verb.i:
             # "walks in and waves to Ben": the parse hangs "to Ben" on "walks"; what follows this verb is its own
             above = verb.head
@@ -985,7 +999,7 @@ class _Reader:
         subjects = subjects + [n for prep, noun in places if prep == "with" for n in self.refer(noun)
                                if n not in subjects]
         self.subject = subjects
-        if lemma in ("stretch", "curl") and "out" in particles | {"up"} and labels:
+        if lemma in ("stretch", "curl") and {"out", "up"} & particles and labels:
             lemma = "lie"
         if lemma == "get" and ("up" in particles or any(p in ("out", "off", "from") for p, _ in labels)
                                or {"out", "off"} & particles and bool(labels)):
@@ -1026,6 +1040,13 @@ class _Reader:
                                else self.position(name) != source):
                     self.seat(name, "lie" if source in self.labels.lieable() and normalise(source) == "bed" else "sit",
                               source, opening=True)
+                sittable = self.labels.sittable()
+                if source is None and character.seat is None and not character.orders and sittable and (
+                        "up" in particles or lemma == "rise"):
+                    # "Jack stands up when Amy comes in" as his first move: he was sitting
+                    self.seat(name, "sit", sittable[0], opening=True)
+                    self.repairs.append(Repair(name, None, "parser-seat", f"{name} gets up before the plot says "
+                                               f"where {name} sits: starting on '{sittable[0]}' (the first seat)"))
                 self.stand(name)
                 if where and lemma == "stand" and not ({"up"} & particles):
                     if hold:
@@ -1041,7 +1062,17 @@ class _Reader:
                 self.stay(name, None if seat else where, hold or lemma == "remain", opening=True)
             return
         if lemma in ENTER or (lemma in MOTION | STEALTH and ({"in", "inside"} & particles or any(p in ("in", "into") and l == "" for p, l, _ in grounded))) or (
-            lemma == "come" and (any(p == "" and noun.lower_ == "home" for p, noun in places) or "home" in particles)
+            lemma in ("come", "return", "arrive", "get") and (
+                any(p == "" and noun.lower_ == "home" for p, noun in places) or "home" in particles)
+        ) or (
+            # "Amy returns and hugs Jack", "Amy comes back": back into the room, as a first move
+            (lemma == "return" or lemma == "come" and "back" in particles) and not labels
+            and not any(self.characters[n].orders for n in subjects)
+        ) or (
+            # "comes through the door", and as a character's first move "walks through the door"
+            lemma in MOTION | STEALTH and any(p == "through" and l == lexicon_label("door", self.labels) for p, l in labels)
+            and not {"out", "off", "away", "outside"} & particles
+            and (lemma == "come" or not any(self.characters[n].orders for n in subjects))
         ):
             source = next((l for p, l in labels if p == "from"), None)
             door = source or lexicon_label("door", self.labels)
@@ -1093,6 +1124,14 @@ class _Reader:
             targets = self.targets(grounded, preps, WALK_PREPS + ("",) if lemma in FOLLOW else WALK_PREPS)
             # "follows her", "strolls over to him": to where that character is
             toward = [n for p, _, noun in grounded if p in WALK_PREPS + ("",) for n in self.refer(noun) if n not in subjects]
+            if not targets and not toward and lemma == "follow":
+                # "Amy leaves. Jack follows soon after": whom the plot spoke of last
+                toward = [n for n in reversed(self.recent) if n not in subjects][:1]
+                if toward and self.gone(toward[0]):
+                    for name in subjects:
+                        self.stand(name)
+                        self.emit(name, Order("leave", self.characters[toward[0]].orders[-1].target))
+                    return
             if not targets and toward and (lemma in FOLLOW or lemma in MOTION):
                 targets = [t for t in [self.position(toward[0])] if t]
             source = next((l for p, l in labels if p == "from"), None)
@@ -1120,8 +1159,8 @@ class _Reader:
             for name in people if seen_on and not seen_at else []:
                 self.seat(name, pose, seen_on, opening=True)
             return
-        if lemma == "be":
-            # "Amy is at the door", "Jack is on the sofa": where they are
+        if lemma == "be" or lemma in ("appear", "show") and labels:
+            # "Amy is at the door", "Jack is on the sofa", "Amy appears at the door": where they are
             for prep, label in labels:
                 pose = "stand"
                 if prep in ("on", "in") and label in self.labels.lieable() and normalise(label) == "bed":
@@ -1140,12 +1179,15 @@ class _Reader:
             self.acted(verb, None, subjects, labels, opening, hold)
             return
         # any other verb done at an object or by it: the character is there ("takes it to the sofa": carried there)
-        preps = ("", "by", "near", "at", "beside", "next", "from", "on") + (WALK_PREPS if lemma in CARRY else ())
-        target = next((l for p, l in labels if p in preps and not (lemma in CARRY and p == "")), None)
+        preps = ("", "by", "near", "at", "beside", "next", "from", "on", "behind") + (WALK_PREPS if lemma in CARRY else ())
+        target = next((l for p, l in labels if p in preps and not (lemma in CARRY and p == "")
+                       and normalise(l) not in ("floor", "ground")), None)
         # "stops by the counter on his way to the table": the table next
         onward = [label for p, label, noun in grounded if label and p == "to" and noun.head.head.lemma_ == "way"]
         for name in subjects if target is not None else []:
-            self.walk(name, target)
+            # "Tom is working behind the counter": he is there as the scene opens
+            if not (opening and self.opening(name, target, "stand")):
+                self.walk(name, target)
             for label in onward[:1]:
                 self.walk(name, label)
 
@@ -1206,10 +1248,12 @@ class _Reader:
     def acted(self, verb, action, subjects, labels, opening, hold) -> None:
         """Emit a single-person action (None: one the library lacks) where the clause puts it."""
         sittable = self.labels.sittable()
+        # "falls to the floor": the floor is everywhere, nothing to walk to first
+        labels = [(p, l) for p, l in labels if normalise(l) not in ("floor", "ground")]
         aim = where = seat = None
         if action in ("look", "point"):
             # "is watching the telly on the sofa": seated, aimed at the TV
-            seat = next((l for p, l in labels if p in ("on", "in") and l in sittable), None)
+            seat = next((l for p, l in labels if p in ("on", "in", "from") and l in sittable), None)
             aim = next((l for p, l in labels if p in ("at", "to", "toward", "towards", "") and l != seat), None)
             where = None if seat else next((l for p, l in labels if p in ("by", "near", "beside", "next", "behind")), None)
         elif action == "look_window":
@@ -1373,10 +1417,43 @@ class _Reader:
             previous = next((v for v in reversed(self.clauses[:position]) if self.events.get(v)), None)
             if previous is None:
                 continue
-            if adverbs & {"then", "later", "afterwards", "afterward", "next", "finally", "eventually"}:
+            # "After a moment, Tom follows her", "A moment later she waves back", "In response, Jack shrugs"
+            said = " " + " ".join(t.lower_ for t in self.doc[verb.sent.start: verb.i + 1]
+                                  if t.i == verb.i or t.head.i == verb.i or t.head.head.i == verb.i
+                                  or t.i < verb.i and not self.is_action(t)) + " "
+            phrased = any(f" {words} " in said for words in THEN_PHRASES)
+            if phrased or adverbs & {"then", "later", "afterwards", "afterward", "next", "finally", "eventually",
+                                     "immediately", "instantly", "promptly"}:
                 self.constrain(verb_index, previous, "after")
             elif adverbs & {"meanwhile", "simultaneously"}:
                 self.constrain(verb_index, previous, "together")
+        self.leading_marks()
+
+    def leading_marks(self) -> None:
+        """Time the two halves of "When Amy waves, Jack waves back" by the comma, whatever the parse.
+
+        A sentence that opens with a time word (after, once, when, as soon as, before, while,
+        as) is a subordinate clause up to its first comma and the main clause after it; the
+        small parser often hangs the halves together wrongly, the comma does not.
+        """
+        for sentence in self.doc.sents:
+            words = [t.lower_ for t in sentence[:3]]
+            mark = "as soon as" if words == ["as", "soon", "as"] else words[0] if words else ""
+            if mark not in ("after", "once", "when", "whenever", "as soon as", "before", "while", "whilst", "as"):
+                continue
+            comma = next((t.i for t in sentence if t.text == ","), None)
+            if comma is None:
+                continue
+            inside = [v for v in self.clauses if sentence.start < v < comma and self.events.get(v)]
+            outside = [v for v in self.clauses if comma < v < sentence.end and self.events.get(v)]
+            if not inside or not outside:
+                continue
+            if mark == "before":
+                self.constrain(inside[0], outside[-1], "after")
+            elif mark in ("while", "whilst", "as"):
+                self.constrain(inside[0], outside[0], "together")
+            elif not (mark in ("when", "whenever") and self.progressive(self.doc[outside[0]])):
+                self.constrain(outside[0], inside[-1], "after")
 
 
 def _hyphen_verb(word: str) -> str | None:
