@@ -176,7 +176,8 @@ def plant_feet(body, rotations, root) -> tuple[np.ndarray, dict]:
         short |= unreachable
         shifts[:, foot, 2] = _tapered(np.where(unreachable, np.maximum(CLEARANCE_M - lowest[:, foot], 0.0), 0.0))
         lifted = ankle + shifts[:, foot] * [0.0, 0.0, 1.0]
-        shifts[:, foot, :2] *= _within_reach(lifted - hip, shifts[:, foot] * [1.0, 1.0, 0.0], reach)[:, None]
+        reachable = _within_reach(lifted - hip, shifts[:, foot] * [1.0, 1.0, 0.0], reach)
+        shifts[:, foot, :2] *= _eased_minimum(reachable)[:, None]
     turns = corrections[:, :, 0]
     moved = np.flatnonzero((np.abs(shifts) > MIN_OFFSET_M).any(axis=(1, 2)) | (np.abs(turns) > MIN_TURN_RAD).any(axis=1))
     if len(moved):
@@ -197,6 +198,17 @@ def plant_feet(body, rotations, root) -> tuple[np.ndarray, dict]:
                        "capped_frames": int(np.sum(magnitude.max(axis=1) >= MAX_OFFSET_M - 1e-9)),
                        "lifted_frames": int(np.sum(shifts[:, :, 2].max(axis=1) > 0)),
                        "short_frames": int(short.sum())}
+
+
+def _eased_minimum(fraction) -> np.ndarray:
+    """Return ``fraction`` (T,) lowered to its minimum within ``LIFT_TAPER_FRAMES + 1`` frames, then
+    averaged over ``LIFT_TAPER_FRAMES`` either side: never above the input, and no jump where a
+    straightening leg cuts a shift short."""
+    radius = LIFT_TAPER_FRAMES + 1
+    padded = np.pad(np.asarray(fraction, dtype=np.float64), radius, mode="edge")
+    lowest = np.min([padded[k:k + len(fraction)] for k in range(2 * radius + 1)], axis=0)
+    padded = np.pad(lowest, LIFT_TAPER_FRAMES, mode="edge")
+    return np.mean([padded[k:k + len(fraction)] for k in range(2 * LIFT_TAPER_FRAMES + 1)], axis=0)
 
 
 def _tapered(lift) -> np.ndarray:

@@ -89,6 +89,11 @@ def test_a_generated_walk_is_planted_and_otherwise_kept(bodies):
     others = np.setdiff1d(np.arange(body.joint_count), legs)
     assert np.array_equal(planted[:, others], rotations[:, others])
     assert contact.mean() > 0.2
+    # feet stop at their footsteps instead of sliding on, a little more sharply, with no jumps
+    ankles = [body.joint_index("LeftFoot"), body.joint_index("RightFoot")]
+    jerk = [np.abs(np.diff(Motion(fps=30.0, root_translation=root, joint_rotations=r).world(body)[:, ankles][:, :, :3, 3],
+                           2, axis=0)).max() for r in (rotations, planted)]
+    assert jerk[1] <= 1.5 * jerk[0], jerk
 
 
 def test_the_paper_shot_meets_the_skate_gate_and_a_sliding_foot_fails_check(paper_shot, tmp_path, cli):
