@@ -60,6 +60,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from bench.scenarios.goals import finish  # noqa: E402
 from pipeline.plot.fidelity import check_type, load_checks, matching_orders, score_case, summarise  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -392,17 +393,21 @@ def main(argv: list[str] | None = None) -> int:
             built = {name: built_part([every[name][i] for i in BUILT_IDS[name]], Path(workdir) / name)
                      for name in names}
 
-    problems = []
+    problems, goals = [], {}
     if GATE in scores:
         held = scores[GATE]
+        goals[f"{GATE}_key_actions_ge_{100 * KEY_ACTIONS_MIN:.0f}pct"] = held["rate"] >= KEY_ACTIONS_MIN
+        goals[f"{GATE}_valid_orders_all"] = held["valid"] == held["plots"]
         if held["rate"] < KEY_ACTIONS_MIN:
             problems.append(f"held-out {GATE} key actions {100 * held['rate']:.1f}% < {100 * KEY_ACTIONS_MIN:.0f}%")
         if held["valid"] < held["plots"]:
             problems.append(f"held-out {GATE} valid orders {held['valid']}/{held['plots']}")
     for name, score in scores.items():
+        goals[f"{name}_orders_median_le_{ORDERS_MS_MAX:.0f}ms"] = score["ms_median"] <= ORDERS_MS_MAX
         if score["ms_median"] > ORDERS_MS_MAX:
             problems.append(f"{name}: orders {score['ms_median']:.1f} ms per plot (median) > {ORDERS_MS_MAX:.0f} ms")
     for name, part in (built or {}).items():
+        goals[f"{name}_built_stage_checks_all_pass"] = part["passed"] == part["total"]
         if part["passed"] < part["total"]:
             problems.append(f"{name} built shots: {part['total'] - part['passed']} of {part['total']} stage checks fail")
 
@@ -424,7 +429,7 @@ def main(argv: list[str] | None = None) -> int:
         if built is not None:
             print_built(built, args.misses)
         print("\n" + ("OK" if not problems else "FAIL: " + "; ".join(problems)))
-    return 1 if problems else 0
+    return finish(goals)
 
 
 if __name__ == "__main__":
