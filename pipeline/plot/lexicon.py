@@ -45,7 +45,6 @@ WAKE = frozenset("wake awaken".split())
 PERCEIVE = frozenset("see notice admire face listen hear spot".split())  # no motion of their own
 STATIVE = frozenset("relax rest work study lounge chill".split())  # on a seat: sitting there
 MEET = frozenset("meet".split())
-CONVERSATION = frozenset("talk chat converse".split())  # no body motion while seated: skipped then
 LIGHT_VERBS = frozenset("give share exchange have take".split())  # "gives her a hug", "takes a seat"
 # verbs that are no body action of their own (speech, thought, perception, aspect): never "unknown"
 NOT_ACTIONS = frozenset(
@@ -185,6 +184,9 @@ SEATED_ACTIONS = frozenset(
 #: interactions whose receiver may start sitting, lying, kneeling or crouching and is got up by them
 #: (the library's ``from_down`` specs; a test keeps them equal): no stand before, standing after
 RISING_RECEIVER = frozenset({"help_up"})
+#: interactions played with either partner sitting, lying, kneeling or crouching (the library's
+#: ``seated_ok`` specs; a test keeps them equal): no stand before, the seat carries on after
+SEATED_INTERACTIONS = frozenset({"talk"})
 #: interactions one person can also do alone ("Tom dances in front of the TV"): no partner is implied
 SOLO_CAPABLE = frozenset({"dance"})
 #: words saying the subject does it without a partner

@@ -20,11 +20,11 @@ from functools import lru_cache
 from pipeline.errors import OrderError
 from pipeline.plot.labels import SceneLabels, lexicon_label, normalise, require_label, resolve_label
 from pipeline.plot.lexicon import (
-    _LOCATIVE, _VERB_FORMS, ACT_NOUNS, ACT_VERBS, AIMLESS, ALONE_WORDS, BODY_PARTS, CARRY, CLIMB, CONVERSATION, DRINKS, ENTER,
+    _LOCATIVE, _VERB_FORMS, ACT_NOUNS, ACT_VERBS, AIMLESS, ALONE_WORDS, BODY_PARTS, CARRY, CLIMB, DRINKS, ENTER,
     FEMALE, OPENING_WORDS, SPEECH, THEN_PHRASES,
     FEMALE_NAMES, FOLLOW, GROUP_WORDS, HOLD_WORDS, HUMAN_VERBS, INTERACTION_NOUNS, INTERACTION_TEXTS,
     INTERACTION_VERBS, KNOWN_NAMES, LEAVE, LIE, LIGHT_VERBS, MAKE_IDIOMS, MALE, MALE_NAMES, MEET, MOTION, NOT_ACTIONS, NOT_OBJECTS,
-    PACE_ADVERBS, PACE_INTENSIFIERS, PACE_VERBS, PERCEIVE, PLACES, READING, RISING_RECEIVER, SEAT_AT, SEAT_PREPS, SEATED_ACTIONS, SINGLE_SEATS, SIT, SOLO_CAPABLE, STAND, STATIVE,
+    PACE_ADVERBS, PACE_INTENSIFIERS, PACE_VERBS, PERCEIVE, PLACES, READING, RISING_RECEIVER, SEATED_INTERACTIONS, SEAT_AT, SEAT_PREPS, SEATED_ACTIONS, SINGLE_SEATS, SIT, SOLO_CAPABLE, STAND, STATIVE,
     STEALTH, SYMMETRIC, TRAVEL_ACTS, WAKE, WALK_PREPS,
 )
 from pipeline.text.actions import closest_actions
@@ -642,12 +642,6 @@ class _Reader:
                        f"'{verb.text}' in '{verb.sent.text.strip()}' has no partner: no interaction made")
             )
             return False
-        if action == "talk" and self.lemma(verb) in CONVERSATION and any(self.characters[n].seat for n in people):
-            self.repairs.append(
-                Repair(people[0], None, "parser-skip",
-                       f"'{verb.text}' while seated needs no motion: no interaction made")
-            )
-            return True
         said = [self.characters[name].orders[-1] if self.characters[name].orders else None for name in people]
         if all(o is not None and o.kind == "interact" and o.action == action and o.sentence == self.sentence
                and o.partner == other and o.role == role for o, other, role in zip(said, people[::-1], roles)):
@@ -657,8 +651,8 @@ class _Reader:
         for name, partner, role in ((people[0], people[1], roles[0]), (people[1], people[0], roles[1])):
             if action in RISING_RECEIVER and role == "receiver":
                 self.characters[name].seat = None  # "helps Amy up": the interaction gets her up
-            else:
-                self.stand(name)
+            elif action not in SEATED_INTERACTIONS:
+                self.stand(name)  # "they talk" on the sofa: talked seated
             timing = tuple(pair for pair in after if pair[0] != name)
             indices[name] = self.emit(name, Order("interact", None, text, partner, role=role, action=action,
                                                   after=timing))

@@ -13,7 +13,7 @@ from itertools import combinations
 
 from pipeline.errors import OrderError
 from pipeline.plot.labels import SceneLabels, normalise, require_label
-from pipeline.plot.lexicon import RISING_RECEIVER, SEATED_ACTIONS
+from pipeline.plot.lexicon import RISING_RECEIVER, SEATED_ACTIONS, SEATED_INTERACTIONS
 from pipeline.plot.orders import KINDS, PACED_KINDS, POSES, ROLES, Order, OrderSet, Repair
 
 SEAT_KINDS = ("sit", "lie")
@@ -26,6 +26,8 @@ def _needs_feet(order: Order) -> bool:
     """Return whether an order is done standing (a seated character stands up first)."""
     if order.kind == "act":
         return order.action is not None and order.action not in SEATED_ACTIONS
+    if order.kind == "interact" and order.action in SEATED_INTERACTIONS:
+        return False  # "they talk" on the sofa
     return order.kind in STANDING_KINDS and not _gets_up(order)
 
 

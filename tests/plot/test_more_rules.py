@@ -2,7 +2,7 @@
 other gaps of session 2's notes, parsed for real and validated."""
 
 from pipeline.motion.interaction_library import LIBRARY
-from pipeline.plot.lexicon import RISING_RECEIVER
+from pipeline.plot.lexicon import RISING_RECEIVER, SEATED_INTERACTIONS
 from pipeline.plot.orders import Order, OrderSet
 from pipeline.plot.parser import parse_plot
 from pipeline.plot.validate import check_valid, validate_and_repair
@@ -22,6 +22,18 @@ def kinds(rows):
 
 def test_rising_receivers_are_the_librarys_from_down():
     assert RISING_RECEIVER == {spec.name for spec in LIBRARY if spec.from_down}
+    assert SEATED_INTERACTIONS == {spec.name for spec in LIBRARY if spec.seated_ok}
+
+
+def test_seated_talk_is_an_interaction_without_stands(nlp, scenes):
+    orders = orders_of("Lena sits on the bed. Max sits on the chair. They talk.", scenes["bedroom"])
+    for name, seat in (("Lena", "bed"), ("Max", "chair")):
+        assert kinds(orders.characters[name]) == [("walk", seat), ("sit", seat), ("interact", "talk")]
+    # the seat carries on after the talk: a later walk stands up first
+    jack = orders_of("Jack sits on the sofa. Amy comes in and they talk. Then Jack walks to the window.",
+                     scenes["living_room"]).characters["Jack"]
+    assert kinds(jack) == [("walk", "sofa"), ("sit", "sofa"), ("interact", "talk"), ("stand", "sofa"),
+                           ("walk", "window")]
 
 
 def test_helped_up_from_a_seat_gets_no_stand_first(nlp, scenes):

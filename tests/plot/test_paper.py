@@ -41,8 +41,11 @@ def test_cafe_plot_fig14(nlp):
     orders = validate_and_repair(parse_plot(plot, {"Amy": "female", "Jack": "male"}, labels), labels)
     jack, amy = orders.characters["Jack"], orders.characters["Amy"]
     # issue 13: "Jack is sitting on the chair" is how the scene opens; Amy walks in from the door
-    assert [o.kind for o in jack] == ["start", "stand", "interact"] and jack[0] == Order("start", "chair", pose="sit", sentence=1)
-    assert [o.kind for o in amy] == ["start", "walk", "sit", "stand", "interact"] and amy[2].target == "sofa"
+    # "They talk to each other" while both sit: a seated talk (no stand before it), then both stand to shake hands
+    assert [(o.kind, o.action) for o in jack] == [("start", None), ("interact", "talk"), ("stand", None),
+                                                  ("interact", "handshake")]
+    assert jack[0] == Order("start", "chair", pose="sit", sentence=1)
+    assert [o.kind for o in amy] == ["start", "walk", "sit", "interact", "stand", "interact"] and amy[2].target == "sofa"
     assert amy[0] == Order("start", "door", pose="stand", sentence=1) and jack[-1].role == "mutual"
     assert "shaking hands" in jack[-1].text and jack[-1].text == amy[-1].text
     # the paper's own bracket answer for this plot reads to the same seats and interaction
@@ -53,7 +56,8 @@ def test_cafe_plot_fig14(nlp):
     )
     paper = validate_and_repair(paper, labels, pad="upstream")
     assert [(o.kind, o.target) for o in paper.characters["Amy"] if o.kind != "walk" or o.target] == [
-        (o.kind, o.target) for o in amy if o.kind not in ("start", "walk") or o.target not in (None, "door")
+        (o.kind, o.target) for o in amy if (o.kind not in ("start", "walk") or o.target not in (None, "door"))
+        and o.action != "talk"  # the paper's answer drops the talk
     ]
 
 
