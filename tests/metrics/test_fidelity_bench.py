@@ -1,0 +1,46 @@
+"""bench/fidelity.py's choices on a built shot, without building: which order a check is asked of."""
+
+import sys
+from pathlib import Path
+from types import SimpleNamespace
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
+
+from bench import fidelity as bench  # noqa: E402
+
+
+def row(kind, **keys):
+    base = {"kind": kind, "target": None, "partner": None, "role": None, "action": None, "after": [], "together": []}
+    base.update(keys)
+    return base
+
+
+def waves_back():
+    """Felipe waves at Greta, then Greta waves back at him: each has a receiver side and an actor side."""
+    return SimpleNamespace(orders={"characters": {
+        "Felipe": [row("interact", partner="Greta", role="actor", action="wave"),
+                   row("interact", partner="Greta", role="receiver", action="wave")],
+        "Greta": [row("interact", partner="Felipe", role="receiver", action="wave"),
+                  row("interact", partner="Felipe", role="actor", action="wave")]}})
+
+
+def test_a_one_way_reply_is_asked_of_the_replier_side():
+    shot = waves_back()
+    assert bench._interact_index(shot, "Greta", "Felipe", "wave", one_way=True) == 1
+    assert bench._interact_index(shot, "Felipe", "Greta", "wave", one_way=True) == 0
+    assert bench._interact_index(shot, "Greta", "Felipe", "wave", one_way=False) == 0
+
+
+def test_walk_checks_fall_back_to_the_walk_when_the_pace_is_wrong():
+    document = {"characters": {"Ravi": [row("start", target="door"), row("walk", target="counter", pace=None)]}}
+    assert bench._order_index({"who": "Ravi", "goes": "counter", "pace": "fast"}, document, "walk", "counter") == 1
+    assert bench._order_index({"who": "Ravi", "goes": "window"}, document, "walk", "window") is None
+
+
+def test_the_gate_is_v2_and_its_built_plots_exist():
+    from pipeline.plot.fidelity import load_checks
+
+    assert bench.GATE == "heldout2" and set(bench.SETS) == {"heldout2", "heldout", "dev"}
+    for name, ids in bench.BUILT_IDS.items():
+        known = {case["id"] for case in load_checks(bench.SETS[name])}
+        assert set(ids) <= known, f"{name}: BUILT_IDS not in the set: {sorted(set(ids) - known)}"
