@@ -161,7 +161,7 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
     rank = {name: k for k, name in enumerate(names)}
     tasks = {name: [Task(order, index, name, target, fps, first=index == 0, pad=pad)
                     for index, (order, target) in enumerate(orders[name])] for name in names}
-    tasks = _share_seats(tasks)
+    tasks = _share_seats(tasks, scene.sdf)
     for name in names:
         for task in tasks[name]:
             for other, index in tuple(task.order.after) + tuple(task.order.together):
@@ -330,7 +330,7 @@ def _sits_on_shared_seat(task) -> bool:
             and "lie" not in task.target.affordance["kinds"])
 
 
-def _share_seats(tasks: dict) -> dict:
+def _share_seats(tasks: dict, sdf) -> dict:
     """Return the tasks with each seat that several characters sit on cut into one part per character
     (:func:`pipeline.scene.seat_sharing.split_part`, in the characters' order)."""
     sitters = {}
@@ -339,7 +339,7 @@ def _share_seats(tasks: dict) -> dict:
             if _sits_on_shared_seat(task) and name not in sitters.setdefault(task.target.prim_path, []):
                 sitters[task.target.prim_path].append(name)
     return {name: [replace(task, target=split_part(task.target, sitters[task.target.prim_path].index(name),
-                                                   len(sitters[task.target.prim_path])))
+                                                   len(sitters[task.target.prim_path]), sdf))
                    if _sits_on_shared_seat(task) else task for task in own]
             for name, own in tasks.items()}
 
@@ -370,7 +370,7 @@ def _shared_seat(task, scene, xy, others: dict, frame: int):
     hips = _seated_hips(others, task.target.prim_path, frame)
     if not hips:
         return task, None
-    part = free_part(task.target, hips)
+    part = free_part(task.target, hips, scene.sdf)
     if part is not None:
         return replace(task, target=part), None
     free = [info for info in scene.objects

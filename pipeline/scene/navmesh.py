@@ -18,6 +18,9 @@ from pipeline.scene.sdf import SdfGrid, bake_sdf, grid_shape, load_array
 from pipeline.usdio.atomic import save_npy
 
 NAVMESH_HEIGHT_M = 0.01
+#: A path's straight shortcuts keep at most this much of the cell path's clearance from the walkable
+#: edge (itself an agent radius from obstacles): shoulders, elbows and a swinging hand reach past it, metres.
+SHORTCUT_CLEARANCE_M = 0.15
 # Triangles rasterised at once are padded to a square window; this bounds window memory.
 _WINDOW_CELLS_PER_CHUNK = 4_000_000
 
@@ -337,8 +340,9 @@ def find_path(grid: WalkableGrid, start_xy: np.ndarray, goal_xy: np.ndarray,
     step length times ``1 + clearance_weight * max(0, 1 - clearance / preferred_clearance)``,
     so it keeps to open floor. Dijkstra runs in C (``scipy.sparse.csgraph``), which
     beats a Python A* on room-sized grids. The cell path is then shortcut by line of
-    sight over walkable cells and rounded by Chaikin corner cutting, each cut kept only
-    if it stays on walkable cells.
+    sight where the straight line keeps the clearance the cell path had (up to
+    ``SHORTCUT_CLEARANCE_M``), and rounded by Chaikin corner cutting, each cut kept only
+    if it stays on walkable cells with that clearance.
 
     Parameters
     ----------
@@ -407,12 +411,16 @@ def find_path(grid: WalkableGrid, start_xy: np.ndarray, goal_xy: np.ndarray,
     while chain[-1] != source:
         chain.append(predecessors[chain[-1]])
     cell_index = np.argwhere(grid.walkable)
-    path = grid.cell_to_world(cell_index[np.array(chain[::-1])])
-    path = np.vstack([start_xy, path, goal_xy])
-    path = _shortcut(grid, path)
+    cells_on_path = cell_index[np.array(chain[::-1])]
+    path = np.vstack([start_xy, grid.cell_to_world(cells_on_path), goal_xy])
+    clearance = grid.clearance()
+    along = clearance[tuple(cells_on_path.T)]
+    # What the cell path keeps from obstacles at each point (start and goal: their cells'), capped.
+    keeps = np.minimum(np.concatenate([along[:1], along, along[-1:]]), SHORTCUT_CLEARANCE_M)
+    path, kept = _shortcut(grid, clearance, path, keeps)
     for _ in range(chaikin_iterations):
         rounded = _chaikin(path)
-        if not all(_visible(grid, p, q) for p, q in zip(rounded[:-1], rounded[1:])):
+        if not all(_visible(grid, clearance, p, q, kept.min()) for p, q in zip(rounded[:-1], rounded[1:])):
             break
         path = rounded
     return path
@@ -422,25 +430,37 @@ def _fmt(xy: np.ndarray) -> str:
     return f"({xy[0]:.2f}, {xy[1]:.2f})"
 
 
-def _visible(grid: WalkableGrid, p: np.ndarray, q: np.ndarray) -> bool:
-    """Return whether the segment p-q crosses walkable cells only (sampled at cell / 4)."""
+def _visible(grid: WalkableGrid, clearance: np.ndarray, p: np.ndarray, q: np.ndarray, keep: float) -> bool:
+    """Return whether the segment p-q crosses walkable cells only, each at least ``keep`` metres of
+    ``clearance`` (:meth:`WalkableGrid.clearance`) from the walkable edge (sampled at cell / 4)."""
     samples = max(2, int(np.ceil(np.linalg.norm(q - p) / (grid.cell / 4))) + 1)
     t = np.linspace(0.0, 1.0, samples)[1:-1, None]
-    return bool(grid.is_walkable(p + t * (q - p)).all())
+    points = p + t * (q - p)
+    if not grid.is_walkable(points).all():
+        return False
+    return bool((clearance[tuple(grid.world_to_cell(points).T)] >= keep - 1e-9).all())
 
 
-def _shortcut(grid: WalkableGrid, path: np.ndarray) -> np.ndarray:
-    """Return the path with every waypoint dropped that a straight walkable line skips."""
+def _shortcut(grid: WalkableGrid, clearance: np.ndarray, path: np.ndarray,
+              keeps: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Return the path with every waypoint dropped that a straight line skips, and its points' ``keeps``.
+
+    A straight line replaces a stretch of the path only where it keeps as far from obstacles
+    as that stretch did (``keeps`` (n,): metres of clearance per path point): the line of
+    sight over any walkable cell would cut a doorway's jamb or a table's corner that the
+    clearance-weighted cell path went round.
+    """
     kept = [0]
     anchor, probe = 0, 1
     while probe < len(path) - 1:
-        if _visible(grid, path[anchor], path[probe + 1]):
+        if _visible(grid, clearance, path[anchor], path[probe + 1], keeps[anchor:probe + 2].min()):
             probe += 1
         else:
             kept.append(probe)
             anchor, probe = probe, probe + 1
     kept.append(len(path) - 1)
-    return path[kept]
+    return path[kept], keeps[kept]
+
 
 
 def _chaikin(path: np.ndarray) -> np.ndarray:

@@ -19,6 +19,11 @@ HIPS_APART_M = 0.5
 HALF_PLACE_M = 0.3
 #: Places tried along the seat, per metre of its width.
 PLACES_PER_M = 40
+#: Where a seat's sittable stretch is probed: heights over the seat and depth in front of its back
+#: edge (the hips), and how near geometry ends it (an armrest), metres.
+PROBE_HEIGHTS_M = (0.12, 0.25)
+PROBE_DEPTH_M = 0.2
+PROBE_HIT_M = 0.03
 
 
 def _clip(polygon: np.ndarray, normal: np.ndarray, offset: float) -> np.ndarray:
@@ -50,23 +55,49 @@ def _cut(info, lateral: np.ndarray, low: float, high: float):
     return replace(info, affordance={**affordance, "surface": cut})
 
 
-def split_part(info, index: int, count: int):
+def sittable_span(info, sdf) -> tuple[float, float]:
+    """Return the stretch of the seat, along its lateral axis (metres), that hips can sit on.
+
+    The seat-top polygon's width, narrowed to where a ray along the seat at hip height
+    (``PROBE_HEIGHTS_M`` over the seat, ``PROBE_DEPTH_M`` in front of its back edge) first
+    meets geometry on either side of the middle: a sofa's armrests or bolsters, whose seat
+    cushion often shows beside them and widens the polygon.
+    """
+    affordance = info.affordance
+    forward, lateral = _axes(affordance)
+    points = np.asarray(affordance["surface"], dtype=np.float64)[:, :2]
+    across, depth = points @ lateral, points @ forward
+    low, high = float(across.min()), float(across.max())
+    middle = 0.5 * (low + high)
+    back = float(depth.min()) + min(PROBE_DEPTH_M, 0.45 * float(np.ptp(depth)))
+    steps = np.arange(0.0, 0.5 * (high - low) + 1e-9, 0.01)
+    span = []
+    for sign, end in ((-1.0, low), (1.0, high)):
+        t = middle + sign * steps
+        xy = t[:, None] * lateral + back * forward
+        z = float(affordance["seat_height_m"]) + np.array(PROBE_HEIGHTS_M)
+        probe = np.column_stack([np.repeat(xy, len(z), axis=0), np.tile(z, len(xy))])
+        blocked = (sdf.query(probe).reshape(len(xy), len(z)) < PROBE_HIT_M).any(axis=1)
+        span.append(float(t[np.argmax(blocked)]) if blocked.any() else end)
+    return span[0], span[1]
+
+
+def split_part(info, index: int, count: int, sdf):
     """Return ``info`` with its seat top cut to the ``index``-th of ``count`` equal parts along its width.
 
-    Parts run along the seat's lateral axis (its facing turned +90 degrees). A seat too narrow
-    for ``count`` parts of ``2 * HALF_PLACE_M`` each is returned as it is (a chair: who sits
-    when decides, :func:`free_part`).
+    Parts divide :func:`sittable_span` along the seat's lateral axis (its facing turned +90
+    degrees). A seat too narrow for ``count`` parts of ``2 * HALF_PLACE_M`` each is returned as
+    it is (a chair: who sits when decides, :func:`free_part`).
     """
     _, lateral = _axes(info.affordance)
-    across = np.asarray(info.affordance["surface"], dtype=np.float64)[:, :2] @ lateral
-    width = (float(across.max()) - float(across.min())) / count
+    low, high = sittable_span(info, sdf)
+    width = (high - low) / count
     if count < 2 or width < 2 * HALF_PLACE_M:
         return info
-    low = float(across.min()) + index * width
-    return _cut(info, lateral, low, low + width)
+    return _cut(info, lateral, low + index * width, low + (index + 1) * width)
 
 
-def free_part(info, taken_xy: list[np.ndarray]):
+def free_part(info, taken_xy: list[np.ndarray], sdf):
     """Return ``info`` with its seat cut to the free place beside the people on it, or None when full.
 
     Parameters
@@ -75,18 +106,20 @@ def free_part(info, taken_xy: list[np.ndarray]):
         A seat (``affordance`` with ``surface`` (k, 3) and ``facing`` (3,)).
     taken_xy : list of (2,) float
         Hip (pelvis) positions of the people sitting on it, metres.
+    sdf : pipeline.scene.sdf.SdfGrid
+        The scene (:func:`sittable_span`).
 
     Returns
     -------
     ObjectInfo or None
         A copy whose ``affordance["surface"]`` is the seat top between ``±HALF_PLACE_M`` of
-        the chosen hip place along the seat: among places ``HALF_PLACE_M`` inside the seat's
-        ends and at least ``HIPS_APART_M`` from every taken hip, the one farthest from the
+        the chosen hip place along the seat: among places ``HALF_PLACE_M`` inside the ends of
+        its :func:`sittable_span` and at least ``HIPS_APART_M`` from every taken hip, the one farthest from the
         nearest of them (ties: nearest the seat's middle). None when no such place exists.
     """
     _, lateral = _axes(info.affordance)
-    across = np.asarray(info.affordance["surface"], dtype=np.float64)[:, :2] @ lateral
-    low, high = float(across.min()) + HALF_PLACE_M, float(across.max()) - HALF_PLACE_M
+    low, high = sittable_span(info, sdf)
+    low, high = low + HALF_PLACE_M, high - HALF_PLACE_M
     taken = np.array([np.asarray(xy, dtype=np.float64)[:2] @ lateral for xy in taken_xy])
     if high < low:
         return None

@@ -111,3 +111,20 @@ def test_save_load_round_trip(tmp_path):
     grid.save(tmp_path / "walk.npy")
     loaded = WalkableGrid.load(tmp_path / "walk.npy", grid.origin, grid.cell, grid.agent_radius)
     np.testing.assert_array_equal(loaded.walkable, grid.walkable)
+
+
+def test_path_through_a_doorway_keeps_off_the_jambs():
+    # Two rooms split by a wall at x = 2 with a 0.8 m doorway at y 1.1-1.9; a walk from one room's
+    # corner to the other's crosses it at an angle. A line of sight over any walkable cell cuts
+    # the jamb (its shoulder then walks through the wall end); the path keeps the cell path's
+    # clearance instead.
+    wall = as_meshes(box([1.95, -0.5, 0.0], [2.05, 1.1, 2.0])) + as_meshes(box([1.95, 1.9, 0.0], [2.05, 3.5, 2.0]))
+    grid = bake_walkable(FLOOR, wall, agent_radius=0.15)
+    path = find_path(grid, [0.5, 0.4], [3.5, 2.6])
+    steps = np.linspace(0, 1, 40)[:, None]
+    dense = np.concatenate([p + steps * (q - p) for p, q in zip(path[:-1], path[1:])])
+    at_wall = np.abs(dense[:, 0] - 2.0) < 0.3
+    jambs = np.array([[2.0, 1.1], [2.0, 1.9]])
+    gap = np.linalg.norm(dense[at_wall][:, None] - jambs[None], axis=2).min()
+    assert gap >= 0.15 + 0.15 - 0.03  # agent radius + SHORTCUT_CLEARANCE_M, less a cell's rounding
+    assert grid.is_walkable(dense).all()

@@ -6,7 +6,24 @@ from pipeline.errors import MotionError
 from pipeline.motion.module import _seated_hips, _shared_seat
 from pipeline.motion.types import Motion, Seated, State
 from pipeline.scene.grid import ObjectInfo
-from pipeline.scene.seat_sharing import HALF_PLACE_M, HIPS_APART_M, free_part
+from pipeline.scene.seat_sharing import HALF_PLACE_M, HIPS_APART_M, free_part, sittable_span, split_part
+
+
+class _Open:
+    """An SDF with nothing near: every point is 1 m from geometry."""
+
+    def query(self, points):
+        return np.ones(len(points))
+
+
+class _Armrests:
+    """An SDF of two armrests: the planes x = low and x = high, solid outside them."""
+
+    def __init__(self, low, high):
+        self.low, self.high = low, high
+
+    def query(self, points):
+        return np.minimum(points[:, 0] - self.low, self.high - points[:, 0])
 
 
 def _seat(name, x0, x1, y0=0.0, y1=0.6, label="sofa"):
@@ -22,15 +39,15 @@ def _across(info):
 
 def test_the_second_person_on_a_sofa_sits_beside_the_first():
     sofa = _seat("Sofa", -1.0, 1.0)
-    part = free_part(sofa, [np.array([0.0, 0.35])])
+    part = free_part(sofa, [np.array([0.0, 0.35])], _Open())
     x = _across(part)
     assert np.ptp(x) == pytest.approx(2 * HALF_PLACE_M)
     assert abs(x.mean()) >= HIPS_APART_M and -1.0 <= x.min() and x.max() <= 1.0
     # Both ends taken: the middle is left.
-    middle = free_part(sofa, [np.array([-0.75, 0.3]), np.array([0.75, 0.3])])
+    middle = free_part(sofa, [np.array([-0.75, 0.3]), np.array([0.75, 0.3])], _Open())
     assert abs(_across(middle).mean()) < 1e-9
     # A seat for one is full once somebody sits on it.
-    assert free_part(_seat("Chair", 0.0, 0.5, label="chair"), [np.array([0.25, 0.3])]) is None
+    assert free_part(_seat("Chair", 0.0, 0.5, label="chair"), [np.array([0.25, 0.3])], _Open()) is None
     # The seat's depth and height are kept.
     assert np.ptp(np.asarray(part.affordance["surface"])[:, 1]) == pytest.approx(0.6)
     assert np.allclose(np.asarray(part.affordance["surface"])[:, 2], 0.45)
@@ -38,7 +55,7 @@ def test_the_second_person_on_a_sofa_sits_beside_the_first():
 
 class _Scene:
     def __init__(self, objects):
-        self.objects = objects
+        self.objects, self.sdf = objects, _Open()
 
 
 def _clip(frames, seated_on=None, xy=(0.0, 0.0)):
@@ -87,10 +104,20 @@ def test_a_sofa_two_characters_sit_on_is_split_between_them():
     tasks = {"Jack": [Task(Order("walk", "sofa"), 0, "Jack", sofa, 30.0), Task(Order("sit", "sofa"), 1, "Jack", sofa, 30.0)],
              "Amy": [Task(Order("start", "sofa", pose="sit"), 0, "Amy", sofa, 30.0),
                      Task(Order("sit", "chair"), 1, "Amy", chair, 30.0)]}
-    shared = _share_seats(tasks)
+    shared = _share_seats(tasks, _Open())
     jack, amy = _across(shared["Jack"][1].target), _across(shared["Amy"][0].target)
     assert (jack.min(), jack.max()) == pytest.approx((-1.0, 0.0)) and (amy.min(), amy.max()) == pytest.approx((0.0, 1.0))
     assert shared["Jack"][0].target is sofa and shared["Amy"][1].target is chair  # walks and lone seats untouched
     # A chair is too narrow to split: who sits when decides (see above).
     both = {"Jack": [Task(Order("sit", "chair"), 0, "Jack", chair, 30.0)], "Amy": [Task(Order("sit", "chair"), 0, "Amy", chair, 30.0)]}
-    assert all(t[0].target is chair for t in _share_seats(both).values())
+    assert all(t[0].target is chair for t in _share_seats(both, _Open()).values())
+
+
+def test_armrests_narrow_the_seat_the_parts_divide():
+    # The cushion's polygon spans -1..1 but armrests stand at -0.8 and 0.7 at hip height.
+    sofa = _seat("Sofa", -1.0, 1.0)
+    low, high = sittable_span(sofa, _Armrests(-0.8, 0.7))
+    assert low == pytest.approx(-0.8, abs=0.04) and high == pytest.approx(0.7, abs=0.04)
+    assert sittable_span(sofa, _Open()) == (-1.0, 1.0)
+    right = _across(split_part(sofa, 1, 2, _Armrests(-0.8, 0.7)))
+    assert right.max() == pytest.approx(0.7, abs=0.04) and right.min() == pytest.approx(-0.05, abs=0.04)
