@@ -1145,7 +1145,8 @@ class _Reader:
             # "sees Mateo at the door": the one seen is there
             seen_at = next((l for p, l in labels if p in ("at", "by", "near", "beside", "next")), None)
             for name in people if seen_at else []:
-                self.walk(name, seen_at)
+                if not self.opening(name, seen_at, "stand"):  # seen there as the plot first shows them: there
+                    self.walk(name, seen_at)
             # "spots Amy on the sofa": she is sitting (in bed: lying) there
             seen_on = next((l for p, l in labels if p in ("on", "in") and l in self.labels.sittable()), None)
             pose = "lie" if seen_on and "in" in [p for p, l in labels if l == seen_on] and \
@@ -1221,6 +1222,9 @@ class _Reader:
                 Repair(subjects[0], None, "parser-seat", f"the '{target}' is no seat: sitting on the '{seat}' at it")
             )
             target = seat
+        if target is not None and kind == "lie" and target not in self.labels.lieable() and \
+                target in self.labels.sittable() and lemma in ("sleep", "doze", "nap", "snooze"):
+            kind = "sit"  # "dozes in the armchair": asleep sitting up
         if target is not None and kind == "lie" and target not in self.labels.lieable():
             self.repairs.append(
                 Repair(subjects[0], None, "parser-skip", f"one cannot lie on the '{target}': no lie made")
@@ -1228,7 +1232,7 @@ class _Reader:
             return
         ups = {c.lower_ for c in verb.children if c.dep_ in ("prt", "advmod")}
         # "Priya lies in bed", "sits on the couch, reading", "still sits there": how the scene finds them
-        state = (lemma in ("lie", "sleep") and not ups & {"down", "back"}) or bool(ups & {"still", "already"}) or any(
+        state = (lemma in ("lie", "sleep", "doze", "nap", "snooze") and not ups & {"down", "back"}) or bool(ups & {"still", "already"}) or any(
             c.dep_ in ("advcl", "xcomp") and c.tag_ == "VBG" or c.lower_ in ("reading", "sleeping", "dozing")
             for c in verb.children if c.i > verb.i)
         for name in subjects:
@@ -1258,7 +1262,7 @@ class _Reader:
             seat = next((l for p, l in labels if p in ("on", "onto", "in", "into") and l in sittable
                          and (action is None or action in SEATED_ACTIONS)), None)
             preps = ("by", "near", "at", "beside", "next", "behind", "of", "to", "towards", "toward", "on", "in",
-                     "onto", "into", "from", "between", "")
+                     "onto", "into", "from", "between", "against", "")
             where = None if seat else next((l for p, l in labels if p in preps), None)
         # "paces between the desk and the window": to each in turn
         between = [l for p, l in labels if p == "between"]
