@@ -6,7 +6,8 @@ after the feet layer, with each sliding frame step put down to the order and gen
     .venv/bin/python bench/skate.py --json out.json
 
 Skate: the horizontal speed of feet markers while they support the body
-(``pipeline.metrics.physical.foot_support``), mean and 99th percentile per character.
+(``pipeline.metrics.physical.foot_support``), mean and 99th percentile per character; beside it
+"literal p99", the issue's words (every marker within 2 cm of the rest sole), not gated.
 Reference: the DeepMimic walks and turns of the pybullet wheel put on our two bodies
 (``pipeline.motion.mocap_body``), and the same clips with the standing foot slid 1 cm a frame
 (goal: caught, its median above the gate). Capture does not meet the gate itself (capture jitter
@@ -36,7 +37,8 @@ from pipeline.augment.feet import plant_feet  # noqa: E402
 from pipeline.body.markers import FOOT_MARKER_INDICES  # noqa: E402
 from pipeline.body.model import build_body  # noqa: E402
 from pipeline.metrics.gait import gait_figures, knee_flexion, walking_runs  # noqa: E402
-from pipeline.metrics.physical import foot_penetration, foot_support, foot_thresholds, skate_contact  # noqa: E402
+from pipeline.metrics.physical import (foot_penetration, foot_support, foot_thresholds, literal_skate_speeds,  # noqa: E402
+                                       skate_contact)
 from pipeline.motion.types import Motion  # noqa: E402
 
 PRESETS = ("living_room", "bedroom", "cafe")
@@ -86,6 +88,11 @@ def attribution(markers, thresholds, fps, segments, kinds) -> dict:
     return rows
 
 
+def _literal_p99(markers, thresholds, fps) -> float:
+    """Return the p99 (cm/s) of the issue's literal contact (within 2 cm of the rest sole)."""
+    return figures(literal_skate_speeds(markers, thresholds, fps)).get("p99", 0.0)
+
+
 def mocap_table(bodies) -> dict:
     """Return the capture reference per body and clip, and the same with the standing foot slid 1 cm a frame."""
     from pipeline.motion.mocap import WALK_CLIPS, load_clip
@@ -103,6 +110,7 @@ def mocap_table(bodies) -> dict:
             slid[:, list(FOOT_MARKER_INDICES), 0] += (np.cumsum(standing) * 0.01 * standing)[:, None]
             slid_speed, slid_contact = skate_contact(slid, thresholds, motion.fps)
             rows[f"{name} {clip_name}"] = {"contact_share": round(float(contact.mean()), 3), **figures(speed[contact]),
+                                          "literal_p99": _literal_p99(markers, thresholds, motion.fps),
                                           "slid_median": figures(slid_speed[slid_contact])["median"]}
     return rows
 
@@ -147,6 +155,7 @@ def preset_rows(bodies, reference) -> dict:
                 markers = version.markers(body)
                 speed, contact = skate_contact(markers, thresholds, version.fps)
                 row[label] = {**figures(speed[contact]), "FP": round(foot_penetration(markers, thresholds), 6),
+                              "literal_p99": _literal_p99(markers, thresholds, version.fps),
                               "gait": _gait(body, version, reference),
                               "by_order": attribution(markers, thresholds, version.fps, version.segments, kinds)}
             rows[f"{preset} {name}"] = row
@@ -183,13 +192,15 @@ def demo_rows() -> dict:
                 kinds = [order["kind"] for order in timeline.orders]
                 rows.setdefault(f"demo {name}", {})[label] = {
                     **figures(speed[contact]), "FP": round(foot_penetration(markers, thresholds), 6),
+                    "literal_p99": _literal_p99(markers, thresholds, 30.0),
                     "by_order": attribution(markers, thresholds, 30.0, timeline.segments, kinds)}
     return rows
 
 
 def _line(label, row) -> str:
     return (f"{label:<40} {row.get('samples', 0):6d} {row.get('mean', 0):7.2f} {row.get('median', 0):7.2f} "
-            f"{row.get('p90', 0):7.2f} {row.get('p99', 0):7.2f} {row.get('over_gate', 0):7.3f}")
+            f"{row.get('p90', 0):7.2f} {row.get('p99', 0):7.2f} {row.get('over_gate', 0):7.3f} "
+            f"{row['literal_p99']:11.2f}")
 
 
 def main():
@@ -198,7 +209,8 @@ def main():
     parser.add_argument("--json", type=Path)
     args = parser.parse_args()
     bodies = {"Jack": build_body(0.0, 1), "Amy": build_body(1.0, 2)}
-    header = f"{'':<40} {'n':>6} {'mean':>7} {'median':>7} {'p90':>7} {'p99':>7} {'>2cm/s':>7}"
+    header = (f"{'':<40} {'n':>6} {'mean':>7} {'median':>7} {'p90':>7} {'p99':>7} {'>2cm/s':>7} "
+              f"{'literal p99':>11}")
     result = {"mocap": mocap_table(bodies)}
     print("capture on our bodies (cm/s)\n" + header)
     for label, row in result["mocap"].items():

@@ -145,6 +145,10 @@ def cmd_check(args) -> int:
             print(f"error: {error}")
         for warning in result.warnings:
             print(f"warning: {warning}")
+        for name, values in result.facts.get("per_character", {}).items():
+            if values.get("skate_p99_cm_s") is not None:
+                print(f"{name}: skate p99 {values['skate_p99_cm_s']:.2f} cm/s on its support (gate 2; "
+                      f"within 2 cm of the sole: {values['skate_literal_p99_cm_s']:.2f}, not gated)")
         _say("check passed" if result.ok else f"check failed: {len(result.errors)} error(s)")
     return 0 if result.ok else 1
 

@@ -27,6 +27,8 @@ CONTACT_HEIGHT_M = 0.005
 FOOT_TOUCH_M = 0.005
 #: ... and its supporting markers are those within this of the lowest one, metres.
 SUPPORT_BAND_M = 0.01
+#: The issue's literal contact ("height <= 2 cm above the rest sole"), reported beside the gate, metres.
+LITERAL_CONTACT_M = 0.02
 #: ``FOOT_MARKER_INDICES`` lists one foot's markers, then the other's.
 FOOT_MARKERS_PER_FOOT = 3
 #: HHP samples every this many frames, as upstream.
@@ -117,12 +119,25 @@ def skate_speeds(markers, thresholds, fps: float) -> np.ndarray:
     return speed[contact]
 
 
-def skate_summary(speeds) -> dict:
-    """Return ``{"skate_mean_cm_s", "skate_p99_cm_s"}`` of contact speeds (None when there are none)."""
+def literal_skate_speeds(markers, thresholds, fps: float) -> np.ndarray:
+    """Return the horizontal speeds (n,) cm/s of feet markers within ``LITERAL_CONTACT_M`` of their
+    rest height at both ends of a frame step: the issue's words, reported beside the gate's
+    :func:`skate_speeds` (it also counts heels in their last 2 cm before they strike and heels
+    rising over a planted ball, which real capture does at 10-300 cm/s)."""
+    feet = np.asarray(markers, dtype=np.float64)[:, list(FOOT_MARKER_INDICES)]
+    if len(feet) < 2:
+        return np.zeros(0)
+    low = feet[:, :, 2] - thresholds <= LITERAL_CONTACT_M
+    speed = np.linalg.norm(np.diff(feet[:, :, :2], axis=0), axis=-1) * fps * 100.0
+    return speed[low[:-1] & low[1:]]
+
+
+def skate_summary(speeds, name: str = "skate") -> dict:
+    """Return ``{"<name>_mean_cm_s", "<name>_p99_cm_s"}`` of contact speeds (None when there are none)."""
     speeds = np.asarray(speeds, dtype=np.float64)
     if not len(speeds):
-        return {"skate_mean_cm_s": None, "skate_p99_cm_s": None}
-    return {"skate_mean_cm_s": float(speeds.mean()), "skate_p99_cm_s": float(np.percentile(speeds, 99))}
+        return {f"{name}_mean_cm_s": None, f"{name}_p99_cm_s": None}
+    return {f"{name}_mean_cm_s": float(speeds.mean()), f"{name}_p99_cm_s": float(np.percentile(speeds, 99))}
 
 
 def foot_penetration_frames(markers, thresholds) -> np.ndarray:

@@ -14,7 +14,7 @@ import numpy as np
 from pipeline.body.kinematics import forward_kinematics
 from pipeline.body.skinning import skin
 from pipeline.metrics.physical import (foot_penetration, foot_sliding, foot_thresholds, human_penetration,
-                                       scene_penetration, skate_speeds, skate_summary)
+                                       literal_skate_speeds, scene_penetration, skate_speeds, skate_summary)
 
 #: Pelvis within this of the seat surface at the end of a sit/lie clip, metres.
 SEAT_TOLERANCE_M = 0.10
@@ -59,7 +59,9 @@ def character_metrics(motion, body, scene) -> dict:
     -------
     dict
         ``FS``, ``FP``, ``HSP``, ``skate_mean_cm_s`` and ``skate_p99_cm_s`` (horizontal speed of
-        feet markers in contact, None without contact), ``sit_success`` and ``goal_reached``
+        feet markers in contact, None without contact), ``skate_literal_mean_cm_s`` and
+        ``skate_literal_p99_cm_s`` (the same within 2 cm of the rest sole, reported, not gated),
+        ``sit_success`` and ``goal_reached``
         (fractions, None when the motion has no such check), ``seats`` and ``goals`` (per check
         details), ``frames``.
     """
@@ -82,6 +84,7 @@ def character_metrics(motion, body, scene) -> dict:
         "FP": foot_penetration(markers, thresholds),
         "HSP": scene_penetration(markers, scene.sdf),
         **skate_summary(skate_speeds(markers, thresholds, motion.fps)),
+        **skate_summary(literal_skate_speeds(markers, thresholds, motion.fps), "skate_literal"),
         "sit_success": float(np.mean([s["ok"] for s in seats])) if seats else None,
         "goal_reached": float(np.mean([g["ok"] for g in goals])) if goals else None,
         "frames": motion.frames, "seats": seats, "goals": goals,
@@ -106,7 +109,7 @@ def shot_metrics(motions: dict, bodies: dict, scene) -> dict:
     seats = [s["ok"] for m in per_character.values() for s in m["seats"]]
     goals = [g["ok"] for m in per_character.values() for g in m["goals"]]
     metrics = {key: float(sum(m[key] for m in per_character.values())) for key in ("FS", "FP", "HSP")}
-    for key in ("skate_mean_cm_s", "skate_p99_cm_s"):
+    for key in ("skate_mean_cm_s", "skate_p99_cm_s", "skate_literal_mean_cm_s", "skate_literal_p99_cm_s"):
         values = [m[key] for m in per_character.values() if m[key] is not None]
         metrics[key] = max(values) if values else None
     metrics.update(HHP=float(hhp), sit_success=float(np.mean(seats)) if seats else None,

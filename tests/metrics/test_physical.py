@@ -5,8 +5,8 @@ import pytest
 from pipeline.body.markers import FOOT_MARKER_INDICES
 from pipeline.metrics.physical import (FOOT_TOUCH_M, SUPPORT_BAND_M, WINDING_INSIDE, foot_penetration, foot_sliding,
                                        foot_support, foot_thresholds, frame_penetration, human_penetration,
-                                       inside_mask, is_closed, scene_penetration, skate_contact, skate_speeds,
-                                       skate_summary, winding_numbers)
+                                       inside_mask, is_closed, literal_skate_speeds, scene_penetration, skate_contact,
+                                       skate_speeds, skate_summary, winding_numbers)
 from pipeline.scene.sdf import SdfGrid
 from tests.metrics.hhp_reference import reference_inside_cost
 
@@ -58,9 +58,12 @@ def test_skate_speed_catches_the_sliding_fs_passes():
     rolling[:, others, 2] = SUPPORT_BAND_M + 0.001
     speeds = skate_speeds(rolling, thresholds, fps=30.0)
     assert len(speeds) == 19 * 2 and np.allclose(speeds, 30.0)
-    # A swing foot skimming the floor at 1 cm (toe clearance of human gait) does not touch it.
+    # A swing foot skimming the floor at 1 cm (toe clearance of human gait) does not touch it;
+    # the literal 2 cm rule (reported beside the gate) counts it.
     skimming = sliding + [0, 0, 0.01]
     assert skate_summary(skate_speeds(skimming, thresholds, fps=30.0))["skate_p99_cm_s"] is None
+    literal = skate_summary(literal_skate_speeds(skimming, thresholds, fps=30.0), "skate_literal")
+    assert np.isclose(literal["skate_literal_p99_cm_s"], 30.0)
 
 
 def test_foot_support_follows_the_roll_of_the_foot():
