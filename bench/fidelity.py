@@ -32,7 +32,8 @@ the interaction played is the one written; an entrance starts within 1.2 m of th
 an opening pose is held at frame 0 on its place; "the whole time" never leaves 1.2 m of the place,
 nor a stay order while it lasts; a walk ends by its place, at its pace (rushes: faster than the
 ordinary walk, tiptoes: slower); places are visited in order; a leaver ends by the door or
-hidden; a sitter (lier) sits (lies) on the place and walks at most 2 m beyond the straight line,
+hidden; a sitter (lier) sits (lies) on the place and walks at most 2 m beyond the straight line
+(from where the way to the seat begins),
 one who gets up stands; an unknown action is not replaced by a library clip; a reply (an
 interaction ``after`` another) starts after what it answers, in the orders and on the bodies
 (its contact or gesture is made only after the answered one's is over); a single-person act
@@ -75,9 +76,10 @@ LABELS = {"heldout2": "v2 held-out (gate)", "heldout": "v1 (now dev)", "dev": "d
 #: exit, a passive push, a kick, a kiss, a pat, a passive hand-over), an entrance and a handshake
 #: after getting up, staying by the window the whole time, two sitters, an unknown action, a
 #: rush, an opening lie, an elided visit order, two pairs of single-person acts; all three
-#: presets. v1: one-way interactions (slap, kick, kiss, punch then a push back), a symmetric hug after an entrance, an unknown action, opening poses, staying by the
-#: window the whole time, two sitters, an exit; all three presets. Development: the issue's own
-#: examples (d01 "Jack slaps Amy." has the actor second in name order; d08 is the demo plot).
+#: presets. v1: one-way interactions (slap, kick, kiss, punch then a push back), a symmetric hug
+#: after an entrance, an unknown action, opening poses, staying by the window the whole time, two
+#: sitters, an exit; all three presets. Development: the issue's own examples (d01 "Jack slaps
+#: Amy." has the actor second in name order; d08 is the demo plot).
 BUILT_IDS = {"heldout2": ("v02", "v03", "v04", "v05", "v11", "v16", "v35", "v40", "v52", "v55", "v68", "v74",
                          "v84", "v88", "v95"),
              "heldout": ("h01", "h02", "h03", "h04", "h07", "h08", "h09", "h10", "h11", "h25", "h31"),
@@ -171,6 +173,18 @@ def _interact_index(shot, actor: str, receiver: str, action: str, one_way: bool)
     return (played or candidates or [None])[0]
 
 
+def _approach_start(rows: list[dict], index: int) -> float:
+    """Return the frame the way to a seat starts: the sit/lie order's own start, or that of the
+    walks to the same place just before it (what went before, a visit elsewhere, is not detour)."""
+    first = index
+    place = rows[index].get("target")
+    while first > 0 and rows[first - 1]["kind"] == "walk" and rows[first - 1].get("target") == place:
+        first -= 1
+    if first == index and index > 0 and rows[index - 1]["kind"] == "start":
+        first = index - 1
+    return rows[first]["startFrame"]
+
+
 def _order_index(check: dict, document: dict, kind: str, place: str | None) -> int | None:
     """Return the order a walk/leave/stay check is asked of on the stage: the one the check matches,
     else the character's first ``kind`` order to ``place`` (any pace; ``place`` None: any), else None."""
@@ -260,9 +274,11 @@ def stage_findings(case: dict, shot) -> list[tuple[str, object]]:
             if not matched:
                 found.append(("sit_detour", Finding(False, None, f"no {check['does']} order of {who} on {check['on']}")))
             else:
-                end = document["characters"][who][matched[0]]["endFrame"]
+                rows = document["characters"][who]
+                end = rows[matched[0]]["endFrame"]
                 found.append(("posture", stage.in_pose(shot, who, end, check["does"], check["on"], -stage.POSE_HOLD_S)))
-                found.append(("sit_detour", stage.walk_detour(shot, who, end)))
+                way_from = _approach_start(rows, matched[0])
+                found.append(("sit_detour", stage.walk_detour(shot, who, end, from_frame=way_from)))
                 found.extend(_reply_finding(shot, check, matched[0]))
         elif check.get("does") == "stand":
             matched = [i for _, i in matching_orders(check, document)]

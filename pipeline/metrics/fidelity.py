@@ -276,20 +276,24 @@ def visits_in_order(shot: ComposedShot, name: str, labels: list[str], radius_m: 
     return Finding(True, None, f"{name} visits {', '.join(reached)} in order")
 
 
-def walk_detour(shot: ComposedShot, name: str, until_frame: float, limit_m: float = DETOUR_M) -> Finding:
-    """Return how much farther than the straight line ``name`` walks from frame 0 to ``until_frame``.
+def walk_detour(shot: ComposedShot, name: str, until_frame: float, limit_m: float = DETOUR_M,
+                from_frame: float | None = None) -> Finding:
+    """Return how much farther than the straight line ``name`` walks from ``from_frame`` (default:
+    the first frame) to ``until_frame``.
 
     The pelvis path is sampled every ``PATH_SAMPLE_S`` seconds (hip sway is not walking).
     """
     step = max(1, int(round(PATH_SAMPLE_S * shot.stage.GetTimeCodesPerSecond())))
     end = shot.row(name, until_frame)
-    xy = shot.pelvis(name)[: end + 1, :2]
+    begin = 0 if from_frame is None else min(shot.row(name, from_frame), end)
+    xy = shot.pelvis(name)[begin: end + 1, :2]
     samples = np.vstack([xy[::step], xy[-1:]])
     walked = float(np.linalg.norm(np.diff(samples, axis=0), axis=1).sum())
     straight = float(np.linalg.norm(xy[-1] - xy[0]))
     extra = walked - straight
     return Finding(extra <= limit_m, round(extra, 3),
-                   f"{name} walks {walked:.2f} m for a straight {straight:.2f} m by frame {until_frame:g} "
+                   f"{name} walks {walked:.2f} m for a straight {straight:.2f} m from frame "
+                   f"{shot.frames[name][begin]:g} to {until_frame:g} "
                    f"(+{extra:.2f} m, <= {limit_m} m)")
 
 

@@ -269,3 +269,12 @@ def test_a_clap_claps_and_a_put_down_reaches_its_surface():
     assert not fidelity.acts_out(shot({"Ida": on_floor}, orders), "Ida", 0, "put_down").passed
     assert fidelity.acts_out(shot({"Ida": on_floor}, {"Ida": [act("put_down")]}), "Ida", 0, "put_down").passed
     assert not fidelity.acts_out(shot({"Ida": on_floor}, orders), "Ida", 0, "nod").passed
+
+
+def test_detour_is_measured_from_where_the_way_to_the_seat_begins():
+    """Out to x=3 and back to the start (a visit first), then 1 m straight on: only that last metre is the way."""
+    there_and_back = np.concatenate([track((0.0, 0.0), (3.0, 0.0))[::2], track((3.0, 0.0), (0.0, 0.0))[::2]])
+    there_and_back[45:] = track((0.0, 0.0), (1.0, 0.0))[:15]
+    composed = shot({"Alma": there_and_back}, {"Alma": []})
+    assert not fidelity.walk_detour(composed, "Alma", FRAMES - 1).passed
+    assert fidelity.walk_detour(composed, "Alma", FRAMES - 1, from_frame=45).measured < 0.05
