@@ -13,10 +13,10 @@ from dataclasses import replace
 
 import numpy as np
 
-#: Hip centres of two people sitting side by side are at least this far apart, metres.
-HIPS_APART_M = 0.5
+#: Hip centres of two people sitting side by side are at least this far apart (a loveseat's), metres.
+HIPS_APART_M = 0.45
 #: Half the seat width one person takes; the hips keep this far from the seat's ends, metres.
-HALF_PLACE_M = 0.3
+HALF_PLACE_M = 0.22
 #: Places tried along the seat, per metre of its width.
 PLACES_PER_M = 40
 #: Where a seat's sittable stretch is probed: heights over the seat and depth in front of its back

@@ -6,7 +6,7 @@ from pipeline.errors import MotionError
 from pipeline.motion.module import _seated_hips, _shared_seat
 from pipeline.motion.types import Motion, Seated, State
 from pipeline.scene.grid import ObjectInfo
-from pipeline.scene.seat_sharing import HALF_PLACE_M, HIPS_APART_M, free_part, sittable_span, split_part
+from pipeline.scene.seat_sharing import HALF_PLACE_M, HIPS_APART_M, PLACES_PER_M, free_part, sittable_span, split_part
 
 
 class _Open:
@@ -45,7 +45,7 @@ def test_the_second_person_on_a_sofa_sits_beside_the_first():
     assert abs(x.mean()) >= HIPS_APART_M and -1.0 <= x.min() and x.max() <= 1.0
     # Both ends taken: the middle is left.
     middle = free_part(sofa, [np.array([-0.75, 0.3]), np.array([0.75, 0.3])], _Open())
-    assert abs(_across(middle).mean()) < 1e-9
+    assert abs(_across(middle).mean()) <= 1.0 / PLACES_PER_M  # the middle, to a place step
     # A seat for one is full once somebody sits on it.
     assert free_part(_seat("Chair", 0.0, 0.5, label="chair"), [np.array([0.25, 0.3])], _Open()) is None
     # The seat's depth and height are kept.
