@@ -9,6 +9,7 @@ from __future__ import annotations
 import re
 import unicodedata
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -49,6 +50,7 @@ SITTABLE = ("chair", "armchair", "sofa", "stool", "bench", "bed")
 LIEABLE = ("bed", "sofa")
 
 
+@lru_cache(maxsize=16384)
 def normalise(phrase: str) -> str:
     """Return a phrase as a label key: lower case, no article, words joined by ``_``.
 
