@@ -36,7 +36,8 @@ hidden; a sitter (lier) sits (lies) on the place and walks at most 2 m beyond th
 (from where the way to the seat begins),
 one who gets up stands; an unknown action is not replaced by a library clip; a reply (an
 interaction ``after`` another) starts after what it answers, in the orders and on the bodies
-(its contact or gesture is made only after the answered one's is over); a single-person act
+(its contact or gesture is made only after the answered one's is over); a "while" pair plays at
+the same time (overlapping for at least half of the shorter); a single-person act
 shows its sign (a clap's hands meet more than once, a kneel's knee reaches the floor, a cup is
 put down on the table it was told; acts without a sign, such as nod, are scored on the orders
 only); every character's motion is free of jump cuts.
@@ -196,11 +197,18 @@ def _order_index(check: dict, document: dict, kind: str, place: str | None) -> i
 
 
 def _reply_finding(shot, check: dict, index: int) -> list[tuple[str, object]]:
-    """Return the ``after`` finding of a check whose own order is ``index``: it starts on the stage
-    after the order its inner check names has ended (none without ``after``)."""
+    """Return the timing findings of a check whose own order is ``index``: with ``after``, it starts
+    on the stage after the order its inner check names has ended; with ``while``, the two play at
+    the same time (none without either)."""
     from pipeline.metrics import fidelity as stage
     from pipeline.metrics.fidelity import Finding
 
+    if "while" in check:
+        matched = matching_orders(check["while"], shot.orders)
+        if not matched:
+            return [("while", Finding(False, None, f"no order for {json.dumps(check['while'])} to play beside"))]
+        other, other_index = matched[0]
+        return [("while", stage.overlaps(shot, check["who"], index, other, other_index))]
     if "after" not in check:
         return []
     inner = check["after"]

@@ -115,6 +115,8 @@ HANDS_MEET_M = 0.15
 SURFACE_MIN_M = 0.3
 #: A hand this near the head is at the ear or mouth, metres (wrist joint to head joint).
 HAND_AT_HEAD_M = 0.2
+#: "While" / "meanwhile": two orders overlap for at least this share of the shorter one.
+OVERLAP_SHARE = 0.5
 #: A pose is one a viewer sees when it is held this long, seconds.
 POSE_HOLD_S = 0.5
 #: No pelvis moves farther than this between two frames (a sprint at 3 m/s moves 0.1 m per frame
@@ -713,3 +715,17 @@ def acts_out(shot: ComposedShot, name: str, index: int, action: str) -> Finding:
     passed = value <= threshold if sense == "<=" else value >= threshold
     return Finding(bool(passed), round(value, 3),
                    f"{name}/Order_{index:02d} {action}: {measure} {value:.2f} ({sense} {threshold})")
+
+
+def overlaps(shot: ComposedShot, name: str, index: int, other: str, other_index: int,
+             share: float = OVERLAP_SHARE) -> Finding:
+    """Return whether two orders play at the same time ("while", "meanwhile"): their frame ranges
+    overlap for at least ``share`` of the shorter one."""
+    mine, theirs = shot.order(name, index), shot.order(other, other_index)
+    common = min(mine["endFrame"], theirs["endFrame"]) - max(mine["startFrame"], theirs["startFrame"])
+    shorter = min(mine["endFrame"] - mine["startFrame"], theirs["endFrame"] - theirs["startFrame"])
+    measured = max(common, 0.0) / max(shorter, 1.0)
+    return Finding(bool(measured >= share), round(float(measured), 3),
+                   f"{name}/Order_{index:02d} [{mine['startFrame']:g}-{mine['endFrame']:g}] and {other}/Order_"
+                   f"{other_index:02d} [{theirs['startFrame']:g}-{theirs['endFrame']:g}] overlap for "
+                   f"{100 * measured:.0f}% of the shorter (>= {100 * share:.0f}%)")

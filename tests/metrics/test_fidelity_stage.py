@@ -278,3 +278,12 @@ def test_detour_is_measured_from_where_the_way_to_the_seat_begins():
     composed = shot({"Alma": there_and_back}, {"Alma": []})
     assert not fidelity.walk_detour(composed, "Alma", FRAMES - 1).passed
     assert fidelity.walk_detour(composed, "Alma", FRAMES - 1, from_frame=45).measured < 0.05
+
+
+def test_a_while_pair_plays_at_the_same_time():
+    orders = {"Tom": [{"kind": "act", "startFrame": 10, "endFrame": 50}],
+              "Emma": [{"kind": "act", "startFrame": 12, "endFrame": 40},
+                       {"kind": "act", "startFrame": 46, "endFrame": 59}]}
+    composed = shot({"Tom": track((0, 0), (0, 0)), "Emma": track((1, 0), (1, 0))}, orders)
+    assert fidelity.overlaps(composed, "Emma", 0, "Tom", 0).passed
+    assert not fidelity.overlaps(composed, "Emma", 1, "Tom", 0).passed  # starts as Tom's is ending
