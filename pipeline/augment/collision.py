@@ -8,8 +8,8 @@ are not scored and never changed: interaction clips handle contact themselves. R
 frames scoring above ``RUN_SCORE``, at least ``MIN_RUN`` frames long (upstream skips
 runs with ``e - s < 5``, one frame more), are revised:
 
-1. Speed warp around the run's midpoint N with half-width m inside the stretch L the two
-   share outside interactions: one character plays [0, N) in N - m frames and the rest
+1. Speed warp around the run's midpoint N with half-width m (half the run, or 1.5 or 2 times
+   that: the best is kept) inside the stretch L the two share outside interactions: one character plays [0, N) in N - m frames and the rest
    in L - N + m, the other the reverse; total length kept, poses resampled by slerp at
    fractional frames (never dropped or repeated). Both directions are tried; a warp is
    kept only if the total penetration drops; after each kept warp the runs are
@@ -36,6 +36,9 @@ from pipeline.motion.pose import yaw_of
 
 RUN_SCORE = 0.1
 MIN_RUN = 5
+#: Warp half-widths tried, as multiples of half the run's length (upstream's is 1): a wider
+#: warp parts two walkers whose bodies overlap for longer than the frames that score.
+WARP_SCALES = (1.0, 1.5, 2.0)
 #: Kept warps per shot at most (each strictly lowers the total, so the loop ends anyway).
 MAX_WARPS = 40
 #: Lateral offsets of a detour waypoint from the collision point, metres.
@@ -198,14 +201,16 @@ def _warps(scorer: Scorer, pair, s: int, e: int):
     if (s + e) // 2 >= ends:
         return
     start, end = _section(scorer.valid[pair][:ends], (s + e) // 2)
-    middle, half = (s + e) // 2 - start, (e - s) // 2
-    if middle - half < 1 or middle + half > end - start - 2:
-        return
-    for fast, slow in ((a, b), (b, a)):
-        yield ({fast: speed_warp(scorer.timelines[fast], start, end, middle, middle - half),
-                slow: speed_warp(scorer.timelines[slow], start, end, middle, middle + half)},
-               start, end, {"kind": "warp", "faster_first": fast, "slower_first": slow,
-                            "frames": [start, end], "run": [s, e]})
+    middle = (s + e) // 2 - start
+    for scale in WARP_SCALES:
+        half = int(round(scale * ((e - s) // 2)))
+        if middle - half < 1 or middle + half > end - start - 2:
+            return
+        for fast, slow in ((a, b), (b, a)):
+            yield ({fast: speed_warp(scorer.timelines[fast], start, end, middle, middle - half),
+                    slow: speed_warp(scorer.timelines[slow], start, end, middle, middle + half)},
+                   start, end, {"kind": "warp", "faster_first": fast, "slower_first": slow,
+                                "frames": [start, end], "run": [s, e]})
 
 
 def _detours(scorer: Scorer, pair, s: int, e: int, walkable, fps: float, rng_factory):
