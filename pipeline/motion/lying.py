@@ -23,8 +23,9 @@ from pipeline.motion.pose import SIDES, X_AXIS, yaw_of
 LIE_DOWN_S = 2.4
 #: Sitting up on the mattress, then swinging the legs off its edge, seconds.
 GET_UP_S = 2.2
-#: Markers keep at least this far out of the scene (SDF), metres.
-LIE_CLEARANCE_M = 0.005
+#: Markers keep at least this far out of the scene (SDF), metres: the 5 cm SDF's zero lies within
+#: about 1 cm of a bed's mesh (its outermost layer; tests/scene_grids/test_surface_accuracy.py).
+LIE_CLEARANCE_M = 0.012
 #: The fit's candidates, searched in turn (each stage keeps the best of the one before), radians:
 #: pelvis tilt (+ raises the trunk) with neck flexion (head up onto a pillow), then upper-back
 #: flexion (chest onto it) with lumbar flexion, then the tilt again with hip flexion (+ raises the legs).

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from typing import Sequence
 
 import numpy as np
+from scipy.ndimage import binary_dilation
 
 from pipeline.errors import SceneError
 from pipeline.scene.sdf import MAX_SHELL_THICKNESS_M
@@ -28,6 +29,8 @@ OCCUPANCY_CELL_M = 0.01
 FLOOR_FACE_M = 1e-4
 #: A point in a surface voxel is inside at this generalized winding number (as HHP's test).
 WINDING_INSIDE = 0.5
+#: Voxels this many cells from a solid's surface are decided by its winding number too.
+WINDING_BAND_CELLS = 2
 #: Points whose winding numbers are summed at once (memory ~ points x faces x 100 bytes).
 WINDING_BLOCK = 32
 #: Largest box of voxels baked for one object (1 byte each).
@@ -43,9 +46,9 @@ class ObjectOccupancy:
     solid : (nx, ny, nz) bool
         Voxels enclosed by the object (surface voxels excluded).
     surface : (nx, ny, nz) bool
-        Voxels the surface passes through: a point there is inside when its generalized
-        winding number (:func:`pipeline.metrics.physical.winding_numbers`) is at least
-        ``WINDING_INSIDE``.
+        Voxels the surface passes through, and for solids those within ``WINDING_BAND_CELLS``
+        of them: a point there is inside when its generalized winding number
+        (:func:`pipeline.metrics.physical.winding_numbers`) is at least ``WINDING_INSIDE``.
     origin : (3,) float64
         World position of voxel (0, 0, 0)'s centre, metres.
     cell : float
@@ -147,6 +150,10 @@ def bake_object_occupancy(vertices: np.ndarray, faces: np.ndarray, is_shell: boo
     surface = np.zeros(shape, dtype=bool)
     surface[tuple(index.T)] = True
     solid = fill_thin_gaps(surface, int(round(MAX_SHELL_THICKNESS_M / cell))) if is_shell else fill_interior(surface)
+    # The six-ray vote also fills air pockets a solid's own parts surround (1-2 cm over a chair's seat
+    # between its back and arms: winding number 0 there); near a solid's surface the mesh decides.
+    if not is_shell and WINDING_BAND_CELLS > 0:  # (scipy dilates until nothing changes at 0 iterations)
+        surface = binary_dilation(surface, iterations=WINDING_BAND_CELLS)
     return ObjectOccupancy(solid=solid & ~surface, surface=surface, origin=origin, cell=float(cell),
                            vertices=vertices, faces=np.asarray(faces, dtype=np.int64).reshape(-1, 3))
 

@@ -35,6 +35,8 @@ THIN_SAMPLE_SPACING = 0.7
 CROSSING_NORMAL = 0.3
 #: Upper bound on fine surface samples generated at once.
 _FINE_SAMPLES_PER_CHUNK = 4_000_000
+#: A surface cell's point averages its samples at most this far behind its outermost one, metres.
+SURFACE_LAYER_M = 0.005
 # Shell objects (walls, ceiling) are solid across gaps up to this thickness.
 MAX_SHELL_THICKNESS_M = 0.5
 
@@ -280,21 +282,17 @@ def bake_sdf(object_meshes: Sequence[tuple[np.ndarray, np.ndarray]], bounds: np.
     solid = np.zeros(shape, dtype=bool)
     if floor_solid:
         solid[:, :, origin[2] + cell * np.arange(shape[2]) < 0] = True
-    sample_sum = np.zeros((count, 3))
-    sample_count = np.zeros(count)
     shell_gap = int(round(MAX_SHELL_THICKNESS_M / cell))
+    sample_cells, samples = [np.zeros(0, dtype=np.int64)], [np.zeros((0, 3))]
     for (vertices, faces), is_shell in zip(object_meshes, shell):
         flat_index, points = surface_samples(vertices, faces, origin, cell, shape)
-        sample_count += np.bincount(flat_index, minlength=count)
-        for axis in range(3):
-            sample_sum[:, axis] += np.bincount(flat_index, points[:, axis], minlength=count)
+        sample_cells.append(flat_index)
+        samples.append(points)
         surface = np.zeros(count, dtype=bool)
         surface[flat_index] = True
         surface = surface.reshape(shape)
         solid |= fill_thin_gaps(surface, shell_gap) if is_shell else fill_interior(surface)
-    surface = sample_count > 0
-    sample_sum[surface] /= sample_count[surface, None]
-    values = signed_distance(solid, surface.reshape(shape), sample_sum.reshape(shape + (3,)), origin, cell)
+    values = signed_distance(solid, np.concatenate(sample_cells), np.concatenate(samples), origin, cell)
     grid = SdfGrid(values=values, origin=origin, cell=float(cell))
     if refine_thin:
         grid.thin = thin_voxels([mesh for mesh, is_shell in zip(object_meshes, shell) if not is_shell],
@@ -433,26 +431,73 @@ def _centres_between(points: np.ndarray, crossing: np.ndarray, corner: np.ndarra
     return np.unique(np.concatenate(found))
 
 
-def signed_distance(solid: np.ndarray, surface: np.ndarray, surface_point: np.ndarray,
+def outermost_surface_points(sample_cells: np.ndarray, samples: np.ndarray,
+                             nearest_free: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Return which cells hold surface samples and, per such cell, the mean of its outermost ones.
+
+    A cell's outward direction points to its nearest free cell. Its samples no more than
+    ``SURFACE_LAYER_M`` behind the outermost one along that direction are averaged: a cell
+    crossed by one surface gets the mean of all its samples, one crossed by stacked layers
+    (a duvet over a mattress, a cushion on a seat, folds) the visible top layer's, not a
+    point between the layers (which put bed tops 2-5 cm under their mesh). Cells with no
+    free cell nearer than themselves (not solid) keep the mean of all.
+
+    Parameters
+    ----------
+    sample_cells : (p,) int64
+        Raveled (C order) cell of each sample.
+    samples : (p, 3) float64
+        Metres.
+    nearest_free : (3, nx, ny, nz) int
+        Index of the nearest free cell of each cell (``distance_transform_edt`` of the solid).
+
+    Returns
+    -------
+    surface : (nx, ny, nz) bool
+    surface_point : (nx, ny, nz, 3) float64
+        Metres; zero where ``surface`` is False.
+    """
+    shape = nearest_free.shape[1:]
+    count = int(np.prod(shape))
+    cells = np.stack(np.unravel_index(sample_cells, shape), axis=1)
+    outward = (nearest_free[(slice(None),) + tuple(cells.T)].T - cells).astype(np.float64)
+    length = np.linalg.norm(outward, axis=1)
+    has_way_out = length > 0
+    outward[has_way_out] /= length[has_way_out, None]
+    height = np.einsum("ij,ij->i", samples, outward)
+    outermost = np.full(count, -np.inf)
+    np.maximum.at(outermost, sample_cells, height)
+    keep = ~has_way_out | (height >= outermost[sample_cells] - SURFACE_LAYER_M)
+    kept_count = np.bincount(sample_cells[keep], minlength=count)
+    point = np.zeros((count, 3))
+    for axis in range(3):
+        point[:, axis] = np.bincount(sample_cells[keep], samples[keep, axis], minlength=count)
+    surface = kept_count > 0
+    point[surface] /= kept_count[surface, None]
+    return surface.reshape(shape), point.reshape(shape + (3,))
+
+
+def signed_distance(solid: np.ndarray, sample_cells: np.ndarray, samples: np.ndarray,
                     origin: np.ndarray, cell: float) -> np.ndarray:
     """Return the signed distance of an occupancy grid, negative in solid cells.
 
     A plain distance transform measures to the voxelised surface, which lies up to a
-    cell outside the true one. Instead, each surface cell carries the mean of the
-    surface samples inside it (a point on the surface), and distances are measured to
-    that point of the nearest surface cell. Solid cells with no surface sample (filled
-    interiors, the floor slab) count by their face: centre distance minus half a cell.
-    Inside, the depth is the smaller of the distance to the nearest surface point and
-    the distance to the solid's boundary (which is what bounds an open bottom).
+    cell outside the true one. Instead, each surface cell carries a point on the surface
+    (:func:`outermost_surface_points`: its outermost layer of samples, the visible top of
+    a duvet over a mattress), and distances are measured to that point of the nearest
+    surface cell. Solid cells with no surface sample (filled interiors, the floor slab)
+    count by their face: centre distance minus half a cell. Inside, the depth is the
+    smaller of the distance to the nearest surface point and the distance to the solid's
+    boundary (which is what bounds an open bottom).
 
     Parameters
     ----------
     solid : (nx, ny, nz) bool
         Occupied cells.
-    surface : (nx, ny, nz) bool
-        Cells holding surface samples (a subset of ``solid``).
-    surface_point : (nx, ny, nz, 3) float64
-        Mean surface sample per surface cell, metres; ignored elsewhere.
+    sample_cells : (p,) int64
+        Raveled (C order) cell of each surface sample; those cells are solid.
+    samples : (p, 3) float64
+        Surface samples, metres.
     origin : (3,) float
         Centre of cell (0, 0, 0), metres.
     cell : float
@@ -483,9 +528,10 @@ def signed_distance(solid: np.ndarray, surface: np.ndarray, surface_point: np.nd
             np.minimum(best, distance, out=best)
         return best
 
-    outside = distance_via(distance_transform_edt(~solid, return_distances=False, return_indices=True))
     boundary, nearest_free = distance_transform_edt(solid, sampling=cell, return_indices=True)
     boundary -= half
+    surface, surface_point = outermost_surface_points(sample_cells, samples, nearest_free)
+    outside = distance_via(distance_transform_edt(~solid, return_distances=False, return_indices=True))
     if not surface.any():
         return np.where(solid, -boundary, np.maximum(outside, 0.0)).astype(np.float32)
     nearest_surface = distance_transform_edt(~surface, return_distances=False, return_indices=True)

@@ -64,8 +64,10 @@ def test_standing_up_is_not_the_sit_down_played_backwards(body, grids):
 @pytest.mark.parametrize("gender", [0.0, 1.0])
 def test_the_lying_back_rests_on_the_mattress(grids, gender):
     """Every back marker between shoulder blades and buttocks is within 5 cm of the bed's mesh
-    straight below it (the pillow counts), none more than 2.5 cm into it (the body keeps out of the
-    5 cm SDF, which puts this mattress's top up to 2.5 cm lower than its mesh); the lying body is
+    straight below it (the pillow counts) beyond its own recess in the standing body (the spine's
+    T8 lies 1.7-2.2 cm in front of the shoulder blades' markers, the waist's 3 cm: they never touch
+    a flat mattress), none more than 5 mm into it (the body keeps 1.2 cm out of the 5 cm SDF, whose
+    zero lies within about 1 cm of the duvet's top); the lying body is
     placed by its own length (the top of its head within 20 cm of the pillow end, not past it)."""
     from pipeline.body.model import build_body
     from pipeline.scene.presets import build_preset
@@ -77,9 +79,15 @@ def test_the_lying_back_rests_on_the_mattress(grids, gender):
     markers = lying.markers(body)[-1]
     triangles = np.concatenate([vertices[faces] for vertices, faces in
                                 next(o for o in build_preset("bedroom").objects if o.name == "Bed").world_meshes()])
-    back = markers[[body.marker_names.index(n) for n in BACK]]
+    indices = [body.marker_names.index(n) for n in BACK]
+    back = markers[indices]
     gap = back[:, 2] - _top_below(back, triangles)
-    assert gap.max() <= 0.05 and gap.min() >= -0.025, dict(zip(BACK, gap.round(3)))
+    rest = body.marker_rest_positions.astype(np.float64)
+    backward = rest[body.marker_names.index("T8")] - rest[body.marker_names.index("STRN")]
+    backward[2] = 0.0
+    depth = rest[indices] @ (backward / np.linalg.norm(backward))
+    recess = depth.max() - depth
+    assert (gap - recess).max() <= 0.05 and gap.min() >= -0.005, dict(zip(BACK, (gap - recess).round(3)))
     head = lying.world(body)[-1, body.joint_index("Head"), :2, 3] - lying.root_translation[-1, :2]
     along = head / np.linalg.norm(head)
     surface = bed.affordance["surface"][:, :2]

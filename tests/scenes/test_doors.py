@@ -136,13 +136,7 @@ def test_door_walks_hsp_agrees_and_ends_in_front_of_the_door(preset, body, prese
     assert (motion.root_translation[-1, :2] - doorway.centre) @ doorway.inward < -doorway.depth_m / 2
 
 
-@pytest.mark.parametrize("preset", [
-    "living_room", "cafe",
-    pytest.param("bedroom", marks=pytest.mark.xfail(strict=True, reason=(
-        "lying on bed1 the back rests under the draped duvet (winding number 0.66 at those markers): "
-        "the voxel count reads 0.70 markers per frame, the SDF's surface cells 0.19 (the duvet, the gap "
-        "and the mattress top share one 5 cm cell)"))),
-])
+@pytest.mark.parametrize("preset", PRESETS)
 def test_preset_plot_hsp_agrees_with_the_voxel_count(preset, body, preset_occupancy):
     grid = preset_grid(preset)
     _, hsp, voxels = shot_counts(preset, orders_for(grid, preset), body, preset_occupancy(preset))
