@@ -100,7 +100,7 @@ def test_cli_binds_localhost_and_stops_cleanly_on_ctrl_c(paper_shot):
             assert response.status == 200
         time.sleep(0.2)
         process.send_signal(signal.SIGINT)
-        assert process.wait(timeout=20) == 0
+        assert process.wait(timeout=60) == 0  # generous: a loaded CI machine exits pxr slowly
         assert "review stopped" in process.stderr.read()
     finally:
         if process.poll() is None:

@@ -86,16 +86,17 @@ def test_render_this_frame_at_the_preview_preset_writes_nothing_into_the_shot(pa
     from PIL import Image
 
     base = serve(paper_shot)
+    frame = int(Usd.Stage.Open(str(paper_shot)).GetEndTimeCode()) // 2  # a frame inside the shot, however long the build made it
     folder = paper_shot.parent
     before = sorted((p, p.stat().st_mtime_ns) for p in folder.rglob("*") if p.is_file())
     started = time.perf_counter()
-    with urllib.request.urlopen(base + "/api/render?frame=600&muted=hands.usda", timeout=600) as response:
+    with urllib.request.urlopen(base + f"/api/render?frame={frame}&muted=hands.usda", timeout=600) as response:
         assert response.headers["Content-Type"] == "image/png"
         image = np.asarray(Image.open(io.BytesIO(response.read())).convert("RGB"))
     first = time.perf_counter() - started
     assert image.shape == (180, 320, 3) and image.std() > 10
     started = time.perf_counter()
-    with urllib.request.urlopen(base + "/api/render?frame=600&muted=hands.usda", timeout=60) as response:
+    with urllib.request.urlopen(base + f"/api/render?frame={frame}&muted=hands.usda", timeout=60) as response:
         assert np.array_equal(np.asarray(Image.open(io.BytesIO(response.read())).convert("RGB")), image)
     assert time.perf_counter() - started < first  # the same layer state and frame: the cached still
     assert sorted((p, p.stat().st_mtime_ns) for p in folder.rglob("*") if p.is_file()) == before
