@@ -843,8 +843,9 @@ class _Reader:
         """Return the library interaction a clause names, or None."""
         nouns = [(prep, self.lemma(noun), noun) for prep, noun in places]
         for prep, noun_lemma, noun in nouns:
-            if noun_lemma in INTERACTION_NOUNS and (lemma in LIGHT_VERBS or prep == "with" or lemma in (
-                    "greet", "comfort", "console", "pose", "throw", "land", "plant", "deliver", "blow")):
+            if noun_lemma in INTERACTION_NOUNS and (lemma in LIGHT_VERBS or prep in ("with", "into") or lemma in (
+                    "greet", "comfort", "console", "pose", "throw", "land", "plant", "deliver", "blow", "get",
+                    "receive")):
                 action = INTERACTION_NOUNS[noun_lemma]
                 side = any(n.lemma_ == "side" for _, _, n in nouns) or any(c.lemma_ == "side" for c in noun.children)
                 if action == "hug" and (lemma in ("comfort", "console") or side):
@@ -864,6 +865,9 @@ class _Reader:
             return "side_hug"  # "puts an arm around Julia"
         if lemma in SPEECH and people:
             return "talk"  # "tells her a story", "whispers to him"
+        if lemma in ("hand", "pass") and people and any(prep == "" and not self.refer(n) or any(
+                c.dep_ == "appos" and c.pos_ == "NOUN" for c in n.children) for prep, _, n in nouns):
+            return "hand_over"  # "passes Amy the remote"
         if lemma in ("give", "hand", "pass", "offer", "bring", "toss") and people:
             things = [n for _, _, n in nouns if (self.is_object(n) or n.pos_ == "NOUN" and not self.refer(n))
                       and n.lemma_.lower() not in {*ACT_NOUNS, *BODY_PARTS}]  # "gives Amy a nod", "offers his hand"
@@ -909,6 +913,8 @@ class _Reader:
             return "shake_head" if "head" in nouns else None
         if lemma in ("cross", "fold"):
             return "cross_arms" if "arm" in nouns else None
+        if lemma in ("grab", "lift", "pick", "scoop") and any(self.refer(noun) for _, noun in places):
+            return None  # "grabs Jack" picks nobody up
         if lemma in ("pick", "scoop", "take") and "up" in particles or lemma in ("grab", "lift"):
             return "pick_up"
         if lemma in ("put", "set", "place", "drop"):
@@ -952,6 +958,10 @@ class _Reader:
         if verb.dep_ in ("nsubj", "compound") and verb.head.i > verb.i and self.refer(verb.head) \
                 and not self.is_action(verb.head):
             places.append(("", verb.head))  # "After Jack slaps Amy, ...": the parse makes Amy the head of "slaps"
+        elif verb.dep_ == "nsubj" and verb.head.i > verb.i and verb.head.pos_ == "NOUN" \
+                and not self.is_action(verb.head):
+            # "Amy waves goodbye to Jack": the parse makes "goodbye" the head of "waves"
+            places += [("", verb.head)] + self.places(verb.head)
         if verb.dep_ == "conj" and verb.head.i < verb.i:
             # "walks in and waves to Ben": the parse hangs "to Ben" on "walks"; what follows this verb is its own
             above = verb.head
@@ -963,6 +973,9 @@ class _Reader:
         grounded = [(prep, self.ground(noun), noun) for prep, noun in places]
         labels = [(prep, label) for prep, label, _ in grounded if label]
         people = [n for _, _, noun in grounded for n in self.refer(noun) if noun.pos_ != "NUM"]
+        # "pats Jack's shoulder", "kisses Amy's hand": the body part's owner is the one it is done to
+        people += [n for _, _, noun in grounded if noun.lemma_.lower() in _BODY for c in noun.children
+                   if c.dep_ == "poss" for n in self.refer(c) if n not in people]
         itself = [n for _, _, noun in grounded if noun.lower_ in ("him", "her") for n in self.refer(noun)]
         if verb.dep_ == "conj" and itself and set(itself) <= set(subjects):
             # "ran to Jack as soon as he walked in and hugged him": she hugged him, not he himself
@@ -1303,7 +1316,10 @@ class _Reader:
         action = self.interaction_of(lemma, places, particles, people)
         if action is None:
             return False
-        if any(c.dep_ in ("nsubjpass", "auxpass") for c in verb.children):
+        givers = [n for prep, noun in places if prep == "from" for n in self.refer(noun) if n not in subjects]
+        if lemma in ("get", "receive") and givers:
+            subjects, people = givers[:1], subjects  # "Mia gets a hug from Tom": Tom hugs Mia
+        elif any(c.dep_ in ("nsubjpass", "auxpass") for c in verb.children):
             # "Amy is slapped by Jack", "Jack gets kicked": the subject is the one it is done to
             agents = [n for c in verb.children if c.dep_ == "agent" for g in c.children if g.dep_ == "pobj"
                       for n in self.refer(g) if n not in subjects]
@@ -1473,6 +1489,9 @@ def _walks_to(order: Order, target: str | None) -> bool:
     return order.kind == "walk" and order.target == target
 
 
+#: body parts whose owner an action is done to ("pats Jack's shoulder")
+_BODY = frozenset("shoulder shoulders hand hands arm arms back cheek cheeks face head forehead hair knee leg shin "
+                  "chest stomach neck lips".split())
 _SCREENPLAY_NAME = re.compile(r"\b[A-Z][A-Z'-]+\b")
 _SCREENPLAY_WORDS = frozenset("int ext pov vo os cont day night morning evening later continuous".split())
 
