@@ -142,18 +142,19 @@ def plant_feet(body, rotations, root) -> tuple[np.ndarray, dict]:
     Parameters
     ----------
     body : BodyModel
+        The character whose legs are re-solved.
     rotations : (T, J, 4) float
-        Local joint rotations (w, x, y, z).
+        The animation's local joint quaternions (w, x, y, z); only the legs' change.
     root : (T, 3) float
-        Root joint world position, metres (unchanged: only the legs move).
+        Hips path in world space, metres; kept as it is.
 
     Returns
     -------
     rotations : (T, J, 4) float64
     report : dict
-        ``frames_moved`` (frames whose legs changed), ``max_offset_m``, ``max_turn_deg``, ``capped_frames``
-        (frames whose offset reached ``MAX_OFFSET_M``), ``short_frames`` (frames where a leg
-        could not reach the whole offset) and ``lifted_frames`` (frames with a foot lifted).
+        ``frames_moved`` (frames whose legs changed), ``max_offset_m``, ``max_turn_deg``,
+        ``capped_frames`` (frames whose offset reached ``MAX_OFFSET_M``), ``short_frames`` (frames
+        where a leg could not reach the whole offset) and ``lifted_frames`` (a foot lifted).
     """
     rotations = np.array(rotations, dtype=np.float64)
     root = np.asarray(root, dtype=np.float64)
