@@ -6,8 +6,9 @@ direction of the path before the body does (anticipation); over the last ``TARGE
 of a walk to an object (a seat, a door, a window) the gaze moves onto that object; before and
 during an interaction (the walk up, the wait, the interaction itself) it rests on the
 partner's eyes (in an act done at someone, "nods at Nina", the head turns to them and keeps the
-act's own nodding), except where the two heads are closer than ``CLOSE_M`` (a hug, a kiss: the
-interaction's own head pose rules there). Acts, idles and seated clips keep the head their
+act's own nodding), except where the two heads are closer than ``CLOSE_M`` (a kiss) or the
+interaction turns the head away from the partner (``AWAY_RAD``: a hug's cheek beside the other's
+head): the interaction's own head pose rules there. Acts, idles and seated clips keep the head their
 generator gave them. The neck and head turn together (``NECK_SHARE``) within the neck's range
 (``MAX_YAW_RAD`` either side of the chest, ``PITCH_RANGE_RAD``; a point further round is let
 go of, ``LET_GO_RAD``), and the turn is smoothed
@@ -37,8 +38,11 @@ TARGET_LEAD_S = 1.5
 PARTNER_LEAD_S = 2.0
 #: A gaze target is taken up or let go over this long, seconds.
 RAMP_S = 0.5
-#: Heads closer than this (a hug, a kiss) leave the head to the interaction; fully at ``CLOSE_M[1]``, metres.
-CLOSE_M = (0.25, 0.4)
+#: Heads closer than this (a kiss, a whisper) leave the head to the interaction; fully at ``CLOSE_M[1]``, metres.
+CLOSE_M = (0.15, 0.25)
+#: ... and so does an interaction that turns the head this far (heading) from the partner's eyes
+#: (a hug: the cheek beside the other's head); fully beyond ``AWAY_RAD[1]``, radians.
+AWAY_RAD = (np.radians(45.0), np.radians(75.0))
 #: The head turns at most this far either side of the chest (neck rotation), radians, ...
 MAX_YAW_RAD = np.radians(70.0)
 #: A gaze point this far beyond that range is let go of (fully), radians.
@@ -123,7 +127,7 @@ def gaze_plan(body, world, segments, orders, targets, partner_eyes, fps):
     frames = len(world)
     t = np.arange(frames, dtype=np.float64)
     pelvis = world[:, 0, :3, 3]
-    eyes, _ = head_frames(body, world)
+    eyes, forward = head_frames(body, world)
     ahead = np.zeros(frames)
     point = np.repeat(eyes[-1:], frames, axis=0)
     weight = np.zeros(frames)
@@ -141,8 +145,11 @@ def gaze_plan(body, world, segments, orders, targets, partner_eyes, fps):
             begin = segment.start if segment.generator != "locomotion" else segment.end - PARTNER_LEAD_S * fps
             share = _ramp(t[span], begin, segment.end, fps)
             if segment.generator == "interaction":
-                apart = np.linalg.norm(at - eyes[span], axis=1)
-                share = share * smoothstep((apart - CLOSE_M[0]) / (CLOSE_M[1] - CLOSE_M[0]))
+                toward = at - eyes[span]
+                apart = np.linalg.norm(toward, axis=1)
+                away = np.abs(wrap(_yaw_pitch(toward)[0] - _yaw_pitch(forward[span])[0]))
+                share = share * smoothstep((apart - CLOSE_M[0]) / (CLOSE_M[1] - CLOSE_M[0])) * (
+                    1.0 - smoothstep((away - AWAY_RAD[0]) / (AWAY_RAD[1] - AWAY_RAD[0])))
             point[span], weight[span] = at, share
         elif segment.generator == "act" and order.partner in partner_eyes:
             point[span] = _held(partner_eyes[order.partner], segment.start, segment.end)
@@ -161,7 +168,7 @@ def aim_head(body, rotations, root, ahead, point, weight, pitch_weight, fps) -> 
     The wanted direction is the head's own, turned by ``ahead`` towards the path ahead
     (``AHEAD_S``, ``AHEAD_PITCH_RAD``) and then by ``weight`` towards ``point``; it is held
     within the neck's range of the chest, smoothed, and shared between neck and head
-    (``NECK_SHARE``). Two passes: the second takes up what the joints' tilt left.
+    (``NECK_SHARE``), in three passes (the eyes move with the head).
 
     Parameters
     ----------
@@ -181,29 +188,34 @@ def aim_head(body, rotations, root, ahead, point, weight, pitch_weight, fps) -> 
     root = np.asarray(root, dtype=np.float64)
     world = forward_kinematics(body, rotations, root)
     eyes, forward = head_frames(body, world)
-    yaw, pitch = _yaw_pitch(forward)
+    own_yaw, own_pitch = _yaw_pitch(forward)
+    yaw, pitch = own_yaw, own_pitch
     pelvis = world[:, 0, :3, 3]
     later = np.minimum(np.arange(len(root)) + int(round(AHEAD_S * fps)), len(root) - 1)
     path_yaw, _ = _yaw_pitch(pelvis[later] - pelvis)
-    point_yaw, point_pitch = _yaw_pitch(point - eyes)
     chest = world[:, body.joint_index("Spine2")]
     chest_forward = (chest @ np.linalg.inv(body.bind_transforms[body.joint_index("Spine2")]))[:, :3, :3] @ [0.0, -1.0, 0.0]
     chest_yaw, _ = _yaw_pitch(chest_forward)
+    ahead_yaw = own_yaw + ahead * wrap(path_yaw - own_yaw)
+    ahead_pitch = own_pitch + ahead * (AHEAD_PITCH_RAD - own_pitch)
     # A point the body turns away from (sitting down after walking up to the seat) is let go of
     # as it leaves the neck's range, not followed round to the other shoulder.
-    beyond = np.abs(wrap(point_yaw - chest_yaw)) - MAX_YAW_RAD
+    beyond = np.abs(wrap(_yaw_pitch(point - eyes)[0] - chest_yaw)) - MAX_YAW_RAD
     weight = weight * (1.0 - smoothstep(beyond / LET_GO_RAD))
-    wanted_yaw = yaw + ahead * wrap(path_yaw - yaw)
-    wanted_pitch = pitch + ahead * (AHEAD_PITCH_RAD - pitch)
-    wanted_yaw = wanted_yaw + weight * wrap(point_yaw - wanted_yaw)
-    wanted_pitch = wanted_pitch + weight * pitch_weight * (point_pitch - wanted_pitch)
-    # Within the neck's range of the chest's facing.
-    wanted_yaw = chest_yaw + np.clip(wrap(wanted_yaw - chest_yaw), -MAX_YAW_RAD, MAX_YAW_RAD)
-    wanted_pitch = np.clip(wanted_pitch, *PITCH_RANGE_RAD)
-    turn_yaw = gaussian_filter1d(np.unwrap(wrap(wanted_yaw - yaw)), SMOOTHING_S * fps, mode="nearest")
-    turn_pitch = gaussian_filter1d(wanted_pitch - pitch, SMOOTHING_S * fps, mode="nearest")
-    smooth_yaw, smooth_pitch = yaw + turn_yaw, pitch + turn_pitch
-    for _ in range(2):
+    # Three passes: the eyes move as the head turns (a partner 0.3 m away is then seen at another
+    # angle), and the joints' tilt leaves a little of each turn.
+    for _ in range(3):
+        point_yaw, point_pitch = _yaw_pitch(point - eyes)
+        wanted_yaw = ahead_yaw + weight * wrap(point_yaw - ahead_yaw)
+        wanted_pitch = ahead_pitch + weight * pitch_weight * (point_pitch - ahead_pitch)
+        # Within the neck's range of the chest's facing.
+        wanted_yaw = chest_yaw + np.clip(wrap(wanted_yaw - chest_yaw), -MAX_YAW_RAD, MAX_YAW_RAD)
+        wanted_pitch = np.clip(wanted_pitch, *PITCH_RANGE_RAD)
+        # Smoothed as a turn from the generator's own head direction (never snapping to a target).
+        smooth_yaw = own_yaw + gaussian_filter1d(np.unwrap(wrap(wanted_yaw - own_yaw)), SMOOTHING_S * fps,
+                                                 mode="nearest")
+        smooth_pitch = own_pitch + gaussian_filter1d(wanted_pitch - own_pitch, SMOOTHING_S * fps, mode="nearest")
+        turn_yaw, turn_pitch = wrap(smooth_yaw - yaw), smooth_pitch - pitch
         active = np.flatnonzero((np.abs(turn_yaw) > 1e-6) | (np.abs(turn_pitch) > 1e-6))
         if not len(active):
             break
@@ -212,9 +224,8 @@ def aim_head(body, rotations, root, ahead, point, weight, pitch_weight, fps) -> 
             rig.rotate(part, name, Z_AXIS, share * turn_yaw[active])
             rig.rotate(part, name, X_AXIS, -share * turn_pitch[active])
         rotations[active] = part
-        _, forward = head_frames(body, forward_kinematics(body, rotations, root))
+        eyes, forward = head_frames(body, forward_kinematics(body, rotations, root))
         yaw, pitch = _yaw_pitch(forward)
-        turn_yaw, turn_pitch = wrap(smooth_yaw - yaw), smooth_pitch - pitch
     return rotations
 
 

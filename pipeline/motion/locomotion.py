@@ -48,9 +48,10 @@ from pipeline.motion.types import Motion, State
 STRIDE_GAIN, STRIDE_EXPONENT = 2.06, 0.2
 GRAVITY = 9.81
 #: Swing duration as a fraction of the step period (the rest of a stride is stance) at walking
-#: speeds (m/s): toe-off at 60% of the stride in an ordinary walk (the mocap's), people stay on
-#: the floor longer the slower they walk (stance ~65% of the stride at 0.5 m/s, ~55% at 2 m/s).
-SWING_SPEED_MPS, SWING_FRACTION = np.array([0.5, 1.05, 1.3, 2.0]), np.array([0.7, 0.8, 0.8, 0.9])
+#: speeds (m/s): toe-off at 60% of the stride from a stepping pace (0.8 m/s) to an ordinary walk
+#: (the mocap's), people stay on the floor longer the slower they walk (stance ~65% of the stride
+#: at 0.5 m/s, ~55% at 2 m/s). Shorter swings at 0.8 m/s raised the skate of turns on the spot.
+SWING_SPEED_MPS, SWING_FRACTION = np.array([0.5, 0.8, 1.3, 2.0]), np.array([0.7, 0.8, 0.8, 0.9])
 #: Cruising speeds drawn for an ordinary walk (pace 1), m/s.
 ORDINARY_SPEED_MPS = (1.05, 1.3)
 #: The fastest walk as a Froude number (speed^2 / (g x leg)): people break into a run near 0.5;
@@ -63,14 +64,15 @@ MIN_WALK_MPS = 0.3
 #: A pace whose speed is clamped by more than this share of the asked speed is reported (``pace`` check).
 PACE_REPORT_SHARE = 0.1
 #: The upper body's walking style by cruising speed (m/s): arm swing amplitude at the shoulder,
-#: pelvis rotation amplitude (the thorax turns against it, ``THORAX_COUNTER``), elbow flexion and
-#: forward lean, radians. The faster people walk, the more they swing their arms, rotate the trunk,
-#: bend the elbows and lean into it.
-STYLE_SPEED_MPS = np.array([0.5, 1.2, 2.0])
-ARM_SWING_RAD = np.array([0.15, 0.35, 0.55])
-PELVIS_TWIST_RAD = np.array([0.05, 0.096, 0.13])
-ELBOW_FLEXION_RAD = np.array([0.10, 0.12, 0.50])
-LEAN_RAD = np.array([0.03, 0.05, 0.09])
+#: pelvis rotation per metre of the feet's fore-aft separation (the thorax turns against it,
+#: ``THORAX_COUNTER``), elbow flexion and forward lean, radians. The faster people walk, the more
+#: they swing their arms, rotate the trunk, bend the elbows and lean into it; over the ordinary
+#: speeds (1.05-1.3 m/s) the style is the one the gait figures were tuned with.
+STYLE_SPEED_MPS = np.array([0.5, 1.05, 1.3, 2.0])
+ARM_SWING_RAD = np.array([0.15, 0.35, 0.35, 0.55])
+PELVIS_TWIST_PER_M = np.array([0.12, 0.16, 0.16, 0.19])
+ELBOW_FLEXION_RAD = np.array([0.10, 0.12, 0.12, 0.50])
+LEAN_RAD = np.array([0.03, 0.05, 0.05, 0.09])
 THORAX_COUNTER = 1.6
 #: The slowest speed (fraction of cruising) whose cadence the first and last steps take.
 MIN_CADENCE_SPEED_FRACTION = 0.6
@@ -754,7 +756,8 @@ def animate_body(rig, xy, yaw, speed_fraction, plan, fps, start: State | None = 
     # The feet's separation over a cruising step: -1..1 over a stride, the beat arms and trunk follow.
     beat = stride / (0.5 * float(stride_length(cruise_mps, rig.leg_length)))
     arm_swing, pelvis_twist, elbow, lean = (float(np.interp(cruise_mps, STYLE_SPEED_MPS, table))
-                                            for table in (ARM_SWING_RAD, PELVIS_TWIST_RAD, ELBOW_FLEXION_RAD, LEAN_RAD))
+                                            for table in (ARM_SWING_RAD, PELVIS_TWIST_PER_M, ELBOW_FLEXION_RAD,
+                                                          LEAN_RAD))
 
     # Sway the pelvis over the stance foot.
     weights = np.column_stack([plan[s].stance for s in SIDES]).astype(np.float64)
@@ -765,7 +768,7 @@ def animate_body(rig, xy, yaw, speed_fraction, plan, fps, start: State | None = 
     root_xy = xy + sway[:, None] * left_vector
 
     yaw_rate = np.gradient(np.unwrap(yaw)) * fps
-    twist = -pelvis_twist * beat
+    twist = -pelvis_twist * stride
     # The pelvis drops on the swing side (it tilts towards the stance foot it sways over).
     hips_rotation = rig.root_rotation(yaw + twist, pitch=lean * walking, roll=-1.5 * sway)
     wanted, _ = hips_heights(rig, root_xy, hips_rotation, feet, plan)

@@ -17,6 +17,7 @@ import sys
 import numpy as np
 from pxr import Sdf, Vt
 
+from pipeline.body.kinematics import forward_kinematics
 from pipeline.graph import BuildContext, Module, Output
 from pipeline.memo import Memo
 from pipeline.errors import MotionError
@@ -313,13 +314,19 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
                 girdled[segment.start:segment.end] = motion.joint_rotations[segment.start:segment.end]
         motion.joint_rotations = girdled.astype(np.float32)
         results[name] = (motion, order_frames[name])
-    # Heads look ahead along the path, at the object walked to, at the partner (all from the
-    # timelines before any head turns).
+    # Heads look ahead along the path, at the object walked to, at the partner: twice, the second
+    # time at where the partners' eyes are once they look (close partners see each other move).
     eyes = {name: head_frames(bodies[name], motion.world(bodies[name]))[0] for name, (motion, _) in results.items()}
+    for _ in range(2):
+        looked = {name: look(bodies[name], motion, [task.order for task in tasks[name]],
+                             [task.target for task in tasks[name]],
+                             {other: points for other, points in eyes.items() if other != name}).astype(np.float32)
+                  for name, (motion, _) in results.items()}
+        eyes = {name: head_frames(bodies[name], forward_kinematics(bodies[name], looked[name],
+                                                                   results[name][0].root_translation))[0]
+                for name in results}
     for name, (motion, _) in results.items():
-        others = {other: points for other, points in eyes.items() if other != name}
-        motion.joint_rotations = look(bodies[name], motion, [task.order for task in tasks[name]],
-                                      [task.target for task in tasks[name]], others).astype(np.float32)
+        motion.joint_rotations = looked[name]
     return results
 
 
@@ -613,5 +620,5 @@ def motion_params(shot: Shot) -> dict:
     return {"fps": shot.params.fps, "pad": shot.params.pad, "allow_closest": shot.params.allow_closest}
 
 
-MOTION = Module(name="motion", version="27", layer="motion.usda", strength=50,
+MOTION = Module(name="motion", version="28", layer="motion.usda", strength=50,
                 inputs=("scene", "orders", "cast"), params=motion_params, build=build_motion_module)
