@@ -776,7 +776,8 @@ class _Reader:
         states = []
         for _, noun in self.places(verb):
             for child in noun.children:
-                progressive = child.tag_ == "VBG" and any(a.dep_ == "aux" and a.lemma_ == "be" for a in child.children)
+                progressive = child.tag_ == "VBG" and any(a.dep_ == "aux" and a.lemma_ == "be" for a in child.children) \
+                    or child.lemma_ == "be"  # "next to Amy, who is on the sofa"
                 if child.dep_ == "relcl" and child.i > verb.i and progressive:
                     states.append(child)
         return states
@@ -1019,6 +1020,9 @@ class _Reader:
             lemma = "rise"  # "jumps up from the sofa", "jumps off the sofa"
         if lemma in ("take", "have") and any(noun.lemma_ == "seat" for _, noun in places):
             lemma = "sit"
+        if lemma in CLIMB | {"get", "crawl", "slip", "slide"} and any(
+                p in ("into", "in") and normalise(l) == "bed" and l in self.labels.lieable() for p, l in labels):
+            lemma = "lie"  # "gets into bed", "climbs into bed"
         if lemma in CLIMB and any(p in ("on", "onto", "into") and l in self.labels.sittable() for p, l in labels):
             lemma = "lie" if "down" in particles else "sit"
         if lemma == "go" and any(noun.lower_ == "bed" and not any(c.dep_ == "det" for c in noun.children) for _, noun in places):
@@ -1027,7 +1031,7 @@ class _Reader:
             return
         if verb.lower_ == "asleep" or (lemma in ("be", "fall") and any(c.lower_ == "asleep" for c in verb.children)):
             lemma = "sleep"
-        if lemma in ("fall", "throw", "flop") and any(p in ("onto", "into", "on") and l in self.labels.sittable()
+        if lemma in ("fall", "throw", "flop", "drop", "crash", "fling") and any(p in ("onto", "into", "on") and l in self.labels.sittable()
                                                       for p, l in labels):
             lemma = "collapse"  # "falls onto the sofa", "throws himself onto the bed"
         where = next((l for p, l in labels if p in ("by", "near", "at", "beside", "next", "behind", "of")), None)
@@ -1212,7 +1216,8 @@ class _Reader:
         """Sit or lie (or start so, when the plot opens with it)."""
         kind = "lie" if lemma in LIE or lemma in WAKE else "sit"
         strict = ("on", "onto", "in", "into", "at") if lemma in SIT | LIE else ()
-        named = self.targets(grounded, SEAT_PREPS, strict)
+        # "takes a seat on the sofa": the seat taken is no object of its own
+        named = self.targets([g for g in grounded if g[2].lemma_.lower() not in ("seat", "seats")], SEAT_PREPS, strict)
         target = named[0] if named else None
         beside = [n for p, _, noun in grounded if p in ("next", "beside", "by", "with", "near", "to") for n in self.refer(noun)]
         if target is None and beside and self.position(beside[0]) in self.labels.sittable():
@@ -1245,7 +1250,7 @@ class _Reader:
             return
         ups = {c.lower_ for c in verb.children if c.dep_ in ("prt", "advmod")}
         # "Priya lies in bed", "sits on the couch, reading", "still sits there": how the scene finds them
-        state = (lemma in ("lie", "sleep", "doze", "nap", "snooze") and not ups & {"down", "back"}) or bool(ups & {"still", "already"}) or any(
+        state = (self.lemma(verb) in ("lie", "sleep", "doze", "nap", "snooze") and not ups & {"down", "back"}) or bool(ups & {"still", "already"}) or any(
             c.dep_ in ("advcl", "xcomp") and c.tag_ == "VBG" or c.lower_ in ("reading", "sleeping", "dozing")
             for c in verb.children if c.i > verb.i)
         for name in subjects:
