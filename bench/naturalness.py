@@ -393,11 +393,11 @@ def pace_strip(paces, path, columns=8):
 
 def _head_arrows(axis, body, motion, colour, label):
     """Draw a character's pelvis path and, every 8 frames, its hips' facing (grey) and head's (black)."""
-    from pipeline.motion.gaze import head_frames
+    from pipeline.motion.gaze import head_frames, joint_forward
 
     world = motion.world(body)
     eyes, forward = head_frames(body, world)
-    hips_forward = (world[:, 0] @ np.linalg.inv(body.bind_transforms[0]))[:, :3, :3] @ [0.0, -1.0, 0.0]
+    hips_forward = joint_forward(body, world, "Hips")
     axis.plot(world[:, 0, 0, 3], world[:, 0, 1, 3], color=colour, lw=1, label=label)
     for frame in range(0, motion.frames, 8):
         for vector, shade, length in ((hips_forward[frame], "grey", 0.25), (forward[frame], "black", 0.4)):

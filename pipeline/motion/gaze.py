@@ -59,6 +59,21 @@ EYES_OFFSET_M = np.array([0.0, -0.09, 0.07])
 WALKING = ("locomotion", "leave")
 
 
+def joint_forward(body, world, joint: str) -> np.ndarray:
+    """Return the direction (T, 3) a joint faces: its rest pose's facing (-Y) carried by its motion.
+
+    Parameters
+    ----------
+    body : BodyModel
+    world : (T, J, 4, 4) float
+        World joint transforms.
+    joint : str
+        Joint name (``Head``, ``Spine2``, ``Hips``).
+    """
+    index = body.joint_index(joint)
+    return (world[:, index, :3, :3] @ np.linalg.inv(body.bind_transforms[index, :3, :3])) @ [0.0, -1.0, 0.0]
+
+
 def head_frames(body, world) -> tuple[np.ndarray, np.ndarray]:
     """Return the eyes' midpoint (T, 3) metres and the head's forward axis (T, 3) unit.
 
@@ -72,7 +87,7 @@ def head_frames(body, world) -> tuple[np.ndarray, np.ndarray]:
     skinning = world[:, head] @ np.linalg.inv(body.bind_transforms[head])
     rest_eyes = body.bind_transforms[head, :3, 3] + EYES_OFFSET_M
     eyes = skinning[:, :3, :3] @ rest_eyes + skinning[:, :3, 3]
-    forward = skinning[:, :3, :3] @ np.array([0.0, -1.0, 0.0])
+    forward = joint_forward(body, world, "Head")
     return eyes, forward / np.linalg.norm(forward, axis=1, keepdims=True)
 
 
@@ -193,9 +208,7 @@ def aim_head(body, rotations, root, ahead, point, weight, pitch_weight, fps) -> 
     pelvis = world[:, 0, :3, 3]
     later = np.minimum(np.arange(len(root)) + int(round(AHEAD_S * fps)), len(root) - 1)
     path_yaw, _ = _yaw_pitch(pelvis[later] - pelvis)
-    chest = world[:, body.joint_index("Spine2")]
-    chest_forward = (chest @ np.linalg.inv(body.bind_transforms[body.joint_index("Spine2")]))[:, :3, :3] @ [0.0, -1.0, 0.0]
-    chest_yaw, _ = _yaw_pitch(chest_forward)
+    chest_yaw, _ = _yaw_pitch(joint_forward(body, world, "Spine2"))
     ahead_yaw = own_yaw + ahead * wrap(path_yaw - own_yaw)
     ahead_pitch = own_pitch + ahead * (AHEAD_PITCH_RAD - own_pitch)
     # A point the body turns away from (sitting down after walking up to the seat) is let go of

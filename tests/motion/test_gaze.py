@@ -3,7 +3,7 @@ interaction and on the object walked to, within the neck's range and without sna
 import numpy as np
 import pytest
 
-from pipeline.motion.gaze import MAX_YAW_RAD, head_frames, look
+from pipeline.motion.gaze import MAX_YAW_RAD, head_frames, joint_forward, look
 from pipeline.plot.orders import Order
 
 
@@ -15,12 +15,6 @@ def _angle_deg(a, b):
 
 def _yaw(vectors):
     return np.unwrap(np.arctan2(vectors[:, 1], vectors[:, 0]))
-
-
-def _facing(body, world, joint):
-    """Forward axis (T, 3) of ``joint`` (its rest pose faces -Y)."""
-    index = body.joint_index(joint)
-    return (world[:, index] @ np.linalg.inv(body.bind_transforms[index]))[:, :3, :3] @ [0.0, -1.0, 0.0]
 
 
 def test_the_head_turns_into_a_corner_before_the_body(body):
@@ -41,7 +35,7 @@ def test_the_head_turns_into_a_corner_before_the_body(body):
         return int(np.argmax(np.abs(yaw - yaw[:10].mean()) > np.radians(45)))
 
     world = motion.world(body)
-    hips = turned(_facing(body, world, "Hips"))
+    hips = turned(joint_forward(body, world, "Hips"))
     assert abs(turned(head_frames(body, world)[1]) - hips) <= 3
     ahead = head_frames(body, looking.world(body))[1]
     assert hips - turned(ahead) >= 0.25 * motion.fps
@@ -51,8 +45,8 @@ def test_the_head_turns_into_a_corner_before_the_body(body):
 
 @pytest.fixture(scope="module")
 def cast_motion(body):
-    """Jack walks to the bookshelf, Amy to the window; they meet and shake hands; Jack then sits
-    on the sofa (living room, the motion module's chain)."""
+    """Jack walks to the bookshelf, Amy to the window (from across the room); they meet and shake
+    hands; Jack then sits on the sofa (living room, the motion module's chain)."""
     from bench.scenarios.presets import preset_grid, rng_factory
     from pipeline.body.model import build_body
     from pipeline.motion.module import animate_cast
@@ -64,7 +58,9 @@ def cast_motion(body):
                        (Order("sit", "sofa"), grid.object("Sofa"))],
               "Amy": [(Order("walk", "window"), grid.object("Window")), (shake("Jack"), None)]}
     bodies = {"Jack": body, "Amy": build_body(1.0, 2)}
-    results = animate_cast(orders, bodies, grid, 30.0, rng_factory)
+    # Starts across the room from the objects: each walk is long enough to look along and then at it.
+    starts = {"Jack": (np.array([-1.0, -1.0]), 0.0), "Amy": (np.array([1.5, -1.2]), 0.0)}
+    results = animate_cast(orders, bodies, grid, 30.0, rng_factory, starts)
     return {name: (motion, motion.world(bodies[name])) for name, (motion, _) in results.items()}, bodies, orders
 
 
@@ -83,6 +79,7 @@ def test_heads_look_at_the_partner_and_at_the_object_walked_to(cast_motion):
         frames = np.arange(int(interaction.start - fps), interaction.end)
         assert np.percentile(_angle_deg(forward[frames], heads[partner][0][frames] - eyes[frames]), 95) < 15.0
         walk = next(s for s in motion.segments if s.generator == "locomotion" and s.order_index == 0)
+        assert walk.end - walk.start > 2 * fps
         target = orders[name][0][1].bounds.mean(axis=0)
         frames = np.arange(walk.end - int(1.0 * fps), walk.end - int(0.25 * fps))
         assert _angle_deg(forward[frames], target - eyes[frames]).max() < 20.0
@@ -94,7 +91,7 @@ def test_the_neck_stays_within_its_range_and_never_snaps(cast_motion):
     motions, bodies, _ = cast_motion
     for name, (motion, world) in motions.items():
         forward = head_frames(bodies[name], world)[1]
-        chest = _facing(bodies[name], world, "Spine2")
+        chest = joint_forward(bodies[name], world, "Spine2")
         twist = (_yaw(forward) - _yaw(chest) + np.pi) % (2 * np.pi) - np.pi
         assert np.degrees(np.abs(twist)).max() < np.degrees(MAX_YAW_RAD) + 10.0
         assert np.degrees(np.abs(np.diff(twist))).max() * motion.fps < 150.0
