@@ -14,16 +14,18 @@ from pipeline.text.actions import INTERACTION_WORDS, nearest
 MOTION = frozenset(
     "walk go head move stroll wander come approach cross run hurry rush step return march dash stride "
     "saunter amble wander drift make get jog sprint race storm wander shuffle trudge plod limp stagger "
-    "mosey meander scurry hasten bolt stomp hobble dawdle sidle burst barge stumble pop".split()
+    "mosey meander scurry hasten bolt stomp hobble dawdle sidle burst barge stumble pop trot scamper flee hustle "
+    "lumber traipse stalk zoom".split()
 )
 #: walking speed a verb of motion says, relative to an ordinary walk (1.0; Order.pace); other verbs: 1.0
 PACE_VERBS = {
     "tiptoe": 0.5, "creep": 0.5, "sneak": 0.5, "slink": 0.5, "slip": 0.6, "sidle": 0.6,
     "shuffle": 0.6, "trudge": 0.6, "plod": 0.6, "limp": 0.6, "stagger": 0.6, "hobble": 0.6,
     "stroll": 0.75, "amble": 0.75, "wander": 0.75, "saunter": 0.75, "mosey": 0.75, "meander": 0.75,
-    "drift": 0.75, "dawdle": 0.75,
-    "march": 1.2, "stride": 1.2, "stomp": 1.2,
+    "drift": 0.75, "dawdle": 0.75, "lumber": 0.75, "traipse": 0.75,
+    "march": 1.2, "stride": 1.2, "stomp": 1.2, "stalk": 1.2,
     "hurry": 1.5, "rush": 1.5, "dash": 1.5, "storm": 1.5, "hasten": 1.5, "scurry": 1.5, "burst": 1.5, "barge": 1.5,
+    "trot": 1.5, "scamper": 1.5, "hustle": 1.5, "zoom": 2.0, "flee": 2.0,
     "jog": 1.8, "run": 2.0, "race": 2.0, "bolt": 2.0, "sprint": 2.5,
 }
 #: adverbs (and "in a hurry") that scale the pace of the clause's walk; "very" etc. strengthen them
@@ -31,13 +33,14 @@ PACE_ADVERBS = {
     "slowly": 0.7, "carefully": 0.7, "cautiously": 0.7, "gingerly": 0.7, "unhurriedly": 0.75,
     "leisurely": 0.75, "lazily": 0.75, "calmly": 0.85,
     "quickly": 1.5, "fast": 1.5, "swiftly": 1.5, "rapidly": 1.5, "hurriedly": 1.5, "hastily": 1.5,
-    "briskly": 1.3, "urgently": 1.5, "speedily": 1.5, "hurry": 1.5, "rush": 1.5,
+    "briskly": 1.3, "urgently": 1.5, "speedily": 1.5, "hurry": 1.5, "rush": 1.5, "haste": 1.5,
+    "sluggishly": 0.7, "wearily": 0.75, "tiredly": 0.75, "energetically": 1.3,
 }
 PACE_INTENSIFIERS = frozenset("very really extremely so too incredibly terribly".split())
 STEALTH = frozenset("tiptoe sneak creep slip slink".split())  # "tiptoes out", "sneaks in": a quiet exit or entrance
 AIMLESS = frozenset("wander stroll roam mill".split())  # alone, still a walk (to a random point)
 ENTER = frozenset("enter arrive".split())
-LEAVE = frozenset("leave exit depart".split())
+LEAVE = frozenset("leave exit depart flee escape".split())
 SIT = frozenset("sit seat perch settle sink flop plop plonk slump".split())
 LIE = frozenset("lie lay recline nap sleep doze snooze sprawl".split())
 STAND = frozenset("stand rise".split())

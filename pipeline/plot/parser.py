@@ -824,7 +824,7 @@ class _Reader:
         pace = PACE_VERBS.get(lemma, 1.0)
         for token in self.own_tokens(verb):
             factor = PACE_ADVERBS.get(token.lower_) if token.pos_ in ("ADV", "ADJ") or token.dep_ == "advmod" else None
-            if factor is None and token.dep_ == "pobj" and token.head.lower_ == "in" and token.lower_ in ("hurry", "rush"):
+            if factor is None and token.dep_ == "pobj" and token.head.lower_ == "in" and token.lower_ in ("hurry", "rush", "haste"):
                 factor = PACE_ADVERBS[token.lower_]
             if factor is None:
                 continue
@@ -1082,7 +1082,7 @@ class _Reader:
         ) or (
             # "comes through the door", and as a character's first move "walks through the door"
             lemma in MOTION | STEALTH and any(p == "through" and l == lexicon_label("door", self.labels) for p, l in labels)
-            and not {"out", "off", "away", "outside"} & particles
+            and not {"out", "off", "away", "outside"} & particles and lemma not in LEAVE
             and (lemma == "come" or not any(self.characters[n].orders for n in subjects))
         ):
             source = next((l for p, l in labels if p == "from"), None)
