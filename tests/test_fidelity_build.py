@@ -191,6 +191,14 @@ def test_he_stays_kneeling_while_he_proposes(build, cli):
     standing = shot.pelvis("Jack")[0, 2]
     after = slice(shot.row("Jack", jack[kneel]["endFrame"]), shot.row("Jack", jack[-1]["endFrame"]) + 1)
     assert (shot.pelvis("Jack")[after, 2] <= standing - 0.3).all(), shot.pelvis("Jack")[after, 2].max()
+    # He kneels before her: near, and facing her (his hips' facing within 30 deg of the way to her).
+    from pipeline.motion.interaction import body_axes
+
+    facing = body_axes(shot.bodies["Jack"], shot.world["Jack"])[0][after, :2]
+    toward = shot.pelvis("Amy")[shot.row("Amy", jack[kneel]["endFrame"]), :2] - shot.pelvis("Jack")[after, :2]
+    assert np.linalg.norm(toward, axis=1).max() <= 1.3, np.linalg.norm(toward, axis=1).max()
+    cosine = np.sum(facing * toward, axis=1) / np.linalg.norm(toward, axis=1)
+    assert cosine.min() >= np.cos(np.radians(30)), np.degrees(np.arccos(cosine.min()))
     _physical(shot, cli)
 
 

@@ -25,7 +25,7 @@ import numpy as np
 from pipeline.body.kinematics import forward_kinematics
 from pipeline.body.quaternion import slerp, smoothstep
 from pipeline.body.skinning import skin
-from pipeline.errors import MotionError
+from pipeline.errors import MotionError, SceneError
 from pipeline.motion.generators import HELD_POSES, get_generator, grid_path, register
 from pipeline.motion.interaction import (BLEND_FRAMES, Person, PoseContext, bow_body, palm_points, solve_arms,
                                          wave_hand, window)
@@ -34,6 +34,7 @@ from pipeline.motion.locomotion import foot_target, walk, wrap
 from pipeline.motion.pose import SIDES, X_AXIS, Y_AXIS, Z_AXIS, facing_of, rig_for, yaw_of
 from pipeline.motion.seat import SIT_DOWN_S, seat_motion
 from pipeline.motion.types import Motion, Seated, Segment, State, concatenate
+from pipeline.scene.navmesh import find_path
 from pipeline.text.actions import closest_actions
 
 #: Beyond this angle to the target (radians) the body turns on its feet before looking or pointing.
@@ -43,6 +44,9 @@ EYES_BELOW_TOP_M = 0.11
 #: A kneel needs free floor behind the standing spot (the back foot, the calf, the back) to this depth, metres;
 #: with less the character first steps forward by what is missing (at most ``KNEEL_ROOM_M``).
 KNEEL_ROOM_M = 0.75
+#: Kneeling before someone (a proposal): from farther than the second distance the character first walks
+#: up to the first (pelvis to the partner's pelvis while standing, metres; kneeling takes the hips ~0.25 m back), facing it.
+KNEEL_BEFORE_M = (0.7, 0.9)
 #: A kneel: how far the right foot steps back (metres), and how high the knee's skin rests above the floor.
 KNEEL_STEP_M = 0.55
 KNEE_CLEARANCE_M = 0.008
@@ -790,11 +794,17 @@ ACT_ACTIONS = {**{name: action.description for name, action in ACTIONS.items()},
                **{name: description for name, (description, _) in WALKS.items()}}
 
 
-def _aim(task, scene) -> np.ndarray | None:
-    """Return the world point (3,) the order's target offers to look or point at: its box centre, or None."""
+def _aim(task, scene, body) -> np.ndarray | None:
+    """Return the world point (3,) the order looks or points at, or None.
+
+    Its target's box centre; without a target, the partner it is done at (its xy at the
+    order's start, at this character's own eye height); else None.
+    """
     target = task.target
     if target is None and task.order.action == "look_window":
         target = next((o for o in scene.objects if o.label == "window"), None)
+    if target is None and task.partner_xy is not None:
+        return np.array([*task.partner_xy, body.height_m - EYES_BELOW_TOP_M])
     if target is None:
         return None
     return 0.5 * (np.asarray(target.bounds[0], dtype=np.float64) + np.asarray(target.bounds[1], dtype=np.float64))
@@ -852,11 +862,38 @@ def _room_to_kneel(task, start, scene, body, rng) -> Motion | None:
     return steps
 
 
+def _kneel_before(task, start, scene, body, rng) -> Motion | None:
+    """Return the walk up to kneel before the order's partner, or None when already near it.
+
+    Farther than ``KNEEL_BEFORE_M[1]`` from the partner, the character walks to the free floor
+    ``KNEEL_BEFORE_M[0]`` in front of it on the way between them (the nearest walkable point to
+    that), ending face to face; nearer, the turn towards it (:func:`_in_place`) does.
+    """
+    partner = np.asarray(task.partner_xy, dtype=np.float64)
+    away = start.xy - partner
+    distance = float(np.linalg.norm(away))
+    if distance <= KNEEL_BEFORE_M[1]:
+        return None
+    goal = scene.walkable.nearest_walkable((partner + KNEEL_BEFORE_M[0] * away / distance)[None])[0]
+    try:
+        path = find_path(scene.walkable, start.xy, goal)
+    except SceneError:
+        return None
+    steps = walk(body, start, np.vstack([path, goal]), task.fps, rng, final_yaw=float(yaw_of(partner - goal)))
+    steps.checks = []
+    return steps
+
+
 def _in_place(task, start, scene, body, rng):
     """Return ([clips], key frame) of an in-place action: a turn on the feet towards a far-off target, then the clip."""
     action = ACTIONS[task.order.action]
-    aim = _aim(task, scene)
+    aim = _aim(task, scene, body)
     parts = []
+    if task.order.action == "kneel" and start.seated is None and task.partner_xy is not None:
+        steps = _kneel_before(task, start, scene, body, rng)
+        if steps is not None:
+            parts.append(steps)
+            start = steps.end_state
     if task.order.action in ("write", "type") and start.seated is None and _desk_height(task.target, False):
         steps = _step_to_desk(task, start, scene, body, rng)
         if steps is not None:

@@ -118,6 +118,9 @@ class Task:
         The shot's ``crafter:pad``: ``upstream`` walks to upstream's random route points
         and starts at a random point; ``none`` walks to the free spot near the target
         nearest to the character.
+    partner_xy : (float, float) or None
+        Where the order's partner stands when it starts, metres (an act done at someone:
+        "kneels before Amy", "nods at Nina"; set by the motion module).
     """
 
     order: object
@@ -127,6 +130,7 @@ class Task:
     fps: float
     first: bool = False
     pad: str = "none"
+    partner_xy: tuple | None = None
 
     @property
     def where(self) -> str:

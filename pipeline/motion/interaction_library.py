@@ -154,7 +154,7 @@ LIBRARY = (
                     + _hands(1, (("Right", "LBAK"), ("Left", "RBAK")), HUG_GAP_M, "out")),
     InteractionSpec("handshake", ("they shake hands", "one person shakes the other's hand",
                                   "they greet each other with a handshake", "they make a deal and shake on it"),
-                    0.62, "face", 3.5,
+                    0.68, "face", 3.5,
                     contacts=(ContactSpec(0, "Right", "palm:Right", PALM_GAP_M),)),
     InteractionSpec("talk", ("they talk to each other", "they have a conversation", "they exchange a few words",
                              "one person tells the other a story", "they chat and gesture", "they argue"),

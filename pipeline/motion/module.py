@@ -230,6 +230,8 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
         check = None
         if task.order.kind == "act":
             task, generator, check = _resolve_act(task, allow_closest)
+            if task.order.partner in states:  # an act done at someone faces where it stands now
+                task = replace(task, partner_xy=tuple(float(v) for v in states[task.order.partner].xy))
         if _sits_on_shared_seat(task):
             task, check = _shared_seat(task, scene, states[name].xy,
                                        {other: clips[other] for other in names if other != name}, frame[name])
