@@ -1,4 +1,7 @@
-"""Issue 5 acceptance on hand-written walk/sit/lie plots in the three presets."""
+"""Issue 5 acceptance on hand-written walk/sit/lie plots in the three presets, measured on what the
+stage plays: the motion with the feet layer's planted supports (issue 19 §6 gates skate there)."""
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -16,7 +19,9 @@ def test_walk_sit_lie_meet_thresholds(preset, body, grids):
     grid = grids(preset)
     results = animate_cast({"Jack": orders_for(grid, preset)}, {"Jack": body}, grid, 30.0, rng_factory)
     motion, frames = results["Jack"]
-    report = shot_metrics({"Jack": motion}, {"Jack": body}, grid)
+    planted, _ = plant_feet(body, motion.joint_rotations, motion.root_translation)
+    played = dataclasses.replace(motion, joint_rotations=planted)
+    report = shot_metrics({"Jack": played}, {"Jack": body}, grid)
     values = report["per_character"]["Jack"]
     assert values["FS"] <= 1e-4
     assert values["FP"] <= 0.005
