@@ -10,6 +10,7 @@ shot through every module (scene bake to camera), module by module.
 """
 import argparse
 import json
+from dataclasses import replace
 import sys
 import tempfile
 import time
@@ -19,6 +20,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from pipeline.augment.feet import plant_feet  # noqa: E402
 from pipeline.body.model import build_body  # noqa: E402
 from bench.scenarios.goals import finish  # noqa: E402
 from pipeline.metrics.report import metrics_met, shot_metrics  # noqa: E402
@@ -93,6 +95,8 @@ def main():
         grid = preset_grid(preset)
         motions = {name: motion for name, (motion, _) in
                    animate_cast({"Jack": orders_for(grid, preset)}, {"Jack": body}, grid, 30.0, rng_factory).items()}
+        rotations, _ = plant_feet(body, motions["Jack"].joint_rotations, motions["Jack"].root_translation)
+        motions["Jack"] = replace(motions["Jack"], joint_rotations=rotations)  # the feet layer, as a build has it
         report = shot_metrics(motions, {"Jack": body}, grid)
         result["presets"][preset] = report["metrics"]
         # The check's thresholds (skate p99 <= 2 cm/s among them) are the goals here.
