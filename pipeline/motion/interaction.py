@@ -356,6 +356,12 @@ def palm_faces(touches, people) -> dict:
     return faces
 
 
+def _posed(bodies, rotations, roots) -> tuple[list, list]:
+    """Return both people's world joints (T, J, 4, 4) and markers (T, 67, 3), as lists."""
+    world = [forward_kinematics(b, r, t) for b, r, t in zip(bodies, rotations, roots)]
+    return world, [skin(b, w, "markers") for b, w in zip(bodies, world)]
+
+
 def contact_errors(bodies, rotations, roots, contacts) -> list[float]:
     """Return each contact's worst error over its frames, metres: | |palm (mouth, toe) - target| - gap |.
 
@@ -366,8 +372,7 @@ def contact_errors(bodies, rotations, roots, contacts) -> list[float]:
     roots : list of (T, 3) float
     contacts : list of Contact
     """
-    world = [forward_kinematics(b, r, t) for b, r, t in zip(bodies, rotations, roots)]
-    markers = [skin(b, w, "markers") for b, w in zip(bodies, world)]
+    world, markers = _posed(bodies, rotations, roots)
     errors = []
     for contact in contacts:
         k, other = contact.person, 1 - contact.person
@@ -1244,8 +1249,7 @@ def palm_angles(bodies, rotations, roots, contacts) -> list[float]:
     """
     from pipeline.motion.palms import facing_angles, palm_normals
 
-    world = [forward_kinematics(b, r, t) for b, r, t in zip(bodies, rotations, roots)]
-    markers = [skin(b, w, "markers") for b, w in zip(bodies, world)]
+    world, markers = _posed(bodies, rotations, roots)
     angles = []
     for contact in contacts:
         if contact.limb != "palm" or contact.facing == "none":
