@@ -8,7 +8,6 @@ import pytest
 from pipeline.augment.feet import plant_feet
 from pipeline.metrics.report import shot_metrics, threshold_breaches
 from pipeline.motion.module import animate_cast
-from pipeline.motion.types import Motion
 
 from bench.scenarios.presets import rng_factory
 from bench.scenarios.plots import orders_for
@@ -28,12 +27,7 @@ def test_walk_sit_lie_meet_thresholds(preset, body, grids):
     assert values["HSP"] <= 0.5
     assert values["sit_success"] == 1.0
     assert values["goal_reached"] == 1.0
-    # The skate gate holds on the shot a user gets: generated motion through the feet layer.
-    assert [line for line in threshold_breaches(report) if "skate_p99_cm_s" not in line] == []
-    rotations, _ = plant_feet(body, motion.joint_rotations, motion.root_translation)
-    planted = Motion(fps=motion.fps, root_translation=motion.root_translation, joint_rotations=rotations,
-                     segments=motion.segments, checks=motion.checks)
-    assert threshold_breaches(shot_metrics({"Jack": planted}, {"Jack": body}, grid)) == []
+    assert threshold_breaches(report) == []  # the skate gate included
     # Orders tile the timeline and every segment names its order.
     assert frames[0][0] == 0 and frames[-1][1] == motion.frames
     assert all(a[1] == b[0] for a, b in zip(frames[:-1], frames[1:]))
