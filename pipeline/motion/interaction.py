@@ -577,30 +577,36 @@ def _talk(a, b, t, duration, intensity, spec, rng):
     return int(round(turn * a.fps))
 
 
-#: A hit's receiver steps back this far with its right foot and takes its weight there (push, punch, slap), metres.
+#: A hit's receiver steps back this far with its right foot and takes its weight there (push, punch, slap), metres;
+#: a slapped one steps with the foot away from the cheek, out to that side this far too.
 REACTION_STEP_M = {"push": 0.26, "punch": 0.16, "slap": 0.1}
+SLAP_STEP_OUT_M = 0.14
 #: The step takes this long each way, and the receiver stands on it this long before stepping back in, seconds.
 REACTION_STEP_S = 0.3
 REACTION_HOLD_S = 0.7
 
 
-def reaction_step(person, at: float, back_m: float, side: str = "Right", lift_m: float = 0.05) -> None:
-    """Make ``person`` take a hit: one foot steps back ``back_m`` from ``at`` (s), the pelvis follows it, then in again.
+def reaction_step(person, at: float, back_m: float, side: str = "Right", lift_m: float = 0.05,
+                  out_m: float = 0.0) -> None:
+    """Make ``person`` take a hit: one foot steps back ``back_m`` (and ``out_m`` out to its own side) from ``at`` (s),
+    the pelvis follows it, then in again.
 
     The foot moves only while lifted (its anchor eases out and in over ``REACTION_STEP_S``), so
-    the feet do not slide; half the step's length goes into the ``advance`` curve (the weight
-    onto the stepping foot) and comes back as the foot steps in, recovering the stance.
+    the feet do not slide; half the step goes into the ``advance`` and ``sway`` curves (the
+    weight onto the stepping foot) and comes back as the foot steps in, recovering the stance.
     """
     t, k = person.t, SIDES.index(side)
+    outward = (1.0 if side == "Left" else -1.0) * person.left[:2]
     back_in = at + REACTION_STEP_S + REACTION_HOLD_S
     shift = smoothstep((t - at) / REACTION_STEP_S) * (1 - smoothstep((t - back_in) / REACTION_STEP_S))
     anchors = np.repeat(person.feet[None], person.frames, axis=0)
-    anchors[:, k, :2] -= back_m * shift[:, None] * person.forward[:2]
+    anchors[:, k, :2] += shift[:, None] * (out_m * outward - back_m * person.forward[:2])
     lift = np.zeros((person.frames, 2))
     for begin in (at, back_in):
         lift[:, k] += lift_m * np.sin(np.pi * np.clip((t - begin) / REACTION_STEP_S, 0.0, 1.0))
     person.foot_path = (anchors, lift)
     person.curves["advance"] -= 0.5 * back_m * shift
+    person.curves["sway"] += (0.5 if side == "Left" else -0.5) * out_m * shift
 
 
 def _punch(a, b, t, duration, intensity, spec, rng):
@@ -648,7 +654,9 @@ def _slap(a, b, t, duration, intensity, spec, rng):
     a.reach(contact.side, hand, swing, pole="out")
     a.curves["twist"] += 0.25 * swing - 0.45 * reach * intensity
     after = smoothstep((t - hit) / 0.1) * smoothstep((hit + 1.0 - t) / 0.5)
-    reaction_step(b, hit, REACTION_STEP_M["slap"] * intensity)
+    # The hit turns the head away from the slapped cheek: the foot on that far side steps out and back.
+    reaction_step(b, hit, REACTION_STEP_M["slap"] * intensity, side=OTHER_SIDE[_marker_side(contact.target)],
+                  out_m=SLAP_STEP_OUT_M * intensity)
     b.curves["head_yaw"] += -0.5 * after * intensity
     b.curves["lean"] += -0.06 * after
     b.gesture(_marker_side(contact.target), 0.15, 0.02, 0.1, after * 0.8)

@@ -52,3 +52,20 @@ def test_a_hug_leans_the_weight_in(bodies):
         assert hips[choreo.key_frame] - hips[0] >= 0.03
         feet = skin(bodies[k], forward_kinematics(bodies[k], choreo.rotations[k], choreo.roots[k]), "markers")
         assert np.ptp(feet[:, list(FOOT_MARKER_INDICES), :2], axis=0).max() < 1e-3  # the feet stay planted
+
+
+def test_a_slap_steps_out_away_from_the_cheek(bodies):
+    # The left cheek is hit: the head goes to the receiver's right, and so does its right foot, out and back
+    # (not only straight back), the hips following; the left foot stays.
+    from pipeline.motion.interaction import SLAP_STEP_OUT_M
+
+    choreo = choreograph(BY_NAME["slap"], bodies, 1.0, 1.0, 30.0, np.random.default_rng(3))
+    body, rotations, root = bodies[1], choreo.rotations[1], choreo.roots[1]
+    markers = skin(body, forward_kinematics(body, rotations, root), "markers")
+    forward = (choreo.xy[0] - choreo.xy[1]) / np.linalg.norm(choreo.xy[0] - choreo.xy[1])
+    right = np.array([forward[1], -forward[0]])
+    heel = markers[:, body.marker_names.index("RHEE"), :2] @ right
+    assert heel.max() - heel[0] >= 0.8 * SLAP_STEP_OUT_M and abs(heel[-1] - heel[0]) < 0.01
+    assert np.ptp(markers[:, body.marker_names.index("LHEE"), :2] @ right) < 0.01
+    hips = root[:, :2] @ right  # (the idle weight shift sways them +-1.2 cm besides)
+    assert hips.max() - hips[0] >= 0.3 * SLAP_STEP_OUT_M and abs(hips[-1] - hips[0]) < 0.025
