@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import signal
 import sys
 from pathlib import Path
 
@@ -385,6 +386,9 @@ def cmd_review(args) -> int:
         import webbrowser
 
         webbrowser.open(url)
+    # A shell starts background jobs with SIGINT ignored, and children inherit that: Ctrl-C (or
+    # kill -INT) must still stop the server.
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     try:
         server.serve_forever()
     except KeyboardInterrupt:

@@ -90,8 +90,10 @@ def test_serves_only_files_under_the_shot_folder_and_the_render_root(paper_shot,
 
 def test_cli_binds_localhost_and_stops_cleanly_on_ctrl_c(paper_shot):
     environment = dict(os.environ, PYTHONPATH=str(Path(__file__).resolve().parents[2]))
+    # Started with SIGINT ignored, as a shell starts a background job: Ctrl-C must still stop it.
     process = subprocess.Popen([sys.executable, "-m", "pipeline.cli", "review", str(paper_shot), "--port", "0"],
-                               stderr=subprocess.PIPE, text=True, env=environment)
+                               stderr=subprocess.PIPE, text=True, env=environment,
+                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN))
     try:
         line = process.stderr.readline()
         assert "http://127.0.0.1:" in line, line
@@ -100,7 +102,7 @@ def test_cli_binds_localhost_and_stops_cleanly_on_ctrl_c(paper_shot):
             assert response.status == 200
         time.sleep(0.2)
         process.send_signal(signal.SIGINT)
-        assert process.wait(timeout=60) == 0  # generous: a loaded CI machine exits pxr slowly
+        assert process.wait(timeout=20) == 0
         assert "review stopped" in process.stderr.read()
     finally:
         if process.poll() is None:
