@@ -25,7 +25,7 @@ PLOT = ("Jack sits on the sofa. Amy walks in from the door and they hug. Jack wa
         "Amy sits on the armchair. Jack looks out of the window. {last}")
 BEFORE, AFTER = "Amy waves at Jack.", "Amy nods."
 GOAL_RATIO = 0.40
-CLIPS = (".clips", ".costs", ".feet")
+CLIPS = (".clips", ".costs")
 
 
 def crafter(*args: str) -> dict:

@@ -9,8 +9,6 @@ order frames, segments and motion checks plus the module's own report, as JSON l
 """
 from __future__ import annotations
 
-import json
-
 from pxr import Sdf
 
 from pipeline.augment.timeline import ORDERS_PATH, interactions, json_lines, override_layer, read_timelines, set_attribute
@@ -18,7 +16,6 @@ from pipeline.graph import BuildContext, Module, Output
 from pipeline.shot import Shot
 
 BASE_INPUTS = ("scene", "orders", "cast", "motion")
-FEET_MEMO_DIR = ".feet"  # the feet module's planted legs per character, keyed by body and motion
 
 
 def augment_params(shot: Shot) -> dict:
@@ -78,19 +75,12 @@ def build_collision(context: BuildContext) -> Output:
 def build_feet(context: BuildContext) -> Output:
     """Graph entry: supporting feet held still, legs re-solved to them (``feet.usda``)."""
     from pipeline.augment.feet import plant_feet
-    from pipeline.memo import Memo
-    from pipeline.provenance import code_record
 
     _, timelines, bodies = _read(context)
-    # A character whose body and motion did not change gets its planted legs back from the last build.
-    memo = Memo(context.layers_dir / context.module.name / FEET_MEMO_DIR,
-                json.dumps(code_record("pipeline.augment.feet"), sort_keys=True))
     records = []
     for name, timeline in timelines.items():
-        body, rotations, root = bodies[name], timeline.rotations, timeline.root
-        timeline.rotations, report = memo.get(("feet", body, rotations, root), lambda: plant_feet(body, rotations, root))
+        timeline.rotations, report = plant_feet(bodies[name], timeline.rotations, timeline.root)
         records.append({"character": name, **report})
-    memo.prune()
     layer, output = _output(context, timelines, bodies)
     orders = Sdf.CreatePrimInLayer(layer, ORDERS_PATH)
     set_attribute(orders, "crafter:feet", Sdf.ValueTypeNames.StringArray, json_lines(records))
