@@ -49,8 +49,8 @@ Staging probes (``--set stage``, also in ``all``): ``tests/fidelity_stage/plots.
 (``crafter-stage-checks/1``, its README), plots in the issue's style written before the staging
 fixes of session 5, all built and asked only of the composed stage: the plot checks above plus
 who walks up to whom (``reaches``), where each ends (``ends``), whether one who "stands by the
-door" is seen at frame 0 (``visible``) and whether an act "at" someone or something faces it
-(``at``).
+door" is seen at frame 0 (``visible``), whether an act "at" someone or something faces it
+(``at``) and whether one who hands something over from a seat stays seated through it (``seated``).
 
 The gate's misses are never printed, nor its built-shot failures (nobody may tune against them:
 only per-type totals); ``--misses`` lists the development sets'. Exit status 1 unless: held-out
@@ -103,9 +103,11 @@ STAGE_SET = ROOT / "tests" / "fidelity_stage" / "plots.json"
 STAGE_FORMAT = "crafter-stage-checks/1"
 #: Keys of the stage set beyond the plot checks': bases ``reaches`` (walks up to that character)
 #: and ``ends`` (at that place, or hidden, at the last frame); on a ``starts`` check ``visible``
-#: (seen at frame 0, standing in the room), on a single-person act ``at`` (faces that character or place).
+#: (seen at frame 0, standing in the room), on a single-person act ``at`` (faces that character or place),
+#: on an interaction ``seated`` (the one named sits through the whole interaction: "Mia, on the sofa,
+#: hands Ben a cup" does not get up to hand it).
 STAGE_BASES = ("reaches", "ends")
-STAGE_EXTRAS = ("visible", "at")
+STAGE_EXTRAS = ("visible", "at", "seated")
 KEY_ACTIONS_MIN = 0.95
 ORDERS_MS_MAX = 50.0
 
@@ -137,6 +139,8 @@ def _stage_problem(check: dict) -> str | None:
         return "'visible' only on a 'starts' check"
     if "at" in check and ("does" not in check or {"to", "with", "on"} & set(check)):
         return "'at' only on a single-person act check ('does' without 'to', 'with' or 'on')"
+    if "seated" in check and not {"to", "with"} & set(check):
+        return "'seated' only on an interaction check ('does' with 'to' or 'with')"
     return check_problem(_plain(check))
 
 
@@ -339,6 +343,7 @@ def stage_findings(case: dict, shot) -> list[tuple[str, object]]:
             found.append(("visible", stage.seen_at_start(shot, who)))
         if "at" in check:
             found.append(("faces", _faces_finding(shot, check)))
+        seated = bool(check.get("seated"))
         check = _plain(check)
         if "starts" in check:
             found.append(("starts", stage.starts_at(shot, who, check["starts"])))
@@ -409,6 +414,10 @@ def stage_findings(case: dict, shot) -> list[tuple[str, object]]:
                 found.append(("interaction", Finding(False, None, f"{who} has no interaction with {other}")))
                 continue
             found.append(("interaction", stage.matched_interaction(shot, who, index, check["does"])))
+            if seated:
+                order = shot.order(who, index)
+                span_s = (order["endFrame"] - order["startFrame"]) / shot.stage.GetTimeCodesPerSecond()
+                found.append(("posture", stage.in_pose(shot, who, order["startFrame"], "sit", hold_s=span_s)))
             if "to" in check and check["does"] in stage.REACH:
                 found.append(("reach", stage.reaches(shot, who, other, index, check["does"])))
             elif "to" in check and check["does"] in stage.GESTURES:

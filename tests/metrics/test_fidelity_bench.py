@@ -56,7 +56,8 @@ def test_the_stage_probes_load_and_a_malformed_stage_check_names_its_plot(tmp_pa
     assert bench._type({"who": "Amy", "does": "nod", "at": "Jack"}) == "act"
     bad = tmp_path / "plots.json"
     for check in ({"who": "Jack", "reaches": "Amy", "on": "sofa"}, {"who": "Amy", "goes": "sofa", "visible": True},
-                  {"who": "Amy", "does": "hug", "with": "Jack", "at": "Jack"}):
+                  {"who": "Amy", "does": "hug", "with": "Jack", "at": "Jack"},
+                  {"who": "Amy", "goes": "sofa", "seated": True}):
         bad.write_text(json.dumps({"format": bench.STAGE_FORMAT, "plots": [
             {"id": "x1", "scene": "living_room", "cast": {}, "plot": "...", "checks": [check]}]}))
         with pytest.raises(ValueError, match="plot x1"):
