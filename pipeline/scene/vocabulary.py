@@ -43,15 +43,36 @@ _WORD_TO_CLASS = {word: name for name, words in CLASS_WORDS.items() for word in 
 _WORD_TO_CLASS.update({name: name for name in CLASS_WORDS})
 
 
+#: Words modelling tools and game engines put around an object's name that say nothing of its class:
+#: sides and copies (``Chair_L``, ``Window_W``, ``Door_B``) and mesh bookkeeping (``Sofa_geo``,
+#: ``SM_Couch_01``, ``bed_LOD0``). :func:`label_key` drops them at the ends of a name.
+NAME_NOISE_SUFFIXES = frozenset(
+    {"l", "r", "left", "right", "n", "s", "e", "w", "north", "south", "east", "west", "front", "back", "rear",
+     "a", "b", "c", "d", "geo", "geom", "geometry", "mesh", "msh", "grp", "group", "shape", "obj", "model",
+     "mdl", "lod", "lod0", "lod1", "lod2", "low", "high", "hi", "lo", "copy", "inst", "instance", "final"})
+NAME_NOISE_PREFIXES = frozenset({"sm", "geo", "mesh", "prop", "mdl", "obj"})
+#: Where a name breaks into words: camel case (``CoffeeTable``, ``TVStand``) and a number ending a word
+#: (``Chair2``, ``LOD0``; not ``Room2Chair``).
+_WORD_BREAK = re.compile(r"(?<=[a-z0-9])(?=[A-Z])|(?<=[A-Z])(?=[A-Z][a-z])|(?<=[A-Za-z])(?=\d+(?![A-Za-z\d]))")
+
+
 def label_key(text: str) -> str:
-    """Return ``text`` as a label key: camel case split, numeric suffixes dropped, ``_`` joined.
+    """Return ``text`` as a label key: camel case split, numbers and naming noise dropped, ``_`` joined.
 
     ``"Chair_1"`` -> ``"chair"``, ``"couch.001"`` -> ``"couch"``, ``"KitchenCounter_2"`` ->
-    ``"kitchen_counter"``, ``"TV"`` -> ``"tv"``, ``"easy chair"`` -> ``"easy_chair"``.
+    ``"kitchen_counter"``, ``"TV"`` -> ``"tv"``, ``"easy chair"`` -> ``"easy_chair"``,
+    ``"Window_W"`` -> ``"window"``, ``"SM_Sofa_02_geo"`` -> ``"sofa"`` (:data:`NAME_NOISE_SUFFIXES`).
+    A name that is nothing but noise keeps its words (``"Back"`` -> ``"back"``).
     """
-    stem = re.sub(r"([._\-\s]*\d+)+$", "", text.strip()) or text
-    stem = re.sub(r"(?<=[a-z0-9])(?=[A-Z])|(?<=[A-Z])(?=[A-Z][a-z])", "_", stem)
-    return re.sub(r"[^a-z0-9]+", "_", stem.lower()).strip("_") or "object"
+    stem = _WORD_BREAK.sub("_", text.strip())
+    words = [word for word in re.split(r"[^a-z0-9]+", stem.lower()) if word] or ["object"]
+    end = len(words)
+    while end > 1 and (words[end - 1].isdigit() or words[end - 1] in NAME_NOISE_SUFFIXES):
+        end -= 1
+    begin = 0
+    while begin < end - 1 and words[begin] in NAME_NOISE_PREFIXES:
+        begin += 1
+    return "_".join(words[begin:end])
 
 
 def canonical_class(label: str) -> str:

@@ -44,6 +44,34 @@ def test_label_from_name():
     assert label_from_name("Chair-3") == "chair"
 
 
+@pytest.mark.parametrize("name, label", [
+    ("Window_W", "window"), ("Chair_L_01", "chair"), ("SM_Couch_01", "couch"), ("Sofa_geo", "sofa"),
+    ("Bed_LOD0", "bed"), ("Door_B", "door"), ("Wall_N", "wall"), ("Chair2", "chair"), ("TV_Unit", "tv_unit"),
+    ("Back", "back"), ("Room2Chair", "room2_chair")])
+def test_names_with_modelling_noise_keep_their_class(name, label):
+    """Sides, copies and mesh bookkeeping around a name are not its class (a user's flat named its
+    window ``Window_W``: 'Jack stands by the window' found no window)."""
+    assert label_from_name(name) == label
+
+
+def test_a_glb_window_named_by_its_wall_is_the_plots_window(tmp_path):
+    from pipeline.plot.labels import SceneLabels, lexicon_label
+
+    scene = trimesh.Scene()
+    scene.add_geometry(_y_up_box([6.0, 0.1, 5.0], [0.0, -0.05, 0.0]), node_name="Floor")
+    scene.add_geometry(_sofa_y_up(), node_name="SM_Couch_01")
+    scene.add_geometry(_y_up_box([0.05, 1.2, 1.4], [-2.9, 1.5, 0.0]), node_name="Window_W")
+    path = tmp_path / "flat.glb"
+    scene.export(str(path))
+    room = load_scene_file(path)
+    labels = {o.name: o.label for o in room.objects}
+    assert labels == {"Floor": "floor", "SM_Couch_01": "couch", "Window_W": "window"}
+    scene_labels = SceneLabels({label: [name] for name, label in labels.items()})
+    assert lexicon_label("window", scene_labels) == "window"
+    assert lexicon_label("sofa", scene_labels) == "couch"
+    assert room.object("SM_Couch_01").affordance is not None
+
+
 def test_glb_objects_labels_and_floor_shift(living_glb):
     room = load_scene_file(living_glb)
     assert {o.name: o.label for o in room.objects} == {
