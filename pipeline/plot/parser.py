@@ -19,6 +19,7 @@ from dataclasses import dataclass, field, replace
 from functools import lru_cache
 
 from pipeline.errors import OrderError
+from pipeline.plot.asides import drop_asides
 from pipeline.plot.clauses import split_joints
 from pipeline.plot.labels import SceneLabels, lexicon_label, normalise, require_label, resolve_label
 from pipeline.plot.lexicon import (
@@ -545,14 +546,32 @@ class _Reader:
             return None
         return following
 
+    def object_misread_as_subject(self, action, verb) -> bool:
+        """Return whether ``action``, read as the subject of the later ``verb``, is a clause of its own.
+
+        "Amy hugs Jack, then leaves": the tagger makes "hugs" a noun with "Jack" in apposition and the
+        subject of "leaves"; the one who hugs leaves. Only where someone is named after ``action`` inside
+        its own phrase, and nobody else (nor a sentence end) comes between it and ``verb``
+        ("When Amy waves, Jack waves back" keeps Jack).
+        """
+        if self.names.get(action.lower_):
+            return False
+        inside = {t.i for t in action.subtree}
+        if not any(t.i > action.i and self.refer(t) for t in action.subtree):
+            return False
+        between = self.doc[action.i + 1: verb.i]
+        return not any(t.text in (".", "!", "?", ";") or (t.i not in inside and self.refer(t)) for t in between)
+
     def subject_of(self, verb) -> list[str]:
         for child in verb.children:
             if child.dep_ in ("nsubj", "nsubjpass") and child.i > 0 and self.is_action(self.doc[child.i - 1]) \
                     and getattr(self.object_read_as_subject(self.doc[child.i - 1]), "i", None) == child.i:
                 return [n for c in child.children if c.dep_ == "conj" for n in self.refer(c)]
             if child.dep_ in ("nsubj", "nsubjpass", "expl"):
-                if child.i < verb.i and _hyphen_verb(child.lower_) and self.is_action(child):
-                    return self.subject_of(child)  # "Mia fist-bumps Leo and sits": the action read as the subject
+                if child.i < verb.i and (_hyphen_verb(child.lower_) or self.object_misread_as_subject(child, verb)) \
+                        and self.is_action(child):
+                    # "Mia fist-bumps Leo and sits", "Amy hugs Jack, then leaves": the action read as the subject
+                    return self.subject_of(child)
                 found = self.refer(child)
                 if found:
                     return found
@@ -572,9 +591,10 @@ class _Reader:
             if found:
                 return found
         if verb.dep_ == "conj" and verb.head.pos_ in ("NOUN", "PROPN", "PRON") and not named and \
-                verb.head.dep_ in ("pobj", "dobj", "dative", "npadvmod"):
+                verb.head.dep_ in ("pobj", "dobj", "dative", "npadvmod", "appos"):
             # "says goodbye to Amy and leaves", "kisses Jack goodbye and leaves": the parse joins "leaves"
-            # to the object; the one who said or kissed leaves
+            # to the object; the one who said or kissed leaves ("hugs Jack and leaves": Jack read as an apposition
+            # of "hugs", a noun to the tagger)
             # (or a verb the parse hung below one of them: "waves goodbye to Jack and leaves", "waves" under "goodbye")
             above = next((a for a in [*verb.ancestors, *(c for a in verb.ancestors for c in a.children)]
                           if a.i < verb.i and self.is_action(a)), None)
@@ -2216,6 +2236,8 @@ def parse_plot(plot: str, cast: dict[str, str], labels: SceneLabels) -> OrderSet
     text = _HIGH_FIVE.sub(lambda m: "highfive" + {"e": "", "es": "s", "ed": "d", "ing": "ing"}[m.group(1).lower()], plot)
     text = _SCREENPLAY_NAME.sub(lambda m: _screenplay_name(m.group(0), labels), text)
     text = _lower_case_names(text, cast)
+    # "AMY (furious) slaps JACK", "Amy, smiling, enters": a manner aside hides the verb from the tagger
+    text = drop_asides(text)
     # "Amy's sitting on the sofa": "'s" is "is" before a participle and what it is done on or to
     text = _IS_CONTRACTED.sub(r"\1 is \2", text)
     # "Jack slaps Tom and Amy kicks Mia": each clause its own sentence for the tagger (numbered as written)
