@@ -1202,8 +1202,10 @@ def _side_hug(a, b, t, duration, intensity, spec, rng):
     return int(round(0.5 * duration * a.fps))
 
 
-#: A seated partner takes what is handed to it this far below its shoulder, metres.
+#: A seated partner takes what is handed to it this far below its shoulder, metres; one handing it up
+#: to someone standing holds it out this far below its shoulder (the other need not bow to its lap).
 SEATED_TAKE_DROP_M = 0.18
+SEATED_GIVE_DROP_M = 0.05
 
 
 def _hand_over(a, b, t, duration, intensity, spec, rng):
@@ -1217,6 +1219,8 @@ def _hand_over(a, b, t, duration, intensity, spec, rng):
     height = GRIP_HEIGHT * 0.5 * (a.body.height_m + b.body.height_m)
     if isinstance(b, Following):  # handed down to a seated B: over its lap, below its shoulder
         height = float(PoseContext([a, b], [a.trunk(), b.trunk()]).joint(b, f"{b_side}Arm")[0, 2]) - SEATED_TAKE_DROP_M
+    elif isinstance(a, Following):  # held up from a seated A, out at its shoulder's height
+        height = float(PoseContext([a, b], [a.trunk(), b.trunk()]).joint(a, f"{a_side}Arm")[0, 2]) - SEATED_GIVE_DROP_M
     middle = np.array([*(0.5 * (a.xy + b.xy)), height])
     over = 0.5 * contact.gap
     a.reach(a_side, lambda ctx: ctx.joint(a, f"{a_side}Arm") + 0.3 * a.forward - 0.35 * Z_AXIS, holding * (1 - out),

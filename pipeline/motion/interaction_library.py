@@ -132,6 +132,10 @@ class InteractionSpec:
         a wave or a bow it nods to): it stays seated and the standing actor comes up and bends
         to reach it (``pipeline.motion.seated_pair``). False: a seated receiver is got up first
         (a hug, a handshake, a high five, a hit: done on one's feet).
+    seated_actor : bool
+        A sitting actor does it from its seat (a cup handed over from the sofa): it stays seated,
+        the standing receiver comes up to it and bends to take it (``pipeline.motion.seated_pair``).
+        False: a seated actor is got up first.
     receiver_head : bool
         The receiver's head keeps the clip's own pose (a hit's recoil, a look down at a kicked
         shin): the gaze pass (``pipeline.motion.gaze``) leaves it, so a cheek hit stays hit.
@@ -150,6 +154,7 @@ class InteractionSpec:
     from_down: bool = False
     seated_ok: bool = False
     seated_receiver: bool = False
+    seated_actor: bool = False
     receiver_head: bool = False
 
     @property
@@ -228,7 +233,7 @@ LIBRARY = (
     InteractionSpec("hand_over", ("one hands the other something", "one gives the other an object",
                                   "one passes something to the other", "one hands the other a cup",
                                   "one hands over the keys"),
-                    0.68, "face", 3.5, mutual=False, seated_receiver=True,
+                    0.68, "face", 3.5, mutual=False, seated_receiver=True, seated_actor=True,
                     contacts=(ContactSpec(0, "Right", "palm:Right", PALM_GAP_M + 0.02),)),
     InteractionSpec("help_up", ("one helps the other up", "one pulls the other to their feet",
                                 "one helps the other stand up", "one gives the other a hand up",

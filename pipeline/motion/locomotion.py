@@ -142,6 +142,11 @@ CORNER_SIGMA_M = 0.2
 CURVE_ACCELERATION_MPS2 = 1.2
 #: Speeding up from standing and slowing down to stop, m/s^2 (cruising within about two steps).
 START_ACCELERATION_MPS2, STOP_DECELERATION_MPS2 = 1.4, 1.2
+#: One who hurries speeds up, brakes and takes bends harder: the three rates above scale with the
+#: cruising speed over the fastest ordinary one (``ORDINARY_SPEED_MPS``), at most this much (a run at
+#: 2.4 m/s: about 2.6 m/s^2 from standing, as runners' first steps; at 1.4 m/s a 2.4 m dash out of a
+#: room never got past a walk, 1.26 m/s). Ordinary and slower walks keep them.
+HURRY_RAMP_MAX = 2.0
 #: The speed profile is smoothed over this many seconds (no jerks at the ramps' ends).
 SPEED_SMOOTHING_S = 0.12
 #: The pelvis faces the rounded path this far ahead, metres.
@@ -344,32 +349,42 @@ def rounded_path(path, step_m: float = 0.02):
     return xy + ends * (rounded - xy)
 
 
+def hurry_ramp(cruise_mps) -> float:
+    """Return how much harder than an ordinary walker one cruising at ``cruise_mps`` (m/s) speeds up,
+    brakes and takes bends: 1 up to the fastest ordinary speed, in proportion above it, at most
+    ``HURRY_RAMP_MAX``."""
+    return float(np.clip(cruise_mps / ORDINARY_SPEED_MPS[1], 1.0, HURRY_RAMP_MAX))
+
+
 def speed_along(xy, cruise_mps):
     """Return the fastest speed (n,) m/s at each point of a rounded path (n, 2): no faster than
-    ``cruise_mps``, slow enough in curves (``CURVE_ACCELERATION_MPS2``), and able to stop at the end."""
+    ``cruise_mps``, slow enough in curves (``CURVE_ACCELERATION_MPS2``), and able to stop at the end
+    (``STOP_DECELERATION_MPS2``; both times :func:`hurry_ramp`)."""
+    ramp = hurry_ramp(cruise_mps)
     step = np.linalg.norm(np.diff(xy, axis=0), axis=1)
     s = np.concatenate([[0.0], np.cumsum(step)])
     heading = np.unwrap(np.arctan2(*np.diff(xy, axis=0).T[::-1]))
     heading = np.concatenate([heading[:1], heading])
     curvature = np.abs(np.gradient(heading, s, edge_order=1)) if len(s) > 2 else np.zeros(len(s))
     curvature = gaussian_filter1d(curvature, 0.1 / max(step.mean(), 1e-6), mode="nearest")
-    limit = np.minimum(cruise_mps, np.sqrt(CURVE_ACCELERATION_MPS2 / np.maximum(curvature, 1e-6)))
+    limit = np.minimum(cruise_mps, np.sqrt(ramp * CURVE_ACCELERATION_MPS2 / np.maximum(curvature, 1e-6)))
     braking = np.array(limit)
     braking[-1] = 0.0
     for i in range(len(s) - 2, -1, -1):
-        braking[i] = min(braking[i], np.sqrt(braking[i + 1] ** 2 + 2 * STOP_DECELERATION_MPS2 * step[i]))
+        braking[i] = min(braking[i], np.sqrt(braking[i + 1] ** 2 + 2 * ramp * STOP_DECELERATION_MPS2 * step[i]))
     return s, braking
 
 
 def timed_path(xy, cruise_mps, fps):
     """Return arc length per frame (T,) along a rounded path (n, 2): speeding up from standing at
-    ``START_ACCELERATION_MPS2``, never faster than :func:`speed_along` allows, smoothed over
-    ``SPEED_SMOOTHING_S`` (no jerk)."""
+    ``START_ACCELERATION_MPS2`` (times :func:`hurry_ramp`), never faster than :func:`speed_along`
+    allows, smoothed over ``SPEED_SMOOTHING_S`` (no jerk)."""
     s_grid, allowed = speed_along(xy, cruise_mps)
     length, dt = s_grid[-1], 1.0 / fps
+    start_mps2 = hurry_ramp(cruise_mps) * START_ACCELERATION_MPS2
     speeds, s, v = [], 0.0, 0.0
     while s < length - 1e-4 and len(speeds) < 600 * fps:
-        v = min(v + START_ACCELERATION_MPS2 * dt, float(np.interp(s + v * dt, s_grid, allowed)))
+        v = min(v + start_mps2 * dt, float(np.interp(s + v * dt, s_grid, allowed)))
         v = max(v, 0.02)
         s = min(length, s + v * dt)
         speeds.append(v)

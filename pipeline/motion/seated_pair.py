@@ -5,11 +5,12 @@ A partner who sits, lies, kneels or crouches keeps its pose (its body plays it h
 spine and head free for the choreography); a standing partner walks to the free spot in
 front of it and faces it. The seated state carries on into the next orders (a later walk
 gets up first). Played this way: interactions whose library entry says ``seated_ok``
-(talking, either partner down) and, with a *sitting* receiver and a standing actor, those
-that say ``seated_receiver`` (a kiss, a hand-over, a pat on the shoulder, a wave, a bow): the
-actor comes within reach (``_reach_spot``) and bends at the waist over the seated one's
-knees until its lips or hands reach (``interaction.bend_over``), and the declared contacts
-are enforced and measured as when both stand.
+(talking, either partner down); with a *sitting* receiver and a standing actor, those
+that say ``seated_receiver`` (a kiss, a hand-over, a pat on the shoulder, a wave, a bow); and
+with a *sitting* actor and a standing receiver, those that say ``seated_actor`` (a cup handed
+over from the sofa). The standing one comes within reach (``_reach_spot``) and bends at the
+waist over the seated one's knees until its lips or hands reach (``interaction.bend_over``),
+and the declared contacts are enforced and measured as when both stand.
 """
 
 from __future__ import annotations
@@ -52,6 +53,8 @@ def plays_seated(spec, states) -> bool:
     """
     down = [state.seated is not None for state in states]
     if spec.seated_ok and any(down):
+        return True
+    if spec.seated_actor and down[0] and not down[1] and states[0].seated.kind == "sit":
         return True
     return bool(spec.seated_receiver and down[1] and not down[0] and states[1].seated.kind == "sit")
 
@@ -131,19 +134,29 @@ def _reach_spot(scene, bodies, seated: State) -> np.ndarray:
     return spot
 
 
-def _bend_into_reach(people, touches) -> None:
-    """Bend A over a seated B until each of A's touching hands can reach where its arm is sent.
+def touching_sides(touches, person: int) -> tuple:
+    """Return the sides ("Left"/"Right") of ``person``'s (0 or 1) hands that a contact names: its own
+    touching palms and the palms the other touches."""
+    own = (touch.side for touch in touches if touch.person == person and touch.limb == "palm")
+    taken = (touch.target.split(":")[1] for touch in touches
+             if touch.person != person and touch.target.startswith("palm:"))
+    return tuple(dict.fromkeys([*own, *taken]))
 
-    Per palm touch of A, the hand's goal is its reach targets blended by their weights (as
+
+def _bend_into_reach(people, touches, bender: int = 0) -> None:
+    """Bend the standing partner (``bender``: 0 A, 1 B) over the seated one until each of its hands
+    that a contact names can reach where its arm is sent (:func:`touching_sides`).
+
+    Per such hand, the goal is its reach targets blended by their weights (as
     :func:`pipeline.motion.interaction.solve_arms` blends them); where it lies farther from the
-    shoulder than ``SEATED_ARM_REACH`` of the arm's length, A bends: in proportion to how much
+    shoulder than ``SEATED_ARM_REACH`` of the arm's length, it bends: in proportion to how much
     is missing on each frame (the trunk pass unbent), solved on the frame that misses most
     (:func:`pipeline.motion.interaction.bend_over`).
     """
     from pipeline.motion.interaction import PoseContext, arm_length, bend_over
 
-    a, b = people
-    for side in dict.fromkeys(touch.side for touch in touches if touch.person == 0 and touch.limb == "palm"):
+    a, b = people[bender], people[1 - bender]
+    for side in touching_sides(touches, bender):
         reach = SEATED_ARM_REACH * arm_length(a.body, side)
 
         def missing(ctx, side=side, reach=reach):
@@ -152,7 +165,7 @@ def _bend_into_reach(people, touches) -> None:
             goal = goal / np.maximum(total, 1e-9)[:, None]
             far = np.linalg.norm(goal - ctx.joint(a, f"{side}Arm"), axis=1) - reach
             return np.clip(total, 0.0, 1.0) * np.maximum(far, 0.0)
-        need = missing(PoseContext(people, [a.trunk(), b.trunk()]))
+        need = missing(PoseContext([a, b], [a.trunk(), b.trunk()]))
         if need.max() < 0.003:
             continue
         frame = int(np.argmax(need))
@@ -208,12 +221,13 @@ def seated_interaction(tasks, states, frames, scene, bodies, rng, match):
             person = Person(bodies[k], where[k][0], where[k][1], frames_n, fps, rng)
             person.feet = np.asarray(steps[k].end_state.feet, dtype=np.float64)
             people.append(person)
-    upright = people[0].curves["lean"].copy()
+    bender = 1 if seated[0] else 0  # who stands bends over the seated one
+    upright = people[bender].curves["lean"].copy()
     key = _SCRIPTS[spec.name](people[0], people[1], people[0].t, frames_n / fps, match.intensity, spec, rng)
     key = int(np.clip(key if isinstance(key, (int, np.integer)) else round(key * fps), 0, frames_n - 1))
     if touching:
-        _bend_into_reach(people, spec.touches)
-        steady_on_thigh(people[0], people[0].curves["lean"] - upright)
+        _bend_into_reach(people, spec.touches, bender)
+        steady_on_thigh(people[bender], people[bender].curves["lean"] - upright)
     trunks = [person.trunk() for person in people]
     ctx = PoseContext(people, trunks)
     faces = palm_faces(spec.touches, people) if touching else None
