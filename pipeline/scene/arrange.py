@@ -4,8 +4,8 @@ A chair pushed in at a dining table or a desk has the table top where a person s
 sit down. The scene module pulls such a seat straight back (away from its facing) until
 ``FREE_M`` of floor lies clear in front of its seat, ``FEET_FREE_M`` where what stands there
 comes down to the floor (a kitchen counter or island: no room under it for the feet of one
-standing to sit down), as far as the floor behind it allows,
-and records the move: a translate on the seat's prim in the scene layer and a note in
+standing to sit down), as far as the floor behind it allows and never into a doorway's way
+through, and records the move: a translate on the seat's prim in the scene layer and a note in
 ``crafter:notes``. What cannot be pulled out far enough stays where it is, noted with what
 stands behind it; the seat generator then approaches it from the side or says it cannot.
 """
@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from pipeline.scene.doors import is_door
 from pipeline.scene.grid import SHELL_LABELS
 from pipeline.scene.room import Room, SceneObject
 from pipeline.scene.vocabulary import FLOOR_COVER_CLASSES, canonical_class
@@ -39,6 +40,10 @@ FACE_TOP_BELOW_M = 0.1
 FACE_TOP_MAX_M = 1.3
 #: The most a seat is pulled, metres.
 MAX_PULL_M = 0.7
+#: Floor kept free before and behind a door leaf (its way in and out), and beyond its sides, metres:
+#: a chair is not pulled out into a doorway.
+DOOR_CLEAR_M = 0.7
+DOOR_SIDE_M = 0.1
 #: What counts as in the way: geometry between these heights above the floor, metres.
 BLOCK_HEIGHTS_M = (0.08, 1.2)
 SAMPLE_SPACING_M = 0.03
@@ -150,7 +155,8 @@ def pull_out_tucked_seats(room: Room) -> tuple[list[Pull], list[str]]:
     ``FREE_M`` of its front is free of other objects' geometry between ``BLOCK_HEIGHTS_M``
     across its seat's width; ``FEET_FREE_M`` where geometry under ``FEET_HEIGHT_M`` stands
     within that of its front. It is moved back along ``-facing`` by what is missing, at most
-    ``MAX_PULL_M`` and at most the free floor behind it; its transform and affordance
+    ``MAX_PULL_M``, at most the free floor behind it and short of a door's way through
+    (:func:`_door_zone`); its transform and affordance
     surface move with it. A stool first faces the table or counter top it stands at
     (:func:`_face_what_it_stands_at`).
 
@@ -168,6 +174,7 @@ def pull_out_tucked_seats(room: Room) -> tuple[list[Pull], list[str]]:
     pulls, notes = [], []
     solid = [obj for obj in room.objects
              if obj.label != "floor" and canonical_class(obj.label) not in FLOOR_COVER_CLASSES]
+    doorways = [_door_zone(obj) for obj in room.objects if is_door(obj.label)]
     for seat in room.objects:
         affordance = seat.affordance
         if affordance is None or "sit" not in affordance.kinds or canonical_class(seat.label) not in MOVABLE_SEATS:
@@ -192,15 +199,17 @@ def pull_out_tucked_seats(room: Room) -> tuple[list[Pull], list[str]]:
         # The feet's room where the floor behind allows it, else the ordinary room.
         for clear in ((FEET_FREE_M, FREE_M) if _cabinet_ahead(fixed, forward, lateral, edge, across) else (FREE_M,)):
             needed = clear - _free_ahead(others, forward, lateral, edge, across, clear, back=depth)
-            pull = min(needed, behind - 0.02, MAX_PULL_M)
+            pull = min(needed, behind - 0.02, MAX_PULL_M, _pull_clear_of(doorways, footprint, -forward))
             if pull >= needed - 1e-6:
                 break
         if needed <= 0.0:
             continue
         blocker = _nearest_name(others, seat, forward)
         if pull < needed - 1e-6:
+            why = ("floor lies free behind it" if pull < _pull_clear_of(doorways, footprint, -forward) - 1e-6
+                   else "it can move before it stands in a doorway")
             notes.append(f"{seat.name} is pushed in under {blocker} and cannot be pulled out {needed:.2f} m: "
-                         f"only {max(pull, 0.0):.2f} m of floor lies free behind it; left where it is")
+                         f"only {max(pull, 0.0):.2f} m {why}; left where it is")
             continue
         offset = np.array([*(-pull * forward), 0.0])
         move = np.eye(4)
@@ -211,6 +220,33 @@ def pull_out_tucked_seats(room: Room) -> tuple[list[Pull], list[str]]:
         notes.append(f"{seat.name} was pushed in under {blocker}: pulled out {pull:.2f} m so a person can "
                      "sit down (a translate on its prim in the scene layer)")
     return pulls, notes
+
+
+def _door_zone(door: SceneObject) -> np.ndarray:
+    """Return the floor a door's way through keeps free, (2, 2) min/max corners in x, y, metres:
+    its leaf's box grown ``DOOR_CLEAR_M`` along its thin side and ``DOOR_SIDE_M`` along its width."""
+    bounds = door.world_bounds()[:, :2]
+    thin = int(np.argmin(bounds[1] - bounds[0]))
+    grow = np.full(2, DOOR_SIDE_M)
+    grow[thin] = DOOR_CLEAR_M
+    return np.stack([bounds[0] - grow, bounds[1] + grow])
+
+
+def _pull_clear_of(zones: list[np.ndarray], footprint: np.ndarray, direction: np.ndarray,
+                   step: float = 0.01) -> float:
+    """Return how far (m, up to ``MAX_PULL_M``) a seat's ``footprint`` (2, 3) box moves along
+    ``direction`` (2,) before it enters one of ``zones`` ((2, 2) boxes): 0 when it already stands in
+    one that lies ahead, ``MAX_PULL_M`` when it meets none."""
+    box = footprint[:, :2]
+
+    def overlaps(shift, zone):
+        return bool(np.all(box[0] + shift < zone[1]) and np.all(zone[0] < box[1] + shift))
+    for pull in np.arange(0.0, MAX_PULL_M + step / 2, step):
+        for zone in zones:
+            ahead = float((zone.mean(axis=0) - box.mean(axis=0)) @ direction) > 0.0
+            if ahead and overlaps(pull * direction, zone):
+                return max(float(pull) - step, 0.0)
+    return MAX_PULL_M
 
 
 def _corners(bounds: np.ndarray) -> np.ndarray:

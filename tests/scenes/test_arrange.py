@@ -7,7 +7,7 @@ import pytest
 
 from pipeline.scene import furniture
 from pipeline.scene.affordance import estimate_affordance
-from pipeline.scene.arrange import FEET_FREE_M, FREE_M, pull_out_tucked_seats
+from pipeline.scene.arrange import DOOR_CLEAR_M, FEET_FREE_M, FREE_M, pull_out_tucked_seats
 from pipeline.scene.procedural import FLOOR, WALL, WOOD, box
 from pipeline.scene.room import Room, SceneObject, pose_matrix
 
@@ -81,3 +81,25 @@ def test_a_stool_faces_the_counter_it_stands_at(facing):
     pull_out_tucked_seats(room)
     assert np.allclose(seat.affordance.facing, [0.0, 1.0, 0.0])
     assert _free_before(room) == pytest.approx(FEET_FREE_M, abs=0.03)
+
+
+def _table_room(door_gap=None):
+    legs = [box((x, y, 0.0), (x + 0.05, y + 0.05, 0.72), WOOD) for x in (-0.8, 0.75) for y in (0.0, 0.65)]
+    room = _room([box((-0.8, 0.0, 0.72), (0.8, 0.7, 0.75), WOOD), *legs], "chair")
+    if door_gap is not None:
+        back = float(room.object("Seat").world_bounds()[0, 1])
+        leaf = box((-0.45, back - door_gap - 0.04, 0.0), (0.45, back - door_gap, 2.05), WOOD)
+        room.objects.append(SceneObject("FrontDoor", "front_door", [leaf], np.eye(4)))
+    return room
+
+
+def test_a_chair_is_not_pulled_out_into_a_doorway():
+    """A dining chair pushed in with the front door behind it (a hand-built flat: the chair was pulled
+    0.67 m, into the way in, 0.13 m from the leaf): it moves only as far as the door's way through
+    allows, and the note says why it stays pushed in."""
+    assert [p.name for p in pull_out_tucked_seats(_table_room())[0]] == ["Seat"]
+    far = _table_room(door_gap=DOOR_CLEAR_M + 0.4)
+    assert [p.name for p in pull_out_tucked_seats(far)[0]] == ["Seat"]
+    room = _table_room(door_gap=0.5)
+    pulls, notes = pull_out_tucked_seats(room)
+    assert pulls == [] and "doorway" in notes[0], notes
