@@ -122,8 +122,12 @@ WALK_IN_M = 2.0
 #: and a first walk's way, sampled this often (:func:`first_way`).
 WAY_IN_M = 1.0
 WAY_STEP_M = 0.4
-#: How long a ``start`` standing pose holds before the next order, seconds.
+#: How long a ``start`` standing pose holds before the next order, seconds; one queued outside a door
+#: behind others who come in by it holds this much longer per place in the queue, so it follows the
+#: one ahead in about a metre behind instead of setting off with it 0.85 m behind (probe s35 'Ben
+#: follows her in': the pelvises came within 0.56 m as she slowed inside the door).
 START_HOLD_S = 0.5
+QUEUE_LAG_S = 1.2
 #: How long a ``stay`` idles (a ``hold`` stay then idles on to the shot's end), seconds.
 STAY_S = 3.0
 #: How long an order the library cannot play idles in its place, seconds.
@@ -708,6 +712,22 @@ def entrance_xy(scene, door) -> np.ndarray | None:
     return np.stack([exit_path[1], doorway_front(scene, door, exit_path)])
 
 
+def queue_place(scene, door, xy) -> int:
+    """Return how many stand ahead of ``xy`` (2,) metres in the queue outside ``door`` that
+    :func:`opening_state` lines entrants up in (``START_APART_M`` apart, straight out from
+    :func:`entrance_xy`'s outside spot); 0 for the first, for a spot off that line, or a target
+    that is no open door."""
+    outside = entrance_xy(scene, door) if _is_door(door) else None
+    if outside is None:
+        return 0
+    outward = (outside[0] - outside[1]) / np.linalg.norm(outside[0] - outside[1])
+    offset = np.asarray(xy, dtype=np.float64) - outside[0]
+    along = float(offset @ outward)
+    if abs(float(offset @ np.array([-outward[1], outward[0]]))) > 0.05 or along < 0.5 * START_APART_M:
+        return 0
+    return min(ENTRANCE_QUEUE, int(round(along / (START_APART_M + 0.05))))
+
+
 def doorway_front(scene, door, exit_path: np.ndarray) -> np.ndarray:
     """Return the walkable spot in front of a doorway on the room side, (2,) metres.
 
@@ -770,11 +790,13 @@ def start_pose(task: Task, start: State, scene, body, rng) -> Motion:
     """Return the opening clip of a ``start`` order: standing where ``start`` is, or seated/lying on the target.
 
     The character is already in place (:func:`opening_state`): standing holds
-    ``START_HOLD_S``; ``sit``/``lie`` begins on the seat (the sit-down is not played).
+    ``START_HOLD_S`` (and ``QUEUE_LAG_S`` per place behind others queued outside a door:
+    :func:`queue_place`); ``sit``/``lie`` begins on the seat (the sit-down is not played).
     """
     pose = task.order.pose or "stand"
     if pose == "stand":
-        return _clip(task, "start", linger(body, start, int(round(START_HOLD_S * task.fps)), task.fps, rng))
+        hold_s = START_HOLD_S + QUEUE_LAG_S * queue_place(scene, task.target, start.xy)
+        return _clip(task, "start", linger(body, start, int(round(hold_s * task.fps)), task.fps, rng))
     if task.target is None:
         raise MotionError(f"a start order in pose {pose!r} needs a target object", where=task.where)
     clips = seat_motion(body, scene, task.target, pose, start, task.fps, rng, task.where, seated_start=True)
