@@ -74,6 +74,16 @@ MEET_LATE_SHARE = 0.25
 #: "Walks over to Amy": the walker stops this far from her pelvis (the nearest of these rings with
 #: free floor), metres: near enough to talk or touch, clear of her body.
 PERSON_GAP_M = (0.9, 1.0, 1.1, 1.25, 1.4)
+#: A body's arms reach past the legs' room the walkable grid keeps (its agent radius, 0.15 m): at
+#: these heights (hands to shoulders, metres) a walking body's markers lie up to 0.29-0.33 m
+#: either side of its pelvis (measured on the cast's walks), a standing one's 0.25 m.
+ARM_HEIGHTS_M = (0.65, 0.9, 1.15, 1.4)
+#: Walks keep, and spots by a person give, the first of these rooms at ``ARM_HEIGHTS_M`` (the
+#: scene's distance there, metres) that the floor allows (a 0.62 m gap between a table and a wall
+#: gives 0.29); ...
+ARM_ROOM_M = (0.33, 0.27, 0.21)
+#: ... a walk may start and end this near a place without it (a stand spot at a seat), metres.
+ARM_ROOM_ENDS_M = 0.4
 #: A goal nearer than this to where a walker stands is where it stands (it only turns), metres.
 STEP_M = 0.15
 #: A standing spot "at" an object keeps this gap (metres) from its box: clear of it, within reach.
@@ -235,7 +245,8 @@ def floor_path(scene, start_xy, goal_xy) -> np.ndarray:
     """Return waypoints (k, 2) metres from ``start_xy`` to ``goal_xy`` over the walkable grid.
 
     An end outside the room beyond an open doorway (an entrance, :func:`entrance_xy`) is joined
-    to the floor straight through the doorway's middle and the spot in front of it.
+    to the floor straight through the doorway's middle and the spot in front of it. The way
+    keeps room for the arms where the floor allows (:func:`roomy_path`).
 
     Raises
     ------
@@ -246,11 +257,49 @@ def floor_path(scene, start_xy, goal_xy) -> np.ndarray:
     way_in, way_out = _way_through(scene, start_xy), _way_through(scene, goal_xy)
     inner_start = start_xy if way_in is None else way_in[-1]
     inner_goal = goal_xy if way_out is None else way_out[-1]
-    path = find_path(scene.walkable, inner_start, inner_goal)
+    path = roomy_path(scene, inner_start, inner_goal)
     parts = ([] if way_in is None else [start_xy[None], way_in[:-1]]) + [path]
     if way_out is not None:
         parts += [way_out[:-1][::-1], goal_xy[None]]
     return np.vstack(parts)
+
+
+def roomy_path(scene, start_xy, goal_xy) -> np.ndarray:
+    """Return waypoints (k, 2) metres over the walkable grid that keep room for a walking body's arms.
+
+    For each room of ``ARM_ROOM_M`` in turn: the shortest clear way (``find_path``) when it keeps
+    that room (:func:`path_room`); else the way over the floor that has it (:func:`roomy_floor`),
+    if that floor joins the ends. When no room is kept anywhere, the shortest clear way (the legs'
+    room: a gap behind pulled-out chairs may be the only way).
+
+    Raises
+    ------
+    SceneError
+        No walkable path.
+    """
+    shortest = find_path(scene.walkable, start_xy, goal_xy)
+    room = path_room(scene, shortest)
+    for room_m in ARM_ROOM_M:
+        if room >= room_m:
+            return shortest
+        try:
+            return find_path(roomy_floor(scene, np.stack([start_xy, goal_xy]), room_m), start_xy, goal_xy)
+        except SceneError:
+            continue
+    return shortest
+
+
+def path_room(scene, path: np.ndarray) -> float:
+    """Return the least room for the arms (:func:`arm_room`) along waypoints (k, 2), metres, beyond
+    ``ARM_ROOM_ENDS_M`` from its ends (sampled every walkable cell; inf when nothing is that far)."""
+    path = np.asarray(path, dtype=np.float64)
+    lengths = np.linalg.norm(np.diff(path, axis=0), axis=1)
+    arc = np.concatenate([[0.0], np.cumsum(lengths)])
+    along = np.arange(ARM_ROOM_ENDS_M, arc[-1] - ARM_ROOM_ENDS_M, scene.walkable.cell)
+    if not len(along):
+        return float("inf")
+    points = np.column_stack([np.interp(along, arc, path[:, 0]), np.interp(along, arc, path[:, 1])])
+    return float(arm_room(scene, points).min())
 
 
 def _way_through(scene, xy) -> np.ndarray | None:
@@ -413,21 +462,29 @@ def person_spots(scene, xy, start_xy=None) -> np.ndarray:
 
     Points on rings ``PERSON_GAP_M`` from ``xy`` (every 10 deg), the nearest ring that has any:
     walkable, clear of furniture (:func:`free_standing`), in sight of the person (:func:`in_sight`:
-    not across a wall), and, with ``start_xy``, reachable from it.
+    not across a wall), and, with ``start_xy``, reachable from it; with the first room for the
+    arms of ``ARM_ROOM_M`` (:func:`arm_room`: one waits there, a wall beside the shoulder is no
+    place to stand) that any ring has, on the nearest ring that has it, else without.
     """
     grid = scene.walkable
     reachable = None if start_xy is None else reachable_cells(grid, start_xy)
     turns = np.radians(np.arange(0, 360, 10))
-    for radius in PERSON_GAP_M:
-        points = np.asarray(xy, dtype=np.float64) + radius * np.column_stack([np.cos(turns), np.sin(turns)])
+    rings = [np.asarray(xy, dtype=np.float64) + radius * np.column_stack([np.cos(turns), np.sin(turns)])
+             for radius in PERSON_GAP_M]
+    found = []
+    for points in rings:
         ok = grid.is_walkable(points) & free_standing(scene, points)
         ok[ok] = in_sight(scene, points[ok], xy)
         if reachable is not None and ok.any():
             cells = np.clip(grid.world_to_cell(points), 0, np.array(grid.walkable.shape) - 1)
             ok &= reachable[cells[:, 0], cells[:, 1]]
-        if ok.any():
-            return points[ok]
-    return np.zeros((0, 2))
+        found.append(points[ok])
+    rooms = [arm_room(scene, points) for points in found]
+    for room_m in ARM_ROOM_M:
+        for points, room in zip(found, rooms):
+            if (room >= room_m).any():
+                return points[room >= room_m]
+    return next((points for points in found if len(points)), np.zeros((0, 2)))
 
 
 def in_sight(scene, points, xy) -> np.ndarray:
@@ -639,6 +696,33 @@ def free_standing(scene, cells: np.ndarray) -> np.ndarray:
     inside = scene.sdf.query(np.column_stack([np.repeat(cells, len(heights), axis=0),
                                               np.tile(heights, len(cells))])).reshape(len(cells), -1)
     return inside.min(axis=1) > INSIDE_TOLERANCE_M
+
+
+def arm_room(scene, points: np.ndarray) -> np.ndarray:
+    """Return the scene's distance from points (n, 2) at the arms' heights (``ARM_HEIGHTS_M``),
+    the least of them, (n,) metres (negative inside)."""
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    heights = np.asarray(ARM_HEIGHTS_M)
+    samples = np.column_stack([np.repeat(points, len(heights), axis=0), np.tile(heights, len(points))])
+    return scene.sdf.query(samples).reshape(len(points), -1).min(axis=1)
+
+
+def roomy_floor(scene, ends: np.ndarray, room_m: float):
+    """Return the walkable grid narrowed to where a walking body's arms clear the scene.
+
+    Walkable cells with ``room_m`` metres of room at arm height (:func:`arm_room`), and every
+    walkable cell within ``ARM_ROOM_ENDS_M`` of one of ``ends`` (k, 2) metres (where a walk
+    starts and ends: a stand spot at a seat lies nearer to it than that), as a WalkableGrid.
+    """
+    grid = scene.walkable
+    index = np.argwhere(grid.walkable)
+    cells = grid.cell_to_world(index)
+    near_end = np.linalg.norm(cells[:, None] - np.asarray(ends, dtype=np.float64).reshape(1, -1, 2),
+                              axis=-1).min(axis=1) <= ARM_ROOM_ENDS_M
+    keep = near_end | (arm_room(scene, cells) >= room_m)
+    walkable = np.zeros_like(grid.walkable)
+    walkable[index[keep, 0], index[keep, 1]] = True
+    return replace(grid, walkable=walkable)
 
 
 def entering(tasks: list[Task]) -> bool:

@@ -98,9 +98,9 @@ BED_SIT_FOOTWARD_M = 0.15
 #: ... and when the legs find no room there, this much further towards the foot end (or the head), metres.
 BED_SIT_ALONG_M = (0.0, 0.2, 0.4, 0.6, -0.2)
 #: A bed side with less free floor than this behind its stand spot (m) is a slot (by a wall, a
-#: wardrobe): got onto from there only when the other side is this much farther (m) round the bed.
+#: wardrobe): got onto from there only when every side is one (a walk into it puts the arms in the
+#: wall: a walking body needs 0.6 m across at arm height; round the bed is a few metres more).
 SLOT_ROOM_M = 0.6
-SLOT_COST_M = 1.0
 #: Perched on a high seat: hip joints above the seat top (m), the steepest thigh slope that still puts
 #: the feet on the floor (rad), a rung under the front (m behind the knee, lowest, least below the
 #: seat), hanging shins (forward of vertical) and toes (down), rad.
@@ -823,8 +823,8 @@ def seat_plan(body, scene, obj, kind, start: State, rng, where, seated_start=Fal
         # narrow slot by a wall or a wardrobe and the other is open (along a side, its places keep their
         # order).
         slot = {id(option): _room_behind(scene, option) < SLOT_ROOM_M for option in options}
-        options.sort(key=lambda option: SLOT_COST_M * slot[id(option)]
-                     - float(np.asarray(option["facing"]) @ (start.xy - option["seat_xy"])))
+        options.sort(key=lambda option: (slot[id(option)],
+                                         -float(np.asarray(option["facing"]) @ (start.xy - option["seat_xy"]))))
     plan = {"prim_path": obj.prim_path, "kind": kind, "lying": lying}
     if seated_start:
         layout = options[0]

@@ -7,21 +7,15 @@ from pxr import Usd, UsdGeom
 from pipeline.body.kinematics import forward_kinematics
 from pipeline.body.markers import FOOT_MARKER_INDICES
 from pipeline.body.model import build_body
-from pipeline.graph import build
 from pipeline.metrics.report import character_metrics, pelvis_positions, seat_check
-from pipeline.modules import registry
 from pipeline.motion.generators import standing_state
 from pipeline.motion.lying import support_height
 from pipeline.errors import MotionError
 from pipeline.motion.seat import perches, seat_motion, stand_up
 from pipeline.motion.types import concatenate
 from pipeline.motion.pose import rig_for
-from pipeline.scene.corpus import write_corpus_scene
-from pipeline.scene.furniture import library_available
-from pipeline.scene.load import load_scene_grid
 from pipeline.scene.navmesh import find_path
 from pipeline.scene.vocabulary import canonical_class
-from pipeline.shot import Shot, ShotParams, create_shot
 
 #: Apartments with a pillowed bed and a rumpled duvet (105), and a 0.78 m bar stool, a couch and a bed (103);
 #: two bar stools 0.27 m apart at a kitchen island (163), two 0.32 m apart with foot rings (106); a settee 1.84 m long between its arms (113); a bench
@@ -30,27 +24,6 @@ BED_SEED, MIXED_SEED, SETTEE_SEED, BENCH_SEED = 105, 103, 113, 385
 STOOLS_SEEDS = (163, 106)
 #: Back and buttocks markers, shoulder blades to buttocks (the head rests on the pillow above them).
 BACK = ("T8", "LBAK", "RBAK", "LBSH", "RBSH", "LBUM", "RBUM")
-_SHOTS = {}
-
-
-@pytest.fixture(scope="module")
-def composed(tmp_path_factory):
-    """Return ``composed(seed) -> (stage, SceneGrid)`` of a corpus file built through the scene module."""
-    if not library_available():
-        pytest.skip("sweethome3d-furniture is not installed")
-    folder = tmp_path_factory.mktemp("seat_corpus")
-
-    def get(seed):
-        if seed not in _SHOTS:
-            path, _ = write_corpus_scene(seed, folder / "files")
-            shot = create_shot(folder / f"shot_{seed}.usda", ShotParams(scene_asset=path.resolve()))
-            build(Shot(shot), registry(), only=["scene"])
-            stage = Usd.Stage.Open(str(shot))
-            _SHOTS[seed] = (stage, load_scene_grid(stage))
-        return _SHOTS[seed]
-    return get
-
-
 def _triangles(stage, prim_path):
     """Return the world triangles (n, 3, 3) of every mesh under ``prim_path`` on the composed stage."""
     cache = UsdGeom.XformCache()
