@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import re
 
-from pipeline.plot.lexicon import _VERB_FORMS
+from pipeline.plot.lexicon import _VERB_FORMS, INTERACTION_VERBS
 
 #: words that make what follows a subordinate clause: a joint after one of them stays (the "when" would be lost)
 _SUBORDINATORS = frozenset("when whenever while after before as once until till if because since though although "
@@ -100,3 +100,55 @@ def split_joints(text: str, names: set[str], verbs: frozenset[str] = frozenset()
         last = joint.start(1)
     pieces.append(text[last:])
     return "".join(pieces), starts
+
+
+#: "and" then a verb form then a capitalised word: "Tom runs over and hugs Lena"
+_AND_VERB_NAME = re.compile(r"\band\s+([a-z]+)(?=\s+([A-Z][a-z'-]+))")
+
+
+def mark_sequence(text: str, names: set[str]) -> str:
+    """Return the text with "then" after an "and" that joins an interaction with a named object to a clause.
+
+    The small tagger reads "Tom runs over and hugs Lena" as "runs over and [hugs Lena]", a noun phrase
+    conjoined to Tom (Lena hugs him, or nobody does); "Tom runs over and then hugs Lena" it parses as a
+    second verb of Tom's. Only where the verb is a third-person or past form of an interaction verb
+    ("hugs", "kissed") and the word after it is one of ``names``.
+
+    Parameters
+    ----------
+    text : str
+        The plot, names capitalised.
+    names : set of str
+        Words that are names in this plot.
+
+    Returns
+    -------
+    str
+        The text, "and then" where such an "and" stood.
+    """
+    def then(match: re.Match) -> str:
+        verb, name = match.group(1), match.group(2)
+        stem = _VERB_FORMS.get(verb)
+        finite = verb != stem and not verb.endswith("ing")
+        return f"and then {verb}" if name in names and stem in INTERACTION_VERBS and finite else match.group(0)
+
+    return _AND_VERB_NAME.sub(then, text)
+
+
+#: "The moment Amy sits down, ...", "the instant he leaves": a noun phrase saying "as soon as"
+_THE_MOMENT = re.compile(r"(^|[.!?;,]\s+|\band\s+)[Tt]he (?:very )?(?:moment|instant|second|minute) (?:that )?"
+                         r"(?=(?:[A-Z][a-z'-]+|he|she|they)\s)")
+
+
+def as_soon_as(text: str) -> str:
+    """Return the text with "the moment (that) X ..." written "as soon as X ..." (the tagger knows that one).
+
+    "The moment Teodor sits down on the couch, Joaquim cheers" read "the moment" as an object and lost the
+    sit, or took "Joaquim cheers" for a place; only before a name or a subject pronoun, so "waits for the
+    moment" and "the moment passes" stay.
+    """
+    def sub(match: re.Match) -> str:
+        lead = match.group(1)
+        return f"{lead}{'As' if not lead or lead.rstrip().endswith(('.', '!', '?')) else 'as'} soon as "
+
+    return _THE_MOMENT.sub(sub, text)

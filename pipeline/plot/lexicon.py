@@ -88,12 +88,18 @@ SINGLE_SEATS = frozenset("chair stool armchair".split())  # one person each: "si
 CARRY = frozenset("take carry bring drag haul lug".split())  # "takes it to the sofa": walks there with it  # what one sits on "at the desk/table/counter"
 FEMALE = frozenset(
     "she her hers herself woman girl lady girlfriend wife sister mother mom mum daughter aunt niece grandmother "
-    "gran granny grandma queen bride actress waitress".split()
+    "gran granny grandma queen bride actress waitress mommy mummy mama nana nan auntie".split()
 )
 MALE = frozenset(
     "he him his himself man boy guy gentleman boyfriend husband brother father dad son uncle nephew grandfather "
-    "grandpa grandad king groom actor waiter".split()
+    "grandpa grandad king groom actor waiter daddy papa granddad gramps".split()
 )
+#: family words a plot uses as a name when capitalised and bare ("Grandpa is asleep", "Mom hugs him")
+KINSHIP_NAMES = frozenset("grandpa grandma granny gran grandad granddad gramps nana nan mom mum mommy mummy mama "
+                          "dad daddy papa auntie".split())
+#: words before a name that say who the person is ("Mr. Lee", "Grandma Rose", "Uncle Bob")
+TITLES = frozenset("mr mrs ms miss dr doctor prof professor sir madam grandma grandpa granny grandad nana aunt "
+                   "auntie uncle mom mum dad papa mama father mother sister brother officer captain".split())
 #: nouns for one person: a clause whose subject (or whose interaction's object) is one of these and
 #: names no character of the plot ("Her husband hugs her") is an error, never someone else's action
 PERSON_NOUNS = (FEMALE | MALE | frozenset(

@@ -20,13 +20,13 @@ from functools import lru_cache
 
 from pipeline.errors import OrderError
 from pipeline.plot.asides import drop_asides
-from pipeline.plot.clauses import split_joints
+from pipeline.plot.clauses import as_soon_as, mark_sequence, split_joints
 from pipeline.plot.labels import SceneLabels, lexicon_label, normalise, require_label, resolve_label
 from pipeline.plot.lexicon import (
     _LOCATIVE, _VERB_FORMS, ACT_NOUNS, ACT_VERBS, AIMLESS, ALONE_WORDS, BODY_PARTS, CARRY, CLIMB, DRINKS, ENTER,
     ANSWER_PHRASES, FEMALE, OPENING_WORDS, SPEECH, THEN_PHRASES, TOGETHER_PHRASES,
     FEMALE_NAMES, FOLLOW, GROUP_WORDS, HOLD_WORDS, HUMAN_VERBS, INTERACTION_NOUNS, INTERACTION_TEXTS, INTERACTION_VARIANTS,
-    INTERACTION_VERBS, KNOWN_NAMES, LEAVE, PERSON_NOUNS, LIE, LIGHT_VERBS, MAKE_IDIOMS, MALE, MALE_NAMES, MEET, MOTION, NOT_ACTIONS, NOT_OBJECTS,
+    INTERACTION_VERBS, KINSHIP_NAMES, KNOWN_NAMES, LEAVE, PERSON_NOUNS, TITLES, LIE, LIGHT_VERBS, MAKE_IDIOMS, MALE, MALE_NAMES, MEET, MOTION, NOT_ACTIONS, NOT_OBJECTS,
     PACE_ADVERBS, PACE_INTENSIFIERS, PACE_VERBS, PERCEIVE, PLACES, READING, RISING_RECEIVER, SEATED_INTERACTIONS, SEATED_RECEIVER, SEAT_AT, SEAT_PREPS, SEATED_ACTIONS, SINGLE_SEATS, SIT, SOLO_CAPABLE, STAND, STATIVE,
     STEALTH, SYMMETRIC, TRAVEL_ACTS, WAKE, WALK_PREPS,
 )
@@ -161,6 +161,7 @@ class _Reader:
         self.characters = {name: _Character(name, genders[name]) for name in order}
         self.relations = self._relations()  # "husband" -> "Tom" where the plot ties them ("her husband Tom")
         self.recent: list[str] = []  # names, most recent last
+        self.asides: set[int] = set()  # prepositions of place asides already read ("Mia, on the sofa, ...")
         self.subject: list[str] = []
         self.events: dict[int, list[tuple[str, int]]] = {}  # clause verb index -> (character, order index)
         self.clauses: list[int] = []  # clause verb indices in reading order
@@ -208,8 +209,21 @@ class _Reader:
         text, word = token.text, token.lower_
         if not (text[:1].isupper() and text.isalpha() and len(text) > 1) or text.isupper() or token.is_stop:
             return False
+        previous = self.doc[token.i - 1] if token.i > 0 else None
+        following = self.doc[token.i + 1] if token.i + 1 < len(self.doc) else None
+        if previous is not None and previous.lower_.rstrip(".") in TITLES and previous.text[:1].isupper() \
+                and word not in FEMALE | MALE | GROUP_WORDS and not token.is_stop and not lexicon_label(text, self.labels):
+            return True  # "Grandma Rose", "Mr. Frank": a title names the word after it
         if lexicon_label(text, self.labels) or normalise(text) in PLACES | NOT_OBJECTS or word in _VERB_FORMS:
             return False
+        if word in KINSHIP_NAMES:
+            # "Grandpa is asleep", "Mom hugs him": a capitalised family word without a determiner is what the
+            # plot calls that person; not "his grandpa", nor the title of "Grandpa Joe"
+            titled = following is not None and following.text[:1].isupper() and following.is_alpha \
+                and not following.is_stop
+            return not titled and not any(c.dep_ in ("det", "poss") for c in token.children) and not (
+                previous is not None and previous.lower_ in ("a", "an", "the", "his", "her", "their", "my", "our",
+                                                             "your", "its"))
         if word in FEMALE | MALE | GROUP_WORDS:
             return False
         if word in KNOWN_NAMES:
@@ -301,6 +315,8 @@ class _Reader:
         for name in genders:
             if not genders[name] and name.lower() in FEMALE_NAMES | MALE_NAMES:
                 genders[name] = "female" if name.lower() in FEMALE_NAMES else "male"
+            elif not genders[name] and name.lower() in KINSHIP_NAMES:
+                genders[name] = "female" if name.lower() in FEMALE else "male"  # "Grandpa", "Mom"
         votes: dict[str, list[str]] = {name: [] for name in genders}
         recent: list[tuple[str, object]] = []  # (name, token), most recent last
         starts = [sentence.start for sentence in self.doc.sents]
@@ -491,6 +507,8 @@ class _Reader:
 
         def visit(token, prep: str | None) -> None:
             for child in token.children:
+                if child.i in self.asides:
+                    continue  # "Lena, in bed, reads": where she is, read already, not where she reads
                 if child.dep_ in ("dobj", "attr", "dative") and prep is None or (
                         child.dep_ in ("npadvmod", "appos") and prep is None and self.refer(child)):  # "Jack slaps Amy"
                     pairs.append(("", child))
@@ -512,6 +530,13 @@ class _Reader:
                     whole = self.whole_of(child)
                     pairs.append((prep or "", whole))
                     visit(whole, prep)
+                elif child.dep_ == "pobj" and self.is_action(child) and (thing := next(
+                        (c for c in child.children if c.dep_ in ("nmod", "compound") and c.pos_ == "NOUN"
+                         and not self.refer(c)), None)) is not None:
+                    # "sits down on the couch, Joaquim cheers": "Joaquim cheers" read as the couch's head noun;
+                    # the place is the couch (the cheer is a clause of its own)
+                    pairs.append((prep or "", thing))
+                    visit(thing, prep)
                 elif child.dep_ == "pobj":
                     pairs.append((prep or "", child))
                     for conj in child.conjuncts:
@@ -995,7 +1020,40 @@ class _Reader:
                         self.clause(deferred)
                 elif self.names.get(token.lower_):
                     self.note([self.names[token.lower_]])
+                    self.placed_aside(token)
         self.timing()
+
+    def placed_aside(self, token) -> None:
+        """Start a character where an aside after their name puts them ("Mia, on the sofa, hands Ben a cup").
+
+        Only a place phrase between two commas right after the name, before the name's verb, and only
+        while the plot has placed them nowhere: on or in a seat sitting (in bed lying), else standing there.
+        """
+        sentence = token.sent
+        if token.i + 3 >= sentence.end or self.doc[token.i + 1].text != ",":
+            return
+        prep = self.doc[token.i + 2]
+        if prep.lower_ == "still" and token.i + 4 < sentence.end:
+            prep = self.doc[token.i + 3]
+        if prep.pos_ != "ADP" or prep.lower_ not in _LOCATIVE:
+            return
+        close = next((t for t in self.doc[prep.i + 1: min(prep.i + 6, sentence.end)] if t.text == ","), None)
+        if close is None or close.i + 1 >= sentence.end or not self.is_action(self.doc[close.i + 1]):
+            return
+        noun = next((t for t in reversed(self.doc[prep.i + 1: close.i]) if t.pos_ in ("NOUN", "PROPN")), None)
+        label = self.ground(noun) if noun is not None and not self.refer(noun) else None
+        if label is None:
+            return
+        name, where = self.names[token.lower_], prep.lower_
+        self.asides.add(prep.i)
+        verb = self.doc[close.i + 1]  # the start is an event of the clause the aside stands in
+        self.current, self.sentence = verb.i, bisect_right(self.starts, verb.i) - 1
+        if where == "in" and label in self.labels.lieable() and canonical_class(label) == "bed":
+            self.seat(name, "lie", label, opening=True)  # "Lena, in bed, reads"
+        elif where in ("on", "in") and label in self.labels.sittable():
+            self.seat(name, "sit", label, opening=True)
+        else:
+            self.opening(name, label, "stand")
 
     def main_of_before(self, verb):
         """Return the action a "before" clause written ahead of it precedes in time, or None."""
@@ -1549,7 +1607,13 @@ class _Reader:
                     self.walk(name, left)
             return
         through_door = door is not None and any(l == door for p, l in labels if p in ("through", "out", "to", "of"))
-        if lemma in LEAVE or (lemma in MOTION | STEALTH and (
+        # "storms off out of the room": off, and out
+        through_door = through_door or lemma == "storm" and any(
+            t.lower_ in ("out", "outside") and t.dep_ in ("prep", "prt", "advmod") for t in verb.subtree)
+        # "walks away to the door": a walk there, no exit said
+        away_to = particles & {"out", "outside", "away"} == {"away"} and any(p in ("to", "toward", "towards")
+                                                                             for p, _ in labels)
+        if lemma in LEAVE or (lemma in MOTION | STEALTH and not away_to and (
                 {"out", "away", "outside"} & particles or home
                 or "off" in particles and not labels) and not (lemma == "storm" and {"off", "away"} & particles)) or (
                 lemma == "storm" and {"off", "away"} & particles and through_door):
@@ -1588,6 +1652,8 @@ class _Reader:
                         self.stand(name)  # out after the one followed, by the same door
                         self.emit(name, Order("leave", led[-1].target, after=((toward[0], len(led) - 1),)))
                     return
+            if not targets and not toward and {"over", "up", "across"} & particles:
+                toward = self.approached(verb, subjects)  # "runs over and hugs Lena": to her
             # "walks over to Amy": to her, where the plot put her (if it did)
             partner = toward[0] if not targets and toward and (lemma in FOLLOW or lemma in MOTION) else None
             if partner is not None:
@@ -1659,6 +1725,16 @@ class _Reader:
                 self.walk(name, target)
             for label in onward[:1]:
                 self.walk(name, label)
+
+    def approached(self, verb, subjects: list[str]) -> list[str]:
+        """Return whom the action conjoined to a walk "over" or "up" is done to ("runs over and hugs Lena")."""
+        for action in (c for c in verb.children if c.dep_ == "conj" and c.i > verb.i and self.is_action(c)
+                       and self.lemma(c) in INTERACTION_VERBS):
+            found = [n for t in action.children if t.dep_ in ("dobj", "dative")
+                     for n in self.refer(t) if n not in subjects]
+            if found:
+                return found[:1]
+        return []
 
     def shown(self, verb, lemma: str) -> list[str]:
         """Return the characters a narrator's verb shows ("We find Tom on the couch"), or []."""
@@ -2242,6 +2318,8 @@ def parse_plot(plot: str, cast: dict[str, str], labels: SceneLabels) -> OrderSet
     text = _IS_CONTRACTED.sub(r"\1 is \2", text)
     # "Jack slaps Tom and Amy kicks Mia": each clause its own sentence for the tagger (numbered as written)
     names = {w for w in _WORD.findall(text) if w[:1].isupper() and (w.lower() in KNOWN_NAMES or w in cast)}
+    # "Tom runs over and hugs Lena": "hugs Lena" read as a noun phrase (Lena hugged him)
+    text = mark_sequence(as_soon_as(text), names)
     text, added = split_joints(text, names, _english_verbs())
     doc = load_nlp()(text)
     _check_english(doc)

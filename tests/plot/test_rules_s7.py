@@ -57,3 +57,55 @@ def test_a_named_subject_after_the_action_keeps_its_verb(nlp, scenes, plot, leav
     assert leavers == ([leaver] if leaver else [])
     if "nods" in plot:
         assert [o.action for o in orders.characters["Tom"] if o.kind == "act"] == ["nod"]  # not Mia's
+
+
+@pytest.mark.parametrize("plot, action", [("Tom runs over and hugs Lena.", "hug"),
+                                          ("Tom comes over and hugs Lena.", "hug"),
+                                          ("Tom hurries over and kisses Lena.", "kiss"),
+                                          ("Tom walks in and hugs Lena.", "hug")])
+def test_a_walk_then_an_interaction_keeps_the_walker_the_actor(nlp, scenes, plot, action):
+    orders = orders_of(plot, scenes["living_room"], {"Lena": "female"})  # was: Lena acted (or nobody)
+    assert interactions(orders, "Tom") == [(action, "Lena", "actor")]
+    if "over" in plot:
+        assert [(o.kind, o.partner) for o in orders.characters["Tom"]][0] == ("walk", "Lena")
+
+
+@pytest.mark.parametrize("plot, name, start", [
+    ("Grandpa is asleep in the armchair. Tom walks in and hugs him.", "Grandpa", ("armchair", "sit")),
+    ("Tom walks in. Mom hugs him.", "Mom", None),  # was: 'Mom' is nobody the plot names
+    ("Grandma Rose sits on the sofa. Tom hugs her.", "Rose", None),  # the title names Rose
+    ("Mr. Frank walks in and waves at Amy.", "Frank", ("door", "stand")),
+])
+def test_family_words_and_titles_name_people(nlp, scenes, plot, name, start):
+    orders = orders_of(plot, scenes["living_room"])
+    assert name in orders.characters and any(o.kind == "interact" for o in orders.characters[name])
+    first = orders.characters[name][0]
+    if start:
+        assert (first.kind, first.target, first.pose) == ("start", *start)
+    assert orders.genders[name] == ("female" if name in ("Mom", "Rose") else "male")
+
+
+def test_the_moment_is_as_soon_as(nlp, scenes):
+    cast = {"Teodor": "male", "Joaquim": "male"}
+    orders = orders_of("The moment Teodor sits down on the couch, Joaquim cheers.", scenes["living_room"], cast)
+    assert kinds(orders, "Teodor") == [("walk", "sofa"), ("sit", "sofa")]  # was: an OrderError (a place 'Joaquim cheers')
+    assert [(o.action, o.after) for o in orders.characters["Joaquim"]] == [("cheer", (("Teodor", 1),))]
+
+
+def test_storming_off_out_of_the_room_leaves_and_walking_away_to_the_door_does_not(nlp, scenes):
+    orders = orders_of("Amy storms off out of the room.", scenes["living_room"])
+    assert kinds(orders, "Amy")[-1] == ("leave", "door")
+    orders = orders_of("Jack punches Amy in the stomach and walks away to the door.", scenes["living_room"])
+    assert kinds(orders, "Jack")[-1] == ("walk", "door")
+
+
+@pytest.mark.parametrize("scene, plot, name, start", [
+    ("living_room", "Mia, on the sofa, hands Ben a cup.", "Mia", ("sofa", "sit")),
+    ("living_room", "Amy, by the bookshelf, shrugs.", "Amy", ("bookshelf", "stand")),
+    ("bedroom", "Lena, in bed, reads a book.", "Lena", ("bed", "lie")),
+])
+def test_a_place_aside_after_the_name_is_where_they_start(nlp, scenes, scene, plot, name, start):
+    orders = orders_of(plot, scenes[scene])
+    first = orders.characters[name][0]
+    assert (first.kind, first.target, first.pose) == ("start", *start)
+    assert all(o.kind != "walk" for o in orders.characters[name])  # reads where she lies: no walk to the bed
