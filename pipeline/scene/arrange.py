@@ -206,8 +206,8 @@ def pull_out_tucked_seats(room: Room) -> tuple[list[Pull], list[str]]:
             continue
         blocker = _nearest_name(others, seat, forward)
         if pull < needed - 1e-6:
-            why = ("floor lies free behind it" if pull < _pull_clear_of(doorways, footprint, -forward) - 1e-6
-                   else "it can move before it stands in a doorway")
+            why = ("of floor lies free behind it" if pull < _pull_clear_of(doorways, footprint, -forward) - 1e-6
+                   else "before it stands in a doorway")
             notes.append(f"{seat.name} is pushed in under {blocker} and cannot be pulled out {needed:.2f} m: "
                          f"only {max(pull, 0.0):.2f} m {why}; left where it is")
             continue
