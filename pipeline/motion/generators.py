@@ -704,7 +704,7 @@ def arm_room(scene, points: np.ndarray) -> np.ndarray:
     points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     heights = np.asarray(ARM_HEIGHTS_M)
     samples = np.column_stack([np.repeat(points, len(heights), axis=0), np.tile(heights, len(points))])
-    return scene.sdf.query(samples).reshape(len(points), -1).min(axis=1)
+    return scene.sdf.query(samples).reshape(len(points), len(heights)).min(axis=1)
 
 
 def roomy_floor(scene, ends: np.ndarray, room_m: float):

@@ -7,7 +7,7 @@ import pytest
 from pipeline.body.kinematics import forward_kinematics
 from pipeline.body.model import build_body
 from pipeline.body.skinning import skin
-from pipeline.motion.generators import PERSON_GAP_M, floor_path, person_spots, standing_state
+from pipeline.motion.generators import PERSON_GAP_M, arm_room, floor_path, person_spots, standing_state
 from pipeline.motion.locomotion import walk
 from pipeline.motion.module import animate_cast
 from pipeline.motion.pose import yaw_of
@@ -79,3 +79,10 @@ def test_a_walk_takes_the_way_with_room_for_the_arms(composed, jack):
     motion = walk(jack, standing_state(jack, CORNER, float(yaw_of(path[1] - path[0]))), path, 30.0,
                   np.random.default_rng(AISLE_SEED))
     assert _markers_inside(jack, scene, motion).sum() <= 10
+
+
+def test_arm_room_of_no_points_is_empty(composed):
+    """A ring by a person with no free point on it (corpus 300:1's build stopped on that)."""
+    scene = composed(AISLE_SEED)[1]
+    assert arm_room(scene, np.zeros((0, 2))).shape == (0,)
+    assert arm_room(scene, CORNER[None]).shape == (1,)
