@@ -24,6 +24,7 @@ from pipeline.body.kinematics import forward_kinematics
 from pipeline.body.quaternion import slerp, smoothstep
 from pipeline.body.skinning import skin
 from pipeline.errors import MotionError, SceneError
+from pipeline.motion.crowd import PERSON_CLEAR_M, departure_wait, without_people
 from pipeline.motion.idle import standing_idle
 from pipeline.motion.locomotion import foot_target, walk
 from pipeline.motion.pose import SIDES, facing_of, rig_for, yaw_of
@@ -171,8 +172,13 @@ class Task:
         Where the order's partner stands when it starts, metres (an act done at someone:
         "kneels before Amy", "nods at Nina"; a walk to someone; set by the motion module).
     others_xy : tuple of (float, float)
-        Where the other characters stand when it starts (a walk: where their clip under way
-        ends), metres; a walk's goal keeps ``START_APART_M`` from them where it can.
+        Where the other characters stand when it starts (a walk or leave: where their clip under
+        way ends), metres; a walk's goal keeps ``START_APART_M`` from them where it can, and its
+        path goes round them (:func:`grid_path`).
+    others_paths : tuple of (n, 2) float arrays
+        A walk's or leave's: each other character's root xy, metres, per frame from the order's
+        start on, as far as its timeline is known (n >= 1); the walk sets off when it passes
+        them clear (:func:`set_off_clear`).
     then : (str, ObjectInfo) or None
         A walk's next order when it sits or lies (``kind``) on the object walked to (set by the
         motion module): the walk ends on that sit's stand spot, turned to sit (:func:`locomotion`).
@@ -187,6 +193,7 @@ class Task:
     pad: str = "none"
     partner_xy: tuple | None = None
     others_xy: tuple = ()
+    others_paths: tuple = ()
     then: tuple | None = None
 
     @property
@@ -233,16 +240,31 @@ def room_bounds(scene) -> np.ndarray:
     return np.array([[low[0], low[1], 0.0], [high[0], high[1], 2.5]])
 
 
-def grid_path(scene, start_xy, goal_xy, where) -> np.ndarray:
-    """Return waypoints (k, 2) on the walkable grid (:func:`floor_path`); MotionError naming the order if none."""
+def grid_path(scene, start_xy, goal_xy, where, around: tuple = ()) -> np.ndarray:
+    """Return waypoints (k, 2) on the walkable grid (:func:`floor_path`); MotionError naming the order if none.
+
+    ``around``: where other people stand, (2,) metres each: the path goes round them
+    (:func:`pipeline.motion.crowd.without_people`, stepping away first from one it starts by),
+    ``PERSON_CLEAR_M`` from them, or nearer where only that leaves a way, else as if they were not there.
+    """
+    start_xy = np.asarray(start_xy, dtype=np.float64)
+    for clear_m in PERSON_CLEAR_M if len(around) else ():
+        grid, step_out = without_people(scene.walkable, around, start_xy, goal_xy, clear_m)
+        try:
+            if step_out is None:
+                return floor_path(scene, start_xy, goal_xy, grid)
+            return np.vstack([start_xy[None], floor_path(scene, step_out, goal_xy, grid)])
+        except SceneError:
+            continue
     try:
         return floor_path(scene, start_xy, goal_xy)
     except SceneError as error:
         raise MotionError(str(error), where=where) from None
 
 
-def floor_path(scene, start_xy, goal_xy) -> np.ndarray:
-    """Return waypoints (k, 2) metres from ``start_xy`` to ``goal_xy`` over the walkable grid.
+def floor_path(scene, start_xy, goal_xy, grid=None) -> np.ndarray:
+    """Return waypoints (k, 2) metres from ``start_xy`` to ``goal_xy`` over the walkable grid
+    (``grid``, a ``WalkableGrid``: the scene's, or one with cells taken out of it).
 
     An end outside the room beyond an open doorway (an entrance, :func:`entrance_xy`) is joined
     to the floor straight through the doorway's middle and the spot in front of it. The way
@@ -257,15 +279,16 @@ def floor_path(scene, start_xy, goal_xy) -> np.ndarray:
     way_in, way_out = _way_through(scene, start_xy), _way_through(scene, goal_xy)
     inner_start = start_xy if way_in is None else way_in[-1]
     inner_goal = goal_xy if way_out is None else way_out[-1]
-    path = roomy_path(scene, inner_start, inner_goal)
+    path = roomy_path(scene, inner_start, inner_goal, grid)
     parts = ([] if way_in is None else [start_xy[None], way_in[:-1]]) + [path]
     if way_out is not None:
         parts += [way_out[:-1][::-1], goal_xy[None]]
     return np.vstack(parts)
 
 
-def roomy_path(scene, start_xy, goal_xy) -> np.ndarray:
-    """Return waypoints (k, 2) metres over the walkable grid that keep room for a walking body's arms.
+def roomy_path(scene, start_xy, goal_xy, grid=None) -> np.ndarray:
+    """Return waypoints (k, 2) metres over the walkable grid (``grid``: the scene's, or one with
+    cells taken out of it) that keep room for a walking body's arms.
 
     For each room of ``ARM_ROOM_M`` in turn: the shortest clear way (``find_path``) when it keeps
     that room (:func:`path_room`); else the way over the floor that has it (:func:`roomy_floor`),
@@ -277,13 +300,15 @@ def roomy_path(scene, start_xy, goal_xy) -> np.ndarray:
     SceneError
         No walkable path.
     """
-    shortest = find_path(scene.walkable, start_xy, goal_xy)
+    grid = scene.walkable if grid is None else grid
+    shortest = find_path(grid, start_xy, goal_xy)
     room = path_room(scene, shortest)
     for room_m in ARM_ROOM_M:
         if room >= room_m:
             return shortest
+        roomy = roomy_floor(scene, np.stack([start_xy, goal_xy]), room_m)
         try:
-            return find_path(roomy_floor(scene, np.stack([start_xy, goal_xy]), room_m), start_xy, goal_xy)
+            return find_path(replace(roomy, walkable=roomy.walkable & grid.walkable), start_xy, goal_xy)
         except SceneError:
             continue
     return shortest
@@ -341,11 +366,12 @@ def locomotion(task: Task, start: State, scene, body, rng) -> Motion:
     standing at ``task.partner_xy``): :func:`walk_to_person`.
     """
     if task.order.partner is not None and task.partner_xy is not None:
-        return _clip(task, "locomotion", walk_to_person(task, start, scene, body, rng))
+        return _clip(task, "locomotion", set_off_clear(task, start, body, walk_to_person(task, start, scene, body, rng),
+                                                       rng))
     if task.then is not None and task.pad != "upstream":
         motion = walk_to_sit(task, start, scene, body, rng)
         if motion is not None:
-            return _clip(task, "locomotion", motion)
+            return _clip(task, "locomotion", set_off_clear(task, start, body, motion, rng))
     bounds = None if task.target is None else task.target.bounds
     name = None if task.target is None else task.target.prim_path
     spots = None if task.target is None or task.pad == "upstream" else near_spots(scene, task.target, start.xy)
@@ -369,13 +395,21 @@ def locomotion(task: Task, start: State, scene, body, rng) -> Motion:
         if gap > TARGET_REACH_M:
             raise MotionError(f"no walkable point lies within {TARGET_REACH_M} m of {name} (nearest found "
                               f"{gap:.2f} m away): the target is enclosed or outside the room", where=task.where)
-    path = grid_path(scene, start.xy, goal, task.where)
+    path = grid_path(scene, start.xy, goal, task.where, task.others_xy)
     motion = walk(body, start, path, task.fps, rng, pace=task.order.pace)
     if bounds is not None:
         # Before the walk's goal check, which callers read as the last one (act's routes).
         motion.checks.insert(0, {"kind": "target", "frame": motion.frames - 1, "prim_path": name,
                               "gap_m": round(float(box_gap(goal, bounds)[0]), 4), "repair": repair})
-    return _clip(task, "locomotion", motion)
+    return _clip(task, "locomotion", set_off_clear(task, start, body, motion, rng))
+
+
+def set_off_clear(task: Task, start: State, body, motion: Motion, rng) -> Motion:
+    """Return the walk ``motion``, after standing at ``start`` as long as its way is not clear of the
+    others walking (:func:`pipeline.motion.crowd.departure_wait` against ``task.others_paths``)."""
+    wait = departure_wait(motion.root_translation[:, :2], task.others_paths, task.fps)
+    idle = linger(body, start, wait, task.fps, rng)
+    return motion if idle is None else concatenate([idle, motion])
 
 
 def near_goal(spots: np.ndarray, bounds, start_xy, others_xy: tuple = ()) -> np.ndarray:
@@ -419,7 +453,7 @@ def walk_to_sit(task: Task, start: State, scene, body, rng) -> Motion | None:
     except MotionError:
         return None
     stand, facing = np.asarray(plan["layout"]["stand_xy"]), np.asarray(plan["layout"]["facing"])
-    path = np.vstack([grid_path(scene, start.xy, plan["point"], task.where), stand])
+    path = np.vstack([grid_path(scene, start.xy, plan["point"], task.where, task.others_xy), stand])
     motion = walk(body, start, path, task.fps, rng, final_yaw=float(yaw_of(facing)), pace=task.order.pace,
                   turn_walking=True)
     motion.end_state = replace(motion.end_state, ready=plan)
@@ -432,7 +466,7 @@ def walk_to_person(task: Task, start: State, scene, body, rng) -> Motion:
     """Return a walk up to the order's partner, wherever it is when the walk starts ("walks over to Amy").
 
     To the free spot by the partner (:func:`person_spots`; clear of the others where it can be)
-    nearest to the walker (the side it comes from), ending turned to face the partner. The walk's ``target`` check names the
+    on the side the walker comes from (:func:`arrival_side`), round her (:func:`grid_path`), ending turned to face the partner. The walk's ``target`` check names the
     partner and the gap from the spot to the partner's pelvis.
 
     Raises
@@ -447,14 +481,32 @@ def walk_to_person(task: Task, start: State, scene, body, rng) -> Motion:
     if not len(spots):
         raise MotionError(f"no free floor within {PERSON_GAP_M[-1]} m of {task.order.partner} (at "
                           f"({partner[0]:.2f}, {partner[1]:.2f})) that the character can walk to", where=task.where)
-    goal = spots[np.argmin(np.linalg.norm(spots - start.xy, axis=1))]
+    goal = spots[np.argmin(np.linalg.norm(spots - arrival_side(scene, start.xy, partner, spots), axis=1))]
     if np.linalg.norm(goal - start.xy) < STEP_M:  # already by the partner: turn to it
         goal = np.asarray(start.xy, dtype=np.float64)
-    path = np.vstack([grid_path(scene, start.xy, goal, task.where), goal])
+    path = np.vstack([grid_path(scene, start.xy, goal, task.where, task.others_xy + (tuple(partner),)), goal])
     motion = walk(body, start, path, task.fps, rng, final_yaw=float(yaw_of(partner - goal)), pace=task.order.pace)
     motion.checks.insert(0, {"kind": "target", "frame": motion.frames - 1, "partner": task.order.partner,
                              "gap_m": round(float(np.linalg.norm(goal - partner)), 4), "repair": None})
     return motion
+
+
+def arrival_side(scene, start_xy, partner_xy, spots: np.ndarray) -> np.ndarray:
+    """Return where a walk from ``start_xy`` to a person at ``partner_xy`` (2,) comes within reach of the
+    ring of ``spots`` (n, 2) about her, (2,) metres: the floor path's first point that near (round
+    furniture the side it arrives from need not be the side nearest the start); ``start_xy`` when
+    the floor has no path to her.
+    """
+    start = np.asarray(start_xy, dtype=np.float64)
+    try:
+        path = floor_path(scene, start, partner_xy)
+    except SceneError:
+        return start
+    reach = float(np.linalg.norm(spots - partner_xy, axis=1).max())
+    along = np.concatenate([np.linspace(p, q, max(2, int(np.ceil(np.linalg.norm(q - p) / STEP_M)) + 1))
+                            for p, q in zip(path[:-1], path[1:])]) if len(path) > 1 else path
+    near = np.flatnonzero(np.linalg.norm(along - partner_xy, axis=1) <= reach)
+    return along[near[0]] if len(near) else start
 
 
 def person_spots(scene, xy, start_xy=None) -> np.ndarray:
@@ -915,11 +967,11 @@ def leave(task: Task, start: State, scene, body, rng) -> Motion:
                           where=task.where)
     goal = spots[np.argmin(box_gap(spots, task.target.bounds))]
     centre = np.asarray(task.target.bounds)[:, :2].mean(axis=0)
-    path = grid_path(scene, start.xy, goal, task.where)
+    path = grid_path(scene, start.xy, goal, task.where, task.others_xy)
     exit_path = doorway_exit(scene, task.target)
     if exit_path is None:
-        return _clip(task, "leave", walk(body, start, path, task.fps, rng, final_yaw=float(yaw_of(centre - goal)),
-                                          pace=task.order.pace))
+        motion = walk(body, start, path, task.fps, rng, final_yaw=float(yaw_of(centre - goal)), pace=task.order.pace)
+        return _clip(task, "leave", set_off_clear(task, start, body, motion, rng))
     motion = walk(body, start, np.vstack([path, exit_path]), task.fps, rng, pace=task.order.pace)
     # Out of sight once the body is past the doorway: the clip ends there, still walking (nothing
     # plays after a leave; the end state keeps the feet where the walk would have stopped).
@@ -933,7 +985,7 @@ def leave(task: Task, start: State, scene, body, rng) -> Motion:
         motion = Motion(task.fps, motion.root_translation[:last + 1], motion.joint_rotations[:last + 1],
                         end_state=end, checks=[{**check, "frame": last, "xy": motion.root_translation[last, :2].copy()}
                                                for check in motion.checks])
-    return _clip(task, "leave", motion)
+    return _clip(task, "leave", set_off_clear(task, start, body, motion, rng))
 
 
 def doorway_exit(scene, door) -> np.ndarray | None:

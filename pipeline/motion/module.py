@@ -22,8 +22,10 @@ from pipeline.graph import BuildContext, Module, Output
 from pipeline.memo import Memo
 from pipeline.errors import MotionError
 from pipeline.motion.act import ACT_ACTIONS, closest_actions
-from pipeline.motion.generators import (GENERATOR_FOR_KIND, UNPLAYED_S, Task, get_generator, get_pair_generator,
-                                        STEP_M, first_approach, held_rise, initial_state, linger, met_at,
+from pipeline.motion.crowd import passes_clear
+from pipeline.motion.generators import (GENERATOR_FOR_KIND, UNPLAYED_S, WALKING_FIRST, Task, get_generator,
+                                        get_pair_generator, STEP_M, first_approach, held_rise, initial_state, linger,
+                                        met_at,
                                         needs_to_rise, opening_state, out_of_sight, entering, first_way,
                                         way_in)
 from pipeline.motion.types import Segment, concatenate
@@ -235,7 +237,8 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
                 return None
         return max(frames)
 
-    def run(name, task):
+    def prepared(name, task):
+        """Return the task as its generator gets it, the generator's name and a check to add (or None)."""
         generator = GENERATOR_FOR_KIND[task.order.kind]
         check = None
         if task.order.kind == "act":
@@ -243,19 +246,29 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
         if task.order.kind in ("act", "walk") and task.order.partner in states:
             # An act done at someone faces, a walk to someone goes to, where it stands now.
             task = replace(task, partner_xy=_xy_at(clips[task.order.partner], states[task.order.partner], frame[name]))
-        if task.order.kind == "walk":  # and ends clear of where the others stand
-            task = replace(task, others_xy=tuple(_xy_at(clips[other], states[other], frame[name])
-                                                 for other in names if other != name),
-                           then=_sits_next(task, tasks[name], scene, clips, frame[name]))
+        if task.order.kind in ("walk", "leave"):  # clear of where the others stand, and of their walks
+            others = [other for other in names if other != name]
+            task = replace(task, others_xy=tuple(_xy_at(clips[other], states[other], frame[name]) for other in others),
+                           others_paths=tuple(_roots_from(clips[other], states[other], frame[name])
+                                              for other in others))
+        if task.order.kind == "walk":  # ending on a seat it sits on next
+            task = replace(task, then=_sits_next(task, tasks[name], scene, clips, frame[name]))
         if _sits_on_shared_seat(task):
             task, check = _shared_seat(task, scene, states[name].xy,
                                        {other: clips[other] for other in names if other != name}, frame[name])
+        return task, generator, check
+
+    def single_clip(name, task, generator):
+        rng = rng_factory(name, task.index)
+        return clips_cache.get(("single", generator, task, states[name], rng.bit_generator.state),
+                               lambda: get_generator(generator)(task, states[name], scene, bodies[name], rng))
+
+    def run(name, task):
+        task, generator, check = prepared(name, task)
         start = frame[name]
         if generator != "idle":
             rise_for(name, task)
-        rng = rng_factory(name, task.index)
-        clip = clips_cache.get(("single", generator, task, states[name], rng.bit_generator.state),
-                                lambda: get_generator(generator)(task, states[name], scene, bodies[name], rng))
+        clip = single_clip(name, task, generator)
         if clip.end_state is None or clip.frames == 0:
             raise MotionError("the generator returned no frames or no end state", where=task.where)
         if check is not None:
@@ -265,6 +278,20 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
         add(name, clip)
         order_frames[name][task.index] = (start, frame[name])
         cursor[name] += 1
+
+    def in_the_way(name, task, at):
+        """Whether a walk setting off now at ``at`` would pass through someone standing who sets off on a
+        walk at the same frame too (after a hug both walk off): that one goes first, this one then
+        waits for its way to clear (``generators.set_off_clear``)."""
+        if task.order.kind not in WALKING_FIRST or frame[name] != at or needs_to_rise(task, states[name]):
+            return False
+        setting_off = [other for other in names if other != name and frame[other] == at
+                       and cursor[other] < len(tasks[other]) and tasks[other][cursor[other]].order.kind in WALKING_FIRST
+                       and floor(tasks[other][cursor[other]]) == at]
+        if not setting_off:
+            return False
+        clip = single_clip(name, *prepared(name, task)[:2])
+        return not passes_clear(clip.root_translation[:, :2], [states[other].xy[None] for other in setting_off], fps)
 
     def ahead_of(name, task, at):
         """Whether a walk to someone may start at ``at``: the partner's timeline has got that far
@@ -280,7 +307,7 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
             while cursor[name] < len(tasks[name]) and tasks[name][cursor[name]].order.kind != "interact":
                 task = tasks[name][cursor[name]]
                 at = floor(task)
-                if at is None or (patient and not ahead_of(name, task, at)):
+                if at is None or (patient and (not ahead_of(name, task, at) or in_the_way(name, task, at))):
                     break
                 if task.order.kind == "walk" and task.order.partner in tasks and not task.order.together:
                     # "Amy walks to the bookshelf. Jack walks over to her.": he sets off once she is there.
@@ -384,6 +411,14 @@ def _xy_at(clips: list, state, frame: int) -> tuple[float, float]:
             return tuple(float(v) for v in clip.end_state.xy)
         frame -= clip.frames
     return tuple(float(v) for v in state.xy)
+
+
+def _roots_from(clips: list, state, frame: int) -> np.ndarray:
+    """Return a character's root xy (n, 2) metres per frame from ``frame`` to the end of its clips so
+    far, n >= 1 (past them: where its timeline has got to, ``state``)."""
+    roots = [clip.root_translation[:, :2] for clip in clips]
+    ahead = np.concatenate(roots)[frame:] if roots else np.zeros((0, 2))
+    return ahead if len(ahead) else np.asarray(state.xy, dtype=np.float64)[None]
 
 
 def _sits_next(task, own: list, scene, clips: dict, frame: int) -> tuple | None:
@@ -722,5 +757,5 @@ def motion_params(shot: Shot) -> dict:
     return {"fps": shot.params.fps, "pad": shot.params.pad, "allow_closest": shot.params.allow_closest}
 
 
-MOTION = Module(name="motion", version="63", layer="motion.usda", strength=50,
+MOTION = Module(name="motion", version="64", layer="motion.usda", strength=50,
                 inputs=("scene", "orders", "cast"), params=motion_params, build=build_motion_module)

@@ -1,0 +1,135 @@
+"""People clear of each other on their walks (issue 15, HHP).
+
+What an animator has a walk do among other people: its path goes round where the others stand
+(:func:`without_people`: the walkable grid with a disc cut out round each of them), and it sets
+off only when its way is clear of those already walking (:func:`departure_wait`). After a hug
+both walks start on one frame: one that would pass through the other, still standing, lets that
+one go first (:func:`passes_clear`, ``pipeline.motion.module.animate_cast``) and then waits for
+its way to clear.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from pipeline.scene.navmesh import WalkableGrid
+
+#: A path keeps this far (root to root, metres) from where another person stands: two bodies'
+#: half-widths with swinging arms and a margin; where that leaves no way, the next (brushing past).
+#: Nearer only where the walk starts or ends by them.
+PERSON_CLEAR_M = (0.6, 0.45)
+
+#: Two walking people pass no nearer than this (root to root, metres) once under way.
+PASS_M = 0.6
+
+#: The first seconds of a walk (turning away from someone it stood close to) need only not
+#: come nearer than it began.
+SETTING_OFF_S = 0.6
+
+#: A walk waits at most this long for its way to clear, seconds, tried at this step.
+WAIT_MAX_S = 4.0
+WAIT_STEP_S = 0.2
+
+
+def without_people(grid: WalkableGrid, people, start_xy, goal_xy,
+                   clear_m: float = PERSON_CLEAR_M[0]) -> tuple[WalkableGrid, np.ndarray | None]:
+    """Return the walkable grid with a disc cut out round each person, and where to step out first.
+
+    Each disc has radius ``clear_m`` (one of ``PERSON_CLEAR_M``), narrowed to leave the goal
+    outside it (a walk up to someone ends by them). When the start lies in a disc (a walk away from a hug), the walk first
+    steps straight away from that person to the disc's edge: the returned step-out point (2,)
+    (None when the start is clear or the point is not free floor); without one the disc is
+    narrowed to leave the start outside it too.
+
+    Parameters
+    ----------
+    grid : WalkableGrid
+    people : sequence of (2,) float
+        Where the others stand, metres (those off the walkable floor, gone out or seated, are left out).
+    start_xy, goal_xy : (2,) float
+        The walk's ends, metres.
+    clear_m : float
+        Metres.
+
+    Returns
+    -------
+    grid : WalkableGrid
+        A copy with the discs' cells not walkable (the same grid when ``people`` is empty).
+    step_out : (2,) float or None
+        Metres.
+    """
+    start, goal = (np.asarray(xy, dtype=np.float64) for xy in (start_xy, goal_xy))
+    people = [np.asarray(xy, dtype=np.float64)[:2] for xy in people]
+    people = [xy for xy in people if grid.is_walkable(xy[None])[0]]  # not one gone out, or seated
+    if not people:
+        return grid, None
+    centres = grid.cell_to_world(np.argwhere(np.ones(grid.walkable.shape, dtype=bool))).reshape(
+        grid.walkable.shape + (2,))
+    blocked = np.zeros(grid.walkable.shape, dtype=bool)
+    step_out = None
+    for person in people:
+        radius = min(clear_m, float(np.linalg.norm(goal - person)) - grid.cell)
+        away = float(np.linalg.norm(start - person))
+        if away < radius:
+            point = person + (radius + grid.cell) * (start - person) / max(away, 1e-9)
+            if step_out is None and away > 1e-6 and grid.is_walkable(point[None])[0]:
+                step_out = point
+            else:
+                radius = away - grid.cell
+        if radius > 0:
+            blocked |= np.linalg.norm(centres - person, axis=2) < radius
+    return WalkableGrid(grid.walkable & ~blocked, grid.origin, grid.cell, grid.agent_radius), step_out
+
+
+def departure_wait(root_xy: np.ndarray, others: tuple, fps: float) -> int:
+    """Return how many frames a walk waits before it sets off so that it passes no one, >= 0.
+
+    Each delay (``WAIT_STEP_S`` steps up to ``WAIT_MAX_S``) is tried on the walk's root path, held
+    at its start meanwhile, against each other person's known path (held at its last point past
+    it): the first delay at which the walk never comes within ``PASS_M`` of anyone (in its first
+    ``SETTING_OFF_S``: never nearer than they began, if that is less) is taken; if none is clear,
+    the one keeping the most room (the least delay among equals).
+
+    Parameters
+    ----------
+    root_xy : (T, 2) float
+        The walk's root, metres, per frame.
+    others : tuple of (n_i, 2) float
+        Each other person's root from the walk's first frame on, metres (n_i >= 1).
+    fps : float
+    """
+    others = [np.asarray(path, dtype=np.float64)[:, :2] for path in others if len(path)]
+    if not others or len(root_xy) < 2:
+        return 0
+    steps = int(round(WAIT_MAX_S / WAIT_STEP_S))
+    best, best_room = 0, -np.inf
+    for k in range(steps + 1):
+        wait = int(round(k * WAIT_STEP_S * fps))
+        room = _room(root_xy, others, wait, fps)
+        if room >= 0.0:
+            return wait
+        if room > best_room + 1e-3:
+            best, best_room = wait, room
+    return best
+
+
+def passes_clear(root_xy: np.ndarray, others: list, fps: float) -> bool:
+    """Return whether a walk setting off now, root ``root_xy`` (T, 2) metres per frame, passes each of
+    ``others`` (their root paths (n_i, 2) from now, held at their last point) as :func:`departure_wait`
+    requires."""
+    return _room(np.asarray(root_xy, dtype=np.float64), [np.asarray(path, dtype=np.float64)[:, :2] for path in others],
+                 0, fps) >= 0.0
+
+
+def _room(root_xy: np.ndarray, others: list, wait: int, fps: float) -> float:
+    """Return the least spare distance (metres; negative: too near) of the walk set off ``wait``
+    frames later, standing at its start meanwhile (one who waits in another's way is in the way)."""
+    walker = np.vstack([np.repeat(root_xy[:1], wait, axis=0), root_xy])
+    frames = np.arange(len(walker))
+    setting_off = frames < wait + int(round(SETTING_OFF_S * fps))
+    room = np.inf
+    for path in others:
+        gaps = np.linalg.norm(walker - path[np.minimum(frames, len(path) - 1)], axis=1)
+        need = np.where(setting_off, min(PASS_M, float(gaps[0]) - 0.02), PASS_M)
+        room = min(room, float((gaps - need).min()))
+    return room
