@@ -1397,9 +1397,9 @@ def interaction(tasks, states, frames, scene, bodies, rng, aware: bool = True):
              else match_interaction(text, where=task_a.where))
     if match.spec.from_down and states[0].seated is None and states[1].seated is not None:
         return helped_up(tasks, states, frames, scene, bodies, rng, match)
-    from pipeline.motion.seated_pair import plays_seated, seated_interaction
+    from pipeline.motion.seated_pair import plays_seated, seated_interaction, seen_from_afar
 
-    if plays_seated(match.spec, states):
+    if plays_seated(match.spec, states) or seen_from_afar(scene, match.spec, states):
         return seated_interaction(tasks, states, frames, scene, bodies, rng, match)
     for task, state in zip(tasks, states):
         if state.seated is not None:

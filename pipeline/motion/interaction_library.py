@@ -136,6 +136,10 @@ class InteractionSpec:
         A sitting actor does it from its seat (a cup handed over from the sofa): it stays seated,
         the standing receiver comes up to it and bends to take it (``pipeline.motion.seated_pair``).
         False: a seated actor is got up first.
+    carries_m : float
+        Seen from this far, metres: partners farther apart than ``distance_m`` but within this, in
+        sight of each other, do it from where they are, turned to face (a wave across a room:
+        ``pipeline.motion.seated_pair.seen_from_afar``); 0: always done within reach.
     receiver_head : bool
         The receiver's head keeps the clip's own pose (a hit's recoil, a look down at a kicked
         shin): the gaze pass (``pipeline.motion.gaze``) leaves it, so a cheek hit stays hit.
@@ -155,6 +159,7 @@ class InteractionSpec:
     seated_ok: bool = False
     seated_receiver: bool = False
     seated_actor: bool = False
+    carries_m: float = 0.0
     receiver_head: bool = False
 
     @property
@@ -181,7 +186,7 @@ LIBRARY = (
                     contacts=(ContactSpec(0, "Right", "palm:Right", PALM_GAP_M, when="key"),)),
     InteractionSpec("wave", ("they wave at each other", "one person waves hello", "they wave goodbye",
                              "they greet each other from a distance by waving"), 1.35, "face", 3.5,
-                    seated_receiver=True),
+                    seated_receiver=True, seated_actor=True, carries_m=6.0),
     InteractionSpec("punch", ("one person punches the other", "they fight", "one throws a punch and the other blocks it",
                               "they box each other", "one person hits the other"), PUNCH_DISTANCE_M, "face", 3.5, mutual=False,
                     contacts=(ContactSpec(0, "Right", "LCHEECK", PUNCH_GAP_M, normal="front", when="key",

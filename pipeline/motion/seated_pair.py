@@ -59,6 +59,30 @@ def plays_seated(spec, states) -> bool:
     return bool(spec.seated_receiver and down[1] and not down[0] and states[1].seated.kind == "sit")
 
 
+#: Partners at most this much farther apart than an interaction's own distance walk up to it anyway
+#: (a wave at someone a step away), as a share of that distance.
+AFAR_SHARE = 1.5
+
+
+def seen_from_afar(scene, spec, states) -> bool:
+    """Return whether an interaction that carries (``spec.carries_m``: a wave) is done from where the
+    partners are: farther apart than ``AFAR_SHARE`` of its distance, within ``carries_m``, and in
+    sight of each other (``generators.in_sight``), seated or standing.
+
+    Parameters
+    ----------
+    scene : SceneGrid
+    spec : InteractionSpec
+    states : (State, State)
+    """
+    from pipeline.motion.generators import in_sight
+
+    apart = float(np.linalg.norm(np.asarray(states[0].xy) - np.asarray(states[1].xy)))
+    if not spec.carries_m or not AFAR_SHARE * spec.distance_m < apart <= spec.carries_m:
+        return False
+    return bool(in_sight(scene, np.asarray(states[0].xy)[None], states[1].xy)[0])
+
+
 def _spot(scene, bodies, seated: State, distance_m: float) -> np.ndarray:
     """Return where a standing partner stands to face a seated one, (2,) metres (``approach_free``'s test)."""
     from pipeline.motion.generators import approach_free
@@ -176,13 +200,14 @@ def seated_interaction(tasks, states, frames, scene, bodies, rng, match):
     """Return both partners' clips of an interaction with one or both partners seated (or down).
 
     Arguments and return as :func:`pipeline.motion.generators.interaction`; ``match`` is the
-    library match (:func:`plays_seated` holds). Whoever stands walks to face the seated one
+    library match (:func:`plays_seated` or :func:`seen_from_afar` holds). Whoever stands walks to face the seated one
     (:func:`_spot`; :func:`_reach_spot` when it touches a seated receiver); two seated
     partners stay where they are. The choreography runs in the world: a seated partner is a
     :class:`pipeline.motion.interaction.Following` of its held pose, a standing one a
     :class:`pipeline.motion.interaction.Person` on its planted feet, bending over a seated
     receiver to reach it. The declared contacts are enforced, and their worst error and palm
-    angle recorded in the interaction clip's check.
+    angle recorded in the interaction clip's check. One :func:`seen_from_afar` (a wave across the
+    room) is played where both are: whoever stands only turns to face the other.
     """
     from dataclasses import replace
 
@@ -194,6 +219,7 @@ def seated_interaction(tasks, states, frames, scene, bodies, rng, match):
     from pipeline.motion.upper import shoulder_girdle
 
     fps = tasks[0].fps
+    afar = seen_from_afar(scene, match.spec, states)
     spec = replace(match.spec, mutual=not one_way(tasks, match.spec))  # a wave at a seated B: B nods
     seated = [state.seated is not None for state in states]
     touching = not spec.seated_ok and bool(spec.touches)
@@ -203,8 +229,9 @@ def seated_interaction(tasks, states, frames, scene, bodies, rng, match):
         if seated[k]:
             where[k] = (states[k].xy, float(yaw_of(states[k].facing)))
         else:
-            other = states[1 - k]  # seated: one of the two is
-            xy = (_reach_spot(scene, (bodies[k], bodies[1 - k]), other) if touching
+            other = states[1 - k]
+            xy = (np.asarray(states[k].xy, dtype=np.float64) if afar  # turns to face where it stands
+                  else _reach_spot(scene, (bodies[k], bodies[1 - k]), other) if touching
                   else _spot(scene, (bodies[1 - k], bodies[k]), other, spec.distance_m))
             yaw = float(yaw_of(other.xy - xy))
             steps[k] = step_to(bodies[k], scene, states[k], xy, yaw, fps, rng, tasks[k].where, speed_mps=None)

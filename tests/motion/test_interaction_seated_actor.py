@@ -73,12 +73,12 @@ def test_a_sitting_actor_hands_it_over_from_her_seat(grids, genders):
                              "markers"), foot_thresholds(bodies[1])) <= 1e-4
 
 
-def test_only_a_hand_over_is_done_from_the_seat(grids):
+def test_only_a_hand_over_or_a_wave_is_done_from_the_seat(grids):
     grid = grids("living_room")
     body = build_body(1.0, 2)
     sitting = _seated(grid, body, "Amy", 7)
     standing = initial_state(body, grid, np.random.default_rng(5), "Jack", (np.array([1.5, -1.0]), 0.0))
-    assert {spec.name for spec in LIBRARY if spec.seated_actor} == {"hand_over"}
+    assert {spec.name for spec in LIBRARY if spec.seated_actor} == {"hand_over", "wave"}
     assert plays_seated(BY_NAME["hand_over"], (sitting, standing))
     assert not plays_seated(BY_NAME["kiss"], (sitting, standing))  # a seated actor gets up to kiss
     assert not plays_seated(BY_NAME["slap"], (sitting, standing))

@@ -1,0 +1,84 @@
+"""Issue 13: a wave carries across a room ('Amy sits on a stool. ... Amy waves at him.': she got up,
+walked over to the armchair he sat in and stood pressed against it to wave, the lead's QA p2).
+
+``InteractionSpec.carries_m`` interactions (the wave) between partners in sight of each other, farther
+apart than the interaction's own distance but within ``carries_m``, play where both are
+(``seated_pair.seen_from_afar``): whoever stands turns to face the other, nobody walks up; a
+seated waver waves from the seat (``seated_actor``)."""
+import numpy as np
+import pytest
+
+from pipeline.body.kinematics import forward_kinematics
+from pipeline.body.model import build_body
+from pipeline.motion.generators import Task, get_pair_generator, grid_path, initial_state
+from pipeline.motion.interaction_library import BY_NAME
+from pipeline.motion.seat import seat_motion
+from pipeline.motion.seated_pair import AFAR_SHARE, seen_from_afar
+from pipeline.motion.types import concatenate
+from pipeline.plot.orders import Order
+
+from bench.scenarios.presets import preset_grid
+
+
+@pytest.fixture(scope="module")
+def grid():
+    return preset_grid("living_room")
+
+
+def _seated(grid, body, name, seed):
+    start = initial_state(body, grid, np.random.default_rng(seed), name)
+    return seat_motion(body, grid, grid.object("Sofa"), "sit", start, 30.0, np.random.default_rng(seed + 1),
+                       f"{name} sit", walk_path=lambda a, b: grid_path(grid, a, b, name))[-1][1].end_state
+
+
+def _wave(grid, bodies, states):
+    text = "one waves at the other"
+    tasks = (Task(Order("interact", None, text, "Amy", role="actor", action="wave"), 0, "Jack", None, 30.0),
+             Task(Order("interact", None, text, "Jack", role="receiver", action="wave"), 0, "Amy", None, 30.0))
+    return get_pair_generator("interaction")(tasks, states, (0, 0), grid, bodies, np.random.default_rng(2))
+
+
+def _hand_over_shoulder(body, clip) -> float:
+    world = forward_kinematics(body, clip.joint_rotations, clip.root_translation)
+    return float((world[:, body.joint_index("RightHand"), 2, 3] - world[:, body.joint_index("RightArm"), 2, 3]).max())
+
+
+@pytest.mark.parametrize("amy_seated", [True, False], ids=("at-her-on-the-sofa", "both-standing"))
+def test_a_wave_across_the_room_is_waved_from_where_he_stands(grid, amy_seated):
+    bodies = build_body(0.0, 1), build_body(1.0, 2)
+    amy = (_seated(grid, bodies[1], "Amy", 7) if amy_seated
+           else initial_state(bodies[1], grid, np.random.default_rng(3), "Amy", (np.array([-1.0, 1.0]), 0.0)))
+    jack = initial_state(bodies[0], grid, np.random.default_rng(5), "Jack", (np.array([1.5, -1.0]), 0.0))
+    apart = float(np.linalg.norm(jack.xy - amy.xy))
+    assert AFAR_SHARE * BY_NAME["wave"].distance_m < apart <= BY_NAME["wave"].carries_m
+    clips = _wave(grid, bodies, (jack, amy))
+    for body, parts, state in zip(bodies, clips, (jack, amy)):
+        moved = np.linalg.norm(concatenate(parts).root_translation[:, :2] - state.root[:2], axis=1).max()
+        assert moved < 0.15, moved  # turns on the spot (a step), never walks over
+    inter = [parts[-1] for parts in clips]
+    assert _hand_over_shoulder(bodies[0], inter[0]) >= 0.15 and _hand_over_shoulder(bodies[1], inter[1]) <= 0.0
+    # He ends facing her.
+    to_her = (amy.xy - inter[0].end_state.xy) / np.linalg.norm(amy.xy - inter[0].end_state.xy)
+    assert float(np.asarray(inter[0].end_state.facing) @ to_her) > np.cos(np.radians(20))
+
+
+def test_a_seated_waver_waves_from_her_seat(grid):
+    bodies = build_body(1.0, 2), build_body(0.0, 1)
+    amy = _seated(grid, bodies[0], "Amy", 7)
+    jack = initial_state(bodies[1], grid, np.random.default_rng(5), "Jack", (np.array([1.5, -1.0]), 0.0))
+    text = "one waves at the other"
+    tasks = (Task(Order("interact", None, text, "Jack", role="actor", action="wave"), 1, "Amy", None, 30.0),
+             Task(Order("interact", None, text, "Amy", role="receiver", action="wave"), 0, "Jack", None, 30.0))
+    clips = get_pair_generator("interaction")(tasks, (amy, jack), (0, 0), grid, bodies, np.random.default_rng(2))
+    seat = concatenate(clips[0]).root_translation
+    assert np.abs(seat - amy.root).max() < 0.02 and clips[0][-1].end_state.seated is amy.seated
+    assert _hand_over_shoulder(bodies[0], clips[0][-1]) >= 0.15
+
+
+def test_only_a_wave_in_sight_and_in_range_is_waved_from_afar(grid):
+    body = build_body(0.0, 1)
+    at = lambda xy: initial_state(body, grid, np.random.default_rng(1), "X", (np.asarray(xy, dtype=float), 0.0))  # noqa: E731
+    wave, hug = BY_NAME["wave"], BY_NAME["hug"]
+    far = (at([1.5, -1.0]), at([-1.0, 1.0]))
+    assert seen_from_afar(grid, wave, far) and not seen_from_afar(grid, hug, far)
+    assert not seen_from_afar(grid, wave, (at([1.5, -1.0]), at([1.5, 0.2])))  # a step away: walks up as before
