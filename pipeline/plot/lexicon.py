@@ -9,6 +9,7 @@ libraries'.
 from __future__ import annotations
 
 from pipeline.plot.names import FEMALE_NAMES, MALE_NAMES, NEUTRAL_NAMES, WORD_NAMES
+from pipeline.scene.vocabulary import CLASS_WORDS
 from pipeline.text.actions import INTERACTION_WORDS, nearest
 
 MOTION = frozenset(
@@ -94,6 +95,11 @@ MALE = frozenset(
     "he him his himself man boy guy gentleman boyfriend husband brother father dad son uncle nephew grandfather "
     "grandpa grandad king groom actor waiter daddy papa granddad gramps".split()
 )
+#: furniture and fixtures a plot puts people by: one the scene lacks is an error ("stands by the window" in a
+#: room with none), as a walk to it is
+FIXTURE_WORDS = frozenset(CLASS_WORDS) | frozenset(w for words in CLASS_WORDS.values() for w in words) | frozenset(
+    "window desk lamp fireplace piano sink stove oven mirror dresser cupboard shelf nightstand wardrobe bookshelf "
+    "bookcase counter bar table sofa couch armchair chair stool bench bed tv door fridge plant".split())
 #: family words a plot uses as a name when capitalised and bare ("Grandpa is asleep", "Mom hugs him")
 KINSHIP_NAMES = frozenset("grandpa grandma granny gran grandad granddad gramps nana nan mom mum mommy mummy mama "
                           "dad daddy papa auntie".split())
@@ -217,6 +223,9 @@ SEATED_INTERACTIONS = frozenset({"talk"})
 #: interactions a sitting receiver takes in its seat (the library's ``seated_receiver`` specs; a test
 #: keeps them equal): no stand before, the seat carries on after; a lying receiver still gets up
 SEATED_RECEIVER = frozenset({"kiss", "hand_over", "pat_shoulder", "wave", "bow"})
+#: interactions a sitting actor does from its seat (the library's ``seated_actor`` specs; a test keeps them
+#: equal): "Mia is sitting on the sofa. She hands Ben a cup": no stand before, the receiver comes to her
+SEATED_ACTOR = frozenset({"hand_over"})
 #: interactions one person can also do alone ("Tom dances in front of the TV"): no partner is implied
 SOLO_CAPABLE = frozenset({"dance"})
 #: words saying the subject does it without a partner

@@ -26,8 +26,8 @@ from pipeline.plot.lexicon import (
     _LOCATIVE, _VERB_FORMS, ACT_NOUNS, ACT_VERBS, AIMLESS, ALONE_WORDS, BODY_PARTS, CARRY, CLIMB, DRINKS, ENTER,
     ANSWER_PHRASES, FEMALE, OPENING_WORDS, SPEECH, THEN_PHRASES, TOGETHER_PHRASES,
     FEMALE_NAMES, FOLLOW, GROUP_WORDS, HOLD_WORDS, HUMAN_VERBS, INTERACTION_NOUNS, INTERACTION_TEXTS, INTERACTION_VARIANTS,
-    INTERACTION_VERBS, KINSHIP_NAMES, KNOWN_NAMES, LEAVE, PERSON_NOUNS, TITLES, LIE, LIGHT_VERBS, MAKE_IDIOMS, MALE, MALE_NAMES, MEET, MOTION, NOT_ACTIONS, NOT_OBJECTS,
-    PACE_ADVERBS, PACE_INTENSIFIERS, PACE_VERBS, PERCEIVE, PLACES, READING, RISING_RECEIVER, SEATED_INTERACTIONS, SEATED_RECEIVER, SEAT_AT, SEAT_PREPS, SEATED_ACTIONS, SINGLE_SEATS, SIT, SOLO_CAPABLE, STAND, STATIVE,
+    FIXTURE_WORDS, INTERACTION_VERBS, KINSHIP_NAMES, KNOWN_NAMES, LEAVE, PERSON_NOUNS, TITLES, LIE, LIGHT_VERBS, MAKE_IDIOMS, MALE, MALE_NAMES, MEET, MOTION, NOT_ACTIONS, NOT_OBJECTS,
+    PACE_ADVERBS, PACE_INTENSIFIERS, PACE_VERBS, PERCEIVE, PLACES, READING, RISING_RECEIVER, SEATED_ACTOR, SEATED_INTERACTIONS, SEATED_RECEIVER, SEAT_AT, SEAT_PREPS, SEATED_ACTIONS, SINGLE_SEATS, SIT, SOLO_CAPABLE, STAND, STATIVE,
     STEALTH, SYMMETRIC, TRAVEL_ACTS, WAKE, WALK_PREPS,
 )
 from pipeline.text.actions import closest_actions
@@ -455,6 +455,24 @@ class _Reader:
             return ""
         return None
 
+    def require_fixtures(self, verb, grounded) -> None:
+        """Raise where a clause puts someone by a piece of furniture the scene lacks ("stands by the window").
+
+        Only furniture words (``FIXTURE_WORDS``) after the verb's own place preposition: "is on the phone",
+        "waits in silence" and "stands in the middle" name no furniture.
+
+        Raises
+        ------
+        OrderError
+            The scene has no such thing and no label means the same (it names the labels there are).
+        """
+        for prep, label, noun in grounded:
+            own = noun.head.dep_ == "prep" and noun.head.head.i == verb.i
+            if label is None and own and prep in _LOCATIVE and self.is_object(noun) and (
+                    canonical_class(normalise(noun.lemma_)) in FIXTURE_WORDS
+                    or normalise(noun.lemma_) in FIXTURE_WORDS):
+                require_label(self.phrase(noun), self.labels, where=f"plot: '{noun.sent.text.strip()}'")
+
     def is_object(self, noun) -> bool:
         """Return whether a noun reads as a physical thing (not a person, place, time or state)."""
         if noun.pos_ not in ("NOUN", "PROPN") or self.refer(noun) or noun.ent_type_ in ("TIME", "DATE", "PERSON"):
@@ -685,7 +703,8 @@ class _Reader:
             character.orders[character.entry] = replace(character.orders[character.entry], partner=order.partner)
             index = len(character.orders)
             character.orders.append(order)
-        elif character.entry is not None and not creeping and order.kind in ("walk", "interact", "leave"):
+        elif character.entry is not None and not creeping and order.kind in ("walk", "interact", "leave") and not (
+                order.kind == "interact" and order.role == "receiver" and self.doer_elsewhere(name)):
             index = character.entry  # "walks in and sits down": the walk in goes to the sofa
             entry = character.orders[index]
             # "rushes in and sits down": the walk in keeps the pace of the entrance
@@ -698,6 +717,16 @@ class _Reader:
         if self.current is not None:
             self.events.setdefault(self.current, []).append((name, index))
         return index
+
+    def doer_elsewhere(self, name: str) -> bool:
+        """Return whether the clause being read is someone else's doing to ``name``, not ``name``'s own.
+
+        "When Lisa walks in, Tom waves at her": Lisa's walk in is hers (it stays, and Tom's wave waits
+        for it); "Lisa walks in and hugs Tom": her walk in is the way to him.
+        """
+        if self.current is None:
+            return False
+        return name not in self.subject_of(self.doc[self.current])
 
     def leave(self, name: str, door: str | None) -> None:
         """Emit a leave through ``door``; a walk to that door just before it becomes the leave, keeping
@@ -942,9 +971,9 @@ class _Reader:
             if action in RISING_RECEIVER and role == "receiver":
                 self.characters[name].seat = None  # "helps Amy up": the interaction gets her up
             elif action not in SEATED_INTERACTIONS and not (
-                    action in SEATED_RECEIVER and role == "receiver" and self.characters[name].seat is not None
-                    and self.characters[name].seat.kind == "sit"):
-                self.stand(name)  # "they talk" on the sofa: talked seated; kissed where she sits
+                    (action in SEATED_RECEIVER and role == "receiver" or action in SEATED_ACTOR and role == "actor")
+                    and self.characters[name].seat is not None and self.characters[name].seat.kind == "sit"):
+                self.stand(name)  # "they talk" on the sofa: talked seated; kissed where she sits, handed from it
             timing = tuple(pair for pair in after if pair[0] != name)
             indices[name] = self.emit(name, Order("interact", None, text, partner, role=role, action=action,
                                                   after=timing))
@@ -1386,6 +1415,8 @@ class _Reader:
         if misread is not None:
             places.append(("", misread))
         grounded = [(prep, self.ground(noun), noun) for prep, noun in places]
+        if lemma in STAND | {"wait", "stay", "remain", "linger", "be", "start", "begin", "lean"}:
+            self.require_fixtures(verb, grounded)
         labels = [(prep, label) for prep, label, _ in grounded if label]
         # "kisses Jack and waves at Tom": whoever comes after the next verb is that verb's
         later = next((t.i for t in verb.sent if t.i > verb.i and (t.dep_ == "conj" and self.is_action(t)
@@ -1558,7 +1589,7 @@ class _Reader:
         ins = [c for c in verb.children if c.lower_ in ("in", "inside")]
         way_in = bool({"in", "inside"} & particles) and (not ins or any(
             c.dep_ != "prep" or not any(g.dep_ == "pobj" for g in c.children) for c in ins))
-        inward = lemma in MOTION | STEALTH and not {"out", "outside", "away"} & particles and (
+        inward = lemma in MOTION | STEALTH | FOLLOW and not {"out", "outside", "away"} & particles and (
             way_in or any(p in ("in", "into") and l in ("", lexicon_label("door", self.labels)) for p, l, _ in grounded))
         # "Kenji finally shows up", "turns up", "appears": arrives, as a character's first move
         arrives = (lemma in ("show", "turn") and "up" in particles or lemma == "appear") and not labels and not any(
@@ -1593,8 +1624,12 @@ class _Reader:
                         character.entry = len(character.orders) - 1  # where to, a later clause may say
                 for target in targets[creeps:]:
                     self.walk(name, target)
+                # "Ben follows her in": in after her, to her (or where a later clause sends him)
+                followed = [n for p, _, noun in grounded if p == "" and lemma in FOLLOW
+                            for n in self.refer(noun) if n not in subjects][:1]
                 if not targets and not creeps:
-                    character.entry = self.emit(name, Order("walk", None))
+                    character.entry = self.emit(name, Order(
+                        "walk", self.position(followed[0]) if followed else None, partner=(followed or [None])[0]))
             return
         home = "home" in particles or any(p == "" and noun.lower_ == "home" for p, noun in places)
         door = lexicon_label("door", self.labels)
@@ -1856,14 +1891,19 @@ class _Reader:
         # "paces between the desk and the window": to each in turn
         between = [l for p, l in labels if p == "between"]
         where = between[-1] if between else where
+        onward = []
         if action in TRAVEL_ACTS and where is not None:
             aim, where = where, None  # "tiptoes to the door": the creep goes there, no walk first
+            # "tiptoes over to the wardrobe, then to the window": on to each place in turn
+            onward = [l for p, l in labels if p in ("to", "toward", "towards") and l != aim]
         words = self.words(verb)
         toward = self.toward(verb, subjects, action)
         for name in subjects:
             for target in between[:-1]:
                 self.walk(name, target)
             self.act(name, action, words, aim, where, seat, opening, toward)
+            for target in onward:
+                self.act(name, action, words, target, None, None, False, None)
             if hold:
                 self.stay(name, None, hold, opening=False)
 

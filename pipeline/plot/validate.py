@@ -13,7 +13,7 @@ from itertools import combinations
 
 from pipeline.errors import OrderError
 from pipeline.plot.labels import SceneLabels, normalise, require_label
-from pipeline.plot.lexicon import RISING_RECEIVER, SEATED_ACTIONS, SEATED_INTERACTIONS, SEATED_RECEIVER
+from pipeline.plot.lexicon import RISING_RECEIVER, SEATED_ACTIONS, SEATED_ACTOR, SEATED_INTERACTIONS, SEATED_RECEIVER
 from pipeline.plot.orders import ENTRANCE, KINDS, PACED_KINDS, POSES, ROLES, Order, OrderSet, Repair
 
 SEAT_KINDS = ("sit", "lie")
@@ -28,9 +28,10 @@ def _needs_feet(order: Order, seated: Order | None = None) -> bool:
         return order.action is not None and order.action not in SEATED_ACTIONS
     if order.kind == "interact" and order.action in SEATED_INTERACTIONS:
         return False  # "they talk" on the sofa
-    if (order.kind == "interact" and order.action in SEATED_RECEIVER and order.role == "receiver"
+    if (order.kind == "interact" and (order.action in SEATED_RECEIVER and order.role == "receiver"
+                                      or order.action in SEATED_ACTOR and order.role == "actor")
             and seated is not None and seated.kind == "sit"):
-        return False  # kissed, handed a cup where she sits
+        return False  # kissed, handed a cup where she sits; hands it over from her seat
     return order.kind in STANDING_KINDS and not _gets_up(order)
 
 

@@ -3,7 +3,8 @@ other gaps of session 2's notes, parsed for real and validated."""
 
 from pipeline.motion.interaction_library import LIBRARY
 from pipeline.motion.interaction_library import BY_NAME, with_variant
-from pipeline.plot.lexicon import INTERACTION_VARIANTS, RISING_RECEIVER, SEATED_INTERACTIONS, SEATED_RECEIVER
+from pipeline.plot.lexicon import (INTERACTION_VARIANTS, RISING_RECEIVER, SEATED_ACTOR, SEATED_INTERACTIONS,
+                                    SEATED_RECEIVER)
 from pipeline.plot.orders import Order, OrderSet
 from pipeline.plot.parser import parse_plot
 from pipeline.plot.validate import check_valid, validate_and_repair
@@ -25,6 +26,7 @@ def test_rising_receivers_are_the_librarys_from_down():
     assert RISING_RECEIVER == {spec.name for spec in LIBRARY if spec.from_down}
     assert SEATED_INTERACTIONS == {spec.name for spec in LIBRARY if spec.seated_ok}
     assert SEATED_RECEIVER == {spec.name for spec in LIBRARY if spec.seated_receiver}
+    assert SEATED_ACTOR == {spec.name for spec in LIBRARY if spec.seated_actor}
 
 
 def test_a_sitting_receiver_is_kissed_where_she_sits(nlp, scenes):
@@ -44,6 +46,9 @@ def test_a_sitting_receiver_is_kissed_where_she_sits(nlp, scenes):
     seated_actor = orders_of("Jack sits on the armchair. Amy sits on the sofa. Jack kisses her.", labels)
     assert ("stand", "armchair") in kinds(seated_actor.characters["Jack"])
     assert ("stand", "sofa") not in kinds(seated_actor.characters["Amy"])
+    # a seated giver hands it over from her seat (the library's seated_actor): the receiver comes to her
+    giver = orders_of("Mia is sitting on the sofa. She hands Ben a cup.", labels)
+    assert kinds(giver.characters["Mia"]) == [("start", "sofa"), ("interact", "hand_over")]
 
 
 def test_a_kiss_on_the_cheek_keeps_the_cheek(nlp, scenes):

@@ -109,3 +109,35 @@ def test_a_place_aside_after_the_name_is_where_they_start(nlp, scenes, scene, pl
     first = orders.characters[name][0]
     assert (first.kind, first.target, first.pose) == ("start", *start)
     assert all(o.kind != "walk" for o in orders.characters[name])  # reads where she lies: no walk to the bed
+
+
+def test_who_follows_her_in_enters_and_goes_on_to_his_seat(nlp, scenes):
+    orders = orders_of("Mia comes in and sits on the sofa. Ben follows her in and sits on a chair.", scenes["cafe"])
+    assert kinds(orders, "Ben") == [("start", "door"), ("walk", "chair"), ("sit", "chair")]  # was: no entrance
+    assert orders.characters["Ben"][0].action == "enter" and not orders.characters["Ben"][1].after
+
+
+def test_a_tiptoe_goes_on_to_each_place(nlp, scenes):
+    orders = orders_of("Tom tiptoes over to the wardrobe, then to the window.", scenes["bedroom"])
+    assert [(o.action, o.target) for o in orders.characters["Tom"]] == [("tiptoe", "wardrobe"), ("tiptoe", "window")]
+
+
+def test_one_who_walks_in_keeps_the_walk_in_when_someone_else_acts_on_them(nlp, scenes):
+    orders = orders_of("When Lisa walks in, Tom waves at her.", scenes["living_room"], {"Lisa": "female"})
+    assert kinds(orders, "Lisa")[:2] == [("start", "door"), ("walk", None)]  # was: the wave took her walk's place
+    assert orders.characters["Tom"][0].after == (("Lisa", 1),)  # and Tom's wave did not wait for her
+    orders = orders_of("Lisa walks in and hugs Tom.", scenes["living_room"], {"Lisa": "female"})
+    assert kinds(orders, "Lisa") == [("start", "door"), ("interact", None)]  # her own walk in goes to him
+
+
+@pytest.mark.parametrize("plot", ["Jack stands by the window the whole time. Amy walks to the couch.",
+                                  "Jack waits at the window.", "At the start, Jack is by the window."])
+def test_a_place_the_scene_lacks_is_an_error_for_standing_and_waiting_too(nlp, scenes, plot):
+    from pipeline.errors import OrderError
+    from pipeline.plot.labels import SceneLabels
+    from pipeline.plot.parser import parse_plot
+
+    labels = SceneLabels({k: v for k, v in scenes["living_room"].instances.items() if k != "window"})
+    with pytest.raises(OrderError, match="no 'window' in the scene"):  # was: Jack idled, no error
+        parse_plot(plot, {}, labels)
+    assert kinds(orders_of("Amy is on the phone. Jack waits in silence.", labels), "Jack") == [("stay", None)]
