@@ -224,8 +224,8 @@ SEATED_INTERACTIONS = frozenset({"talk"})
 #: keeps them equal): no stand before, the seat carries on after; a lying receiver still gets up
 SEATED_RECEIVER = frozenset({"kiss", "hand_over", "pat_shoulder", "wave", "bow"})
 #: interactions a sitting actor does from its seat (the library's ``seated_actor`` specs; a test keeps them
-#: equal): "Mia is sitting on the sofa. She hands Ben a cup": no stand before, the receiver comes to her
-SEATED_ACTOR = frozenset({"hand_over"})
+#: equal): "Mia is sitting on the sofa. She hands Ben a cup" (or waves at him): no stand before
+SEATED_ACTOR = frozenset({"hand_over", "wave"})
 #: interactions one person can also do alone ("Tom dances in front of the TV"): no partner is implied
 SOLO_CAPABLE = frozenset({"dance"})
 #: words saying the subject does it without a partner
