@@ -655,7 +655,10 @@ class _Reader:
         sentence = verb.sent
         for token in reversed(list(self.doc[sentence.start: verb.i])):
             if token.dep_ in ("dobj", "dative", "poss", "oprd") or (
-                    token.dep_ == "pobj" and token.head.head.lemma_ in INTERACTION_VERBS):
+                    token.dep_ == "pobj" and token.head.head.lemma_ in INTERACTION_VERBS) or (
+                    # "Amy shakes hands with Jack, then tickles him": Jack is the first verb's, not the next one's
+                    token.dep_ == "pobj" and verb.dep_ in ("dep", "conj") and token.head.head.i == verb.head.i
+                    and self.is_action(verb.head)):
                 continue
             found = self.refer(token)
             if found:

@@ -141,3 +141,10 @@ def test_a_place_the_scene_lacks_is_an_error_for_standing_and_waiting_too(nlp, s
     with pytest.raises(OrderError, match="no 'window' in the scene"):  # was: Jack idled, no error
         parse_plot(plot, {}, labels)
     assert kinds(orders_of("Amy is on the phone. Jack waits in silence.", labels), "Jack") == [("stay", None)]
+
+
+def test_the_first_verbs_object_is_not_the_next_verbs_subject(nlp, scenes):
+    orders = orders_of("Amy shakes hands with Jack, then tickles him.", scenes["living_room"])  # was: Jack tickled
+    assert interactions(orders, "Amy") == [("handshake", "Jack", "mutual"), ("tickle", "Jack", "actor")]
+    orders = orders_of("Amy talks with Jack, then leaves.", scenes["living_room"])
+    assert kinds(orders, "Amy")[-1] == ("leave", "door")
