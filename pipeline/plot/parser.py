@@ -162,6 +162,7 @@ class _Reader:
         self.relations = self._relations()  # "husband" -> "Tom" where the plot ties them ("her husband Tom")
         self.recent: list[str] = []  # names, most recent last
         self.asides: set[int] = set()  # prepositions of place asides already read ("Mia, on the sofa, ...")
+        self.last_label: str | None = None  # the scene label named last ("walks over to it")
         self.subject: list[str] = []
         self.events: dict[int, list[tuple[str, int]]] = {}  # clause verb index -> (character, order index)
         self.clauses: list[int] = []  # clause verb indices in reading order
@@ -444,12 +445,18 @@ class _Reader:
         return " ".join([*parts, noun.text])
 
     def ground(self, noun) -> str | None:
-        """Return the scene label a noun names, "" for a place (room, middle), None otherwise."""
+        """Return the scene label a noun names, "" for a place (room, middle), None otherwise.
+
+        "it" after a preposition is the thing named last ("points at the window. Hal walks over to it").
+        """
+        if noun.lower_ == "it" and noun.dep_ == "pobj" and noun.head.lower_ in _LOCATIVE | {"over", "up"}:
+            return self.last_label
         if noun.pos_ == "PRON" or self.refer(noun):
             return None
         for text in (self.phrase(noun), noun.text, noun.lemma_):
             label = lexicon_label(text, self.labels)
             if label:
+                self.last_label = label
                 return label
         if normalise(noun.lemma_) in PLACES or normalise(noun.text) in PLACES:
             return ""
@@ -560,8 +567,9 @@ class _Reader:
                     for conj in child.conjuncts:
                         pairs.append((prep or "", conj))
                     visit(child, prep)
-                elif child.dep_ == "conj" and child.pos_ == "ADP":
-                    visit(child, child.lower_)
+                elif child.dep_ == "conj" and (child.pos_ == "ADP" or child.pos_ == "ADV" and child.lower_ in (
+                        "over", "up", "across", "back")):
+                    visit(child, child.lower_)  # "goes behind the counter and then over to the plant"
                 elif child.dep_ == "agent" and not any(self.refer(g) for g in child.children):
                     visit(child, child.lower_)  # "Priya standing by the plant": a place, read as a passive's agent
                 elif child.dep_ in ("prep", "prt", "advmod", "pcomp") and child.pos_ in ("ADP", "ADV", "PART", "VERB", "NOUN"):
@@ -1080,8 +1088,12 @@ class _Reader:
         self.asides.add(prep.i)
         verb = self.doc[close.i + 1]  # the start is an event of the clause the aside stands in
         self.current, self.sentence = verb.i, bisect_right(self.starts, verb.i) - 1
+        seat_at = next((s for s in (self.labels.find_class(n) for n in SEAT_AT) if s), None) \
+            if where == "at" and canonical_class(label) in ("desk", "table") else None
         if where == "in" and label in self.labels.lieable() and canonical_class(label) == "bed":
             self.seat(name, "lie", label, opening=True)  # "Lena, in bed, reads"
+        elif seat_at is not None:
+            self.seat(name, "sit", seat_at, opening=True)  # "Bram, at his desk, types": on the chair at it
         elif where in ("on", "in") and label in self.labels.sittable():
             self.seat(name, "sit", label, opening=True)
         else:
@@ -1976,7 +1988,10 @@ class _Reader:
 
     def interaction(self, verb, lemma, subjects, people, places, labels, particles) -> bool:
         """Emit the interaction a clause names, with who acts on whom; return whether it named one."""
-        action = self.interaction_of(lemma, places, particles, people)
+        passive = any(c.dep_ in ("nsubjpass", "auxpass") for c in verb.children) or verb.tag_ == "VBN" and any(
+            c.dep_ == "agent" for c in verb.children)
+        # "Nell is helped to her feet by Abe": the one done to is the subject (the agent does it)
+        action = self.interaction_of(lemma, places, particles, people or (subjects if passive else []))
         if action is None:
             return False
         for prep, noun in places:  # "Amy hugs her husband" with no husband named: whom?
@@ -1985,8 +2000,7 @@ class _Reader:
         givers = [n for prep, noun in places if prep == "from" for n in self.refer(noun) if n not in subjects]
         if lemma in ("get", "receive", "take", "accept") and givers:
             subjects, people = givers[:1], subjects  # "Mia gets a hug from Tom": Tom hugs Mia
-        elif any(c.dep_ in ("nsubjpass", "auxpass") for c in verb.children) or verb.tag_ == "VBN" and any(
-                c.dep_ == "agent" for c in verb.children):  # "... and pushed by Mia": the passive goes on
+        elif passive:  # "... and pushed by Mia": the passive goes on
             # "Amy is slapped by Jack", "Jack gets kicked": the subject is the one it is done to
             agents = [n for c in verb.children if c.dep_ == "agent" for g in c.children if g.dep_ == "pobj"
                       for n in self.refer(g) if n not in subjects]
@@ -2281,7 +2295,7 @@ def _goes_to(order: Order, target: str | None) -> bool:
 #: body parts whose owner an action is done to ("pats Jack's shoulder")
 _BODY = frozenset("shoulder shoulders hand hands arm arms back cheek cheeks face head forehead hair knee leg shin "
                   "foot feet toes ribs tummy belly nose ear chin "
-                  "chest stomach neck lips".split())
+                  "chest stomach neck lips rib toe lip ear knee waist sides hip".split())
 _SCREENPLAY_NAME = re.compile(r"\b[A-Z][A-Z'-]+\b")
 _SCREENPLAY_WORDS = frozenset("int ext pov vo os cont day night morning evening later continuous".split())
 

@@ -148,3 +148,17 @@ def test_the_first_verbs_object_is_not_the_next_verbs_subject(nlp, scenes):
     assert interactions(orders, "Amy") == [("handshake", "Jack", "mutual"), ("tickle", "Jack", "actor")]
     orders = orders_of("Amy talks with Jack, then leaves.", scenes["living_room"])
     assert kinds(orders, "Amy")[-1] == ("leave", "door")
+
+
+def test_found_by_the_second_batch_of_probes(nlp, scenes):
+    living, cast = scenes["living_room"], {"Wanda": "female", "Piet": "male", "Nell": "female", "Abe": "male"}
+    orders = orders_of("Piet sneaks up on Wanda and tickles her ribs.", living, cast)  # was: an unknown act
+    assert interactions(orders, "Piet") == [("tickle", "Wanda", "actor")]
+    orders = orders_of("Nell is helped to her feet by Abe.", living, cast)  # was: both idle
+    assert interactions(orders, "Abe") == [("help_up", "Nell", "actor")]
+    orders = orders_of("Wanda points at the window. Piet walks over to it.", living, cast)  # "it": the window
+    assert kinds(orders, "Piet") == [("walk", "window")]
+    orders = orders_of("Omar walks over to the window and then back to the counter.", scenes["cafe"])
+    assert kinds(orders, "Omar") == [("walk", "window"), ("walk", "counter")]  # the counter was lost
+    orders = orders_of("BRAM, at his desk, types on his laptop.", scenes["bedroom"], {"Bram": "male"})
+    assert (orders.characters["Bram"][0].target, orders.characters["Bram"][0].pose) == ("chair", "sit")
