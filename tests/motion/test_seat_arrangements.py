@@ -13,7 +13,7 @@ from pipeline.motion.seat import SEAT_REST_GAP_M, SLOT_ROOM_M, _room_behind, sea
 from pipeline.motion.types import concatenate
 from pipeline.scene.navmesh import find_path
 from pipeline.scene.vocabulary import canonical_class
-from tests.motion.test_seat_corpus import _top_below, _triangles, composed  # noqa: F401 (fixture)
+from tests.motion.test_seat_corpus import _top_below, _triangles
 
 #: A bar stool pulled out from a counter with open shelves (139);
 #: a bed 0.61 m high whose edge a man's thighs rest on before his buttocks do (131).
