@@ -23,8 +23,13 @@ from pipeline.scene.voxel import surface_points
 
 #: Classes that are pulled out when pushed in.
 MOVABLE_SEATS = frozenset({"chair", "stool"})
-#: Free floor a person needs in front of the seat's front edge to stand and sit down, metres.
+#: Free floor a person needs in front of the seat's front edge to stand and sit down, and what
+#: leaves them room to step in from the side and turn, metres.
 FREE_M = 0.34
+ROOMY_FREE_M = 0.5
+#: Floor a pull leaves behind the seat where it can (a way past it), metres; the seat gets the
+#: room to sit first, and narrows what lies behind only when there is no other way.
+AISLE_M = 0.6
 #: What it needs where geometry under ``FEET_HEIGHT_M`` stands that close (the toes go under a
 #: table top, not into a cabinet): the standing body 0.2 m before the edge, toes to 0.4, a margin, metres.
 FEET_FREE_M = 0.55
@@ -39,7 +44,7 @@ FACE_WITHIN_M = 0.3
 FACE_TOP_BELOW_M = 0.1
 FACE_TOP_MAX_M = 1.3
 #: The most a seat is pulled, metres.
-MAX_PULL_M = 0.7
+MAX_PULL_M = 0.9
 #: Floor kept free before and behind a door leaf (its way in and out), and beyond its sides, metres:
 #: a chair is not pulled out into a doorway.
 DOOR_CLEAR_M = 0.7
@@ -154,9 +159,10 @@ def pull_out_tucked_seats(room: Room) -> tuple[list[Pull], list[str]]:
     A seat (class in ``MOVABLE_SEATS``, with a sit affordance) is pushed in when less than
     ``FREE_M`` of its front is free of other objects' geometry between ``BLOCK_HEIGHTS_M``
     across its seat's width; ``FEET_FREE_M`` where geometry under ``FEET_HEIGHT_M`` stands
-    within that of its front. It is moved back along ``-facing`` by what is missing, at most
-    ``MAX_PULL_M``, at most the free floor behind it and short of a door's way through
-    (:func:`_door_zone`); its transform and affordance
+    within that of its front. It is moved back along ``-facing`` until ``ROOMY_FREE_M`` (at a
+    cabinet ``FEET_FREE_M``) lies free before it with ``AISLE_M`` left free behind it, else
+    ``FREE_M`` with that aisle, else as far as the floor behind allows; at most ``MAX_PULL_M``,
+    and short of a door's way through (:func:`_door_zone`). Its transform and affordance
     surface move with it. A stool first faces the table or counter top it stands at
     (:func:`_face_what_it_stands_at`).
 
@@ -195,19 +201,26 @@ def pull_out_tucked_seats(room: Room) -> tuple[list[Pull], list[str]]:
         back = float(min(np.array([[x, y] for x in footprint[:, 0] for y in footprint[:, 1]]) @ forward))
         seat_across = (float(min(c @ lateral for c in _corners(footprint))) + 0.02,
                        float(max(c @ lateral for c in _corners(footprint))) - 0.02)
-        behind = _free_ahead(others, -forward, lateral, -back, seat_across, MAX_PULL_M)
-        # The feet's room where the floor behind allows it, else the ordinary room.
-        for clear in ((FEET_FREE_M, FREE_M) if _cabinet_ahead(fixed, forward, lateral, edge, across) else (FREE_M,)):
-            needed = clear - _free_ahead(others, forward, lateral, edge, across, clear, back=depth)
-            pull = min(needed, behind - 0.02, MAX_PULL_M, _pull_clear_of(doorways, footprint, -forward))
-            if pull >= needed - 1e-6:
+        behind = _free_ahead(others, -forward, lateral, -back, seat_across, MAX_PULL_M + AISLE_M)
+        in_doorway = _pull_clear_of(doorways, footprint, -forward)
+        at_cabinet = _cabinet_ahead(fixed, forward, lateral, edge, across)
+        # The feet's room at a cabinet front, else room to step in; a way past kept behind where it can be.
+        attempts = (((FEET_FREE_M, AISLE_M), (FEET_FREE_M, 0.02), (FREE_M, AISLE_M), (FREE_M, 0.02)) if at_cabinet
+                    else ((ROOMY_FREE_M, AISLE_M), (FREE_M, AISLE_M), (FREE_M, 0.02)))
+        needs = {clear: clear - _free_ahead(others, forward, lateral, edge, across, clear, back=depth)
+                 for clear, _ in attempts}
+        if needs[attempts[0][0]] <= 0.0 or (not at_cabinet and needs[FREE_M] <= 0.0):
+            continue
+        for clear, keep in attempts:
+            needed = needs[clear]
+            pull = min(needed, behind - keep, MAX_PULL_M, in_doorway)
+            if needed <= 0.0 or pull >= needed - 1e-6:
                 break
         if needed <= 0.0:
             continue
         blocker = _nearest_name(others, seat, forward)
         if pull < needed - 1e-6:
-            why = ("of floor lies free behind it" if pull < _pull_clear_of(doorways, footprint, -forward) - 1e-6
-                   else "before it stands in a doorway")
+            why = "of floor lies free behind it" if pull < in_doorway - 1e-6 else "before it stands in a doorway"
             notes.append(f"{seat.name} is pushed in under {blocker} and cannot be pulled out {needed:.2f} m: "
                          f"only {max(pull, 0.0):.2f} m {why}; left where it is")
             continue

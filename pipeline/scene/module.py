@@ -219,5 +219,5 @@ def build_scene(context: BuildContext) -> Output:
     return Output(layer=layer, assets=assets)
 
 
-SCENE = Module(name="scene", version="10", layer="scene.usda", strength=10, inputs=(),
+SCENE = Module(name="scene", version="11", layer="scene.usda", strength=10, inputs=(),
                params=scene_params, build=build_scene)

@@ -7,7 +7,7 @@ import pytest
 
 from pipeline.scene import furniture
 from pipeline.scene.affordance import estimate_affordance
-from pipeline.scene.arrange import DOOR_CLEAR_M, FEET_FREE_M, FREE_M, pull_out_tucked_seats
+from pipeline.scene.arrange import AISLE_M, DOOR_CLEAR_M, FEET_FREE_M, FREE_M, ROOMY_FREE_M, pull_out_tucked_seats
 from pipeline.scene.procedural import FLOOR, WALL, WOOD, box
 from pipeline.scene.room import Room, SceneObject, pose_matrix
 
@@ -60,7 +60,8 @@ def test_a_seat_under_a_table_top_is_pulled_past_it_only(item):
     room = _room([box((-0.8, 0.0, 0.72), (0.8, 0.7, 0.75), WOOD), *legs, stretcher], item)
     pulls, _ = pull_out_tucked_seats(room)
     assert [p.name for p in pulls] == ["Seat"]
-    assert _free_before(room) == pytest.approx(FREE_M, abs=0.03)
+    # The floor behind is open: room to step in from the side and turn, not only the least.
+    assert _free_before(room) == pytest.approx(ROOMY_FREE_M, abs=0.03)
 
 
 def test_a_desk_against_a_wall_is_no_cabinet():
@@ -68,7 +69,7 @@ def test_a_desk_against_a_wall_is_no_cabinet():
     room = _room([box((-0.6, 0.0, 0.72), (0.6, 0.7, 0.75), WOOD),
                   *[box((x, 0.0, 0.0), (x + 0.05, 0.7, 0.72), WOOD) for x in (-0.6, 0.55)]], "chair", wall=True)
     pull_out_tucked_seats(room)
-    assert _free_before(room) == pytest.approx(FREE_M, abs=0.03)
+    assert _free_before(room) == pytest.approx(ROOMY_FREE_M, abs=0.03)
 
 
 @pytest.mark.parametrize("facing", [(1.0, 0.0), (0.0, -1.0)])
@@ -103,3 +104,18 @@ def test_a_chair_is_not_pulled_out_into_a_doorway():
     room = _table_room(door_gap=0.5)
     pulls, notes = pull_out_tucked_seats(room)
     assert pulls == [] and "doorway" in notes[0], notes
+
+
+def test_a_pull_keeps_a_way_past_behind_the_chair_when_it_can():
+    """A wall behind the chair leaves room for the least pull and a 0.6 m aisle, not for the roomier
+    pull and the aisle (corpus 135/141: chairs pulled against a wall closed the only way to the next
+    seat, or a desk chair left a 0.3 m slot to step into): the seat gets the least room, the aisle stays."""
+    room = _table_room()
+    seat = room.object("Seat")
+    back = float(seat.world_bounds()[0, 1])
+    gap = (FREE_M - _free_before(room)) + AISLE_M + 0.05
+    room.objects.append(SceneObject("Wall_1", "wall", [box((-2, back - gap - 0.1, 0.0), (2, back - gap, 2.5), WALL)],
+                                    np.eye(4)))
+    assert [p.name for p in pull_out_tucked_seats(room)[0]] == ["Seat"]
+    assert _free_before(room) == pytest.approx(FREE_M, abs=0.03)
+    assert float(seat.world_bounds()[0, 1]) - (back - gap) >= AISLE_M - 0.01
