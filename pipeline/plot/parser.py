@@ -613,7 +613,23 @@ class _Reader:
         between = self.doc[action.i + 1: verb.i]
         return not any(t.text in (".", "!", "?", ";") or (t.i not in inside and self.refer(t)) for t in between)
 
+    def listed_subjects(self, verb) -> list[str]:
+        """Return the names of a sentence opening with a list of them right before ``verb``, else [].
+
+        "Amy, Jack and Tom stand by the window", "Amy, Jack, and Tom sit on the sofa": the small parser
+        hangs the first names elsewhere (or drops them); all of them do it.
+        """
+        span = self.doc[verb.sent.start: verb.i]
+        words = [t for t in span if t.text not in (",",) and t.lower_ not in ("and", "both", "all", "three")]
+        names = [self.names[t.lower_] for t in words if self.names.get(t.lower_)]
+        if len(names) >= 3 and len(names) == len(words) and sum(t.text == "," for t in span) >= 1:
+            return list(dict.fromkeys(names))
+        return []
+
     def subject_of(self, verb) -> list[str]:
+        listed = self.listed_subjects(verb)
+        if listed:
+            return listed
         for child in verb.children:
             if child.dep_ in ("nsubj", "nsubjpass") and child.i > 0 and self.is_action(self.doc[child.i - 1]) \
                     and getattr(self.object_read_as_subject(self.doc[child.i - 1]), "i", None) == child.i:
@@ -2012,6 +2028,15 @@ class _Reader:
         each_other = any(f" {w} " in text for w in ("each other", "one another", "together"))
         if each_other and len(subjects) >= 2:
             people = []  # "When Iker has left, Lola and Marta hug each other": each other is the two of them
+        grouped = any(c.dep_ in ("nsubj", "nsubjpass") and c.lower_ in GROUP_WORDS for c in verb.children)
+        done_to = [n for prep, noun in places if prep in ("", "at", "to") and noun.lower_ in ("him", "her")
+                   for n in self.refer(noun)] if grouped else []
+        if done_to and set(done_to) < set(subjects):
+            # "Tom walks in and they both wave at him": they are the others, not Tom
+            subjects, people = [n for n in subjects if n not in done_to], list(dict.fromkeys(people + done_to))
+        if action in ("wave", "bow") and not people and len(subjects) >= 3 and "back" not in particles \
+                and not each_other:
+            return False  # "They all wave": each waves (to nobody in particular), no three-way interaction
         reply = "back" in particles and not people
         answering = "back" in particles and bool(people)  # "Omar kicked him back"
         if action in ("wave", "bow") and not people and len(subjects) == 1 and not reply and not each_other:

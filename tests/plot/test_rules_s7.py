@@ -162,3 +162,16 @@ def test_found_by_the_second_batch_of_probes(nlp, scenes):
     assert kinds(orders, "Omar") == [("walk", "window"), ("walk", "counter")]  # the counter was lost
     orders = orders_of("BRAM, at his desk, types on his laptop.", scenes["bedroom"], {"Bram": "male"})
     assert (orders.characters["Bram"][0].target, orders.characters["Bram"][0].pose) == ("chair", "sit")
+
+
+def test_they_are_the_others_and_three_listed_names_all_act(nlp, scenes):
+    living = scenes["living_room"]
+    orders = orders_of("Jack and Amy sit on the sofa. Tom walks in and they both wave at him.", living)
+    # was: an OrderError (three in one interaction: "they" took in Tom)
+    assert interactions(orders, "Tom") == [("wave", "Jack", "receiver"), ("wave", "Amy", "receiver")]
+    orders = orders_of("Amy, Jack and Tom stand by the window. They all wave.", living)  # was: an OrderError
+    for name in ("Amy", "Jack", "Tom"):  # and Amy was dropped from the list
+        assert [(o.kind, o.target or o.action) for o in orders.characters[name]] == [("start", "window"),
+                                                                                   ("act", "wave")]
+    orders = orders_of("Amy, Jack, and Tom sit on the sofa.", living)
+    assert all(kinds(orders, name)[-1] == ("sit", "sofa") for name in ("Amy", "Jack", "Tom"))
