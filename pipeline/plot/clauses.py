@@ -152,3 +152,30 @@ def as_soon_as(text: str) -> str:
         return f"{lead}{'As' if not lead or lead.rstrip().endswith(('.', '!', '?')) else 'as'} soon as "
 
     return _THE_MOMENT.sub(sub, text)
+
+
+_GAP_PREPS = "on|in|into|onto|to|towards|toward|at|by|near|beside|behind|next to"
+#: "Ngozi sits on the armchair and Bartholomew on the sofa": a name, its verb (and particle), a place; then
+#: "and" another name and a place with no verb of its own
+_GAPPED = re.compile(rf"\b([A-Z][a-z'-]+) ((?:is |was )?[a-z]+(?: down| over| up| back)?) (?:{_GAP_PREPS})\b"
+                     rf"[^.;!?]*?(?:,\s*|\s+)and\s+([A-Z][a-z'-]+)(?=\s+(?:{_GAP_PREPS})\b)")
+
+
+def fill_gaps(text: str, names: set[str]) -> str:
+    """Return the text with a verb left out after "and NAME" written again ("... and Bartholomew [sits] on the sofa").
+
+    "Ngozi sits on the armchair and Bartholomew on the sofa", "Ngozi is on the sofa and Bartholomew in the
+    armchair": the parse loses the second person (no verb); with it written out, the clause splits like
+    any "and NAME verbs". Only where both words are ``names`` and the first clause's verb is a form of a
+    verb (``_VERB_FORMS``) or "is"/"was".
+    """
+    def fill(match: re.Match) -> str:
+        first, verb, second = match.group(1), match.group(2), match.group(3)
+        head = verb.split()[0]
+        before = _WORDS.findall(match.group(0)[:match.start(3) - match.start(0)])
+        if first not in names or second not in names or not (head in ("is", "was") or head in _VERB_FORMS) \
+                or "with" in before or before[-2:-1] and before[-2] in names:
+            return match.group(0)  # "walks in with Tom and Jack to ...", "... Tom and Jack on ...": a list of names
+        return f"{match.group(0)} {verb}"
+
+    return _GAPPED.sub(fill, text)

@@ -78,7 +78,8 @@ PLACES = frozenset(
 # nouns after a preposition that are no object one walks to or sits on ("sits in silence")
 NOT_OBJECTS = frozenset(
     "dark darkness silence shadow shade sun sunlight light moment while minute second time front thought peace "
-    "quiet tear shock surprise night day evening morning afternoon turn hand arm start beginning outset".split()
+    "quiet tear shock surprise night day evening morning afternoon turn hand arm start beginning outset "
+    "lap knee knees shoulder shoulders chest arms feet".split()
 )
 SEAT_PREPS = ("on", "onto", "in", "into", "at", "", "of")
 WALK_PREPS = ("to", "toward", "towards", "into", "onto", "up", "over")  # a missing object here is an error

@@ -20,7 +20,7 @@ from functools import lru_cache
 
 from pipeline.errors import OrderError
 from pipeline.plot.asides import drop_asides
-from pipeline.plot.clauses import as_soon_as, mark_sequence, split_joints
+from pipeline.plot.clauses import as_soon_as, fill_gaps, mark_sequence, split_joints
 from pipeline.plot.labels import SceneLabels, lexicon_label, normalise, require_label, resolve_label
 from pipeline.plot.lexicon import (
     _LOCATIVE, _VERB_FORMS, ACT_NOUNS, ACT_VERBS, AIMLESS, ALONE_WORDS, BODY_PARTS, CARRY, CLIMB, DRINKS, ENTER,
@@ -2402,6 +2402,8 @@ def parse_plot(plot: str, cast: dict[str, str], labels: SceneLabels) -> OrderSet
     names = {w for w in _WORD.findall(text) if w[:1].isupper() and (w.lower() in KNOWN_NAMES or w in cast)}
     # "Tom runs over and hugs Lena": "hugs Lena" read as a noun phrase (Lena hugged him)
     text = mark_sequence(as_soon_as(text), names)
+    # "Ngozi sits on the armchair and Bartholomew on the sofa": Bartholomew [sits] there too
+    text = fill_gaps(text, names)
     text, added = split_joints(text, names, _english_verbs())
     doc = load_nlp()(text)
     _check_english(doc)

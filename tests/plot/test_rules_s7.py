@@ -175,3 +175,31 @@ def test_they_are_the_others_and_three_listed_names_all_act(nlp, scenes):
                                                                                    ("act", "wave")]
     orders = orders_of("Amy, Jack, and Tom sit on the sofa.", living)
     assert all(kinds(orders, name)[-1] == ("sit", "sofa") for name in ("Amy", "Jack", "Tom"))
+
+
+@pytest.mark.parametrize("plot, second", [
+    ("Ngozi sits on the armchair and Bartholomew on the sofa.", [("walk", "sofa"), ("sit", "sofa")]),
+    ("Ngozi walks to the window and Bartholomew to the bookshelf.", [("walk", "bookshelf")]),
+    ("Ngozi is on the sofa and Bartholomew in the armchair.", [("start", "armchair")]),
+])
+def test_a_gapped_verb_is_the_second_persons_too(nlp, scenes, plot, second):
+    orders = orders_of(plot, scenes["living_room"], {"Ngozi": "female", "Bartholomew": "male"})
+    assert kinds(orders, "Bartholomew") == second  # was: Bartholomew idled
+
+
+def test_a_list_of_companions_is_no_gap(nlp, scenes):
+    from pipeline.plot.clauses import fill_gaps
+
+    names = {"Ngozi", "Tom", "Jack"}
+    assert fill_gaps("Ngozi walks in with Tom and Jack to the sofa.", names) == \
+        "Ngozi walks in with Tom and Jack to the sofa."
+    assert fill_gaps("Ngozi sits next to Tom and Jack on the sofa.", names) == \
+        "Ngozi sits next to Tom and Jack on the sofa."
+    assert fill_gaps("Ngozi sits on the sofa and Tom on the bed.", names) == \
+        "Ngozi sits on the sofa and Tom sits on the bed."
+
+
+def test_a_body_part_is_no_missing_furniture(nlp, scenes):
+    orders = orders_of("Ngozi sits on the edge of the sofa. Bartholomew lies down with his head in her lap.",
+                       scenes["living_room"], {"Ngozi": "female", "Bartholomew": "male"})  # was: no 'lap' in the scene
+    assert kinds(orders, "Bartholomew")[-1] == ("lie", "sofa")
