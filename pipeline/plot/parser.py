@@ -1135,6 +1135,9 @@ class _Reader:
         (the small parser reads "once" and "when" as adverbs), and "Amy nods after Jack points
         at the TV", where it reads the clause as the object of a preposition.
         """
+        if verb.dep_ == "advcl" and verb.head.lower_ == "soon" and verb.head.dep_ == "advmod" \
+                and any(c.dep_ == "mark" and c.lower_ == "as" for c in verb.children):
+            return "as soon as", verb.head.head  # "stands up as soon as Amy enters": the clause hangs on "soon"
         if verb.dep_ == "advcl":
             mark = " ".join(c.lower_ for c in verb.children if c.dep_ == "mark" or (
                 c.dep_ == "advmod" and c.lower_ in ("once", "when", "whenever") and c.i < verb.i))
@@ -1153,9 +1156,14 @@ class _Reader:
         """Return the later clauses of a verb that happen before it ("storms out after Emma slaps him")."""
         clauses = [child for child in verb.children if child.dep_ == "advcl"] + [
             grand for child in verb.children if child.dep_ == "prep"
-            for grand in child.children if grand.dep_ in ("pobj", "pcomp")]
+            for grand in child.children if grand.dep_ in ("pobj", "pcomp")] + [
+            grand for child in verb.children if child.dep_ == "advmod" and child.lower_ == "soon"
+            for grand in child.children if grand.dep_ == "advcl"]  # "... as soon as Amy enters"
+        # "waves at Amy when she sits down": her sit first (not "is reading when Tom comes in": a background)
+        marks = ("after", "once", "as soon as") + (() if self.progressive(verb) or self.lemma(verb) == "be"
+                                                   else ("when", "whenever"))
         return [clause for clause in clauses if clause.i > verb.i and self.is_action(clause)
-                and (self.subordinate(clause) or ("", None))[0] in ("after", "once")]
+                and (self.subordinate(clause) or ("", None))[0] in marks]
 
     def states_of_objects(self, verb) -> list:
         """Return the progressive relative clauses on a verb's objects, which hold before it.

@@ -203,3 +203,15 @@ def test_a_body_part_is_no_missing_furniture(nlp, scenes):
     orders = orders_of("Ngozi sits on the edge of the sofa. Bartholomew lies down with his head in her lap.",
                        scenes["living_room"], {"Ngozi": "female", "Bartholomew": "male"})  # was: no 'lap' in the scene
     assert kinds(orders, "Bartholomew")[-1] == ("lie", "sofa")
+
+
+def test_a_trailing_as_soon_as_or_when_clause_happens_first(nlp, scenes):
+    living = scenes["living_room"]
+    orders = orders_of("Jack sits on the sofa. He stands up as soon as Amy enters.", living)
+    assert orders.characters["Jack"][-1].after == (("Amy", 1),)  # was: no wait for her
+    orders = orders_of("Jack waves at Amy when she sits down on the armchair.", living)
+    # was: her side of the wave came before her walk and sit, and Jack's wave waited for her sit (a deadlock)
+    assert kinds(orders, "Amy") == [("walk", "armchair"), ("sit", "armchair"), ("interact", None)]
+    assert orders.characters["Jack"][0].after == (("Amy", 1),)
+    orders = orders_of("Jack is reading on the sofa when Amy comes in.", living)  # a background stays one
+    assert not any(o.after for o in orders.characters["Jack"])
