@@ -147,6 +147,7 @@ class _Reader:
     def __init__(self, doc, cast: dict[str, str], labels: SceneLabels, added: list[int] = ()):
         self.doc = doc
         self.labels = labels
+        self.joined = set(added)  # where a sentence split off at "and NAME verbs" begins (character offsets)
         self.repairs: list[Repair] = []
         self._asking: set[int] = set()  # tokens starts_clause is deciding on (it may be asked again meanwhile)
         # the cast gives the genders of names a writer passes; the plot may name others too
@@ -2201,8 +2202,10 @@ class _Reader:
                 f" {words} " in own for words in ANSWER_PHRASES)  # "kisses her in return", "replies with a nod"
             if main is not None and main.i == previous:
                 continue  # "stands up when Ivan finally walks in": the clause is timed by its mark, above
-            if phrased or adverbs & {"then", "later", "afterwards", "afterward", "next", "finally", "eventually",
-                                     "immediately", "instantly", "promptly"}:
+            # "Ngozi points at the door, and Bartholomew leaves": told one after the other in one sentence
+            joined = verb.sent.start_char in self.joined and verb.sent.start == previous_sentence_end(self.doc, previous)
+            if phrased or joined or adverbs & {"then", "later", "afterwards", "afterward", "next", "finally",
+                                               "eventually", "immediately", "instantly", "promptly"}:
                 self.constrain(verb_index, previous, "after")
             elif adverbs & {"meanwhile", "simultaneously"} or any(f" {words} " in said for words in TOGETHER_PHRASES):
                 self.constrain(verb_index, previous, "together")
@@ -2298,6 +2301,11 @@ _REPLIES = frozenset("reply respond answer react retort".split())
 
 #: particles of a verb of motion or posture that the parse may hang on one of its adverbs
 _PARTICLES = frozenset("in inside out outside back away off up down over".split())
+
+
+def previous_sentence_end(doc, verb_index: int) -> int:
+    """Return the token index where the sentence after the one holding ``verb_index`` begins."""
+    return doc[verb_index].sent.end
 
 
 def _hyphen_verb(word: str) -> str | None:

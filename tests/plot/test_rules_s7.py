@@ -215,3 +215,13 @@ def test_a_trailing_as_soon_as_or_when_clause_happens_first(nlp, scenes):
     assert orders.characters["Jack"][0].after == (("Amy", 1),)
     orders = orders_of("Jack is reading on the sofa when Amy comes in.", living)  # a background stays one
     assert not any(o.after for o in orders.characters["Jack"])
+
+
+def test_two_peoples_clauses_joined_by_and_are_told_in_turn(nlp, scenes):
+    living = scenes["living_room"]
+    orders = orders_of("Greta points at the door, and Felipe leaves.", living, {"Greta": "female", "Felipe": "male"})
+    assert orders.characters["Felipe"][0].after == (("Greta", 0),)  # was: he left as she pointed
+    orders = orders_of("Amy bows, and Jack applauds.", living)
+    assert orders.characters["Jack"][0].after == (("Amy", 0),)
+    orders = orders_of("Amy sits on the sofa, then she waves.", living)  # one person: her own order already
+    assert not any(o.after for o in orders.characters["Amy"])
