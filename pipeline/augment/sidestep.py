@@ -23,6 +23,7 @@ from pipeline.body.markers import FOOT_MARKER_INDICES
 from pipeline.body.quaternion import axis_angle_to_quat, matrix_to_quat, quat_multiply, smoothstep
 from pipeline.body.skinning import skin
 from pipeline.metrics.physical import FOOT_MARKERS_PER_FOOT, foot_support, foot_thresholds
+from pipeline.motion.locomotion import arc_length
 from pipeline.motion.pose import SIDES, rot_z
 
 #: The pelvis path is smoothed over this (a Gaussian's sigma, seconds) before the offset is laid
@@ -58,7 +59,7 @@ def path_along(root_xy, fps: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]
         Arc length from the first frame, metres, non-decreasing.
     """
     path = gaussian_filter1d(np.asarray(root_xy, dtype=np.float64), PATH_SMOOTHING_S * fps, axis=0, mode="nearest")
-    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))])
+    arc = arc_length(path)
     gradient = np.gradient(path, axis=0) if len(path) > 1 else np.zeros_like(path)
     length = np.linalg.norm(gradient, axis=1)
     moving = length > MIN_STEP_M

@@ -26,7 +26,7 @@ from pipeline.body.skinning import skin
 from pipeline.errors import MotionError, SceneError
 from pipeline.motion.crowd import PERSON_CLEAR_M, departure_wait, without_people
 from pipeline.motion.idle import standing_idle
-from pipeline.motion.locomotion import foot_target, walk
+from pipeline.motion.locomotion import arc_length, foot_target, point_at, walk
 from pipeline.motion.pose import SIDES, facing_of, rig_for, yaw_of
 from pipeline.motion.seat import seat_motion, seat_plan, stand_up
 from pipeline.motion.types import Motion, Segment, State, concatenate
@@ -291,7 +291,7 @@ def roomy_path(scene, start_xy, goal_xy, grid=None) -> np.ndarray:
     cells taken out of it) that keep room for a walking body's arms.
 
     For each room of ``ARM_ROOM_M`` in turn: the shortest clear way (``find_path``) when it keeps
-    that room (:func:`path_room`); else the way over the floor that has it (:func:`roomy_floor`),
+    that room (:func:`path_room`); else the way over the floor that has it (:func:`roomy_floors`),
     if that floor joins the ends. When no room is kept anywhere, the shortest clear way (the legs'
     room: a gap behind pulled-out chairs may be the only way).
 
@@ -303,10 +303,11 @@ def roomy_path(scene, start_xy, goal_xy, grid=None) -> np.ndarray:
     grid = scene.walkable if grid is None else grid
     shortest = find_path(grid, start_xy, goal_xy)
     room = path_room(scene, shortest)
-    for room_m in ARM_ROOM_M:
+    if room >= ARM_ROOM_M[0]:
+        return shortest
+    for room_m, roomy in roomy_floors(scene, np.stack([start_xy, goal_xy])):
         if room >= room_m:
             return shortest
-        roomy = roomy_floor(scene, np.stack([start_xy, goal_xy]), room_m)
         try:
             return find_path(replace(roomy, walkable=roomy.walkable & grid.walkable), start_xy, goal_xy)
         except SceneError:
@@ -318,13 +319,11 @@ def path_room(scene, path: np.ndarray) -> float:
     """Return the least room for the arms (:func:`arm_room`) along waypoints (k, 2), metres, beyond
     ``ARM_ROOM_ENDS_M`` from its ends (sampled every walkable cell; inf when nothing is that far)."""
     path = np.asarray(path, dtype=np.float64)
-    lengths = np.linalg.norm(np.diff(path, axis=0), axis=1)
-    arc = np.concatenate([[0.0], np.cumsum(lengths)])
+    arc = arc_length(path)
     along = np.arange(ARM_ROOM_ENDS_M, arc[-1] - ARM_ROOM_ENDS_M, scene.walkable.cell)
     if not len(along):
         return float("inf")
-    points = np.column_stack([np.interp(along, arc, path[:, 0]), np.interp(along, arc, path[:, 1])])
-    return float(arm_room(scene, points).min())
+    return float(arm_room(scene, point_at(path, arc, along)).min())
 
 
 def _way_through(scene, xy) -> np.ndarray | None:
@@ -759,11 +758,12 @@ def arm_room(scene, points: np.ndarray) -> np.ndarray:
     return scene.sdf.query(samples).reshape(len(points), len(heights)).min(axis=1)
 
 
-def roomy_floor(scene, ends: np.ndarray, room_m: float):
-    """Return the walkable grid narrowed to where a walking body's arms clear the scene.
+def roomy_floors(scene, ends: np.ndarray):
+    """Yield ``(room_m, grid)`` for each room of ``ARM_ROOM_M`` in turn: the walkable grid narrowed to
+    where a walking body's arms clear the scene by ``room_m`` metres.
 
-    Walkable cells with ``room_m`` metres of room at arm height (:func:`arm_room`), and every
-    walkable cell within ``ARM_ROOM_ENDS_M`` of one of ``ends`` (k, 2) metres (where a walk
+    Walkable cells with that room at arm height (:func:`arm_room`, measured once for all rooms), and
+    every walkable cell within ``ARM_ROOM_ENDS_M`` of one of ``ends`` (k, 2) metres (where a walk
     starts and ends: a stand spot at a seat lies nearer to it than that), as a WalkableGrid.
     """
     grid = scene.walkable
@@ -771,10 +771,12 @@ def roomy_floor(scene, ends: np.ndarray, room_m: float):
     cells = grid.cell_to_world(index)
     near_end = np.linalg.norm(cells[:, None] - np.asarray(ends, dtype=np.float64).reshape(1, -1, 2),
                               axis=-1).min(axis=1) <= ARM_ROOM_ENDS_M
-    keep = near_end | (arm_room(scene, cells) >= room_m)
-    walkable = np.zeros_like(grid.walkable)
-    walkable[index[keep, 0], index[keep, 1]] = True
-    return replace(grid, walkable=walkable)
+    room = arm_room(scene, cells)
+    for room_m in ARM_ROOM_M:
+        keep = near_end | (room >= room_m)
+        walkable = np.zeros_like(grid.walkable)
+        walkable[index[keep, 0], index[keep, 1]] = True
+        yield room_m, replace(grid, walkable=walkable)
 
 
 def entering(tasks: list[Task]) -> bool:
@@ -810,9 +812,8 @@ def first_way(scene, tasks: list[Task], state: State) -> tuple:
         path = grid_path(scene, state.xy, near_goal(spots, first.target.bounds, state.xy), first.where)
     except MotionError:
         return ()
-    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))])
-    along = np.arange(START_APART_M, arc[-1] + 1e-9, WAY_STEP_M)
-    return tuple(np.column_stack([np.interp(along, arc, path[:, 0]), np.interp(along, arc, path[:, 1])]))
+    arc = arc_length(path)
+    return tuple(point_at(path, arc, np.arange(START_APART_M, arc[-1] + 1e-9, WAY_STEP_M)))
 
 
 def way_in(scene, tasks: list[Task]) -> tuple:
@@ -1311,15 +1312,14 @@ def meeting_point(scene, xy_a, xy_b, where, lead_s: float = 0.0) -> tuple[np.nda
     ends = [np.asarray(xy, dtype=np.float64) for xy in (xy_a, xy_b)]
     ends = [xy if way is None else way[-1] for xy, way in zip(ends, (_way_through(scene, xy) for xy in ends))]
     path = grid_path(scene, ends[0], ends[1], where)
-    lengths = np.linalg.norm(np.diff(path, axis=0), axis=1)
-    arc = np.concatenate([[0.0], np.cumsum(lengths)])
+    arc = arc_length(path)
     total = float(arc[-1])
     if total < 1e-6:
         return ends[0].copy(), facing_of(0.0)
     uneven = float(np.clip(MEET_WALK_MPS * lead_s / (2 * total), MEET_LATE_SHARE - 0.5, 0.5 - MEET_LATE_SHARE))
     aim = (0.5 + uneven) * total
     along = np.linspace(0.0, total, max(2, int(np.ceil(total / scene.walkable.cell)) + 1))
-    points = np.column_stack([np.interp(along, arc, path[:, 0]), np.interp(along, arc, path[:, 1])])
+    points = point_at(path, arc, along)
     grid = scene.walkable
     index = np.clip(grid.world_to_cell(points), 0, np.array(grid.walkable.shape) - 1)
     clearance = grid.clearance()[index[:, 0], index[:, 1]]

@@ -315,11 +315,14 @@ def wrap(angle):
     return (np.asarray(angle) + np.pi) % (2 * np.pi) - np.pi
 
 
-def _arc_length(path):
+def arc_length(path) -> np.ndarray:
+    """Return the distance along waypoints (k, 2) from the first to each, (k,) metres, non-decreasing."""
     return np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))])
 
 
-def _point_at(path, cumulative, s):
+def point_at(path, cumulative, s) -> np.ndarray:
+    """Return the points (n, 2) metres at distances ``s`` (n,) along waypoints ``path`` (k, 2),
+    ``cumulative`` its :func:`arc_length`; ``s`` is held to the path's ends."""
     s = np.clip(s, 0.0, cumulative[-1])
     return np.column_stack([np.interp(s, cumulative, path[:, 0]), np.interp(s, cumulative, path[:, 1])])
 
@@ -341,9 +344,9 @@ def rounded_path(path, step_m: float = 0.02):
 
     A Gaussian of ``CORNER_SIGMA_M`` along the path; the two ends stay where they are.
     """
-    cumulative = _arc_length(path)
+    cumulative = arc_length(path)
     s = np.linspace(0.0, cumulative[-1], max(2, int(np.ceil(cumulative[-1] / step_m)) + 1))
-    xy = _point_at(path, cumulative, s)
+    xy = point_at(path, cumulative, s)
     rounded = gaussian_filter1d(xy, CORNER_SIGMA_M / (s[1] - s[0]), axis=0, mode="nearest")
     ends = smoothstep(np.minimum(s, s[-1] - s) / (2 * CORNER_SIGMA_M))[:, None]
     return xy + ends * (rounded - xy)
@@ -407,15 +410,15 @@ def _pelvis_plan(start_xy, start_yaw, path, fps, speed, final_yaw, longest_step_
     """
     xy_parts, yaw_parts, speed_parts = [], [], []
     yaw_now = start_yaw
-    cumulative = _arc_length(path)
+    cumulative = arc_length(path)
     if cumulative[-1] > MIN_WALK_M:
         rounded = rounded_path(path)
         arc = timed_path(rounded, speed, fps)
-        cumulative = _arc_length(rounded)
-        xy = _point_at(rounded, cumulative, arc)
+        cumulative = arc_length(rounded)
+        xy = point_at(rounded, cumulative, arc)
         velocity = np.gradient(xy, axis=0) * fps
-        heading = yaw_of(_point_at(rounded, cumulative, arc + HEADING_AHEAD_M) - xy)
-        moving = np.linalg.norm(_point_at(rounded, cumulative, arc + HEADING_AHEAD_M) - xy, axis=1) > 0.02
+        heading = yaw_of(point_at(rounded, cumulative, arc + HEADING_AHEAD_M) - xy)
+        moving = np.linalg.norm(point_at(rounded, cumulative, arc + HEADING_AHEAD_M) - xy, axis=1) > 0.02
         last = np.flatnonzero(moving)[-1] if moving.any() else 0
         heading[last + 1:] = heading[last]
         turn = wrap(heading[0] - yaw_now)

@@ -23,10 +23,9 @@ from pipeline.memo import Memo
 from pipeline.errors import MotionError
 from pipeline.motion.act import ACT_ACTIONS, closest_actions
 from pipeline.motion.crowd import passes_clear
-from pipeline.motion.generators import (GENERATOR_FOR_KIND, UNPLAYED_S, WALKING_FIRST, Task, get_generator,
-                                        get_pair_generator, STEP_M, first_approach, held_rise, initial_state, linger,
-                                        met_at,
-                                        needs_to_rise, opening_state, out_of_sight, entering, first_way,
+from pipeline.motion.generators import (GENERATOR_FOR_KIND, STEP_M, UNPLAYED_S, WALKING_FIRST, Task, entering,
+                                        first_approach, first_way, get_generator, get_pair_generator, held_rise,
+                                        initial_state, linger, met_at, needs_to_rise, opening_state, out_of_sight,
                                         way_in)
 from pipeline.motion.types import Segment, concatenate
 from pipeline.motion.gaze import head_frames, look
