@@ -198,7 +198,7 @@ def pull_out_tucked_seats(room: Room) -> tuple[list[Pull], list[str]]:
         across = (float((surface @ lateral).min()) + 0.03, float((surface @ lateral).max()) - 0.03)
         depth = edge - float((surface @ forward).min())
         footprint = seat.world_bounds()
-        back = float(min(np.array([[x, y] for x in footprint[:, 0] for y in footprint[:, 1]]) @ forward))
+        back = float(min(_corners(footprint) @ forward))
         seat_across = (float(min(c @ lateral for c in _corners(footprint))) + 0.02,
                        float(max(c @ lateral for c in _corners(footprint))) - 0.02)
         behind = _free_ahead(others, -forward, lateral, -back, seat_across, MAX_PULL_M + AISLE_M)

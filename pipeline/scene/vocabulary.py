@@ -49,7 +49,7 @@ _WORD_TO_CLASS.update({name: name for name in CLASS_WORDS})
 NAME_NOISE_SUFFIXES = frozenset(
     {"l", "r", "left", "right", "n", "s", "e", "w", "north", "south", "east", "west", "front", "back", "rear",
      "a", "b", "c", "d", "geo", "geom", "geometry", "mesh", "msh", "grp", "group", "shape", "obj", "model",
-     "mdl", "lod", "lod0", "lod1", "lod2", "low", "high", "hi", "lo", "copy", "inst", "instance", "final"})
+     "mdl", "lod", "low", "high", "hi", "lo", "copy", "inst", "instance", "final"})
 NAME_NOISE_PREFIXES = frozenset({"sm", "geo", "mesh", "prop", "mdl", "obj"})
 #: Where a name breaks into words: camel case (``CoffeeTable``, ``TVStand``) and a number ending a word
 #: (``Chair2``, ``LOD0``; not ``Room2Chair``).
@@ -62,7 +62,8 @@ def label_key(text: str) -> str:
     ``"Chair_1"`` -> ``"chair"``, ``"couch.001"`` -> ``"couch"``, ``"KitchenCounter_2"`` ->
     ``"kitchen_counter"``, ``"TV"`` -> ``"tv"``, ``"easy chair"`` -> ``"easy_chair"``,
     ``"Window_W"`` -> ``"window"``, ``"SM_Sofa_02_geo"`` -> ``"sofa"`` (:data:`NAME_NOISE_SUFFIXES`).
-    A name that is nothing but noise keeps its words (``"Back"`` -> ``"back"``).
+    A name that is nothing but noise keeps its first word (``"Back"`` -> ``"back"``). A number ending a
+    word is a word of its own (``"Bed_LOD0"`` -> ``bed lod 0`` -> ``"bed"``).
     """
     stem = _WORD_BREAK.sub("_", text.strip())
     words = [word for word in re.split(r"[^a-z0-9]+", stem.lower()) if word] or ["object"]
