@@ -62,7 +62,9 @@ def sittable_span(info, sdf) -> tuple[float, float]:
     The seat-top polygon's width, narrowed to where a ray along the seat at hip height
     (``PROBE_HEIGHTS_M`` over the seat, ``PROBE_DEPTH_M`` in front of its back edge) first
     meets geometry on either side of the middle: a sofa's armrests or bolsters, whose seat
-    cushion often shows beside them and widens the polygon.
+    cushion often shows beside them and widens the polygon. A height already blocked over the
+    middle meets something above the seat (the top of a table a bench is tucked under), not an
+    end, and is not probed.
     """
     affordance = info.affordance
     forward, lateral = _axes(affordance)
@@ -78,7 +80,8 @@ def sittable_span(info, sdf) -> tuple[float, float]:
         xy = t[:, None] * lateral + back * forward
         z = float(affordance["seat_height_m"]) + np.array(PROBE_HEIGHTS_M)
         probe = np.column_stack([np.repeat(xy, len(z), axis=0), np.tile(z, len(xy))])
-        blocked = (sdf.query(probe).reshape(len(xy), len(z)) < PROBE_HIT_M).any(axis=1)
+        hits = sdf.query(probe).reshape(len(xy), len(z)) < PROBE_HIT_M
+        blocked = hits[:, ~hits[0]].any(axis=1)
         span.append(float(t[np.argmax(blocked)]) if blocked.any() else end)
     return span[0], span[1]
 

@@ -125,3 +125,20 @@ def test_armrests_narrow_the_seat_the_parts_divide():
     alone = _across(split_part(sofa, 0, 1, _Armrests(-0.8, 0.7)))
     assert alone.min() == pytest.approx(-0.8, abs=0.04) and alone.max() == pytest.approx(0.7, abs=0.04)
     assert split_part(sofa, 0, 1, _Open()) is sofa
+
+
+class _TableOver:
+    """An SDF of a table top over the seat: solid between 0.71 and 0.75 m, wherever x and y are."""
+
+    def query(self, points):
+        return np.maximum(0.71 - points[:, 2], points[:, 2] - 0.75)
+
+
+def test_a_table_over_a_bench_is_not_an_end_of_it():
+    # A 1.4 m bench tucked under a dining table: the probe at seat + 0.25 m meets the table top over
+    # the middle. That is something above the seat, not an armrest: two people still fit on it.
+    bench = _seat("Bench", -0.7, 0.7, label="bench")
+    assert sittable_span(bench, _TableOver()) == pytest.approx((-0.7, 0.7))
+    assert free_part(bench, [np.array([-0.3, 0.3])], _TableOver()) is not None
+    # Armrests are still found.
+    assert sittable_span(bench, _Armrests(-0.5, 0.6)) == pytest.approx((-0.48, 0.58), abs=0.011)
