@@ -22,6 +22,10 @@ WIDE_MASTER_FOV_DEG = 75.0
 EYE_HEIGHT_M = 1.6
 CORNER_INSET_M = 0.35
 NEAR_OBJECT_M = 1.2
+#: The wide master's lens keeps this far (m) from any object it would stand in, stepping in from the
+#: corner up to this many times.
+LENS_CLEAR_M = 0.15
+CORNER_STEPS = 5
 # Mitsuba's camera looks along local +Z with +X to the left; USD's looks along -Z, +X right.
 _USD_TO_MITSUBA_CAMERA = np.diag([-1.0, 1.0, -1.0, 1.0])
 
@@ -107,11 +111,30 @@ def _xy_distance(point: np.ndarray, box: np.ndarray) -> float:
     return float(np.linalg.norm(gap))
 
 
+def _clear_eye(eye: np.ndarray, target: np.ndarray, boxes: list[np.ndarray], size: np.ndarray) -> np.ndarray:
+    """Return ``eye`` (3,), moved towards ``target`` in ``CORNER_INSET_M`` steps until no object holds it.
+
+    An object holds the lens when the lens is over its footprint (grown by ``LENS_CLEAR_M``) and
+    below its top: a floor lamp or a wardrobe in the corner. Objects whose footprint covers a quarter
+    of the scene's or more (a floor, a room shell) do not count. After ``CORNER_STEPS`` steps the
+    first ``eye`` is kept.
+    """
+    room_area = float(size[0] * size[1])
+    solids = [b for b in boxes if float(np.prod(b[1, :2] - b[0, :2])) < 0.25 * room_area]
+    towards = (target - eye)[:2] / max(float(np.linalg.norm((target - eye)[:2])), 1e-9)
+    for step in range(CORNER_STEPS):
+        moved = eye.copy()
+        moved[:2] += towards * CORNER_INSET_M * step
+        if not any(_xy_distance(moved, b) < LENS_CLEAR_M and moved[2] < b[1, 2] for b in solids):
+            return moved
+    return eye
+
+
 def wide_master(stage: Usd.Stage, time: Usd.TimeCode) -> View:
     """Return an automatic wide framing of the stage's renderable bounds.
 
-    A room (footprint at least 3 x 3 m and 2 m high) is seen from the inside corner, at eye
-    height, with the most object centres in view, less three per object within 1.2 m of the
+    A room (footprint at least 3 x 3 m and 2 m high) is seen from the inside corner (stepped in
+    towards the middle while an object stands there, :func:`_clear_eye`), at eye height, with the most object centres in view, less three per object within 1.2 m of the
     lens; a smaller scene is seen from outside,
     from a raised corner direction at the distance that fits its bounding sphere.
 
@@ -136,7 +159,7 @@ def wide_master(stage: Usd.Stage, time: Usd.TimeCode) -> View:
         best, best_score = None, None
         for cx in (lo[0] + CORNER_INSET_M, hi[0] - CORNER_INSET_M):
             for cy in (lo[1] + CORNER_INSET_M, hi[1] - CORNER_INSET_M):
-                eye = np.array([cx, cy, eye_z])
+                eye = _clear_eye(np.array([cx, cy, eye_z]), target, boxes, size)
                 forward = (target - eye)[:2] / np.linalg.norm((target - eye)[:2])
                 offsets = centres[:, :2] - eye[:2]
                 distances = np.linalg.norm(offsets, axis=1)

@@ -156,3 +156,19 @@ def test_skinned_and_animated_meshes_update_in_place(tmp_path):
     moved.set_time(3)
     np.testing.assert_allclose(
         np.array(moved.params[f"{key}.vertex_positions"]).reshape(-1, 3), before + [0, 0, 3])
+
+
+def test_wide_master_does_not_stand_in_a_corner_lamp(tmp_path):
+    # A floor lamp (or a wardrobe) in every corner: the lens steps in from each corner until it is clear
+    # of them, instead of rendering the inside of one.
+    stage = new_stage(tmp_path / "lamps.usda")
+    quad(stage, "/Shot/Scene/Floor", [[0, 0, 0], [5, 0, 0], [5, 4, 0], [0, 4, 0]])
+    box(stage, "/Shot/Scene/Ceiling", [0, 0, 2.6], [5, 4, 2.7])
+    lamps = [([0.1, 0.1], [0.6, 0.6]), ([4.4, 0.1], [4.9, 0.6]), ([0.1, 3.4], [0.6, 3.9]), ([4.4, 3.4], [4.9, 3.9])]
+    for k, (low, high) in enumerate(lamps):
+        box(stage, f"/Shot/Scene/Lamp_{k}", [*low, 0], [*high, 1.8])
+    eye = camera_at(stage, Usd.TimeCode(0)).to_world[:3, 3]
+    assert 0 < eye[0] < 5 and 0 < eye[1] < 4
+    for low, high in lamps:
+        gap = np.maximum(np.maximum(np.array(low) - eye[:2], eye[:2] - np.array(high)), 0.0)
+        assert np.linalg.norm(gap) >= 0.15
