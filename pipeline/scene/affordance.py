@@ -4,6 +4,8 @@ Furniture meshes have mixed face winding, so "upward-facing" cannot come from no
 We sample the surface, keep per 2 cm cell the highest sample (what a camera looking down
 sees) and call a cell upward-facing when that sample lies on a near-horizontal triangle.
 """
+from dataclasses import dataclass, field
+
 import numpy as np
 from scipy.spatial import ConvexHull, QhullError
 
@@ -19,6 +21,20 @@ BED_RANGE_M = (0.3, 0.8)
 CELL_M = 0.02
 # A backrest is what rises this far above the seat.
 BACKREST_RISE_M = 0.15
+#: What a backless seat is turned towards: the classes one sits at, with their top in this range, metres.
+WORK_SURFACES = frozenset({"table", "desk", "counter", "coffee_table"})
+WORK_TOP_RANGE_M = (0.35, 1.25)
+#: What it is turned away from: these classes, and anything taller than ``TALL_M``.
+WALL_CLASSES = frozenset({"wall", "partition"})
+TALL_M = 1.4
+#: Objects covering this share of the room's footprint or more (a floor, a one-mesh room shell) turn nothing.
+ROOM_SHARE = 0.25
+#: Beyond the seat's edge, how far a work surface in front (a bench tucked under a table reaches under it)
+#: and a wall behind or in front are looked for, metres.
+SURFACE_REACH_M = (0.05, 0.2, 0.4)
+WALL_REACH_M = (0.05, 0.2)
+#: A seat whose footprint is less than this much longer than wide (a stool) may face any of its four sides.
+ELONGATED = 1.3
 
 
 def _top_cells(meshes: list[tuple[np.ndarray, np.ndarray]]) -> tuple[np.ndarray, np.ndarray]:
@@ -145,7 +161,88 @@ def _snap(direction: np.ndarray, axes: np.ndarray) -> np.ndarray:
     return np.array([best[0], best[1], 0.0])
 
 
-def estimate_affordance(obj: SceneObject) -> Affordance | None:
+@dataclass(frozen=True)
+class Surroundings:
+    """What turns a backless seat or a bed: the room's middle, the tops one sits at, the walls.
+
+    Attributes
+    ----------
+    centre_xy : (2,) float
+        The middle of the room's floor, metres.
+    surfaces : list of (k, 2) float
+        Footprint hulls of tables, desks and counters (``WORK_SURFACES``), world metres.
+    walls : list of (k, 2) float
+        Footprint hulls of walls, partitions and tall furniture.
+    """
+
+    centre_xy: np.ndarray
+    surfaces: list = field(default_factory=list)
+    walls: list = field(default_factory=list)
+
+
+def surroundings(objects: list[SceneObject], bounds: np.ndarray) -> Surroundings:
+    """Return the :class:`Surroundings` of a room's ``objects`` inside its floor ``bounds`` (2, 3), metres."""
+    room_area = float(np.prod(bounds[1, :2] - bounds[0, :2]))
+    surfaces, walls = [], []
+    for obj in objects:
+        kind = canonical_class(obj.label)
+        if kind in ("floor", "rug", "ceiling") or not obj.parts:
+            continue
+        points = np.concatenate([vertices for vertices, _ in obj.world_meshes()]).astype(np.float64)
+        hull = _hull(points[:, :2])
+        if _area(hull) >= ROOM_SHARE * room_area:
+            continue
+        top = float(points[:, 2].max())
+        if kind in WORK_SURFACES and WORK_TOP_RANGE_M[0] <= top <= WORK_TOP_RANGE_M[1]:
+            surfaces.append(hull)
+        elif kind in WALL_CLASSES or top > TALL_M:
+            walls.append(hull)
+    return Surroundings(0.5 * (bounds[0, :2] + bounds[1, :2]), surfaces, walls)
+
+
+def _area(hull: np.ndarray) -> float:
+    """Return the area (m²) of a counter-clockwise polygon (k, 2)."""
+    x, y = hull[:, 0], hull[:, 1]
+    return 0.5 * abs(float(x @ np.roll(y, -1) - y @ np.roll(x, -1)))
+
+
+def _inside(points: np.ndarray, hulls: list[np.ndarray]) -> bool:
+    """Return whether any of ``points`` (n, 2) lies inside any counter-clockwise convex hull (k, 2)."""
+    for hull in hulls:
+        edges = np.roll(hull, -1, axis=0) - hull
+        rel = points[:, None, :] - hull[None]
+        if ((edges[None, :, 0] * rel[..., 1] - edges[None, :, 1] * rel[..., 0]) >= 0).all(axis=1).any():
+            return True
+    return False
+
+
+def _backless_facing(cells: np.ndarray, seat_centre: np.ndarray, axes: np.ndarray, bed: bool,
+                     around: Surroundings) -> np.ndarray:
+    """Return the facing (2,) of a seat without a backrest or of a bed, one of its footprint's sides.
+
+    A seat faces a table, desk or counter just in front of it (a bench tucked under a table, a stool
+    at a counter); else it keeps its back to a wall, never faces one up close, and else faces the room's
+    middle. Beds and long seats face one of their long sides, a stool any side.
+    """
+    extents = np.ptp(cells[:, :2] @ axes.T, axis=0)
+    sides = [axes[1], -axes[1]]
+    if not bed and extents[0] < ELONGATED * extents[1]:
+        sides += [axes[0], -axes[0]]
+    to_middle = around.centre_xy - seat_centre
+    to_middle = to_middle / max(float(np.linalg.norm(to_middle)), 1e-9)
+
+    def score(side):
+        edge = 0.5 * float(extents[0] if abs(side @ axes[0]) > 0.5 else extents[1])
+        ahead = seat_centre + side * (edge + np.array(SURFACE_REACH_M))[:, None]
+        front = seat_centre + side * (edge + np.array(WALL_REACH_M))[:, None]
+        behind = seat_centre - side * (edge + np.array(WALL_REACH_M))[:, None]
+        return (2.0 * (not bed and _inside(ahead, around.surfaces)) - 2.0 * _inside(front, around.walls)
+                + 1.0 * _inside(behind, around.walls) + 0.5 * float(side @ to_middle))
+
+    return max(sides, key=score)
+
+
+def estimate_affordance(obj: SceneObject, around: Surroundings | None = None) -> Affordance | None:
     """Return the sit/lie affordance measured from ``obj``'s geometry, or None.
 
     Only labels whose class (:func:`pipeline.scene.vocabulary.canonical_class`: a ``couch``
@@ -156,8 +253,9 @@ def estimate_affordance(obj: SceneObject) -> Affordance | None:
       (stool: 0.3-0.85 m, bed: 0.3-0.8 m);
     - surface: the 2D hull of that surface at that height, world space;
     - facing: away from the backrest (the part rising 0.15 m above the seat), snapped to
-      the footprint's rectangle axes. Beds and backless seats face perpendicular to the long
-      axis, towards the world origin (an imported room's middle is usually near it).
+      the footprint's rectangle axes. Beds and backless seats are turned by ``around``
+      (:func:`_backless_facing`: towards a table in front, away from a wall, to the room's middle);
+      without it, towards the world origin.
 
     Returns None when no upward-facing surface lies in the height range.
     """
@@ -183,6 +281,9 @@ def estimate_affordance(obj: SceneObject) -> Affordance | None:
         away = seat_centre - tall.mean(axis=0)
         if np.linalg.norm(away) > 0.05:
             return Affordance(kinds, height, surface, _snap(away, axes))
+    if around is not None:
+        facing = _backless_facing(cells, seat_centre, axes, kind in LIE_LABELS, around)
+        return Affordance(kinds, height, surface, np.array([*facing, 0.0]))
     toward_origin = -seat_centre if np.linalg.norm(seat_centre) > 1e-6 else axes[1]
     # A bed, or a seat with no backrest: perpendicular to the long axis.
     sign = 1.0 if float(axes[1] @ toward_origin) >= 0 else -1.0

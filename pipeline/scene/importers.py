@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from pipeline.errors import SceneError
-from pipeline.scene.affordance import estimate_affordance
+from pipeline.scene.affordance import estimate_affordance, surroundings
 from pipeline.scene.furniture import mesh_part, parse_mtl, parse_obj
 from pipeline.scene.room import Material, MeshPart, Room, SceneObject
 from pipeline.scene.vocabulary import label_key
@@ -343,10 +343,11 @@ def load_scene_file(path: Path, label_map: dict[str, str] | None = None) -> Room
                 part.vertices = part.vertices - np.array([0, 0, floor_top], np.float32)
         notes.append(f"floor top was at z = {floor_top:.4f} m: scene shifted by {-floor_top:+.4f} m "
                      "so the floor top is at z = 0")
-    for obj in objects:
-        obj.affordance = estimate_affordance(obj)
     floor_points = np.concatenate([p.vertices for obj in floors for p in obj.parts])
     top = max(float(p.vertices[:, 2].max()) for obj in objects for p in obj.parts)
     bounds = np.array([[*floor_points[:, :2].min(axis=0), 0.0], [*floor_points[:, :2].max(axis=0), top]])
+    around = surroundings(objects, bounds)
+    for obj in objects:
+        obj.affordance = estimate_affordance(obj, around)
     return Room(name=_prim_name(path.stem, set()), objects=objects, lights=[], bounds=bounds, notes=notes,
                 source_to_world=source_to_world)
