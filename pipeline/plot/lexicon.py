@@ -212,6 +212,12 @@ BODY_PARTS = frozenset("hand hands arm arms shoulder cheek".split())
 #: things one reads ("flips through a magazine")
 READING = frozenset("book magazine newspaper paper novel letter comic script notebook diary menu".split())
 #: actions a seated character does in its seat (the rest stand up first)
+#: single-person acts that answer what another just did ("Ada takes a bow. Felix applauds.")
+APPLAUSE = frozenset({"clap", "cheer"})
+#: verbs of being served, done at the counter when the scene has one ("orders a coffee", "pays for it")
+SERVICE = frozenset("order buy pay".split())
+#: single-person actions done seated when done "at" a table or desk ("reads at the desk", "types at a table")
+DESK_WORK = frozenset("read write type".split())
 SEATED_ACTIONS = frozenset(
     "look look_around point nod shake_head shrug clap cheer cross_arms phone drink read write type wave".split()
 )
@@ -229,6 +235,8 @@ SEATED_RECEIVER = frozenset({"kiss", "hand_over", "pat_shoulder", "wave", "bow"}
 SEATED_ACTOR = frozenset({"hand_over", "wave"})
 #: interactions one person can also do alone ("Tom dances in front of the TV"): no partner is implied
 SOLO_CAPABLE = frozenset({"dance"})
+#: interactions that are single-person acts too: done towards someone who has left, they are the act
+SOLO_GESTURES = frozenset(INTERACTION_VERBS.values()) & frozenset(ACT_VERBS.values())
 #: words saying the subject does it without a partner
 ALONE_WORDS = ("alone", "by himself", "by herself", "on his own", "on her own", "by themselves", "solo")
 #: words saying a clause is how the scene opens ("sits on the sofa as the scene opens")

@@ -24,10 +24,10 @@ from pipeline.plot.clauses import as_soon_as, fill_gaps, mark_sequence, split_jo
 from pipeline.plot.labels import SceneLabels, lexicon_label, normalise, require_label, resolve_label
 from pipeline.plot.lexicon import (
     _LOCATIVE, _VERB_FORMS, ACT_NOUNS, ACT_VERBS, AIMLESS, ALONE_WORDS, BODY_PARTS, CARRY, CLIMB, DRINKS, ENTER,
-    ANSWER_PHRASES, FEMALE, OPENING_WORDS, SPEECH, THEN_PHRASES, TOGETHER_PHRASES,
+    ANSWER_PHRASES, APPLAUSE, FEMALE, OPENING_WORDS, SPEECH, THEN_PHRASES, TOGETHER_PHRASES,
     FEMALE_NAMES, FOLLOW, GROUP_WORDS, HOLD_WORDS, HUMAN_VERBS, INTERACTION_NOUNS, INTERACTION_TEXTS, INTERACTION_VARIANTS,
-    FIXTURE_WORDS, INTERACTION_VERBS, KINSHIP_NAMES, KNOWN_NAMES, LEAVE, PERSON_NOUNS, TITLES, LIE, LIGHT_VERBS, MAKE_IDIOMS, MALE, MALE_NAMES, MEET, MOTION, NOT_ACTIONS, NOT_OBJECTS,
-    PACE_ADVERBS, PACE_INTENSIFIERS, PACE_VERBS, PERCEIVE, PLACES, READING, RISING_RECEIVER, SEATED_ACTOR, SEATED_INTERACTIONS, SEATED_RECEIVER, SEAT_AT, SEAT_PREPS, SEATED_ACTIONS, SINGLE_SEATS, SIT, SOLO_CAPABLE, STAND, STATIVE,
+    DESK_WORK, FIXTURE_WORDS, INTERACTION_VERBS, KINSHIP_NAMES, KNOWN_NAMES, LEAVE, PERSON_NOUNS, TITLES, LIE, LIGHT_VERBS, MAKE_IDIOMS, MALE, MALE_NAMES, MEET, MOTION, NOT_ACTIONS, NOT_OBJECTS,
+    PACE_ADVERBS, PACE_INTENSIFIERS, PACE_VERBS, PERCEIVE, PLACES, READING, RISING_RECEIVER, SERVICE, SEATED_ACTOR, SEATED_INTERACTIONS, SEATED_RECEIVER, SEAT_AT, SEAT_PREPS, SEATED_ACTIONS, SINGLE_SEATS, SIT, SOLO_CAPABLE, SOLO_GESTURES, STAND, STATIVE,
     STEALTH, SYMMETRIC, TRAVEL_ACTS, WAKE, WALK_PREPS,
 )
 from pipeline.text.actions import closest_actions
@@ -160,6 +160,7 @@ class _Reader:
         mentioned = [self.names[t.lower_] for t in doc if t.lower_ in self.names]
         order = list(dict.fromkeys([*mentioned, *self.names.values()]))
         self.characters = {name: _Character(name, genders[name]) for name in order}
+        self.mentioned = frozenset(mentioned)  # the characters the plot itself names (the cast may add others)
         self.relations = self._relations()  # "husband" -> "Tom" where the plot ties them ("her husband Tom")
         self.recent: list[str] = []  # names, most recent last
         self.asides: set[int] = set()  # prepositions of place asides already read ("Mia, on the sofa, ...")
@@ -397,10 +398,32 @@ class _Reader:
                     found += [n for c in child.children if c.dep_ in ("oprd", "dobj", "attr") for n in self.refer(c)]
             if not found and token.pos_ == "NOUN" and token.lemma_.lower() in getattr(self, "relations", {}):
                 found = [self.relations[token.lemma_.lower()]]  # "Her husband hugs her": the husband named before
+            if not found and token.pos_ == "NOUN" and any(c.dep_ == "poss" and c.lower_ in ("his", "her", "their")
+                                                          for c in token.children):
+                found = self.kin(token)
         for child in token.children:
             if child.dep_ == "conj" and not self.starts_clause(child):
                 found += [n for n in self.refer(child) if n not in found]
         return found
+
+    def kin(self, noun) -> list[str]:
+        """Return the one character a possessed person noun can only mean, else [].
+
+        "Rosalind is asleep. Teo tickles his sister": the plot never ties "sister" to a name, but of the
+        characters the sentence has not named before the noun only Rosalind is a woman. A noun of either gender
+        ("his friend") needs a single other character; two who fit name nobody (the caller's error).
+        """
+        lemma = noun.lemma_.lower()
+        if lemma not in PERSON_NOUNS or not hasattr(self, "recent"):
+            return []
+        gender = "female" if lemma in FEMALE else "male" if lemma in MALE else None
+        # whoever the sentence names before the noun is its subject (or another object): not the relative
+        named = {self.names[t.lower_] for t in noun.sent if t.i < noun.i and t.lower_ in self.names}
+        taken = named or set(self.subject)
+        tied = set(self.relations.values())
+        fits = [n for n, c in self.characters.items() if n in self.mentioned and n not in taken and n not in tied
+                and (gender is None or c.gender == gender)]
+        return fits if len(fits) == 1 else []
 
     def starts_clause(self, token) -> bool:
         """Return whether a name joined to an object by "and" is the subject of the verb after it.
@@ -680,6 +703,9 @@ class _Reader:
         sentence = verb.sent
         for token in reversed(list(self.doc[sentence.start: verb.i])):
             if token.dep_ in ("dobj", "dative", "poss", "oprd") or (
+                    # "Felix waits until Ada leaves, then sits": Ada is the subject of the clause Felix waits on
+                    token.dep_ in ("nsubj", "nsubjpass") and token.head.dep_ == "advcl" and token.head.i < verb.i
+                    and token.head.head.i < token.i and any(c.dep_ == "mark" for c in token.head.children)) or (
                     token.dep_ == "pobj" and token.head.head.lemma_ in INTERACTION_VERBS) or (
                     # "Amy shakes hands with Jack, then tickles him": Jack is the first verb's, not the next one's
                     token.dep_ == "pobj" and verb.dep_ in ("dep", "conj") and token.head.head.i == verb.head.i
@@ -876,6 +902,17 @@ class _Reader:
             return
         self.emit(name, Order("walk", target, partner=partner))
 
+    def from_place(self, name: str, origin: str) -> None:
+        """Put a character where they do something "from": there as the scene opens when it is their first
+        move ("Henrik waves to Paula from the armchair": seated on it; "watches from the doorway": standing
+        there), else walk there first."""
+        if self.characters[name].orders or self.comes_later():
+            self.walk(name, origin)
+        elif origin in self.labels.sittable():
+            self.seat(name, "sit", origin, opening=True)
+        else:
+            self.opening(name, origin, "stand")
+
     def came_from(self, name: str) -> str | None:
         """Return the place a character was at before the one they are at now, or None."""
         places: list[str] = []
@@ -973,6 +1010,12 @@ class _Reader:
                 "interactions are between two people: split it",
                 where="plot",
             )
+        if len(people) == 2 and roles[0] == "actor" and self.gone(people[1]) and not self.gone(people[0]) \
+                and action in SOLO_GESTURES:
+            # "Soren walks out the door; she waves after him": the wave goes after him, towards the door
+            self.act(people[0], action, self.words(verb), self.characters[people[1]].orders[-1].target, None, None,
+                     False)
+            return True
         if any(self.gone(name) for name in people):
             self.repairs.append(Repair(people[0], None, "parser-skip",
                                        f"'{verb.text}' in '{verb.sent.text.strip()}': "
@@ -1163,8 +1206,16 @@ class _Reader:
         # "waves at Amy when she sits down": her sit first (not "is reading when Tom comes in": a background)
         marks = ("after", "once", "as soon as") + (() if self.progressive(verb) or self.lemma(verb) == "be"
                                                    else ("when", "whenever"))
+        # "waves at Wen as she comes in": she is at the door before anything is done to her
+        meanwhile = ("as", "while", "whilst")
         return [clause for clause in clauses if clause.i > verb.i and self.is_action(clause)
-                and (self.subordinate(clause) or ("", None))[0] in marks]
+                and ((mark := (self.subordinate(clause) or ("", None))[0]) in marks
+                     or mark in meanwhile and self.comes_in(clause))]
+
+    def comes_in(self, verb) -> bool:
+        """Return whether a clause is an entrance ("she comes in", "Tom enters", "as Amy walks in")."""
+        return self.lemma(verb) in ENTER or self.lemma(verb) in MOTION and any(
+            c.dep_ in ("prt", "advmod") and c.lower_ in ("in", "inside") for c in verb.children)
 
     def states_of_objects(self, verb) -> list:
         """Return the progressive relative clauses on a verb's objects, which hold before it.
@@ -1423,6 +1474,10 @@ class _Reader:
         particles |= {g.lower_ for c in verb.children if c.dep_ == "advmod" for g in c.children if g.dep_ in (
             "advmod", "prt") and g.lower_ in _PARTICLES}  # "walks in slowly": "in" hung on "slowly"
         places = self.places(verb)
+        if verb.tag_ == "VBG" and not any(self.ground(n) for _, n in places):
+            # "is stretching and yawning by the window": the place said once holds for both
+            places += [(p, n) for c in verb.children if c.dep_ == "conj" and c.tag_ == "VBG"
+                       for p, n in self.places(c) if p in _NEAR + ("in", "on") and not self.refer(n) and self.ground(n)]
         if lemma == "help":
             # "helps Edna stand up", "helps him to get off the sofa": her getting up is the help itself
             for rising in [c for c in verb.children if c.dep_ in ("xcomp", "ccomp") and self.lemma(c) in STAND | {"get", "rise"}]:
@@ -1740,6 +1795,9 @@ class _Reader:
                     targets = targets[1:]
                 for target in targets:
                     self.walk(name, target, partner)
+                joined = self.characters[partner].seat if partner is not None and lemma == "join" else None
+                if joined is not None and joined.target is not None:
+                    self.seat(name, joined.kind, joined.target)  # "Jack is on the sofa. Amy joins him": beside him
                 back = self.came_from(name) if not targets and not toward and (
                     "back" in particles or lemma == "return") else None
                 if back is not None:
@@ -1918,6 +1976,11 @@ class _Reader:
             seat = next((l for p, l in labels if p in ("on", "in", "from") and l in sittable), None)
             aim = next((l for p, l in labels if p in ("at", "to", "toward", "towards", "") and l != seat), None)
             where = None if seat else next((l for p, l in labels if p in ("by", "near", "beside", "next", "behind")), None)
+            origin = next((l for p, l in labels if p == "from" and l != aim), None) if not (seat or where) else None
+            if origin is not None:
+                for name in subjects:  # "Fenna watches from the doorway"
+                    if self.position(name) != origin:
+                        self.from_place(name, origin)
         elif action == "look_window":
             where = aim = next((l for p, l in labels if normalise(l).startswith("window")), None)
         elif action == "collapse":
@@ -1925,9 +1988,19 @@ class _Reader:
         else:
             seat = next((l for p, l in labels if p in ("on", "onto", "in", "into") and l in sittable
                          and (action is None or action in SEATED_ACTIONS)), None)
+            desk = next((l for p, l in labels if p == "at" and canonical_class(l) in ("table", "desk")), None)
+            if seat is None and action in DESK_WORK and desk is not None:
+                # "is typing on her laptop at a table": on the seat at it, not standing by it
+                seat = next((s for s in (self.labels.find(n) for n in SEAT_AT) if s), None)
+                for name in subjects if seat is not None else []:
+                    orders = self.characters[name].orders
+                    if orders and orders[-1].kind == "walk" and orders[-1].target == desk:
+                        orders[-1] = replace(orders[-1], target=seat)  # "finishes writing at the desk": to its seat
             preps = ("by", "near", "at", "beside", "next", "behind", "of", "off", "to", "towards", "toward", "on", "in",
                      "onto", "into", "from", "between", "against", "")
             where = None if seat else next((l for p, l in labels if p in preps), None)
+        if action is None and seat is None and where is None and self.lemma(verb) in SERVICE:
+            where = lexicon_label("counter", self.labels)  # "orders a coffee": at the counter, if there is one
         # "paces between the desk and the window": to each in turn
         between = [l for p, l in labels if p == "between"]
         where = between[-1] if between else where
@@ -2126,8 +2199,12 @@ class _Reader:
                         p for p, _ in labels}
                     self.seat(name, "lie" if lies else "sit", risen, opening=True)
         for name in subjects if origin and not where and not reply else []:
-            if self.position(name) != origin:
-                self.walk(name, origin)  # "waves at Ben from the window": she is at the window
+            if self.position(name) == origin:
+                continue
+            if action in RISING_RECEIVER:
+                self.walk(name, origin)  # "helps Edna up from the sofa": to where she rises from
+            else:
+                self.from_place(name, origin)  # "waves at Ben from the window": she is at the window
         roles = ("mutual", "mutual") if mutual else ("actor", "receiver")
         self.interact(participants, action, roles, verb, after)
         return True
@@ -2248,7 +2325,17 @@ class _Reader:
         # one who only waits or was placed ("Jack waits by the TV. Amy nods at him") did nothing to wait for
         before = {name for name, index in self.events.get(previous, [])
                   if self.characters[name].orders[index].kind not in ("start", "stay")}
-        return bool({partner for _, partner in mine} & before - doers)
+        if {partner for _, partner in mine} & before - doers:
+            return True
+        told = [self.characters[name].orders[index] for name, index in self.events.get(clause, [])]
+        done = [self.characters[name].orders[index] for name, index in self.events.get(previous, [])
+                if name in before - doers]
+        # "Ada takes a bow. Felix applauds": applause is for what was just done
+        if any(o.kind == "act" and o.action in APPLAUSE for o in told) and done:
+            return True
+        # "Ines points at the door. Otto walks out": one goes where another just pointed
+        pointed = {o.target for o in done if o.kind == "act" and o.action == "point" and o.target}
+        return any(o.kind in ("walk", "leave", "sit", "lie") and o.target in pointed for o in told)
 
     def leading_marks(self) -> None:
         """Time the two halves of "When Amy waves, Jack waves back" by the comma, whatever the parse.

@@ -182,9 +182,9 @@ def _summary(rows):
 def test_rules_from_v1s_misses(nlp, scenes):
     """v1 became a development set this session: each of its misses' causes, in a sentence of my own."""
     living, cafe, bedroom = scenes["living_room"], scenes["cafe"], scenes["bedroom"]
-    # an interaction done from a place: the actor is there
+    # an interaction done from a place: the actor is there (session 8: there from the start, as a first move)
     zoe = orders_of("Mia waves at Tom from the window.", living).characters["Mia"]
-    assert _summary(zoe)[:2] == [("walk", None, "window", None), ("interact", "wave", None, "Tom")]
+    assert _summary(zoe)[:2] == [("start", None, "window", None), ("interact", "wave", None, "Tom")]
     # storming off through the door leaves, with the storm clip first; tiptoeing in plays the tiptoe clip, to
     # where the next clause sends them (session 6: was a tiptoe to nowhere, then a walk there)
     paul = orders_of("Leo stormed off through the door.", living).characters["Leo"]

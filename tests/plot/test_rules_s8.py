@@ -1,0 +1,111 @@
+"""Parser rules of session 8 (issue 13), found by the fresh probes of tests/plot/dev_probes_s8: where a character
+is when they do something "from" a place, kin nouns for the one character they can mean, who goes on after
+"waits until X leaves, then", an entrance in a trailing "as" clause, one place for two gerunds, desk work done
+seated, joining a sitter, being served at the counter, a wave after one who has left, applause and pointing
+answered. Each was wrong before."""
+
+import pytest
+
+from pipeline.errors import OrderError
+from pipeline.plot.parser import parse_plot
+from test_rules_s4 import interactions, orders_of
+from test_rules_s7 import kinds
+
+
+def first(orders, name):
+    order = orders.characters[name][0]
+    return order.kind, order.target, order.pose
+
+
+@pytest.mark.parametrize("plot, name, start", [
+    ("Henrik waves to Paula from the armchair.", "Henrik", ("start", "armchair", "sit")),  # was: walked there
+    ("Lotte hugs Ugo while Fenna watches from the doorway.", "Fenna", ("start", "door", "stand")),  # was: anywhere
+    ("'Hello!' Signe calls, waving at Mads from the doorway.", "Signe", ("start", "door", "stand")),
+])
+def test_what_is_done_from_a_place_as_a_first_move_starts_there(nlp, scenes, plot, name, start):
+    cast = {"Henrik": "male", "Paula": "female", "Lotte": "female", "Ugo": "male", "Fenna": "female",
+            "Signe": "female", "Mads": "male"}
+    assert first(orders_of(plot, scenes["living_room"], cast), name) == start
+
+
+def test_what_is_done_from_a_place_later_walks_there(nlp, scenes):
+    orders = orders_of("Signe walks to the plant. She waves at Mads from the window.", scenes["living_room"],
+                       {"Signe": "female", "Mads": "male"})
+    assert kinds(orders, "Signe")[:2] == [("walk", "plant"), ("walk", "window")]
+
+
+@pytest.mark.parametrize("plot", ["Rosalind is asleep in bed. Teo tiptoes over and tickles his sister.",
+                                  "Rosalind is asleep in bed. Teo tickles his friend."])
+def test_a_kin_noun_names_the_one_character_it_can_mean(nlp, scenes, plot):
+    orders = orders_of(plot, scenes["bedroom"], {"Rosalind": "female", "Teo": "male"})  # was: an OrderError
+    assert interactions(orders, "Teo") == [("tickle", "Rosalind", "actor")]
+
+
+def test_a_kin_noun_two_characters_fit_is_still_an_error(nlp, scenes):
+    plot = "Rosalind is asleep in bed. Ada and Teo come in. Teo tickles his sister."
+    with pytest.raises(OrderError, match="his sister"):
+        parse_plot(plot, {"Rosalind": "female", "Ada": "female", "Teo": "male"}, scenes["bedroom"])
+
+
+@pytest.mark.parametrize("plot", ["Felix waits for Ada to leave, then sits at the desk.",
+                                  "Felix waits until Ada leaves, then sits at the desk."])
+def test_who_waits_for_someone_is_the_one_who_goes_on(nlp, scenes, plot):
+    orders = orders_of(plot, scenes["bedroom"], {"Ada": "female", "Felix": "male"})  # was: Ada's sit, lost
+    assert kinds(orders, "Ada") == [("leave", "door")]
+    assert kinds(orders, "Felix")[-1] == ("sit", "chair")
+
+
+@pytest.mark.parametrize("plot", ["Dario waves at Wen as she comes in.",
+                                  "Dario, who is sitting at the table, waves at Wen as she comes in."])
+def test_an_entrance_in_a_trailing_as_clause_comes_first(nlp, scenes, plot):
+    orders = orders_of(plot, scenes["cafe"], {"Wen": "female", "Dario": "male"})  # was: no start at the door
+    assert kinds(orders, "Wen")[:2] == [("start", "door"), ("walk", None)]
+    assert interactions(orders, "Wen") == [("wave", "Dario", "receiver")]
+
+
+def test_two_gerunds_share_the_place_said_once(nlp, scenes):
+    orders = orders_of("Greer is stretching and yawning by the window.", scenes["living_room"], {"Greer": "female"})
+    assert first(orders, "Greer") == ("start", "window", "stand")  # was: stretched elsewhere, then walked
+    assert all(o.kind != "walk" for o in orders.characters["Greer"])
+
+
+@pytest.mark.parametrize("plot, seated", [("Noor is typing on her laptop at a table.", True),
+                                          ("Noor is reading at a table.", True),
+                                          ("Noor is stretching at a table.", False)])
+def test_desk_work_at_a_table_is_done_seated(nlp, scenes, plot, seated):
+    orders = orders_of(plot, scenes["cafe"], {"Noor": "female"})
+    assert (first(orders, "Noor") == ("start", "chair", "sit")) == seated
+
+
+@pytest.mark.parametrize("plot, sits", [("Jack is on the sofa. Amy joins him.", True),
+                                        ("Jack sits on the sofa. A moment later, Amy joins him.", True),
+                                        ("Jack stands by the window. Amy joins him.", False)])
+def test_who_joins_a_sitter_sits_beside_them(nlp, scenes, plot, sits):
+    orders = orders_of(plot, scenes["living_room"])
+    assert (kinds(orders, "Amy")[-1] == ("sit", "sofa")) == sits
+
+
+def test_being_served_is_done_at_the_counter(nlp, scenes):
+    orders = orders_of("Carla is behind the counter. Benno comes in and orders a coffee.", scenes["cafe"],
+                       {"Carla": "female", "Benno": "male"})
+    assert kinds(orders, "Benno") == [("start", "door"), ("walk", "counter"), ("act", "counter")]
+    orders = orders_of("Amy orders a pizza on the phone.", scenes["living_room"])  # no counter: no walk
+    assert kinds(orders, "Amy") == [("act", None)]
+
+
+def test_a_wave_after_one_who_has_left_is_a_wave_towards_the_door(nlp, scenes):
+    orders = orders_of("Soren hugs Yael goodbye and walks out the door. She waves after him.",
+                       scenes["living_room"], {"Soren": "male", "Yael": "female"})  # was: dropped
+    wave = orders.characters["Yael"][-1]
+    assert (wave.kind, wave.action, wave.target) == ("act", "wave", "door")
+
+
+@pytest.mark.parametrize("plot, answer, answered", [
+    ("Ada takes a bow. Felix applauds.", "Felix", ("Ada", 0)),
+    ("Ines points at the door. Without a word, Felix walks out.", "Felix", ("Ines", 0)),
+    ("Ines points at the window. Felix walks over to it.", "Felix", ("Ines", 0)),
+    ("Ines points at the window. Felix walks to the plant.", "Felix", None),
+])
+def test_applause_and_going_where_one_pointed_answer_it(nlp, scenes, plot, answer, answered):
+    orders = orders_of(plot, scenes["living_room"], {"Ada": "female", "Ines": "female", "Felix": "male"})
+    assert orders.characters[answer][-1].after == ((answered,) if answered else ())
