@@ -1,4 +1,4 @@
-"""Rearrangements that make furniture usable: chairs and stools pushed in under a table pulled out.
+"""Rearrangements that make furniture usable: chairs, stools and benches pushed in under a table pulled out.
 
 A chair pushed in at a dining table or a desk has the table top where a person stands to
 sit down. The scene module pulls such a seat straight back (away from its facing) until
@@ -22,7 +22,7 @@ from pipeline.scene.vocabulary import FLOOR_COVER_CLASSES, canonical_class
 from pipeline.scene.voxel import surface_points
 
 #: Classes that are pulled out when pushed in.
-MOVABLE_SEATS = frozenset({"chair", "stool"})
+MOVABLE_SEATS = frozenset({"chair", "stool", "bench"})
 #: Free floor a person needs in front of the seat's front edge to stand and sit down, and what
 #: leaves them room to step in from the side and turn, metres.
 FREE_M = 0.34
@@ -154,7 +154,7 @@ def _face_what_it_stands_at(stool: SceneObject, fixed: list[SceneObject]) -> str
 
 
 def pull_out_tucked_seats(room: Room) -> tuple[list[Pull], list[str]]:
-    """Pull every chair or stool pushed in under something out, in place; return the moves and notes.
+    """Pull every chair, stool or bench pushed in under something out, in place; return the moves and notes.
 
     A seat (class in ``MOVABLE_SEATS``, with a sit affordance) is pushed in when less than
     ``FREE_M`` of its front is free of other objects' geometry between ``BLOCK_HEIGHTS_M``

@@ -3,8 +3,9 @@ under, the counter a stool stands at, away from the wall a bed stands by — whe
 import numpy as np
 
 from pipeline.scene.affordance import estimate_affordance, surroundings
+from pipeline.scene.arrange import FREE_M, pull_out_tucked_seats
 from pipeline.scene.procedural import FLOOR, WALL, WOOD, box
-from pipeline.scene.room import SceneObject
+from pipeline.scene.room import Room, SceneObject
 
 
 def _room(shift):
@@ -33,13 +34,24 @@ def _room(shift):
     ]
     bounds = np.array([[x0, y0, 0.0], [x0 + 6, y0 + 4, 2.5]])
     around = surroundings(objects, bounds)
-    return {obj.name: estimate_affordance(obj, around) for obj in objects if obj.name in ("Bed", "Bench", "Stool")}
+    for obj in objects:
+        obj.affordance = estimate_affordance(obj, around)
+    return Room("backless", objects, [], bounds)
 
 
 def test_backless_seats_and_beds_face_the_room_not_the_origin():
     # The same room with the origin at its south-west corner, at its north-east corner, and in its middle.
     for shift in ((0.0, 0.0), (-6.0, -4.0), (-3.0, -2.0)):
-        facing = {name: np.round(affordance.facing[:2], 3) for name, affordance in _room(shift).items()}
+        facing = {obj.name: np.round(obj.affordance.facing[:2], 3) for obj in _room(shift).objects if obj.affordance}
         assert facing["Bed"].tolist() == [1.0, 0.0], shift  # away from the wall 0.3 m beside it
         assert facing["Bench"].tolist() == [0.0, 1.0], shift  # the table it is tucked under
         assert facing["Stool"].tolist() == [1.0, 0.0], shift  # the counter
+
+
+def test_a_bench_tucked_under_a_table_is_pulled_out_to_face_it():
+    room = _room((0.0, 0.0))
+    pulls, notes = pull_out_tucked_seats(room)
+    bench = next(pull for pull in pulls if pull.name == "Bench")
+    assert bench.offset[0] == 0.0 and bench.offset[1] < 0.0  # straight back, away from the table
+    front = np.asarray(next(o for o in room.objects if o.name == "Bench").affordance.surface)[:, 1].max()
+    assert 2.5 - front >= FREE_M - 1e-6  # room to stand before it and sit down
