@@ -51,6 +51,15 @@ NAME_NOISE_SUFFIXES = frozenset(
      "a", "b", "c", "d", "geo", "geom", "geometry", "mesh", "msh", "grp", "group", "shape", "obj", "model",
      "mdl", "lod", "low", "high", "hi", "lo", "copy", "inst", "instance", "final"})
 NAME_NOISE_PREFIXES = frozenset({"sm", "geo", "mesh", "prop", "mdl", "obj"})
+#: Words describing an object after its class (``DiningTable_Oak``, ``Bed_Double``, ``Sofa_3_Seater``,
+#: ``Chair_White``): its material, colour, size or style. :func:`label_key` drops them at the end of a name,
+#: as it drops naming noise. ("light" and "dark" are not among them: ``Ceiling_Light`` is a light.)
+NAME_DESCRIPTION_SUFFIXES = frozenset(
+    {"oak", "pine", "walnut", "beech", "birch", "teak", "ash", "maple", "wood", "wooden", "metal", "steel", "chrome",
+     "iron", "glass", "leather", "fabric", "velvet", "linen", "marble", "stone", "plastic", "rattan", "wicker",
+     "white", "black", "grey", "gray", "brown", "beige", "cream", "red", "blue", "green", "yellow",
+     "small", "large", "big", "tall", "round", "square", "double", "single", "twin", "queen", "king", "seater",
+     "modern", "vintage", "classic"})
 #: Where a name breaks into words: camel case (``CoffeeTable``, ``TVStand``) and a number ending a word
 #: (``Chair2``, ``LOD0``; not ``Room2Chair``).
 _WORD_BREAK = re.compile(r"(?<=[a-z0-9])(?=[A-Z])|(?<=[A-Z])(?=[A-Z][a-z])|(?<=[A-Za-z])(?=\d+(?![A-Za-z\d]))")
@@ -61,14 +70,15 @@ def label_key(text: str) -> str:
 
     ``"Chair_1"`` -> ``"chair"``, ``"couch.001"`` -> ``"couch"``, ``"KitchenCounter_2"`` ->
     ``"kitchen_counter"``, ``"TV"`` -> ``"tv"``, ``"easy chair"`` -> ``"easy_chair"``,
-    ``"Window_W"`` -> ``"window"``, ``"SM_Sofa_02_geo"`` -> ``"sofa"`` (:data:`NAME_NOISE_SUFFIXES`).
+    ``"Window_W"`` -> ``"window"``, ``"SM_Sofa_02_geo"`` -> ``"sofa"`` (:data:`NAME_NOISE_SUFFIXES`),
+    ``"DiningTable_Oak"`` -> ``"dining_table"``, ``"Bed_Double"`` -> ``"bed"`` (:data:`NAME_DESCRIPTION_SUFFIXES`).
     A name that is nothing but noise keeps its first word (``"Back"`` -> ``"back"``). A number ending a
     word is a word of its own (``"Bed_LOD0"`` -> ``bed lod 0`` -> ``"bed"``).
     """
     stem = _WORD_BREAK.sub("_", text.strip())
     words = [word for word in re.split(r"[^a-z0-9]+", stem.lower()) if word] or ["object"]
     end = len(words)
-    while end > 1 and (words[end - 1].isdigit() or words[end - 1] in NAME_NOISE_SUFFIXES):
+    while end > 1 and (words[end - 1].isdigit() or words[end - 1] in NAME_NOISE_SUFFIXES | NAME_DESCRIPTION_SUFFIXES):
         end -= 1
     begin = 0
     while begin < end - 1 and words[begin] in NAME_NOISE_PREFIXES:
