@@ -31,6 +31,7 @@ from pipeline.motion.lying import (LYING_HEAD_RAD, get_up, head_yaw, lie_down, l
 from pipeline.motion.pose import (SIDES, STANCE_HALF_WIDTH_M, X_AXIS, Y_AXIS, Z_AXIS, facing_of, rig_for, rot_axis,
                                   rot_z, yaw_of)
 from pipeline.scene.affordance import _footprint_axes as footprint_axes
+from pipeline.motion.seat_top import band_front, seat_top_cells
 from pipeline.motion.types import Motion, Seated, State
 from pipeline.body.kinematics import forward_kinematics, two_bone_ik
 from pipeline.body.markers import FOOT_MARKER_INDICES
@@ -188,7 +189,8 @@ def seat_layout(obj, scene, kind: str, rng: np.random.Generator,
             square = depth >= SQUARE_SEAT_RATIO * np.ptp(points @ lateral)
             facings += [-forward] + ([lateral, -lateral] if square else [])
         offset = rng.uniform(-1.0, 1.0)
-        layout["candidates"] = [spot for facing in facings for spot in _sit_spots(scene, points, facing, offset)]
+        cells = seat_top_cells(scene, points, height)
+        layout["candidates"] = [spot for facing in facings for spot in _sit_spots(scene, points, facing, offset, cells)]
         layout.update(layout["candidates"][0])
         return layout
     if "lie" not in affordance.get("kinds", ()):
@@ -251,12 +253,16 @@ def _lie_along_seat(obj, scene, rng, head_above_hips_m) -> dict:
     return {"head": sign * lateral, "lie_xy": along * lateral + middle * forward, "candidates": [spot], **spot}
 
 
-def _sit_spots(scene, points, forward, offset) -> list[dict]:
+def _sit_spots(scene, points, forward, offset, cells) -> list[dict]:
     """Return the ways of sitting on the seat top ``points`` (k, 2) facing ``forward``, first first:
     :func:`_sit_spot` at the drawn ``offset``, then at the other ``SLIDE_OFFSETS`` nearest it first,
     those whose stand spot is on walkable floor before those whose is not (a coffee table before
-    part of a long bench: the sitter moves along it); one spot on a seat too narrow to slide on."""
-    spots = [_sit_spot(points, forward, o) for o in [offset, *sorted(SLIDE_OFFSETS, key=lambda o: abs(o - offset))]]
+    part of a long bench: the sitter moves along it); one spot on a seat too narrow to slide on.
+    Places where the polygon holds no seat top (``cells``, :func:`seat_top_cells`: an L-shaped
+    sofa's inner corner) are left out while others remain."""
+    offsets = [offset, *sorted(SLIDE_OFFSETS, key=lambda o: abs(o - offset))]
+    spots = [spot for spot in (_sit_spot(points, forward, o, cells) for o in offsets) if spot is not None] \
+        or [_sit_spot(points, forward, o) for o in offsets]
     free = scene.walkable.is_walkable(np.array([spot["stand_xy"] for spot in spots]))
     ordered, seen = [], []
     for k in sorted(range(len(spots)), key=lambda k: (not free[k], k)):
@@ -266,10 +272,15 @@ def _sit_spots(scene, points, forward, offset) -> list[dict]:
     return ordered
 
 
-def _sit_spot(points, forward, offset) -> dict:
-    """Return ``seat_xy``, ``facing`` and ``stand_xy`` sitting on the seat top ``points`` (k, 2) facing ``forward``.
+def _sit_spot(points, forward, offset, cells=None) -> dict | None:
+    """Return ``seat_xy``, ``facing``, ``front_m`` and ``stand_xy`` sitting on the seat top ``points``
+    (k, 2) facing ``forward``.
 
     ``offset`` in [-1, 1] places the hips along a seat wider than 0.8 m (a sofa, a bench).
+    ``front_m`` is the seat's front edge along ``forward``, metres: across the hips' band of
+    ``cells`` (:func:`~pipeline.motion.seat_top.band_front`; None returned where that band holds
+    no seat top), or the polygon's when no ``cells`` are given. The stand spot lies
+    ``STAND_GAP_M`` before it.
     """
     forward = np.asarray(forward, dtype=np.float64)
     lateral = np.array([-forward[1], forward[0]])
@@ -278,8 +289,18 @@ def _sit_spot(points, forward, offset) -> dict:
     spare = max(0.0, 0.5 * (across.max() - across.min()) - 0.4)
     along = 0.5 * (across.max() + across.min()) + offset * spare
     back = depth.min() + min(0.2, 0.45 * (depth.max() - depth.min()))
-    return {"seat_xy": along * lateral + back * forward, "facing": forward,
-            "stand_xy": along * lateral + (depth.max() + STAND_GAP_M) * forward}
+    front = float(depth.max()) if cells is None else band_front(cells, points, forward, along)
+    if front is None:
+        return None
+    return {"seat_xy": along * lateral + back * forward, "facing": forward, "front_m": front,
+            "stand_xy": along * lateral + (front + STAND_GAP_M) * forward}
+
+
+def _front(layout) -> float:
+    """Return the seat's front edge along the layout's facing, metres: its ``front_m`` (the hips'
+    band, :func:`_sit_spot`), else the seat-top polygon's."""
+    front = layout.get("front_m")
+    return float(np.max(layout["surface"][:, :2] @ layout["facing"])) if front is None else float(front)
 
 
 def _has_backrest(scene, points, forward, height) -> bool:
@@ -311,7 +332,7 @@ def _forward_variants(layout) -> list[dict]:
     far as ``PELVIS_FRONT_MARGIN_M`` behind the seat's front edge (a body deeper than the seat
     allows in front of its backrest sits forward on it)."""
     facing = np.asarray(layout["facing"], dtype=np.float64)
-    room = float(np.max(layout["surface"][:, :2] @ facing)) - PELVIS_FRONT_MARGIN_M - float(layout["seat_xy"] @ facing)
+    room = _front(layout) - PELVIS_FRONT_MARGIN_M - float(layout["seat_xy"] @ facing)
     # A seat shallower than the next step still offers all the room it has (a stool 0.16 m deep: 0.038 m).
     steps = [step for step in SEAT_FORWARD_M if step < room - 0.005] or [0.0]
     if room - steps[-1] >= 0.005 and steps[-1] < SEAT_FORWARD_M[-1]:
@@ -326,7 +347,7 @@ def _sit_adjusted(layout, rig) -> dict:
     if not perches(rig, layout["height_m"]):
         return layout
     facing = layout["facing"]
-    front = float(np.max(layout["surface"][:, :2] @ facing))
+    front = _front(layout)
     return {**layout, "stand_xy": layout["stand_xy"] + (front + PERCH_GAP_M - float(layout["stand_xy"] @ facing)) * facing}
 
 
@@ -341,7 +362,7 @@ def knees_past_edge(layout, rig) -> dict:
     bind = body.bind_transforms
     thigh = float(np.linalg.norm(bind[body.joint_index("LeftLeg"), :3, 3] - bind[body.joint_index("LeftUpLeg"), :3, 3]))
     forward = np.asarray(layout["facing"], dtype=np.float64)
-    front = float(np.max(layout["surface"][:, :2] @ forward))
+    front = _front(layout)
     behind = front - KNEE_REACH * thigh - float(layout["seat_xy"] @ forward)
     if behind <= 0:
         return layout

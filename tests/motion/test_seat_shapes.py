@@ -1,0 +1,58 @@
+"""Seats of any shape (issue 15 §2, fresh scenes nobody tuned on): an L-shaped sofa's seat-top polygon
+is the convex hull of its top and spans the floor in its inner corner; the sitter must sit on the
+cushions, not on air in front of them."""
+import numpy as np
+import pytest
+
+from pipeline.body.kinematics import forward_kinematics
+from pipeline.body.model import build_body
+from pipeline.body.skinning import skin
+from pipeline.metrics.report import pelvis_positions
+from pipeline.motion.generators import standing_state
+from pipeline.motion.seat import seat_motion
+from pipeline.motion.seat_top import band_front, seat_top_cells
+from pipeline.scene.navmesh import find_path
+from tests.motion.test_seat_corpus import _top_below, _triangles
+
+#: Corpus 302: a settee with a chaise (Sofa, facing -y; the main part's front edge at y ~3.45 m,
+#: the chaise's at ~2.8 m, the hull's edge running diagonally between them: the fresh bench shot
+#: 302:0 sat on the floor in front of the main part). Corpus 307: an L-shaped Couch facing -x (a
+#: 6-corner polygon; 307:1 the same). (seed, prim, a start in front of it, metres).
+L_SOFAS = [(302, "/Shot/Scene/Sofa", (2.2, 1.9)), (307, "/Shot/Scene/Couch", (5.6, 3.8))]
+
+
+@pytest.mark.parametrize("seed,prim,start", L_SOFAS)
+def test_an_l_shaped_sofa_is_sat_on_its_cushions(composed, seed, prim, start):
+    """Sitting down on an L-shaped sofa from in front of it: the buttocks end resting on the sofa's
+    composed mesh (within 6 cm of its seat height straight below them), not over its inner corner's floor."""
+    stage, grid = composed(seed)
+    seat = next(o for o in grid.objects if o.prim_path == prim)
+    body = build_body(1.0, 2)
+    begin = standing_state(body, np.array(start), 0.0)
+    clips = seat_motion(body, grid, seat, "sit", begin, 30.0, np.random.default_rng(3), f"Amy sit {seat.name}",
+                        walk_path=lambda a, b: find_path(grid.walkable, a, b))
+    motion = clips[-1][1]
+    world = forward_kinematics(body, motion.joint_rotations[-1:], motion.root_translation[-1:])
+    markers = skin(body, world, "markers")[0].astype(np.float64)
+    buttocks = markers[[body.marker_names.index(n) for n in ("LBUM", "RBUM")]]
+    tops = _top_below(buttocks, _triangles(stage, prim))
+    height = float(seat.affordance["seat_height_m"])
+    assert np.all(np.abs(tops - height) <= 0.06), (
+        f"{prim}: under the buttocks {buttocks[:, :2].round(2).tolist()} the sofa's top is {tops} "
+        f"(seat {height:.2f} m; NaN: nothing of the sofa, the floor)")
+    pelvis = pelvis_positions(body, world)[0]
+    assert pelvis[2] - height < 0.15
+
+
+def test_band_front_follows_the_cushions_not_the_hull(composed):
+    """On corpus 302's settee the front edge across the main part (x 1.8-2.6 m) is its own (~3.45 m),
+    across the chaise (x ~3.2 m) the chaise's (~2.8 m); the hull's front is the chaise's for every band."""
+    _, grid = composed(302)
+    seat = next(o for o in grid.objects if o.prim_path == "/Shot/Scene/Sofa")
+    surface = np.asarray(seat.affordance["surface"])
+    cells = seat_top_cells(grid, surface, float(seat.affordance["seat_height_m"]))
+    forward = np.array([0.0, -1.0])
+    # lateral = forward turned +90 degrees = (1, 0): along is x.
+    main, chaise = -band_front(cells, surface, forward, 2.2), -band_front(cells, surface, forward, 3.2)
+    assert 3.35 <= main <= 3.55 and 2.7 <= chaise <= 2.9
+    assert main - surface[:, 1].min() > 0.5
