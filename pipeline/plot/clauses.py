@@ -179,3 +179,20 @@ def fill_gaps(text: str, names: set[str]) -> str:
         return f"{match.group(0)} {verb}"
 
     return _GAPPED.sub(fill, text)
+
+
+#: "Piers high-fives Mona, then Gita.": a name, ", then", a name that ends the clause (no verb of its own)
+_THEN_OBJECT = re.compile(r"\b([A-Z][a-z'-]+),\s*then\s+([A-Z][a-z'-]+)(?=\s*(?:[.!?;,]|$))")
+
+
+def then_objects(text: str, names: set[str]) -> str:
+    """Return the text with "VERB X, then Y." written "VERB X and then Y." (Y the verb's second object).
+
+    The parse reads the comma's "then Y" as an apposition of X and loses Y ("hugs Mona, then Gita": Gita
+    idled; "high-fives Mona, then Gita": both did). Only where both words are ``names``.
+    """
+    def join(match: re.Match) -> str:
+        first, second = match.group(1), match.group(2)
+        return f"{first} and then {second}" if first in names and second in names else match.group(0)
+
+    return _THEN_OBJECT.sub(join, text)

@@ -174,7 +174,7 @@ INTERACTION_VERBS = {
     "console": "pat_shoulder", "tickle": "tickle", "twirl": "twirl", "spin": "twirl", "greet": "handshake",
     "wave": "wave", "bow": "bow", "hand": "hand_over", "pass": "hand_over", "nudge": "push", "elbow": "push",
     "jostle": "push", "thump": "punch", "whack": "punch", "jab": "punch", "sock": "punch", "wallop": "punch",
-    "clobber": "punch", "slug": "punch", "snog": "kiss",
+    "clobber": "punch", "slug": "punch", "snog": "kiss", "poke": "push", "prod": "push",
 }
 #: noun lemma -> interaction, after a light verb ("gives her a hug") or "with" ("greets him with a kiss")
 INTERACTION_NOUNS = {

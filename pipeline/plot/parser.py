@@ -20,7 +20,7 @@ from functools import lru_cache
 
 from pipeline.errors import OrderError
 from pipeline.plot.asides import drop_asides
-from pipeline.plot.clauses import as_soon_as, fill_gaps, mark_sequence, split_joints
+from pipeline.plot.clauses import as_soon_as, fill_gaps, mark_sequence, split_joints, then_objects
 from pipeline.plot.labels import SceneLabels, lexicon_label, normalise, require_label, resolve_label
 from pipeline.plot.lexicon import (
     _LOCATIVE, _VERB_FORMS, ACT_NOUNS, ACT_VERBS, AIMLESS, ALONE_WORDS, BODY_PARTS, CARRY, CLIMB, DRINKS, ENTER,
@@ -1320,7 +1320,7 @@ class _Reader:
         nouns = [(prep, self.lemma(noun), noun) for prep, noun in places]
         for prep, noun_lemma, noun in nouns:
             if noun_lemma in INTERACTION_NOUNS and not self.is_action(noun) and (
-                    lemma in LIGHT_VERBS or prep in ("with", "into") or lemma in (
+                    lemma in LIGHT_VERBS or prep in ("with", "into") or prep == "in" and people or lemma in (
                     "greet", "comfort", "console", "pose", "throw", "land", "plant", "deliver", "blow", "get",
                     "receive")):
                 action = INTERACTION_NOUNS[noun_lemma]
@@ -1822,9 +1822,9 @@ class _Reader:
                 self.seat(name, pose, seen_on, opening=True)
             return
         if lemma == "be" or lemma in ("appear", "show") and labels or lemma in ("start", "begin") and labels and not any(
-                c.dep_ in ("xcomp", "dobj", "ccomp") for c in verb.children):
+                c.dep_ in ("xcomp", "dobj", "ccomp") and c.lemma_.lower() not in _NARRATORS for c in verb.children):
             # "Amy is at the door", "Jack is on the sofa", "Amy appears at the door", "Ben starts at the
-            # counter", "Clara begins by the window": where they are
+            # counter", "Clara begins by the window", "begins the scene on the sofa": where they are
             for prep, label in labels:
                 pose = "stand"
                 seat_at = next((s for s in (self.labels.find_class(n) for n in SEAT_AT) if s), None) \
@@ -2100,8 +2100,9 @@ class _Reader:
             subjects, people = givers[:1], subjects  # "Mia gets a hug from Tom": Tom hugs Mia
         elif passive:  # "... and pushed by Mia": the passive goes on
             # "Amy is slapped by Jack", "Jack gets kicked": the subject is the one it is done to
-            agents = [n for c in verb.children if c.dep_ == "agent" for g in c.children if g.dep_ == "pobj"
-                      for n in self.refer(g) if n not in subjects]
+            # ("is given a book by Mona": the parse may make the agent's "by" a preposition)
+            agents = [n for c in verb.children if c.dep_ == "agent" or c.dep_ == "prep" and c.lower_ == "by"
+                      for g in c.children if g.dep_ == "pobj" for n in self.refer(g) if n not in subjects]
             others = [n for n in self.group() if n not in subjects]
             subjects, people = agents or others[:1 if len(self.characters) == 2 else 0], subjects
             if not subjects:
@@ -2286,6 +2287,8 @@ class _Reader:
                 self.constrain(verb_index, previous, "after")
             elif adverbs & {"meanwhile", "simultaneously"} or any(f" {words} " in said for words in TOGETHER_PHRASES):
                 self.constrain(verb_index, previous, "together")
+            elif main is None and self.watches(verb_index, previous):
+                self.constrain(verb_index, previous, "together")
             elif main is None and self.answers(verb_index, previous):
                 self.constrain(verb_index, previous, "after")
         self.leading_marks()
@@ -2296,6 +2299,18 @@ class _Reader:
         doers = [n for c in verb.children if c.dep_ == "nsubj" for n in self.refer(c)]
         return next((v for v in reversed(self.clauses[:position]) if any(
             name in doers for name, _ in self.events.get(v, []))), None)
+
+    def watches(self, clause: int, previous: int) -> bool:
+        """Return whether a clause only looks on at what the one before has someone do.
+
+        "Amy is on the sofa, reading. Jack watches her from the armchair": he watches while she reads,
+        not once she has finished.
+        """
+        looks = [self.characters[name].orders[index] for name, index in self.events.get(clause, [])
+                 if self.characters[name].orders[index].kind == "act"]
+        doing = {name for name, index in self.events.get(previous, [])
+                 if self.characters[name].orders[index].kind in ("act", "interact", "walk", "stay")}
+        return bool(looks) and all(o.action == "look" and o.partner in doing for o in looks)
 
     def answers(self, clause: int, previous: int) -> bool:
         """Return whether a clause answers the one before: done back to whoever just did something to its doer.
@@ -2507,6 +2522,8 @@ def parse_plot(plot: str, cast: dict[str, str], labels: SceneLabels) -> OrderSet
     text = mark_sequence(as_soon_as(text), names)
     # "Ngozi sits on the armchair and Bartholomew on the sofa": Bartholomew [sits] there too
     text = fill_gaps(text, names)
+    # "Piers hugs Mona, then Gita": Gita is hugged next
+    text = then_objects(text, names)
     text, added = split_joints(text, names, _english_verbs())
     doc = load_nlp()(text)
     _check_english(doc)

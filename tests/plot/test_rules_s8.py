@@ -109,3 +109,34 @@ def test_a_wave_after_one_who_has_left_is_a_wave_towards_the_door(nlp, scenes):
 def test_applause_and_going_where_one_pointed_answer_it(nlp, scenes, plot, answer, answered):
     orders = orders_of(plot, scenes["living_room"], {"Ada": "female", "Ines": "female", "Felix": "male"})
     assert orders.characters[answer][-1].after == ((answered,) if answered else ())
+
+
+@pytest.mark.parametrize("plot, watched", [
+    ("Amy is on the sofa, reading. Jack watches her from the armchair.", ("Amy", 1)),  # was: after her reading
+    ("Amy walks to the window. Jack watches her.", ("Amy", 0)),
+])
+def test_who_watches_another_does_it_while_they_act(nlp, scenes, plot, watched):
+    look = orders_of(plot, scenes["living_room"]).characters["Jack"][-1]
+    assert (look.action, look.partner, look.together, look.after) == ("look", "Amy", (watched,), ())
+
+
+@pytest.mark.parametrize("plot, action", [("Piers hugs Mona, then Gita.", "hug"),
+                                          ("Piers high-fives Mona, then Gita.", "high_five")])
+def test_a_second_object_after_then_is_done_to_next(nlp, scenes, plot, action):
+    orders = orders_of(plot, scenes["living_room"], {"Piers": "male", "Mona": "female", "Gita": "female"})
+    assert [(a, p) for a, p, _ in interactions(orders, "Piers")] == [(action, "Mona"), (action, "Gita")]
+
+
+@pytest.mark.parametrize("plot, action", [("Mona wraps Piers in a big bear hug.", "hug"),  # was: unknown
+                                          ("Mona pokes Piers in the ribs.", "push"),
+                                          ("Piers is given a book by Mona.", "hand_over")])  # was: nothing
+def test_more_wordings_of_one_way_interactions(nlp, scenes, plot, action):
+    orders = orders_of(plot, scenes["living_room"], {"Piers": "male", "Mona": "female"})
+    assert interactions(orders, "Mona") == [(action, "Piers", "actor")]
+
+
+@pytest.mark.parametrize("plot, start", [("Mona begins the scene on the sofa.", ("start", "sofa", "sit")),
+                                         ("Mona starts the scene by the window.", ("start", "window", "stand")),
+                                         ("Mona starts the TV.", ("walk", "tv", None))])
+def test_beginning_the_scene_somewhere_is_the_opening(nlp, scenes, plot, start):
+    assert first(orders_of(plot, scenes["living_room"], {"Mona": "female"}), "Mona") == start
