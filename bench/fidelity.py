@@ -105,7 +105,8 @@ STAGE_FORMAT = "crafter-stage-checks/1"
 #: and ``ends`` (at that place, or hidden, at the last frame); on a ``starts`` check ``visible``
 #: (seen at frame 0, standing in the room), on a single-person act ``at`` (faces that character or place),
 #: on an interaction ``seated`` (the one named sits through the whole interaction: "Mia, on the sofa,
-#: hands Ben a cup" does not get up to hand it).
+#: hands Ben a cup" does not get up to hand it), and on a sit or lie ``seated`` (never standing from the
+#: first frame until it is done: "Lena, lying on the bed, sits up" sits up where she lies).
 STAGE_BASES = ("reaches", "ends")
 STAGE_EXTRAS = ("visible", "at", "seated")
 KEY_ACTIONS_MIN = 0.95
@@ -139,8 +140,8 @@ def _stage_problem(check: dict) -> str | None:
         return "'visible' only on a 'starts' check"
     if "at" in check and ("does" not in check or {"to", "with", "on"} & set(check)):
         return "'at' only on a single-person act check ('does' without 'to', 'with' or 'on')"
-    if "seated" in check and not {"to", "with"} & set(check):
-        return "'seated' only on an interaction check ('does' with 'to' or 'with')"
+    if "seated" in check and not ({"to", "with"} & set(check) or check.get("does") in ("sit", "lie")):
+        return "'seated' only on an interaction check ('does' with 'to' or 'with') or a sit or lie"
     return check_problem(_plain(check))
 
 
@@ -394,6 +395,8 @@ def stage_findings(case: dict, shot) -> list[tuple[str, object]]:
                 way_from = _approach_start(rows, matched[0])
                 found.append(("sit_detour", stage.walk_detour(shot, who, end, from_frame=way_from)))
                 found.append(("sit_delay", stage.sit_delay(shot, who, matched[0], way_from)))
+                if seated:
+                    found.append(("posture", stage.stays_down(shot, who, end)))
                 found.extend(_reply_finding(shot, check, matched[0]))
         elif check.get("does") == "stand":
             matched = [i for _, i in matching_orders(check, document)]

@@ -632,6 +632,22 @@ def in_pose(shot: ComposedShot, name: str, frame: float, pose: str, label: str |
                    f"{shot.frames[name][last]:g}")
 
 
+def stays_down(shot: ComposedShot, name: str, until_frame: float) -> Finding:
+    """Return whether ``name`` is never standing (:func:`posture_at`) from its first frame to ``until_frame``.
+
+    "Lena (lying on the bed) sits up": she goes from lying to sitting where she is; standing up,
+    walking and sitting down again passes the sit's posture but not this. The verdict names the
+    first standing frame.
+    """
+    for at in shot.frames[name][:shot.row(name, until_frame) + 1]:
+        posture, height, tilt = posture_at(shot, name, float(at))
+        if posture == "stand":
+            return Finding(False, float(at), f"{name} stands at frame {at:g} (pelvis {height:.2f} of height, "
+                           f"trunk {tilt:.0f} deg); expected to sit or lie from frame {shot.frames[name][0]:g} "
+                           f"to {until_frame:g}")
+    return Finding(True, None, f"{name} sits or lies from frame {shot.frames[name][0]:g} to {until_frame:g}")
+
+
 def _visible(shot: ComposedShot, name: str, frame: float) -> bool:
     prim = shot.stage.GetPrimAtPath(f"/Shot/Cast/{name}")
     return not prim or UsdGeom.Imageable(prim).ComputeVisibility(Usd.TimeCode(frame)) != UsdGeom.Tokens.invisible

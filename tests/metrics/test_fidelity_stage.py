@@ -457,3 +457,15 @@ def test_a_sitter_sits_soon_after_stopping_by_the_seat():
     late = fidelity.sit_delay(_walk_then_sit(240), "Amy", 1, 0)
     assert not late.passed and late.measured > 5.0
     assert fidelity.sit_delay(_walk_then_sit(240, sit_from=225), "Amy", 1, 0).passed
+
+
+def test_sitting_up_where_she_lies_stays_down_and_getting_up_fails():
+    """'Lena, lying on the bed, sits up': lying, then sitting, never standing; standing up between fails."""
+    sits_up = posed((0.0, 2.5), drop_m=0.6, lying=True)
+    sits_up[30:] = posed((0.0, 2.5), drop_m=0.45)[30:]
+    assert fidelity.stays_down(shot({"Lena": sits_up}, {"Lena": []}), "Lena", FRAMES - 1).passed
+    gets_up = sits_up.copy()
+    gets_up[20:40] = posed((0.0, 1.5))[20:40]  # stands, walks round and sits down again
+    finding = fidelity.stays_down(shot({"Lena": gets_up}, {"Lena": []}), "Lena", FRAMES - 1)
+    assert not finding.passed and finding.measured == 20.0 and "stands at frame 20" in finding.detail
+    assert fidelity.stays_down(shot({"Lena": gets_up}, {"Lena": []}), "Lena", 19).passed
