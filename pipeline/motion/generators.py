@@ -27,6 +27,7 @@ from pipeline.errors import MotionError, SceneError
 from pipeline.motion.crowd import PERSON_CLEAR_M, departure_wait, without_people
 from pipeline.motion.idle import standing_idle
 from pipeline.motion.locomotion import arc_length, foot_target, point_at, walk
+from pipeline.motion.lying import sit_up
 from pipeline.motion.pose import SIDES, facing_of, rig_for, yaw_of
 from pipeline.motion.seat import seat_motion, seat_plan, stand_up
 from pipeline.motion.types import Motion, Segment, State, concatenate
@@ -1134,7 +1135,8 @@ def needs_to_rise(task: Task, state: State) -> bool:
 
 @register("seat")
 def seat(task: Task, start: State, scene, body, rng) -> Motion:
-    """Return sitting or lying down on the target (approach included), or standing up (from a kneel too)."""
+    """Return sitting or lying down on the target (approach included), sitting up on the bed one lies on,
+    or standing up (from a kneel too)."""
     if task.order.kind == "stand":
         if start.seated is not None and start.seated.kind in HELD_POSES:
             return _clip(task, "seat", held_rise(body, start, task.fps))
@@ -1147,6 +1149,9 @@ def seat(task: Task, start: State, scene, body, rng) -> Motion:
         return _clip(task, "seat", stand_up(body, scene, start, task.fps, rng, task.where))
     if task.target is None:
         raise MotionError(f"a {task.order.kind} order needs a target object", where=task.where)
+    if (task.order.kind == "sit" and start.seated is not None and start.seated.kind == "lie"
+            and start.seated.prim_path == task.target.prim_path):
+        return _clip(task, "seat", sit_up(body, scene, start, task.fps, rng))  # "sits up" where she lies
     if start.seated is not None:
         raise MotionError(f"the character is still {start.seated.kind}-ing on {start.seated.prim_path}; "
                           "add a stand order first", where=task.where)
@@ -1401,6 +1406,8 @@ def interaction(tasks, states, frames, scene, bodies, rng, aware: bool = True):
 
     if plays_seated(match.spec, states) or seen_from_afar(scene, match.spec, states):
         return seated_interaction(tasks, states, frames, scene, bodies, rng, match)
+    if match.spec.seated_beside and all(state.seated is not None and state.seated.kind == "sit" for state in states):
+        return _risen_first(tasks, states, frames, scene, bodies, rng, aware, match.spec)
     for task, state in zip(tasks, states):
         if state.seated is not None:
             raise MotionError(f"the character is still {state.seated.kind}-ing on {state.seated.prim_path or 'the floor'}; "
@@ -1441,6 +1448,21 @@ def interaction(tasks, states, frames, scene, bodies, rng, aware: bool = True):
         clips[k].append(Motion(fps, roots[k], rotations[k], [Segment(tasks[k].index, "interaction", 0, choreo.frames)],
                                end_state=end, checks=[check]))
     return clips
+
+
+def _risen_first(tasks, states, frames, scene, bodies, rng, aware, spec):
+    """Return the clips of a side-by-side seated interaction (``spec.seated_beside``) whose two sitters sit out
+    of each other's reach (a long sofa, two seats: ``pipeline.motion.seated_beside.sits_beside`` fails):
+    the actor gets up (``seat.stand_up``), and the other too unless it takes it seated
+    (``spec.seated_receiver``: a kiss); then :func:`interaction` plays it from there. Arguments and
+    return as :func:`interaction`."""
+    rises = [stand_up(bodies[k], scene, states[k], tasks[k].fps, rng, tasks[k].where)
+             if k == 0 or not spec.seated_receiver else None for k in range(2)]
+    risen = tuple(states[k] if rise is None else rise.end_state for k, rise in enumerate(rises))
+    after = tuple(frames[k] + (0 if rise is None else rise.frames) for k, rise in enumerate(rises))
+    clips = interaction(tasks, risen, after, scene, bodies, rng, aware)
+    return tuple(([] if rise is None else [_clip(tasks[k], "seat", rise)]) + list(clips[k])
+                 for k, rise in enumerate(rises))
 
 
 #: Helping someone up: the helper stands this far (pelvis to pelvis) in front of where the other rises, metres,

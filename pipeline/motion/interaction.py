@@ -967,6 +967,19 @@ def _photo(a, b, t, duration, intensity, spec, rng):
     return int(round(0.5 * duration * a.fps))
 
 
+def gap_residual(a, b, source, target, gap, frame):
+    """Return ``residual(ctx) -> (3,)`` metres: how far A's point ``source(ctx)`` is from ``gap`` short of B's
+    ``target(ctx)`` (both (T, 3)) on ``frame``, along the line from A to B, vertically and across it
+    (:func:`bend_over`'s residual)."""
+    axis = (b.xy - a.xy) / max(np.linalg.norm(b.xy - a.xy), 1e-9)
+    across = np.array([-axis[1], axis[0]])
+
+    def residual(ctx):
+        error = target(ctx)[frame] - source(ctx)[frame]
+        return np.array([float(error[:2] @ axis) - gap, float(error[2]), float(error[:2] @ across)])
+    return residual
+
+
 def _close_gap(a, b, source, target, gap, weight, frame, iterations: int = 4):
     """Move A's point ``source(ctx)`` to ``gap`` m short of B's ``target(ctx)`` (both (T, 3)) at ``frame``.
 
@@ -977,10 +990,7 @@ def _close_gap(a, b, source, target, gap, weight, frame, iterations: int = 4):
     axis = (b.xy - a.xy) / max(np.linalg.norm(b.xy - a.xy), 1e-9)
     across = np.array([-axis[1], axis[0]])
     if isinstance(b, Following):  # B keeps its seat: A bends over to it
-        def residual(ctx):
-            error = target(ctx)[frame] - source(ctx)[frame]
-            return np.array([float(error[:2] @ axis) - gap, float(error[2]), float(error[:2] @ across)])
-        bend_over(a, b, residual, weight, ("bend", "dip", "advance", "sway"))
+        bend_over(a, b, gap_residual(a, b, source, target, gap, frame), weight, ("bend", "dip", "advance", "sway"))
         return
     for _ in range(iterations):
         ctx = PoseContext([a, b], [a.trunk(), b.trunk()])
@@ -995,14 +1005,22 @@ def _close_gap(a, b, source, target, gap, weight, frame, iterations: int = 4):
 #: Bending over a seated partner: per unit of ``bend`` the trunk leans forward by 1 rad (``lean``), the neck
 #: lifts the face by ``BEND_HEAD_LIFT`` of it so it looks at what it bends to, and the knees soften by
 #: ``BEND_KNEE_M``; the knees may bend more (``dip``), and the hips shift along the pair axis (``advance``)
-#: and across it (``sway``). Bounds of each unknown (rad, m, m, m), ...
+#: and across it (``sway``); seated beside the partner (``pipeline.motion.seated_beside``) the spine leans
+#: sideways (``roll``) and forward (``lean``), the chest turns (``twist``) and the face lifts (``head_pitch``
+#: negative) or tilts (``head_roll``). Bounds of each unknown (rad, m, m, m, rad, rad, rad, rad, rad), ...
 BEND_HEAD_LIFT = 0.45
 BEND_KNEE_M = 0.05
-BEND_LIMITS = {"bend": (0.0, 1.25), "dip": (0.0, 0.12), "advance": (-0.12, 0.12), "sway": (-0.12, 0.12)}
+BEND_LIMITS = {"bend": (0.0, 1.25), "dip": (0.0, 0.12), "advance": (-0.12, 0.12), "sway": (-0.12, 0.12),
+               "roll": (-0.9, 0.9), "lean": (0.0, 0.5), "twist": (-0.6, 0.6), "head_pitch": (-0.6, 0.3),
+               "head_roll": (-0.5, 0.5)}
 #: ... the finite-difference step of each, and its scale in the least-squares step (a larger scale is cheaper:
 #: the bend does most, the knees the least).
-_BEND_STEPS = {"bend": 0.05, "dip": 0.02, "advance": 0.02, "sway": 0.02}
-_BEND_SCALES = {"bend": 1.0, "dip": 0.15, "advance": 0.4, "sway": 0.4}
+_BEND_STEPS = {"bend": 0.05, "dip": 0.02, "advance": 0.02, "sway": 0.02, "roll": 0.05, "lean": 0.05, "twist": 0.05,
+               "head_pitch": 0.05, "head_roll": 0.05}
+#: A partner's own unknowns (:func:`bend_over`'s ``partner``) cost this much more (their scale's share).
+PARTNER_SCALE = 0.25
+_BEND_SCALES = {"bend": 1.0, "dip": 0.15, "advance": 0.4, "sway": 0.4, "roll": 1.0, "lean": 0.6, "twist": 0.5,
+                "head_pitch": 0.5, "head_roll": 0.5}
 
 
 def _add_bend(person, name: str, amount: float, weight) -> None:
@@ -1034,13 +1052,14 @@ def steady_on_thigh(person, bent) -> None:
                          + 0.04 * person.forward, weight, pole="out")
 
 
-def bend_over(a, b, residual, weight, unknowns=("bend",), iterations: int = 6) -> None:
+def bend_over(a, b, residual, weight, unknowns=("bend",), iterations: int = 6, partner=()) -> None:
     """Bend A at the waist (and its knees, and shift its hips) over a partner that keeps its pose until
     ``residual`` is ~0.
 
-    For a seated partner (:class:`Following`) nothing of B moves: A's ``bend`` (trunk lean,
-    face lifted, knees softened: :func:`_add_bend`) and the other ``unknowns`` (``dip``,
-    ``advance``, ``sway``), all shaped by ``weight`` (T,), are solved by bounded Gauss-Newton
+    For a seated partner (:class:`Following`) nothing of B moves but its ``partner`` unknowns:
+    A's ``bend`` (trunk lean, face lifted, knees softened: :func:`_add_bend`) and the other
+    ``unknowns`` (``dip``, ``advance``, ``sway``; seated, ``roll``, ``lean``, ``twist``,
+    ``head_pitch``), all shaped by ``weight`` (T,), are solved by bounded Gauss-Newton
     (finite-difference derivatives, scaled by ``_BEND_SCALES``; an unknown at its
     :data:`BEND_LIMITS` bound drops out of the next step).
 
@@ -1052,24 +1071,29 @@ def bend_over(a, b, residual, weight, unknowns=("bend",), iterations: int = 6) -
     weight : (T,) float
         When A bends (its hold).
     unknowns : tuple of str
+        A's.
     iterations : int
+    partner : tuple of str
+        B's own, at ``PARTNER_SCALE`` of their scale (B meets A less than A goes to it: a kissed
+        cheek leans in).
     """
     weight = np.asarray(weight, dtype=np.float64)
-    solved = dict.fromkeys(unknowns, 0.0)
+    moves = [(a, name) for name in unknowns] + [(b, name) for name in partner]
+    solved = np.zeros(len(moves))
+    scales = np.array([_BEND_SCALES[name] * (1.0 if who is a else PARTNER_SCALE) for who, name in moves])
     for _ in range(iterations):
         now = residual(PoseContext([a, b], [a.trunk(), b.trunk()]))
         if np.abs(now).max() < 0.003:
             break
-        jacobian = np.zeros((len(now), len(unknowns)))
-        for j, name in enumerate(unknowns):
-            _add_bend(a, name, _BEND_STEPS[name], weight)
+        jacobian = np.zeros((len(now), len(moves)))
+        for j, (who, name) in enumerate(moves):
+            _add_bend(who, name, _BEND_STEPS[name], weight)
             jacobian[:, j] = (residual(PoseContext([a, b], [a.trunk(), b.trunk()])) - now) / _BEND_STEPS[name]
-            _add_bend(a, name, -_BEND_STEPS[name], weight)
-        scales = np.array([_BEND_SCALES[name] for name in unknowns])
-        low = np.array([BEND_LIMITS[name][0] - solved[name] for name in unknowns])
-        high = np.array([BEND_LIMITS[name][1] - solved[name] for name in unknowns])
-        free, step = np.ones(len(unknowns), dtype=bool), np.zeros(len(unknowns))
-        for _ in unknowns:
+            _add_bend(who, name, -_BEND_STEPS[name], weight)
+        low = np.array([BEND_LIMITS[name][0] for _, name in moves]) - solved
+        high = np.array([BEND_LIMITS[name][1] for _, name in moves]) - solved
+        free, step = np.ones(len(moves), dtype=bool), np.zeros(len(moves))
+        for _ in moves:
             # Unknowns held at a bound keep it; the free ones make up for them.
             rest = now + jacobian[:, ~free] @ step[~free]
             step[free] = -scales[free] * np.linalg.lstsq(jacobian[:, free] * scales[free], rest, rcond=None)[0]
@@ -1078,9 +1102,10 @@ def bend_over(a, b, residual, weight, unknowns=("bend",), iterations: int = 6) -
                 break
             step[stuck] = np.clip(step[stuck], low[stuck], high[stuck])
             free &= ~stuck
-        for name, change in zip(unknowns, np.clip(step, low, high)):
-            _add_bend(a, name, float(change), weight)
-            solved[name] += float(change)
+        step = np.clip(step, low, high)
+        for (who, name), change in zip(moves, step):
+            _add_bend(who, name, float(change), weight)
+        solved += step
 
 
 #: A seated partner kissed leans forward this much more to meet the kiss (``lean``) and, on the lips, tips its

@@ -136,6 +136,9 @@ class InteractionSpec:
         A sitting actor does it from its seat (a cup handed over from the sofa): it stays seated,
         the standing receiver comes up to it and bends to take it (``pipeline.motion.seated_pair``).
         False: a seated actor is got up first.
+    seated_beside : bool
+        Two sitting side by side do it in their seats (a kiss on the cheek, a hug, an arm round the
+        shoulders, hands held: ``pipeline.motion.seated_beside``); False: they get up first.
     carries_m : float
         Seen from this far, metres: partners farther apart than ``distance_m`` but within this, in
         sight of each other, do it from where they are, turned to face (a wave across a room:
@@ -159,6 +162,7 @@ class InteractionSpec:
     seated_ok: bool = False
     seated_receiver: bool = False
     seated_actor: bool = False
+    seated_beside: bool = False
     carries_m: float = 0.0
     receiver_head: bool = False
 
@@ -171,7 +175,7 @@ class InteractionSpec:
 LIBRARY = (
     InteractionSpec("hug", ("the two people hug each other", "they embrace", "one person hugs the other tightly",
                             "they give each other a warm hug", "they hold each other in their arms", "they hug", "hugs"),
-                    0.46, "face", 4.0,
+                    0.46, "face", 4.0, seated_beside=True,
                     contacts=_hands(0, (("Right", "LBSH"), ("Left", "RBSH")), HUG_GAP_M, "out")
                     + _hands(1, (("Right", "LBAK"), ("Left", "RBAK")), HUG_GAP_M, "out")),
     InteractionSpec("handshake", ("they shake hands", "one person shakes the other's hand",
@@ -203,7 +207,7 @@ LIBRARY = (
     InteractionSpec("bow", ("they bow to each other", "one person bows", "they bow politely",
                             "they greet each other with a bow"), 1.3, "face", 3.5, seated_receiver=True),
     InteractionSpec("hold_hands", ("they hold hands", "they stand hand in hand", "one takes the other's hand",
-                                   "they hold each other's hand"), 0.5, "side", 4.0,
+                                   "they hold each other's hand"), 0.5, "side", 4.0, seated_beside=True,
                     contacts=(ContactSpec(0, "Left", "palm:Right", PALM_GAP_M),)),
     InteractionSpec("pat_shoulder", ("one person pats the other on the shoulder", "one comforts the other",
                                      "one consoles the other with a hand on the shoulder",
@@ -220,7 +224,7 @@ LIBRARY = (
                     contacts=(ContactSpec(0, "Right", "palm:Left", PALM_GAP_M),)),
     InteractionSpec("kiss", ("they kiss", "one person kisses the other", "they kiss on the lips", "they share a kiss",
                              "one kisses the other on the cheek", "a peck on the cheek"), 0.42, "face", 3.5,
-                    seated_receiver=True, variants=(("cheek", ("cheek",)),),
+                    seated_receiver=True, seated_beside=True, variants=(("cheek", ("cheek",)),),
                     contacts=(ContactSpec(0, "Right", "mouth", KISS_GAP_M, limb="mouth"),),
                     variant_contacts=(("cheek", (ContactSpec(0, "Right", "LCHEECK", CHEEK_KISS_GAP_M, limb="mouth"),
                                                  ContactSpec(0, "Right", "LSHO", SKIN_GAP_M, normal="up"))),)),
@@ -233,7 +237,7 @@ LIBRARY = (
                     contacts=_hands(0, (("Right", "LNWST"), ("Left", "RNWST")), TICKLE_GAP_M, "front", facing="none")),
     InteractionSpec("side_hug", ("one puts an arm around the other's shoulders", "a hug from the side",
                                  "one holds the other close from the side", "one wraps an arm around the other"),
-                    0.56, "side", 4.5, mutual=False,
+                    0.56, "side", 4.5, mutual=False, seated_beside=True,
                     contacts=(ContactSpec(0, "Left", "LSHO", SKIN_GAP_M, normal="up"),)),
     InteractionSpec("hand_over", ("one hands the other something", "one gives the other an object",
                                   "one passes something to the other", "one hands the other a cup",

@@ -20,7 +20,8 @@ from pipeline.body.kinematics import forward_kinematics
 from pipeline.body.quaternion import quat_to_matrix, slerp, smoothstep
 from pipeline.body.skinning import skin
 from pipeline.motion.locomotion import wrap
-from pipeline.motion.pose import SIDES, X_AXIS, facing_of, yaw_of
+from pipeline.motion.pose import SIDES, X_AXIS, facing_of, rig_for, yaw_of
+from pipeline.motion.types import Motion, State
 
 LIE_DOWN_S = 2.4
 #: Sitting up on the mattress, then swinging the legs off its edge, seconds.
@@ -465,3 +466,47 @@ def get_up(rig, scene, lying_rotations, lying_root, seated_rotations, seated_roo
         np.repeat(np.asarray(feet_anchors, dtype=np.float64)[None], int(placing.sum()), axis=0),
         np.repeat(FEET_LIFT_M * (1.0 - smoothstep((u[placing] - down) / FEET_OFF_U))[:, None], 2, axis=1)))
     return rotations, root
+
+
+#: Sat up on the edge, the character holds still this long before its next order, seconds.
+SAT_UP_HOLD_S = 0.3
+
+
+def sit_up(body, scene, start, fps, rng):
+    """Return sitting up from lying to sitting on the edge of the same bed or sofa ("Lena sits up"), a Motion.
+
+    The first half of getting up (:func:`get_up`: the trunk curls up, the body pivots and the legs
+    swing off the edge onto the floor, or hang from a high bed), then a short seated hold. The
+    character ends seated (``Seated.kind`` ``sit``) on the same place, where its lie began: the
+    sit-down part of its way down (``down_rotations`` up to the sat frame) is kept, so a later
+    stand order gets up from the edge as from any seat.
+
+    Parameters
+    ----------
+    body : BodyModel
+    scene : SceneGrid
+    start : State
+        Lying (``start.seated.kind == "lie"``).
+    fps : float
+    rng : numpy.random.Generator
+        The seated hold's breathing.
+    """
+    from dataclasses import replace
+
+    from pipeline.motion.seat import SIT_DOWN_S, feet_off_floor, idle  # seat builds on this module
+
+    rig, lying = rig_for(body), start.seated
+    sat = int(round(SIT_DOWN_S * fps)) - 1
+    edge_r = np.asarray(lying.down_rotations[sat], dtype=np.float64)
+    edge_t = np.asarray(lying.down_translation[sat], dtype=np.float64)
+    perched = feet_off_floor(rig, edge_r, edge_t)
+    lie_r, lie_t = np.asarray(start.rotations, dtype=np.float64), np.asarray(start.root, dtype=np.float64)
+    up_r, up_t = get_up(rig, scene, lie_r, lie_t, edge_r, edge_t, head_yaw(rig, lie_r, lie_t),
+                        float(yaw_of(lying.facing)), None if perched else lying.feet, fps)
+    hold_r, hold_t = idle(rig, up_r[-1], up_t[-1], SAT_UP_HOLD_S, fps, rng)
+    rotations, root = np.concatenate([up_r, hold_r]), np.concatenate([up_t, hold_t])
+    seated = replace(lying, kind="sit", down_rotations=lying.down_rotations[:sat + 1],
+                     down_translation=lying.down_translation[:sat + 1])
+    end = State(rotations[-1].astype(np.float32), root[-1].astype(np.float32), np.asarray(lying.facing), lying.feet,
+                seated)
+    return Motion(fps, root.astype(np.float32), rotations.astype(np.float32), end_state=end)

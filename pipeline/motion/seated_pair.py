@@ -8,7 +8,8 @@ gets up first). Played this way: interactions whose library entry says ``seated_
 (talking, either partner down); with a *sitting* receiver and a standing actor, those
 that say ``seated_receiver`` (a kiss, a hand-over, a pat on the shoulder, a wave, a bow); and
 with a *sitting* actor and a standing receiver, those that say ``seated_actor`` (a cup handed
-over from the sofa). The standing one comes within reach (``_reach_spot``) and bends at the
+over from the sofa); with both sitting side by side, those that say ``seated_beside`` (a kiss, a
+hug, an arm round the shoulders, hands held: ``pipeline.motion.seated_beside``). The standing one comes within reach (``_reach_spot``) and bends at the
 waist over the seated one's knees until its lips or hands reach (``interaction.bend_over``),
 and the declared contacts are enforced and measured as when both stand.
 """
@@ -51,8 +52,12 @@ def plays_seated(spec, states) -> bool:
     states : (State, State)
         The actor's (A) and the other's (B) last frames.
     """
+    from pipeline.motion.seated_beside import sits_beside
+
     down = [state.seated is not None for state in states]
     if spec.seated_ok and any(down):
+        return True
+    if spec.seated_beside and sits_beside(states):
         return True
     if spec.seated_actor and down[0] and not down[1] and states[0].seated.kind == "sit":
         return True
@@ -167,9 +172,11 @@ def touching_sides(touches, person: int) -> tuple:
     return tuple(dict.fromkeys([*own, *taken]))
 
 
-def _bend_into_reach(people, touches, bender: int = 0) -> None:
+def _bend_into_reach(people, touches, bender: int = 0, unknowns=("bend",)) -> None:
     """Bend the standing partner (``bender``: 0 A, 1 B) over the seated one until each of its hands
-    that a contact names can reach where its arm is sent (:func:`touching_sides`).
+    that a contact names can reach where its arm is sent (:func:`touching_sides`); seated beside
+    the other, ``unknowns`` are its sideways and forward lean and chest turn
+    (:data:`pipeline.motion.seated_beside.REACH_UNKNOWNS`).
 
     Per such hand, the goal is its reach targets blended by their weights (as
     :func:`pipeline.motion.interaction.solve_arms` blends them); where it lies farther from the
@@ -193,7 +200,8 @@ def _bend_into_reach(people, touches, bender: int = 0) -> None:
         if need.max() < 0.003:
             continue
         frame = int(np.argmax(need))
-        bend_over(a, b, lambda ctx, frame=frame, missing=missing: missing(ctx)[frame:frame + 1], need / need.max())
+        bend_over(a, b, lambda ctx, frame=frame, missing=missing: missing(ctx)[frame:frame + 1], need / need.max(),
+                  unknowns)
 
 
 def seated_interaction(tasks, states, frames, scene, bodies, rng, match):
@@ -202,7 +210,7 @@ def seated_interaction(tasks, states, frames, scene, bodies, rng, match):
     Arguments and return as :func:`pipeline.motion.generators.interaction`; ``match`` is the
     library match (:func:`plays_seated` or :func:`seen_from_afar` holds). Whoever stands walks to face the seated one
     (:func:`_spot`; :func:`_reach_spot` when it touches a seated receiver); two seated
-    partners stay where they are. The choreography runs in the world: a seated partner is a
+    partners stay where they are (side by side, touching: :func:`pipeline.motion.seated_beside.play_beside`). The choreography runs in the world: a seated partner is a
     :class:`pipeline.motion.interaction.Following` of its held pose, a standing one a
     :class:`pipeline.motion.interaction.Person` on its planted feet, bending over a seated
     receiver to reach it. The declared contacts are enforced, and their worst error and palm
@@ -216,13 +224,17 @@ def seated_interaction(tasks, states, frames, scene, bodies, rng, match):
                                              declared_contacts, enforce_contacts, palm_angles, palm_faces, solve_arms,
                                              steady_on_thigh)
     from pipeline.motion.pose import facing_of, rig_for, yaw_of
+    from pipeline.motion.seated_beside import beside_touches, partner_side, play_beside, sits_beside
     from pipeline.motion.upper import shoulder_girdle
 
     fps = tasks[0].fps
     afar = seen_from_afar(scene, match.spec, states)
     spec = replace(match.spec, mutual=not one_way(tasks, match.spec))  # a wave at a seated B: B nods
     seated = [state.seated is not None for state in states]
-    touching = not spec.seated_ok and bool(spec.touches)
+    beside = spec.seated_beside and sits_beside(states)
+    near = partner_side(states) if beside else None
+    touches = beside_touches(spec, near) if beside else spec.touches
+    touching = not spec.seated_ok and bool(touches)
     frames_n = int(round(spec.duration_s / match.tempo * fps))
     steps, where = [None, None], [None, None]
     for k in range(2):
@@ -248,19 +260,22 @@ def seated_interaction(tasks, states, frames, scene, bodies, rng, match):
             person = Person(bodies[k], where[k][0], where[k][1], frames_n, fps, rng)
             person.feet = np.asarray(steps[k].end_state.feet, dtype=np.float64)
             people.append(person)
-    bender = 1 if seated[0] else 0  # who stands bends over the seated one
-    upright = people[bender].curves["lean"].copy()
-    key = _SCRIPTS[spec.name](people[0], people[1], people[0].t, frames_n / fps, match.intensity, spec, rng)
-    key = int(np.clip(key if isinstance(key, (int, np.integer)) else round(key * fps), 0, frames_n - 1))
-    if touching:
-        _bend_into_reach(people, spec.touches, bender)
-        steady_on_thigh(people[bender], people[bender].curves["lean"] - upright)
+    if beside:
+        key = play_beside(people, spec, touches, near, match.intensity)
+    else:
+        bender = 1 if seated[0] else 0  # who stands bends over the seated one
+        upright = people[bender].curves["lean"].copy()
+        key = _SCRIPTS[spec.name](people[0], people[1], people[0].t, frames_n / fps, match.intensity, spec, rng)
+        key = int(np.clip(key if isinstance(key, (int, np.integer)) else round(key * fps), 0, frames_n - 1))
+        if touching:
+            _bend_into_reach(people, touches, bender)
+            steady_on_thigh(people[bender], people[bender].curves["lean"] - upright)
     trunks = [person.trunk() for person in people]
     ctx = PoseContext(people, trunks)
-    faces = palm_faces(spec.touches, people) if touching else None
+    faces = palm_faces(touches, people) if touching else None
     for _ in range(2):
         ctx.update(solve_arms(people, ctx, trunks, faces))
-    contacts = declared_contacts(spec.touches, people, key) if touching else []
+    contacts = declared_contacts(touches, people, key) if touching else []
     rotations, roots = [np.array(pose[0]) for pose in ctx.poses], [np.array(pose[1]) for pose in ctx.poses]
     lasts = [steps[k].end_state if steps[k] is not None else states[k] for k in range(2)]
     for k in range(2):
