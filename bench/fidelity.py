@@ -403,12 +403,15 @@ def stage_findings(case: dict, shot) -> list[tuple[str, object]]:
             found.append(("posture", Finding(False, None, f"no stand order of {who}") if not matched else
                           stage.in_pose(shot, who, document["characters"][who][matched[0]]["endFrame"], "stand",
                                         hold_s=-stage.POSE_HOLD_S)))
-        elif "to" not in check and "with" not in check and check.get("does") in stage.ACT_SIGNS:
+        elif "to" not in check and "with" not in check and (check.get("does") in stage.ACT_SIGNS
+                                                              or "while" in check or "after" in check):
+            # An act without a sign on the bodies ('watches her') is still timed on the stage.
             matched = [i for _, i in matching_orders(check, document)]
             if not matched:
                 found.append(("act", Finding(False, None, f"no {check['does']} act order of {who}")))
                 continue
-            found.append(("act", stage.acts_out(shot, who, matched[0], check["does"])))
+            if check["does"] in stage.ACT_SIGNS:
+                found.append(("act", stage.acts_out(shot, who, matched[0], check["does"])))
             found.extend(_reply_finding(shot, check, matched[0]))
         elif "to" in check or "with" in check:
             other = check.get("to", check.get("with"))
