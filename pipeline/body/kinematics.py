@@ -131,12 +131,22 @@ def sole_heights(body, world):
     return np.stack([skin(body, world, foot_vertex_ids(body, side))[..., 2].min(axis=1) for side in ("left", "right")], axis=1)
 
 
+#: Below this horizontal length of the hips' forward axis (lying on the back or the belly), the heading
+#: is where the head lies instead.
+FLAT_HEADING = 0.05
+
+
 def heading(body, world):
-    """Return the horizontal facing direction of the hips, (T, 2) unit vectors (x, y); rest is (0, -1)."""
+    """Return the horizontal facing direction of the hips, (T, 2) unit vectors (x, y); rest is (0, -1).
+
+    Where the hips face straight up or down (one lying on the back), the direction from the hips
+    towards the head.
+    """
     hips = body.joint_index("Hips")
     relative = np.asarray(world)[:, hips, :3, :3] @ body.bind_transforms[hips, :3, :3].T
-    forward = relative @ np.array([0.0, -1.0, 0.0])
-    planar = forward[:, :2]
+    planar = (relative @ np.array([0.0, -1.0, 0.0]))[:, :2]
+    flat = np.linalg.norm(planar, axis=1) < FLAT_HEADING
+    planar[flat] = (relative[flat] @ np.array([0.0, 0.0, 1.0]))[:, :2]
     return planar / np.linalg.norm(planar, axis=1, keepdims=True)
 
 

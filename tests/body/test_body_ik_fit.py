@@ -37,6 +37,18 @@ def test_heading_at_rest_faces_minus_y(female):
     np.testing.assert_allclose(heading(female, forward_kinematics(female, *rest_pose(female, 1))), [[0.0, -1.0]], atol=1e-9)
 
 
+def test_heading_of_one_lying_on_the_back_is_where_the_head_lies(female):
+    from scipy.spatial.transform import Rotation
+
+    rotations, root = (np.array(a) for a in rest_pose(female, 2))
+    rest = Rotation.from_quat(rotations[0, 0][[1, 2, 3, 0]])  # wxyz -> xyzw
+    for frame, angle in enumerate((-90.0, 90.0)):  # on the back, on the belly: the belly faces up, down
+        lying = (Rotation.from_euler("x", angle, degrees=True) * rest).as_quat()
+        rotations[frame, 0] = lying[[3, 0, 1, 2]]
+    found = heading(female, forward_kinematics(female, rotations, root))
+    np.testing.assert_allclose(found, [[0.0, 1.0], [0.0, -1.0]], atol=1e-6)
+
+
 def test_marker_fit_round_trip(female):
     rotations, root = random_pose(female, 4, seed=8)
     markers = skin(female, forward_kinematics(female, rotations, root), "markers")
