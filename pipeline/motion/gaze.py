@@ -7,7 +7,7 @@ standing start or final turn), where it will face ``TURN_LEAD_S`` later; over th
 of a walk to an object (a seat, a door, a window) the gaze moves onto that object; before and
 during an interaction (the walk up, the wait, the interaction itself) it rests on the
 partner's eyes (in an act done at someone, "nods at Nina", the head turns to them and keeps the
-act's own nodding), except where the two heads are closer than ``CLOSE_M`` (a kiss) or the
+act's own nodding; after a look at someone, "watches her", also while it idles on: ``WATCHING``), except where the two heads are closer than ``CLOSE_M`` (a kiss) or the
 interaction turns the head away from the partner (``AWAY_RAD``: a hug's cheek beside the other's
 head): the interaction's own head pose rules there. Acts, idles and seated clips keep the head their
 generator gave them. The neck and head turn together (``NECK_SHARE``) within the neck's range
@@ -48,6 +48,9 @@ CLOSE_M = (0.15, 0.25)
 #: ... and so does an interaction that turns the head this far (heading) from the partner's eyes
 #: (a hug: the cheek beside the other's head); fully beyond ``AWAY_RAD[1]``, radians.
 AWAY_RAD = (np.radians(45.0), np.radians(75.0))
+#: Acts done at someone whose gaze stays on them after the clip, while the character idles on at the
+#: shot's end (its ``hold``): "Jack watches her" while she paces goes on watching her.
+WATCHING = ("look",)
 #: The head turns at most this far either side of the chest (neck rotation), radians, ...
 MAX_YAW_RAD = np.radians(70.0)
 #: A gaze point this far beyond that range is let go of (fully), radians.
@@ -175,7 +178,8 @@ def gaze_plan(body, world, segments, orders, targets, partner_eyes, fps):
                 share = share * smoothstep((apart - CLOSE_M[0]) / (CLOSE_M[1] - CLOSE_M[0])) * (
                     1.0 - smoothstep((away - AWAY_RAD[0]) / (AWAY_RAD[1] - AWAY_RAD[0]))) * (not keeps_own_head(order))
             point[span], weight[span] = at, share
-        elif segment.generator == "act" and order.partner in partner_eyes:
+        elif order.kind == "act" and order.partner in partner_eyes and (
+                segment.generator == "act" or segment.generator == "hold" and order.action in WATCHING):
             point[span] = _held(partner_eyes[order.partner], segment.start, segment.end)
             weight[span] = _ramp(t[span], segment.start, segment.end, fps)
             pitch_weight[span] = 0.0
