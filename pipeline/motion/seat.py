@@ -141,6 +141,10 @@ SEAT_TOP_ABOVE_M = 0.08
 AT_STAND_M = 0.02
 #: The seated pelvis sits at most this fraction of the thigh's length behind the seat's front edge.
 KNEE_REACH = 0.8
+#: A way of sitting is refused when sitting down puts more than this many markers in the scene beyond
+#: what the seated pose has (:func:`_down_through`), posed on this many frames a second.
+DOWN_MARKERS_ALLOWED = 2
+DOWN_CHECK_FPS = 10.0
 
 
 def _axes(facing):
@@ -851,7 +855,7 @@ def seat_plan(body, scene, obj, kind, start: State, rng, where, seated_start=Fal
         layout = options[0]
         return {**plan, "layout": layout, "point": None, "nominal": _feet_at(layout["stand_xy"], layout["facing"]),
                 "height": None}
-    errors, reachable, chosen = [], [], None
+    errors, reachable, blocked, chosen = [], [], [], None
     for candidate in options:
         try:
             point = approach_point(scene, candidate, rng, where, start.xy, obj.prim_path)
@@ -872,6 +876,11 @@ def seat_plan(body, scene, obj, kind, start: State, rng, where, seated_start=Fal
             if not reachable[-1][3][1]:
                 continue
             gap = buttocks_gap(rig, scene, variant, nominal, reachable[-1][3]) if sits_first else 0.0
+            through = _down_through(rig, scene, variant, nominal, reachable[-1][3], obj.prim_path) \
+                if sits_first else None
+            if through is not None:
+                blocked.append(through)
+                continue
             if gap < best_gap:
                 chosen, best_gap = reachable[-1], gap
             if gap <= SEAT_REST_GAP_M:
@@ -880,6 +889,10 @@ def seat_plan(body, scene, obj, kind, start: State, rng, where, seated_start=Fal
             break
     if not reachable:
         raise errors[0]
+    if chosen is None and blocked:
+        raise MotionError(f"no way of sitting down on {obj.prim_path} keeps the body out of the scene: on the way "
+                          f"down it passes through {blocked[0]} (pull the seat out, move {blocked[0]}, or "
+                          "choose another seat)", where=where)
     if chosen is None and kind == "sit":
         from pipeline.scene.targets import blocking_object
 
@@ -891,6 +904,30 @@ def seat_plan(body, scene, obj, kind, start: State, rng, where, seated_start=Fal
     # Lying, the edge is only passed through on the way down: its first reachable side serves.
     layout, point, nominal, height = chosen or reachable[0]
     return {**plan, "layout": layout, "point": point, "nominal": nominal, "height": height}
+
+
+def _down_through(rig, scene, layout, feet_anchors, height, seat_path) -> str | None:
+    """Return the prim path of what the body passes through sitting down on ``layout`` from
+    ``feet_anchors`` (2, 3) at ``height`` (:func:`seated_height`'s answer), or None when it keeps out.
+
+    The sit-down (or perch) is posed on ``DOWN_CHECK_FPS`` frames a second; it passes through
+    the scene when some frame has more than ``DOWN_MARKERS_ALLOWED`` markers inside beyond
+    those the seated pose has (a chest bent over a table's edge, arms through its top: a chair
+    left pushed in). What holds most of that frame's markers (their nearest object box, the seat
+    ``seat_path`` aside) is named.
+    """
+    down = perch_down if perches(rig, layout["height_m"]) else sit_down
+    rotations, root = down(rig, scene, layout, feet_anchors, DOWN_CHECK_FPS, height)
+    markers = skin(rig.body, forward_kinematics(rig.body, rotations, root), "markers")
+    inside = scene.sdf.inside(markers.reshape(-1, 3)).reshape(markers.shape[:2])
+    counts = inside.sum(axis=1)
+    if counts.max() <= counts[-1] + DOWN_MARKERS_ALLOWED:
+        return None
+    from pipeline.scene.targets import blocking_object
+
+    worst = int(np.argmax(counts))
+    names = [blocking_object(scene, point[:2], exclude=(seat_path,)) for point in markers[worst][inside[worst]]]
+    return max(set(names), key=names.count)
 
 
 def plan_holds(plan, obj, kind) -> bool:
