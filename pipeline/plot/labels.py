@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import re
 import unicodedata
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 
 import numpy as np
@@ -89,9 +89,13 @@ class SceneLabels:
     ----------
     instances : dict of str to list of str
         Label -> instance (prim) names, e.g. ``{"chair": ["Chair_01", "Chair_02"]}``.
+    centres : dict of str to (2,) float
+        Instance name -> the centre of its footprint (x, y), metres, world space (Z up); empty when the
+        labels come without geometry (then nothing is chosen by distance).
     """
 
     instances: dict[str, list[str]]
+    centres: dict[str, tuple[float, float]] = field(default_factory=dict)
 
     @property
     def labels(self) -> list[str]:
@@ -111,6 +115,34 @@ class SceneLabels:
         (``sofa`` finds ``couch`` and back, ``chair`` finds ``dining_chair``), or None."""
         own = class_of(phrase)
         return self.find(phrase) or next((label for label in self.instances if class_of(label) == own), None)
+
+    def seat_at(self, place: str | None, classes: tuple[str, ...]) -> str | None:
+        """Return the label of the seat one takes "at" ``place`` (a desk, a table, a counter), or None.
+
+        Upright seats (chair, stool, bench: found by class, so ``chair`` finds ``office_chair``) before
+        soft ones; among them the label with an instance nearest an instance of ``place`` ("sits at the
+        desk": the office chair under it, not a dining chair across the room; "at the counter": a bar
+        stool). Without positions, the first label of ``classes`` the scene has.
+
+        Parameters
+        ----------
+        place : str or None
+            A key of ``instances``.
+        classes : tuple of str
+            Seat class names in preference order (``lexicon.SEAT_AT``).
+        """
+        found = list(dict.fromkeys(label for name in classes if (label := self.find_class(name))))
+        upright = [label for label in self.instances if class_of(label) in ("chair", "stool", "bench")]
+        near = [self.centres[n] for n in self.instances.get(place, ()) if n in self.centres]
+        placed = [label for label in upright if any(n in self.centres for n in self.instances[label])]
+        if not near or not placed:
+            return found[0] if found else None
+
+        def distance(label: str) -> float:
+            return min(float(np.hypot(a[0] - b[0], a[1] - b[1])) for a in near
+                       for b in (self.centres[n] for n in self.instances[label] if n in self.centres))
+
+        return min(placed, key=distance)
 
     def sittable(self) -> list[str]:
         """Return the labels one can sit on, in preference order."""

@@ -233,6 +233,9 @@ SEATED_RECEIVER = frozenset({"kiss", "hand_over", "pat_shoulder", "wave", "bow"}
 #: interactions a sitting actor does from its seat (the library's ``seated_actor`` specs; a test keeps them
 #: equal): "Mia is sitting on the sofa. She hands Ben a cup" (or waves at him): no stand before
 SEATED_ACTOR = frozenset({"hand_over", "wave"})
+#: interactions two sitting side by side play in their seats (the library's ``seated_beside`` specs; a test
+#: keeps them equal): "Amy sits next to Jack on the sofa and kisses him": no stand for either
+SEATED_BESIDE = frozenset({"kiss", "hug", "hold_hands", "side_hug"})
 #: interactions one person can also do alone ("Tom dances in front of the TV"): no partner is implied
 SOLO_CAPABLE = frozenset({"dance"})
 #: interactions that are single-person acts too: done towards someone who has left, they are the act

@@ -45,12 +45,17 @@ def orders_params(shot: Shot) -> dict:
 
 
 def scene_labels(objects) -> SceneLabels:
-    """Return the SceneLabels (label -> instance names) of an object table."""
+    """Return the SceneLabels (label -> instance names, instance -> footprint centre) of an object table
+    (``ObjectInfo`` rows) or of a room's ``SceneObject`` list."""
     instances: dict[str, list[str]] = {}
+    centres: dict[str, tuple[float, float]] = {}
     for obj in objects:
         if obj.label not in NOT_TARGETS:
             instances.setdefault(obj.label, []).append(obj.name)
-    return SceneLabels(instances)
+            # an object table's ObjectInfo carries its world bounds; a room's SceneObject measures them
+            bounds = obj.bounds if hasattr(obj, "bounds") else obj.world_bounds()
+            centres[obj.name] = (float(bounds[:, 0].mean()), float(bounds[:, 1].mean()))
+    return SceneLabels(instances, centres)
 
 
 def make_orders(plot: str, cast: dict[str, str], backend: str, orders_text: str | None,

@@ -27,7 +27,7 @@ from pipeline.plot.lexicon import (
     ANSWER_PHRASES, APPLAUSE, FEMALE, OPENING_WORDS, SPEECH, THEN_PHRASES, TOGETHER_PHRASES,
     FEMALE_NAMES, FOLLOW, GROUP_WORDS, HOLD_WORDS, HUMAN_VERBS, INTERACTION_NOUNS, INTERACTION_TEXTS, INTERACTION_VARIANTS,
     DESK_WORK, FIXTURE_WORDS, INTERACTION_VERBS, KINSHIP_NAMES, KNOWN_NAMES, LEAVE, PERSON_NOUNS, TITLES, LIE, LIGHT_VERBS, MAKE_IDIOMS, MALE, MALE_NAMES, MEET, MOTION, NOT_ACTIONS, NOT_OBJECTS,
-    PACE_ADVERBS, PACE_INTENSIFIERS, PACE_VERBS, PERCEIVE, PLACES, READING, RISING_RECEIVER, SERVICE, SEATED_ACTOR, SEATED_INTERACTIONS, SEATED_RECEIVER, SEAT_AT, SEAT_PREPS, SEATED_ACTIONS, SINGLE_SEATS, SIT, SOLO_CAPABLE, SOLO_GESTURES, STAND, STATIVE,
+    PACE_ADVERBS, PACE_INTENSIFIERS, PACE_VERBS, PERCEIVE, PLACES, READING, RISING_RECEIVER, SERVICE, SEATED_ACTOR, SEATED_BESIDE, SEATED_INTERACTIONS, SEATED_RECEIVER, SEAT_AT, SEAT_PREPS, SEATED_ACTIONS, SINGLE_SEATS, SIT, SOLO_CAPABLE, SOLO_GESTURES, STAND, STATIVE,
     STEALTH, SYMMETRIC, TRAVEL_ACTS, WAKE, WALK_PREPS,
 )
 from pipeline.text.actions import closest_actions
@@ -879,8 +879,7 @@ class _Reader:
                 o.kind not in ("stay", "act") for o in orders[1:]):
             return
         place = orders[0].target
-        seat = place if place in self.labels.sittable() else next(
-            (s for s in (self.labels.find_class(n) for n in SEAT_AT) if s), None) \
+        seat = place if place in self.labels.sittable() else self.labels.seat_at(place, SEAT_AT) \
             if place is not None and canonical_class(place) in ("table", "desk") else None
         if seat is None:
             return
@@ -931,7 +930,7 @@ class _Reader:
         if target is None:
             options = self.labels.sittable() if kind == "sit" else self.labels.lieable()
             here = character.location
-            at = next((s for s in (self.labels.find(n) for n in SEAT_AT) if s), None) if kind == "sit" else None
+            at = self.labels.seat_at(here, SEAT_AT) if kind == "sit" else None
             if here in options:
                 target, why = here, "where they are"
             elif character.seat is not None:
@@ -948,6 +947,10 @@ class _Reader:
         if character.seat == Order(kind, target):
             return
         if opening and self.opening(name, target, kind):
+            return
+        if character.seat == Order("lie", target) and kind == "sit":
+            character.seat = Order("sit", target)  # "Lena is lying on the bed. She sits up": up where she lies
+            self.emit(name, character.seat)
             return
         if character.seat is not None:
             self.stand(name)
@@ -1042,14 +1045,22 @@ class _Reader:
             if action in RISING_RECEIVER and role == "receiver":
                 self.characters[name].seat = None  # "helps Amy up": the interaction gets her up
             elif action not in SEATED_INTERACTIONS and not (
-                    (action in SEATED_RECEIVER and role == "receiver" or action in SEATED_ACTOR and role == "actor")
-                    and self.characters[name].seat is not None and self.characters[name].seat.kind == "sit"):
-                self.stand(name)  # "they talk" on the sofa: talked seated; kissed where she sits, handed from it
+                    (action in SEATED_RECEIVER and role == "receiver" or action in SEATED_ACTOR and role == "actor"
+                     or action in SEATED_BESIDE and all(self.sits(p) for p in people)
+                     and len({self.characters[p].seat.target for p in people}) == 1)
+                    and self.sits(name)):
+                # "they talk" on the sofa: talked seated; kissed where she sits, handed from it; "sits next to
+                # him and kisses him": both seated on the one seat
+                self.stand(name)
             timing = tuple(pair for pair in after if pair[0] != name)
             indices[name] = self.emit(name, Order("interact", None, text, partner, role=role, action=action,
                                                   after=timing))
         self.exchanges.append((action, people[0] if roles[0] != "receiver" else people[1], indices))
         return True
+
+    def sits(self, name: str) -> bool:
+        """Return whether a character is sitting (not lying, not standing) at this point of the plot."""
+        return self.characters[name].seat is not None and self.characters[name].seat.kind == "sit"
 
     # verbs ------------------------------------------------------------------------
     def lemma(self, token) -> str:
@@ -1148,7 +1159,7 @@ class _Reader:
         self.asides.add(prep.i)
         verb = self.doc[close.i + 1]  # the start is an event of the clause the aside stands in
         self.current, self.sentence = verb.i, bisect_right(self.starts, verb.i) - 1
-        seat_at = next((s for s in (self.labels.find_class(n) for n in SEAT_AT) if s), None) \
+        seat_at = self.labels.seat_at(label, SEAT_AT) \
             if where == "at" and canonical_class(label) in ("desk", "table") else None
         if where == "in" and label in self.labels.lieable() and canonical_class(label) == "bed":
             self.seat(name, "lie", label, opening=True)  # "Lena, in bed, reads"
@@ -1339,7 +1350,8 @@ class _Reader:
                 prep in ("out", "of", "off") and self.ground(noun) in self.labels.sittable() for prep, _, noun in nouns)):
             return "help_up"  # "helps him to his feet", "helps Siobhan out of bed"
         if lemma in ("put", "wrap", "drape", "throw", "sling", "fling") and noun_lemmas & {"arm"} and any(
-                prep == "around" and self.refer(noun) for prep, _, noun in nouns):
+                prep == "around" and (self.refer(noun) or people and noun.lemma_.lower() in _BODY)
+                for prep, _, noun in nouns):  # (or "around her shoulders")
             # "puts an arm around Julia": a side hug; "throws her arms around Jack": both arms, a hug
             return "hug" if any(n.lower_ == "arms" for _, _, n in nouns) else "side_hug"
         if lemma in SPEECH and people:
@@ -1827,7 +1839,7 @@ class _Reader:
             # counter", "Clara begins by the window", "begins the scene on the sofa": where they are
             for prep, label in labels:
                 pose = "stand"
-                seat_at = next((s for s in (self.labels.find_class(n) for n in SEAT_AT) if s), None) \
+                seat_at = self.labels.seat_at(label, SEAT_AT) \
                     if prep == "at" and canonical_class(label) in ("table", "desk") else None
                 if prep in ("on", "in") and label in self.labels.lieable() and normalise(label) == "bed":
                     pose = "lie" if prep == "in" else "sit"
@@ -1937,7 +1949,7 @@ class _Reader:
             self.acted(verb, None, subjects, [], opening, hold)
             return
         if target is not None and kind == "sit" and target not in self.labels.sittable():
-            seat = next((s for s in (self.labels.find(n) for n in SEAT_AT) if s), None)
+            seat = self.labels.seat_at(target, SEAT_AT)
             self.repairs.append(
                 Repair(subjects[0], None, "parser-seat", f"the '{target}' is no seat: sitting on the '{seat}' at it")
             )
@@ -1991,7 +2003,7 @@ class _Reader:
             desk = next((l for p, l in labels if p == "at" and canonical_class(l) in ("table", "desk")), None)
             if seat is None and action in DESK_WORK and desk is not None:
                 # "is typing on her laptop at a table": on the seat at it, not standing by it
-                seat = next((s for s in (self.labels.find(n) for n in SEAT_AT) if s), None)
+                seat = self.labels.seat_at(desk, SEAT_AT)
                 for name in subjects if seat is not None else []:
                     orders = self.characters[name].orders
                     if orders and orders[-1].kind == "walk" and orders[-1].target == desk:

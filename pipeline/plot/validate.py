@@ -13,7 +13,8 @@ from itertools import combinations
 
 from pipeline.errors import OrderError
 from pipeline.plot.labels import SceneLabels, normalise, require_label
-from pipeline.plot.lexicon import RISING_RECEIVER, SEATED_ACTIONS, SEATED_ACTOR, SEATED_INTERACTIONS, SEATED_RECEIVER
+from pipeline.plot.lexicon import (RISING_RECEIVER, SEATED_ACTIONS, SEATED_ACTOR, SEATED_BESIDE, SEATED_INTERACTIONS,
+                                   SEATED_RECEIVER)
 from pipeline.plot.orders import ENTRANCE, KINDS, PACED_KINDS, POSES, ROLES, Order, OrderSet, Repair
 
 SEAT_KINDS = ("sit", "lie")
@@ -22,8 +23,11 @@ _ING = {"sit": "sitting", "lie": "lying"}
 STANDING_KINDS = ("walk", "interact", "act", "leave")
 
 
-def _needs_feet(order: Order, seated: Order | None = None) -> bool:
-    """Return whether an order is done standing (a seated character, ``seated`` its sit or lie, stands up first)."""
+def _needs_feet(order: Order, seated: Order | None = None, beside: bool = False) -> bool:
+    """Return whether an order is done standing (a seated character, ``seated`` its sit or lie, stands up first);
+    ``beside``: an interaction two sitters play in their seats (``_seated_beside``)."""
+    if beside:
+        return False
     if order.kind == "act":
         return order.action is not None and order.action not in SEATED_ACTIONS
     if order.kind == "interact" and order.action in SEATED_INTERACTIONS:
@@ -33,6 +37,48 @@ def _needs_feet(order: Order, seated: Order | None = None) -> bool:
             and seated is not None and seated.kind == "sit"):
         return False  # kissed, handed a cup where she sits; hands it over from her seat
     return order.kind in STANDING_KINDS and not _gets_up(order)
+
+
+def sits_up(order: Order, seated: Order | None) -> bool:
+    """Return whether an order sits up where one lies ("Lena is lying on the bed. She sits up."): a sit on
+    the bed of the lie, played in place (motion's ``lying.sit_up``), with no stand or walk between."""
+    return seated is not None and seated.kind == "lie" and order.kind == "sit" and order.target == seated.target
+
+
+def _seated_beside(characters: dict[str, list[Order]]) -> set[tuple[str, int]]:
+    """Return the (character, order index) of the interactions both partners play sitting (``SEATED_BESIDE``).
+
+    "Amy sits next to Jack on the sofa and kisses him": a kiss, hug, held hands or arm round the shoulders
+    while both sit on the one seat is played in their seats (motion's ``seated_beside``; out of reach,
+    motion gets them up), so neither needs a stand before it. The k-th such order of A with B pairs with B's k-th with A.
+    """
+    sitting: dict[tuple[str, int], str | None] = {}  # the seat sat on at each interaction
+    for name, orders in characters.items():
+        seated: Order | None = None
+        for index, order in enumerate(orders):
+            if order.kind == "interact":
+                sitting[(name, index)] = seated.target if seated is not None and seated.kind == "sit" else None
+                seated = None if _gets_up(order) else seated
+            elif order.kind == "start":
+                seated = Order(order.pose, order.target) if order.pose in SEAT_KINDS else None
+            elif order.kind in SEAT_KINDS:
+                seated = order
+            elif order.kind == "stand" or _needs_feet(order, seated):
+                seated = None
+    beside: set[tuple[str, int]] = set()
+    for name, orders in characters.items():
+        seen: dict[tuple[str, str], int] = {}
+        for index, order in enumerate(orders):
+            if order.kind != "interact" or order.action not in SEATED_BESIDE or order.partner not in characters:
+                continue
+            key = (order.partner, order.action)
+            k = seen[key] = seen.get(key, -1) + 1
+            theirs = [i for i, o in enumerate(characters[order.partner])
+                      if o.kind == "interact" and o.partner == name and o.action == order.action]
+            if k < len(theirs) and sitting[(name, index)] is not None \
+                    and sitting[(name, index)] == sitting[(order.partner, theirs[k])]:
+                beside.add((name, index))
+    return beside
 
 
 def _gets_up(order: Order) -> bool:
@@ -161,7 +207,7 @@ def _walks_to(order: Order, target: str) -> bool:
 
 
 def _sequence(name: str, orders: list[Order], labels: SceneLabels, repairs: list[Repair],
-              pad: str) -> tuple[list[Order], list[int | None]]:
+              pad: str, beside: frozenset[int] = frozenset()) -> tuple[list[Order], list[int | None]]:
     """Return the orders with walks before seats, stands after seats, no stray stands.
 
     Returns
@@ -174,7 +220,7 @@ def _sequence(name: str, orders: list[Order], labels: SceneLabels, repairs: list
     moved: list[int | None] = []
     seated: Order | None = None
     for index, order in enumerate(orders):
-        if _needs_feet(order, seated) and seated is not None:
+        if _needs_feet(order, seated, index in beside) and seated is not None:
             out.append(Order("stand", seated.target, sentence=order.sentence))
             repairs.append(Repair(name, index, "stand-after-seat", f"inserted stand: cannot {order.kind} while {_ING[seated.kind]}"))
             seated = None
@@ -206,6 +252,12 @@ def _sequence(name: str, orders: list[Order], labels: SceneLabels, repairs: list
                     )
                 target = choices[0]
                 repairs.append(Repair(name, index, "seat-target", f"{order.kind} had no object: using '{target}'"))
+            if sits_up(replace(order, target=target), seated):
+                order = replace(order, target=target)
+                seated = order
+                moved.append(len(out))
+                out.append(order)
+                continue
             if seated is not None:
                 if seated.kind == order.kind and seated.target == target:
                     repairs.append(Repair(name, index, "duplicate-seat", f"removed a second {order.kind} on '{target}'"))
@@ -376,9 +428,11 @@ def validate_and_repair(orderset: OrderSet, labels: SceneLabels, use_embedding: 
     repairs = list(orderset.repairs)
     names = list(orderset.characters)
     characters, moved = {}, {}
+    beside = _seated_beside(orderset.characters)
     for name, orders in orderset.characters.items():
         cleaned, kept = _clean_orders(name, orders, names, labels, repairs, use_embedding)
-        characters[name], placed = _sequence(name, cleaned, labels, repairs, pad)
+        seated_indices = frozenset(kept[i] for n, i in beside if n == name and kept[i] is not None)
+        characters[name], placed = _sequence(name, cleaned, labels, repairs, pad, seated_indices)
         moved[name] = [None if i is None else placed[i] for i in kept]
     _retime(characters, moved, repairs)
     if len(names) == 1 and _interactions(characters[names[0]]):
@@ -420,6 +474,7 @@ def check_valid(orderset: OrderSet, labels: SceneLabels | None = None, pad: str 
     names = list(orderset.characters)
     if not names:
         problems.append("no characters")
+    beside = _seated_beside(orderset.characters)
     for name, orders in orderset.characters.items():
         if not orders:
             problems.append(f"{name}: no orders")
@@ -447,7 +502,8 @@ def check_valid(orderset: OrderSet, labels: SceneLabels | None = None, pad: str 
                     problems.append(f"{at}: start action {order.action!r} (only '{ENTRANCE}', an entrance)")
                 if labels is not None and order.target is not None and order.target not in labels.instances:
                     problems.append(f"{at}: target '{order.target}' is not a scene label")
-            if seated is not None and (_needs_feet(order, seated) or order.kind in SEAT_KINDS):
+            if seated is not None and (_needs_feet(order, seated, (name, index) in beside)
+                                       or order.kind in SEAT_KINDS) and not sits_up(order, seated):
                 problems.append(f"{at}: {order.kind} while {_ING[seated.kind]} (stand first)")
             if order.kind == "start":
                 if index:
@@ -457,7 +513,8 @@ def check_valid(orderset: OrderSet, labels: SceneLabels | None = None, pad: str 
                 elif order.pose in SEAT_KINDS:
                     seated = Order(order.pose, order.target)
             elif order.kind in SEAT_KINDS:
-                if order.target is None or previous is None or not _walks_to(previous, order.target):
+                if not sits_up(order, seated) and (
+                        order.target is None or previous is None or not _walks_to(previous, order.target)):
                     problems.append(f"{at}: {order.kind} must follow a walk to its target")
                 seated = order
             elif order.kind == "stand":

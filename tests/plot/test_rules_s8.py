@@ -2,11 +2,15 @@
 is when they do something "from" a place, kin nouns for the one character they can mean, who goes on after
 "waits until X leaves, then", an entrance in a trailing "as" clause, one place for two gerunds, desk work done
 seated, joining a sitter, being served at the counter, a wave after one who has left, applause and pointing
-answered. Each was wrong before."""
+answered, watching while another acts, "then NAME" objects, more one-way wordings, the seat nearest a desk.
+Each was wrong before."""
 
 import pytest
 
 from pipeline.errors import OrderError
+from pipeline.plot.labels import SceneLabels
+from pipeline.motion.interaction_library import LIBRARY
+from pipeline.plot.lexicon import SEAT_AT, SEATED_BESIDE
 from pipeline.plot.parser import parse_plot
 from test_rules_s4 import interactions, orders_of
 from test_rules_s7 import kinds
@@ -140,3 +144,46 @@ def test_more_wordings_of_one_way_interactions(nlp, scenes, plot, action):
                                          ("Mona starts the TV.", ("walk", "tv", None))])
 def test_beginning_the_scene_somewhere_is_the_opening(nlp, scenes, plot, start):
     assert first(orders_of(plot, scenes["living_room"], {"Mona": "female"}), "Mona") == start
+
+
+def test_the_seat_at_a_desk_is_the_one_nearest_it(nlp):
+    # a dining chair across the room, an office chair under the desk, a bench at the dining table (lead's studio)
+    instances = {"desk": ["Desk"], "dining_table": ["Table"], "dining_chair": ["Chair_1", "Chair_2"],
+                 "office_chair": ["Office"], "bench": ["Bench"], "sofa": ["Sofa"], "door": ["Door"]}
+    centres = {"Desk": (4.0, 0.5), "Office": (4.0, 1.0), "Table": (0.0, 3.0), "Chair_1": (0.0, 2.3),
+               "Chair_2": (0.0, 3.7), "Bench": (1.2, 3.0), "Sofa": (2.0, 5.0), "Door": (2.0, 0.0)}
+    labels = SceneLabels(instances, centres)
+    assert labels.seat_at("desk", SEAT_AT) == "office_chair"  # was: the first 'chair' label found (a bench here)
+    assert labels.seat_at("dining_table", SEAT_AT) == "dining_chair"
+    assert SceneLabels(instances).seat_at("desk", SEAT_AT) == "dining_chair"  # no positions: the first by class
+    orders = orders_of("Leo is sitting at the desk. Amy sits at the dining table.", labels, {"Leo": "male"})
+    assert first(orders, "Leo") == ("start", "office_chair", "sit")
+    assert kinds(orders, "Amy")[-1] == ("sit", "dining_chair")
+
+
+def test_seated_beside_is_the_librarys():
+    assert SEATED_BESIDE == {spec.name for spec in LIBRARY if spec.seated_beside}
+
+
+@pytest.mark.parametrize("plot, seated", [
+    ("Amy is reading on the sofa. Jack walks in from the door, sits next to her and kisses her on the cheek.",
+     True),  # lead's QA (8): was a stand before the kiss
+    ("Jack and Amy are sitting on the sofa. They hug.", True),
+    ("Amy is on the sofa. Jack sits down beside her and puts his arm around her shoulders.", True),  # was: put_down
+    ("Amy is on the sofa. Jack stands by the TV. Amy hugs Jack.", False),  # one stands: she gets up
+    ("Jack sits on the armchair. Amy sits on the sofa. Jack kisses her.", False),  # two seats: he gets up
+])
+def test_two_sitting_side_by_side_touch_in_their_seats(nlp, scenes, plot, seated):
+    orders = orders_of(plot, scenes["living_room"])
+    stands = [name for name, rows in orders.characters.items() if any(o.kind == "stand" for o in rows)]
+    assert (stands == []) == seated
+    assert all(o.kind == "interact" for o in (orders.characters["Amy"][-1], orders.characters["Jack"][-1]))
+
+
+@pytest.mark.parametrize("plot", ["Lena is lying on the bed. Tom knocks, enters and sits on the chair. Lena sits up.",
+                                  "Lena is asleep in bed. She wakes up and sits up."])
+def test_who_sits_up_in_bed_sits_on_it_where_she_lies(nlp, scenes, plot):
+    orders = orders_of(plot, scenes["bedroom"])  # was: stand, walk to the bed, sit on it
+    assert kinds(orders, "Lena") == [("start", "bed"), ("sit", "bed")]
+    orders = orders_of("Lena is lying on the bed. She sits on the chair.", scenes["bedroom"])
+    assert kinds(orders, "Lena") == [("start", "bed"), ("stand", "bed"), ("walk", "chair"), ("sit", "chair")]
