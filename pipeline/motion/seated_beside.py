@@ -6,10 +6,10 @@ the spine, head and arms (:class:`pipeline.motion.interaction.Following`). Each 
 head to the other; what touches is the library entry's contacts mirrored to the side the partner
 sits on (:func:`beside_touches`): the kisser's mouth on the near cheek (or the lips) and a hand on
 the near shoulder; in a hug each puts the near arm round the other, one across the shoulders and
-the other lower round the back, heads together; an arm round the far shoulder; the near hands
-clasped on the seat between them. Whoever touches leans sideways and forward (``roll``,
+the other lower round the back, heads turned to each other; an arm round the far shoulder; the
+near hands clasped on the seat between them. Whoever touches leans sideways and forward (``roll``,
 ``lean``, ``twist`` of the trunk, solved by :func:`pipeline.motion.interaction.bend_over`) until
-its mouth or hands reach; the one leaned to leans in to meet it when that is not enough.
+its mouth or hands reach; one kissed on the cheek leans in to meet it and tilts its head to it.
 """
 
 from __future__ import annotations
@@ -30,9 +30,11 @@ BESIDE_AHEAD_SHARE = 0.7
 #: Turned to the partner: the chest twists this far and the head this far more, radians.
 CHEST_TURN = 0.35
 HEAD_TURN = {"kiss": 0.9, "hug": 0.5, "side_hug": 0.4, "hold_hands": 0.3}
-#: Held hands rest on the seat between the two: this far in front of the pelvises and above them, metres.
+#: Held hands rest on the seat between the two: this far in front of the pelvises and above them, metres,
+#: swinging gently this far to and fro (at the match's intensity).
 HANDS_FORWARD_M = 0.2
 HANDS_UP_M = 0.06
+HANDS_SWING_M = 0.04
 #: What the trunk solves to reach, per toucher: sideways lean, forward lean and chest twist.
 REACH_UNKNOWNS = ("roll", "lean", "twist")
 
@@ -52,8 +54,8 @@ def sits_beside(states) -> bool:
     offset = np.asarray(states[1].xy, dtype=np.float64) - np.asarray(states[0].xy, dtype=np.float64)
     ahead = abs(float(offset @ facings[0]))
     across = abs(float(offset @ np.array([-facings[0][1], facings[0][0]])))
-    return bool(BESIDE_M[0] <= np.linalg.norm(offset) <= BESIDE_M[1] and facings[0] @ facings[1] >= np.cos(np.radians(BESIDE_FACING_DEG))
-                and ahead <= BESIDE_AHEAD_SHARE * across)
+    alike = facings[0] @ facings[1] >= np.cos(np.radians(BESIDE_FACING_DEG))
+    return bool(BESIDE_M[0] <= np.linalg.norm(offset) <= BESIDE_M[1] and alike and ahead <= BESIDE_AHEAD_SHARE * across)
 
 
 def partner_side(states) -> str:
@@ -117,7 +119,8 @@ def _turn_to(person, sign: float, head: float, weight) -> None:
 
 def _kiss_reach(people, touch, weight, key: int, sign: float) -> None:
     """Lean the kisser (A) until its mouth is ``touch.gap`` from its mark on B at ``key`` (:data:`KISS_UNKNOWNS`),
-    B leaning in to meet it (``MEET_ROLL``; ``sign`` +1: B sits on A's left) and tilting its head (:data:`MEET_UNKNOWNS`)."""
+    B leaning in to meet it (``MEET_ROLL``; ``sign`` +1: B sits on A's left) and tilting its head
+    (:data:`MEET_UNKNOWNS`)."""
     from pipeline.motion.interaction import bend_over, contact_goal, gap_residual, mouth_points
 
     a, b = people
@@ -159,7 +162,7 @@ def play_beside(people, spec, touches, near: str, intensity: float) -> int:
             continue
         if touch.target.startswith("palm:"):
             middle = np.array([*(0.5 * (a.xy + b.xy)), 0.5 * (a.base[1][0, 2] + b.base[1][0, 2]) + HANDS_UP_M])
-            swing = 0.04 * intensity * np.sin(2 * np.pi * 0.4 * t) * hold
+            swing = HANDS_SWING_M * intensity * np.sin(2 * np.pi * 0.4 * t) * hold
             _palms_meet(a, b, touch, lambda ctx: middle + (HANDS_FORWARD_M + swing)[:, None] * a.forward, hold)
         else:
             people[touch.person].reach(touch.side, contact_goal(touch, people), hold,
