@@ -4,8 +4,8 @@ What an animator has a walk do among other people: its path goes round where the
 (:func:`without_people`: the walkable grid with a disc cut out round each of them), and it sets
 off only when its way is clear of those already walking (:func:`departure_wait`). After a hug
 both walks start on one frame: one that would pass through the other, still standing, lets that
-one go first (:func:`passes_clear`, ``pipeline.motion.module.animate_cast``) and then waits for
-its way to clear.
+one go first (:func:`passing_room`, ``pipeline.motion.module.animate_cast``; when each is in the
+other's way, the one whose walk keeps the most room goes) and then waits for its way to clear.
 """
 
 from __future__ import annotations
@@ -25,6 +25,10 @@ PASS_M = 0.6
 #: The first seconds of a walk (turning away from someone it stood close to) need only not
 #: come nearer than it began.
 SETTING_OFF_S = 0.6
+
+#: Roots nearer than this (metres) on a walk: one body goes through the other (a hug ends 0.42 m
+#: apart, a walk up to someone stops ``generators.PERSON_GAP_M`` from her).
+THROUGH_M = 0.35
 
 #: A walk waits at most this long for its way to clear, seconds, tried at this step.
 WAIT_MAX_S = 4.0
@@ -113,12 +117,12 @@ def departure_wait(root_xy: np.ndarray, others: tuple, fps: float) -> int:
     return best
 
 
-def passes_clear(root_xy: np.ndarray, others: list, fps: float) -> bool:
-    """Return whether a walk setting off now, root ``root_xy`` (T, 2) metres per frame, passes each of
-    ``others`` (their root paths (n_i, 2) from now, held at their last point) as :func:`departure_wait`
-    requires."""
+def passing_room(root_xy: np.ndarray, others: list, fps: float) -> float:
+    """Return the least spare distance (metres; >= 0: it passes clear, as :func:`departure_wait`
+    requires) of a walk setting off now, root ``root_xy`` (T, 2) metres per frame, from each of
+    ``others`` (their root paths (n_i, 2) from now, held at their last point)."""
     return _room(np.asarray(root_xy, dtype=np.float64), [np.asarray(path, dtype=np.float64)[:, :2] for path in others],
-                 0, fps) >= 0.0
+                 0, fps)
 
 
 def _room(root_xy: np.ndarray, others: list, wait: int, fps: float) -> float:
@@ -133,3 +137,26 @@ def _room(root_xy: np.ndarray, others: list, wait: int, fps: float) -> float:
         need = np.where(setting_off, min(PASS_M, float(gaps[0]) - 0.02), PASS_M)
         room = min(room, float((gaps - need).min()))
     return room
+
+
+def nearest_pass(root_xy: np.ndarray, others: list) -> tuple[int, int, float] | None:
+    """Return where a walk goes through someone: (which of ``others``, frame, root gap in metres)
+    at its nearest pass, when that is under ``THROUGH_M``; None when it keeps clear of them all.
+
+    Parameters
+    ----------
+    root_xy : (T, 2) float
+        The walk's root, metres, per frame.
+    others : sequence of (n_i, 2) float
+        Each other person's root over the same frames (held at its last point past it), metres.
+    """
+    nearest = None
+    root_xy = np.asarray(root_xy, dtype=np.float64)
+    frames = np.arange(len(root_xy))
+    for index, path in enumerate(others):
+        path = np.asarray(path, dtype=np.float64)[:, :2]
+        gaps = np.linalg.norm(root_xy - path[np.minimum(frames, len(path) - 1)], axis=1)
+        frame = int(np.argmin(gaps))
+        if gaps[frame] < THROUGH_M and (nearest is None or gaps[frame] < nearest[2]):
+            nearest = (index, frame, float(gaps[frame]))
+    return nearest

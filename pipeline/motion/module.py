@@ -22,7 +22,7 @@ from pipeline.graph import BuildContext, Module, Output
 from pipeline.memo import Memo
 from pipeline.errors import MotionError
 from pipeline.motion.act import ACT_ACTIONS, closest_actions
-from pipeline.motion.crowd import passes_clear
+from pipeline.motion.crowd import nearest_pass, passing_room
 from pipeline.motion.generators import (GENERATOR_FOR_KIND, STEP_M, UNPLAYED_S, WALKING_FIRST, Task, entering,
                                         first_approach, first_way, get_generator, get_pair_generator, held_rise,
                                         initial_state, linger, met_at, needs_to_rise, opening_state, out_of_sight,
@@ -274,6 +274,10 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
             clip.checks.append(check)
         for clamped in (c for c in clip.checks if c["kind"] == "pace"):
             clamped.update(character=name, order_index=task.index)
+        if task.order.kind in WALKING_FIRST:
+            clip.checks.extend(_passes_through(name, task, clip, {other: _roots_from(clips[other], states[other],
+                                                                                        frame[name])
+                                                                  for other in names if other != name}))
         add(name, clip)
         order_frames[name][task.index] = (start, frame[name])
         cursor[name] += 1
@@ -281,7 +285,9 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
     def in_the_way(name, task, at):
         """Whether a walk setting off now at ``at`` would pass through someone standing who sets off on a
         walk at the same frame too (after a hug both walk off): that one goes first, this one then
-        waits for its way to clear (``generators.set_off_clear``)."""
+        waits for its way to clear (``generators.set_off_clear``). When each is in the other's way (a
+        hug in a doorway, both going through it), the walk keeping the most room from the others
+        standing goes first (a tie: plot order); one who must get up first goes first."""
         if task.order.kind not in WALKING_FIRST or frame[name] != at or needs_to_rise(task, states[name]):
             return False
         setting_off = [other for other in names if other != name and frame[other] == at
@@ -289,8 +295,24 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
                        and floor(tasks[other][cursor[other]]) == at]
         if not setting_off:
             return False
+        room = room_from(name, task, setting_off)
+        if room >= 0.0:
+            return False
+        group = setting_off + [name]
+        for other in setting_off:
+            other_task = tasks[other][cursor[other]]
+            if needs_to_rise(other_task, states[other]):
+                return True
+            other_room = room_from(other, other_task, [n for n in group if n != other])
+            if other_room > room or (other_room == room and rank[other] < rank[name]):
+                return True
+        return False
+
+    def room_from(name, task, standing):
+        """The least spare distance (metres) of ``name``'s walk ``task`` set off now from ``standing``
+        (names) where they stand (:func:`pipeline.motion.crowd.passing_room`)."""
         clip = single_clip(name, *prepared(name, task)[:2])
-        return not passes_clear(clip.root_translation[:, :2], [states[other].xy[None] for other in setting_off], fps)
+        return passing_room(clip.root_translation[:, :2], [states[other].xy[None] for other in standing], fps)
 
     def ahead_of(name, task, at):
         """Whether a walk to someone may start at ``at``: the partner's timeline has got that far
@@ -386,6 +408,26 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
     for name, (motion, _) in results.items():
         motion.joint_rotations = looked[name]
     return results
+
+
+def _passes_through(name: str, task, clip, others: dict) -> list[dict]:
+    """Return a ``through`` motion check when the walk ``clip`` of ``name``'s ``task`` goes through one
+    of ``others`` (``{character: root xy (n, 2) metres from the clip's first frame}``, as far as known;
+    :func:`pipeline.motion.crowd.nearest_pass`), else none: the floor left it no way round them."""
+    through = nearest_pass(clip.root_translation[:, :2], list(others.values()))
+    if through is None:
+        return []
+    person, at, gap = through
+    return [{"kind": "through", "frame": at, "character": name, "order_index": task.index,
+             "order_kind": task.order.kind, "person": list(others)[person], "gap_m": round(gap, 3)}]
+
+
+def through_line(check: dict) -> str:
+    """Return the one line the build prints for a ``through`` motion check (a walk through someone)."""
+    return (f"{check['character']} order {check['order_index']} ({check['order_kind']}): the walk passes "
+            f"{check['gap_m']:.2f} m from {check['person']} (frame {check['frame']}): the floor leaves no way round "
+            f"and waiting does not clear it; give one of them another place to stand or go, or an order that ends "
+            f"first")
 
 
 def _stops_at(clips: list, frame: int) -> int:
@@ -727,6 +769,8 @@ def build_motion_module(context: BuildContext) -> Output:
                 print(f"warning: {unplayed_line(check)}", file=sys.stderr, flush=True)
             elif check["kind"] == "pace":
                 print(f"warning: {pace_line(check)}", file=sys.stderr, flush=True)
+            elif check["kind"] == "through":
+                print(f"warning: {through_line(check)}", file=sys.stderr, flush=True)
     return Output(layer=_order_frames_layer(built.order_frames, built.checks, built.hidden, params["fps"],
                                             built.shown),
                   sublayers=built.layers,
@@ -756,5 +800,5 @@ def motion_params(shot: Shot) -> dict:
     return {"fps": shot.params.fps, "pad": shot.params.pad, "allow_closest": shot.params.allow_closest}
 
 
-MOTION = Module(name="motion", version="68", layer="motion.usda", strength=50,
+MOTION = Module(name="motion", version="69", layer="motion.usda", strength=50,
                 inputs=("scene", "orders", "cast"), params=motion_params, build=build_motion_module)

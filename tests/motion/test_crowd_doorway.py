@@ -1,0 +1,97 @@
+"""People clear of each other after a hug in a doorway (issue 15, HHP): the shots of the scenes
+bench (``bench/scenes.py``) where both walk off through the doorway they hugged in, built through
+the pipeline up to the motion module; and a walk that has no way round someone standing is reported."""
+import json
+
+import numpy as np
+import pytest
+from pxr import Usd
+
+from pipeline.graph import build
+from pipeline.modules import registry
+from pipeline.motion.crowd import THROUGH_M
+from pipeline.motion.module import animate_cast
+from pipeline.plot.orders import Order
+from pipeline.scene.corpus import write_corpus_scene
+from pipeline.scene.furniture import library_available
+from pipeline.scene.load import load_scene_grid
+from pipeline.seeding import seeded_rng
+from pipeline.shot import Shot, ShotParams, create_shot
+from pipeline.usdio.skel import read_bodies
+
+CAST = {"Amy": "female", "Jack": "male"}
+
+
+def _motion_shot(tmp_path, seed, plot):
+    """Build the scenes bench's shot (scene ``seed``, ``plot``) up to the motion module; return its stage."""
+    if not library_available():
+        pytest.skip("sweethome3d-furniture is not installed")
+    scene_path, _ = write_corpus_scene(seed, tmp_path / "files")
+    shot = create_shot(tmp_path / "shot.usda", ShotParams(plot=plot, cast=CAST, scene_asset=scene_path.resolve(),
+                                                          seed=seed))
+    build(Shot(shot), registry(), only=["scene", "orders", "cast", "motion"])
+    return Usd.Stage.Open(str(shot))
+
+
+def _roots(stage, name):
+    """The character's root xy per frame, (T, 2) metres, from its motion clips."""
+    from pipeline.metrics.stage import stage_motions
+
+    return stage_motions(stage, read_bodies(stage))[name].root_translation[:, :2]
+
+
+def _frames(stage, name, index):
+    order = stage.GetPrimAtPath(f"/Shot/Orders/{name}/Order_{index:02d}")
+    return order.GetAttribute("crafter:startFrame").Get(), order.GetAttribute("crafter:endFrame").Get()
+
+
+@pytest.mark.parametrize("seed", [129, 135])
+def test_after_a_hug_in_a_doorway_the_one_in_it_goes_through_first(tmp_path, seed):
+    """Scenes 129 and 135 (session 7's acceptance run: HHP 0.074 and 0.067): they hug in the doorway
+    of a partition, Jack in it, Amy on its far side; then both go through it, she to a seat, he to the
+    door. Each walk passed near the other standing, so plot order sent Amy first, straight through
+    Jack (roots 0.12 and 0.10 m apart). Now Jack, whose walk keeps the most room, goes first and she
+    follows once he is through: never nearer than they stood after the hug."""
+    things = {129: ("TV", "easy chair"), 135: ("TV", "bench")}[seed]
+    plot = (f"Amy walks to the {things[0]}. Jack walks over to Amy. They hug. Amy sits down on the {things[1]}. "
+            "Jack walks to the door.")
+    stage = _motion_shot(tmp_path, seed, plot)
+    amy, jack = _roots(stage, "Amy"), _roots(stage, "Jack")
+    hug_end = _frames(stage, "Amy", 1)[1] + 1
+    assert _frames(stage, "Jack", 1)[1] + 1 == hug_end
+    end = min(_frames(stage, "Amy", 2)[1], _frames(stage, "Jack", 2)[1])
+    gaps = np.linalg.norm(amy[hug_end:end] - jack[hug_end:end], axis=1)
+    assert gaps.min() >= gaps[0] - 0.05, f"closest {gaps.min():.2f} m at frame {hug_end + gaps.argmin()}"
+    # Jack set off first: he is 0.1 m from where the hug left him before she is.
+    off = [int(np.argmax(np.linalg.norm(roots[hug_end:end] - roots[hug_end], axis=1) > 0.1)) for roots in (jack, amy)]
+    assert 0 < off[0] < off[1], f"Jack set off {off[0]} frames after the hug, Amy {off[1]}"
+    checks = [json.loads(c) for c in stage.GetPrimAtPath("/Shot/Orders/Amy").GetAttribute(
+        "crafter:motionChecks").Get()]
+    assert not [c for c in checks if c["kind"] == "through"]
+
+
+def test_a_walk_with_no_way_round_someone_standing_says_so(tmp_path):
+    """Jack stays in scene 129's partition doorway the whole time while Amy walks from the far side
+    to the easy chair: the only way goes through him. The walk is kept (the plot asks for it) and its
+    ``through`` check names Jack, the frame and the gap, for the build to warn."""
+    if not library_available():
+        pytest.skip("sweethome3d-furniture is not installed")
+    from pipeline.body.model import build_body
+
+    scene_path, _ = write_corpus_scene(129, tmp_path / "files")
+    shot = create_shot(tmp_path / "shot.usda", ShotParams(scene_asset=scene_path.resolve()))
+    build(Shot(shot), registry(), only=["scene"])
+    grid = load_scene_grid(Usd.Stage.Open(str(shot)))
+    chair = next(obj for obj in grid.objects if obj.label == "easy_chair")
+    orders = {"Amy": [(Order("walk", "easy_chair"), chair)], "Jack": [(Order("stay", hold=True), None)]}
+    starts = {"Amy": (np.array([4.70, 2.15]), np.pi), "Jack": (np.array([4.27, 1.99]), 0.0)}
+    bodies = {"Amy": build_body(1.0, 2), "Jack": build_body(0.0, 0)}
+    results = animate_cast(orders, bodies, grid, 30.0, lambda name, index: seeded_rng(129, "motion", name, index),
+                           starts)
+    amy, jack = (results[name][0].root_translation[:, :2] for name in ("Amy", "Jack"))
+    through = [c for c in results["Amy"][0].checks if c["kind"] == "through"]
+    assert len(through) == 1 and through[0]["person"] == "Jack" and through[0]["order_index"] == 0
+    frame = through[0]["frame"]
+    assert through[0]["gap_m"] == pytest.approx(np.linalg.norm(amy[frame] - jack[frame]), abs=1e-3)
+    assert through[0]["gap_m"] < THROUGH_M
+    assert not [c for c in results["Jack"][0].checks if c["kind"] == "through"]
