@@ -852,7 +852,9 @@ def seat_plan(body, scene, obj, kind, start: State, rng, where, seated_start=Fal
                                          -float(np.asarray(option["facing"]) @ (start.xy - option["seat_xy"]))))
     plan = {"prim_path": obj.prim_path, "kind": kind, "lying": lying}
     if seated_start:
-        layout = options[0]
+        # No way down is shown: the first way whose planted feet keep out of the scene (a low table
+        # before a sofa), else the first.
+        layout = next((option for option in options if _feet_clear(rig, scene, option)), options[0])
         return {**plan, "layout": layout, "point": None, "nominal": _feet_at(layout["stand_xy"], layout["facing"]),
                 "height": None}
     errors, reachable, blocked, chosen = [], [], [], None
@@ -928,6 +930,18 @@ def _down_through(rig, scene, layout, feet_anchors, height, seat_path) -> str | 
     worst = int(np.argmax(counts))
     names = [blocking_object(scene, point[:2], exclude=(seat_path,)) for point in markers[worst][inside[worst]]]
     return max(set(names), key=names.count)
+
+
+def _feet_clear(rig, scene, layout) -> bool:
+    """Return whether feet planted on ``layout``'s stand spot (:func:`_feet_at`) keep every foot
+    marker out of the scene (toes not in a coffee table before the seat)."""
+    count = 1
+    rotations, root = _seated_frames(rig, layout["seat_xy"][None], np.array([float(yaw_of(layout["facing"]))]),
+                                     np.array([layout["height_m"] + 0.1]), np.zeros(count),
+                                     rig.planted_feet(_feet_at(layout["stand_xy"], layout["facing"]), count),
+                                     np.ones(count))
+    markers = skin(rig.body, forward_kinematics(rig.body, rotations, root), "markers")[0]
+    return not bool(scene.sdf.inside(markers[list(FOOT_MARKER_INDICES)]).any())
 
 
 def plan_holds(plan, obj, kind) -> bool:

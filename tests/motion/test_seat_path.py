@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from pipeline.body.kinematics import forward_kinematics
+from pipeline.body.markers import FOOT_MARKER_INDICES
 from pipeline.body.model import build_body
 from pipeline.body.skinning import skin
 from pipeline.errors import MotionError
@@ -53,3 +54,32 @@ def test_a_chair_pushed_in_under_a_table_is_not_sat_on_through_it():
     markers = skin(body, forward_kinematics(body, rotations, root), "markers")
     inside = grid.sdf.inside(markers.reshape(-1, 3)).reshape(markers.shape[:2]).sum(axis=1)
     assert inside.max() <= inside[-1] + 2, f"sitting down puts {inside.max()} markers in the scene"
+
+
+def _sofa_and_low_table_room():
+    """A 4 x 3 m room: a 2 m sofa of boxes (seat top 0.42 m, front edge y = 0, facing +y) and a solid
+    0.4 m coffee table 0.3 m before the left half of its front (a hand-built lounge's sofa and table)."""
+    sofa = [box((-1.0, -0.9, 0.0), (1.0, 0.0, 0.42), WOOD), box((-1.0, -0.9, 0.42), (1.0, -0.7, 0.85), WOOD)]
+    table = [box((-1.0, 0.3, 0.0), (0.0, 0.85, 0.4), WOOD)]
+    seat = SceneObject("Sofa", "sofa", sofa, np.eye(4))
+    seat.affordance = estimate_affordance(seat)
+    objects = [SceneObject("Floor", "floor", [box((-2, -1.5, -0.05), (2, 1.5, 0.0), FLOOR)], np.eye(4)), seat,
+               SceneObject("CoffeeTable", "coffee_table", table, np.eye(4))]
+    return Room("lounge", objects, [], np.array([[-2.0, -1.5, 0.0], [2.0, 1.5, 2.5]]))
+
+
+@pytest.mark.parametrize("draw", range(4))
+def test_one_sitting_at_the_start_keeps_the_feet_out_of_a_coffee_table(draw):
+    """'Sam is sitting on the sofa' (seated from the first frame, no way down shown) with a coffee
+    table 0.3 m before half of it: wherever the place along the sofa is drawn, the planted feet's
+    markers are out of the table (the lounge: a toe in it for 27 s)."""
+    grid = room_grid(_sofa_and_low_table_room())
+    body = build_body(0.0, 0)
+    start = standing_state(body, np.array([1.5, 1.0]), 0.0)
+    plan = seat_plan(body, grid, grid.object("Sofa"), "sit", start, np.random.default_rng(draw), "Sam order 0 (start)",
+                     seated_start=True)
+    rig = rig_for(body)
+    layout = plan["layout"]
+    rotations, root = sit_down(rig, grid, layout, plan["nominal"], 10.0)
+    markers = skin(body, forward_kinematics(body, rotations[-1:], root[-1:]), "markers")[0]
+    assert not grid.sdf.inside(markers[list(FOOT_MARKER_INDICES)]).any(), f"feet in the table at {layout['seat_xy']}"
