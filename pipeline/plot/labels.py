@@ -6,6 +6,8 @@ means the same object whichever backend produced it.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 import re
 import unicodedata
 from dataclasses import dataclass, field
@@ -89,13 +91,13 @@ class SceneLabels:
     ----------
     instances : dict of str to list of str
         Label -> instance (prim) names, e.g. ``{"chair": ["Chair_01", "Chair_02"]}``.
-    centres : dict of str to (2,) float
+    centres : mapping of str to (2,) float
         Instance name -> the centre of its footprint (x, y), metres, world space (Z up); empty when the
         labels come without geometry (then nothing is chosen by distance).
     """
 
     instances: dict[str, list[str]]
-    centres: dict[str, tuple[float, float]] = field(default_factory=dict)
+    centres: Mapping[str, tuple[float, float]] = field(default_factory=dict)
 
     @property
     def labels(self) -> list[str]:

@@ -8,6 +8,8 @@ libraries'.
 
 from __future__ import annotations
 
+import re
+
 from pipeline.plot.names import FEMALE_NAMES, MALE_NAMES, NEUTRAL_NAMES, WORD_NAMES
 from pipeline.scene.vocabulary import CLASS_WORDS
 from pipeline.text.actions import INTERACTION_WORDS, nearest
@@ -131,7 +133,10 @@ def _inflections(stem: str) -> dict[str, str]:
         third = stem + ("es" if stem.endswith(("s", "sh", "ch", "x")) else "s")
         past = stem + ("d" if stem.endswith("e") else "ed")
     gerund = (stem[:-1] if stem.endswith("e") and stem != "be" else stem) + "ing"
-    return {stem: stem, third: stem, past: stem, gerund: stem}
+    forms = {stem: stem, third: stem, past: stem, gerund: stem}
+    if re.fullmatch(r"[^aeiou]*[aeiou][bdgklmnprt]", stem):  # one syllable, one vowel, one consonant:
+        forms |= {stem + stem[-1] + "ed": stem, stem + stem[-1] + "ing": stem}  # "clapping", "hugged", "nodded"
+    return forms
 
 
 # -- actions (issue 13) --------------------------------------------------------------

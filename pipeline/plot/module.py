@@ -7,6 +7,8 @@ other characters' orders, pace, sentence, index), each character's gender, the p
 """
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 import json
 import os
 from dataclasses import asdict
@@ -44,18 +46,37 @@ def orders_params(shot: Shot) -> dict:
     return found
 
 
+class FootprintCentres(Mapping):
+    """Instance name -> the centre of its footprint (x, y), metres, world space, measured when first asked
+    (a room's ``SceneObject`` measures its bounds from its meshes: about 1 ms an object, too slow for
+    every plot; an object table's ``ObjectInfo`` carries them)."""
+
+    def __init__(self, objects) -> None:
+        self._objects = {obj.name: obj for obj in objects}
+        self._found: dict[str, tuple[float, float]] = {}
+
+    def __getitem__(self, name: str) -> tuple[float, float]:
+        if name not in self._found:
+            obj = self._objects[name]
+            bounds = obj.bounds if hasattr(obj, "bounds") else obj.world_bounds()
+            self._found[name] = (float(bounds[:, 0].mean()), float(bounds[:, 1].mean()))
+        return self._found[name]
+
+    def __iter__(self):
+        return iter(self._objects)
+
+    def __len__(self) -> int:
+        return len(self._objects)
+
+
 def scene_labels(objects) -> SceneLabels:
     """Return the SceneLabels (label -> instance names, instance -> footprint centre) of an object table
     (``ObjectInfo`` rows) or of a room's ``SceneObject`` list."""
     instances: dict[str, list[str]] = {}
-    centres: dict[str, tuple[float, float]] = {}
-    for obj in objects:
-        if obj.label not in NOT_TARGETS:
-            instances.setdefault(obj.label, []).append(obj.name)
-            # an object table's ObjectInfo carries its world bounds; a room's SceneObject measures them
-            bounds = obj.bounds if hasattr(obj, "bounds") else obj.world_bounds()
-            centres[obj.name] = (float(bounds[:, 0].mean()), float(bounds[:, 1].mean()))
-    return SceneLabels(instances, centres)
+    kept = [obj for obj in objects if obj.label not in NOT_TARGETS]
+    for obj in kept:
+        instances.setdefault(obj.label, []).append(obj.name)
+    return SceneLabels(instances, FootprintCentres(kept))
 
 
 def make_orders(plot: str, cast: dict[str, str], backend: str, orders_text: str | None,

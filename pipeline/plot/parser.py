@@ -813,7 +813,10 @@ class _Reader:
             orders = character.orders
         # "opens the door and walks in": a walk to the place one then starts at was no walk
         at_start = bool(orders) and _walks_to(orders[0], target) and pose == "stand"
-        if any(o.kind not in ("act", "stay") for o in orders[at_start:]):
+        # "Sami kisses his wife goodnight. Edie is already in bed.": there from the start, before the kiss
+        done = ("act", "stay", "interact") if self.current is not None and any(
+            t.lower_ == "already" for t in self.own_tokens(self.doc[self.current])) else ("act", "stay")
+        if any(o.kind not in done for o in orders[at_start:]):
             return False
         words = self.words(self.doc[self.current]) if self.current is not None else None
         if words is not None and " " not in words:  # "Amy does push-ups by the window": the clause is its sentence
@@ -1223,6 +1226,14 @@ class _Reader:
                 and ((mark := (self.subordinate(clause) or ("", None))[0]) in marks
                      or mark in meanwhile and self.comes_in(clause))]
 
+    def has_gone(self, verb, lemma: str, places) -> bool:
+        """Return whether a clause says its subject has left, with no place ("has gone", "is gone")."""
+        if places or any(c.dep_ in ("prt", "advmod") and c.lower_ in _PARTICLES for c in verb.children):
+            return False  # "has gone to the window", "has gone back"
+        gone = lemma == "go" and verb.tag_ == "VBN" and any(
+            c.dep_ in ("aux", "auxpass") and c.lemma_ in ("have", "be") for c in verb.children)
+        return gone or lemma == "be" and any(c.dep_ == "acomp" and c.lower_ == "gone" for c in verb.children)
+
     def comes_in(self, verb) -> bool:
         """Return whether a clause is an entrance ("she comes in", "Tom enters", "as Amy walks in")."""
         return self.lemma(verb) in ENTER or self.lemma(verb) in MOTION and any(
@@ -1356,6 +1367,9 @@ class _Reader:
             return "hug" if any(n.lower_ == "arms" for _, _, n in nouns) else "side_hug"
         if lemma in SPEECH and people:
             return "talk"  # "tells her a story", "whispers to him"
+        if lemma in ("set", "put", "place", "lay") and people and any(
+                prep in ("in", "for", "before") and self.refer(n) for prep, _, n in nouns):
+            return "hand_over"  # "sets a cup of tea down in front of Tamsin": serves her
         if lemma in ("hand", "pass") and people and any(prep == "" and not self.refer(n) or any(
                 c.dep_ == "appos" and c.pos_ == "NOUN" for c in n.children) for prep, _, n in nouns):
             return "hand_over"  # "passes Amy the remote"
@@ -1490,13 +1504,18 @@ class _Reader:
             # "is stretching and yawning by the window": the place said once holds for both
             places += [(p, n) for c in verb.children if c.dep_ == "conj" and c.tag_ == "VBG"
                        for p, n in self.places(c) if p in _NEAR + ("in", "on") and not self.refer(n) and self.ground(n)]
+        if self.has_gone(verb, lemma, places):
+            for name in subjects:  # "Once Tarik has gone, ...", "waits until Lola is gone": they have left
+                self.stand(name)
+                self.leave(name, lexicon_label("door", self.labels))
+            return
         if lemma == "help":
             # "helps Edna stand up", "helps him to get off the sofa": her getting up is the help itself
             for rising in [c for c in verb.children if c.dep_ in ("xcomp", "ccomp") and self.lemma(c) in STAND | {"get", "rise"}]:
                 self.consumed.add(rising.i)
                 particles.add("up")
                 places += [("", g) for g in rising.children if g.dep_ == "nsubj" and self.refer(g)] + self.places(rising)
-        if verb.dep_ in ("nsubj", "compound") and verb.head.i > verb.i and self.refer(verb.head) \
+        if verb.dep_ in ("nsubj", "compound", "amod") and verb.head.i > verb.i and self.refer(verb.head) \
                 and not self.is_action(verb.head):
             # "After Jack slaps Amy, ...", "Jack greets Amy with a wave": the parse makes Amy the head of the verb
             places += [("", verb.head)] + [(prep, noun) for prep, noun in self.places(verb.head) if prep]

@@ -187,3 +187,38 @@ def test_who_sits_up_in_bed_sits_on_it_where_she_lies(nlp, scenes, plot):
     assert kinds(orders, "Lena") == [("start", "bed"), ("sit", "bed")]
     orders = orders_of("Lena is lying on the bed. She sits on the chair.", scenes["bedroom"])
     assert kinds(orders, "Lena") == [("start", "bed"), ("stand", "bed"), ("walk", "chair"), ("sit", "chair")]
+
+
+@pytest.mark.parametrize("plot, gone, waiter", [("Once Tarik has gone, Runa lies down on the sofa.", "Tarik", "Runa"),
+                                                ("When Lola is gone, Marta sits down.", "Lola", "Marta")])
+def test_who_has_gone_has_left(nlp, scenes, plot, gone, waiter):
+    cast = {"Tarik": "male", "Runa": "female", "Lola": "female", "Marta": "female"}
+    orders = orders_of(plot, scenes["living_room"], cast)  # was: the one gone idled, nobody waited
+    assert kinds(orders, gone) == [("leave", "door")]
+    assert (gone, 0) in orders.characters[waiter][0].after
+    assert kinds(orders_of("Tarik has gone to the window.", scenes["living_room"], cast), "Tarik") == [("walk", "window")]
+
+
+def test_already_there_is_there_from_the_start(nlp, scenes):
+    orders = orders_of("Sami kisses his wife goodnight. Edie is already in bed.", scenes["bedroom"],
+                       {"Sami": "male", "Edie": "female"})  # was: she walked to the bed after the kiss
+    assert first(orders, "Edie") == ("start", "bed", "lie")
+    assert interactions(orders, "Sami") == [("kiss", "Edie", "actor")]
+
+
+@pytest.mark.parametrize("plot", ["Rafe, the waiter, sets a cup of tea down in front of Tamsin.",
+                                  "Rafe places a plate before Tamsin."])
+def test_setting_something_down_for_someone_serves_them(nlp, scenes, plot):
+    orders = orders_of(plot, scenes["cafe"], {"Rafe": "male", "Tamsin": "female"})  # was: a put_down alone
+    assert interactions(orders, "Rafe") == [("hand_over", "Tamsin", "actor")]
+
+
+def test_a_past_tense_verb_the_tagger_reads_as_an_adjective(nlp, scenes):
+    orders = orders_of("Nina burst in. Casimir tickled Bartolo.", scenes["bedroom"],
+                       {"Casimir": "male", "Bartolo": "male", "Nina": "female"})  # was: both idled
+    assert interactions(orders, "Casimir") == [("tickle", "Bartolo", "actor")]
+
+
+def test_doubled_consonant_forms_are_verbs(nlp, scenes):
+    orders = orders_of("Lena is stretching and clapping.", scenes["living_room"], {"Lena": "female"})
+    assert [o.action for o in orders.characters["Lena"]] == ["stretch", "clap"]  # was: the clap lost
