@@ -133,10 +133,12 @@ def _clear_eye(eye: np.ndarray, target: np.ndarray, boxes: list[np.ndarray], siz
 def wide_master(stage: Usd.Stage, time: Usd.TimeCode) -> View:
     """Return an automatic wide framing of the stage's renderable bounds.
 
-    A room (footprint at least 3 x 3 m and 2 m high) is seen from the inside corner (stepped in
-    towards the middle while an object stands there, :func:`_clear_eye`), at eye height, with the most object centres in view, less three per object within 1.2 m of the
-    lens; a smaller scene is seen from outside,
-    from a raised corner direction at the distance that fits its bounding sphere.
+    A room (footprint at least 3 x 3 m and 2 m high) is seen from an inside corner at eye height,
+    with the most object centres in view, less three per object within 1.2 m of the lens. The
+    corners are those of the widest object (the floor), not of everything (a door swung out through
+    the wall would put the lens outside), stepped in towards the middle while an object stands
+    there (:func:`_clear_eye`). A smaller scene is seen from outside, from a raised corner
+    direction at the distance that fits its bounding sphere.
 
     Raises
     ------
@@ -153,12 +155,14 @@ def wide_master(stage: Usd.Stage, time: Usd.TimeCode) -> View:
     centre = (lo + hi) / 2
     half_fov = math.radians(WIDE_MASTER_FOV_DEG) / 2
     if min(size[0], size[1]) >= 3.0 and size[2] >= 2.0:
+        widest = max(boxes, key=lambda b: float(np.prod(b[1, :2] - b[0, :2])))
+        inner_lo, inner_hi = np.maximum(lo, widest[0]), np.minimum(hi, widest[1])
         eye_z = lo[2] + min(EYE_HEIGHT_M, 0.8 * size[2])
         target = np.array([centre[0], centre[1], lo[2] + min(1.0, 0.5 * size[2])])
         centres = np.array([(b[0] + b[1]) / 2 for b in boxes])
         best, best_score = None, None
-        for cx in (lo[0] + CORNER_INSET_M, hi[0] - CORNER_INSET_M):
-            for cy in (lo[1] + CORNER_INSET_M, hi[1] - CORNER_INSET_M):
+        for cx in (inner_lo[0] + CORNER_INSET_M, inner_hi[0] - CORNER_INSET_M):
+            for cy in (inner_lo[1] + CORNER_INSET_M, inner_hi[1] - CORNER_INSET_M):
                 eye = _clear_eye(np.array([cx, cy, eye_z]), target, boxes, size)
                 forward = (target - eye)[:2] / np.linalg.norm((target - eye)[:2])
                 offsets = centres[:, :2] - eye[:2]

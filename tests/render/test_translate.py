@@ -172,3 +172,22 @@ def test_wide_master_does_not_stand_in_a_corner_lamp(tmp_path):
     for low, high in lamps:
         gap = np.maximum(np.maximum(np.array(low) - eye[:2], eye[:2] - np.array(high)), 0.0)
         assert np.linalg.norm(gap) >= 0.15
+
+
+def test_wide_master_stays_in_the_room_when_a_door_swings_out_through_its_wall(tmp_path):
+    # The bedroom preset's door leaf, open, reaches 0.8 m beyond the south wall: the corners of
+    # everything put the lens outside the room, looking at the back of a wall.
+    stage = new_stage(tmp_path / "door.usda")
+    quad(stage, "/Shot/Scene/Floor", [[-2.6, -2.1, 0], [2.6, -2.1, 0], [2.6, 2.1, 0], [-2.6, 2.1, 0]])
+    box(stage, "/Shot/Scene/Wall_South", [-2.6, -2.1, 0], [2.6, -2.0, 2.6])
+    box(stage, "/Shot/Scene/Wall_North", [-2.6, 2.0, 0], [2.6, 2.1, 2.6])
+    box(stage, "/Shot/Scene/Wall_West", [-2.6, -2.0, 0], [-2.5, 2.0, 2.6])
+    box(stage, "/Shot/Scene/Wall_East", [2.5, -2.0, 0], [2.6, 2.0, 2.6])
+    box(stage, "/Shot/Scene/Door", [-1.95, -2.93, 0], [-1.05, -1.99, 2.1])
+    # The furniture stands in the north half: the south corners see the most of it.
+    box(stage, "/Shot/Scene/Bed", [-0.4, -0.13, 0], [1.0, 1.95, 0.95])
+    box(stage, "/Shot/Scene/Nightstand_01", [-0.92, 1.47, 0], [-0.43, 1.95, 0.45])
+    box(stage, "/Shot/Scene/Nightstand_02", [1.03, 1.47, 0], [1.52, 1.95, 0.45])
+    box(stage, "/Shot/Scene/Wardrobe", [-2.45, -1.0, 0], [-1.79, 1.0, 2.36])
+    eye = camera_at(stage, Usd.TimeCode(0)).to_world[:3, 3]
+    assert -2.5 < eye[0] < 2.5 and -2.0 < eye[1] < 2.0
