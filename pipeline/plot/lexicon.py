@@ -223,8 +223,11 @@ APPLAUSE = frozenset({"clap", "cheer"})
 SERVICE = frozenset("order buy pay".split())
 #: single-person actions done seated when done "at" a table or desk ("reads at the desk", "types at a table")
 DESK_WORK = frozenset("read write type".split())
+#: single-person actions motion plays seated when the actor sits (``pipeline.motion.act.ACTIONS`` specs with
+#: ``seated``; a test keeps them equal): no stand before them
 SEATED_ACTIONS = frozenset(
-    "look look_around point nod shake_head shrug clap cheer cross_arms phone drink read write type wave".split()
+    "look look_around look_window point nod shake_head shrug clap cheer cross_arms phone drink read write type "
+    "wave stretch".split()
 )
 #: interactions whose receiver may start sitting, lying, kneeling or crouching and is got up by them
 #: (the library's ``from_down`` specs; a test keeps them equal): no stand before, standing after

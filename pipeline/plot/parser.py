@@ -995,7 +995,10 @@ class _Reader:
         elif where is not None and where != self.position(name):
             if not (opening and self.opening(name, where, "stand")):
                 self.walk(name, where)
-        if character.seat is not None and action is not None and action not in SEATED_ACTIONS:
+        if character.seat is not None and character.seat.kind == "lie" and action in SEATED_ACTIONS:
+            # "Tom is lying in bed, reading": motion plays no act lying down; he sits up on the bed for it
+            self.seat(name, "sit", character.seat.target)
+        elif character.seat is not None and action is not None and action not in SEATED_ACTIONS:
             self.stand(name)
         index = self.emit(name, Order("act", aim or where or seat, None if action else words,
                                       toward if toward != name else None, action=action))

@@ -10,7 +10,7 @@ import pytest
 from pipeline.errors import OrderError
 from pipeline.plot.labels import SceneLabels
 from pipeline.motion.interaction_library import LIBRARY
-from pipeline.plot.lexicon import SEAT_AT, SEATED_BESIDE
+from pipeline.plot.lexicon import SEAT_AT, SEATED_ACTIONS, SEATED_BESIDE
 from pipeline.plot.parser import parse_plot
 from test_rules_s4 import interactions, orders_of
 from test_rules_s7 import kinds
@@ -222,3 +222,20 @@ def test_a_past_tense_verb_the_tagger_reads_as_an_adjective(nlp, scenes):
 def test_doubled_consonant_forms_are_verbs(nlp, scenes):
     orders = orders_of("Lena is stretching and clapping.", scenes["living_room"], {"Lena": "female"})
     assert [o.action for o in orders.characters["Lena"]] == ["stretch", "clap"]  # was: the clap lost
+
+
+def test_seated_actions_are_motions_seated_acts():
+    from pipeline.motion.act import ACTIONS
+    assert SEATED_ACTIONS == {name for name, spec in ACTIONS.items() if spec.seated}
+
+
+def test_who_sits_up_and_stretches_stretches_seated(nlp, scenes):
+    orders = orders_of("Lena is asleep in bed. She wakes up, sits up and stretches.", scenes["bedroom"])
+    assert kinds(orders, "Lena") == [("start", "bed"), ("sit", "bed"), ("act", None)]  # was: a stand first
+
+
+@pytest.mark.parametrize("plot", ["Tom is lying in bed, reading.", "Lying on the bed, Tom reads a book."])
+def test_who_reads_lying_in_bed_sits_up_for_it(nlp, scenes, plot):
+    orders = orders_of(plot, scenes["bedroom"])  # was: an act while lying, which motion cannot play
+    assert kinds(orders, "Tom") == [("start", "bed"), ("sit", "bed"), ("act", None)]
+    assert orders.characters["Tom"][0].pose == "lie"
