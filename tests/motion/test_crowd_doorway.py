@@ -14,7 +14,6 @@ from pipeline.motion.module import animate_cast
 from pipeline.plot.orders import Order
 from pipeline.scene.corpus import write_corpus_scene
 from pipeline.scene.furniture import library_available
-from pipeline.scene.load import load_scene_grid
 from pipeline.seeding import seeded_rng
 from pipeline.shot import Shot, ShotParams, create_shot
 from pipeline.usdio.skel import read_bodies
@@ -70,18 +69,13 @@ def test_after_a_hug_in_a_doorway_the_one_in_it_goes_through_first(tmp_path, see
     assert not [c for c in checks if c["kind"] == "through"]
 
 
-def test_a_walk_with_no_way_round_someone_standing_says_so(tmp_path):
+def test_a_walk_with_no_way_round_someone_standing_says_so(composed):
     """Jack stays in scene 129's partition doorway the whole time while Amy walks from the far side
     to the easy chair: the only way goes through him. The walk is kept (the plot asks for it) and its
     ``through`` check names Jack, the frame and the gap, for the build to warn."""
-    if not library_available():
-        pytest.skip("sweethome3d-furniture is not installed")
     from pipeline.body.model import build_body
 
-    scene_path, _ = write_corpus_scene(129, tmp_path / "files")
-    shot = create_shot(tmp_path / "shot.usda", ShotParams(scene_asset=scene_path.resolve()))
-    build(Shot(shot), registry(), only=["scene"])
-    grid = load_scene_grid(Usd.Stage.Open(str(shot)))
+    grid = composed(129)[1]
     chair = next(obj for obj in grid.objects if obj.label == "easy_chair")
     orders = {"Amy": [(Order("walk", "easy_chair"), chair)], "Jack": [(Order("stay", hold=True), None)]}
     starts = {"Amy": (np.array([4.70, 2.15]), np.pi), "Jack": (np.array([4.27, 1.99]), 0.0)}
