@@ -16,7 +16,7 @@ SEAT_CELL_M = 0.04
 #: A cell holds the seat top when geometry lies within ``UNDER_NEAR_M`` of the point
 #: ``UNDER_DEPTH_M`` under the seat height and the point ``COVER_RISE_M`` above it is free (a
 #: backrest or an arm is not seat), metres.
-UNDER_DEPTH_M = 0.03
+UNDER_DEPTH_M = 0.015
 UNDER_NEAR_M = 0.03
 COVER_RISE_M = 0.12
 #: A sitter's hips and thighs take this much of the seat either side of the pelvis, metres.
