@@ -21,6 +21,7 @@ from pipeline.motion.module import CLIPS_DIR
 from pipeline.modules import registry
 from pipeline.scene.load import load_scene_grid
 from pipeline.shot import Shot
+from pipeline.usdio.atomic import TEMP_MARK
 from pipeline.usdio.skel import read_bodies, write_character
 from tests.conftest import QUICK_PLOT, copy_shot
 
@@ -134,9 +135,12 @@ def test_sigkill_at_ten_moments_then_resume_gives_the_same_bytes(tmp_path):
         running = names[int(np.searchsorted(starts, moment, side="right")) - 1]
         hit.append(running)
         resume_at = starts[names.index(running)]
-        # Whatever is on disk is whole: every layer present parses.
+        # Whatever is on disk is whole: every layer present parses. A kill during a write leaves that
+        # write's hidden temp file (TEMP_MARK), no layer; the next build removes it (the bytes compared
+        # at the end include every file).
         for layer in shot.with_name("shot.layers").rglob("*.usd[ac]"):
-            assert Usd.Stage.Open(str(layer)), layer
+            if TEMP_MARK not in layer.name:
+                assert Usd.Stage.Open(str(layer)), layer
     print("killed during:", ", ".join(hit))
     subprocess.run(command + ["build", str(shot)], check=True, capture_output=True)
     assert _layer_files(shot.with_name("shot.layers")) == reference
