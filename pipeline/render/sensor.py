@@ -111,16 +111,13 @@ def _xy_distance(point: np.ndarray, box: np.ndarray) -> float:
     return float(np.linalg.norm(gap))
 
 
-def _clear_eye(eye: np.ndarray, target: np.ndarray, boxes: list[np.ndarray], size: np.ndarray) -> np.ndarray:
+def _clear_eye(eye: np.ndarray, target: np.ndarray, solids: list[np.ndarray]) -> np.ndarray:
     """Return ``eye`` (3,), moved towards ``target`` in ``CORNER_INSET_M`` steps until no object holds it.
 
-    An object holds the lens when the lens is over its footprint (grown by ``LENS_CLEAR_M``) and
-    below its top: a floor lamp or a wardrobe in the corner. Objects whose footprint covers a quarter
-    of the scene's or more (a floor, a room shell) do not count. After ``CORNER_STEPS`` steps the
-    first ``eye`` is kept.
+    An object of ``solids`` (boxes (2, 3)) holds the lens when the lens is over its footprint (grown
+    by ``LENS_CLEAR_M``) and below its top: a floor lamp or a wardrobe in the corner. After
+    ``CORNER_STEPS`` steps the first ``eye`` is kept.
     """
-    room_area = float(size[0] * size[1])
-    solids = [b for b in boxes if float(np.prod(b[1, :2] - b[0, :2])) < 0.25 * room_area]
     towards = (target - eye)[:2] / max(float(np.linalg.norm((target - eye)[:2])), 1e-9)
     for step in range(CORNER_STEPS):
         moved = eye.copy()
@@ -160,10 +157,12 @@ def wide_master(stage: Usd.Stage, time: Usd.TimeCode) -> View:
         eye_z = lo[2] + min(EYE_HEIGHT_M, 0.8 * size[2])
         target = np.array([centre[0], centre[1], lo[2] + min(1.0, 0.5 * size[2])])
         centres = np.array([(b[0] + b[1]) / 2 for b in boxes])
+        # Objects whose footprint covers a quarter of the scene's or more (a floor, a room shell) hold no lens.
+        solids = [b for b in boxes if float(np.prod(b[1, :2] - b[0, :2])) < 0.25 * float(size[0] * size[1])]
         best, best_score = None, None
         for cx in (inner_lo[0] + CORNER_INSET_M, inner_hi[0] - CORNER_INSET_M):
             for cy in (inner_lo[1] + CORNER_INSET_M, inner_hi[1] - CORNER_INSET_M):
-                eye = _clear_eye(np.array([cx, cy, eye_z]), target, boxes, size)
+                eye = _clear_eye(np.array([cx, cy, eye_z]), target, solids)
                 forward = (target - eye)[:2] / np.linalg.norm((target - eye)[:2])
                 offsets = centres[:, :2] - eye[:2]
                 distances = np.linalg.norm(offsets, axis=1)
