@@ -14,8 +14,10 @@ import re
 #: Canonical class -> other words for it (normalised: lower case, ``_`` between words).
 CLASS_WORDS: dict[str, tuple[str, ...]] = {
     "sofa": ("couch", "settee", "loveseat", "love_seat", "divan", "sofa_bed", "corner_sofa",
-             "l_shaped_sofa", "sectional", "chesterfield"),
-    "armchair": ("easy_chair", "arm_chair", "recliner", "lounge_chair", "club_chair", "wing_chair"),
+             "l_shaped_sofa", "sectional", "chesterfield", "chaise_longue", "chaise_lounge", "chaise", "futon",
+             "sofabed"),
+    "armchair": ("easy_chair", "arm_chair", "recliner", "lounge_chair", "club_chair", "wing_chair", "beanbag",
+                 "bean_bag"),
     "chair": ("dining_chair", "side_chair", "kitchen_chair", "desk_chair", "office_chair"),
     "stool": ("bar_stool", "barstool", "counter_stool", "tabouret", "ottoman", "pouf", "pouffe", "footstool",
               "foot_stool", "hassock"),
@@ -27,6 +29,7 @@ CLASS_WORDS: dict[str, tuple[str, ...]] = {
     "tv": ("television", "telly", "tv_set", "television_set", "tele", "flat_screen", "flatscreen",
            "led_tv", "tv_screen"),
     "table": ("dining_table", "kitchen_table"),
+    "desk": ("writing_desk", "computer_desk", "office_desk", "workstation", "bureau"),
     "coffee_table": ("cocktail_table", "low_table"),
     "door": ("front_door", "doorway", "entrance", "entry_door", "door_leaf"),
     "plant": ("houseplant", "potted_plant", "pot_plant", "decorative_plant"),
@@ -60,6 +63,8 @@ NAME_DESCRIPTION_SUFFIXES = frozenset(
      "white", "black", "grey", "gray", "brown", "beige", "cream", "red", "blue", "green", "yellow",
      "small", "large", "big", "tall", "round", "square", "double", "single", "twin", "queen", "king", "seater",
      "modern", "vintage", "classic"})
+#: Words that, after a number, say how many or how big (``Sofa_3_Seat``, ``Bed_180_cm``, ``Table_4p``).
+_COUNT_UNITS = frozenset({"seat", "seats", "seater", "seaters", "person", "persons", "people", "p", "cm", "mm", "m"})
 #: Where a name breaks into words: camel case (``CoffeeTable``, ``TVStand``) and a number ending a word
 #: (``Chair2``, ``LOD0``; not ``Room2Chair``).
 _WORD_BREAK = re.compile(r"(?<=[a-z0-9])(?=[A-Z])|(?<=[A-Z])(?=[A-Z][a-z])|(?<=[A-Za-z])(?=\d+(?![A-Za-z\d]))")
@@ -73,12 +78,14 @@ def label_key(text: str) -> str:
     ``"Window_W"`` -> ``"window"``, ``"SM_Sofa_02_geo"`` -> ``"sofa"`` (:data:`NAME_NOISE_SUFFIXES`),
     ``"DiningTable_Oak"`` -> ``"dining_table"``, ``"Bed_Double"`` -> ``"bed"`` (:data:`NAME_DESCRIPTION_SUFFIXES`).
     A name that is nothing but noise keeps its first word (``"Back"`` -> ``"back"``). A number ending a
-    word is a word of its own (``"Bed_LOD0"`` -> ``bed lod 0`` -> ``"bed"``).
+    word is a word of its own (``"Bed_LOD0"`` -> ``bed lod 0`` -> ``"bed"``); a size or count at the end
+    goes too (``"Sofa_3seat"``, ``"Bed_160x200"``, ``"Sofa_3_Seat"`` -> ``"sofa"``).
     """
     stem = _WORD_BREAK.sub("_", text.strip())
     words = [word for word in re.split(r"[^a-z0-9]+", stem.lower()) if word] or ["object"]
     end = len(words)
-    while end > 1 and (words[end - 1].isdigit() or words[end - 1] in NAME_NOISE_SUFFIXES | NAME_DESCRIPTION_SUFFIXES):
+    while end > 1 and (words[end - 1][0].isdigit() or words[end - 1] in NAME_NOISE_SUFFIXES | NAME_DESCRIPTION_SUFFIXES
+                       or (words[end - 1] in _COUNT_UNITS and words[end - 2][0].isdigit())):
         end -= 1
     begin = 0
     while begin < end - 1 and words[begin] in NAME_NOISE_PREFIXES:
@@ -91,16 +98,17 @@ def canonical_class(label: str) -> str:
 
     A known word maps to its class (``"settee"`` -> ``"sofa"``); otherwise the last word
     that is a known class names it (``"dining_chair"`` is a chair, ``"oak_coffee_table"`` a
-    coffee table: the longest known tail wins).
+    coffee table: the longest known tail wins). Tools that name the class first (``"Chair_Dining"``,
+    ``"Table_Coffee"``, ``"Sofa_Corner"``) are read back to front when that spells a known word; a
+    head-last compound of another object (``"Table_Lamp"``, ``"Sofa_Cushion"``) keeps its own key.
     """
     key = label_key(label)
-    if key in _WORD_TO_CLASS:
-        return _WORD_TO_CLASS[key]
     words = key.split("_")
-    for start in range(1, len(words)):
-        tail = "_".join(words[start:])
-        if tail in _WORD_TO_CLASS:
-            return _WORD_TO_CLASS[tail]
+    for spelled in (words, words[::-1]):
+        for start in range(len(spelled)):
+            tail = "_".join(spelled[start:])
+            if tail in _WORD_TO_CLASS and (spelled is words or start == 0):
+                return _WORD_TO_CLASS[tail]
     return key
 
 

@@ -11,6 +11,11 @@ from pipeline.scene.vocabulary import canonical_class
     # What the object is made of, its colour, size or style after its class.
     ("DiningTable_Oak", "table"), ("Bed_Double", "bed"), ("Sofa_3_Seater", "sofa"), ("Chair_White_02", "chair"),
     ("Coffee_Table_Glass", "coffee_table"), ("Armchair_Leather", "armchair"),
+    # Sizes and counts at the end; the class named first, as some tools do.
+    ("Sofa_3seat", "sofa"), ("Sofa_3_Seat_Grey", "sofa"), ("Bed_160x200", "bed"), ("Table_4p", "table"),
+    ("Chair_Dining_02", "chair"), ("Table_Coffee", "coffee_table"), ("Sofa_Corner_Left", "sofa"),
+    ("ChaiseLongue", "sofa"), ("Futon_1", "sofa"), ("BeanBag", "armchair"),
+    ("Computer_Desk", "desk"), ("WritingDesk.001", "desk"), ("desk", "desk"),
 ])
 def test_labels_from_modelling_tools_reach_their_class(label, expected):
     assert canonical_class(label) == expected
@@ -18,6 +23,12 @@ def test_labels_from_modelling_tools_reach_their_class(label, expected):
 
 def test_an_unknown_label_keeps_its_own_key():
     assert canonical_class("Hatstand_1") == "hatstand"
+
+
+def test_another_object_named_after_a_seat_is_not_that_seat():
+    # Head-last compounds: a lamp on a table, a cushion of a sofa, a lamp by a bed.
+    for label in ("Table_Lamp", "Sofa_Cushion", "Bed_Lamp", "Desk_Lamp_2", "Chair_Leg"):
+        assert canonical_class(label) not in ("table", "sofa", "bed", "desk", "chair"), label
 
 
 def test_a_describing_word_that_is_the_object_stays():
