@@ -62,7 +62,8 @@ NAME_DESCRIPTION_SUFFIXES = frozenset(
      "iron", "glass", "leather", "fabric", "velvet", "linen", "marble", "stone", "plastic", "rattan", "wicker",
      "white", "black", "grey", "gray", "brown", "beige", "cream", "red", "blue", "green", "yellow",
      "small", "large", "big", "tall", "round", "square", "double", "single", "twin", "queen", "king", "seater",
-     "modern", "vintage", "classic"})
+     "modern", "vintage", "classic", "design", "designer", "antique", "retro", "rustic", "industrial", "nordic",
+     "scandinavian", "kids", "child", "folding", "padded", "upholstered", "cushioned", "corner"})
 #: Words that, after a number, say how many or how big (``Sofa_3_Seat``, ``Bed_180_cm``, ``Table_4p``).
 _COUNT_UNITS = frozenset({"seat", "seats", "seater", "seaters", "person", "persons", "people", "p", "cm", "mm", "m"})
 #: Where a name breaks into words: camel case (``CoffeeTable``, ``TVStand``) and a number ending a word

@@ -15,7 +15,7 @@ from pipeline.scene.vocabulary import canonical_class
     ("Sofa_3seat", "sofa"), ("Sofa_3_Seat_Grey", "sofa"), ("Bed_160x200", "bed"), ("Table_4p", "table"),
     ("Chair_Dining_02", "chair"), ("Table_Coffee", "coffee_table"), ("Sofa_Corner_Left", "sofa"),
     ("ChaiseLongue", "sofa"), ("Futon_1", "sofa"), ("BeanBag", "armchair"),
-    ("Computer_Desk", "desk"), ("WritingDesk.001", "desk"), ("desk", "desk"),
+    ("Computer_Desk", "desk"), ("Chair_Design", "chair"), ("Bed_Kids_2", "bed"), ("WritingDesk.001", "desk"), ("desk", "desk"),
 ])
 def test_labels_from_modelling_tools_reach_their_class(label, expected):
     assert canonical_class(label) == expected
