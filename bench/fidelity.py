@@ -400,9 +400,12 @@ def stage_findings(case: dict, shot) -> list[tuple[str, object]]:
                 found.extend(_reply_finding(shot, check, matched[0]))
         elif check.get("does") == "stand":
             matched = [i for _, i in matching_orders(check, document)]
-            found.append(("posture", Finding(False, None, f"no stand order of {who}") if not matched else
-                          stage.in_pose(shot, who, document["characters"][who][matched[0]]["endFrame"], "stand",
-                                        hold_s=-stage.POSE_HOLD_S)))
+            if not matched:
+                found.append(("posture", Finding(False, None, f"no stand order of {who}")))
+                continue
+            found.append(("posture", stage.in_pose(shot, who, document["characters"][who][matched[0]]["endFrame"],
+                                                   "stand", hold_s=-stage.POSE_HOLD_S)))
+            found.extend(_reply_finding(shot, check, matched[0]))
         elif "to" not in check and "with" not in check and (check.get("does") in stage.ACT_SIGNS
                                                               or "while" in check or "after" in check):
             # An act without a sign on the bodies ('watches her') is still timed on the stage.

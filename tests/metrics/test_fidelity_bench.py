@@ -62,3 +62,26 @@ def test_the_stage_probes_load_and_a_malformed_stage_check_names_its_plot(tmp_pa
             {"id": "x1", "scene": "living_room", "cast": {}, "plot": "...", "checks": [check]}]}))
         with pytest.raises(ValueError, match="plot x1"):
             bench.load_stage_checks(bad)
+
+
+def test_a_stand_after_another_order_is_timed_on_the_stage(monkeypatch):
+    """'Mara walks in and stops by the desk. Hugo gets up and hugs her.': the stand is asked whether it
+    starts after her walk ends (s91 on main fc6c8fd: he got up at frame 36, her walk ended at 202, and
+    the stand check was scored on the posture alone)."""
+    from pipeline.metrics import fidelity as stage
+    from pipeline.metrics.fidelity import Finding
+
+    orders = {"characters": {
+        "Hugo": [row("start", target="bed", startFrame=0, endFrame=35),
+                 row("stand", target="bed", startFrame=36, endFrame=161)],
+        "Mara": [row("start", target="door", startFrame=0, endFrame=14),
+                 row("walk", target="desk", startFrame=15, endFrame=202)]}}
+    shot = SimpleNamespace(orders=orders, bodies={"Hugo": None, "Mara": None},
+                           order=lambda name, index: orders["characters"][name][index])
+    monkeypatch.setattr(stage, "in_pose", lambda *args, **keys: Finding(True, None, "stands"))
+    monkeypatch.setattr(stage, "largest_step", lambda *args, **keys: Finding(True, None, "smooth"))
+    case = {"checks": [{"who": "Hugo", "does": "stand", "after": {"who": "Mara", "goes": "desk"}}]}
+    found = dict(bench.stage_findings(case, shot))
+    assert "after" in found and not found["after"].passed
+    orders["characters"]["Hugo"][1].update(startFrame=203, endFrame=320)
+    assert dict(bench.stage_findings(case, shot))["after"].passed
