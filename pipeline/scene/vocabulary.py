@@ -64,6 +64,13 @@ NAME_DESCRIPTION_SUFFIXES = frozenset(
      "small", "large", "big", "tall", "round", "square", "double", "single", "twin", "queen", "king", "seater",
      "modern", "vintage", "classic", "design", "designer", "antique", "retro", "rustic", "industrial", "nordic",
      "scandinavian", "kids", "child", "folding", "padded", "upholstered", "cushioned", "corner"})
+#: Things named after the furniture they belong to or stand by (``Table_Lamp``, ``Sofa_Cushion``, ``TV_Stand``,
+#: ``Door_Handle``): a name ending in one is not the furniture its first word names.
+OTHER_THINGS = frozenset(
+    {"lamp", "light", "cushion", "pillow", "leg", "legs", "arm", "arms", "sheet", "sheets", "cover", "cloth",
+     "blanket", "throw", "runner", "remote", "shade", "handle", "knob", "mirror", "clock", "vase", "book", "books",
+     "cup", "mug", "plate", "bowl", "tray", "box", "basket", "stand", "unit", "cabinet", "console", "mount",
+     "bracket", "shelf", "rack", "lock", "hinge", "curtain", "blind", "rail", "mat", "rug"})
 #: Words that, after a number, say how many or how big (``Sofa_3_Seat``, ``Bed_180_cm``, ``Table_4p``).
 _COUNT_UNITS = frozenset({"seat", "seats", "seater", "seaters", "person", "persons", "people", "p", "cm", "mm", "m"})
 #: Where a name breaks into words: camel case (``CoffeeTable``, ``TVStand``) and a number ending a word
@@ -99,17 +106,25 @@ def canonical_class(label: str) -> str:
 
     A known word maps to its class (``"settee"`` -> ``"sofa"``); otherwise the last word
     that is a known class names it (``"dining_chair"`` is a chair, ``"oak_coffee_table"`` a
-    coffee table: the longest known tail wins). Tools that name the class first (``"Chair_Dining"``,
-    ``"Table_Coffee"``, ``"Sofa_Corner"``) are read back to front when that spells a known word; a
-    head-last compound of another object (``"Table_Lamp"``, ``"Sofa_Cushion"``) keeps its own key.
+    coffee table: the longest known tail wins). Tools that name the class first are read back to
+    front when that spells a known word (``"Chair_Dining"``, ``"Table_Coffee"``), else by the longest
+    known head (``"Armchair_Wing"``, ``"Desk_Hutch"``) unless the name ends in a thing of its own
+    (:data:`OTHER_THINGS`: ``"Table_Lamp"``, ``"Sofa_Cushion"``, ``"TV_Stand"`` keep their own key).
     """
     key = label_key(label)
     words = key.split("_")
-    for spelled in (words, words[::-1]):
-        for start in range(len(spelled)):
-            tail = "_".join(spelled[start:])
-            if tail in _WORD_TO_CLASS and (spelled is words or start == 0):
-                return _WORD_TO_CLASS[tail]
+    for start in range(len(words)):
+        tail = "_".join(words[start:])
+        if tail in _WORD_TO_CLASS:
+            return _WORD_TO_CLASS[tail]
+    backwards = "_".join(words[::-1])
+    if backwards in _WORD_TO_CLASS:
+        return _WORD_TO_CLASS[backwards]
+    if words[-1] not in OTHER_THINGS:
+        for end in range(len(words) - 1, 0, -1):
+            head = "_".join(words[:end])
+            if head in _WORD_TO_CLASS:
+                return _WORD_TO_CLASS[head]
     return key
 
 

@@ -15,7 +15,8 @@ from pipeline.scene.vocabulary import canonical_class
     ("Sofa_3seat", "sofa"), ("Sofa_3_Seat_Grey", "sofa"), ("Bed_160x200", "bed"), ("Table_4p", "table"),
     ("Chair_Dining_02", "chair"), ("Table_Coffee", "coffee_table"), ("Sofa_Corner_Left", "sofa"),
     ("ChaiseLongue", "sofa"), ("Futon_1", "sofa"), ("BeanBag", "armchair"),
-    ("Computer_Desk", "desk"), ("Chair_Design", "chair"), ("Bed_Kids_2", "bed"), ("WritingDesk.001", "desk"), ("desk", "desk"),
+    ("Computer_Desk", "desk"), ("Chair_Design", "chair"), ("Bed_Kids_2", "bed"),
+    ("Armchair_Wing", "armchair"), ("Desk_Hutch", "desk"), ("Bed_Frame", "bed"), ("Sofa_Chesterfield_3", "sofa"), ("WritingDesk.001", "desk"), ("desk", "desk"),
 ])
 def test_labels_from_modelling_tools_reach_their_class(label, expected):
     assert canonical_class(label) == expected
@@ -27,8 +28,9 @@ def test_an_unknown_label_keeps_its_own_key():
 
 def test_another_object_named_after_a_seat_is_not_that_seat():
     # Head-last compounds: a lamp on a table, a cushion of a sofa, a lamp by a bed.
-    for label in ("Table_Lamp", "Sofa_Cushion", "Bed_Lamp", "Desk_Lamp_2", "Chair_Leg"):
-        assert canonical_class(label) not in ("table", "sofa", "bed", "desk", "chair"), label
+    for label in ("Table_Lamp", "Sofa_Cushion", "Bed_Lamp", "Desk_Lamp_2", "Chair_Leg", "TV_Stand", "TV_Unit",
+                  "Bed_Sheet", "Door_Handle", "TV_Remote"):
+        assert canonical_class(label) not in ("table", "sofa", "bed", "desk", "chair", "tv", "door"), label
 
 
 def test_a_describing_word_that_is_the_object_stays():
