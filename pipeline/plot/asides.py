@@ -29,6 +29,57 @@ _ASIDE = re.compile(r"\b([A-Z][A-Za-z'-]*)(\s*\(([^()]{1,40})\)\s*|,\s*([a-z][a-
 _STANDALONE = re.compile(r"(^|[.!?]\s+)\(([^()]+[.!?])\)")
 
 
+#: a screenplay's character cue: a name in capitals alone on its line, maybe with an extension ("AMY (V.O.)")
+_CUE = re.compile(r"[A-Z][A-Z'-]+(?: [A-Z][A-Z'-]+){0,2}(?: ?\((?:V\.?O\.?|O\.?S\.?|O\.?C\.?|CONT'?D\.?)\))?")
+#: capitals alone on a line that are no cue: transitions and headings
+_NOT_CUES = frozenset("fade cut dissolve end continued int ext intercut later montage".split())
+#: a parenthetical alone on its line, and one that says where the speaker is ("(from the doorway)")
+_PARENTHETICAL = re.compile(r"\(([^()]*)\)")
+_WHERE = re.compile(r"(?:from|at|by|in|on|near|beside|behind|inside|outside)\s+\S.*", re.I)
+
+
+def drop_dialogue(text: str) -> str:
+    """Return a screenplay plot with its dialogue taken out (speech is no action).
+
+    Parameters
+    ----------
+    text : str
+        The plot as written.
+
+    Returns
+    -------
+    str
+        Each cue (a name in capitals alone on its line: "MAGDA", "AMY (V.O.)"), its parentheticals and the
+        lines spoken after it, up to a blank line (in a plot without blank lines: the one line after), taken
+        out: "MAGDA\\n(softly)\\nCome to bed." plays no walk to the bed. A parenthetical that says where the
+        speaker is stays as a sentence ("KWAME\\n(from the doorway)" -> "KWAME is at the doorway."); each
+        spoken line becomes "Beat." so the writer's sentence numbering holds. Other text as written.
+    """
+    lines = text.split("\n")
+    blank_lines = any(not line.strip() for line in lines)
+    out, speaker, spoken = [], None, 0
+    for line in lines:
+        stripped = line.strip()
+        if speaker is not None and stripped and (blank_lines or not spoken):
+            inner = _PARENTHETICAL.fullmatch(stripped)
+            if inner is not None:
+                where = inner.group(1).strip()
+                at = re.sub(r"^from\b", "at", where, flags=re.I)  # "(from the doorway)": there
+                out.append(f"{speaker} is {at}." if _WHERE.fullmatch(where) else "")
+            else:
+                out.append(" ".join(["Beat."] * max(1, len(re.findall(r"[.!?]+(?:\s|$)", stripped + " ")))))
+                spoken += 1
+            continue
+        speaker, spoken = None, 0
+        cue = _CUE.fullmatch(stripped)
+        if cue is not None and stripped.split()[0].lower().strip(".") not in _NOT_CUES:
+            speaker = stripped.split(" (")[0].split("(")[0]
+            out.append("")
+            continue
+        out.append(line)
+    return "\n".join(out)
+
+
 def _droppable(aside: str) -> bool:
     """Return whether an aside's words say nothing the orders keep (1-3 lower-case manner words)."""
     words = re.findall(r"[A-Za-z'.]+", aside)

@@ -45,7 +45,7 @@ PACE_INTENSIFIERS = frozenset("very really extremely so too incredibly terribly"
 STEALTH = frozenset("tiptoe sneak creep slip slink".split())  # "tiptoes out", "sneaks in": a quiet exit or entrance
 AIMLESS = frozenset("wander stroll roam mill".split())  # alone, still a walk (to a random point)
 ENTER = frozenset("enter arrive".split())
-LEAVE = frozenset("leave exit depart flee escape".split())
+LEAVE = frozenset("leave exit depart flee escape disappear vanish".split())
 SIT = frozenset("sit seat perch settle sink flop plop plonk slump".split())
 LIE = frozenset("lie lay recline nap sleep doze snooze sprawl".split())
 STAND = frozenset("stand rise".split())
@@ -89,6 +89,12 @@ CLIMB = frozenset("hop jump spring leap climb".split())  # "hops onto the sofa":
 FOLLOW = frozenset("follow join approach".split())  # "follows her": walks to where she is
 SEAT_AT = ("chair", "stool", "armchair", "sofa", "bench")
 SINGLE_SEATS = frozenset("chair stool armchair".split())  # one person each: "sits next to him" finds another
+#: "gets dressed", "gets changed": something done to oneself the library has no clip for (an unknown action)
+GET_DONE = frozenset("dressed undressed changed ready washed".split())
+#: "bursts into tears": an outburst, no way into a place (an unknown action)
+OUTBURSTS = frozenset("tear laughter giggle song sob applause".split())  # lemmas
+#: verbs of getting off a seat or out of a bed ("slips out of bed", "rolls off the sofa"): up from it
+CLAMBER = frozenset("slip climb crawl roll clamber slide tumble".split())
 CARRY = frozenset("take carry bring drag haul lug".split())  # "takes it to the sofa": walks there with it  # what one sits on "at the desk/table/counter"
 FEMALE = frozenset(
     "she her hers herself woman girl lady girlfriend wife sister mother mom mum daughter aunt niece grandmother "
@@ -266,7 +272,8 @@ THEN_PHRASES = ("a moment later", "moments later", "a second later", "seconds la
 ANSWER_PHRASES = ("in return", "in response", "in reply", "in answer")
 #: words saying a stay lasts until the shot ends
 HOLD_WORDS = ("the whole time", "the entire time", "all the time", "throughout", "all along", "the whole scene",
-              "the entire scene", "the whole shot", "all scene")
+              "the entire scene", "the whole shot", "all scene", "all day", "all morning", "all afternoon",
+              "all evening", "all night")
 
 
 #: a described interaction (bracket or LLM orders) names a library action from this similarity up.

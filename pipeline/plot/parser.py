@@ -19,11 +19,12 @@ from dataclasses import dataclass, field, replace
 from functools import lru_cache
 
 from pipeline.errors import OrderError
-from pipeline.plot.asides import drop_asides
+from pipeline.plot.asides import drop_asides, drop_dialogue
 from pipeline.plot.clauses import as_soon_as, fill_gaps, mark_sequence, split_joints, then_objects
 from pipeline.plot.labels import SceneLabels, lexicon_label, normalise, require_label, resolve_label
 from pipeline.plot.lexicon import (
-    _LOCATIVE, _VERB_FORMS, ACT_NOUNS, ACT_VERBS, AIMLESS, ALONE_WORDS, BODY_PARTS, CARRY, CLIMB, DRINKS, ENTER,
+    _LOCATIVE, _VERB_FORMS, ACT_NOUNS, ACT_VERBS, AIMLESS, ALONE_WORDS, BODY_PARTS, CARRY, CLAMBER, CLIMB, DRINKS, ENTER,
+    GET_DONE, OUTBURSTS,
     ANSWER_PHRASES, APPLAUSE, FEMALE, OPENING_WORDS, SPEECH, THEN_PHRASES, TOGETHER_PHRASES,
     FEMALE_NAMES, FOLLOW, GROUP_WORDS, HOLD_WORDS, HUMAN_VERBS, INTERACTION_NOUNS, INTERACTION_TEXTS, INTERACTION_VARIANTS,
     DESK_WORK, FIXTURE_WORDS, INTERACTION_VERBS, KINSHIP_NAMES, KNOWN_NAMES, LEAVE, PERSON_NOUNS, TITLES, LIE, LIGHT_VERBS, MAKE_IDIOMS, MALE, MALE_NAMES, MEET, MOTION, NOT_ACTIONS, NOT_OBJECTS,
@@ -907,8 +908,9 @@ class _Reader:
     def from_place(self, name: str, origin: str) -> None:
         """Put a character where they do something "from": there as the scene opens when it is their first
         move ("Henrik waves to Paula from the armchair": seated on it; "watches from the doorway": standing
-        there), else walk there first."""
-        if self.characters[name].orders or self.comes_later():
+        there; "The moment Yusuf walks in, Leyla waves at him from the sofa": there before he comes in, the
+        wave waiting for him), else walk there first."""
+        if self.characters[name].orders:
             self.walk(name, origin)
         elif origin in self.labels.sittable():
             self.seat(name, "sit", origin, opening=True)
@@ -1074,7 +1076,7 @@ class _Reader:
         word = token.lower_
         if word.startswith("highfiv"):
             return "highfive"
-        if word in ("lays", "laid", "laying", "lay"):
+        if word in ("lays", "laid", "laying", "lay", "lain"):
             return "lie"
         if token.pos_ != "VERB" and word in _VERB_FORMS:
             # a noun reading keeps its noun lemma ("reading"): the verb form's stem is meant
@@ -1535,6 +1537,12 @@ class _Reader:
             places += [(prep, noun) for prep, noun in self.places(above) if noun.i > verb.i]
             # "She smiles and waves back": "back" hangs on "smiles"
             particles |= {c.lower_ for c in above.children if c.dep_ in ("prt", "advmod") and c.i > verb.i}
+        # "remains seated in the armchair", "stays lying on the bed": the posture kept, where the participle says
+        posture = next((c for c in verb.children if lemma in ("stay", "remain") and c.dep_ in ("acomp", "xcomp", "oprd")
+                        and c.tag_ in ("VBN", "VBG") and self.lemma(c) in SIT | LIE), None)
+        if posture is not None:
+            self.consumed.add(posture.i)
+            places += [(prep, noun) for prep, noun in self.places(posture) if prep in SEAT_PREPS and prep]
         if lemma in STAND | SIT | LIE | {"wait", "stay", "remain"}:
             # "stand facing each other by the window": the place hangs on the participle
             near = _NEAR + (SEAT_PREPS if lemma in SIT | LIE else ())  # "sits reading on the sofa"
@@ -1636,6 +1644,9 @@ class _Reader:
                 or any(p in ("out", "off", "of", "from") for p, _ in labels)
                 or {"off", "out"} & particles and any(l in self.labels.sittable() for _, l in labels)):
             lemma = "rise"  # "jumps up from the sofa", "jumps off the sofa"
+        if lemma in CLAMBER and any(p in ("out", "off", "of", "from") and l in self.labels.sittable()
+                                    for p, l in labels):
+            lemma = "rise"  # "slips out of bed", "rolls off the sofa"
         if lemma in ("take", "have", "grab", "get", "find", "pull", "draw") and any(
                 p == "" and noun.lemma_.lower() in _SEAT_NOUNS for p, noun in places):
             lemma = "sit"  # "takes a seat", "pulls up a chair", "grabs a seat at the table"
@@ -1648,6 +1659,18 @@ class _Reader:
         if dash is not None:
             lemma = dash  # "makes a run for the door": runs there
             self.pace = self.pace_of(verb, dash)
+        made = {noun.lemma_.lower() for p, noun in places if p == ""} if lemma == "make" else set()
+        if made & {"exit", "entrance"}:
+            lemma = "leave" if "exit" in made else "enter"  # "makes his exit", "makes a grand entrance"
+        if lemma == "let" and {"in", "inside", "out", "outside"} & particles and any(
+                c.dep_ == "dobj" and c.lower_ in ("himself", "herself", "themselves") for c in verb.children):
+            lemma = "walk"  # "lets herself in": walks in
+        done = [c for c in verb.children if c.dep_ in ("acomp", "oprd", "xcomp") and c.lower_ in GET_DONE]
+        if lemma == "get" and not labels and done or lemma == "burst" and any(
+                p == "into" and noun.lemma_.lower() in OUTBURSTS for p, noun in places):
+            self.consumed.update(c.i for c in done)
+            self.acted(verb, None, subjects, labels, opening, hold)  # "gets dressed", "bursts into tears"
+            return
         if lemma in CLIMB | {"get", "crawl", "slip", "slide"} and any(
                 p in ("into", "in") and normalise(l) == "bed" and l in self.labels.lieable() for p, l in labels):
             lemma = "lie"  # "gets into bed", "climbs into bed"
@@ -1708,9 +1731,13 @@ class _Reader:
             return
         if lemma in ("wait", "stay", "remain", "linger") or (lemma in STATIVE and hold):
             seat = next((l for p, l in labels if p in ("on", "in") and l in self.labels.sittable()), None)
+            if seat is None and posture is not None:  # "remains seated at the desk": on the chair at it
+                seat = next((self.labels.seat_at(l, SEAT_AT) for p, l in labels
+                             if p == "at" and canonical_class(l) in ("table", "desk")), None)
+            pose = "lie" if posture is not None and self.lemma(posture) in LIE and seat in self.labels.lieable() else "sit"
             for name in subjects:
                 if seat is not None:
-                    self.seat(name, "sit", seat, opening=True)  # "stays on the sofa"
+                    self.seat(name, pose, seat, opening=True)  # "stays on the sofa"
                 self.stay(name, None if seat else where, hold or lemma == "remain", opening=True)
             return
         # "runs out of the room in tears": out is out, whatever else is "in"
@@ -1810,6 +1837,9 @@ class _Reader:
             if not targets and lemma == "follow":
                 # "Amy leaves. Jack follows soon after" (whom the plot spoke of last), "... follows her out"
                 toward = toward or [n for n in reversed(self.recent) if n not in subjects][:1]
+                if toward and {"out", "outside"} & particles and not self.gone(toward[0]):
+                    self.stand(toward[0])  # "follows her out": out after her, so she goes out first
+                    self.leave(toward[0], lexicon_label("door", self.labels))
                 if toward and self.gone(toward[0]):
                     led = self.characters[toward[0]].orders
                     for name in subjects:
@@ -2325,7 +2355,35 @@ class _Reader:
                 self.constrain(verb_index, previous, "together")
             elif main is None and self.answers(verb_index, previous):
                 self.constrain(verb_index, previous, "after")
+            elif main is None:
+                self.answer_across(position)
         self.leading_marks()
+
+    def doers(self, clause: int) -> set[str]:
+        """Return who does a clause's action (not who is only placed by it, nor who receives it)."""
+        rows = [(name, self.characters[name].orders[index]) for name, index in self.events.get(clause, [])]
+        receivers = {name for name, order in rows if order.role == "receiver"}
+        return {name for name, order in rows if order.kind != "start" and name not in receivers}
+
+    def answer_across(self, position: int) -> None:
+        """Time a run of one person's clauses by the sentence before when a later one in it answers that.
+
+        "Oona sits down on the couch. Rauno gets up and hugs her": the hug is done to the one who just sat,
+        so Rauno waits for her sit, and his getting up (the run's first clause) starts after it.
+        """
+        clause = self.clauses[position]
+        doers, sentence = self.doers(clause), self.doc[clause].sent.start
+        run = [v for v in self.clauses[:position] if self.events.get(v)]
+        first = None
+        while run and self.doc[run[-1]].sent.start == sentence and self.doers(run[-1]) == doers \
+                and self.subordinate(self.doc[run[-1]]) is None:
+            first = run.pop()
+        if first is None or not run or not doers:
+            return
+        if any(self.characters[name].orders[index].after for name, index in self.events[first]):
+            return  # already timed by its own words
+        if self.answers(clause, run[-1]):
+            self.constrain(first, run[-1], "after")
 
     def done_before(self, verb, position: int) -> int | None:
         """Return the clause a bare "does" stands for ("Jack sits down after she does"): the latest one
@@ -2366,9 +2424,9 @@ class _Reader:
         was = [self.characters[name].orders[index].sentence or 0 for name, index in self.events.get(previous, [])]
         if not sentences or not was or min(sentences) <= max(was) or self.progressive(self.doc[previous]):
             return False  # "Amy was reading on the sofa. Jack came in and kissed her": no waiting for the end
-        doers = {name for name, index in self.events.get(clause, [])
-                 if self.characters[name].orders[index].kind not in ("start", "stay")
-                 and self.characters[name].orders[index].role != "receiver"}
+        # whoever receives the clause's interaction does nothing of their own in it (the stand it needs included)
+        doers = {name for name in self.doers(clause)
+                 if any(self.characters[name].orders[index].kind != "stay" for n, index in self.events[clause] if n == name)}
         if doers & {partner for _, partner in earlier} and not doers & {name for name, _ in earlier}:
             return True
         # one who only waits or was placed ("Jack waits by the TV. Amy nods at him") did nothing to wait for
@@ -2542,8 +2600,10 @@ def parse_plot(plot: str, cast: dict[str, str], labels: SceneLabels) -> OrderSet
         interactions of three or more characters.
     """
     check_text(plot)
+    # "MAGDA\n(softly)\nCome to bed.": a screenplay's dialogue is speech, not what anyone does
+    text = drop_dialogue(plot)
     # one token for "high-five", which the tokenizer splits and the tagger misreads
-    text = _HIGH_FIVE.sub(lambda m: "highfive" + {"e": "", "es": "s", "ed": "d", "ing": "ing"}[m.group(1).lower()], plot)
+    text = _HIGH_FIVE.sub(lambda m: "highfive" + {"e": "", "es": "s", "ed": "d", "ing": "ing"}[m.group(1).lower()], text)
     text = _SCREENPLAY_NAME.sub(lambda m: _screenplay_name(m.group(0), labels), text)
     text = _lower_case_names(text, cast)
     # "AMY (furious) slaps JACK", "Amy, smiling, enters": a manner aside hides the verb from the tagger

@@ -1,0 +1,116 @@
+"""Parser rules of session 9 (issue 13), found by the fresh probes of tests/plot/dev_probes_s9: entrances and
+exits in more wordings ("lets herself in", "makes his exit", "disappears through the door", "follows her out",
+"slips out of bed"), postures kept ("remains seated in the armchair", "stays lying on the bed"), whole-shot day
+parts ("all morning"), "lain", things done to oneself or outbursts the library lacks ("gets dressed", "bursts
+into tears": named, never dropped), and a place one does something "from" as the scene opens even when the act
+waits for another. Each was wrong before."""
+
+import pytest
+
+from test_rules_s4 import orders_of
+from test_rules_s7 import kinds
+
+CAST = {"Radu": "male", "Magda": "female", "Ksenia": "female", "Parisa": "female", "Yusuf": "male",
+        "Leyla": "female", "Anjali": "female", "Sunil": "male", "Bogdan": "male", "Irina": "female"}
+
+
+def unknown_texts(orders, name):
+    return [o.text for o in orders.characters[name] if o.kind == "act" and o.action is None]
+
+
+@pytest.mark.parametrize("plot", ["Ksenia lets herself in and flops onto the sofa.",  # was: no entrance
+                                  "Ksenia makes a grand entrance and flops onto the sofa."])  # was: a walk to the door
+def test_more_entrance_wordings_start_at_the_door(nlp, scenes, plot):
+    orders = orders_of(plot, scenes["living_room"], CAST)
+    assert kinds(orders, "Ksenia")[0] == ("start", "door")
+
+
+@pytest.mark.parametrize("plot", ["Radu makes his exit through the back door.",  # was: an entrance
+                                  "Radu disappears through the door.",  # was: an unknown action
+                                  "Radu vanishes."])
+def test_more_exit_wordings_leave(nlp, scenes, plot):
+    orders = orders_of(plot, scenes["bedroom"], CAST)
+    assert [k for k, _ in kinds(orders, "Radu")][-1:] == ["leave"]
+
+
+def test_who_follows_someone_out_leaves_after_her(nlp, scenes):
+    orders = orders_of("Magda stands by the door. Radu follows her out.", scenes["bedroom"], CAST)
+    assert kinds(orders, "Magda")[-1] == ("leave", "door")  # was: Radu walked to her, nobody left
+    assert orders.characters["Radu"][-1].kind == "leave"
+    assert orders.characters["Radu"][-1].after == (("Magda", len(orders.characters["Magda"]) - 1),)
+
+
+def test_slipping_out_of_bed_starts_in_it(nlp, scenes):
+    orders = orders_of("Radu slips out of bed, gets dressed and disappears through the door.", scenes["bedroom"], CAST)
+    rows = orders.characters["Radu"]
+    assert (rows[0].kind, rows[0].target, rows[0].pose) == ("start", "bed", "lie")  # was: only a leave
+    assert unknown_texts(orders, "Radu") == ["gets dressed"]  # was: dropped
+    assert rows[-1].kind == "leave"
+
+
+@pytest.mark.parametrize("plot, start", [
+    ("Throughout the scene, Parisa remains seated in the armchair.", ("start", "armchair", "sit")),  # was: a walk
+    ("Parisa remains seated at the desk.", ("start", "chair", "sit")),
+    ("Parisa stays lying on the bed the whole time.", ("start", "bed", "lie")),
+])
+def test_a_posture_kept_is_the_opening_held(nlp, scenes, plot, start):
+    scene = "bedroom" if "bed" in plot or "desk" in plot else "living_room"
+    rows = orders_of(plot, scenes[scene], CAST).characters["Parisa"]
+    assert (rows[0].kind, rows[0].target, rows[0].pose) == start
+    assert [(o.kind, o.hold) for o in rows[1:]] == [("stay", True)]
+
+
+def test_a_day_part_is_the_whole_shot(nlp, scenes):
+    rows = orders_of("Radu stays in bed all morning, reading.", scenes["bedroom"], CAST).characters["Radu"]
+    assert any(o.kind == "stay" and o.hold for o in rows)  # was: a stay that ended
+
+
+def test_lain_is_lying(nlp, scenes):
+    orders = orders_of("No sooner had Bogdan lain down on the bed than his daughter Irina ran in and tickled him.",
+                       scenes["bedroom"], CAST)
+    assert ("lie", "bed") in kinds(orders, "Bogdan")  # was: seated, and 'lain down' an unknown action
+
+
+def test_an_outburst_is_named_not_an_entrance(nlp, scenes):
+    orders = orders_of("Sunil proposes to Anjali at the table, and she bursts into tears.", scenes["cafe"], CAST)
+    assert unknown_texts(orders, "Anjali") == ["bursts into tears"]  # was: dropped
+
+
+def test_from_a_seat_as_a_first_move_even_when_the_act_waits(nlp, scenes):
+    orders = orders_of("The moment Yusuf walks through the door, Leyla waves at him from the sofa.",
+                       scenes["cafe"], CAST)
+    rows = orders.characters["Leyla"]
+    assert (rows[0].kind, rows[0].target, rows[0].pose) == ("start", "sofa", "sit")  # was: walked there after him
+    assert rows[1].kind == "interact" and rows[1].after  # the wave still waits for him
+
+
+def test_screenplay_dialogue_is_speech_not_action(nlp, scenes):
+    plot = ("INT. BEDROOM - NIGHT\nLUCJAN sits at the desk, typing. MAGDA stands in the doorway.\nMAGDA\n(softly)\n"
+            "Come to bed.\nHe sighs and follows her out.")
+    orders = orders_of(plot, scenes["bedroom"], {"Lucjan": "male", "Magda": "female"})
+    assert kinds(orders, "Magda") == [("start", "door"), ("leave", "door")]  # was: a walk to the bed she named
+
+
+def test_a_parenthetical_under_a_cue_places_the_speaker(nlp, scenes):
+    plot = ("INT. LIVING ROOM - EVENING\n\nAKOSUA is at the window, looking out.\n\nKWAME\n(from the doorway)\n"
+            "You're still here?\n\nAkosua turns and shrugs.")
+    orders = orders_of(plot, scenes["living_room"], {"Akosua": "female", "Kwame": "male"})
+    assert kinds(orders, "Kwame")[0] == ("start", "door")  # was: idle anywhere
+    assert [o.action for o in orders.characters["Akosua"] if o.kind == "act"] == ["look_window", "shrug"]
+
+
+@pytest.mark.parametrize("plot, sitter, riser", [
+    ("Oona sits down on the couch. Rauno gets up and hugs her.", "Oona", "Rauno"),
+    ("Ines sat down on the settee. Leo got up from the armchair and hugged her.", "Ines", "Leo"),
+])
+def test_one_who_gets_up_to_answer_the_sentence_before_waits_for_it(nlp, scenes, plot, sitter, riser):
+    orders = orders_of(plot, scenes["living_room"], {"Oona": "female", "Rauno": "male", "Ines": "female", "Leo": "male"})
+    sit = next(i for i, o in enumerate(orders.characters[sitter]) if o.kind == "sit")
+    stand = next(o for o in orders.characters[riser] if o.kind == "stand")
+    assert stand.after == ((sitter, sit),)  # was: he got up while she was still on her way
+
+
+def test_sentences_of_different_people_that_do_not_answer_stay_parallel(nlp, scenes):
+    orders = orders_of("Oona sits down on the couch. Rauno gets up and walks to the window.", scenes["living_room"],
+                       {"Oona": "female", "Rauno": "male"})
+    assert not any(o.after for o in orders.characters["Rauno"])
