@@ -93,7 +93,9 @@ def split_joints(text: str, names: set[str], verbs: frozenset[str] = frozenset()
         if len(clause_words) >= 2 and clause_words[-1] in names and (
                 clause_words[-2].lower() == "with" or _stem(clause_words[-2].lower()) in _GIVING):
             continue  # "hands Jack and Tom drinks", "walks in with Jack and Tom follows": a list of names
-        if not any(w in names for w in clause_words) or not any(_verb(w.lower()) for w in clause_words):
+        # "She leaves, and Maren sits down": a subject pronoun leads a clause as a name does
+        if not any(w in names or w.lower() in ("he", "she") for w in clause_words) \
+                or not any(_verb(w.lower()) for w in clause_words):
             continue
         pieces.append(text[last:joint.start()] + ". " + ("Then " if then else ""))
         starts.append(sum(len(p) for p in pieces) - (len("Then ") if then else 0))

@@ -146,6 +146,8 @@ def _inflections(stem: str) -> dict[str, str]:
 
 
 # -- actions (issue 13) --------------------------------------------------------------
+#: one-way interactions that hurt: a third person's blow after one goes to the one who struck
+BLOWS = frozenset("slap punch push kick".split())
 #: interactions done alike by both whoever the sentence's subject is
 SYMMETRIC = frozenset("handshake high_five talk dance hold_hands photo".split())
 #: interaction -> (text when one acts on the other, text when both do it alike); no names (Fig. 16)

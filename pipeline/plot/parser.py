@@ -23,7 +23,7 @@ from pipeline.plot.asides import drop_asides, drop_dialogue
 from pipeline.plot.clauses import as_soon_as, fill_gaps, mark_sequence, split_joints, then_objects
 from pipeline.plot.labels import SceneLabels, lexicon_label, normalise, require_label, resolve_label
 from pipeline.plot.lexicon import (
-    _LOCATIVE, _VERB_FORMS, ACT_NOUNS, ACT_VERBS, AIMLESS, ALONE_WORDS, BODY_PARTS, CARRY, CLAMBER, CLIMB, DRINKS, ENTER,
+    _LOCATIVE, _VERB_FORMS, ACT_NOUNS, ACT_VERBS, AIMLESS, ALONE_WORDS, BLOWS, BODY_PARTS, CARRY, CLAMBER, CLIMB, DRINKS, ENTER,
     GET_DONE, OUTBURSTS,
     ANSWER_PHRASES, APPLAUSE, FEMALE, OPENING_WORDS, SPEECH, THEN_PHRASES, TOGETHER_PHRASES,
     FEMALE_NAMES, FOLLOW, GROUP_WORDS, HOLD_WORDS, HUMAN_VERBS, INTERACTION_NOUNS, INTERACTION_TEXTS, INTERACTION_VARIANTS,
@@ -379,6 +379,13 @@ class _Reader:
             if token.dep_ in ("dobj", "pobj", "dative") and not word.endswith("self"):
                 # "Omar kicked him back": an object pronoun is someone other than the clause's subject
                 matches = [n for n in matches if n not in self.subject] or matches
+                matches = self.retaliated(token, matches) + matches
+            if token.dep_ == "nsubj":
+                # "She leaves, and Maren sits down": the pronoun is not the one the next clause names (the
+                # joint split it off into a sentence of its own)
+                split = next((s for s in self.doc.sents if s.start == token.sent.end and s.start_char in self.joined), ())
+                contrasted = {self.names[t.lower_] for t in split if t.lower_ in self.names and t.dep_ == "nsubj"}
+                matches = [n for n in matches if n not in contrasted] or matches
             ahead = [self.names[t.lower_] for t in token.sent if t.i > token.i and t.lower_ in self.names
                      and self.characters[self.names[t.lower_]].gender == gender]
             # "Amy slapped Jack after he laughed": the clause is read before the main one, Jack named before it
@@ -406,6 +413,22 @@ class _Reader:
             if child.dep_ == "conj" and not self.starts_clause(child):
                 found += [n for n in self.refer(child) if n not in found]
         return found
+
+    def retaliated(self, pronoun, matches: list[str]) -> list[str]:
+        """Return the one a third person's blow lands on when a pronoun could mean either side of the last one.
+
+        "Arjun kicks Rohan. Meera rushes over and slaps him": a blow answering a blow goes to the one who
+        struck (Arjun), not to the latest man named; help ("helps him up") still goes to the one struck.
+        """
+        action = INTERACTION_VERBS.get(self.lemma(pronoun.head)) if pronoun.dep_ == "dobj" else None
+        if action not in BLOWS or not self.exchanges or len(matches) < 2:
+            return []
+        last, actor, indices = self.exchanges[-1]
+        struck = [n for n in indices if n != actor]
+        if last not in BLOWS or actor not in matches or not set(struck) & set(matches) \
+                or {actor, *struck} & set(self.subject):
+            return []
+        return [actor]
 
     def kin(self, noun) -> list[str]:
         """Return the one character a possessed person noun can only mean, else [].
@@ -1526,8 +1549,10 @@ class _Reader:
             places += [("", verb.head)] + [(prep, noun) for prep, noun in self.places(verb.head) if prep]
         elif verb.dep_ in ("nsubj", "compound") and verb.head.i > verb.i and verb.head.pos_ in ("NOUN", "INTJ") \
                 and not self.is_action(verb.head):
-            # "Amy waves goodbye to Jack": the parse makes "goodbye" the head of "waves" (or "waves" its modifier)
-            places += [("", verb.head)] + self.places(verb.head)
+            # "Amy waves goodbye to Jack": the parse makes "goodbye" the head of "waves" (or "waves" its modifier);
+            # "Freya hugs Maren goodbye": Maren too, another modifier of it
+            places += [("", verb.head)] + self.places(verb.head) + [
+                ("", c) for c in verb.head.children if c.dep_ == "compound" and c.i > verb.i and self.refer(c)]
         if verb.dep_ in ("conj", "dobj") and verb.head.i < verb.i:
             # "walks in and waves to Ben": the parse hangs "to Ben" on "walks"; what follows this verb is its own
             # (so in "Jack kisses Amy and Tom waves at her", with "waves" read as the kissed thing)

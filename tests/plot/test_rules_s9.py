@@ -7,7 +7,7 @@ waits for another. Each was wrong before."""
 
 import pytest
 
-from test_rules_s4 import orders_of
+from test_rules_s4 import interactions, orders_of
 from test_rules_s7 import kinds
 
 CAST = {"Radu": "male", "Magda": "female", "Ksenia": "female", "Parisa": "female", "Yusuf": "male",
@@ -114,3 +114,30 @@ def test_sentences_of_different_people_that_do_not_answer_stay_parallel(nlp, sce
     orders = orders_of("Oona sits down on the couch. Rauno gets up and walks to the window.", scenes["living_room"],
                        {"Oona": "female", "Rauno": "male"})
     assert not any(o.after for o in orders.characters["Rauno"])
+
+
+@pytest.mark.parametrize("plot, hitter, struck", [
+    ("Arjun kicks Rohan. Meera rushes over and slaps him.", "Arjun", "Rohan"),
+    ("Kwame punches Lutz. Ines pulls him away and slaps him.", "Kwame", "Lutz"),
+])
+def test_a_third_persons_blow_after_a_blow_goes_to_the_one_who_struck(nlp, scenes, plot, hitter, struck):
+    cast = {"Arjun": "male", "Rohan": "male", "Meera": "female", "Kwame": "male", "Lutz": "male", "Ines": "female"}
+    orders = orders_of(plot, scenes["living_room"], cast)
+    third = "Meera" if "Meera" in plot else "Ines"
+    assert interactions(orders, third)[-1] == ("slap", hitter, "actor")  # was: the latest man, the one struck
+
+
+def test_a_third_persons_help_after_a_blow_goes_to_the_one_struck(nlp, scenes):
+    orders = orders_of("Dev kicks Kabir. Sana runs over and helps him up.", scenes["living_room"],
+                       {"Dev": "male", "Kabir": "male", "Sana": "female"})
+    assert interactions(orders, "Sana") == [("help_up", "Kabir", "actor")]
+
+
+def test_a_pronoun_is_not_the_one_the_next_clause_names(nlp, scenes):
+    orders = orders_of("Freya hugs Maren goodbye. She leaves, and Maren sits down at the desk.", scenes["bedroom"],
+                       {"Freya": "female", "Maren": "female"})
+    assert interactions(orders, "Freya") == [("hug", "Maren", "actor")]  # was: no hug ("goodbye" hid Maren)
+    assert kinds(orders, "Freya")[-1] == ("leave", "door")  # was: Maren left, and her sit was lost
+    maren = orders.characters["Maren"]
+    assert [(o.kind, o.target) for o in maren][-2:] == [("walk", "chair"), ("sit", "chair")]
+    assert maren[-2].after == (("Freya", len(orders.characters["Freya"]) - 1),)
