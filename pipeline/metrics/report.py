@@ -15,6 +15,7 @@ from pipeline.body.kinematics import forward_kinematics
 from pipeline.body.skinning import skin
 from pipeline.metrics.physical import (foot_penetration, foot_sliding, foot_thresholds, human_penetration,
                                        literal_skate_speeds, scene_penetration, skate_speeds, skate_summary)
+from pipeline.motion.seat_top import over_seat_top
 
 #: Pelvis within this of the seat surface at the end of a sit/lie clip, metres.
 SEAT_TOLERANCE_M = 0.10
@@ -70,11 +71,19 @@ def seat_tolerance(check, body=None) -> float:
     return max(SEAT_TOLERANCE_M, buttocks_depth(body) + LIE_MARGIN_M)
 
 
-def seat_check(pelvis, check, body=None) -> bool:
+def seat_check(pelvis, check, body=None, scene=None) -> bool:
     """Return whether the pelvis (3,) is on the seat: over its surface and within
-    :func:`seat_tolerance` of its height (10 cm, or by the body's own depth)."""
+    :func:`seat_tolerance` of its height (10 cm, or by the body's own depth).
+
+    With a ``scene`` (SceneGrid), over the surface means over its seat top
+    (:func:`~pipeline.motion.seat_top.over_seat_top`: the cells of the polygon that hold
+    geometry at the check's height), not only inside the polygon: an L-shaped sofa's polygon
+    is the convex hull of its top and spans the floor of its inner corner.
+    """
     surface = np.asarray(check["surface"], dtype=np.float64)
     over = _inside_polygon(pelvis[:2], surface[:, :2])
+    if over and scene is not None:
+        over = over_seat_top(scene, surface, float(check["height_m"]), pelvis[:2])
     return bool(over and abs(pelvis[2] - check["height_m"]) <= seat_tolerance(check, body))
 
 
@@ -108,7 +117,7 @@ def character_metrics(motion, body, scene) -> dict:
     for check in motion.checks:
         frame = min(int(check["frame"]), motion.frames - 1)
         if check["kind"] == "seat":
-            ok = seat_check(pelvis[frame], check, body)
+            ok = seat_check(pelvis[frame], check, body, scene)
             seats.append({"frame": frame, "prim_path": check["prim_path"], "ok": ok,
                           "pelvis_above_seat_m": round(float(pelvis[frame, 2] - check["height_m"]), 4),
                           "tolerance_m": round(seat_tolerance(check, body), 4)})

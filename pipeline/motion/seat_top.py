@@ -71,6 +71,19 @@ def seat_top_cells(scene, surface: np.ndarray, height_m: float) -> np.ndarray:
     return grid[held & ~covered]
 
 
+def over_seat_top(scene, surface: np.ndarray, height_m: float, xy: np.ndarray) -> bool:
+    """Return whether ``xy`` (2,) world metres lies over a cell of :func:`seat_top_cells`.
+
+    Over a cell: within ``SEAT_CELL_M`` of a held cell's centre along both axes, so inside it or
+    within half a cell of it (the cells are laid from the polygon's corner, not from ``xy``). An
+    L-shaped sofa's inner corner lies inside its seat-top polygon but holds no cell.
+    """
+    cells = seat_top_cells(scene, surface, height_m)
+    if not len(cells):
+        return False
+    return bool(np.abs(cells - np.asarray(xy, dtype=np.float64)[:2]).max(axis=1).min() <= SEAT_CELL_M)
+
+
 def band_front(cells: np.ndarray, polygon: np.ndarray, forward: np.ndarray, along: float) -> float | None:
     """Return the front edge along ``forward`` (metres) of the seat top the hips and thighs take at ``along``.
 

@@ -7,7 +7,7 @@ import pytest
 from pipeline.body.kinematics import forward_kinematics
 from pipeline.body.model import build_body
 from pipeline.body.skinning import skin
-from pipeline.metrics.report import pelvis_positions
+from pipeline.metrics.report import pelvis_positions, seat_check
 from pipeline.motion.generators import standing_state
 from pipeline.motion.seat import seat_motion
 from pipeline.motion.seat_top import band_front, seat_top_cells
@@ -42,6 +42,7 @@ def test_an_l_shaped_sofa_is_sat_on_its_cushions(composed, seed, prim, start):
         f"(seat {height:.2f} m; NaN: nothing of the sofa, the floor)")
     pelvis = pelvis_positions(body, world)[0]
     assert pelvis[2] - height < 0.15
+    assert seat_check(pelvis, motion.checks[0], body, grid)  # over the seat top's cells, not only the hull
 
 
 def test_band_front_follows_the_cushions_not_the_hull(composed):
@@ -56,3 +57,19 @@ def test_band_front_follows_the_cushions_not_the_hull(composed):
     main, chaise = -band_front(cells, surface, forward, 2.2), -band_front(cells, surface, forward, 3.2)
     assert 3.35 <= main <= 3.55 and 2.7 <= chaise <= 2.9
     assert main - surface[:, 1].min() > 0.5
+
+
+def test_seat_check_judges_the_seat_top_not_the_hull(composed):
+    """The metric's "on the seat": at y 3.6 m corpus 307's Couch (facing -x) holds its seat top at
+    x 7.0-7.45 m, and its seat-top polygon (the convex hull) reaches x 6.64 m over the inner
+    corner's floor. A pelvis at seat height over that floor (x 6.8 m) fails, over the cushions
+    (x 7.2 m) it passes. Judged by the polygon alone, both pass."""
+    _, grid = composed(307)
+    seat = next(o for o in grid.objects if o.prim_path == "/Shot/Scene/Couch")
+    height = float(seat.affordance["seat_height_m"])
+    check = {"kind": "seat", "surface": np.asarray(seat.affordance["surface"]), "height_m": height}
+    body = build_body(1.0, 2)
+    cushion, corner = np.array([7.2, 3.6, height + 0.09]), np.array([6.8, 3.6, height + 0.09])
+    assert seat_check(cushion, check, body) and seat_check(corner, check, body)  # the hull holds both
+    assert seat_check(cushion, check, body, grid)
+    assert not seat_check(corner, check, body, grid)
