@@ -29,6 +29,7 @@ from pipeline.motion.generators import (GENERATOR_FOR_KIND, STEP_M, UNPLAYED_S, 
                                         way_in)
 from pipeline.motion.types import Segment, concatenate
 from pipeline.motion.gaze import head_frames, look
+from pipeline.motion.seat import SeatUnusable
 from pipeline.motion.upper import shoulder_girdle
 from pipeline.scene.seat_sharing import HIPS_APART_M, free_part, split_part
 from pipeline.shot import Shot
@@ -39,6 +40,9 @@ MOTION_DIR = "motion"
 #: Generated clips kept for the next build (:class:`pipeline.memo.Memo`), under ``motion/``.
 CLIPS_DIR = ".clips"
 CAST_PATH = "/Shot/Cast"
+#: A sit or lie order whose seat this body cannot use tries at most this many other free seats of its
+#: label, nearest first (each try plans a whole sit).
+OTHER_SEATS_TRIED = 3
 
 
 def unplayed_line(check: dict) -> str:
@@ -267,7 +271,14 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
         start = frame[name]
         if generator != "idle":
             rise_for(name, task)
-        clip = single_clip(name, task, generator)
+        try:
+            clip = single_clip(name, task, generator)
+        except SeatUnusable as error:
+            if task.order.kind not in ("sit", "lie"):
+                raise
+            task, clip, check = _sit_elsewhere(task, error, lambda moved: single_clip(name, moved, generator), scene,
+                                               states[name].xy, {other: clips[other] for other in names
+                                                                 if other != name}, frame[name])
         if clip.end_state is None or clip.frames == 0:
             raise MotionError("the generator returned no frames or no end state", where=task.where)
         if check is not None:
@@ -532,18 +543,58 @@ def _shared_seat(task, scene, xy, others: dict, frame: int):
     part = free_part(task.target, hips, scene.sdf)
     if part is not None:
         return replace(task, target=part), None
-    free = [info for info in scene.objects
-            if info.label == task.target.label and info.prim_path != task.target.prim_path
-            and info.affordance is not None and "sit" in info.affordance["kinds"]
-            and not _seated_hips(others, info.prim_path, frame)]
+    free = _free_seats(task, scene, xy, others, frame)
     if not free:
         raise MotionError(f"{task.target.prim_path} is taken: no place on it lies {HIPS_APART_M} m from the hips "
                           f"of the people sitting there, and no other {task.target.label} is free; let one "
                           "stand up first or sit the character elsewhere", where=task.where)
-    nearest = min(free, key=lambda info: float(np.linalg.norm(np.asarray(info.bounds)[:, :2].mean(axis=0) - xy)))
+    nearest = free[0]
     return replace(task, target=nearest), {
         "kind": "repair", "frame": 0, "prim_path": nearest.prim_path,
         "repair": f"{task.target.prim_path} is taken: sat on {nearest.prim_path}, the nearest free {task.target.label}"}
+
+
+def _free_seats(task, scene, xy, others: dict, frame: int) -> list:
+    """Return the other objects of the label of ``task``'s seat that offer its order's kind (sit or
+    lie) and nobody in ``others`` ({character: [Motion]}) sits on at or after ``frame``, nearest to
+    ``xy`` (2,) metres first (by their boxes' centres)."""
+    kind = "sit" if task.order.kind == "start" else task.order.kind
+    free = [info for info in scene.objects
+            if info.label == task.target.label and info.prim_path != task.target.prim_path
+            and info.affordance is not None and kind in info.affordance["kinds"]
+            and not _seated_hips(others, info.prim_path, frame)]
+    return sorted(free, key=lambda info: float(np.linalg.norm(np.asarray(info.bounds)[:, :2].mean(axis=0) - xy)))
+
+
+def _sit_elsewhere(task, error: SeatUnusable, generate: Callable, scene, xy, others: dict, frame: int):
+    """Return ``(task, clip, repair check)`` of a sit or lie order on the nearest other free seat of its
+    label (:func:`_free_seats`, at most ``OTHER_SEATS_TRIED``) that this body can use, when its own
+    seat cannot be used (``error``: no free approach, no way down clear of a table, ...).
+
+    Which instance of a class an order takes is the plot's choice (``plot.orders``), made
+    without a body; whether that body can sit on it is known only here, so the fallback is the
+    motion module's, reported as a repair as a taken seat's is (:func:`_shared_seat`).
+    ``generate(task) -> Motion`` animates the order on another seat.
+
+    Raises
+    ------
+    SeatUnusable
+        No other free seat of the label can be used either: ``error``'s reason, saying so.
+    """
+    tried = _free_seats(task, scene, xy, others, frame)[:OTHER_SEATS_TRIED]
+    for seat in tried:
+        moved = replace(task, target=seat)
+        try:
+            clip = generate(moved)
+        except SeatUnusable:
+            continue
+        return moved, clip, {"kind": "repair", "frame": 0, "prim_path": seat.prim_path,
+                             "repair": f"{seat.prim_path} instead of {task.target.prim_path}, the nearest free "
+                                       f"{task.target.label} this body can {task.order.kind} on: {error.reason}"}
+    if not tried:
+        raise error
+    raise SeatUnusable(f"{error.reason}; no other free {task.target.label} can be used either "
+                       f"({', '.join(seat.prim_path for seat in tried)})", where=error.where)
 
 
 def _together_groups(tasks: dict) -> dict:
@@ -800,5 +851,5 @@ def motion_params(shot: Shot) -> dict:
     return {"fps": shot.params.fps, "pad": shot.params.pad, "allow_closest": shot.params.allow_closest}
 
 
-MOTION = Module(name="motion", version="71", layer="motion.usda", strength=50,
+MOTION = Module(name="motion", version="72", layer="motion.usda", strength=50,
                 inputs=("scene", "orders", "cast"), params=motion_params, build=build_motion_module)

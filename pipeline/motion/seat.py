@@ -147,6 +147,16 @@ DOWN_MARKERS_ALLOWED = 2
 DOWN_CHECK_FPS = 10.0
 
 
+class SeatUnusable(MotionError):
+    """A seat this body cannot sit or lie on from where it is: no free approach, no way down or no
+    seated pose that keeps the body out of the scene, or too short to lie on. ``reason`` is the
+    message without the order's name (the order may take another seat of the kind instead)."""
+
+    def __init__(self, message: str, where: str | None = None):
+        self.reason = message
+        super().__init__(message, where=where)
+
+
 def _axes(facing):
     forward = np.asarray(facing[:2], dtype=np.float64)
     forward = forward / np.linalg.norm(forward)
@@ -391,7 +401,7 @@ def approach_point(scene, layout, rng, where, start_xy=None, seat_path=None):
 
     Raises
     ------
-    MotionError
+    SeatUnusable
         No walkable point reaches the stand spot in a straight line; names the object
         nearest to the stand spot (what blocks it).
     """
@@ -402,7 +412,7 @@ def approach_point(scene, layout, rng, where, start_xy=None, seat_path=None):
         point = seat_approach(scene, layout["stand_xy"], layout["facing"], start_xy, rng)
     if point is None:
         blocker = blocking_object(scene, layout["stand_xy"], exclude=(seat_path,) if seat_path else ())
-        raise MotionError(f"the seat {seat_path or ''} has no free approach: no reachable floor leads straight to "
+        raise SeatUnusable(f"the seat {seat_path or ''} has no free approach: no reachable floor leads straight to "
                           f"its front edge from the front, an angle or a side; {blocker} stands in the way "
                           "(move it, or pull the seat out)", where=where)
     return point
@@ -820,8 +830,10 @@ def seat_plan(body, scene, obj, kind, start: State, rng, where, seated_start=Fal
     Raises
     ------
     MotionError
-        The seat has no such affordance, a sofa is too short to lie on, no stand spot can be
-        approached, or no way of sitting keeps the body out of the scene (naming what is in the way).
+        The seat has no such affordance.
+    SeatUnusable
+        A sofa is too short to lie on, no stand spot can be approached, or no way of sitting keeps
+        the body out of the scene (naming what is in the way).
     """
     rig = rig_for(body)
     span = lie_span(obj, scene) if kind == "lie" else None
@@ -838,7 +850,7 @@ def seat_plan(body, scene, obj, kind, start: State, rng, where, seated_start=Fal
         *lying, gap = lying_pose(rig, scene, layout["lie_xy"], float(yaw_of(-layout["head"])), layout["height_m"],
                                  short)
         if short and gap > SHORT_LIE_GAP_M:
-            raise MotionError(f"{obj.prim_path} is too short to lie on: {span[1] - span[0]:.2f} m between its ends, "
+            raise SeatUnusable(f"{obj.prim_path} is too short to lie on: {span[1] - span[0]:.2f} m between its ends, "
                               f"the body is {length:.2f} m tall and, knees bent or legs over an arm, its back stays "
                               f"{gap:.2f} m off the cushion (lie on a bed or a longer sofa, or sit on it)", where=where)
     options = [_sit_adjusted({**layout, **option}, rig) if kind == "sit" else {**layout, **option}
@@ -892,7 +904,7 @@ def seat_plan(body, scene, obj, kind, start: State, rng, where, seated_start=Fal
     if not reachable:
         raise errors[0]
     if chosen is None and blocked:
-        raise MotionError(f"no way of sitting down on {obj.prim_path} keeps the body out of the scene: on the way "
+        raise SeatUnusable(f"no way of sitting down on {obj.prim_path} keeps the body out of the scene: on the way "
                           f"down it passes through {blocked[0]} (pull the seat out, move {blocked[0]}, or "
                           "choose another seat)", where=where)
     if chosen is None and kind == "sit":
@@ -900,7 +912,7 @@ def seat_plan(body, scene, obj, kind, start: State, rng, where, seated_start=Fal
 
         knees = reachable[0][0]["seat_xy"] + 0.45 * np.asarray(reachable[0][0]["facing"])
         overhead = tuple(o.prim_path for o in scene.objects if o.label.lower() == "ceiling")
-        raise MotionError(f"no way of sitting on {obj.prim_path} keeps the seated body out of the scene: "
+        raise SeatUnusable(f"no way of sitting on {obj.prim_path} keeps the seated body out of the scene: "
                           f"{blocking_object(scene, knees, exclude=(obj.prim_path,) + overhead)} is in the way "
                           "of the legs (move it, or choose another seat)", where=where)
     # Lying, the edge is only passed through on the way down: its first reachable side serves.
