@@ -31,7 +31,7 @@ from pipeline.motion.lying import (LYING_HEAD_RAD, get_up, head_yaw, lie_down, l
 from pipeline.motion.pose import (SIDES, STANCE_HALF_WIDTH_M, X_AXIS, Y_AXIS, Z_AXIS, facing_of, rig_for, rot_axis,
                                   rot_z, yaw_of)
 from pipeline.scene.affordance import _footprint_axes as footprint_axes
-from pipeline.motion.seat_top import band_front, seat_top_cells
+from pipeline.motion.seat_top import SEAT_CELL_M, band_depths, band_front, seat_top_cells
 from pipeline.motion.types import Motion, Seated, State
 from pipeline.body.kinematics import forward_kinematics, two_bone_ik
 from pipeline.body.markers import FOOT_MARKER_INDICES
@@ -125,6 +125,9 @@ HEAD_GAP_M = 0.1
 #: (the shoulders and arms clear of the backrest) and this far behind its front edge, metres.
 LIE_FROM_BACK_M = 0.3
 LIE_FROM_FRONT_M = 0.15
+#: Lying along a sofa or bench, its front edge is taken over the body from this far past the hips
+#: (the thighs) to the head, metres.
+LIE_THIGHS_M = 0.4
 #: Lying on a sofa shorter than the body, the back and buttocks rest within this of the cushion
 #: (:func:`~pipeline.motion.lying.lying_pose`'s gap) or the order is refused, metres.
 SHORT_LIE_GAP_M = 0.05
@@ -253,15 +256,37 @@ def lie_span(obj, scene) -> tuple[float, float] | None:
 def _lie_along_seat(obj, scene, rng, head_above_hips_m) -> dict:
     """Return the lie layout keys (``head``, ``lie_xy``, ``candidates`` and the first one's) of lying
     along a sofa or bench: head towards one end of its :func:`lie_span` (drawn by ``rng``), the
-    body's middle clear of the backrest, sat on from the front."""
+    body's middle clear of the backrest, sat on from the front.
+
+    The front edge is the seat top's (:func:`~pipeline.motion.seat_top.band_front`), not the
+    polygon's: sitting down, across the hips' band; lying, the nearest to the back of the bands
+    from the thighs (``LIE_THIGHS_M`` past the hips) to the head. Where that lies behind the
+    polygon's front, the body lies on the middle of those bands' seat top (their cells' back edge
+    nearest the front to that front edge): an L-shaped sofa's polygon (the convex hull) runs over
+    its inner corner's floor, and a body laid by it lay half off the cushions.
+    """
     affordance = obj.affordance
     forward, lateral = _axes(affordance["facing"])
-    depth = np.asarray(affordance["surface"], dtype=np.float64)[:, :2] @ forward
+    points = np.asarray(affordance["surface"], dtype=np.float64)[:, :2]
+    depth = points @ forward
     low, high = lie_span(obj, scene)
     sign = 1.0 if rng.random() < 0.5 else -1.0
     along = (high if sign > 0 else low) - sign * (HEAD_GAP_M + head_above_hips_m)
-    middle = min(max(0.5 * (depth.min() + depth.max()), depth.min() + LIE_FROM_BACK_M), depth.max() - LIE_FROM_FRONT_M)
-    front = float(depth.max())
+    cells = seat_top_cells(scene, points, float(affordance["seat_height_m"]))
+    places = np.clip(np.linspace(along - sign * LIE_THIGHS_M, along + sign * head_above_hips_m, 7), low, high)
+    bands = [(band_front(cells, points, forward, place), band_depths(cells, forward, place)) for place in places]
+    bands = [(front, depths) for front, depths in bands if front is not None]
+    body_front = min((front for front, _ in bands), default=float(depth.max()))
+    if body_front < float(depth.max()):
+        # The seat top is shallower than the polygon along the body (an L-shaped sofa's long part):
+        # the body lies on the middle of its cushions, between their back and front edges.
+        back = max(float(depths.min()) - 0.5 * SEAT_CELL_M for _, depths in bands)
+        middle = min(0.5 * (back + body_front), body_front - LIE_FROM_FRONT_M)
+    else:
+        middle = min(max(0.5 * (depth.min() + body_front), depth.min() + LIE_FROM_BACK_M),
+                     body_front - LIE_FROM_FRONT_M)
+    front = band_front(cells, points, forward, along)
+    front = float(depth.max()) if front is None else front
     spot = {"seat_xy": along * lateral + (front - 0.24) * forward, "facing": forward,
             "stand_xy": along * lateral + (front + STAND_GAP_M) * forward}
     return {"head": sign * lateral, "lie_xy": along * lateral + middle * forward, "candidates": [spot], **spot}

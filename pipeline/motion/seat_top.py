@@ -84,6 +84,15 @@ def over_seat_top(scene, surface: np.ndarray, height_m: float, xy: np.ndarray) -
     return bool(np.abs(cells - np.asarray(xy, dtype=np.float64)[:2]).max(axis=1).min() <= SEAT_CELL_M)
 
 
+def band_depths(cells: np.ndarray, forward: np.ndarray, along: float) -> np.ndarray:
+    """Return how far forward (``xy @ forward``, metres) lie the seat-top ``cells`` (n, 2) of the band
+    the hips and thighs take at ``along`` (within ``HIPS_HALF_WIDTH_M`` of it across ``forward``
+    turned +90 degrees), (m,) float, m possibly 0."""
+    forward = np.asarray(forward, dtype=np.float64)
+    lateral = np.array([-forward[1], forward[0]])
+    return cells[np.abs(cells @ lateral - along) <= HIPS_HALF_WIDTH_M] @ forward
+
+
 def band_front(cells: np.ndarray, polygon: np.ndarray, forward: np.ndarray, along: float) -> float | None:
     """Return the front edge along ``forward`` (metres) of the seat top the hips and thighs take at ``along``.
 
@@ -101,15 +110,13 @@ def band_front(cells: np.ndarray, polygon: np.ndarray, forward: np.ndarray, alon
     Returns
     -------
     float or None
-        The farthest forward of the band's cells within ``HIPS_HALF_WIDTH_M`` of ``along`` (to
-        its cell's edge); within ``EDGE_TOLERANCE_M`` of the polygon's own front, the polygon's (a
-        straight seat keeps its edge exactly). None when no cell of the band holds a seat top.
+        The farthest forward of the band's cells (:func:`band_depths`) to its cell's edge; within
+        ``EDGE_TOLERANCE_M`` of the polygon's own front, the polygon's (a straight seat keeps its
+        edge exactly). None when no cell of the band holds a seat top.
     """
-    forward = np.asarray(forward, dtype=np.float64)
-    lateral = np.array([-forward[1], forward[0]])
-    band = np.abs(cells @ lateral - along) <= HIPS_HALF_WIDTH_M
-    if not band.any():
+    depths = band_depths(cells, forward, along)
+    if not len(depths):
         return None
-    front = float(np.max(cells[band] @ forward)) + 0.5 * SEAT_CELL_M
-    outline = float(np.max(np.asarray(polygon, dtype=np.float64)[:, :2] @ forward))
+    front = float(depths.max()) + 0.5 * SEAT_CELL_M
+    outline = float(np.max(np.asarray(polygon, dtype=np.float64)[:, :2] @ np.asarray(forward, dtype=np.float64)))
     return outline if outline - front <= EDGE_TOLERANCE_M else front

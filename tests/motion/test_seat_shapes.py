@@ -9,8 +9,9 @@ from pipeline.body.model import build_body
 from pipeline.body.skinning import skin
 from pipeline.metrics.report import pelvis_positions, seat_check
 from pipeline.motion.generators import standing_state
-from pipeline.motion.seat import seat_motion
-from pipeline.motion.seat_top import band_front, seat_top_cells
+from pipeline.motion.lying import surface_below
+from pipeline.motion.seat import seat_motion, seat_plan
+from pipeline.motion.seat_top import band_front, over_seat_top, seat_top_cells
 from pipeline.scene.navmesh import find_path
 from tests.motion.test_seat_corpus import _top_below, _triangles
 
@@ -73,3 +74,22 @@ def test_seat_check_judges_the_seat_top_not_the_hull(composed):
     assert seat_check(cushion, check, body) and seat_check(corner, check, body)  # the hull holds both
     assert seat_check(cushion, check, body, grid)
     assert not seat_check(corner, check, body, grid)
+
+
+def test_lying_along_an_l_shaped_sofa_lies_on_its_cushions(composed):
+    """'Amy lies down on the couch' (corpus 307, L-shaped, facing -x): the fitted lying pose has the
+    couch's seat top under both buttocks and the spine (T8), not its inner corner's floor (before:
+    the body's middle lay on the hull's front, the right buttock and shoulder over the floor), and
+    the way onto it sits down on the cushions (the sit-down spot over a seat-top cell)."""
+    _, grid = composed(307)
+    seat = next(o for o in grid.objects if o.prim_path == "/Shot/Scene/Couch")
+    surface, height = np.asarray(seat.affordance["surface"]), float(seat.affordance["seat_height_m"])
+    body = build_body(1.0, 2)
+    plan = seat_plan(body, grid, seat, "lie", standing_state(body, np.array([5.6, 3.8]), 0.0),
+                     np.random.default_rng(0), "Amy lie Couch")
+    rotations, root = plan["lying"]
+    markers = skin(body, forward_kinematics(body, np.asarray(rotations)[None], np.asarray(root)[None]), "markers")[0]
+    back = markers[[body.marker_names.index(n) for n in ("LBUM", "RBUM", "T8")]].astype(np.float64)
+    below = surface_below(grid, back)
+    assert np.all(below > height - 0.05), f"under {back[:, :2].round(2).tolist()} the top is {below.round(2)}"
+    assert over_seat_top(grid, surface, height, plan["layout"]["seat_xy"])
