@@ -21,6 +21,10 @@ UNDER_NEAR_M = 0.03
 COVER_RISE_M = 0.12
 #: A sitter's hips and thighs take this much of the seat either side of the pelvis, metres.
 HIPS_HALF_WIDTH_M = 0.2
+#: ... of which the thighs, which rest on it up to its front edge, take this much, metres.
+THIGHS_HALF_WIDTH_M = 0.12
+#: Rows of seat top under the thighs whose fronts lie this far apart or more straddle a wing's edge, metres.
+WING_STEP_M = 0.25
 #: A band's edge within this of the polygon's is the polygon's (the map is coarser), metres.
 EDGE_TOLERANCE_M = 0.06
 
@@ -88,9 +92,13 @@ def band_depths(cells: np.ndarray, forward: np.ndarray, along: float) -> np.ndar
     """Return how far forward (``xy @ forward``, metres) lie the seat-top ``cells`` (n, 2) of the band
     the hips and thighs take at ``along`` (within ``HIPS_HALF_WIDTH_M`` of it across ``forward``
     turned +90 degrees), (m,) float, m possibly 0."""
+    return cells[_in_band(cells, forward, along)] @ np.asarray(forward, dtype=np.float64)
+
+
+def _in_band(cells, forward, along) -> np.ndarray:
+    """Return which of ``cells`` (n, 2) lie within ``HIPS_HALF_WIDTH_M`` of ``along`` across ``forward``, (n,) bool."""
     forward = np.asarray(forward, dtype=np.float64)
-    lateral = np.array([-forward[1], forward[0]])
-    return cells[np.abs(cells @ lateral - along) <= HIPS_HALF_WIDTH_M] @ forward
+    return np.abs(cells @ np.array([-forward[1], forward[0]]) - along) <= HIPS_HALF_WIDTH_M
 
 
 def band_front(cells: np.ndarray, polygon: np.ndarray, forward: np.ndarray, along: float) -> float | None:
@@ -110,13 +118,24 @@ def band_front(cells: np.ndarray, polygon: np.ndarray, forward: np.ndarray, alon
     Returns
     -------
     float or None
-        The farthest forward of the band's cells (:func:`band_depths`) to its cell's edge; within
-        ``EDGE_TOLERANCE_M`` of the polygon's own front, the polygon's (a straight seat keeps its
-        edge exactly). None when no cell of the band holds a seat top.
+        The farthest forward of the band's cells under the thighs (rows within
+        ``THIGHS_HALF_WIDTH_M`` of ``along``; the band's when none), to its cell's edge; where
+        those rows end more than ``WING_STEP_M`` apart (an L-shaped sofa's other wing reaches
+        under one thigh), the nearest of the rows' fronts. Within ``EDGE_TOLERANCE_M`` of the polygon's own front, the polygon's (a
+        straight seat keeps its edge exactly). None when no cell of the band holds a seat top.
     """
-    depths = band_depths(cells, forward, along)
-    if not len(depths):
+    forward = np.asarray(forward, dtype=np.float64)
+    band = cells[_in_band(cells, forward, along)]
+    if not len(band):
         return None
-    front = float(depths.max()) + 0.5 * SEAT_CELL_M
+    # Row by row across the thighs (cells the same distance along the seat), the front of the cells
+    # the row holds. Rows that end more than WING_STEP_M apart straddle the edge of an L-shaped
+    # sofa's other wing, which holds one thigh, not both: then the nearest row's front is the band's.
+    across = band @ np.array([-forward[1], forward[0]]) - along
+    rows = np.round(across / SEAT_CELL_M).astype(np.int64)
+    depths = band @ forward
+    fronts = [depths[rows == row].max() for row in np.unique(rows[np.abs(across) <= THIGHS_HALF_WIDTH_M])] \
+        or [depths.max()]
+    front = float(min(fronts) if max(fronts) - min(fronts) > WING_STEP_M else max(fronts)) + 0.5 * SEAT_CELL_M
     outline = float(np.max(np.asarray(polygon, dtype=np.float64)[:, :2] @ np.asarray(forward, dtype=np.float64)))
     return outline if outline - front <= EDGE_TOLERANCE_M else front

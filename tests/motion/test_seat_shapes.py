@@ -9,11 +9,16 @@ from pipeline.body.model import build_body
 from pipeline.body.skinning import skin
 from pipeline.metrics.report import pelvis_positions, seat_check
 from pipeline.motion.generators import standing_state
+from pipeline.motion.pose import rig_for
 from pipeline.motion.lying import surface_below
-from pipeline.motion.seat import seat_motion, seat_plan
+from pipeline.motion.seat import seat_motion, seat_plan, sit_down
 from pipeline.motion.seat_top import band_front, over_seat_top, seat_top_cells
+from pipeline.scene.affordance import estimate_affordance
 from pipeline.scene.navmesh import find_path
+from pipeline.scene.procedural import FLOOR, WOOD, box
+from pipeline.scene.room import Room, SceneObject
 from tests.motion.test_seat_corpus import _top_below, _triangles
+from tests.scenes.conftest import room_grid
 
 #: Corpus 302: a settee with a chaise (Sofa, facing -y; the main part's front edge at y ~3.45 m,
 #: the chaise's at ~2.8 m, the hull's edge running diagonally between them: the fresh bench shot
@@ -93,3 +98,39 @@ def test_lying_along_an_l_shaped_sofa_lies_on_its_cushions(composed):
     below = surface_below(grid, back)
     assert np.all(below > height - 0.05), f"under {back[:, :2].round(2).tolist()} the top is {below.round(2)}"
     assert over_seat_top(grid, surface, height, plan["layout"]["seat_xy"])
+
+
+def _corner_sofa_room():
+    """A corner sofa of boxes (z up, metres; seat top 0.36 m) facing +x, as the lead's hand-built flat's
+    Sofa_Corner: a wing along y (seat x 0.35-1.1, y 0-1.05, backrest x 0-0.35, an arm at y 0-0.15)
+    and a wing along x (seat x 0.35-2.3, y 1.05-1.7, backrest behind it); its seat-top polygon, the
+    convex hull, spans the floor of the inner corner (x 1.1-2.3, y 0.15-1.05)."""
+    parts = [box((0.0, 0.0, 0.0), (1.1, 1.7, 0.36), WOOD), box((0.0, 1.05, 0.0), (2.3, 1.7, 0.36), WOOD),
+             box((0.0, 0.0, 0.36), (0.35, 2.05, 0.8), WOOD), box((0.0, 1.7, 0.36), (2.3, 2.05, 0.8), WOOD),
+             box((0.35, 0.0, 0.36), (1.1, 0.15, 0.6), WOOD)]
+    sofa = SceneObject("Sofa_Corner", "sofa", parts, np.eye(4))
+    sofa.affordance = estimate_affordance(sofa)
+    floor = SceneObject("Floor", "floor", [box((-0.5, -1.5, -0.05), (3.5, 2.5, 0.0), FLOOR)], np.eye(4))
+    return Room("corner", [floor, sofa], [], np.array([[-0.5, -1.5, 0.0], [3.5, 2.5, 2.5]]))
+
+
+def test_a_corner_sofa_is_sat_on_its_wing_not_on_the_inner_corner():
+    """'Tom is sitting on the corner sofa' (seated from frame 0): hips drawn beside the inner corner
+    (the other wing within the hips' band) took that wing's end (x 2.3 m) for the front edge, and the
+    seated pelvis went out over the corner's floor (the lead's flat: pelvis 0.25 m over the seat,
+    sit 0, HSP 0.57). Now the front is the wing's the thighs rest on, and every draw's buttocks rest
+    on the sofa (seat top straight under both)."""
+    grid = room_grid(_corner_sofa_room())
+    seat = grid.object("Sofa_Corner")
+    surface, height = np.asarray(seat.affordance["surface"]), float(seat.affordance["seat_height_m"])
+    cells = seat_top_cells(grid, surface, height)
+    assert abs(band_front(cells, surface, np.array([1.0, 0.0]), 0.95) - 1.1) <= 0.05  # lateral (0, 1): along is y
+    body = build_body(0.0, 0)
+    rig = rig_for(body)
+    for draw in range(4):
+        plan = seat_plan(body, grid, seat, "sit", standing_state(body, np.array([2.5, 0.0]), np.pi),
+                         np.random.default_rng(draw), "Tom order 0 (start)", seated_start=True)
+        rotations, root = sit_down(rig, grid, plan["layout"], plan["nominal"], 10.0)
+        markers = skin(body, forward_kinematics(body, rotations[-1:], root[-1:]), "markers")[0].astype(np.float64)
+        buttocks = markers[[body.marker_names.index(n) for n in ("LBUM", "RBUM")]]
+        assert np.all(surface_below(grid, buttocks) > height - 0.05), (draw, buttocks[:, :2].round(2).tolist())
