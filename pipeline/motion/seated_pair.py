@@ -8,8 +8,10 @@ gets up first). Played this way: interactions whose library entry says ``seated_
 (talking, either partner down); with a *sitting* receiver and a standing actor, those
 that say ``seated_receiver`` (a kiss, a hand-over, a pat on the shoulder, a wave, a bow); and
 with a *sitting* actor and a standing receiver, those that say ``seated_actor`` (a cup handed
-over from the sofa); with both sitting side by side, those that say ``seated_beside`` (a kiss, a
-hug, an arm round the shoulders, hands held: ``pipeline.motion.seated_beside``). The standing one comes within reach (``_reach_spot``) and bends at the
+over from the sofa); with both sitting, those that say both (a wave from one seat to another);
+with both sitting side by side, those that say ``seated_beside`` (a kiss, a hug, an arm round the
+shoulders, hands held: ``pipeline.motion.seated_beside``). The standing one comes within reach
+(``_reach_spot``) and bends at the
 waist over the seated one's knees until its lips or hands reach (``interaction.bend_over``),
 and the declared contacts are enforced and measured as when both stand.
 """
@@ -59,19 +61,23 @@ def plays_seated(spec, states) -> bool:
         return True
     if spec.seated_beside and sits_beside(states):
         return True
-    if spec.seated_actor and down[0] and not down[1] and states[0].seated.kind == "sit":
+    sitting = [state.seated is not None and state.seated.kind == "sit" for state in states]
+    if spec.seated_actor and spec.seated_receiver and all(sitting):
+        return True  # a wave from one seat to another, however near
+    if spec.seated_actor and sitting[0] and not down[1]:
         return True
-    return bool(spec.seated_receiver and down[1] and not down[0] and states[1].seated.kind == "sit")
+    return bool(spec.seated_receiver and sitting[1] and not down[0])
 
 
-#: Partners at most this much farther apart than an interaction's own distance walk up to it anyway
-#: (a wave at someone a step away), as a share of that distance.
-AFAR_SHARE = 1.5
+#: Partners nearer than this share of an interaction's own distance step apart into it (a wave at
+#: someone an arm's length away); farther, it is done from where they are (a wave at someone 1.2 m
+#: off, the clip's 1.35 m: walking round to the front of them to wave was what a viewer saw).
+AFAR_SHARE = 0.75
 
 
 def seen_from_afar(scene, spec, states) -> bool:
     """Return whether an interaction that carries (``spec.carries_m``: a wave) is done from where the
-    partners are: farther apart than ``AFAR_SHARE`` of its distance, within ``carries_m``, and in
+    partners are: farther apart than ``AFAR_SHARE`` of its own distance, within ``carries_m``, and in
     sight of each other (``generators.in_sight``), seated or standing.
 
     Parameters

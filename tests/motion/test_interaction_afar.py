@@ -81,4 +81,19 @@ def test_only_a_wave_in_sight_and_in_range_is_waved_from_afar(grid):
     wave, hug = BY_NAME["wave"], BY_NAME["hug"]
     far = (at([1.5, -1.0]), at([-1.0, 1.0]))
     assert seen_from_afar(grid, wave, far) and not seen_from_afar(grid, hug, far)
-    assert not seen_from_afar(grid, wave, (at([1.5, -1.0]), at([1.5, 0.2])))  # a step away: walks up as before
+    assert not seen_from_afar(grid, wave, (at([1.5, -1.0]), at([1.5, -0.4])))  # an arm's length away: steps into it
+
+
+def test_a_wave_at_someone_a_few_steps_off_is_waved_where_both_stand(grid):
+    """'Priya waves at Omar from the doorway. Omar waves back.' (stage probe s89 on main 0537b7d): 1.99 m
+    and then 1.17 m apart, under 1.5 x the wave's 1.35 m, she walked past him to wave and he walked 1.5 m
+    round her to wave back. 1.2 m apart, nobody walks now."""
+    bodies = build_body(0.0, 1), build_body(1.0, 2)
+    jack = initial_state(bodies[0], grid, np.random.default_rng(5), "Jack", (np.array([1.5, -1.0]), 0.0))
+    amy = initial_state(bodies[1], grid, np.random.default_rng(3), "Amy", (np.array([1.5, 0.2]), np.pi))
+    assert seen_from_afar(grid, BY_NAME["wave"], (jack, amy))
+    clips = _wave(grid, bodies, (jack, amy))
+    for parts, state in zip(clips, (jack, amy)):
+        moved = np.linalg.norm(concatenate(parts).root_translation[:, :2] - state.root[:2], axis=1).max()
+        assert moved < 0.15, moved
+    assert _hand_over_shoulder(bodies[0], clips[0][-1]) >= 0.15

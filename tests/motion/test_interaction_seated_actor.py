@@ -84,3 +84,20 @@ def test_only_a_hand_over_or_a_wave_is_done_from_the_seat(grids):
     assert not plays_seated(BY_NAME["slap"], (sitting, standing))
     lying = type(sitting)(**{**vars(sitting), "seated": type(sitting.seated)(**{**vars(sitting.seated), "kind": "lie"})})
     assert not plays_seated(BY_NAME["hand_over"], (lying, standing))
+
+
+def test_a_wave_between_two_sitting_is_waved_from_the_seats(grids):
+    """'Tom is lying on the bed. Maya ... sits down on the desk chair ... Tom sits up and waves at her.'
+    (the lead's apartment p2 on main 0537b7d): both sitting, the wave raised 'the character is still
+    sit-ing ...; add a stand order'. Two sitters wave from their seats, however near (here one sofa)."""
+    grid = grids("living_room")
+    bodies = build_body(1.0, 2), build_body(0.0, 1)
+    amy, jack = _seated(grid, bodies[0], "Amy", 7), _seated(grid, bodies[1], "Jack", 3)
+    assert plays_seated(BY_NAME["wave"], (amy, jack)) and not plays_seated(BY_NAME["handshake"], (amy, jack))
+    text = "one waves at the other"
+    tasks = (Task(Order("interact", None, text, "Jack", role="actor", action="wave"), 1, "Amy", None, 30.0),
+             Task(Order("interact", None, text, "Amy", role="receiver", action="wave"), 1, "Jack", None, 30.0))
+    clips = get_pair_generator("interaction")(tasks, (amy, jack), (0, 0), grid, bodies, np.random.default_rng(2))
+    for parts, state in zip(clips, (amy, jack)):
+        assert np.abs(concatenate(parts).root_translation - state.root).max() < 0.02
+        assert parts[-1].end_state.seated is state.seated
