@@ -51,6 +51,10 @@ APPROACH_ANKLE_M = 0.12
 APPROACH_RINGS_M = ((1.0, 1.05, 1.1, 1.15, 1.2), (0.9, 1.3, 1.4, 1.5), (0.8, 1.6, 1.8, 2.0))
 #: Free ring points, nearest to A's facing first, tried for a walkable path from B.
 APPROACH_PATH_TRIES = 8
+#: B comes in to A from where its way is last this far from A (``arrival_direction``), metres, the way
+#: sampled every ``ARRIVAL_STEP_M``.
+ARRIVAL_M = 1.1
+ARRIVAL_STEP_M = 0.05
 #: With pad="upstream", a route point farther than this from its target's box does not reach it, metres.
 TARGET_REACH_M = 1.5
 #: A start point this far inside geometry (SDF at knee height) is inside furniture, metres.
@@ -1024,6 +1028,10 @@ def approach_partner(scene, state_a: State, state_b: State, rng, where, bodies) 
     B can walk to; the old fallback, the walkable point nearest to 1.1 m in front of A, could
     lie right beside A, and both would then wait there inside each other. Free is
     :func:`approach_free`: walkable, B's standing body clear of A's and of the scene.
+    When B's way to A comes in from behind A (:func:`arrival_direction` outside A's front
+    half-plane), "in front" is that way instead: A turns round to face B (:func:`interaction`),
+    and B does not walk through A to get round it (stage probe s91: Hugo walked through Mara,
+    pelvises 0.10 m apart, to hug her from the front).
 
     Parameters
     ----------
@@ -1033,6 +1041,9 @@ def approach_partner(scene, state_a: State, state_b: State, rng, where, bodies) 
         A's and B's bodies.
     """
     forward = np.asarray(state_a.facing, dtype=np.float64)
+    comes_from = arrival_direction(scene, state_a, state_b)
+    if forward @ comes_from < 0.0:
+        forward = comes_from
     free = approach_free(scene, bodies, state_a)
     for _ in range(INTERACT_TRIES):
         radius = rng.uniform(*INTERACT_DISTANCE_M)
@@ -1056,6 +1067,22 @@ def approach_partner(scene, state_a: State, state_b: State, rng, where, bodies) 
                 continue
             return points[index]
     return scene.walkable.nearest_walkable((state_a.xy + 1.1 * forward)[None])[0]
+
+
+def arrival_direction(scene, state_a: State, state_b: State) -> np.ndarray:
+    """Return the unit direction (2,) from A to where B's way over the floor to A (:func:`floor_path`)
+    is last ``ARRIVAL_M`` from A: the side B comes in from (round a bed, through a doorway). Straight
+    towards B when there is no such way or B is nearer than that."""
+    a, b = (np.asarray(state.xy, dtype=np.float64) for state in (state_a, state_b))
+    try:
+        path = floor_path(scene, b, a)
+    except SceneError:
+        path = np.stack([b, a])
+    points = np.vstack([b[None]] + [np.linspace(p, q, int(np.ceil(np.linalg.norm(q - p) / ARRIVAL_STEP_M)) + 1)
+                                    for p, q in zip(path[:-1], path[1:])])
+    far = np.flatnonzero(np.linalg.norm(points - a, axis=1) >= ARRIVAL_M)
+    direction = (points[far[-1]] if len(far) else b) - a
+    return direction / max(float(np.linalg.norm(direction)), 1e-9)
 
 
 def approach_free(scene, bodies, state_a: State):

@@ -160,3 +160,31 @@ def test_the_meeting_point_lies_between_the_partners(grid, gap_m):
     assert np.linalg.norm(point - a) + np.linalg.norm(point - b) <= np.linalg.norm(b - a) + 0.5 * max(gap_m, 0.1)
     if gap_m >= 0.3:
         assert direction @ (b - a) > 0
+
+
+def _open_spot(grid, clear_m=1.2):
+    """Return a walkable point (2,) of the living room with walkable floor all round it to ``clear_m``."""
+    angles = np.radians(np.arange(0, 360, 15))
+    for x in np.arange(-3.0, 3.01, 0.1):
+        for y in np.arange(-3.0, 3.01, 0.1):
+            ring = np.array([x, y]) + np.linspace(0.3, clear_m, 5)[:, None, None] * np.column_stack(
+                [np.cos(angles), np.sin(angles)])[None]
+            if grid.walkable.is_walkable(np.vstack([[x, y], ring.reshape(-1, 2)])).all():
+                return np.array([x, y])
+    raise AssertionError("no open floor in the living room")
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_one_coming_from_behind_is_met_on_its_own_side(seed, bodies, grid):
+    """'Mara walks in and stops by the desk. Hugo gets up and hugs her.' (stage probe s91 on main
+    0537b7d): Hugo came from behind her, and the goal 1.0-1.2 m in front of her facing made him walk
+    through her (pelvises 0.10 m apart). From behind, the goal is on his side of her."""
+    rng = np.random.default_rng(seed)
+    xy = _open_spot(grid)
+    state_a = initial_state(bodies[0], grid, rng, "A", (xy, 0.0))
+    behind = xy - 1.2 * facing_of(0.0)
+    state_b = initial_state(bodies[1], grid, rng, "B", (grid.walkable.nearest_walkable(behind[None])[0], 0.0))
+    assert (state_b.xy - xy) @ facing_of(0.0) < -0.5
+    goal = approach_partner(grid, state_a, state_b, rng, "B", bodies)
+    assert (goal - xy) @ (state_b.xy - xy) > 0.0, goal
+    assert INTERACT_DISTANCE_M[0] - 1e-9 <= np.linalg.norm(goal - xy) <= INTERACT_DISTANCE_M[1] + 1e-9
