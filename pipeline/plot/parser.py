@@ -1027,6 +1027,8 @@ class _Reader:
             self.stand(name)
         index = self.emit(name, Order("act", aim or where or seat, None if action else words,
                                       toward if toward != name else None, action=action))
+        if action == "collapse" and where is not None:
+            character.seat = Order("sit", where)  # "flops onto the sofa": seated there after it
         if action is None:
             closest = ", ".join(f"{known} ({score:.2f})" for known, score in closest_actions(words))
             self.repairs.append(Repair(
@@ -1708,8 +1710,10 @@ class _Reader:
         if verb.lower_ == "asleep" or (lemma in ("be", "fall") and any(c.lower_ == "asleep" for c in verb.children)):
             lemma = "sleep"
         if lemma in ("fall", "throw", "flop", "drop", "crash", "fling") and any(p in ("onto", "into", "on") and l in self.labels.sittable()
-                                                      for p, l in labels):
-            lemma = "collapse"  # "falls onto the sofa", "throws himself onto the bed"
+                                                      for p, l in labels) and not any(
+                c.dep_ == "dobj" and c.lower_ not in ("himself", "herself", "themselves") for c in verb.children):
+            # "falls onto the sofa", "throws himself onto the bed" ("drops his bag" onto it is no collapse)
+            lemma = "collapse"
         where = next((l for p, l in labels if p in ("by", "near", "at", "beside", "next", "behind", "of")), None)
         # seats
         at_table = lemma in STATIVE and any(p == "at" and canonical_class(l) in ("table", "desk") for p, l in labels)

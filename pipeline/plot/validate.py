@@ -45,6 +45,12 @@ def sits_up(order: Order, seated: Order | None) -> bool:
     return seated is not None and seated.kind == "lie" and order.kind == "sit" and order.target == seated.target
 
 
+def _collapsed(order: Order) -> Order | None:
+    """Return the sit a collapse ends in ("flops onto the sofa": motion's collapse is a heavy sit onto its
+    target, and the character is seated after it), or None for any other order."""
+    return Order("sit", order.target) if order.kind == "act" and order.action == "collapse" and order.target else None
+
+
 def _seated_beside(characters: dict[str, list[Order]]) -> set[tuple[str, int]]:
     """Return the (character, order index) of the interactions both partners play sitting (``SEATED_BESIDE``).
 
@@ -64,7 +70,7 @@ def _seated_beside(characters: dict[str, list[Order]]) -> set[tuple[str, int]]:
             elif order.kind in SEAT_KINDS:
                 seated = order
             elif order.kind == "stand" or _needs_feet(order, seated):
-                seated = None
+                seated = _collapsed(order)
     beside: set[tuple[str, int]] = set()
     for name, orders in characters.items():
         seen: dict[tuple[str, str], int] = {}
@@ -271,6 +277,7 @@ def _sequence(name: str, orders: list[Order], labels: SceneLabels, repairs: list
                 repairs.append(Repair(name, index, "walk-before-seat", f"inserted walk to '{target}' before {order.kind}"))
             order = replace(order, target=target)
             seated = order
+        seated = _collapsed(order) or seated
         moved.append(len(out))
         out.append(order)
     if pad == "upstream":
@@ -521,6 +528,8 @@ def check_valid(orderset: OrderSet, labels: SceneLabels | None = None, pad: str 
                 if seated is None or seated.target != order.target:
                     problems.append(f"{at}: stand must follow sit or lie on the same target")
                 seated = None
+            elif _collapsed(order) is not None:
+                seated = _collapsed(order)
             elif order.kind == "interact":
                 seated = None if _gets_up(order) else seated
                 problem = _text_problem(order.text, names, labels)

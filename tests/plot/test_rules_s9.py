@@ -141,3 +141,30 @@ def test_a_pronoun_is_not_the_one_the_next_clause_names(nlp, scenes):
     maren = orders.characters["Maren"]
     assert [(o.kind, o.target) for o in maren][-2:] == [("walk", "chair"), ("sit", "chair")]
     assert maren[-2].after == (("Freya", len(orders.characters["Freya"]) - 1),)
+
+
+@pytest.mark.parametrize("plot, after", [
+    ("Sara flops onto the sofa. Then she walks to the window.", [("stand", "sofa"), ("walk", "window")]),
+    ("Sara flops onto the sofa. Then she gets up and walks to the window.", [("stand", "sofa"), ("walk", "window")]),
+])
+def test_one_who_collapsed_onto_a_seat_is_seated_there(nlp, scenes, plot, after):
+    # motion's collapse is a heavy sit: main built no stand after it, and the walk from the seat failed
+    # ("the path start is 0.42 m from walkable floor"); "gets up" put an opening sit before the collapse
+    rows = kinds(orders_of(plot, scenes["living_room"], {"Sara": "female"}), "Sara")
+    assert rows[rows.index(("act", "sofa")) + 1:] == after
+
+
+def test_check_valid_knows_a_collapse_seats(scenes):
+    from pipeline.plot.orders import Order, OrderSet
+    from pipeline.plot.validate import check_valid
+
+    seated = OrderSet({"Sara": [Order("act", "sofa", action="collapse"), Order("walk", "window")]})
+    assert any("walk while sitting" in problem for problem in check_valid(seated, scenes["living_room"]))
+    stood = OrderSet({"Sara": [Order("act", "sofa", action="collapse"), Order("stand", "sofa"), Order("walk", "window")]})
+    assert check_valid(stood, scenes["living_room"]) == []
+
+
+def test_a_bag_dropped_onto_the_sofa_is_no_collapse(nlp, scenes):
+    orders = orders_of("Bongani gets home from work, drops his bag and flops onto the sofa.", scenes["living_room"],
+                       {"Bongani": "male"})
+    assert [o.action for o in orders.characters["Bongani"] if o.kind == "act"] == ["put_down", "collapse"]  # was: two
