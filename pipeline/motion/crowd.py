@@ -6,6 +6,8 @@ off only when its way is clear of those already walking (:func:`departure_wait`)
 both walks start on one frame: one that would pass through the other, still standing, lets that
 one go first (:func:`passing_room`, ``pipeline.motion.module.animate_cast``; when each is in the
 other's way, the one whose walk keeps the most room goes) and then waits for its way to clear.
+One standing in the way of a walk that has no way round it (a doorway one body wide) first
+steps aside off that walk (:func:`aside_spot`) and lets it pass.
 """
 
 from __future__ import annotations
@@ -29,6 +31,11 @@ SETTING_OFF_S = 0.6
 #: Roots nearer than this (metres) on a walk: one body goes through the other (a hug ends 0.42 m
 #: apart, a walk up to someone stops ``generators.PERSON_GAP_M`` from her).
 THROUGH_M = 0.35
+
+#: One standing in a walk's way steps aside this far (metres: the rings tried, nearest first),
+#: to one of this many directions on each ring.
+ASIDE_M = (0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.2)
+ASIDE_DIRECTIONS = 24
 
 #: A walk waits at most this long for its way to clear, seconds, tried at this step.
 WAIT_MAX_S = 4.0
@@ -160,3 +167,39 @@ def nearest_pass(root_xy: np.ndarray, others: list) -> tuple[int, int, float] | 
         if gaps[frame] < THROUGH_M and (nearest is None or gaps[frame] < nearest[2]):
             nearest = (index, frame, float(gaps[frame]))
     return nearest
+
+
+def aside_spot(scene, xy, facing, walk_xy: np.ndarray, walker_xy, others_xy=()) -> np.ndarray | None:
+    """Return where one standing at ``xy`` (2,) steps so that a walk passes it clear, (2,) metres;
+    None when no spot on the rings ``ASIDE_M`` about it will do.
+
+    A spot will do when it is free standing floor (walkable, clear of furniture:
+    ``generators.free_standing``) at least ``PASS_M`` from every point of the walk's root path
+    ``walk_xy`` (T, 2) and ``PERSON_CLEAR_M[-1]`` from where the others stand (``others_xy``,
+    (2,) each), and the straight step to it stays on the floor and comes no nearer the walker,
+    standing at ``walker_xy`` (2,) until it sets off, than ``xy`` is (or than ``PASS_M``). Of
+    those on the nearest ring that has any, the one nearest ahead of ``facing`` (2,), the way the
+    one stepping faces (the least turn there and back: a step to the side rather than back).
+    """
+    from pipeline.motion.generators import free_standing
+
+    xy, walker, facing = (np.asarray(v, dtype=np.float64)[:2] for v in (xy, walker_xy, facing))
+    walk_xy = np.asarray(walk_xy, dtype=np.float64)[:, :2]
+    grid = scene.walkable
+    near = min(float(np.linalg.norm(xy - walker)), PASS_M) - 0.02
+    angles = np.arange(ASIDE_DIRECTIONS) * 2 * np.pi / ASIDE_DIRECTIONS
+    along = np.linspace(0.0, 1.0, 9)[:, None, None]
+    for radius in ASIDE_M:
+        spots = xy + radius * np.column_stack([np.cos(angles), np.sin(angles)])
+        steps = xy + along * (spots - xy)  # (9, n, 2): the straight way to each spot
+        room = np.linalg.norm(spots[:, None] - walk_xy[None], axis=2).min(axis=1)
+        ok = (room >= PASS_M) & free_standing(scene, spots)
+        for other in others_xy:
+            ok &= np.linalg.norm(spots - np.asarray(other, dtype=np.float64)[:2], axis=1) >= PERSON_CLEAR_M[-1]
+        ok &= grid.is_walkable(steps.reshape(-1, 2)).reshape(steps.shape[:2]).all(axis=0)
+        ok &= (np.linalg.norm(steps - walker, axis=2) >= near).all(axis=0)
+        if ok.any():
+            away = spots - xy
+            turn = np.abs(np.arctan2(facing[0] * away[:, 1] - facing[1] * away[:, 0], away @ facing))
+            return spots[np.flatnonzero(ok)[np.argmin(turn[ok])]]
+    return None

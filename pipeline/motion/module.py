@@ -22,13 +22,14 @@ from pipeline.graph import BuildContext, Module, Output
 from pipeline.memo import Memo
 from pipeline.errors import MotionError
 from pipeline.motion.act import ACT_ACTIONS, closest_actions
-from pipeline.motion.crowd import nearest_pass, passing_room
+from pipeline.motion.crowd import aside_spot, nearest_pass, passing_room
 from pipeline.motion.generators import (GENERATOR_FOR_KIND, STEP_M, UNPLAYED_S, WALKING_FIRST, Task, entering,
                                         first_approach, first_way, get_generator, get_pair_generator, held_rise,
                                         initial_state, linger, met_at, needs_to_rise, opening_state, out_of_sight,
-                                        way_in)
+                                        step_to, way_in)
 from pipeline.motion.types import Segment, concatenate
 from pipeline.motion.gaze import head_frames, look
+from pipeline.motion.pose import yaw_of
 from pipeline.motion.seat import SeatUnusable
 from pipeline.motion.upper import shoulder_girdle
 from pipeline.scene.seat_sharing import HIPS_APART_M, free_part, split_part
@@ -267,6 +268,7 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
                                lambda: get_generator(generator)(task, states[name], scene, bodies[name], rng))
 
     def run(name, task):
+        order_task = task
         task, generator, check = prepared(name, task)
         start = frame[name]
         if generator != "idle":
@@ -279,6 +281,8 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
             task, clip, check = _sit_elsewhere(task, error, lambda moved: single_clip(name, moved, generator), scene,
                                                states[name].xy, {other: clips[other] for other in names
                                                                  if other != name}, frame[name])
+        if task.order.kind in WALKING_FIRST:
+            task, generator, check, clip = make_way(name, order_task, clip) or (task, generator, check, clip)
         if clip.end_state is None or clip.frames == 0:
             raise MotionError("the generator returned no frames or no end state", where=task.where)
         if check is not None:
@@ -286,12 +290,56 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
         for clamped in (c for c in clip.checks if c["kind"] == "pace"):
             clamped.update(character=name, order_index=task.index)
         if task.order.kind in WALKING_FIRST:
-            clip.checks.extend(_passes_through(name, task, clip, {other: _roots_from(clips[other], states[other],
-                                                                                        frame[name])
-                                                                  for other in names if other != name}))
+            clip.checks.extend(_passes_through(name, task, passes(name, clip)))
         add(name, clip)
         order_frames[name][task.index] = (start, frame[name])
         cursor[name] += 1
+
+    def passes(name, clip):
+        """Where ``name``'s walk ``clip``, set off now, goes through someone (:func:`pipeline.motion.crowd.nearest_pass`:
+        the one's name, the frame, the gap) as far as their timelines are known; None when it passes clear."""
+        others = [other for other in names if other != name]
+        through = nearest_pass(clip.root_translation[:, :2],
+                               [_roots_from(clips[other], states[other], frame[name]) for other in others])
+        return None if through is None else (others[through[0]],) + through[1:]
+
+    def make_way(name, task, clip):
+        """Return ``name``'s walk ``task`` made again after the one it would go through has stepped aside, as
+        (prepared task, generator, check, clip); None when it goes through nobody, or nobody can step aside.
+
+        The one in the way stands (not seated, not at a seat it sits on next) and goes on with its next
+        order, not a ``stay`` (the plot holds it there), no earlier than now (after a hug both walk off,
+        the other waiting for this walk): it first steps to the side, to a spot the walk passes clear
+        (:func:`pipeline.motion.crowd.aside_spot`), turned back the way it faced, and the walk, made
+        again, waits until that step is clear of it. The step (an ``aside`` segment of the waiter's next
+        order, outside its frames like a wait; its own clip file) is kept only when the walk then passes
+        everyone clear."""
+        through = passes(name, clip)
+        other = None if through is None else through[0]
+        if other is None or frame[other] > frame[name] or cursor[other] >= len(tasks[other]):
+            return None
+        state, waiter = states[other], tasks[other][cursor[other]]
+        at = floor(waiter)
+        if waiter.order.kind == "stay" or state.seated is not None or state.feet is None or state.ready is not None or (
+                at is not None and at < frame[name]):
+            return None
+        standing = [states[n].xy for n in names if n not in (name, other)]
+        spot = aside_spot(scene, state.xy, state.facing, clip.root_translation[:, :2], states[name].xy, standing)
+        if spot is None:
+            return None
+        kept = (len(clips[other]), frame[other], state)
+        wait_until(other, waiter, frame[name])
+        step = step_to(bodies[other], scene, states[other], spot, yaw_of(state.facing), fps,
+                       rng_factory(other, waiter.index), waiter.where)
+        step.segments = [Segment(waiter.index, "aside", 0, step.frames)]
+        add(other, step)
+        task, generator, check = prepared(name, task)
+        clip = single_clip(name, task, generator)
+        if passes(name, clip) is None:
+            return task, generator, check, clip
+        del clips[other][kept[0]:]
+        frame[other], states[other] = kept[1:]
+        return None
 
     def in_the_way(name, task, at):
         """Whether a walk setting off now at ``at`` would pass through someone standing who sets off on a
@@ -421,16 +469,15 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
     return results
 
 
-def _passes_through(name: str, task, clip, others: dict) -> list[dict]:
-    """Return a ``through`` motion check when the walk ``clip`` of ``name``'s ``task`` goes through one
-    of ``others`` (``{character: root xy (n, 2) metres from the clip's first frame}``, as far as known;
-    :func:`pipeline.motion.crowd.nearest_pass`), else none: the floor left it no way round them."""
-    through = nearest_pass(clip.root_translation[:, :2], list(others.values()))
+def _passes_through(name: str, task, through) -> list[dict]:
+    """Return a ``through`` motion check when ``name``'s walk ``task`` goes through someone (``through``:
+    (person, frame, root gap in metres), or None), else none: the floor left it no way round them and
+    they could not step aside."""
     if through is None:
         return []
     person, at, gap = through
     return [{"kind": "through", "frame": at, "character": name, "order_index": task.index,
-             "order_kind": task.order.kind, "person": list(others)[person], "gap_m": round(gap, 3)}]
+             "order_kind": task.order.kind, "person": person, "gap_m": round(gap, 3)}]
 
 
 def through_line(check: dict) -> str:
@@ -851,5 +898,5 @@ def motion_params(shot: Shot) -> dict:
     return {"fps": shot.params.fps, "pad": shot.params.pad, "allow_closest": shot.params.allow_closest}
 
 
-MOTION = Module(name="motion", version="74", layer="motion.usda", strength=50,
+MOTION = Module(name="motion", version="75", layer="motion.usda", strength=50,
                 inputs=("scene", "orders", "cast"), params=motion_params, build=build_motion_module)

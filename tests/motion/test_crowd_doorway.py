@@ -89,3 +89,32 @@ def test_a_walk_with_no_way_round_someone_standing_says_so(composed):
     assert through[0]["gap_m"] == pytest.approx(np.linalg.norm(amy[frame] - jack[frame]), abs=1e-3)
     assert through[0]["gap_m"] < THROUGH_M
     assert not [c for c in results["Jack"][0].checks if c["kind"] == "through"]
+
+
+def test_one_standing_in_the_doorway_steps_aside_for_the_one_coming_through(composed):
+    """After a hug in scene 129's partition doorway, Jack in it and Amy just past it, each goes
+    the other's way: she west through the doorway to the easy chair, he east to the fridge. The
+    doorway is one body wide, so whoever goes first must pass through the other standing: on
+    fc6c8fd both set off together and their roots came 0.11 m apart at frame 31, each walk with a
+    ``through`` check (bench 322:1 is the same swap: 0.20 m, HHP 0.071). Now Jack, waiting, first
+    steps out of her way (an ``aside`` walk of his order 0 before its frames start), she passes him clear,
+    and he sets off from where he stepped: never nearer than they stood, and nobody goes through."""
+    from pipeline.body.model import build_body
+
+    grid = composed(129)[1]
+    chair, fridge = (next(obj for obj in grid.objects if obj.label == label) for label in ("easy_chair", "refrigerator"))
+    orders = {"Amy": [(Order("walk", "easy_chair"), chair)], "Jack": [(Order("walk", "refrigerator"), fridge)]}
+    amy_xy, jack_xy = np.array([4.70, 2.15]), np.array([4.27, 1.99])
+    starts = {"Amy": (amy_xy, -np.pi / 2), "Jack": (jack_xy, np.pi / 2)}  # facing each other
+    bodies = {"Amy": build_body(1.0, 2), "Jack": build_body(0.0, 0)}
+    results = animate_cast(orders, bodies, grid, 30.0, lambda name, index: seeded_rng(129, "motion", name, index),
+                           starts)
+    (amy, amy_frames), (jack, jack_frames) = results["Amy"], results["Jack"]
+    gaps = np.linalg.norm(amy.root_translation[:, :2] - jack.root_translation[:, :2], axis=1)
+    assert gaps.min() >= gaps[0] - 0.05, f"closest {gaps.min():.2f} m at frame {gaps.argmin()}"
+    assert not [c for c in amy.checks + jack.checks if c["kind"] == "through"]
+    aside = jack.segments[0]
+    assert (aside.order_index, aside.generator, aside.start) == (0, "aside", 0)
+    assert jack_frames[0][0] == aside.end > 0 and amy_frames[0][0] == 0
+    stepped = jack.root_translation[aside.end - 1, :2]
+    assert np.linalg.norm(stepped - jack_xy) > 0.3  # out of the doorway, off her way
