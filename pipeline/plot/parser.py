@@ -1110,6 +1110,8 @@ class _Reader:
 
     def is_action(self, token) -> bool:
         """Return whether a token is a verb, also where the tagger read it as a noun."""
+        if token.text[:1].isupper() and token.lower_ in getattr(self, "names", {}):
+            return False  # "Anders teases Tove": a name the tagger reads as a verb is still the name
         if token.pos_ in ("VERB", "AUX") or (token.pos_ == "ADJ" and token.lower_ == "asleep"):
             return True
         if token.pos_ not in ("NOUN", "PROPN", "ADJ", "NUM") or self.names.get(token.lower_):

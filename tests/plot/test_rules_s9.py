@@ -168,3 +168,10 @@ def test_a_bag_dropped_onto_the_sofa_is_no_collapse(nlp, scenes):
     orders = orders_of("Bongani gets home from work, drops his bag and flops onto the sofa.", scenes["living_room"],
                        {"Bongani": "male"})
     assert [o.action for o in orders.characters["Bongani"] if o.kind == "act"] == ["put_down", "collapse"]  # was: two
+
+
+def test_a_name_the_tagger_reads_as_a_verb_is_still_the_name(nlp, scenes):
+    orders = orders_of("Anders teases Tove. She slaps him.", scenes["living_room"], {"Tove": "female", "Anders": "male"})
+    # was: 'Tove' an unknown action of Anders's, so 'she' (no woman named yet) was Anders and slapped Tove
+    assert interactions(orders, "Tove") == [("slap", "Anders", "actor")]
+    assert interactions(orders, "Anders") == [("slap", "Tove", "receiver")]
