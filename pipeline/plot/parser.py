@@ -273,6 +273,8 @@ class _Reader:
                 related += [t for t in self.doc[token.i + 2: token.i + 5] if t.text != ","][:2]
             if token.i > 0:
                 related.append(self.doc[token.i - 1])  # "gives his sister Amy a hug", whatever the parse
+            if token.i > 1 and self.doc[token.i - 1].text == ",":
+                related.append(self.doc[token.i - 2])  # "chats with the barista, Min-ji", whatever the parse
             for noun in related:
                 if noun.pos_ == "NOUN" and noun.lemma_.lower() in PERSON_NOUNS:
                     relations.setdefault(noun.lemma_.lower(), name)

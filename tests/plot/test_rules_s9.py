@@ -175,3 +175,9 @@ def test_a_name_the_tagger_reads_as_a_verb_is_still_the_name(nlp, scenes):
     # was: 'Tove' an unknown action of Anders's, so 'she' (no woman named yet) was Anders and slapped Tove
     assert interactions(orders, "Tove") == [("slap", "Anders", "actor")]
     assert interactions(orders, "Anders") == [("slap", "Tove", "receiver")]
+
+
+def test_a_name_after_a_person_noun_and_a_comma_is_that_person(nlp, scenes):
+    orders = orders_of("Hyun-woo leans on the bar and chats with the barista, Min-ji.", scenes["cafe"],
+                       {"Hyun-woo": "male", "Min-ji": "female"})  # was: OrderError, 'the barista' is nobody
+    assert interactions(orders, "Hyun-woo") == [("talk", "Min-ji", "mutual")]
