@@ -703,12 +703,16 @@ def first_approach(tasks: list[Task]) -> str | None:
 
 
 def _draw_clear(spots: np.ndarray, taken: tuple, rng) -> np.ndarray:
-    """Return one of ``spots`` (n, 2), n >= 1, drawn by ``rng``; redrawn among those clear of ``taken`` when it is not."""
+    """Return one of ``spots`` (n, 2), n >= 1, drawn by ``rng``; redrawn among those clear of ``taken`` when it
+    is not; when none is clear, the spot farthest from them (never on top of someone)."""
     xy = spots[rng.integers(len(spots))]
+    if _clear_of(xy[None], taken)[0]:
+        return xy
     clear = spots[_clear_of(spots, taken)]
-    if not _clear_of(xy[None], taken)[0] and len(clear):
-        xy = clear[rng.integers(len(clear))]
-    return xy
+    if len(clear):
+        return clear[rng.integers(len(clear))]
+    gaps = np.linalg.norm(spots[:, None, :] - np.asarray(taken, dtype=np.float64)[None, :, :2], axis=2)
+    return spots[int(np.argmax(gaps.min(axis=1)))]
 
 
 def walk_start_spots(scene, goals: np.ndarray) -> np.ndarray:

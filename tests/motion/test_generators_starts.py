@@ -126,3 +126,14 @@ def test_nobody_starts_on_an_entrance_s_way_in(grid):
         jack = animate_cast(orders, bodies, grid, 30.0, rng)["Jack"][0].root_translation[0, :2]
         near.append(float(np.linalg.norm(spots - jack, axis=1).min()))
     assert min(near) >= START_APART_M - 1e-6, near
+
+
+def test_with_no_spot_clear_of_the_others_one_starts_as_far_from_them_as_it_can():
+    """Corpus 373:1: every spot Jack could start from lay within START_APART_M of Amy and her first way, and
+    the random draw put him 0.11 m from her at frame 0 (HHP 0.28). The farthest spot is taken instead."""
+    from pipeline.motion.generators import _draw_clear
+
+    spots = np.array([[0.0, 0.0], [0.3, 0.0], [0.6, 0.0]])
+    for seed in range(10):
+        xy = _draw_clear(spots, (np.array([0.1, 0.0]),), np.random.default_rng(seed))
+        np.testing.assert_allclose(xy, [0.6, 0.0])
