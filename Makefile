@@ -54,8 +54,10 @@ demo: setup
 	# A short preview: the first 2 s, small and denoised (the whole shot: drop --frames/--res/--spp).
 	$(VENV)/bin/crafter-stage render $(DEMO) --preset preview --frames 0-59 --res 320x180 --spp 8
 
+# Two processes (pytest-xdist), each test file whole in one, so a file's fixtures are built once:
+# CI's two cores both work (the suite took 30 min on one).
 test: setup
-	$(PYTHON) -m pytest tests
+	$(PYTHON) -m pytest tests -n 2 --dist loadfile
 
 # Every bench runs, even after one misses a goal; make fails if any missed. The [bench] extra
 # (FLIP) is for the benches only; bench/render_vs_cycles.py drives Blender in .venv-blender.
