@@ -684,6 +684,9 @@ class _Reader:
             if child.dep_ in ("nsubj", "nsubjpass") and child.i > 0 and self.is_action(self.doc[child.i - 1]) \
                     and getattr(self.object_read_as_subject(self.doc[child.i - 1]), "i", None) == child.i:
                 return [n for c in child.children if c.dep_ == "conj" for n in self.refer(c)]
+            if child.dep_ in ("nsubj", "nsubjpass") and verb.dep_ == "conj" and any(
+                    c.dep_ == "compound" and c.i < child.i and self.lemma(c) in INTERACTION_VERBS for c in child.children):
+                continue  # "hugs Ayse, who is ..., and walks out": Ayse, read as the subject, is the one hugged
             if child.dep_ in ("nsubj", "nsubjpass", "expl"):
                 if child.i < verb.i and (_hyphen_verb(child.lower_) or self.object_misread_as_subject(child, verb)) \
                         and self.is_action(child):
@@ -700,6 +703,10 @@ class _Reader:
                         and not any(c.dep_ in ("compound", "appos") for c in child.children) \
                         and not self.is_action(child):
                     return []  # "the cat sleeps": someone who is not a character
+        if verb.dep_ == "compound" and verb.head.dep_ == "conj" and self.refer(verb.head) \
+                and self.is_action(verb.head.head) and verb.head.head.i < verb.i:
+            # "walks in and hugs Ayse, who ...": the parse joins Ayse to "walks", "hugs" her modifier
+            return self.subject_of(verb.head.head)
         # "... and Amy strolls to the window": the small parser reads Amy as a modifier; the names before it say who
         named = self.is_action(verb) and any(c.dep_ == "compound" and c.i < verb.i and self.refer(c)
                                              for c in verb.children)
@@ -1280,7 +1287,12 @@ class _Reader:
         the wave, though the clause comes after it.
         """
         states = []
-        for _, noun in self.places(verb):
+        nouns = [noun for _, noun in self.places(verb)]
+        if verb.dep_ in ("nsubj", "compound", "amod") and verb.head.i > verb.i and self.refer(verb.head):
+            nouns.append(verb.head)  # "Elif hugs Ayse, who is sitting ...": the parse makes Ayse the head of "hugs"
+        # "hugs their mother Ayşe, who is sitting ...": the clause hangs on the name in apposition
+        nouns += [c for noun in nouns for c in noun.children if c.dep_ == "appos"]
+        for noun in nouns:
             for child in noun.children:
                 progressive = child.tag_ == "VBG" and any(a.dep_ == "aux" and a.lemma_ == "be" for a in child.children) \
                     or child.lemma_ == "be"  # "next to Amy, who is on the sofa"

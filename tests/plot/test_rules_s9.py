@@ -181,3 +181,18 @@ def test_a_name_after_a_person_noun_and_a_comma_is_that_person(nlp, scenes):
     orders = orders_of("Hyun-woo leans on the bar and chats with the barista, Min-ji.", scenes["cafe"],
                        {"Hyun-woo": "male", "Min-ji": "female"})  # was: OrderError, 'the barista' is nobody
     assert interactions(orders, "Hyun-woo") == [("talk", "Min-ji", "mutual")]
+
+
+@pytest.mark.parametrize("plot, name", [
+    ("Elif hugs Ayse, who is sitting in the armchair.", "Ayse"),  # the parse made 'hugs' a modifier of Ayse
+    ("Elif hugs their mother Ayşe, who is sitting in the armchair.", "Ayşe"),  # the clause hangs on the apposition
+    ("Elif walks in and hugs Ayse, who is sitting in the armchair.", "Ayse"),  # was: Ayse hugged Elif
+    ("Elif packs her bag, hugs Ayse, who is sitting in the armchair, and walks out.", "Ayse"),  # was: Ayse walked out
+])
+def test_one_who_is_sitting_in_a_relative_clause_on_the_object_sits_there_from_the_start(nlp, scenes, plot, name):
+    orders = orders_of(plot, scenes["living_room"], {"Elif": "female", name: "female"})
+    sitter = orders.characters[name]
+    assert (sitter[0].kind, sitter[0].target, sitter[0].pose) == ("start", "armchair", "sit")  # was: a walk there after
+    assert interactions(orders, "Elif") == [("hug", name, "actor")]
+    assert ("leave" in [o.kind for o in orders.characters["Elif"]]) == plot.endswith("walks out.")
+    assert "leave" not in [o.kind for o in sitter]
