@@ -19,6 +19,10 @@ SEAT_CELL_M = 0.04
 UNDER_DEPTH_M = 0.015
 UNDER_NEAR_M = 0.03
 COVER_RISE_M = 0.12
+#: Depths under the check's height at which :func:`over_seat_top` looks for the seat: a bed's check height
+#: is the top of the bedding near the hips (``lying.support_height``: the highest within 0.1 m), the
+#: mattress right under the pelvis may lie lower; the floor of an L-shaped sofa's inner corner lies far lower.
+OVER_DEPTHS_M = (UNDER_DEPTH_M, 0.06, 0.12)
 #: A sitter's hips and thighs take this much of the seat either side of the pelvis, metres.
 HIPS_HALF_WIDTH_M = 0.2
 #: ... of which the thighs, which rest on it up to its front edge, take this much, metres.
@@ -61,6 +65,18 @@ def seat_top_cells(scene, surface: np.ndarray, height_m: float) -> np.ndarray:
         part's fine voxel there) and none just above: the cushions, not the floor in an L-shaped
         sofa's inner corner, nor its backrest or arms.
     """
+    grid = _held_cells(scene, surface, height_m)
+    if not len(grid):
+        return grid
+    over = np.column_stack([grid, np.full(len(grid), height_m + COVER_RISE_M)])
+    covered = (scene.sdf.query(over) < 0.0) | scene.sdf.inside(over)
+    return grid[~covered]
+
+
+def _held_cells(scene, surface: np.ndarray, height_m: float, depths=(UNDER_DEPTH_M,)) -> np.ndarray:
+    """Return the centres (n, 2) of the ``SEAT_CELL_M`` cells of the polygon ``surface`` (k, 2|3) with
+    geometry near one of ``depths`` (metres) under ``height_m`` (or a thin part's fine voxel there),
+    covered or not, world metres."""
     polygon = np.asarray(surface, dtype=np.float64)[:, :2]
     low, high = polygon.min(axis=0), polygon.max(axis=0)
     axes = [np.arange(lo + 0.5 * SEAT_CELL_M, hi, SEAT_CELL_M) for lo, hi in zip(low, high)]
@@ -68,21 +84,24 @@ def seat_top_cells(scene, surface: np.ndarray, height_m: float) -> np.ndarray:
     grid = grid[inside_polygon(grid, polygon)]
     if not len(grid):
         return grid
-    under = np.column_stack([grid, np.full(len(grid), height_m - UNDER_DEPTH_M)])
-    over = np.column_stack([grid, np.full(len(grid), height_m + COVER_RISE_M)])
-    held = (scene.sdf.query(under) < UNDER_NEAR_M) | scene.sdf.inside(under)
-    covered = (scene.sdf.query(over) < 0.0) | scene.sdf.inside(over)
-    return grid[held & ~covered]
+    held = np.zeros(len(grid), dtype=bool)
+    for depth in depths:
+        under = np.column_stack([grid, np.full(len(grid), height_m - depth)])
+        held |= (scene.sdf.query(under) < UNDER_NEAR_M) | scene.sdf.inside(under)
+    return grid[held]
 
 
 def over_seat_top(scene, surface: np.ndarray, height_m: float, xy: np.ndarray) -> bool:
-    """Return whether ``xy`` (2,) world metres lies over a cell of :func:`seat_top_cells`.
+    """Return whether ``xy`` (2,) world metres lies over the seat: over a cell of the polygon with
+    geometry at one of ``OVER_DEPTHS_M`` under the seat height.
 
     Over a cell: within ``SEAT_CELL_M`` of a held cell's centre along both axes, so inside it or
     within half a cell of it (the cells are laid from the polygon's corner, not from ``xy``). An
-    L-shaped sofa's inner corner lies inside its seat-top polygon but holds no cell.
+    L-shaped sofa's inner corner lies inside its seat-top polygon but holds no cell. Unlike
+    :func:`seat_top_cells`, a cell with something on it counts: a sitter's hips on a bed's
+    duvet fold or a cushion's bulge are over the seat (the seat check's height and HSP judge the rest).
     """
-    cells = seat_top_cells(scene, surface, height_m)
+    cells = _held_cells(scene, surface, height_m, OVER_DEPTHS_M)
     if not len(cells):
         return False
     return bool(np.abs(cells - np.asarray(xy, dtype=np.float64)[:2]).max(axis=1).min() <= SEAT_CELL_M)
