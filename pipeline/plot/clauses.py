@@ -142,17 +142,23 @@ _THE_MOMENT = re.compile(r"(^|[.!?;,]\s+|\band\s+)[Tt]he (?:very )?(?:moment|ins
                          r"(?=(?:[A-Z][a-z'-]+|he|she|they)\s)")
 
 
+#: "No sooner had Bogdan lain down on the bed than Irina ran in": inverted, with "than" for the comma
+_NO_SOONER = re.compile(r"(^|[.!?;]\s+)[Nn]o sooner (had|has|have|did|does|was|is|were) ([A-Z][a-z'-]+|he|she|they) (.+?) than ")
+
+
 def as_soon_as(text: str) -> str:
     """Return the text with "the moment (that) X ..." written "as soon as X ..." (the tagger knows that one).
 
     "The moment Teodor sits down on the couch, Joaquim cheers" read "the moment" as an object and lost the
     sit, or took "Joaquim cheers" for a place; only before a name or a subject pronoun, so "waits for the
-    moment" and "the moment passes" stay.
+    moment" and "the moment passes" stay. "No sooner had Bogdan lain down than Irina ran in" is "As soon as
+    Bogdan had lain down, Irina ran in" (its "than" clause made no wait).
     """
     def sub(match: re.Match) -> str:
         lead = match.group(1)
         return f"{lead}{'As' if not lead or lead.rstrip().endswith(('.', '!', '?')) else 'as'} soon as "
 
+    text = _NO_SOONER.sub(lambda m: f"{m.group(1)}As soon as {m.group(3)} {m.group(2)} {m.group(4)}, ", text)
     return _THE_MOMENT.sub(sub, text)
 
 

@@ -196,3 +196,13 @@ def test_one_who_is_sitting_in_a_relative_clause_on_the_object_sits_there_from_t
     assert interactions(orders, "Elif") == [("hug", name, "actor")]
     assert ("leave" in [o.kind for o in orders.characters["Elif"]]) == plot.endswith("walks out.")
     assert "leave" not in [o.kind for o in sitter]
+
+
+@pytest.mark.parametrize("plot, first, then", [
+    ("No sooner had Bogdan lain down on the bed than his daughter Irina ran in and tickled him.", "Bogdan", "Irina"),
+    ("No sooner did Bogdan sit down on the bed than Irina walked in.", "Bogdan", "Irina"),
+])
+def test_no_sooner_than_waits_for_the_first(nlp, scenes, plot, first, then):
+    orders = orders_of(plot, scenes["bedroom"], CAST)
+    seated = next(i for i, o in enumerate(orders.characters[first]) if o.kind in ("sit", "lie"))
+    assert any((first, seated) in o.after for o in orders.characters[then])  # was: no wait
