@@ -176,6 +176,7 @@ class _Reader:
         self.starts = [sentence.start for sentence in doc.sents if sentence.start_char not in added]
         self.exchanges: list[tuple[str, str, dict[str, int]]] = []  # (action, actor, {character: order index})
         self.consumed: set[int] = set()  # verbs another clause has read as its own ("helps Edna stand up")
+        self.beside: dict[int, set[str]] = {}  # clause verb index -> whom its sit or lie is next to
 
     # names and genders ------------------------------------------------------
     def _does_human_act(self, token) -> bool:
@@ -2065,6 +2066,7 @@ class _Reader:
         state = (self.lemma(verb) in ("lie", "sleep", "doze", "nap", "snooze") and not ups & {"down", "back"}) or bool(ups & {"still", "already"}) or any(
             c.dep_ in ("advcl", "xcomp") and c.tag_ == "VBG" or c.lower_ in ("reading", "sleeping", "dozing")
             for c in verb.children if c.i > verb.i)
+        self.beside[verb.i] = set(beside) - set(subjects)
         for name in subjects:
             seat = self.characters[name].seat
             if lemma in LIE and target is None and seat and (seat.kind == "lie" or lemma == "sleep"):
@@ -2484,6 +2486,9 @@ class _Reader:
                 if name in before - doers]
         # "Ada takes a bow. Felix applauds": applause is for what was just done
         if any(o.kind == "act" and o.action in APPLAUSE for o in told) and done:
+            return True
+        # "Sakura lies down on the bed. Kenji ... lies down next to her": next to her once she is there
+        if self.beside.get(clause, set()) & (before - doers) and any(o.kind in ("sit", "lie") for o in done):
             return True
         # "Ines points at the door. Otto walks out": one goes where another just pointed
         pointed = {o.target for o in done if o.kind == "act" and o.action == "point" and o.target}

@@ -206,3 +206,14 @@ def test_no_sooner_than_waits_for_the_first(nlp, scenes, plot, first, then):
     orders = orders_of(plot, scenes["bedroom"], CAST)
     seated = next(i for i, o in enumerate(orders.characters[first]) if o.kind in ("sit", "lie"))
     assert any((first, seated) in o.after for o in orders.characters[then])  # was: no wait
+
+
+@pytest.mark.parametrize("plot, first, second", [
+    ("Sakura lies down on the bed. Kenji switches off the light and lies down next to her.", "Sakura", "Kenji"),
+    ("Emma sits on the sofa. Liam comes over and sits next to her.", "Emma", "Liam"),
+])
+def test_one_who_sits_or_lies_next_to_someone_waits_for_them_to_be_there(nlp, scenes, plot, first, second):
+    scene = "bedroom" if "bed" in plot else "living_room"
+    orders = orders_of(plot, scenes[scene], {"Sakura": "female", "Kenji": "male", "Emma": "female", "Liam": "male"})
+    there = next(i for i, o in enumerate(orders.characters[first]) if o.kind in ("sit", "lie"))
+    assert orders.characters[second][0].after == ((first, there),)  # was: both at once, parallel
