@@ -591,26 +591,32 @@ def _shared_seat(task, scene, xy, others: dict, frame: int):
     if part is not None:
         return replace(task, target=part), None
     free = _free_seats(task, scene, xy, others, frame)
+    what = f"the nearest free {task.target.label}"
+    if not free:
+        # "Amy sits on the chair. Jack sits on the chair." in a room with one chair: the nearest other seat, said.
+        free = _free_seats(task, scene, xy, others, frame, same_label=False)
+        what = f"the nearest free seat (no other {task.target.label} is free)"
     if not free:
         raise MotionError(f"{task.target.prim_path} is taken: no place on it lies {HIPS_APART_M} m from the hips "
-                          f"of the people sitting there, and no other {task.target.label} is free; let one "
+                          f"of the people sitting there, and no other seat is free; let one "
                           "stand up first or sit the character elsewhere", where=task.where)
     nearest = free[0]
     return replace(task, target=nearest), {
         "kind": "repair", "frame": 0, "prim_path": nearest.prim_path,
-        "repair": f"{task.target.prim_path} is taken: sat on {nearest.prim_path}, the nearest free {task.target.label}"}
+        "repair": f"{task.target.prim_path} is taken: sat on {nearest.prim_path}, {what}"}
 
 
-def _free_seats(task, scene, xy, others: dict, frame: int) -> list:
-    """Return the other objects of the label of ``task``'s seat that offer its order's kind (sit or
-    lie) and nobody in ``others`` ({character: [Motion]}) sits on at or after ``frame``, nearest to
-    ``xy`` (2,) metres first (by their boxes' centres)."""
+def _free_seats(task, scene, xy, others: dict, frame: int, same_label: bool = True) -> list:
+    """Return the other objects of the label of ``task``'s seat (``same_label=False``: of any label, beds
+    last) that offer its order's kind (sit or lie) and nobody in ``others`` ({character: [Motion]}) sits
+    on at or after ``frame``, nearest to ``xy`` (2,) metres first (by their boxes' centres)."""
     kind = "sit" if task.order.kind == "start" else task.order.kind
     free = [info for info in scene.objects
-            if info.label == task.target.label and info.prim_path != task.target.prim_path
+            if (info.label == task.target.label or not same_label) and info.prim_path != task.target.prim_path
             and info.affordance is not None and kind in info.affordance["kinds"]
             and not _seated_hips(others, info.prim_path, frame)]
-    return sorted(free, key=lambda info: float(np.linalg.norm(np.asarray(info.bounds)[:, :2].mean(axis=0) - xy)))
+    return sorted(free, key=lambda info: (kind == "sit" and "lie" in info.affordance["kinds"],
+                                          float(np.linalg.norm(np.asarray(info.bounds)[:, :2].mean(axis=0) - xy))))
 
 
 def _sit_elsewhere(task, error: SeatUnusable, generate: Callable, scene, xy, others: dict, frame: int):

@@ -95,6 +95,19 @@ def test_a_taken_chair_sends_the_next_person_to_the_nearest_free_one():
     assert "\n" not in str(error.value) and "Chair_1 is taken" in str(error.value)
 
 
+def test_the_only_chair_taken_sends_the_next_person_to_the_nearest_other_seat_not_a_bed():
+    """Fresh corpus 415:0: 'Amy sits down on the chair. ... Jack sits on the chair.' in a flat with one
+    chair exited 2 ('no other chair is free'); he sits on the nearest other seat, said in a repair."""
+    chair = _seat("Chair1", 0.0, 0.45, label="chair")
+    bed = _seat("Bed", 0.6, 2.0, label="bed")
+    bed.affordance["kinds"] = ["lie", "sit"]
+    sofa, far_sofa = _seat("Sofa", 2.5, 4.5), _seat("Sofa_2", 6.0, 8.0)
+    scene = _Scene([chair, bed, far_sofa, sofa])
+    amy = {"Amy": [_clip(60, "/Shot/Scene/Chair1", (0.22, 0.3))]}
+    task, repair = _shared_seat(_task(chair), scene, np.array([0.0, -1.0]), amy, 10)
+    assert task.target.name == "Sofa" and "no other chair is free" in repair["repair"]
+
+
 def test_a_sofa_two_characters_sit_on_is_split_between_them():
     from pipeline.motion.module import _share_seats
     from pipeline.motion.generators import Task
