@@ -259,12 +259,15 @@ def require_label(phrase: str, labels: SceneLabels, where: str, use_embedding: b
 
 
 def choose_instance(
-    order: Order, labels: SceneLabels, rng: np.random.Generator, previous: str | None = None
+    order: Order, labels: SceneLabels, rng: np.random.Generator, previous: str | None = None,
+    near: str | None = None,
 ) -> tuple[Order, str | None]:
     """Return the order with the concrete scene instance it goes to.
 
     A walk draws one instance of its label at random (upstream: a random instance
-    of the class); sit, lie and stand keep the instance of the walk before them.
+    of the class); sit, lie and stand keep the instance of the walk before them. A seat
+    taken "at" a place (``near``: "sits at the dining table") is the instance nearest one
+    of that place's, where the labels know positions.
 
     Parameters
     ----------
@@ -276,6 +279,8 @@ def choose_instance(
         Seeded from (shot seed, "orders", character, order index).
     previous : str or None
         The instance chosen for the previous order of the same character.
+    near : str or None
+        The label of the table, desk or counter the seat is taken at (``OrderSet.seats_at``).
 
     Returns
     -------
@@ -293,4 +298,10 @@ def choose_instance(
     names = labels.instances.get(order.target) or []
     if not names:
         return order, None
-    return order, names[int(rng.integers(len(names)))]
+    draw = names[int(rng.integers(len(names)))]
+    places = [labels.centres[n] for n in labels.instances.get(near, ()) if n in labels.centres]
+    placed = [n for n in names if n in labels.centres]
+    if not places or not placed:
+        return order, draw
+    gap = {n: min(float(np.hypot(*np.subtract(labels.centres[n], c))) for c in places) for n in placed}
+    return order, min(placed, key=gap.get)

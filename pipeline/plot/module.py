@@ -146,7 +146,8 @@ def ground(orders: OrderSet, labels: SceneLabels, rng_for) -> dict[str, list[str
     for name, character_orders in orders.characters.items():
         previous, picks = None, []
         for index, order in enumerate(character_orders):
-            _, previous_pick = choose_instance(order, labels, rng_for(name, index), previous)
+            _, previous_pick = choose_instance(order, labels, rng_for(name, index), previous,
+                                               orders.seats_at.get(order.target))
             picks.append(previous_pick)
             previous = previous_pick if previous_pick is not None else previous
         chosen[name] = picks

@@ -150,6 +150,7 @@ class _Reader:
         self.labels = labels
         self.joined = set(added)  # where a sentence split off at "and NAME verbs" begins (character offsets)
         self.repairs: list[Repair] = []
+        self.seats_at: dict[str, str] = {}
         self._asking: set[int] = set()  # tokens starts_clause is deciding on (it may be asked again meanwhile)
         # the cast gives the genders of names a writer passes; the plot may name others too
         self.names = {**self._discover(), **{name.lower(): name for name in cast}}
@@ -916,7 +917,7 @@ class _Reader:
                 o.kind not in ("stay", "act") for o in orders[1:]):
             return
         place = orders[0].target
-        seat = place if place in self.labels.sittable() else self.labels.seat_at(place, SEAT_AT) \
+        seat = place if place in self.labels.sittable() else self.seat_at(place, SEAT_AT) \
             if place is not None and canonical_class(place) in ("table", "desk") else None
         if seat is None:
             return
@@ -963,12 +964,20 @@ class _Reader:
         character = self.characters[name]
         return character.seat.target if character.seat is not None else character.location
 
+    def seat_at(self, place: str | None, classes: tuple[str, ...]) -> str | None:
+        """Return the label of the seat one takes at ``place`` (:meth:`SceneLabels.seat_at`), noting the
+        place for it (``OrderSet.seats_at``: the instance nearest the place is the one sat on)."""
+        seat = self.labels.seat_at(place, classes)
+        if seat is not None and place is not None and place != seat:
+            self.seats_at.setdefault(seat, place)
+        return seat
+
     def seat(self, name: str, kind: str, target: str | None, opening: bool = False) -> None:
         character = self.characters[name]
         if target is None:
             options = self.labels.sittable() if kind == "sit" else self.labels.lieable()
             here = character.location
-            at = self.labels.seat_at(here, SEAT_AT) if kind == "sit" else None
+            at = self.seat_at(here, SEAT_AT) if kind == "sit" else None
             if here in options:
                 target, why = here, "where they are"
             elif character.seat is not None:
@@ -1204,7 +1213,7 @@ class _Reader:
         self.asides.add(prep.i)
         verb = self.doc[close.i + 1]  # the start is an event of the clause the aside stands in
         self.current, self.sentence = verb.i, bisect_right(self.starts, verb.i) - 1
-        seat_at = self.labels.seat_at(label, SEAT_AT) \
+        seat_at = self.seat_at(label, SEAT_AT) \
             if where == "at" and canonical_class(label) in ("desk", "table") else None
         if where == "in" and label in self.labels.lieable() and canonical_class(label) == "bed":
             self.seat(name, "lie", label, opening=True)  # "Lena, in bed, reads"
@@ -1778,7 +1787,7 @@ class _Reader:
         if lemma in ("wait", "stay", "remain", "linger") or (lemma in STATIVE and hold):
             seat = next((l for p, l in labels if p in ("on", "in") and l in self.labels.sittable()), None)
             if seat is None and posture is not None:  # "remains seated at the desk": on the chair at it
-                seat = next((self.labels.seat_at(l, SEAT_AT) for p, l in labels
+                seat = next((self.seat_at(l, SEAT_AT) for p, l in labels
                              if p == "at" and canonical_class(l) in ("table", "desk")), None)
             pose = "lie" if posture is not None and self.lemma(posture) in LIE and seat in self.labels.lieable() else "sit"
             for name in subjects:
@@ -1937,7 +1946,7 @@ class _Reader:
             # counter", "Clara begins by the window", "begins the scene on the sofa": where they are
             for prep, label in labels:
                 pose = "stand"
-                seat_at = self.labels.seat_at(label, SEAT_AT) \
+                seat_at = self.seat_at(label, SEAT_AT) \
                     if prep == "at" and canonical_class(label) in ("table", "desk") else None
                 if prep in ("on", "in") and label in self.labels.lieable() and normalise(label) == "bed":
                     pose = "lie" if prep == "in" else "sit"
@@ -2047,7 +2056,7 @@ class _Reader:
             self.acted(verb, None, subjects, [], opening, hold)
             return
         if target is not None and kind == "sit" and target not in self.labels.sittable():
-            seat = self.labels.seat_at(target, SEAT_AT)
+            seat = self.seat_at(target, SEAT_AT)
             self.repairs.append(
                 Repair(subjects[0], None, "parser-seat", f"the '{target}' is no seat: sitting on the '{seat}' at it")
             )
@@ -2102,7 +2111,7 @@ class _Reader:
             desk = next((l for p, l in labels if p == "at" and canonical_class(l) in ("table", "desk")), None)
             if seat is None and action in DESK_WORK and desk is not None:
                 # "is typing on her laptop at a table": on the seat at it, not standing by it
-                seat = self.labels.seat_at(desk, SEAT_AT)
+                seat = self.seat_at(desk, SEAT_AT)
                 for name in subjects if seat is not None else []:
                     orders = self.characters[name].orders
                     if orders and orders[-1].kind == "walk" and orders[-1].target == desk:
@@ -2675,4 +2684,4 @@ def parse_plot(plot: str, cast: dict[str, str], labels: SceneLabels) -> OrderSet
     reader.read()
     characters = {name: c.orders for name, c in reader.characters.items()}
     genders = {name: c.gender for name, c in reader.characters.items()}
-    return OrderSet(characters, reader.repairs, plot, genders)
+    return OrderSet(characters, reader.repairs, plot, genders, reader.seats_at)

@@ -452,7 +452,7 @@ def validate_and_repair(orderset: OrderSet, labels: SceneLabels, use_embedding: 
     cycle = _playable(characters)
     if cycle:
         raise OrderError(cycle, where="orders")
-    result = OrderSet(characters, repairs, orderset.plot, dict(orderset.genders))
+    result = OrderSet(characters, repairs, orderset.plot, dict(orderset.genders), dict(orderset.seats_at))
     problems = check_valid(result, labels, pad)
     if problems:
         raise OrderError(f"orders still break the rules after repair: {problems[0]}", where="orders")
