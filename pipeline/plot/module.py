@@ -147,7 +147,7 @@ def ground(orders: OrderSet, labels: SceneLabels, rng_for) -> dict[str, list[str
         previous, picks = None, []
         for index, order in enumerate(character_orders):
             _, previous_pick = choose_instance(order, labels, rng_for(name, index), previous,
-                                               orders.seats_at.get(order.target))
+                                               orders.seats_at.get((name, order.target)))
             picks.append(previous_pick)
             previous = previous_pick if previous_pick is not None else previous
         chosen[name] = picks

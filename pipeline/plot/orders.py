@@ -141,17 +141,17 @@ class OrderSet:
         The plot text the orders came from ("" for hand-written orders).
     genders : dict of str to str
         Name -> "male"/"female" where known (the parser discovers them).
-    seats_at : dict of str to str
-        Seat label -> the label of the table, desk or counter the plot sits someone "at" on it
-        ("sits at the dining table": ``{"chair": "dining_table"}``); the seat's instance is the one
-        nearest it (:func:`pipeline.plot.labels.choose_instance`).
+    seats_at : dict of (str, str) to str
+        (Character, seat label) -> the label of the table, desk or counter the plot sits them "at" on it
+        ("Maya sits at the dining table": ``{("Maya", "chair"): "dining_table"}``); the seat's instance
+        is the one nearest it (:func:`pipeline.plot.labels.choose_instance`).
     """
 
     characters: dict[str, list[Order]]
     repairs: list[Repair] = field(default_factory=list)
     plot: str = ""
     genders: dict[str, str] = field(default_factory=dict)
-    seats_at: dict[str, str] = field(default_factory=dict)
+    seats_at: dict[tuple[str, str], str] = field(default_factory=dict)
 
     def to_json(self) -> dict:
         """Return the JSON shape of issue 3 (``target_path`` left None for the wiring).

@@ -150,7 +150,8 @@ class _Reader:
         self.labels = labels
         self.joined = set(added)  # where a sentence split off at "and NAME verbs" begins (character offsets)
         self.repairs: list[Repair] = []
-        self.seats_at: dict[str, str] = {}
+        self.seat_places: dict[str, str] = {}
+        self.seats_at: dict[tuple[str, str], str] = {}
         self._asking: set[int] = set()  # tokens starts_clause is deciding on (it may be asked again meanwhile)
         # the cast gives the genders of names a writer passes; the plot may name others too
         self.names = {**self._discover(), **{name.lower(): name for name in cast}}
@@ -966,14 +967,16 @@ class _Reader:
 
     def seat_at(self, place: str | None, classes: tuple[str, ...]) -> str | None:
         """Return the label of the seat one takes at ``place`` (:meth:`SceneLabels.seat_at`), noting the
-        place for it (``OrderSet.seats_at``: the instance nearest the place is the one sat on)."""
+        place for it: the next :meth:`seat` on that label is taken at it (``OrderSet.seats_at``)."""
         seat = self.labels.seat_at(place, classes)
         if seat is not None and place is not None and place != seat:
-            self.seats_at.setdefault(seat, place)
+            self.seat_places[seat] = place
         return seat
 
     def seat(self, name: str, kind: str, target: str | None, opening: bool = False) -> None:
         character = self.characters[name]
+        if target in self.seat_places:
+            self.seats_at[(name, target)] = self.seat_places[target]
         if target is None:
             options = self.labels.sittable() if kind == "sit" else self.labels.lieable()
             here = character.location

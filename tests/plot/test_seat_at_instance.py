@@ -27,3 +27,13 @@ def _seat_of(plot: str, seed: int) -> str:
 ])
 def test_a_seat_taken_at_a_table_or_desk_is_one_at_it(plot, seats):
     assert {_seat_of(plot, seed) for seed in range(8)} <= seats
+
+
+def test_two_people_at_two_places_each_sit_at_their_own():
+    cast = {"Maya": "female", "Tom": "male"}
+    plot = "Maya comes in through the door and sits at the dining table. Tom sits down at the desk."
+    for seed in range(4):
+        orders = make_orders(plot, cast, "offline", None, LABELS, seeded_rng(seed, "orders", "plot"), "none")
+        picks = ground(orders, LABELS, lambda name, index: seeded_rng(seed, "orders", name, index))
+        seat = {name: next(p for o, p in zip(orders.characters[name], picks[name]) if o.kind == "sit") for name in cast}
+        assert seat["Maya"] in ("Chair_Table_1", "Chair_Table_2") and seat["Tom"] == "Chair_Desk", seat
