@@ -32,6 +32,20 @@ def browser():
     driver.quit()
 
 
+def _save_screenshot(browser, path: str, tries: int = 3) -> bool:
+    """Return whether the page's screenshot was saved to ``path``: a software-WebGL renderer on a loaded machine
+    (two test processes on two cores) can miss chromedriver's fixed 10 s reply once; a later try is asked."""
+    from selenium.common.exceptions import TimeoutException
+
+    for attempt in range(tries):
+        try:
+            return browser.save_screenshot(path)
+        except TimeoutException:
+            if attempt == tries - 1:
+                raise
+    return False
+
+
 def test_mute_collision_changes_frames_and_clicking_an_order_jumps_to_it(paper_shot, serve, browser, tmp_path):
     from selenium.webdriver.common.by import By
     from selenium.webdriver.support.ui import WebDriverWait
@@ -57,7 +71,7 @@ def test_mute_collision_changes_frames_and_clicking_an_order_jumps_to_it(paper_s
     assert "active" in hug.get_attribute("class")
 
     screenshot = os.environ.get("CRAFTER_REVIEW_SCREENSHOT") or str(tmp_path / "page.png")
-    assert browser.save_screenshot(screenshot)
+    assert _save_screenshot(browser, screenshot)
 
 
 def _pixels(browser) -> "np.ndarray":
@@ -138,4 +152,4 @@ def test_worst_frames_and_the_3d_view_show_both_characters_at_the_hug(paper_shot
     assert browser.execute_script("return document.getElementById('still').naturalWidth") == 320
     assert not browser.find_element(By.ID, "error").is_displayed()
     screenshot = os.environ.get("CRAFTER_REVIEW_SCREENSHOT") or str(tmp_path / "page3d.png")
-    assert browser.save_screenshot(screenshot)
+    assert _save_screenshot(browser, screenshot)
