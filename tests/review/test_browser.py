@@ -37,13 +37,12 @@ def _save_screenshot(browser, path: str, tries: int = 3) -> bool:
     (two test processes on two cores) can miss chromedriver's fixed 10 s reply once; a later try is asked."""
     from selenium.common.exceptions import TimeoutException
 
-    for attempt in range(tries):
+    for _ in range(tries - 1):
         try:
             return browser.save_screenshot(path)
         except TimeoutException:
-            if attempt == tries - 1:
-                raise
-    return False
+            pass
+    return browser.save_screenshot(path)
 
 
 def test_mute_collision_changes_frames_and_clicking_an_order_jumps_to_it(paper_shot, serve, browser, tmp_path):
