@@ -77,8 +77,8 @@ def seat_check(pelvis, check, body=None, scene=None) -> bool:
 
     With a ``scene`` (SceneGrid), over the surface means over its seat top
     (:func:`~pipeline.motion.seat_top.over_seat_top`: the cells of the polygon that hold
-    geometry at the check's height), not only inside the polygon: an L-shaped sofa's polygon
-    is the convex hull of its top and spans the floor of its inner corner.
+    geometry at or up to 12 cm under the check's height), not only inside the polygon: an
+    L-shaped sofa's polygon is the convex hull of its top and spans the floor of its inner corner.
     """
     surface = np.asarray(check["surface"], dtype=np.float64)
     over = _inside_polygon(pelvis[:2], surface[:, :2])

@@ -507,10 +507,17 @@ def arrival_side(scene, start_xy, partner_xy, spots: np.ndarray) -> np.ndarray:
     except SceneError:
         return start
     reach = float(np.linalg.norm(spots - partner_xy, axis=1).max())
-    along = np.concatenate([np.linspace(p, q, max(2, int(np.ceil(np.linalg.norm(q - p) / STEP_M)) + 1))
-                            for p, q in zip(path[:-1], path[1:])]) if len(path) > 1 else path
+    along = _sampled(path, STEP_M)
     near = np.flatnonzero(np.linalg.norm(along - partner_xy, axis=1) <= reach)
     return along[near[0]] if len(near) else start
+
+
+def _sampled(path: np.ndarray, step_m: float) -> np.ndarray:
+    """Return the polyline ``path`` (n, 2) sampled at most ``step_m`` apart along each leg, corners kept, (m, 2)."""
+    if len(path) < 2:
+        return path
+    return np.concatenate([np.linspace(p, q, max(2, int(np.ceil(np.linalg.norm(q - p) / step_m)) + 1))
+                           for p, q in zip(path[:-1], path[1:])])
 
 
 def person_spots(scene, xy, start_xy=None) -> np.ndarray:
@@ -711,8 +718,7 @@ def _draw_clear(spots: np.ndarray, taken: tuple, rng) -> np.ndarray:
     clear = spots[_clear_of(spots, taken)]
     if len(clear):
         return clear[rng.integers(len(clear))]
-    gaps = np.linalg.norm(spots[:, None, :] - np.asarray(taken, dtype=np.float64)[None, :, :2], axis=2)
-    return spots[int(np.argmax(gaps.min(axis=1)))]
+    return spots[int(np.argmax(_gaps_to(spots, taken)))]
 
 
 def walk_start_spots(scene, goals: np.ndarray) -> np.ndarray:
@@ -925,10 +931,14 @@ def _clear_where_possible(spots: np.ndarray, taken: tuple) -> np.ndarray:
 
 def _clear_of(points: np.ndarray, taken: tuple) -> np.ndarray:
     """Return which ``points`` (n, 2) lie at least ``START_APART_M`` from every ``taken`` (2,) point, (n,) bool."""
+    return _gaps_to(points, taken) >= START_APART_M
+
+
+def _gaps_to(points: np.ndarray, taken: tuple) -> np.ndarray:
+    """Return each of ``points``' (n, 2) distance to the nearest ``taken`` (2,) point, (n,) metres (inf with none)."""
     if not len(taken):
-        return np.ones(len(points), dtype=bool)
-    gaps = np.linalg.norm(points[:, None, :] - np.asarray(taken, dtype=np.float64)[None, :, :2], axis=2)
-    return gaps.min(axis=1) >= START_APART_M
+        return np.full(len(points), np.inf)
+    return np.linalg.norm(points[:, None, :] - np.asarray(taken, dtype=np.float64)[None, :, :2], axis=2).min(axis=1)
 
 
 @register("start")
@@ -1082,8 +1092,7 @@ def arrival_direction(scene, state_a: State, state_b: State) -> np.ndarray:
         path = floor_path(scene, b, a)
     except SceneError:
         path = np.stack([b, a])
-    points = np.vstack([b[None]] + [np.linspace(p, q, int(np.ceil(np.linalg.norm(q - p) / ARRIVAL_STEP_M)) + 1)
-                                    for p, q in zip(path[:-1], path[1:])])
+    points = np.vstack([b[None], _sampled(path, ARRIVAL_STEP_M)])
     far = np.flatnonzero(np.linalg.norm(points - a, axis=1) >= ARRIVAL_M)
     direction = (points[far[-1]] if len(far) else b) - a
     return direction / max(float(np.linalg.norm(direction)), 1e-9)

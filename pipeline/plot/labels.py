@@ -139,12 +139,14 @@ class SceneLabels:
         placed = [label for label in upright if any(n in self.centres for n in self.instances[label])]
         if not near or not placed:
             return found[0] if found else None
+        return min(placed, key=lambda label: self.gap(self.instances[label], place))
 
-        def distance(label: str) -> float:
-            return min(float(np.hypot(a[0] - b[0], a[1] - b[1])) for a in near
-                       for b in (self.centres[n] for n in self.instances[label] if n in self.centres))
-
-        return min(placed, key=distance)
+    def gap(self, names, place: str | None) -> float:
+        """Return the least distance (metres) between the centre of one of the instances ``names`` and the
+        centre of an instance of the label ``place``; inf where no such pair of centres is known."""
+        return min((float(np.hypot(a[0] - b[0], a[1] - b[1]))
+                    for a in (self.centres[n] for n in self.instances.get(place, ()) if n in self.centres)
+                    for b in (self.centres[n] for n in names if n in self.centres)), default=float("inf"))
 
     def sittable(self) -> list[str]:
         """Return the labels one can sit on, in preference order."""
@@ -299,9 +301,7 @@ def choose_instance(
     if not names:
         return order, None
     draw = names[int(rng.integers(len(names)))]
-    places = [labels.centres[n] for n in labels.instances.get(near, ()) if n in labels.centres]
-    placed = [n for n in names if n in labels.centres]
-    if not places or not placed:
+    gaps = [labels.gap((n,), near) for n in names]
+    if min(gaps) == float("inf"):
         return order, draw
-    gap = {n: min(float(np.hypot(*np.subtract(labels.centres[n], c))) for c in places) for n in placed}
-    return order, min(placed, key=gap.get)
+    return order, names[int(np.argmin(gaps))]
