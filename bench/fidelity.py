@@ -5,9 +5,11 @@
     .venv/bin/python bench/fidelity.py --set dev --misses   # what a development set misses
     .venv/bin/python bench/fidelity.py --json
     .venv/bin/python bench/fidelity.py --set stage [--ids s01,s02] [--keep DIR]   # the staging probes only
+    .venv/bin/python bench/fidelity.py --set stage_heldout   # the held-out built probes (totals only)
 
-Sets: ``heldout2`` (``tests/plot/heldout2/plots.json``, FROZEN in session 3, written before any
-parser change of that session was read) is the **held-out gate**. ``heldout`` (v1,
+Sets: ``heldout3`` (``tests/plot/heldout3/plots.json``, FROZEN in session 10) and ``heldout2``
+(``tests/plot/heldout2/plots.json``, FROZEN in session 3), each written before any parser change of its
+session was read and before the parser was run on it, are the **held-out gates** (``GATES``). ``heldout`` (v1,
 ``tests/plot/heldout/plots.json``, frozen in session 2) has been a **development set** since v2
 landed: its file stays frozen, but its misses may be read and tuned against. ``dev``
 (``tests/plot/dev/plots.json``) is the development set the rules were written on. Both
@@ -52,9 +54,12 @@ who walks up to whom (``reaches``), where each ends (``ends``), whether one who 
 door" is seen at frame 0 (``visible``), whether an act "at" someone or something faces it
 (``at``) and whether one who hands something over from a seat stays seated through it (``seated``).
 
-The gate's misses are never printed, nor its built-shot failures (nobody may tune against them:
-only per-type totals); ``--misses`` lists the development sets'. Exit status 1 unless: held-out
-v2 key actions >= 95 %, its valid orders 100 %, median orders time <= 50 ms per plot on every
+Held-out built probes (``--set stage_heldout``, not in ``all``): ``tests/fidelity_heldout/plots.json``
+(FROZEN in session 10, its README), asked like the staging probes; their failures are never printed.
+
+The gates' misses are never printed, nor their built-shot failures (nobody may tune against them:
+only per-type totals); ``--misses`` lists the development sets'. Exit status 1 unless: on each
+held-out gate key actions >= 95 % and valid orders 100 %, median orders time <= 50 ms per plot on every
 set, and (with ``--built``) every built-shot check passes.
 """
 from __future__ import annotations
@@ -77,13 +82,17 @@ from bench.scenarios.goals import finish  # noqa: E402
 from pipeline.plot.fidelity import check_problem, check_type, load_checks, matching_orders, score_case, summarise  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
-SETS = {"heldout2": ROOT / "tests" / "plot" / "heldout2" / "plots.json",
+SETS = {"heldout3": ROOT / "tests" / "plot" / "heldout3" / "plots.json",
+        "heldout2": ROOT / "tests" / "plot" / "heldout2" / "plots.json",
         "heldout": ROOT / "tests" / "plot" / "heldout" / "plots.json",
         "dev": ROOT / "tests" / "plot" / "dev" / "plots.json"}
-#: The held-out gate; the other sets are development sets reported beside it.
-GATE = "heldout2"
+#: The held-out gates (v3 written in session 10, v2 in session 3): each must reach KEY_ACTIONS_MIN with
+#: every plot's orders valid, and their misses are never printed; the other sets are development sets
+#: reported beside them.
+GATES = ("heldout3", "heldout2")
 #: Column headings of the printed tables.
-LABELS = {"heldout2": "v2 held-out (gate)", "heldout": "v1 (now dev)", "dev": "dev", "stage": "stage probes"}
+LABELS = {"heldout3": "v3 held-out (gate)", "heldout2": "v2 held-out (gate)", "heldout": "v1 (now dev)",
+          "dev": "dev", "stage": "stage probes", "stage_heldout": "held-out probes"}
 #: Plots built in the built part. v2: one-way interactions in several wordings (a slap then a fast
 #: exit, a passive push, a kick, a kiss, a pat, a passive hand-over), an entrance and a handshake
 #: after getting up, staying by the window the whole time, two sitters, an unknown action, a
@@ -92,7 +101,8 @@ LABELS = {"heldout2": "v2 held-out (gate)", "heldout": "v1 (now dev)", "dev": "d
 #: after an entrance, an unknown action, opening poses, staying by the window the whole time, two
 #: sitters, an exit; all three presets. Development: the issue's own examples (d01 "Jack slaps
 #: Amy." has the actor second in name order; d08 is the demo plot).
-BUILT_IDS = {"heldout2": ("v02", "v03", "v04", "v05", "v11", "v16", "v35", "v40", "v52", "v55", "v68", "v74",
+BUILT_IDS = {"heldout3": ("x01", "x14", "x34", "x81", "x106"),
+             "heldout2": ("v02", "v03", "v04", "v05", "v11", "v16", "v35", "v40", "v52", "v55", "v68", "v74",
                          "v84", "v88", "v95"),
              "heldout": ("h01", "h02", "h03", "h04", "h07", "h08", "h09", "h10", "h11", "h25", "h31"),
              "dev": ("d01", "d03", "d04", "d05", "d06", "d07", "d08")}
@@ -101,6 +111,12 @@ BUILT_IDS = {"heldout2": ("v02", "v03", "v04", "v05", "v11", "v16", "v35", "v40"
 STAGE = "stage"
 STAGE_SET = ROOT / "tests" / "fidelity_stage" / "plots.json"
 STAGE_FORMAT = "crafter-stage-checks/1"
+#: Held-out built probes (``tests/fidelity_heldout/README.md``, FROZEN in session 10): built only, like
+#: ``stage``, only with ``--set stage_heldout``; their failures are never printed (totals per type only).
+STAGE_HELDOUT = "stage_heldout"
+STAGE_HELDOUT_SET = ROOT / "tests" / "fidelity_heldout" / "plots.json"
+#: The sets whose misses and built-shot failures are never printed.
+HIDDEN = (*GATES, STAGE_HELDOUT)
 #: Keys of the stage set beyond the plot checks': bases ``reaches`` (walks up to that character)
 #: and ``ends`` (at that place, or hidden, at the last frame); on a ``starts`` check ``visible``
 #: (seen at frame 0, standing in the room), on a single-person act ``at`` (faces that character or place),
@@ -510,15 +526,16 @@ def print_built(built: dict, show_failures: bool) -> None:
         print(f"{'  ' + kind:22}" + "".join(f"{_rate(built[n]['by_type'].get(kind)):>22}" for n in names))
     print(f"{'seconds':22}" + "".join(f"{built[n]['seconds']:>22}" for n in names))
     if show_failures:
-        for name in (name for name in names if name != GATE):
+        for name in (name for name in names if name not in HIDDEN):
             for line in built[name]["failures"]:
                 print(f"  FAIL {line}")
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--set", choices=("all", *SETS, STAGE), default="all",
-                        help=f"which plot set (default all; {STAGE!r}: the staging probes, built only)")
+    parser.add_argument("--set", choices=("all", *SETS, STAGE, STAGE_HELDOUT), default="all",
+                        help=f"which plot set (default all; {STAGE!r}: the staging probes, {STAGE_HELDOUT!r}: the "
+                             "held-out probes, both built only)")
     parser.add_argument("--built", action=argparse.BooleanOptionalAction, default=True,
                         help="also build shots (BUILT_IDS of each set) and check the composed stages (default on; minutes)")
     parser.add_argument("--ids", help="build only these plot ids (comma-separated), of the sets chosen")
@@ -531,12 +548,14 @@ def main(argv: list[str] | None = None) -> int:
     names = list(SETS) if args.set == "all" else [name for name in SETS if name == args.set]
     cases = {name: load_checks(SETS[name]) for name in names}
     scores = {name: score_set(cases[name]) for name in names}
-    held_misses = scores.get(GATE, {}).pop("misses", None)
+    held_misses = [scores[gate].pop("misses") for gate in GATES if gate in scores] or None
     built = None
-    if args.built or args.set == STAGE:
+    if args.built or args.set in (STAGE, STAGE_HELDOUT):
         chosen = {name: [case for case in cases[name] if case["id"] in BUILT_IDS[name]] for name in names}
         if args.set in ("all", STAGE):
             chosen[STAGE] = load_stage_checks()
+        if args.set == STAGE_HELDOUT:
+            chosen[STAGE_HELDOUT] = load_stage_checks(STAGE_HELDOUT_SET)
         if args.ids:
             wanted = set(args.ids.split(","))
             chosen = {name: [case for case in plots if case["id"] in wanted] for name, plots in chosen.items()}
@@ -545,14 +564,14 @@ def main(argv: list[str] | None = None) -> int:
             built = {name: built_part(plots, Path(workdir) / name) for name, plots in chosen.items() if plots}
 
     problems, goals = [], {}
-    if GATE in scores:
-        held = scores[GATE]
-        goals[f"{GATE}_key_actions_ge_{100 * KEY_ACTIONS_MIN:.0f}pct"] = held["rate"] >= KEY_ACTIONS_MIN
-        goals[f"{GATE}_valid_orders_all"] = held["valid"] == held["plots"]
+    for gate in (gate for gate in GATES if gate in scores):
+        held = scores[gate]
+        goals[f"{gate}_key_actions_ge_{100 * KEY_ACTIONS_MIN:.0f}pct"] = held["rate"] >= KEY_ACTIONS_MIN
+        goals[f"{gate}_valid_orders_all"] = held["valid"] == held["plots"]
         if held["rate"] < KEY_ACTIONS_MIN:
-            problems.append(f"held-out {GATE} key actions {100 * held['rate']:.1f}% < {100 * KEY_ACTIONS_MIN:.0f}%")
+            problems.append(f"held-out {gate} key actions {100 * held['rate']:.1f}% < {100 * KEY_ACTIONS_MIN:.0f}%")
         if held["valid"] < held["plots"]:
-            problems.append(f"held-out {GATE} valid orders {held['valid']}/{held['plots']}")
+            problems.append(f"held-out {gate} valid orders {held['valid']}/{held['plots']}")
     for name, score in scores.items():
         goals[f"{name}_orders_median_le_{ORDERS_MS_MAX:.0f}ms"] = score["ms_median"] <= ORDERS_MS_MAX
         if score["ms_median"] > ORDERS_MS_MAX:
@@ -563,10 +582,10 @@ def main(argv: list[str] | None = None) -> int:
             problems.append(f"{name} built shots: {part['total'] - part['passed']} of {part['total']} stage checks fail")
 
     if args.json:
-        if built and GATE in built:
-            built[GATE].pop("failures")
+        for name in (name for name in HIDDEN if name in (built or {})):
+            built[name].pop("failures")
         for name, score in scores.items():
-            if not args.misses or name == GATE:
+            if not args.misses or name in GATES:
                 score.pop("misses", None)
         print(json.dumps({"sets": scores, "built": built, "problems": problems,
                           "held_out_misses_hidden": held_misses is not None}, indent=2, default=str))
@@ -574,7 +593,7 @@ def main(argv: list[str] | None = None) -> int:
         if scores:
             print_sets(scores)
         if args.misses:
-            for name in (name for name in scores if name != GATE):
+            for name in (name for name in scores if name not in GATES):
                 for miss in scores[name]["misses"]:
                     print(f"  MISS {name} {miss['id']} {json.dumps(miss['check'])}\n       {miss['plot']}\n"
                           f"       {miss['problem'] or ''} {json.dumps(miss['orders'])}")

@@ -40,13 +40,25 @@ def test_walk_checks_fall_back_to_the_walk_when_the_pace_is_wrong():
     assert bench._order_index({"who": "Ravi", "goes": "window"}, document, "walk", "window") is None
 
 
-def test_the_gate_is_v2_and_its_built_plots_exist():
+def test_the_gates_are_v3_and_v2_and_their_built_plots_exist():
     from pipeline.plot.fidelity import load_checks
 
-    assert bench.GATE == "heldout2" and set(bench.SETS) == {"heldout2", "heldout", "dev"}
+    assert bench.GATES == ("heldout3", "heldout2") and set(bench.SETS) == {"heldout3", "heldout2", "heldout", "dev"}
     for name, ids in bench.BUILT_IDS.items():
         known = {case["id"] for case in load_checks(bench.SETS[name])}
         assert set(ids) <= known, f"{name}: BUILT_IDS not in the set: {sorted(set(ids) - known)}"
+
+
+def test_the_held_out_probes_load_and_their_failures_are_never_printed(capsys):
+    """Session 10: ``--set stage_heldout`` builds tests/fidelity_heldout like the staging probes; like the
+    gates', its failures stay hidden even with ``--misses`` (only totals per type are printed)."""
+    plots = bench.load_stage_checks(bench.STAGE_HELDOUT_SET)
+    assert len(plots) >= 16 and {case["scene"] for case in plots} >= {"living_room", "bedroom", "cafe"}
+    part = {"shots": 1, "built": 1, "passed": 0, "total": 1, "rate": 0.0, "seconds": 1.0,
+            "by_type": {"reaches": {"passed": 0, "total": 1, "rate": 0.0}}, "failures": ["p1 reaches: far apart"]}
+    bench.print_built({name: dict(part) for name in (bench.STAGE_HELDOUT, *bench.GATES, bench.STAGE)}, True)
+    printed = capsys.readouterr().out
+    assert printed.count("FAIL p1") == 1 and bench.LABELS[bench.STAGE_HELDOUT] in printed
 
 
 def test_the_stage_probes_load_and_a_malformed_stage_check_names_its_plot(tmp_path):
