@@ -29,7 +29,7 @@ from pipeline.motion.idle import standing_idle
 from pipeline.motion.locomotion import arc_length, foot_target, point_at, walk
 from pipeline.motion.lying import sit_up
 from pipeline.motion.pose import SIDES, facing_of, rig_for, yaw_of
-from pipeline.motion.seat import seat_motion, seat_plan, stand_up
+from pipeline.motion.seat import SeatUnusable, seat_motion, seat_plan, seat_repair, stand_up
 from pipeline.motion.types import Motion, Segment, State, concatenate
 from pipeline.motion.upper import shoulder_girdle
 from pipeline.scene.doors import FRONT_M
@@ -184,9 +184,10 @@ class Task:
         A walk's or leave's: each other character's root xy, metres, per frame from the order's
         start on, as far as its timeline is known (n >= 1); the walk sets off when it passes
         them clear (:func:`set_off_clear`).
-    then : (str, ObjectInfo) or None
-        A walk's next order when it sits or lies (``kind``) on the object walked to (set by the
-        motion module): the walk ends on that sit's stand spot, turned to sit (:func:`locomotion`).
+    then : (str, ObjectInfo, tuple of ObjectInfo) or None
+        A walk's next order when it sits or lies (``kind``) on the object walked to, and the free
+        seats of its label it takes instead, nearest first, when this body cannot use that one (set by
+        the motion module): the walk ends on that sit's stand spot, turned to sit (:func:`walk_to_sit`).
     """
 
     order: object
@@ -448,22 +449,42 @@ def walk_to_sit(task: Task, start: State, scene, body, rng) -> Motion | None:
     """Return the walk of an order whose next one sits or lies on the object walked to ("sits on the
     sofa"): one path through the sit's approach point onto its stand spot, ending with the back to
     the seat (:func:`pipeline.motion.seat.seat_plan`); the end state carries the plan (``ready``),
-    so the sit sits down at once. None when the seat offers no way of sitting from here (the sit
-    order then reports why, in its place).
+    so the sit sits down at once, on the plan's seat. When this body cannot use that seat
+    (:class:`pipeline.motion.seat.SeatUnusable`), the walk goes straight to the first of the
+    free seats ``task.then`` offers instead that it can use, with a ``repair`` check naming both.
+    None when no seat offers a way of sitting from here (the sit order then reports why, in its place).
     """
-    kind, obj = task.then
+    kind, obj, instead = task.then
     try:
-        plan = seat_plan(body, scene, obj, kind, start, rng, task.where)
+        seat, plan, repair = task.target, seat_plan(body, scene, obj, kind, start, rng, task.where), None
+    except SeatUnusable as error:
+        seat, plan = _usable_instead(instead, body, scene, kind, start, rng, task.where)
+        repair = None if plan is None else seat_repair(seat, obj, kind, error.reason)
     except MotionError:
+        return None
+    if plan is None:
         return None
     stand, facing = np.asarray(plan["layout"]["stand_xy"]), np.asarray(plan["layout"]["facing"])
     path = np.vstack([grid_path(scene, start.xy, plan["point"], task.where, task.others_xy), stand])
     motion = walk(body, start, path, task.fps, rng, final_yaw=float(yaw_of(facing)), pace=task.order.pace,
                   turn_walking=True)
     motion.end_state = replace(motion.end_state, ready=plan)
-    motion.checks.insert(0, {"kind": "target", "frame": motion.frames - 1, "prim_path": task.target.prim_path,
-                             "gap_m": round(float(box_gap(stand, task.target.bounds)[0]), 4), "repair": None})
+    motion.checks.insert(0, {"kind": "target", "frame": motion.frames - 1, "prim_path": seat.prim_path,
+                             "gap_m": round(float(box_gap(stand, seat.bounds)[0]), 4), "repair": None})
+    if repair is not None:
+        motion.checks.append(repair)
     return motion
+
+
+def _usable_instead(seats: tuple, body, scene, kind: str, start: State, rng, where: str):
+    """Return ``(seat, plan)``: the first of ``seats`` (ObjectInfo) this body can ``kind`` on from
+    ``start`` and its :func:`pipeline.motion.seat.seat_plan`, or ``(None, None)`` when none can be used."""
+    for seat in seats:
+        try:
+            return seat, seat_plan(body, scene, seat, kind, start, rng, where)
+        except MotionError:
+            continue
+    return None, None
 
 
 def walk_to_person(task: Task, start: State, scene, body, rng) -> Motion:

@@ -30,7 +30,7 @@ from pipeline.motion.generators import (GENERATOR_FOR_KIND, STEP_M, UNPLAYED_S, 
 from pipeline.motion.types import Segment, concatenate
 from pipeline.motion.gaze import head_frames, look
 from pipeline.motion.pose import yaw_of
-from pipeline.motion.seat import SeatUnusable
+from pipeline.motion.seat import SeatUnusable, seat_repair
 from pipeline.motion.upper import shoulder_girdle
 from pipeline.scene.seat_sharing import HIPS_APART_M, free_part, split_part
 from pipeline.shot import Shot
@@ -257,6 +257,8 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
                                               for other in others))
         if task.order.kind == "walk":  # ending on a seat it sits on next
             task = replace(task, then=_sits_next(task, tasks[name], scene, clips, frame[name]))
+        if task.order.kind in ("sit", "lie"):  # on the seat the walk before went to instead
+            task = _on_seat_walked_to(task, states[name], scene)
         if _sits_on_shared_seat(task):
             task, check = _shared_seat(task, scene, states[name].xy,
                                        {other: clips[other] for other in names if other != name}, frame[name])
@@ -521,23 +523,35 @@ def _roots_from(clips: list, state, frame: int) -> np.ndarray:
 
 
 def _sits_next(task, own: list, scene, clips: dict, frame: int) -> tuple | None:
-    """Return ``(kind, seat)`` when the walk ``task``'s next order (in ``own``, its character's tasks)
-    sits or lies on the object walked to, the seat as the sit would take it at ``frame`` (a shared
-    seat's free part: :func:`_shared_seat`); else None (the walk goes to the object's near spots)."""
+    """Return ``(kind, seat, instead)`` when the walk ``task``'s next order (in ``own``, its character's
+    tasks) sits or lies on the object walked to: the seat as the sit would take it at ``frame`` (a
+    shared seat's free part: :func:`_shared_seat`) and the other free seats of its label nearest it
+    (:func:`_free_seats`, at most ``OTHER_SEATS_TRIED``), which the walk goes to instead when this body
+    cannot use it; else None (the walk goes to the object's near spots)."""
     if task.order.partner is not None or task.target is None or task.index + 1 >= len(own):
         return None
     sit = own[task.index + 1]
     if sit.order.kind not in ("sit", "lie") or sit.target is None or sit.target.prim_path != task.target.prim_path:
         return None
+    others = {other: parts for other, parts in clips.items() if other != task.character}
+    centre = np.asarray(task.target.bounds)[:, :2].mean(axis=0)
     if _sits_on_shared_seat(sit):
-        others = {other: parts for other, parts in clips.items() if other != task.character}
         try:
-            sit, _ = _shared_seat(sit, scene, np.asarray(task.target.bounds)[:, :2].mean(axis=0), others, frame)
+            sit, _ = _shared_seat(sit, scene, centre, others, frame)
         except MotionError:
             return None
         if sit.target.prim_path != task.target.prim_path:
             return None
-    return sit.order.kind, sit.target
+    return sit.order.kind, sit.target, tuple(_free_seats(sit, scene, centre, others, frame)[:OTHER_SEATS_TRIED])
+
+
+def _on_seat_walked_to(task, state, scene):
+    """Return the sit or lie ``task`` on the seat its character's walk went to (``state.ready``, the
+    walk's :func:`pipeline.motion.seat.seat_plan`) when that is another object than its own (the walk
+    took a free seat of the label instead: :func:`pipeline.motion.generators.walk_to_sit`), else as it is."""
+    if state.ready is None or task.target is None or state.ready["prim_path"] == task.target.prim_path:
+        return task
+    return replace(task, target=next(info for info in scene.objects if info.prim_path == state.ready["prim_path"]))
 
 
 def _sits_on_shared_seat(task) -> bool:
@@ -641,9 +655,7 @@ def _sit_elsewhere(task, error: SeatUnusable, generate: Callable, scene, xy, oth
             clip = generate(moved)
         except SeatUnusable:
             continue
-        return moved, clip, {"kind": "repair", "frame": 0, "prim_path": seat.prim_path,
-                             "repair": f"{seat.prim_path} instead of {task.target.prim_path}, the nearest free "
-                                       f"{task.target.label} this body can {task.order.kind} on: {error.reason}"}
+        return moved, clip, seat_repair(seat, task.target, task.order.kind, error.reason)
     if not tried:
         raise error
     raise SeatUnusable(f"{error.reason}; no other free {task.target.label} can be used either "
@@ -904,5 +916,5 @@ def motion_params(shot: Shot) -> dict:
     return {"fps": shot.params.fps, "pad": shot.params.pad, "allow_closest": shot.params.allow_closest}
 
 
-MOTION = Module(name="motion", version="76", layer="motion.usda", strength=50,
+MOTION = Module(name="motion", version="77", layer="motion.usda", strength=50,
                 inputs=("scene", "orders", "cast"), params=motion_params, build=build_motion_module)

@@ -160,6 +160,14 @@ class SeatUnusable(MotionError):
         super().__init__(message, where=where)
 
 
+def seat_repair(seat, instead, kind: str, reason: str) -> dict:
+    """Return the ``repair`` check of a sit or lie (``kind``) taken on the ObjectInfo ``seat`` because
+    this body cannot use ``instead`` (``reason``: :class:`SeatUnusable`'s), frame 0 of the clip."""
+    return {"kind": "repair", "frame": 0, "prim_path": seat.prim_path,
+            "repair": f"{seat.prim_path} instead of {instead.prim_path}, the nearest free {instead.label} this "
+                      f"body can {kind} on: {reason}"}
+
+
 def _axes(facing):
     forward = np.asarray(facing[:2], dtype=np.float64)
     forward = forward / np.linalg.norm(forward)

@@ -126,3 +126,28 @@ def test_no_usable_chair_is_one_line_naming_every_chair_tried():
                      lambda name, index: seeded_rng(5, "motion", name, index), {"Amy": (np.array([-1.3, 0.9]), 0.0)})
     message = str(caught.value)
     assert "\n" not in message and "Chair_1" in message and "DiningTable" in message, message
+
+
+def test_a_walk_to_a_chair_that_cannot_be_used_goes_straight_to_the_chair_sat_on():
+    """'Amy walks to the chair and sits down' given Chair_1 (pushed in, cannot be sat on) and Chair_2
+    free across the table: the walk ends by Chair_2, the one she sits on (it went to Chair_1's near
+    spots first, then round the table: a viewer saw her go to the wrong chair), the sit sits down
+    where the walk ended, and the one repair names both chairs."""
+    grid = room_grid(_pushed_in_room(free_chair=True))
+    body = build_body(1.0, 2)
+    chair_1, chair_2 = grid.object("Chair_1"), grid.object("Chair_2")
+    orders = {"Amy": [(Order("start", pose="stand"), None), (Order("walk", target="chair"), chair_1),
+                      (Order("sit", target="chair"), chair_1)]}
+    motion, frames = animate_cast(orders, {"Amy": body}, grid, 30.0,
+                                  lambda name, index: seeded_rng(5, "motion", name, index),
+                                  {"Amy": (np.array([-1.3, 0.9]), 0.0)})["Amy"]
+    roots = motion.root_translation[:, :2]
+    walk_end = roots[frames[1][1] - 1]
+    centres = {chair.prim_path: np.asarray(chair.bounds)[:, :2].mean(axis=0) for chair in (chair_1, chair_2)}
+    assert np.linalg.norm(walk_end - centres[chair_2.prim_path]) < 0.8, f"the walk ends at {walk_end}"
+    sit = roots[frames[2][0]:frames[2][1]]
+    assert np.linalg.norm(np.diff(sit, axis=0), axis=1).sum() < 0.5, "the sit walks on after the walk"
+    assert [check["prim_path"] for check in motion.checks if check["kind"] == "seat"] == [chair_2.prim_path]
+    repairs = [check["repair"] for check in motion.checks if check["kind"] == "repair"]
+    assert len(repairs) == 1 and chair_1.prim_path in repairs[0] and chair_2.prim_path in repairs[0], repairs
+    assert character_metrics(motion, body, grid)["sit_success"] == 1.0
