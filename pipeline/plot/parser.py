@@ -40,6 +40,8 @@ MAX_CHARACTERS = 20_000
 
 #: prepositions whose object may be a whole clause the parse misreads as a noun ("after Jack points ...")
 _TIME_PREPS = ("after", "before", "until")
+#: marks of a time clause that waits for what it names ("once he has sat down, ...")
+_RESTATING_MARKS = ("after", "once", "when", "whenever", "as soon as", "soon as")
 _HIGH_FIVE = re.compile(r"\bhigh[- ]?fiv(e|es|ed|ing)\b", re.I)
 
 
@@ -2371,8 +2373,10 @@ class _Reader:
             # "once she has finished reading": the reading is what is waited for
             verb_index = next((c.i for c in verb.children if c.dep_ in ("xcomp", "dobj", "ccomp") and self.events.get(c.i)),
                               verb_index) if not self.events.get(verb_index) else verb_index
-            if not self.events.get(verb_index) and self.lemma(verb) == "do":
-                verb_index = self.done_before(verb, position) or verb_index  # "sits down after she does"
+            if not self.events.get(verb_index) and (self.lemma(verb) == "do" or mark in _RESTATING_MARKS):
+                # "sits down after she does"; "... and leaves. When he has gone, Yusra sits": a time clause that
+                # adds no order restates its subject's latest one, which is what is waited for
+                verb_index = self.done_before(verb, position) or verb_index
             if main is not None:
                 while main.i not in self.events and main.dep_ == "conj" and main.head.i != main.i:
                     main = main.head
