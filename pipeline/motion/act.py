@@ -36,6 +36,7 @@ from pipeline.motion.seat import SIT_DOWN_S, seat_motion
 from pipeline.motion.types import Motion, Seated, Segment, State, concatenate
 from pipeline.scene.navmesh import find_path
 from pipeline.scene.targets import NEAR_BAND_M, reachable_cells
+from pipeline.scene.vocabulary import canonical_class
 from pipeline.text.actions import closest_actions
 
 #: Beyond this angle to the target (radians) the body turns on its feet before looking or pointing; ...
@@ -854,7 +855,7 @@ def _aim(task, scene, body) -> np.ndarray | None:
     """
     target = task.target
     if target is None and task.order.action == "look_window":
-        target = next((o for o in scene.objects if o.label == "window"), None)
+        target = next((o for o in scene.objects if canonical_class(o.label) == "window"), None)
     if target is None and task.partner_xy is not None:
         return np.array([*task.partner_xy, body.height_m - EYES_BELOW_TOP_M])
     if target is None:

@@ -38,6 +38,16 @@ CLASS_WORDS: dict[str, tuple[str, ...]] = {
     "nightstand": ("bedside_table", "night_stand", "night_table"),
     "rug": ("carpet", "mat", "area_rug", "floor_rug"),
     "fridge": ("refrigerator", "large_fridge"),
+    "window": ("windowpane", "window_pane", "bay_window", "french_window", "picture_window", "casement"),
+    "lamp": ("floor_lamp", "standing_lamp", "standard_lamp", "table_lamp", "desk_lamp", "reading_lamp",
+             "bedside_lamp"),
+    "sink": ("basin", "washbasin", "wash_basin", "kitchen_sink", "vanity_unit"),
+    "stove": ("cooker", "hob", "cooktop", "gas_stove"),
+    "oven": ("microwave_oven",),
+    "toilet": ("wc", "loo", "lavatory"),
+    "bathtub": ("bath_tub", "tub"),
+    "fireplace": ("hearth", "mantelpiece", "fire_place"),
+    "dresser": ("chest_of_drawers", "drawers"),
 }
 #: Labels that cover the floor: flat, walked on, neither floor raster nor obstacle.
 FLOOR_COVER_CLASSES = frozenset({"rug"})
