@@ -185,8 +185,10 @@ def cmd_orders(args) -> int:
     from pipeline.shot import Shot, parse_cast
     from pipeline.usdio.open import open_stage
 
+    pad = "none"
     if args.shot:
-        document = read_orders(open_stage(Shot(args.shot).path))
+        shot = Shot(args.shot)
+        document, pad = read_orders(open_stage(shot.path)), shot.params.pad
     elif args.scene and args.plot is not None:
         check_limit("plot_characters", len(args.plot), "--plot")
         document = orders_for_scene(args.scene, args.plot, parse_cast(args.cast or ""), args.seed)
@@ -198,15 +200,19 @@ def cmd_orders(args) -> int:
         for name, rows in document["characters"].items():
             print(f"{name} ({document['genders'].get(name)})")
             for index, row in enumerate(rows):
-                print(f"  {index:02d} {describe_order(row)}")
+                print(f"  {index:02d} {describe_order(row, pad)}")
         for repair in document["repairs"]:
             label = "unknown action" if repair["rule"] == "unknown-action" else "repair"
             print(f"{label}: {repair['message']}")
     return 0
 
 
-def describe_order(row: dict) -> str:
-    """Return one orders-document row as a line a person reads: who does what to whom, where, when."""
+def describe_order(row: dict, pad: str = "none") -> str:
+    """Return one orders-document row as a line a person reads: who does what to whom, where, when.
+
+    ``pad`` is the shot's ``crafter:pad``: a walk without a target goes to a random point only with
+    ``upstream``; otherwise it walks in, towards the floor's middle.
+    """
     kind, target, partner = row["kind"], row["target"], row["partner"]
     words = f"'{row['text']}'" if row.get("text") else ""
     if kind == "start":
@@ -227,7 +233,8 @@ def describe_order(row: dict) -> str:
     elif kind == "walk" and partner:
         line = f"walk to {partner}" + (f" (at {target})" if target else " (wherever they are)")
     else:
-        line = kind + (f" {target}" if target else (" to a random point" if kind == "walk" else ""))
+        aimless = " to a random point" if pad == "upstream" else " into the room (no place named: towards its middle)"
+        line = kind + (f" {target}" if target else (aimless if kind == "walk" else ""))
     if row.get("pace") is not None:
         line += f" at pace {row['pace']:g}"
     timing = [f"after {other} {index:02d}" for other, index in row.get("after") or ()]

@@ -97,7 +97,7 @@ class ShotState:
         document = read_orders(stage)
         for rows in document["characters"].values():
             for row in rows:
-                row["line"] = describe_order(row)
+                row["line"] = describe_order(row, self.shot.params.pad)
         document["sentences"] = link_sentences(document["plot"] or "", document["characters"])
         document["layer_frames"] = layer_frames(stage)
         document["frames"] = [stage.GetStartTimeCode(), stage.GetEndTimeCode()]
