@@ -67,6 +67,8 @@ NOT_ACTIONS = frozenset(
 #: unknown action the orders report, never dropped silently
 EXPRESSIONS = frozenset("laugh smile grin chuckle giggle sigh cry weep sob frown blush wink yawn gasp smirk "
                         "pout scowl beam".split())
+#: words of a greeting said to someone ("says hello to him"): a wave to them
+GREETINGS = frozenset("hello hi hey hiya howdy goodbye bye".split())
 #: speech to someone that is a conversation ("tells her a story", "whispers to him")
 SPEECH = frozenset("tell whisper explain confide".split())
 #: what one drinks ("finishes his coffee", "has a beer at the counter")

@@ -24,7 +24,7 @@ from pipeline.plot.clauses import as_soon_as, fill_gaps, mark_sequence, split_jo
 from pipeline.plot.labels import SceneLabels, lexicon_label, normalise, require_label, resolve_label
 from pipeline.plot.lexicon import (
     _LOCATIVE, _VERB_FORMS, ACT_NOUNS, ACT_VERBS, AIMLESS, ALONE_WORDS, BLOWS, BODY_PARTS, CARRY, CLAMBER, CLIMB, DRINKS, ENTER,
-    GET_DONE, OUTBURSTS,
+    GET_DONE, GREETINGS, OUTBURSTS,
     ANSWER_PHRASES, APPLAUSE, FEMALE, OPENING_WORDS, SPEECH, THEN_PHRASES, TOGETHER_PHRASES,
     FEMALE_NAMES, FOLLOW, GROUP_WORDS, HOLD_WORDS, HUMAN_VERBS, INTERACTION_NOUNS, INTERACTION_TEXTS, INTERACTION_VARIANTS,
     DESK_WORK, FIXTURE_WORDS, INTERACTION_VERBS, KINSHIP_NAMES, KNOWN_NAMES, LEAVE, PERSON_NOUNS, TITLES, LIE, LIGHT_VERBS, MAKE_IDIOMS, MALE, MALE_NAMES, MEET, MOTION, NOT_ACTIONS, NOT_OBJECTS,
@@ -180,6 +180,8 @@ class _Reader:
         self.starts = [sentence.start for sentence in doc.sents if sentence.start_char not in added]
         self.exchanges: list[tuple[str, str, dict[str, int]]] = []  # (action, actor, {character: order index})
         self.consumed: set[int] = set()  # verbs another clause has read as its own ("helps Edna stand up")
+        # verb index of "shakes it" -> (the hand token held out before it, who held it out)
+        self.offered: dict[int, tuple[object, list[str]]] = {}
         self.beside: dict[int, set[str]] = {}  # clause verb index -> whom its sit or lie is next to
 
     # names and genders ------------------------------------------------------
@@ -734,7 +736,11 @@ class _Reader:
         if verb.dep_ in ("conj", "xcomp", "advcl", "acl", "pcomp", "ccomp") and verb.head.i != verb.i and not named:
             if verb.dep_ in ("acl", "advcl") and self.refer(verb.head):
                 return self.refer(verb.head)
-            if verb.dep_ in ("conj", "xcomp") and verb.head.pos_ in ("VERB", "AUX", "NOUN", "ADJ"):
+            # "hugs him, then goes to sit on the sofa": an infinitive of purpose is its verb's subject's
+            # (not "waits for Amy to sit down": the one named before the "to" is the infinitive's)
+            to = next((c for c in verb.children if c.dep_ == "aux" and c.lower_ == "to"), None)
+            purpose = verb.dep_ == "advcl" and to is not None and to.i > 0 and not self.refer(self.doc[to.i - 1])
+            if (verb.dep_ in ("conj", "xcomp") or purpose) and verb.head.pos_ in ("VERB", "AUX", "NOUN", "ADJ"):
                 found = self.subject_of(verb.head)
                 if found:
                     return found
@@ -1282,6 +1288,23 @@ class _Reader:
                 and ((mark := (self.subordinate(clause) or ("", None))[0]) in marks
                      or mark in meanwhile and self.comes_in(clause))]
 
+    def hand_taken(self, verb):
+        """Return the later verb that takes the hand this clause holds out, or None.
+
+        "Bastian holds out his hand. Rhea shakes it.", "Paolo offers his hand and Gianna takes it": a
+        "shakes/takes it" in this sentence or the next, with the held-out hand (no one it is given to) the
+        clause's object.
+        """
+        if self.lemma(verb) not in _OFFERING or any(c.dep_ in ("dative", "prep") and c.lower_ != "out"
+                                                    for c in verb.children):
+            return None
+        if not any(c.dep_ == "dobj" and c.lemma_.lower() == "hand" for c in verb.children):
+            return None
+        end = verb.sent.end
+        end = self.doc[end].sent.end if end < len(self.doc) else end
+        return next((t for t in self.doc[verb.i + 1: end] if self.lemma(t) in _TAKING and any(
+            c.dep_ == "dobj" and c.lower_ == "it" for c in t.children)), None)
+
     def has_gone(self, verb, lemma: str, places) -> bool:
         """Return whether a clause says its subject has left, with no place ("has gone", "is gone")."""
         if places or any(c.dep_ in ("prt", "advmod") and c.lower_ in _PARTICLES for c in verb.children):
@@ -1426,6 +1449,8 @@ class _Reader:
                 for prep, _, noun in nouns):  # (or "around her shoulders")
             # "puts an arm around Julia": a side hug; "throws her arms around Jack": both arms, a hug
             return "hug" if any(n.lower_ == "arms" for _, _, n in nouns) else "side_hug"
+        if lemma == "say" and people and particles & GREETINGS:
+            return "wave"  # "says hello to him": a greeting said to someone is a wave to them
         if lemma in SPEECH and people:
             return "talk"  # "tells her a story", "whispers to him"
         if lemma in ("set", "put", "place", "lay") and people and any(
@@ -1547,6 +1572,11 @@ class _Reader:
             subjects, visit = list(self.subject), self.ground(elided[0])
         if not subjects:
             return
+        taker = self.hand_taken(verb)
+        if taker is not None:
+            self.offered[taker.i] = (next(c for c in verb.children if c.dep_ == "dobj"), subjects)
+            self.note(subjects)
+            return  # "Bastian holds out his hand. Rhea shakes it.": the offer is the handshake's, no act of its own
         self.note(subjects)
         self.subject = subjects
         self.current = verb.i
@@ -1561,6 +1591,9 @@ class _Reader:
         particles |= {g.lower_ for c in verb.children if c.dep_ == "advmod" for g in c.children if g.dep_ in (
             "advmod", "prt") and g.lower_ in _PARTICLES}  # "walks in slowly": "in" hung on "slowly"
         places = self.places(verb)
+        for greeting in [c for c in verb.children if c.lower_ in GREETINGS]:
+            particles.add(greeting.lower_)  # "says hello to him"; "says hi to Gorm": "to Gorm" hung on "hi"
+            places += [(prep, noun) for prep, noun in self.places(greeting) if prep]
         if verb.tag_ == "VBG" and not any(self.ground(n) for _, n in places):
             # "is stretching and yawning by the window": the place said once holds for both
             places += [(p, n) for c in verb.children if c.dep_ == "conj" and c.tag_ == "VBG"
@@ -1606,6 +1639,8 @@ class _Reader:
             near = _NEAR + (SEAT_PREPS if lemma in SIT | LIE else ())  # "sits reading on the sofa"
             places += [(prep, noun) for c in verb.children if c.dep_ in ("xcomp", "advcl") and c.tag_ == "VBG"
                        and c.i > verb.i for prep, noun in self.places(c) if prep in near and prep]
+        if verb.i in self.offered:
+            places.append(("", self.offered[verb.i][0]))  # "shakes it": the hand held out to be shaken
         misread = self.object_read_as_subject(verb)
         if misread is not None:
             places.append(("", misread))
@@ -1626,6 +1661,7 @@ class _Reader:
         people += [n for prep, _, noun in grounded if noun.lemma_.lower() in _BODY - {"head"}
                    and (prep != "" or lemma in INTERACTION_VERBS or lemma in _TAKING)
                    for c in noun.children if c.dep_ == "poss" for n in self.possessor(c, subjects) if n not in people]
+        people += [n for n in self.offered.get(verb.i, ((), []))[1] if n not in people and n not in subjects]
         itself = [n for _, _, noun in grounded if noun.lower_ in ("him", "her") for n in self.refer(noun)]
         if verb.dep_ == "conj" and itself and set(itself) <= set(subjects):
             # "ran to Jack as soon as he walked in and hugged him": she hugged him, not he himself
@@ -2552,6 +2588,8 @@ _AWAITING = frozenset(("after", "once", "as soon as", "soon as", "until", "till"
 _PARTS = frozenset("foot end edge side corner arm head front top middle back".split())
 #: verbs whose object body part is someone else's ("takes his hand", "squeezes her hand")
 _TAKING = frozenset("shake take hold grab squeeze clasp stroke touch".split())
+#: verbs that hold out a hand to be taken ("holds out his hand", "offers his hand", "extends a hand")
+_OFFERING = frozenset("hold offer extend stick put reach stretch".split())
 #: nouns of a seat taken ("takes a seat", "pulls up a chair")
 _SEAT_NOUNS = frozenset("seat seats chair stool armchair".split())
 #: "makes a run (dash, break) for": the verb of motion meant

@@ -21,3 +21,35 @@ def test_a_time_clause_restating_an_earlier_order_waits_for_it(nlp, scenes, plot
     last = len(orders.characters[awaited]) - 1
     first = next(o for o in orders.characters[waiter] if o.kind != "start")
     assert (awaited, last) in first.after  # was: no after (the clause added no order to wait for)
+
+
+def interactions_of(orders, name):
+    return [(o.action, o.partner, o.role) for o in orders.characters[name] if o.kind == "interact"]
+
+
+def test_an_infinitive_of_purpose_is_done_by_its_verbs_subject(nlp, scenes):
+    plot = "Fiona lets herself in, walks over to Gorm at the counter and hugs him, then goes to sit on the sofa."
+    orders = orders_of(plot, scenes["cafe"], CAST)
+    assert [o.kind for o in orders.characters["Gorm"]] == ["start", "interact"]  # was: Gorm walked and sat
+    assert [(o.kind, o.target) for o in orders.characters["Fiona"]][-2:] == [("walk", "sofa"), ("sit", "sofa")]
+
+
+def test_one_waited_for_before_an_infinitive_still_does_it(nlp, scenes):
+    orders = orders_of("Gorm waits for Fiona to sit down on the sofa before he sits in the armchair.",
+                       scenes["living_room"], CAST)
+    assert [o.kind for o in orders.characters["Fiona"]] == ["walk", "sit"]  # a guard: passes before too
+
+
+@pytest.mark.parametrize("plot", ["Fiona comes in and says hello to him.", "Fiona says hi to Gorm and sits down."])
+def test_a_greeting_said_to_someone_is_a_wave_to_them(nlp, scenes, plot):
+    orders = orders_of("Gorm is on the sofa. " + plot, scenes["living_room"], CAST)
+    assert ("wave", "Gorm", "actor") in interactions_of(orders, "Fiona")  # was: dropped
+
+
+@pytest.mark.parametrize("plot", ["Gorm holds out his hand. Fiona shakes it.",
+                                  "Gorm offers his hand and Fiona shakes it.",
+                                  "Gorm extends a hand; Fiona shakes it."])
+def test_a_hand_held_out_and_shaken_is_a_handshake(nlp, scenes, plot):
+    orders = orders_of(plot, scenes["cafe"], CAST)
+    assert interactions_of(orders, "Fiona") == [("handshake", "Gorm", "mutual")]  # was: two unknown acts
+    assert [o.kind for o in orders.characters["Gorm"]] == ["interact"]
