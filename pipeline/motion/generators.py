@@ -55,6 +55,10 @@ APPROACH_PATH_TRIES = 8
 #: sampled every ``ARRIVAL_STEP_M``.
 ARRIVAL_M = 1.1
 ARRIVAL_STEP_M = 0.05
+#: An approach goal whose floor way from B passes nearer A than this is not taken, metres, pelvis to
+#: pelvis (two bodies side by side; the way sampled every ``ARRIVAL_STEP_M``): at the fan's edge the way
+#: could go right past A (bedroom, A at (1.42, -0.48) facing +x, B at (-0.43, 0.98): 0.18 m).
+PASS_CLEAR_M = 0.5
 #: With pad="upstream", a route point farther than this from its target's box does not reach it, metres.
 TARGET_REACH_M = 1.5
 #: A start point this far inside geometry (SDF at knee height) is inside furniture, metres.
@@ -1066,7 +1070,9 @@ def approach_partner(scene, state_a: State, state_b: State, rng, where, bodies) 
     When B's way to A comes in from behind A (:func:`arrival_direction` outside A's front
     half-plane), "in front" is that way instead: A turns round to face B (:func:`interaction`),
     and B does not walk through A to get round it (stage probe s91: Hugo walked through Mara,
-    pelvises 0.10 m apart, to hug her from the front).
+    pelvises 0.10 m apart, to hug her from the front). A draw or ring point whose floor way from B
+    passes A by less than ``PASS_CLEAR_M`` (:func:`passes_clear`) is not taken (at the fan's edge
+    the way can run beside A); when every ring point's way does, the first B can walk to.
 
     Parameters
     ----------
@@ -1085,10 +1091,11 @@ def approach_partner(scene, state_a: State, state_b: State, rng, where, bodies) 
         angle = rng.uniform(-INTERACT_HALF_ANGLE, INTERACT_HALF_ANGLE)
         c, s = np.cos(angle), np.sin(angle)
         point = state_a.xy + radius * np.array([c * forward[0] - s * forward[1], s * forward[0] + c * forward[1]])
-        if free(point[None])[0]:
+        if free(point[None])[0] and passes_clear(scene, state_b.xy, point, state_a.xy):
             return point
     turn = np.radians(np.arange(-180, 180, 10))
     heading = np.arctan2(forward[1], forward[0])
+    reachable = None
     for radii in APPROACH_RINGS_M:
         radius, angle = (a.ravel() for a in np.meshgrid(np.asarray(radii), turn, indexing="ij"))
         points = state_a.xy + radius[:, None] * np.column_stack([np.cos(heading + angle), np.sin(heading + angle)])
@@ -1096,12 +1103,27 @@ def approach_partner(scene, state_a: State, state_b: State, rng, where, bodies) 
         # Nearest to A's facing first, then nearest to the middle of the upstream distances.
         cost = np.abs(angle) + np.abs(radius - np.mean(INTERACT_DISTANCE_M))
         for index in np.flatnonzero(ok)[np.argsort(cost[ok], kind="stable")][:APPROACH_PATH_TRIES]:
-            try:
-                floor_path(scene, state_b.xy, points[index])
-            except SceneError:
-                continue
-            return points[index]
+            clear = passes_clear(scene, state_b.xy, points[index], state_a.xy)
+            if clear:
+                return points[index]
+            if clear is not None and reachable is None:
+                reachable = points[index]
+    if reachable is not None:  # every way passes by A: the first B can walk to
+        return reachable
     return scene.walkable.nearest_walkable((state_a.xy + 1.1 * forward)[None])[0]
+
+
+def passes_clear(scene, start_xy, goal_xy, person_xy) -> bool | None:
+    """Return whether the floor way (:func:`floor_path`) from ``start_xy`` to ``goal_xy`` keeps
+    ``PASS_CLEAR_M`` from a person standing at ``person_xy`` (each (2,) metres), or, starting nearer,
+    comes no nearer than it starts; None when the floor has no way there."""
+    person = np.asarray(person_xy, dtype=np.float64)
+    try:
+        path = floor_path(scene, start_xy, goal_xy)
+    except SceneError:
+        return None
+    gaps = np.linalg.norm(_sampled(path, ARRIVAL_STEP_M) - person, axis=1)
+    return bool(gaps.min() >= min(PASS_CLEAR_M, gaps[0] - 1e-6))
 
 
 def arrival_direction(scene, state_a: State, state_b: State) -> np.ndarray:

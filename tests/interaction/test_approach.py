@@ -188,3 +188,28 @@ def test_one_coming_from_behind_is_met_on_its_own_side(seed, bodies, grid):
     goal = approach_partner(grid, state_a, state_b, rng, "B", bodies)
     assert (goal - xy) @ (state_b.xy - xy) > 0.0, goal
     assert INTERACT_DISTANCE_M[0] - 1e-9 <= np.linalg.norm(goal - xy) <= INTERACT_DISTANCE_M[1] + 1e-9
+
+
+#: (A's xy, A's body yaw, B's xy, seed) in the living room where upstream's fan (+-90 deg) drew a goal
+#: whose floor way from B ran beside A on main 464949b (pelvis path 0.07-0.23 m from her).
+PAST_A = [((-1.68, 1.2), -0.828, (1.81, -0.74), 0), ((-1.68, 1.2), -0.828, (1.81, -0.74), 2),
+          ((-1.8, -0.96), 2.833, (-0.89, 1.36), 1), ((-0.51, 0.86), 0.123, (-1.86, -1.92), 1),
+          ((-1.71, -1.41), 0.159, (1.26, 0.21), 0)]
+
+
+@pytest.mark.parametrize("a_xy, a_yaw, b_xy, seed", PAST_A)
+def test_the_way_to_the_approach_goal_does_not_pass_beside_the_receiver(a_xy, a_yaw, b_xy, seed, bodies, grid):
+    """The actor walks to the goal on the floor (``floor_path``, which knows no people): a goal at the
+    fan's edge on the far side of the receiver made that way brush past her (session 9's bedroom repro:
+    0.18 m). The way to the goal keeps ``PASS_CLEAR_M`` from her, and the goal is upstream's distance from
+    her, or a fallback ring's when every draw's way passes beside her."""
+    from pipeline.motion.generators import APPROACH_RINGS_M, PASS_CLEAR_M, _sampled, floor_path
+
+    rng = np.random.default_rng(seed)
+    state_a = initial_state(bodies[0], grid, rng, "A", (np.array(a_xy), a_yaw))
+    state_b = initial_state(bodies[1], grid, rng, "B", (np.array(b_xy), 0.0))
+    goal = approach_partner(grid, state_a, state_b, rng, "B", bodies)
+    way = _sampled(floor_path(grid, state_b.xy, goal), 0.05)
+    assert np.linalg.norm(way - state_a.xy, axis=1).min() >= PASS_CLEAR_M, goal
+    radii = np.concatenate(APPROACH_RINGS_M)
+    assert radii.min() - 1e-9 <= np.linalg.norm(goal - state_a.xy) <= radii.max() + 1e-9
