@@ -155,9 +155,14 @@ HEADING_AHEAD_M = 0.15
 MIN_WALK_M = 0.05
 #: Turning on the spot (a start's or a final turn's standing part, a turn with no walk): people step
 #: round, a step every ``TURN_STEP_S`` seconds each turning the body at most ``TURN_STEP_RAD``
-#: (180 deg: four steps in 2 s), so the pelvis never turns far over a planted foot (hip rotation
-#: stays within about a step's turn); they do not spin on planted feet.
-TURN_STEP_S, TURN_STEP_RAD = 0.5, np.radians(45)
+#: (180 deg: four steps in 1.2 s, done with the feet still by ~1.5 s), so the pelvis never turns far
+#: over a planted foot (hip rotation stays within about a step's turn); they do not spin on planted
+#: feet. People turn 90-180 deg standing in about 0.8-1.5 s; the capture's walking turns
+#: (DeepMimic walker/turn_*) turn 94 deg in 1.13 s, a step every 0.38 s. (At 0.5 s a step, 180 deg
+#: took 2.2 s; 60 deg steps turned the hips 43 deg over a planted foot, 45 deg steps 35.)
+TURN_STEP_S, TURN_STEP_RAD = 0.3, np.radians(45)
+#: A step is sized for the turn rate over the coming this many seconds.
+TURN_RATE_WINDOW_S = 0.5
 #: Walking, a step comes at least every ``TURN_STEP_RAD`` of a turn, but no quicker than this, seconds.
 MIN_TURN_STEP_S = 0.35
 #: Standing or slower than this share of cruising, the pelvis faces between the feet
@@ -605,10 +610,10 @@ def plan_feet(rig, start_feet, xy, yaw, speed_fraction, stop, fps, speed_mps, st
         reach_ahead, trail_behind, land_ahead = RUN_LAND_AHEAD_LEG * leg, np.inf, RUN_STANCE_SHARE
 
     # Turning, a step at least every TURN_STEP_RAD of the turn (standing: every TURN_STEP_S).
-    # (the rate over the coming TURN_STEP_S: a step that starts as a turn begins is sized for it).
+    # (the rate over the coming TURN_RATE_WINDOW_S: a step that starts as a turn begins is sized for it).
     unwrapped = np.unwrap(yaw)
-    ahead = np.minimum(np.arange(total) + int(round(TURN_STEP_S * fps)), total - 1)
-    turn_rate = np.abs(unwrapped[ahead] - unwrapped) / TURN_STEP_S
+    ahead = np.minimum(np.arange(total) + int(round(TURN_RATE_WINDOW_S * fps)), total - 1)
+    turn_rate = np.abs(unwrapped[ahead] - unwrapped) / TURN_RATE_WINDOW_S
     standing_turn = (np.asarray(speed_fraction) < 1e-3) & (turn_rate > np.radians(5))
 
     def period_at(frame):

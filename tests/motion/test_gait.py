@@ -391,10 +391,12 @@ def test_turns_step_round_instead_of_spinning_on_planted_feet(turning_shot, body
     motion = locomotion.walk(body, standing_state(body, np.zeros(2), 0.0), np.zeros((1, 2)), 30.0,
                              np.random.default_rng(0), speed_mps=1.2, final_yaw=np.pi)
     assert misses({k: _turn_figures(body, motion.world(body))[k] for k in TURN_TARGETS}) == []
-    # ... where the old spin turned the pelvis over a planted foot.
+    # ... where the old spin turned the pelvis over a planted foot (faster than its feet stepped:
+    # 180 deg in 1.05 s, a step every 0.5 s).
     with pytest.MonkeyPatch.context() as patch:
         patch.setattr(locomotion, "between_feet", lambda yaw, *args: yaw)
         patch.setattr(locomotion, "_turn_duration", lambda angle: 0.15 + 0.9 * abs(float(angle)) / np.pi)
+        patch.setattr(locomotion, "TURN_STEP_S", 0.5)
         spin = locomotion.walk(body, standing_state(body, np.zeros(2), 0.0), np.zeros((1, 2)), 30.0,
                                np.random.default_rng(0), speed_mps=1.2, final_yaw=np.pi)
     assert _turn_figures(body, spin.world(body))["hip_rotation_deg"] > TURN_TARGETS["hip_rotation_deg"]

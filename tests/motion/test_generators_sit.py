@@ -75,8 +75,9 @@ def _hips_across(body, motion):
 
 def test_backing_onto_a_seat_turns_while_stepping(bodies):
     """turn_walking: a walk that must end turned 180 deg from its way in turns over its last steps,
-    not standing after it stops: its hips are turned to within 15 deg of the end at least 1 s sooner
-    than the same walk turning on the spot, it ends sooner, and both end facing the final yaw."""
+    not standing after it stops: its hips are turned to within 15 deg of the end at least 0.5 s sooner
+    than the same walk turning on the spot (1 s before standing turns stepped every 0.3 s, not 0.5 s:
+    on the spot now takes 0.7 s longer), it ends sooner, and both end facing the final yaw."""
     body = bodies["Jack"]
     start = standing_state(body, np.array([0.0, -1.0]), float(yaw_of(np.array([0.0, 1.0]))))
     path = np.array([[0.0, -1.0], [0.0, 1.2]])
@@ -88,6 +89,6 @@ def test_backing_onto_a_seat_turns_while_stepping(bodies):
         across = _hips_across(body, clip)
         turned.append(int(np.flatnonzero(across @ across[-1] < np.cos(np.radians(15)))[-1]) + 1)
         assert abs(np.angle(np.exp(1j * (yaw_of(clip.end_state.facing) - final)))) < np.radians(5)
-    assert turned[1] <= turned[0] - FPS
+    assert turned[1] <= turned[0] - 0.5 * FPS
     assert clips[1].frames < clips[0].frames
     assert np.linalg.norm(clips[1].end_state.xy - path[-1]) < 0.03
