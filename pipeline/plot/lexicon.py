@@ -63,6 +63,13 @@ NOT_ACTIONS = frozenset(
     "admire listen explain mention announce promise suggest complain scream hesitate pause freeze return finish "
     "stop end close open turn name apologize apologise greet".split()
 )
+#: verbs of losing one's balance ("stumbles back", "staggers"): going nowhere, an action the library lacks
+#: (an unknown action, never nothing); going somewhere ("staggers to the sofa") they are walks (MOTION)
+LOSING_BALANCE = frozenset("stumble stagger reel lurch totter teeter wobble".split())
+#: verbs of intending, asking or trying: what their clause wants done is not done ("pretends to sleep",
+#: "asks him to sit down", "tries to hug her"), a line saying so, never an order
+INTENT_VERBS = frozenset("pretend want wish hope refuse forget need plan threaten mean ask tell beg urge try "
+                         "decide promise invite expect".split())
 #: what a face and shoulders do ("smiles", "laughs", "sighs"): the library has no clip, so each is an
 #: unknown action the orders report, never dropped silently
 EXPRESSIONS = frozenset("laugh smile grin chuckle giggle sigh cry weep sob frown blush wink yawn gasp smirk "

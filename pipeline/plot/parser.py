@@ -32,6 +32,7 @@ from pipeline.plot.lexicon import (
     STEALTH, SYMMETRIC, TRAVEL_ACTS, WAKE, WALK_PREPS,
 )
 from pipeline.text.actions import closest_actions
+from pipeline.plot import unplayed
 from pipeline.plot.orders import ENTRANCE, PACED_KINDS, Order, OrderSet, Repair
 from pipeline.scene.vocabulary import canonical_class
 
@@ -1545,8 +1546,10 @@ class _Reader:
         """Read one clause into orders; a rule that breaks on it is an error naming its sentence."""
         if verb.i in self.consumed:
             return
+        before = unplayed.snapshot(self)
         try:
             self._clause(verb)
+            unplayed.report(self, verb, before)
         except OrderError:
             raise
         except Exception as error:  # noqa: BLE001 - any rule failure becomes the user's one-line error
