@@ -18,7 +18,10 @@ MOTION = frozenset(
     "walk go head move stroll wander come approach cross run hurry rush step return march dash stride "
     "saunter amble wander drift make get jog sprint race storm wander shuffle trudge plod limp stagger "
     "mosey meander scurry hasten bolt stomp hobble dawdle sidle burst barge stumble pop trot scamper flee hustle "
-    "lumber traipse stalk zoom speed zip charge hurtle scramble inch totter waddle".split()
+    "lumber traipse stalk zoom speed zip charge hurtle scramble inch totter waddle "
+    "shamble dart potter scoot edge trundle barrel leg pelt hare scuttle bustle careen whizz whiz bound lope "
+    "toddle mince reel lurch teeter wobble prowl skulk tromp sashay swagger strut pad ramble rove slog "
+    "schlep flounce skedaddle scarper".split()
 )
 #: walking speed a verb of motion says, relative to an ordinary walk (1.0; Order.pace); other verbs: 1.0
 PACE_VERBS = {
@@ -31,6 +34,12 @@ PACE_VERBS = {
     "trot": 1.5, "scamper": 1.5, "hustle": 1.5, "zoom": 2.0, "flee": 2.0, "speed": 1.5, "zip": 1.5,
     "charge": 1.5, "scramble": 1.5, "hurtle": 2.0, "inch": 0.5, "totter": 0.6, "waddle": 0.7, "stumble": 0.7,
     "jog": 1.8, "run": 2.0, "race": 2.0, "bolt": 2.0, "sprint": 2.5,
+    "shamble": 0.6, "potter": 0.75, "edge": 0.5, "trundle": 0.7, "toddle": 0.7, "mince": 0.7, "reel": 0.6,
+    "lurch": 0.6, "teeter": 0.6, "wobble": 0.6, "prowl": 0.6, "skulk": 0.6, "sashay": 0.8,
+    "swagger": 0.85, "pad": 0.8, "ramble": 0.75, "rove": 0.75, "slog": 0.6, "schlep": 0.6,
+    "tromp": 1.2, "flounce": 1.2, "lope": 1.2, "bustle": 1.3, "dart": 1.5, "scoot": 1.5, "scuttle": 1.5,
+    "barrel": 1.8, "hare": 1.8, "careen": 1.8, "bound": 1.8, "skedaddle": 1.8, "scarper": 1.8,
+    "leg": 2.0, "pelt": 2.0, "whizz": 2.0, "whiz": 2.0,
 }
 #: adverbs (and "in a hurry") that scale the pace of the clause's walk; "very" etc. strengthen them
 PACE_ADVERBS = {
@@ -40,9 +49,13 @@ PACE_ADVERBS = {
     "briskly": 1.3, "urgently": 1.5, "speedily": 1.5, "hurry": 1.5, "rush": 1.5, "haste": 1.5,
     "sluggishly": 0.7, "wearily": 0.75, "tiredly": 0.75, "energetically": 1.3, "sleepily": 0.75,
     "groggily": 0.75, "drowsily": 0.75,
+    "stealthily": 0.6, "furtively": 0.6, "unsteadily": 0.7, "shakily": 0.7, "hesitantly": 0.75,
+    "tentatively": 0.75, "aimlessly": 0.75, "idly": 0.75, "reluctantly": 0.8, "quietly": 0.8,
+    "softly": 0.8, "purposefully": 1.2, "determinedly": 1.2, "eagerly": 1.2, "impatiently": 1.2,
+    "angrily": 1.2, "excitedly": 1.2, "furiously": 1.3, "frantically": 1.5, "breathlessly": 1.5,
 }
 PACE_INTENSIFIERS = frozenset("very really extremely so too incredibly terribly".split())
-STEALTH = frozenset("tiptoe sneak creep slip slink".split())  # "tiptoes out", "sneaks in": a quiet exit or entrance
+STEALTH = frozenset("tiptoe sneak creep slip slink skulk prowl".split())  # "tiptoes out", "sneaks in": a quiet exit or entrance
 AIMLESS = frozenset("wander stroll roam mill".split())  # alone, still a walk (to a random point)
 ENTER = frozenset("enter arrive".split())
 LEAVE = frozenset("leave exit depart flee escape disappear vanish".split())
@@ -192,11 +205,13 @@ INTERACTION_VERBS = {
     "highfive": "high_five", "dance": "dance", "waltz": "dance", "argue": "talk", "quarrel": "talk",
     "bicker": "talk", "talk": "talk", "chat": "talk", "converse": "talk", "fight": "punch", "punch": "punch",
     "hit": "punch", "strike": "punch", "box": "punch", "push": "push", "shove": "push", "slap": "slap",
-    "smack": "slap", "kick": "kick", "tap": "pat_shoulder", "pat": "pat_shoulder", "comfort": "pat_shoulder",
-    "console": "pat_shoulder", "tickle": "tickle", "twirl": "twirl", "spin": "twirl", "greet": "handshake",
+    "smack": "slap", "kick": "kick", "tap": "pat_shoulder", "pat": "pat_shoulder", "comfort": "side_hug",
+    "console": "side_hug", "tickle": "tickle", "twirl": "twirl", "spin": "twirl", "greet": "handshake",
     "wave": "wave", "bow": "bow", "hand": "hand_over", "pass": "hand_over", "nudge": "push", "elbow": "push",
     "jostle": "push", "thump": "punch", "whack": "punch", "jab": "punch", "sock": "punch", "wallop": "punch",
     "clobber": "punch", "slug": "punch", "snog": "kiss", "poke": "push", "prod": "push",
+    "boot": "kick", "deck": "punch", "bash": "punch", "pummel": "punch", "thwack": "punch", "swat": "slap",
+    "snuggle": "hug", "nuzzle": "hug", "canoodle": "kiss",
 }
 #: noun lemma -> interaction, after a light verb ("gives her a hug") or "with" ("greets him with a kiss")
 INTERACTION_NOUNS = {
@@ -206,6 +221,8 @@ INTERACTION_NOUNS = {
     "wave": "wave", "bow": "bow", "photo": "photo", "picture": "photo", "selfie": "photo", "photograph": "photo",
     "chat": "talk", "talk": "talk", "conversation": "talk", "argument": "talk", "discussion": "talk",
     "nudge": "push", "jab": "punch", "thump": "punch", "smack": "slap",
+    "snuggle": "hug", "squeeze": "hug", "smooch": "kiss", "snog": "kiss", "poke": "push", "whack": "punch",
+    "wallop": "punch",
 }
 #: verb lemma -> single-person action (particles and objects refine some: see the parser)
 ACT_VERBS = {
@@ -216,12 +233,19 @@ ACT_VERBS = {
     "drink": "drink", "sip": "drink", "read": "read", "write": "write", "scribble": "write", "type": "type",
     "tiptoe": "tiptoe", "sneak": "tiptoe", "creep": "tiptoe", "pace": "pace", "collapse": "collapse",
     "grab": "pick_up", "lift": "pick_up", "drop": "put_down", "wave": "wave", "bow": "bow",
+    "jot": "write", "scrawl": "write", "pen": "write", "glare": "look", "glower": "look", "squint": "look",
+    "ogle": "look", "gawk": "look", "gawp": "look", "eye": "look", "scan": "look_around", "survey": "look_around",
+    "dial": "phone", "scroll": "phone", "hunker": "crouch", "whoop": "cheer", "rejoice": "cheer",
+    "slurp": "drink", "swig": "drink", "quaff": "drink", "guzzle": "drink",
+    "chug": "drink", "crumple": "collapse", "peruse": "read", "skim": "read",
 }
 #: noun lemma -> single-person action, after a light verb ("takes a sip", "gives a nod", "makes a call")
 ACT_NOUNS = {
     "sip": "drink", "drink": "drink", "gulp": "drink", "swig": "drink", "nod": "nod", "shrug": "shrug",
     "bow": "bow", "look": "look", "glance": "look", "peek": "look", "stretch": "stretch", "call": "phone",
     "jump": "jump", "leap": "jump", "wave": "wave",
+    "slurp": "drink", "squat": "crouch", "cheer": "cheer", "whoop": "cheer",
+    "applause": "clap", "hop": "jump", "note": "write",
 }
 #: actions whose clip itself crosses the floor to the target (no walk there first)
 TRAVEL_ACTS = frozenset({"tiptoe", "storm_off"})

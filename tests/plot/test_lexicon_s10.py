@@ -60,3 +60,40 @@ def test_clauses_another_order_plays_are_not_reported(nlp, scenes, plot):
     orders = orders_of(plot, scenes[_scene(plot)], CAST)
     assert [r.message for r in orders.repairs if r.rule == "unknown-action"
             or r.rule == "not-played" and "says" not in r.message] == []
+
+
+# (plot, who, action, partner): a word family each, read as the writer meant on this branch
+@pytest.mark.parametrize("plot, who, action, partner", [
+    ("Rasmus boots Thorvald in the shin.", "Rasmus", "kick", "Thorvald"),  # was: unknown 'boots'
+    ("Kasimir decks Oswin.", "Kasimir", "punch", "Oswin"),  # was: unknown 'decks Oswin'
+    ("Benedikt sits on the sofa. Hildegard consoles him.", "Hildegard", "side_hug", "Benedikt"),  # was: pat_shoulder
+    ("Tiernan sits on the sofa. Bronwen snuggles up to him.", "Bronwen", "hug", "Tiernan"),  # was: unknown
+])
+def test_two_person_words(nlp, scenes, plot, who, action, partner):
+    orders = orders_of(plot, scenes[_scene(plot)], CAST)
+    assert (action, partner) in [(o.action, o.partner) for o in orders.characters[who] if o.kind == "interact"]
+
+
+@pytest.mark.parametrize("plot, who, action", [
+    ("Halima sits at the desk and jots down a few notes.", "Halima", "write"),  # was: unknown 'jots'
+    ("Sigrid glares at Matteo.", "Sigrid", "look"),  # was: unknown 'glares'
+    ("Sigrid walks in and surveys the room.", "Sigrid", "look_around"),  # was: unknown
+    ("Matteo dials a number and waits by the door.", "Matteo", "phone"),  # was: unknown 'dials a number'
+])
+def test_one_person_words(nlp, scenes, plot, who, action):
+    orders = orders_of(plot, scenes[_scene(plot)], CAST)
+    assert action in [o.action for o in orders.characters[who] if o.kind == "act"]
+
+
+@pytest.mark.parametrize("plot, who, kind, target, fast", [
+    ("Lothar shambles over to the wardrobe.", "Lothar", "walk", "wardrobe", False),  # was: started there
+    ("Renata darts over to the counter.", "Renata", "walk", "counter", True),  # was: started there
+    ("Gunhild potters over to the bookshelf.", "Gunhild", "walk", "bookshelf", False),  # was: started there
+    ("Hesper edges towards the window.", "Hesper", "walk", "window", False),  # was: started there
+    ("Valeska legs it out of the door.", "Valeska", "leave", "door", True),  # was: started there
+    ("Sigrid walks stealthily to the window.", "Sigrid", "walk", "window", False),  # was: an ordinary walk
+])
+def test_ways_of_walking_say_their_pace(nlp, scenes, plot, who, kind, target, fast):
+    orders = orders_of(plot, scenes[_scene(plot)], CAST)
+    (way,) = [o for o in orders.characters[who] if o.kind == kind and o.target == target]
+    assert way.pace is not None and (way.pace > 1.0) == fast
