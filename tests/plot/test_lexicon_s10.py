@@ -28,7 +28,7 @@ DROPPED = [
     ("Matteo gives a thumbs up.", "Matteo", "unknown-action", "gives a thumbs up"),
     ("Horace shuffles a deck of cards.", "Horace", "unknown-action", "shuffles a deck of cards"),
     ("Worried, Sigrid walks up and down the room.", "Sigrid", "unknown-action", "walks up and down the room"),
-    ("Matteo says hello to Sigrid.", "Matteo", "not-played", "says hello to Sigrid"),
+    ("Matteo apologises to Sigrid.", "Matteo", "not-played", "apologises to Sigrid"),
     ("Hamid tells a joke. Sigrid laughs.", "Hamid", "not-played", "tells a joke"),
     ("Sigrid pretends to sleep on the sofa.", "Sigrid", "not-played", "pretends to sleep on the sofa"),
     ("Hearing the doorbell, Ignatia walks to the door.", "Ignatia", "not-played", "Hearing the doorbell"),
