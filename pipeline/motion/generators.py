@@ -34,6 +34,7 @@ from pipeline.motion.types import Motion, Segment, State, concatenate
 from pipeline.motion.upper import shoulder_girdle
 from pipeline.scene.doors import FRONT_M
 from pipeline.scene.navmesh import find_path
+from pipeline.scene.rooms import outside_opening, outside_room, place_spots, room_at
 from pipeline.scene.routes import sample_route_point
 from pipeline.scene.targets import NEAR_BAND_M, reachable_cells, walk_target
 
@@ -604,9 +605,14 @@ def near_spots(scene, obj, start_xy=None) -> np.ndarray:
     knee, hip or chest height; those with ``NEAR_CLEARANCE_M`` of free floor around them
     when there are any; at a seat, those in front of it (within ``NEAR_SEAT_HALF_ANGLE`` of
     its affordance's facing, from its middle, else in the half-plane it faces) when there
-    are any: where one walks up to sit.
+    are any: where one walks up to sit. In a room's place (``obj.place``): its free standing spots past
+    its openings, off its walls and furniture (:func:`pipeline.scene.rooms.place_spots`).
     """
     grid = scene.walkable
+    if obj.place is not None:
+        cells = place_spots(scene, obj.place, start_xy)
+        free = free_standing(scene, cells)
+        return cells[free] if free.any() else cells
     cells = grid.cell_to_world(np.argwhere(grid.walkable))
     gap = box_gap(cells, obj.bounds)
     clearance = grid.clearance()[grid.walkable]
@@ -656,10 +662,12 @@ def opening_state(body, scene, rng, tasks: list[Task], taken: tuple = (), partne
 
     A ``start`` order at an open door followed by an order that moves (``ENTERING_NEXT``): an
     entrance, standing outside beyond the doorway facing in (:func:`entrance_xy`; the walk in
-    goes through the doorway, :func:`floor_path`). Any other ``start`` at an object: a free spot
+    goes through the doorway, :func:`floor_path`); into a room the door does not open into, in
+    the next room before that room's opening (:func:`from_next_room`). Any other ``start`` at an object: a free spot
     near it (:func:`near_spots`, drawn by ``rng``; a seated ``start`` stands at the seat, its
     clip starts seated). No ``start`` and a first order that walks to a place or leaves
-    (``WALKING_FIRST``, or acts that walk there, ``WALKING_ACTS``): ``WALK_START_M`` from it (:func:`walk_start_spots`), facing it; the
+    (``WALKING_FIRST``, or acts that walk there, ``WALKING_ACTS``): ``WALK_START_M`` from it (:func:`walk_start_spots`;
+    into a room: from outside it, :func:`pipeline.scene.rooms.outside_room`), facing it; the
     same from a person it first walks up to (:func:`first_approach`, standing at ``partner_xy``). Otherwise near the first order's target object, else a random walkable point, facing into
     the room. With ``pad="upstream"`` (no start order): a random point and facing, as upstream.
 
@@ -680,6 +688,9 @@ def opening_state(body, scene, rng, tasks: list[Task], taken: tuple = (), partne
     opening = tasks[0] if tasks and tasks[0].order.kind == "start" else None
     if opening is None and tasks and tasks[0].pad == "upstream":
         return initial_state(body, scene, rng, character)
+    if opening is not None and entering(tasks) and (next_room := from_next_room(scene, tasks)) is not None:
+        xy, middle = next_room
+        return standing_state(body, xy, float(yaw_of(middle - xy)))
     if opening is not None and entering(tasks):
         outside = entrance_xy(scene, opening.target)
         if outside is not None:
@@ -696,6 +707,8 @@ def opening_state(body, scene, rng, tasks: list[Task], taken: tuple = (), partne
         aim = (np.asarray(partner_xy, dtype=np.float64) if to_person
                else np.asarray(tasks[0].target.bounds)[:, :2].mean(axis=0))
         spots = walk_start_spots(scene, person_spots(scene, aim) if to_person else near_spots(scene, tasks[0].target))
+        if not to_person and tasks[0].target.place is not None:
+            spots = outside_room(scene, spots, tasks[0].target.place)
         if len(spots):
             # Open floor clear of the others where the band has some: one sets off from the room, not a corner.
             roomy = spots[open_floor(scene, spots) & _clear_of(spots, taken)]
@@ -716,6 +729,17 @@ def opening_state(body, scene, rng, tasks: list[Task], taken: tuple = (), partne
             xy = sample_route_point(scene.walkable, rng, None, room_bounds(scene))
     check_start(scene, xy, f"{character} start")
     return standing_state(body, xy, into_room_yaw(scene, xy))
+
+
+def from_next_room(scene, tasks: list[Task]) -> tuple[np.ndarray, np.ndarray] | None:
+    """Return where an entrance into a room the door does not open into starts ("comes into the bedroom",
+    the front door in the living room): in the next room before that room's opening, and the opening's
+    middle it faces, (2,) each, metres (:func:`pipeline.scene.rooms.outside_opening`); None for any
+    other entrance (the door's own room: it comes in by the door)."""
+    door, goal = tasks[0].target, tasks[1].target
+    if goal is None or goal.place is None or room_at(scene, door.doorway.front) == goal.place.index:
+        return None
+    return outside_opening(scene, goal.place)
 
 
 def walks_to_target(task: Task) -> bool:

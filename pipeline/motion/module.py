@@ -812,12 +812,13 @@ def _save_clip(target: Path, files: Memo, inputs: tuple, layer_of: Callable[[], 
 
 
 def _orders_with_targets(stage, scene) -> dict:
-    """Return ``{character: [(Order, ObjectInfo or None)]}`` from the composed orders, in plot order."""
+    """Return ``{character: [(Order, ObjectInfo or None)]}`` from the composed orders, in plot order (a
+    walk to a room word targets its place's row, ``SceneGrid.places``)."""
     from pipeline.plot.module import read_orders
     from pipeline.plot.orders import Order
 
     document = read_orders(stage)
-    objects = {obj.prim_path: obj for obj in scene.objects}
+    objects = {obj.prim_path: obj for obj in [*scene.objects, *scene.places]}
     return {name: [(Order.from_json(row), objects.get(row["target_path"])) for row in rows]
             for name, rows in document["characters"].items()}
 
@@ -916,5 +917,5 @@ def motion_params(shot: Shot) -> dict:
     return {"fps": shot.params.fps, "pad": shot.params.pad, "allow_closest": shot.params.allow_closest}
 
 
-MOTION = Module(name="motion", version="79", layer="motion.usda", strength=50,
+MOTION = Module(name="motion", version="80", layer="motion.usda", strength=50,
                 inputs=("scene", "orders", "cast"), params=motion_params, build=build_motion_module)

@@ -94,10 +94,20 @@ class SceneLabels:
     centres : mapping of str to (2,) float
         Instance name -> the centre of its footprint (x, y), metres, world space (Z up); empty when the
         labels come without geometry (then nothing is chosen by distance).
+    places : mapping of str to tuple of str, or None
+        Room word (``pipeline.scene.rooms.ROOM_WORDS``) -> its places' instances (``Rooms/Bedroom``, under
+        ``/Shot/Scene``), best first; None when the scene's rooms are unknown.
+    rooms : int
+        How many rooms the places lie in (0 when unknown).
+    anchors : mapping of str to tuple of str
+        A place's instance -> the instances of the objects that name it (the kitchen's counters): where it is.
     """
 
     instances: dict[str, list[str]]
     centres: Mapping[str, tuple[float, float]] = field(default_factory=dict)
+    places: Mapping[str, tuple[str, ...]] | None = None
+    rooms: int = 0
+    anchors: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
 
     @property
     def labels(self) -> list[str]:
@@ -124,29 +134,67 @@ class SceneLabels:
         Upright seats (chair, stool, bench: found by class, so ``chair`` finds ``office_chair``) before
         soft ones; among them the label with an instance nearest an instance of ``place`` ("sits at the
         desk": the office chair under it, not a dining chair across the room; "at the counter": a bar
-        stool). Without positions, the first label of ``classes`` the scene has.
+        stool). In a room's place ("sits in the living room"), any seat of ``classes`` nearest the objects
+        that name it (the sofa). Without positions, the first label of ``classes`` the scene has.
 
         Parameters
         ----------
         place : str or None
-            A key of ``instances``.
+            A key of ``instances`` or of ``places``.
         classes : tuple of str
             Seat class names in preference order (``lexicon.SEAT_AT``).
         """
         found = list(dict.fromkeys(label for name in classes if (label := self.find_class(name))))
         upright = [label for label in self.instances if class_of(label) in ("chair", "stool", "bench")]
-        near = [self.centres[n] for n in self.instances.get(place, ()) if n in self.centres]
+        if place in (self.places or {}):
+            # "is sitting in the kitchen": any seat of ``classes``, the one nearest what names the room
+            upright = [label for label in self.instances if class_of(label) in classes]
+        near = [self.centres[n] for n in self.located(place) if n in self.centres]
         placed = [label for label in upright if any(n in self.centres for n in self.instances[label])]
         if not near or not placed:
             return found[0] if found else None
         return min(placed, key=lambda label: self.gap(self.instances[label], place))
 
+    def located(self, label: str | None) -> list[str]:
+        """Return the instances that say where ``label`` is: its own, or for a room word its places' anchors."""
+        if label in self.instances:
+            return list(self.instances[label])
+        return [name for place in (self.places or {}).get(label, ()) for name in self.anchors.get(place, ())]
+
     def gap(self, names, place: str | None) -> float:
         """Return the least distance (metres) between the centre of one of the instances ``names`` and the
-        centre of an instance of the label ``place``; inf where no such pair of centres is known."""
+        centre of an instance of the label ``place`` (:meth:`located`); inf where no such pair is known."""
         return min((float(np.hypot(a[0] - b[0], a[1] - b[1]))
-                    for a in (self.centres[n] for n in self.instances.get(place, ()) if n in self.centres)
+                    for a in (self.centres[n] for n in self.located(place) if n in self.centres)
                     for b in (self.centres[n] for n in names if n in self.centres)), default=float("inf"))
+
+    def known(self, target: str) -> bool:
+        """Return whether ``target`` is a label of the scene or one of its room words (a place)."""
+        return target in self.instances or target in (self.places or {})
+
+    def place(self, phrase: str) -> tuple[str | None, str | None]:
+        """Return the place a room word names in a scene of several rooms, and what to say when it names none.
+
+        Returns
+        -------
+        place : str or None
+            The room word, a key of ``places``, when the phrase names one and the scene has more than
+            one room (in a one-room scene a room word is the room itself: the parser keeps it a place
+            without a target, "walks into the living room" an entrance, as before).
+        missing : str or None
+            Where the phrase is a room word the scene (whose rooms are known) has no place for: the
+            repair line ("no kitchen in this scene: ...").
+        """
+        from pipeline.scene.rooms import room_word
+
+        word = room_word(phrase)
+        if word is None or self.places is None:
+            return None, None
+        if word not in self.places:
+            known = ", ".join(w.replace("_", " ") for w in self.places) or "none named"
+            return None, (f"no {word.replace('_', ' ')} in this scene (its rooms: {known}): '{phrase}' names no "
+                          "room here; read as if the plot named no place")
+        return (word, None) if self.rooms > 1 else (None, None)
 
     def sittable(self) -> list[str]:
         """Return the labels one can sit on, in preference order."""
@@ -209,13 +257,17 @@ def resolve_label(phrase: str, labels: SceneLabels, use_embedding: bool = True) 
     label : str or None
         A key of ``labels.instances``; None when nothing means the same.
     how : str
-        ``"exact"``, ``"synonym"``, ``"embedding"`` or ``"none"``.
+        ``"exact"`` (a label, or a place's own room word), ``"synonym"``, ``"room"`` (another word for a
+        room: :meth:`SceneLabels.place`), ``"embedding"`` or ``"none"``.
     """
     if labels.find(phrase):
         return labels.find(phrase), "exact"
     found = lexicon_label(phrase, labels)
     if found:
         return found, "synonym"
+    place, _ = labels.place(phrase)
+    if place:
+        return place, "exact" if place == phrase else "room"
     if use_embedding and labels.instances:
         from pipeline.text.embed import best_label
 
@@ -267,7 +319,7 @@ def choose_instance(
     """Return the order with the concrete scene instance it goes to.
 
     A walk draws one instance of its label at random (upstream: a random instance
-    of the class); sit, lie and stand keep the instance of the walk before them. A seat
+    of the class), a walk to a room word one of its places; sit, lie and stand keep the instance of the walk before them. A seat
     taken "at" a place (``near``: "sits at the dining table") is the instance nearest one
     of that place's, where the labels know positions.
 
@@ -297,7 +349,7 @@ def choose_instance(
             return order, previous
     if order.kind == "interact" or order.target is None:
         return order, None
-    names = labels.instances.get(order.target) or []
+    names = labels.instances.get(order.target) or list((labels.places or {}).get(order.target, ()))
     if not names:
         return order, None
     draw = names[int(rng.integers(len(names)))]

@@ -58,6 +58,9 @@ PACE_INTENSIFIERS = frozenset("very really extremely so too incredibly terribly"
 STEALTH = frozenset("tiptoe sneak creep slip slink skulk prowl".split())  # "tiptoes out", "sneaks in": a quiet exit or entrance
 AIMLESS = frozenset("wander stroll roam mill".split())  # alone, still a walk (to a random point)
 ENTER = frozenset("enter arrive".split())
+#: "comes into the kitchen", "bursts into the bedroom" as a first move in a scene of several rooms: an
+#: entrance into that room ("walks into the kitchen" is a walk there)
+ROOM_ENTRANCES = frozenset("come burst barge".split())
 LEAVE = frozenset("leave exit depart flee escape disappear vanish".split())
 SIT = frozenset("sit seat perch settle sink flop plop plonk slump".split())
 LIE = frozenset("lie lay recline nap sleep doze snooze sprawl".split())

@@ -69,14 +69,27 @@ class FootprintCentres(Mapping):
         return len(self._objects)
 
 
-def scene_labels(objects) -> SceneLabels:
-    """Return the SceneLabels (label -> instance names, instance -> footprint centre) of an object table
-    (``ObjectInfo`` rows) or of a room's ``SceneObject`` list."""
+def scene_labels(objects, places=None) -> SceneLabels:
+    """Return the SceneLabels (label -> instance names, instance -> footprint centre, room word -> places)
+    of an object table (``ObjectInfo`` rows) or of a room's ``SceneObject`` list.
+
+    ``places`` : the scene's ``pipeline.scene.rooms.Place`` list, None when its rooms are unknown; a place's
+    instance is its path under ``/Shot/Scene`` (``Rooms/Bedroom``).
+    """
+    from pipeline.scene.rooms import ROOMS_PATH
+
     instances: dict[str, list[str]] = {}
     kept = [obj for obj in objects if obj.label not in NOT_TARGETS]
     for obj in kept:
         instances.setdefault(obj.label, []).append(obj.name)
-    return SceneLabels(instances, FootprintCentres(kept))
+    if places is None:
+        return SceneLabels(instances, FootprintCentres(kept))
+    under = Sdf.Path(ROOMS_PATH).MakeRelativePath(SCENE_PATH)
+    words: dict[str, tuple[str, ...]] = {}
+    for place in places:
+        words[place.word] = (*words.get(place.word, ()), str(under.AppendChild(place.name)))
+    anchors = {str(under.AppendChild(place.name)): place.anchors for place in places}
+    return SceneLabels(instances, FootprintCentres(kept), words, len({place.index for place in places}), anchors)
 
 
 def make_orders(plot: str, cast: dict[str, str], backend: str, orders_text: str | None,
@@ -154,12 +167,18 @@ def ground(orders: OrderSet, labels: SceneLabels, rng_for) -> dict[str, list[str
     return chosen
 
 
+def instance_path(instance: str) -> Sdf.Path:
+    """Return the prim path of a chosen instance: an object's name, or a place's path under ``/Shot/Scene``
+    (``Rooms/Bedroom``)."""
+    return SCENE_PATH.AppendPath(instance) if "/" in instance else SCENE_PATH.AppendChild(instance)
+
+
 def orders_json(orders: OrderSet, instances: dict[str, list[str | None]]) -> dict:
     """Return the ``crafter-stage orders --json`` document."""
     document = orders.to_json()
     for name, rows in document["characters"].items():
         for row, instance in zip(rows, instances[name]):
-            row["target_path"] = str(SCENE_PATH.AppendChild(instance)) if instance else None
+            row["target_path"] = str(instance_path(instance)) if instance else None
     document["plot"] = orders.plot
     document["genders"] = dict(orders.genders)
     return document
@@ -167,10 +186,11 @@ def orders_json(orders: OrderSet, instances: dict[str, list[str | None]]) -> dic
 
 def build_orders(context: BuildContext) -> Output:
     """Build ``orders.usda`` for the shot."""
-    from pipeline.scene.load import object_table
+    from pipeline.scene.load import object_table, place_table
 
     params = context.params
-    labels = scene_labels(object_table(context.input_stage("scene")))
+    scene = context.input_stage("scene")
+    labels = scene_labels(object_table(scene), place_table(scene))
     orders_text = None
     if params["backend"] == "brackets":
         orders_text = context.shot.params.orders_file.read_text()
@@ -209,7 +229,7 @@ def orders_layer(orders: OrderSet, instances: dict[str, list[str | None]], backe
             if order.text:
                 prim.GetAttribute("crafter:text").Set(order.text)
             if instance:
-                prim.GetRelationship("crafter:target").SetTargets([SCENE_PATH.AppendChild(instance)])
+                prim.GetRelationship("crafter:target").SetTargets([instance_path(instance)])
             if order.partner:
                 prim.GetRelationship("crafter:partner").SetTargets([CAST_PATH.AppendChild(order.partner)])
             for attribute, value in (("role", order.role), ("action", order.action), ("pose", order.pose)):
@@ -265,7 +285,8 @@ def read_orders(stage: Usd.Stage) -> dict:
             target_prim = stage.GetPrimAtPath(targets[0]) if targets else None
             label = None
             if target_prim:
-                labels = target_prim.GetAttribute("semantics:labels:class").Get()
+                labels = (target_prim.GetAttribute("semantics:labels:class").Get()
+                          or target_prim.GetAttribute("semantics:labels:room").Get())
                 label = str(labels[0]) if labels else target_prim.GetName().lower()
             rows.append({"kind": prim.GetAttribute("crafter:kind").Get(), "target": label,
                          "target_path": str(targets[0]) if targets else None,
@@ -295,9 +316,11 @@ def orders_for_scene(scene: str, plot: str, cast: dict[str, str], seed: int = 0,
 
     from pipeline.scene.importers import load_scene_file
     from pipeline.scene.presets import PRESETS, build_preset
+    from pipeline.scene.rooms import one_room_places
 
+    # A preset is one room (its places need no grids); a file's rooms are known once its scene is built.
     room = build_preset(scene) if scene in PRESETS else load_scene_file(Path(scene))
-    labels = scene_labels(room.objects)
+    labels = scene_labels(room.objects, one_room_places(room.objects, room.name) if scene in PRESETS else None)
     orders = make_orders(plot, cast, "offline", None, labels, seeded_rng(seed, "orders", "plot"), pad)
     return orders_json(orders, ground(orders, labels, lambda name, index: seeded_rng(seed, "orders", name, index)))
 

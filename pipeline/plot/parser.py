@@ -21,7 +21,7 @@ from functools import lru_cache
 from pipeline.errors import OrderError
 from pipeline.plot.asides import drop_asides, drop_dialogue
 from pipeline.plot.clauses import as_soon_as, fill_gaps, mark_sequence, split_joints, then_objects
-from pipeline.plot.labels import SceneLabels, lexicon_label, normalise, require_label, resolve_label
+from pipeline.plot.labels import LIEABLE, SceneLabels, lexicon_label, normalise, require_label, resolve_label
 from pipeline.plot.lexicon import (
     _LOCATIVE, _VERB_FORMS, ACT_NOUNS, ACT_VERBS, AIMLESS, ALONE_WORDS, BLOWS, BODY_PARTS, CARRY, CLAMBER, CLIMB, DRINKS, ENTER,
     GET_DONE, GREETINGS, OUTBURSTS,
@@ -29,7 +29,7 @@ from pipeline.plot.lexicon import (
     FEMALE_NAMES, FOLLOW, GROUP_WORDS, HOLD_WORDS, HUMAN_VERBS, INTERACTION_NOUNS, INTERACTION_TEXTS, INTERACTION_VARIANTS,
     DESK_WORK, FIXTURE_WORDS, INTERACTION_VERBS, KINSHIP_NAMES, KNOWN_NAMES, LEAVE, PERSON_NOUNS, TITLES, LIE, LIGHT_VERBS, MAKE_IDIOMS, MALE, MALE_NAMES, MEET, MOTION, NOT_ACTIONS, NOT_OBJECTS,
     PACE_ADVERBS, PACE_INTENSIFIERS, PACE_VERBS, PERCEIVE, PLACES, READING, RISING_RECEIVER, SERVICE, SEATED_ACTOR, SEATED_BESIDE, SEATED_INTERACTIONS, SEATED_RECEIVER, SEAT_AT, SEAT_PREPS, SEATED_ACTIONS, SINGLE_SEATS, SIT, SOLO_CAPABLE, SOLO_GESTURES, STAND, STATIVE,
-    STEALTH, SYMMETRIC, TRAVEL_ACTS, WAKE, WALK_PREPS,
+    ROOM_ENTRANCES, STEALTH, SYMMETRIC, TRAVEL_ACTS, WAKE, WALK_PREPS,
 )
 from pipeline.text.actions import closest_actions
 from pipeline.plot import unplayed
@@ -516,8 +516,27 @@ class _Reader:
             if label:
                 self.last_label = label
                 return label
+        place = self.room_place(noun)
+        if place:
+            return place
         if normalise(noun.lemma_) in PLACES or normalise(noun.text) in PLACES:
             return ""
+        return None
+
+    def room_place(self, noun) -> str | None:
+        """Return the place a room word names in a scene of several rooms ("into the kitchen"), or None.
+
+        A room word the scene has no room for is said once, in a ``no-room`` repair line
+        (:meth:`SceneLabels.place`), unless one comes "from" it (an entrance from the hall off the
+        scene); it stays a place without a target, as before.
+        """
+        words = [t.text for t in noun.lefts if t.dep_ in ("compound", "amod")]
+        for text in dict.fromkeys((self.phrase(noun), " ".join([*words, noun.text]), noun.text)):
+            place, missing = self.labels.place(text)
+            if missing and noun.head.lower_ != "from" and not any(r.message == missing for r in self.repairs):
+                self.repairs.append(Repair(None, None, "no-room", missing))
+            if place or missing:
+                return place
         return None
 
     def require_fixtures(self, verb, grounded) -> None:
@@ -1844,8 +1863,13 @@ class _Reader:
         ins = [c for c in verb.children if c.lower_ in ("in", "inside")]
         way_in = bool({"in", "inside"} & particles) and (not ins or any(
             c.dep_ != "prep" or not any(g.dep_ == "pobj" for g in c.children) for c in ins))
+        # "comes into the kitchen" as a first move, in a scene of several rooms: an entrance into that room
+        rooms = self.labels.places or {}
+        into_place = lemma in ROOM_ENTRANCES and not any(self.characters[n].orders for n in subjects) and any(
+            p in ("in", "into") and l in rooms for p, l, _ in grounded)
         inward = lemma in MOTION | STEALTH | FOLLOW and not {"out", "outside", "away"} & particles and (
-            way_in or any(p in ("in", "into") and l in ("", lexicon_label("door", self.labels)) for p, l, _ in grounded))
+            way_in or into_place
+            or any(p in ("in", "into") and l in ("", lexicon_label("door", self.labels)) for p, l, _ in grounded))
         # "Kenji finally shows up", "turns up", "appears": arrives, as a character's first move
         arrives = (lemma in ("show", "turn") and "up" in particles or lemma == "appear") and not labels and not any(
             p == "" for p, _ in places) and not any(self.characters[n].orders for n in subjects)
@@ -1865,7 +1889,7 @@ class _Reader:
         ):
             source = next((l for p, l in labels if p == "from"), None)
             door = source or lexicon_label("door", self.labels)
-            targets = [l for p, l in labels if p not in ("through", "in", "into", "from")]
+            targets = [l for p, l in labels if p not in ("through", "in", "into", "from") or l in rooms]
             creeps = ACT_VERBS.get(lemma) == "tiptoe"  # "tiptoes in": the tiptoe clip, towards where they go
             for name in subjects:
                 character = self.characters[name]
@@ -2099,6 +2123,9 @@ class _Reader:
             # "sits on the floor": the library has no floor sitting; reported, never another seat
             self.acted(verb, None, subjects, [], opening, hold)
             return
+        if target in (self.labels.places or {}):
+            # "is sitting in the living room", "sleeps in the bedroom": on a seat or bed of that room
+            target = self.seat_at(target, SEAT_AT if kind == "sit" else LIEABLE) or target
         if target is not None and kind == "sit" and target not in self.labels.sittable():
             seat = self.seat_at(target, SEAT_AT)
             self.repairs.append(

@@ -507,7 +507,7 @@ def check_valid(orderset: OrderSet, labels: SceneLabels | None = None, pad: str 
                     problems.append(f"{at}: {order.kind} carries text, partner or role")
                 if order.kind == "start" and order.action not in (None, ENTRANCE):
                     problems.append(f"{at}: start action {order.action!r} (only '{ENTRANCE}', an entrance)")
-                if labels is not None and order.target is not None and order.target not in labels.instances:
+                if labels is not None and order.target is not None and not labels.known(order.target):
                     problems.append(f"{at}: target '{order.target}' is not a scene label")
             if seated is not None and (_needs_feet(order, seated, (name, index) in beside)
                                        or order.kind in SEAT_KINDS) and not sits_up(order, seated):

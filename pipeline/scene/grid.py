@@ -7,6 +7,7 @@ import numpy as np
 
 from pipeline.errors import SceneError
 from pipeline.scene.doors import Doorway, clear_thresholds, infer_doorway, is_door
+from pipeline.scene.rooms import ROOMS_PATH, Place, place_bounds, scene_places
 from pipeline.scene.navmesh import WalkableGrid, bake_walkable, floor_raster
 from pipeline.scene.sdf import SdfGrid, bake_sdf
 from pipeline.scene.vocabulary import FLOOR_COVER_CLASSES, canonical_class
@@ -44,6 +45,9 @@ class ObjectInfo:
         Seat surface, height, facing where sittable/lieable.
     doorway : Doorway or None
         For doors: the opening, its room side and whether it is open (:mod:`pipeline.scene.doors`).
+    place : pipeline.scene.rooms.Place or None
+        For a room's place (``/Shot/Scene/Rooms/<Name>``, label its room word, bounds its room's box):
+        which room and what names it (:mod:`pipeline.scene.rooms`).
     """
 
     name: str
@@ -52,6 +56,7 @@ class ObjectInfo:
     bounds: np.ndarray
     affordance: dict | None = None
     doorway: Doorway | None = None
+    place: "Place | None" = None
 
 
 @dataclass
@@ -65,12 +70,18 @@ class SceneGrid:
     objects : list of ObjectInfo
     bake_seconds : dict
         Wall time of each bake, ``{"sdf": s, "walkable": s}``.
+    regions : (nx, ny) int16 or None
+        Each walkable-grid cell's room index, -1 off the floor (:func:`pipeline.scene.rooms.split_floor`).
+    places : list of ObjectInfo
+        The rooms' places (``ObjectInfo.place`` set), not among ``objects``.
     """
 
     walkable: WalkableGrid
     sdf: SdfGrid
     objects: list[ObjectInfo]
     bake_seconds: dict = field(default_factory=dict)
+    regions: np.ndarray | None = None
+    places: list[ObjectInfo] = field(default_factory=list)
 
     def object(self, name: str) -> ObjectInfo:
         """Return the object called ``name``; SceneError naming the known ones if none."""
@@ -90,7 +101,7 @@ def mesh_bounds(meshes: Sequence[Mesh]) -> np.ndarray:
 def bake_scene_grid(objects: Sequence[tuple[str, str, str, Sequence[Mesh]]], bounds: np.ndarray,
                     floor_labels: frozenset[str] | set[str] = frozenset({"floor"}),
                     cell: float = 0.05, agent_radius: float = 0.15,
-                    doorways: dict[str, Doorway] | None = None) -> SceneGrid:
+                    doorways: dict[str, Doorway] | None = None, scene_name: str = "") -> SceneGrid:
     """Return the scene's SDF, walkable grid and object table.
 
     Floor objects feed the floor raster only (the floor is solid below z = 0 through
@@ -99,7 +110,8 @@ def bake_scene_grid(objects: Sequence[tuple[str, str, str, Sequence[Mesh]]], bou
     Objects labelled as in ``SHELL_LABELS`` are baked as shells (``bake_sdf(shell=...)``).
     Every door gets its doorway (given, or :func:`pipeline.scene.doors.infer_doorway`), and
     doorways to the outside are taken out of the walkable grid
-    (:func:`pipeline.scene.doors.clear_thresholds`).
+    (:func:`pipeline.scene.doors.clear_thresholds`). The floor is split into rooms and their places
+    (:func:`pipeline.scene.rooms.scene_places`, :func:`place_rows`).
 
     Parameters
     ----------
@@ -115,6 +127,8 @@ def bake_scene_grid(objects: Sequence[tuple[str, str, str, Sequence[Mesh]]], bou
         Walkable erosion radius, metres.
     doorways : dict of str to Doorway, optional
         Known doorways by object name (the presets'); other doors' are inferred.
+    scene_name : str
+        The preset's or file's name (a one-room scene answers to it when it names a room).
 
     Returns
     -------
@@ -158,9 +172,21 @@ def bake_scene_grid(objects: Sequence[tuple[str, str, str, Sequence[Mesh]]], bou
             info.doorway = (replace(given, prim_path=info.prim_path) if given is not None
                             else infer_doorway(info.prim_path, info.bounds, sdf, walkable, floor))
     clear_thresholds(walkable, [info.doorway for info in infos if info.doorway is not None])
+    regions, places = scene_places(walkable, infos, scene_name)
     done = time.perf_counter()
-    return SceneGrid(walkable=walkable, sdf=sdf, objects=infos,
+    return SceneGrid(walkable=walkable, sdf=sdf, objects=infos, regions=regions,
+                     places=place_rows(regions, walkable, places),
                      bake_seconds={"sdf": baked_sdf - started, "walkable": done - baked_sdf})
+
+
+def place_rows(regions: np.ndarray, walkable: WalkableGrid, places: Sequence[Place]) -> list[ObjectInfo]:
+    """Return each place as an object-table row a walk can target: name and ``place`` its own, label
+    its room word, prim ``<ROOMS_PATH>/<name>``, bounds its room's box (``rooms.place_bounds``).
+
+    ``regions`` : (nx, ny) int16, the room index of each cell of ``walkable``.
+    """
+    return [ObjectInfo(place.name, place.word, f"{ROOMS_PATH}/{place.name}",
+                       place_bounds(regions, walkable, place.index), place=place) for place in places]
 
 
 def room_grid_bounds(room_bounds: np.ndarray) -> np.ndarray:
@@ -182,7 +208,8 @@ def bake_room(room, prim_root: str = "/Shot/Scene") -> SceneGrid:
     """
     grid = bake_scene_grid([(o.name, o.label, f"{prim_root}/{o.name}", o.world_meshes()) for o in room.objects],
                            bounds=room_grid_bounds(room.bounds),
-                           doorways={o.name: o.doorway for o in room.objects if o.doorway is not None})
+                           doorways={o.name: o.doorway for o in room.objects if o.doorway is not None},
+                           scene_name=room.name)
     for obj in room.objects:
         if obj.affordance is not None:
             grid.object(obj.name).affordance = {

@@ -8,9 +8,10 @@ from pxr import Usd, UsdGeom, UsdSemantics
 
 from pipeline.errors import SceneError
 from pipeline.scene.doors import Doorway
-from pipeline.scene.grid import ObjectInfo, SceneGrid
+from pipeline.scene.grid import ObjectInfo, SceneGrid, place_rows
 from pipeline.scene.navmesh import WalkableGrid
-from pipeline.scene.sdf import SdfGrid
+from pipeline.scene.rooms import ROOMS_PATH, Place
+from pipeline.scene.sdf import SdfGrid, load_array
 
 SCENE_PATH = "/Shot/Scene"
 
@@ -72,8 +73,21 @@ def _doorway(prim: Usd.Prim) -> Doorway | None:
                    float(value["Width"]), float(value["Depth"]), bool(value["Open"]), bool(value["Outer"]))
 
 
+def place_table(stage: Usd.Stage) -> list[Place]:
+    """Return the rooms' places the scene module authored under ``/Shot/Scene/Rooms`` (none for a scene
+    built before rooms were)."""
+    rooms = stage.GetPrimAtPath(ROOMS_PATH)
+    places = []
+    for prim in (rooms.GetChildren() if rooms else []):
+        words = UsdSemantics.LabelsAPI(prim, "room").GetLabelsAttr().Get() or []
+        anchors = prim.GetRelationship("crafter:roomAnchors").GetTargets()
+        places.append(Place(prim.GetName(), str(words[0]), int(prim.GetAttribute("crafter:roomIndex").Get()),
+                            tuple(path.name for path in anchors)))
+    return places
+
+
 def load_scene_grid(stage: Usd.Stage) -> SceneGrid:
-    """Return the scene's walkable grid, SDF and object table from a composed stage."""
+    """Return the scene's walkable grid, SDF, object table and rooms from a composed stage."""
     prim = _scene_prim(stage)
     thin = prim.GetAttribute("crafter:sdfThin")
     sdf = SdfGrid.load(_asset(prim, "crafter:sdf"),
@@ -84,11 +98,16 @@ def load_scene_grid(stage: Usd.Stage) -> SceneGrid:
                                  origin=np.array(prim.GetAttribute("crafter:walkableOrigin").Get(), dtype=float),
                                  cell=float(prim.GetAttribute("crafter:walkableCell").Get()),
                                  agent_radius=float(prim.GetAttribute("crafter:agentRadius").Get()))
-    return SceneGrid(walkable=walkable, sdf=sdf, objects=object_table(stage))
+    rooms = prim.GetAttribute("crafter:rooms")
+    if not rooms or not rooms.HasAuthoredValue():
+        return SceneGrid(walkable=walkable, sdf=sdf, objects=object_table(stage))
+    regions = load_array(_asset(prim, "crafter:rooms"), ndim=2, dtype=np.int16)
+    return SceneGrid(walkable=walkable, sdf=sdf, objects=object_table(stage), regions=regions,
+                     places=place_rows(regions, walkable, place_table(stage)))
 
 
 def describe(grid: SceneGrid) -> dict:
-    """Return the ``crafter-stage objects --json`` document for a scene grid."""
+    """Return the ``crafter-stage objects --json`` document for a scene grid (its rooms' places too)."""
     def affordance_json(found):
         if found is None:
             return None
@@ -106,6 +125,8 @@ def describe(grid: SceneGrid) -> dict:
                     "agent_radius_m": grid.walkable.agent_radius},
         "sdf": {"shape": list(grid.sdf.values.shape), "cell_m": grid.sdf.cell,
                 "origin": np.round(grid.sdf.origin, 4).tolist()},
+        "rooms": [{"path": p.prim_path, "word": p.label, "room": p.place.index, "anchors": list(p.place.anchors),
+                   "bounds": np.round(p.bounds, 4).tolist()} for p in grid.places],
     }
 
 

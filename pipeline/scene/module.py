@@ -2,8 +2,9 @@
 
 Writes the room geometry as an asset (``scene/room.usdc``; an imported USD file is
 referenced in place), UsdSemantics class labels and CrafterAffordanceAPI as overs on the
-object prims, the lights, a guide-purpose Navmesh mesh, and the baked walkable and
-signed-distance grids as ``.npy`` assets described by CrafterSceneAPI on ``/Shot/Scene``.
+object prims, the lights, a guide-purpose Navmesh mesh, the baked walkable and
+signed-distance grids as ``.npy`` assets described by CrafterSceneAPI on ``/Shot/Scene``, and
+the rooms' places under ``/Shot/Scene/Rooms`` with their region grid (``scene/rooms.npy``).
 """
 from __future__ import annotations
 
@@ -18,7 +19,7 @@ from pipeline.errors import SceneError
 from pipeline.graph import BuildContext, Module, Output
 from pipeline.limits import check_limit
 from pipeline.shot import Shot
-from pipeline.usdio.atomic import file_sha256
+from pipeline.usdio.atomic import file_sha256, save_npy
 
 SCENE_PATH = Sdf.Path("/Shot/Scene")
 LIGHTS_PATH = Sdf.Path("/Shot/Lights")
@@ -95,6 +96,24 @@ def _author_doorways(stage: Usd.Stage, grid) -> None:
                 ("crafter:doorwayOpen", Sdf.ValueTypeNames.Bool, bool(doorway.open)),
                 ("crafter:doorwayOuter", Sdf.ValueTypeNames.Bool, bool(doorway.outer))):
             prim.CreateAttribute(name, kind, custom=True).Set(value)
+
+
+def _author_places(stage: Usd.Stage, grid, regions_file: str) -> None:
+    """Author the rooms' places (``pipeline.scene.rooms``) under ``/Shot/Scene/Rooms``: one Scope each, its
+    room word as a UsdSemantics label of taxonomy ``room``, ``crafter:roomIndex`` (its room's value in the
+    ``crafter:rooms`` grid, which is authored on ``/Shot/Scene``) and ``crafter:roomAnchors`` (the objects
+    that name it)."""
+    from pipeline.scene.rooms import ROOMS_PATH
+
+    stage.GetPrimAtPath(SCENE_PATH).CreateAttribute("crafter:rooms", Sdf.ValueTypeNames.Asset, custom=True).Set(
+        Sdf.AssetPath(regions_file))
+    stage.DefinePrim(ROOMS_PATH, "Scope")
+    for info in grid.places:
+        prim = stage.DefinePrim(info.prim_path, "Scope")
+        UsdSemantics.LabelsAPI.Apply(prim, "room").CreateLabelsAttr([info.place.word])
+        prim.CreateAttribute("crafter:roomIndex", Sdf.ValueTypeNames.Int, custom=True).Set(int(info.place.index))
+        prim.CreateRelationship("crafter:roomAnchors", custom=True).SetTargets(
+            [SCENE_PATH.AppendChild(name) for name in info.place.anchors])
 
 
 def _author_lights(stage: Usd.Stage, room) -> None:
@@ -194,10 +213,12 @@ def build_scene(context: BuildContext) -> Output:
         assets += write_room_asset(room, asset_dir / "room.usdc")
         reference = f"./{ASSET_DIR}/room.usdc"
     grid = bake_scene_grid(objects, bounds=room_grid_bounds(room.bounds),
-                           doorways={o.name: o.doorway for o in room.objects if o.doorway is not None})
+                           doorways={o.name: o.doorway for o in room.objects if o.doorway is not None},
+                           scene_name=room.name)
     grid.sdf.save(asset_dir / "sdf.npy", asset_dir / "sdf_thin.npy")
     grid.walkable.save(asset_dir / "walkable.npy")
-    assets += [asset_dir / "sdf.npy", asset_dir / "sdf_thin.npy", asset_dir / "walkable.npy"]
+    save_npy(grid.regions, asset_dir / "rooms.npy")
+    assets += [asset_dir / "sdf.npy", asset_dir / "sdf_thin.npy", asset_dir / "walkable.npy", asset_dir / "rooms.npy"]
 
     layer = Sdf.Layer.CreateAnonymous(".usda")
     layer.pseudoRoot.SetInfo("metersPerUnit", 1.0)
@@ -209,6 +230,7 @@ def build_scene(context: BuildContext) -> Output:
         Sdf.AssetPath(f"./{ASSET_DIR}/sdf_thin.npy"))
     _author_labels(stage, room)
     _author_doorways(stage, grid)
+    _author_places(stage, grid, f"./{ASSET_DIR}/rooms.npy")
     _author_lights(stage, room)
     if room.source_to_world is not None:
         _author_source_transform(stage, room, Path(context.params["asset"]), pulls)
@@ -219,5 +241,5 @@ def build_scene(context: BuildContext) -> Output:
     return Output(layer=layer, assets=assets)
 
 
-SCENE = Module(name="scene", version="11", layer="scene.usda", strength=10, inputs=(),
+SCENE = Module(name="scene", version="12", layer="scene.usda", strength=10, inputs=(),
                params=scene_params, build=build_scene)
