@@ -347,6 +347,22 @@ def body_forward(shot: ComposedShot, name: str) -> np.ndarray:
     return forward / np.maximum(np.linalg.norm(forward, axis=1, keepdims=True), 1e-9)
 
 
+def upper_forward(shot: ComposedShot, name: str) -> np.ndarray:
+    """Return where the chest and the face look per frame, (T, 2) unit horizontal vectors.
+
+    The sum of the shoulders' square (as :func:`body_forward`) and the face's forward: the Head
+    joint's own +Z axis, which points out of the face in the rig (standing, within 2 deg of the
+    body's facing).
+    """
+    across = shot.joint(name, "LeftArm") - shot.joint(name, "RightArm")
+    chest = np.column_stack([across[:, 1], -across[:, 0]])
+    chest /= np.maximum(np.linalg.norm(chest, axis=1, keepdims=True), 1e-9)
+    face = shot.world[name][:, shot.bodies[name].joint_index("Head"), :2, 2]
+    face = face / np.maximum(np.linalg.norm(face, axis=1, keepdims=True), 1e-9)
+    forward = chest + face
+    return forward / np.maximum(np.linalg.norm(forward, axis=1, keepdims=True), 1e-9)
+
+
 def faces_during(shot: ComposedShot, name: str, index: int, aim: str, limit_deg: float = FACING_DEG) -> Finding:
     """Return whether ``name`` faces ``aim`` (a character, or a place label) while doing order ``index``.
 
@@ -354,6 +370,8 @@ def faces_during(shot: ComposedShot, name: str, index: int, aim: str, limit_deg:
     last ``1 - FACING_FROM`` share (after turning to it), the median angle between the body's
     facing (:func:`body_forward`) and the horizontal direction from the pelvis to the aim (the
     partner's pelvis at that frame; a place's nearest box point) must be at most ``limit_deg``.
+    One who sits at the order's start ("nods at him from the sofa") cannot turn the hips, which
+    face where the seat does: the chest and the face must (:func:`upper_forward`).
     """
     order = shot.order(name, index)
     first, last = shot.row(name, order["startFrame"]), shot.row(name, order["endFrame"])
@@ -373,11 +391,13 @@ def faces_during(shot: ComposedShot, name: str, index: int, aim: str, limit_deg:
         target[inside] = centres[inside]
     toward = target - pelvis
     toward = toward / np.maximum(np.linalg.norm(toward, axis=1, keepdims=True), 1e-9)
-    forward = body_forward(shot, name)[rows]
+    seated = posture_at(shot, name, order["startFrame"])[0] == "sit"
+    forward = (upper_forward if seated else body_forward)(shot, name)[rows]
     angles = np.degrees(np.arccos(np.clip(np.sum(forward * toward, axis=1), -1.0, 1.0)))
     median = float(np.median(angles))
     return Finding(median <= limit_deg, round(median, 1),
-                   f"{name}/Order_{index:02d} faces {aim} {median:.0f} deg off (median over frames "
+                   f"{name}/Order_{index:02d} faces {aim} {median:.0f} deg off{' (chest and face: seated)' if seated else ''} "
+                   f"(median over frames "
                    f"{shot.frames[name][rows[0]]:g}-{shot.frames[name][rows[-1]]:g}; <= {limit_deg} deg)")
 
 

@@ -43,6 +43,12 @@ from pipeline.text.actions import closest_actions
 TURN_FIRST_RAD = 1.0
 #: ... to a person it is done at ("nods at Amy", "shrugs at him"), beyond this one: it is done facing them.
 TURN_TO_PARTNER_RAD = 0.3
+#: Sitting, the seat holds the hips: a look or gesture at something turns the chest by this share of the
+#: way to it, at most this far (radians, about 34 deg: what the spine turns comfortably), and the head
+#: the rest; ``interaction.Person.bend`` turns the spine by ``SPINE_TWIST`` of the ``twist`` curve.
+SEATED_CHEST_SHARE = 0.5
+SEATED_CHEST_MAX_RAD = 0.6
+SPINE_TWIST = 0.7
 #: Eye height below the top of the body, metres (where a look is aimed from).
 EYES_BELOW_TOP_M = 0.11
 #: A kneel needs free floor behind the standing spot (the back foot, the calf, the back) to this depth, metres;
@@ -134,6 +140,8 @@ class Performer(Person):
         #: (T, 2) radians per foot (> 0 toes up, < 0 heel up) and (T, 2) metres of lift; None: flat on the floor.
         self.pitch = None
         self.lift = None
+        #: Whether a clip turned chest and head to its aim (:meth:`look_at`).
+        self.aimed = False
 
     @property
     def seated(self) -> bool:
@@ -215,15 +223,23 @@ class Performer(Person):
         return target
 
     def look_at(self, aim, weight, chest_share=0.35):
-        """Turn chest and head towards world point ``aim`` (3,), weighted by ``weight`` (T,); return the turn (rad)."""
+        """Turn chest and head towards world point ``aim`` (3,), weighted by ``weight`` (T,); return the turn (rad).
+
+        Standing, the chest (hips included) takes ``chest_share`` of the turn. Sitting, the hips stay on
+        the seat and the chest turns ``SEATED_CHEST_SHARE`` of it, at most ``SEATED_CHEST_MAX_RAD``;
+        the head turns the rest either way.
+        """
         turn = float(np.clip(wrap(yaw_of(np.asarray(aim[:2]) - self.xy) - self.yaw), -TURN_FIRST_RAD - 0.2,
                              TURN_FIRST_RAD + 0.2))
         eyes = self.body.height_m - EYES_BELOW_TOP_M - (0.4 if self.seated else 0.0)
         distance = max(float(np.linalg.norm(np.asarray(aim[:2]) - self.xy)), 0.3)
         up = float(np.clip(np.arctan2(aim[2] - eyes, distance), -0.6, 0.5))
-        self.curves["twist"] += chest_share * turn * weight
-        self.curves["head_yaw"] += (1 - chest_share) * turn * weight
+        chest = (float(np.clip(SEATED_CHEST_SHARE * turn, -SEATED_CHEST_MAX_RAD, SEATED_CHEST_MAX_RAD))
+                 if self.seated else chest_share * turn)
+        self.curves["twist"] += (chest / SPINE_TWIST if self.seated else chest) * weight
+        self.curves["head_yaw"] += (turn - chest) * weight
         self.curves["head_pitch"] -= up * weight
+        self.aimed = True
         return turn
 
 
@@ -893,6 +909,11 @@ def act(task, start: State, scene, body, rng) -> Motion:
     return motion
 
 
+def _on_own_seat(task, start: State) -> bool:
+    """Return whether the order's target is the seat the character sits on ("reads on the sofa")."""
+    return task.target is not None and start.seated is not None and task.target.prim_path == start.seated.prim_path
+
+
 def _room_behind_m(scene, xy, facing) -> float:
     """Return how far behind ``xy`` (2,) the floor is free of furniture at heel, calf and back height, metres."""
     depths = np.linspace(0.05, KNEEL_ROOM_M, 15)
@@ -970,6 +991,9 @@ def _in_place(task, start, scene, body, rng):
             start = turning.end_state
     performer = Performer(body, start, action.seconds, task.fps, rng)
     key = action.build(performer, aim, task.target)
+    if aim is not None and performer.seated and not performer.aimed and not _on_own_seat(task, start):
+        # Seated, nobody turns on their feet first: "nods at him from the sofa" turns chest and head to him.
+        performer.look_at(aim, window(performer.t, 0.3, _duration(performer) - 0.3, 0.7))
     rotations, root = performer.perform()
     end = State(rotations[-1].astype(np.float32), root[-1].astype(np.float32), np.asarray(start.facing),
                 np.asarray(start.feet), start.seated)

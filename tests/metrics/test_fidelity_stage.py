@@ -403,6 +403,39 @@ def test_an_act_at_someone_or_something_faces_it():
     assert not fidelity.faces_during(away, "Amy", 0, "piano").passed
 
 
+def seated_turning(hips_xy, chest_xy, face_xy, drop_m=0.45):
+    """Return a body still at the origin, lowered by ``drop_m`` (seated), its hips facing ``hips_xy``,
+    its shoulders ``chest_xy`` and its face (the Head joint's +Z axis, as in the rig) ``face_xy`` (each (2,))."""
+    world = turned(posed((0.0, 0.0), drop_m=drop_m), hips_xy)
+    arms = turned(posed((0.0, 0.0), drop_m=drop_m), chest_xy)
+    for side in ("LeftArm", "RightArm"):
+        world[:, JOINTS.index(side)] = arms[:, JOINTS.index(side)]
+    face = np.array([*face_xy, 0.0]) / np.linalg.norm(face_xy)
+    up = np.array([0.0, 0.0, 1.0])
+    world[:, JOINTS.index("Head"), :3, :3] = np.column_stack([np.cross(up, face), up, face])
+    return world
+
+
+def test_one_seated_faces_an_aim_with_chest_and_face():
+    """Seated, the hips face where the seat does ('nods at him from the sofa', stage probes s97/s104:
+    the hips 47-63 deg off the window): the chest and the face turn to the aim, and that is facing it;
+    turned away, or standing with the hips away, it is not (hips and shoulders as before)."""
+    orders = {"Amy": [{"kind": "act", "action": "nod", "partner": "Jack", "startFrame": 0, "endFrame": FRAMES - 1}],
+              "Jack": [{"kind": "stay"}]}
+    jack = track((2.0, 0.0), (2.0, 0.0))
+    seat_side = (0.0, 1.0)  # Jack is 90 deg to her side
+    towards = shot({"Amy": seated_turning(seat_side, (0.64, 0.77), (1.0, 0.0)), "Jack": jack}, orders)
+    assert fidelity.posture_at(towards, "Amy", 0)[0] == "sit"
+    found = fidelity.faces_during(towards, "Amy", 0, "Jack")
+    assert found.passed and found.measured < 30, found.detail
+    away = shot({"Amy": seated_turning(seat_side, (-0.64, 0.77), (-1.0, 0.2)), "Jack": jack}, orders)
+    assert not fidelity.faces_during(away, "Amy", 0, "Jack").passed
+    ahead = shot({"Amy": seated_turning(seat_side, seat_side, seat_side), "Jack": jack}, orders)
+    assert not fidelity.faces_during(ahead, "Amy", 0, "Jack").passed
+    standing = shot({"Amy": seated_turning(seat_side, (0.64, 0.77), (1.0, 0.0), drop_m=0.0), "Jack": jack}, orders)
+    assert not fidelity.faces_during(standing, "Amy", 0, "Jack").passed
+
+
 def test_seen_at_the_first_frame():
     orders = {"Amy": [{"kind": "start", "target": "door"}]}
     seen = shot({"Amy": track((2.5, -1.5), (0.0, 0.0))}, orders)

@@ -249,6 +249,39 @@ def test_seated_variants_move_only_the_upper_body(action, body, living):
     assert np.linalg.norm(local - local[:1], axis=-1).max() > 0.05
 
 
+def _facings_deg(body, motion, aim_xy, frame):
+    """Return how far (deg) the face (front minus back head markers) and the chest (square to the shoulders) are
+    from the direction to ``aim_xy`` (2,) at ``frame``, and how far the hips are."""
+    world, markers, _ = posed(body, motion)
+    names = body.marker_names
+
+    def head(prefix):
+        return 0.5 * (markers[frame, names.index(f"L{prefix}HD")] + markers[frame, names.index(f"R{prefix}HD")])[:2]
+
+    def square(part):
+        across = joint(body, world, f"Left{part}")[frame] - joint(body, world, f"Right{part}")[frame]
+        return np.array([across[1], -across[0]])
+
+    toward = aim_xy - joint(body, world, "Hips")[frame, :2]
+    return [float(np.degrees(np.arccos(np.dot(v, toward) / np.linalg.norm(v) / np.linalg.norm(toward))))
+            for v in (head("F") - head("B"), square("Arm"), square("UpLeg"))]
+
+
+@pytest.mark.parametrize("action, target", [("nod", "Door"), ("nod", "Bookshelf"), ("point", "Bookshelf"),
+                                            ("shrug", "Door")])
+def test_seated_acts_at_something_turn_chest_and_face_to_it(action, target, body, living):
+    """'Tom nods at him from the sofa' (stage probe s108: a seated nod kept the head on the seat's facing,
+    35 deg off Sam; s104's seated point at the window turned the shoulders 10 deg of 63): seated, nobody turns on
+    the feet, so the chest turns half the way (at most ~34 deg) and the face the rest; the hips stay on the seat.
+    The bookshelf lies 77 deg to the side of the sofa's facing, the door 46 deg."""
+    seated = seated_on_sofa(body, living)
+    motion = play(body, living, action, start=seated, target=living.object(target))
+    aim = living.object(target).bounds.mean(axis=0)[:2]
+    face, chest, hips = _facings_deg(body, motion, aim, motion.frames // 2)
+    assert hips > 40 and np.allclose(motion.root_translation, seated.root)
+    assert face <= 15 and chest <= 0.6 * hips, (face, chest, hips)
+
+
 def test_standing_only_actions_refuse_a_seated_start(body, living):
     with pytest.raises(MotionError, match="add a stand order first"):
         play(body, living, "jump", start=seated_on_sofa(body, living))
