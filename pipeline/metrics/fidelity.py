@@ -39,6 +39,8 @@ SIT_DELAY_S = 3.5
 #: partners stand 0.5-1.2 m apart); the walker walks at least ``WALKED_M`` to get there.
 PERSON_NEAR_M = 1.5
 WALKED_M = 0.5
+#: ... counted from the walker's last standstill before that: at least this long slower than ``STOPPED_MPS``, seconds.
+STANDSTILL_S = 1.0
 #: "Nods at Jack": the body faces the aim within this, degrees, over the order from this share on.
 FACING_DEG = 35.0
 FACING_FROM = 0.4
@@ -309,10 +311,14 @@ def reaches_person(shot: ComposedShot, name: str, partner: str, radius_m: float 
 
     The approach is up to the first frame the two pelvises come within ``radius_m`` after they
     were farther apart (two who come in by one door start close: she walks off, he walks over
-    to her). Over it, how much each side closes the gap (the pelvises sampled every
-    ``PATH_SAMPLE_S``; one side's step at a time, the other held) must be at least ``WALKED_M``
-    for ``name`` and more than ``partner``'s: one who stays put while the other comes, one who
-    never gets near, or a pair that never stands apart (no walk over to see) fails.
+    to her), from ``name``'s last standstill before it (at least ``STANDSTILL_S`` slower than
+    ``STOPPED_MPS``; else the first frame): what ``partner`` walked before ``name`` set off is
+    not coming to him (stage probe s91: Mara walked in to the desk, 4.0 -> 2.3 m, while Hugo lay
+    on the bed; then he got up and went to her). Over it, how much each side closes the gap
+    (the pelvises sampled every ``PATH_SAMPLE_S``; one side's step at a time, the other held)
+    must be at least ``WALKED_M`` for ``name`` and more than ``partner``'s: one who stays put
+    while the other comes, one who never gets near, or a pair that never stands apart (no walk
+    over to see) fails.
     """
     step = max(1, int(round(PATH_SAMPLE_S * shot.stage.GetTimeCodesPerSecond())))
     rows = np.array([shot.row(partner, frame) for frame in shot.frames[name]])
@@ -328,12 +334,26 @@ def reaches_person(shot: ComposedShot, name: str, partner: str, radius_m: float 
                        f"{apart[far[0]:].min():.2f} m to {partner} (<= {radius_m} m)")
     first = int(near[0])
     samples = np.append(np.arange(0, first, step), first)
+    samples = samples[_last_standstill(mine[samples], shot.frames[name][samples] / shot.stage.GetTimeCodesPerSecond()):]
     a, b = mine[samples], theirs[samples]
     closed_mine = float(np.sum(np.linalg.norm(a[:-1] - b[:-1], axis=1) - np.linalg.norm(a[1:] - b[:-1], axis=1)))
     closed_theirs = float(np.sum(np.linalg.norm(a[1:] - b[:-1], axis=1) - np.linalg.norm(a[1:] - b[1:], axis=1)))
     return Finding(closed_mine >= WALKED_M and closed_mine > closed_theirs, round(closed_mine, 3),
                    f"{name} is within {radius_m} m of {partner} at frame {shot.frames[name][first]:g}; walking closed "
                    f"{closed_mine:.2f} m of the gap, {partner} {closed_theirs:.2f} m ({name}'s >= {WALKED_M} m and more)")
+
+
+def _last_standstill(xy: np.ndarray, seconds: np.ndarray) -> int:
+    """Return the index into ``xy`` (n, 2) metres, sampled at ``seconds`` (n,), where the last run of at
+    least ``STANDSTILL_S`` slower than ``STOPPED_MPS`` ends (0 when there is none)."""
+    spans = np.diff(seconds)
+    still = np.linalg.norm(np.diff(xy, axis=0), axis=1) < STOPPED_MPS * spans
+    run_s, end = 0.0, 0
+    for i, (slow, span) in enumerate(zip(still, spans)):
+        run_s = run_s + span if slow else 0.0
+        if run_s >= STANDSTILL_S - 1e-9:
+            end = i + 1
+    return end
 
 
 def body_forward(shot: ComposedShot, name: str) -> np.ndarray:

@@ -388,6 +388,22 @@ def test_a_walk_over_to_someone_is_the_walker_reaching_them():
     assert not fidelity.reaches_person(shot({"Jack": jack, "Amy": amy}, orders), "Amy", "Jack").passed
 
 
+def test_what_the_other_walked_before_the_walker_set_off_is_not_coming_to_him():
+    """Stage probe s91: 'Mara walks in and stops by the desk. Hugo gets up and hugs her.' She walked
+    4.0 -> 2.3 m while he lay still; then he walked over to her. Counted from his last standstill, he
+    reached her. Her walking up to him while he stands (before or after a walk of his own) is not."""
+    orders = {"Hugo": [{"kind": "stand"}], "Mara": [{"kind": "walk"}]}
+    mara, hugo = track((4.0, 0.0), (0.6, 0.0)), track((0.0, 0.0), (0.0, 0.0))
+    mara[30:] = mara[29]  # at the desk (x 2.33) from frame 29 on
+    hugo[30:] = track((0.0, 0.0), (2.4, 0.0))[:30]  # up to x 1.18
+    assert fidelity.reaches_person(shot({"Hugo": hugo, "Mara": mara}, orders), "Hugo", "Mara").passed
+    # He walks 1.4 m towards her and stops; a second later she walks up to him: she reached him.
+    hugo, mara = track((0.0, 0.0), (9.0, 0.0)), track((4.0, 0.0), (4.0, 0.0))
+    hugo[10:] = hugo[9]
+    mara[30:] = track((4.0, 0.0), (0.0, 0.0))[:30]
+    assert not fidelity.reaches_person(shot({"Hugo": hugo, "Mara": mara}, orders), "Hugo", "Mara").passed
+
+
 def test_an_act_at_someone_or_something_faces_it():
     orders = {"Amy": [{"kind": "act", "action": "nod", "partner": "Jack", "startFrame": 0, "endFrame": FRAMES - 1}],
               "Jack": [{"kind": "stay"}]}
