@@ -34,7 +34,7 @@ from pipeline.motion.types import Motion, Segment, State, concatenate
 from pipeline.motion.upper import shoulder_girdle
 from pipeline.scene.doors import FRONT_M
 from pipeline.scene.navmesh import find_path
-from pipeline.scene.rooms import outside_opening, outside_room, place_spots, room_at
+from pipeline.scene.rooms import outside_opening, outside_room, place_middle, place_spots, room_at
 from pipeline.scene.routes import sample_route_point
 from pipeline.scene.targets import NEAR_BAND_M, reachable_cells, walk_target
 
@@ -372,8 +372,9 @@ def locomotion(task: Task, start: State, scene, body, rng) -> Motion:
     Spots within ``START_APART_M`` of another character (``task.others_xy``) are left out while
     others remain. With ``pad="upstream"``, upstream's random point in the object's grown box. Without a
     target ("walks in"): ``WALK_IN_M`` towards the middle of the floor (:func:`walk_in_goal`),
-    or with ``pad="upstream"`` a random walkable point. To a person (the order's ``partner``,
-    standing at ``task.partner_xy``): :func:`walk_to_person`.
+    or with ``pad="upstream"`` a random walkable point. Into a room's place: one of its
+    :func:`near_spots`, ending facing into the room (:func:`facing_into`). To a person (the order's
+    ``partner``, standing at ``task.partner_xy``): :func:`walk_to_person`.
     """
     if task.order.partner is not None and task.partner_xy is not None:
         return _clip(task, "locomotion", set_off_clear(task, start, body, walk_to_person(task, start, scene, body, rng),
@@ -406,12 +407,23 @@ def locomotion(task: Task, start: State, scene, body, rng) -> Motion:
             raise MotionError(f"no walkable point lies within {TARGET_REACH_M} m of {name} (nearest found "
                               f"{gap:.2f} m away): the target is enclosed or outside the room", where=task.where)
     path = grid_path(scene, start.xy, goal, task.where, task.others_xy)
-    motion = walk(body, start, path, task.fps, rng, pace=task.order.pace)
+    motion = walk(body, start, path, task.fps, rng, final_yaw=facing_into(scene, task.target, goal),
+                  pace=task.order.pace)
     if bounds is not None:
         # Before the walk's goal check, which callers read as the last one (act's routes).
         motion.checks.insert(0, {"kind": "target", "frame": motion.frames - 1, "prim_path": name,
                               "gap_m": round(float(box_gap(goal, bounds)[0]), 4), "repair": repair})
     return _clip(task, "locomotion", set_off_clear(task, start, body, motion, rng))
+
+
+def facing_into(scene, target, goal) -> float | None:
+    """Return the yaw (radians) a walk into a room's place ends facing: into the room, towards
+    :func:`pipeline.scene.rooms.place_middle` from ``goal`` (2,) metres; None for any other walk (it ends
+    facing the way it came) or when the goal is within ``STEP_M`` of that middle."""
+    if target is None or target.place is None:
+        return None
+    toward = place_middle(scene, target.place) - np.asarray(goal, dtype=np.float64)
+    return float(yaw_of(toward)) if np.linalg.norm(toward) > STEP_M else None
 
 
 def set_off_clear(task: Task, start: State, body, motion: Motion, rng) -> Motion:

@@ -388,6 +388,20 @@ def place_spots(scene, place: Place, start_xy: np.ndarray | None = None) -> np.n
 
 
 
+def place_middle(scene, place: Place) -> np.ndarray:
+    """Return what one standing in a place faces, (2,) metres: in an open-plan room the middle of the
+    objects that name the place (its kitchen's counters), else the middle of its room's open floor (cells
+    with ``ROOM_CLEARANCE_M`` of clearance; all its cells when none has)."""
+    shared = sum(1 for other in scene.places if other.place.index == place.index) > 1
+    anchors = [obj.bounds for obj in scene.objects if obj.name in place.anchors] if shared else []
+    if anchors:
+        return np.mean([np.asarray(bounds)[:, :2].mean(axis=0) for bounds in anchors], axis=0)
+    grid = scene.walkable
+    inside = (scene.regions == place.index) & grid.walkable
+    open_floor = inside & (grid.clearance() >= ROOM_CLEARANCE_M)
+    return grid.cell_to_world(np.argwhere(open_floor if open_floor.any() else inside)).mean(axis=0)
+
+
 def room_at(scene, xy: np.ndarray) -> int:
     """Return the index of the room a point (2,) metres lies in, -1 off the floor plan or without rooms."""
     if scene.regions is None:

@@ -12,7 +12,7 @@ from pipeline.modules import registry
 from pipeline.motion.module import animate_cast
 from pipeline.plot.orders import ENTRANCE, Order
 from pipeline.scene.load import load_scene_grid
-from pipeline.scene.rooms import (PAST_OPENING_M, ROOM_CLEARANCE_M, _openings, room_at, scene_places,
+from pipeline.scene.rooms import (PAST_OPENING_M, ROOM_CLEARANCE_M, _openings, place_middle, room_at, scene_places,
                                   split_floor)
 from pipeline.seeding import seeded_rng
 from pipeline.shot import Shot, ShotParams, create_shot
@@ -110,6 +110,10 @@ def test_a_walk_into_a_room_ends_inside_it_past_the_doorway(apartment, amy):
     assert grid.walkable.clearance()[cell[0], cell[1]] >= ROOM_CLEARANCE_M
     target = next(c for c in results["Amy"][0].checks if c["kind"] == "target")
     assert target["prim_path"] == "/Shot/Scene/Rooms/Bedroom" and target["gap_m"] == 0.0
+    # She ends facing into the room (its open floor's middle), not the way she came in (v80 did).
+    toward = place_middle(grid, bedroom.place) - end
+    facing = results["Amy"][0].end_state.facing
+    assert float(facing @ toward) / np.linalg.norm(toward) > np.cos(np.radians(20))
 
 
 def test_coming_into_a_room_the_door_does_not_open_into_starts_before_its_doorway(apartment, amy):
