@@ -137,6 +137,7 @@ class _Character:
     orders: list[Order] = field(default_factory=list)
     seat: Order | None = None  # the sit/lie they are in
     entry: int | None = None  # index of the walk into the room after an entrance, until a later order says where
+    risen: tuple[str, int] | None = None  # (seat, index of the interaction they got up from it for)
 
     @property
     def location(self) -> str | None:
@@ -1123,7 +1124,7 @@ class _Reader:
                         if any(said.startswith(word) for said in words)), None)
         if variant:
             text = f"{text.rstrip('.')} {variant}."  # "kisses her on the cheek"
-        indices = {}
+        indices, risen = {}, None
         for name, partner, role in ((people[0], people[1], roles[0]), (people[1], people[0], roles[1])):
             if action in RISING_RECEIVER and role == "receiver":
                 self.characters[name].seat = None  # "helps Amy up": the interaction gets her up
@@ -1134,12 +1135,29 @@ class _Reader:
                     and self.sits(name)):
                 # "they talk" on the sofa: talked seated; kissed where she sits, handed from it; "sits next to
                 # him and kisses him": both seated on the one seat
+                seat = self.characters[name].seat
                 self.stand(name)
+                risen = seat.target if seat is not None and seat.kind == "sit" else None
+            elif action in SEATED_INTERACTIONS:
+                self.sit_back(name)
             timing = tuple(pair for pair in after if pair[0] != name)
             indices[name] = self.emit(name, Order("interact", None, text, partner, role=role, action=action,
                                                   after=timing))
+            self.characters[name].risen = (risen, indices[name]) if risen else None
+            risen = None
         self.exchanges.append((action, people[0] if roles[0] != "receiver" else people[1], indices))
         return True
+
+    def sit_back(self, name: str) -> None:
+        """Sit a character back on the seat they got up from for their last order, an interaction.
+
+        "Ken sits at a table. Mia comes over, and they shake hands. She sits down opposite him and they talk.":
+        up to shake hands, he sits down again for the talk (a talk is played seated).
+        """
+        character = self.characters[name]
+        if character.risen is not None and character.seat is None \
+                and character.risen[1] == len(character.orders) - 1:
+            self.seat(name, "sit", character.risen[0])
 
     def sits(self, name: str) -> bool:
         """Return whether a character is sitting (not lying, not standing) at this point of the plot."""

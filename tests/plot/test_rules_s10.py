@@ -53,3 +53,11 @@ def test_a_hand_held_out_and_shaken_is_a_handshake(nlp, scenes, plot):
     orders = orders_of(plot, scenes["cafe"], CAST)
     assert interactions_of(orders, "Fiona") == [("handshake", "Gorm", "mutual")]  # was: two unknown acts
     assert [o.kind for o in orders.characters["Gorm"]] == ["interact"]
+
+
+def test_one_who_got_up_only_to_greet_sits_back_for_a_talk(nlp, scenes):
+    plot = "Gorm sits at a table. Fiona comes over, and they shake hands. She sits down opposite him and they talk."
+    rows = [(o.kind, o.target, o.action) for o in orders_of(plot, scenes["cafe"], CAST).characters["Gorm"]]
+    handshake = rows.index(("interact", None, "handshake"))
+    # was: he stood for the handshake and talked standing over her
+    assert rows[handshake + 1:] == [("walk", "chair", None), ("sit", "chair", None), ("interact", None, "talk")]
