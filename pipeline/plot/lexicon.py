@@ -21,7 +21,7 @@ MOTION = frozenset(
     "lumber traipse stalk zoom speed zip charge hurtle scramble inch totter waddle "
     "shamble dart potter scoot edge trundle barrel leg pelt hare scuttle bustle careen whizz whiz bound lope "
     "toddle mince reel lurch teeter wobble prowl skulk tromp sashay swagger strut pad ramble rove slog "
-    "schlep flounce skedaddle scarper".split()
+    "schlep flounce skedaddle scarper visit".split()
 )
 #: walking speed a verb of motion says, relative to an ordinary walk (1.0; Order.pace); other verbs: 1.0
 PACE_VERBS = {

@@ -44,6 +44,10 @@ _TIME_PREPS = ("after", "before", "until")
 #: marks of a time clause that waits for what it names ("once he has sat down, ...")
 _RESTATING_MARKS = ("after", "once", "when", "whenever", "as soon as", "soon as")
 _HIGH_FIVE = re.compile(r"\bhigh[- ]?fiv(e|es|ed|ing)\b", re.I)
+#: adverbs of several words the tagger reads as a preposition and its object ("and at last lies down": "lies" a
+#: noun), and the one word that says the same
+_ADVERB_PHRASES = {"at last": "finally", "in the end": "finally", "all of a sudden": "suddenly"}
+_ADVERB_PHRASE = re.compile(r"\b(" + "|".join(_ADVERB_PHRASES) + r")\b", re.I)
 
 
 @lru_cache(maxsize=1)
@@ -615,6 +619,12 @@ class _Reader:
                 if child.dep_ in ("dobj", "attr", "dative") and prep is None or (
                         child.dep_ in ("npadvmod", "appos") and prep is None and self.refer(child)):  # "Jack slaps Amy"
                     pairs.append(("", child))
+                    # "visits the wardrobe and the desk": each place of the scene it names
+                    pairs.extend(("", conj) for conj in child.conjuncts if not self.refer(conj) and self.ground(conj))
+                    visit(child, "")
+                elif child.dep_ == "appos" and prep == "" and not self.refer(child) and self.ground(child) \
+                        and any(t.lower_ == "then" for t in self.doc[token.i + 1: child.i]):
+                    pairs.append(("", child))  # "visits the nightstand, then the wardrobe": read as an apposition
                     visit(child, "")
                 elif child.dep_ == "ccomp" and child.pos_ == "NOUN" and prep is None:
                     pairs.append(("", child))  # "tosses Anya the car keys": the keys read as a clause
@@ -704,7 +714,30 @@ class _Reader:
             return list(dict.fromkeys(names))
         return []
 
+    def folded_arms(self, verb):
+        """Return the arms of an absolute phrase "his arms crossed", "arms folded" (the parse makes the arms the
+        subject of "crossed"), or None."""
+        if self.lemma(verb) not in ("cross", "fold"):
+            return None
+        before = self.doc[verb.i - 1] if verb.i > 0 else None
+        if before is not None and before.lemma_.lower() == "arm" and before.dep_ == "pobj":
+            return before  # "waits with her arms crossed"
+        return next((c for c in verb.children if c.dep_ in ("nsubj", "nsubjpass") and c.lemma_.lower() == "arm"), None)
+
+    def arms_owner(self, verb, arms) -> list[str]:
+        """Return whose arms an absolute phrase crosses: the owner it names, else the subject of the clause it
+        hangs on or that hangs on it ("Nuala stands over him, arms folded")."""
+        owners = [n for c in arms.children if c.dep_ == "poss" for n in self.refer(c)]
+        if owners:
+            return owners
+        clauses = [verb.head] if verb.head.i != verb.i else []
+        clauses += [c for c in verb.children if c.dep_ in ("ccomp", "advcl", "conj", "parataxis")]
+        return next((found for c in clauses if self.is_action(c) for found in [self.subject_of(c)] if found), [])
+
     def subject_of(self, verb) -> list[str]:
+        arms = self.folded_arms(verb)
+        if arms is not None:
+            return self.arms_owner(verb, arms)  # "Tobias leans by the window, his arms crossed"
         listed = self.listed_subjects(verb)
         if listed:
             return listed
@@ -749,7 +782,7 @@ class _Reader:
             # of "hugs", a noun to the tagger)
             # (or a verb the parse hung below one of them: "waves goodbye to Jack and leaves", "waves" under "goodbye")
             above = next((a for a in [*verb.ancestors, *(c for a in verb.ancestors for c in a.children)]
-                          if a.i < verb.i and self.is_action(a)), None)
+                          if a.i < verb.i and self.is_action(a) and self.folded_arms(a) is None), None)
             if above is not None:
                 found = self.subject_of(above)
                 if found:
@@ -761,7 +794,10 @@ class _Reader:
             # (not "waits for Amy to sit down": the one named before the "to" is the infinitive's)
             to = next((c for c in verb.children if c.dep_ == "aux" and c.lower_ == "to"), None)
             purpose = verb.dep_ == "advcl" and to is not None and to.i > 0 and not self.refer(self.doc[to.i - 1])
-            if (verb.dep_ in ("conj", "xcomp") or purpose) and verb.head.pos_ in ("VERB", "AUX", "NOUN", "ADJ"):
+            # (a verb joined to an absolute phrase "his arms crossed" is not the arms' owner's: whoever is named
+            # last before it)
+            if (verb.dep_ in ("conj", "xcomp") or purpose) and verb.head.pos_ in ("VERB", "AUX", "NOUN", "ADJ") \
+                    and self.folded_arms(verb.head) is None:
                 found = self.subject_of(verb.head)
                 if found:
                     return found
@@ -1631,6 +1667,9 @@ class _Reader:
         particles |= {g.lower_ for c in verb.children if c.dep_ == "advmod" for g in c.children if g.dep_ in (
             "advmod", "prt") and g.lower_ in _PARTICLES}  # "walks in slowly": "in" hung on "slowly"
         places = self.places(verb)
+        arms = self.folded_arms(verb)
+        if arms is not None:
+            places = [("", arms)]  # "his arms crossed": what is crossed (whatever else the parse hangs on it)
         for greeting in [c for c in verb.children if c.lower_ in GREETINGS]:
             particles.add(greeting.lower_)  # "says hello to him"; "says hi to Gorm": "to Gorm" hung on "hi"
             places += [(prep, noun) for prep, noun in self.places(greeting) if prep]
@@ -2237,6 +2276,8 @@ class _Reader:
         proposes to Amy").
         """
         clauses = [verb] + ([c for c in verb.conjuncts if c.i > verb.i] if action in ("kneel", "crouch") else [])
+        if self.folded_arms(verb) is not None:
+            return None  # "his arms crossed": crossed for nobody, whatever the parse hangs on it
         for clause in clauses:
             found = [n for _, noun in self.places(clause) if noun.pos_ != "NUM" and noun.i > clause.i
                      for n in self.refer(noun) if n not in subjects]
@@ -2654,6 +2695,11 @@ def previous_sentence_end(doc, verb_index: int) -> int:
     return doc[verb_index].sent.end
 
 
+def _same_case(word: str, written: str) -> str:
+    """Return ``word`` capitalised as ``written`` begins ("At last" -> "Finally")."""
+    return word.capitalize() if written[:1].isupper() else word
+
+
 def _hyphen_verb(word: str) -> str | None:
     """Return the verb a hyphenated word ends in ("arm-wrestles" -> "wrestle"), or None.
 
@@ -2756,6 +2802,7 @@ def parse_plot(plot: str, cast: dict[str, str], labels: SceneLabels) -> OrderSet
     text = drop_dialogue(plot)
     # one token for "high-five", which the tokenizer splits and the tagger misreads
     text = _HIGH_FIVE.sub(lambda m: "highfive" + {"e": "", "es": "s", "ed": "d", "ing": "ing"}[m.group(1).lower()], text)
+    text = _ADVERB_PHRASE.sub(lambda m: _same_case(_ADVERB_PHRASES[m.group(1).lower()], m.group(1)), text)
     text = _SCREENPLAY_NAME.sub(lambda m: _screenplay_name(m.group(0), labels), text)
     text = _lower_case_names(text, cast)
     # "AMY (furious) slaps JACK", "Amy, smiling, enters": a manner aside hides the verb from the tagger

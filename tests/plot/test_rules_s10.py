@@ -61,3 +61,41 @@ def test_one_who_got_up_only_to_greet_sits_back_for_a_talk(nlp, scenes):
     handshake = rows.index(("interact", None, "handshake"))
     # was: he stood for the handshake and talked standing over her
     assert rows[handshake + 1:] == [("walk", "chair", None), ("sit", "chair", None), ("interact", None, "talk")]
+
+
+def acts_of(orders, name):
+    return [o.action for o in orders.characters[name] if o.kind == "act"]
+
+
+@pytest.mark.parametrize("plot, name", [
+    ("Gorm is slumped in the armchair. Fiona stands over him, arms folded.", "Fiona"),  # was: nothing for Fiona
+    ("Gorm leans against the bookshelf, his arms crossed.", "Gorm"),  # was: no cross_arms
+    ("Fiona waits by the window with her arms crossed.", "Fiona"),  # a guard: passed before too
+])
+def test_an_absolute_phrase_of_crossed_arms_crosses_the_owners_arms(nlp, scenes, plot, name):
+    assert "cross_arms" in acts_of(orders_of(plot, scenes["living_room"], CAST), name)
+
+
+def test_a_verb_joined_to_crossed_arms_is_not_the_arms_owners(nlp, scenes):
+    plot = ("Gorm stands by the window the whole time, his arms crossed, while his sister Fiona packs her bag, "
+            "hugs Yusra, who is sitting in the armchair, and walks out.")
+    orders = orders_of(plot, scenes["living_room"], CAST)
+    assert [o.kind for o in orders.characters["Fiona"]][-2:] == ["interact", "leave"]
+    assert "cross_arms" in acts_of(orders, "Gorm") and "interact" not in [o.kind for o in orders.characters["Gorm"]]
+
+
+def places_of(orders, name):
+    return [(o.kind, o.target) for o in orders.characters[name] if o.kind != "start"]
+
+
+def test_an_adverb_of_several_words_leaves_the_verb_a_verb(nlp, scenes):
+    plot = "Fiona walks over to the window, then to the desk, and at last lies down on the bed."
+    assert places_of(orders_of(plot, scenes["bedroom"], CAST), "Fiona")[-1] == ("lie", "bed")  # was: no lie
+
+
+@pytest.mark.parametrize("plot, route", [
+    ("First Fiona visits the nightstand, then the wardrobe, then the bed.", ["nightstand", "wardrobe", "bed"]),
+    ("Fiona visits the wardrobe and the desk.", ["wardrobe", "desk"]),  # was: an unknown act at the wardrobe
+])
+def test_a_visit_walks_to_each_place_in_turn(nlp, scenes, plot, route):
+    assert places_of(orders_of(plot, scenes["bedroom"], CAST), "Fiona") == [("walk", place) for place in route]
