@@ -2631,6 +2631,12 @@ class _Reader:
         # "Sakura lies down on the bed. Kenji ... lies down next to her": next to her once she is there
         if self.beside.get(clause, set()) & (before - doers) and any(o.kind in ("sit", "lie") for o in done):
             return True
+        # "Aksel comes in and sits on the edge of the bed. Mira sits up": one lying there sits up at what was done
+        rows = [(self.characters[name].orders, index) for name, index in self.events.get(clause, [])]
+        if done and rows and all(index > 0 and order.kind == "sit" and (lain := orders[index - 1]).target == order.target
+                                 and (lain.kind == "lie" or lain.kind == "start" and lain.pose == "lie")
+                                 for orders, index in rows for order in [orders[index]]):
+            return True
         # "Ines points at the door. Otto walks out": one goes where another just pointed
         pointed = {o.target for o in done if o.kind == "act" and o.action == "point" and o.target}
         return any(o.kind in ("walk", "leave", "sit", "lie") and o.target in pointed for o in told)

@@ -99,3 +99,13 @@ def test_an_adverb_of_several_words_leaves_the_verb_a_verb(nlp, scenes):
 ])
 def test_a_visit_walks_to_each_place_in_turn(nlp, scenes, plot, route):
     assert places_of(orders_of(plot, scenes["bedroom"], CAST), "Fiona") == [("walk", place) for place in route]
+
+
+@pytest.mark.parametrize("plot, other", [
+    ("Fiona is lying in bed. Gorm comes in and sits on the edge of the bed. Fiona sits up.", 2),
+    ("Fiona is lying on the bed. Gorm walks in and sits on the chair. Fiona sits up.", 2),
+])
+def test_one_lying_who_sits_up_next_waits_for_what_was_just_done(nlp, scenes, plot, other):
+    rows = orders_of(plot, scenes["bedroom"], CAST).characters["Fiona"]
+    sit = next(o for o in rows if o.kind == "sit")
+    assert sit.after == (("Gorm", other),)  # was: no after (her sit up started with his walk in)
