@@ -611,11 +611,21 @@ class _Reader:
     def places(self, verb) -> list[tuple[str, object]]:
         """Return (preposition, noun) pairs of a verb: its objects and prepositional phrases."""
         pairs: list[tuple[str, object]] = []
+        following = self.doc[verb.i + 1] if verb.i + 1 < len(self.doc) else None
+        next_name = following if following is not None and self.names.get(following.lower_) and following.dep_ in (
+            "xcomp", "ccomp", "advmod", "oprd", "acomp") else None
 
         def visit(token, prep: str | None) -> None:
             for child in token.children:
                 if child.i in self.asides:
                     continue  # "Lena, in bed, reads": where she is, read already, not where she reads
+                if prep is None and next_name is not None and next_name.i in (child.i, *(g.i for g in child.children)):
+                    # "hands Ravi his coat", "waves Emil over": the name right after the verb is its object, though
+                    # the parse reads it as a clause or an adverb (of "over")
+                    pairs.append(("", next_name))
+                    visit(next_name, "")
+                    if child.i == next_name.i:
+                        continue
                 if child.dep_ in ("dobj", "attr", "dative") and prep is None or (
                         child.dep_ in ("npadvmod", "appos") and prep is None and self.refer(child)):  # "Jack slaps Amy"
                     pairs.append(("", child))

@@ -6,7 +6,7 @@ import pytest
 from test_rules_s4 import orders_of
 
 CAST = {"Matteo": "male", "Yusra": "female", "Cormac": "male", "Saoirse": "female", "Fiona": "female",
-        "Gorm": "male"}
+        "Gorm": "male", "Nora": "female", "Emil": "male"}
 
 
 @pytest.mark.parametrize("plot, waiter, awaited", [
@@ -109,3 +109,10 @@ def test_one_lying_who_sits_up_next_waits_for_what_was_just_done(nlp, scenes, pl
     rows = orders_of(plot, scenes["bedroom"], CAST).characters["Fiona"]
     sit = next(o for o in rows if o.kind == "sit")
     assert sit.after == (("Gorm", other),)  # was: no after (her sit up started with his walk in)
+
+
+@pytest.mark.parametrize("plot, action", [("Fiona hands Gorm his coat.", "hand_over"),  # was: an unknown act
+                                          ("Nora waves Emil over.", "wave")])  # was: a wave to nobody
+def test_a_name_right_after_the_verb_is_its_object_however_the_parse_hangs_it(nlp, scenes, plot, action):
+    actor, receiver = plot.split()[0], plot.split()[2]
+    assert (action, receiver, "actor") in interactions_of(orders_of(plot, scenes["living_room"], CAST), actor)
