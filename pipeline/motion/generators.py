@@ -26,7 +26,7 @@ from pipeline.body.skinning import skin
 from pipeline.errors import MotionError, SceneError
 from pipeline.motion.crowd import PERSON_CLEAR_M, departure_wait, without_people
 from pipeline.motion.idle import standing_idle
-from pipeline.motion.locomotion import arc_length, foot_target, point_at, walk
+from pipeline.motion.locomotion import arc_length, foot_target, point_at, walk, wrap
 from pipeline.motion.lying import sit_up
 from pipeline.motion.pose import SIDES, facing_of, rig_for, yaw_of
 from pipeline.motion.seat import SeatUnusable, seat_motion, seat_plan, seat_repair, stand_up
@@ -72,6 +72,9 @@ GENERATOR_FOR_KIND = {"start": "start", "walk": "locomotion", "interact": "inter
                       "stand": "seat", "act": "act", "stay": "idle", "leave": "leave"}
 #: Stepping into place (a few steps, a turn on the spot), m/s.
 STEP_SPEED_MPS = 0.8
+#: A side step (:func:`step_to` ``keep_facing``): moves up to this long (metres), ending within this
+#: turn of the facing, at this speed (m/s; with a step every 0.3 s the feet open to ~0.5 m and close).
+SIDE_STEP_M, SIDE_STEP_TURN_RAD, SIDE_STEP_MPS = 1.0, np.radians(45), 0.4
 #: A mutual interaction's partners meet on the walk between them, within this share of its
 #: length either side of halfway, ...
 MEET_SPAN = 0.25
@@ -1370,16 +1373,26 @@ def linger(body, state: State, frames: int, fps: float, rng) -> Motion | None:
     return Motion(fps, root[:frames], rotations[:frames], end_state=state)
 
 
-def step_to(body, scene, state: State, xy, yaw, fps, rng, where, speed_mps: float | None = STEP_SPEED_MPS) -> Motion:
+def step_to(body, scene, state: State, xy, yaw, fps, rng, where, speed_mps: float | None = STEP_SPEED_MPS,
+            keep_facing: bool = False) -> Motion:
     """Return the walk (a few steps, or across the floor) from ``state`` to stand at ``xy`` (2,) facing body ``yaw``.
 
-    ``speed_mps`` None: the walk's own cruising speed (``locomotion.walk``).
+    ``speed_mps`` None: the walk's own cruising speed (``locomotion.walk``). ``keep_facing``: a move
+    whose floor path is at most ``SIDE_STEP_M`` long, ending within ``SIDE_STEP_TURN_RAD`` of the
+    facing and not backwards, is side-stepped at ``SIDE_STEP_MPS`` keeping the facing
+    (``locomotion.walk(sideways=True)``: a step aside, not a turn, a walk and a turn back).
     """
     try:
         path = floor_path(scene, state.xy, xy)
     except SceneError:
         path = np.asarray(xy, dtype=np.float64)[None]
     path = np.vstack([path, xy])
+    move = np.asarray(xy, dtype=np.float64) - state.xy
+    facing = float(yaw_of(state.facing))
+    if (keep_facing and arc_length(path)[-1] <= SIDE_STEP_M
+            and abs(float(wrap(yaw - facing))) <= SIDE_STEP_TURN_RAD
+            and abs(float(wrap(yaw_of(move) - facing))) <= SIDE_STEP_TURN_RAD + np.pi / 2):
+        return walk(body, state, path, fps, rng, final_yaw=float(yaw), speed_mps=SIDE_STEP_MPS, sideways=True)
     return walk(body, state, path, fps, rng, final_yaw=float(yaw), speed_mps=speed_mps)
 
 

@@ -153,6 +153,10 @@ SPEED_SMOOTHING_S = 0.12
 HEADING_AHEAD_M = 0.15
 #: Paths shorter than this are not walked (the character only turns), metres.
 MIN_WALK_M = 0.05
+#: Stepping sideways (``walk(sideways=True)``), a foot landing beside the other keeps at least this
+#: sideways gap between their anchors, metres (standing: 0.22 m): the trailing foot closes up, it does
+#: not cross in front of the leading one.
+MIN_STEP_WIDTH_M = 0.12
 #: Turning on the spot (a start's or a final turn's standing part, a turn with no walk): people step
 #: round, a step every ``TURN_STEP_S`` seconds each turning the body at most ``TURN_STEP_RAD``
 #: (180 deg: four steps in 1.2 s, done with the feet still by ~1.5 s), so the pelvis never turns far
@@ -404,14 +408,17 @@ def timed_path(xy, cruise_mps, fps):
     return arc / arc[-1] * length
 
 
-def _pelvis_plan(start_xy, start_yaw, path, fps, speed, final_yaw, longest_step_s, turn_walking=False):
+def _pelvis_plan(start_xy, start_yaw, path, fps, speed, final_yaw, longest_step_s, turn_walking=False,
+                 sideways=False):
     """Return per-frame pelvis xy (T,2), yaw (T,), speed fraction (T,), and the frame it stops.
 
     A start that leaves at more than ``WALKING_TURN_RAD`` to the facing turns the rest first,
     standing (stepping round); the last ``WALKING_TURN_RAD`` of it, and as much of a final
     turn, happen while walking (the first and last steps turn). With ``turn_walking`` the whole
     final turn happens over the last steps, at ``WALKING_TURN_RATE`` (the last steps back onto
-    the spot). ``longest_step_s`` sizes the still tail in which the last steps settle.
+    the spot). With ``sideways`` the body keeps ``start_yaw`` along the path (side steps: no turn
+    to it and back), turning to ``final_yaw`` over the last steps. ``longest_step_s`` sizes the
+    still tail in which the last steps settle.
     """
     xy_parts, yaw_parts, speed_parts = [], [], []
     yaw_now = start_yaw
@@ -426,6 +433,8 @@ def _pelvis_plan(start_xy, start_yaw, path, fps, speed, final_yaw, longest_step_
         moving = np.linalg.norm(point_at(rounded, cumulative, arc + HEADING_AHEAD_M) - xy, axis=1) > 0.02
         last = np.flatnonzero(moving)[-1] if moving.any() else 0
         heading[last + 1:] = heading[last]
+        if sideways:
+            heading[:] = yaw_now
         turn = wrap(heading[0] - yaw_now)
         if abs(turn) > WALKING_TURN_RAD:
             standing = turn - np.sign(turn) * WALKING_TURN_RAD
@@ -571,7 +580,8 @@ def _stance_phase(t, land, other_lands, next_lift, stride):
     return np.where(t <= times[-1], np.interp(t, times, phases), phases[-1] + (t - times[-1]) * rate)
 
 
-def plan_feet(rig, start_feet, xy, yaw, speed_fraction, stop, fps, speed_mps, style: str = "walk"):
+def plan_feet(rig, start_feet, xy, yaw, speed_fraction, stop, fps, speed_mps, style: str = "walk",
+              sideways: bool = False):
     """Return per-frame foot anchors, pitch, lift and stance phase for both feet, and the clip length.
 
     Parameters
@@ -590,6 +600,9 @@ def plan_feet(rig, start_feet, xy, yaw, speed_fraction, stop, fps, speed_mps, st
     style : {"walk", "tiptoe", "run"}
         ``tiptoe``: on the balls of the feet (``TIPTOE_*``), shorter strides, no heel strike or roll;
         ``run``: a running stride (``RUN_*``), a flight between footfalls.
+    sideways : bool
+        Side steps: a step every ``TURN_STEP_S``, as turning on the spot, and no foot lands within
+        ``MIN_STEP_WIDTH_M`` of the other's line or across it.
 
     Returns
     -------
@@ -620,7 +633,7 @@ def plan_feet(rig, start_feet, xy, yaw, speed_fraction, stop, fps, speed_mps, st
         if running:
             return 0.5 * run_period(leg) * fps
         at = int(min(total - 1, max(0, frame)))
-        if standing_turn[at]:
+        if standing_turn[at] or sideways:
             return share * TURN_STEP_S * fps
         fraction = max(float(speed_fraction[at]), MIN_CADENCE_SPEED_FRACTION)
         walking = share * float(step_period(fraction * speed_mps, leg))
@@ -650,6 +663,10 @@ def plan_feet(rig, start_feet, xy, yaw, speed_fraction, stop, fps, speed_mps, st
         reach = min(reach_ahead, max(carried, 0.0))
         if ahead > reach:
             anchor[:2] -= (ahead - reach) * forward
+        if sideways:
+            outward = (1.0 if side == "Left" else -1.0) * np.array([-forward[1], forward[0]])
+            width = float((anchor[:2] - plants[SIDES[1 - SIDES.index(side)]][-1][0][:2]) @ outward)
+            anchor[:2] += max(MIN_STEP_WIDTH_M - width, 0.0) * outward
         return anchor
 
     # The first foot lands when the pelvis has left the trailing foot as far behind as in
@@ -821,7 +838,7 @@ def between_feet(yaw, plan, standing, fps):
 
 def walk(body, start: State, path, fps: float, rng: np.random.Generator, final_yaw: float | None = None,
          speed_mps: float | None = None, pace: float | None = None, style: str = "walk",
-         turn_walking: bool = False) -> Motion:
+         turn_walking: bool = False, sideways: bool = False) -> Motion:
     """Return a walk along ``path`` from ``start``, ending standing still.
 
     Parameters
@@ -846,6 +863,9 @@ def walk(body, start: State, path, fps: float, rng: np.random.Generator, final_y
     turn_walking : bool
         Make the whole turn to ``final_yaw`` over the last steps (``WALKING_TURN_RATE``), not
         partly standing after arriving: backing onto a seat.
+    sideways : bool
+        Side steps: keep the start's facing along the path, turning to ``final_yaw`` over the last
+        steps, a step every ``TURN_STEP_S``, the feet never crossing (``plan_feet``).
 
     Returns
     -------
@@ -865,10 +885,10 @@ def walk(body, start: State, path, fps: float, rng: np.random.Generator, final_y
     start_yaw = float(yaw_of(start.facing))
     longest_step = float(step_period(MIN_CADENCE_SPEED_FRACTION * speed, rig.leg_length))
     xy, yaw, speed_fraction, stop = _pelvis_plan(start.xy, start_yaw, path, fps, speed, final_yaw, longest_step,
-                                                 turn_walking)
+                                                 turn_walking, sideways)
     start_feet = start.feet if start.feet is not None else np.stack(
         [foot_target(side, start.xy, start_yaw, 0.0) for side in SIDES])
-    plan, frames = plan_feet(rig, start_feet, xy, yaw, speed_fraction, stop, fps, speed, style)
+    plan, frames = plan_feet(rig, start_feet, xy, yaw, speed_fraction, stop, fps, speed, style, sideways)
     xy, speed_fraction = xy[:frames], speed_fraction[:frames]
     yaw = between_feet(yaw[:frames], plan, speed_fraction < BETWEEN_FEET_SPEED_FRACTION, fps)
     rotations, root = animate_body(rig, xy, yaw, speed_fraction, plan, fps, start, speed, style)

@@ -312,7 +312,8 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
         The one in the way stands (not seated, not at a seat it sits on next) and goes on with its next
         order, not a ``stay`` (the plot holds it there), no earlier than now (after a hug both walk off,
         the other waiting for this walk): it first steps to the side, to a spot the walk passes clear
-        (:func:`pipeline.motion.crowd.aside_spot`), turned back the way it faced, and the walk, made
+        (:func:`pipeline.motion.crowd.aside_spot`), keeping the way it faces (a side step where the spot
+        is near and not behind it: ``step_to(keep_facing=True)``), and the walk, made
         again, waits until that step is clear of it. The step (an ``aside`` segment of the waiter's next
         order, outside its frames like a wait; its own clip file) is kept only when the walk then passes
         everyone clear."""
@@ -332,7 +333,7 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
         kept = (len(clips[other]), frame[other], state)
         wait_until(other, waiter, frame[name])
         step = step_to(bodies[other], scene, states[other], spot, yaw_of(state.facing), fps,
-                       rng_factory(other, waiter.index), waiter.where)
+                       rng_factory(other, waiter.index), waiter.where, keep_facing=True)
         step.segments = [Segment(waiter.index, "aside", 0, step.frames)]
         add(other, step)
         task, generator, check = prepared(name, task)

@@ -98,7 +98,8 @@ def test_one_standing_in_the_doorway_steps_aside_for_the_one_coming_through(comp
     fc6c8fd both set off together and their roots came 0.11 m apart at frame 31, each walk with a
     ``through`` check (bench 322:1 is the same swap: 0.20 m, HHP 0.071). Now Jack, waiting, first
     steps out of her way (an ``aside`` walk of his order 0 before its frames start), she passes him clear,
-    and he sets off from where he stepped: never nearer than they stood, and nobody goes through."""
+    and he sets off from where he stepped: never nearer than they stood, and nobody goes through. He
+    side-steps there, keeping his facing (``step_to(keep_facing=True)``)."""
     from pipeline.body.model import build_body
 
     grid = composed(129)[1]
@@ -118,3 +119,9 @@ def test_one_standing_in_the_doorway_steps_aside_for_the_one_coming_through(comp
     assert jack_frames[0][0] == aside.end > 0 and amy_frames[0][0] == 0
     stepped = jack.root_translation[aside.end - 1, :2]
     assert np.linalg.norm(stepped - jack_xy) > 0.3  # out of the doorway, off her way
+    # He side-steps, facing her as he stood (he turned 125 deg to walk there and back, 4.3 s).
+    world = jack.world(bodies["Jack"])
+    across = world[:aside.end, bodies["Jack"].joint_index("LeftUpLeg"), :2, 3] - \
+        world[:aside.end, bodies["Jack"].joint_index("RightUpLeg"), :2, 3]
+    turned = np.degrees(np.abs(np.unwrap(np.arctan2(across[:, 1], across[:, 0])) - np.arctan2(*across[0, ::-1])))
+    assert turned.max() < 20.0 and aside.end / 30.0 < 3.5, (turned.max(), aside.end)
