@@ -77,7 +77,10 @@ NOT_ACTIONS = frozenset(
     "tease interrupt say reply whisper shout yell mutter murmur think decide realise realize wonder hope seem appear "
     "become begin start try continue keep stay remain feel agree refuse plan mean pretend forget hate notice spot "
     "admire listen explain mention announce promise suggest complain scream hesitate pause freeze return finish "
-    "stop end close open turn name apologize apologise greet".split()
+    "stop end close open turn name apologize apologise greet "
+    "mumble stammer stutter grumble insist warn plead swear curse boast brag protest confess admit deny reveal "
+    "inform remind assure reassure praise compliment scold nag lecture command demand ponder consider imagine "
+    "recall worry hum".split()
 )
 #: verbs of losing one's balance ("stumbles back", "staggers"): going nowhere, an action the library lacks
 #: (an unknown action, never nothing); going somewhere ("staggers to the sofa") they are walks (MOTION)
@@ -214,7 +217,10 @@ INTERACTION_VERBS = {
     "jostle": "push", "thump": "punch", "whack": "punch", "jab": "punch", "sock": "punch", "wallop": "punch",
     "clobber": "punch", "slug": "punch", "snog": "kiss", "poke": "push", "prod": "push",
     "boot": "kick", "deck": "punch", "bash": "punch", "pummel": "punch", "thwack": "punch", "swat": "slap",
-    "snuggle": "hug", "nuzzle": "hug", "canoodle": "kiss",
+    "snuggle": "hug", "nuzzle": "hug", "canoodle": "kiss", "enfold": "hug", "cradle": "hug", "backhand": "slap",
+    "gossip": "talk", "natter": "talk", "banter": "talk", "chatter": "talk", "confer": "talk", "discuss": "talk",
+    "debate": "talk", "flirt": "talk", "squabble": "talk", "haggle": "talk", "wrestle": "punch", "brawl": "punch",
+    "scuffle": "punch", "tussle": "punch", "grapple": "punch",
 }
 #: noun lemma -> interaction, after a light verb ("gives her a hug") or "with" ("greets him with a kiss")
 INTERACTION_NOUNS = {
@@ -240,7 +246,10 @@ ACT_VERBS = {
     "ogle": "look", "gawk": "look", "gawp": "look", "eye": "look", "scan": "look_around", "survey": "look_around",
     "dial": "phone", "scroll": "phone", "hunker": "crouch", "whoop": "cheer", "rejoice": "cheer",
     "slurp": "drink", "swig": "drink", "quaff": "drink", "guzzle": "drink",
-    "chug": "drink", "crumple": "collapse", "peruse": "read", "skim": "read",
+    "chug": "drink", "crumple": "collapse", "peruse": "read", "skim": "read", "inspect": "look",
+    "examine": "look", "observe": "look", "scrutinise": "look", "scrutinize": "look", "peep": "look",
+    "leer": "look", "gape": "look", "motion": "point", "indicate": "point", "snatch": "pick_up",
+    "seize": "pick_up", "retrieve": "pick_up", "ring": "phone", "sign": "write",
 }
 #: noun lemma -> single-person action, after a light verb ("takes a sip", "gives a nod", "makes a call")
 ACT_NOUNS = {

@@ -33,6 +33,7 @@ DROPPED = [
     ("Sigrid pretends to sleep on the sofa.", "Sigrid", "not-played", "pretends to sleep on the sofa"),
     ("Hearing the doorbell, Ignatia walks to the door.", "Ignatia", "not-played", "Hearing the doorbell"),
     ("Sigrid hands Matteo the keys. He thanks her and leaves.", "Matteo", "not-played", "thanks her"),
+    ("Sigrid sits on the sofa and hums to herself.", "Sigrid", "not-played", "hums"),  # was: unknown
 ]
 
 
@@ -68,6 +69,9 @@ def test_clauses_another_order_plays_are_not_reported(nlp, scenes, plot):
     ("Kasimir decks Oswin.", "Kasimir", "punch", "Oswin"),  # was: unknown 'decks Oswin'
     ("Benedikt sits on the sofa. Hildegard consoles him.", "Hildegard", "side_hug", "Benedikt"),  # was: pat_shoulder
     ("Tiernan sits on the sofa. Bronwen snuggles up to him.", "Bronwen", "hug", "Tiernan"),  # was: unknown
+    ("Rasmus backhands Thorvald.", "Rasmus", "slap", "Thorvald"),  # was: unknown
+    ("Bronwen and Tiernan gossip on the sofa.", "Bronwen", "talk", "Tiernan"),  # was: unknown
+    ("Kasimir and Oswin wrestle by the bookshelf.", "Kasimir", "punch", "Oswin"),  # was: unknown
 ])
 def test_two_person_words(nlp, scenes, plot, who, action, partner):
     orders = orders_of(plot, scenes[_scene(plot)], CAST)
@@ -79,6 +83,10 @@ def test_two_person_words(nlp, scenes, plot, who, action, partner):
     ("Sigrid glares at Matteo.", "Sigrid", "look"),  # was: unknown 'glares'
     ("Sigrid walks in and surveys the room.", "Sigrid", "look_around"),  # was: unknown
     ("Matteo dials a number and waits by the door.", "Matteo", "phone"),  # was: unknown 'dials a number'
+    ("Sigrid inspects the bookshelf.", "Sigrid", "look"),  # was: unknown
+    ("Sigrid motions towards the door.", "Sigrid", "point"),  # was: unknown
+    ("Sigrid snatches the remote from the coffee table.", "Sigrid", "pick_up"),  # was: unknown
+    ("Matteo rings his brother from the window.", "Matteo", "phone"),  # was: unknown
 ])
 def test_one_person_words(nlp, scenes, plot, who, action):
     orders = orders_of(plot, scenes[_scene(plot)], CAST)
