@@ -93,11 +93,25 @@ def silent(reader, verb, lemma: str) -> bool:
         return True  # "a waiter named Luis"
     if any(c.dep_ in ("nsubj", "nsubjpass", "dobj") and c.lower_ in NARRATORS for c in verb.children):
         return True  # "The scene opens on Greta", "Jack begins the scene seated in the armchair"
-    if lemma in LIGHT_VERBS and any(c.lemma_.lower() in ACT_NOUNS.keys() | INTERACTION_NOUNS.keys() | PLACES
-                                    or reader.ground(c) for c in verb.children if c.dep_ == "dobj"):
+    if lemma in LIGHT_VERBS and any(said(reader, c) for c in verb.children if c.dep_ == "dobj"):
         return True  # "puts an arm around Julia and gives her a side hug": the one side hug is made
     before = [t for t in verb.sent if t.i < verb.i and t.text in QUOTES]
     return len(before) % 2 == 1  # inside quotation marks: the words spoken
+
+
+def said(reader, noun) -> bool:
+    """Return whether a light verb's object is a place, or an action its subject's last order already is.
+
+    "gives her a side hug" after "puts an arm around Julia": one side hug, made by the first; "takes a
+    photo of the plant" alone is no photo together: reported.
+    """
+    lemma = noun.lemma_.lower()
+    if lemma in PLACES or reader.ground(noun):
+        return True
+    action = INTERACTION_NOUNS.get(lemma) or ACT_NOUNS.get(lemma)
+    last = [reader.characters[name].orders[-1] for name in reader.subject if reader.characters[name].orders]
+    # "hug" said again of a side hug
+    return action is not None and any(o.sentence == reader.sentence and action in (o.action or "") for o in last)
 
 
 def led(reader, verb) -> bool:

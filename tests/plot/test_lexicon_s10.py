@@ -34,6 +34,7 @@ DROPPED = [
     ("Hearing the doorbell, Ignatia walks to the door.", "Ignatia", "not-played", "Hearing the doorbell"),
     ("Sigrid hands Matteo the keys. He thanks her and leaves.", "Matteo", "not-played", "thanks her"),
     ("Sigrid sits on the sofa and hums to herself.", "Sigrid", "not-played", "hums"),  # was: unknown
+    ("Sigrid takes a photo of the plant.", "Sigrid", "unknown-action", "takes a photo of the plant"),  # was: nothing
 ]
 
 
