@@ -217,7 +217,7 @@ INTERACTION_VERBS = {
     "jostle": "push", "thump": "punch", "whack": "punch", "jab": "punch", "sock": "punch", "wallop": "punch",
     "clobber": "punch", "slug": "punch", "snog": "kiss", "poke": "push", "prod": "push",
     "boot": "kick", "deck": "punch", "bash": "punch", "pummel": "punch", "thwack": "punch", "swat": "slap",
-    "snuggle": "hug", "nuzzle": "hug", "canoodle": "kiss", "enfold": "hug", "cradle": "hug", "backhand": "slap",
+    "snuggle": "hug", "nuzzle": "hug", "canoodle": "kiss", "enfold": "hug", "backhand": "slap",
     "gossip": "talk", "natter": "talk", "banter": "talk", "chatter": "talk", "confer": "talk", "discuss": "talk",
     "debate": "talk", "flirt": "talk", "squabble": "talk", "haggle": "talk", "wrestle": "punch", "brawl": "punch",
     "scuffle": "punch", "tussle": "punch", "grapple": "punch",
@@ -230,7 +230,7 @@ INTERACTION_NOUNS = {
     "wave": "wave", "bow": "bow", "photo": "photo", "picture": "photo", "selfie": "photo", "photograph": "photo",
     "chat": "talk", "talk": "talk", "conversation": "talk", "argument": "talk", "discussion": "talk",
     "nudge": "push", "jab": "punch", "thump": "punch", "smack": "slap",
-    "snuggle": "hug", "squeeze": "hug", "smooch": "kiss", "snog": "kiss", "poke": "push", "whack": "punch",
+    "snuggle": "hug", "smooch": "kiss", "snog": "kiss", "poke": "push", "whack": "punch",
     "wallop": "punch",
 }
 #: verb lemma -> single-person action (particles and objects refine some: see the parser)
@@ -249,7 +249,7 @@ ACT_VERBS = {
     "chug": "drink", "crumple": "collapse", "peruse": "read", "skim": "read", "inspect": "look",
     "examine": "look", "observe": "look", "scrutinise": "look", "scrutinize": "look", "peep": "look",
     "leer": "look", "gape": "look", "motion": "point", "indicate": "point", "snatch": "pick_up",
-    "seize": "pick_up", "retrieve": "pick_up", "ring": "phone", "sign": "write",
+    "seize": "pick_up", "retrieve": "pick_up", "sign": "write",
 }
 #: noun lemma -> single-person action, after a light verb ("takes a sip", "gives a nod", "makes a call")
 ACT_NOUNS = {
@@ -257,7 +257,7 @@ ACT_NOUNS = {
     "bow": "bow", "look": "look", "glance": "look", "peek": "look", "stretch": "stretch", "call": "phone",
     "jump": "jump", "leap": "jump", "wave": "wave",
     "slurp": "drink", "squat": "crouch", "cheer": "cheer", "whoop": "cheer",
-    "applause": "clap", "hop": "jump", "note": "write",
+    "applause": "clap", "hop": "jump",
 }
 #: actions whose clip itself crosses the floor to the target (no walk there first)
 TRAVEL_ACTS = frozenset({"tiptoe", "storm_off"})

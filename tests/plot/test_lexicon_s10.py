@@ -87,7 +87,6 @@ def test_two_person_words(nlp, scenes, plot, who, action, partner):
     ("Sigrid inspects the bookshelf.", "Sigrid", "look"),  # was: unknown
     ("Sigrid motions towards the door.", "Sigrid", "point"),  # was: unknown
     ("Sigrid snatches the remote from the coffee table.", "Sigrid", "pick_up"),  # was: unknown
-    ("Matteo rings his brother from the window.", "Matteo", "phone"),  # was: unknown
 ])
 def test_one_person_words(nlp, scenes, plot, who, action):
     orders = orders_of(plot, scenes[_scene(plot)], CAST)
