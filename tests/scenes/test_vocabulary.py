@@ -17,7 +17,7 @@ from pipeline.scene.vocabulary import canonical_class
     ("ChaiseLongue", "sofa"), ("Futon_1", "sofa"), ("BeanBag", "armchair"),
     ("Computer_Desk", "desk"), ("Chair_Design", "chair"), ("Bed_Kids_2", "bed"),
     ("Window_Living", "window"), ("Window_Bedroom_2", "window"), ("Lamp_Floor", "lamp"), ("FloorLamp", "lamp"),
-    ("Sink_Kitchen", "sink"), ("Hob_1", "stove"), ("WC", "toilet"), ("Chest_Of_Drawers", "dresser"),
+    ("Sink_Kitchen", "sink"), ("Cabinet_Lower", "counter"), ("KitchenCabinet_3", "counter"), ("Base_Unit", "counter"), ("Hob_1", "stove"), ("WC", "toilet"), ("Chest_Of_Drawers", "dresser"),
     ("Armchair_Wing", "armchair"), ("Desk_Hutch", "desk"), ("Bed_Frame", "bed"), ("Sofa_Chesterfield_3", "sofa"), ("WritingDesk.001", "desk"), ("desk", "desk"),
 ])
 def test_labels_from_modelling_tools_reach_their_class(label, expected):
