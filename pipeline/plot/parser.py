@@ -1801,6 +1801,10 @@ class _Reader:
         if lemma in ("look", "seem", "appear", "sound", "feel") and not places and any(
                 c.dep_ in ("acomp", "oprd") and c.pos_ == "ADJ" and c.lower_ != "asleep" for c in verb.children):
             return  # "she looks tired": how she seems, nothing done
+        if lemma in SIT | LIE | LEAVE | ENTER | MOTION - {"get", "make"} and any(
+                c.dep_ == "mark" and c.lower_ == "before" for c in verb.children) and any(
+                c.dep_ == "aux" and c.lower_ in ("can", "could") for c in verb.children):
+            return  # "Before Jack can sit down, Amy pushes him away": he never gets to sit (nor to leave, ...)
         if verb.dep_ == "xcomp" and self.lemma(verb.head) in ("pretend", "want", "wish", "hope", "refuse", "forget",
                                                               "need", "plan", "threaten", "mean"):
             return  # "pretends to sleep": nobody sleeps
@@ -2004,6 +2008,11 @@ class _Reader:
                 self.seat(name, "sit", seat, opening=True)
             # "storms out", "tiptoes out": the clip that says how, to the door, then out
             manner = "storm_off" if lemma == "storm" else "tiptoe" if ACT_VERBS.get(lemma) == "tiptoe" else None
+            if verb.dep_ == "xcomp" and self.lemma(verb.head) in _ATTEMPTS:
+                for name in subjects:  # "Sam is about to leave when Zoe calls him back": to the door, not out
+                    self.stand(name)
+                    self.walk(name, door)
+                return
             for name in subjects:
                 self.stand(name)
                 if manner is not None and not self.gone(name):
@@ -2451,7 +2460,8 @@ class _Reader:
         if where and len(set(participants)) == 2:
             for name in participants:
                 self.walk(name, where)
-        origin = next((l for p, l in labels if p == "from"), None)
+        # "pushes him away from the sofa": the one pushed is moved from it, not the pusher there
+        origin = next((l for p, l in labels if p == "from"), None) if "away" not in particles else None
         risen = next((l for p, l in labels if p in ("from", "off", "out", "of")), None)
         if action in RISING_RECEIVER and not mutual and risen in self.labels.sittable():
             for name in participants[1:]:  # "helps Edna up from the sofa", "... get off the sofa": she sat there
@@ -2693,6 +2703,9 @@ _AWAITING = frozenset(("after", "once", "as soon as", "soon as", "until", "till"
 _PARTS = frozenset("foot end edge side corner arm head front top middle back".split())
 #: verbs whose object body part is someone else's ("takes his hand", "squeezes her hand")
 _TAKING = frozenset("shake take hold grab squeeze clasp stroke touch".split())
+#: words a leave hangs on that say it is only meant or tried ("is about to leave", "tries to leave"): a walk to the
+#: door, no exit
+_ATTEMPTS = frozenset("about try attempt going ready".split())
 #: verbs that hold out a hand to be taken ("holds out his hand", "offers his hand", "extends a hand")
 _OFFERING = frozenset("hold offer extend stick put reach stretch".split())
 #: nouns of a seat taken ("takes a seat", "pulls up a chair")

@@ -116,3 +116,16 @@ def test_one_lying_who_sits_up_next_waits_for_what_was_just_done(nlp, scenes, pl
 def test_a_name_right_after_the_verb_is_its_object_however_the_parse_hangs_it(nlp, scenes, plot, action):
     actor, receiver = plot.split()[0], plot.split()[2]
     assert (action, receiver, "actor") in interactions_of(orders_of(plot, scenes["living_room"], CAST), actor)
+
+
+@pytest.mark.parametrize("plot", ["Gorm is about to leave when Fiona calls him back. He returns to the counter.",
+                                  "Gorm tries to leave. Fiona stops him and he returns to the counter."])
+def test_a_leave_only_meant_or_tried_is_a_walk_to_the_door(nlp, scenes, plot):
+    rows = places_of(orders_of(plot, scenes["cafe"], CAST), "Gorm")
+    assert rows == [("walk", "door"), ("walk", "counter")]  # was: a leave, and 'returns' lost
+
+
+def test_a_sit_prevented_before_it_can_happen_is_not_played(nlp, scenes):
+    orders = orders_of("Before Gorm can sit down, Fiona pushes him away from the sofa.", scenes["living_room"], CAST)
+    assert [o.kind for o in orders.characters["Gorm"]] == ["interact"]  # was: he sat after the push
+    assert [o.kind for o in orders.characters["Fiona"]] == ["interact"]  # was: she started seated on the sofa
