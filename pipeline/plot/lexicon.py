@@ -55,6 +55,36 @@ PACE_ADVERBS = {
     "angrily": 1.2, "excitedly": 1.2, "furiously": 1.3, "frantically": 1.5, "breathlessly": 1.5,
 }
 PACE_INTENSIFIERS = frozenset("very really extremely so too incredibly terribly".split())
+#: phrases (lower-case tokens) that scale the pace of the clause's walk, as PACE_ADVERBS ("at a snail's pace")
+PACE_PHRASES = {
+    "at a snail 's pace": 0.5, "at a crawl": 0.5, "taking her time": 0.75, "taking his time": 0.75,
+    "taking their time": 0.75, "at a brisk pace": 1.3, "at a jog": 1.8, "in a flash": 1.8, "at a run": 2.0,
+    "at full speed": 2.0, "at full tilt": 2.0, "at top speed": 2.0, "like a shot": 2.0,
+}
+
+
+def phrase_pace(pace: float, own: list, verb) -> float:
+    """Return a clause's walking pace after its ``PACE_PHRASES`` (``pace`` itself when it has none).
+
+    A phrase scales the pace the verb and adverbs gave, kept within 0.4-2.5 (an ordinary walk is 1.0:
+    "runs at full speed" is a sprint, not twice a run).
+
+    Parameters
+    ----------
+    pace : float
+        The pace so far (``PACE_VERBS`` times ``PACE_ADVERBS``).
+    own : list of spacy Token
+        The clause's own tokens ("walks over to the plant at a snail 's pace").
+    verb : spacy Token
+        Its verb: a participle adjunct of it counts too ("walks over to the lamp, taking her time").
+    """
+    tokens = {t.i: t for t in own} | {t.i: t for c in verb.children if c.dep_ in ("advcl", "xcomp") and c.tag_ == "VBG"
+                                       for t in c.subtree}
+    text = " " + " ".join(tokens[i].lower_ for i in sorted(tokens)) + " "
+    factors = [value for phrase, value in PACE_PHRASES.items() if f" {phrase} " in text]
+    for factor in factors:
+        pace *= factor
+    return min(max(pace, 0.4), 2.5) if factors else pace
 STEALTH = frozenset("tiptoe sneak creep slip slink skulk prowl".split())  # "tiptoes out", "sneaks in": a quiet exit or entrance
 AIMLESS = frozenset("wander stroll roam mill".split())  # alone, still a walk (to a random point)
 ENTER = frozenset("enter arrive".split())

@@ -23,7 +23,7 @@ from pipeline.plot.asides import drop_asides, drop_dialogue
 from pipeline.plot.clauses import as_soon_as, fill_gaps, mark_sequence, split_joints, then_objects
 from pipeline.plot.labels import LIEABLE, SceneLabels, lexicon_label, normalise, require_label, resolve_label
 from pipeline.plot.lexicon import (
-    _LOCATIVE, _VERB_FORMS, ACT_NOUNS, ACT_VERBS, AIMLESS, ALONE_WORDS, BLOWS, BODY_PARTS, CARRY, CLAMBER, CLIMB, DRINKS, ENTER,
+    _LOCATIVE, _VERB_FORMS, phrase_pace, ACT_NOUNS, ACT_VERBS, AIMLESS, ALONE_WORDS, BLOWS, BODY_PARTS, CARRY, CLAMBER, CLIMB, DRINKS, ENTER,
     GET_DONE, GREETINGS, OUTBURSTS,
     ANSWER_PHRASES, APPLAUSE, FEMALE, OPENING_WORDS, SPEECH, THEN_PHRASES, TOGETHER_PHRASES,
     FEMALE_NAMES, FOLLOW, GROUP_WORDS, HOLD_WORDS, HUMAN_VERBS, INTERACTION_NOUNS, INTERACTION_TEXTS, INTERACTION_VARIANTS,
@@ -1493,6 +1493,7 @@ class _Reader:
             if any(c.lower_ in PACE_INTENSIFIERS for c in token.children):
                 factor **= 1.5
             pace *= factor
+        pace = phrase_pace(pace, self.own_tokens(verb), verb)  # "at a snail's pace", "taking her time"
         if verb.dep_ in ("xcomp", "advcl") and self.lemma(verb.head) == "take" and any(
                 c.dep_ == "dobj" and c.lemma_.lower() == "time" for c in verb.head.children):
             pace *= PACE_ADVERBS["leisurely"]  # "takes her time walking over to the window"

@@ -21,7 +21,7 @@ from __future__ import annotations
 from pipeline.plot.labels import normalise
 from pipeline.plot.lexicon import (ACT_NOUNS, CARRY, CLIMB, ENTER, FOLLOW, INTENT_VERBS, INTERACTION_NOUNS, LEAVE,
                                    LIE, LIGHT_VERBS, LOSING_BALANCE, MOTION, NOT_ACTIONS, PERCEIVE, PLACES, SIT,
-                                   SPEECH, STAND, STATIVE)
+                                   SPEECH, STAND, STATIVE, phrase_pace)
 from pipeline.plot.orders import Repair
 
 #: verbs a clause may say without any motion of its own: reported as not played, never as unknown actions
@@ -89,6 +89,8 @@ def silent(reader, verb, lemma: str) -> bool:
         return True  # not "takes off her boots", "shuffles a deck of cards": something done to a thing
     if any(c.dep_ in ("xcomp", "ccomp") and reader.is_action(c) for c in verb.children):
         return True  # "keeps dozing in the armchair", "lets Jack kiss her": the complement is read itself
+    if verb.tag_ == "VBG" and phrase_pace(1.0, list(verb.subtree), verb) != 1.0:
+        return True  # "walks over to the lamp, taking her time": the walk's pace
     if verb.dep_ == "acl" and lemma in ("name", "call"):
         return True  # "a waiter named Luis"
     if any(c.dep_ in ("nsubj", "nsubjpass", "dobj") and c.lower_ in NARRATORS for c in verb.children):

@@ -100,6 +100,9 @@ def test_one_person_words(nlp, scenes, plot, who, action):
     ("Hesper edges towards the window.", "Hesper", "walk", "window", False),  # was: started there
     ("Valeska legs it out of the door.", "Valeska", "leave", "door", True),  # was: started there
     ("Sigrid walks stealthily to the window.", "Sigrid", "walk", "window", False),  # was: an ordinary walk
+    ("Sigrid walks over to the plant at a snail's pace.", "Sigrid", "walk", "plant", False),  # was: ordinary
+    ("Sigrid walks over to the lamp, taking her time.", "Sigrid", "walk", "lamp", False),  # was: ordinary
+    ("Sigrid walks to the window at full speed.", "Sigrid", "walk", "window", True),  # was: ordinary
 ])
 def test_ways_of_walking_say_their_pace(nlp, scenes, plot, who, kind, target, fast):
     orders = orders_of(plot, scenes[_scene(plot)], CAST)
