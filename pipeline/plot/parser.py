@@ -1122,7 +1122,10 @@ class _Reader:
             self.seat(name, "sit", character.seat.target)
         elif character.seat is not None and action is not None and action not in SEATED_ACTIONS:
             self.stand(name)
-        index = self.emit(name, Order("act", aim or where or seat, None if action else words,
+        # a look with no aim the scene has ("watches TV" with none) is aimed at nothing, not at the seat it is done on
+        target = aim if action in ("look", "point") and self.screen_watched(self.doc[self.current]) is not None \
+            else aim or where or seat
+        index = self.emit(name, Order("act", target, None if action else words,
                                       toward if toward != name else None, action=action))
         if action == "collapse" and where is not None:
             character.seat = Order("sit", where)  # "flops onto the sofa": seated there after it
@@ -2243,6 +2246,12 @@ class _Reader:
             # "is watching the telly on the sofa": seated, aimed at the TV
             seat = next((l for p, l in labels if p in ("on", "in", "from") and l in sittable), None)
             aim = next((l for p, l in labels if p in ("at", "to", "toward", "towards", "") and l != seat), None)
+            screen = self.screen_watched(verb) if aim is None else None
+            if screen is not None:
+                aim = screen or None  # "watches TV on the corner sofa" with a TV_Cabinet: at it, never the sofa
+                if not screen:
+                    self.repairs.append(Repair(subjects[0] if subjects else None, None, "look-target",
+                                               f"'{verb.sent.text.strip()}': the scene has no TV: the look aims at nothing"))
             where = None if seat else next((l for p, l in labels if p in ("by", "near", "beside", "next", "behind")), None)
             origin = next((l for p, l in labels if p == "from" and l != aim), None) if not (seat or where) else None
             if origin is not None:
@@ -2287,6 +2296,14 @@ class _Reader:
                 self.act(name, action, words, target, None, None, False, None)
             if hold:
                 self.stay(name, None, hold, opening=False)
+
+    def screen_watched(self, verb) -> str | None:
+        """Return the TV-like label a look at a TV aims at ("watches TV": tv, else a TV_Cabinet's or a TV stand's
+        label), "" when the clause looks at a TV the scene lacks, None when it looks at no TV."""
+        if not any(c.dep_ in ("dobj", "pobj") and canonical_class(c.lower_) == "tv" for c in verb.subtree):
+            return None
+        return next((l for l in self.labels.labels if canonical_class(l) == "tv"), None) or next(
+            (l for l in self.labels.labels if "tv" in normalise(l).split("_")), "")
 
     def toward(self, verb, subjects: list[str], action: str | None) -> str | None:
         """Return the character a single-person action is done to or for, or None.

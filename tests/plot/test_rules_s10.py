@@ -129,3 +129,16 @@ def test_a_sit_prevented_before_it_can_happen_is_not_played(nlp, scenes):
     orders = orders_of("Before Gorm can sit down, Fiona pushes him away from the sofa.", scenes["living_room"], CAST)
     assert [o.kind for o in orders.characters["Gorm"]] == ["interact"]  # was: he sat after the push
     assert [o.kind for o in orders.characters["Fiona"]] == ["interact"]  # was: she started seated on the sofa
+
+
+@pytest.mark.parametrize("labels, aim", [
+    ({"sofa": ["Sofa_Corner"], "tv_cabinet": ["TV_Cabinet"], "door": ["Door"]}, "tv_cabinet"),  # was: the sofa
+    ({"sofa": ["Sofa_Corner"], "door": ["Door"]}, None),  # was: the sofa
+])
+def test_watching_tv_on_a_seat_looks_at_the_tv_like_label_never_the_seat(nlp, labels, aim):
+    from pipeline.plot.labels import SceneLabels
+
+    orders = orders_of("Gorm watches TV on the corner sofa.", SceneLabels(labels), CAST)
+    look = next(o for o in orders.characters["Gorm"] if o.kind == "act")
+    assert (look.action, look.target) == ("look", aim)
+    assert orders.characters["Gorm"][0].target == "sofa"
