@@ -1323,17 +1323,22 @@ class _Reader:
             self.opening(name, label, "stand")
 
     def main_of_before(self, verb):
-        """Return the action a "before" clause written ahead of it precedes in time, or None."""
+        """Return the last action a "before" clause written ahead of it precedes in time, or None ("Before
+        sitting down, Axel checks the wardrobe and looks out of the window": the look, the later of the two)."""
         gerund = verb.dep_ == "pcomp" and verb.head.lower_ == "before"  # "Before leaving, Amy waves"
         if not gerund and not any(c.dep_ == "mark" and c.lower_ == "before" for c in verb.children):
             return None
         if verb.dep_ == "advcl" and verb.head.i > verb.i:
-            return verb.head
+            return self.last_conjunct(verb.head)
         if gerund and verb.head.head.i > verb.i and self.is_action(verb.head.head):
-            return verb.head.head
+            return self.last_conjunct(verb.head.head)
         # the small parser often makes the "before" clause the root: the first action after its comma
         comma = next((t.i for t in verb.sent if t.i > verb.i and t.text == ","), None)
         return next((t for t in verb.sent if comma is not None and t.i > comma and self.is_action(t)), None)
+
+    def last_conjunct(self, verb):
+        """Return the last action joined to ``verb`` after it ("checks the wardrobe and looks out"), else ``verb``."""
+        return next((c for c in reversed(verb.conjuncts) if c.i > verb.i and self.is_action(c)), verb)
 
     def subordinate(self, verb) -> tuple[str, object] | None:
         """Return (time word, the main clause's verb) of a clause saying when another happens, or None.

@@ -142,3 +142,9 @@ def test_watching_tv_on_a_seat_looks_at_the_tv_like_label_never_the_seat(nlp, la
     look = next(o for o in orders.characters["Gorm"] if o.kind == "act")
     assert (look.action, look.target) == ("look", aim)
     assert orders.characters["Gorm"][0].target == "sofa"
+
+
+def test_a_before_clause_written_first_follows_every_action_joined_to_its_main_clause(nlp, scenes):
+    plot = "Before sitting down at the desk, Fiona checks the wardrobe and looks out of the window."
+    rows = places_of(orders_of(plot, scenes["bedroom"], CAST), "Fiona")
+    assert rows[-2:] == [("walk", "chair"), ("sit", "chair")]  # was: she sat between the wardrobe and the window
