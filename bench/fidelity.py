@@ -588,7 +588,8 @@ def main(argv: list[str] | None = None) -> int:
             if not args.misses or name in GATES:
                 score.pop("misses", None)
         print(json.dumps({"sets": scores, "built": built, "problems": problems,
-                          "held_out_misses_hidden": held_misses is not None}, indent=2, default=str))
+                          "held_out_misses_hidden": held_misses is not None or STAGE_HELDOUT in (built or {})},
+                         indent=2, default=str))
     else:
         if scores:
             print_sets(scores)
