@@ -1814,6 +1814,13 @@ class _Reader:
                 c.dep_ == "mark" and c.lower_ == "before" for c in verb.children) and any(
                 c.dep_ == "aux" and c.lower_ in ("can", "could") for c in verb.children):
             return  # "Before Jack can sit down, Amy pushes him away": he never gets to sit (nor to leave, ...)
+        if verb.dep_ == "xcomp" and self.lemma(verb.head) in ("try", "attempt") and lemma in INTERACTION_VERBS \
+                and any(c.dep_ == "cc" and c.lower_ == "but" for c in verb.head.children):
+            # "Jack tries to kiss her, but she pushes him away": the kiss never lands; he goes over to her
+            for partner in [n for c in verb.children if c.dep_ == "dobj" for n in self.refer(c) if n not in subjects][:1]:
+                for name in subjects:
+                    self.walk(name, self.position(partner), partner)
+            return
         if verb.dep_ == "xcomp" and self.lemma(verb.head) in ("pretend", "want", "wish", "hope", "refuse", "forget",
                                                               "need", "plan", "threaten", "mean"):
             return  # "pretends to sleep": nobody sleeps

@@ -148,3 +148,10 @@ def test_a_before_clause_written_first_follows_every_action_joined_to_its_main_c
     plot = "Before sitting down at the desk, Fiona checks the wardrobe and looks out of the window."
     rows = places_of(orders_of(plot, scenes["bedroom"], CAST), "Fiona")
     assert rows[-2:] == [("walk", "chair"), ("sit", "chair")]  # was: she sat between the wardrobe and the window
+
+
+def test_an_interaction_tried_but_stopped_is_not_played(nlp, scenes):
+    orders = orders_of("Fiona sits on the sofa. Gorm tries to kiss her, but she pushes him away.",
+                       scenes["living_room"], CAST)
+    assert interactions_of(orders, "Gorm") == [("push", "Fiona", "receiver")]  # was: the kiss, then the push
+    assert orders.characters["Gorm"][0].kind == "walk"  # he goes over to her
