@@ -31,3 +31,11 @@ def test_looking_out_of_a_window_named_for_its_room_aims_at_it():
     orders, _ = _orders("Maya looks out of the window.")
     looks = [order for order in orders.characters["Maya"] if order.kind == "act" and order.action == "look_window"]
     assert looks and looks[0].target in ("window_living", "window_bedroom"), orders.characters["Maya"]
+
+
+def test_a_phrase_finds_the_label_of_its_class_that_shares_its_words():
+    labels = SceneLabels({"cabinet_lower": ["Cabinet_Lower"], "island_kitchen": ["Island_Kitchen"],
+                          "window_living": ["Window_Living"], "window_bedroom": ["Window_Bedroom"]}, {})
+    assert labels.find_class("kitchen island") == "island_kitchen"
+    assert labels.find_class("bedroom window") == "window_bedroom"
+    assert labels.find_class("counter") == "cabinet_lower"  # no word shared: the first, as before
