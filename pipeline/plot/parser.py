@@ -1683,6 +1683,10 @@ class _Reader:
         particles = {c.lower_ for c in verb.children if c.dep_ in ("prt", "advmod", "prep", "acomp")}
         particles |= {g.lower_ for c in verb.children if c.dep_ in ("prt", "advmod") for g in c.children
                       if g.dep_ == "conj"}  # "jumps up and down"
+        # "runs to the door and out", "sprints across the room to the door and out"
+        ways = [c for c in verb.children if c.dep_ == "prep"]
+        particles |= {g.lower_ for c in ways + [g for c in ways for g in c.children if g.dep_ == "prep"]
+                      for g in c.children if g.dep_ == "conj" and g.lower_ in ("out", "outside")}
         particles |= {g.lower_ for c in verb.children if c.dep_ == "advmod" for g in c.children if g.dep_ in (
             "advmod", "prt") and g.lower_ in _PARTICLES}  # "walks in slowly": "in" hung on "slowly"
         places = self.places(verb)

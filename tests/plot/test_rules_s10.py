@@ -155,3 +155,10 @@ def test_an_interaction_tried_but_stopped_is_not_played(nlp, scenes):
                        scenes["living_room"], CAST)
     assert interactions_of(orders, "Gorm") == [("push", "Fiona", "receiver")]  # was: the kiss, then the push
     assert orders.characters["Gorm"][0].kind == "walk"  # he goes over to her
+
+
+@pytest.mark.parametrize("plot", ["Fiona runs to the door and out into the street.",
+                                  "Fiona sprints across the room to the door and out."])
+def test_a_way_to_the_door_and_out_is_an_exit(nlp, scenes, plot):
+    rows = orders_of(plot, scenes["living_room"], CAST).characters["Fiona"]
+    assert [(o.kind, o.target) for o in rows] == [("leave", "door")] and rows[0].pace > 1  # was: a walk there
