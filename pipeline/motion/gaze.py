@@ -61,10 +61,22 @@ PITCH_RANGE_RAD = (np.radians(-40.0), np.radians(25.0))
 NECK_SHARE = 0.4
 #: The turn is smoothed by a Gaussian this wide, seconds.
 SMOOTHING_S = 0.2
+#: The head turns against the chest at most this fast, radians per second: a quick standing turn's chest
+#: swings in bursts, one per step, which a smoothed head alone would lag and then catch with a snap.
+MAX_TWIST_RATE = np.radians(140.0)
 #: The eyes' midpoint in the rest pose: this far in front of and above the head joint, metres.
 EYES_OFFSET_M = np.array([0.0, -0.09, 0.07])
 #: Generators whose clips walk (the gaze leads along the path).
 WALKING = ("locomotion", "leave")
+
+
+def rate_limited(signal: np.ndarray, step: float) -> np.ndarray:
+    """Return ``signal`` (T,) followed frame by frame, moving at most ``step`` a frame towards it."""
+    out = np.empty_like(signal)
+    out[0] = signal[0]
+    for frame in range(1, len(signal)):
+        out[frame] = out[frame - 1] + np.clip(signal[frame] - out[frame - 1], -step, step)
+    return out
 
 
 def joint_forward(body, world, joint: str) -> np.ndarray:
@@ -244,6 +256,7 @@ def aim_head(body, rotations, root, ahead, leading, point, weight, pitch_weight,
         # Smoothed as a turn from the generator's own head direction (never snapping to a target).
         smooth_yaw = own_yaw + gaussian_filter1d(np.unwrap(wrap(wanted_yaw - own_yaw)), SMOOTHING_S * fps,
                                                  mode="nearest")
+        smooth_yaw = chest_yaw + rate_limited(np.unwrap(wrap(smooth_yaw - chest_yaw)), MAX_TWIST_RATE / fps)
         smooth_pitch = own_pitch + gaussian_filter1d(wanted_pitch - own_pitch, SMOOTHING_S * fps, mode="nearest")
         turn_yaw, turn_pitch = wrap(smooth_yaw - yaw), smooth_pitch - pitch
         active = np.flatnonzero((np.abs(turn_yaw) > 1e-6) | (np.abs(turn_pitch) > 1e-6))
