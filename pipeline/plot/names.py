@@ -66,7 +66,15 @@ NEUTRAL_NAMES = frozenset(
     "sky skyler toni yu".split()
 )
 
+#: Given names that are also everyday words, and their usual gender ("Will", "Hope", "May", "Bill").
+FEMALE_WORD_NAMES = frozenset("hope june may april summer autumn faith dawn mercy ivy pearl violet ruby olive poppy "
+                              "ginger honey crystal destiny harmony liberty willow jade charity patience".split())
+MALE_WORD_NAMES = frozenset("will bill bob buck jay ray rob chase hunter cliff dean grant heath lance rocky rusty "
+                            "wade woody rex sonny duke earl pierce art gene".split())
+FEMALE_NAMES = FEMALE_NAMES | FEMALE_WORD_NAMES
+MALE_NAMES = MALE_NAMES | MALE_WORD_NAMES
+
 #: names that are also everyday lower-case words ("rose", "frank", "holly"): not taken for a name on
-#: their own, only where the plot uses them as one (pipeline.plot.parser._is_name)
+#: their own, only where the plot uses them as one (pipeline.plot.parser._is_name, word_names_used)
 WORD_NAMES = frozenset("amber daisy frank hazel heather holly iris joy lily rose sky drew rowan miles ruth "
-                       "stella parker".split())
+                       "stella parker".split()) | FEMALE_WORD_NAMES | MALE_WORD_NAMES

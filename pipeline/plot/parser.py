@@ -31,6 +31,7 @@ from pipeline.plot.lexicon import (
     PACE_ADVERBS, PACE_INTENSIFIERS, PACE_VERBS, PERCEIVE, PLACES, READING, RISING_RECEIVER, SERVICE, SEATED_ACTOR, SEATED_BESIDE, SEATED_INTERACTIONS, SEATED_RECEIVER, SEAT_AT, SEAT_PREPS, SEATED_ACTIONS, SINGLE_SEATS, SIT, SOLO_CAPABLE, SOLO_GESTURES, STAND, STATIVE,
     ROOM_ENTRANCES, STEALTH, SYMMETRIC, TRAVEL_ACTS, WAKE, WALK_PREPS,
 )
+from pipeline.plot.names import WORD_NAMES
 from pipeline.text.actions import closest_actions
 from pipeline.plot import unplayed
 from pipeline.plot.orders import ENTRANCE, PACED_KINDS, Order, OrderSet, Repair
@@ -2835,6 +2836,32 @@ def _lower_case_names(text: str, cast: dict[str, str]) -> str:
     return re.sub(r"\b[a-z]+\b", name, text)
 
 
+_CAPITALISED = re.compile(r"\b[A-Z][a-z]+\b")
+#: What a sentence or a line of dialogue opens after.
+_OPENERS = '.!?:;"(\n'
+
+
+def word_names_used(text: str, cast: dict[str, str]) -> dict[str, str | None]:
+    """Return the given names that are also words ("Will", "Hope", "May") which the plot uses as names, with their
+    usual gender (None for "Sky", "Drew"): capitalised inside a sentence ("hugs Grace", "waves at Rose"), or opening
+    one right before a verb form of what people do ("Will hugs her", "May walks in"; not "Will you ..."). The
+    cast's own names are left to it."""
+    found = {}
+    for match in _CAPITALISED.finditer(text):
+        word = match.group(0)
+        if word.lower() not in WORD_NAMES or word in cast:
+            continue
+        before = text[:match.start()].rstrip(" \t")
+        following = text[match.end():].split()[:1]
+        opening = not before or before[-1] in _OPENERS
+        if opening and not (following and following[0].strip(",.;:!?").lower() in _VERB_FORMS):
+            continue
+        if not opening and before.split()[-1].lower() in ("a", "an", "the", "his", "her", "my", "their", "this"):
+            continue
+        found[word] = "female" if word.lower() in FEMALE_NAMES else "male" if word.lower() in MALE_NAMES else None
+    return found
+
+
 def parse_plot(plot: str, cast: dict[str, str], labels: SceneLabels) -> OrderSet:
     """Return each character's orders read from a plot (not yet validated).
 
@@ -2868,6 +2895,8 @@ def parse_plot(plot: str, cast: dict[str, str], labels: SceneLabels) -> OrderSet
     text = _ADVERB_PHRASE.sub(lambda m: _same_case(_ADVERB_PHRASES[m.group(1).lower()], m.group(1)), text)
     text = _SCREENPLAY_NAME.sub(lambda m: _screenplay_name(m.group(0), labels), text)
     text = _lower_case_names(text, cast)
+    # "Will hugs Grace", "Rose waves at her": names that are also words, used as names, count as the cast's
+    cast = {**word_names_used(text, cast), **cast}
     # "AMY (furious) slaps JACK", "Amy, smiling, enters": a manner aside hides the verb from the tagger
     text = drop_asides(text)
     # "Amy's sitting on the sofa": "'s" is "is" before a participle and what it is done on or to
