@@ -1560,7 +1560,10 @@ class _Reader:
                 prep in ("on", "onto") and n.lemma_.lower() in _BODY for prep, _, n in nouns):
             return "pat_shoulder"  # "puts a hand on Jack's shoulder"
         if lemma in ("give", "hand", "pass", "offer", "bring", "toss", "return", "slide", "serve") and people:
-            things = [n for _, _, n in nouns if (self.is_object(n) or n.pos_ == "NOUN" and not self.refer(n))
+            # "brings them to Jack": with someone to give to, 'them' is what is given
+            to_someone = any(prep == "to" and self.refer(n) for prep, _, n in nouns)
+            things = [n for _, _, n in nouns if (self.is_object(n) or n.pos_ == "NOUN" and not self.refer(n)
+                                                 or n.lower_ in _THING_PRONOUNS and (not self.refer(n) or to_someone))
                       and n.lemma_.lower() not in {*ACT_NOUNS, *BODY_PARTS}]  # "gives Amy a nod", "offers his hand"
             if things or lemma == "hand":
                 return "hand_over"
@@ -2836,6 +2839,8 @@ def _lower_case_names(text: str, cast: dict[str, str]) -> str:
     return re.sub(r"\b[a-z]+\b", name, text)
 
 
+#: Pronouns that stand for a thing handed over ("picks up a book and gives it to Amy").
+_THING_PRONOUNS = frozenset("it them this that these those one".split())
 _CAPITALISED = re.compile(r"\b[A-Z][a-z]+\b")
 #: What a sentence or a line of dialogue opens after.
 _OPENERS = '.!?:;"(\n'
