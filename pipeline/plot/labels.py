@@ -126,10 +126,12 @@ class SceneLabels:
         """Return the label spelled like ``phrase``, else the one of the same class that shares the most words
         with it, the first on a tie (``sofa`` finds ``couch`` and back, ``chair`` finds ``dining_chair``,
         ``kitchen island`` finds ``island_kitchen`` before ``cabinet_lower``), or None."""
-        own = class_of(phrase)
-        same = [label for label in self.instances if class_of(label) == own]
-        words = set(normalise(phrase).split("_"))
-        return self.find(phrase) or max(same, key=lambda label: len(words & set(label.split("_"))), default=None)
+        spelled = self.find(phrase)
+        if spelled:
+            return spelled
+        own, words = class_of(phrase), set(normalise(phrase).split("_"))
+        same = (label for label in self.instances if class_of(label) == own)
+        return max(same, key=lambda label: len(words & set(label.split("_"))), default=None)
 
     def seat_at(self, place: str | None, classes: tuple[str, ...]) -> str | None:
         """Return the label of the seat one takes "at" ``place`` (a desk, a table, a counter), or None.

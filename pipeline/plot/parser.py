@@ -2815,6 +2815,13 @@ _IS_CONTRACTED = re.compile(r"\b([A-Z][a-z]+)'s (\w+ing)(?= (?:on|in|at|by|near|
 _WORD = re.compile(r"[A-Za-z]+")
 
 
+def _verb_form_follows(text: str, end: int) -> bool:
+    """Return whether the word after character offset ``end`` of ``text`` is a verb form the lexicon knows
+    (``_VERB_FORMS``: "walks", "hugs"), punctuation around it ignored."""
+    after = text[end:].split()[:1]
+    return bool(after) and after[0].strip(",.;:!?").lower() in _VERB_FORMS
+
+
 def _lower_case_names(text: str, cast: dict[str, str]) -> str:
     """Return the plot with its names capitalised when the writer wrote none ("jack walks to the window").
 
@@ -2829,8 +2836,7 @@ def _lower_case_names(text: str, cast: dict[str, str]) -> str:
     def name(match) -> str:
         word = match.group(0)
         before = text[:match.start()].split()[-1:]
-        after = text[match.end():].split()[:1]
-        verb_next = bool(after) and after[0].strip(",.;:!?").lower() in _VERB_FORMS
+        verb_next = _verb_form_follows(text, match.end())
         if word in KNOWN_NAMES and (word not in english or verb_next and not (
                 before and before[0].lower() in ("a", "an", "the", "his", "her", "my", "their", "this", "that"))):
             return word.capitalize()
@@ -2857,9 +2863,8 @@ def word_names_used(text: str, cast: dict[str, str]) -> dict[str, str | None]:
         if word.lower() not in WORD_NAMES or word in cast:
             continue
         before = text[:match.start()].rstrip(" \t")
-        following = text[match.end():].split()[:1]
         opening = not before or before[-1] in _OPENERS
-        if opening and not (following and following[0].strip(",.;:!?").lower() in _VERB_FORMS):
+        if opening and not _verb_form_follows(text, match.end()):
             continue
         if not opening and before.split()[-1].lower() in ("a", "an", "the", "his", "her", "my", "their", "this"):
             continue
