@@ -239,9 +239,16 @@ def region_of(regions: np.ndarray, grid: WalkableGrid, bounds: np.ndarray) -> in
     found = found[found >= 0]
     if len(found):
         return int(np.bincount(found).argmax())
-    centre = grid.world_to_cell(np.asarray(bounds, dtype=float)[:, :2].mean(axis=0)[None])[0]
-    inside = np.all((centre >= 0) & (centre < regions.shape))
-    return int(regions[centre[0], centre[1]]) if inside else -1
+    return int(_regions_at(regions, grid, np.asarray(bounds, dtype=float)[:, :2].mean(axis=0)[None])[0])
+
+
+def _regions_at(regions: np.ndarray, grid: WalkableGrid, xy: np.ndarray) -> np.ndarray:
+    """Return the room index under each point ``xy`` (n, 2) metres, (n,) int, -1 off the floor plan."""
+    cells = grid.world_to_cell(np.asarray(xy, dtype=float))
+    inside = np.all((cells >= 0) & (cells < regions.shape), axis=1)
+    found = np.full(len(cells), -1, dtype=int)
+    found[inside] = regions[cells[inside, 0], cells[inside, 1]]
+    return found
 
 
 def name_places(contents: list[list], entrances: set[int], scene_name: str = "") -> list[Place]:
@@ -406,15 +413,15 @@ def room_at(scene, xy: np.ndarray) -> int:
     """Return the index of the room a point (2,) metres lies in, -1 off the floor plan or without rooms."""
     if scene.regions is None:
         return -1
-    cell = scene.walkable.world_to_cell(np.asarray(xy, dtype=float)[None])[0]
-    inside = np.all((cell >= 0) & (cell < scene.regions.shape))
-    return int(scene.regions[cell[0], cell[1]]) if inside else -1
+    return int(_regions_at(scene.regions, scene.walkable, np.asarray(xy, dtype=float)[None])[0])
 
 
 def outside_room(scene, spots: np.ndarray, place: Place) -> np.ndarray:
     """Return the spots (n, 2) metres that lie outside a place's room (all of them when none does): one
     who first walks into a room sets off from another."""
-    outside = np.array([room_at(scene, xy) != place.index for xy in spots], dtype=bool)
+    if scene.regions is None:
+        return spots
+    outside = _regions_at(scene.regions, scene.walkable, spots) != place.index
     return spots[outside] if outside.any() else spots
 
 
