@@ -12,8 +12,9 @@ Sets: ``heldout3`` (``tests/plot/heldout3/plots.json``, FROZEN in session 10) an
 session was read and before the parser was run on it, are the **held-out gates** (``GATES``). ``heldout`` (v1,
 ``tests/plot/heldout/plots.json``, frozen in session 2) has been a **development set** since v2
 landed: its file stays frozen, but its misses may be read and tuned against. ``dev``
-(``tests/plot/dev/plots.json``) is the development set the rules were written on. Both
-development sets are reported beside the gate.
+(``tests/plot/dev/plots.json``) is the development set the rules were written on.
+``dev_stranger_s11`` (session 11) was written by a stranger to the rules, before the parser ran on
+it. The development sets are reported beside the gates.
 
 Orders part: every plot of each set goes through ``pipeline.plot.module.orders_for_scene`` (the ``crafter-stage orders --json``
 document); its key-action checks are scored by ``pipeline.plot.fidelity`` (format and check
@@ -85,14 +86,17 @@ ROOT = Path(__file__).resolve().parents[1]
 SETS = {"heldout3": ROOT / "tests" / "plot" / "heldout3" / "plots.json",
         "heldout2": ROOT / "tests" / "plot" / "heldout2" / "plots.json",
         "heldout": ROOT / "tests" / "plot" / "heldout" / "plots.json",
-        "dev": ROOT / "tests" / "plot" / "dev" / "plots.json"}
+        "dev": ROOT / "tests" / "plot" / "dev" / "plots.json",
+        # Session 11, helper scribe: plots written by a stranger to the rules (a development set: fixers tune on it).
+        "dev_stranger_s11": ROOT / "tests" / "plot" / "dev_stranger_s11" / "plots.json"}
 #: The held-out gates (v3 written in session 10, v2 in session 3): each must reach KEY_ACTIONS_MIN with
 #: every plot's orders valid, and their misses are never printed; the other sets are development sets
 #: reported beside them.
 GATES = ("heldout3", "heldout2")
 #: Column headings of the printed tables.
 LABELS = {"heldout3": "v3 held-out (gate)", "heldout2": "v2 held-out (gate)", "heldout": "v1 (now dev)",
-          "dev": "dev", "stage": "stage probes", "stage_heldout": "held-out probes"}
+          "dev": "dev", "dev_stranger_s11": "dev stranger s11", "stage": "stage probes",
+          "stage_heldout": "held-out probes"}
 #: Plots built in the built part. v2: one-way interactions in several wordings (a slap then a fast
 #: exit, a passive push, a kick, a kiss, a pat, a passive hand-over), an entrance and a handshake
 #: after getting up, staying by the window the whole time, two sitters, an unknown action, a
@@ -105,7 +109,8 @@ BUILT_IDS = {"heldout3": ("x01", "x14", "x34", "x81", "x106"),
              "heldout2": ("v02", "v03", "v04", "v05", "v11", "v16", "v35", "v40", "v52", "v55", "v68", "v74",
                          "v84", "v88", "v95"),
              "heldout": ("h01", "h02", "h03", "h04", "h07", "h08", "h09", "h10", "h11", "h25", "h31"),
-             "dev": ("d01", "d03", "d04", "d05", "d06", "d07", "d08")}
+             "dev": ("d01", "d03", "d04", "d05", "d06", "d07", "d08"),
+             "dev_stranger_s11": ()}
 #: Built-shot staging probes (``crafter-stage-checks/1``, ``tests/fidelity_stage/README.md``): every
 #: plot is built and asked only of the composed stage (no orders part).
 STAGE = "stage"
