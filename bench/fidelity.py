@@ -14,7 +14,8 @@ session was read and before the parser was run on it, are the **held-out gates**
 landed: its file stays frozen, but its misses may be read and tuned against. ``dev``
 (``tests/plot/dev/plots.json``) is the development set the rules were written on.
 ``dev_stranger_s11`` (session 11) was written by a stranger to the rules, before the parser ran on
-it. The development sets are reported beside the gates.
+it. The development sets are reported beside the gates. ``fresh_s11`` (``UNSEEN``, FROZEN in session
+11) is an unseen batch in the same styles: not a gate, but its misses are hidden like a gate's.
 
 Orders part: every plot of each set goes through ``pipeline.plot.module.orders_for_scene`` (the ``crafter-stage orders --json``
 document); its key-action checks are scored by ``pipeline.plot.fidelity`` (format and check
@@ -58,8 +59,8 @@ door" is seen at frame 0 (``visible``), whether an act "at" someone or something
 Held-out built probes (``--set stage_heldout``, not in ``all``): ``tests/fidelity_heldout/plots.json``
 (FROZEN in session 10, its README), asked like the staging probes; their failures are never printed.
 
-The gates' misses are never printed, nor their built-shot failures (nobody may tune against them:
-only per-type totals); ``--misses`` lists the development sets'. Exit status 1 unless: on each
+The misses of the gates and of the ``UNSEEN`` sets are never printed, nor their built-shot failures
+(nobody may tune against them: only per-type totals); ``--misses`` lists the development sets'. Exit status 1 unless: on each
 held-out gate key actions >= 95 % and valid orders 100 %, median orders time <= 50 ms per plot on every
 set, and (with ``--built``) every built-shot check passes.
 """
@@ -88,14 +89,19 @@ SETS = {"heldout3": ROOT / "tests" / "plot" / "heldout3" / "plots.json",
         "heldout": ROOT / "tests" / "plot" / "heldout" / "plots.json",
         "dev": ROOT / "tests" / "plot" / "dev" / "plots.json",
         # Session 11, helper scribe: plots written by a stranger to the rules (a development set: fixers tune on it).
-        "dev_stranger_s11": ROOT / "tests" / "plot" / "dev_stranger_s11" / "plots.json"}
+        "dev_stranger_s11": ROOT / "tests" / "plot" / "dev_stranger_s11" / "plots.json",
+        # Session 11, helper scribe: an unseen batch in the same styles (FROZEN; only scribe and the lead read it).
+        "fresh_s11": ROOT / "tests" / "plot" / "fresh_s11" / "plots.json"}
 #: The held-out gates (v3 written in session 10, v2 in session 3): each must reach KEY_ACTIONS_MIN with
 #: every plot's orders valid, and their misses are never printed; the other sets are development sets
 #: reported beside them.
 GATES = ("heldout3", "heldout2")
+#: Unseen sets that are not gates: scored and reported like a gate (totals per type), misses never printed.
+UNSEEN = ("fresh_s11",)
 #: Column headings of the printed tables.
 LABELS = {"heldout3": "v3 held-out (gate)", "heldout2": "v2 held-out (gate)", "heldout": "v1 (now dev)",
-          "dev": "dev", "dev_stranger_s11": "dev stranger s11", "stage": "stage probes",
+          "dev": "dev", "dev_stranger_s11": "dev stranger s11", "fresh_s11": "fresh s11 (unseen)",
+          "stage": "stage probes",
           "stage_heldout": "held-out probes"}
 #: Plots built in the built part. v2: one-way interactions in several wordings (a slap then a fast
 #: exit, a passive push, a kick, a kiss, a pat, a passive hand-over), an entrance and a handshake
@@ -110,7 +116,7 @@ BUILT_IDS = {"heldout3": ("x01", "x14", "x34", "x81", "x106"),
                          "v84", "v88", "v95"),
              "heldout": ("h01", "h02", "h03", "h04", "h07", "h08", "h09", "h10", "h11", "h25", "h31"),
              "dev": ("d01", "d03", "d04", "d05", "d06", "d07", "d08"),
-             "dev_stranger_s11": ()}
+             "dev_stranger_s11": (), "fresh_s11": ()}
 #: Built-shot staging probes (``crafter-stage-checks/1``, ``tests/fidelity_stage/README.md``): every
 #: plot is built and asked only of the composed stage (no orders part).
 STAGE = "stage"
@@ -121,7 +127,7 @@ STAGE_FORMAT = "crafter-stage-checks/1"
 STAGE_HELDOUT = "stage_heldout"
 STAGE_HELDOUT_SET = ROOT / "tests" / "fidelity_heldout" / "plots.json"
 #: The sets whose misses and built-shot failures are never printed.
-HIDDEN = (*GATES, STAGE_HELDOUT)
+HIDDEN = (*GATES, *UNSEEN, STAGE_HELDOUT)
 #: Keys of the stage set beyond the plot checks': bases ``reaches`` (walks up to that character)
 #: and ``ends`` (at that place, or hidden, at the last frame); on a ``starts`` check ``visible``
 #: (seen at frame 0, standing in the room), on a single-person act ``at`` (faces that character or place),
@@ -546,14 +552,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--ids", help="build only these plot ids (comma-separated), of the sets chosen")
     parser.add_argument("--keep", type=Path, help="build the shots in this folder and keep them (default: a temporary one)")
     parser.add_argument("--misses", action="store_true",
-                        help="list the development sets' misses and built-shot failures (never the gate's)")
+                        help="list the development sets' misses and built-shot failures (never the gates' or unseen sets')")
     parser.add_argument("--json", action="store_true", help="print one JSON document instead")
     args = parser.parse_args(argv)
 
     names = list(SETS) if args.set == "all" else [name for name in SETS if name == args.set]
     cases = {name: load_checks(SETS[name]) for name in names}
     scores = {name: score_set(cases[name]) for name in names}
-    held_misses = [scores[gate].pop("misses") for gate in GATES if gate in scores] or None
+    held_misses = [scores[name].pop("misses") for name in HIDDEN if name in scores] or None
     built = None
     if args.built or args.set in (STAGE, STAGE_HELDOUT):
         chosen = {name: [case for case in cases[name] if case["id"] in BUILT_IDS[name]] for name in names}
@@ -590,7 +596,7 @@ def main(argv: list[str] | None = None) -> int:
         for name in (name for name in HIDDEN if name in (built or {})):
             built[name].pop("failures")
         for name, score in scores.items():
-            if not args.misses or name in GATES:
+            if not args.misses or name in HIDDEN:
                 score.pop("misses", None)
         print(json.dumps({"sets": scores, "built": built, "problems": problems,
                           "held_out_misses_hidden": held_misses is not None or STAGE_HELDOUT in (built or {})},
@@ -599,7 +605,7 @@ def main(argv: list[str] | None = None) -> int:
         if scores:
             print_sets(scores)
         if args.misses:
-            for name in (name for name in scores if name not in GATES):
+            for name in (name for name in scores if name not in HIDDEN):
                 for miss in scores[name]["misses"]:
                     print(f"  MISS {name} {miss['id']} {json.dumps(miss['check'])}\n       {miss['plot']}\n"
                           f"       {miss['problem'] or ''} {json.dumps(miss['orders'])}")

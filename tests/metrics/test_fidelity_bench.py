@@ -44,7 +44,7 @@ def test_the_gates_are_v3_and_v2_and_their_built_plots_exist():
     from pipeline.plot.fidelity import load_checks
 
     assert bench.GATES == ("heldout3", "heldout2") and set(bench.SETS) == {"heldout3", "heldout2", "heldout", "dev",
-                                                                          "dev_stranger_s11"}
+                                                                          "dev_stranger_s11", "fresh_s11"}
     for name, ids in bench.BUILT_IDS.items():
         known = {case["id"] for case in load_checks(bench.SETS[name])}
         assert set(ids) <= known, f"{name}: BUILT_IDS not in the set: {sorted(set(ids) - known)}"
