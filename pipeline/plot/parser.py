@@ -1832,6 +1832,12 @@ class _Reader:
         if verb.dep_ == "xcomp" and self.lemma(verb.head) in ("pretend", "want", "wish", "hope", "refuse", "forget",
                                                               "need", "plan", "threaten", "mean"):
             return  # "pretends to sleep": nobody sleeps
+        if any(c.dep_ == "neg" for c in verb.children) and not any(
+                c.lower_ in ("until", "till") or c.dep_ == "advcl" and any(m.lower_ in ("until", "till")
+                                                                          for m in c.children) for c in verb.children):
+            # (not "doesn't sit down until Runa has left": he sits after she has)
+            self.not_done(verb, lemma, subjects, labels, particles)
+            return
         if lemma == "do" and verb.dep_ == "aux" and verb.head.i > verb.i and verb.head.pos_ == "NOUN" \
                 and not self.is_action(verb.head):
             # "Amy does push-ups by the window": the small parser makes the thing done the clause's head
@@ -2145,6 +2151,31 @@ class _Reader:
                 self.walk(name, target)
             for label in onward[:1]:
                 self.walk(name, label)
+
+    def not_done(self, verb, lemma: str, subjects: list[str], labels, particles: set[str]) -> None:
+        """Read a clause that says its action is not done ("does not sit down", "never leaves the window").
+
+        One who does not leave, move or get up stays where the clause puts them to the end of the shot: "never
+        leaves the window" (there, standing), "doesn't get off the sofa" (seated on it), "does not move" (where
+        they are). Any other action is not played, and a line says so.
+        """
+        if lemma in LEAVE | STAND | _STAYING or lemma == "get" and particles & {"up", "off", "out"}:
+            place = next((l for p, l in labels if p in ("", "from", "off", "of", "out", "on", "in", "at", "by",
+                                                         "near", "beside", "next")), None)
+            lying = place in self.labels.lieable() and normalise(place) == "bed" and any(
+                p in ("in", "of", "out") for p, l in labels if l == place)
+            for name in subjects:
+                if place in self.labels.sittable() and (lying or any(
+                        p not in _NEAR for p, l in labels if l == place)):
+                    self.seat(name, "lie" if lying else "sit", place, opening=True)  # "never gets out of bed"
+                    place = None
+                self.stay(name, place, True, opening=True)
+            return
+        neg = next(c for c in verb.children if c.dep_ == "neg")
+        words = unplayed.clause_words(self, verb)
+        for name in subjects:
+            self.repairs.append(Repair(name, None, "not-played", f"{name}: '{neg.text} {words}': said not to "
+                                                                 "happen, not played"))
 
     def approached(self, verb, subjects: list[str]) -> list[str]:
         """Return whom the action conjoined to a walk "over" or "up" is done to ("runs over and hugs Lena")."""
@@ -2747,6 +2778,7 @@ _ATTEMPTS = frozenset("about try attempt going ready".split())
 #: verbs that hold out a hand to be taken ("holds out his hand", "offers his hand", "extends a hand")
 _OFFERING = frozenset("hold offer extend stick put reach stretch".split())
 #: nouns of a seat taken ("takes a seat", "pulls up a chair")
+_STAYING = frozenset("move budge stir rise".split())  # not done, one stays ("never moves from the sofa")
 _SEAT_NOUNS = frozenset("seat seats chair stool armchair".split())
 #: "makes a run (dash, break) for": the verb of motion meant
 _DASHES = {"run": "run", "dash": "dash", "break": "run", "beeline": "hurry", "bolt": "bolt"}
