@@ -2191,7 +2191,10 @@ class _Reader:
         """Return the characters a narrator's verb shows ("We find Tom on the couch"), or []."""
         if lemma not in _SHOWING or not any(c.dep_ == "nsubj" and c.lower_ in _NARRATORS for c in verb.children):
             return []
-        return [n for prep, noun in self.places(verb) if prep in ("", "on", "with", "upon") for n in self.refer(noun)]
+        # "We find Tom and Amy asleep on the couch": the parse makes them the subjects of "asleep"
+        return [n for prep, noun in self.places(verb) if prep in ("", "on", "with", "upon") for n in self.refer(noun)] + [
+            n for c in verb.children if c.dep_ in ("ccomp", "xcomp", "oprd") and c.i > verb.i
+            for g in c.children if g.dep_ == "nsubj" for n in self.refer(g)]
 
     def opening_shown(self, verb, names: list[str]) -> None:
         """Start characters a narrator finds where the clause puts them: asleep (lying), on a seat
@@ -2202,20 +2205,41 @@ class _Reader:
         self.pace = None
         self.note(names)
         self.subject = names
-        tokens = self.own_tokens(verb)
-        asleep = any(t.lower_ in ("asleep", "sleeping", "dozing", "napping") for t in tokens)
-        for prep, noun in self.places(verb):
-            label = self.ground(noun)
-            if not label:
+        for name, (prep, label, asleep) in self.shown_places(verb, names).items():
+            if asleep and label in self.labels.lieable():
+                self.seat(name, "lie", label, opening=True)
+            elif prep in ("on", "in") and label in self.labels.sittable():
+                self.seat(name, "sit", label, opening=True)
+            else:
+                self.opening(name, label, "stand")
+
+    def shown_places(self, verb, names: list[str]) -> dict[str, tuple[str, str, bool]]:
+        """Return where a narrator's clause shows each character: {name: (preposition, label, asleep)}.
+
+        Each name has the words after it up to the next name shown ("We see Jory on the sofa and Wren asleep
+        in the armchair": Jory on the sofa, Wren asleep in the armchair); a name with no place of its own has
+        the next one's ("We find Tom and Amy asleep on the couch").
+        """
+        mentions = [t for t in verb.subtree if t.i > verb.i and (t.lower_ in self.names or t.pos_ == "PRON")
+                    and self.refer(t) and set(self.refer(t)) <= set(names)]
+        # "We find Cyrus sitting at the desk": a participle's place is read with it (on the chair at the desk)
+        own = {t.i for t in verb.subtree} - {g.i for t in verb.subtree if t.i != verb.i and t.pos_ == "VERB"
+                                             and t.tag_ in ("VBG", "VBN") for g in t.subtree}
+        found, pending = {}, []
+        for k, mention in enumerate(mentions):
+            end = mentions[k + 1].i if k + 1 < len(mentions) else verb.sent.end
+            words = [t for t in verb.subtree if mention.i < t.i < end and t.i in own]
+            # (a place the parse joins the next name to, "the sofa and Wren", grounds by its own words)
+            place = next(((t, label) for t in words if t.pos_ in ("NOUN", "PROPN") and t.lower_ not in self.names
+                          and (label := self.ground(t) or lexicon_label(self.phrase(t), self.labels))), None)
+            pending += [n for n in self.refer(mention) if n not in found and n not in pending]
+            if place is None:
                 continue
-            for name in names:
-                if asleep and label in self.labels.lieable():
-                    self.seat(name, "lie", label, opening=True)
-                elif prep in ("on", "in") and label in self.labels.sittable():
-                    self.seat(name, "sit", label, opening=True)
-                else:
-                    self.opening(name, label, "stand")
-            return
+            prep = place[0].head.lower_ if place[0].head.pos_ == "ADP" else ""
+            asleep = any(t.lower_ in ("asleep", "sleeping", "dozing", "napping") for t in words)
+            found.update({name: (prep, place[1], asleep) for name in pending})
+            pending = []
+        return found
 
     def unknown(self, verb, lemma: str) -> bool:
         """Return whether a verb is a body action the library lacks (reported, never swapped)."""
@@ -2842,6 +2866,22 @@ def _screenplay_name(word: str, labels: SceneLabels) -> str:
     return word
 
 
+#: a screenplay's "Enter AMY." / "Exit Jack and Amy." / "Exeunt Tom, Ana." opening a sentence
+_STAGE_DIRECTION = re.compile(r"(^|[.!?;:\n]\s*)(?i:(enter|exit|exeunt))\s+"
+                              r"([A-Z][\w'-]*(?:\s*(?:,|\band\b|&)\s*[A-Z][\w'-]*)*)")
+
+
+def _stage_directions(text: str) -> str:
+    """Return the plot with a screenplay's entrances and exits written as sentences: "Enter Paloma, out of
+    breath." -> "Paloma enters, out of breath.", "Exit Jack and Amy." -> "Jack and Amy exit."."""
+    def sentence(match) -> str:
+        names, verb = match.group(3), "enter" if match.group(2).lower() == "enter" else "exit"
+        several = "," in names or "&" in names or re.search(r"\band\b", names) is not None
+        return f"{match.group(1)}{names} {verb if several else verb + 's'}"
+
+    return _STAGE_DIRECTION.sub(sentence, text)
+
+
 _IS_CONTRACTED = re.compile(r"\b([A-Z][a-z]+)'s (\w+ing)(?= (?:on|in|at|by|near|next|with|to|behind|beside|a|an|the|his|"
                             r"her|their|quietly|alone)\b)")
 _WORD = re.compile(r"[A-Za-z]+")
@@ -2937,6 +2977,7 @@ def parse_plot(plot: str, cast: dict[str, str], labels: SceneLabels) -> OrderSet
     text = _ADVERB_PHRASE.sub(lambda m: _same_case(_ADVERB_PHRASES[m.group(1).lower()], m.group(1)), text)
     text = _SCREENPLAY_NAME.sub(lambda m: _screenplay_name(m.group(0), labels), text)
     text = _lower_case_names(text, cast)
+    text = _stage_directions(text)  # "Enter Paloma." -> "Paloma enters."
     # "Will hugs Grace", "Rose waves at her": names that are also words, used as names, count as the cast's
     cast = {**word_names_used(text, cast), **cast}
     # "AMY (furious) slaps JACK", "Amy, smiling, enters": a manner aside hides the verb from the tagger

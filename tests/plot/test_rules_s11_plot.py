@@ -37,3 +37,31 @@ def test_not_until_is_done_after(nlp, scenes):
     # a guard (passes before too): "doesn't sit down until Runa has left" is a sit after her leave
     orders = orders_of("Tarik doesn't sit down until Runa has left the room.", scenes["living_room"], CAST)
     assert [o.kind for o in orders.characters["Tarik"]][-1] == "sit"
+
+
+@pytest.mark.parametrize("plot, entering, leaving", [
+    ("INT. CAFE - DAY. Amy wipes the counter. Enter Jack, out of breath.", ["Jack"], []),
+    ("Amy sits in the armchair. Jack bows to her. Exit Jack.", [], ["Jack"]),
+    ("ENTER JACK and AMY. They hug. EXIT AMY.", ["Jack", "Amy"], ["Amy"]),
+])
+def test_a_screenplays_enter_and_exit_are_an_entrance_and_a_leave(nlp, scenes, plot, entering, leaving):
+    orders = orders_of(plot, scenes["cafe"], CAST)
+    for name in entering:  # was: nothing (Jack idled)
+        assert orders.characters[name][0].kind == "start" and orders.characters[name][0].action == "enter"
+    for name in leaving:  # was: no leave
+        assert orders.characters[name][-1].kind == "leave"
+
+
+@pytest.mark.parametrize("plot, starts", [
+    # was: both in the armchair (the first clause's place served every name)
+    ("We see Jack on the sofa and Amy asleep in the armchair.", {"Jack": ("sofa", "sit"), "Amy": ("armchair", "sit")}),
+    # was: sitting (the "asleep" the parse hangs on the verb was not read)
+    ("The scene opens with Jack asleep on the sofa. Amy comes in.", {"Jack": ("sofa", "lie")}),
+    # was: Tom nowhere (read as the subject of "asleep")
+    ("We find Tom and Amy asleep on the couch.", {"Tom": ("sofa", "lie"), "Amy": ("sofa", "lie")}),
+])
+def test_a_narrator_shows_each_character_where_the_words_after_their_name_say(nlp, scenes, plot, starts):
+    orders = orders_of(plot, scenes["living_room"], CAST)
+    for name, (target, pose) in starts.items():
+        first = orders.characters[name][0]
+        assert (first.kind, first.target, first.pose) == ("start", target, pose)
