@@ -389,9 +389,8 @@ class _Reader:
         elif word in ("he", "him", "himself", "she", "her", "herself") and token.dep_ != "poss":
             gender = "female" if word in FEMALE else "male"
             matches = [n for n in reversed(self.recent) if self.characters[n].gender == gender]
-            if token.dep_ == "nsubj" and token.i and self.doc[token.i - 1].lower_ == "then":
-                # "First Lola hugs Marta, then she hugs Pablo": the one who went on is the one who did the first
-                matches = [n for n in self.subject if self.characters[n].gender == gender][:1] + matches
+            if token.dep_ == "nsubj":
+                matches = self.continued(token, gender) + matches
             if token.dep_ in ("dobj", "pobj", "dative") and not word.endswith("self"):
                 # "Omar kicked him back": an object pronoun is someone other than the clause's subject
                 matches = [n for n in matches if n not in self.subject] or matches
@@ -429,6 +428,27 @@ class _Reader:
             if child.dep_ == "conj" and not self.starts_clause(child):
                 found += [n for n in self.refer(child) if n not in found]
         return found
+
+    def continued(self, pronoun, gender: str) -> list[str]:
+        """Return the one a subject pronoun goes on about when two of its gender were just named, else [].
+
+        "Kurt walks over to Jannik. He punches him": the subject of the clause before (Kurt) goes on,
+        not the one named last. A reply ("she shoves her back", "bows too", "kisses him in return") is
+        the turn of the one the latest interaction was done to; after a hand-over the one handed the
+        thing goes on with it ("hands Timo a glass. He takes a sip": recency names Timo already).
+        """
+        before = [n for n in self.subject if self.characters[n].gender == gender]
+        others = [n for n in self.recent if self.characters[n].gender == gender and n not in self.subject]
+        if len(before) != 1 or not others:
+            return []
+        verb = pronoun.head
+        said = " " + " ".join(t.lower_ for t in verb.subtree) + " "
+        if any(c.lower_ in ("back", "too") and c.dep_ in ("advmod", "prt") for c in verb.children) or any(
+                f" {words} " in said for words in (*ANSWER_PHRASES, "as well", "in turn")):
+            action, actor, indices = self.exchanges[-1] if self.exchanges else (None, None, {})
+            return [n for n in indices if n != actor and self.characters[n].gender == gender][:1]
+        last = [self.characters[n].orders[i] for n, i in self.events.get(self.current, ()) if n == before[0]]
+        return [] if any(o.kind == "interact" and o.action == "hand_over" for o in last) else before
 
     def retaliated(self, pronoun, matches: list[str]) -> list[str]:
         """Return the one a third person's blow lands on when a pronoun could mean either side of the last one.
