@@ -2048,6 +2048,10 @@ class _Reader:
         # "walks away to the door": a walk there, no exit said
         away_to = particles & {"out", "outside", "away"} == {"away"} and any(p in ("to", "toward", "towards")
                                                                              for p, _ in labels)
+        if lemma == "leave" and (left_at := self.left_at(verb, labels)) is not None:
+            # "leaves it on the nightstand", "leaves her cup on the counter": put down there, no exit
+            self.acted(verb, "put_down", subjects, [("at", left_at)], opening, hold)
+            return
         if lemma in LEAVE or (lemma in MOTION | STEALTH and not away_to and (
                 {"out", "away", "outside"} & particles or home
                 or "off" in particles and not labels) and not (lemma == "storm" and {"off", "away"} & particles)) or (
@@ -2171,6 +2175,16 @@ class _Reader:
                 self.walk(name, target)
             for label in onward[:1]:
                 self.walk(name, label)
+
+    def left_at(self, verb, labels) -> str | None:
+        """Return where a "leave" puts a thing down ("leaves it on the nightstand": the nightstand; "leaves her
+        umbrella at the door": the door), or None when it leaves a place or a person ("leaves the room", "leaves
+        Amy on the sofa") or goes out by the door ("leaves the party by the back door")."""
+        things = [c for c in verb.children if c.dep_ == "dobj" and not self.refer(c) and not self.ground(c)
+                  and normalise(c.lemma_) not in PLACES]
+        door = lexicon_label("door", self.labels)
+        return next((l for p, l in labels if p in ("on", "in", "at", "by", "beside", "next", "near", "under", "behind")
+                     and not (p == "by" and l == door)), None) if things else None
 
     def not_done(self, verb, lemma: str, subjects: list[str], labels, particles: set[str]) -> None:
         """Read a clause that says its action is not done ("does not sit down", "never leaves the window").
