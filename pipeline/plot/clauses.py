@@ -94,8 +94,11 @@ def split_joints(text: str, names: set[str], verbs: frozenset[str] = frozenset()
                 clause_words[-2].lower() == "with" or _stem(clause_words[-2].lower()) in _GIVING):
             continue  # "hands Jack and Tom drinks", "walks in with Jack and Tom follows": a list of names
         # "She leaves, and Maren sits down": a subject pronoun leads a clause as a name does
+        # "Odin does a cartwheel and Eira applauds", "Lena serves Omar a coffee and Kate waves": the clause before
+        # may have any finite verb, one the action lists lack included
         if not any(w in names or w.lower() in ("he", "she") for w in clause_words) \
-                or not any(_verb(w.lower()) for w in clause_words):
+                or not any(_verb(w.lower()) or w.lower() not in _VERB_FORMS and _finite(w.lower(), verbs)
+                           for w in clause_words if w not in names):
             continue
         pieces.append(text[last:joint.start()] + ". " + ("Then " if then else ""))
         starts.append(sum(len(p) for p in pieces) - (len("Then ") if then else 0))

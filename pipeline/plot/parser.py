@@ -644,10 +644,13 @@ class _Reader:
                     # "hands Ravi his coat", "waves Emil over": the name right after the verb is its object, though
                     # the parse reads it as a clause or an adverb (of "over")
                     pairs.append(("", next_name))
-                    visit(next_name, "")
+                    # "offers Aisling a chocolate": the thing, read as the misread name's object, is the verb's
+                    visit(next_name, None if next_name.pos_ == "VERB" else "")
                     if child.i == next_name.i:
                         continue
-                if child.dep_ in ("dobj", "attr", "dative") and prep is None or (
+                if child.dep_ == "dative" and child.pos_ == "ADP" and prep is None:
+                    visit(child, child.lower_)  # "gives them to Arne": to Arne, as "prep" would say
+                elif child.dep_ in ("dobj", "attr", "dative") and prep is None or (
                         child.dep_ in ("npadvmod", "appos") and prep is None and self.refer(child)):  # "Jack slaps Amy"
                     pairs.append(("", child))
                     # "visits the wardrobe and the desk": each place of the scene it names
@@ -1579,15 +1582,26 @@ class _Reader:
         if lemma in ("put", "place", "rest", "lay") and "hand" in noun_lemmas and people and any(
                 prep in ("on", "onto") and n.lemma_.lower() in _BODY for prep, _, n in nouns):
             return "pat_shoulder"  # "puts a hand on Jack's shoulder"
-        if lemma in ("give", "hand", "pass", "offer", "bring", "toss", "return", "slide", "serve") and people:
+        if lemma in ("give", "hand", "pass", "offer", "bring", "toss", "return", "slide", "serve", "fetch", "get") \
+                and people:
             # "brings them to Jack": with someone to give to, 'them' is what is given
             to_someone = any(prep == "to" and self.refer(n) for prep, _, n in nouns)
-            things = [n for _, _, n in nouns if (self.is_object(n) or n.pos_ == "NOUN" and not self.refer(n)
+            if lemma in CARRY and not to_someone and any(prep == "to" and self.ground(n) for prep, _, n in nouns):
+                return None  # "brings them to the counter": carried to a place, given to nobody
+            things = [n for prep, _, n in nouns if prep == "" and (self.is_object(n) or n.pos_ == "NOUN" and not self.refer(n)
                                                  or n.lower_ in _THING_PRONOUNS and (not self.refer(n) or to_someone))
                       and n.lemma_.lower() not in {*ACT_NOUNS, *BODY_PARTS}]  # "gives Amy a nod", "offers his hand"
-            if things or lemma == "hand":
+            # "offers Ilka a biscuit": the thing read as the receiver's apposition
+            things += [c for prep, _, n in nouns if prep == "" and self.refer(n) for c in n.children
+                       if c.dep_ == "appos" and c.pos_ == "NOUN" and not self.refer(c)
+                       and c.lemma_.lower() not in {*ACT_NOUNS, *BODY_PARTS}]
+            if things or lemma in ("hand", "serve"):  # "Emil serves him": what is served goes without saying
                 return "hand_over"
             return None
+        if lemma in ("hand", "pass") and not people and any(
+                prep == "" and not self.refer(n) and (n.lower_ in _THING_PRONOUNS or n.pos_ == "NOUN" and not self.ground(n)
+                                                      and n.lemma_.lower() not in MAKE_IDIOMS) for prep, _, n in nouns):
+            return "hand_over"  # "he passes it across", "hands the letter over": to the one there (who asked)
         thing = any(prep == "" and not self.refer(n) and n.pos_ == "NOUN" and n.lemma_.lower() not in _BODY | _PARTS
                     for prep, _, n in nouns)
         if thing and people and INTERACTION_VERBS.get(lemma) in ("push", "kick", "punch", "slap") and not any(
@@ -2282,6 +2296,8 @@ class _Reader:
             return False
         if lemma in MOTION | ENTER | LEAVE | SIT | LIE | STAND | WAKE | PERCEIVE | STATIVE | LIGHT_VERBS | CLIMB:
             return False
+        if lemma in CARRY and any(prep in WALK_PREPS and self.ground(noun) for prep, noun in self.places(verb)):
+            return False  # "brings them to the counter": a walk there, carrying them
         return lemma in english_words()["verb"] or verb.pos_ == "VERB" or _hyphen_verb(verb.lower_) is not None
 
     def seated(self, verb, lemma, subjects, grounded, labels, opening, hold) -> None:
@@ -2561,6 +2577,9 @@ class _Reader:
             mutual = True
         elif len(subjects) == 1 and not people and any(p in ("through", "past", "into", "across") for p, _ in labels):
             return False  # "Amy pushes through the door": through it, no one pushed
+        elif len(subjects) == 1 and not people and action == "hand_over":
+            # "She wants the salt, so he passes it across": handed to the one named last (who asked for it)
+            participants = subjects + [n for n in reversed(self.recent) if n not in subjects][:1]
         elif len(subjects) == 1 and not people and action not in SOLO_CAPABLE and not self.alone(verb):
             participants = subjects + [n for n in self.group() if n not in subjects][: 1 if len(self.characters) == 2 else 0]
         if len(subjects) == 1 and len(set(people)) >= 2 and not reply:

@@ -34,3 +34,44 @@ def test_a_reply_is_the_turn_of_the_one_it_was_done_to(nlp, scenes, plot, actor,
 def test_one_handed_something_goes_on_with_it(nlp, scenes):
     orders = orders_of("Lukas hands Timo a cup of tea. He takes a sip.", scenes["cafe"], CAST)  # guard
     assert [o.action for o in orders.characters["Timo"] if o.kind == "act"] == ["drink"]
+
+
+HANDS = {"Tove": "female", "Arne": "male", "Ilka": "female", "Bernd": "male", "Odin": "male", "Eira": "female"}
+
+
+@pytest.mark.parametrize("plot, giver, receiver", [
+    ("Tove finds the tickets and gives them to Arne.", "Tove", "Arne"),  # was: an unknown act ('to' a dative)
+    ("Arne sits at a table with Tove. She wants the salt, so he passes it across.", "Arne", "Tove"),  # was: unknown
+    ("Arne hands the letter over to Tove.", "Arne", "Tove"),  # guard: passes before too
+    ("Tove is waiting at the counter. Arne serves her.", "Arne", "Tove"),  # was: an unknown act
+    ("Tove sits at a table. Arne fetches her a cup of tea.", "Arne", "Tove"),  # was: an unknown act
+    ("Tove sits at a table. Arne gets her a glass of water.", "Arne", "Tove"),  # was: an unknown act
+    ("Arne offers Ilka a biscuit from the tin.", "Arne", "Ilka"),  # guard (the biscuit read as Ilka's apposition)
+])
+def test_a_hand_over_in_more_wordings(nlp, scenes, plot, giver, receiver):
+    orders = orders_of(plot, scenes["cafe"], HANDS)
+    assert ("hand_over", receiver, "actor") in interactions_of(orders, giver)
+
+
+@pytest.mark.parametrize("plot", [
+    "Ilka sits on the sofa. Bernd collects the cups and brings them to the counter.",  # was: a hand-over to Ilka
+    "Bernd picks up the tray and carries it to the counter.",  # was: an unknown act 'carries' after the walk
+])
+def test_what_is_carried_to_a_place_is_given_to_nobody(nlp, scenes, plot):
+    orders = orders_of(plot, scenes["cafe"], HANDS)
+    rows = orders.characters["Bernd"]
+    assert not interactions_of(orders, "Bernd")
+    assert [(o.kind, o.target) for o in rows][-1] == ("walk", "counter")  # was: an unknown act 'brings' after it
+
+
+def test_one_on_one_knee_is_given_nothing(nlp, scenes):
+    orders = orders_of("Ilka gets down on one knee in front of Bernd.", scenes["cafe"], HANDS)  # guard
+    assert not interactions_of(orders, "Ilka")
+
+
+@pytest.mark.parametrize("plot", ["Odin does a handstand and Eira applauds.", "Odin juggles and Eira claps."])
+def test_applause_after_an_unknown_act_waits_for_it(nlp, scenes, plot):
+    orders = orders_of(plot, scenes["living_room"], HANDS)
+    unknown = [i for i, o in enumerate(orders.characters["Odin"]) if o.kind == "act" and o.action is None]
+    clap = next(o for o in orders.characters["Eira"] if o.action == "clap")
+    assert unknown and ("Odin", unknown[-1]) in clap.after  # was: Eira made the unknown act's partner, no wait
