@@ -309,18 +309,19 @@ def visits_in_order(shot: ComposedShot, name: str, labels: list[str], radius_m: 
 def reaches_person(shot: ComposedShot, name: str, partner: str, radius_m: float = PERSON_NEAR_M) -> Finding:
     """Return whether ``name`` walks up to ``partner`` ("Jack walks over to Amy"), wherever she is.
 
-    The approach is up to the first frame the two pelvises come within ``radius_m`` after they
-    were farther apart (two who come in by one door start close: she walks off, he walks over
-    to her), from ``name``'s last standstill before it (at least ``STANDSTILL_S`` slower than
-    ``STOPPED_MPS``; else the first frame): what ``partner`` walked before ``name`` set off is
-    not coming to him (stage probe s91: Mara walked in to the desk, 4.0 -> 2.3 m, while Hugo lay
-    on the bed; then he got up and went to her). Over it, how much each side closes the gap
-    (the pelvises sampled every ``PATH_SAMPLE_S``; one side's step at a time, the other held)
-    must be at least ``WALKED_M`` for ``name`` and more than ``partner``'s: one who stays put
-    while the other comes, one who never gets near, or a pair that never stands apart (no walk
-    over to see) fails.
+    An approach ends at a frame the two pelvises come within ``radius_m`` after they were farther
+    apart (two who come in by one door start close: she walks off, he walks over to her); any
+    approach may be his (stage probe s116: Tom, walking in to the counter, passed 0.6 m from seated
+    Lisa before she got up and walked over to him). Each is counted from ``name``'s last standstill
+    before its end (at least ``STANDSTILL_S`` slower than ``STOPPED_MPS``; else the first frame): what
+    ``partner`` walked before ``name`` set off is not coming to him (stage probe s91: Mara walked in to
+    the desk, 4.0 -> 2.3 m, while Hugo lay on the bed; then he got up and went to her). Over it, how
+    much each side closes the gap (the pelvises sampled every ``PATH_SAMPLE_S``; one side's step at a
+    time, the other held) must be at least ``WALKED_M`` for ``name`` and more than ``partner``'s: one who
+    stays put while the other comes, one who never gets near, or a pair that never stands apart (no
+    walk over to see) fails. The finding tells of the first approach that passes, else of the one
+    ``name`` closed most of.
     """
-    step = max(1, int(round(PATH_SAMPLE_S * shot.stage.GetTimeCodesPerSecond())))
     rows = np.array([shot.row(partner, frame) for frame in shot.frames[name]])
     mine, theirs = shot.pelvis(name)[:, :2], shot.pelvis(partner)[rows, :2]
     apart = np.linalg.norm(mine - theirs, axis=1)
@@ -328,19 +329,33 @@ def reaches_person(shot: ComposedShot, name: str, partner: str, radius_m: float 
     if not len(far):
         return Finding(False, round(float(apart.max()), 3), f"{name} is never farther than {apart.max():.2f} m from "
                        f"{partner} (> {radius_m} m): no walk over to see")
-    near = np.flatnonzero((apart <= radius_m) & (np.arange(len(apart)) > far[0]))
-    if not len(near):
+    ends = np.flatnonzero((apart[1:] <= radius_m) & (apart[:-1] > radius_m)) + 1
+    if not len(ends):
         return Finding(False, round(float(apart[far[0]:].min()), 3), f"{name} comes no nearer than "
                        f"{apart[far[0]:].min():.2f} m to {partner} (<= {radius_m} m)")
-    first = int(near[0])
-    samples = np.append(np.arange(0, first, step), first)
+    approaches = [_approach(shot, name, mine, theirs, int(end)) for end in ends]
+    passing = [(end, closed) for end, closed in zip(ends, approaches)
+               if closed[0] >= WALKED_M and closed[0] > closed[1]]
+    end, (closed_mine, closed_theirs) = (passing or [max(zip(ends, approaches), key=lambda e: e[1][0])])[0]
+    return Finding(bool(passing), round(closed_mine, 3),
+                   f"{name} is within {radius_m} m of {partner} at frame {shot.frames[name][end]:g}; walking closed "
+                   f"{closed_mine:.2f} m of the gap, {partner} {closed_theirs:.2f} m ({name}'s >= {WALKED_M} m and more)")
+
+
+def _approach(shot: ComposedShot, name: str, mine: np.ndarray, theirs: np.ndarray, end: int) -> tuple[float, float]:
+    """Return how many metres of the gap ``name`` and the partner each closed on the way to row ``end``.
+
+    ``mine``, ``theirs`` : (T, 2) pelvis xy per row of ``name``, metres. Counted from ``name``'s last
+    standstill before ``end`` (:func:`_last_standstill`), sampled every ``PATH_SAMPLE_S``: each of
+    ``name``'s steps with the partner held where she was, then hers with him held.
+    """
+    step = max(1, int(round(PATH_SAMPLE_S * shot.stage.GetTimeCodesPerSecond())))
+    samples = np.append(np.arange(0, end, step), end)
     samples = samples[_last_standstill(mine[samples], shot.frames[name][samples] / shot.stage.GetTimeCodesPerSecond()):]
     a, b = mine[samples], theirs[samples]
     closed_mine = float(np.sum(np.linalg.norm(a[:-1] - b[:-1], axis=1) - np.linalg.norm(a[1:] - b[:-1], axis=1)))
     closed_theirs = float(np.sum(np.linalg.norm(a[1:] - b[:-1], axis=1) - np.linalg.norm(a[1:] - b[1:], axis=1)))
-    return Finding(closed_mine >= WALKED_M and closed_mine > closed_theirs, round(closed_mine, 3),
-                   f"{name} is within {radius_m} m of {partner} at frame {shot.frames[name][first]:g}; walking closed "
-                   f"{closed_mine:.2f} m of the gap, {partner} {closed_theirs:.2f} m ({name}'s >= {WALKED_M} m and more)")
+    return closed_mine, closed_theirs
 
 
 def _last_standstill(xy: np.ndarray, seconds: np.ndarray) -> int:

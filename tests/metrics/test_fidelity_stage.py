@@ -404,6 +404,25 @@ def test_what_the_other_walked_before_the_walker_set_off_is_not_coming_to_him():
     assert not fidelity.reaches_person(shot({"Hugo": hugo, "Mara": mara}, orders), "Hugo", "Mara").passed
 
 
+def test_one_walking_past_first_does_not_hide_the_walk_over_that_follows():
+    """Stage probe s116: 'Lisa is sitting at the table. Tom walks in and heads for the counter. Lisa gets
+    up and walks over to him.' Tom's way in passed 0.6 m from her chair (the first frame within 1.5 m),
+    then she walked up to him at the counter: that later approach is hers. Broken inputs still fail:
+    she sits on while he walks past and then comes back to her; she never walks over."""
+    orders = {"Lisa": [{"kind": "walk", "partner": "Tom"}], "Tom": [{"kind": "walk"}]}
+    lisa, tom = track((0.0, 0.0), (0.0, 0.0)), track((3.0, -3.0), (3.0, 3.0))
+    tom[:30] = track((3.0, -3.0), (0.6, 0.0))[::2]  # in, past her chair 0.6 m away (f29) ...
+    tom[30:45] = track((0.6, 0.0), (3.0, 2.0))[::4]  # ... and on to the counter, 3.6 m from her
+    tom[45:] = tom[44]
+    lisa[45:] = track((0.0, 0.0), (2.3, 1.5))[::4]  # she gets up and walks up to him there
+    assert fidelity.reaches_person(shot({"Lisa": lisa, "Tom": tom}, orders), "Lisa", "Tom").passed
+    still = track((0.0, 0.0), (0.0, 0.0))
+    back = tom.copy()
+    back[45:] = track((3.0, 2.0), (0.6, 0.4))[::4]  # he comes back to her
+    assert not fidelity.reaches_person(shot({"Lisa": still, "Tom": back}, orders), "Lisa", "Tom").passed
+    assert not fidelity.reaches_person(shot({"Lisa": still, "Tom": tom}, orders), "Lisa", "Tom").passed
+
+
 def test_an_act_at_someone_or_something_faces_it():
     orders = {"Amy": [{"kind": "act", "action": "nod", "partner": "Jack", "startFrame": 0, "endFrame": FRAMES - 1}],
               "Jack": [{"kind": "stay"}]}
