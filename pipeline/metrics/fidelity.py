@@ -313,7 +313,8 @@ def reaches_person(shot: ComposedShot, name: str, partner: str, radius_m: float 
     apart (two who come in by one door start close: she walks off, he walks over to her); any
     approach may be his (stage probe s116: Tom, walking in to the counter, passed 0.6 m from seated
     Lisa before she got up and walked over to him). Each is counted from ``name``'s last standstill
-    before its end (at least ``STANDSTILL_S`` slower than ``STOPPED_MPS``; else the first frame): what
+    before its end (at least ``STANDSTILL_S`` slower than ``STOPPED_MPS``; else the first frame) on to
+    where the two are nearest before ``name`` next stops (:func:`_approach`): what
     ``partner`` walked before ``name`` set off is not coming to him (stage probe s91: Mara walked in to
     the desk, 4.0 -> 2.3 m, while Hugo lay on the bed; then he got up and went to her). Over it, how
     much each side closes the gap (the pelvises sampled every ``PATH_SAMPLE_S``; one side's step at a
@@ -343,15 +344,26 @@ def reaches_person(shot: ComposedShot, name: str, partner: str, radius_m: float 
 
 
 def _approach(shot: ComposedShot, name: str, mine: np.ndarray, theirs: np.ndarray, end: int) -> tuple[float, float]:
-    """Return how many metres of the gap ``name`` and the partner each closed on the way to row ``end``.
+    """Return how many metres of the gap ``name`` and the partner each closed on the walk that brings
+    ``name`` within reach at row ``end``.
 
     ``mine``, ``theirs`` : (T, 2) pelvis xy per row of ``name``, metres. Counted from ``name``'s last
-    standstill before ``end`` (:func:`_last_standstill`), sampled every ``PATH_SAMPLE_S``: each of
-    ``name``'s steps with the partner held where she was, then hers with him held.
+    standstill before ``end`` (:func:`_last_standstill`) on to where the two are nearest before ``name``
+    next stops (slower than ``STOPPED_MPS``; stage probe s116: Lisa set off 1.89 m from Tom and walked up
+    to 0.9 m of him, 0.39 m of it before the 1.5 m), sampled every ``PATH_SAMPLE_S``: each of ``name``'s
+    steps with the partner held where she was, then hers with him held.
     """
     step = max(1, int(round(PATH_SAMPLE_S * shot.stage.GetTimeCodesPerSecond())))
+    seconds = shot.frames[name] / shot.stage.GetTimeCodesPerSecond()
     samples = np.append(np.arange(0, end, step), end)
-    samples = samples[_last_standstill(mine[samples], shot.frames[name][samples] / shot.stage.GetTimeCodesPerSecond()):]
+    samples = samples[_last_standstill(mine[samples], seconds[samples]):]
+    later = np.arange(end, len(mine), step)
+    if len(later) > 1:
+        moving = np.linalg.norm(np.diff(mine[later], axis=0), axis=1) >= STOPPED_MPS * np.diff(seconds[later])
+        stop = int(np.argmin(moving)) if not moving.all() else len(moving)
+        later = later[:stop + 1]
+        nearest = int(np.argmin(np.linalg.norm(mine[later] - theirs[later], axis=1)))
+        samples = np.append(samples, later[1:nearest + 1])
     a, b = mine[samples], theirs[samples]
     closed_mine = float(np.sum(np.linalg.norm(a[:-1] - b[:-1], axis=1) - np.linalg.norm(a[1:] - b[:-1], axis=1)))
     closed_theirs = float(np.sum(np.linalg.norm(a[1:] - b[:-1], axis=1) - np.linalg.norm(a[1:] - b[1:], axis=1)))

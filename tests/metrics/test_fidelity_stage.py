@@ -423,6 +423,27 @@ def test_one_walking_past_first_does_not_hide_the_walk_over_that_follows():
     assert not fidelity.reaches_person(shot({"Lisa": still, "Tom": tom}, orders), "Lisa", "Tom").passed
 
 
+def test_a_walk_over_from_just_beyond_reach_counts_on_to_where_she_stops():
+    """Stage probe s116 again: Lisa got up 1.89 m from Tom at the counter and walked up to him, 0.9 m; only
+    0.39 m of it lay before the 1.5 m, and the approach was counted only that far. Now on to where they
+    are nearest before she stops. Broken inputs still fail: she steps 0.3 m and stops, then he comes the
+    rest of the way; she never walks; he walks to her."""
+    orders = {"Lisa": [{"kind": "walk", "partner": "Tom"}], "Tom": [{"kind": "walk"}]}
+    tom = track((1.89, 0.0), (1.89, 0.0))
+    lisa = track((0.0, 0.0), (0.0, 0.0))
+    lisa[20:40] = track((0.0, 0.0), (1.0, 0.0))[::3][:20]  # f20-39: 0.05 m a frame, 1.5 m/s
+    lisa[40:] = lisa[39]
+    assert fidelity.reaches_person(shot({"Lisa": lisa, "Tom": tom}, orders), "Lisa", "Tom").passed
+    stepped, comes = lisa.copy(), tom.copy()
+    stepped[20:26] = track((0.0, 0.0), (0.3, 0.0))[np.linspace(0, FRAMES - 1, 6).astype(int)]
+    stepped[26:] = stepped[25]  # 0.3 m by f25, then still
+    comes[40:] = track((1.89, 0.0), (0.8, 0.0))[::3][:20]
+    assert not fidelity.reaches_person(shot({"Lisa": stepped, "Tom": comes}, orders), "Lisa", "Tom").passed
+    still = track((0.0, 0.0), (0.0, 0.0))
+    assert not fidelity.reaches_person(shot({"Lisa": still, "Tom": comes}, orders), "Lisa", "Tom").passed
+    assert not fidelity.reaches_person(shot({"Lisa": still, "Tom": tom}, orders), "Lisa", "Tom").passed
+
+
 def test_an_act_at_someone_or_something_faces_it():
     orders = {"Amy": [{"kind": "act", "action": "nod", "partner": "Jack", "startFrame": 0, "endFrame": FRAMES - 1}],
               "Jack": [{"kind": "stay"}]}
