@@ -261,7 +261,9 @@ INTERACTION_NOUNS = {
     "chat": "talk", "talk": "talk", "conversation": "talk", "argument": "talk", "discussion": "talk",
     "nudge": "push", "jab": "punch", "thump": "punch", "smack": "slap",
     "snuggle": "hug", "smooch": "kiss", "snog": "kiss", "poke": "push", "whack": "punch",
-    "wallop": "punch",
+    "wallop": "punch", "hook": "punch", "uppercut": "punch", "haymaker": "punch", "blow": "punch",
+    "word": "talk", "row": "talk", "tiff": "talk", "spat": "talk", "quarrel": "talk", "chinwag": "talk",
+    "natter": "talk", "heart-to-heart": "talk", "gossip": "talk",
 }
 #: verb lemma -> single-person action (particles and objects refine some: see the parser)
 ACT_VERBS = {
@@ -279,7 +281,7 @@ ACT_VERBS = {
     "chug": "drink", "crumple": "collapse", "peruse": "read", "skim": "read", "inspect": "look",
     "examine": "look", "observe": "look", "scrutinise": "look", "scrutinize": "look", "peep": "look",
     "leer": "look", "gape": "look", "motion": "point", "indicate": "point", "snatch": "pick_up",
-    "seize": "pick_up", "retrieve": "pick_up", "sign": "write",
+    "seize": "pick_up", "retrieve": "pick_up", "sign": "write", "glug": "drink", "duck": "crouch",
 }
 #: noun lemma -> single-person action, after a light verb ("takes a sip", "gives a nod", "makes a call")
 ACT_NOUNS = {
@@ -289,6 +291,55 @@ ACT_NOUNS = {
     "slurp": "drink", "squat": "crouch", "cheer": "cheer", "whoop": "cheer",
     "applause": "clap", "hop": "jump",
 }
+#: phrasal and noun forms of acts and interactions (issue 13, session 11); the parser's act_of and
+#: interaction_of read them. A table holds a word family a stranger types, never one sentence.
+#: verbs that do a look by the look they take, no sneaking, throwing or shooting of their own ("sneaks a glance
+#: at the door", "casts a glance at the menu", "throws him a dirty look", "steals a peek")
+GLANCE_VERBS = frozenset("sneak steal cast shoot throw dart flash send".split())
+LOOKS = frozenset("glance look peek peep glimpse".split())
+#: verbs one drinks with when what they take is a drink (DRINKS): "finishes his tea", "knocks back his espresso"
+DRINK_VERBS = frozenset("finish drain down have enjoy nurse swallow gulp sip drink knock glug neck sup".split())
+#: going through pages of something read (READING): "flicks through a magazine", "thumbs through the paper"
+PAGE_VERBS = frozenset("flip leaf thumb browse flick riffle page".split())
+#: hitting keys is typing: "taps away at his laptop", "hammers away at the keyboard", "bashes out an email"
+KEY_VERBS = frozenset("tap bash hammer peck pound clatter bang".split())
+KEYBOARDS = frozenset("keyboard laptop computer keys key typewriter".split())
+TYPED = frozenset("email e-mail message report letter essay memo reply".split())  # what one types "out"
+#: verbs that put a thing down when they have one ("sets it down", "places the book on the nightstand"); with
+#: none, or switched "on" with no place ("drops to the floor", "puts the kettle on", "puts on her coat"), they
+#: are no put_down
+PUT_VERBS = frozenset("put set place drop".split())
+#: going down onto the knees: "drops to his knees", "falls to her knees", "sinks to his knees"
+KNEEL_VERBS = frozenset("drop fall sink go get slump collapse".split())
+#: both arms thrown up: a cheer in joy ("throws her hands up in delight"), else giving up, a shrug ("throws up
+#: his hands"); ARMS are lemmas
+ARMS_UP_VERBS = frozenset("throw fling".split())
+ARMS = frozenset("arm hand".split())
+JOY = frozenset("delight joy triumph glee celebration victory excitement jubilation elation happiness".split())
+#: a cheer said by what the arm does: verb -> the noun it takes ("punches the air", "pumps her fist in the air")
+CHEER_IDIOMS = {"punch": frozenset({"air"}), "pump": frozenset({"fist", "air"}), "raise": frozenset({"fist"})}
+#: pointing with a thumb or finger: "jerks his thumb at the wardrobe", "jabs a finger at the door"
+POINT_VERBS = frozenset("jerk jab stab stick wag".split())
+FINGERS = frozenset("thumb finger".split())
+#: what a phone does besides ringing: "checks her messages", "answers the call"
+PHONE_NOUNS = frozenset("phone mobile cellphone message text voicemail call".split())
+#: a friendly blow on the back or shoulder is a pat ("claps him on the back", "slaps Tom on the shoulder")
+BACK_PATS = frozenset("clap slap thump tap pat smack whack".split())
+PAT_PLACES = frozenset("back shoulder".split())
+#: verbs of handing something to someone ("lends him her pen", "pours him a glass of water", "fetches Tamsin a
+#: slice of cake", "gets her a glass", "serves Sam a coffee"): a hand-over to them when a thing is named
+GIVE_VERBS = frozenset("give hand pass offer bring toss return slide serve lend pour fetch get chuck lob".split())
+#: verbs that make an interaction by the interaction noun they take ("greets her with a hug", "plants a kiss on
+#: his cheek", "lands a right hook on his chin", "snaps a selfie with Lucan"); not "blow": a kiss blown from the
+#: doorway touches nobody (an unknown action)
+NOUN_INTERACTION_VERBS = frozenset("greet comfort console pose throw land plant deliver get receive snap "
+                                   "welcome".split())
+#: angry walks: "stomps off", "stalks out of the room", "flounces out" are read as "storms"
+STORM_VERBS = frozenset("storm stomp stalk flounce".split())
+#: the feet one gets to: "gets to his feet", "leaps to her feet" is standing up
+FEET = frozenset("foot feet".split())
+FEET_VERBS = frozenset("get jump leap spring hop scramble struggle stagger clamber haul heave push rise shoot "
+                       "bounce".split())
 #: actions whose clip itself crosses the floor to the target (no walk there first)
 TRAVEL_ACTS = frozenset({"tiptoe", "storm_off"})
 #: "make"/"do" + these is no action of its own ("makes her way to the door", "makes a face", "does nothing")
@@ -375,7 +426,7 @@ def closest_interactions(text: str, k: int = 3) -> list[tuple[str, float]]:
 _VERB_FORMS = {
     form: stem
     for stem in MOTION | ENTER | LEAVE | SIT | LIE | STAND | WAKE | MEET | set(INTERACTION_VERBS) | set(ACT_VERBS)
-    | EXPRESSIONS | {"wait", "stay", "remain", "linger", "storm"}
+    | EXPRESSIONS | KEY_VERBS | PAGE_VERBS - {"page", "leaf"} | {"wait", "stay", "remain", "linger", "storm"}
     for form, stem in _inflections(stem).items()
 } | _IRREGULAR
 # verbs whose subject is a person: a capitalised word doing one of these is a name

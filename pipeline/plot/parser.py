@@ -30,6 +30,9 @@ from pipeline.plot.lexicon import (
     DESK_WORK, FIXTURE_WORDS, INTERACTION_VERBS, KINSHIP_NAMES, KNOWN_NAMES, LEAVE, PERSON_NOUNS, TITLES, LIE, LIGHT_VERBS, MAKE_IDIOMS, MALE, MALE_NAMES, MEET, MOTION, NOT_ACTIONS, NOT_OBJECTS,
     PACE_ADVERBS, PACE_INTENSIFIERS, PACE_VERBS, PERCEIVE, PLACES, READING, RISING_RECEIVER, SERVICE, SEATED_ACTOR, SEATED_BESIDE, SEATED_INTERACTIONS, SEATED_RECEIVER, SEAT_AT, SEAT_PREPS, SEATED_ACTIONS, SINGLE_SEATS, SIT, SOLO_CAPABLE, SOLO_GESTURES, STAND, STATIVE,
     ROOM_ENTRANCES, STEALTH, SYMMETRIC, TRAVEL_ACTS, WAKE, WALK_PREPS,
+    ARMS, ARMS_UP_VERBS, BACK_PATS, CHEER_IDIOMS, DRINK_VERBS, FEET, FINGERS, GIVE_VERBS, GLANCE_VERBS, JOY, KEY_VERBS,
+    KEYBOARDS, KNEEL_VERBS, LOOKS, NOUN_INTERACTION_VERBS, PAGE_VERBS, PAT_PLACES, PHONE_NOUNS, POINT_VERBS, PUT_VERBS,
+    FEET_VERBS, STORM_VERBS, TYPED,
 )
 from pipeline.plot.names import WORD_NAMES
 from pipeline.text.actions import closest_actions
@@ -1543,17 +1546,23 @@ class _Reader:
         nouns = [(prep, self.lemma(noun), noun) for prep, noun in places]
         for prep, noun_lemma, noun in nouns:
             if noun_lemma in INTERACTION_NOUNS and not self.is_action(noun) and (
-                    lemma in LIGHT_VERBS or prep in ("with", "into") or prep == "in" and people or lemma in (
-                    "greet", "comfort", "console", "pose", "throw", "land", "plant", "deliver", "blow", "get",
-                    "receive")):
+                    lemma in LIGHT_VERBS or prep in ("with", "into") or prep == "in" and people
+                    or lemma in NOUN_INTERACTION_VERBS):
                 action = INTERACTION_NOUNS[noun_lemma]
                 side = any(n.lemma_ == "side" for _, _, n in nouns) or any(c.lemma_ == "side" for c in noun.children)
                 if action == "hug" and (lemma in ("comfort", "console") or side):
                     return "side_hug"
                 return action
         noun_lemmas = {noun_lemma for _, noun_lemma, _ in nouns}
-        if "phone" in noun_lemmas or "phone" in particles:
-            return None  # "talks on the phone": alone
+        if any(noun_lemma == "phone" and prep != "" for prep, noun_lemma, _ in nouns) or "phone" in particles:
+            return None  # "talks on the phone": alone (but "lends him her phone" hands it over)
+        if lemma in KEY_VERBS and noun_lemmas & KEYBOARDS:
+            return None  # "taps away at the keyboard": typing, no one tapped
+        if lemma in BACK_PATS and people and any(prep == "on" and n.lemma_.lower() in PAT_PLACES for prep, _, n in nouns):
+            return "pat_shoulder"  # "claps him on the back", "slaps Tom on the shoulder": a friendly pat
+        if lemma in LIGHT_VERBS | {"lend"} and people and "hand" in noun_lemmas and "up" in particles | {
+                c.lower_ for _, _, n in nouns for c in n.children}:
+            return "help_up"  # "gives him a hand up"
         if lemma == "shake":
             return "handshake" if "hand" in noun_lemmas else None
         if lemma == "hold" or lemma in ("take", "grab", "clasp", "squeeze") and "hand" in noun_lemmas and people:
@@ -1582,8 +1591,7 @@ class _Reader:
         if lemma in ("put", "place", "rest", "lay") and "hand" in noun_lemmas and people and any(
                 prep in ("on", "onto") and n.lemma_.lower() in _BODY for prep, _, n in nouns):
             return "pat_shoulder"  # "puts a hand on Jack's shoulder"
-        if lemma in ("give", "hand", "pass", "offer", "bring", "toss", "return", "slide", "serve", "fetch", "get") \
-                and people:
+        if lemma in GIVE_VERBS and people:
             # "brings them to Jack": with someone to give to, 'them' is what is given
             to_someone = any(prep == "to" and self.refer(n) for prep, _, n in nouns)
             if lemma in CARRY and not to_someone and any(prep == "to" and self.ground(n) for prep, _, n in nouns):
@@ -1618,14 +1626,21 @@ class _Reader:
         """Return the single-person action a clause names, or None."""
         nouns = {self.lemma(noun) for _, noun in places} | {noun.lemma_.lower() for _, noun in places}
         preps = {prep for prep, _ in places} | particles
+        objects = [noun for prep, noun in places if prep == ""]
         if lemma in _REPLIES:
             # "Ben replies with a shrug", "answers with a nod": the reply is the thing done
             noun = next((noun for prep, noun in places if prep == "with" and noun.lemma_.lower() in ACT_NOUNS), None)
             if noun is not None:
                 return ACT_NOUNS[noun.lemma_.lower()]
-        if lemma in LIGHT_VERBS | {"make", "do", "give"}:
-            # "takes a sip", "gives a nod", "makes a phone call", "takes a bow", "takes a look around"
-            noun = next((noun for prep, noun in places if prep == "" and noun.lemma_.lower() in ACT_NOUNS), None)
+        if lemma in GLANCE_VERBS and any(noun.lemma_.lower() in LOOKS for noun in objects):
+            return "look"  # "sneaks a glance at the door", "throws him a dirty look"
+        if lemma in LIGHT_VERBS | {"make", "do", "give"} or lemma == "let" and "out" in particles:
+            # "takes a sip", "gives a nod", "makes a phone call", "takes a bow", "takes a look around", "lets out a
+            # cheer"; "gives a big yawn and a stretch": the act among the things given
+            given = [n for noun in objects for n in (noun, *noun.conjuncts)]
+            if any(noun.lemma_.lower() == "shake" for noun in given) and "head" in nouns:
+                return "shake_head"  # "gives a slow shake of the head"
+            noun = next((noun for noun in given if noun.lemma_.lower() in ACT_NOUNS), None)
             if noun is not None:
                 lemma = ACT_NOUNS[noun.lemma_.lower()]
                 particles = particles | {c.lower_ for c in noun.children}  # "takes a look around"
@@ -1634,13 +1649,21 @@ class _Reader:
             return "kneel"  # "gets down on one knee"
         if lemma in ("bend", "stoop") and "down" in particles:
             return "crouch"
-        if lemma in ("finish", "drain", "down", "have", "enjoy", "nurse", "swallow", "gulp", "sip", "drink") \
-                and nouns & DRINKS:
-            return "drink"  # "finishes his drink", "has a coffee"
-        if lemma in ("flip", "leaf", "thumb", "browse") and nouns & READING:
+        if lemma in DRINK_VERBS and nouns & DRINKS:
+            return "drink"  # "finishes his drink", "has a coffee", "knocks back his espresso"
+        if lemma in PAGE_VERBS and nouns & READING:
             return "read"  # "flips through a magazine"
+        if lemma in KEY_VERBS and (nouns & KEYBOARDS or "out" in particles and nouns & TYPED):
+            return "type"  # "taps away at his laptop", "bashes out an email"
         if lemma in MOTION and nouns & {"tiptoe", "tiptoes", "toe", "toes"}:
             return "tiptoe"  # "walks on tiptoe to the door"
+        if lemma in CHEER_IDIOMS and nouns & CHEER_IDIOMS[lemma]:
+            return "cheer"  # "punches the air", "pumps her fist"
+        if lemma in ARMS_UP_VERBS and nouns & ARMS and "up" in preps:
+            # "throws her hands up in delight": a cheer; "throws up his hands": giving up
+            return "cheer" if nouns & JOY else "shrug"
+        if lemma in POINT_VERBS and nouns & FINGERS:
+            return "point"  # "jerks his thumb at the wardrobe"
         if lemma in ("look", "glance", "gaze", "stare", "peer", "peek", "watch"):
             if preps & {"around", "round", "about"}:
                 return "look_around"
@@ -1660,16 +1683,26 @@ class _Reader:
         if lemma in ("take", "get", "pull") and preps & {"off", "from", "out"} and any(
                 p in ("off", "from", "of") and normalise(self.lemma(n)) not in PLACES for p, n in places if not self.refer(n)):
             return "pick_up"  # "takes a book off the shelf", "gets a cup from the counter"
-        if lemma in ("put", "set", "place", "drop"):
-            return "put_down"
+        if lemma in ("take", "pull") and "out" in particles and any(
+                not self.refer(n) and not self.ground(n) and n.pos_ == "NOUN"
+                and not any(c.dep_ == "poss" for c in n.children) for n in objects):
+            # "takes out a book" (at the shelf); not "pulls out her phone" (from a pocket, no pick-up clip) nor
+            # "pulls out a chair" (a seat)
+            return "pick_up"
+        if lemma in PUT_VERBS:
+            # "puts the kettle on", "puts on her coat": switched or worn, nothing put down; "drops to the floor"
+            switched = "on" in particles and not any(prep == "on" for prep, _ in places)
+            return "put_down" if objects and not switched else None
         compounds = {c.lemma_.lower() for _, noun in places for c in noun.children if c.dep_ == "compound"}
         if lemma in ("talk", "chat", "speak", "call", "answer", "ring", "dial", "be", "do", "finish", "end", "check") \
-                and "phone" in nouns | compounds:  # "is done with his phone call": he was on the phone
-            return "phone"
+                and (nouns | compounds) & PHONE_NOUNS:  # "is done with his phone call": he was on the phone
+            return "phone"  # "answers the phone", "checks her messages"
         if lemma == "storm":
             return "storm_off" if preps & {"off", "away"} else None
         if lemma in ("phone", "call") and nouns & {"call"}:
             return "phone"
+        if ACT_VERBS.get(lemma) == "crouch" and preps & {"out", "into", "through", "outside", "inside"}:
+            return None  # "ducks out of the room": a way out, no crouch
         return ACT_VERBS.get(lemma)
 
     def clause(self, verb) -> None:
@@ -1889,6 +1922,13 @@ class _Reader:
         if lemma == "get" and ("up" in particles or any(p in ("out", "off", "from") for p, _ in labels)
                                or {"out", "off"} & particles and bool(labels)):
             lemma = "rise"  # "gets out of bed"
+        if lemma in FEET_VERBS and any(p == "to" and noun.lemma_.lower() in FEET for p, noun in places):
+            lemma = "rise"  # "gets to his feet", "leaps to her feet"
+        if lemma in STORM_VERBS:
+            lemma = "storm"  # "stomps off", "stalks out of the room": the angry walk (its own pace kept)
+        if lemma in KNEEL_VERBS and any(p in ("to", "onto", "on") and noun.lemma_.lower() in ("knee", "knees")
+                                        for p, noun in places):
+            lemma = "kneel"  # "drops to his knees", "sinks to her knees": no seat, no put-down
         seated = any(self.characters[name].seat for name in subjects)
         if lemma in ("jump", "hop", "spring", "leap") and (
                 "up" in particles and "down" not in particles and seated
@@ -2400,6 +2440,10 @@ class _Reader:
                         orders[-1] = replace(orders[-1], target=seat)  # "finishes writing at the desk": to its seat
             preps = ("by", "near", "at", "beside", "next", "behind", "of", "off", "to", "towards", "toward", "on", "in",
                      "onto", "into", "from", "between", "against", "")
+            if action == "pick_up":
+                # "pulls out a book and flops into the armchair with it": a thing is picked up where it is, never
+                # where it goes (the parse may hang the next verb's "into" on the pick-up)
+                preps = tuple(p for p in preps if p not in ("onto", "into", "to", "towards", "toward"))
             where = None if seat else next((l for p, l in labels if p in preps), None)
         if action is None and seat is None and where is None and self.lemma(verb) in SERVICE:
             where = lexicon_label("counter", self.labels)  # "orders a coffee": at the counter, if there is one

@@ -1,0 +1,119 @@
+"""Vocabulary of session 11 (issue 13, helper lexicon): phrasal and noun forms of acts and interactions
+("sneaks a glance", "lets out a cheer", "knocks back", "taps away at", "claps him on the back", "lends him her
+pen"), and words that must not be read as the act they look like ("puts the kettle on" is no put-down, "blows
+her a kiss" no kiss). Each positive case was wrong on main ab8c474 (the comment says how); the sentences are
+not those of tests/plot/dev_vocab_s11, whose families they test."""
+
+import pytest
+
+from test_rules_s4 import orders_of
+
+CAST = {"Ilse": "female", "Konrad": "male", "Maelle": "female", "Bastien": "male", "Signe": "female",
+        "Torben": "male", "Ulrike": "female", "Wiktor": "male"}
+
+
+def _scene(plot: str) -> str:
+    if "counter" in plot or "a table" in plot:
+        return "cafe"
+    return "bedroom" if any(word in plot for word in ("bed", "desk", "wardrobe")) else "living_room"
+
+
+def _acts(orders, who: str) -> list:
+    return [o.action for o in orders.characters[who] if o.kind == "act"]
+
+
+@pytest.mark.parametrize("plot, who, action", [
+    ("Ilse steals a glance at the window.", "Ilse", "look"),  # was: unknown 'steals a glance ...'
+    ("Konrad sneaks a peek at the bookshelf.", "Konrad", "look"),  # was: tiptoe to the bookshelf
+    ("Maelle shoots Konrad a worried look.", "Maelle", "look"),  # was: unknown
+    ("Bastien lets out a whoop.", "Bastien", "cheer"),  # was: unknown 'lets out a whoop'
+    ("Signe punches the air.", "Signe", "cheer"),  # was: unknown
+    ("Torben pumps his fist.", "Torben", "cheer"),  # was: unknown
+    ("Ulrike throws her arms up in triumph.", "Ulrike", "cheer"),  # was: unknown
+    ("Wiktor throws up his hands in despair.", "Wiktor", "shrug"),  # was: unknown
+    ("Ilse falls to her knees.", "Ilse", "kneel"),  # was: unknown
+    ("Konrad sinks to his knees by the sofa.", "Konrad", "kneel"),  # was: unknown
+    ("Maelle sits on the sofa and necks her beer.", "Maelle", "drink"),  # was: unknown
+    ("Bastien knocks back a whisky at the counter.", "Bastien", "drink"),  # was: unknown
+    ("Signe flicks through the newspaper.", "Signe", "read"),  # was: unknown
+    ("Torben sits at the desk and hammers away at the keyboard.", "Torben", "type"),  # was: unknown
+    ("Ulrike sits at the desk and taps out a report.", "Ulrike", "type"),  # was: pat_shoulder alone, dropped
+    ("Wiktor gives a shake of his head.", "Wiktor", "shake_head"),  # was: unknown
+    ("Ilse gives a long yawn and a stretch.", "Ilse", "stretch"),  # was: unknown
+    ("Konrad jabs a finger at the door.", "Konrad", "point"),  # was: unknown
+    ("Maelle sits on the bed and checks her texts.", "Maelle", "phone"),  # was: unknown
+    ("Bastien takes out a magazine and reads.", "Bastien", "pick_up"),  # was: unknown 'takes out a magazine'
+    ("Signe ducks behind the sofa.", "Signe", "crouch"),  # was: unknown
+])
+def test_phrasal_and_noun_forms_of_acts(nlp, scenes, plot, who, action):
+    orders = orders_of(plot, scenes[_scene(plot)], CAST)
+    assert action in _acts(orders, who)
+
+
+@pytest.mark.parametrize("plot, who, action, partner", [
+    ("Wiktor thumps Torben on the back.", "Wiktor", "pat_shoulder", "Torben"),  # was: punch
+    ("Maelle claps Bastien on the shoulder.", "Maelle", "pat_shoulder", "Bastien"),  # was: a clap at him
+    ("Bastien sits on the sofa. Signe lends him her phone.", "Signe", "hand_over", "Bastien"),  # was: unknown
+    ("Torben sits at a table. Ulrike pours him a coffee.", "Ulrike", "hand_over", "Torben"),  # was: unknown
+    ("Wiktor fetches Ilse a blanket.", "Wiktor", "hand_over", "Ilse"),  # was: unknown
+    ("Konrad falls over and Maelle gives him a hand up.", "Maelle", "help_up", "Konrad"),  # was: unknown
+    ("Bastien and Signe have a word by the door.", "Bastien", "talk", "Signe"),  # was: nothing
+    ("Torben and Ulrike have a row by the bookshelf.", "Torben", "talk", "Ulrike"),  # was: nothing
+    ("Wiktor lands an uppercut on Konrad.", "Wiktor", "punch", "Konrad"),  # was: unknown
+    ("Ilse snaps a photo with Maelle by the window.", "Ilse", "photo", "Maelle"),  # was: unknown
+])
+def test_phrasal_and_noun_forms_of_interactions(nlp, scenes, plot, who, action, partner):
+    orders = orders_of(plot, scenes[_scene(plot)], CAST)
+    assert (action, partner) in [(o.action, o.partner) for o in orders.characters[who] if o.kind == "interact"]
+
+
+@pytest.mark.parametrize("plot, who", [
+    ("Signe walks to the window and puts the radio on.", "Signe"),  # was: put_down
+    ("Torben puts on his jacket and leaves.", "Torben"),  # was: put_down
+    ("Ulrike drops to the floor and does push-ups.", "Ulrike"),  # was: put_down
+    ("Wiktor is sitting on the sofa. Ilse blows him a kiss.", "Ilse"),  # was: a kiss (a walk over and a contact)
+])
+def test_look_alike_words_are_unknown_actions_not_the_act_they_look_like(nlp, scenes, plot, who):
+    orders = orders_of(plot, scenes[_scene(plot)], CAST)
+    assert not {"put_down", "kiss"} & {o.action for o in orders.characters[who]}
+    unknown = [o.text for o in orders.characters[who] if o.kind == "act" and o.action is None]
+    assert unknown and any(r.rule == "unknown-action" and r.character == who for r in orders.repairs)
+
+
+@pytest.mark.parametrize("plot, who, action", [
+    ("Konrad puts the cup down on the coffee table.", "Konrad", "put_down"),
+    ("Maelle sets her glass on the counter.", "Maelle", "put_down"),
+    ("Bastien takes a book off the bookshelf.", "Bastien", "pick_up"),
+    ("Signe taps Torben on the shoulder.", "Signe", None),  # a pat (below), no typing
+])
+def test_the_families_keep_what_they_read_before(nlp, scenes, plot, who, action):
+    orders = orders_of(plot, scenes[_scene(plot)], CAST)
+    if action is None:
+        assert [(o.action, o.partner) for o in orders.characters[who] if o.kind == "interact"] == [
+            ("pat_shoulder", "Torben")]
+    else:
+        assert action in _acts(orders, who)
+
+
+def test_angry_walks_are_storms(nlp, scenes):
+    """'stomps off', 'stalks off' play the storm_off clip as 'storms off' does (were fast exits)."""
+    for verb in ("stomps", "stalks", "storms"):
+        orders = orders_of(f"Ilse and Konrad argue by the window. Konrad {verb} off.", scenes["living_room"], CAST)
+        assert "storm_off" in _acts(orders, "Konrad"), verb
+
+
+@pytest.mark.parametrize("verb", ["gets", "leaps", "struggles"])
+def test_getting_to_ones_feet_is_standing_up(nlp, scenes, verb):
+    """'gets to his feet' after sitting: a stand (was nothing, or a walk to nowhere)."""
+    orders = orders_of(f"Konrad is sitting in the armchair. He {verb} to his feet.", scenes["living_room"], CAST)
+    assert [o.kind for o in orders.characters["Konrad"]][:2] == ["start", "stand"]
+
+
+def test_a_thing_is_picked_up_where_it_is_not_where_it_goes(nlp, scenes):
+    """'pulls out a book and sinks into the armchair with it': the parse hangs 'into the armchair' on 'pulls';
+    the pick-up is at the bookshelf, then the walk to the armchair (was: unknown 'pulls out a book into ...')."""
+    orders = orders_of("Signe is standing at the bookshelf. She pulls out a book and sinks into the armchair with it.",
+                       scenes["living_room"], CAST)
+    rows = [(o.kind, o.action, o.target) for o in orders.characters["Signe"]]
+    pick = next(i for i, row in enumerate(rows) if row[1] == "pick_up")
+    assert rows[pick][2] != "armchair" and ("walk", None, "armchair") in rows[pick + 1:], rows
