@@ -154,15 +154,29 @@ def name_described_interactions(orders: OrderSet) -> OrderSet:
 
 
 def ground(orders: OrderSet, labels: SceneLabels, rng_for) -> dict[str, list[str | None]]:
-    """Return each order's concrete scene instance (None for random points, interactions)."""
+    """Return each order's concrete scene instance (None for random points, interactions).
+
+    A label the plot comes back to is the instance it was the first time: in a scene with two windows "walks to the
+    window and looks out of it" is one window. Each character keeps their own (the chair they left is the chair they
+    go back to); a place that is no seat is the same for everyone ("Amy is at the window. Tom joins her at the
+    window"), while seats are drawn for each (two sitters "on a chair" need two chairs)."""
+    seats = set(labels.sittable()) | set(labels.lieable())
     chosen: dict[str, list[str | None]] = {}
+    shared: dict[str, str] = {}
     for name, character_orders in orders.characters.items():
-        previous, picks = None, []
+        previous, picks, own = None, [], {}
         for index, order in enumerate(character_orders):
-            _, previous_pick = choose_instance(order, labels, rng_for(name, index), previous,
-                                               orders.seats_at.get((name, order.target)))
-            picks.append(previous_pick)
-            previous = previous_pick if previous_pick is not None else previous
+            near = orders.seats_at.get((name, order.target))
+            _, pick = choose_instance(order, labels, rng_for(name, index), previous, near)
+            known = own.get(order.target) or (shared.get(order.target) if order.target not in seats else None)
+            if pick is not None and known is not None and near is None and order.kind not in ("sit", "lie", "stand"):
+                pick = known
+            if pick is not None:
+                own.setdefault(order.target, pick)
+                if order.target not in seats:
+                    shared.setdefault(order.target, pick)
+            picks.append(pick)
+            previous = pick if pick is not None else previous
         chosen[name] = picks
     return chosen
 

@@ -2355,6 +2355,11 @@ class _Reader:
                 # Jack has the only armchair: the seat for two, else any other
                 others = [s for s in self.labels.sittable() if s != target]
                 target = next((s for s in others if normalise(s) not in SINGLE_SEATS), others[0] if others else target)
+            elif self.facing(grounded, beside[0]) and len(self.labels.instances.get(target, ())) <= 1:
+                # "Pim is on the sofa. Rhoswen sits opposite him": on another seat, facing his (several chairs at a
+                # table: another of them, as the seat is grounded)
+                others = [s for s in self.labels.sittable() if s != target and normalise(s) not in ("floor", "ground")]
+                target = others[0] if others else target
         if lemma in WAKE and target is None:
             beds = self.labels.lieable()
             if not beds or any(self.characters[name].orders for name in subjects):
@@ -2400,6 +2405,15 @@ class _Reader:
             self.seat(name, kind, target, opening=opening or lemma in WAKE or state or hold)
             if hold:
                 self.stay(name, None, hold, opening=False)
+
+    def facing(self, grounded, name: str) -> bool:
+        """Return whether a clause sits or stands facing ``name`` ("opposite him", "across from her")."""
+        for _, _, noun in grounded:
+            word = noun.head
+            if name in self.refer(noun) and (word.lower_ in ("opposite", "across") or word.lower_ == "from"
+                                              and word.head.lower_ == "across"):
+                return True
+        return False
 
     def acted(self, verb, action, subjects, labels, opening, hold) -> None:
         """Emit a single-person action (None: one the library lacks) where the clause puts it."""
@@ -2485,8 +2499,9 @@ class _Reader:
         if self.folded_arms(verb) is not None:
             return None  # "his arms crossed": crossed for nobody, whatever the parse hangs on it
         for clause in clauses:
-            found = [n for _, noun in self.places(clause) if noun.pos_ != "NUM" and noun.i > clause.i
-                     for n in self.refer(noun) if n not in subjects]
+            # (not one passed or left: "tiptoes past him to the door", "creeps around her", "backs away from him")
+            found = [n for prep, noun in self.places(clause) if noun.pos_ != "NUM" and noun.i > clause.i
+                     and prep not in ("past", "around", "from") for n in self.refer(noun) if n not in subjects]
             if found:
                 return found[0]
         return None
@@ -2991,6 +3006,38 @@ def _verb_form_follows(text: str, end: int) -> bool:
     return bool(after) and after[0].strip(",.;:!?").lower() in _VERB_FORMS
 
 
+#: word names that open a sentence as a modal or a man's name, hardly as a thing doing something
+_MODAL_WORD_NAMES = frozenset("will may june april bill bob jay ray rob dean grant lance rocky rusty wade woody rex "
+                              "sonny duke earl pierce gene".split())
+#: words between a name and its verb ("Will finally arrives", "Hope still sits there")
+_NAME_ADVERBS = frozenset("still just then also already now finally suddenly quietly slowly quickly soon".split())
+
+
+def _finite_verb_follows(text: str, end: int) -> bool:
+    """Return whether a word at ``end`` of ``text`` is followed by what only a subject can be followed by: a
+    finite verb ("Will wipes the counter", "Will is at the counter", "May walked in", "Will finally arrives", an
+    adverb ending in -ly skipped) or a relative clause ("Will, who is behind the counter, ..."). A modal "Will"
+    or "May" is followed by a subject or a bare verb ("Will you ...", "May I ..."), never by these."""
+    rest = text[end:]
+    if re.match(r"\s*,\s*(who|whose)\b", rest, re.IGNORECASE):
+        return True
+    words = [w.strip(",.;:!?").lower() for w in rest.split()[:3]]
+    while words and (words[0] in _NAME_ADVERBS or words[0].endswith("ly") and len(words[0]) > 4):
+        words = words[1:]
+    if not words or not words[0].isalpha() and "'" not in words[0]:
+        return False
+    word, verbs = words[0], english_words()["verb"]
+    if word in ("is", "was", "has", "had", "isn't", "wasn't", "hasn't", "hadn't", "doesn't", "does", "did", "didn't"):
+        return True
+    if word in _VERB_FORMS:
+        return True
+    third = word.endswith("s") and not word.endswith("ss") and (
+        word[:-1] in verbs or word.endswith("es") and word[:-2] in verbs or word.endswith("ies") and word[:-3] + "y" in verbs)
+    past = word.endswith("ed") and (word[:-2] in verbs or word[:-1] in verbs or word[:-3] in verbs
+                                    or word.endswith("ied") and word[:-3] + "y" in verbs)
+    return third or past
+
+
 def _lower_case_names(text: str, cast: dict[str, str]) -> str:
     """Return the plot with its names capitalised when the writer wrote none ("jack walks to the window").
 
@@ -3033,7 +3080,10 @@ def word_names_used(text: str, cast: dict[str, str]) -> dict[str, str | None]:
             continue
         before = text[:match.start()].rstrip(" \t")
         opening = not before or before[-1] in _OPENERS
-        if opening and not _verb_form_follows(text, match.end()):
+        # (a finite verb of any kind only after names no plot opens a sentence with as a thing: "Will wipes the
+        # counter", not "Hope fades", "Dawn breaks")
+        if opening and not _verb_form_follows(text, match.end()) and not (
+                word.lower() in _MODAL_WORD_NAMES and _finite_verb_follows(text, match.end())):
             continue
         if not opening and before.split()[-1].lower() in ("a", "an", "the", "his", "her", "my", "their", "this"):
             continue

@@ -34,3 +34,80 @@ def test_leaving_a_place_or_a_person_is_still_an_exit(nlp, scenes, plot):
     orders = orders_of(plot, scenes["living_room"], CAST)
     assert orders.characters["Suvi"][-1].kind == "leave"
     assert not any(o.kind == "act" for o in orders.characters["Suvi"])
+
+
+@pytest.mark.parametrize("scene, plot, seat", [
+    # was: on the sofa beside him (the seat of the one faced)
+    ("living_room", "Pim is on the sofa. Rhoswen comes in and sits opposite him.", "armchair"),
+    ("living_room", "Pim is on the sofa. Rhoswen sits across from him.", "armchair"),
+    ("bedroom", "Pim is sitting on the bed. Rhoswen sits down opposite him.", "chair"),
+])
+def test_sitting_opposite_someone_takes_another_seat(nlp, scenes, scene, plot, seat):
+    orders = orders_of(plot, scenes[scene], {"Pim": "male", "Rhoswen": "female"})
+    assert [t for k, t in rows(orders, "Rhoswen") if k == "sit"] == [seat]
+
+
+def test_sitting_next_to_someone_still_shares_the_sofa(nlp, scenes):
+    # a guard (passes before too)
+    orders = orders_of("Pim is on the sofa. Rhoswen sits next to him.", scenes["living_room"], {"Pim": "male"})
+    assert [t for k, t in rows(orders, "Rhoswen") if k == "sit"] == ["sofa"]
+
+
+def test_tiptoeing_past_someone_is_not_done_to_them(nlp, scenes):
+    # was: the tiptoe's partner was Joe (aimed at him, not the door)
+    orders = orders_of("Joe is asleep on the sofa. Wenna tiptoes past him to the door.", scenes["living_room"],
+                       {"Joe": "male", "Wenna": "female"})
+    tiptoe = [o for o in orders.characters["Wenna"] if o.action == "tiptoe"]
+    assert [(o.target, o.partner) for o in tiptoe] == [("door", None)]
+
+
+@pytest.mark.parametrize("plot", [
+    "Tom looks out of the window. Maya joins him at the window.",
+    "Tom stands by the window. Maya walks over to the window and hugs him.",
+    "Tom walks to the window, then to the sofa, then back to the window.",
+])
+def test_the_window_is_one_window_in_a_room_with_two(nlp, plot):
+    # was: each order drew its own instance (the look at one window, the walk back to the other)
+    from pipeline.plot.labels import SceneLabels
+    from pipeline.plot.module import ground, make_orders
+    from pipeline.seeding import seeded_rng
+    labels = SceneLabels({"window": ["Window_01", "Window_02"], "sofa": ["Sofa"], "door": ["Door"]},
+                         {"Window_01": (0.0, 2.0), "Window_02": (8.0, 2.0), "Sofa": (2.0, 3.0), "Door": (4.0, 0.0)})
+    for seed in range(4):
+        orders = make_orders(plot, {"Tom": "male", "Maya": "female"}, "offline", None, labels,
+                             seeded_rng(seed, "orders", "plot"), "none")
+        picks = ground(orders, labels, lambda name, index: seeded_rng(seed, "orders", name, index))
+        windows = {pick for name in picks for order, pick in zip(orders.characters[name], picks[name])
+                   if order.target == "window"}
+        assert len(windows) == 1, (seed, windows)
+
+
+def test_two_sitters_on_chairs_still_draw_a_chair_each(nlp, scenes):
+    # a guard: seats are not shared between characters
+    from pipeline.plot.labels import SceneLabels
+    from pipeline.plot.module import ground, make_orders
+    from pipeline.seeding import seeded_rng
+    labels = SceneLabels({"chair": ["Chair_01", "Chair_02"], "door": ["Door"]})
+    orders = make_orders("Tom sits on a chair. Maya sits on a chair too.", {"Tom": "male", "Maya": "female"},
+                         "offline", None, labels, seeded_rng(0, "orders", "plot"), "none")
+    picks = ground(orders, labels, lambda name, index: seeded_rng(0, "orders", name, index))
+    seats = [pick for name in picks for order, pick in zip(orders.characters[name], picks[name]) if order.kind == "sit"]
+    assert len(seats) == 2
+
+
+@pytest.mark.parametrize("plot", [
+    "Will wipes the counter. Amy comes in.",  # was: Will nothing ("wipes" is no action the lexicon knows)
+    "Will is at the counter. He waves at Amy.",  # was: Will nothing, the wave Amy's alone
+    "Will, who is behind the counter, waves at Amy.",
+])
+def test_will_opening_a_sentence_before_a_finite_verb_is_a_name_without_a_cast(nlp, scenes, plot):
+    orders = orders_of(plot, scenes["cafe"], {})
+    assert orders.characters["Will"][0].kind == "start" and orders.characters["Will"][0].target == "counter"
+
+
+@pytest.mark.parametrize("plot", ["Will you sit down? Amy asks Tom. Tom sits down.",
+                                  "Tom waits by the window. Hope fades as the minutes pass."])
+def test_a_modal_or_a_thing_opening_a_sentence_is_no_name(nlp, scenes, plot):
+    # a guard (passes before too)
+    orders = orders_of(plot, scenes["cafe"], {})
+    assert "Will" not in orders.characters and "Hope" not in orders.characters
