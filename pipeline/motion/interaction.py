@@ -967,11 +967,12 @@ def _photo(a, b, t, duration, intensity, spec, rng):
     return int(round(0.5 * duration * a.fps))
 
 
-def gap_residual(a, b, source, target, gap, frame):
+def gap_residual(a, b, source, target, gap, frame, toward=None):
     """Return ``residual(ctx) -> (3,)`` metres: how far A's point ``source(ctx)`` is from ``gap`` short of B's
-    ``target(ctx)`` (both (T, 3)) on ``frame``, along the line from A to B, vertically and across it
-    (:func:`bend_over`'s residual)."""
-    axis = (b.xy - a.xy) / max(np.linalg.norm(b.xy - a.xy), 1e-9)
+    ``target(ctx)`` (both (T, 3)) on ``frame``, along the line from A to B (to ``toward``, (2,), when given: the
+    point reached on one seated or lying), vertically and across it (:func:`bend_over`'s residual)."""
+    aim = b.xy if toward is None else np.asarray(toward, dtype=np.float64)
+    axis = (aim - a.xy) / max(np.linalg.norm(aim - a.xy), 1e-9)
     across = np.array([-axis[1], axis[0]])
 
     def residual(ctx):
@@ -989,8 +990,10 @@ def _close_gap(a, b, source, target, gap, weight, frame, iterations: int = 4):
     """
     axis = (b.xy - a.xy) / max(np.linalg.norm(b.xy - a.xy), 1e-9)
     across = np.array([-axis[1], axis[0]])
-    if isinstance(b, Following):  # B keeps its seat: A bends over to it
-        bend_over(a, b, gap_residual(a, b, source, target, gap, frame), weight, ("bend", "dip", "advance", "sway"))
+    if isinstance(b, Following):  # B keeps its seat (or lies): A bends over to the point it reaches
+        toward = target(PoseContext([a, b], [a.trunk(), b.trunk()]))[frame, :2]
+        bend_over(a, b, gap_residual(a, b, source, target, gap, frame, toward), weight,
+                  ("bend", "dip", "advance", "sway"), limits=LYING_BEND_LIMITS if b.lying else BEND_LIMITS)
         return
     for _ in range(iterations):
         ctx = PoseContext([a, b], [a.trunk(), b.trunk()])
@@ -1013,6 +1016,9 @@ BEND_KNEE_M = 0.05
 BEND_LIMITS = {"bend": (0.0, 1.25), "dip": (0.0, 0.12), "advance": (-0.12, 0.12), "sway": (-0.12, 0.12),
                "roll": (-0.9, 0.9), "lean": (0.0, 0.5), "twist": (-0.6, 0.6), "head_pitch": (-0.6, 0.3),
                "head_roll": (-0.5, 0.5)}
+#: ... and over one lying in the middle of a bed, from its edge: the hips go farther over the mattress, the
+#: knees bend more (the thighs lean on its edge).
+LYING_BEND_LIMITS = {**BEND_LIMITS, "advance": (-0.12, 0.3), "dip": (0.0, 0.2)}
 #: ... the finite-difference step of each, and its scale in the least-squares step (a larger scale is cheaper:
 #: the bend does most, the knees the least).
 _BEND_STEPS = {"bend": 0.05, "dip": 0.02, "advance": 0.02, "sway": 0.02, "roll": 0.05, "lean": 0.05, "twist": 0.05,
@@ -1052,7 +1058,8 @@ def steady_on_thigh(person, bent) -> None:
                          + 0.04 * person.forward, weight, pole="out")
 
 
-def bend_over(a, b, residual, weight, unknowns=("bend",), iterations: int = 6, partner=()) -> None:
+def bend_over(a, b, residual, weight, unknowns=("bend",), iterations: int = 6, partner=(),
+              limits: dict = BEND_LIMITS) -> None:
     """Bend A at the waist (and its knees, and shift its hips) over a partner that keeps its pose until
     ``residual`` is ~0.
 
@@ -1076,6 +1083,8 @@ def bend_over(a, b, residual, weight, unknowns=("bend",), iterations: int = 6, p
     partner : tuple of str
         B's own, at ``PARTNER_SCALE`` of their scale (B meets A less than A goes to it: a kissed
         cheek leans in).
+    limits : dict
+        Each unknown's (low, high) bound.
     """
     weight = np.asarray(weight, dtype=np.float64)
     moves = [(a, name) for name in unknowns] + [(b, name) for name in partner]
@@ -1090,8 +1099,8 @@ def bend_over(a, b, residual, weight, unknowns=("bend",), iterations: int = 6, p
             _add_bend(who, name, _BEND_STEPS[name], weight)
             jacobian[:, j] = (residual(PoseContext([a, b], [a.trunk(), b.trunk()])) - now) / _BEND_STEPS[name]
             _add_bend(who, name, -_BEND_STEPS[name], weight)
-        low = np.array([BEND_LIMITS[name][0] for _, name in moves]) - solved
-        high = np.array([BEND_LIMITS[name][1] for _, name in moves]) - solved
+        low = np.array([limits[name][0] for _, name in moves]) - solved
+        high = np.array([limits[name][1] for _, name in moves]) - solved
         free, step = np.ones(len(moves), dtype=bool), np.zeros(len(moves))
         for _ in moves:
             # Unknowns held at a bound keep it; the free ones make up for them.
@@ -1319,11 +1328,14 @@ class Following(Person):
         The body yaw it faces, radians.
     fps : float
     rng : numpy.random.Generator
+    lying : bool
+        It lies (on a bed, the floor): who reaches it bends lower (:data:`LYING_BEND_LIMITS`).
     """
 
-    def __init__(self, body, rotations, root, yaw, fps, rng):
+    def __init__(self, body, rotations, root, yaw, fps, rng, lying: bool = False):
         super().__init__(body, np.asarray(root, dtype=np.float64)[-1, :2], yaw, len(root), fps, rng)
         self.base = (np.asarray(rotations, dtype=np.float64), np.asarray(root, dtype=np.float64))
+        self.lying = lying
 
     def trunk(self):
         """Return the given motion with the head and spine curves on top, (T, J, 4) and (T, 3)."""

@@ -32,6 +32,10 @@ SEATED_TURNS = np.radians([0, 25, -25, 50, -50, 75, -75])
 #: nearest free spot wins (turns cost ``REACH_TURN_COST_M`` per radian): it bends over the knees to reach.
 REACH_DISTANCES_M = (0.55, 0.62, 0.7, 0.78, 0.88)
 REACH_TURNS = np.radians([0, 20, -20, 40, -40, 60, -60, 80, -80])
+#: Beside one lying (its facing runs head to feet), from the point under its head: straight to either side
+#: (turned up to 40 deg towards the feet or the headboard), as far as a bed's half-width and a step, metres.
+LYING_REACH_DISTANCES_M = (0.55, 0.7, 0.85, 1.0, 1.15)
+LYING_REACH_TURNS = np.radians([90, -90, 110, -110, 70, -70, 130, -130])
 REACH_TURN_COST_M = 0.05
 #: A spot is free when the actor standing there keeps its body below ``LEGS_TOP_M`` this far (horizontally)
 #: from the seated body below ``LAP_TOP_M`` (its thighs, knees, shins and feet), metres, ...
@@ -66,7 +70,20 @@ def plays_seated(spec, states) -> bool:
         return True  # a wave from one seat to another, however near
     if spec.seated_actor and sitting[0] and not down[1]:
         return True
-    return bool(spec.seated_receiver and sitting[1] and not down[0])
+    # kissed, handed a cup where she sits or lies ("Lena is asleep on the bed. Tom kisses her.")
+    return bool(spec.seated_receiver and (sitting[1] or _lying(states[1])) and not down[0])
+
+
+def _lying(state: State) -> bool:
+    return state.seated is not None and state.seated.kind == "lie"
+
+
+def _head_xy(body, state: State) -> np.ndarray:
+    """Return the point under the head of ``body`` in ``state``, (2,) metres (one lying: far from its root)."""
+    from pipeline.body.kinematics import forward_kinematics
+
+    world = forward_kinematics(body, np.asarray(state.rotations)[None], np.asarray(state.root)[None])
+    return world[0, body.joint_index("Head"), :2, 3].astype(np.float64)
 
 
 #: Partners nearer than this share of an interaction's own distance step apart into it (a wave at
@@ -118,10 +135,10 @@ def _placed(points, xy, toward) -> np.ndarray:
 
 
 def _reach_spot(scene, bodies, seated: State) -> np.ndarray:
-    """Return where a standing actor stands to bend over a sitting receiver, (2,) metres.
+    """Return where a standing actor stands to bend over a sitting or lying receiver, (2,) metres.
 
     Candidates lie ``REACH_DISTANCES_M`` from the point under the seated head, turned
-    ``REACH_TURNS`` from the way the seat faces; a free one (walkable; the actor's legs clear
+    ``REACH_TURNS`` from the way the seat faces (lying: ``LYING_REACH_*``, beside the head); a free one (walkable; the actor's legs clear
     of the seated legs by ``LEG_CLEARANCE_M``; its body out of the scene by
     ``SCENE_CLEARANCE_M``) nearest the head wins. None free: the nearest walkable point to
     the first candidate (the contact check then reports what is missed).
@@ -144,16 +161,17 @@ def _reach_spot(scene, bodies, seated: State) -> np.ndarray:
 
     down = points(bodies[1], seated)
     lap = down[down[:, 2] < LAP_TOP_M, :2]
-    head = forward_kinematics(bodies[1], np.asarray(seated.rotations)[None],
-                              np.asarray(seated.root)[None])[0, bodies[1].joint_index("Head"), :2, 3].astype(np.float64)
+    head = _head_xy(bodies[1], seated)
     standing = points(bodies[0], standing_state(bodies[0], np.zeros(2), 0.0))
     facing = np.asarray(seated.facing, dtype=np.float64)
     heading = float(np.arctan2(facing[1], facing[0]))
+    lying = _lying(seated)
+    turns, distances = (LYING_REACH_TURNS, LYING_REACH_DISTANCES_M) if lying else (REACH_TURNS, REACH_DISTANCES_M)
     best, spot = np.inf, None
-    for turn in REACH_TURNS:
-        for distance in REACH_DISTANCES_M:
+    for turn in turns:
+        for distance in distances:
             xy = head + distance * np.array([np.cos(heading + turn), np.sin(heading + turn)])
-            cost = distance + REACH_TURN_COST_M * abs(turn)
+            cost = distance + REACH_TURN_COST_M * abs(abs(turn) - np.pi / 2 * lying)
             if cost >= best or not scene.walkable.is_walkable(xy[None])[0]:
                 continue
             body = _placed(standing, xy, head)
@@ -164,7 +182,7 @@ def _reach_spot(scene, bodies, seated: State) -> np.ndarray:
                 continue
             best, spot = cost, xy
     if spot is None:
-        first = head + REACH_DISTANCES_M[0] * facing
+        first = head + distances[0] * np.array([np.cos(heading + turns[0]), np.sin(heading + turns[0])])
         return scene.walkable.nearest_walkable(first[None])[0]
     return spot
 
@@ -182,7 +200,8 @@ def _bend_into_reach(people, touches, bender: int = 0, unknowns=("bend",)) -> No
     """Bend the standing partner (``bender``: 0 A, 1 B) over the seated one until each of its hands
     that a contact names can reach where its arm is sent (:func:`touching_sides`); seated beside
     the other, ``unknowns`` are its sideways and forward lean and chest turn
-    (:data:`pipeline.motion.seated_beside.REACH_UNKNOWNS`).
+    (:data:`pipeline.motion.seated_beside.REACH_UNKNOWNS`); over one lying, its knees and hips help
+    (:data:`pipeline.motion.interaction.LYING_BEND_LIMITS`).
 
     Per such hand, the goal is its reach targets blended by their weights (as
     :func:`pipeline.motion.interaction.solve_arms` blends them); where it lies farther from the
@@ -190,9 +209,11 @@ def _bend_into_reach(people, touches, bender: int = 0, unknowns=("bend",)) -> No
     is missing on each frame (the trunk pass unbent), solved on the frame that misses most
     (:func:`pipeline.motion.interaction.bend_over`).
     """
-    from pipeline.motion.interaction import PoseContext, arm_length, bend_over
+    from pipeline.motion.interaction import BEND_LIMITS, LYING_BEND_LIMITS, PoseContext, arm_length, bend_over
 
     a, b = people[bender], people[1 - bender]
+    lying = getattr(b, "lying", False)
+    unknowns, limits = ((*unknowns, "dip", "advance"), LYING_BEND_LIMITS) if lying else (unknowns, BEND_LIMITS)
     for side in touching_sides(touches, bender):
         reach = SEATED_ARM_REACH * arm_length(a.body, side)
 
@@ -207,7 +228,7 @@ def _bend_into_reach(people, touches, bender: int = 0, unknowns=("bend",)) -> No
             continue
         frame = int(np.argmax(need))
         bend_over(a, b, lambda ctx, frame=frame, missing=missing: missing(ctx)[frame:frame + 1], need / need.max(),
-                  unknowns)
+                  unknowns, limits=limits)
 
 
 def seated_interaction(tasks, states, frames, scene, bodies, rng, match):
@@ -251,7 +272,7 @@ def seated_interaction(tasks, states, frames, scene, bodies, rng, match):
             xy = (np.asarray(states[k].xy, dtype=np.float64) if afar  # turns to face where it stands
                   else _reach_spot(scene, (bodies[k], bodies[1 - k]), other) if touching
                   else _spot(scene, (bodies[1 - k], bodies[k]), other, spec.distance_m))
-            yaw = float(yaw_of(other.xy - xy))
+            yaw = float(yaw_of((_head_xy(bodies[1 - k], other) if touching and _lying(other) else other.xy) - xy))
             steps[k] = step_to(bodies[k], scene, states[k], xy, yaw, fps, rng, tasks[k].where, speed_mps=None)
             where[k] = (xy, yaw)
     ready = [frames[k] + (steps[k].frames if steps[k] is not None else 0) for k in range(2)]
@@ -261,7 +282,7 @@ def seated_interaction(tasks, states, frames, scene, bodies, rng, match):
         if seated[k]:
             held = np.repeat(np.asarray(states[k].rotations, dtype=np.float64)[None], frames_n, axis=0)
             root = np.repeat(np.asarray(states[k].root, dtype=np.float64)[None], frames_n, axis=0)
-            people.append(Following(bodies[k], held, root, where[k][1], fps, rng))
+            people.append(Following(bodies[k], held, root, where[k][1], fps, rng, lying=_lying(states[k])))
         else:
             person = Person(bodies[k], where[k][0], where[k][1], frames_n, fps, rng)
             person.feet = np.asarray(steps[k].end_state.feet, dtype=np.float64)

@@ -1205,12 +1205,13 @@ class _Reader:
             if action in RISING_RECEIVER and role == "receiver":
                 self.characters[name].seat = None  # "helps Amy up": the interaction gets her up
             elif action not in SEATED_INTERACTIONS and not (
-                    (action in SEATED_RECEIVER and role == "receiver" or action in SEATED_ACTOR and role == "actor"
-                     or action in SEATED_BESIDE and all(self.sits(p) for p in people)
-                     and len({self.characters[p].seat.target for p in people}) == 1)
+                    action in SEATED_RECEIVER and role == "receiver" and self.characters[name].seat is not None
+                    or (action in SEATED_ACTOR and role == "actor"
+                        or action in SEATED_BESIDE and all(self.sits(p) for p in people)
+                        and len({self.characters[p].seat.target for p in people}) == 1)
                     and self.sits(name)):
-                # "they talk" on the sofa: talked seated; kissed where she sits, handed from it; "sits next to
-                # him and kisses him": both seated on the one seat
+                # "they talk" on the sofa: talked seated; kissed where she sits or lies, handed from her seat;
+                # "sits next to him and kisses him": both seated on the one seat
                 seat = self.characters[name].seat
                 self.stand(name)
                 risen = seat.target if seat is not None and seat.kind == "sit" else None

@@ -32,10 +32,10 @@ def _needs_feet(order: Order, seated: Order | None = None, beside: bool = False)
         return order.action is not None and order.action not in SEATED_ACTIONS
     if order.kind == "interact" and order.action in SEATED_INTERACTIONS:
         return False  # "they talk" on the sofa
-    if (order.kind == "interact" and (order.action in SEATED_RECEIVER and order.role == "receiver"
-                                      or order.action in SEATED_ACTOR and order.role == "actor")
-            and seated is not None and seated.kind == "sit"):
-        return False  # kissed, handed a cup where she sits; hands it over from her seat
+    if order.kind == "interact" and seated is not None and (
+            order.action in SEATED_RECEIVER and order.role == "receiver"
+            or order.action in SEATED_ACTOR and order.role == "actor" and seated.kind == "sit"):
+        return False  # kissed, handed a cup where she sits or lies; hands it over from her seat
     return order.kind in STANDING_KINDS and not _gets_up(order)
 
 

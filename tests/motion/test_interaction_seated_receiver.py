@@ -115,7 +115,7 @@ def test_what_a_seated_person_cannot_take_still_asks_for_a_stand(grids):
         _play(grid, bodies, "handshake", "one shakes the other's hand")
 
 
-def test_only_a_sitting_receiver_and_a_standing_actor_play_seated(grids):
+def test_only_a_sitting_or_lying_receiver_and_a_standing_actor_play_seated(grids):
     grid = grids("living_room")
     body = build_body(1.0, 2)
     sitting = _sit(grid, body, "Amy", 7)
@@ -125,6 +125,7 @@ def test_only_a_sitting_receiver_and_a_standing_actor_play_seated(grids):
     assert not plays_seated(kiss, (sitting, standing))  # a seated actor gets up to kiss
     assert not plays_seated(kiss, (sitting, sitting))
     lying = type(sitting)(**{**vars(sitting), "seated": type(sitting.seated)(**{**vars(sitting.seated), "kind": "lie"})})
-    assert not plays_seated(kiss, (standing, lying))
+    assert plays_seated(kiss, (standing, lying))  # kissed where she lies (tests/motion/test_interaction_lying_receiver)
+    assert not plays_seated(BY_NAME["hug"], (standing, lying))
     assert {spec.name for spec in LIBRARY if spec.seated_receiver} == {"kiss", "hand_over", "pat_shoulder", "wave",
                                                                         "bow"}

@@ -1,6 +1,8 @@
 """Parser rules of session 3: helped up from a seat, hyphenated verbs, "does" + a thing, and the
 other gaps of session 2's notes, parsed for real and validated."""
 
+import pytest
+
 from pipeline.motion.interaction_library import LIBRARY
 from pipeline.motion.interaction_library import BY_NAME, with_variant
 from pipeline.plot.lexicon import (INTERACTION_VARIANTS, RISING_RECEIVER, SEATED_ACTOR, SEATED_INTERACTIONS,
@@ -63,10 +65,11 @@ def test_a_kiss_on_the_cheek_keeps_the_cheek(nlp, scenes):
         assert with_variant(BY_NAME["kiss"], kiss.text).variant == variant, (plot, kiss.text)
 
 
-def test_validator_keeps_a_sitting_receiver_of_a_kiss_and_stands_a_lying_one(scenes):
+def test_validator_keeps_a_sitting_or_lying_receiver_of_a_kiss(scenes):
+    # one asleep on the bed is kissed where she lies (the actor bends over her); she stood up before
     labels = scenes["bedroom"]
     kiss = "one person kisses the other."
-    for pose, kinds_after in (("sit", ["start", "interact"]), ("lie", ["start", "stand", "interact"])):
+    for pose, kinds_after in (("sit", ["start", "interact"]), ("lie", ["start", "interact"])):
         orders = OrderSet({"Lena": [Order("start", "bed", pose=pose), Order("interact", None, kiss, "Max", "receiver",
                                                                             "kiss")],
                            "Max": [Order("interact", None, kiss, "Lena", "actor", "kiss")]},
@@ -208,3 +211,19 @@ def test_rules_from_v1s_misses(nlp, scenes):
     assert amy[-1].kind == "act" and amy[-1].action is None and "laughs" in amy[-1].text
     assert any(r.rule == "unknown-action" and "sighs" in r.message
                for r in orders_of("Dmitri sits on the bed and sighs.", bedroom).repairs)
+
+
+@pytest.mark.parametrize("plot, action", [
+    ("Lena is asleep on the bed. Tom tiptoes in, kisses her on the forehead and leaves.", "kiss"),
+    ("Lena lies on the bed. Tom walks over and hands her a cup of tea.", "hand_over"),
+    ("Lena is lying on the bed. Tom pats her on the shoulder.", "pat_shoulder"),
+])
+def test_one_lying_on_the_bed_stays_lying_when_kissed_or_handed_something(nlp, scenes, plot, action):
+    orders = orders_of(plot, scenes["bedroom"], {"Lena": "female", "Tom": "male"})
+    lena = orders.characters["Lena"]
+    assert "stand" not in [o.kind for o in lena]  # was: she stood up for it
+    assert any(o.kind == "interact" and o.action == action and o.role == "receiver" for o in lena)
+    assert check_valid(orders, scenes["bedroom"]) == []
+    # one lying who is slapped or hugged still gets up first
+    hug = orders_of("Lena is lying on the bed. Tom hugs her.", scenes["bedroom"], {"Lena": "female", "Tom": "male"})
+    assert "stand" in [o.kind for o in hug.characters["Lena"]]
