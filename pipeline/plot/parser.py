@@ -138,6 +138,12 @@ def _looks_female(name: str) -> bool:
 
 
 # -- state --------------------------------------------------------------------
+#: words an aside may open with before its place ("Iker, still in bed, ...", "Aldo, busy behind the counter, ...")
+_ASIDE_WORDS = frozenset("still already busy now alone hard".split())
+#: a reflexive object: "lets himself in", "sees herself out"
+_REFLEXIVES = frozenset("himself herself themselves themself myself yourself ourselves".split())
+
+
 @dataclass
 class _Character:
     name: str
@@ -1317,27 +1323,55 @@ class _Reader:
     def placed_aside(self, token) -> None:
         """Start a character where an aside after their name puts them ("Mia, on the sofa, hands Ben a cup").
 
-        Only a place phrase between two commas right after the name, before the name's verb, and only
-        while the plot has placed them nowhere: on or in a seat sitting (in bed lying), else standing there.
+        Only a place phrase between two commas right after the name ("Teodor, busy behind the counter, doesn't
+        see her"; "Hamza, on the sofa, and Lucie, in the armchair, are watching TV"), a list after a colon
+        ("watching TV: Britta on the sofa, Obi in the armchair") or "Sat at the desk," opening the sentence
+        before the name, and only while the plot has placed them nowhere: on or in a seat sitting (in bed
+        lying), else standing there.
         """
         sentence = token.sent
-        if token.i + 3 >= sentence.end or self.doc[token.i + 1].text != ",":
+        if token.i + 2 >= sentence.end:
             return
-        prep = self.doc[token.i + 2]
-        if prep.lower_ == "still" and token.i + 4 < sentence.end:
-            prep = self.doc[token.i + 3]
+        before = self.doc[token.i - 1] if token.i > 0 else None
+        # (the small parser may start a sentence at the colon)
+        opened = next((t.i for t in reversed(self.doc[max(sentence.start - 1, 0):token.i]) if t.text == ":"), None)
+        listed = before is not None and opened is not None and all(
+            t.text not in ".!?;" for t in self.doc[opened:token.i]) and before.text in (":", ",")
+        if self.doc[token.i + 1].text == "," and token.i + 3 < sentence.end:
+            prep = self.doc[token.i + 2]
+            while prep.lower_ in _ASIDE_WORDS and prep.i + 1 < sentence.end:
+                prep = self.doc[prep.i + 1]
+        elif listed:
+            prep = self.doc[token.i + 1]  # "TV: Britta on the sofa, Obi in the armchair"
+        elif sentence.start + 2 < token.i and self.doc[sentence.start].lower_ in ("sat", "perched") \
+                and before.text == "," and self.doc[sentence.start + 1].lower_ in ("at", "on", "in", "by"):
+            self.placed_at(self.names[token.lower_], self.doc[sentence.start + 1], before, token)
+            return  # "Sat at the desk, Oisin types" (the small tagger reads "Sat" as a name)
+        else:
+            return
         if prep.pos_ != "ADP" or prep.lower_ not in _LOCATIVE:
             return
-        close = next((t for t in self.doc[prep.i + 1: min(prep.i + 6, sentence.end)] if t.text == ","), None)
-        if close is None or close.i + 1 >= sentence.end or not self.is_action(self.doc[close.i + 1]):
+        end = min(prep.i + 6, sentence.end)
+        close = next((t for t in self.doc[prep.i + 1: end] if t.text in ",;" or listed and t.is_sent_end
+                      or listed and t.text == "."), None)
+        if close is None and listed and end == sentence.end:
+            close = self.doc[sentence.end - 1]
+        if close is None:
             return
+        # the sentence goes on with a verb: the name's own, or theirs after the next aside ("and Lucie, ...")
+        if not listed and not any(self.is_action(t) or t.pos_ in ("AUX", "VERB") for t in self.doc[close.i + 1:sentence.end]):
+            return
+        self.placed_at(self.names[token.lower_], prep, close, next(
+            (t for t in self.doc[close.i + 1:sentence.end] if self.is_action(t)), self.doc[close.i]))
+
+    def placed_at(self, name: str, prep, close, verb) -> None:
+        """Start ``name`` at the place phrase from ``prep`` to ``close`` (an aside's), as an event of ``verb``."""
         noun = next((t for t in reversed(self.doc[prep.i + 1: close.i]) if t.pos_ in ("NOUN", "PROPN")), None)
         label = self.ground(noun) if noun is not None and not self.refer(noun) else None
         if label is None:
             return
-        name, where = self.names[token.lower_], prep.lower_
+        where = prep.lower_
         self.asides.add(prep.i)
-        verb = self.doc[close.i + 1]  # the start is an event of the clause the aside stands in
         self.current, self.sentence = verb.i, bisect_right(self.starts, verb.i) - 1
         seat_at = self.seat_at(label, SEAT_AT) \
             if where == "at" and canonical_class(label) in ("desk", "table") else None
@@ -1912,6 +1946,25 @@ class _Reader:
             done = [(prep, self.ground(noun)) for prep, noun in self.places(verb.head)]
             self.acted(verb.head, None, subjects, [(p, l) for p, l in done if l], opening, self.holds(verb.head))
             return
+        if self.let_in(verb, lemma, subjects, particles):
+            return
+        # "makes her way out", "finds his way out": out by the way; "sees himself out": out on his own
+        way = [c for c in verb.children if c.dep_ == "dobj" and c.lemma_.lower() == "way"]
+        if way and {g.lower_ for c in way for g in c.children if g.dep_ in ("advmod", "prt", "prep")} & {"out", "outside"}:
+            lemma, particles = "make", particles | {"out"}
+        if lemma in ("see", "show") and {"out", "outside"} & particles and any(
+                c.dep_ == "dobj" and c.lower_ in _REFLEXIVES for c in verb.children):
+            lemma = "leave"
+        elif lemma in ("see", "show") and {"out", "outside"} & particles and people:
+            door = lexicon_label("door", self.labels)
+            for name in subjects:  # "Tiago sees Orla out": she leaves, he goes to the door with her
+                self.stand(name)
+                if self.position(name) != door:
+                    self.walk(name, door)
+            for name in people:
+                self.stand(name)
+                self.leave(name, door)
+            return
         if self.interaction(verb, lemma, subjects, people, places, labels, particles):
             return
         # "sits on the sofa with Jun", "walks to the TV with Noah": the companion does it too
@@ -1990,6 +2043,8 @@ class _Reader:
             source = next((l for p, l in labels if p in ("out", "off", "from", "of")), None)
             if source is None and {"out", "off"} & particles and labels:
                 source = labels[0][1]  # "gets off the sofa"
+            if source is not None and source not in self.labels.sittable() and canonical_class(source) in ("table", "desk"):
+                source = self.seat_at(source, SEAT_AT) or source  # "gets up from his table": from the chair at it
             where = next((l for p, l in labels if p in ("by", "near", "at", "beside", "next", "in", "behind", "to")), None)
             beside = [n for p, _, noun in grounded if p in ("by", "near", "beside", "next", "behind", "to")
                       for n in self.refer(noun) if n not in subjects]
@@ -2230,6 +2285,41 @@ class _Reader:
                 self.walk(name, target)
             for label in onward[:1]:
                 self.walk(name, label)
+
+    def let_in(self, verb, lemma: str, subjects: list[str], particles: set[str]) -> bool:
+        """Read a "let ... in" as the entrance of whoever is let in; return whether the clause was one.
+
+        "lets himself in": the subject enters; "opens the door and lets Tiago in": Tiago enters, the one letting
+        him in at the door; "Ruaidhri is let in by Bettina": the passive's subject enters, the agent at the door."""
+        if lemma != "let" or not {"in", "inside"} & particles:
+            return False
+        door = lexicon_label("door", self.labels)
+        passive = any(c.dep_ in ("nsubjpass", "auxpass") for c in verb.children)
+        if passive:
+            entering = subjects
+            hosts = [n for c in verb.children if c.dep_ == "agent" for g in c.children if g.dep_ == "pobj"
+                     for n in self.refer(g) if n not in subjects]
+        else:
+            objects = [c for c in verb.children if c.dep_ == "dobj"]
+            if any(c.lower_ in _REFLEXIVES for c in objects):
+                entering, hosts = subjects, []
+            else:
+                entering = [n for c in objects for n in self.refer(c) if n not in subjects]
+                hosts = subjects
+        if not entering:
+            return False
+        for name in hosts:
+            if door is not None and self.position(name) != door and not self.opening(name, door, "stand"):
+                self.walk(name, door)
+        for name in entering:
+            if self.characters[name].orders and self.position(name) not in (None, door):
+                continue  # already in the room: nobody lets them in
+            self.opening(name, door, "stand", action=ENTRANCE)
+            if door is None:
+                self.repairs.append(Repair(name, None, "no-door", f"the scene has no door: {name} starts near "
+                                           "the first place the plot sends them instead of entering"))
+            self.characters[name].entry = self.emit(name, Order("walk", None))
+        return True
 
     def left_at(self, verb, labels) -> str | None:
         """Return where a "leave" puts a thing down ("leaves it on the nightstand": the nightstand; "leaves her

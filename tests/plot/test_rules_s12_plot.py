@@ -111,3 +111,44 @@ def test_a_modal_or_a_thing_opening_a_sentence_is_no_name(nlp, scenes, plot):
     # a guard (passes before too)
     orders = orders_of(plot, scenes["cafe"], {})
     assert "Will" not in orders.characters and "Hope" not in orders.characters
+
+
+@pytest.mark.parametrize("plot, entering, host", [
+    # was: Tiago no entrance (he stood where the hug put him)
+    ("Orla goes to the door and lets Tiago in. They hug.", "Tiago", "Orla"),
+    ("Tiago is let in by Orla.", "Tiago", "Orla"),  # was: nothing for either
+    ("Orla lets herself in and sits on the sofa.", "Orla", None),  # a guard (passes before too)
+])
+def test_one_let_in_enters_by_the_door(nlp, scenes, plot, entering, host):
+    orders = orders_of(plot, scenes["living_room"], {"Orla": "female", "Tiago": "male"})
+    first = orders.characters[entering][0]
+    assert (first.kind, first.target, first.action) == ("start", "door", "enter")
+    if host is not None:
+        assert "door" in [o.target for o in orders.characters[host]]
+
+
+@pytest.mark.parametrize("plot, name", [
+    ("Petra picks up her bag and makes her way out.", "Petra"),  # was: no leave
+    ("Anwar sees himself out.", "Anwar"),  # was: nothing
+    ("Tiago sees Orla out.", "Orla"),  # was: nothing
+])
+def test_rarer_exits_leave(nlp, scenes, plot, name):
+    orders = orders_of(plot, scenes["living_room"], {"Petra": "female", "Anwar": "male", "Orla": "female", "Tiago": "male"})
+    assert orders.characters[name][-1].kind == "leave"
+
+
+@pytest.mark.parametrize("scene, plot, name, seat", [
+    ("cafe", "Fintan gets up from his table and heads for the exit.", "Fintan", "chair"),  # was: standing at the table
+    ("bedroom", "Maelle gets up from the desk and stretches.", "Maelle", "chair"),
+    ("bedroom", "Sat at the desk, Oisin types an email.", "Oisin", "chair"),  # was: nothing ('Sat' read as a name)
+    ("living_room", "Hamza, on the sofa, and Lucie, in the armchair, are watching TV.", "Hamza", "sofa"),  # was: standing
+    ("living_room", "They are both watching TV: Britta on the sofa, Obi in the armchair.", "Obi", "armchair"),
+    ("cafe", "Teodor, busy behind the counter, doesn't see Gwen come in.", "Teodor", "counter"),  # was: no start
+])
+def test_where_an_aside_or_a_getting_up_puts_someone_is_their_start(nlp, scenes, scene, plot, name, seat):
+    cast = {"Fintan": "male", "Maelle": "female", "Oisin": "male", "Hamza": "male", "Lucie": "female",
+            "Britta": "female", "Obi": "male", "Teodor": "male", "Gwen": "female"}
+    orders = orders_of(plot, scenes[scene], cast)
+    first = orders.characters[name][0]
+    assert (first.kind, first.target) == ("start", seat)
+    assert first.pose == ("stand" if seat == "counter" else "sit")
