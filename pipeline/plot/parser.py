@@ -1621,8 +1621,9 @@ class _Reader:
                 c.dep_ == "appos" and c.pos_ == "NOUN" for c in n.children) for prep, _, n in nouns):
             return "hand_over"  # "passes Amy the remote"
         if lemma in ("receive", "get", "take", "accept") and any(prep == "from" and self.refer(n) for prep, _, n in nouns) \
-                and any(prep == "" and self.is_object(n) and n.lemma_.lower() not in INTERACTION_NOUNS for prep, _, n in nouns):
-            return "hand_over"  # "receives a cup from Amy": Amy hands it over
+                and any(prep == "" and self.is_object(n) and n.lemma_.lower() not in INTERACTION_NOUNS
+                        and n.lemma_.lower() not in ("seat", "chair", "place", "spot") for prep, _, n in nouns):
+            return "hand_over"  # "receives a cup from Amy": Amy hands it over (not "takes the seat across from her")
         if lemma in ("put", "place", "rest", "lay") and "hand" in noun_lemmas and people and any(
                 prep in ("on", "onto") and n.lemma_.lower() in _BODY for prep, _, n in nouns):
             return "pat_shoulder"  # "puts a hand on Jack's shoulder"
@@ -1946,7 +1947,7 @@ class _Reader:
             done = [(prep, self.ground(noun)) for prep, noun in self.places(verb.head)]
             self.acted(verb.head, None, subjects, [(p, l) for p, l in done if l], opening, self.holds(verb.head))
             return
-        if self.let_in(verb, lemma, subjects, particles):
+        if self.let_in(verb, lemma, subjects, particles) or self.joined_by(verb, lemma, subjects, labels):
             return
         # "makes her way out", "finds his way out": out by the way; "sees himself out": out on his own
         way = [c for c in verb.children if c.dep_ == "dobj" and c.lemma_.lower() == "way"]
@@ -2223,7 +2224,12 @@ class _Reader:
                 for target in targets:
                     self.walk(name, target, partner)
                 joined = self.characters[partner].seat if partner is not None and lemma == "join" else None
-                if joined is not None and joined.target is not None:
+                # "joins him on the sofa": on it, beside him
+                named_seat = next((l for p, l, _ in grounded if lemma == "join" and p in ("on", "in")
+                                   and l in self.labels.sittable()), None)
+                if named_seat is not None:
+                    self.seat(name, "sit", named_seat)
+                elif joined is not None and joined.target is not None:
                     self.seat(name, joined.kind, joined.target)  # "Jack is on the sofa. Amy joins him": beside him
                 back = self.came_from(name) if not targets and not toward and (
                     "back" in particles or lemma == "return") else None
@@ -2291,7 +2297,8 @@ class _Reader:
 
         "lets himself in": the subject enters; "opens the door and lets Tiago in": Tiago enters, the one letting
         him in at the door; "Ruaidhri is let in by Bettina": the passive's subject enters, the agent at the door."""
-        if lemma != "let" or not {"in", "inside"} & particles:
+        ins = [c for c in verb.children if c.lower_ in ("in", "inside")]
+        if lemma != "let" or not ({"in", "inside"} & particles or ins):
             return False
         door = lexicon_label("door", self.labels)
         passive = any(c.dep_ in ("nsubjpass", "auxpass") for c in verb.children)
@@ -2300,7 +2307,9 @@ class _Reader:
             hosts = [n for c in verb.children if c.dep_ == "agent" for g in c.children if g.dep_ == "pobj"
                      for n in self.refer(g) if n not in subjects]
         else:
-            objects = [c for c in verb.children if c.dep_ == "dobj"]
+            # ("let himself in through the door": the small parse may make him the subject of "in")
+            objects = [c for c in verb.children if c.dep_ == "dobj"] + [
+                g for c in ins for g in c.children if g.dep_ in ("nsubj", "dobj") and (g.lower_ in _REFLEXIVES or self.refer(g))]
             if any(c.lower_ in _REFLEXIVES for c in objects):
                 entering, hosts = subjects, []
             else:
@@ -2319,6 +2328,30 @@ class _Reader:
                 self.repairs.append(Repair(name, None, "no-door", f"the scene has no door: {name} starts near "
                                            "the first place the plot sends them instead of entering"))
             self.characters[name].entry = self.emit(name, Order("walk", None))
+        return True
+
+    def joined_by(self, verb, lemma: str, subjects: list[str], labels) -> bool:
+        """Read "Lotte is joined on the sofa by Henk": Lotte is there from the start, Henk comes and sits (stands)
+        beside her; return whether the clause was such a passive join."""
+        if lemma != "join" or not any(c.dep_ in ("nsubjpass", "auxpass") for c in verb.children):
+            return False
+        agents = [n for c in verb.children if c.dep_ == "agent" for g in c.children if g.dep_ == "pobj"
+                  for n in self.refer(g) if n not in subjects]
+        if not agents:
+            return False
+        seat = next((l for p, l in labels if p in ("on", "in") and l in self.labels.sittable()), None)
+        place = next((l for p, l in labels if p in ("at", "by", "near", "beside", "next")), None)
+        for name in subjects:
+            if seat is not None:
+                self.seat(name, "sit", seat, opening=True)
+            elif place is not None:
+                self.opening(name, place, "stand")
+        for name in agents:
+            where = self.position(subjects[0]) if subjects else None
+            if seat is not None:
+                self.seat(name, "sit", seat)
+            else:
+                self.walk(name, place or where, subjects[0] if subjects else None)
         return True
 
     def left_at(self, verb, labels) -> str | None:
@@ -3110,8 +3143,8 @@ def _finite_verb_follows(text: str, end: int) -> bool:
     adverb ending in -ly skipped) or a relative clause ("Will, who is behind the counter, ..."). A modal "Will"
     or "May" is followed by a subject or a bare verb ("Will you ...", "May I ..."), never by these."""
     rest = text[end:]
-    if re.match(r"\s*,\s*(who|whose)\b", rest, re.IGNORECASE):
-        return True
+    if re.match(r"\s*,\s*(who|whose)\b", rest, re.IGNORECASE) or re.match(r"\s+and\s+[A-Z][a-z]+\b", rest):
+        return True  # "Will, who ...", "Will and June are on the sofa"
     words = [w.strip(",.;:!?").lower() for w in rest.split()[:3]]
     while words and (words[0] in _NAME_ADVERBS or words[0].endswith("ly") and len(words[0]) > 4):
         words = words[1:]

@@ -152,3 +152,32 @@ def test_where_an_aside_or_a_getting_up_puts_someone_is_their_start(nlp, scenes,
     first = orders.characters[name][0]
     assert (first.kind, first.target) == ("start", seat)
     assert first.pose == ("stand" if seat == "counter" else "sit")
+
+
+@pytest.mark.parametrize("plot, name, first, seat", [
+    # was: Henk nothing, Lotte walked to the sofa (the passive's subject read as the one joining)
+    ("Lotte is joined on the sofa by Henk.", "Henk", None, "sofa"),
+    ("Lotte is joined on the sofa by Henk.", "Lotte", ("start", "sofa"), None),
+    # was: Liv walked to the sofa and stood there
+    ("Emil sits on the sofa. Liv comes over and joins him on the sofa.", "Liv", None, "sofa"),
+    # was: a hand-over (taking the seat from her)
+    ("Tuva is in the armchair. Bjarne takes the seat across from her on the sofa.", "Bjarne", None, "sofa"),
+    # was: Desmond nothing (the parse makes 'himself' the subject of 'in')
+    ("Faith was on the sofa when Desmond let himself in through the front door.", "Desmond", ("start", "door"), None),
+])
+def test_joining_on_a_seat_and_letting_oneself_in(nlp, scenes, plot, name, first, seat):
+    cast = {"Lotte": "female", "Henk": "male", "Emil": "male", "Liv": "female", "Tuva": "female", "Bjarne": "male",
+            "Faith": "female", "Desmond": "male"}
+    orders = orders_of(plot, scenes["living_room"], cast)
+    if first is not None:
+        assert (orders.characters[name][0].kind, orders.characters[name][0].target) == first
+    if seat is not None:
+        assert ("sit", seat) in rows(orders, name)
+    assert not any(o.kind == "interact" for o in orders.characters[name])
+
+
+def test_will_and_another_name_opening_a_sentence_are_both_names(nlp, scenes):
+    # was: Will nothing without a cast ('Will and June are on the sofa': only June sat)
+    orders = orders_of("Will and June are on the sofa watching TV. June gets up and goes to the window.",
+                       scenes["living_room"], {})
+    assert (orders.characters["Will"][0].kind, orders.characters["Will"][0].target) == ("start", "sofa")
