@@ -111,6 +111,22 @@ def seen_from_afar(scene, spec, states) -> bool:
     return bool(in_sight(scene, np.asarray(states[0].xy)[None], states[1].xy)[0])
 
 
+def _afar_spot(scene, state: State, other: State) -> np.ndarray:
+    """Return where one waves (bows) from afar, (2,) metres: where it stands; one still outside beyond a
+    doorway (an entrance: "comes in and waves at her") first comes into the room past the doorway's front,
+    ``WAY_IN_M`` towards the other (at most half the way)."""
+    from pipeline.motion.generators import WAY_IN_M, out_of_sight
+
+    xy = np.asarray(state.xy, dtype=np.float64)
+    if not out_of_sight(scene, xy)[0]:
+        return xy
+    front = scene.walkable.nearest_walkable(xy[None])[0]
+    toward = np.asarray(other.xy, dtype=np.float64) - front
+    distance = float(np.linalg.norm(toward))
+    inside = front + toward / max(distance, 1e-9) * min(WAY_IN_M, 0.5 * distance)
+    return scene.walkable.nearest_walkable(inside[None])[0]
+
+
 def _spot(scene, bodies, seated: State, distance_m: float) -> np.ndarray:
     """Return where a standing partner stands to face a seated one, (2,) metres (``approach_free``'s test)."""
     from pipeline.motion.generators import approach_free
@@ -269,7 +285,7 @@ def seated_interaction(tasks, states, frames, scene, bodies, rng, match):
             where[k] = (states[k].xy, float(yaw_of(states[k].facing)))
         else:
             other = states[1 - k]
-            xy = (np.asarray(states[k].xy, dtype=np.float64) if afar  # turns to face where it stands
+            xy = (_afar_spot(scene, states[k], other) if afar  # turns to face where it stands
                   else _reach_spot(scene, (bodies[k], bodies[1 - k]), other) if touching
                   else _spot(scene, (bodies[1 - k], bodies[k]), other, spec.distance_m))
             yaw = float(yaw_of((_head_xy(bodies[1 - k], other) if touching and _lying(other) else other.xy) - xy))

@@ -10,8 +10,10 @@ import pytest
 
 from pipeline.body.kinematics import forward_kinematics
 from pipeline.body.model import build_body
-from pipeline.motion.generators import Task, get_pair_generator, grid_path, initial_state
+from pipeline.motion.generators import (Task, entrance_xy, get_pair_generator, grid_path, initial_state, out_of_sight,
+                                        standing_state)
 from pipeline.motion.interaction_library import BY_NAME
+from pipeline.motion.pose import yaw_of
 from pipeline.motion.seat import seat_motion
 from pipeline.motion.seated_pair import AFAR_SHARE, seen_from_afar
 from pipeline.motion.types import concatenate
@@ -25,9 +27,9 @@ def grid():
     return preset_grid("living_room")
 
 
-def _seated(grid, body, name, seed):
+def _seated(grid, body, name, seed, seat="Sofa"):
     start = initial_state(body, grid, np.random.default_rng(seed), name)
-    return seat_motion(body, grid, grid.object("Sofa"), "sit", start, 30.0, np.random.default_rng(seed + 1),
+    return seat_motion(body, grid, grid.object(seat), "sit", start, 30.0, np.random.default_rng(seed + 1),
                        f"{name} sit", walk_path=lambda a, b: grid_path(grid, a, b, name))[-1][1].end_state
 
 
@@ -97,3 +99,27 @@ def test_a_wave_at_someone_a_few_steps_off_is_waved_where_both_stand(grid):
         moved = np.linalg.norm(concatenate(parts).root_translation[:, :2] - state.root[:2], axis=1).max()
         assert moved < 0.15, moved
     assert _hand_over_shoulder(bodies[0], clips[0][-1]) >= 0.15
+
+
+def test_one_coming_in_by_the_door_comes_into_the_room_to_wave():
+    """'Nora is sitting at a table, reading. Ben comes in, waves at her and sits down opposite her.' (lead's
+    review, main a6bcc0c): outside beyond the doorway he was 'where he stands', so he stepped in, walked back
+    out and waved from outside, unseen, for 6 s. Now he comes in past the doorway's front and waves from the
+    room."""
+    grid = preset_grid("cafe")
+    bodies = build_body(0.0, 1), build_body(1.0, 2)
+    amy = _seated(grid, bodies[1], "Amy", 7, "Chair_04")
+    outside, front = entrance_xy(grid, grid.object("Door"))
+    jack = standing_state(bodies[0], outside, float(yaw_of(front - outside)))
+    assert out_of_sight(grid, jack.xy)[0] and seen_from_afar(grid, BY_NAME["wave"], (jack, amy))
+    clips = _wave(grid, bodies, (jack, amy))
+    path = concatenate(clips[0]).root_translation[:, :2]
+    hidden = out_of_sight(grid, path)
+    inside = np.flatnonzero(~hidden)
+    assert len(inside) and not hidden[inside[0]:].any()  # once in, he stays in (was: back out again)
+    wave = clips[0][-1]
+    world = forward_kinematics(bodies[0], wave.joint_rotations, wave.root_translation)
+    key = int(np.argmax(world[:, bodies[0].joint_index("RightHand"), 2, 3]))
+    assert not out_of_sight(grid, wave.root_translation[key, :2])[0]
+    assert np.linalg.norm(wave.root_translation[key, :2] - front) >= 0.5  # in the room, past the doorway's front
+    assert _hand_over_shoulder(bodies[0], wave) >= 0.15
