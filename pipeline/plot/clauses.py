@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import re
 
-from pipeline.plot.lexicon import _VERB_FORMS, INTERACTION_VERBS
+from pipeline.plot.lexicon import _VERB_FORMS, INTERACTION_VERBS, MOTION
 
 #: words that make what follows a subordinate clause: a joint after one of them stays (the "when" would be lost)
 _SUBORDINATORS = frozenset("when whenever while after before as once until till if because since though although "
@@ -138,6 +138,121 @@ def mark_sequence(text: str, names: set[str]) -> str:
         return f"and then {verb}" if name in names and stem in INTERACTION_VERBS and finite else match.group(0)
 
     return _AND_VERB_NAME.sub(then, text)
+
+
+#: one item of a comma series: ", hugs", ", and sits", ", then quickly waves" (group 1: "and"/"then" leading it, 2: an
+#: adverb, 3: the verb)
+_SERIES_ITEM = re.compile(r",\s+((?:and\s+)?(?:then\s+)?)((?:[a-z]+ly\s+)?)([a-z]+)\b")
+#: a walk over or up to no one named: "Nora walks over", "Tom hurries up"
+_BARE_APPROACH = re.compile(r"\b([a-z]+)\s+(?:over|up|across)\s*$")
+#: a relative clause set off by commas
+_RELATIVE = re.compile(r",\s*(?:who|whom|whose|which)\b")
+#: a subject pronoun
+_SUBJECT_PRONOUNS = frozenset("he she they".split())
+#: a clause's subject: a name or a subject pronoun, or two of them joined by "and"
+_SUBJECT = re.compile(r"\s*((?:[A-Z][a-z'-]+|[Hh]e|[Ss]he|[Tt]hey)(?:\s+and\s+(?:[A-Z][a-z'-]+|he|she))?)\s")
+
+
+def split_series(text: str, names: set[str], verbs: frozenset[str],
+                 added: list[int]) -> tuple[str, list[int], list[int]]:
+    """Return the text with each verb of a comma series after a subject's clause made a sentence of that subject.
+
+    "Mia enters, hugs Tom, and sits down": the small tagger reads "enters" and "hugs" as nouns (Mia a
+    compound, "hugs Tom" an apposition), so Tom did the hug and Mia walked in twice; "Mia enters. Mia hugs
+    Tom. Mia sits down." it parses as three clauses of Mia's, in the order written ("then" before the verb
+    does not help: "Tom enters, then greets Amy" is still two nouns). A series item is a comma, an optional
+    "and", an optional "-ly" adverb, then a third-person or past form of a known action verb
+    ("hugs", "sat"; not "hugging", not a noun such as "plates"); the piece before the first item (from the
+    last comma) starts with a subject (one of ``names``, "he", "she", "they", or two joined by "and") and
+    has a finite verb, no subordinating word ("When Amy enters, ...", "Tom, who enters, ..." stay), and is
+    not the end of a list of names ("Tom, Amy and Mia entered, ..."). The series goes on while each next comma
+    starts an item ("Mia buys cups, plates, and drinks" has none); an item after ", then" goes on the series but
+    stays as written (the tagger reads it), and so does one after a walk "over" or "up" to no one named, which
+    an interaction after it joins with "and then" ("walks over and then hugs Tom": to him). A sentence with a
+    relative clause after a comma ("hugs Ayse, who is sitting ..., and walks out") stays as written, for the
+    parser's rules on those.
+
+    Parameters
+    ----------
+    text : str
+        The plot after ``split_joints``, names capitalised.
+    names : set of str
+        Words that are names in this plot.
+    verbs : frozenset of str
+        English verb lemmas, for the first clause's verb ("curtsies", "blushes").
+    added : list of int
+        Where the sentences ``split_joints`` began start (character offsets in ``text``).
+
+    Returns
+    -------
+    (str, list of int, list of int)
+        The new text, ``added`` moved to where those sentences start in it, and where the series' own
+        sentences start (the parser numbers sentences as written; these are timed as the writer's own
+        sentences would be, not as a joint's).
+    """
+    lower_names = {n.lower() for n in names}
+    edits: list[tuple[int, int, str]] = []  # (start, end, replacement) in ``text``
+    for sentence in re.finditer(r"[^.!?;]+", text):
+        body, offset, subject, chain_verb = sentence.group(0), sentence.start(), None, 0
+        if _RELATIVE.search(body):
+            continue  # "hugs Ayse, who is sitting in the armchair, and walks out": read as written (parser rules)
+        for item in _SERIES_ITEM.finditer(body):
+            lead, adverb, word = item.groups()
+            finite = word in _VERB_FORMS and _VERB_FORMS[word] != word and not word.endswith("ing")
+            before = body[:item.start()]
+            if not finite or word in lower_names:
+                subject = None
+                continue
+            if subject is None or "," in before[chain_verb:]:
+                # the series starts after a main clause, or goes on from the item before (no other comma between)
+                pieces = before.split(",")
+                subject = _clause_subject(pieces[-1], names, verbs)
+                if subject is None or len(pieces) >= 2 and all(
+                        w in names or w.lower() == "and" for w in _WORDS.findall(pieces[-2])):
+                    subject = None
+                    continue
+            piece = before[chain_verb:].rsplit(",", 1)[-1]
+            chain_verb = item.start(3)
+            if "then" in lead.split():
+                continue  # "paces by the window, then sits down": the tagger reads ", then" (and the parser its "then")
+            approach = _BARE_APPROACH.search(piece)
+            if approach and _VERB_FORMS.get(approach.group(1)) in MOTION:
+                # "Nora walks over, hugs Tom, and leaves": the walk is to the one hugged ("walks over and then hugs
+                # Tom" says so); "Jake walks over, sits on the sofa": to the sofa (a sentence "Jake walks over."
+                # alone goes nowhere)
+                if _VERB_FORMS[word] in INTERACTION_VERBS:
+                    edits.append((offset + item.start(), offset + item.start(3), f" and then {adverb}"))
+                continue
+            sentence_subject = subject[:1].upper() + subject[1:]  # "She hugs him", "Mia hugs Tom"
+            edits.append((offset + item.start(), offset + item.start(3), f". {sentence_subject} {adverb}"))
+    pieces, starts, last, shift = [], [], 0, 0
+    moved = list(added)
+    for start, end, replacement in edits:
+        pieces.append(text[last:start] + replacement)
+        grown = len(replacement) - (end - start)
+        moved = [a + grown if a > start + shift else a for a in moved]
+        if replacement.startswith(". "):
+            starts.append(start + shift + len(". "))
+        shift += grown
+        last = end
+    pieces.append(text[last:])
+    return "".join(pieces), moved, starts
+
+
+def _clause_subject(clause: str, names: set[str], verbs: frozenset[str]) -> str | None:
+    """Return the subject a piece of a sentence (between commas) starts with when it is a main clause with a finite
+    verb ("Mia enters": "Mia", "she stands": "she", "Mia and Tom hugged": "Mia and Tom"), else None
+    ("When Tom arrives", "who enters", "plates", "gives Tom a hug")."""
+    if any(w.lower() in _SUBORDINATORS for w in _WORDS.findall(clause)):
+        return None
+    subject = _SUBJECT.match(clause)
+    if subject is None or not all(w in names or w.lower() in _SUBJECT_PRONOUNS | {"and"}
+                                  for w in subject.group(1).split()):
+        return None
+    if not any(w.lower() in ("is", "was") or w not in names and not w.lower().endswith("ing")
+               and _finite(w.lower(), verbs) for w in _WORDS.findall(clause[subject.end():])):
+        return None
+    return subject.group(1)
 
 
 #: "The moment Amy sits down, ...", "the instant he leaves": a noun phrase saying "as soon as"

@@ -20,7 +20,7 @@ from functools import lru_cache
 
 from pipeline.errors import OrderError
 from pipeline.plot.asides import drop_asides, drop_dialogue
-from pipeline.plot.clauses import as_soon_as, fill_gaps, mark_sequence, split_joints, then_objects
+from pipeline.plot.clauses import as_soon_as, fill_gaps, mark_sequence, split_joints, split_series, then_objects
 from pipeline.plot.labels import LIEABLE, SceneLabels, lexicon_label, normalise, require_label, resolve_label
 from pipeline.plot.lexicon import (
     _LOCATIVE, _VERB_FORMS, phrase_pace, ACT_NOUNS, ACT_VERBS, AIMLESS, ALONE_WORDS, BLOWS, BODY_PARTS, CARRY, CLAMBER, CLIMB, DRINKS, ENTER,
@@ -163,10 +163,11 @@ class _Character:
 class _Reader:
     """Walks the parsed plot clause by clause, keeping who is where."""
 
-    def __init__(self, doc, cast: dict[str, str], labels: SceneLabels, added: list[int] = ()):
+    def __init__(self, doc, cast: dict[str, str], labels: SceneLabels, added: list[int] = (), series: list[int] = ()):
         self.doc = doc
         self.labels = labels
         self.joined = set(added)  # where a sentence split off at "and NAME verbs" begins (character offsets)
+        self.series = set(series)  # where a verb of a comma series was made a sentence (clauses.split_series)
         self.repairs: list[Repair] = []
         self.seat_places: dict[str, str] = {}
         self.seats_at: dict[tuple[str, str], str] = {}
@@ -193,7 +194,8 @@ class _Reader:
         self.pace: float | None = None  # the walking pace the clause being read says (Order.pace)
         self.sentence: int | None = None  # the 0-based plot sentence of the clause being read (Order.sentence)
         # the plot's own sentences (Order.sentence): not those clauses.split_joints began
-        self.starts = [sentence.start for sentence in doc.sents if sentence.start_char not in added]
+        # (nor those clauses.split_series began: "Mia enters, hugs Tom" is one sentence of the writer's)
+        self.starts = [sentence.start for sentence in doc.sents if sentence.start_char not in {*added, *series}]
         self.exchanges: list[tuple[str, str, dict[str, int]]] = []  # (action, actor, {character: order index})
         self.consumed: set[int] = set()  # verbs another clause has read as its own ("helps Edna stand up")
         # verb index of "shakes it" -> (the hand token held out before it, who held it out)
@@ -979,7 +981,13 @@ class _Reader:
     def comes_later(self) -> bool:
         """Return whether the sentence being read says its action follows another ("after", "once", "then")."""
         sentence = self.doc[self.current].sent if self.current is not None else None
-        return sentence is not None and any(t.lower_ in _LATER for t in sentence)
+        if sentence is None:
+            return False
+        # "Sofia checks the plant, looks out and then walks out": the writer's sentence, split into a series or not
+        end = sentence.end
+        while end < len(self.doc) and self.doc[end].idx in self.series:
+            end = self.doc[end].sent.end
+        return any(t.lower_ in _LATER for t in self.doc[sentence.start:end])
 
     def _drop_walks_to(self, name: str, target: str | None) -> None:
         """Remove the walks to ``target`` among a character's in-place actions, the first kept, when
@@ -2909,10 +2917,11 @@ class _Reader:
         so Rauno waits for her sit, and his getting up (the run's first clause) starts after it.
         """
         clause = self.clauses[position]
-        doers, sentence = self.doers(clause), self.doc[clause].sent.start
+        # the writer's sentence ("Amy came in, walked over to him and kissed him" is one, split or not)
+        doers, sentence = self.doers(clause), bisect_right(self.starts, clause)
         run = [v for v in self.clauses[:position] if self.events.get(v)]
         first = None
-        while run and self.doc[run[-1]].sent.start == sentence and self.doers(run[-1]) == doers \
+        while run and bisect_right(self.starts, run[-1]) == sentence and self.doers(run[-1]) == doers \
                 and self.subordinate(self.doc[run[-1]]) is None:
             first = run.pop()
         if first is None or not run or not doers:
@@ -3264,9 +3273,11 @@ def parse_plot(plot: str, cast: dict[str, str], labels: SceneLabels) -> OrderSet
     # "Piers hugs Mona, then Gita": Gita is hugged next
     text = then_objects(text, names)
     text, added = split_joints(text, names, _english_verbs())
+    # "Mia enters, hugs Tom, and sits down": "enters" and "hugs" read as nouns (Tom hugged her)
+    text, added, series = split_series(text, names, _english_verbs(), added)
     doc = load_nlp()(text)
     _check_english(doc)
-    reader = _Reader(doc, cast, labels, added)
+    reader = _Reader(doc, cast, labels, added, series)
     reader.read()
     characters = {name: c.orders for name, c in reader.characters.items()}
     genders = {name: c.gender for name, c in reader.characters.items()}

@@ -75,3 +75,70 @@ def test_applause_after_an_unknown_act_waits_for_it(nlp, scenes, plot):
     unknown = [i for i, o in enumerate(orders.characters["Odin"]) if o.kind == "act" and o.action is None]
     clap = next(o for o in orders.characters["Eira"] if o.action == "clap")
     assert unknown and ("Odin", unknown[-1]) in clap.after  # was: Eira made the unknown act's partner, no wait
+
+
+SERIES = {"Mia": "female", "Tom": "male", "Nora": "female", "Kurt": "male", "Jannik": "male"}
+
+
+@pytest.mark.parametrize("plot, actor, receiver, action", [
+    ("Mia enters, hugs Tom, and sits down.", "Mia", "Tom", "hug"),  # was: Tom hugged her
+    ("Mia laughs, hugs Tom, and leaves.", "Mia", "Tom", "hug"),  # was: Tom hugged her
+    ("Tom is on the sofa. Mia enters, hugs Tom, and sits down next to him.", "Mia", "Tom", "hug"),  # was: Tom hugged
+    ("Mia enters, hugs Tom, sits down.", "Mia", "Tom", "hug"),  # was: Tom hugged her
+    ("Kurt enters, slaps Jannik, and leaves.", "Kurt", "Jannik", "slap"),  # guard: passes before too
+    ("Nora walked over, hugged Tom, and sat down beside him.", "Nora", "Tom", "hug"),  # guard
+])
+def test_a_comma_series_of_verbs_is_the_subjects(nlp, scenes, plot, actor, receiver, action):
+    orders = orders_of(plot, scenes["living_room"], SERIES)
+    assert (action, receiver, "actor") in interactions_of(orders, actor)
+
+
+def test_a_comma_series_keeps_its_order_and_walks_once(nlp, scenes):
+    orders = orders_of("Mia enters, hugs Tom, and sits down.", scenes["living_room"], SERIES)
+    kinds = [o.kind for o in orders.characters["Mia"]]
+    assert kinds == ["start", "interact", "walk", "sit"]  # was: a walk to nowhere before the hug
+    assert {o.sentence or 0 for o in orders.characters["Mia"]} == {0}  # one sentence as written
+
+
+@pytest.mark.parametrize("plot, actor, kinds", [
+    ("Nora walked over, hugged Tom, and sat down beside him.", "Nora", ["walk", "interact", "walk", "sit"]),  # guard
+    ("Tom sits on the sofa. Kurt walks over, sits on the armchair, then leaves.", "Kurt", ["walk", "sit", "stand",
+                                                                                            "leave"]),  # guard
+    ("Mia paces by the window, then sits down in the armchair.", "Mia", ["walk", "act", "walk", "sit"]),  # guard
+    ("Mia checks the plant, looks out of the window and then walks out.", "Mia",
+     ["walk", "act", "walk", "act", "leave"]),  # guard
+])
+def test_a_comma_series_leaves_walks_where_they_were(nlp, scenes, plot, actor, kinds):
+    orders = orders_of(plot, scenes["living_room"], SERIES)
+    assert [o.kind for o in orders.characters[actor]] == kinds
+
+
+@pytest.mark.parametrize("text", [
+    "Mia buys cups, plates, and drinks.",  # a list of things
+    "Tom, who enters, hugs Mia.",  # a relative clause
+    "Tom, Mia and Nora entered, hugged, and sat down.",  # a list of names leads it
+    "Mia enters, Tom waves, and she sits down.",  # each clause its own subject
+])
+def test_what_is_no_comma_series_stays_as_written(text):
+    from pipeline.plot.clauses import split_series
+    from pipeline.plot.parser import _english_verbs
+
+    assert split_series(text, set(SERIES), _english_verbs(), []) == (text, [], [])
+
+
+def test_a_comma_series_moves_the_joints_after_it():
+    from pipeline.plot.clauses import split_joints, split_series
+    from pipeline.plot.parser import _english_verbs
+
+    text, added = split_joints("Kurt hugs Mia and Tom kisses Nora, waves, and leaves.", set(SERIES), _english_verbs())
+    text, moved, series = split_series(text, set(SERIES), _english_verbs(), added)
+    assert text == "Kurt hugs Mia. Tom kisses Nora. Tom waves. Tom leaves."
+    assert [text[i:i + 9] for i in moved] == ["Tom kisse"]
+    assert [text[i:i + 9] for i in series] == ["Tom waves", "Tom leave"]
+
+
+def test_a_relative_clause_keeps_the_series_as_written(nlp, scenes):
+    orders = orders_of("Mia packs her bag, hugs Nora, who is sitting in the armchair, and walks out.",
+                       scenes["living_room"], SERIES)  # guard: split, Nora walked out
+    assert "leave" in [o.kind for o in orders.characters["Mia"]]
+    assert "leave" not in [o.kind for o in orders.characters["Nora"]]
