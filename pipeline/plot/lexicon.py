@@ -187,6 +187,8 @@ _IRREGULAR = {
     "sat": "sit", "sitting": "sit", "lying": "lie", "lain": "lie", "stood": "stand", "went": "go", "gone": "go",
     "came": "come", "ran": "run", "running": "run", "got": "get", "getting": "get", "rose": "rise", "slept": "sleep",
     "left": "leave", "met": "meet", "fought": "fight", "shook": "shake", "sank": "sink", "took": "take",
+    # "leafs through a book" (not "leaves": that is leaving)
+    "leafs": "leaf", "leafed": "leaf", "leafing": "leaf",
 }
 
 
@@ -334,6 +336,20 @@ GIVE_VERBS = frozenset("give hand pass offer bring toss return slide serve lend 
 #: doorway touches nobody (an unknown action)
 NOUN_INTERACTION_VERBS = frozenset("greet comfort console pose throw land plant deliver get receive snap "
                                    "welcome".split())
+#: verbs of greeting: done "with" a gesture or an expression they are that gesture ("greets him with a nod": a nod
+#: at him, "welcomes her with a smile": no clip, an unknown action), never the handshake "greets him" alone plays
+GREET_VERBS = frozenset("greet welcome salute acknowledge hail".split())
+#: a light verb and these is a phone call ("gives his sister a ring", "gives me a buzz"); given to someone in the
+#: scene a ring is a thing handed over (the interaction reads it first)
+PHONE_RINGS = frozenset("ring buzz bell call".split())
+#: nouns of a quantity that an act comes "of": "a round of applause", "a burst of applause"
+ACT_MEASURES = frozenset("round burst ripple spot bit".split())
+#: a light verb and these is a sleep where one is ("has a nap", "grabs forty winks", "takes a snooze")
+NAPS = frozenset("nap snooze kip doze siesta catnap lie-down".split())
+#: words of a phone that rings ("the phone rings and she answers it"): what one answers after them is the phone
+RINGING = frozenset("ring rings rang ringing buzz buzzes buzzed buzzing vibrate vibrates vibrated vibrating "
+                    "beep beeps beeped beeping ping pings pinged pinging chime chimes chimed chiming trill trills".split())
+PHONE_DEVICES = frozenset("phone telephone mobile cellphone cell smartphone landline".split())
 #: angry walks: "stomps off", "stalks out of the room", "flounces out" are read as "storms"
 STORM_VERBS = frozenset("storm stomp stalk flounce".split())
 #: the feet one gets to: "gets to his feet", "leaps to her feet" is standing up
@@ -354,7 +370,7 @@ READING = frozenset("book magazine newspaper paper novel letter comic script not
 #: single-person acts that answer what another just did ("Ada takes a bow. Felix applauds.")
 APPLAUSE = frozenset({"clap", "cheer"})
 #: verbs of being served, done at the counter when the scene has one ("orders a coffee", "pays for it")
-SERVICE = frozenset("order buy pay".split())
+SERVICE = frozenset("order buy pay serve".split())
 #: single-person actions done seated when done "at" a table or desk ("reads at the desk", "types at a table")
 DESK_WORK = frozenset("read write type".split())
 #: single-person actions motion plays seated when the actor sits (``pipeline.motion.act.ACTIONS`` specs with

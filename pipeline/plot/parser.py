@@ -32,7 +32,7 @@ from pipeline.plot.lexicon import (
     ROOM_ENTRANCES, STEALTH, SYMMETRIC, TRAVEL_ACTS, WAKE, WALK_PREPS,
     ARMS, ARMS_UP_VERBS, BACK_PATS, CHEER_IDIOMS, DRINK_VERBS, FEET, FINGERS, GIVE_VERBS, GLANCE_VERBS, JOY, KEY_VERBS,
     KEYBOARDS, KNEEL_VERBS, LOOKS, NOUN_INTERACTION_VERBS, PAGE_VERBS, PAT_PLACES, PHONE_NOUNS, POINT_VERBS, PUT_VERBS,
-    FEET_VERBS, STORM_VERBS, TYPED,
+    FEET_VERBS, STORM_VERBS, TYPED, ACT_MEASURES, GREET_VERBS, NAPS, PHONE_DEVICES, PHONE_RINGS, RINGING,
 )
 from pipeline.plot.names import WORD_NAMES
 from pipeline.text.actions import closest_actions
@@ -1265,6 +1265,11 @@ class _Reader:
         if token.pos_ != "VERB" and word in _VERB_FORMS:
             # a noun reading keeps its noun lemma ("reading"): the verb form's stem is meant
             return _VERB_FORMS.get(token.lemma_.lower()) or _VERB_FORMS[word]
+        if token.lemma_.lower() == word and _VERB_FORMS.get(word, word) != word:
+            return _VERB_FORMS[word]  # "leafs through a book": a form the tagger left as it is
+        stem = _misread_plural(token)
+        if stem is not None:
+            return stem  # "buries her face": read as a plural noun "burie"
         return token.lemma_.lower()
 
     def is_action(self, token) -> bool:
@@ -1286,6 +1291,8 @@ class _Reader:
             return bool(self.refer(previous)) or previous.pos_ in ("CCONJ", "ADV", "PUNCT")
         if _hyphen_verb(token.lower_) and (bool(self.refer(previous)) or previous.pos_ in ("CCONJ", "ADV")):
             return True  # "Jack arm-wrestles Tom", "they fist-bump"
+        if _misread_plural(token) is not None and (bool(self.refer(previous)) or previous.pos_ in ("CCONJ", "PUNCT")):
+            return True  # "sinks onto the sofa and buries her face": "buries" is no noun
         words = english_words()
         lemma = token.lemma_.lower()
         if token.tag_ == "NNS" and lemma in words["verb"] and lemma not in words["noun"] and (
@@ -1597,6 +1604,13 @@ class _Reader:
                     return "side_hug"
                 return action
         noun_lemmas = {noun_lemma for _, noun_lemma, _ in nouns}
+        if lemma in GREET_VERBS and any(prep == "with" and noun.pos_ in ("NOUN", "INTJ") and not self.refer(noun)
+                                        for prep, _, noun in nouns):
+            # "greets him with a hello": a wave; "greets him with a nod", "welcomes her with a smile": the nod (or
+            # an unknown action) at them, never the handshake "greets him" alone plays
+            if any(prep == "with" and noun.lemma_.lower() == "arm" for prep, _, noun in nouns):
+                return "hug"  # "welcomes her with open arms"
+            return "wave" if noun_lemmas & GREETINGS else None
         if any(noun_lemma == "phone" and prep != "" for prep, noun_lemma, _ in nouns) or "phone" in particles:
             return None  # "talks on the phone": alone (but "lends him her phone" hands it over)
         if lemma in KEY_VERBS and noun_lemmas & KEYBOARDS:
@@ -1642,7 +1656,9 @@ class _Reader:
                 return None  # "brings them to the counter": carried to a place, given to nobody
             things = [n for prep, _, n in nouns if prep == "" and (self.is_object(n) or n.pos_ == "NOUN" and not self.refer(n)
                                                  or n.lower_ in _THING_PRONOUNS and (not self.refer(n) or to_someone))
-                      and n.lemma_.lower() not in {*ACT_NOUNS, *BODY_PARTS}]  # "gives Amy a nod", "offers his hand"
+                      and n.lemma_.lower() not in {*ACT_NOUNS, *BODY_PARTS}  # "gives Amy a nod", "offers his hand"
+                      and not _act_measured(n)]  # "gives him a round of applause": a clap, nothing handed
+
             # "offers Ilka a biscuit": the thing read as the receiver's apposition
             things += [c for prep, _, n in nouns if prep == "" and self.refer(n) for c in n.children
                        if c.dep_ == "appos" and c.pos_ == "NOUN" and not self.refer(c)
@@ -1666,24 +1682,38 @@ class _Reader:
             return "side_hug"
         return INTERACTION_VERBS.get(lemma) if lemma not in ("hand", "pass") else None
 
+    def rang(self) -> bool:
+        """Return whether a phone rings before the current verb, in its sentence or the one before."""
+        verb = self.doc[self.current]
+        start = verb.sent.start
+        start = self.doc[start - 1].sent.start if start > 0 else start
+        window = self.doc[start:verb.i]
+        return any(t.lower_ in PHONE_DEVICES or t.lemma_.lower() in PHONE_DEVICES for t in window) and any(
+            t.lower_ in RINGING for t in window)
+
     def act_of(self, lemma: str, places, particles: set[str]) -> str | None:
         """Return the single-person action a clause names, or None."""
         nouns = {self.lemma(noun) for _, noun in places} | {noun.lemma_.lower() for _, noun in places}
         preps = {prep for prep, _ in places} | particles
         objects = [noun for prep, noun in places if prep == ""]
-        if lemma in _REPLIES:
-            # "Ben replies with a shrug", "answers with a nod": the reply is the thing done
+        if lemma in _REPLIES | GREET_VERBS:
+            # "Ben replies with a shrug", "answers with a nod", "greets him with a nod": the reply is the thing done
             noun = next((noun for prep, noun in places if prep == "with" and noun.lemma_.lower() in ACT_NOUNS), None)
             if noun is not None:
                 return ACT_NOUNS[noun.lemma_.lower()]
+        if lemma == "answer" and all(noun.lower_ in _THING_PRONOUNS for noun in objects) and self.rang():
+            return "phone"  # "her phone buzzes and she answers it", "The phone rings. Amy answers."
         if lemma in GLANCE_VERBS and any(noun.lemma_.lower() in LOOKS for noun in objects):
             return "look"  # "sneaks a glance at the door", "throws him a dirty look"
         if lemma in LIGHT_VERBS | {"make", "do", "give"} or lemma == "let" and "out" in particles:
             # "takes a sip", "gives a nod", "makes a phone call", "takes a bow", "takes a look around", "lets out a
             # cheer"; "gives a big yawn and a stretch": the act among the things given
             given = [n for noun in objects for n in (noun, *noun.conjuncts)]
+            given += [measured for measured in map(_act_measured, given) if measured is not None]  # "a round of applause"
             if any(noun.lemma_.lower() == "shake" for noun in given) and "head" in nouns:
                 return "shake_head"  # "gives a slow shake of the head"
+            if lemma == "give" and any(noun.lemma_.lower() in PHONE_RINGS for noun in given):
+                return "phone"  # "gives his sister a ring" (one in the scene given a ring has it handed over)
             noun = next((noun for noun in given if noun.lemma_.lower() in ACT_NOUNS), None)
             if noun is not None:
                 lemma = ACT_NOUNS[noun.lemma_.lower()]
@@ -1724,6 +1754,8 @@ class _Reader:
         if lemma in ("pick", "scoop", "take") and "up" in particles or lemma in ("grab", "lift") or (
                 lemma == "take" and "down" in particles and any(p == "" for p, _ in places)):  # "takes down a book"
             return "pick_up"
+        if lemma == "fetch" and any(not self.refer(n) and n.pos_ == "NOUN" for n in objects):
+            return "pick_up"  # "fetches a coffee from the counter", "fetches her coat": for no one, picked up
         if lemma in ("take", "get", "pull") and preps & {"off", "from", "out"} and any(
                 p in ("off", "from", "of") and normalise(self.lemma(n)) not in PLACES for p, n in places if not self.refer(n)):
             return "pick_up"  # "takes a book off the shelf", "gets a cup from the counter"
@@ -2001,6 +2033,8 @@ class _Reader:
         if lemma in CLAMBER and any(p in ("out", "off", "of", "from") and l in self.labels.sittable()
                                     for p, l in labels):
             lemma = "rise"  # "slips out of bed", "rolls off the sofa"
+        if lemma in LIGHT_VERBS | {"grab", "catch"} and any(p == "" and noun.lemma_.lower() in NAPS for p, noun in places):
+            lemma = "nap"  # "has a nap", "takes a snooze": asleep on the bed or the seat they are on
         if lemma in ("take", "have", "grab", "get", "find", "pull", "draw") and any(
                 p == "" and noun.lemma_.lower() in _SEAT_NOUNS for p, noun in places):
             lemma = "sit"  # "takes a seat", "pulls up a chair", "grabs a seat at the table"
@@ -2463,6 +2497,9 @@ class _Reader:
 
     def unknown(self, verb, lemma: str) -> bool:
         """Return whether a verb is a body action the library lacks (reported, never swapped)."""
+        if lemma in GREET_VERBS and any(c.dep_ == "prep" and c.lower_ == "with" and any(
+                g.dep_ == "pobj" and g.pos_ == "NOUN" and not self.refer(g) for g in c.children) for c in verb.children):
+            return True  # "greets him with a smile": what the greeting is done with, no clip (never a handshake)
         if verb.dep_ in ("aux", "auxpass", "amod", "compound") or lemma in NOT_ACTIONS \
                 or not lemma.replace("-", "").isalpha():
             return False
@@ -2591,8 +2628,10 @@ class _Reader:
                 # where it goes (the parse may hang the next verb's "into" on the pick-up)
                 preps = tuple(p for p in preps if p not in ("onto", "into", "to", "towards", "toward"))
             where = None if seat else next((l for p, l in labels if p in preps), None)
-        if action is None and seat is None and where is None and self.lemma(verb) in SERVICE:
-            where = lexicon_label("counter", self.labels)  # "orders a coffee": at the counter, if there is one
+        if seat is None and where is None and (action is None and self.lemma(verb) in SERVICE or action == "pick_up" and (
+                self.lemma(verb) == "fetch" and any(self.lemma(c) in DRINKS for c in verb.children if c.dep_ == "dobj"))):
+            # "orders a coffee", "serves a latte", "fetches a coffee": at the counter, if there is one
+            where = lexicon_label("counter", self.labels)
         # "paces between the desk and the window": to each in turn
         between = [l for p, l in labels if p == "between"]
         where = between[-1] if between else where
@@ -3051,6 +3090,23 @@ _STAYING = frozenset("move budge stir rise".split())  # not done, one stays ("ne
 _SEAT_NOUNS = frozenset("seat seats chair stool armchair".split())
 #: "makes a run (dash, break) for": the verb of motion meant
 _DASHES = {"run": "run", "dash": "dash", "break": "run", "beeline": "hurry", "bolt": "bolt"}
+def _act_measured(noun):
+    """Return the act noun a measure noun is "of" ("a round of applause": applause), or None."""
+    if noun.lemma_.lower() not in ACT_MEASURES:
+        return None
+    return next((g for p in noun.children if p.dep_ == "prep" and p.lower_ == "of" for g in p.children
+                 if g.dep_ == "pobj" and g.lemma_.lower() in ACT_NOUNS), None)
+
+
+def _misread_plural(token) -> str | None:
+    """Return the verb a "-ies" word read as a plural noun with no English lemma is ("buries": "bury"), or None."""
+    word, words = token.lower_, english_words()
+    if token.tag_ != "NNS" or not word.endswith("ies") or token.lemma_.lower() in words["noun"]:
+        return None
+    stem = word[:-3] + "y"
+    return stem if stem in words["verb"] and stem not in words["noun"] else None
+
+
 #: words that reply to what was done just before ("Ben replies with a shrug")
 _REPLIES = frozenset("reply respond answer react retort".split())
 

@@ -117,3 +117,67 @@ def test_a_thing_is_picked_up_where_it_is_not_where_it_goes(nlp, scenes):
     rows = [(o.kind, o.action, o.target) for o in orders.characters["Signe"]]
     pick = next(i for i, row in enumerate(rows) if row[1] == "pick_up")
     assert rows[pick][2] != "armchair" and ("walk", None, "armchair") in rows[pick + 1:], rows
+
+
+def _interactions(orders, who: str) -> list:
+    return [(o.action, o.partner) for o in orders.characters[who] if o.kind == "interact"]
+
+
+@pytest.mark.parametrize("plot, who, action, partner", [
+    ("Konrad is sitting in the armchair. Ilse comes in and greets him with a nod.", "Ilse", "nod", "Konrad"),
+    ("Konrad greets Ilse with a little bow.", "Konrad", "bow", "Ilse"),  # the bow interaction
+    ("Signe welcomes Torben with open arms.", "Signe", "hug", "Torben"),
+    ("Maelle greets Bastien with a cheery hello.", "Maelle", "wave", "Bastien"),
+])
+def test_a_greeting_is_what_it_is_done_with(nlp, scenes, plot, who, action, partner):
+    """'greets him with a nod' was the handshake 'greets him' alone plays (session 12: a nod at him)."""
+    orders = orders_of(plot, scenes["living_room"], CAST)
+    done = [(o.action, o.partner) for o in orders.characters[who] if o.kind in ("act", "interact")]
+    assert (action, partner) in done and "handshake" not in {a for a, _ in done}, done
+
+
+def test_a_greeting_with_what_no_clip_plays_is_an_unknown_action(nlp, scenes):
+    """'greets him with a smile': no smile clip; an unknown action at him, never a handshake (was one)."""
+    orders = orders_of("Konrad walks in. Maelle greets him with a warm smile.", scenes["living_room"], CAST)
+    assert not _interactions(orders, "Maelle")
+    unknown = [o for o in orders.characters["Maelle"] if o.kind == "act" and o.action is None]
+    assert unknown and "smile" in unknown[0].text and unknown[0].partner == "Konrad"
+    assert any(r.rule == "unknown-action" and r.character == "Maelle" for r in orders.repairs)
+
+
+@pytest.mark.parametrize("plot, scene, who, action", [
+    ("Ulrike sits in the armchair. Wiktor sings and Ulrike gives him a big round of applause.", "living_room", "Ulrike",
+     "clap"),  # was: a hand-over of the 'round'
+    ("Bastien sits on the bed and gives his brother a ring.", "bedroom", "Bastien", "phone"),  # was: unknown
+    ("Ilse is reading by the window. The phone rings and she answers it.", "living_room", "Ilse", "phone"),  # was: nothing
+    ("Konrad sits in the armchair and leafs through the newspaper.", "living_room", "Konrad", "read"),  # was: unknown
+    ("Maelle fetches a latte.", "cafe", "Maelle", "pick_up"),  # was: unknown
+])
+def test_more_noun_forms_of_acts(nlp, scenes, plot, scene, who, action):
+    orders = orders_of(plot, scenes[scene], CAST)
+    assert action in _acts(orders, who)
+    assert not _interactions(orders, who)
+
+
+def test_a_ring_given_to_one_in_the_scene_is_handed_over(nlp, scenes):
+    orders = orders_of("Torben gives Ilse a ring.", scenes["living_room"], CAST)
+    assert _interactions(orders, "Torben") == [("hand_over", "Ilse")]
+
+
+def test_a_nap_is_a_lie_where_it_is_taken(nlp, scenes):
+    """'has a nap on the bed' was nothing: a lie on the bed."""
+    orders = orders_of("Wiktor has a quick nap on the bed.", scenes["bedroom"], CAST)
+    assert [(o.kind, o.target) for o in orders.characters["Wiktor"] if o.kind in ("lie", "start")][-1][1] == "bed"
+    assert any(o.kind == "lie" or o.kind == "start" and o.pose == "lie" for o in orders.characters["Wiktor"])
+
+
+def test_a_fetched_drink_is_picked_up_at_the_counter(nlp, scenes):
+    orders = orders_of("Signe sits at a table. Torben fetches an espresso.", scenes["cafe"], CAST)
+    assert [(o.action, o.target) for o in orders.characters["Torben"] if o.kind == "act"] == [("pick_up", "counter")]
+
+
+def test_a_verb_read_as_a_plural_noun_is_still_an_unknown_action(nlp, scenes):
+    """'sits on the sofa and buries her face in her hands': 'buries' read as a noun ('burie') was dropped."""
+    orders = orders_of("Ilse sits on the sofa and buries her face in her hands.", scenes["living_room"], CAST)
+    unknown = [o.text for o in orders.characters["Ilse"] if o.kind == "act" and o.action is None]
+    assert unknown and "buries" in unknown[0]
