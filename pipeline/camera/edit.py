@@ -6,7 +6,9 @@ goes to the two-shot of a pair whose interaction covers most of it, else the sin
 character who started acting in sight (one waiting out of sight to enter is not acting yet),
 else the wide. A shot shorter than the minimum is merged into the previous one (its cut is
 dropped), unless it is a two-shot, which then takes over the previous shot; equal
-neighbours are joined. An entrance is seen: a short shot opened by someone coming into sight
+neighbours are joined; a merged shot whose framing's characters are not all in sight where it opens
+is the wide (the opening's short wide before an entrance stays the wide, not the single of one still
+beyond the door). An entrance is seen: a short shot opened by someone coming into sight
 keeps its cut and takes in the next shot instead, framing both characters if the next one
 follows another (their two-shot when they interact, else the wide).
 """
@@ -165,6 +167,8 @@ def plan_edit(characters: dict, frames: int, fps: float, visible: dict | None = 
         low, high = sorted((index, other))
         keep = shots[index] if shots[index].framing.kind == "two" != shots[other].framing.kind else shots[other]
         framing = _both(shots[low].framing, shots[high].framing, windows) if forward else keep.framing
+        if visible is not None and not all(visible[name][shots[low].start] for name in framing.subjects):
+            framing = Framing("wide", ())  # not a single of one still out of sight where the shot opens
         shots[low:high + 1] = [Shot(framing, shots[low].start, shots[high].end)]
         shots = _join_equal(shots)
     return shots

@@ -69,6 +69,6 @@ def camera_module(upstream: Sequence[Module]) -> Module:
     upstream : sequence of Module
         The modules registered before the camera.
     """
-    return Module(name="camera", version="3", layer="camera.usda", strength=40,
+    return Module(name="camera", version="4", layer="camera.usda", strength=40,
                   inputs=tuple(m.name for m in upstream if m.name in SOURCES),
                   params=camera_params, build=build_camera)

@@ -279,6 +279,19 @@ def test_the_edit_does_not_cut_to_one_waiting_out_of_sight():
                                                                  ("Single_B", 220, 400)]
 
 
+def test_a_short_opening_before_an_entrance_stays_on_the_wide():
+    """'Nora is sitting at a table, reading a book. Ben comes in, waves at her ...' (lead's review, main
+    247f5f9): Nora reads from 36, Ben comes into sight at 41; the opening wide (0-40) was too short and the
+    entrance's shot took it over, so frame 0 was Ben's single, framing the empty doorway he was behind."""
+    characters = {"A": [_row("start", 0, 35), _row("act", 36, 170), _row("interact", 171, 366, "B")],
+                  "B": [_row("start", 0, 14), _row("interact", 15, 366, "A")]}
+    visible = {"A": np.ones(400, bool), "B": np.arange(400) >= 41}
+    shots = plan_edit(characters, 400, 30.0, visible)
+    assert shots[0].framing.name == "Wide" and shots[0].start == 0  # was: Single_B over 0-170
+    for shot in shots:
+        assert all(visible[name][shot.start] for name in shot.framing.subjects), shot
+
+
 def test_the_wide_frames_an_entrance_only_as_the_character_comes_in(shot):
     """Jack stands where his walk starts; Amy is beyond the door (where she first comes into sight)
     until frame 200: the wide frames Jack alone until a second before she appears, at the wide's
