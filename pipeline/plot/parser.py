@@ -1880,6 +1880,10 @@ class _Reader:
         # "remains seated in the armchair", "stays lying on the bed": the posture kept, where the participle says
         posture = next((c for c in verb.children if lemma in ("stay", "remain") and c.dep_ in ("acomp", "xcomp", "oprd")
                         and c.tag_ in ("VBN", "VBG") and self.lemma(c) in SIT | LIE), None)
+        # "stays put": the staying is all ("put" is nothing put down)
+        for put in [c for c in verb.children if lemma in ("stay", "remain") and c.lower_ == "put"]:
+            self.consumed.add(put.i)
+            places += [(prep, noun) for prep, noun in self.places(put) if prep]  # "stays put on the sofa"
         if posture is not None:
             self.consumed.add(posture.i)
             places += [(prep, noun) for prep, noun in self.places(posture) if prep in SEAT_PREPS and prep]

@@ -181,3 +181,15 @@ def test_will_and_another_name_opening_a_sentence_are_both_names(nlp, scenes):
     orders = orders_of("Will and June are on the sofa watching TV. June gets up and goes to the window.",
                        scenes["living_room"], {})
     assert (orders.characters["Will"][0].kind, orders.characters["Will"][0].target) == ("start", "sofa")
+
+
+@pytest.mark.parametrize("plot, start", [
+    ("Bo leaves. Yara stays put.", None),  # was: an unknown act 'put' after the stay
+    ("Yara stays put on the sofa while Bo paces.", "sofa"),  # was: no start on the sofa, an unknown act
+])
+def test_staying_put_is_a_stay_and_nothing_else(nlp, scenes, plot, start):
+    orders = orders_of(plot, scenes["living_room"], {"Bo": "male", "Yara": "female"})
+    yara = orders.characters["Yara"]
+    assert not any(o.kind == "act" for o in yara) and yara[-1].kind == "stay"
+    if start is not None:
+        assert (yara[0].kind, yara[0].target) == ("start", start)
