@@ -2730,6 +2730,21 @@ class _Reader:
         text = " " + " ".join(t.lower_ for t in self.own_tokens(verb)) + " "
         return any(f" {words} " in text for words in ALONE_WORDS)
 
+    def returned(self, verb, action: str, subjects: list[str]) -> bool:
+        """Return whether a clause naming no one is done back to the one who just did it to its subject.
+
+        "Elsa bows to Karin, and Karin bows too": Karin bows to Elsa, after her ("too", "as well" with the
+        same action; "in return", "in turn" with any). One to whom nothing was done does it too, to no one.
+        """
+        said = " " + " ".join(t.lower_ for t in self.own_tokens(verb)) + " "
+        same = any(c.lower_ == "too" and c.dep_ == "advmod" for c in verb.children) or " as well " in said
+        answer = any(f" {words} " in said for words in (*ANSWER_PHRASES, "in turn"))
+        if len(subjects) != 1 or not (same or answer):
+            return False
+        done = next(((act, actor) for act, actor, indices in reversed(self.exchanges)
+                     if subjects[0] in indices and actor != subjects[0]), None)
+        return done is not None and (answer or done[0] == action)
+
     def interaction(self, verb, lemma, subjects, people, places, labels, particles) -> bool:
         """Emit the interaction a clause names, with who acts on whom; return whether it named one."""
         passive = any(c.dep_ in ("nsubjpass", "auxpass") for c in verb.children) or verb.tag_ == "VBN" and any(
@@ -2766,7 +2781,7 @@ class _Reader:
         if action in ("wave", "bow") and not people and len(subjects) >= 3 and "back" not in particles \
                 and not each_other:
             return False  # "They all wave": each waves (to nobody in particular), no three-way interaction
-        reply = "back" in particles and not people
+        reply = "back" in particles and not people or not people and self.returned(verb, action, subjects)
         answering = "back" in particles and bool(people)  # "Omar kicked him back"
         if action in ("wave", "bow") and not people and len(subjects) == 1 and not reply and not each_other:
             # "spots him and waves": at whom the verb before it was done to
@@ -2977,7 +2992,8 @@ class _Reader:
     def done_before(self, verb, position: int) -> int | None:
         """Return the clause a bare "does" stands for ("Jack sits down after she does"): the latest one
         read before it in which its subject did something, or None."""
-        doers = [n for c in verb.children if c.dep_ == "nsubj" for n in self.refer(c)]
+        # ("As soon as he is seated, ...": a passive's subject too)
+        doers = [n for c in verb.children if c.dep_ in ("nsubj", "nsubjpass") for n in self.refer(c)]
         return next((v for v in reversed(self.clauses[:position]) if any(
             name in doers for name, _ in self.events.get(v, []))), None)
 
@@ -3051,8 +3067,10 @@ class _Reader:
         """
         for sentence in self.doc.sents:
             words = [t.lower_ for t in sentence[:3]]
-            mark = "as soon as" if words == ["as", "soon", "as"] else words[0] if words else ""
-            if mark not in ("after", "once", "when", "whenever", "as soon as", "before", "while", "whilst", "as"):
+            mark = "as soon as" if words == ["as", "soon", "as"] else "by the time" if words == ["by", "the", "time"] \
+                else words[0] if words else ""
+            if mark not in ("after", "once", "when", "whenever", "as soon as", "before", "while", "whilst", "as",
+                            "by the time"):
                 continue
             comma = next((t.i for t in sentence if t.text == ","), None)
             if comma is None:
@@ -3061,7 +3079,8 @@ class _Reader:
             outside = [v for v in self.clauses if comma < v < sentence.end and self.events.get(v)]
             if not inside or not outside:
                 continue
-            if mark == "before":
+            if mark in ("before", "by the time"):
+                # "By the time Dov sits down, she has already left": she left before he sits, as "before" says
                 self.constrain(inside[0], outside[-1], "after")
             elif mark in ("while", "whilst", "as"):
                 self.constrain(inside[0], outside[0], "together")
@@ -3190,6 +3209,8 @@ def _stage_directions(text: str) -> str:
 _IS_CONTRACTED = re.compile(r"\b([A-Z][a-z]+)'s (\w+ing)(?= (?:on|in|at|by|near|next|with|to|behind|beside|a|an|the|his|"
                             r"her|their|quietly|alone)\b)")
 _WORD = re.compile(r"[A-Za-z]+")
+#: a hyphenated capitalised word: "Ji-ho", "Jean-Luc"
+_HYPHENATED = re.compile(r"\b[A-Z][a-z]+(?:-[A-Za-z]+)+\b")
 
 
 def _verb_form_follows(text: str, end: int) -> bool:
@@ -3237,13 +3258,15 @@ def _lower_case_names(text: str, cast: dict[str, str]) -> str:
     Only in a plot without a single capitalised known name or cast name: a known first name that is no
     English word ("amy"), or one right before a verb form and after no determiner ("jack walks").
     """
-    words = _WORD.findall(text)
+    words = _WORD.findall(text) + _HYPHENATED.findall(text)  # "Min-jun" of the cast is a name written
     if any(w[:1].isupper() and (w.lower() in KNOWN_NAMES or w in cast) for w in words):
         return text
     english = _all_english_words()
 
     def name(match) -> str:
         word = match.group(0)
+        if text[match.start() - 1:match.start()] == "-":
+            return word  # "min-jun": part of a word
         before = text[:match.start()].split()[-1:]
         verb_next = _verb_form_follows(text, match.end())
         if word in KNOWN_NAMES and (word not in english or verb_next and not (
@@ -3325,7 +3348,9 @@ def parse_plot(plot: str, cast: dict[str, str], labels: SceneLabels) -> OrderSet
     # "Amy's sitting on the sofa": "'s" is "is" before a participle and what it is done on or to
     text = _IS_CONTRACTED.sub(r"\1 is \2", text)
     # "Jack slaps Tom and Amy kicks Mia": each clause its own sentence for the tagger (numbered as written)
-    names = {w for w in _WORD.findall(text) if w[:1].isupper() and (w.lower() in KNOWN_NAMES or w in cast)}
+    # ("Ji-ho", "Hyun-woo": a hyphenated name of the cast is one word)
+    names = {w for w in _WORD.findall(text) + _HYPHENATED.findall(text)
+             if w[:1].isupper() and (w.lower() in KNOWN_NAMES or w in cast)}
     # "Tom runs over and hugs Lena": "hugs Lena" read as a noun phrase (Lena hugged him)
     text = mark_sequence(as_soon_as(text), names)
     # "Ngozi sits on the armchair and Bartholomew on the sofa": Bartholomew [sits] there too

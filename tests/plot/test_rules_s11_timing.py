@@ -142,3 +142,37 @@ def test_a_relative_clause_keeps_the_series_as_written(nlp, scenes):
                        scenes["living_room"], SERIES)  # guard: split, Nora walked out
     assert "leave" in [o.kind for o in orders.characters["Mia"]]
     assert "leave" not in [o.kind for o in orders.characters["Nora"]]
+
+
+REPLIES = {"Seo-yeon": "female", "Min-jun": "male", "Elsa": "female", "Karin": "female", "Mia": "female",
+           "Marek": "male", "Lotte": "female", "Rina": "female", "Dov": "male"}
+
+
+def test_a_hyphenated_name_starts_a_clause_of_its_own(nlp, scenes):
+    orders = orders_of("Min-jun spills his coffee and Seo-yeon hands him a napkin.", scenes["cafe"], REPLIES)
+    assert ("hand_over", "Min-jun", "actor") in interactions_of(orders, "Seo-yeon")  # was: Min-jun handed it
+
+
+@pytest.mark.parametrize("plot, action", [
+    ("Elsa bows to Karin, and Karin bows too.", "bow"),  # was: Karin bowed to no one, no wait
+    ("Elsa waves at Karin. Karin waves as well.", "wave"),  # was: the same
+    ("Elsa hugs Karin. Karin bows in return.", "bow"),  # was: the same
+])
+def test_too_from_the_one_it_was_done_to_is_done_back(nlp, scenes, plot, action):
+    orders = orders_of(plot, scenes["living_room"], REPLIES)
+    done = next(o for o in orders.characters["Karin"] if o.action == action and o.role != "receiver")
+    assert (done.partner, done.role) == ("Elsa", "actor") and done.after
+
+
+def test_too_from_a_third_is_done_to_no_one(nlp, scenes):
+    orders = orders_of("Elsa waves at Karin. Mia waves too.", scenes["living_room"], REPLIES)  # guard
+    assert not interactions_of(orders, "Mia")
+
+
+@pytest.mark.parametrize("plot, who, waits_for", [
+    ("Rina pays at the counter. By the time Dov sits down at a table, she has already left.", "Dov", "Rina"),
+    ("Marek sits down on the sofa. As soon as he is seated, Lotte walks over to the window.", "Lotte", "Marek"),
+])
+def test_a_time_clause_with_no_order_of_its_own_still_times(nlp, scenes, plot, who, waits_for):
+    orders = orders_of(plot, scenes["cafe"], REPLIES)  # was: no wait ('by the time'; a passive's subject)
+    assert any(name == waits_for for o in orders.characters[who] for name, _ in o.after)
