@@ -3213,6 +3213,28 @@ _WORD = re.compile(r"[A-Za-z]+")
 _HYPHENATED = re.compile(r"\b[A-Z][a-z]+(?:-[A-Za-z]+)+\b")
 
 
+#: an entrance or exit written the other way round: "The door opens and in walks Chidi", "Into the room strides
+#: Ivar", "Out goes Tom": the way, a verb of going (a third-person or past form), then the name
+_INVERTED = re.compile(
+    r"(^|[.!?;:]\s+|\band\s+|\bthen\s+|,\s+)"
+    r"((?i:in|out|inside|outside|into the \w+|out of the \w+|through the (?:front |back )?(?:door|doorway|entrance)))"
+    r"\s+((?i:(?:walk|come|step|stride|burst|storm|march|wander|stroll|rush|run|creep|tiptoe|hurr|go|stomp|trudge"
+    r"|limp|stagger|dash|saunter|waltz|sweep|breeze|strut|slip|sneak|shuffle|barge|bound|float|sail|troop|file"
+    r"|stumble|crawl|amble)\w*|came|went|ran|strode|swept|crept))"
+    r"\s+(?!(?:The|A|An|His|Her|Their|My|Our|Your|This|That)\b)([A-Z][\w'-]*)\b(,\s+who\b)?")
+
+
+def _inverted_entrances(text: str) -> str:
+    """Return the text with inverted entrances and exits put the usual way round ("and in walks Chidi" ->
+    "and Chidi walks in", "Into the bedroom walks Ivar, who stops at the bed" -> "Ivar walks into the bedroom and
+    stops at the bed": the relative clause goes on with him, not the room)."""
+    def turn(match) -> str:
+        lead, way, verb, name, who = match.groups()
+        way = way.lower() if way.lower() in ("in", "out", "inside", "outside") else way[:1].lower() + way[1:]
+        return f"{lead}{name} {verb.lower()} {way}" + (" and" if who else "")
+    return _INVERTED.sub(turn, text)
+
+
 def _verb_form_follows(text: str, end: int) -> bool:
     """Return whether the word after character offset ``end`` of ``text`` is a verb form the lexicon knows
     (``_VERB_FORMS``: "walks", "hugs"), punctuation around it ignored."""
@@ -3341,6 +3363,7 @@ def parse_plot(plot: str, cast: dict[str, str], labels: SceneLabels) -> OrderSet
     text = _SCREENPLAY_NAME.sub(lambda m: _screenplay_name(m.group(0), labels), text)
     text = _lower_case_names(text, cast)
     text = _stage_directions(text)  # "Enter Paloma." -> "Paloma enters."
+    text = _inverted_entrances(text)  # "In walks Chidi." -> "Chidi walks in."
     # "Will hugs Grace", "Rose waves at her": names that are also words, used as names, count as the cast's
     cast = {**word_names_used(text, cast), **cast}
     # "AMY (furious) slaps JACK", "Amy, smiling, enters": a manner aside hides the verb from the tagger

@@ -193,3 +193,23 @@ def test_staying_put_is_a_stay_and_nothing_else(nlp, scenes, plot, start):
     assert not any(o.kind == "act" for o in yara) and yara[-1].kind == "stay"
     if start is not None:
         assert (yara[0].kind, yara[0].target) == ("start", start)
+
+
+@pytest.mark.parametrize("scene, plot, name, then", [
+    # was: Chidi started on the sofa (no entrance: 'walks' read as a noun after 'in')
+    ("living_room", "Adaeze is on the sofa. The door opens and in walks Chidi. He sits down beside her.", "Chidi", "sofa"),
+    ("living_room", "In comes Chidi, soaking wet.", "Chidi", None),  # was: nothing
+    # was: a walk to the bed, no entrance
+    ("bedroom", "Solveig sits at the desk. Into the bedroom walks Ivar, who stops at the foot of the bed.", "Ivar", "bed"),
+])
+def test_an_inverted_entrance_is_an_entrance(nlp, scenes, scene, plot, name, then):
+    orders = orders_of(plot, scenes[scene], {"Adaeze": "female", "Chidi": "male", "Solveig": "female", "Ivar": "male"})
+    first = orders.characters[name][0]
+    assert (first.kind, first.target, first.action) == ("start", "door", "enter")
+    if then is not None:
+        assert then in [o.target for o in orders.characters[name][1:]]
+
+
+def test_an_inverted_exit_leaves(nlp, scenes):
+    orders = orders_of("Adaeze waves. Out goes Tom.", scenes["living_room"], {"Adaeze": "female", "Tom": "male"})
+    assert orders.characters["Tom"][-1].kind == "leave"  # a guard (passes before too)
