@@ -196,6 +196,12 @@ class Task:
         A walk's next order when it sits or lies (``kind``) on the object walked to, and the free
         seats of its label it takes instead, nearest first, when this body cannot use that one (set by
         the motion module): the walk ends on that sit's stand spot, turned to sit (:func:`walk_to_sit`).
+    keeps_place : bool
+        An ``interact`` order's: the character keeps its place and the partner comes to it in a mutual
+        interaction (:func:`stays_put`; set by the motion module): the plot holds it there (its last earlier
+        order other than an interaction is a ``stay``: "Amy waits by the window the whole time. Jack comes in
+        and hugs her"), or the partner walked over to someone on the way ("Carl walks over to them and shakes
+        Ben's hand").
     """
 
     order: object
@@ -209,6 +215,7 @@ class Task:
     others_xy: tuple = ()
     others_paths: tuple = ()
     then: tuple | None = None
+    keeps_place: bool = False
 
     @property
     def where(self) -> str:
@@ -1471,18 +1478,33 @@ def meeting_point(scene, xy_a, xy_b, where, lead_s: float = 0.0) -> tuple[np.nda
     return points[pick], direction
 
 
-def pair_anchors(scene, states, bodies, distance_m, one_way_pair, rng, where, lead_s: float = 0.0) -> np.ndarray:
-    """Return where A and B stand for the interaction before placement, (2, 2) metres.
+def stays_put(tasks, one_way_pair: bool) -> int | None:
+    """Return which partner (0: A, 1: B) keeps its place while the other comes to it, or None (both meet).
 
-    One way: B (the receiver) stays where it is; A (the actor) comes to it, from the free
-    point in front of B that :func:`approach_partner` picks. Mutual: both meet on the way
-    between them (:func:`meeting_point`, A ready ``lead_s`` seconds before B), ``distance_m`` apart.
+    One way: B, the receiver. Mutual: the one that keeps its place (``Task.keeps_place``) when the
+    other does not too.
     """
     if one_way_pair:
-        goal = approach_partner(scene, states[1], states[0], rng, where, (bodies[1], bodies[0]))
-        toward = goal - states[1].xy
+        return 1
+    held = [k for k, task in enumerate(tasks) if task.keeps_place]
+    return held[0] if len(held) == 1 else None
+
+
+def pair_anchors(scene, states, bodies, distance_m, stays: int | None, rng, where, lead_s: float = 0.0) -> np.ndarray:
+    """Return where A and B stand for the interaction before placement, (2, 2) metres.
+
+    ``stays`` (:func:`stays_put`): that partner stays where it is and the other comes to it, from the
+    free point in front of it that :func:`approach_partner` picks. None: both meet on the way
+    between them (:func:`meeting_point`, A ready ``lead_s`` seconds before B), ``distance_m`` apart.
+    """
+    if stays is not None:
+        comes = 1 - stays
+        goal = approach_partner(scene, states[stays], states[comes], rng, where, (bodies[stays], bodies[comes]))
+        toward = goal - states[stays].xy
         toward = toward / max(float(np.linalg.norm(toward)), 1e-9)
-        return np.stack([states[1].xy + distance_m * toward, states[1].xy])
+        anchors = np.empty((2, 2))
+        anchors[stays], anchors[comes] = states[stays].xy, states[stays].xy + distance_m * toward
+        return anchors
     middle, direction = meeting_point(scene, states[0].xy, states[1].xy, where, lead_s)
     return np.stack([middle - 0.5 * distance_m * direction, middle + 0.5 * distance_m * direction])
 
@@ -1492,8 +1514,9 @@ def interaction(tasks, states, frames, scene, bodies, rng, aware: bool = True):
     """Return both partners' clips of one shared ``interact`` order.
 
     A (the first task) is the actor (the module puts the order with role ``actor`` first).
-    A one-way interaction (:func:`one_way`): A walks up to B, who stays and turns to face A.
-    A mutual one: both walk towards a meeting point between them on free floor, halfway, or
+    A one-way interaction (:func:`one_way`): A walks up to B, who stays and turns to face A; so
+    does a mutual one where the plot holds one of them where it is (:func:`stays_put`). Another
+    mutual one: both walk towards a meeting point between them on free floor, halfway, or
     farther along for the one ready earlier, who sets off sooner (:func:`meeting_point`). The
     library interaction the orders' ``action`` names (else the one nearest to the text) is
     choreographed for the pair, placed and refined against the scene (``aware``) around
@@ -1545,13 +1568,14 @@ def interaction(tasks, states, frames, scene, bodies, rng, aware: bool = True):
             raise MotionError(f"the character is still {state.seated.kind}-ing on {state.seated.prim_path or 'the floor'}; "
                               "add a stand order before the interaction", where=task.where)
     choreo = choreograph(match.spec, bodies, match.tempo, match.intensity, fps, rng, one_way=one_way(tasks, match.spec))
-    one_way_pair = one_way(tasks, match.spec)
+    stays = stays_put(tasks, one_way(tasks, match.spec))
     anchors = pair_anchors(scene, states, bodies, float(np.linalg.norm(choreo.xy[1] - choreo.xy[0])),
-                           one_way_pair, rng, task_a.where, (frames[1] - frames[0]) / fps)
+                           stays, rng, task_a.where, (frames[1] - frames[0]) / fps)
     placement = place(bodies, choreo, scene, anchors[0], anchors[1], aware=aware)
     rotations, roots, xy, yaw = placed(placement, bodies)
-    # Who stays (a one-way receiver) only steps round to face the partner; walkers walk at their own pace.
-    speeds = (None, STEP_SPEED_MPS) if one_way_pair else (None, None)
+    # Who stays (a one-way receiver, one the plot holds) only steps round to face the partner; walkers
+    # walk at their own pace.
+    speeds = tuple(STEP_SPEED_MPS if k == stays else None for k in range(2))
     steps = [step_to(bodies[k], scene, states[k], xy[k], yaw[k], fps, rng, tasks[k].where, speed_mps=speeds[k])
              for k in range(2)]
     arrive = max(frames[k] + steps[k].frames for k in range(2))

@@ -103,6 +103,31 @@ def _resolve_act(task, allow_closest: bool):
     return replace(task, order=replace(order, action=played)), "act", check
 
 
+def _held_there(tasks: list, index: int) -> bool:
+    """Return whether the plot holds the character where it is at its order ``index``: its last earlier
+    order other than an interaction is a ``stay`` ("Amy waits by the window the whole time. Jack comes in
+    and hugs her": he comes to her, :attr:`pipeline.motion.generators.Task.keeps_place`)."""
+    earlier = [task.order for task in tasks[:index] if task.order.kind != "interact"]
+    return bool(earlier) and earlier[-1].kind == "stay"
+
+
+def _came_over(tasks: list, index: int) -> bool:
+    """Return whether the character walked over to someone just before its order ``index``: its last earlier
+    order other than an interaction is a walk to a person ("Carl walks over to them and shakes Ben's hand":
+    he comes on to Ben, who keeps his place)."""
+    earlier = [task.order for task in tasks[:index] if task.order.kind != "interact"]
+    return bool(earlier) and earlier[-1].kind == "walk" and earlier[-1].partner is not None
+
+
+def _keeps_places(tasks: dict, pair: tuple, pair_tasks: tuple) -> tuple[bool, bool]:
+    """Return, for each of a pair's interaction orders, whether that partner keeps its place
+    (:attr:`pipeline.motion.generators.Task.keeps_place`): the plot holds it there (:func:`_held_there`),
+    or the other walked over to someone on the way to it (:func:`_came_over`)."""
+    held = [_held_there(tasks[name], task.index) for name, task in zip(pair, pair_tasks)]
+    came = [_came_over(tasks[name], task.index) for name, task in zip(pair, pair_tasks)]
+    return tuple(held[k] or (came[1 - k] and not came[k]) for k in range(2))
+
+
 def _actor_first(pair, tasks, rank):
     """Return the pair as (A, B): A the actor (role), for mutual ones the one first in plot order."""
     first, second = pair
@@ -412,7 +437,8 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
             else:
                 for name, task in zip((a, b), pair_tasks):
                     rise_for(name, task)
-                pair_tasks = tuple(replace(task, order=replace(task.order, action=action)) for task in pair_tasks)
+                pair_tasks = tuple(replace(task, order=replace(task.order, action=action), keeps_place=keeps)
+                                   for task, keeps in zip(pair_tasks, _keeps_places(tasks, (a, b), pair_tasks)))
                 rng = rng_factory(a, pair_tasks[0].index)
                 inputs = ("pair", pair_tasks, (states[a], states[b]), (frame[a], frame[b]), rng.bit_generator.state, aware)
                 generated = clips_cache.get(inputs, lambda: get_pair_generator(GENERATOR_FOR_KIND["interact"])(
@@ -918,5 +944,5 @@ def motion_params(shot: Shot) -> dict:
     return {"fps": shot.params.fps, "pad": shot.params.pad, "allow_closest": shot.params.allow_closest}
 
 
-MOTION = Module(name="motion", version="86", layer="motion.usda", strength=50,
+MOTION = Module(name="motion", version="87", layer="motion.usda", strength=50,
                 inputs=("scene", "orders", "cast"), params=motion_params, build=build_motion_module)

@@ -44,13 +44,15 @@ def _frames(stage, name, index):
     return order.GetAttribute("crafter:startFrame").Get(), order.GetAttribute("crafter:endFrame").Get()
 
 
-@pytest.mark.parametrize("seed", [129, 135])
-def test_after_a_hug_in_a_doorway_the_one_in_it_goes_through_first(tmp_path, seed):
+@pytest.mark.parametrize("seed, jack_first", [(129, True), (135, False)])
+def test_after_a_hug_in_a_doorway_the_one_in_it_goes_through_first(tmp_path, seed, jack_first):
     """Scenes 129 and 135 (session 7's acceptance run: HHP 0.074 and 0.067): they hug in the doorway
     of a partition, Jack in it, Amy on its far side; then both go through it, she to a seat, he to the
     door. Each walk passed near the other standing, so plot order sent Amy first, straight through
     Jack (roots 0.12 and 0.10 m apart). Now Jack, whose walk keeps the most room, goes first and she
-    follows once he is through: never nearer than they stood after the hug."""
+    follows once he is through: never nearer than they stood after the hug. Since session 12 Amy, walked
+    over to, keeps her place for the hug (motion keeps_place): in scene 135 Jack comes on to her by the TV,
+    nobody hugs in the doorway and she may set off first; they still never come nearer, nor pass through."""
     things = {129: ("TV", "easy chair"), 135: ("TV", "bench")}[seed]
     plot = (f"Amy walks to the {things[0]}. Jack walks over to Amy. They hug. Amy sits down on the {things[1]}. "
             "Jack walks to the door.")
@@ -63,7 +65,7 @@ def test_after_a_hug_in_a_doorway_the_one_in_it_goes_through_first(tmp_path, see
     assert gaps.min() >= gaps[0] - 0.05, f"closest {gaps.min():.2f} m at frame {hug_end + gaps.argmin()}"
     # Jack set off first: he is 0.1 m from where the hug left him before she is.
     off = [int(np.argmax(np.linalg.norm(roots[hug_end:end] - roots[hug_end], axis=1) > 0.1)) for roots in (jack, amy)]
-    assert 0 < off[0] < off[1], f"Jack set off {off[0]} frames after the hug, Amy {off[1]}"
+    assert 0 < off[0] < off[1] or not jack_first, f"Jack set off {off[0]} frames after the hug, Amy {off[1]}"
     checks = [json.loads(c) for c in stage.GetPrimAtPath("/Shot/Orders/Amy").GetAttribute(
         "crafter:motionChecks").Get()]
     assert not [c for c in checks if c["kind"] == "through"]
