@@ -26,7 +26,8 @@ from pipeline.body.kinematics import forward_kinematics
 from pipeline.body.quaternion import slerp, smoothstep
 from pipeline.body.skinning import skin
 from pipeline.errors import MotionError, SceneError
-from pipeline.motion.generators import HELD_POSES, free_standing, get_generator, grid_path, register
+from pipeline.motion.generators import (HELD_POSES, free_standing, get_generator, grid_path, leave_route, walked_out,
+                                        register)
 from pipeline.motion.interaction import (BLEND_FRAMES, Person, PoseContext, bow_body, palm_points, solve_arms,
                                          wave_hand, window)
 from pipeline.motion.interaction_library import PALM_GAP_M
@@ -95,6 +96,13 @@ JUMP_FLIGHT_S = 0.35
 STORM_SPEED_MPS = 1.6
 PACE_SPEED_MPS = 0.9
 PACE_M = 1.8
+#: A walking act that goes on out through the door (``walk_or_out``) is planned this far past the leave's usual
+#: end outside, so that it has not begun to brake when it goes out of sight (from 1.6 m/s it brakes over about
+#: 0.9 m), metres.
+WALK_OUT_ONWARD_M = 1.2
+#: Of such a walk, the leave's frames are the last this far up to the door's free spot and on through the door
+#: (the act's the rest: the storm's setting off), metres.
+WALK_OUT_LEAVE_M = 1.5
 #: Tiptoeing without a target goes at most this far ahead (metres), at this pace (of the ordinary walk).
 TIPTOE_MAX_M = 1.6
 TIPTOE_PACE = 0.5
@@ -729,10 +737,41 @@ def _heading_to(task, start, scene, body, rng, reach):
     return scene.walkable.nearest_walkable((start.xy + max(free - 0.3, 0.3) * forward)[None])[0]
 
 
+def walk_or_out(task, start, scene, body, rng, reach, **gait) -> Motion:
+    """Return a walking act's walk (``locomotion.walk`` with ``gait``): to the target's route point (else
+    ``reach`` m ahead), or, when the character leaves through that door next (``Task.leaves_next``: "storms
+    out"), on through the doorway and out of sight without stopping (``generators.leave_route``), with a
+    ``walks_out`` check at the frame ``WALK_OUT_LEAVE_M`` before the door's free spot: the leave's frames begin
+    there (the motion module hands them over), so the leave goes at the act's pace and never starts from a
+    standstill."""
+    if task.leaves_next and task.target is not None:
+        path, goal, exit_path = leave_route(task, start, scene)
+        if exit_path is not None:
+            # On past the usual end outside, so that it is still going at its pace when out of sight.
+            outward = (exit_path[1] - exit_path[0]) / np.linalg.norm(exit_path[1] - exit_path[0])
+            onward = np.vstack([path, exit_path, exit_path[1] + WALK_OUT_ONWARD_M * outward])
+            motion = walked_out(walk(body, start, onward, task.fps, rng, **gait), exit_path)
+            # The leave's part: the last ``WALK_OUT_LEAVE_M`` up to the door's free spot, and on through the door.
+            at_door = int(np.argmin(np.linalg.norm(motion.root_translation[:, :2] - goal, axis=1)))
+            along = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(motion.root_translation[:, :2], axis=0),
+                                                                    axis=1))])
+            handed = max(int(np.searchsorted(along, along[at_door] - WALK_OUT_LEAVE_M)), at_door // 2)
+            if 0 < handed < motion.frames - 1:
+                motion.checks.append({"kind": "walks_out", "frame": handed})
+                return motion
+    goal = _heading_to(task, start, scene, body, rng, reach)
+    return walk(body, start, grid_path(scene, start.xy, goal, task.where), task.fps, rng, **gait)
+
+
+def _walk_key(motion: Motion) -> int:
+    """Return a walking act's key frame: halfway along its own part of the walk (:func:`walk_or_out`)."""
+    handed = next((check["frame"] for check in motion.checks if check["kind"] == "walks_out"), motion.frames)
+    return handed // 2
+
+
 def _storm_off(task, start, scene, body, rng):
     """A fast walk to the target, trunk leant forward and head down."""
-    goal = _heading_to(task, start, scene, body, rng, 3.0)
-    motion = walk(body, start, grid_path(scene, start.xy, goal, task.where), task.fps, rng, speed_mps=STORM_SPEED_MPS)
+    motion = walk_or_out(task, start, scene, body, rng, 3.0, speed_mps=STORM_SPEED_MPS)
     rig = rig_for(body)
     rotations = motion.joint_rotations.astype(np.float64)
     # Only the spine and head change: the legs (and so the feet) are the walk's.
@@ -741,7 +780,8 @@ def _storm_off(task, start, scene, body, rng):
     rig.rotate(rotations, "Spine2", X_AXIS, 0.06 * angry)
     rig.rotate(rotations, "Head", X_AXIS, 0.15 * angry)
     end = replace(motion.end_state, rotations=rotations[-1].astype(np.float32))
-    return [Motion(task.fps, motion.root_translation, rotations, end_state=end, checks=motion.checks)], motion.frames // 2
+    stormed = Motion(task.fps, motion.root_translation, rotations, end_state=end, checks=motion.checks)
+    return [stormed], _walk_key(motion)
 
 
 def _pace(task, start, scene, body, rng):
@@ -767,10 +807,9 @@ def _pace(task, start, scene, body, rng):
 def _tiptoe(task, start, scene, body, rng):
     """A creep on the balls of the feet to the target (else ``TIPTOE_MAX_M`` ahead): the tiptoe walk
     (``locomotion.walk(style="tiptoe")``: heels up, short soft steps) at the order's pace, else ``TIPTOE_PACE``."""
-    goal = _heading_to(task, start, scene, body, rng, TIPTOE_MAX_M)
-    motion = walk(body, start, grid_path(scene, start.xy, goal, task.where), task.fps, rng,
-                  pace=task.order.pace or TIPTOE_PACE, style="tiptoe")
-    return [motion], motion.frames // 2
+    motion = walk_or_out(task, start, scene, body, rng, TIPTOE_MAX_M, pace=task.order.pace or TIPTOE_PACE,
+                         style="tiptoe")
+    return [motion], _walk_key(motion)
 
 
 def _collapse(task, start, scene, body, rng):

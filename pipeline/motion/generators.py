@@ -202,6 +202,10 @@ class Task:
         order other than an interaction is a ``stay``: "Amy waits by the window the whole time. Jack comes in
         and hugs her"), or the partner walked over to someone on the way ("Carl walks over to them and shakes
         Ben's hand").
+    leaves_next : bool
+        A walking act's (``storm_off``, ``tiptoe``) to a door the character leaves through next ("storms
+        out", "tiptoes out"; set by the motion module): the walk goes on through the door without stopping,
+        and its part from the door's free spot on is the leave's (``act.walk_or_out``).
     """
 
     order: object
@@ -216,6 +220,7 @@ class Task:
     others_paths: tuple = ()
     then: tuple | None = None
     keeps_place: bool = False
+    leaves_next: bool = False
 
     @property
     def where(self) -> str:
@@ -1052,31 +1057,42 @@ def leave(task: Task, start: State, scene, body, rng) -> Motion:
     if start.seated is not None:
         raise MotionError(f"the character is still {start.seated.kind}-ing on {start.seated.prim_path}; "
                           "add a stand order first", where=task.where)
+    path, goal, exit_path = leave_route(task, start, scene)
+    if exit_path is None:
+        centre = np.asarray(task.target.bounds)[:, :2].mean(axis=0)
+        motion = walk(body, start, path, task.fps, rng, final_yaw=float(yaw_of(centre - goal)), pace=task.order.pace)
+        return _clip(task, "leave", set_off_clear(task, start, body, motion, rng))
+    motion = walk(body, start, np.vstack([path, exit_path]), task.fps, rng, pace=task.order.pace)
+    return _clip(task, "leave", set_off_clear(task, start, body, walked_out(motion, exit_path), rng))
+
+
+def leave_route(task: Task, start: State, scene) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    """Return a leave's way out from ``start``: the path (k, 2) to the free spot in front of the target
+    (the door), that spot (2,), and the walk through it (:func:`doorway_exit`, None when the target is
+    not a door)."""
     spots = near_spots(scene, task.target, start.xy)
     if not len(spots):
         raise MotionError(f"no free floor within {NEAR_GAP_M[1]} m of {task.target.prim_path} to leave by",
                           where=task.where)
     goal = spots[np.argmin(box_gap(spots, task.target.bounds))]
-    centre = np.asarray(task.target.bounds)[:, :2].mean(axis=0)
-    path = grid_path(scene, start.xy, goal, task.where, task.others_xy)
-    exit_path = doorway_exit(scene, task.target)
-    if exit_path is None:
-        motion = walk(body, start, path, task.fps, rng, final_yaw=float(yaw_of(centre - goal)), pace=task.order.pace)
-        return _clip(task, "leave", set_off_clear(task, start, body, motion, rng))
-    motion = walk(body, start, np.vstack([path, exit_path]), task.fps, rng, pace=task.order.pace)
-    # Out of sight once the body is past the doorway: the clip ends there, still walking (nothing
-    # plays after a leave; the end state keeps the feet where the walk would have stopped).
+    return grid_path(scene, start.xy, goal, task.where, task.others_xy), goal, doorway_exit(scene, task.target)
+
+
+def walked_out(motion: Motion, exit_path: np.ndarray) -> Motion:
+    """Return a walk out through a doorway (``exit_path``, :func:`doorway_exit`) ended once the body is out of
+    sight past it, still walking (nothing plays after a leave; the end state keeps the feet where the walk
+    would have stopped)."""
     outward = (exit_path[1] - exit_path[0]) / np.linalg.norm(exit_path[1] - exit_path[0])
     past = (motion.root_translation[:, :2] - exit_path[0]) @ outward
     out = np.flatnonzero(past >= float(np.linalg.norm(exit_path[1] - exit_path[0])) - LEAVE_BEYOND_M + OUT_OF_SIGHT_M)
-    if len(out):
-        last = int(out[0])
-        end = State(motion.joint_rotations[last], motion.root_translation[last], facing_of(yaw_of(outward)),
-                    motion.end_state.feet)
-        motion = Motion(task.fps, motion.root_translation[:last + 1], motion.joint_rotations[:last + 1],
-                        end_state=end, checks=[{**check, "frame": last, "xy": motion.root_translation[last, :2].copy()}
-                                               for check in motion.checks])
-    return _clip(task, "leave", set_off_clear(task, start, body, motion, rng))
+    if not len(out):
+        return motion
+    last = int(out[0])
+    end = State(motion.joint_rotations[last], motion.root_translation[last], facing_of(yaw_of(outward)),
+                motion.end_state.feet)
+    return Motion(motion.fps, motion.root_translation[:last + 1], motion.joint_rotations[:last + 1], end_state=end,
+                  checks=[{**check, "frame": last, "xy": motion.root_translation[last, :2].copy()}
+                          for check in motion.checks])
 
 
 def doorway_exit(scene, door) -> np.ndarray | None:

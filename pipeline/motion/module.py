@@ -27,9 +27,9 @@ from pipeline.motion.generators import (GENERATOR_FOR_KIND, STEP_M, UNPLAYED_S, 
                                         first_approach, first_way, get_generator, get_pair_generator, held_rise,
                                         initial_state, linger, met_at, needs_to_rise, opening_state, out_of_sight,
                                         step_to, way_in)
-from pipeline.motion.types import Segment, concatenate
+from pipeline.motion.types import Segment, State, concatenate
 from pipeline.motion.gaze import head_frames, look
-from pipeline.motion.pose import yaw_of
+from pipeline.motion.pose import facing_of, yaw_of
 from pipeline.motion.seat import SeatUnusable, seat_repair
 from pipeline.motion.upper import shoulder_girdle
 from pipeline.scene.seat_sharing import HIPS_APART_M, free_part, split_part
@@ -128,6 +128,18 @@ def _keeps_places(tasks: dict, pair: tuple, pair_tasks: tuple) -> tuple[bool, bo
     return tuple(held[k] or (came[1 - k] and not came[k]) for k in range(2))
 
 
+def _leaves_next(task, tasks: list, groups: dict) -> bool:
+    """Return whether a walking act (``act.walk_or_out``: storm off, tiptoe) goes on out through its target
+    door, its character's next order a leave through that door that waits on nobody ("Jack gets up and storms
+    out": one fast walk out, the leave's part never starting from a standstill)."""
+    if task.order.action not in ("storm_off", "tiptoe") or task.target is None or task.index + 1 >= len(tasks):
+        return False
+    leave = tasks[task.index + 1]
+    return (leave.order.kind == "leave" and leave.target is not None
+            and leave.target.prim_path == task.target.prim_path and not leave.order.after
+            and not leave.order.together and (leave.character, leave.index) not in groups)
+
+
 def _actor_first(pair, tasks, rank):
     """Return the pair as (A, B): A the actor (role), for mutual ones the one first in plot order."""
     first, second = pair
@@ -219,6 +231,7 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
 
     groups = _together_groups(tasks)
     clips = {name: [] for name in names}
+    handed = {}  # name -> (order index, clip): a leave's walk out, begun by the walking act before it
     order_frames = {name: [None] * len(tasks[name]) for name in names}
     frame = {name: 0 for name in names}
     cursor = {name: 0 for name in names}
@@ -272,6 +285,8 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
         check = None
         if task.order.kind == "act":
             task, generator, check = _resolve_act(task, allow_closest)
+            if generator == "act" and _leaves_next(task, tasks[name], groups):
+                task = replace(task, leaves_next=True)  # "storms out": on through the door without stopping
         if task.order.kind in ("act", "walk") and task.order.partner in states:
             # An act done at someone faces, a walk to someone goes to, where it stands now.
             task = replace(task, partner_xy=_xy_at(clips[task.order.partner], states[task.order.partner], frame[name]))
@@ -295,6 +310,12 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
                                lambda: get_generator(generator)(task, states[name], scene, bodies[name], rng))
 
     def run(name, task):
+        if handed.get(name, (None,))[0] == task.index:  # the walk out of a walking act before it
+            start = frame[name]
+            add(name, handed.pop(name)[1])
+            order_frames[name][task.index] = (start, frame[name])
+            cursor[name] += 1
+            return
         order_task = task
         task, generator, check = prepared(name, task)
         start = frame[name]
@@ -314,6 +335,8 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
             raise MotionError("the generator returned no frames or no end state", where=task.where)
         if check is not None:
             clip.checks.append(check)
+        if task.leaves_next:
+            clip = hand_over(name, task, clip)
         for clamped in (c for c in clip.checks if c["kind"] == "pace"):
             clamped.update(character=name, order_index=task.index)
         if task.order.kind in WALKING_FIRST:
@@ -321,6 +344,24 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
         add(name, clip)
         order_frames[name][task.index] = (start, frame[name])
         cursor[name] += 1
+
+    def hand_over(name, task, clip):
+        """Return a walking act's clip up to its ``walks_out`` check (``act.walk_or_out``) and keep the rest, the
+        walk on through the door, for the leave next (``handed``): one walk, never stopping at the door."""
+        at = next((c["frame"] for c in clip.checks if c["kind"] == "walks_out"), None)
+        if at is None:
+            return clip
+        leave = tasks[name][task.index + 1]
+        rest = clip.slice(at, clip.frames)
+        rest.checks = [c for c in rest.checks if c["kind"] != "walks_out"]
+        rest.segments, rest.end_state = [Segment(leave.index, "leave", 0, rest.frames)], clip.end_state
+        handed[name] = (leave.index, rest)
+        own = clip.slice(0, at)
+        heading = own.root_translation[-1, :2] - own.root_translation[-2, :2]
+        own.end_state = State(own.joint_rotations[-1], own.root_translation[-1],
+                              facing_of(yaw_of(heading)) if np.linalg.norm(heading) > 1e-6 else clip.end_state.facing,
+                              None)
+        return own
 
     def passes(name, clip):
         """Where ``name``'s walk ``clip``, set off now, goes through someone (:func:`pipeline.motion.crowd.nearest_pass`:
@@ -415,7 +456,8 @@ def animate_cast(orders: dict, bodies: dict, scene, fps: float,
             while cursor[name] < len(tasks[name]) and tasks[name][cursor[name]].order.kind != "interact":
                 task = tasks[name][cursor[name]]
                 at = floor(task)
-                if at is None or (patient and (not ahead_of(name, task, at) or in_the_way(name, task, at))):
+                if at is None or (patient and handed.get(name, (None,))[0] != task.index and (
+                        not ahead_of(name, task, at) or in_the_way(name, task, at))):
                     break
                 if task.order.kind == "walk" and task.order.partner in tasks and not task.order.together:
                     # "Amy walks to the bookshelf. Jack walks over to her.": he sets off once she is there.
