@@ -544,8 +544,9 @@ class _Reader:
 
         "it" after a preposition is the thing named last ("points at the window. Hal walks over to it").
         """
-        if noun.lower_ == "it" and noun.dep_ == "pobj" and noun.head.lower_ in _LOCATIVE | {"over", "up"}:
-            return self.last_label
+        if noun.lower_ == "it" and noun.dep_ == "pobj" and (noun.head.lower_ in _LOCATIVE | {"over", "up"} or (
+                noun.head.lower_ == "of" and noun.head.i and self.doc[noun.head.i - 1].lower_ in ("out", "off"))):
+            return self.last_label  # ("points at the window. He looks out of it")
         if noun.pos_ == "PRON" or self.refer(noun):
             return None
         for text in (self.phrase(noun), noun.text, noun.lemma_):
@@ -1694,6 +1695,9 @@ class _Reader:
     def act_of(self, lemma: str, places, particles: set[str]) -> str | None:
         """Return the single-person action a clause names, or None."""
         nouns = {self.lemma(noun) for _, noun in places} | {noun.lemma_.lower() for _, noun in places}
+        # "looks out of it": the window named before
+        nouns |= {self.ground(noun).split("_")[0] for prep, noun in places
+                  if prep and noun.lower_ == "it" and self.ground(noun)}
         preps = {prep for prep, _ in places} | particles
         objects = [noun for prep, noun in places if prep == ""]
         if lemma in _REPLIES | GREET_VERBS:
@@ -2917,6 +2921,14 @@ class _Reader:
                 # "sits down after she does"; "... and leaves. When he has gone, Yusra sits": a time clause that
                 # adds no order restates its subject's latest one, which is what is waited for
                 verb_index = self.done_before(verb, position) or verb_index
+            if main is None and verb.dep_ == "relcl" and any(c.lower_ == "where" for c in verb.children):
+                # "Britta sits on the sofa, where she is tickled by Anselm": there once the clause it hangs on is done
+                place = verb.head
+                while place.i not in self.events and place.head.i != place.i:
+                    place = place.head
+                if place.i in self.events and self.events.get(verb_index):
+                    self.constrain(verb_index, place.i, "after")
+                    continue
             if main is not None:
                 while main.i not in self.events and main.dep_ == "conj" and main.head.i != main.i:
                     main = main.head

@@ -176,3 +176,20 @@ def test_too_from_a_third_is_done_to_no_one(nlp, scenes):
 def test_a_time_clause_with_no_order_of_its_own_still_times(nlp, scenes, plot, who, waits_for):
     orders = orders_of(plot, scenes["cafe"], REPLIES)  # was: no wait ('by the time'; a passive's subject)
     assert any(name == waits_for for o in orders.characters[who] for name, _ in o.after)
+
+
+@pytest.mark.parametrize("plot, who, waits_for", [
+    ("Britta sits on the sofa, where she is tickled by Anselm.", "Anselm", "Britta"),  # was: no wait
+    ("Tom goes to the counter, where Amy hands him a cup.", "Amy", "Tom"),  # was: no wait
+])
+def test_a_where_clause_comes_once_one_is_there(nlp, scenes, plot, who, waits_for):
+    orders = orders_of(plot, scenes["cafe"], {"Britta": "female", "Anselm": "male", "Amy": "female", "Tom": "male"})
+    assert any(name == waits_for for o in orders.characters[who] for name, _ in o.after)
+
+
+def test_looking_out_of_it_is_out_of_the_window_named(nlp, scenes):
+    orders = orders_of("Hugo is sitting on the sofa. Vera points at the window. He looks out of it.",
+                       scenes["living_room"], {"Hugo": "male", "Vera": "female"})
+    rows = orders.characters["Hugo"]
+    assert [o.action for o in rows if o.kind == "act"] == ["look_window"]  # was: a look at nothing, no wait
+    assert any(name == "Vera" for o in rows for name, _ in o.after)
