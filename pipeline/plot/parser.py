@@ -2447,7 +2447,18 @@ class _Reader:
                      for n in self.refer(t) if n not in subjects]
             if found:
                 return found[:1]
-        return []
+        # "Tom walks over. He hugs Amy.": the next sentence's interaction, when its subject is the walker's
+        following = self.doc[verb.sent.end:].sents if verb.sent.end < len(self.doc) else iter(())
+        root = next((sentence.root for sentence in following), None)
+        if root is None or len(subjects) != 1 or self.lemma(root) not in INTERACTION_VERBS:
+            return []
+        gender = self.characters[subjects[0]].gender
+        subject = next((c for c in root.children if c.dep_ == "nsubj"), None)
+        if subject is None or not (self.names.get(subject.lower_) == subjects[0] or subject.lower_ in (
+                ("she",) if gender == "female" else ("he",))):
+            return []
+        return [n for t in root.children if t.dep_ in ("dobj", "dative", "npadvmod") for n in self.refer(t)
+                if n not in subjects][:1]  # ("hugs Mia": Mia may be read as an adverbial noun)
 
     def shown(self, verb, lemma: str) -> list[str]:
         """Return the characters a narrator's verb shows ("We find Tom on the couch"), or []."""

@@ -193,3 +193,13 @@ def test_looking_out_of_it_is_out_of_the_window_named(nlp, scenes):
     rows = orders.characters["Hugo"]
     assert [o.action for o in rows if o.kind == "act"] == ["look_window"]  # was: a look at nothing, no wait
     assert any(name == "Vera" for o in rows for name, _ in o.after)
+
+
+@pytest.mark.parametrize("plot, walker, partner", [
+    ("Kurt walks over. He hugs Mia.", "Kurt", "Mia"),  # was: an unknown act 'walks over', no walk
+    ("Mia is on the sofa. Kurt walks over. He kisses her.", "Kurt", "Mia"),  # was: the same
+])
+def test_a_walk_over_goes_to_the_one_the_next_sentence_does_it_to(nlp, scenes, plot, walker, partner):
+    orders = orders_of(plot, scenes["living_room"], SERIES)
+    first = orders.characters[walker][0]
+    assert (first.kind, first.partner) == ("walk", partner)
