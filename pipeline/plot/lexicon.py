@@ -350,6 +350,17 @@ NAPS = frozenset("nap snooze kip doze siesta catnap lie-down".split())
 RINGING = frozenset("ring rings rang ringing buzz buzzes buzzed buzzing vibrate vibrates vibrated vibrating "
                     "beep beeps beeped beeping ping pings pinged pinging chime chimes chimed chiming trill trills".split())
 PHONE_DEVICES = frozenset("phone telephone mobile cellphone cell smartphone landline".split())
+#: what one sees out of a window ("watches the rain", "looks out at the garden"): a look out of it, where the scene
+#: has one
+OUTSIDE_SIGHTS = frozenset("rain snow garden street road traffic sky sunset sunrise view city skyline sea lake park "
+                           "yard stars moon storm weather lightning snowfall drizzle passer-by passersby".split())
+#: verbs that carry a thing: carried out of the door or the room, one leaves with it ("heaves his suitcase out of
+#: the door", "wheels her bike out of the room")
+CARRY_OUT = frozenset("carry drag haul lug heave wheel tote".split())
+#: verbs of leaving with no object ("withdraws", "retreats from the room"); with a place to go to, a walk there
+WITHDRAW = frozenset("withdraw retreat".split())
+#: what one bursts out doing is an outburst, no exit ("bursts out laughing", "bursts out crying")
+OUTBURST_DOINGS = frozenset("laugh cry sob giggle weep howl scream".split())
 #: angry walks: "stomps off", "stalks out of the room", "flounces out" are read as "storms"
 STORM_VERBS = frozenset("storm stomp stalk flounce".split())
 #: the feet one gets to: "gets to his feet", "leaps to her feet" is standing up

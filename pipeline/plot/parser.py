@@ -32,7 +32,7 @@ from pipeline.plot.lexicon import (
     ROOM_ENTRANCES, STEALTH, SYMMETRIC, TRAVEL_ACTS, WAKE, WALK_PREPS,
     ARMS, ARMS_UP_VERBS, BACK_PATS, CHEER_IDIOMS, DRINK_VERBS, FEET, FINGERS, GIVE_VERBS, GLANCE_VERBS, JOY, KEY_VERBS,
     KEYBOARDS, KNEEL_VERBS, LOOKS, NOUN_INTERACTION_VERBS, PAGE_VERBS, PAT_PLACES, PHONE_NOUNS, POINT_VERBS, PUT_VERBS,
-    FEET_VERBS, STORM_VERBS, TYPED, ACT_MEASURES, GREET_VERBS, NAPS, PHONE_DEVICES, PHONE_RINGS, RINGING,
+    FEET_VERBS, STORM_VERBS, TYPED, CARRY_OUT, OUTBURST_DOINGS, OUTSIDE_SIGHTS, WITHDRAW, ACT_MEASURES, GREET_VERBS, NAPS, PHONE_DEVICES, PHONE_RINGS, RINGING,
 )
 from pipeline.plot.names import WORD_NAMES
 from pipeline.text.actions import closest_actions
@@ -1748,6 +1748,8 @@ class _Reader:
             if preps & {"out", "through", "outside"} and "window" in nouns or (
                     {"out", "outside"} & particles and not places and self.labels.find("window")):
                 return "look_window"  # "runs to the window and looks out"
+            if nouns & OUTSIDE_SIGHTS and self.labels.find("window"):
+                return "look_window"  # "watches the rain", "looks out at the garden": out of the window
             return "look"
         if lemma == "shake":
             return "shake_head" if "head" in nouns else None
@@ -2061,9 +2063,36 @@ class _Reader:
         if lemma == "let" and {"in", "inside", "out", "outside"} & particles and any(
                 c.dep_ == "dobj" and c.lower_ in ("himself", "herself", "themselves") for c in verb.children):
             lemma = "walk"  # "lets herself in": walks in
+        if lemma == "take" and any(p == "" and noun.lower_ == "leave" for p, noun in places):
+            lemma = "leave"  # "takes her leave"
+        if lemma in WITHDRAW and not any(p == "" and not noun.lower_.endswith("self") for p, noun in places):
+            # "withdraws", "retreats from the room"; "retreats to the window": a walk there
+            lemma = "walk" if any(p in ("to", "toward", "towards") for p, _ in labels) else "leave"
+        if lemma in CARRY_OUT and ("out" in particles or any(p in ("out", "outside") for p, _ in labels)) and (
+                not labels or any(normalise(l) in ("door", "room") or l in (self.labels.places or {}) for _, l in labels)):
+            lemma = "leave"  # "heaves his suitcase out of the door", "carries the box out of the room"
         done = [c for c in verb.children if c.dep_ in ("acomp", "oprd", "xcomp") and c.lower_ in GET_DONE]
-        if lemma == "get" and not labels and done or lemma == "burst" and any(
-                p == "into" and noun.lemma_.lower() in OUTBURSTS for p, noun in places):
+        if lemma == "burst" and "out" in particles:
+            # "bursts out laughing": an outburst where they are, no exit
+            done += [c for c in verb.children if c.dep_ in ("xcomp", "advcl", "dobj", "oprd", "appos") and c.tag_ == "VBG"
+                     and self.lemma(c) in OUTBURST_DOINGS]
+            # (the parse may hang "laughing" elsewhere: the word right after "out")
+            done += [t for t in self.doc[verb.i + 2:verb.i + 3] if self.doc[verb.i + 1].lower_ == "out"
+                     and t.tag_ == "VBG" and self.lemma(t) in OUTBURST_DOINGS and t not in done]
+        activity = next((c for c in verb.children if lemma in ("finish", "start", "begin", "resume") and c.dep_ == "dobj"
+                         and c.pos_ == "NOUN" and c.lower_.endswith("ing") and not any(
+                             g.dep_ in ("det", "poss") for g in c.children)), None)
+        stem = activity.lower_[:-3] if activity is not None else None
+        stem = _VERB_FORMS.get(activity.lower_) if stem and activity.lower_ in _VERB_FORMS else stem
+        if stem and (stem in english_words()["verb"] or stem + "e" in english_words()["verb"] or stem in ACT_VERBS) \
+                and stem not in MOTION:
+            # "finishes packing", "starts tidying": the activity is done (the library may lack it: reported);
+            # "finishes reading": a read
+            self.consumed.add(activity.i)
+            self.acted(verb, ACT_VERBS.get(stem), subjects, labels, opening, hold)
+            return
+        if lemma == "get" and not labels and done or lemma == "burst" and (any(
+                p == "into" and noun.lemma_.lower() in OUTBURSTS for p, noun in places) or done):
             self.consumed.update(c.i for c in done)
             self.acted(verb, None, subjects, labels, opening, hold)  # "gets dressed", "bursts into tears"
             return
@@ -2627,11 +2656,16 @@ class _Reader:
                         self.from_place(name, origin)
         elif action == "look_window":
             where = aim = next((l for p, l in labels if normalise(l).startswith("window")), None)
+            window = self.labels.find("window")
+            if aim is None and not any(self.characters[name].seat or self.position(name) == window for name in subjects):
+                # "watches the rain", "stares outside": at the window (seated, from where they sit)
+                where = aim = window
         elif action == "collapse":
             where = aim = next((l for p, l in labels if l in sittable), None)
         else:
-            seat = next((l for p, l in labels if p in ("on", "onto", "in", "into") and l in sittable
-                         and (action is None or action in SEATED_ACTIONS)), None)
+            # "applauds from the armchair", "waves from the sofa": an act done seated is done sitting there
+            seat = next((l for p, l in labels if (p in ("on", "onto", "in", "into") and (action is None or action in SEATED_ACTIONS)
+                                                  or p == "from" and action in SEATED_ACTIONS) and l in sittable), None)
             desk = next((l for p, l in labels if p == "at" and canonical_class(l) in ("table", "desk")), None)
             if seat is None and action in DESK_WORK and desk is not None:
                 # "is typing on her laptop at a table": on the seat at it, not standing by it
@@ -2661,10 +2695,17 @@ class _Reader:
             onward = [l for p, l in labels if p in ("to", "toward", "towards") and l != aim]
         words = self.words(verb)
         toward = self.toward(verb, subjects, action)
+        # "rolls over in bed", "tosses and turns in bed": lying in it (a bed with no article is one lain in; "reads
+        # in bed" sits up on it for the read, as before)
+        in_bed = action is None and seat is not None and normalise(seat) == "bed" and seat in self.labels.lieable() and any(
+            c.dep_ == "prep" and c.lower_ == "in" and any(g.dep_ == "pobj" and g.lower_ == "bed" and not any(
+                d.dep_ in ("det", "poss") for d in g.children) for g in c.children) for c in verb.children)
         for name in subjects:
+            if in_bed and (self.characters[name].seat is None or self.characters[name].seat.kind != "lie"):
+                self.seat(name, "lie", seat, opening=opening or not self.characters[name].orders and not self.comes_later())
             for target in between[:-1]:
                 self.walk(name, target)
-            self.act(name, action, words, aim, where, seat, opening, toward)
+            self.act(name, action, words, aim, where, None if in_bed else seat, opening, toward)
             for target in onward:
                 self.act(name, action, words, target, None, None, False, None)
             if hold:

@@ -181,3 +181,65 @@ def test_a_verb_read_as_a_plural_noun_is_still_an_unknown_action(nlp, scenes):
     orders = orders_of("Ilse sits on the sofa and buries her face in her hands.", scenes["living_room"], CAST)
     unknown = [o.text for o in orders.characters["Ilse"] if o.kind == "act" and o.action is None]
     assert unknown and "buries" in unknown[0]
+
+
+@pytest.mark.parametrize("plot, scene, who", [
+    ("Konrad drinks up and takes his leave.", "living_room", "Konrad"),  # was: unknown 'takes his leave'
+    ("Maelle nods to Bastien and withdraws.", "living_room", "Maelle"),  # was: unknown 'withdraws'
+    ("Torben wheels his bike out of the room.", "living_room", "Torben"),  # was: unknown
+    ("Ulrike lugs her bag out of the door.", "bedroom", "Ulrike"),  # was: unknown at the door
+])
+def test_leaving_idioms_leave(nlp, scenes, plot, scene, who):
+    orders = orders_of(plot, scenes[scene], CAST)
+    assert [o.kind for o in orders.characters[who]][-1] == "leave"
+    assert not [o.text for o in orders.characters[who] if o.kind == "act" and o.action is None
+                and ("leave" in o.text or "withdraw" in o.text or "out of" in o.text)]
+
+
+def test_retreating_to_a_place_is_a_walk_there(nlp, scenes):
+    orders = orders_of("Signe retreats to the bookshelf.", scenes["living_room"], CAST)
+    assert [(o.kind, o.target) for o in orders.characters["Signe"]] == [("walk", "bookshelf")]
+
+
+@pytest.mark.parametrize("plot", [
+    "Wiktor watches the snow from the window.",
+    "Ilse walks in and watches the traffic.",  # was: a look at nothing
+    "Konrad looks out at the street.",  # was: a look at nothing
+])
+def test_what_is_seen_outside_is_a_look_out_of_the_window(nlp, scenes, plot):
+    orders = orders_of(plot, scenes["living_room"], CAST)
+    who = plot.split()[0]
+    rows = orders.characters[who]
+    assert "look_window" in _acts(orders, who)
+    assert any(o.target == "window" for o in rows), [(o.kind, o.target) for o in rows]
+
+
+def test_an_outburst_of_laughing_is_no_exit(nlp, scenes):
+    """'bursts out laughing' left the room ('burst out' a dash out): an unknown action where she is."""
+    orders = orders_of("Maelle reads the letter and bursts out laughing.", scenes["living_room"], CAST)
+    assert "leave" not in [o.kind for o in orders.characters["Maelle"]]
+    assert any(o.kind == "act" and o.action is None and "burst" in o.text for o in orders.characters["Maelle"])
+
+
+def test_a_seated_act_from_a_seat_is_done_sitting_there(nlp, scenes):
+    """'cheers from the armchair' stood by the armchair (was: a standing start there)."""
+    orders = orders_of("Bastien whoops from the armchair.", scenes["living_room"], CAST)
+    first = orders.characters["Bastien"][0]
+    assert (first.kind, first.target, first.pose) == ("start", "armchair", "sit")
+    assert "cheer" in _acts(orders, "Bastien")
+
+
+def test_finishing_an_activity_is_doing_it(nlp, scenes):
+    """'finishes vacuuming' was nothing: an unknown action named; 'finishes reading' a read."""
+    orders = orders_of("Torben finishes vacuuming and sits down on the bed.", scenes["bedroom"], CAST)
+    assert any(o.kind == "act" and o.action is None and "vacuuming" in o.text for o in orders.characters["Torben"])
+    orders = orders_of("Torben finishes reading and gets up.", scenes["living_room"], CAST)
+    assert "read" in _acts(orders, "Torben")
+
+
+def test_an_unknown_act_in_bed_is_done_lying_in_it(nlp, scenes):
+    """'rolls over in bed': lying in it (was: sitting on the bed)."""
+    orders = orders_of("Ilse wakes up and rolls over in bed.", scenes["bedroom"], CAST)
+    rows = orders.characters["Ilse"]
+    assert any(o.kind == "lie" and o.target == "bed" or o.kind == "start" and o.pose == "lie" for o in rows)
+    assert not any(o.kind == "sit" for o in rows)
