@@ -319,14 +319,17 @@ def require_label(phrase: str, labels: SceneLabels, where: str, use_embedding: b
 
 def choose_instance(
     order: Order, labels: SceneLabels, rng: np.random.Generator, previous: str | None = None,
-    near: str | None = None,
+    near: str | None = None, taken: frozenset = frozenset(),
 ) -> tuple[Order, str | None]:
     """Return the order with the concrete scene instance it goes to.
 
     A walk draws one instance of its label at random (upstream: a random instance
     of the class), a walk to a room word one of its places; sit, lie and stand keep the instance of the walk before them. A seat
     taken "at" a place (``near``: "sits at the dining table") is the instance nearest one
-    of that place's, where the labels know positions.
+    of that place's, where the labels know positions. A seat others take (``taken``) is left to them while
+    one is free; one of the label taken by another is company: the seat is the free one nearest that
+    place's instance they sit at ("Nora sits at a table. Ben joins her": the chair across her table), or,
+    taken at no place, the free one nearest theirs.
 
     Parameters
     ----------
@@ -340,6 +343,8 @@ def choose_instance(
         The instance chosen for the previous order of the same character.
     near : str or None
         The label of the table, desk or counter the seat is taken at (``OrderSet.seats_at``).
+    taken : frozenset of str
+        The seat instances the other characters take in the shot.
 
     Returns
     -------
@@ -357,8 +362,24 @@ def choose_instance(
     names = labels.instances.get(order.target) or list((labels.places or {}).get(order.target, ()))
     if not names:
         return order, None
-    draw = names[int(rng.integers(len(names)))]
-    gaps = [labels.gap((n,), near) for n in names]
+    free = [n for n in names if n not in taken] or names
+    draw = free[int(rng.integers(len(free)))]
+    company = [n for n in names if n in taken and n in labels.centres]
+    gaps = [labels.gap((n,), near) for n in free]
     if min(gaps) == float("inf"):
-        return order, draw
-    return order, names[int(np.argmin(gaps))]
+        if not company:
+            return order, draw
+        # "Amy joins him at the table and sits down too": the free seat nearest his
+        return order, min(free, key=lambda n: _apart(labels, n, company[0]))
+    spots = [n for n in labels.located(near) if n in labels.centres]
+    if company and spots:
+        theirs = min(spots, key=lambda spot: _apart(labels, spot, company[0]))
+        gaps = [_apart(labels, n, theirs) for n in free]
+    return order, free[int(np.argmin(gaps))]
+
+
+def _apart(labels: SceneLabels, a: str, b: str) -> float:
+    """Return the distance between the centres of instances ``a`` and ``b`` (metres; inf where one is unknown)."""
+    if a not in labels.centres or b not in labels.centres:
+        return float("inf")
+    return float(np.hypot(labels.centres[a][0] - labels.centres[b][0], labels.centres[a][1] - labels.centres[b][1]))

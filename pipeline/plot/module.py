@@ -159,15 +159,19 @@ def ground(orders: OrderSet, labels: SceneLabels, rng_for) -> dict[str, list[str
     A label the plot comes back to is the instance it was the first time: in a scene with two windows "walks to the
     window and looks out of it" is one window. Each character keeps their own (the chair they left is the chair they
     go back to); a place that is no seat is the same for everyone ("Amy is at the window. Tom joins her at the
-    window"), while seats are drawn for each (two sitters "on a chair" need two chairs)."""
+    window"), while seats are drawn for each (two sitters "on a chair" need two chairs): a seat one sits or lies on
+    is left to them while another of its label is free, and a seat at a table another sits at is at their table
+    (:func:`pipeline.plot.labels.choose_instance`)."""
     seats = set(labels.sittable()) | set(labels.lieable())
     chosen: dict[str, list[str | None]] = {}
     shared: dict[str, str] = {}
+    seated: dict[str, str] = {}  # seat instance -> who takes it first
     for name, character_orders in orders.characters.items():
         previous, picks, own = None, [], {}
+        taken = frozenset(seat for seat, who in seated.items() if who != name)
         for index, order in enumerate(character_orders):
             near = orders.seats_at.get((name, order.target))
-            _, pick = choose_instance(order, labels, rng_for(name, index), previous, near)
+            _, pick = choose_instance(order, labels, rng_for(name, index), previous, near, taken)
             known = own.get(order.target) or (shared.get(order.target) if order.target not in seats else None)
             if pick is not None and known is not None and near is None and order.kind not in ("sit", "lie", "stand"):
                 pick = known
@@ -175,6 +179,8 @@ def ground(orders: OrderSet, labels: SceneLabels, rng_for) -> dict[str, list[str
                 own.setdefault(order.target, pick)
                 if order.target not in seats:
                     shared.setdefault(order.target, pick)
+                elif order.kind in ("sit", "lie") or order.kind == "start" and order.pose in ("sit", "lie"):
+                    seated.setdefault(pick, name)
             picks.append(pick)
             previous = pick if pick is not None else previous
         chosen[name] = picks
