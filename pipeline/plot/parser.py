@@ -1526,6 +1526,20 @@ class _Reader:
         return " ".join(t.text for t in tokens[start:] if t.dep_ not in ("advmod",) or t.head.i != verb.i
                         or t.lower_ not in ("then", "meanwhile", "later", "finally"))
 
+    def act_words(self, verb, labels) -> str:
+        """Return the writer's words for a single-person act: ``words``, and where the verb was read as a noun with
+        its words hung on the clause before and no place of its own ("Once the door has closed behind Ingmar,
+        Lotte bursts into tears"), the words after it up to the next clause."""
+        words = self.words(verb)
+        if verb.pos_ == "VERB" or words != verb.text or labels:
+            return words
+        tail = []
+        for token in self.doc[verb.i + 1:verb.sent.end]:
+            if token.is_punct or token.dep_ in ("cc", "conj", "mark") or self.is_action(token):
+                break
+            tail.append(token.text)
+        return " ".join([words, *tail])
+
     def progressive(self, verb) -> bool:
         """Return whether a clause states how things are ("is sitting", "was asleep") rather than what happens.
 
@@ -2693,7 +2707,7 @@ class _Reader:
             aim, where = where, None  # "tiptoes to the door": the creep goes there, no walk first
             # "tiptoes over to the wardrobe, then to the window": on to each place in turn
             onward = [l for p, l in labels if p in ("to", "toward", "towards") and l != aim]
-        words = self.words(verb)
+        words = self.act_words(verb, labels)
         toward = self.toward(verb, subjects, action)
         # "rolls over in bed", "tosses and turns in bed": lying in it (a bed with no article is one lain in; "reads
         # in bed" sits up on it for the read, as before)

@@ -181,6 +181,8 @@ def test_a_verb_read_as_a_plural_noun_is_still_an_unknown_action(nlp, scenes):
     orders = orders_of("Ilse sits on the sofa and buries her face in her hands.", scenes["living_room"], CAST)
     unknown = [o.text for o in orders.characters["Ilse"] if o.kind == "act" and o.action is None]
     assert unknown and "buries" in unknown[0]
+    # its words, though the parse hangs them on the sit (was: 'buries' alone)
+    assert "her face in her hands" in unknown[0]
 
 
 @pytest.mark.parametrize("plot, scene, who", [
