@@ -81,11 +81,14 @@ def drop_dialogue(text: str) -> str:
 
 
 def _droppable(aside: str) -> bool:
-    """Return whether an aside's words say nothing the orders keep (1-3 lower-case manner words)."""
+    """Return whether an aside's words say nothing the orders keep (1-3 lower-case manner words; not a
+    verb's -s form, which is the next action of a series: "Nora walks over to Tom, hugs him, and leaves")."""
     words = re.findall(r"[A-Za-z'.]+", aside)
     if not 1 <= len(words) <= 3 or any(w[:1].isupper() and w.upper() != w for w in words):
         return False
     lower = [w.lower().strip(".") for w in words]
+    if lower[0].endswith("s") and _stem(lower[0]) != lower[0]:
+        return False
     return not any(w in _KEEP or w in PACE_ADVERBS or _stem(w) in PACE_VERBS for w in lower)
 
 

@@ -18,6 +18,9 @@ from test_rules_s4 import interactions, orders_of
     ("Tom, her husband, walks in.", "Tom, her husband, walks in."),  # who Tom is stays
     ("Jack, meanwhile, sits.", "Jack, meanwhile, sits."),  # a timing word stays
     ("Jack, Amy and Tom enter.", "Jack, Amy and Tom enter."),  # a list of names
+    # the next action of a series after a name is no aside (session 12: the hug was dropped)
+    ("Nora walks over to Tom, hugs him, and leaves.", "Nora walks over to Tom, hugs him, and leaves."),
+    ("Nora goes over to Tom, nods, and leaves.", "Nora goes over to Tom, nods, and leaves."),
 ])
 def test_manner_asides_are_taken_out(text, plain):
     assert drop_asides(text) == plain
@@ -35,6 +38,8 @@ def test_an_aside_no_longer_hides_the_verb(nlp, scenes):
     assert kinds(orders, "Jack") == [("walk", "lamp")]
     orders = orders_of("Amy, smiling, enters and sits on the sofa.", living)  # was: no entrance
     assert kinds(orders, "Amy") == [("start", "door"), ("walk", "sofa"), ("sit", "sofa")]
+    orders = orders_of("Nora walks over to Tom, hugs him, and leaves.", living)  # was: no hug (session 12)
+    assert interactions(orders, "Nora") == [("hug", "Tom", "actor")]
     orders = orders_of("AMY enters. (Beat.) She sits on the sofa.", living)  # was: a character "Beat"
     assert set(orders.characters) == {"Amy"} and kinds(orders, "Amy")[-1] == ("sit", "sofa")
     assert orders.characters["Amy"][-1].sentence == 2  # the writer's numbering
