@@ -628,8 +628,9 @@ class _Reader:
                 continue
             if label is None and self.is_object(noun):
                 phrase = self.phrase(noun)
-                # "sits at the desk and types on his laptop": only the verb's own preposition is strict
-                if prep in strict and noun.head.head.i == self.current:
+                # "sits at the desk and types on his laptop": only the verb's own preposition is strict, and only
+                # while it names no target yet ("lies on the sofa and buries[noun] her face in a cushion")
+                if prep in strict and noun.head.head.i == self.current and not found:
                     label, how = require_label(phrase, self.labels, where=f"plot: '{noun.sent.text.strip()}'")
                 else:
                     label, how = resolve_label(phrase, self.labels)
@@ -2490,16 +2491,24 @@ class _Reader:
                      for n in self.refer(t) if n not in subjects]
             if found:
                 return found[:1]
-        # "Tom walks over. He hugs Amy.": the next sentence's interaction, when its subject is the walker's
+        # "Tom walks over. He hugs Amy.": the next sentence's interaction, when its subject is the walker's, or
+        # when it is done to the walker
         following = self.doc[verb.sent.end:].sents if verb.sent.end < len(self.doc) else iter(())
         root = next((sentence.root for sentence in following), None)
         if root is None or len(subjects) != 1 or self.lemma(root) not in INTERACTION_VERBS:
             return []
         gender = self.characters[subjects[0]].gender
         subject = next((c for c in root.children if c.dep_ == "nsubj"), None)
-        if subject is None or not (self.names.get(subject.lower_) == subjects[0] or subject.lower_ in (
-                ("she",) if gender == "female" else ("he",))):
+        if subject is None:
             return []
+        if not (self.names.get(subject.lower_) == subjects[0] or subject.lower_ in (
+                ("she",) if gender == "female" else ("he",))):
+            # "Tom walks over. Amy hugs him.": to the one who does it to him
+            doers = [n for n in self.refer(subject) if n != subjects[0]]
+            walker = (subjects[0].lower(), "her" if gender == "female" else "him", "her" if gender == "female" else "his")
+            to_walker = any(w.lower_ in walker for t in root.children if t.dep_ in ("dobj", "dative", "npadvmod")
+                            for w in (t, *(c for c in t.children if c.dep_ == "poss")))  # "shakes his hand"
+            return doers[:1] if len(doers) == 1 and to_walker else []
         return [n for t in root.children if t.dep_ in ("dobj", "dative", "npadvmod") for n in self.refer(t)
                 if n not in subjects][:1]  # ("hugs Mia": Mia may be read as an adverbial noun)
 
