@@ -102,9 +102,6 @@ BED_SIT_ALONG_M = (0.0, 0.2, 0.4, 0.6, -0.2)
 #: wardrobe): got onto from there only when every side is one (a walk into it puts the arms in the
 #: wall: a walking body needs 0.6 m across at arm height; round the bed is a few metres more).
 SLOT_ROOM_M = 0.6
-#: A stool's own facing is kept while its stand spot is at most this much farther from the character than
-#: another side's, metres.
-OWN_SIDE_M = 0.5
 #: Perched on a high seat: hip joints above the seat top (m), the steepest thigh slope that still puts
 #: the feet on the floor (rad), a rung under the front (m behind the knee, lowest, least below the
 #: seat), hanging shins (forward of vertical) and toes (down), rad.
@@ -417,20 +414,6 @@ def knees_past_edge(layout, rig) -> dict:
     if behind <= 0:
         return layout
     return {**layout, "seat_xy": layout["seat_xy"] + behind * forward}
-
-
-def _walk_length(scene, start_xy, goal_xy) -> float:
-    """Return the length of the walk from ``start_xy`` to the free floor nearest ``goal_xy`` (2,), metres (inf
-    when there is no way there)."""
-    from pipeline.errors import SceneError
-    from pipeline.scene.navmesh import find_path
-
-    goal = scene.walkable.nearest_walkable(np.asarray(goal_xy, dtype=np.float64)[None])[0]
-    try:
-        path = np.vstack([np.asarray(start_xy, dtype=np.float64)[None], find_path(scene.walkable, start_xy, goal)])
-    except SceneError:
-        return float("inf")
-    return float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum())
 
 
 def approach_point(scene, layout, rng, where, start_xy=None, seat_path=None):
@@ -905,15 +888,6 @@ def seat_plan(body, scene, obj, kind, start: State, rng, where, seated_start=Fal
                               f"{gap:.2f} m off the cushion (lie on a bed or a longer sofa, or sit on it)", where=where)
     options = [_sit_adjusted({**layout, **option}, rig) if kind == "sit" else {**layout, **option}
                for option in layout.get("candidates", [{}])]
-    if kind == "sit" and "lie" not in obj.affordance.get("kinds", ()) and not seated_start:
-        # A stool or bench, sat on from whichever side is free (``seat_layout``), is sat on from the side
-        # the shortest walk away, its own facing first within ``OWN_SIDE_M``: not walked round (stage probe
-        # s118: from the counter round Chair_04 to its far side, 5.27 m for a straight 2.03 m). One facing
-        # (a chair, a sofa): its ways keep their order.
-        own = np.asarray(options[0]["facing"], dtype=np.float64)
-        if any(not np.allclose(option["facing"], own) for option in options):
-            walks = {id(option): _walk_length(scene, start.xy, option["stand_xy"]) for option in options}
-            options.sort(key=lambda option: walks[id(option)] - OWN_SIDE_M * float(np.allclose(option["facing"], own)))
     if "lie" in obj.affordance.get("kinds", ()) and not seated_start:
         # A bed is got onto from the side facing the character, not walked round, unless that side is a
         # narrow slot by a wall or a wardrobe and the other is open (along a side, its places keep their
