@@ -103,20 +103,25 @@ def _resolve_act(task, allow_closest: bool):
     return replace(task, order=replace(order, action=played)), "act", check
 
 
+def _last_move(tasks: list, index: int):
+    """Return the character's last order before its order ``index`` other than an interaction, or None."""
+    return next((task.order for task in reversed(tasks[:index]) if task.order.kind != "interact"), None)
+
+
 def _held_there(tasks: list, index: int) -> bool:
     """Return whether the plot holds the character where it is at its order ``index``: its last earlier
     order other than an interaction is a ``stay`` ("Amy waits by the window the whole time. Jack comes in
     and hugs her": he comes to her, :attr:`pipeline.motion.generators.Task.keeps_place`)."""
-    earlier = [task.order for task in tasks[:index] if task.order.kind != "interact"]
-    return bool(earlier) and earlier[-1].kind == "stay"
+    last = _last_move(tasks, index)
+    return last is not None and last.kind == "stay"
 
 
 def _came_over(tasks: list, index: int) -> bool:
     """Return whether the character walked over to someone just before its order ``index``: its last earlier
     order other than an interaction is a walk to a person ("Carl walks over to them and shakes Ben's hand":
     he comes on to Ben, who keeps his place)."""
-    earlier = [task.order for task in tasks[:index] if task.order.kind != "interact"]
-    return bool(earlier) and earlier[-1].kind == "walk" and earlier[-1].partner is not None
+    last = _last_move(tasks, index)
+    return last is not None and last.kind == "walk" and last.partner is not None
 
 
 def _keeps_places(tasks: dict, pair: tuple, pair_tasks: tuple) -> tuple[bool, bool]:

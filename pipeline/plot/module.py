@@ -165,10 +165,10 @@ def ground(orders: OrderSet, labels: SceneLabels, rng_for) -> dict[str, list[str
     seats = set(labels.sittable()) | set(labels.lieable())
     chosen: dict[str, list[str | None]] = {}
     shared: dict[str, str] = {}
-    seated: dict[str, str] = {}  # seat instance -> who takes it first
+    seated: set[str] = set()  # seat instances the characters before this one sit or lie on
     for name, character_orders in orders.characters.items():
         previous, picks, own = None, [], {}
-        taken = frozenset(seat for seat, who in seated.items() if who != name)
+        taken = frozenset(seated)
         for index, order in enumerate(character_orders):
             near = orders.seats_at.get((name, order.target))
             _, pick = choose_instance(order, labels, rng_for(name, index), previous, near, taken)
@@ -180,7 +180,7 @@ def ground(orders: OrderSet, labels: SceneLabels, rng_for) -> dict[str, list[str
                 if order.target not in seats:
                     shared.setdefault(order.target, pick)
                 elif order.kind in ("sit", "lie") or order.kind == "start" and order.pose in ("sit", "lie"):
-                    seated.setdefault(pick, name)
+                    seated.add(pick)
             picks.append(pick)
             previous = pick if pick is not None else previous
         chosen[name] = picks
